@@ -1,0 +1,56 @@
+# Every third-party package zeus uses, all from Debian 12 (see .ci/debian-packages.txt).
+# Found once here so each subdirectory just links the imported targets.
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# SocketCAN: kernel UAPI headers (linux-libc-dev), no library.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(linux/can/raw.h ZEUS_HAVE_SOCKETCAN_HEADERS)
+if(NOT ZEUS_HAVE_SOCKETCAN_HEADERS)
+  message(FATAL_ERROR "linux/can/raw.h not found: install linux-libc-dev")
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d features2d)
+# PCL's config is chatty and slow; ask only for what we use.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation)
+find_package(CycloneDDS REQUIRED)
+find_package(Ceres REQUIRED)
+
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GeographicLib REQUIRED)
+if(ZEUS_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+
+# libosmium is header-only; it needs expat/zlib/bz2 only for the file formats we read.
+find_path(OSMIUM_INCLUDE_DIR osmium/osm.hpp REQUIRED)
+find_package(EXPAT REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+add_library(zeus_osmium INTERFACE)
+target_include_directories(zeus_osmium SYSTEM INTERFACE ${OSMIUM_INCLUDE_DIR})
+target_link_libraries(zeus_osmium INTERFACE EXPAT::EXPAT ZLIB::ZLIB BZip2::BZip2 Threads::Threads)
+add_library(zeus::osmium ALIAS zeus_osmium)
+
+# PCL exports plain variables; wrap them so targets can link one name.
+add_library(zeus_pcl INTERFACE)
+target_include_directories(zeus_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_link_libraries(zeus_pcl INTERFACE ${PCL_LIBRARIES})
+target_compile_definitions(zeus_pcl INTERFACE ${PCL_DEFINITIONS})
+add_library(zeus::pcl ALIAS zeus_pcl)
+
+add_library(zeus_opencv INTERFACE)
+target_include_directories(zeus_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(zeus_opencv INTERFACE ${OpenCV_LIBS})
+add_library(zeus::opencv ALIAS zeus_opencv)
+
+find_program(ZEUS_IDLC idlc REQUIRED)

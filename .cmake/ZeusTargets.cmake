@@ -1,0 +1,93 @@
+# Helpers that give every zeus target the same flags and every test the same shape.
+
+# Warnings as errors for our code only (third-party headers are included as SYSTEM).
+function(zeus_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(ZEUS_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(ZEUS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ZEUS_FUZZ)
+  # Libraries get coverage instrumentation; only fuzzer executables link the libFuzzer main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(ZEUS_COVERAGE)
+  add_compile_options(--coverage -O0 -g)
+  add_link_options(--coverage)
+endif()
+
+# zeus_library(NAME zeus_x SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ...)
+# Public headers live in <dir>/include/zeus/<component>/.
+function(zeus_library)
+  cmake_parse_arguments(Z "" "NAME" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(${Z_NAME} ${Z_SOURCES})
+  zeus_target_defaults(${Z_NAME})
+  target_include_directories(${Z_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${Z_NAME} PUBLIC ${Z_PUBLIC_LIBS} PRIVATE ${Z_PRIVATE_LIBS})
+endfunction()
+
+# zeus_executable(NAME zeus-x SOURCES ... LIBS ...)
+function(zeus_executable)
+  cmake_parse_arguments(Z "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${Z_NAME} ${Z_SOURCES})
+  zeus_target_defaults(${Z_NAME})
+  target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS})
+  set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endfunction()
+
+# zeus_gtest(NAME test_x SOURCES ... LIBS ... LABELS unit|integration|corpus|vm|slow [TIMEOUT s])
+# Each TEST() becomes its own ctest entry carrying the labels; GTEST_SKIP shows as skipped.
+include(GoogleTest)
+function(zeus_gtest)
+  cmake_parse_arguments(Z "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT Z_LABELS)
+    set(Z_LABELS unit)
+  endif()
+  if(NOT Z_TIMEOUT)
+    set(Z_TIMEOUT 60)
+  endif()
+  add_executable(${Z_NAME} ${Z_SOURCES})
+  zeus_target_defaults(${Z_NAME})
+  target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${Z_NAME} PRIVATE ZEUS_SHARED_DATA="${ZEUS_SHARED_DATA}"
+                                               ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${Z_NAME} DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${Z_LABELS}" TIMEOUT ${Z_TIMEOUT} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endfunction()
+
+# zeus_benchmark(NAME bench_x SOURCES ... LIBS ...): built by default, run by ./zeus perf.
+function(zeus_benchmark)
+  cmake_parse_arguments(Z "" "NAME" "SOURCES;LIBS" ${ARGN})
+  if(NOT ZEUS_BENCHMARKS)
+    return()
+  endif()
+  add_executable(${Z_NAME} ${Z_SOURCES})
+  zeus_target_defaults(${Z_NAME})
+  target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS} benchmark::benchmark)
+  target_compile_definitions(${Z_NAME} PRIVATE ZEUS_SHARED_DATA="${ZEUS_SHARED_DATA}"
+                                               ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()
+
+# zeus_fuzzer(NAME fuzz_x SOURCES ... LIBS ...): libFuzzer target, only with ZEUS_FUZZ (clang).
+function(zeus_fuzzer)
+  cmake_parse_arguments(Z "" "NAME" "SOURCES;LIBS" ${ARGN})
+  if(NOT ZEUS_FUZZ)
+    return()
+  endif()
+  add_executable(${Z_NAME} ${Z_SOURCES})
+  zeus_target_defaults(${Z_NAME})
+  target_compile_options(${Z_NAME} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${Z_NAME} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS})
+  set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+endfunction()

@@ -1,0 +1,1 @@
+# Camera intrinsics and camera-LIDAR extrinsics (see calibration/README in docs).

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# run_fuzzers.sh FUZZ_BIN_DIR SECONDS — runs every libFuzzer target for a bounded time.
+# Seeds come from tests/fuzz/corpus/<target>/ (checked in) plus ../shared/data when present.
+set -euo pipefail
+bin_dir="$1"
+seconds="${2:-20}"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+status=0
+shopt -s nullglob
+targets=("$bin_dir"/fuzz_*)
+if ((${#targets[@]} == 0)); then
+  echo "run_fuzzers: no fuzz targets in $bin_dir"
+  exit 0
+fi
+for target in "${targets[@]}"; do
+  name="$(basename "$target")"
+  work="$(mktemp -d)"
+  seeds=()
+  [[ -d "$here/corpus/$name" ]] && seeds+=("$here/corpus/$name")
+  [[ -f "$here/seeds/$name.sh" ]] && seeds+=($("$here/seeds/$name.sh"))
+  echo "fuzz: $name for ${seconds}s"
+  if ! "$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$work/" "$work" "${seeds[@]}" >"$work/log" 2>&1; then
+    echo "fuzz: $name FAILED"; tail -40 "$work/log"; status=1
+  else
+    grep -E 'stat::number_of_executed_units|Done' "$work/log" | tail -2
+  fi
+  rm -rf "$work"
+done
+exit $status
