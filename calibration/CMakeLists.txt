@@ -1,1 +1,5 @@
-# Camera intrinsics and camera-LIDAR extrinsics (see calibration/README in docs).
+# Camera intrinsics and camera-LIDAR extrinsics from a checkerboard (docs/calibration.md).
+zeus_library(NAME zeus_calibration
+  SOURCES src/board.cpp src/pose_refinement.cpp
+  PUBLIC_LIBS zeus::opencv Eigen3::Eigen
+  PRIVATE_LIBS Ceres::ceres)
