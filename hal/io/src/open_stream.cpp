@@ -1,0 +1,24 @@
+#include <poll.h>
+
+#include "streams.hpp"
+
+namespace zeus::io {
+
+bool ByteStream::wait_readable(int timeout_ms) const {
+  pollfd p{fd(), POLLIN, 0};
+  return ::poll(&p, 1, timeout_ms) > 0 && (p.revents & POLLIN);
+}
+
+std::unique_ptr<ByteStream> open_stream(std::string_view text) {
+  const Uri uri = parse_uri(text);
+  if (uri.scheme == "serial") return detail::open_serial(uri);
+  if (uri.scheme == "tcp") return detail::open_tcp_client(uri);
+  if (uri.scheme == "tcp-listen") return detail::open_tcp_listen(uri);
+  if (uri.scheme == "udp") return detail::open_udp(uri);
+  if (uri.scheme == "file") return detail::open_file(uri);
+  if (uri.scheme == "pty") return detail::open_pty(uri);
+  throw IoError("'" + uri.text + "': unknown transport '" + uri.scheme +
+                "' (serial, tcp, tcp-listen, udp, file, pty)");
+}
+
+}  // namespace zeus::io
