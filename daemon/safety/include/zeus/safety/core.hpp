@@ -1,0 +1,104 @@
+// The pure safety core: step(config, state, inputs, now) -> {state', outputs}.
+// No I/O, no clocks, no threads, no globals, no allocation: same inputs, same outputs.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "zeus/dbc/can_frame.hpp"
+#include "zeus/hal/health.hpp"
+#include "zeus/safety/actuation.hpp"
+#include "zeus/safety/command.hpp"
+#include "zeus/safety/diagnostics.hpp"
+#include "zeus/safety/feedback.hpp"
+#include "zeus/safety/fixed_vector.hpp"
+#include "zeus/safety/limits.hpp"
+#include "zeus/safety/transitions.hpp"
+#include "zeus/safety/types.hpp"
+
+namespace zeus::safety {
+
+constexpr std::size_t kMaxTxFramesPerStep = 16;
+constexpr std::size_t kMaxRequestsPerStep = 8;
+constexpr std::size_t kMaxHealthRules = 8;
+
+struct Config {
+  Limits limits;
+  TimeNs period_ns = 10 * kMillisecond;     // nominal step period; rates use min(actual, this)
+  std::vector<RxMessage> rx;                // feedback messages checked (<= kMaxRxMessages)
+  std::vector<TxMessage> tx_whitelist;      // the only frames step() lets out
+  const CommandEncoder* encoder = nullptr;  // not owned; nullptr = no frames (pure-logic use)
+};
+
+// First problem in a config, naming the field and value ("limits.accel_max_mps2: -1 ..."), or
+// nullopt when usable. Loaders turn this into their file:line error.
+std::optional<std::string> validate(const Config& config);
+
+// Everything that arrived since the previous step. Spans are read during step() only.
+struct Inputs {
+  std::optional<Command> command;  // newest command, if one arrived
+  std::span<const Request>
+      requests;  // in arrival order; beyond kMaxRequestsPerStep: ignored, counted
+  std::optional<VehicleReport> report;              // newest decoded report, if one arrived
+  std::span<const RxEvent> rx_events;               // every feedback frame, in arrival order
+  std::span<const zeus::hal::DriverHealth> health;  // latest health of (some) drivers
+  std::uint32_t deadline_overruns = 0;              // control-loop deadlines missed since last step
+};
+
+struct RxTrack {
+  bool seen = false;
+  bool lagging = false;
+  TimeNs last_ns = 0;
+  std::uint32_t last_counter = 0;
+};
+
+// Sensors are dead until their driver reports otherwise.
+constexpr std::array<zeus::hal::HealthStatus, kMaxHealthRules> all_dead() {
+  std::array<zeus::hal::HealthStatus, kMaxHealthRules> out{};
+  out.fill(zeus::hal::HealthStatus::kDead);
+  return out;
+}
+
+struct State {
+  Mode mode = Mode::kStandby;
+  FaultSet latched;  // why we are in FAULT; cleared by an accepted reset
+  bool started = false;
+  TimeNs last_step_ns = 0;
+  std::uint64_t cycle = 0;
+  Actuation last_sent;                       // rate limits are relative to this
+  std::optional<Command> last_command;       // newest accepted command
+  std::optional<VehicleReport> report;       // newest report
+  std::array<RxTrack, kMaxRxMessages> rx{};  // per Config::rx
+  std::array<zeus::hal::HealthStatus, kMaxHealthRules> health = all_dead();  // per health_rules
+  bool standstill = false;
+  TimeNs standstill_since_ns = 0;
+  Counters counters;
+};
+
+struct Outputs {
+  Actuation actuation;
+  FixedVector<dbc::CanFrame, kMaxTxFramesPerStep> frames;  // to send now, all whitelisted
+  FixedVector<RequestReply, kMaxRequestsPerStep> replies;
+  FixedVector<ClampEvent, kBoundCount> clamps;
+  std::optional<CommandRejection> rejected;
+  FaultSet faults;  // detected this step (State::latched holds the latched ones)
+  std::optional<Transition> transition;  // the last mode change this step, if any
+  HealthReaction health_reaction = HealthReaction::kIgnore;  // worst active reaction
+  int health_rule = -1;        // index in Limits::health_rules of that reaction, or -1
+  TimeNs command_age_ns = -1;  // age of the newest accepted command, -1 = none yet
+  bool command_fresh = false;  // age <= Limits::command_timeout_ns
+  bool override_active = false;
+  TimeNs standstill_ns = 0;  // how long at standstill (SAFE_STOP Park timer), 0 = moving
+};
+
+struct StepResult {
+  State state;
+  Outputs outputs;
+};
+
+StepResult step(const Config& config, const State& state, const Inputs& inputs, TimeNs now_ns);
+
+}  // namespace zeus::safety

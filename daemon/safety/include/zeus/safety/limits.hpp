@@ -1,0 +1,86 @@
+// The vehicle envelope. Plain data: the YAML loader lives in daemon/vehicle and must call
+// validate_limits() (core.hpp validates the whole Config) before handing limits to step().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "zeus/safety/types.hpp"
+
+namespace zeus::safety {
+
+// One point of the speed-scheduled steering-rate table; linear interpolation in between, the
+// end values held beyond the ends.
+struct RateBreakpoint {
+  double speed_mps = 0.0;
+  double max_rate_radps = 0.0;
+};
+
+// What the core does while a sensor driver is stale or dead (a degraded one only warns).
+enum class HealthReaction : std::uint8_t {
+  kIgnore,
+  kWarn,      // reported in the outputs, nothing else
+  kSlow,      // speed capped at Limits::slow_speed_mps
+  kSafeStop,  // ENGAGED -> SAFE_STOP; arming and engaging refused
+};
+const char* to_string(HealthReaction reaction);
+
+struct HealthRule {
+  std::string sensor;  // zeus::hal::DriverHealth::name, e.g. "gnss"
+  HealthReaction reaction = HealthReaction::kWarn;
+};
+
+struct Limits {
+  // Geometry for lateral limits: road-wheel angle = steer_angle / steer_ratio,
+  // curvature = tan(road-wheel angle) / wheelbase, lateral accel = speed^2 * curvature.
+  // steer_angle_* is whatever angle the profile commands (steering wheel or road wheel); set
+  // steer_ratio = 1 when the profile commands the road-wheel angle.
+  double wheelbase_m = 2.7;
+  double steer_ratio = 15.0;
+
+  // Steering.
+  double steer_angle_max_rad = 7.85;  // |angle| bound (~450 deg at the wheel)
+  std::vector<RateBreakpoint> steer_rate_table = {
+      {0.0, 7.0}, {5.0, 4.0}, {15.0, 1.5}, {30.0, 0.6}};  // speed -> max |d angle/dt|
+  double lat_accel_max_mps2 = 3.0;                        // ISO 11270 / UN R79, as openpilot uses
+  double lat_jerk_max_mps3 = 5.0;
+
+  // Longitudinal.
+  double accel_max_mps2 = 2.0;
+  double accel_min_mps2 = -3.5;
+  double jerk_up_max_mps3 = 2.5;      // how fast accel may rise
+  double jerk_down_max_mps3 = 5.0;    // how fast accel may fall (braking harder)
+  double speed_max_mps = 30.0;        // at or above: accel capped at 0
+  double overspeed_decel_mps2 = 0.5;  // above the cap: accel capped at -this
+  double brake_decel_max_mps2 = 4.0;  // explicit friction-brake demand bound
+  double brake_rate_max_mps3 = 10.0;  // how fast that demand may change
+
+  // Standstill, gear, safe stop.
+  double standstill_speed_mps = 0.1;   // |speed| at or below counts as standstill
+  double brake_hold_decel_mps2 = 1.5;  // brake demand that counts as "brake held"
+  double safe_stop_decel_mps2 = -2.4;  // target accel of a safe stop (negative)
+  double safe_stop_jerk_mps3 = 2.5;    // how fast a safe stop reaches it
+  TimeNs park_after_standstill_ns = 2 * kSecond;
+
+  // Watchdogs.
+  TimeNs command_timeout_ns = 100 * kMillisecond;  // age > this -> stale -> SAFE_STOP
+  int feedback_lag_periods = 10;  // an RX message older than this many periods -> FAULT
+
+  // Driver override thresholds (any one -> STANDBY at once).
+  double override_steer_torque_nm = 3.0;
+  double override_brake_pedal = 0.05;  // pedal position 0..1
+  double override_accel_pedal = 0.05;  // pedal position 0..1
+
+  // Health reactions, per sensor; sensors not listed are ignored.
+  std::vector<HealthRule> health_rules;
+  double slow_speed_mps = 5.0;  // speed cap while a `slow` reaction is active
+};
+
+// Pure geometry helpers (also used by clients that think in curvature).
+double curvature_from_steer(const Limits& limits, double steer_angle_rad);
+double steer_from_curvature(const Limits& limits, double curvature_1pm);
+// Max |steer rate| at this speed from the table.
+double max_steer_rate_radps(const Limits& limits, double speed_mps);
+
+}  // namespace zeus::safety

@@ -1,0 +1,362 @@
+// step(): one control period. Order matters and is fixed:
+//   1 time  2 feedback checks  3 command  4 health  5 automatic events  6 operator requests
+//   7 actuation for the mode  8 frames through the whitelist.
+// Automatic events come before requests so a request never overrules what the car just said
+// (an override in the same step as `engage` wins).
+#include "zeus/safety/core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "envelope.hpp"
+#include "rx_checks.hpp"
+
+namespace zeus::safety {
+namespace {
+
+using detail::ClampLog;
+
+// The frames an encoder emits, each checked against the whitelist before it is kept.
+class CheckedSink final : public FrameSink {
+ public:
+  CheckedSink(const Config& config, Outputs& outputs, Counters& counters)
+      : config_(config), outputs_(outputs), counters_(counters) {}
+
+  void send(const dbc::CanFrame& frame) override {
+    if (!whitelisted(frame)) {
+      outputs_.faults.set(Fault::kTxNotWhitelisted);
+      ++counters_.tx_dropped;
+    } else if (!outputs_.frames.push_back(frame)) {
+      outputs_.faults.set(Fault::kTxOverflow);
+      ++counters_.tx_dropped;
+    } else {
+      ++counters_.tx_frames;
+    }
+  }
+
+ private:
+  bool whitelisted(const dbc::CanFrame& frame) const {
+    if (frame.error || frame.remote) return false;
+    return std::any_of(
+        config_.tx_whitelist.begin(), config_.tx_whitelist.end(), [&](const TxMessage& m) {
+          return m.id == frame.id && m.extended == frame.extended && m.len == frame.len;
+        });
+  }
+
+  const Config& config_;
+  Outputs& outputs_;
+  Counters& counters_;
+};
+
+// Everything one step works on, so the helpers below stay small.
+struct Step {
+  const Config& config;
+  const Limits& limits;
+  State& state;
+  Outputs& out;
+  TimeNs now_ns;
+  double dt_s = 0.0;
+  double speed_mps = 0.0;  // |measured speed|, 0 without a report
+  bool all_rx_seen = false;
+};
+
+bool valid_gear(Gear gear) {
+  return static_cast<int>(gear) < kGearCount;
+}
+
+std::optional<CommandRejection> check_command(const Command& c, const State& state, TimeNs now_ns) {
+  const auto reject = [&](CommandField field, double value) {
+    return CommandRejection{field, value, c.sequence};
+  };
+  const bool out_of_order = state.last_command && c.stamp_ns < state.last_command->stamp_ns;
+  if (c.stamp_ns > now_ns || out_of_order) {
+    return reject(CommandField::kStamp, static_cast<double>(c.stamp_ns));
+  }
+  if (!std::isfinite(c.steer_angle_rad))
+    return reject(CommandField::kSteerAngle, c.steer_angle_rad);
+  if (!std::isfinite(c.accel_mps2)) return reject(CommandField::kAccel, c.accel_mps2);
+  if (!std::isfinite(c.brake_decel_mps2)) return reject(CommandField::kBrake, c.brake_decel_mps2);
+  if (!valid_gear(c.gear)) return reject(CommandField::kGear, static_cast<double>(c.gear));
+  return std::nullopt;
+}
+
+void take_command(Step& s, const Command& command) {
+  s.out.rejected = check_command(command, s.state, s.now_ns);
+  if (s.out.rejected) {
+    ++s.state.counters.commands_rejected;
+    return;
+  }
+  s.state.last_command = command;
+  ++s.state.counters.commands_accepted;
+}
+
+void update_health(Step& s, std::span<const zeus::hal::DriverHealth> reports) {
+  const auto& rules = s.limits.health_rules;
+  for (std::size_t i = 0; i < rules.size(); ++i) {
+    for (const auto& report : reports) {
+      if (report.name == rules[i].sensor) s.state.health[i] = report.status;
+    }
+    HealthReaction reaction = HealthReaction::kIgnore;
+    switch (s.state.health[i]) {
+      case zeus::hal::HealthStatus::kOk:
+        break;
+      case zeus::hal::HealthStatus::kDegraded:
+        reaction = std::min(rules[i].reaction, HealthReaction::kWarn);
+        break;
+      case zeus::hal::HealthStatus::kStale:
+      case zeus::hal::HealthStatus::kDead:
+        reaction = rules[i].reaction;
+        break;
+    }
+    if (reaction > s.out.health_reaction) {
+      s.out.health_reaction = reaction;
+      s.out.health_rule = static_cast<int>(i);
+    }
+  }
+}
+
+bool override_active(const Limits& l, const std::optional<VehicleReport>& report) {
+  if (!report) return false;
+  const VehicleReport& r = *report;
+  return std::fabs(r.driver_torque_nm) > l.override_steer_torque_nm ||
+         r.brake_pedal > l.override_brake_pedal || r.accel_pedal > l.override_accel_pedal ||
+         r.override_steer || r.override_accel || r.override_brake;
+}
+
+double speed_cap(const Step& s) {
+  if (s.out.health_reaction >= HealthReaction::kSlow) {
+    return std::min(s.limits.speed_max_mps, s.limits.slow_speed_mps);
+  }
+  return s.limits.speed_max_mps;
+}
+
+// Nothing actuated; setpoints mirror the car so the disabled frames are plausible.
+Actuation disabled(const State& state) {
+  Actuation a;
+  if (state.report) a.steer_angle_rad = state.report->steer_angle_rad;
+  return a;
+}
+
+// Moves to the table's target for `event`; false when the table has no such edge.
+bool apply(Step& s, Event event) {
+  const std::optional<Mode> to = next_mode(s.state.mode, event);
+  if (!to) return false;
+  const Mode from = s.state.mode;
+  if (*to == from) return true;
+  s.state.mode = *to;
+  s.out.transition = Transition{from, event, *to};
+  switch (*to) {
+    case Mode::kEngaged:
+      // Start from where the car is: no step in steering, no longitudinal demand.
+      s.state.last_sent = disabled(s.state);
+      s.state.last_sent.enable = true;
+      break;
+    case Mode::kSafeStop:
+      ++s.state.counters.safe_stops;
+      break;
+    case Mode::kFault:
+      ++s.state.counters.faults;
+      break;
+    case Mode::kStandby:
+    case Mode::kArmed:
+      break;
+  }
+  if (event == Event::kOverride) ++s.state.counters.overrides;
+  if (event == Event::kCommandTimeout) ++s.state.counters.command_timeouts;
+  return true;
+}
+
+// Why a legal edge is refused right now (Refusal::kNone = go ahead).
+Refusal guard(const Step& s, Request request) {
+  const std::optional<VehicleReport>& report = s.state.report;
+  switch (request) {
+    case Request::kArm:
+      if (!report || !s.all_rx_seen) return Refusal::kNoFeedback;
+      if (s.out.override_active) return Refusal::kOverrideActive;
+      if (s.out.health_reaction == HealthReaction::kSafeStop) return Refusal::kHealth;
+      return Refusal::kNone;
+    case Request::kEngage:
+      if (!s.out.command_fresh) return Refusal::kNoFreshCommand;
+      if (s.out.health_reaction == HealthReaction::kSafeStop) return Refusal::kHealth;
+      if (s.speed_mps > speed_cap(s)) return Refusal::kOverspeed;
+      if (std::fabs(report->steer_angle_rad) > detail::steer_envelope_rad(s.limits, s.speed_mps)) {
+        return Refusal::kSteerOutsideEnvelope;
+      }
+      return Refusal::kNone;
+    case Request::kReset:
+      if (report && report->dbw_fault) return Refusal::kEcuFault;
+      if (s.out.faults.any()) return Refusal::kFeedbackFault;
+      return Refusal::kNone;
+    case Request::kDisarm:
+    case Request::kDisengage:
+    case Request::kEstop:
+      return Refusal::kNone;
+  }
+  return Refusal::kNotAllowedInMode;
+}
+
+RequestReply handle_request(Step& s, Request request) {
+  RequestReply reply{request, false, Refusal::kNotAllowedInMode, s.state.mode};
+  const bool known = static_cast<int>(request) < kRequestCount;
+  if (known && next_mode(s.state.mode, event_of(request))) {
+    reply.reason = guard(s, request);
+  }
+  if (reply.reason == Refusal::kNone) {
+    if (request == Request::kEstop && s.state.mode != Mode::kEngaged &&
+        s.state.mode != Mode::kSafeStop) {
+      s.state.latched.set(Fault::kEstop);  // e-stop while not actuating: block arming
+    }
+    if (request == Request::kReset) s.state.latched.clear();
+    apply(s, event_of(request));
+    reply.accepted = true;
+  } else {
+    ++s.state.counters.requests_refused;
+  }
+  reply.mode_after = s.state.mode;
+  return reply;
+}
+
+Actuation engaged_actuation(Step& s) {
+  const Limits& l = s.limits;
+  const Actuation& last = s.state.last_sent;
+  const Command cmd = s.state.last_command.value_or(Command{});  // fresh: always present here
+  ClampLog log(&s.out, &s.state.counters);
+  Actuation a;
+  a.enable = true;
+  a.steer_angle_rad =
+      detail::limit_steer(l, cmd.steer_angle_rad, last.steer_angle_rad, s.speed_mps, s.dt_s, log);
+  const detail::AccelBounds bounds{speed_cap(s), l.jerk_up_max_mps3, l.jerk_down_max_mps3};
+  a.accel_mps2 =
+      detail::limit_accel(l, bounds, cmd.accel_mps2, last.accel_mps2, s.speed_mps, s.dt_s, log);
+  a.brake_decel_mps2 =
+      detail::limit_brake(l, cmd.brake_decel_mps2, last.brake_decel_mps2, s.dt_s, log);
+  a.gear = detail::limit_gear(l, cmd.gear, last.gear, s.state.standstill, a.brake_decel_mps2, log);
+  return a;
+}
+
+// Ramp to safe_stop_decel within its jerk, hold the steering, hold the brake at standstill,
+// then ask for Park. These are the core's own targets, so nothing is logged as a clamp.
+Actuation safe_stop_actuation(Step& s) {
+  const Limits& l = s.limits;
+  const Actuation& last = s.state.last_sent;
+  ClampLog log = ClampLog::silent();
+  Actuation a;
+  a.enable = true;
+  a.steer_angle_rad =
+      detail::limit_steer(l, last.steer_angle_rad, last.steer_angle_rad, s.speed_mps, s.dt_s, log);
+  const detail::AccelBounds bounds{speed_cap(s), l.safe_stop_jerk_mps3, l.safe_stop_jerk_mps3};
+  a.accel_mps2 = detail::limit_accel(l, bounds, l.safe_stop_decel_mps2, last.accel_mps2,
+                                     s.speed_mps, s.dt_s, log);
+  const double brake_target = s.state.standstill ? l.brake_hold_decel_mps2 : 0.0;
+  a.brake_decel_mps2 = detail::limit_brake(l, brake_target, last.brake_decel_mps2, s.dt_s, log);
+  const bool park_due =
+      s.state.standstill && s.now_ns - s.state.standstill_since_ns >= l.park_after_standstill_ns;
+  a.gear = detail::limit_gear(l, park_due ? Gear::kPark : Gear::kNone, last.gear,
+                              s.state.standstill, a.brake_decel_mps2, log);
+  return a;
+}
+
+Actuation actuation_for_mode(Step& s) {
+  switch (s.state.mode) {
+    case Mode::kEngaged:
+      return engaged_actuation(s);
+    case Mode::kSafeStop:
+      return safe_stop_actuation(s);
+    case Mode::kStandby:
+    case Mode::kArmed:
+    case Mode::kFault:
+      break;
+  }
+  return disabled(s.state);
+}
+
+void finish_actuation(Step& s, Actuation a) {
+  a.brake_hold =
+      a.enable && s.state.standstill && a.brake_decel_mps2 >= s.limits.brake_hold_decel_mps2;
+  s.out.actuation = a;
+}
+
+void encode(Step& s) {
+  s.out.frames.clear();
+  if (s.config.encoder == nullptr) return;
+  CheckedSink sink(s.config, s.out, s.state.counters);
+  s.config.encoder->encode(s.out.actuation, TxTick{s.now_ns, s.state.cycle}, sink);
+}
+
+}  // namespace
+
+StepResult step(const Config& config, const State& previous, const Inputs& inputs, TimeNs now_ns) {
+  StepResult result{previous, {}};
+  Step s{config, config.limits, result.state, result.outputs, now_ns};
+  State& state = result.state;
+  Outputs& out = result.outputs;
+
+  // 1. Time. Rates use min(actual, nominal period): a late step never allows a bigger jump.
+  if (state.started && now_ns < state.last_step_ns) out.faults.set(Fault::kClockBackwards);
+  const TimeNs dt_ns = state.started
+                           ? std::clamp(now_ns - state.last_step_ns, TimeNs{0}, config.period_ns)
+                           : TimeNs{0};
+  s.dt_s = static_cast<double>(dt_ns) * 1e-9;
+  state.started = true;
+  state.last_step_ns = now_ns;
+  ++state.counters.steps;
+  state.counters.deadline_overruns += inputs.deadline_overruns;
+
+  // 2. Feedback.
+  if (inputs.report) state.report = inputs.report;
+  for (const RxEvent& event : inputs.rx_events) {
+    detail::check_rx_event(config, state, event, now_ns, out.faults);
+  }
+  s.all_rx_seen = detail::check_rx_lag(config, state, now_ns, out.faults);
+  if (state.report && state.report->dbw_fault) out.faults.set(Fault::kEcuFault);
+  if (state.report) s.speed_mps = std::fabs(state.report->speed_mps);
+  const bool standstill = state.report && s.speed_mps <= config.limits.standstill_speed_mps;
+  if (standstill && !state.standstill) state.standstill_since_ns = now_ns;
+  state.standstill = standstill;
+  out.standstill_ns = standstill ? now_ns - state.standstill_since_ns : 0;
+  out.override_active = override_active(config.limits, state.report);
+
+  // 3. Command (a rejected one leaves the watchdog running on the last good one).
+  if (inputs.command) take_command(s, *inputs.command);
+  if (state.last_command) {
+    out.command_age_ns = now_ns - state.last_command->stamp_ns;
+    out.command_fresh = out.command_age_ns <= config.limits.command_timeout_ns;
+  }
+
+  // 4. Health.
+  update_health(s, inputs.health);
+
+  // 5. Automatic events, most severe first.
+  state.latched.merge(out.faults);
+  if (out.faults.any()) apply(s, Event::kFaultDetected);
+  if (out.override_active) apply(s, Event::kOverride);
+  if (!out.command_fresh) apply(s, Event::kCommandTimeout);
+  if (out.health_reaction == HealthReaction::kSafeStop) apply(s, Event::kHealthSafeStop);
+  if (state.mode == Mode::kSafeStop && standstill && state.last_sent.gear == Gear::kPark &&
+      state.report->gear == Gear::kPark) {
+    apply(s, Event::kStopComplete);
+  }
+
+  // 6. Operator requests, in order.
+  const std::size_t handled = std::min(inputs.requests.size(), kMaxRequestsPerStep);
+  for (std::size_t i = 0; i < handled; ++i) {
+    out.replies.push_back(handle_request(s, inputs.requests[i]));
+  }
+  state.counters.requests_refused += inputs.requests.size() - handled;
+
+  // 7. Actuation. 8. Frames; a whitelist violation faults at once and the step is re-encoded
+  // disabled, so no frame of the offending actuation leaves.
+  finish_actuation(s, actuation_for_mode(s));
+  encode(s);
+  if (out.faults.has(Fault::kTxNotWhitelisted) || out.faults.has(Fault::kTxOverflow)) {
+    state.latched.merge(out.faults);
+    apply(s, Event::kFaultDetected);
+    finish_actuation(s, disabled(state));
+    encode(s);
+  }
+  state.last_sent = out.actuation;
+  ++state.cycle;
+  return result;
+}
+
+}  // namespace zeus::safety

@@ -1,0 +1,31 @@
+// Geometry helpers and the rate-table interpolation.
+#include "zeus/safety/limits.hpp"
+
+#include <cmath>
+
+namespace zeus::safety {
+
+double curvature_from_steer(const Limits& limits, double steer_angle_rad) {
+  return std::tan(steer_angle_rad / limits.steer_ratio) / limits.wheelbase_m;
+}
+
+double steer_from_curvature(const Limits& limits, double curvature_1pm) {
+  return limits.steer_ratio * std::atan(curvature_1pm * limits.wheelbase_m);
+}
+
+double max_steer_rate_radps(const Limits& limits, double speed_mps) {
+  const auto& table = limits.steer_rate_table;  // validated: non-empty, speeds increasing
+  const double v = std::fabs(speed_mps);
+  if (v <= table.front().speed_mps) return table.front().max_rate_radps;
+  for (std::size_t i = 1; i < table.size(); ++i) {
+    if (v <= table[i].speed_mps) {
+      const RateBreakpoint& a = table[i - 1];
+      const RateBreakpoint& b = table[i];
+      const double t = (v - a.speed_mps) / (b.speed_mps - a.speed_mps);
+      return a.max_rate_radps + t * (b.max_rate_radps - a.max_rate_radps);
+    }
+  }
+  return table.back().max_rate_radps;
+}
+
+}  // namespace zeus::safety

@@ -1,0 +1,200 @@
+// Names for every enum, for logs, the status topic and the CLI.
+#include "zeus/safety/command.hpp"
+#include "zeus/safety/diagnostics.hpp"
+#include "zeus/safety/limits.hpp"
+#include "zeus/safety/transitions.hpp"
+#include "zeus/safety/types.hpp"
+
+namespace zeus::safety {
+
+const char* to_string(Mode mode) {
+  switch (mode) {
+    case Mode::kStandby:
+      return "STANDBY";
+    case Mode::kArmed:
+      return "ARMED";
+    case Mode::kEngaged:
+      return "ENGAGED";
+    case Mode::kSafeStop:
+      return "SAFE_STOP";
+    case Mode::kFault:
+      return "FAULT";
+  }
+  return "?";
+}
+
+const char* to_string(Gear gear) {
+  switch (gear) {
+    case Gear::kNone:
+      return "none";
+    case Gear::kPark:
+      return "P";
+    case Gear::kReverse:
+      return "R";
+    case Gear::kNeutral:
+      return "N";
+    case Gear::kDrive:
+      return "D";
+  }
+  return "?";
+}
+
+const char* to_string(HealthReaction reaction) {
+  switch (reaction) {
+    case HealthReaction::kIgnore:
+      return "ignore";
+    case HealthReaction::kWarn:
+      return "warn";
+    case HealthReaction::kSlow:
+      return "slow";
+    case HealthReaction::kSafeStop:
+      return "safe_stop";
+  }
+  return "?";
+}
+
+const char* to_string(Request request) {
+  switch (request) {
+    case Request::kArm:
+      return "arm";
+    case Request::kDisarm:
+      return "disarm";
+    case Request::kEngage:
+      return "engage";
+    case Request::kDisengage:
+      return "disengage";
+    case Request::kReset:
+      return "reset";
+    case Request::kEstop:
+      return "estop";
+  }
+  return "?";
+}
+
+const char* to_string(Refusal reason) {
+  switch (reason) {
+    case Refusal::kNone:
+      return "accepted";
+    case Refusal::kNotAllowedInMode:
+      return "not allowed in the current mode";
+    case Refusal::kNoFeedback:
+      return "no vehicle feedback received yet on every report message";
+    case Refusal::kFeedbackFault:
+      return "a feedback check is failing (message lagging or bad)";
+    case Refusal::kOverrideActive:
+      return "driver override active (wheel torque or a pedal)";
+    case Refusal::kEcuFault:
+      return "the by-wire ECU reports a fault";
+    case Refusal::kHealth:
+      return "a sensor with a safe-stop reaction is stale or dead";
+    case Refusal::kNoFreshCommand:
+      return "no command received within the command timeout";
+    case Refusal::kSteerOutsideEnvelope:
+      return "measured steering is outside the angle/lateral-acceleration envelope";
+    case Refusal::kOverspeed:
+      return "vehicle speed above the speed cap";
+  }
+  return "?";
+}
+
+const char* to_string(CommandField field) {
+  switch (field) {
+    case CommandField::kStamp:
+      return "stamp_ns";
+    case CommandField::kSteerAngle:
+      return "steer_angle_rad";
+    case CommandField::kAccel:
+      return "accel_mps2";
+    case CommandField::kBrake:
+      return "brake_decel_mps2";
+    case CommandField::kGear:
+      return "gear";
+  }
+  return "?";
+}
+
+const char* to_string(Fault fault) {
+  switch (fault) {
+    case Fault::kRxCounter:
+      return "rx_counter";
+    case Fault::kRxChecksum:
+      return "rx_checksum";
+    case Fault::kRxLag:
+      return "rx_lag";
+    case Fault::kRxUnknown:
+      return "rx_unknown_message";
+    case Fault::kEcuFault:
+      return "ecu_fault";
+    case Fault::kTxNotWhitelisted:
+      return "tx_not_whitelisted";
+    case Fault::kTxOverflow:
+      return "tx_overflow";
+    case Fault::kClockBackwards:
+      return "clock_backwards";
+    case Fault::kEstop:
+      return "estop";
+  }
+  return "?";
+}
+
+const char* to_string(Bound bound) {
+  switch (bound) {
+    case Bound::kSteerAngle:
+      return "steer_angle_max_rad";
+    case Bound::kLatAccel:
+      return "lat_accel_max_mps2";
+    case Bound::kSteerRate:
+      return "steer_rate_table";
+    case Bound::kLatJerk:
+      return "lat_jerk_max_mps3";
+    case Bound::kAccelMax:
+      return "accel_max_mps2";
+    case Bound::kAccelMin:
+      return "accel_min_mps2";
+    case Bound::kSpeedCap:
+      return "speed_cap";
+    case Bound::kJerkUp:
+      return "jerk_up_max_mps3";
+    case Bound::kJerkDown:
+      return "jerk_down_max_mps3";
+    case Bound::kBrakeMax:
+      return "brake_decel_max_mps2";
+    case Bound::kBrakeMin:
+      return "brake_decel_min (0)";
+    case Bound::kBrakeRate:
+      return "brake_rate_max_mps3";
+    case Bound::kGearNotAllowed:
+      return "gear_change_needs_standstill_and_brake";
+  }
+  return "?";
+}
+
+const char* to_string(Event event) {
+  switch (event) {
+    case Event::kArm:
+      return "arm";
+    case Event::kDisarm:
+      return "disarm";
+    case Event::kEngage:
+      return "engage";
+    case Event::kDisengage:
+      return "disengage";
+    case Event::kReset:
+      return "reset";
+    case Event::kEstop:
+      return "estop";
+    case Event::kFaultDetected:
+      return "fault_detected";
+    case Event::kOverride:
+      return "driver_override";
+    case Event::kCommandTimeout:
+      return "command_timeout";
+    case Event::kHealthSafeStop:
+      return "health_safe_stop";
+    case Event::kStopComplete:
+      return "stop_complete";
+  }
+  return "?";
+}
+
+}  // namespace zeus::safety
