@@ -1,0 +1,7 @@
+# GNSS: one framer for NMEA 0183 and NovAtel OEM7 (ASCII + binary), typed decoders and
+# encoders side by side, fix assembly, local ENU, and the GnssDriver the daemon runs.
+zeus_library(NAME zeus_hal_gnss
+  SOURCES src/types.cpp src/framer.cpp src/nmea_fields.cpp src/nmea_decode.cpp
+          src/nmea_encode.cpp src/nmea_assembler.cpp
+  PUBLIC_LIBS zeus_hal_io zeus_hal_common
+  PRIVATE_LIBS zeus::geographiclib)
