@@ -1,3 +1,12 @@
-# DBC toolkit (owned by the dbc engineer; this placeholder keeps the tree configurable).
-add_library(zeus_dbc INTERFACE)
-target_include_directories(zeus_dbc INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# DBC toolkit: model, parser, writer, codec, counters/checksums, candump I/O (standard library
+# only) and the zeus-dbc CLI.
+zeus_library(NAME zeus_dbc
+  SOURCES
+    src/candump.cpp
+    src/codec.cpp
+    src/encoding.cpp
+    src/integrity.cpp
+    src/model.cpp
+    src/parser.cpp
+    src/parser_finish.cpp
+    src/writer.cpp)

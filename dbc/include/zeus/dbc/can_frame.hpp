@@ -14,14 +14,14 @@ struct CanFrame {
   static constexpr std::size_t kMaxClassicLen = 8;
   static constexpr std::size_t kMaxFdLen = 64;
 
-  std::uint32_t id = 0;     // 11- or 29-bit identifier, without flag bits
-  bool extended = false;    // 29-bit identifier
-  bool fd = false;          // CAN FD frame (len may be up to 64)
-  bool brs = false;         // CAN FD bit-rate switch
-  bool esi = false;         // CAN FD error state indicator
-  bool remote = false;      // remote transmission request (classic CAN only)
-  bool error = false;       // error frame (id holds CAN_ERR_* class bits)
-  std::uint8_t len = 0;     // payload length in bytes (DLC already decoded)
+  std::uint32_t id = 0;   // 11- or 29-bit identifier, without flag bits
+  bool extended = false;  // 29-bit identifier
+  bool fd = false;        // CAN FD frame (len may be up to 64)
+  bool brs = false;       // CAN FD bit-rate switch
+  bool esi = false;       // CAN FD error state indicator
+  bool remote = false;    // remote transmission request (classic CAN only)
+  bool error = false;     // error frame (id holds CAN_ERR_* class bits)
+  std::uint8_t len = 0;   // payload length in bytes (DLC already decoded)
   std::array<std::uint8_t, kMaxFdLen> data{};
   std::int64_t stamp_ns = 0;  // receive time (kernel or bus timestamp); 0 when unknown
 

@@ -1,0 +1,250 @@
+// Post-pass of the parser: multiplexor resolution, attribute semantics, validation.
+#include <array>
+#include <bitset>
+#include <cmath>
+
+#include "parser_state.hpp"
+#include "zeus/dbc/can_frame.hpp"
+
+namespace zeus::dbc::detail {
+namespace {
+
+using Bits = std::bitset<512>;
+
+std::optional<double> numeric(const AttributeValue& v) {
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  return std::nullopt;
+}
+
+const AttributeDefinition* find_def(const Database& db, std::string_view name, ObjectKind k) {
+  return db.find_attribute_definition(name, k);
+}
+
+// The enum name an attribute value stands for (ENUM values are written as indexes).
+std::optional<std::string> enum_name(const AttributeDefinition* def, const AttributeValue& v) {
+  if (const auto* s = std::get_if<std::string>(&v)) return *s;
+  if (def == nullptr) return std::nullopt;
+  const auto index = numeric(v);
+  if (!index || *index < 0 || *index >= static_cast<double>(def->enum_values.size())) {
+    return std::nullopt;
+  }
+  return def->enum_values[static_cast<std::size_t>(*index)];
+}
+
+void apply_message_attributes(ParseState& st, Message& m, const MessageSource& src) {
+  const Database& db = st.db;
+  if (const Attribute* a = m.find_attribute("GenMsgCycleTime")) {
+    const auto v = numeric(a->value);
+    if (v && *v >= 0 && *v <= 4.0e9) {
+      m.cycle_time_ms = static_cast<std::uint32_t>(std::llround(*v));
+    } else {
+      st.report(src.at, "message '" + m.name + "': GenMsgCycleTime is not a valid time", false);
+    }
+  }
+  const AttributeDefinition* ff = find_def(db, "VFrameFormat", ObjectKind::kMessage);
+  std::optional<std::string> format;
+  if (const Attribute* a = m.find_attribute("VFrameFormat")) {
+    format = enum_name(ff, a->value);
+  } else if (ff != nullptr && ff->default_value) {
+    format = enum_name(ff, *ff->default_value);
+  }
+  if (format) m.fd = format->find("FD") != std::string::npos;
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    Signal& s = m.signals[i];
+    if (const Attribute* a = s.find_attribute("GenSigStartValue")) {
+      const auto v = numeric(a->value);
+      if (v && std::fabs(*v) < 9.2e18) {
+        s.initial_raw = std::llround(*v);
+      } else {
+        st.report(src.signals[i].at, "signal '" + s.name + "': GenSigStartValue is not a number",
+                  false);
+      }
+    }
+  }
+}
+
+// `mN` means "selected when the message's multiplexor (M) has raw value N". With several
+// multiplexors, only SG_MUL_VAL_ says which; without it the first one is taken (warning).
+void resolve_simple_mux(ParseState& st, Message& m, const MessageSource& src) {
+  std::vector<std::size_t> multiplexors;
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    if (m.signals[i].is_multiplexor) multiplexors.push_back(i);
+  }
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    Signal& s = m.signals[i];
+    const auto& value = src.signals[i].simple_mux_value;
+    if (!value || (s.mux && s.mux->extended)) continue;
+    if (multiplexors.empty() || (multiplexors.size() == 1 && multiplexors[0] == i)) {
+      st.report(src.signals[i].at,
+                "signal '" + s.name + "' in message '" + m.name + "' is multiplexed (m" +
+                    std::to_string(*value) + ") but the message has no multiplexor (M)",
+                true);
+      continue;
+    }
+    std::size_t chosen = multiplexors[0] == i ? multiplexors[1] : multiplexors[0];
+    const std::size_t others = multiplexors.size() - (s.is_multiplexor ? 1 : 0);
+    if (others > 1) {
+      st.report(src.signals[i].at,
+                "signal '" + s.name + "': message '" + m.name +
+                    "' has several multiplexors and no SG_MUL_VAL_ for it; "
+                    "using '" +
+                    m.signals[chosen].name + "'",
+                false);
+    }
+    s.mux = MuxSelector{m.signals[chosen].name, {{*value, *value}}, false};
+  }
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    const Signal& s = m.signals[i];
+    if (s.mux && s.mux->extended) {
+      const Signal* parent = m.find_signal(s.mux->multiplexor);
+      if (parent == nullptr || !parent->is_multiplexor) {
+        st.report(src.signals[i].at,
+                  "signal '" + s.name + "' in message '" + m.name + "': SG_MUL_VAL_ multiplexor '" +
+                      s.mux->multiplexor + "' is not a multiplexor signal of the message",
+                  true);
+      }
+    }
+  }
+}
+
+// Bits a signal occupies, in little-endian linear numbering of the payload.
+std::optional<Bits> occupied(const Signal& s) {
+  if (s.length < 1 || s.length > 64) return std::nullopt;
+  Bits bits;
+  if (s.byte_order == ByteOrder::kLittleEndian) {
+    if (std::uint64_t{s.start_bit} + s.length > 512) return std::nullopt;
+    for (std::uint32_t k = 0; k < s.length; ++k) bits.set(s.start_bit + k);
+    return bits;
+  }
+  // Big endian: walk from the MSB down through the sawtooth numbering.
+  std::int64_t bit = s.start_bit;
+  for (std::uint32_t k = 0; k < s.length; ++k) {
+    if (bit < 0 || bit >= 512) return std::nullopt;
+    bits.set(static_cast<std::size_t>(bit));
+    bit = (bit % 8 == 0) ? bit + 15 : bit - 1;
+  }
+  return bits;
+}
+
+bool ranges_intersect(const MuxSelector& a, const MuxSelector& b) {
+  for (const MuxRange& x : a.ranges) {
+    for (const MuxRange& y : b.ranges) {
+      if (x.low <= y.high && y.low <= x.high) return true;
+    }
+  }
+  return false;
+}
+
+// The selectors on a signal's path to the root: its own, its multiplexor's, and so on.
+std::vector<const MuxSelector*> selector_chain(const Message& m, const Signal& s) {
+  std::vector<const MuxSelector*> chain;
+  const Signal* cur = &s;
+  while (cur != nullptr && cur->mux && chain.size() <= m.signals.size()) {
+    chain.push_back(&*cur->mux);
+    cur = m.find_signal(cur->mux->multiplexor);
+  }
+  return chain;
+}
+
+// Two signals can be in the same frame unless, for some multiplexor on both their paths,
+// they need disjoint values of it (cascades included).
+bool can_coexist(const Message& m, const Signal& a, const Signal& b) {
+  if (!a.mux || !b.mux) {
+    // A multiplexor and a signal it selects are both present when selected.
+    return true;
+  }
+  const auto chain_a = selector_chain(m, a);
+  const auto chain_b = selector_chain(m, b);
+  for (const MuxSelector* x : chain_a) {
+    for (const MuxSelector* y : chain_b) {
+      if (x->multiplexor == y->multiplexor && !ranges_intersect(*x, *y)) return false;
+    }
+  }
+  return true;
+}
+
+void validate_message(ParseState& st, const Message& m, const MessageSource& src) {
+  // CANdb++'s holder of signals attached to no message: not a frame, nothing to check.
+  if (m.name == "VECTOR__INDEPENDENT_SIG_MSG") return;
+  if (m.length > CanFrame::kMaxFdLen) {
+    st.report(
+        src.at,
+        "message '" + m.name + "' has length " + std::to_string(m.length) + ", more than 64 bytes",
+        true);
+  }
+  std::vector<std::optional<Bits>> bits(m.signals.size());
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    const Signal& s = m.signals[i];
+    const Position at = src.signals[i].at;
+    if (s.length < 1 || s.length > 64) {
+      st.report(
+          at, "signal '" + s.name + "' has length " + std::to_string(s.length) + ", expected 1..64",
+          true);
+      continue;
+    }
+    if ((s.value_type == ValueType::kFloat32 && s.length != 32) ||
+        (s.value_type == ValueType::kFloat64 && s.length != 64)) {
+      st.report(at,
+                "signal '" + s.name + "' is " +
+                    (s.value_type == ValueType::kFloat32 ? "float (needs 32 bits)"
+                                                         : "double (needs 64 bits)") +
+                    " but has " + std::to_string(s.length) + " bits",
+                true);
+    }
+    if (s.factor == 0.0) {
+      st.report(at, "signal '" + s.name + "' has factor 0; it cannot be encoded", false);
+    }
+    bits[i] = occupied(s);
+    const std::size_t payload_bits = std::size_t{m.length} * 8;
+    bool fits = bits[i].has_value();
+    if (fits) {
+      for (std::size_t b = payload_bits; b < 512; ++b) {
+        if (bits[i]->test(b)) {
+          fits = false;
+          break;
+        }
+      }
+    }
+    if (!fits) {
+      st.report(at,
+                "signal '" + s.name + "' (start bit " + std::to_string(s.start_bit) + ", length " +
+                    std::to_string(s.length) + ", " +
+                    (s.byte_order == ByteOrder::kBigEndian ? "big" : "little") +
+                    " endian) does not fit in message '" + m.name + "' of " +
+                    std::to_string(m.length) + " bytes",
+                true);
+      bits[i].reset();
+    }
+  }
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    if (!bits[i]) continue;
+    for (std::size_t j = i + 1; j < m.signals.size(); ++j) {
+      if (!bits[j] || !can_coexist(m, m.signals[i], m.signals[j])) continue;
+      if ((*bits[i] & *bits[j]).any()) {
+        st.report(src.signals[j].at,
+                  "signal '" + m.signals[j].name + "' overlaps signal '" + m.signals[i].name +
+                      "' in message '" + m.name + "'",
+                  true);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void finish_and_validate(ParseState& st) {
+  std::unordered_map<std::string, std::size_t> names;
+  for (std::size_t k = 0; k < st.db.messages.size(); ++k) {
+    Message& m = st.db.messages[k];
+    const MessageSource& src = st.sources[k];
+    if (!names.emplace(m.name, k).second) {
+      st.report(src.at, "duplicate message name '" + m.name + "'", true);
+    }
+    resolve_simple_mux(st, m, src);
+    apply_message_attributes(st, m, src);
+    validate_message(st, m, src);
+  }
+}
+
+}  // namespace zeus::dbc::detail
