@@ -1,4 +1,4 @@
 zeus_gtest(NAME test_gnss_corpus
-  SOURCES gpsd_corpus_test.cpp oem7_corpus_test.cpp
+  SOURCES gpsd_corpus_test.cpp oem7_corpus_test.cpp pynmeagps_corpus_test.cpp
   LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
   LABELS corpus)

@@ -44,7 +44,8 @@ std::array<std::uint32_t, 256> make_crc_table() {
 }
 
 bool valid_nmea_address(std::string_view address) {
-  if (address.size() < 2 || address.size() > 6) return false;
+  // Standard addresses are 5 letters; proprietary ones (P + maker + type) run longer.
+  if (address.size() < 2 || address.size() > 8) return false;
   return std::all_of(address.begin(), address.end(),
                      [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); });
 }
