@@ -1,0 +1,38 @@
+// open_bus("socketcan:vcan0" | "vbus:bench"): the one way programs get a CanBus.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "zeus/can/can_bus.hpp"
+
+namespace zeus::can {
+
+// Opening failed: bad URI, missing interface, no kernel CAN, unusable vbus directory. The
+// message names the URI and what to do.
+class BusError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct BusUri {
+  std::string scheme;  // "socketcan" or "vbus"
+  std::string target;  // interface name or bus name
+};
+
+// Splits and checks a URI; throws BusError naming the URI and the accepted forms.
+BusUri parse_bus_uri(std::string_view uri);
+
+std::unique_ptr<CanBus> open_bus(std::string_view uri, const BusOptions& options = {});
+
+// Backends directly (open_bus dispatches to these).
+std::unique_ptr<CanBus> open_socketcan(std::string_view interface, const BusOptions& options = {});
+std::unique_ptr<CanBus> open_vbus(std::string_view bus_name, const BusOptions& options = {});
+
+// Directory holding the sockets of vbus `bus_name`: $ZEUS_VBUS_DIR/<name> if set, else
+// $XDG_RUNTIME_DIR/zeus-vbus/<name>, else /tmp/zeus-vbus-<uid>/<name>.
+std::string vbus_directory(std::string_view bus_name);
+
+}  // namespace zeus::can

@@ -1,0 +1,14 @@
+# CAN HAL tests: pure units, vbus between real nodes and processes. The socketcan tests need a
+# kernel with vcan and run inside the QEMU guest (tests/vm).
+get_target_property(zeus_can_dir zeus_hal_can SOURCE_DIR)
+set(zeus_can_src ${zeus_can_dir}/src)
+
+zeus_gtest(NAME test_can_unit SOURCES test_can_unit.cpp LIBS zeus_hal_can LABELS unit)
+target_include_directories(test_can_unit PRIVATE ${zeus_can_src})
+
+zeus_executable(NAME vbus_test_node SOURCES vbus_test_node.cpp LIBS zeus_hal_can CLI11::CLI11)
+set_target_properties(vbus_test_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+zeus_gtest(NAME test_can_vbus SOURCES test_vbus.cpp LIBS zeus_hal_can Threads::Threads
+  LABELS integration TIMEOUT 60)
+add_dependencies(test_can_vbus vbus_test_node)
