@@ -1,5 +1,6 @@
-# zeus_safety: the pure safety core (no I/O, no clocks, no threads). Depends on the CAN frame
-# value type and the driver-health value type only.
+# zeus_safety: the pure safety core (no I/O, no clocks, no threads). It sees only two value
+# types from elsewhere: dbc::CanFrame (header only: the DBC library's parsers and file I/O are
+# deliberately not linked) and hal::DriverHealth (header-only zeus_hal_common).
 zeus_library(NAME zeus_safety
   SOURCES
     src/core.cpp
@@ -9,4 +10,5 @@ zeus_library(NAME zeus_safety
     src/strings.cpp
     src/transitions.cpp
     src/validate.cpp
-  PUBLIC_LIBS zeus_dbc zeus_hal_common)
+  PUBLIC_LIBS zeus_hal_common)
+target_include_directories(zeus_safety PUBLIC ${PROJECT_SOURCE_DIR}/dbc/include)

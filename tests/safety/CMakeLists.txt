@@ -1,0 +1,20 @@
+# The safety core's tests: pure, fake clock, label `safety` (the CI coverage tree runs -L safety).
+zeus_gtest(NAME zeus_safety_tests
+  SOURCES
+    rig.cpp
+    envelope_test.cpp
+    command_test.cpp
+    transitions_test.cpp
+    override_test.cpp
+    safe_stop_test.cpp
+    rx_checks_test.cpp
+    health_test.cpp
+    tx_whitelist_test.cpp
+    validate_test.cpp
+    strings_test.cpp
+    property_test.cpp
+  LIBS zeus_safety
+  LABELS unit safety
+  TIMEOUT 120)
+# The envelope helpers are internal (not public API) but tested directly at their bounds.
+target_include_directories(zeus_safety_tests PRIVATE ${PROJECT_SOURCE_DIR}/daemon/safety/src)
