@@ -14,7 +14,10 @@ zeus_gtest(NAME zeus_safety_tests
     strings_test.cpp
     property_test.cpp
   LIBS zeus_safety
-  LABELS unit safety
+  LABELS unit
   TIMEOUT 120)
+# Every test here also carries `safety` (what the coverage tree runs). Set on the directory:
+# zeus_gtest's LABELS with two values reaches set_tests_properties flattened, keeping only one.
+set_property(DIRECTORY PROPERTY LABELS safety)
 # The envelope helpers are internal (not public API) but tested directly at their bounds.
 target_include_directories(zeus_safety_tests PRIVATE ${PROJECT_SOURCE_DIR}/daemon/safety/src)
