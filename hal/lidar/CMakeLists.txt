@@ -1,0 +1,23 @@
+# Velodyne LIDAR driver: packet codec, calibration, decoder, revolution assembly, UDP and pcap
+# sources, the threaded driver with health; PCL conversion in its own small target.
+zeus_library(NAME zeus_hal_lidar
+  SOURCES
+    src/model.cpp
+    src/calibration.cpp
+    src/calibration_yaml.cpp
+    src/calibration_xml.cpp
+    src/packet.cpp
+    src/decoder.cpp
+    src/model_detector.cpp
+    src/time_join.cpp
+    src/scanner.cpp
+    src/udp_source.cpp
+    src/pcap_source.cpp
+    src/lidar_driver.cpp
+  PUBLIC_LIBS zeus_hal_common Threads::Threads
+  PRIVATE_LIBS zeus_hal_io yaml-cpp EXPAT::EXPAT PkgConfig::PCAP)
+
+# pcl::PointCloud conversion for PCL-based autonomy stacks; only they pay for PCL headers.
+zeus_library(NAME zeus_hal_lidar_pcl
+  SOURCES src/pcl_conversion.cpp
+  PUBLIC_LIBS zeus_hal_lidar zeus::pcl)

@@ -1,0 +1,105 @@
+// Turns one Velodyne data packet into calibrated points. The geometry (ROS velodyne_pointcloud
+// conventions: rotational/vertical corrections, distance and two-point x/y corrections, laser
+// offsets, focal intensity compensation) is defined here once: the fast float path used on
+// every packet and the double-precision `point_at` the simulator inverts for its encoder.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "zeus/lidar/calibration.hpp"
+#include "zeus/lidar/model.hpp"
+#include "zeus/lidar/packet.hpp"
+#include "zeus/lidar/point_cloud.hpp"
+
+namespace zeus::lidar {
+
+struct DecoderOptions {
+  ReturnFilter returns = ReturnFilter::kAll;
+  double min_range_m = 0.4;  // closer returns are the sensor's own housing / noise
+  double max_range_m = 0.0;  // 0 = the model's rated range
+  // HDL-64E packets do not say which return they carry; dual mode is not decoded for them.
+  ReturnMode hdl64_return_mode = ReturnMode::kStrongest;
+};
+
+struct Point3 {
+  double x = 0, y = 0, z = 0;
+};
+
+// Which returns and at which azimuth each raw return of a packet is decoded with.
+using FiringAzimuths = std::array<std::array<std::uint16_t, kReturnsPerBlock>, kBlocksPerPacket>;
+
+class VelodyneDecoder {
+ public:
+  // Throws CalibrationError when the calibration has fewer lasers than the model.
+  VelodyneDecoder(Model model, Calibration calibration, DecoderOptions options = {});
+
+  Model model() const { return model_; }
+  const Calibration& calibration() const { return calibration_; }
+  std::uint16_t rings() const { return static_cast<std::uint16_t>(lasers_.size()); }
+
+  // Return mode of a packet: its factory byte; HDL-64E packets carry a status field there, so
+  // they report DecoderOptions::hdl64_return_mode.
+  ReturnMode return_mode(const DataPacket& packet) const;
+
+  // A firing column: lasers fired together at one azimuth (a VLP-16 block holds two; an
+  // HDL-64E column spans an upper and a lower block; a dual-return column spans the last and
+  // the strongest block). Revolutions are cut between columns.
+  struct Column {
+    std::uint16_t azimuth = 0;       // 0.01 deg, of the column's first firing
+    std::uint16_t azimuth_step = 0;  // 0.01 deg advance to the next column
+    std::uint8_t first_block = 0;
+    std::uint8_t block_count = 1;
+    std::uint8_t first_return = 0;  // first return index used in each block
+    std::uint8_t return_count = 32;
+    float offset_us = 0;  // column's first firing after the packet timestamp
+  };
+  using Columns = std::array<Column, 2 * kBlocksPerPacket>;
+  int columns(const DataPacket& packet, Columns& out) const;
+
+  // Appends the kept points of columns [first, last) to `out`, each with time_s = time_base_s
+  // + its firing offset in the packet. Returns how many were appended.
+  std::size_t decode_columns(const DataPacket& packet, const Columns& cols, int first, int last,
+                             float time_base_s, std::vector<LidarPoint>& out) const;
+  // Every column of the packet.
+  std::size_t decode(const DataPacket& packet, float time_base_s,
+                     std::vector<LidarPoint>& out) const;
+
+  // Azimuth each return of the packet is decoded with (interpolated within blocks).
+  void firing_azimuths(const DataPacket& packet, FiringAzimuths& out) const;
+  // Time of block/return's firing after the packet timestamp, microseconds.
+  double firing_offset_us(const DataPacket& packet, int block, int return_index) const;
+  // Laser a block's return belongs to (HDL-64E lower blocks carry lasers 32..63).
+  static int laser_of(const RawBlock& block, int return_index, Model model);
+
+  // The point laser `laser` returns at azimuth `azimuth_cdeg` for a raw distance (counts, real
+  // valued so encoders can invert it), in double precision.
+  Point3 point_at(int laser, std::uint16_t azimuth_cdeg, double raw_distance) const;
+  double intensity_at(int laser, double raw_distance, std::uint8_t raw_intensity) const;
+
+ private:
+  struct LaserTable {
+    float cos_vert, sin_vert, cos_rot, sin_rot;
+    float dist_correction, vert_offset_sin, vert_offset_cos, horiz_offset;
+    bool two_pt;
+    float kx, cx, ky, cy;  // two-point terms: corr = k * (|.| - ref) + c
+    bool focal;
+    float focal_offset, focal_slope;
+    float min_intensity, max_intensity;
+    std::uint16_t ring;
+  };
+  Model model_;
+  ModelTiming timing_;
+  Calibration calibration_;
+  DecoderOptions options_;
+  std::vector<LaserTable> lasers_;
+  float min_range_m_, max_range_m_, resolution_m_;
+};
+
+// Azimuth tables shared by every decoder (0.01 degree steps).
+const std::array<float, kAzimuthCount>& azimuth_cos_table();
+const std::array<float, kAzimuthCount>& azimuth_sin_table();
+
+}  // namespace zeus::lidar

@@ -1,0 +1,68 @@
+// The LIDAR driver the daemon runs: one thread reads the packet source, the scanner turns
+// packets into revolutions, revolutions go to a bounded queue (oldest dropped, counted) and an
+// optional callback. The daemon's control loop only ever calls health() and pop(), which never
+// wait on the driver thread beyond a short mutex. A watchdog inside the thread reopens a
+// source that errors or goes silent; health() reports a stalled thread as dead.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "zeus/hal/health.hpp"
+#include "zeus/lidar/point_cloud.hpp"
+#include "zeus/lidar/scanner.hpp"
+
+namespace zeus::lidar {
+
+struct LidarDriverConfig {
+  std::string name = "lidar";
+  std::string source = "udp::2368";  // see packet_source.hpp
+  ScannerConfig scanner;
+  double expected_rate_hz = 10.0;      // revolutions per second (rpm / 60)
+  std::size_t queue_depth = 4;         // revolutions kept for pop()
+  int reopen_after_silence_ms = 2000;  // watchdog: reopen a source silent this long
+  int reopen_backoff_ms = 500;         // wait between failed opens
+  int hung_after_ms = 1000;            // thread heartbeat older than this = dead
+  // Monotonic clock for health (time is an input; tests may pass their own).
+  std::function<std::int64_t()> monotonic_ns;
+};
+
+using CloudPtr = std::shared_ptr<const PointCloud>;
+
+class LidarDriver {
+ public:
+  // Runs on the driver thread: keep it short (hand the cloud to another queue). Exceptions
+  // are caught and counted as errors.
+  using CloudCallback = std::function<void(const CloudPtr&)>;
+
+  // Throws CalibrationError / SourceError-free: the source opens on the thread, retried.
+  explicit LidarDriver(LidarDriverConfig config, CloudCallback on_cloud = {});
+  ~LidarDriver();
+  LidarDriver(const LidarDriver&) = delete;
+  LidarDriver& operator=(const LidarDriver&) = delete;
+
+  void start();
+  // Asks the thread to finish and waits up to `timeout`; a thread that does not (stuck in a
+  // callback) is detached — it owns its state, so this stays safe — and reported dead.
+  void stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+
+  // Oldest queued revolution, waiting up to `timeout`; nullptr if none.
+  CloudPtr pop(std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
+  hal::DriverHealth health(std::int64_t now_monotonic_ns) const;
+  hal::DriverHealth health() const;
+  // A replay source reached its end (the last revolution has been emitted).
+  bool finished() const;
+  std::uint64_t source_reopens() const;
+
+  struct State;  // shared with the thread
+
+ private:
+  std::shared_ptr<State> state_;
+};
+
+std::int64_t steady_now_ns();
+
+}  // namespace zeus::lidar

@@ -1,0 +1,43 @@
+// Where Velodyne payloads come from, picked by a URI:
+//   udp:HOST:PORT[?position=PORT&rcvbuf=BYTES]   live sensor (default data 2368, position 8308)
+//   pcap:PATH[?rate=realtime|fast|<factor>&data_port=2368&position_port=8308&loop=1]
+// Every source is non-blocking beyond the timeout it is given, so a driver thread can always
+// notice a stop request or a dead sensor.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace zeus::lidar {
+
+class SourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class PacketPort : std::uint8_t { kData, kPosition };
+
+struct SourcePacket {
+  PacketPort port = PacketPort::kData;
+  std::vector<std::uint8_t> payload;  // UDP payload (capacity reused between calls)
+  std::int64_t receive_utc_ns = 0;    // kernel receive time, or capture time for pcap
+};
+
+class PacketSource {
+ public:
+  virtual ~PacketSource() = default;
+  // Waits up to timeout_ms; true if `out` holds a packet. Throws SourceError on failures
+  // (socket error, unreadable file) — the driver reopens the source.
+  virtual bool next(SourcePacket& out, int timeout_ms) = 0;
+  // A replay that reached its end (never true for live sources).
+  virtual bool finished() const { return false; }
+  virtual std::string describe() const = 0;
+};
+
+std::unique_ptr<PacketSource> open_packet_source(std::string_view uri);
+
+}  // namespace zeus::lidar

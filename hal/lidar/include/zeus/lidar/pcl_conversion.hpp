@@ -1,0 +1,31 @@
+// Conversions to pcl::PointCloud (target zeus_hal_lidar_pcl). PointXYZIRT mirrors the point
+// type of ROS velodyne_pointcloud so PCL-based stacks can keep their filters.
+#pragma once
+
+#define PCL_NO_PRECOMPILE
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "zeus/lidar/point_cloud.hpp"
+
+namespace zeus::lidar {
+
+struct EIGEN_ALIGN16 PointXYZIRT {
+  PCL_ADD_POINT4D;
+  float intensity;
+  std::uint16_t ring;
+  float time;
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+
+// Header stamp in microseconds (PCL's convention), frame_id as given.
+pcl::PointCloud<PointXYZIRT> to_pcl(const PointCloud& cloud, const std::string& frame_id);
+pcl::PointCloud<pcl::PointXYZI> to_pcl_xyzi(const PointCloud& cloud, const std::string& frame_id);
+
+}  // namespace zeus::lidar
+
+POINT_CLOUD_REGISTER_POINT_STRUCT(zeus::lidar::PointXYZIRT,
+                                  (float, x, x)(float, y, y)(float, z,
+                                                             z)(float, intensity,
+                                                                intensity)(std::uint16_t, ring,
+                                                                           ring)(float, time, time))
