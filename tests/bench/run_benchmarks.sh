@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # run_benchmarks.sh BUILD_DIR OUT_DIR [filter] — runs every Google Benchmark binary in
-# BUILD_DIR/bench (JSON into OUT_DIR) and every harness script tests/bench/harness_*.sh.
+# BUILD_DIR/bench (JSON into OUT_DIR) and every harness script tests/bench/{harness,bench}_*.sh.
 set -euo pipefail
 build="$1"
 out="$2"
@@ -20,8 +20,10 @@ for bin in "$build"/bench/*; do
   echo "== $name"
   "$bin" --benchmark_out="$out/$name.json" --benchmark_out_format=json || status=1
 done
-for harness in "$here"/harness_*.sh; do
+# Whole-process harnesses: harness_*.sh and bench_*.sh (but not the interactive bench session).
+for harness in "$here"/harness_*.sh "$here"/bench_*.sh; do
   name="$(basename "$harness" .sh)"
+  [[ "$name" == bench_session ]] && continue
   [[ -n "$filter" && "$name" != *"$filter"* ]] && continue
   echo "== $name"
   "$harness" "$build" "$out" || status=1
