@@ -102,8 +102,20 @@ struct GnssImu {
   std::array<double, 3> accel_mps2{kUnknown, kUnknown, kUnknown};
 };
 
-using GnssSample =
-    std::variant<GnssFix, GnssVelocity, GnssHeading, GnssTime, GnssAttitude, GnssImu>;
+// A fix in the configured local East-North-Up frame, bias-corrected (GnssDriver adds it right
+// after each GnssFix when a local frame is configured).
+struct GnssLocalPosition {
+  std::int64_t stamp_ns = 0;
+  std::int64_t utc_ns = 0;
+  double east_m = kUnknown;
+  double north_m = kUnknown;
+  double up_m = kUnknown;
+  std::array<double, 9> covariance_enu_m2{kUnknown, 0, 0, 0, kUnknown, 0, 0, 0, kUnknown};
+  FixType type = FixType::kNone;
+};
+
+using GnssSample = std::variant<GnssFix, GnssVelocity, GnssHeading, GnssTime, GnssAttitude, GnssImu,
+                                GnssLocalPosition>;
 
 // GPS time (week + seconds) to UTC ns; GPS is ahead of UTC by `gps_minus_utc_s` (18 since 2017).
 std::int64_t gps_to_utc_ns(int week, double seconds_of_week, double gps_minus_utc_s = 18.0);

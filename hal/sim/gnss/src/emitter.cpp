@@ -1,0 +1,219 @@
+#include "zeus/gnss_sim/emitter.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "zeus/gnss/nmea.hpp"
+#include "zeus/gnss/oem7.hpp"
+#include "zeus/gnss/types.hpp"
+
+namespace zeus::gnss_sim {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kMpsToKnots = 3600.0 / 1852.0;
+constexpr std::int64_t kDayNs = 86'400'000'000'000;
+constexpr double kGeoidSepM = -35.5;  // Toronto's geoid is ~36 m below the ellipsoid
+
+void append(std::vector<std::uint8_t>& out, const std::string& s) {
+  out.insert(out.end(), s.begin(), s.end());
+}
+void append(std::vector<std::uint8_t>& out, const std::vector<std::uint8_t>& b) {
+  out.insert(out.end(), b.begin(), b.end());
+}
+
+// Civil date of a day count since 1970 (inverse of gnss::days_from_civil).
+gnss::nmea::Date civil_from_days(std::int64_t z) {
+  z += 719468;
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const auto doe = static_cast<unsigned>(z - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  const unsigned d = doy - (153 * mp + 2) / 5 + 1;
+  const unsigned m = mp < 10 ? mp + 3 : mp - 9;
+  const auto y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2 ? 1 : 0));
+  return {y, m, d};
+}
+
+double course_deg(const TrajectoryPoint& p) {
+  double c = std::atan2(p.east_mps, p.north_mps) * kRadToDeg;
+  return c < 0 ? c + 360.0 : c;
+}
+
+}  // namespace
+
+WireProtocol parse_protocol(const std::string& text) {
+  if (text == "nmea") return WireProtocol::kNmea;
+  if (text == "oem7-binary") return WireProtocol::kOem7Binary;
+  if (text == "oem7-ascii") return WireProtocol::kOem7Ascii;
+  throw std::invalid_argument("protocol '" + text + "' is not nmea, oem7-binary or oem7-ascii");
+}
+
+std::vector<std::uint8_t> Emitter::epoch(const TrajectoryPoint& p, std::int64_t utc_ns) {
+  return options_.protocol == WireProtocol::kNmea ? nmea(p, utc_ns) : oem7(p, utc_ns);
+}
+
+std::vector<std::uint8_t> Emitter::nmea(const TrajectoryPoint& p, std::int64_t utc_ns) const {
+  namespace n = gnss::nmea;
+  const n::Utc utc{utc_ns % kDayNs};
+  const n::Date date = civil_from_days(utc_ns / kDayNs);
+  const double speed = std::hypot(p.east_mps, p.north_mps);
+  std::vector<std::uint8_t> out;
+  auto put = [&](n::Body body) { append(out, n::encode({options_.talker, std::move(body)})); };
+
+  n::Gga gga;
+  gga.utc = utc;
+  gga.lat_deg = p.lat_deg;
+  gga.lon_deg = p.lon_deg;
+  gga.quality = 4;
+  gga.satellites = options_.satellites;
+  gga.hdop = options_.hdop;
+  gga.alt_msl_m = p.alt_hae_m - kGeoidSepM;
+  gga.geoid_sep_m = kGeoidSepM;
+  put(gga);
+  n::Gsa gsa;
+  gsa.selection = 'A';
+  gsa.fix_mode = 3;
+  for (int prn = 1; prn <= std::min(options_.satellites, 12); ++prn) gsa.prns.push_back(prn);
+  gsa.pdop = options_.hdop * 1.5;
+  gsa.hdop = options_.hdop;
+  gsa.vdop = options_.hdop * 1.1;
+  put(gsa);
+  n::Gst gst;
+  gst.utc = utc;
+  gst.rms_m = options_.sigma_m;
+  gst.major_m = options_.sigma_m;
+  gst.minor_m = options_.sigma_m;
+  gst.orientation_deg = 0;
+  gst.lat_sigma_m = options_.sigma_m;
+  gst.lon_sigma_m = options_.sigma_m;
+  gst.alt_sigma_m = 2 * options_.sigma_m;
+  put(gst);
+  n::Rmc rmc;
+  rmc.utc = utc;
+  rmc.active = true;
+  rmc.lat_deg = p.lat_deg;
+  rmc.lon_deg = p.lon_deg;
+  rmc.speed_knots = speed * kMpsToKnots;
+  rmc.course_deg = course_deg(p);
+  rmc.date = date;
+  rmc.mode = 'R';
+  put(rmc);
+  n::Vtg vtg;
+  vtg.course_true_deg = course_deg(p);
+  vtg.speed_knots = speed * kMpsToKnots;
+  vtg.speed_kmh = speed * 3.6;
+  vtg.mode = 'R';
+  put(vtg);
+  put(n::Hdt{p.heading_rad * kRadToDeg});
+  n::Zda zda;
+  zda.utc = utc;
+  zda.date = date;
+  put(zda);
+  return out;
+}
+
+std::vector<std::uint8_t> Emitter::oem7(const TrajectoryPoint& p, std::int64_t utc_ns) {
+  namespace o = gnss::oem7;
+  // GPS time of this epoch.
+  constexpr std::int64_t kGpsEpochNs = 3657LL * kDayNs;
+  const std::int64_t gps_ns =
+      utc_ns - kGpsEpochNs + static_cast<std::int64_t>(options_.gps_minus_utc_s * 1e9);
+  const auto week = static_cast<std::uint16_t>(gps_ns / (604800LL * 1'000'000'000));
+  const auto ms = static_cast<std::uint32_t>(gps_ns % (604800LL * 1'000'000'000) / 1'000'000);
+  const bool ascii = options_.protocol == WireProtocol::kOem7Ascii;
+  std::vector<std::uint8_t> out;
+  auto put = [&](o::Body body, bool short_header = false) {
+    o::Message m;
+    m.header.week = week;
+    m.header.ms = ms;
+    m.header.sequence = sequence_++;
+    if (short_header && std::holds_alternative<o::Inspva>(body)) m.header.message_id = o::kInspvas;
+    m.body = std::move(body);
+    if (ascii) {
+      append(out, short_header ? o::encode_short_ascii(m) : o::encode_ascii(m));
+    } else {
+      append(out, short_header ? o::encode_short_binary(m) : o::encode_binary(m));
+    }
+  };
+  const auto sigma = static_cast<float>(options_.sigma_m);
+  const double speed = std::hypot(p.east_mps, p.north_mps);
+  const double alt_msl = p.alt_hae_m - kGeoidSepM;
+
+  o::BestPos pos;
+  pos.pos_type = 50;  // NARROW_INT
+  pos.lat_deg = p.lat_deg;
+  pos.lon_deg = p.lon_deg;
+  pos.height_msl_m = alt_msl;
+  pos.undulation_m = static_cast<float>(kGeoidSepM);
+  pos.lat_sigma_m = sigma;
+  pos.lon_sigma_m = sigma;
+  pos.height_sigma_m = 2 * sigma;
+  pos.station = {'0', 0, 0, 0};
+  pos.svs = static_cast<std::uint8_t>(options_.satellites);
+  pos.soln_svs = static_cast<std::uint8_t>(options_.satellites);
+  pos.soln_l1_svs = pos.soln_svs;
+  pos.soln_multi_svs = pos.soln_svs;
+  put(pos);
+  o::BestVel vel;
+  vel.vel_type = 50;
+  vel.latency_s = 0.02F;
+  vel.horizontal_speed_mps = speed;
+  vel.track_ground_deg = course_deg(p);
+  vel.vertical_speed_mps = p.up_mps;
+  put(vel);
+  o::Psrdop2 dop;
+  dop.gdop = static_cast<float>(options_.hdop * 1.8);
+  dop.pdop = static_cast<float>(options_.hdop * 1.5);
+  dop.hdop = static_cast<float>(options_.hdop);
+  dop.vdop = static_cast<float>(options_.hdop * 1.1);
+  dop.systems = {{0, 0.6F}, {1, 0.7F}};
+  put(dop);
+  o::Heading2 hdg;
+  hdg.length_m = 1.5F;
+  hdg.heading_deg = static_cast<float>(p.heading_rad * kRadToDeg);
+  hdg.heading_sigma_deg = 0.1F;
+  hdg.pitch_sigma_deg = 0.2F;
+  hdg.svs = pos.svs;
+  hdg.soln_svs = pos.svs;
+  put(hdg);
+  o::Inspvax ins;
+  ins.lat_deg = p.lat_deg;
+  ins.lon_deg = p.lon_deg;
+  ins.height_msl_m = alt_msl;
+  ins.undulation_m = static_cast<float>(kGeoidSepM);
+  ins.north_mps = p.north_mps;
+  ins.east_mps = p.east_mps;
+  ins.up_mps = p.up_mps;
+  ins.azimuth_deg = p.heading_rad * kRadToDeg;
+  ins.lat_sigma_m = sigma;
+  ins.lon_sigma_m = sigma;
+  ins.height_sigma_m = 2 * sigma;
+  ins.roll_sigma_deg = 0.01F;
+  ins.pitch_sigma_deg = 0.01F;
+  ins.azimuth_sigma_deg = 0.05F;
+  put(ins);
+  o::Corrimus imu;
+  imu.imu_data_count = 125;  // one second of a 125 Hz IMU summed: values read as rad/s, m/s^2
+  imu.yaw_rate = p.yaw_rate_radps;
+  imu.lateral_acc = speed * p.yaw_rate_radps;  // centripetal, toward the centre (left = -x)
+  put(imu, true);
+  if (ms % 1000 == 0) {
+    o::Time t;
+    t.utc_offset_s = -options_.gps_minus_utc_s;
+    const auto d = civil_from_days(utc_ns / kDayNs);
+    const std::int64_t tod_ms = utc_ns % kDayNs / 1'000'000;
+    t.utc_year = static_cast<std::uint32_t>(d.year);
+    t.utc_month = static_cast<std::uint8_t>(d.month);
+    t.utc_day = static_cast<std::uint8_t>(d.day);
+    t.utc_hour = static_cast<std::uint8_t>(tod_ms / 3'600'000);
+    t.utc_minute = static_cast<std::uint8_t>(tod_ms / 60'000 % 60);
+    t.utc_ms = static_cast<std::uint32_t>(tod_ms % 60'000);
+    put(t);
+  }
+  return out;
+}
+
+}  // namespace zeus::gnss_sim
