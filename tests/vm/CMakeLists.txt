@@ -1,0 +1,17 @@
+# Real-kernel CAN tests in a QEMU guest (label vm). run_in_vm.sh boots the host's kernel with
+# vcan0/vcan1 up and runs one command inside; the socketcan tests run as one batch per boot.
+# Other folders reuse it: see docs/can.md ("VM harness").
+
+# Not a zeus_gtest: its tests need vcan, so ctest runs the binary inside the guest only.
+add_executable(test_socketcan_vm test_socketcan_vm.cpp)
+zeus_target_defaults(test_socketcan_vm)
+target_include_directories(test_socketcan_vm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hal_can)
+target_link_libraries(test_socketcan_vm PRIVATE zeus_hal_can GTest::gtest GTest::gtest_main)
+set_target_properties(test_socketcan_vm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+add_test(NAME vm.socketcan
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm --timeout 120
+          -- ${CMAKE_BINARY_DIR}/tests/test_socketcan_vm --gtest_color=no)
+# 77 = no qemu/kernel on this machine; one guest at a time (each takes both cores).
+set_tests_properties(vm.socketcan PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 150
+  RESOURCE_LOCK zeus_vm)
