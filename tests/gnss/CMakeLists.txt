@@ -1,3 +1,7 @@
+zeus_gtest(NAME test_gnss_unit
+  SOURCES nmea_test.cpp oem7_test.cpp local_frame_health_test.cpp
+  LIBS zeus_hal_gnss
+  LABELS unit)
 zeus_gtest(NAME test_gnss_corpus
   SOURCES gpsd_corpus_test.cpp oem7_corpus_test.cpp pynmeagps_corpus_test.cpp
   LIBS zeus_hal_gnss nlohmann_json::nlohmann_json

@@ -40,7 +40,7 @@ zeus::hal::DriverHealth HealthTracker::snapshot(std::int64_t now_ns) const {
   h.status = zeus::hal::status_from_age(now_ns, last_sample_ns_, expected_rate_hz_);
   if (h.status == HealthStatus::kOk) {
     const bool settled = now_ns - first_sample_ns_ >= kWindowNs;
-    const bool slow = settled && h.measured_rate_hz < 0.5 * expected_rate_hz_;
+    const bool slow = settled && h.measured_rate_hz < 0.8 * expected_rate_hz_;
     const bool fresh_errors = last_error_ns_ != 0 && now_ns - last_error_ns_ < kWindowNs;
     if (slow || fresh_errors) h.status = HealthStatus::kDegraded;
   }

@@ -43,8 +43,9 @@ std::int64_t days_from_civil(int year, unsigned month, unsigned day) {
 std::int64_t gps_to_utc_ns(int week, double seconds_of_week, double gps_minus_utc_s) {
   // GPS epoch 1980-01-06 is 3657 days after the Unix epoch.
   constexpr std::int64_t kGpsEpochDays = 3657;
-  const double seconds = static_cast<double>(week) * 604800.0 + seconds_of_week - gps_minus_utc_s;
-  return kGpsEpochDays * 86'400'000'000'000 + std::llround(seconds * 1e9);
+  // Integer nanoseconds: a double of ~1.6e18 ns would lose the sub-microsecond part.
+  return (kGpsEpochDays * 86'400 + static_cast<std::int64_t>(week) * 604'800) * 1'000'000'000 +
+         std::llround(seconds_of_week * 1e9) - std::llround(gps_minus_utc_s * 1e9);
 }
 
 }  // namespace zeus::gnss

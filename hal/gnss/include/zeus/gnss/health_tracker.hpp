@@ -1,6 +1,7 @@
 // Rate, age, errors and drops of one driver, from sample times passed in (pure, testable with
 // a fake clock). Stale after 2x the expected period without a sample (zeus::hal rule);
-// degraded while samples arrive at under half the expected rate or errors are fresh (< 1 s).
+// degraded while samples arrive at under 80 % of the expected rate over the last second, or
+// errors are fresh (< 1 s old).
 #pragma once
 
 #include <cstdint>
