@@ -243,6 +243,21 @@ TEST(Guards, ResetRefusedWhileTheEcuFaultsOrFeedbackLags) {
   EXPECT_FALSE(rig.state.latched.any());
 }
 
+TEST(Guards, ResetWithoutAnyReportIsAllowed) {
+  Config config = make_config(nullptr);
+  const RxEvent unknown{42, kSecond, 0, true};
+  Inputs in;
+  in.rx_events = {&unknown, 1};
+  State state = step(config, State{}, in, kSecond).state;
+  ASSERT_EQ(state.mode, Mode::kFault);
+  const Request reset = Request::kReset;
+  Inputs again;
+  again.requests = {&reset, 1};
+  const StepResult r = step(config, state, again, kSecond + kPeriod);
+  EXPECT_TRUE(r.outputs.replies[0].accepted);
+  EXPECT_EQ(r.state.mode, Mode::kStandby);
+}
+
 TEST(Guards, EstopWhileNotActuatingLatchesAFault) {
   Rig rig;
   rig.to_armed();

@@ -92,6 +92,9 @@ TEST(Validate, EachBrokenFieldIsNamed) {
     ASSERT_TRUE(problem.has_value()) << c.expect;
     EXPECT_NE(problem->find(c.expect), std::string::npos) << *problem;
   }
+  Config with_rules = make_config(nullptr);
+  with_rules.limits.health_rules = {{"gnss", HealthReaction::kSlow}};
+  EXPECT_EQ(validate(with_rules), std::nullopt);
   Config extended = make_config(nullptr);
   extended.tx_whitelist[0] = {0x1FFFFFFF, true, 64};
   EXPECT_EQ(validate(extended), std::nullopt);

@@ -190,9 +190,9 @@ Refusal guard(const Step& s, Request request) {
     case Request::kDisarm:
     case Request::kDisengage:
     case Request::kEstop:
-      return Refusal::kNone;
+      break;  // always safe to grant where the table allows them
   }
-  return Refusal::kNotAllowedInMode;
+  return Refusal::kNone;
 }
 
 RequestReply handle_request(Step& s, Request request) {
