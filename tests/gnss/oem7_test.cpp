@@ -271,7 +271,9 @@ TEST(Oem7Converter, CorrimusSumsBecomeRatesAtTheConfiguredImuRate) {
   c.imu_data_count = 50;  // half a second of a 100 Hz IMU
   c.yaw_rate = 0.05;      // rad summed over the 50 samples
   c.vertical_acc = 0.5;   // m/s summed
-  Oem7Converter converter({.imu_rate_hz = 100.0});
+  Oem7ConverterOptions options;
+  options.imu_rate_hz = 100.0;
+  Oem7Converter converter(options);
   std::vector<GnssSample> out;
   converter.add(message_with(c), 1, [&](const GnssSample& s) { out.push_back(s); });
   ASSERT_EQ(out.size(), 1U);
