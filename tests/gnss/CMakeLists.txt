@@ -6,3 +6,9 @@ zeus_gtest(NAME test_gnss_corpus
   SOURCES gpsd_corpus_test.cpp oem7_corpus_test.cpp pynmeagps_corpus_test.cpp
   LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
   LABELS corpus)
+zeus_gtest(NAME test_gnss_live
+  SOURCES live_test.cpp
+  LIBS zeus_hal_gnss
+  LABELS integration
+  TIMEOUT 60)
+add_dependencies(test_gnss_live zeus-gnss-sim)

@@ -126,7 +126,7 @@ std::vector<GnssSample> GnssDriver::drain() {
 zeus::hal::DriverHealth GnssDriver::health(std::int64_t now_ns) const {
   std::lock_guard lock(mutex_);
   auto h = health_.snapshot(now_ns);
-  if (ended_ && h.status != zeus::hal::HealthStatus::kOk) h.status = zeus::hal::HealthStatus::kDead;
+  if (ended_) h.status = zeus::hal::HealthStatus::kDead;  // finite input over: nothing will come
   return h;
 }
 
