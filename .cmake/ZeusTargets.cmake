@@ -8,6 +8,11 @@ function(zeus_target_defaults target)
   if(ZEUS_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # GCC 12 at -O3 reports -Wrestrict false positives inside std::string concatenation
+  # (GCC bug 105651); the warning stays on for other compilers.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
 endfunction()
 
 if(ZEUS_SANITIZE)
