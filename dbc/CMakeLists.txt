@@ -10,3 +10,7 @@ zeus_library(NAME zeus_dbc
     src/parser.cpp
     src/parser_finish.cpp
     src/writer.cpp)
+
+zeus_executable(NAME zeus-dbc
+  SOURCES tools/zeus_dbc_main.cpp tools/format.cpp
+  LIBS zeus_dbc CLI11::CLI11 nlohmann_json::nlohmann_json)

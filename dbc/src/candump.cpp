@@ -3,6 +3,7 @@
 #include "zeus/dbc/candump.hpp"
 
 #include <cstdio>
+#include <initializer_list>
 #include <istream>
 #include <ostream>
 
@@ -32,7 +33,10 @@ std::string describe(std::string_view rest) {
   std::size_t n = 0;
   while (n < rest.size() && n < 24 && !is_space(rest[n])) ++n;
   if (n == 0) n = 1;
-  return "'" + std::string(rest.substr(0, n)) + "'";
+  std::string out(1, '\'');
+  out.append(rest.data(), n);
+  out.push_back('\'');
+  return out;
 }
 
 // Days since 1970-01-01 of a proleptic Gregorian date (Howard Hinnant's algorithm).
@@ -93,8 +97,13 @@ class LineParser {
   void skip_space() {
     while (i_ < line_.size() && is_space(line_[i_])) ++i_;
   }
-  LineError error(std::string expected) const {
-    return {i_ + 1, "expected " + std::move(expected) + ", found " + describe(line_.substr(i_))};
+  LineError error(std::string_view expected) const {
+    // Appended piecewise: g++ 12 -O3 reports a false -Wrestrict on chained operator+.
+    std::string message = "expected ";
+    message.append(expected);
+    message.append(", found ");
+    message.append(describe(line_.substr(i_)));
+    return {i_ + 1, std::move(message)};
   }
 
   std::optional<std::uint64_t> digits(std::size_t min_count, std::size_t max_count,
@@ -284,7 +293,9 @@ class LineParser {
       const int hi = hex_value(peek());
       const int lo = i_ + 1 < line_.size() ? hex_value(line_[i_ + 1]) : -1;
       if (hi < 0 || lo < 0) {
-        return error("data byte " + std::to_string(k + 1) + " of " + std::to_string(f.len));
+        const std::string what = "data byte " + std::to_string(k + 1) + " of " +
+                                 std::to_string(static_cast<unsigned>(f.len));
+        return error(what);
       }
       f.data[k] = static_cast<std::uint8_t>((hi << 4) | lo);
       i_ += 2;
@@ -349,9 +360,17 @@ std::string date_text(std::int64_t ns) {
   return buf;
 }
 
+// Joins pieces with append (g++ 12 -O3 reports a false -Wrestrict on "literal" + string&&).
+std::string concat(std::initializer_list<std::string_view> parts) {
+  std::string out;
+  for (std::string_view p : parts) out.append(p);
+  return out;
+}
+
 std::string spaced_body(const CandumpRecord& r) {
   const CanFrame& f = r.frame;
-  std::string s = "  " + (r.interface.empty() ? std::string("-") : r.interface) + "  " + id_text(f);
+  std::string s =
+      concat({"  ", r.interface.empty() ? std::string_view("-") : r.interface, "  ", id_text(f)});
   char len[16];
   if (f.fd) {
     std::snprintf(len, sizeof len, "  [%02u]", static_cast<unsigned>(f.len));
@@ -424,20 +443,21 @@ std::optional<Result<CandumpRecord>> CandumpReader::next() {
 std::string format_candump(const CandumpRecord& record, CandumpFormat format,
                            std::int64_t reference_stamp_ns) {
   const std::int64_t stamp = record.frame.stamp_ns;
+  const std::string_view interface =
+      record.interface.empty() ? std::string_view("-") : std::string_view(record.interface);
   switch (format) {
     case CandumpFormat::kLog:
-      return "(" + seconds_text(stamp, 10) + ") " +
-             (record.interface.empty() ? std::string("-") : record.interface) + " " +
-             compact_body(record.frame);
+      return concat(
+          {"(", seconds_text(stamp, 10), ") ", interface, " ", compact_body(record.frame)});
     case CandumpFormat::kPlain:
       return spaced_body(record);
     case CandumpFormat::kAbsolute:
-      return "(" + seconds_text(stamp, 10) + ")" + spaced_body(record);
+      return concat({"(", seconds_text(stamp, 10), ")", spaced_body(record)});
     case CandumpFormat::kZero:
     case CandumpFormat::kDelta:
-      return "(" + seconds_text(stamp - reference_stamp_ns, 3) + ")" + spaced_body(record);
+      return concat({"(", seconds_text(stamp - reference_stamp_ns, 3), ")", spaced_body(record)});
     case CandumpFormat::kDate:
-      return "(" + date_text(stamp) + ")" + spaced_body(record);
+      return concat({"(", date_text(stamp), ")", spaced_body(record)});
   }
   return {};
 }

@@ -219,9 +219,11 @@ Result<void> encode(const Message& message, std::span<const SignalAssignment> as
                     std::span<std::uint8_t> payload, const EncodeOptions& options) {
   const MessagePlan& plan = message.plan();
   const std::size_t n = message.signals.size();
-  if (payload.size() < message.length) {
+  // A non-strictly loaded message may declare more than 64 bytes; frames never carry more.
+  const std::size_t length = std::min<std::size_t>(message.length, CanFrame::kMaxFdLen);
+  if (payload.size() < length) {
     return Error{"message '" + message.name + "': payload of " + std::to_string(payload.size()) +
-                 " bytes, needs " + std::to_string(message.length)};
+                 " bytes, needs " + std::to_string(length)};
   }
   std::vector<std::uint64_t> raws(n, 0);
   std::vector<bool> assigned(n, false);
@@ -243,7 +245,7 @@ Result<void> encode(const Message& message, std::span<const SignalAssignment> as
   std::vector<bool> present(n, false);
   for (const std::uint32_t i : plan.order) {
     const SignalPlan& p = plan.signals[i];
-    if (p.needed_bytes > message.length) continue;
+    if (p.needed_bytes > length) continue;
     if (p.mux_parent < 0) {
       present[i] = true;
       continue;
@@ -261,18 +263,22 @@ Result<void> encode(const Message& message, std::span<const SignalAssignment> as
   for (std::size_t i = 0; i < n; ++i) {
     const Signal& s = message.signals[i];
     if (assigned[i] && !present[i]) {
-      if (plan.signals[i].needed_bytes > message.length) {
+      if (plan.signals[i].needed_bytes > length) {
         return Error{"message '" + message.name + "': " + where(s) + " does not fit in " +
-                     std::to_string(message.length) + " bytes"};
+                     std::to_string(length) + " bytes"};
       }
       if (options.strict) {
         return Error{"message '" + message.name + "': " + where(s) +
                      " is not selected by multiplexor '" + s.mux->multiplexor + "'"};
       }
     }
+  }
+  // Missing signals are reported after misplaced ones: a wrong multiplexor value explains both.
+  for (std::size_t i = 0; i < n; ++i) {
     if (options.strict && present[i] && !assigned[i] &&
         !(options.apply_integrity && is_integrity_signal(message, i))) {
-      return Error{"message '" + message.name + "': " + where(s) + " is not assigned"};
+      return Error{"message '" + message.name + "': " + where(message.signals[i]) +
+                   " is not assigned"};
     }
   }
   alignas(8) std::uint8_t buf[detail::kPaddedBytes];
@@ -280,10 +286,10 @@ Result<void> encode(const Message& message, std::span<const SignalAssignment> as
   for (const std::uint32_t i : plan.order) {
     if (present[i]) detail::insert_field(plan.signals[i], buf, raws[i]);
   }
-  std::copy_n(buf, message.length, payload.begin());
-  std::fill(payload.begin() + message.length, payload.end(), std::uint8_t{0});
+  std::copy_n(buf, length, payload.begin());
+  std::fill(payload.begin() + static_cast<std::ptrdiff_t>(length), payload.end(), std::uint8_t{0});
   if (options.apply_integrity) {
-    const auto used = payload.first(message.length);
+    const auto used = payload.first(length);
     const IntegrityPlan& ip = plan.integrity;
     if (ip.counter_signal >= 0 && present[static_cast<std::size_t>(ip.counter_signal)]) {
       insert_raw(message, static_cast<std::size_t>(ip.counter_signal),

@@ -89,6 +89,14 @@ std::uint64_t read_counter(const Message& m, const std::uint8_t* padded) {
   return p == nullptr ? 0 : detail::extract_field(*p, padded);
 }
 
+// CanFrame::len is a plain byte: never let a corrupt length widen the payload view.
+std::span<const std::uint8_t> view(const CanFrame& f) {
+  return {f.data.data(), std::min<std::size_t>(f.len, CanFrame::kMaxFdLen)};
+}
+std::span<std::uint8_t> view(CanFrame& f) {
+  return {f.data.data(), std::min<std::size_t>(f.len, CanFrame::kMaxFdLen)};
+}
+
 }  // namespace
 
 ChecksumRegistry::ChecksumRegistry() {
@@ -221,7 +229,7 @@ Result<void> apply_checksum(const Message& message, std::span<std::uint8_t> payl
 }
 
 Result<void> apply_checksum(const Message& message, CanFrame& frame) {
-  return apply_checksum(message, frame.payload());
+  return apply_checksum(message, view(frame));
 }
 
 bool verify_checksum(const Message& message, std::span<const std::uint8_t> payload) {
@@ -234,7 +242,7 @@ bool verify_checksum(const Message& message, std::span<const std::uint8_t> paylo
 }
 
 bool verify_checksum(const Message& message, const CanFrame& frame) {
-  return verify_checksum(message, frame.payload());
+  return verify_checksum(message, view(frame));
 }
 
 std::optional<std::uint64_t> counter_value(const Message& message,
@@ -247,7 +255,7 @@ std::optional<std::uint64_t> counter_value(const Message& message,
 }
 
 std::optional<std::uint64_t> counter_value(const Message& message, const CanFrame& frame) {
-  return counter_value(message, frame.payload());
+  return counter_value(message, view(frame));
 }
 
 Result<void> set_counter(const Message& message, CanFrame& frame, std::uint64_t counter) {
@@ -255,15 +263,16 @@ Result<void> set_counter(const Message& message, CanFrame& frame, std::uint64_t 
   if (ip.counter_signal < 0) {
     return Error{"message '" + message.name + "' has no counter configured"};
   }
-  if (!payload_fits(message, frame.payload(), ip.counter_signal)) {
+  if (!payload_fits(message, view(frame), ip.counter_signal)) {
     return Error{"message '" + message.name + "': frame of " + std::to_string(frame.len) +
                  " bytes is too short for its counter"};
   }
   std::array<std::uint8_t, detail::kPaddedBytes> buf;
-  detail::copy_padded(frame.payload(), buf.data());
+  detail::copy_padded(view(frame), buf.data());
   detail::insert_field(*plan_of(message, ip.counter_signal), buf.data(),
                        counter % ip.counter_modulus);
-  std::copy_n(buf.begin(), frame.len, frame.data.begin());
+  std::copy_n(buf.begin(), std::min<std::size_t>(frame.len, CanFrame::kMaxFdLen),
+              frame.data.begin());
   return {};
 }
 
