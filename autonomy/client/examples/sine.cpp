@@ -1,0 +1,28 @@
+// Connects to zeusd, arms, engages and steers a 0.2 Hz sine wave for 20 s at walking pace.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+#include <zeus/client/client.hpp>
+
+int main() {
+  using namespace std::chrono_literals;
+  zeus::client::ClientConfig config;
+  config.name = "sine-example";
+  zeus::client::Client car(config);
+  if (!car.wait_for_daemon(5s)) return std::puts("zeusd not found"), 1;
+  for (auto reply : {car.arm(), car.engage()}) {
+    if (!reply) return std::printf("refused: %s\n", reply.reason.c_str()), 1;
+  }
+  zeus::client::Command command;
+  command.gear = zeus::client::Gear::kDrive;
+  for (auto start = std::chrono::steady_clock::now(), now = start; now - start < 20s;
+       now = std::chrono::steady_clock::now(), std::this_thread::sleep_for(20ms)) {
+    const double t = std::chrono::duration<double>(now - start).count();
+    command.steer_rad = 0.2 * std::sin(2 * M_PI * 0.2 * t);
+    command.accel_mps2 =
+        car.vehicle_state().value_or(zeus::client::VehicleState{}).speed_mps < 1.5 ? 0.3 : 0.0;
+    car.send(command);
+  }
+  return car.disengage() ? 0 : 1;
+}

@@ -1,0 +1,56 @@
+// Which Cyclone DDS domain and configuration a zeus process joins.
+//
+// Unless the user points CYCLONEDDS_URI somewhere, zeus applies its own loopback-only
+// configuration: interface `lo`, no multicast, unicast discovery to 127.0.0.1, large socket
+// buffers for 2 MB clouds. Cyclone is never left to pick eth0 or to multicast by itself.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace zeus::interface {
+
+class DdsError : public std::runtime_error {
+ public:
+  DdsError(std::string_view what, dds_return_t code);
+  dds_return_t code() const { return code_; }
+
+ private:
+  dds_return_t code_;
+};
+
+struct DdsConfig {
+  // DDS domain id (0..230). Processes only see each other within one domain; tests pick a
+  // unique one per process so parallel runs don't cross-talk. ZEUS_DDS_DOMAIN overrides 0.
+  std::uint32_t domain_id = 0;
+  // Full Cyclone XML. Empty = loopback_config_xml(), unless CYCLONEDDS_URI is set, in which
+  // case Cyclone reads that and this is ignored.
+  std::string config_xml;
+};
+
+// The default: loopback only. max_participants bounds unicast discovery (Cyclone probes one
+// port per participant index on each peer).
+std::string loopback_config_xml(unsigned max_participants = 24);
+
+// Two hosts: bind to `interface` (e.g. "eth1", "veth-zeus0") and discover the given peer
+// addresses by unicast only (no multicast anywhere).
+std::string two_host_config_xml(std::string_view interface, const std::vector<std::string>& peers,
+                                unsigned max_participants = 24);
+
+// The domain from ZEUS_DDS_DOMAIN, else `fallback`. Throws std::invalid_argument on garbage.
+std::uint32_t domain_from_env(std::uint32_t fallback = 0);
+
+// Creates a participant on config.domain_id with the configuration chosen as above. The first
+// participant of a domain in a process fixes its configuration (a Cyclone rule); later ones
+// share it. Throws DdsError.
+dds_entity_t create_participant(const DdsConfig& config);
+
+// Whether CYCLONEDDS_URI is set (so zeus's default configuration is not applied).
+bool user_config_present();
+
+}  // namespace zeus::interface

@@ -1,0 +1,92 @@
+// The generated IDL types (Cyclone DDS C API) under C++ names, plus a trait that ties each type to
+// its topic descriptor. The structs are the wire types themselves: no conversion layer, so a
+// 2 MB point cloud is serialized straight from the caller's buffer.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "ros2_common.h"
+#include "sensor_msgs.h"
+#include "zeus_msgs.h"
+
+namespace zeus::interface {
+
+using Time = builtin_interfaces_msg_dds__Time_;
+using Header = std_msgs_msg_dds__Header_;
+using Vector3 = geometry_msgs_msg_dds__Vector3_;
+using Quaternion = geometry_msgs_msg_dds__Quaternion_;
+using TwistWithCovarianceStamped = geometry_msgs_msg_dds__TwistWithCovarianceStamped_;
+using PointField = sensor_msgs_msg_dds__PointField_;
+using PointCloud2 = sensor_msgs_msg_dds__PointCloud2_;
+using Image = sensor_msgs_msg_dds__Image_;
+using CompressedImage = sensor_msgs_msg_dds__CompressedImage_;
+using NavSatFix = sensor_msgs_msg_dds__NavSatFix_;
+using Imu = sensor_msgs_msg_dds__Imu_;
+using VehicleState = zeus_msgs_msg_dds__VehicleState_;
+using SensorStatus = zeus_msgs_msg_dds__SensorStatus_;
+using SupervisorStatus = zeus_msgs_msg_dds__SupervisorStatus_;
+using Command = zeus_msgs_msg_dds__Command_;
+using Request = zeus_msgs_msg_dds__Request_;
+using Reply = zeus_msgs_msg_dds__Reply_;
+using Heartbeat = zeus_msgs_msg_dds__Heartbeat_;
+using GnssHeading = zeus_msgs_msg_dds__GnssHeading_;
+
+// Gear and request codes as C++ enums (values are the IDL constants).
+enum class Gear : std::uint8_t {
+  kUnknown = zeus_msgs_msg_Gear_Constants_UNKNOWN,
+  kPark = zeus_msgs_msg_Gear_Constants_PARK,
+  kReverse = zeus_msgs_msg_Gear_Constants_REVERSE,
+  kNeutral = zeus_msgs_msg_Gear_Constants_NEUTRAL,
+  kDrive = zeus_msgs_msg_Gear_Constants_DRIVE,
+};
+inline constexpr std::uint8_t kGearUnchanged = zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED;
+
+enum class RequestKind : std::uint8_t {
+  kArm = zeus_msgs_msg_Request_Constants_ARM,
+  kDisarm = zeus_msgs_msg_Request_Constants_DISARM,
+  kEngage = zeus_msgs_msg_Request_Constants_ENGAGE,
+  kDisengage = zeus_msgs_msg_Request_Constants_DISENGAGE,
+  kReset = zeus_msgs_msg_Request_Constants_RESET,
+  kEstop = zeus_msgs_msg_Request_Constants_ESTOP,
+};
+
+template <class T>
+struct TypeSupport;
+
+#define ZEUS_INTERFACE_TYPE(CPP, C)                                         \
+  template <>                                                               \
+  struct TypeSupport<CPP> {                                                 \
+    static const dds_topic_descriptor_t* descriptor() { return &C##_desc; } \
+    static const char* type_name() { return C##_desc.m_typename; }          \
+  }
+
+ZEUS_INTERFACE_TYPE(TwistWithCovarianceStamped, geometry_msgs_msg_dds__TwistWithCovarianceStamped_);
+ZEUS_INTERFACE_TYPE(PointCloud2, sensor_msgs_msg_dds__PointCloud2_);
+ZEUS_INTERFACE_TYPE(Image, sensor_msgs_msg_dds__Image_);
+ZEUS_INTERFACE_TYPE(CompressedImage, sensor_msgs_msg_dds__CompressedImage_);
+ZEUS_INTERFACE_TYPE(NavSatFix, sensor_msgs_msg_dds__NavSatFix_);
+ZEUS_INTERFACE_TYPE(Imu, sensor_msgs_msg_dds__Imu_);
+ZEUS_INTERFACE_TYPE(VehicleState, zeus_msgs_msg_dds__VehicleState_);
+ZEUS_INTERFACE_TYPE(SupervisorStatus, zeus_msgs_msg_dds__SupervisorStatus_);
+ZEUS_INTERFACE_TYPE(Command, zeus_msgs_msg_dds__Command_);
+ZEUS_INTERFACE_TYPE(Request, zeus_msgs_msg_dds__Request_);
+ZEUS_INTERFACE_TYPE(Reply, zeus_msgs_msg_dds__Reply_);
+ZEUS_INTERFACE_TYPE(Heartbeat, zeus_msgs_msg_dds__Heartbeat_);
+ZEUS_INTERFACE_TYPE(GnssHeading, zeus_msgs_msg_dds__GnssHeading_);
+
+#undef ZEUS_INTERFACE_TYPE
+
+// Point a sequence field at a caller-owned buffer for publishing, without copying (the buffer
+// must outlive the write call; Cyclone never frees it because _release is false).
+template <class Seq, class T>
+void borrow(Seq& seq, T* data, std::size_t count) {
+  seq._buffer = data;
+  seq._length = static_cast<std::uint32_t>(count);
+  seq._maximum = static_cast<std::uint32_t>(count);
+  seq._release = false;
+}
+
+}  // namespace zeus::interface

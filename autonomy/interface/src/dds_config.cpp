@@ -1,0 +1,103 @@
+#include "zeus/interface/dds_config.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <mutex>
+#include <set>
+
+namespace zeus::interface {
+
+DdsError::DdsError(std::string_view what, dds_return_t code)
+    : std::runtime_error(fmt::format("{}: {}", what, dds_strretcode(code))), code_(code) {}
+
+namespace {
+
+// Large messages and fragments: loopback's MTU is 64 KiB, so a 2 MB cloud is ~35 datagrams
+// instead of ~1500 at Cyclone's defaults. Socket buffers: a whole cloud must fit in the receive
+// buffer while the receive thread is busy (the kernel caps it at net.core.rmem_max; "min
+// default" makes that a soft request rather than a start-up failure).
+std::string common_tail(unsigned max_participants, std::string_view peers_xml,
+                        std::string_view sizes_xml) {
+  return fmt::format(
+      "<AllowMulticast>false</AllowMulticast>{}</General>"
+      "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
+      "<Peers>{}</Peers></Discovery>"
+      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"16MB\"/>"
+      "<SocketSendBufferSize min=\"default\" max=\"4MB\"/></Internal>"
+      "<Tracing><Verbosity>warning</Verbosity></Tracing>"
+      "</Domain></CycloneDDS>",
+      sizes_xml, max_participants, peers_xml);
+}
+
+}  // namespace
+
+std::string loopback_config_xml(unsigned max_participants) {
+  return "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
+         "<Interfaces><NetworkInterface name=\"lo\"/></Interfaces>" +
+         common_tail(max_participants, "<Peer Address=\"127.0.0.1\"/>",
+                     "<MaxMessageSize>65500B</MaxMessageSize><FragmentSize>62000B</FragmentSize>");
+}
+
+std::string two_host_config_xml(std::string_view interface, const std::vector<std::string>& peers,
+                                unsigned max_participants) {
+  std::string peers_xml;
+  for (const auto& peer : peers) peers_xml += fmt::format("<Peer Address=\"{}\"/>", peer);
+  // Real links have a 1500 B MTU: keep Cyclone's default message and fragment sizes there.
+  return fmt::format(
+             "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
+             "<Interfaces><NetworkInterface name=\"{}\"/></Interfaces>",
+             interface) +
+         common_tail(max_participants, peers_xml, "");
+}
+
+std::uint32_t domain_from_env(std::uint32_t fallback) {
+  const char* text = std::getenv("ZEUS_DDS_DOMAIN");
+  if (text == nullptr || *text == '\0') return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long value = std::strtoul(text, &end, 10);
+  if (errno != 0 || *end != '\0' || value > 230) {
+    throw std::invalid_argument(
+        fmt::format("ZEUS_DDS_DOMAIN='{}': expected a domain id 0..230", text));
+  }
+  return static_cast<std::uint32_t>(value);
+}
+
+bool user_config_present() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return uri != nullptr && *uri != '\0';
+}
+
+dds_entity_t create_participant(const DdsConfig& config) {
+  if (config.domain_id > 230) {
+    throw std::invalid_argument(
+        fmt::format("DDS domain id {} out of range 0..230", config.domain_id));
+  }
+  // A domain's configuration is fixed by whoever creates it first in this process; remember
+  // which we created so a second participant (client + daemon side in one test) just joins.
+  static std::mutex mutex;
+  static std::set<std::uint32_t> created;
+  {
+    std::lock_guard lock(mutex);
+    if (!user_config_present() && !created.contains(config.domain_id)) {
+      const std::string xml = config.config_xml.empty() ? loopback_config_xml() : config.config_xml;
+      const dds_entity_t domain = dds_create_domain(config.domain_id, xml.c_str());
+      // PRECONDITION_NOT_MET: the domain already exists (created by other code); join it.
+      if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {
+        throw DdsError(fmt::format("dds_create_domain {}", config.domain_id), domain);
+      }
+      created.insert(config.domain_id);
+    }
+  }
+  const dds_entity_t participant = dds_create_participant(config.domain_id, nullptr, nullptr);
+  if (participant < 0) {
+    throw DdsError(fmt::format("dds_create_participant on domain {}", config.domain_id),
+                   participant);
+  }
+  return participant;
+}
+
+}  // namespace zeus::interface

@@ -1,0 +1,71 @@
+#include "view.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "zeus/interface/names.hpp"
+
+namespace zeus::zeusctl {
+
+namespace {
+std::string age(double s) {
+  return s < 0 ? "never" : fmt::format("{:.0f} ms", s * 1e3);
+}
+}  // namespace
+
+std::string render_status(const std::optional<client::Status>& status,
+                          const std::optional<client::VehicleState>& state, std::int64_t now_ns,
+                          const std::string& self_id) {
+  std::string out;
+  if (!status) {
+    out += "supervisor  (no status received: is zeusd running on this DDS domain?)\n";
+  } else {
+    const auto& s = *status;
+    out += fmt::format("supervisor  {:<10} status age {}\n", s.state,
+                       age(static_cast<double>(now_ns - s.stamp_ns) / 1e9));
+    const std::string who =
+        s.commander_id.empty()
+            ? std::string("none")
+            : fmt::format("{} ({}){}", s.commander_name, s.commander_id.substr(0, 12),
+                          s.commander_id == self_id ? " = this zeusctl" : "");
+    out += fmt::format("commander   {}\n", who);
+    out += fmt::format("commands    {} accepted, last {} ago (timeout {:.0f} ms)\n",
+                       s.commands_accepted, age(s.command_age_s), s.command_timeout_s * 1e3);
+    out +=
+        fmt::format("rejected    not-commander {}  stale {}  replayed {}  future {}  invalid {}\n",
+                    s.rejected_not_commander, s.rejected_stale, s.rejected_replayed,
+                    s.rejected_future, s.rejected_invalid);
+    out += fmt::format("link        liveliness lost {}  deadline missed {}  clamp events {}\n",
+                       s.liveliness_lost, s.deadline_missed, s.clamp_events);
+    if (!s.last_rejection.empty()) out += fmt::format("last reject {}\n", s.last_rejection);
+    out += "faults      ";
+    if (s.faults.empty()) out += "none";
+    for (std::size_t i = 0; i < s.faults.size(); ++i) out += (i ? ", " : "") + s.faults[i];
+    out += "\n";
+    if (!s.sensors.empty()) {
+      out += fmt::format("{:<16}{:<10}{:>10}{:>10}{:>10}{:>8}{:>8}\n", "sensor", "status",
+                         "rate Hz", "expect", "age", "errors", "drops");
+      for (const auto& x : s.sensors) {
+        out += fmt::format("{:<16}{:<10}{:>10.1f}{:>10.1f}{:>10}{:>8}{:>8}\n", x.name, x.status,
+                           x.measured_rate_hz, x.expected_rate_hz, age(x.age_s), x.errors, x.drops);
+      }
+    }
+  }
+  if (!state) {
+    out += "vehicle     (no state received)\n";
+  } else {
+    const auto& v = *state;
+    out +=
+        fmt::format("vehicle     speed {:.2f} m/s  steering {:.2f} deg ({:.2f} deg/s)  gear {}\n",
+                    v.speed_mps, v.steer_rad * 180.0 / M_PI, v.steer_rate_radps * 180.0 / M_PI,
+                    interface::to_string(v.gear));
+    out += fmt::format("            throttle {:.2f}  brake {:.2f}  by-wire {}{}{}\n",
+                       v.throttle_fraction, v.brake_fraction, v.bywire_enabled ? "on" : "off",
+                       v.bywire_fault ? "  ECU FAULT" : "",
+                       v.driver_override ? "  DRIVER OVERRIDE" : "");
+  }
+  return out;
+}
+
+}  // namespace zeus::zeusctl

@@ -1,0 +1,17 @@
+// What `zeusctl status` and `zeusctl watch` print, as pure functions of the received samples.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "zeus/client/client.hpp"
+
+namespace zeus::zeusctl {
+
+// now_ns: wall clock, for the age of the samples themselves.
+std::string render_status(const std::optional<client::Status>& status,
+                          const std::optional<client::VehicleState>& state, std::int64_t now_ns,
+                          const std::string& self_id);
+
+}  // namespace zeus::zeusctl

@@ -1,0 +1,33 @@
+// Wire command (zeus_msgs Command_) -> safety-core command, pure. The wire allows modes the
+// safety core does not (curvature, torque, brake as a fraction); this is where they are
+// converted or refused with the field and value named.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <variant>
+
+#include "zeus/interface/messages.hpp"
+#include "zeus/safety/command.hpp"
+
+namespace zeus::link {
+
+struct AdapterConfig {
+  // brake_fraction 1.0 is this deceleration (the vehicle profile's full friction braking).
+  double full_brake_decel_mps2 = 8.0;
+  // > 0 enables curvature commands: road-wheel angle = atan(wheelbase * curvature).
+  double wheelbase_m = 0.0;
+};
+
+struct AdapterError {
+  std::string field;
+  double value = 0.0;
+  std::string message;  // "<field>=<value>: why"
+};
+
+// received_mono_ns becomes the core command's stamp (the core times commands on its own clock).
+std::variant<safety::Command, AdapterError> to_safety_command(const interface::Command& wire,
+                                                              std::int64_t received_mono_ns,
+                                                              const AdapterConfig& config);
+
+}  // namespace zeus::link

@@ -1,0 +1,130 @@
+// The daemon side of the autonomy link, for zeusd: publishes vehicle state, supervisor status
+// and sensor streams; receives commands and requests, passes them through the command
+// authority, and queues what survives for the safety core.
+//
+// Threading: DDS delivers on Cyclone's listener threads; everything here is thread-safe.
+// zeusd drains take_command()/take_requests() from its control step (set_input_callback() can
+// wake it as soon as something arrives) and answers each request with reply().
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "zeus/hal/health.hpp"
+#include "zeus/interface/dds_config.hpp"
+#include "zeus/interface/messages.hpp"
+#include "zeus/interface/qos.hpp"
+#include "zeus/link/command_adapter.hpp"
+#include "zeus/link/command_authority.hpp"
+#include "zeus/safety/command.hpp"
+#include "zeus/safety/types.hpp"
+
+namespace zeus::link {
+
+struct LinkConfig {
+  interface::DdsConfig dds;
+  interface::LinkTiming timing;
+  AuthorityConfig authority;
+  AdapterConfig adapter;
+};
+
+// A request that passed the authority; the safety core decides, then reply().
+struct IncomingRequest {
+  std::string client_id;  // participant GUID
+  std::string client_name;
+  std::uint64_t request_id = 0;
+  safety::Request request = safety::Request::kArm;
+  std::int64_t received_mono_ns = 0;
+};
+
+struct AuthorizedCommand {
+  safety::Command command;  // stamp_ns = when received, on the monotonic clock
+  std::string commander_id;
+  std::int64_t sender_stamp_wall_ns = 0;
+};
+
+// What the link reports to zeusd (logs, watchdog input). Drained with take_events().
+struct LinkEvent {
+  enum class Kind : std::uint8_t {
+    kCommandRejected,
+    kRequestRejected,
+    kLeaseAcquired,
+    kLeaseLost,       // detail says why: released | liveliness lost | timed out
+    kLivelinessLost,  // any client's liveliness (lease holder or not)
+    kDeadlineMissed,  // the commander's command stream paused longer than the deadline
+  };
+  Kind kind;
+  std::string participant;
+  std::string detail;
+  std::int64_t mono_ns = 0;
+};
+const char* to_string(LinkEvent::Kind kind);
+
+// What zeusd knows for the status topic; the link adds the authority part.
+struct StatusInputs {
+  safety::Mode mode = safety::Mode::kStandby;
+  std::vector<std::string> faults;
+  std::uint64_t clamp_events = 0;
+  double command_age_s = -1.0;
+  double command_timeout_s = 0.0;
+  std::vector<hal::DriverHealth> sensors;
+  std::int64_t now_mono_ns = 0;  // for sensor ages (DriverHealth stamps are monotonic)
+};
+
+struct LinkStats {
+  AuthorityCounters authority;
+  std::optional<Lease> lease;
+  std::string last_rejection;
+  std::uint64_t liveliness_lost = 0;  // every client, not only the holder
+  std::uint64_t deadline_missed = 0;
+  std::uint64_t requests = 0;
+  std::uint64_t dropped_events = 0;
+};
+
+class DaemonLink {
+ public:
+  using Clock = std::function<Instant()>;  // default: steady_clock + CLOCK_REALTIME
+
+  explicit DaemonLink(LinkConfig config, Clock clock = {});
+  ~DaemonLink();
+  DaemonLink(const DaemonLink&) = delete;
+  DaemonLink& operator=(const DaemonLink&) = delete;
+
+  // Called from a DDS thread whenever a command, request or event was queued.
+  void set_input_callback(std::function<void()> callback);
+
+  std::optional<AuthorizedCommand> take_command();  // the newest accepted one since last call
+  std::vector<IncomingRequest> take_requests();
+  std::vector<LinkEvent> take_events();
+  void reply(const IncomingRequest& request, const safety::RequestReply& reply);
+  // Refuse without asking the core (e.g. zeusd is shutting down).
+  void refuse(const IncomingRequest& request, std::string_view reason, safety::Mode mode);
+
+  void tick();  // expires a silent lease; call every control step
+
+  void publish_vehicle_state(const interface::VehicleState& state);
+  void publish_status(const StatusInputs& inputs);
+  void publish_point_cloud(std::string_view lidar, const interface::PointCloud2& cloud);
+  void publish_image(std::string_view camera, const interface::Image& image);
+  void publish_compressed_image(std::string_view camera, const interface::CompressedImage& image);
+  void publish_gnss_fix(std::string_view receiver, const interface::NavSatFix& fix);
+  void publish_gnss_velocity(std::string_view receiver,
+                             const interface::TwistWithCovarianceStamped& velocity);
+  void publish_gnss_heading(std::string_view receiver, const interface::GnssHeading& heading);
+  void publish_imu(std::string_view imu, const interface::Imu& imu_sample);
+
+  LinkStats stats() const;
+  std::string participant_id() const;  // this daemon's GUID
+  std::uint32_t matched_command_writers() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace zeus::link

@@ -1,0 +1,83 @@
+#include "zeus/link/command_adapter.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace zeus::link {
+
+namespace {
+AdapterError error(const char* field, double value, std::string_view why) {
+  return AdapterError{field, value, fmt::format("{}={}: {}", field, value, why)};
+}
+}  // namespace
+
+std::variant<safety::Command, AdapterError> to_safety_command(const interface::Command& wire,
+                                                              std::int64_t received_mono_ns,
+                                                              const AdapterConfig& config) {
+  safety::Command out;
+  out.stamp_ns = received_mono_ns;
+  out.sequence = wire.sequence_number;
+
+  switch (wire.steer_mode) {
+    case zeus_msgs_msg_Command_Constants_STEER_ANGLE:
+      if (!std::isfinite(wire.steer_rad)) return error("steer_rad", wire.steer_rad, "not finite");
+      out.steer_angle_rad = wire.steer_rad;
+      break;
+    case zeus_msgs_msg_Command_Constants_STEER_CURVATURE:
+      if (!std::isfinite(wire.curvature_1pm)) {
+        return error("curvature_1pm", wire.curvature_1pm, "not finite");
+      }
+      if (config.wheelbase_m <= 0.0) {
+        return error("steer_mode", wire.steer_mode,
+                     "curvature steering needs the vehicle's wheelbase (not configured)");
+      }
+      out.steer_angle_rad = std::atan(config.wheelbase_m * wire.curvature_1pm);
+      break;
+    default:
+      return error("steer_mode", wire.steer_mode, "unknown steering mode");
+  }
+
+  switch (wire.longitudinal_mode) {
+    case zeus_msgs_msg_Command_Constants_LONGITUDINAL_ACCEL:
+      if (!std::isfinite(wire.accel_mps2)) {
+        return error("accel_mps2", wire.accel_mps2, "not finite");
+      }
+      out.accel_mps2 = wire.accel_mps2;
+      break;
+    case zeus_msgs_msg_Command_Constants_LONGITUDINAL_TORQUE:
+      return error("longitudinal_mode", wire.longitudinal_mode,
+                   "torque control is not supported by the safety core");
+    default:
+      return error("longitudinal_mode", wire.longitudinal_mode, "unknown mode");
+  }
+
+  if (!std::isfinite(wire.brake_fraction) || wire.brake_fraction < 0.0 ||
+      wire.brake_fraction > 1.0) {
+    return error("brake_fraction", wire.brake_fraction, "expected 0..1");
+  }
+  out.brake_decel_mps2 = wire.brake_fraction * config.full_brake_decel_mps2;
+
+  switch (wire.gear) {
+    case zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED:
+      out.gear = safety::Gear::kNone;
+      break;
+    case zeus_msgs_msg_Gear_Constants_PARK:
+      out.gear = safety::Gear::kPark;
+      break;
+    case zeus_msgs_msg_Gear_Constants_REVERSE:
+      out.gear = safety::Gear::kReverse;
+      break;
+    case zeus_msgs_msg_Gear_Constants_NEUTRAL:
+      out.gear = safety::Gear::kNeutral;
+      break;
+    case zeus_msgs_msg_Gear_Constants_DRIVE:
+      out.gear = safety::Gear::kDrive;
+      break;
+    default:
+      return error("gear", wire.gear, "expected P, R, N, D or unchanged (255)");
+  }
+  return out;
+}
+
+}  // namespace zeus::link

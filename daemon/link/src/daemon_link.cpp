@@ -1,0 +1,564 @@
+#include "zeus/link/daemon_link.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/names.hpp"
+#include "zeus/interface/time.hpp"
+#include "zeus/interface/topics.hpp"
+
+namespace zeus::link {
+
+namespace itf = zeus::interface;
+
+const char* to_string(LinkEvent::Kind kind) {
+  switch (kind) {
+    case LinkEvent::Kind::kCommandRejected:
+      return "command rejected";
+    case LinkEvent::Kind::kRequestRejected:
+      return "request rejected";
+    case LinkEvent::Kind::kLeaseAcquired:
+      return "lease acquired";
+    case LinkEvent::Kind::kLeaseLost:
+      return "lease lost";
+    case LinkEvent::Kind::kLivelinessLost:
+      return "liveliness lost";
+    case LinkEvent::Kind::kDeadlineMissed:
+      return "deadline missed";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr std::size_t kMaxEvents = 1024;
+constexpr std::size_t kMaxRequests = 64;
+constexpr std::size_t kMaxKnownWriters = 4096;
+
+Instant system_instant() {
+  const auto mono = std::chrono::steady_clock::now().time_since_epoch();
+  return Instant{std::chrono::duration_cast<std::chrono::nanoseconds>(mono).count(),
+                 itf::now_realtime_ns()};
+}
+
+RequestType to_request_type(itf::RequestKind kind) {
+  switch (kind) {
+    case itf::RequestKind::kArm:
+      return RequestType::kArm;
+    case itf::RequestKind::kDisarm:
+      return RequestType::kDisarm;
+    case itf::RequestKind::kEngage:
+      return RequestType::kEngage;
+    case itf::RequestKind::kDisengage:
+      return RequestType::kDisengage;
+    case itf::RequestKind::kReset:
+      return RequestType::kReset;
+    case itf::RequestKind::kEstop:
+      return RequestType::kEstop;
+  }
+  return RequestType::kEstop;
+}
+
+safety::Request to_safety_request(RequestType type) {
+  switch (type) {
+    case RequestType::kArm:
+      return safety::Request::kArm;
+    case RequestType::kDisarm:
+      return safety::Request::kDisarm;
+    case RequestType::kEngage:
+      return safety::Request::kEngage;
+    case RequestType::kDisengage:
+      return safety::Request::kDisengage;
+    case RequestType::kReset:
+      return safety::Request::kReset;
+    case RequestType::kEstop:
+      return safety::Request::kEstop;
+  }
+  return safety::Request::kEstop;
+}
+
+RequestType from_safety_request(safety::Request request) {
+  switch (request) {
+    case safety::Request::kArm:
+      return RequestType::kArm;
+    case safety::Request::kDisarm:
+      return RequestType::kDisarm;
+    case safety::Request::kEngage:
+      return RequestType::kEngage;
+    case safety::Request::kDisengage:
+      return RequestType::kDisengage;
+    case safety::Request::kReset:
+      return RequestType::kReset;
+    case safety::Request::kEstop:
+      return RequestType::kEstop;
+  }
+  return RequestType::kEstop;
+}
+
+itf::RequestKind to_wire_kind(RequestType type) {
+  switch (type) {
+    case RequestType::kArm:
+      return itf::RequestKind::kArm;
+    case RequestType::kDisarm:
+      return itf::RequestKind::kDisarm;
+    case RequestType::kEngage:
+      return itf::RequestKind::kEngage;
+    case RequestType::kDisengage:
+      return itf::RequestKind::kDisengage;
+    case RequestType::kReset:
+      return itf::RequestKind::kReset;
+    case RequestType::kEstop:
+      return itf::RequestKind::kEstop;
+  }
+  return itf::RequestKind::kEstop;
+}
+
+// Lazily created writers, one per device name.
+template <class T>
+class WriterMap {
+ public:
+  itf::Writer<T>& get(dds_entity_t participant, const std::string& topic) {
+    std::lock_guard lock(mutex_);
+    auto it = writers_.find(topic);
+    if (it == writers_.end()) {
+      const auto qos = itf::sensor_writer_qos();
+      it = writers_.emplace(topic, std::make_unique<itf::Writer<T>>(participant, topic, qos.get()))
+               .first;
+    }
+    return *it->second;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<itf::Writer<T>>> writers_;
+};
+
+char* c_str(const std::string& s) {
+  return const_cast<char*>(s.c_str());
+}
+
+}  // namespace
+
+struct DaemonLink::Impl {
+  LinkConfig config;
+  Clock clock;
+  itf::Entity participant;
+  std::string self_id;
+
+  mutable std::mutex mutex;
+  CommandAuthority authority;
+  std::optional<AuthorizedCommand> pending_command;
+  std::vector<IncomingRequest> pending_requests;
+  std::deque<LinkEvent> events;
+  std::function<void()> input_callback;
+  std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
+  std::string last_mode = safety::to_string(safety::Mode::kStandby);
+  std::deque<std::string> recently_lost;  // participants whose liveliness loss was reported
+  bool deadline_watch = false;            // a command arrived since the last deadline miss
+  std::uint64_t liveliness_lost = 0;
+  std::uint64_t deadline_missed = 0;
+  std::uint64_t requests = 0;
+  std::uint64_t dropped_events = 0;
+
+  std::unique_ptr<itf::Writer<itf::VehicleState>> state_writer;
+  std::unique_ptr<itf::Writer<itf::SupervisorStatus>> status_writer;
+  std::unique_ptr<itf::Writer<itf::Reply>> reply_writer;
+  WriterMap<itf::PointCloud2> clouds;
+  WriterMap<itf::Image> images;
+  WriterMap<itf::CompressedImage> compressed;
+  WriterMap<itf::NavSatFix> fixes;
+  WriterMap<itf::TwistWithCovarianceStamped> velocities;
+  WriterMap<itf::GnssHeading> headings;
+  WriterMap<itf::Imu> imus;
+  // Readers last: destroyed first, so no listener runs on a half-destroyed Impl.
+  std::unique_ptr<itf::Reader<itf::Command>> command_reader;
+  std::unique_ptr<itf::Reader<itf::Request>> request_reader;
+  std::unique_ptr<itf::Reader<itf::Heartbeat>> heartbeat_reader;
+
+  Impl(LinkConfig c, Clock clk)
+      : config(std::move(c)),
+        clock(clk ? std::move(clk) : Clock(system_instant)),
+        participant(itf::create_participant(config.dds)),
+        authority(config.authority) {
+    dds_guid_t guid{};
+    dds_get_guid(participant.get(), &guid);
+    self_id = itf::to_string(guid);
+    const dds_entity_t p = participant.get();
+    const auto state_q = itf::state_qos();
+    const auto rr_q = itf::request_reply_qos();
+    state_writer = std::make_unique<itf::Writer<itf::VehicleState>>(p, itf::topics::kVehicleState,
+                                                                    state_q.get());
+    status_writer = std::make_unique<itf::Writer<itf::SupervisorStatus>>(
+        p, itf::topics::kSupervisorStatus, state_q.get());
+    reply_writer = std::make_unique<itf::Writer<itf::Reply>>(p, itf::topics::kReply, rr_q.get());
+
+    const auto cmd_q = itf::command_reader_qos(config.timing);
+    command_reader = std::make_unique<itf::Reader<itf::Command>>(
+        p, itf::topics::kCommand, cmd_q.get(),
+        itf::ReaderEvents{
+            [this] { on_commands(); },
+            [this](const dds_liveliness_changed_status_t& s) {
+              on_liveliness(s, /*heartbeat=*/false);
+            },
+            [this](const dds_requested_deadline_missed_status_t&) { on_deadline_missed(); }});
+    request_reader = std::make_unique<itf::Reader<itf::Request>>(
+        p, itf::topics::kRequest, rr_q.get(), itf::ReaderEvents{[this] { on_requests(); }, {}, {}});
+    const auto hb_q = itf::heartbeat_reader_qos(config.timing);
+    heartbeat_reader = std::make_unique<itf::Reader<itf::Heartbeat>>(
+        p, itf::topics::kHeartbeat, hb_q.get(),
+        itf::ReaderEvents{[this] { on_heartbeats(); },
+                          [this](const dds_liveliness_changed_status_t& s) {
+                            on_liveliness(s, /*heartbeat=*/true);
+                          },
+                          {}});
+    command_reader->start();
+    request_reader->start();
+    heartbeat_reader->start();
+  }
+
+  // The participant behind a writer: the identity authority decisions are made on. Taken from
+  // DDS discovery data, not from anything the sender writes in the sample.
+  std::string owner_of(dds_entity_t reader, dds_instance_handle_t publication) {
+    {
+      std::lock_guard lock(mutex);
+      const auto it = writer_owner.find(publication);
+      if (it != writer_owner.end()) return it->second;
+    }
+    dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, publication);
+    if (endpoint == nullptr) return {};
+    std::string id = itf::to_string(endpoint->participant_key);
+    dds_builtintopic_free_endpoint(endpoint);
+    std::lock_guard lock(mutex);
+    if (writer_owner.size() >= kMaxKnownWriters) writer_owner.clear();
+    writer_owner.emplace(publication, id);
+    return id;
+  }
+
+  void push_event(LinkEvent::Kind kind, std::string participant_id, std::string detail,
+                  std::int64_t mono_ns) {
+    if (events.size() >= kMaxEvents) {
+      events.pop_front();
+      ++dropped_events;
+    }
+    events.push_back(LinkEvent{kind, std::move(participant_id), std::move(detail), mono_ns});
+  }
+
+  void push_loss(const std::optional<LeaseLoss>& loss, std::int64_t mono_ns) {
+    if (loss) push_event(LinkEvent::Kind::kLeaseLost, loss->holder, to_string(loss->why), mono_ns);
+  }
+
+  void notify() {
+    std::function<void()> callback;
+    {
+      std::lock_guard lock(mutex);
+      callback = input_callback;
+    }
+    if (callback) callback();
+  }
+
+  void on_commands() {
+    bool queued = false;
+    command_reader->take([&](const itf::Command& wire, const dds_sample_info_t& info) {
+      const Instant now = clock();
+      const std::string sender = owner_of(command_reader->handle(), info.publication_handle);
+      auto adapted = to_safety_command(wire, now.mono_ns, config.adapter);
+      std::lock_guard lock(mutex);
+      queued = true;
+      if (const auto* err = std::get_if<AdapterError>(&adapted)) {
+        authority.count_invalid(sender, err->message);
+        push_event(LinkEvent::Kind::kCommandRejected, sender, authority.last_rejection(),
+                   now.mono_ns);
+        return;
+      }
+      const CommandVerdict verdict =
+          authority.on_command(now, sender, wire.sequence_number, itf::to_ns(wire.header.stamp));
+      if (!verdict.accepted()) {
+        push_event(LinkEvent::Kind::kCommandRejected, sender, verdict.detail, now.mono_ns);
+        return;
+      }
+      pending_command = AuthorizedCommand{std::get<safety::Command>(adapted), sender,
+                                          itf::to_ns(wire.header.stamp)};
+      deadline_watch = true;
+    });
+    if (queued) notify();
+  }
+
+  void send_reply(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
+                  bool accepted, const std::string& reason, const std::string& state) {
+    itf::Reply reply{};
+    reply.header.stamp = itf::to_time(itf::now_realtime_ns());
+    reply.header.frame_id = c_str(self_id);
+    reply.client_id = c_str(client_id);
+    reply.request_id = request_id;
+    reply.kind = static_cast<std::uint8_t>(kind);
+    reply.accepted = accepted;
+    reply.reason = c_str(reason);
+    reply.state = c_str(state);
+    reply_writer->write(reply);
+  }
+
+  void on_requests() {
+    bool queued = false;
+    request_reader->take([&](const itf::Request& wire, const dds_sample_info_t& info) {
+      const Instant now = clock();
+      const std::string sender = owner_of(request_reader->handle(), info.publication_handle);
+      const std::string name = wire.commander_name ? wire.commander_name : "";
+      const auto kind = itf::request_kind_from_code(wire.kind);
+      std::string reason;
+      std::string mode;
+      {
+        std::lock_guard lock(mutex);
+        ++requests;
+        queued = true;
+        mode = last_mode;
+        if (!kind) {
+          reason = fmt::format("unknown request kind {}", wire.kind);
+        } else {
+          const RequestType type = to_request_type(*kind);
+          const RequestVerdict verdict = authority.check_request(now, sender, name, type);
+          if (verdict.allowed) {
+            if (pending_requests.size() >= kMaxRequests) {
+              reason = "too many pending requests";
+            } else {
+              pending_requests.push_back(IncomingRequest{sender, name, wire.request_id,
+                                                         to_safety_request(type), now.mono_ns});
+              return;
+            }
+          } else {
+            reason = verdict.reason;
+          }
+        }
+        push_event(LinkEvent::Kind::kRequestRejected, sender, reason, now.mono_ns);
+      }
+      send_reply(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason,
+                 mode);
+    });
+    if (queued) notify();
+  }
+
+  void on_heartbeats() {
+    heartbeat_reader->take([&](const itf::Heartbeat&, const dds_sample_info_t& info) {
+      const Instant now = clock();
+      const std::string sender = owner_of(heartbeat_reader->handle(), info.publication_handle);
+      std::lock_guard lock(mutex);
+      authority.on_heartbeat(now, sender);
+    });
+  }
+
+  // A writer stopped being alive: its process died, the network dropped, or it was deleted.
+  // A client has two live writers (heartbeat, command) that go together: report it once.
+  void on_liveliness(const dds_liveliness_changed_status_t& s, bool heartbeat) {
+    if (s.alive_count_change >= 0) return;
+    const Instant now = clock();
+    const dds_entity_t reader = heartbeat ? heartbeat_reader->handle() : command_reader->handle();
+    const std::string who = owner_of(reader, s.last_publication_handle);
+    {
+      std::lock_guard lock(mutex);
+      const bool holder = authority.lease() && authority.lease()->holder == who;
+      const bool reported =
+          std::find(recently_lost.begin(), recently_lost.end(), who) != recently_lost.end();
+      if ((heartbeat || holder) && !(reported && !who.empty())) {
+        ++liveliness_lost;
+        push_event(LinkEvent::Kind::kLivelinessLost, who,
+                   s.not_alive_count_change > 0 ? "lease expired" : "writer gone", now.mono_ns);
+        recently_lost.push_back(who);
+        if (recently_lost.size() > 64) recently_lost.pop_front();
+      }
+      push_loss(authority.on_liveliness_lost(who), now.mono_ns);
+    }
+    notify();
+  }
+
+  void on_deadline_missed() {
+    const Instant now = clock();
+    {
+      std::lock_guard lock(mutex);
+      if (!deadline_watch || !authority.lease()) return;
+      deadline_watch = false;
+      ++deadline_missed;
+      push_event(LinkEvent::Kind::kDeadlineMissed, authority.lease()->holder,
+                 fmt::format("no command for {} ms", config.timing.command_deadline_ns / 1'000'000),
+                 now.mono_ns);
+    }
+    notify();
+  }
+};
+
+DaemonLink::DaemonLink(LinkConfig config, Clock clock)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(clock))) {}
+
+DaemonLink::~DaemonLink() = default;
+
+void DaemonLink::set_input_callback(std::function<void()> callback) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->input_callback = std::move(callback);
+}
+
+std::optional<AuthorizedCommand> DaemonLink::take_command() {
+  std::lock_guard lock(impl_->mutex);
+  return std::exchange(impl_->pending_command, std::nullopt);
+}
+
+std::vector<IncomingRequest> DaemonLink::take_requests() {
+  std::lock_guard lock(impl_->mutex);
+  return std::exchange(impl_->pending_requests, {});
+}
+
+std::vector<LinkEvent> DaemonLink::take_events() {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<LinkEvent> out(impl_->events.begin(), impl_->events.end());
+  impl_->events.clear();
+  return out;
+}
+
+void DaemonLink::reply(const IncomingRequest& request, const safety::RequestReply& reply) {
+  const Instant now = impl_->clock();
+  const RequestType type = from_safety_request(request.request);
+  const std::string mode = safety::to_string(reply.mode_after);
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->last_mode = mode;
+    const bool had_lease = impl_->authority.lease() && !impl_->authority.lease()->provisional;
+    impl_->push_loss(impl_->authority.finish_request(now, request.client_id, request.client_name,
+                                                     type, reply.accepted),
+                     now.mono_ns);
+    const auto& lease = impl_->authority.lease();
+    if (!had_lease && lease && !lease->provisional && lease->holder == request.client_id) {
+      impl_->push_event(LinkEvent::Kind::kLeaseAcquired, request.client_id, request.client_name,
+                        now.mono_ns);
+    }
+  }
+  impl_->send_reply(request.client_id, request.request_id, to_wire_kind(type), reply.accepted,
+                    reply.accepted ? std::string() : safety::to_string(reply.reason), mode);
+}
+
+void DaemonLink::refuse(const IncomingRequest& request, std::string_view reason,
+                        safety::Mode mode) {
+  const Instant now = impl_->clock();
+  const RequestType type = from_safety_request(request.request);
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->authority.finish_request(now, request.client_id, request.client_name, type, false);
+  }
+  impl_->send_reply(request.client_id, request.request_id, to_wire_kind(type), false,
+                    std::string(reason), safety::to_string(mode));
+}
+
+void DaemonLink::tick() {
+  const Instant now = impl_->clock();
+  std::lock_guard lock(impl_->mutex);
+  impl_->push_loss(impl_->authority.tick(now), now.mono_ns);
+}
+
+void DaemonLink::publish_vehicle_state(const itf::VehicleState& state) {
+  impl_->state_writer->write(state);
+}
+
+void DaemonLink::publish_status(const StatusInputs& in) {
+  itf::SupervisorStatus s{};
+  const std::string mode = safety::to_string(in.mode);
+  std::string commander_id;
+  std::string commander_name;
+  std::string last_rejection;
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->last_mode = mode;
+    const auto& c = impl_->authority.counters();
+    s.commands_accepted = c.accepted;
+    s.rejected_not_commander = c.not_commander;
+    s.rejected_stale = c.stale;
+    s.rejected_replayed = c.replayed;
+    s.rejected_future = c.future;
+    s.rejected_invalid = c.invalid;
+    s.liveliness_lost = impl_->liveliness_lost;
+    s.deadline_missed = impl_->deadline_missed;
+    if (const auto& lease = impl_->authority.lease(); lease && !lease->provisional) {
+      commander_id = lease->holder;
+      commander_name = lease->holder_name;
+    }
+    last_rejection = impl_->authority.last_rejection();
+  }
+  s.header.stamp = itf::to_time(itf::now_realtime_ns());
+  s.header.frame_id = c_str(impl_->self_id);
+  s.state = c_str(mode);
+  s.commander_id = c_str(commander_id);
+  s.commander_name = c_str(commander_name);
+  s.last_rejection = c_str(last_rejection);
+  s.clamp_events = in.clamp_events;
+  s.command_age_s = in.command_age_s;
+  s.command_timeout_s = in.command_timeout_s;
+
+  std::vector<char*> faults;
+  faults.reserve(in.faults.size());
+  for (const auto& f : in.faults) faults.push_back(c_str(f));
+  itf::borrow(s.faults, faults.data(), faults.size());
+
+  std::vector<std::string> status_names;
+  status_names.reserve(in.sensors.size());
+  std::vector<itf::SensorStatus> sensors(in.sensors.size());
+  for (std::size_t i = 0; i < in.sensors.size(); ++i) {
+    const auto& h = in.sensors[i];
+    status_names.emplace_back(hal::to_string(h.status));
+    sensors[i].name = c_str(h.name);
+    sensors[i].status = c_str(status_names.back());
+    sensors[i].expected_rate_hz = h.expected_rate_hz;
+    sensors[i].measured_rate_hz = h.measured_rate_hz;
+    sensors[i].age_s =
+        h.last_sample_ns == 0 ? -1.0 : static_cast<double>(in.now_mono_ns - h.last_sample_ns) / 1e9;
+    sensors[i].errors = h.errors;
+    sensors[i].drops = h.drops;
+  }
+  itf::borrow(s.sensors, sensors.data(), sensors.size());
+  impl_->status_writer->write(s);
+}
+
+void DaemonLink::publish_point_cloud(std::string_view lidar, const itf::PointCloud2& cloud) {
+  impl_->clouds.get(impl_->participant.get(), itf::topics::point_cloud(lidar)).write(cloud);
+}
+void DaemonLink::publish_image(std::string_view camera, const itf::Image& image) {
+  impl_->images.get(impl_->participant.get(), itf::topics::image_raw(camera)).write(image);
+}
+void DaemonLink::publish_compressed_image(std::string_view camera,
+                                          const itf::CompressedImage& image) {
+  impl_->compressed.get(impl_->participant.get(), itf::topics::image_compressed(camera))
+      .write(image);
+}
+void DaemonLink::publish_gnss_fix(std::string_view receiver, const itf::NavSatFix& fix) {
+  impl_->fixes.get(impl_->participant.get(), itf::topics::gnss_fix(receiver)).write(fix);
+}
+void DaemonLink::publish_gnss_velocity(std::string_view receiver,
+                                       const itf::TwistWithCovarianceStamped& velocity) {
+  impl_->velocities.get(impl_->participant.get(), itf::topics::gnss_velocity(receiver))
+      .write(velocity);
+}
+void DaemonLink::publish_gnss_heading(std::string_view receiver, const itf::GnssHeading& heading) {
+  impl_->headings.get(impl_->participant.get(), itf::topics::gnss_heading(receiver)).write(heading);
+}
+void DaemonLink::publish_imu(std::string_view imu, const itf::Imu& imu_sample) {
+  impl_->imus.get(impl_->participant.get(), itf::topics::imu(imu)).write(imu_sample);
+}
+
+LinkStats DaemonLink::stats() const {
+  std::lock_guard lock(impl_->mutex);
+  return LinkStats{
+      impl_->authority.counters(), impl_->authority.lease(), impl_->authority.last_rejection(),
+      impl_->liveliness_lost,      impl_->deadline_missed,   impl_->requests,
+      impl_->dropped_events};
+}
+
+std::string DaemonLink::participant_id() const {
+  return impl_->self_id;
+}
+
+std::uint32_t DaemonLink::matched_command_writers() const {
+  return impl_->command_reader->matched_writers();
+}
+
+}  // namespace zeus::link

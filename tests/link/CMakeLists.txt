@@ -1,0 +1,29 @@
+# Autonomy link tests: pure rules (unit), real DDS participants in real processes on loopback
+# (integration), and two hosts in two network namespaces (integration, needs root + ip netns).
+zeus_gtest(NAME link_unit_tests
+  SOURCES authority_test.cpp adapter_test.cpp names_test.cpp
+  LIBS zeus_link_authority zeus_interface
+  LABELS unit)
+
+# The process on the other end of the link in integration tests.
+add_executable(link_peer link_peer.cpp)
+zeus_target_defaults(link_peer)
+target_link_libraries(link_peer PRIVATE zeus_link zeus_client CLI11::CLI11)
+set_target_properties(link_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+zeus_gtest(NAME link_integration_tests
+  SOURCES roundtrip_test.cpp liveliness_test.cpp zeusctl_test.cpp process.cpp
+  LIBS zeus_link zeus_client
+  LABELS integration
+  TIMEOUT 60)
+add_dependencies(link_integration_tests link_peer)
+if(TARGET zeusctl)
+  add_dependencies(link_integration_tests zeusctl)
+endif()
+
+zeus_gtest(NAME link_netns_tests
+  SOURCES netns_test.cpp process.cpp
+  LIBS zeus_link zeus_client
+  LABELS integration
+  TIMEOUT 60)
+add_dependencies(link_netns_tests link_peer)

@@ -1,0 +1,84 @@
+// Wire command -> safety-core command conversion (pure).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "zeus/link/command_adapter.hpp"
+
+namespace zeus::link {
+namespace {
+
+interface::Command wire_command() {
+  interface::Command c {};
+  c.sequence_number = 42;
+  c.steer_mode = zeus_msgs_msg_Command_Constants_STEER_ANGLE;
+  c.steer_rad = 0.1;
+  c.longitudinal_mode = zeus_msgs_msg_Command_Constants_LONGITUDINAL_ACCEL;
+  c.accel_mps2 = 0.5;
+  c.brake_fraction = 0.25;
+  c.gear = zeus_msgs_msg_Gear_Constants_DRIVE;
+  return c;
+}
+
+TEST(CommandAdapter, AngleAccelBrakeGear) {
+  const auto out = to_safety_command(wire_command(), 1234, AdapterConfig{8.0, 0.0});
+  ASSERT_TRUE(std::holds_alternative<safety::Command>(out));
+  const auto& c = std::get<safety::Command>(out);
+  EXPECT_EQ(c.stamp_ns, 1234);
+  EXPECT_EQ(c.sequence, 42u);
+  EXPECT_DOUBLE_EQ(c.steer_angle_rad, 0.1);
+  EXPECT_DOUBLE_EQ(c.accel_mps2, 0.5);
+  EXPECT_DOUBLE_EQ(c.brake_decel_mps2, 2.0);
+  EXPECT_EQ(c.gear, safety::Gear::kDrive);
+}
+
+TEST(CommandAdapter, GearUnchangedMapsToNone) {
+  auto w = wire_command();
+  w.gear = interface::kGearUnchanged;
+  EXPECT_EQ(std::get<safety::Command>(to_safety_command(w, 0, {})).gear, safety::Gear::kNone);
+}
+
+TEST(CommandAdapter, CurvatureNeedsWheelbase) {
+  auto w = wire_command();
+  w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_CURVATURE;
+  w.curvature_1pm = 0.1;
+  const auto refused = to_safety_command(w, 0, AdapterConfig{8.0, 0.0});
+  ASSERT_TRUE(std::holds_alternative<AdapterError>(refused));
+  EXPECT_EQ(std::get<AdapterError>(refused).field, "steer_mode");
+  const auto ok = to_safety_command(w, 0, AdapterConfig{8.0, 2.7});
+  ASSERT_TRUE(std::holds_alternative<safety::Command>(ok));
+  EXPECT_NEAR(std::get<safety::Command>(ok).steer_angle_rad, std::atan(0.27), 1e-12);
+}
+
+TEST(CommandAdapter, GarbageIsNamed) {
+  struct Case {
+    const char* field;
+    void (*mutate)(interface::Command&);
+  };
+  const Case cases[] = {
+      {"steer_rad",
+       [](interface::Command& c) { c.steer_rad = std::numeric_limits<double>::quiet_NaN(); }},
+      {"accel_mps2",
+       [](interface::Command& c) { c.accel_mps2 = std::numeric_limits<double>::infinity(); }},
+      {"brake_fraction", [](interface::Command& c) { c.brake_fraction = 1.5; }},
+      {"brake_fraction", [](interface::Command& c) { c.brake_fraction = -0.1; }},
+      {"gear", [](interface::Command& c) { c.gear = 0; }},
+      {"gear", [](interface::Command& c) { c.gear = 9; }},
+      {"steer_mode", [](interface::Command& c) { c.steer_mode = 7; }},
+      {"longitudinal_mode", [](interface::Command& c) { c.longitudinal_mode = 1; }},
+      {"longitudinal_mode", [](interface::Command& c) { c.longitudinal_mode = 5; }},
+  };
+  for (const auto& tc : cases) {
+    auto w = wire_command();
+    tc.mutate(w);
+    const auto out = to_safety_command(w, 0, {});
+    ASSERT_TRUE(std::holds_alternative<AdapterError>(out)) << tc.field;
+    const auto& err = std::get<AdapterError>(out);
+    EXPECT_EQ(err.field, tc.field);
+    EXPECT_EQ(err.message.rfind(std::string(tc.field) + "=", 0), 0u) << err.message;
+  }
+}
+
+}  // namespace
+}  // namespace zeus::link
