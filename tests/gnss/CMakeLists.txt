@@ -12,3 +12,6 @@ zeus_gtest(NAME test_gnss_live
   LABELS integration
   TIMEOUT 60)
 add_dependencies(test_gnss_live zeus-gnss-sim)
+zeus_benchmark(NAME bench_gnss SOURCES ../bench/bench_gnss.cpp LIBS zeus_hal_gnss zeus_gnss_sim)
+zeus_fuzzer(NAME fuzz_nmea SOURCES ../fuzz/fuzz_nmea.cpp LIBS zeus_hal_gnss)
+zeus_fuzzer(NAME fuzz_oem7 SOURCES ../fuzz/fuzz_oem7.cpp LIBS zeus_hal_gnss)
