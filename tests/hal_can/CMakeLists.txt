@@ -12,3 +12,14 @@ set_target_properties(vbus_test_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 zeus_gtest(NAME test_can_vbus SOURCES test_vbus.cpp LIBS zeus_hal_can Threads::Threads
   LABELS integration TIMEOUT 60)
 add_dependencies(test_can_vbus vbus_test_node)
+
+# bench_can lives in tests/bench (./zeus perf runs it); declared here while tests/bench has no
+# CMakeLists of its own, and skipped if that folder already declares it.
+if(NOT TARGET bench_can)
+  zeus_benchmark(NAME bench_can SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../bench/bench_can.cpp
+    LIBS zeus_hal_can Threads::Threads)
+endif()
+
+zeus_gtest(NAME test_can_log SOURCES test_bus_log.cpp LIBS zeus_hal_can_log Threads::Threads
+  LABELS integration TIMEOUT 60)
+add_dependencies(test_can_log zeus-can)

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <thread>
 
 #include "zeus/can/bus_log.hpp"
@@ -66,8 +67,17 @@ CanFrame parse_frame(const std::string& text) {
   const std::string prefix = "(0.000000) zeus-can ";
   auto parsed = zeus::dbc::parse_candump_line(prefix + text);
   if (!parsed.ok()) {
-    throw CLI::ValidationError("FRAME", fmt::format("'{}' is not a frame like 123#DEADBEEF: {}",
-                                                    text, parsed.error_message()));
+    // Columns in the message count from the start of the synthetic line: make them the user's.
+    std::string message = parsed.error_message();
+    static const std::regex column(R"(col (\d+))");
+    std::smatch m;
+    if (std::regex_search(message, m, column)) {
+      const long user_col = std::stol(m[1].str()) - static_cast<long>(prefix.size());
+      message.replace(static_cast<std::size_t>(m.position(0)),
+                      static_cast<std::size_t>(m.length(0)), fmt::format("col {}", user_col));
+    }
+    throw CLI::ValidationError(
+        "FRAME", fmt::format("'{}' is not a frame like 123#DEADBEEF: {}", text, message));
   }
   CanFrame frame = parsed.value().frame;
   frame.stamp_ns = 0;
