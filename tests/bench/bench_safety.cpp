@@ -118,7 +118,7 @@ void BM_PropertyStreams(benchmark::State& state) {
   state.counters["streams_per_s"] =
       benchmark::Counter(static_cast<double>(summary.streams), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PropertyStreams)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PropertyStreams)->Iterations(1)->Unit(benchmark::kSecond);  // rate per CPU second
 
 }  // namespace
 }  // namespace zeus::safety::test

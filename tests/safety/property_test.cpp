@@ -1,4 +1,4 @@
-// Property test over 10^5 random command streams (10^4 in Debug/coverage builds); see
+// Property test over 10^5 random command streams (10^4 in Debug/coverage/sanitizer builds); see
 // property_streams.hpp for what is generated and checked.
 //   ZEUS_SAFETY_PROPERTY_STREAMS=N overrides the count (bench_safety runs 10^6 in ./zeus perf).
 #include <gtest/gtest.h>
@@ -10,7 +10,17 @@
 namespace zeus::safety::test {
 namespace {
 
-#ifdef NDEBUG
+// Sanitizer trees look for memory errors, not rare envelope paths: they run a tenth.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ZEUS_SAFETY_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define ZEUS_SAFETY_SANITIZED 1
+#endif
+
+#if defined(NDEBUG) && !defined(ZEUS_SAFETY_SANITIZED)
 constexpr long kDefaultStreams = 100000;
 #else
 constexpr long kDefaultStreams = 10000;
