@@ -65,8 +65,14 @@ function(zeus_gtest)
                                                ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${Z_NAME} DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${Z_LABELS}" TIMEOUT ${Z_TIMEOUT} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  # Labels are attached after discovery: gtest_discover_tests flattens a list-valued LABELS
+  # property to its first element, so a second include file labels the discovered names.
+  gtest_discover_tests(${Z_NAME} DISCOVERY_MODE PRE_TEST TEST_LIST ${Z_NAME}_TESTS
+    PROPERTIES TIMEOUT ${Z_TIMEOUT} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${Z_NAME}_labels.cmake")
+  file(WRITE "${labels_file}"
+    "if(${Z_NAME}_TESTS)\n  set_tests_properties(\${${Z_NAME}_TESTS} PROPERTIES LABELS \"${Z_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()
 
 # zeus_benchmark(NAME bench_x SOURCES ... LIBS ...): built by default, run by ./zeus perf.
