@@ -10,8 +10,9 @@ target_link_libraries(test_socketcan_vm PRIVATE zeus_hal_can GTest::gtest GTest:
 set_target_properties(test_socketcan_vm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 add_test(NAME vm.socketcan
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm --timeout 120
-          -- ${CMAKE_BINARY_DIR}/tests/test_socketcan_vm --gtest_color=no)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm --timeout 200
+          -- ${CMAKE_CURRENT_SOURCE_DIR}/can_suite.sh ${CMAKE_BINARY_DIR})
 # 77 = no qemu/kernel on this machine; one guest at a time (each takes both cores).
-set_tests_properties(vm.socketcan PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 150
+set_tests_properties(vm.socketcan PROPERTIES REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeus-can"
+ LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 240
   RESOURCE_LOCK zeus_vm)

@@ -243,11 +243,16 @@ TEST_F(SocketCan, FdIsPollableWithEpoll) {
 
 // Interop with can-utils: the kernel side is the reference.
 TEST_F(SocketCan, CandumpSeesOurFramesAndWeSeeCansend) {
-  ChildProcess candump({"/usr/bin/candump", "-L", "-n", "3", "vcan0"});
+  ChildProcess candump({"/usr/bin/candump", "-L", "vcan0"});
   ASSERT_TRUE(candump.started());
   auto bus = open_bus("socketcan:vcan0");
-  // candump needs a moment to bind; a probe frame marks the moment it is listening.
-  std::this_thread::sleep_for(300ms);
+  // Probe until candump is listening (a loaded guest can take seconds to start it).
+  bool listening = false;
+  for (int i = 0; i < 100 && !listening; ++i) {
+    ASSERT_EQ(bus->send(frame(0x7E0, {0})), SendResult::kSent);
+    listening = candump.read_until("7E0#00", 200ms).find("7E0#00") != std::string::npos;
+  }
+  ASSERT_TRUE(listening) << "candump never started";
   CanFrame fd;
   fd.id = 0x123;
   fd.fd = true;
@@ -257,12 +262,13 @@ TEST_F(SocketCan, CandumpSeesOurFramesAndWeSeeCansend) {
   ASSERT_EQ(bus->send(frame(0x1F0, {0x80, 0x4A, 0x0F, 0x00})), SendResult::kSent);
   ASSERT_EQ(bus->send(frame(0x18DAF110, {0x02, 0x10, 0x03}, true)), SendResult::kSent);
   ASSERT_EQ(bus->send(fd), SendResult::kSent);
-  const std::string out = candump.read_until("123##", 5s);
-  EXPECT_EQ(candump.wait(5s), 0) << out;
+  const std::string out = candump.read_until("123##", 10s);
   EXPECT_NE(out.find(" vcan0 1F0#804A0F00"), std::string::npos) << out;
   EXPECT_NE(out.find(" vcan0 18DAF110#021003"), std::string::npos) << out;
   // Flag nibble 5 = FDF|BRS: the kernel marks FD frames with CANFD_FDF, newer candump prints it.
   EXPECT_NE(out.find(" vcan0 123##5101112131415161718191A1B"), std::string::npos) << out;
+  while (bus->receive(0ns)) {
+  }
 
   ASSERT_EQ(std::system("cansend vcan0 1F334455#1122334455667788"), 0);
   ASSERT_EQ(std::system("cansend vcan0 7FF##3AABBCCDDEEFF0011"), 0);

@@ -71,7 +71,8 @@ ReplayStats replay(CanBus& bus, std::istream& in, const ReplayOptions& options,
       continue;
     }
     const dbc::CandumpRecord& rec = next->value();
-    Clock::time_point due = previous_due;
+    // speed 0: no schedule, so nothing can be late.
+    Clock::time_point due = options.speed > 0 ? previous_due : Clock::now();
     if (rec.has_stamp && options.speed > 0) {
       if (!first_stamp_ns) first_stamp_ns = rec.frame.stamp_ns;
       const double offset_ns =
