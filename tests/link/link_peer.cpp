@@ -6,6 +6,7 @@
 //   link_peer drive [--name N] [--rate HZ] [--commands N] [--iface IF --peer ADDR]: a client that
 //     arms, engages, then commands at HZ (N commands, then only heartbeats; 0 = forever).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -200,10 +201,12 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
   return 0;
 }
 
-int run_drive(const std::string& name, double rate_hz, int commands, const std::string& iface,
-              const std::string& peer) {
+int run_drive(const std::string& name, double rate_hz, int commands, int lease_ms,
+              const std::string& iface, const std::string& peer) {
   zeus::client::ClientConfig config;
   config.name = name;
+  config.timing.liveliness_lease_ns = static_cast<std::int64_t>(lease_ms) * 1'000'000;
+  config.heartbeat_period = std::chrono::milliseconds(std::max(5, lease_ms / 5));
   config.dds = dds_config(iface, peer);
   config.reply_timeout = 3s;
   zeus::client::Client car(config);
@@ -247,12 +250,14 @@ int main(int argc, char** argv) {
   bool sensors = false;
   double rate_hz = 50;
   int commands = 0;
+  int lease_ms = 100;
   auto* daemon = app.add_subcommand("daemon", "host the daemon side");
   daemon->add_flag("--sensors", sensors, "publish every sensor stream at 10 Hz");
   auto* drive = app.add_subcommand("drive", "arm, engage and command");
   drive->add_option("--name", name);
   drive->add_option("--rate", rate_hz)->check(CLI::Range(1.0, 1000.0));
   drive->add_option("--commands", commands, "0 = forever");
+  drive->add_option("--lease-ms", lease_ms, "liveliness lease")->check(CLI::Range(20, 1000));
   for (auto* sub : {daemon, drive}) {
     sub->add_option("--iface", iface, "two-host config on this interface");
     sub->add_option("--peer", peer, "peer address for --iface");
@@ -260,7 +265,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*daemon) return run_daemon(sensors, iface, peer);
-    return run_drive(name, rate_hz, commands, iface, peer);
+    return run_drive(name, rate_hz, commands, lease_ms, iface, peer);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "link_peer: %s\n", e.what());
     return 1;

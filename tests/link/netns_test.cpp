@@ -80,7 +80,9 @@ TEST(LinkTwoHosts, WorksAcrossVethAndLinkDownIsDetected) {
   EXPECT_NE(lost->find("lease expired"), std::string::npos) << *lost;
   EXPECT_TRUE(daemon.wait_for_line("EVENT lease lost", 1s)) << daemon.history_text();
   EXPECT_TRUE(daemon.wait_for_line("SAFE_STOP", 1s)) << daemon.history_text();
-  EXPECT_LE(ms, 300.0);
+  // A 300 ms lease here (not 100): two namespaces on a loaded shared machine must not see
+  // false losses; the 100 ms figure is measured by LinkLiveliness on loopback.
+  EXPECT_LE(ms, 400.0);
 }
 
 }  // namespace

@@ -92,8 +92,8 @@ class Zeusctl : public ::testing::Test {
 };
 
 TEST_F(Zeusctl, ChainedSessionDrivesAndStops) {
-  const auto r = zeusctl({"--name", "bench-operator", "arm", "engage", "gear", "D", "steer", "5",
-                          "accel", "0.5", "hold", "--for", "0.5", "estop"});
+  const auto r = zeusctl({"--name", "bench-operator", "--lease-ms", "500", "arm", "engage", "gear",
+                          "D", "steer", "5", "accel", "0.5", "hold", "--for", "0.5", "estop"});
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("arm: accepted (state ARMED)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("engage: accepted (state ENGAGED)"), std::string::npos) << r.output;
@@ -121,7 +121,8 @@ TEST_F(Zeusctl, RefusalPrintsWhyAndExitsNonZero) {
 }
 
 TEST_F(Zeusctl, SecondOperatorCannotTakeOver) {
-  ChildProcess holder({bin("zeusctl"), "--name", "first-op", "arm", "hold", "--for", "5"});
+  ChildProcess holder(
+      {bin("zeusctl"), "--name", "first-op", "--lease-ms", "500", "arm", "hold", "--for", "5"});
   ASSERT_TRUE(holder.wait_for_line("hold: sending", 10s)) << holder.history_text();
   const auto r = zeusctl({"--name", "intruder", "arm"});
   EXPECT_EQ(r.status, 1) << r.output;
@@ -150,7 +151,8 @@ TEST(ZeusctlAlone, NoDaemonExitsTwo) {
 }
 
 TEST_F(Zeusctl, InteractiveShellAndWatchOnPty) {
-  PtyProcess shell({bin("zeusctl"), "--name", "pty-driver", "shell"});
+  // A lenient lease: a starved heartbeat on a loaded CI machine must not end the session.
+  PtyProcess shell({bin("zeusctl"), "--name", "pty-driver", "--lease-ms", "500", "shell"});
   ASSERT_TRUE(shell.expect("zeusctl> ", 5s)) << shell.output();
   shell.type("arm\n");
   ASSERT_TRUE(shell.expect("arm: accepted (state ARMED)", 10s)) << shell.output();

@@ -17,6 +17,8 @@ namespace itf = zeus::interface;
 
 namespace {
 
+constexpr auto kRequestRetry = std::chrono::milliseconds(200);
+
 std::string str(const char* s) {
   return s ? std::string(s) : std::string();
 }
@@ -204,18 +206,27 @@ Reply Client::request(RequestKind kind) {
   r.commander_name = c_str(impl_->config.name);
   r.request_id = id;
   r.kind = static_cast<std::uint8_t>(kind);
-  if (!impl_->request_writer->write(r)) {
-    return Reply{false, false, "request could not be sent", {}};
-  }
+  // Resent (same id) until answered: right after discovery the daemon may not have matched
+  // our reply reader yet; it decides each id once and repeats its answer.
+  const auto deadline = std::chrono::steady_clock::now() + impl_->config.reply_timeout;
   std::unique_lock lock(impl_->mutex);
-  const bool got = impl_->reply_arrived.wait_for(lock, impl_->config.reply_timeout,
-                                                 [&] { return impl_->replies.contains(id); });
-  if (!got) {
-    return Reply{
-        false,
-        true,
-        "no reply from zeusd within " + std::to_string(impl_->config.reply_timeout.count()) + " ms",
-        {}};
+  for (;;) {
+    lock.unlock();
+    const bool written = impl_->request_writer->write(r);
+    lock.lock();
+    if (!written) return Reply{false, false, "request could not be sent", {}};
+    const auto retry_at = std::min(deadline, std::chrono::steady_clock::now() + kRequestRetry);
+    if (impl_->reply_arrived.wait_until(lock, retry_at,
+                                        [&] { return impl_->replies.contains(id); })) {
+      break;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return Reply{false,
+                   true,
+                   "no reply from zeusd within " +
+                       std::to_string(impl_->config.reply_timeout.count()) + " ms",
+                   {}};
+    }
   }
   Reply reply = impl_->replies[id];
   impl_->replies.erase(id);

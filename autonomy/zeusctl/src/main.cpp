@@ -38,6 +38,7 @@ struct Options {
   int domain = -1;
   std::string iface, peer;
   int timeout_ms = 2000;
+  int lease_ms = 100;
 };
 
 // Values the subcommands parse into.
@@ -57,6 +58,8 @@ class Session {
     if (o.domain >= 0) c.dds.domain_id = static_cast<std::uint32_t>(o.domain);
     if (!o.iface.empty()) c.dds.config_xml = itf::two_host_config_xml(o.iface, {o.peer});
     c.reply_timeout = std::chrono::milliseconds(o.timeout_ms);
+    c.timing.liveliness_lease_ns = static_cast<std::int64_t>(o.lease_ms) * 1'000'000;
+    c.heartbeat_period = std::chrono::milliseconds(std::max(5, o.lease_ms / 5));
     return c;
   }
 
@@ -87,25 +90,38 @@ class Session {
     return kOk;
   }
 
-  // Sends the manual command once, then reports whether the daemon took it.
+  // Sends the manual command once, then reports whether the daemon took it: the status
+  // (20 Hz) shows either our rejection or the accepted count going up (only the lease holder's
+  // commands are accepted, so an increase is ours).
   int send(const char* what) {
     if (int rc = connect(client_.config().reply_timeout); rc != kOk) return rc;
+    const auto deadline = std::chrono::steady_clock::now() + client_.config().reply_timeout;
+    while (!client_.status() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(5ms);
+    }
+    if (!client_.status()) {
+      std::cerr << "zeusctl: " << what << ": no status from zeusd\n";
+      return kNoDaemon;
+    }
     const auto before = rejections();
+    const auto accepted_before = client_.status()->commands_accepted;
     client_.send(manual_);
     manual_.gear.reset();  // a gear change is asked once
-    // Rejections show up in the status (about 20 Hz); wait for one to decide.
-    const auto deadline = std::chrono::steady_clock::now() + 200ms;
     while (std::chrono::steady_clock::now() < deadline) {
       if (const auto why = my_rejection(before)) {
         std::cout << what << ": refused: " << *why << "\n";
         return kRefused;
       }
-      std::this_thread::sleep_for(10ms);
+      if (client_.status()->commands_accepted > accepted_before) {
+        std::cout << what << ": sent (steer "
+                  << fmt::format("{:.1f}", manual_.steer_rad * 180 / M_PI) << " deg, accel "
+                  << manual_.accel_mps2 << " m/s^2, brake " << manual_.brake_fraction << ")\n";
+        return kOk;
+      }
+      std::this_thread::sleep_for(5ms);
     }
-    std::cout << what << ": sent (steer " << fmt::format("{:.1f}", manual_.steer_rad * 180 / M_PI)
-              << " deg, accel " << manual_.accel_mps2 << " m/s^2, brake " << manual_.brake_fraction
-              << ")\n";
-    return kOk;
+    std::cerr << "zeusctl: " << what << ": no confirmation from zeusd\n";
+    return kNoDaemon;
   }
 
   int hold(double seconds) {
@@ -296,6 +312,9 @@ int main(int argc, char** argv) {
   app.add_option("--peer", o.peer, "two-host mode: zeusd host address")->needs("--iface");
   app.add_option("--timeout-ms", o.timeout_ms, "discovery and reply timeout")
       ->check(CLI::Range(50, 60000));
+  app.add_option("--lease-ms", o.lease_ms,
+                 "liveliness lease: zeusd drops our command lease this long after we vanish")
+      ->check(CLI::Range(20, 1000));
   add_actions(app, a);
   app.add_subcommand("shell", "read actions from stdin, one per line (one session)");
   app.require_subcommand(1, 0);

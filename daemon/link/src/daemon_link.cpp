@@ -160,6 +160,16 @@ struct DaemonLink::Impl {
   std::function<void()> input_callback;
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
   std::string last_mode = safety::to_string(safety::Mode::kStandby);
+  // Clients resend a request until answered (discovery may not have matched the reply path
+  // yet); each (client, request id) is decided once and its reply repeated on resends.
+  struct CachedReply {
+    bool answered = false;
+    itf::RequestKind kind = itf::RequestKind::kEstop;
+    bool accepted = false;
+    std::string reason, state;
+  };
+  std::map<std::string, CachedReply> request_log;
+  std::deque<std::string> request_log_order;
   std::deque<std::string> recently_lost;  // participants whose liveliness loss was reported
   bool deadline_watch = false;            // a command arrived since the last deadline miss
   std::uint64_t liveliness_lost = 0;
@@ -290,6 +300,32 @@ struct DaemonLink::Impl {
     if (queued) notify();
   }
 
+  static std::string request_key(const std::string& client_id, std::uint64_t request_id) {
+    return client_id + "#" + std::to_string(request_id);
+  }
+
+  // Caller holds the mutex.
+  void log_request(const std::string& key, CachedReply entry) {
+    if (!request_log.contains(key)) {
+      request_log_order.push_back(key);
+      if (request_log_order.size() > 256) {
+        request_log.erase(request_log_order.front());
+        request_log_order.pop_front();
+      }
+    }
+    request_log[key] = std::move(entry);
+  }
+
+  void answer(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
+              bool accepted, const std::string& reason, const std::string& state) {
+    {
+      std::lock_guard lock(mutex);
+      log_request(request_key(client_id, request_id),
+                  CachedReply{true, kind, accepted, reason, state});
+    }
+    send_reply(client_id, request_id, kind, accepted, reason, state);
+  }
+
   void send_reply(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
                   bool accepted, const std::string& reason, const std::string& state) {
     itf::Reply reply{};
@@ -313,8 +349,19 @@ struct DaemonLink::Impl {
       const auto kind = itf::request_kind_from_code(wire.kind);
       std::string reason;
       std::string mode;
+      const std::string key = request_key(sender, wire.request_id);
       {
-        std::lock_guard lock(mutex);
+        std::unique_lock lock(mutex);
+        if (const auto it = request_log.find(key); it != request_log.end()) {
+          const CachedReply cached = it->second;
+          lock.unlock();
+          // A resend: repeat the answer if there is one, otherwise it is still being decided.
+          if (cached.answered) {
+            send_reply(sender, wire.request_id, cached.kind, cached.accepted, cached.reason,
+                       cached.state);
+          }
+          return;
+        }
         ++requests;
         queued = true;
         mode = last_mode;
@@ -329,6 +376,7 @@ struct DaemonLink::Impl {
             } else {
               pending_requests.push_back(IncomingRequest{sender, name, wire.request_id,
                                                          to_safety_request(type), now.mono_ns});
+              log_request(key, CachedReply{});
               return;
             }
           } else {
@@ -337,8 +385,7 @@ struct DaemonLink::Impl {
         }
         push_event(LinkEvent::Kind::kRequestRejected, sender, reason, now.mono_ns);
       }
-      send_reply(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason,
-                 mode);
+      answer(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason, mode);
     });
     if (queued) notify();
   }
@@ -435,8 +482,8 @@ void DaemonLink::reply(const IncomingRequest& request, const safety::RequestRepl
                         now.mono_ns);
     }
   }
-  impl_->send_reply(request.client_id, request.request_id, to_wire_kind(type), reply.accepted,
-                    reply.accepted ? std::string() : safety::to_string(reply.reason), mode);
+  impl_->answer(request.client_id, request.request_id, to_wire_kind(type), reply.accepted,
+                reply.accepted ? std::string() : safety::to_string(reply.reason), mode);
 }
 
 void DaemonLink::refuse(const IncomingRequest& request, std::string_view reason,
@@ -447,8 +494,8 @@ void DaemonLink::refuse(const IncomingRequest& request, std::string_view reason,
     std::lock_guard lock(impl_->mutex);
     impl_->authority.finish_request(now, request.client_id, request.client_name, type, false);
   }
-  impl_->send_reply(request.client_id, request.request_id, to_wire_kind(type), false,
-                    std::string(reason), safety::to_string(mode));
+  impl_->answer(request.client_id, request.request_id, to_wire_kind(type), false,
+                std::string(reason), safety::to_string(mode));
 }
 
 void DaemonLink::tick() {
