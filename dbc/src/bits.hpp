@@ -41,6 +41,15 @@ inline void store_be64(std::uint8_t* p, std::uint64_t v) noexcept {
 // Field bits (zero-extended) from a padded buffer.
 inline std::uint64_t extract_field(const SignalPlan& p, const std::uint8_t* buf) noexcept {
   const std::uint8_t* at = buf + p.byte_offset;
+  if (!p.spills) [[likely]] {
+    // One load, an optional byte swap (a select, not a branch) and a shift.
+    std::uint64_t w;
+    std::memcpy(&w, at, sizeof w);
+    const std::uint64_t swapped = __builtin_bswap64(w);
+    const bool want_swapped = p.big_endian == (std::endian::native == std::endian::little);
+    w = want_swapped ? swapped : w;
+    return (w >> p.right_shift) & p.mask;
+  }
   if (!p.big_endian) {
     std::uint64_t w = load_le64(at) >> p.bit_shift;
     if (p.spills) w |= static_cast<std::uint64_t>(at[8]) << (64 - p.bit_shift);

@@ -6,6 +6,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "bits.hpp"
@@ -31,7 +32,9 @@ double to_double(const SignalPlan& p, std::uint64_t raw) noexcept {
 inline DecodedSignal decode_one(const SignalPlan& p, const std::uint8_t* buf) noexcept {
   std::uint64_t raw = detail::extract_field(p, buf);
   raw = (raw ^ p.sign_bit) - p.sign_bit;  // sign-extends signed fields, no-op otherwise
-  return {raw, to_double(p, raw) * p.factor + p.offset, true};
+  const double value =
+      p.plain_integer ? static_cast<double>(static_cast<std::int64_t>(raw)) : to_double(p, raw);
+  return {raw, value * p.factor + p.offset, true};
 }
 
 bool selected(const MessagePlan& plan, const SignalPlan& p, const DecodedSignal& parent) noexcept {
@@ -61,8 +64,18 @@ std::size_t decode(const Message& message, std::span<const std::uint8_t> payload
   const MessagePlan& plan = message.plan();
   const std::size_t n = plan.signals.size() < out.size() ? plan.signals.size() : out.size();
   alignas(8) std::uint8_t buf[detail::kPaddedBytes];
-  detail::copy_padded(payload, buf);
   const std::size_t len = payload.size();
+  // Zero only what the windows can read: three words cover any classic frame.
+  if (plan.window_bytes <= 24 && len <= 8) {
+    std::memset(buf, 0, 24);
+    if (len == 8) {
+      std::memcpy(buf, payload.data(), 8);
+    } else if (len != 0) {
+      std::memcpy(buf, payload.data(), len);
+    }
+  } else {
+    detail::copy_padded(payload, buf);
+  }
   std::size_t present = 0;
   if (!plan.multiplexed) {
     for (std::size_t i = 0; i < n; ++i) {

@@ -29,6 +29,7 @@ SignalPlan plan_signal(const Signal& s) {
       break;
   }
   if (p.kind == PlanKind::kSigned) p.sign_bit = std::uint64_t{1} << (p.length - 1);
+  p.plain_integer = p.kind == PlanKind::kSigned || (p.kind == PlanKind::kUnsigned && p.length < 64);
 
   // Linear bit index of the field's first bit in its byte-order's numbering.
   std::uint64_t first = s.start_bit;
@@ -43,6 +44,10 @@ SignalPlan plan_signal(const Signal& s) {
   p.bit_shift = static_cast<std::uint8_t>(first % 8);
   p.spills = p.bit_shift + p.length > 64;
   p.needed_bytes = static_cast<std::uint16_t>(needed);
+  if (!p.spills) {
+    p.right_shift =
+        static_cast<std::uint8_t>(p.big_endian ? 64 - p.bit_shift - p.length : p.bit_shift);
+  }
   return p;
 }
 
@@ -92,6 +97,11 @@ MessagePlan plan_message(const Message& m) {
     p.mux_range_begin = static_cast<std::uint32_t>(plan.mux_ranges.size());
     for (const MuxRange& r : s.mux->ranges) plan.mux_ranges.push_back({r.low, r.high});
     p.mux_range_end = static_cast<std::uint32_t>(plan.mux_ranges.size());
+  }
+  for (const SignalPlan& p : plan.signals) {
+    if (p.needed_bytes > 64) continue;
+    const auto end = static_cast<std::uint16_t>(p.byte_offset + 9);
+    if (end > plan.window_bytes) plan.window_bytes = end;
   }
   if (plan.multiplexed) {
     order_signals(m, plan);

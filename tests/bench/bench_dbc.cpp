@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -69,6 +70,37 @@ double naive_decode(const Signal& s, const std::uint8_t* p) {
   return raw * s.factor + s.offset;
 }
 
+std::uint64_t naive_raw(const Signal& s, const std::uint8_t* p) {
+  std::uint64_t v = 0;
+  std::uint32_t bit = s.start_bit;
+  for (std::uint32_t k = 0; k < s.length; ++k) {
+    const std::uint64_t b = (p[bit / 8] >> (bit % 8)) & 1U;
+    if (s.byte_order == ByteOrder::kLittleEndian) {
+      v |= b << k;
+      ++bit;
+    } else {
+      v = (v << 1) | b;
+      bit = bit % 8 == 0 ? bit + 15 : bit - 1;
+    }
+  }
+  return v;
+}
+
+// Present when every multiplexor up the chain selects it (and the frame is long enough).
+bool naive_present(const Message& m, const std::vector<int>& parent, std::size_t k,
+                   const std::uint8_t* p) {
+  if (m.plan().signals[k].needed_bytes > m.length) return false;
+  const Signal& s = m.signals[k];
+  if (!s.mux) return true;
+  const int up = parent[k];
+  if (up < 0 || !naive_present(m, parent, static_cast<std::size_t>(up), p)) return false;
+  const std::uint64_t selector = naive_raw(m.signals[static_cast<std::size_t>(up)], p);
+  for (const MuxRange& r : s.mux->ranges) {
+    if (selector >= r.low && selector <= r.high) return true;
+  }
+  return false;
+}
+
 void report(benchmark::State& state, std::size_t frames, std::size_t signals) {
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
@@ -107,21 +139,24 @@ void run_naive(benchmark::State& state, const fs::path& file) {
     state.SkipWithError(("corpus file missing: " + file.string()).c_str());
     return;
   }
-  // The reference decodes each signal the plan says is present (same work, same output).
-  std::array<DecodedSignal, 256> presence{};
-  std::vector<std::vector<char>> present(w.messages.size());
-  for (std::size_t i = 0; i < w.messages.size(); ++i) {
-    const Message& m = *w.messages[i];
-    decode(m, std::span<const std::uint8_t>(w.payloads[i].data(), m.length), presence);
-    for (std::size_t k = 0; k < m.signals.size(); ++k) present[i].push_back(presence[k].present);
+  // The reference evaluates multiplexing itself: a signal is decoded when its multiplexor's
+  // naive raw value lies in one of its ranges (parents resolved by index up front).
+  std::map<const Message*, std::vector<int>> parents;
+  for (const Message* m : w.messages) {
+    auto& p = parents[m];
+    for (const Signal& s : m->signals) {
+      const auto idx = s.mux ? m->signal_index(s.mux->multiplexor) : std::nullopt;
+      p.push_back(idx ? static_cast<int>(*idx) : -1);
+    }
   }
   std::array<double, 256> out{};
   std::size_t frames = 0, signals = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < w.messages.size(); ++i) {
       const Message& m = *w.messages[i];
+      const std::vector<int>& parent = parents.at(&m);
       for (std::size_t k = 0; k < m.signals.size(); ++k) {
-        if (!present[i][k]) continue;
+        if (!naive_present(m, parent, k, w.payloads[i].data())) continue;
         out[k] = naive_decode(m.signals[k], w.payloads[i].data());
         ++signals;
       }

@@ -23,6 +23,10 @@ struct SignalPlan {
   std::uint8_t length = 0;
   bool big_endian = false;
   bool spills = false;  // the field straddles 9 bytes (only possible when length > 56)
+  // Right shift of the 8-byte window (read in the signal's byte order) for non-spilling fields.
+  std::uint8_t right_shift = 0;
+  // Raw converts to double as int64 (signed, or unsigned shorter than 64 bits): the hot case.
+  bool plain_integer = true;
   PlanKind kind = PlanKind::kUnsigned;
   std::int32_t mux_parent = -1;       // index of the multiplexor signal, -1 when always present
   std::uint32_t mux_range_begin = 0;  // [begin, end) into MessagePlan::mux_ranges
@@ -49,6 +53,8 @@ struct MessagePlan {
   std::vector<std::uint32_t> order;  // decode order: multiplexors before their dependants
   std::vector<MuxRangePlan> mux_ranges;
   bool multiplexed = false;
+  // Bytes of zero-padded buffer the decode windows touch (<= 80); classic frames need <= 24.
+  std::uint16_t window_bytes = 0;
   IntegrityPlan integrity;
   friend bool operator==(const MessagePlan&, const MessagePlan&) = default;
 };
