@@ -129,6 +129,7 @@ void LidarScanner::on_data_packet(std::span<const std::uint8_t> bytes,
 void LidarScanner::process(std::int64_t receive_utc_ns) {
   ++stats_.data_packets;
   last_receive_ns_ = receive_utc_ns;
+  cloud_.return_mode = decoder_->return_mode(packet_);
   time_.to_utc_ns(packet_.timestamp_us, receive_utc_ns);  // anchors the host fallback
   const std::uint32_t packet_us = packet_.timestamp_us;
   const auto since_cloud_start_s = [&] {
@@ -154,6 +155,9 @@ void LidarScanner::process(std::int64_t receive_utc_ns) {
   }
   last_packet_azimuth_ = cols[0].azimuth;
 
+  // The very first firing may sit right on the cut: then this revolution is whole.
+  if (last_azimuth_ < 0 && forward_cdeg(cut_azimuth_, cols[0].azimuth) <= cols[0].azimuth_step)
+    cut_seen_ = true;
   int first = 0;
   for (int i = 0; i < n; ++i) {
     if (crosses(last_azimuth_, cols[i].azimuth, cut_azimuth_)) {

@@ -95,8 +95,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     io::UdpSocket socket = io::UdpSocket::bind("127.0.0.1:0");
-    config.start_utc_ns = utc_now_ns();
     sim_lidar::VelodyneSimulator simulator(config);
+    const auto warm_start = std::chrono::steady_clock::now();
+    simulator.warm_up();
+    spdlog::info(
+        "ray cast the scene for every laser and azimuth in {:.2f} s",
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - warm_start).count());
+    config.start_utc_ns = utc_now_ns();
+    simulator.restart(config.start_utc_ns);
     const double period_ns = 1e9 / simulator.packets_per_second();
     spdlog::info("{} {} rpm, {:.0f} packets/s to {}{}", lidar::to_string(*model), rpm,
                  simulator.packets_per_second(), data_endpoint.to_string(),

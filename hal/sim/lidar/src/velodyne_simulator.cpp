@@ -135,6 +135,18 @@ void VelodyneSimulator::data_packet(std::int64_t utc_ns,
   lidar::encode_data_packet(packet, out);
 }
 
+void VelodyneSimulator::warm_up() {
+  const int lasers = lidar::timing(config_.model).lasers;
+  for (int laser = 0; laser < lasers; ++laser)
+    for (int azimuth = 0; azimuth < lidar::kAzimuthCount; ++azimuth) {
+      std::uint32_t& cached =
+          cache_[static_cast<std::size_t>(laser) * lidar::kAzimuthCount + azimuth];
+      if (cached != kNotCached) continue;
+      const Encoded e = encode_return(laser, static_cast<std::uint16_t>(azimuth));
+      cached = e.raw_distance | (static_cast<std::uint32_t>(e.intensity) << 16);
+    }
+}
+
 void VelodyneSimulator::position_packet(
     std::int64_t utc_ns, double lat_deg, double lon_deg,
     std::span<std::uint8_t, lidar::kPositionPacketBytes> out) const {

@@ -47,6 +47,10 @@ class VelodyneSimulator {
   // Position packet at `utc_ns`: timestamp, PPS locked, a $GPRMC at the given place.
   void position_packet(std::int64_t utc_ns, double lat_deg, double lon_deg,
                        std::span<std::uint8_t, lidar::kPositionPacketBytes> out) const;
+  // Ray casts every (laser, azimuth) into the cache so sending never falls behind real time.
+  void warm_up();
+  // The spin passes start_azimuth_deg at `start_utc_ns` (the cache stays valid).
+  void restart(std::int64_t start_utc_ns) { config_.start_utc_ns = start_utc_ns; }
   const lidar::VelodyneDecoder& geometry() const { return geometry_; }
 
  private:

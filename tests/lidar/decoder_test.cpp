@@ -1,0 +1,169 @@
+// Decoder geometry, timing, return modes and filters on hand-built packets.
+#include "zeus/lidar/decoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace zeus::lidar {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+DataPacket vlp16_packet(std::uint16_t first_azimuth, std::uint16_t step, ReturnMode mode) {
+  DataPacket p;
+  const bool dual = mode == ReturnMode::kDual;
+  for (int b = 0; b < kBlocksPerPacket; ++b) {
+    const int column = dual ? b / 2 : b;
+    p.blocks[b].azimuth = static_cast<std::uint16_t>((first_azimuth + column * step) % 36000);
+  }
+  p.factory_return = static_cast<std::uint8_t>(mode);
+  p.factory_product = 0x22;
+  return p;
+}
+
+// A 64-laser calibration exercising every correction (values in the sztaki file's ranges).
+Calibration synthetic_hdl64() {
+  Calibration c;
+  c.source = "synthetic";
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int id = 0; id < 64; ++id) {
+    LaserCorrection l;
+    l.laser_id = id;
+    l.rot_correction_rad = u(rng) * 8 * kDeg;
+    l.vert_correction_rad = (-24.0 + id * 0.42) * kDeg;
+    l.dist_correction_m = 1.4 + 0.1 * u(rng);
+    l.two_pt_correction_available = true;
+    l.dist_correction_x_m = l.dist_correction_m + 0.05 * u(rng);
+    l.dist_correction_y_m = l.dist_correction_m + 0.05 * u(rng);
+    l.vert_offset_m = 0.2 + 0.02 * u(rng);
+    l.horiz_offset_m = (id % 2 ? -1 : 1) * 0.026;
+    l.focal_distance_m = 10.0;
+    l.focal_slope = 1.2;
+    l.min_intensity = 10;
+    l.max_intensity = 230;
+    c.lasers.push_back(l);
+  }
+  return c;
+}
+
+TEST(LidarDecoder, Vlp16PointGeometryFollowsTheManual) {
+  VelodyneDecoder decoder(Model::kVlp16, builtin_calibration(Model::kVlp16));
+  DataPacket p = vlp16_packet(0, 0, ReturnMode::kStrongest);
+  p.blocks[0].returns[0] = {5000, 77};  // laser 0: -15 deg, 10 m, azimuth 0
+  p.blocks[3].azimuth = 9000;           // 90 deg: the sensor's right
+  p.blocks[3].returns[1] = {2500, 12};  // laser 1: +1 deg, 5 m
+  std::vector<LidarPoint> points;
+  ASSERT_EQ(decoder.decode(p, 0.0f, points), 2u);
+  EXPECT_NEAR(points[0].x, 10 * std::cos(15 * kDeg), 1e-4);
+  EXPECT_NEAR(points[0].y, 0.0, 1e-4);
+  EXPECT_NEAR(points[0].z, -10 * std::sin(15 * kDeg), 1e-4);
+  EXPECT_EQ(points[0].intensity, 77);
+  EXPECT_EQ(points[0].ring, 0);
+  EXPECT_EQ(points[0].laser_id, 0);
+  // Velodyne azimuth turns clockwise seen from above: 90 deg is -y (right) in x-forward frame.
+  EXPECT_NEAR(points[1].x, 0.0, 2e-3);
+  EXPECT_NEAR(points[1].y, -5 * std::cos(1 * kDeg), 1e-3);
+  EXPECT_NEAR(points[1].z, 5 * std::sin(1 * kDeg), 1e-4);
+  EXPECT_EQ(points[1].ring, 8);
+}
+
+TEST(LidarDecoder, Vlp16SecondSequenceIsInterpolatedAndTimed) {
+  VelodyneDecoder decoder(Model::kVlp16, builtin_calibration(Model::kVlp16));
+  DataPacket p = vlp16_packet(1000, 40, ReturnMode::kStrongest);
+  p.blocks[1].returns[16 + 3] = {5000, 1};  // block 1, sequence 1, laser 3
+  std::vector<LidarPoint> points;
+  ASSERT_EQ(decoder.decode(p, 0.5f, points), 1u);
+  EXPECT_NEAR(points[0].time_s, 0.5 + (110.592 + 55.296 + 3 * 2.304) * 1e-6, 1e-7);
+  EXPECT_NEAR(decoder.firing_offset_us(p, 1, 19), 110.592 + 55.296 + 3 * 2.304, 1e-3);
+  FiringAzimuths azimuths;
+  decoder.firing_azimuths(p, azimuths);
+  // 1040 + 40 * (55.296 + 3 * 2.304) / 110.592 = 1062.5 -> 1062 or 1063.
+  EXPECT_NEAR(azimuths[1][19], 1062.5, 0.6);
+  EXPECT_EQ(azimuths[1][0], 1040);
+  const double azimuth = std::atan2(-points[0].y, points[0].x) / kDeg * 100;
+  EXPECT_NEAR(azimuth, azimuths[1][19], 0.6);
+}
+
+TEST(LidarDecoder, DualReturnBlocksCarryLastThenStrongest) {
+  DataPacket p = vlp16_packet(0, 40, ReturnMode::kDual);
+  p.blocks[0].returns[0] = {6000, 10};  // last
+  p.blocks[1].returns[0] = {5000, 90};  // strongest
+  for (const auto& [filter, expected] :
+       {std::pair{ReturnFilter::kAll, 2u}, std::pair{ReturnFilter::kStrongest, 1u},
+        std::pair{ReturnFilter::kLast, 1u}}) {
+    DecoderOptions options;
+    options.returns = filter;
+    VelodyneDecoder decoder(Model::kVlp16, builtin_calibration(Model::kVlp16), options);
+    EXPECT_EQ(decoder.return_mode(p), ReturnMode::kDual);
+    std::vector<LidarPoint> points;
+    ASSERT_EQ(decoder.decode(p, 0.0f, points), expected);
+    if (filter == ReturnFilter::kStrongest) {
+      EXPECT_EQ(points[0].intensity, 90);
+    }
+    if (filter == ReturnFilter::kLast) {
+      EXPECT_EQ(points[0].intensity, 10);
+    }
+    if (filter == ReturnFilter::kAll) {
+      EXPECT_EQ(points[0].return_type, static_cast<std::uint8_t>(ReturnType::kLast));
+      EXPECT_EQ(points[1].return_type, static_cast<std::uint8_t>(ReturnType::kStrongest));
+      EXPECT_EQ(points[0].time_s, points[1].time_s);  // one firing, two echoes
+    }
+  }
+}
+
+TEST(LidarDecoder, RangeLimitsDropNearAndFarReturns) {
+  DecoderOptions options;
+  options.min_range_m = 1.0;
+  options.max_range_m = 50.0;
+  VelodyneDecoder decoder(Model::kVlp16, builtin_calibration(Model::kVlp16), options);
+  DataPacket p = vlp16_packet(0, 40, ReturnMode::kStrongest);
+  p.blocks[0].returns[0] = {400, 1};    // 0.8 m
+  p.blocks[0].returns[1] = {30000, 1};  // 60 m
+  p.blocks[0].returns[2] = {10000, 1};  // 20 m
+  std::vector<LidarPoint> points;
+  EXPECT_EQ(decoder.decode(p, 0.0f, points), 1u);
+}
+
+TEST(LidarDecoder, FastPathMatchesDoublePrecisionGeometryWithEveryCorrection) {
+  VelodyneDecoder decoder(Model::kHdl64eS2, synthetic_hdl64());
+  std::mt19937 rng(5);
+  DataPacket p;
+  for (int b = 0; b < kBlocksPerPacket; ++b) {
+    p.blocks[b].flag = b % 2 ? kLowerBlockFlag : kUpperBlockFlag;
+    p.blocks[b].azimuth = static_cast<std::uint16_t>((b / 2) * 2000 + 17);
+    for (RawReturn& r : p.blocks[b].returns)
+      r = {static_cast<std::uint16_t>(500 + rng() % 50000), static_cast<std::uint8_t>(rng())};
+  }
+  std::vector<LidarPoint> points;
+  ASSERT_EQ(decoder.decode(p, 0.0f, points), 384u);
+  std::size_t i = 0;
+  for (int b = 0; b < kBlocksPerPacket; ++b)
+    for (int r = 0; r < kReturnsPerBlock; ++r, ++i) {
+      const int laser = VelodyneDecoder::laser_of(p.blocks[b], r, Model::kHdl64eS2);
+      ASSERT_EQ(points[i].laser_id, laser);
+      const Point3 exact =
+          decoder.point_at(laser, p.blocks[b].azimuth, p.blocks[b].returns[r].distance);
+      EXPECT_NEAR(points[i].x, exact.x, 5e-4);
+      EXPECT_NEAR(points[i].y, exact.y, 5e-4);
+      EXPECT_NEAR(points[i].z, exact.z, 5e-4);
+      const double intensity = decoder.intensity_at(laser, p.blocks[b].returns[r].distance,
+                                                    p.blocks[b].returns[r].intensity);
+      EXPECT_NEAR(points[i].intensity, intensity, 1e-3);
+      EXPECT_GE(points[i].intensity, 10);
+      EXPECT_LE(points[i].intensity, 230);
+    }
+  // Upper and lower blocks of a column fire together; columns 48 us apart.
+  EXPECT_EQ(points[0].time_s, points[32].time_s);
+  EXPECT_NEAR(points[64].time_s - points[0].time_s, 1e6 / (3472.0 * 6.0) * 1e-6, 1e-8);
+}
+
+TEST(LidarDecoder, TooSmallCalibrationIsRefused) {
+  EXPECT_THROW(VelodyneDecoder(Model::kHdl64eS2, builtin_calibration(Model::kHdl32e)),
+               CalibrationError);
+}
+
+}  // namespace
+}  // namespace zeus::lidar
