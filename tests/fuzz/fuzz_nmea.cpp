@@ -16,8 +16,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (frame.kind != zeus::gnss::FrameKind::kNmea) return;
     const auto r = zeus::gnss::nmea::decode(frame.text());
     if (r.status != zeus::gnss::nmea::DecodeStatus::kDecoded) return;
-    const auto again = zeus::gnss::nmea::decode(zeus::gnss::nmea::encode(r.sentence));
-    if (again.status != zeus::gnss::nmea::DecodeStatus::kDecoded) std::abort();
+    const auto wire = zeus::gnss::nmea::encode(r.sentence);
+    if (wire.size() > 1000) return;  // absurd numbers print wider than a sentence may be
+    zeus::gnss::Framer reframer;
+    int decoded = 0;
+    reframer.feed({reinterpret_cast<const std::uint8_t*>(wire.data()), wire.size()},
+                  [&](const zeus::gnss::Frame& f) {
+                    decoded += zeus::gnss::nmea::decode(f.text()).status ==
+                               zeus::gnss::nmea::DecodeStatus::kDecoded;
+                  });
+    if (decoded != 1) std::abort();
   });
   // Same bytes split in two through the full decoder: chunking must not matter for safety.
   zeus::gnss::GnssDecoder decoder;

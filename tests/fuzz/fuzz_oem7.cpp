@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     expect_decodes(zeus::gnss::oem7::encode_binary(r.message));
     const auto ascii = zeus::gnss::oem7::encode_ascii(r.message);
     // Fuzzed doubles may print wider than a line allows; only check what a receiver could send.
-    if (ascii.size() < 1000) {
+    // (and only times a receiver can send: ms of week < 604800000).
+    if (ascii.size() < 1000 && r.message.header.ms <= 604'800'000U) {
       expect_decodes({reinterpret_cast<const std::uint8_t*>(ascii.data()), ascii.size()});
     }
   });

@@ -255,6 +255,7 @@ TEST(Oem7Converter, BestPosBecomesAFixWithCovarianceAndUtc) {
   ASSERT_EQ(out.size(), 1U);
   const auto& f = std::get<GnssFix>(out[0]);
   EXPECT_EQ(f.stamp_ns, 123);
+  EXPECT_EQ(f.oem7_message_id, oem7::kBestPos);
   EXPECT_EQ(f.type, FixType::kRtkFixed);
   EXPECT_EQ(f.dimension, 3);
   EXPECT_NEAR(f.covariance_enu_m2[0], 1.3636 * 1.3636, 1e-5);  // east = lon sigma

@@ -153,7 +153,8 @@ Framer::Step Framer::step(const FrameHandler& on_frame, const ErrorHandler& on_e
 Framer::Step Framer::line(char sync, const FrameHandler& on_frame, const ErrorHandler& on_error) {
   const bool nmea = sync == '$' || sync == '!';
   const std::uint8_t* data = buffer_.data();
-  const std::size_t limit = std::min(buffer_.size(), begin_ + options_.max_line_bytes);
+  const std::size_t max_bytes = nmea ? options_.max_line_bytes : options_.max_ascii_bytes;
+  const std::size_t limit = std::min(buffer_.size(), begin_ + max_bytes);
   std::size_t end = begin_ + 1;
   bool have_comma = false;
   for (; end < limit; ++end) {
@@ -174,7 +175,7 @@ Framer::Step Framer::line(char sync, const FrameHandler& on_frame, const ErrorHa
     }
   }
   if (end == limit) {
-    if (limit < begin_ + options_.max_line_bytes) return Step::kNeedMore;
+    if (limit < begin_ + max_bytes) return Step::kNeedMore;
     reject(nmea ? FrameError::kNmeaTooLong : FrameError::kOem7AsciiMalformed, end - begin_, 1,
            on_error);
     return Step::kProgress;

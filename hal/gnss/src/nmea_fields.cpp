@@ -13,7 +13,7 @@ bool parse_double(std::string_view s, double& out) {
 }
 
 bool parse_unsigned(std::string_view s, int& out) {
-  if (s.empty()) return false;
+  if (s.empty() || s[0] == '-') return false;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
   return ec == std::errc{} && ptr == s.data() + s.size();
 }

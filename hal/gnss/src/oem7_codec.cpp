@@ -135,7 +135,11 @@ class AsciiReader {
     if (parse_int(s, 10, v)) return;  // receivers print unknown values as numbers
     fail_at(what, s, "is not a known name");
   }
-  void f32(const char* what, float& v, int) { v = static_cast<float>(real(what)); }
+  void f32(const char* what, float& v, int) {
+    const double d = real(what);
+    v = static_cast<float>(d);
+    if (!std::isfinite(v)) fail(what, "is out of float range");
+  }
   void f64(const char* what, double& v, int) { v = real(what); }
   void chars(const char* what, std::array<char, 4>& v) {
     auto s = next(what);
@@ -210,7 +214,13 @@ class AsciiWriter {
   void f64(const char*, double& v, int decimals) { real(v, decimals); }
   void chars(const char*, std::array<char, 4>& v) {
     std::string quoted(1, '"');
-    quoted.append(v.data(), strnlen(v.data(), v.size()));
+    for (std::size_t i = 0; i < v.size() && v[i] != '\0'; ++i) {
+      // Binary ids may hold any byte; ASCII must stay one printable, unambiguous line.
+      const char c = v[i];
+      const bool plain =
+          c >= 0x20 && c <= 0x7E && c != '"' && c != '$' && c != '#' && c != '%' && c != '!';
+      quoted.push_back(plain ? c : '?');
+    }
     quoted.push_back('"');
     field(quoted);
   }

@@ -80,6 +80,7 @@ void Oem7Converter::add(const oem7::Message& message, std::int64_t stamp_ns, con
         if constexpr (std::is_same_v<T, oem7::BestPos>) {
           GnssFix f;
           f.protocol = Protocol::kOem7;
+          f.oem7_message_id = oem7::kBestPos;
           f.stamp_ns = stamp_ns;
           f.utc_ns = utc;
           f.utc_has_date = utc != 0;
@@ -124,6 +125,7 @@ void Oem7Converter::add(const oem7::Message& message, std::int64_t stamp_ns, con
                             m.ins_status == 2 /* INS_HIGH_VARIANCE */;
           GnssFix f;
           f.protocol = Protocol::kOem7;
+          f.oem7_message_id = kX ? std::uint16_t{oem7::kInspvax} : h.message_id;
           f.stamp_ns = stamp_ns;
           f.lat_deg = m.lat_deg;
           f.lon_deg = m.lon_deg;

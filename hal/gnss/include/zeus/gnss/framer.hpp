@@ -56,7 +56,8 @@ struct Frame {
 };
 
 struct FramerOptions {
-  std::size_t max_line_bytes = 1024;         // NMEA/OEM7 ASCII line limit
+  std::size_t max_line_bytes = 1024;         // NMEA sentence limit (the standard says 82)
+  std::size_t max_ascii_bytes = 32 * 1024;   // OEM7 ASCII logs (RANGEA runs to kilobytes)
   std::size_t max_binary_bytes = 64 * 1024;  // OEM7 binary frame limit
 };
 

@@ -48,6 +48,7 @@ struct GnssFix {
   std::array<double, 9> covariance_enu_m2{kUnknown, 0, 0, 0, kUnknown, 0, 0, 0, kUnknown};
   double diff_age_s = kUnknown;
   Protocol protocol = Protocol::kNmea;
+  std::uint16_t oem7_message_id = 0;  // 42 BESTPOS, 1465 INSPVAX, 507/508 INSPVA(S); 0 NMEA
 };
 
 struct GnssVelocity {
