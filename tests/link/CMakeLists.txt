@@ -27,3 +27,7 @@ zeus_gtest(NAME link_netns_tests
   LABELS integration
   TIMEOUT 60)
 add_dependencies(link_netns_tests link_peer)
+
+# bench_dds_link lives in tests/bench (./zeus perf runs it; harness_dds.sh compares with ddsperf).
+zeus_benchmark(NAME bench_dds_link SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/bench_dds_link.cpp
+  LIBS zeus_interface)
