@@ -1,0 +1,44 @@
+# zeusd: wires the CAN HAL, the vehicle profile, the pure safety core, the drivers and the DDS
+# link into one 100 Hz process.
+#  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, deadline monitor,
+#                    systemd notify, driver workers, shutdown sequencing), unit-tested directly
+#  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link)
+#  zeusd             the executable
+zeus_library(NAME zeus_daemon_core
+  SOURCES
+    src/config.cpp
+    src/deadline_monitor.cpp
+    src/driver_worker.cpp
+    src/event_loop.cpp
+    src/logging.cpp
+    src/shutdown_sequencer.cpp
+    src/systemd_notifier.cpp
+  PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads
+  PRIVATE_LIBS yaml-cpp fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
+
+set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link)
+set(zeusd_missing "")
+foreach(piece ${zeusd_pieces})
+  if(NOT TARGET ${piece})
+    list(APPEND zeusd_missing ${piece})
+  endif()
+endforeach()
+
+if(zeusd_missing)
+  message(STATUS "zeusd: not built yet, waiting for: ${zeusd_missing}")
+else()
+  zeus_library(NAME zeus_daemon
+    SOURCES
+      src/bus_recorder.cpp
+      src/daemon.cpp
+      src/status_report.cpp
+    PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle zeus_link
+    PRIVATE_LIBS fmt::fmt spdlog::spdlog)
+  zeus_executable(NAME zeusd
+    SOURCES src/main.cpp
+    LIBS zeus_daemon CLI11::CLI11 spdlog::spdlog)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,54 @@
+// Records what is on the vehicle bus — frames received AND the daemon's own transmissions
+// (a CAN node does not receive its own frames) — to a candump -L log (zeus_dbc's writer), so a
+// drive can be replayed with `zeus-can replay` or can-utils' canplayer. Lines are flushed per
+// control tick, so a crash loses at most one tick.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "zeus/dbc/can_frame.hpp"
+
+namespace zeus::dbc {
+class CandumpWriter;
+}
+
+namespace zeus::daemon {
+
+class BusRecorder {
+ public:
+  explicit BusRecorder(std::string interface_name);
+  ~BusRecorder();
+  BusRecorder(const BusRecorder&) = delete;
+  BusRecorder& operator=(const BusRecorder&) = delete;
+
+  // Starts a new recording (closing any open one); throws std::runtime_error naming the path.
+  void start(const std::filesystem::path& path);
+  void set_interface(std::string name) { interface_ = std::move(name); }
+  void stop();
+  bool active() const { return writer_ != nullptr; }
+  const std::filesystem::path& path() const { return path_; }
+  std::uint64_t frames() const { return frames_; }
+
+  // stamp_ns of the frame must be CLOCK_REALTIME (what candump writes).
+  void write(const dbc::CanFrame& frame);
+  void flush();
+
+  // "zeusd-20261213T221400Z.log" inside `directory`.
+  static std::filesystem::path timestamped_path(const std::filesystem::path& directory,
+                                                std::int64_t wall_ns);
+
+ private:
+  std::string interface_;
+  std::filesystem::path path_;
+  std::ofstream out_;
+  std::unique_ptr<dbc::CandumpWriter> writer_;
+  std::uint64_t frames_ = 0;
+};
+
+std::int64_t realtime_now_ns();
+
+}  // namespace zeus::daemon

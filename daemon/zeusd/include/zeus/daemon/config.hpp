@@ -1,0 +1,86 @@
+// zeusd's own configuration (not the vehicle profile): which profile, which bus, loop rates,
+// drivers, recording, logging. Loaded from YAML and validated completely before anything starts;
+// every error names file:line:col, the key and the offending value. Documented defaults live in
+// daemon/config/zeusd.yaml and must match the defaults below (a test checks it).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace zeus::daemon {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What the safety core does when a driver is not healthy (mapped onto the safety core's type).
+enum class HealthReaction : std::uint8_t { kIgnore, kWarn, kSlow, kSafeStop };
+enum class DriverKind : std::uint8_t { kGnss, kLidar, kCamera };
+
+const char* to_string(HealthReaction reaction);
+const char* to_string(DriverKind kind);
+
+struct DriverConfig {
+  std::string name;  // unique, e.g. "gnss", "lidar_top", "camera_front"
+  DriverKind kind = DriverKind::kGnss;
+  std::string uri;  // hal backend URI, e.g. "tcp:127.0.0.1:3001", "udp::2368"
+  double expected_rate_hz = 0.0;
+  HealthReaction reaction = HealthReaction::kWarn;
+};
+
+struct LinkConfig {
+  bool enabled = true;              // serve DDS topics and accept commands
+  std::uint32_t domain_id = 0;      // Cyclone DDS domain
+  double max_command_age_s = 0.05;  // commands stamped older than this are rejected
+};
+
+struct RecordingConfig {
+  std::filesystem::path path;       // record from start-up to this candump -L log ("" = off)
+  std::filesystem::path directory;  // where SIGUSR1-started recordings go
+};
+
+struct LogConfig {
+  std::string level = "info";   // trace|debug|info|warn|error|critical|off
+  std::string format = "text";  // text|json (one JSON object per line, for journald/jq)
+};
+
+struct DaemonConfig {
+  std::filesystem::path source;  // file the config was read from ("" for defaults)
+
+  // vehicle:
+  std::filesystem::path profile;  // vehicle profile YAML; relative paths are relative to source
+  std::filesystem::path dbc;      // optional DBC override for the profile ("" = profile's own)
+
+  // can:
+  std::string bus_uri = "vbus:bench";
+
+  // control:
+  double control_rate_hz = 100.0;
+  double status_period_s = 1.0;      // status log line / systemd STATUS= refresh
+  double shutdown_timeout_s = 15.0;  // SIGTERM while engaged: give up waiting for standstill
+  std::uint32_t overrun_streak_unhealthy = 10;  // consecutive overruns that stop the watchdog pet
+
+  // drivers:
+  double driver_stall_timeout_s = 0.5;  // a worker silent this long is reported dead
+  std::vector<DriverConfig> drivers;
+
+  LinkConfig link;
+  RecordingConfig recording;
+  LogConfig log;
+
+  std::int64_t control_period_ns() const {
+    return static_cast<std::int64_t>(1e9 / control_rate_hz + 0.5);
+  }
+};
+
+// Parses YAML text; `source` names the file in error messages and anchors relative paths.
+DaemonConfig parse_config(std::string_view yaml_text, const std::filesystem::path& source);
+// Reads and parses a file; a missing/unreadable file is a ConfigError naming it.
+DaemonConfig load_config(const std::filesystem::path& path);
+
+}  // namespace zeus::daemon

@@ -1,0 +1,40 @@
+// zeusd as a library object: constructed from a validated config (everything that can fail at
+// start-up fails in the constructor, with a message naming file and field), then run() until a
+// termination signal. One thread runs the 100 Hz control loop (timer, signals and the CAN bus
+// on one epoll set); drivers run on worker threads; the DDS link has Cyclone's own threads and
+// hands commands over through a lock-free-ish queue read once per tick.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+
+#include "zeus/daemon/config.hpp"
+
+namespace zeus::daemon {
+
+// Start-up failed (bad profile, DBC, bus URI, ...). what() is the user-facing sentence.
+class StartupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunOptions {
+  std::filesystem::path record_path;  // overrides config.recording.path when non-empty
+};
+
+class Daemon {
+ public:
+  Daemon(DaemonConfig config, RunOptions options = {});
+  ~Daemon();
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  // Runs until SIGTERM/SIGINT (after a safe stop when engaged). Returns the process exit code.
+  int run();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace zeus::daemon

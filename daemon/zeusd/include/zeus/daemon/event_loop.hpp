@@ -1,0 +1,94 @@
+// The daemon's single-threaded core: one epoll set watching the control timer, the signal fd
+// and the CAN bus. Drivers never run here (they have their own threads) so nothing slow can sit
+// between two control ticks.
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace zeus::daemon {
+
+// Owns one file descriptor; closes it once.
+class UniqueFd {
+ public:
+  UniqueFd() = default;
+  explicit UniqueFd(int fd) : fd_(fd) {}
+  UniqueFd(UniqueFd&& other) noexcept : fd_(other.release()) {}
+  UniqueFd& operator=(UniqueFd&& other) noexcept;
+  UniqueFd(const UniqueFd&) = delete;
+  UniqueFd& operator=(const UniqueFd&) = delete;
+  ~UniqueFd();
+
+  int get() const { return fd_; }
+  int release() {
+    const int fd = fd_;
+    fd_ = -1;
+    return fd;
+  }
+  explicit operator bool() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+class EventLoop {
+ public:
+  using Handler = std::function<void(std::uint32_t events)>;
+
+  EventLoop();
+  // Watches fd for `events` (EPOLLIN, ...); the handler runs on this thread.
+  void add(int fd, std::uint32_t events, Handler handler);
+  void remove(int fd);
+  // Waits up to timeout_ms (-1 = forever) and dispatches; returns the number of handlers run.
+  int run_once(int timeout_ms);
+
+ private:
+  UniqueFd epoll_;
+  std::map<int, Handler> handlers_;
+};
+
+// CLOCK_MONOTONIC periodic timer with absolute deadlines, so ticks never drift and a late tick
+// is reported as missed expirations rather than silently shifting the schedule.
+class PeriodicTimer {
+ public:
+  explicit PeriodicTimer(std::int64_t period_ns);
+  int fd() const { return fd_.get(); }
+  std::int64_t period_ns() const { return period_ns_; }
+  // Reads the expiration count (>= 1 when the fd was readable, 0 when nothing expired yet).
+  std::uint64_t consume();
+  // The deadline the most recent expiration belonged to.
+  std::int64_t last_deadline_ns() const { return last_deadline_ns_; }
+
+ private:
+  UniqueFd fd_;
+  std::int64_t period_ns_;
+  std::int64_t first_deadline_ns_ = 0;
+  std::uint64_t expirations_total_ = 0;
+  std::int64_t last_deadline_ns_ = 0;
+};
+
+// signalfd for the daemon's signals. Construct it before any thread starts: the signals are
+// blocked in the calling thread and every thread created afterwards inherits the mask.
+class SignalSet {
+ public:
+  explicit SignalSet(const std::vector<int>& signals);
+  ~SignalSet();
+  SignalSet(const SignalSet&) = delete;
+  SignalSet& operator=(const SignalSet&) = delete;
+  int fd() const { return fd_.get(); }
+  // The next pending signal number, or nullopt when none is queued.
+  std::optional<int> next();
+
+ private:
+  UniqueFd fd_;
+  std::vector<int> signals_;
+};
+
+std::int64_t monotonic_now_ns();
+
+}  // namespace zeus::daemon

@@ -1,0 +1,69 @@
+#include "zeus/daemon/bus_recorder.hpp"
+
+#include <fmt/format.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "zeus/dbc/candump.hpp"
+
+namespace zeus::daemon {
+
+std::int64_t realtime_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+BusRecorder::BusRecorder(std::string interface_name) : interface_(std::move(interface_name)) {}
+
+BusRecorder::~BusRecorder() {
+  stop();
+}
+
+void BusRecorder::start(const std::filesystem::path& path) {
+  stop();
+  if (path.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+  }
+  out_.open(path, std::ios::out | std::ios::trunc);
+  if (!out_) {
+    throw std::runtime_error(fmt::format("{}: cannot open recording for writing: {}", path.string(),
+                                         std::strerror(errno)));
+  }
+  path_ = path;
+  frames_ = 0;
+  writer_ = std::make_unique<dbc::CandumpWriter>(out_, dbc::CandumpFormat::kLog);
+}
+
+void BusRecorder::stop() {
+  if (!writer_) return;
+  writer_.reset();
+  out_.flush();
+  out_.close();
+}
+
+void BusRecorder::write(const dbc::CanFrame& frame) {
+  if (!writer_) return;
+  writer_->write(frame, interface_);
+  ++frames_;
+}
+
+void BusRecorder::flush() {
+  if (writer_) out_.flush();
+}
+
+std::filesystem::path BusRecorder::timestamped_path(const std::filesystem::path& directory,
+                                                    std::int64_t wall_ns) {
+  const time_t seconds = static_cast<time_t>(wall_ns / 1'000'000'000);
+  std::tm utc{};
+  ::gmtime_r(&seconds, &utc);
+  char name[64];
+  std::strftime(name, sizeof name, "zeusd-%Y%m%dT%H%M%SZ.log", &utc);
+  return directory.empty() ? std::filesystem::path(name) : directory / name;
+}
+
+}  // namespace zeus::daemon

@@ -1,0 +1,408 @@
+#include "zeus/daemon/daemon.hpp"
+
+#include <fmt/format.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/epoll.h>
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "zeus/can/open_bus.hpp"
+#include "zeus/daemon/bus_recorder.hpp"
+#include "zeus/daemon/deadline_monitor.hpp"
+#include "zeus/daemon/driver_worker.hpp"
+#include "zeus/daemon/event_loop.hpp"
+#include "zeus/daemon/shutdown_sequencer.hpp"
+#include "zeus/daemon/status_report.hpp"
+#include "zeus/daemon/systemd_notifier.hpp"
+#include "zeus/link/daemon_link.hpp"
+#include "zeus/safety/core.hpp"
+#include "zeus/vehicle/decoder.hpp"
+#include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle/profile.hpp"
+
+namespace zeus::daemon {
+
+namespace {
+
+safety::HealthReaction to_safety(HealthReaction r) {
+  switch (r) {
+    case HealthReaction::kIgnore:
+      return safety::HealthReaction::kIgnore;
+    case HealthReaction::kWarn:
+      return safety::HealthReaction::kWarn;
+    case HealthReaction::kSlow:
+      return safety::HealthReaction::kSlow;
+    case HealthReaction::kSafeStop:
+      return safety::HealthReaction::kSafeStop;
+  }
+  return safety::HealthReaction::kSafeStop;
+}
+
+vehicle::Profile load_vehicle(const DaemonConfig& config) {
+  vehicle::LoadOptions options;
+  if (!config.dbc.empty()) options.dbc_override = config.dbc;
+  auto profile = vehicle::load_profile(config.profile, options);
+  if (!profile) {
+    throw StartupError(fmt::format("{}: key 'vehicle.profile': cannot load '{}': {}",
+                                   config.source.string(), config.profile.string(),
+                                   profile.error_message()));
+  }
+  return std::move(profile).value();
+}
+
+// A request waiting for the core: from a client (reply goes back over DDS) or injected by
+// zeusd itself (shutdown, lost commander), which is only logged.
+struct PendingRequest {
+  safety::Request request = safety::Request::kArm;
+  std::optional<link::IncomingRequest> from_client;
+  std::string why;  // for injected ones
+};
+
+}  // namespace
+
+struct Daemon::Impl {
+  DaemonConfig config;
+  RunOptions options;
+  // Block the signals before any thread exists (Cyclone, drivers) so only signalfd sees them.
+  SignalSet signals{{SIGTERM, SIGINT, SIGHUP, SIGUSR1}};
+  vehicle::Profile profile;
+  std::optional<vehicle::ProfileEncoder> encoder;
+  std::optional<vehicle::FeedbackDecoder> decoder;
+  safety::Config safety_config;
+  safety::State state;
+  std::unique_ptr<can::CanBus> bus;
+  std::unique_ptr<link::DaemonLink> link;
+  std::vector<std::unique_ptr<DriverWorker>> workers;
+  EventLoop loop;
+  std::optional<PeriodicTimer> timer;
+  DeadlineMonitor monitor;
+  WatchdogGate gate;
+  SystemdNotifier notifier;
+  ShutdownSequencer shutdown;
+  BusRecorder recorder;
+  StatusReport status;
+
+  std::vector<safety::RxEvent> rx_events;
+  bool report_changed = false;
+  std::deque<PendingRequest> pending_requests;
+  std::uint32_t overruns_to_report = 0;
+  std::uint64_t tx_failures = 0;
+  std::int64_t next_status_ns = 0;
+  std::int64_t next_supervisor_ns = 0;
+  bool exit_now = false;
+  int exit_code = 0;
+
+  Impl(DaemonConfig cfg, RunOptions opts)
+      : config(std::move(cfg)),
+        options(std::move(opts)),
+        profile(load_vehicle(config)),
+        monitor(config.control_period_ns()),
+        shutdown(static_cast<std::int64_t>(config.shutdown_timeout_s * 1e9)),
+        recorder("can") {
+    gate.period_ns = config.control_period_ns();
+    gate.max_overrun_streak = config.overrun_streak_unhealthy;
+    build_safety_config();
+    open_bus();
+    if (config.link.enabled) open_link();
+    start_drivers();
+    const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
+    if (!record.empty()) start_recording(record);
+  }
+
+  void build_safety_config() {
+    auto created = vehicle::ProfileEncoder::create(profile, config.control_period_ns());
+    if (!created) {
+      throw StartupError(fmt::format("{}: profile '{}' does not fit control.rate_hz {}: {}",
+                                     config.source.string(), profile.yaml_path.string(),
+                                     config.control_rate_hz, created.error_message()));
+    }
+    encoder.emplace(std::move(created).value());
+    decoder.emplace(profile);
+    safety_config.limits = profile.limits;
+    for (const auto& driver : config.drivers) {
+      safety_config.limits.health_rules.push_back({driver.name, to_safety(driver.reaction)});
+    }
+    safety_config.period_ns = config.control_period_ns();
+    safety_config.rx = profile.rx_messages();
+    safety_config.tx_whitelist = profile.tx_whitelist();
+    safety_config.encoder = &*encoder;
+    if (auto problem = safety::validate(safety_config)) {
+      throw StartupError(fmt::format("{}: profile '{}' is not usable by the safety core: {}",
+                                     config.source.string(), profile.yaml_path.string(), *problem));
+    }
+  }
+
+  void open_bus() {
+    try {
+      bus = can::open_bus(config.bus_uri);
+      recorder.set_interface(bus->name());  // "vcan0", "bench": what candump would print
+    } catch (const std::exception& e) {
+      throw StartupError(fmt::format("{}: key 'can.bus': {}", config.source.string(), e.what()));
+    }
+  }
+
+  void open_link() {
+    link::LinkConfig link_config;
+    link_config.dds.domain_id = config.link.domain_id;
+    link_config.authority.max_command_age_ns =
+        static_cast<std::int64_t>(config.link.max_command_age_s * 1e9);
+    link_config.adapter.wheelbase_m = profile.limits.wheelbase_m;
+    link_config.adapter.full_brake_decel_mps2 = profile.limits.brake_decel_max_mps2;
+    try {
+      link = std::make_unique<link::DaemonLink>(link_config);
+    } catch (const std::exception& e) {
+      throw StartupError(fmt::format("DDS link (domain {}): {}", config.link.domain_id, e.what()));
+    }
+  }
+
+  void start_drivers() {
+    for (const auto& driver : config.drivers) {
+      throw StartupError(fmt::format(
+          "{}: key 'drivers': driver '{}' of kind '{}' cannot be started: this build of zeusd "
+          "has no {} driver adapter yet (see docs/zeusd.md)",
+          config.source.string(), driver.name, to_string(driver.kind), to_string(driver.kind)));
+    }
+  }
+
+  void start_recording(const std::filesystem::path& path) {
+    try {
+      recorder.start(path);
+      spdlog::info("recording_started path={}", path.string());
+    } catch (const std::exception& e) {
+      spdlog::error("recording_failed {}", e.what());
+    }
+  }
+
+  // ---- inputs -------------------------------------------------------------------------------
+
+  void drain_bus() {
+    while (auto frame = bus->receive(std::chrono::nanoseconds(0))) {
+      recorder.write(*frame);
+      if (auto event = decoder->decode(*frame, monotonic_now_ns())) {
+        rx_events.push_back(*event);
+        report_changed = true;
+      }
+    }
+  }
+
+  void on_signal() {
+    while (auto signo = signals.next()) {
+      if (*signo == SIGUSR1) {
+        toggle_recording();
+      } else if (*signo == SIGHUP) {
+        spdlog::info("sighup_ignored reason=\"restart zeusd to apply a new config\"");
+      } else {
+        begin_shutdown(*signo);
+      }
+    }
+  }
+
+  void toggle_recording() {
+    if (recorder.active()) {
+      spdlog::info("recording_stopped path={} frames={}", recorder.path().string(),
+                   recorder.frames());
+      recorder.stop();
+    } else {
+      start_recording(BusRecorder::timestamped_path(config.recording.directory, realtime_now_ns()));
+    }
+  }
+
+  void begin_shutdown(int signo) {
+    const bool first = !shutdown.stopping();
+    const auto request = shutdown.begin(state.mode, monotonic_now_ns());
+    if (!first) {
+      spdlog::warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
+                   strsignal(signo), safety::to_string(state.mode));
+      return;
+    }
+    spdlog::info("shutdown_requested signal={} mode={}", strsignal(signo),
+                 safety::to_string(state.mode));
+    notifier.stopping(fmt::format("stopping (mode {})", safety::to_string(state.mode)));
+    if (request) {
+      pending_requests.push_front({*request, std::nullopt, "shutdown"});
+    }
+  }
+
+  void collect_link(std::optional<safety::Command>& command) {
+    if (!link) return;
+    link->tick();
+    if (auto authorized = link->take_command()) command = authorized->command;
+    for (auto& request : link->take_requests()) {
+      if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(request.request)) {
+        link->refuse(request, "zeusd is shutting down", state.mode);
+        continue;
+      }
+      pending_requests.push_back({request.request, std::move(request), ""});
+    }
+    for (const auto& event : link->take_events()) {
+      spdlog::info("link_event kind={} participant={} detail=\"{}\"", link::to_string(event.kind),
+                   event.participant, event.detail);
+      // The commander vanished (process died, network down): don't wait for the command
+      // timeout to notice, start the safe stop now.
+      if (event.kind == link::LinkEvent::Kind::kLeaseLost && state.mode == safety::Mode::kEngaged &&
+          event.detail.find("released") == std::string::npos) {
+        pending_requests.push_front({safety::Request::kDisengage, std::nullopt, "commander lost"});
+      }
+    }
+  }
+
+  // ---- the control tick ---------------------------------------------------------------------
+
+  void on_tick() {
+    const std::uint64_t expirations = timer->consume();
+    if (expirations == 0) return;
+    const std::int64_t deadline_ns = timer->last_deadline_ns();
+    const std::int64_t started_ns = monotonic_now_ns();
+
+    drain_bus();
+    std::optional<safety::Command> command;
+    collect_link(command);
+
+    std::vector<safety::Request> requests;
+    std::vector<PendingRequest> taken;
+    while (!pending_requests.empty() && taken.size() < safety::kMaxRequestsPerStep) {
+      taken.push_back(std::move(pending_requests.front()));
+      pending_requests.pop_front();
+      requests.push_back(taken.back().request);
+    }
+    std::vector<hal::DriverHealth> health;
+    health.reserve(workers.size());
+    for (const auto& worker : workers) health.push_back(worker->snapshot(started_ns));
+
+    safety::Inputs inputs;
+    inputs.command = command;
+    inputs.requests = requests;
+    if (report_changed) inputs.report = decoder->report();
+    inputs.rx_events = rx_events;
+    inputs.health = health;
+    inputs.deadline_overruns = overruns_to_report;
+    encoder->observe(decoder->report());
+
+    const safety::StepResult result = safety::step(safety_config, state, inputs, started_ns);
+    const safety::Mode before = state.mode;
+    state = result.state;
+    rx_events.clear();
+    report_changed = false;
+    overruns_to_report = 0;
+
+    send_frames(result.outputs);
+    answer_requests(taken, result.outputs);
+    report(before, result.outputs, started_ns);
+
+    recorder.flush();
+    const std::int64_t finished_ns = monotonic_now_ns();
+    if (monitor.record({deadline_ns, started_ns, finished_ns, expirations})) {
+      // Reported to the core on the next step (this one is already decided).
+      overruns_to_report += static_cast<std::uint32_t>(expirations > 1 ? expirations - 1 : 1);
+    }
+    if (gate.healthy(monitor.stats(), finished_ns)) notifier.pet_watchdog(finished_ns);
+
+    if (shutdown.may_exit(state.mode, finished_ns)) {
+      if (shutdown.timed_out()) {
+        spdlog::critical("shutdown_timeout mode={} timeout_s={} reason=\"car not stopped in time\"",
+                         safety::to_string(state.mode), config.shutdown_timeout_s);
+        exit_code = 1;
+      } else {
+        spdlog::info("shutdown_complete mode={}", safety::to_string(state.mode));
+      }
+      exit_now = true;
+    }
+  }
+
+  void send_frames(const safety::Outputs& outputs) {
+    const std::int64_t wall_ns = realtime_now_ns();
+    for (const auto& frame : outputs.frames) {
+      const can::SendResult sent = bus->send(frame);
+      if (sent == can::SendResult::kSent || sent == can::SendResult::kQueued) {
+        dbc::CanFrame stamped = frame;
+        stamped.stamp_ns = wall_ns;
+        recorder.write(stamped);
+      } else {
+        ++tx_failures;
+        spdlog::warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),
+                     bus->last_error());
+      }
+    }
+  }
+
+  void answer_requests(const std::vector<PendingRequest>& taken, const safety::Outputs& outputs) {
+    for (std::size_t i = 0; i < taken.size() && i < outputs.replies.size(); ++i) {
+      const auto& reply = outputs.replies[i];
+      const auto& pending = taken[i];
+      const std::string who = pending.from_client ? pending.from_client->client_name : pending.why;
+      if (reply.accepted) {
+        spdlog::info("request_accepted request={} from=\"{}\" mode={}",
+                     safety::to_string(reply.request), who, safety::to_string(reply.mode_after));
+      } else {
+        spdlog::warn("request_refused request={} from=\"{}\" reason=\"{}\" mode={}",
+                     safety::to_string(reply.request), who, safety::to_string(reply.reason),
+                     safety::to_string(reply.mode_after));
+      }
+      if (pending.from_client && link) link->reply(*pending.from_client, reply);
+    }
+  }
+
+  void report(safety::Mode before, const safety::Outputs& outputs, std::int64_t now_ns) {
+    if (outputs.transition) {
+      spdlog::info("transition from={} to={} event={}", safety::to_string(before),
+                   safety::to_string(state.mode), static_cast<int>(outputs.transition->event));
+    }
+    status.observe(outputs, state);
+    if (outputs.faults.any()) spdlog::error("faults {}", status.fault_names(outputs.faults));
+    if (outputs.rejected) {
+      spdlog::warn("command_rejected field={} value={} sequence={}",
+                   safety::to_string(outputs.rejected->field), outputs.rejected->value,
+                   outputs.rejected->sequence);
+    }
+    if (link) {
+      link->publish_vehicle_state(status.vehicle_state(decoder->report(), outputs));
+      if (now_ns >= next_supervisor_ns || outputs.transition) {
+        std::vector<hal::DriverHealth> health;
+        for (const auto& worker : workers) health.push_back(worker->snapshot(now_ns));
+        link->publish_status(
+            status.supervisor(state, outputs, safety_config.limits, health, now_ns));
+        next_supervisor_ns = now_ns + 50'000'000;  // 20 Hz, plus every transition
+      }
+    }
+    if (now_ns >= next_status_ns) {
+      const std::string line = status.line(state, outputs, monitor.stats(), bus->counters(),
+                                           tx_failures, recorder.active());
+      spdlog::info("status {}", line);
+      notifier.status(line);
+      next_status_ns = now_ns + static_cast<std::int64_t>(config.status_period_s * 1e9);
+    }
+  }
+
+  int run() {
+    timer.emplace(config.control_period_ns());
+    loop.add(timer->fd(), EPOLLIN, [this](std::uint32_t) { on_tick(); });
+    loop.add(signals.fd(), EPOLLIN, [this](std::uint32_t) { on_signal(); });
+    // Frames are drained as they arrive so the bus queue never backs up between ticks; they
+    // are processed at the next tick, in order.
+    loop.add(bus->fd(), EPOLLIN, [this](std::uint32_t) { drain_bus(); });
+    spdlog::info(
+        "started profile={} dbc={} bus={} rate_hz={} link={} domain={} drivers={} watchdog_s={}",
+        profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
+        config.link.enabled, config.link.domain_id, workers.size(),
+        static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
+    notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
+    while (!exit_now) loop.run_once(100);
+    for (auto& worker : workers) worker->stop();
+    recorder.stop();
+    return exit_code;
+  }
+};
+
+Daemon::Daemon(DaemonConfig config, RunOptions options)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(options))) {}
+
+Daemon::~Daemon() = default;
+
+int Daemon::run() {
+  return impl_->run();
+}
+
+}  // namespace zeus::daemon

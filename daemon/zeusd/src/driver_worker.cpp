@@ -1,0 +1,109 @@
+#include "zeus/daemon/driver_worker.hpp"
+
+#include <fmt/format.h>
+
+#include <condition_variable>
+#include <exception>
+
+#include "zeus/daemon/event_loop.hpp"
+
+namespace zeus::daemon {
+
+// Lives as long as the longer of worker and thread: an abandoned thread keeps it alive.
+struct DriverWorker::Shared {
+  std::unique_ptr<Driver> driver;
+  std::atomic<bool> stop{false};
+  std::atomic<std::int64_t> heartbeat_ns{0};
+  std::atomic<std::uint64_t> restarts{0};
+  mutable std::mutex mutex;
+  std::condition_variable finished_cv;
+  bool finished = false;
+  zeus::hal::DriverHealth health;  // guarded by mutex
+};
+
+DriverWorker::DriverWorker(std::unique_ptr<Driver> driver, std::int64_t stall_timeout_ns)
+    : name_(driver->name()),
+      stall_timeout_ns_(stall_timeout_ns),
+      shared_(std::make_shared<Shared>()) {
+  shared_->health.name = name_;
+  shared_->health.detail = "not started";
+  shared_->driver = std::move(driver);
+}
+
+DriverWorker::~DriverWorker() {
+  stop();
+}
+
+void DriverWorker::start() {
+  if (thread_.joinable()) return;
+  shared_->heartbeat_ns = monotonic_now_ns();
+  thread_ = std::thread([shared = shared_] { run(shared); });
+}
+
+void DriverWorker::run(const std::shared_ptr<Shared>& shared) {
+  auto backoff = std::chrono::milliseconds(100);
+  while (!shared->stop.load()) {
+    try {
+      shared->driver->poll(std::chrono::milliseconds(50));
+      const std::int64_t now = monotonic_now_ns();
+      zeus::hal::DriverHealth health = shared->driver->health(now);
+      shared->heartbeat_ns = now;
+      std::lock_guard lock(shared->mutex);
+      shared->health = std::move(health);
+      backoff = std::chrono::milliseconds(100);
+    } catch (const std::exception& e) {
+      {
+        std::lock_guard lock(shared->mutex);
+        shared->health.status = zeus::hal::HealthStatus::kDead;
+        shared->health.detail = fmt::format("driver error: {}", e.what());
+        ++shared->health.errors;
+      }
+      ++shared->restarts;
+      // Sleep in small steps so stop() is honoured promptly during the back-off.
+      const auto until = std::chrono::steady_clock::now() + backoff;
+      while (!shared->stop.load() && std::chrono::steady_clock::now() < until) {
+        shared->heartbeat_ns = monotonic_now_ns();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+    }
+  }
+  std::lock_guard lock(shared->mutex);
+  shared->finished = true;
+  shared->finished_cv.notify_all();
+}
+
+void DriverWorker::stop(std::chrono::milliseconds grace) {
+  if (!thread_.joinable()) return;
+  shared_->stop = true;
+  std::unique_lock lock(shared_->mutex);
+  const bool done = shared_->finished_cv.wait_for(lock, grace, [&] { return shared_->finished; });
+  lock.unlock();
+  if (done) {
+    thread_.join();
+  } else {
+    thread_.detach();  // the thread holds its own reference to shared_, so this is safe
+  }
+}
+
+std::uint64_t DriverWorker::restarts() const {
+  return shared_->restarts.load();
+}
+
+zeus::hal::DriverHealth DriverWorker::snapshot(std::int64_t now_ns) const {
+  zeus::hal::DriverHealth health;
+  {
+    std::lock_guard lock(shared_->mutex);
+    health = shared_->health;
+  }
+  const std::int64_t silent_ns = now_ns - shared_->heartbeat_ns.load();
+  if (thread_.joinable() && silent_ns > stall_timeout_ns_) {
+    health.status = zeus::hal::HealthStatus::kDead;
+    health.detail = fmt::format("driver thread stalled for {} ms", silent_ns / 1'000'000);
+  } else if (!thread_.joinable()) {
+    health.status = zeus::hal::HealthStatus::kDead;
+  }
+  return health;
+}
+
+}  // namespace zeus::daemon

@@ -1,0 +1,54 @@
+#include "zeus/daemon/logging.hpp"
+
+#include <spdlog/pattern_formatter.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace zeus::daemon {
+
+namespace {
+
+// %J: the message as a JSON string literal (quotes and escapes included).
+class JsonMessageFlag : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& msg, const std::tm&,
+              spdlog::memory_buf_t& dest) override {
+    const std::string quoted =
+        nlohmann::json(std::string(msg.payload.data(), msg.payload.size())).dump();
+    dest.append(quoted.data(), quoted.data() + quoted.size());
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<JsonMessageFlag>();
+  }
+};
+
+}  // namespace
+
+void setup_logging(const std::string& level, const std::string& format) {
+  const auto parsed = spdlog::level::from_str(level);
+  if (parsed == spdlog::level::off && level != "off") {
+    throw std::invalid_argument("unknown log level '" + level + "'");
+  }
+  // stderr, unbuffered lines: under systemd it goes to the journal, on a bench to the terminal.
+  auto logger =
+      std::make_shared<spdlog::logger>("zeusd", std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  // UTC stamps: logs from the car and the bench line up with candump's epoch stamps.
+  auto formatter = std::make_unique<spdlog::pattern_formatter>(spdlog::pattern_time_type::utc);
+  if (format == "json") {
+    formatter->add_flag<JsonMessageFlag>('J').set_pattern(
+        R"({"ts":"%Y-%m-%dT%H:%M:%S.%fZ","level":"%l","logger":"%n","msg":%J})");
+  } else if (format == "text") {
+    formatter->set_pattern("%Y-%m-%dT%H:%M:%S.%fZ %^%-5l%$ %v");
+  } else {
+    throw std::invalid_argument("unknown log format '" + format + "'");
+  }
+  logger->set_formatter(std::move(formatter));
+  logger->set_level(parsed);
+  logger->flush_on(spdlog::level::trace);
+  spdlog::set_default_logger(std::move(logger));
+}
+
+}  // namespace zeus::daemon

@@ -1,0 +1,56 @@
+// zeusd — the zeus safety daemon. See docs/zeusd.md.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "zeus/daemon/config.hpp"
+#include "zeus/daemon/daemon.hpp"
+#include "zeus/daemon/logging.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "zeusd: owns the vehicle CAN bus and sensor drivers, accepts autonomy commands "
+      "only through the safety core"};
+  std::string config_path;
+  std::string bus_override;
+  std::string record_path;
+  std::string log_level;
+  long long domain_override = -1;
+  bool check_only = false;
+  app.add_option("-c,--config", config_path, "zeusd.yaml (see daemon/config/zeusd.yaml)")
+      ->required();
+  app.add_option("--bus", bus_override, "override can.bus (vbus:NAME | socketcan:IFACE)");
+  app.add_option("--domain", domain_override, "override link.domain_id")->check(CLI::Range(0, 232));
+  app.add_option("--record", record_path, "record the bus to this candump -L log from start-up");
+  app.add_option("--log-level", log_level, "override log.level");
+  app.add_flag("--check", check_only, "validate config, profile and DBC, then exit");
+  CLI11_PARSE(app, argc, argv);
+
+  zeus::daemon::DaemonConfig config;
+  try {
+    config = zeus::daemon::load_config(config_path);
+    if (!bus_override.empty()) config.bus_uri = bus_override;
+    if (domain_override >= 0) config.link.domain_id = static_cast<std::uint32_t>(domain_override);
+    if (!log_level.empty()) config.log.level = log_level;
+    zeus::daemon::setup_logging(config.log.level, config.log.format);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "zeusd: config error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    zeus::daemon::Daemon daemon(config, {record_path});
+    if (check_only) {
+      spdlog::info("config_ok config={}", config_path);
+      return 0;
+    }
+    return daemon.run();
+  } catch (const zeus::daemon::StartupError& e) {
+    spdlog::critical("startup_failed {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("fatal_error {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,148 @@
+#include "zeus/daemon/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace zeus::daemon {
+namespace {
+
+const std::filesystem::path kSource = "/etc/zeus/zeusd.yaml";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_config(yaml, kSource);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ShippedDefaultsMatchBuiltInDefaults) {
+  const auto path = std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/config/zeusd.yaml";
+  const DaemonConfig shipped = load_config(path);
+  const DaemonConfig builtin;
+  EXPECT_EQ(shipped.profile, (path.parent_path() / "../profiles/zeus_dbw.yaml").lexically_normal());
+  EXPECT_TRUE(shipped.dbc.empty());
+  EXPECT_EQ(shipped.bus_uri, builtin.bus_uri);
+  EXPECT_EQ(shipped.control_rate_hz, builtin.control_rate_hz);
+  EXPECT_EQ(shipped.status_period_s, builtin.status_period_s);
+  EXPECT_EQ(shipped.shutdown_timeout_s, builtin.shutdown_timeout_s);
+  EXPECT_EQ(shipped.overrun_streak_unhealthy, builtin.overrun_streak_unhealthy);
+  EXPECT_EQ(shipped.driver_stall_timeout_s, builtin.driver_stall_timeout_s);
+  EXPECT_TRUE(shipped.drivers.empty());
+  EXPECT_EQ(shipped.link.enabled, builtin.link.enabled);
+  EXPECT_EQ(shipped.link.domain_id, builtin.link.domain_id);
+  EXPECT_EQ(shipped.link.max_command_age_s, builtin.link.max_command_age_s);
+  EXPECT_EQ(shipped.recording.path, builtin.recording.path);
+  EXPECT_EQ(shipped.recording.directory, builtin.recording.directory);
+  EXPECT_EQ(shipped.log.level, builtin.log.level);
+  EXPECT_EQ(shipped.log.format, builtin.log.format);
+}
+
+TEST(Config, ReadsEveryKey) {
+  const DaemonConfig c = parse_config(R"(
+vehicle: {profile: p/gm.yaml, dbc: /opt/opendbc/gm.dbc}
+can: {bus: "socketcan:vcan0"}
+control: {rate_hz: 50, status_period_s: 2, shutdown_timeout_s: 3, overrun_streak_unhealthy: 4}
+health: {driver_stall_timeout_s: 0.25}
+drivers:
+  - {name: gnss, kind: gnss, uri: "tcp:127.0.0.1:3001", expected_rate_hz: 10, reaction: slow}
+  - {name: lidar, kind: lidar, uri: "udp::2368", expected_rate_hz: 10, reaction: safe_stop}
+link: {enabled: false, domain_id: 7, max_command_age_s: 0.2}
+recording: {path: rec/bus.log, directory: /var/lib/zeusd}
+log: {level: debug, format: json}
+)",
+                                      kSource);
+  EXPECT_EQ(c.profile, "/etc/zeus/p/gm.yaml");
+  EXPECT_EQ(c.dbc, "/opt/opendbc/gm.dbc");
+  EXPECT_EQ(c.bus_uri, "socketcan:vcan0");
+  EXPECT_EQ(c.control_rate_hz, 50.0);
+  EXPECT_EQ(c.control_period_ns(), 20'000'000);
+  EXPECT_EQ(c.status_period_s, 2.0);
+  EXPECT_EQ(c.shutdown_timeout_s, 3.0);
+  EXPECT_EQ(c.overrun_streak_unhealthy, 4u);
+  EXPECT_EQ(c.driver_stall_timeout_s, 0.25);
+  ASSERT_EQ(c.drivers.size(), 2u);
+  EXPECT_EQ(c.drivers[1].name, "lidar");
+  EXPECT_EQ(c.drivers[1].kind, DriverKind::kLidar);
+  EXPECT_EQ(c.drivers[1].uri, "udp::2368");
+  EXPECT_EQ(c.drivers[0].reaction, HealthReaction::kSlow);
+  EXPECT_EQ(c.drivers[1].reaction, HealthReaction::kSafeStop);
+  EXPECT_FALSE(c.link.enabled);
+  EXPECT_EQ(c.link.domain_id, 7u);
+  EXPECT_EQ(c.link.max_command_age_s, 0.2);
+  EXPECT_EQ(c.recording.path, "/etc/zeus/rec/bus.log");
+  EXPECT_EQ(c.log.format, "json");
+}
+
+TEST(Config, ErrorsNameFileLineColumnKeyAndValue) {
+  const std::string e = error_of("vehicle: {profile: a.yaml}\ncontrol:\n  rate_hz: fast\n");
+  EXPECT_EQ(e, "/etc/zeus/zeusd.yaml:3:12: key 'control.rate_hz': value 'fast' is not a number");
+}
+
+TEST(Config, RejectsOutOfRangeAndNonFinite) {
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {rate_hz: 5}")
+                .find("key 'control.rate_hz': value '5' is outside [10, 1000]"),
+            std::string::npos);
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {rate_hz: .nan}").find("'.nan' is outside"),
+            std::string::npos);
+  EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {domain_id: -1}").find("link.domain_id"),
+            std::string::npos);
+}
+
+TEST(Config, RejectsUnknownKeysWithTheirLocation) {
+  const std::string e = error_of("vehicle: {profile: a}\ncontrol:\n  rate_hz: 100\n  ratehz: 10\n");
+  EXPECT_NE(e.find("zeusd.yaml:4:3: key 'control.ratehz': unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("rate_hz"), std::string::npos) << e;  // lists what would be valid
+}
+
+TEST(Config, RequiresProfile) {
+  EXPECT_NE(error_of("can: {bus: 'vbus:x'}").find("key 'vehicle.profile': missing"),
+            std::string::npos);
+  EXPECT_NE(error_of("").find("empty config"), std::string::npos);
+}
+
+TEST(Config, RejectsBadEnumsAndBusUris) {
+  EXPECT_NE(error_of("vehicle: {profile: a}\nlog: {level: loud}")
+                .find("key 'log.level': value 'loud' is not one of"),
+            std::string::npos);
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncan: {bus: vcan0}").find("is not a bus URI"),
+            std::string::npos);
+  EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {enabled: maybe}").find("not true/false"),
+            std::string::npos);
+}
+
+TEST(Config, ValidatesDrivers) {
+  const std::string head = "vehicle: {profile: a}\ndrivers:\n";
+  EXPECT_NE(error_of(head + "  - {name: g, kind: radar, uri: x, expected_rate_hz: 1}")
+                .find("key 'drivers[0].kind': value 'radar' is not one of"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "  - {name: g, kind: gnss, uri: x}").find("expected_rate_hz"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "  - {name: g, kind: gnss, uri: x, expected_rate_hz: 1}\n" +
+                     "  - {name: g, kind: lidar, uri: y, expected_rate_hz: 1}")
+                .find("key 'drivers[1].name': value 'g' is used twice"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "  - just-a-string").find("drivers[0]"), std::string::npos);
+}
+
+TEST(Config, ReportsSyntaxErrorsWithLocation) {
+  const std::string e = error_of("vehicle: {profile: a\n");
+  EXPECT_NE(e.find("/etc/zeus/zeusd.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}
+
+TEST(Config, MissingFileIsNamed) {
+  try {
+    load_config("/nonexistent/zeusd.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/zeusd.yaml: cannot open config file");
+  }
+}
+
+}  // namespace
+}  // namespace zeus::daemon

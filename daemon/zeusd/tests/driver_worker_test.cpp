@@ -1,0 +1,124 @@
+#include "zeus/daemon/driver_worker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <stdexcept>
+
+#include "zeus/daemon/event_loop.hpp"
+
+namespace zeus::daemon {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A driver whose behaviour the test switches at run time: healthy, throwing or hung.
+class ScriptedDriver : public Driver {
+ public:
+  enum class Mode { kHealthy, kThrow, kHang };
+  explicit ScriptedDriver(std::atomic<Mode>& mode) : mode_(mode) {}
+  const std::string& name() const override { return name_; }
+  void poll(std::chrono::milliseconds timeout) override {
+    switch (mode_.load()) {
+      case Mode::kHealthy:
+        std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(5)));
+        ++samples_;
+        return;
+      case Mode::kThrow:
+        throw std::runtime_error("device unplugged");
+      case Mode::kHang:
+        while (mode_.load() == Mode::kHang) std::this_thread::sleep_for(1ms);
+        return;
+    }
+  }
+  zeus::hal::DriverHealth health(std::int64_t now_ns) const override {
+    zeus::hal::DriverHealth h;
+    h.name = name_;
+    h.samples = samples_;
+    h.last_sample_ns = now_ns;
+    h.status = zeus::hal::HealthStatus::kOk;
+    return h;
+  }
+
+ private:
+  std::string name_ = "scripted";
+  std::atomic<Mode>& mode_;
+  std::uint64_t samples_ = 0;
+};
+
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds limit = 2000ms) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(2ms);
+  }
+  return pred();
+}
+
+TEST(DriverWorker, ReportsDeadBeforeStart) {
+  std::atomic mode{ScriptedDriver::Mode::kHealthy};
+  DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 100'000'000);
+  EXPECT_EQ(worker.snapshot(monotonic_now_ns()).status, zeus::hal::HealthStatus::kDead);
+}
+
+TEST(DriverWorker, HealthyDriverIsOk) {
+  std::atomic mode{ScriptedDriver::Mode::kHealthy};
+  DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 100'000'000);
+  worker.start();
+  EXPECT_TRUE(eventually([&] {
+    const auto h = worker.snapshot(monotonic_now_ns());
+    return h.status == zeus::hal::HealthStatus::kOk && h.samples > 3;
+  }));
+  EXPECT_EQ(worker.snapshot(monotonic_now_ns()).name, "scripted");
+}
+
+TEST(DriverWorker, HungDriverIsReportedDeadAndDoesNotBlockTheReader) {
+  std::atomic mode{ScriptedDriver::Mode::kHealthy};
+  DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 50'000'000);
+  worker.start();
+  ASSERT_TRUE(eventually(
+      [&] { return worker.snapshot(monotonic_now_ns()).status == zeus::hal::HealthStatus::kOk; }));
+  mode = ScriptedDriver::Mode::kHang;
+  EXPECT_TRUE(eventually([&] {
+    const auto h = worker.snapshot(monotonic_now_ns());
+    return h.status == zeus::hal::HealthStatus::kDead &&
+           h.detail.find("stalled") != std::string::npos;
+  }));
+  mode = ScriptedDriver::Mode::kHealthy;  // it recovers once the device answers again
+  EXPECT_TRUE(eventually(
+      [&] { return worker.snapshot(monotonic_now_ns()).status == zeus::hal::HealthStatus::kOk; }));
+}
+
+TEST(DriverWorker, ThrowingDriverIsDeadWithItsErrorThenRetried) {
+  std::atomic mode{ScriptedDriver::Mode::kThrow};
+  DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 1'000'000'000);
+  worker.start();
+  EXPECT_TRUE(eventually([&] {
+    const auto h = worker.snapshot(monotonic_now_ns());
+    return h.status == zeus::hal::HealthStatus::kDead &&
+           h.detail == "driver error: device unplugged";
+  }));
+  EXPECT_TRUE(eventually([&] { return worker.restarts() >= 2; }));
+  mode = ScriptedDriver::Mode::kHealthy;
+  EXPECT_TRUE(eventually(
+      [&] { return worker.snapshot(monotonic_now_ns()).status == zeus::hal::HealthStatus::kOk; },
+      4000ms));
+}
+
+TEST(DriverWorker, StopAbandonsAHungDriverWithinGrace) {
+  std::atomic mode{ScriptedDriver::Mode::kHang};
+  auto worker = std::make_unique<DriverWorker>(std::make_unique<ScriptedDriver>(mode), 50'000'000);
+  worker->start();
+  std::this_thread::sleep_for(20ms);
+  const auto begin = std::chrono::steady_clock::now();
+  worker->stop(100ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, 500ms);
+  worker.reset();
+  mode = ScriptedDriver::Mode::kHealthy;  // lets the abandoned thread finish on its own
+  std::this_thread::sleep_for(20ms);
+}
+
+}  // namespace
+}  // namespace zeus::daemon
