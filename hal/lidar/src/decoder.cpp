@@ -190,9 +190,10 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
   const AzimuthTables& tab = tables();
   const ReturnMode mode = return_mode(packet);
   const bool dual = mode == ReturnMode::kDual;
-  const std::size_t start = out.size();
-  out.resize(start + static_cast<std::size_t>(last - first) * 2 * kReturnsPerBlock);
-  LidarPoint* dst = out.data() + start;
+  // Points go to a stack buffer through a plain pointer (the compiler keeps it in a register;
+  // through the vector it reloads end() after every store), then in one copy to `out`.
+  std::array<LidarPoint, kBlocksPerPacket * kReturnsPerBlock> buffer;
+  LidarPoint* dst = buffer.data();
   const float laser_over_block =
       static_cast<float>(timing_.laser_period_us / timing_.block_period_us);
   const float laser_period = static_cast<float>(timing_.laser_period_us);
@@ -263,8 +264,8 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
       }
     }
   }
-  const auto kept = static_cast<std::size_t>(dst - (out.data() + start));
-  out.resize(start + kept);
+  const auto kept = static_cast<std::size_t>(dst - buffer.data());
+  out.insert(out.end(), buffer.data(), dst);
   return kept;
 }
 

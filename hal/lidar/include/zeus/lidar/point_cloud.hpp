@@ -5,21 +5,25 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "zeus/lidar/model.hpp"
 
 namespace zeus::lidar {
 
+// Trivial on purpose (no member initialisers): decode buffers need no zero-fill. `LidarPoint{}`
+// still zeroes every field.
 struct LidarPoint {
-  float x = 0, y = 0, z = 0;     // metres; sensor frame: x forward (azimuth 0), y left, z up
-  float intensity = 0;           // calibrated reflectivity 0..255
-  float time_s = 0;              // firing time relative to PointCloud::stamp_ns
-  std::uint16_t ring = 0;        // 0 = lowest beam
-  std::uint8_t return_type = 0;  // ReturnType
-  std::uint8_t laser_id = 0;     // raw laser index in the packet (calibration order)
+  float x, y, z;             // metres; sensor frame: x forward (azimuth 0), y left, z up
+  float intensity;           // calibrated reflectivity 0..255
+  float time_s;              // firing time relative to PointCloud::stamp_ns
+  std::uint16_t ring;        // 0 = lowest beam
+  std::uint8_t return_type;  // ReturnType
+  std::uint8_t laser_id;     // raw laser index in the packet (calibration order)
 };
 static_assert(sizeof(LidarPoint) == 24, "PointCloud2 point_step must stay 24");
+static_assert(std::is_trivial_v<LidarPoint>);
 
 struct PointField {
   const char* name;
