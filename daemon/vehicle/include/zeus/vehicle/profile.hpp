@@ -1,0 +1,116 @@
+// A vehicle profile: a DBC plus a YAML file saying which messages carry the commands and the
+// reports, how each signal maps to a quantity, the counter/checksum schemes, the limits, and a
+// few named hooks. Loaded once, validated with errors naming file:line:col, key and value.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "zeus/dbc/model.hpp"
+#include "zeus/dbc/result.hpp"
+#include "zeus/safety/actuation.hpp"
+#include "zeus/safety/feedback.hpp"
+#include "zeus/safety/limits.hpp"
+#include "zeus/vehicle/quantity.hpp"
+
+namespace zeus::vehicle {
+
+// ECU fault kinds a `fault` report field can carry (the simulator sets the matching one).
+enum class FaultKind : std::uint8_t {
+  kGeneric,
+  kSteer,
+  kAccel,
+  kBrake,
+  kGear,
+  kCmdTimeout,
+  kCmdCounter,
+  kCmdChecksum,
+};
+std::optional<FaultKind> parse_fault_kind(std::string_view name);
+
+// How one DBC signal relates to one quantity. Numeric mapping, in this order of precedence:
+//   constant (commands only), map (enumerations), threshold (report booleans), table
+//   (piecewise-linear quantity <-> signal value), else quantity = value * scale.
+// `raw` makes the signal value the raw integer instead of the DBC physical value.
+struct FieldSpec {
+  std::string signal;
+  std::size_t signal_index = 0;  // into dbc::Message::signals
+  int quantity = -1;             // CommandQuantity or ReportQuantity, -1 for a constant
+  bool raw = false;
+  double scale = 1.0;
+  std::optional<double> constant;
+  std::vector<std::pair<double, double>> table;  // (quantity, signal value), quantity ascending
+  std::vector<std::pair<double, double>> inverse_table;  // (signal value, quantity), ascending
+  // Enumerations: (quantity value, signal value); several signal values may map to one
+  // quantity value (reports), the first one is what is encoded.
+  std::vector<std::pair<int, std::int64_t>> map;
+  std::optional<double> threshold;  // report booleans: signal value >= threshold
+  bool invert = false;              // booleans: 1 - value
+  FaultKind fault = FaultKind::kGeneric;
+};
+
+struct MessageSpec {
+  std::string name;
+  const dbc::Message* message = nullptr;  // into Profile::dbc
+  std::int64_t cycle_ns = 0;
+  std::string counter_signal;   // empty: none
+  std::string checksum_scheme;  // empty: none
+  std::string checksum_signal;
+  std::uint64_t counter_modulus = 0;  // 0 without a counter
+  std::vector<FieldSpec> fields;
+};
+
+// steer_torque_from_angle: for torque-steered cars, the angle the core allows becomes an
+// actuator torque with a proportional law on the measured angle, rate- and driver-limited the
+// way panda limits GM torque.
+struct SteerTorqueHook {
+  double kp_per_rad = 0.0;            // raw torque units per rad of angle error
+  double max_torque = 0.0;            // |torque| bound, raw units
+  double max_rate_up = 0.0;           // raw units per command frame, growing |torque|
+  double max_rate_down = 0.0;         // raw units per command frame, shrinking |torque|
+  double driver_allowance = 0.0;      // driver torque (raw units) tolerated before limiting
+  double driver_factor = 1.0;         // torque units removed per unit of driver torque beyond it
+  double driver_torque_per_nm = 1.0;  // conversion of VehicleReport::driver_torque_nm to units
+};
+
+struct Hooks {
+  std::optional<SteerTorqueHook> steer_torque_from_angle;
+};
+
+struct Profile {
+  std::string name;
+  std::filesystem::path yaml_path;
+  std::filesystem::path dbc_path;
+  std::shared_ptr<const dbc::Database> dbc;  // integrity configured from the profile
+  safety::Limits limits;
+  double propulsion_min_mps2 = -10.0;  // most negative accel the powertrain alone serves
+  std::vector<MessageSpec> commands;   // the TX whitelist, in YAML order
+  std::vector<MessageSpec> reports;    // the RX checks, in YAML order
+  Hooks hooks;
+
+  std::vector<safety::TxMessage> tx_whitelist() const;
+  std::vector<safety::RxMessage> rx_messages() const;
+  const MessageSpec* find_command(std::string_view message_name) const;
+  const MessageSpec* find_report(std::string_view message_name) const;
+};
+
+struct LoadOptions {
+  // Use this DBC instead of the profile's `dbc:` (relative paths: to the working directory).
+  std::optional<std::filesystem::path> dbc_override;
+};
+
+// Loads and validates. Errors read "file:line:col: key: problem (value)".
+dbc::Result<Profile> load_profile(const std::filesystem::path& yaml_path,
+                                  const LoadOptions& options = {});
+
+// Where the profiles shipped with zeus live (daemon/profiles in the source tree), and the path
+// of a shipped profile by name ("zeus_dbw" -> .../daemon/profiles/zeus_dbw.yaml).
+std::filesystem::path shipped_profile_dir();
+std::filesystem::path shipped_profile(std::string_view name);
+
+}  // namespace zeus::vehicle

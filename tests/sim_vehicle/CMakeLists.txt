@@ -1,0 +1,12 @@
+# The by-wire vehicle simulator: car physics and ECU logic (unit), and the zeus-vehicle-sim
+# process on a real vbus against a test process (integration).
+zeus_gtest(NAME zeus_sim_vehicle_tests
+  SOURCES model_test.cpp ecu_test.cpp
+  LIBS zeus_sim_vehicle
+  LABELS unit)
+zeus_gtest(NAME zeus_sim_vehicle_process_tests
+  SOURCES sim_process_test.cpp
+  LIBS zeus_sim_vehicle zeus_hal_can
+  LABELS integration
+  TIMEOUT 60)
+add_dependencies(zeus_sim_vehicle_process_tests zeus-vehicle-sim)

@@ -1,0 +1,231 @@
+// The simulated by-wire ECU and the simulator core, fed by the daemon's real encoder: enable
+// logic, its own command timeout, counter/checksum checks, driver override, fault injection.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "zeus/dbc/codec.hpp"
+#include "zeus/sim_vehicle/dbw_ecu.hpp"
+#include "zeus/sim_vehicle/simulator.hpp"
+#include "zeus/vehicle/decoder.hpp"
+#include "zeus/vehicle/encoder.hpp"
+
+namespace zeus::sim_vehicle {
+namespace {
+
+constexpr std::int64_t kPeriod = 10'000'000;
+
+vehicle::Profile load_zeus_dbw() {
+  auto p = vehicle::load_profile(std::string(ZEUS_SOURCE_DIR) + "/daemon/profiles/zeus_dbw.yaml");
+  if (!p) throw std::runtime_error(p.error_message());
+  return std::move(p).value();
+}
+
+struct Collect final : safety::FrameSink {
+  std::vector<dbc::CanFrame> frames;
+  void send(const dbc::CanFrame& frame) override { frames.push_back(frame); }
+};
+
+class EcuTest : public ::testing::Test {
+ protected:
+  EcuTest()
+      : profile(load_zeus_dbw()),
+        encoder(std::move(vehicle::ProfileEncoder::create(profile, kPeriod)).value()),
+        ecu(profile, EcuParams{}) {}
+
+  // One 10 ms control cycle from the "daemon" into the ECU.
+  void cycle(const safety::Actuation& a, const DriverInput& driver = {}) {
+    Collect sink;
+    encoder.encode(a, {now, tick++}, sink);
+    for (const auto& f : sink.frames) ecu.on_frame(f, now);
+    now += kPeriod;
+    ecu.update(now, driver);
+  }
+
+  static safety::Actuation engaged(double steer = 0.1, double accel = 0.5) {
+    safety::Actuation a;
+    a.enable = true;
+    a.steer_angle_rad = steer;
+    a.accel_mps2 = accel;
+    return a;
+  }
+
+  vehicle::Profile profile;
+  vehicle::ProfileEncoder encoder;
+  DbwEcu ecu;
+  std::int64_t now = 1'000'000'000;
+  std::uint64_t tick = 0;
+};
+
+TEST_F(EcuTest, EnablesOnRequestAndForwardsTheCommands) {
+  cycle({});
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_FALSE(ecu.request().steer_active);
+  cycle(engaged());
+  cycle(engaged());
+  ASSERT_TRUE(ecu.status().enabled);
+  const auto r = ecu.request();
+  EXPECT_TRUE(r.steer_active);
+  EXPECT_NEAR(r.steer_angle_rad, 0.1, 1e-4);
+  EXPECT_TRUE(r.long_active);
+  EXPECT_NEAR(r.accel_mps2, 0.5, 1e-3);
+  EXPECT_EQ(ecu.status().state, EcuState::kEnabled);
+}
+
+TEST_F(EcuTest, DropsEnableWhenCommandsStop) {
+  for (int i = 0; i < 5; ++i) cycle(engaged());
+  ASSERT_TRUE(ecu.status().enabled);
+  ecu.update(now + 150'000'000, {});
+  EXPECT_TRUE(ecu.status().enabled);  // inside the 200 ms ECU timeout
+  ecu.update(now + 250'000'000, {});
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_EQ(ecu.status().state, EcuState::kFault);
+  EXPECT_EQ(ecu.status().timeouts, 1U);
+  EXPECT_FALSE(ecu.request().long_active);
+}
+
+TEST_F(EcuTest, DriverOverrideDisengagesAndNeedsARelease) {
+  for (int i = 0; i < 5; ++i) cycle(engaged());
+  DriverInput driver;
+  driver.steer_torque_nm = 4.0;
+  cycle(engaged(), driver);
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_TRUE(ecu.status().override_steer);
+  cycle(engaged());  // driver let go, but the daemon still asks: no re-engage by itself
+  EXPECT_FALSE(ecu.status().enabled);
+  cycle({});
+  cycle({});  // release seen (EnableRequest=0)
+  cycle(engaged());
+  cycle(engaged());
+  EXPECT_TRUE(ecu.status().enabled);
+}
+
+TEST_F(EcuTest, BadChecksumWhileEnabledFaultsAndIsIgnored) {
+  for (int i = 0; i < 5; ++i) cycle(engaged(0.1));
+  Collect sink;
+  encoder.encode(engaged(-0.3), {now, tick++}, sink);
+  for (auto f : sink.frames) {
+    if (f.id == 0x061) f.data[7] ^= 0xFF;
+    ecu.on_frame(f, now);
+  }
+  ecu.update(now, {});
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_EQ(ecu.status().commands_bad_checksum, 1U);
+  EXPECT_NE(ecu.reported_faults() & (1U << static_cast<unsigned>(vehicle::FaultKind::kCmdChecksum)),
+            0U);
+}
+
+TEST_F(EcuTest, SkippedCounterWhileEnabledFaults) {
+  for (int i = 0; i < 5; ++i) cycle(engaged());
+  tick += 2;  // the daemon "skips" two cycles: counters jump
+  cycle(engaged());
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_GE(ecu.status().commands_bad_counter, 1U);
+  cycle({});  // releasing clears the command faults
+  EXPECT_EQ(ecu.reported_faults(), 0U);
+}
+
+TEST_F(EcuTest, InjectedFaultBlocksEnabling) {
+  ecu.inject_faults(1U << static_cast<unsigned>(vehicle::FaultKind::kSteer));
+  cycle(engaged());
+  cycle(engaged());
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_EQ(ecu.status().state, EcuState::kFault);
+  ecu.clear_injected_faults();
+  cycle(engaged());
+  EXPECT_TRUE(ecu.status().enabled);
+}
+
+TEST_F(EcuTest, SimulatorReportsDecodeToTheGroundTruth) {
+  SimOptions options;
+  options.initial_gear = Gear::kDrive;
+  Simulator sim(profile, options, now);
+  vehicle::FeedbackDecoder decoder(profile);
+  std::vector<dbc::CanFrame> out;
+  std::map<std::uint32_t, int> per_id;
+  // 1 s of engaged driving with 1 m/s^2, the daemon's frames at 10 ms, the sim at 1 ms.
+  for (int ms = 1; ms <= 1000; ++ms) {
+    const std::int64_t t = now + ms * 1'000'000LL;
+    if (ms % 10 == 0) {
+      Collect sink;
+      encoder.encode(engaged(0.05, 1.0), {t, tick++}, sink);
+      for (const auto& f : sink.frames) sim.on_frame(f, t);
+    }
+    out.clear();
+    sim.advance(t, out);
+    for (const auto& f : out) {
+      ++per_id[f.id];
+      const auto event = decoder.decode(f, t);
+      ASSERT_TRUE(event.has_value());
+      ASSERT_TRUE(event->checksum_ok);
+    }
+  }
+  EXPECT_NEAR(per_id[0x100], 100, 1);  // 10 ms
+  EXPECT_NEAR(per_id[0x101], 50, 1);   // 20 ms
+  EXPECT_NEAR(per_id[0x104], 20, 1);   // 50 ms
+  EXPECT_TRUE(decoder.report().dbw_enabled);
+  EXPECT_GT(sim.vehicle().speed_mps, 0.3);
+  EXPECT_NEAR(decoder.report().speed_mps, sim.vehicle().speed_mps, 0.1);
+  EXPECT_NEAR(decoder.report().steer_angle_rad, sim.vehicle().steer_rad, 0.01);
+  EXPECT_EQ(decoder.report().gear, safety::Gear::kDrive);
+  const auto state = sim.state_json();
+  EXPECT_EQ(state["ecu"]["state"], "enabled");
+  EXPECT_EQ(state["gear"], "drive");
+}
+
+TEST_F(EcuTest, SimulatorFaultInjectionRequests) {
+  Simulator sim(profile, {}, now);
+  std::vector<dbc::CanFrame> out;
+  EXPECT_FALSE(sim.handle({{"cmd", "bogus"}}, now)["ok"].get<bool>());
+  EXPECT_FALSE(sim.handle({{"cmd", "override"}, {"steer_torque_nm", "x"}}, now)["ok"].get<bool>());
+  EXPECT_FALSE(sim.handle({{"cmd", "silence"}, {"message", "Nope"}}, now)["ok"].get<bool>());
+
+  ASSERT_TRUE(sim.handle({{"cmd", "silence"}, {"duration_s", 0.1}}, now)["ok"].get<bool>());
+  sim.advance(now + 50'000'000, out);
+  EXPECT_TRUE(out.empty());
+  sim.advance(now + 150'000'000, out);
+  EXPECT_FALSE(out.empty());  // silence expired
+
+  out.clear();
+  ASSERT_TRUE(sim.handle({{"cmd", "bad_checksum"}, {"message", "DBW_SpeedReport"}, {"frames", 2}},
+                         now)["ok"]
+                  .get<bool>());
+  ASSERT_TRUE(sim.handle({{"cmd", "error_frames"}, {"count", 3}}, now)["ok"].get<bool>());
+  vehicle::FeedbackDecoder decoder(profile);
+  int bad = 0, errors = 0;
+  for (int ms = 151; ms < 200; ++ms) {
+    sim.advance(now + ms * 1'000'000LL, out);
+  }
+  for (const auto& f : out) {
+    if (f.error) {
+      ++errors;
+      continue;
+    }
+    const auto e = decoder.decode(f, 0);
+    if (e && !e->checksum_ok) ++bad;
+  }
+  EXPECT_EQ(bad, 2);
+  EXPECT_EQ(errors, 3);
+
+  // `out` keeps the frames before the injection: the repeat is relative to the last one.
+  ASSERT_TRUE(sim.handle({{"cmd", "bad_counter"}, {"message", "DBW_SteeringReport"}}, now)["ok"]
+                  .get<bool>());
+  for (int ms = 200; ms < 260; ++ms) sim.advance(now + ms * 1'000'000LL, out);
+  int repeats = 0;
+  std::optional<std::uint32_t> last;
+  for (const auto& f : out) {
+    const auto e = decoder.decode(f, 0);
+    if (!e || e->message != 0) continue;
+    if (last && e->counter == *last) ++repeats;
+    last = e->counter;
+  }
+  EXPECT_EQ(repeats, 1);
+
+  ASSERT_TRUE(sim.handle({{"cmd", "set_state"}, {"gear", "drive"}, {"speed_mps", 8.0}}, now)["ok"]
+                  .get<bool>());
+  EXPECT_EQ(sim.vehicle().speed_mps, 8.0);
+  EXPECT_EQ(sim.handle({{"cmd", "state"}}, now)["state"]["gear"], "drive");
+}
+
+}  // namespace
+}  // namespace zeus::sim_vehicle

@@ -1,0 +1,187 @@
+// The gm_global_a profile on opendbc's GM powertrain DBC (label corpus): whitelist, openpilot's
+// checksum formulas re-derived independently here, the torque hook, and report decoding.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "test_util.hpp"
+#include "zeus/dbc/codec.hpp"
+#include "zeus/vehicle/decoder.hpp"
+#include "zeus/vehicle/ecu.hpp"
+#include "zeus/vehicle/encoder.hpp"
+
+namespace zeus::vehicle {
+namespace {
+
+constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
+
+struct Collect final : safety::FrameSink {
+  std::vector<dbc::CanFrame> frames;
+  void send(const dbc::CanFrame& frame) override { frames.push_back(frame); }
+};
+
+class GmProfile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(testing::gm_dbc())) {
+      GTEST_SKIP() << "opendbc GM DBC not found at " << testing::gm_dbc()
+                   << " (shared corpus ../shared/data absent)";
+    }
+    LoadOptions options;
+    options.dbc_override = testing::gm_dbc();
+    auto loaded = load_profile(testing::gm_yaml(), options);
+    ASSERT_TRUE(loaded.ok()) << loaded.error_message();
+    profile = std::make_unique<Profile>(std::move(loaded).value());
+  }
+
+  std::uint64_t signal(const dbc::CanFrame& f, const char* name) const {
+    const auto& m = *profile->dbc->find_message(f.id);
+    const auto i = *m.signal_index(name);
+    return dbc::extract_raw(m, i, f.payload()) &
+           ((m.signals[i].length >= 64) ? ~0ULL : ((1ULL << m.signals[i].length) - 1));
+  }
+
+  std::unique_ptr<Profile> profile;
+};
+
+TEST_F(GmProfile, WhitelistIsTheThreeOpenpilotCommandMessages) {
+  const auto tx = profile->tx_whitelist();
+  ASSERT_EQ(tx.size(), 3U);
+  EXPECT_EQ(tx[0].id, 0x180U);
+  EXPECT_EQ(tx[0].len, 4U);
+  EXPECT_EQ(tx[1].id, 0x2CBU);
+  EXPECT_EQ(tx[1].len, 8U);
+  EXPECT_EQ(tx[2].id, 0x315U);
+  EXPECT_EQ(tx[2].len, 5U);
+  EXPECT_NE(profile->find_report("ECMPRDNL2"), nullptr);
+}
+
+TEST_F(GmProfile, ChecksumsFollowOpenpilotsFormulas) {
+  auto encoder = ProfileEncoder::create(*profile, kPeriod);
+  ASSERT_TRUE(encoder.ok()) << encoder.error_message();
+  safety::VehicleReport measured;
+  measured.steer_angle_rad = 0.0;
+  encoder.value().observe(measured);
+  safety::Actuation a;
+  a.enable = true;
+  a.steer_angle_rad = 0.3;  // -> positive torque, rate-limited from 0
+  a.accel_mps2 = -2.0;      // regen at its limit, 1 m/s^2 of friction brake
+  int lkas = 0, gas = 0, brake = 0;
+  for (std::uint64_t cycle = 0; cycle < 40; ++cycle) {
+    Collect sink;
+    encoder->encode(a, {static_cast<safety::TimeNs>(cycle) * kPeriod, cycle}, sink);
+    for (const auto& f : sink.frames) {
+      const auto idx = signal(f, "RollingCounter");
+      if (f.id == 0x180) {
+        ++lkas;
+        const auto active = signal(f, "LKASteeringCmdActive");
+        const auto steer = signal(f, "LKASteeringCmd");
+        EXPECT_EQ(active, 1U);
+        EXPECT_EQ(signal(f, "LKASteeringCmdChecksum"),
+                  (0x1000 - (active << 11) - (steer & 0x7FF) - idx) & 0xFFF);
+      } else if (f.id == 0x2CB) {
+        ++gas;
+        const std::uint64_t expected = (((0xFFU - f.data[1]) & 0xFFU) << 16) |
+                                       (((0xFFU - f.data[2]) & 0xFFU) << 8) |
+                                       ((0x100U - f.data[3] - idx) & 0xFFU);
+        EXPECT_EQ(signal(f, "GasRegenChecksum"), expected);
+        EXPECT_EQ(signal(f, "GasRegenCmd"), 1404U);  // MAX_ACC_REGEN
+        EXPECT_EQ(signal(f, "GasRegenCmdActive"), 1U);
+      } else if (f.id == 0x315) {
+        ++brake;
+        const auto mode = signal(f, "FrictionBrakeMode");
+        const auto cmd = signal(f, "FrictionBrakeCmd");  // 12-bit two's complement
+        EXPECT_EQ(mode, 10U);
+        EXPECT_EQ(cmd, (0x1000U - 133U) & 0xFFFU);  // 1 of 3 m/s^2 -> 133 of 400, negated
+        EXPECT_EQ(signal(f, "FrictionBrakeChecksum"),
+                  (0x10000 - (mode << 12) - cmd - idx) & 0xFFFF);
+      }
+    }
+  }
+  EXPECT_EQ(lkas, 20);  // 20 ms
+  EXPECT_EQ(gas, 10);   // 40 ms
+  EXPECT_EQ(brake, 10);
+}
+
+TEST_F(GmProfile, TorqueHookRampsAtPandasRateAndSaturates) {
+  auto encoder = ProfileEncoder::create(*profile, kPeriod);
+  ASSERT_TRUE(encoder.ok());
+  encoder.value().observe({});
+  safety::Actuation a;
+  a.enable = true;
+  a.steer_angle_rad = 2.0;  // 600 * 2 = 1200 units wanted, 300 allowed
+  std::vector<std::int64_t> torques;
+  for (std::uint64_t cycle = 0; cycle < 100; cycle += 2) {
+    Collect sink;
+    encoder->encode(a, {0, cycle}, sink);
+    for (const auto& f : sink.frames) {
+      if (f.id != 0x180) continue;
+      const auto raw = signal(f, "LKASteeringCmd");
+      torques.push_back(raw >= 1024 ? static_cast<std::int64_t>(raw) - 2048
+                                    : static_cast<std::int64_t>(raw));
+    }
+  }
+  ASSERT_EQ(torques.size(), 50U);
+  EXPECT_EQ(torques[0], 10);
+  for (std::size_t i = 1; i < torques.size(); ++i) {
+    EXPECT_LE(torques[i] - torques[i - 1], 10);
+    EXPECT_LE(torques[i], 300);
+  }
+  EXPECT_EQ(torques.back(), 300);
+  // Disengaging drops the torque to zero at once (panda allows it: it is not an increase).
+  a.enable = false;
+  Collect sink;
+  encoder->encode(a, {0, 100}, sink);
+  EXPECT_EQ(signal(sink.frames.front(), "LKASteeringCmd"), 0U);
+  EXPECT_EQ(signal(sink.frames.front(), "LKASteeringCmdActive"), 0U);
+}
+
+TEST_F(GmProfile, DriverTorqueLimitsTheHook) {
+  SteerTorqueHook hook = *profile->hooks.steer_torque_from_angle;
+  SteerTorqueState state;
+  state.last_torque = 300;
+  safety::Actuation a;
+  a.enable = true;
+  a.steer_angle_rad = 2.0;
+  safety::VehicleReport measured;
+  measured.driver_torque_nm = -1.5;  // driver pushes the other way: 300 + (65 - 150) * 4 = -40
+  EXPECT_EQ(steer_torque(hook, a, measured, state), 285);  // falls at max_rate_down
+  for (int i = 0; i < 40; ++i) (void)steer_torque(hook, a, measured, state);
+  EXPECT_EQ(state.last_torque, 0);
+}
+
+TEST_F(GmProfile, ReportsDecodeInSiUnits) {
+  ReportFrameEncoder ecu(*profile);
+  FeedbackDecoder decoder(*profile);
+  ReportValues v{};
+  v[static_cast<std::size_t>(ReportQuantity::kSpeed)] = 13.4112;  // 30 mph
+  v[static_cast<std::size_t>(ReportQuantity::kSteerAngle)] = -1.0;
+  v[static_cast<std::size_t>(ReportQuantity::kDriverTorque)] = 2.5;
+  v[static_cast<std::size_t>(ReportQuantity::kBrakePedal)] = 0.5;
+  v[static_cast<std::size_t>(ReportQuantity::kGear)] = 4.0;
+  v[static_cast<std::size_t>(ReportQuantity::kDbwEnabled)] = 1.0;
+  v[static_cast<std::size_t>(ReportQuantity::kWheelSpeedRL)] = 13.0;
+  for (std::size_t i = 0; i < profile->reports.size(); ++i) {
+    ASSERT_TRUE(decoder.decode(ecu.encode(i, v, 0, i % 4), 7).has_value());
+  }
+  const auto& r = decoder.report();
+  EXPECT_NEAR(r.speed_mps, 13.4112, 0.005);
+  EXPECT_NEAR(r.steer_angle_rad, -1.0, 0.0011);  // 0.0625 deg resolution
+  EXPECT_NEAR(r.driver_torque_nm, 2.5, 0.01);
+  EXPECT_NEAR(r.brake_pedal, 0.5, 0.003);
+  EXPECT_NEAR(r.wheel_speed_mps[2], 13.0, 0.01);
+  EXPECT_EQ(r.gear, safety::Gear::kDrive);
+  EXPECT_TRUE(r.dbw_enabled);
+
+  // PRNDL2 6 is "L": still a forward gear.
+  const auto* prndl = profile->find_report("ECMPRDNL2");
+  auto frame = ecu.encode(static_cast<std::size_t>(prndl - profile->reports.data()), v, 0, 0);
+  const auto& m = *prndl->message;
+  dbc::insert_raw(m, *m.signal_index("PRNDL2"), 6, frame.payload());
+  ASSERT_TRUE(decoder.decode(frame, 8).has_value());
+  EXPECT_EQ(decoder.report().gear, safety::Gear::kDrive);
+}
+
+}  // namespace
+}  // namespace zeus::vehicle

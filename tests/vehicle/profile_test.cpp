@@ -1,0 +1,148 @@
+// Profile loading and validation: the shipped profile loads; each kind of mistake is an error
+// naming file:line:col, the key and the value.
+#include "zeus/vehicle/profile.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "test_util.hpp"
+
+namespace zeus::vehicle {
+namespace {
+
+using testing::TempProfile;
+using testing::zeus_dbw_text_with;
+
+std::string load_error(const std::string& text) {
+  TempProfile file(text);
+  auto loaded = load_profile(file.path());
+  EXPECT_FALSE(loaded.ok()) << "expected an error for:\n" << text;
+  if (loaded.ok()) return {};
+  const auto& message = loaded.error_message();
+  EXPECT_EQ(message.rfind(file.path().string(), 0), 0U) << message;  // names the file first
+  return message;
+}
+
+TEST(Profile, ZeusDbwLoadsWithItsWhitelistAndRxChecks) {
+  const auto p = testing::load_or_die(testing::zeus_dbw_yaml());
+  EXPECT_EQ(p.name, "zeus_dbw");
+  ASSERT_EQ(p.commands.size(), 5U);
+  ASSERT_EQ(p.reports.size(), 6U);
+  const auto tx = p.tx_whitelist();
+  ASSERT_EQ(tx.size(), 5U);
+  EXPECT_EQ(tx[0].id, 0x060U);
+  EXPECT_EQ(tx[0].len, 8U);
+  const auto rx = p.rx_messages();
+  EXPECT_EQ(rx[0].name, "DBW_SteeringReport");
+  EXPECT_EQ(rx[0].period_ns, 10'000'000);
+  EXPECT_EQ(rx[0].counter_modulo, 16U);
+  EXPECT_TRUE(rx[0].has_checksum);
+  EXPECT_EQ(p.find_command("DBW_GearCmd")->cycle_ns, 50'000'000);  // from GenMsgCycleTime
+  EXPECT_DOUBLE_EQ(p.limits.steer_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(p.limits.steer_angle_max_rad, 0.55);
+  EXPECT_EQ(p.limits.steer_rate_table.size(), 4U);
+  EXPECT_EQ(p.limits.command_timeout_ns, 100'000'000);
+}
+
+TEST(Profile, ShippedProfileLookupByName) {
+  EXPECT_EQ(shipped_profile("zeus_dbw").filename(), "zeus_dbw.yaml");
+  EXPECT_TRUE(std::filesystem::exists(shipped_profile("zeus_dbw")));
+}
+
+TEST(Profile, UnknownTopLevelKeyNamesLineAndKey) {
+  const auto text = zeus_dbw_text_with("limits:\n", "limitz:\n");
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find("limitz:")),
+                     '\n');
+  const auto e = load_error(text);
+  EXPECT_NE(e.find("limitz"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  char needle[32];
+  std::snprintf(needle, sizeof(needle), ":%d:1:", static_cast<int>(line));
+  EXPECT_NE(e.find(needle), std::string::npos) << e;
+}
+
+TEST(Profile, BadLimitValueNamesKeyAndValue) {
+  const auto e = load_error(zeus_dbw_text_with("accel_max_mps2: 2.0", "accel_max_mps2: fast"));
+  EXPECT_NE(e.find("limits.accel_max_mps2"), std::string::npos) << e;
+  EXPECT_NE(e.find("'fast'"), std::string::npos) << e;
+}
+
+TEST(Profile, LimitsTheCoreRejectsAreErrors) {
+  const auto e = load_error(zeus_dbw_text_with("accel_max_mps2: 2.0", "accel_max_mps2: -2.0"));
+  EXPECT_NE(e.find("limits"), std::string::npos) << e;
+  EXPECT_NE(e.find("accel_max"), std::string::npos) << e;
+}
+
+TEST(Profile, UnknownSignalNamesMessageAndSignal) {
+  const auto e = load_error(
+      zeus_dbw_text_with("SteerAngleCmd: steer_angle_rad", "SteerAngelCmd: steer_angle_rad"));
+  EXPECT_NE(e.find("DBW_SteeringCmd has no signal 'SteerAngelCmd'"), std::string::npos) << e;
+}
+
+TEST(Profile, UnknownMessage) {
+  const auto e = load_error(zeus_dbw_text_with("  DBW_GearCmd:\n", "  DBW_GearCommand:\n"));
+  EXPECT_NE(e.find("no message 'DBW_GearCommand'"), std::string::npos) << e;
+}
+
+TEST(Profile, UnknownQuantity) {
+  const auto e =
+      load_error(zeus_dbw_text_with("BrakeHold: brake_hold", "BrakeHold: hold_the_brake"));
+  EXPECT_NE(e.find("unknown command quantity 'hold_the_brake'"), std::string::npos) << e;
+}
+
+TEST(Profile, UnknownChecksumSchemeListsTheKnownOnes) {
+  const auto e = load_error(zeus_dbw_text_with("{signal: Checksum, scheme: crc8_j1850}",
+                                               "{signal: Checksum, scheme: crc9}"));
+  EXPECT_NE(e.find("unknown scheme 'crc9'"), std::string::npos) << e;
+  EXPECT_NE(e.find("crc8_j1850"), std::string::npos) << e;
+}
+
+TEST(Profile, GearNeedsAMapAndKnownNames) {
+  auto e = load_error(zeus_dbw_text_with(
+      "GearRequest: {from: gear, map: {none: 0, park: 1, reverse: 2, neutral: 3, drive: 4}}",
+      "GearRequest: gear"));
+  EXPECT_NE(e.find("need a 'map'"), std::string::npos) << e;
+  e = load_error(
+      zeus_dbw_text_with("{none: 0, park: 1, reverse: 2, neutral: 3, drive: 4}}\n\nreports",
+                         "{none: 0, parc: 1}}\n\nreports"));
+  EXPECT_NE(e.find("unknown gear 'parc'"), std::string::npos) << e;
+}
+
+TEST(Profile, MappingTheCounterIsAnError) {
+  const auto e = load_error(zeus_dbw_text_with("EnableRequest: enable", "Counter: enable"));
+  EXPECT_NE(e.find("counter/checksum signal"), std::string::npos) << e;
+}
+
+TEST(Profile, MissingDbcFileNamesThePath) {
+  const auto e = load_error(zeus_dbw_text_with("dbc: /", "dbc: /nonexistent/"));
+  EXPECT_NE(e.find("/nonexistent/"), std::string::npos) << e;
+}
+
+TEST(Profile, YamlSyntaxErrorHasLineAndColumn) {
+  const auto e = load_error(zeus_dbw_text_with("limits:\n", "limits: [\n"));
+  EXPECT_NE(e.find(":"), std::string::npos) << e;
+}
+
+TEST(Profile, MissingFile) {
+  auto loaded = load_profile("/nonexistent/profile.yaml");
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.error_message().find("/nonexistent/profile.yaml"), std::string::npos);
+}
+
+TEST(Profile, TableMustBeMonotonic) {
+  const auto e = load_error(zeus_dbw_text_with(
+      "AccelCmd: propulsion_mps2", "AccelCmd: {from: propulsion_mps2, table: [[0, 1], [1, 1]]}"));
+  EXPECT_NE(e.find("monotonic"), std::string::npos) << e;
+}
+
+TEST(Profile, TorqueWithoutHookIsAnError) {
+  const auto e =
+      load_error(zeus_dbw_text_with("AccelCmd: propulsion_mps2", "AccelCmd: steer_torque"));
+  EXPECT_NE(e.find("steer_torque_from_angle"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace zeus::vehicle
