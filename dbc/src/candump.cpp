@@ -2,6 +2,7 @@
 // carries microseconds), never through a double.
 #include "zeus/dbc/candump.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <initializer_list>
 #include <istream>
@@ -167,6 +168,13 @@ class LineParser {
       while (peek() >= '0' && peek() <= '9') ++i_;  // beyond ns: dropped
     }
     if (auto e = expect(')', "')'")) return e;
+    // Nanoseconds in int64 reach year 2262; anything beyond is not a real capture.
+    constexpr std::int64_t kMaxSeconds = INT64_MAX / 1000000000LL - 1;
+    if (seconds > kMaxSeconds || seconds < -kMaxSeconds) {
+      return LineError{start + 1, "timestamp " + std::to_string(seconds) +
+                                      " s is out of range (at most " + std::to_string(kMaxSeconds) +
+                                      " s)"};
+    }
     out.frame.stamp_ns = seconds * 1000000000LL + nanos;
     return std::nullopt;
   }
@@ -285,6 +293,7 @@ class LineParser {
     f.len = static_cast<std::uint8_t>(*len);
     skip_space();
     if (line_.substr(i_).starts_with("remote request")) {
+      if (f.fd) return LineError{len_at + 1, "a CAN FD frame cannot be a remote request"};
       f.remote = true;
       return std::nullopt;
     }

@@ -106,7 +106,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"  vcan0  1F0   [8]  80 4A",
                 "col 26: expected data byte 3 of 8, found end of line"},
         BadLine{"  vcan0  1F0   8  80", "col 16: expected '[' and the payload length, found '8'"},
-        BadLine{"(1.0) can0 1F0#00 junk", "col 19: expected end of line, found 'junk'"}),
+        BadLine{"(1.0) can0 1F0#00 junk", "col 19: expected end of line, found 'junk'"},
+        BadLine{"(15798345944) can0 1F0#00",
+                "col 2: timestamp 15798345944 s is out of range (at most 9223372035 s)"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(Candump, WriterReaderRoundTripInEveryFormat) {

@@ -10,6 +10,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace zeus::dbc;
+  // Large inputs only slow the search down (each run parses three times under ASan).
+  if (size > 32 * 1024) return 0;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   for (bool strict : {true, false}) {
     ParseOptions options;
