@@ -45,7 +45,7 @@ hooks:
   # The EPS takes a torque: close a proportional loop on the measured angle, with panda's
   # GM torque limits (units: LKASteeringCmd raw; driver torque in 0.01 Nm like panda).
   steer_torque_from_angle:
-    kp_per_rad: 600
+    kp_per_rad: 150          # stable with the EPS lag: ~0.24 s closed-loop time constant
     max_torque: 300
     max_rate_up: 10
     max_rate_down: 15

@@ -10,3 +10,7 @@ zeus_gtest(NAME zeus_sim_vehicle_process_tests
   LABELS integration
   TIMEOUT 60)
 add_dependencies(zeus_sim_vehicle_process_tests zeus-vehicle-sim)
+zeus_gtest(NAME zeus_sim_vehicle_gm_tests
+  SOURCES gm_sim_test.cpp
+  LIBS zeus_sim_vehicle
+  LABELS corpus)

@@ -110,7 +110,7 @@ TEST_F(GmProfile, TorqueHookRampsAtPandasRateAndSaturates) {
   encoder.value().observe({});
   safety::Actuation a;
   a.enable = true;
-  a.steer_angle_rad = 2.0;  // 600 * 2 = 1200 units wanted, 300 allowed
+  a.steer_angle_rad = 4.0;  // 150 * 4 = 600 units wanted, 300 allowed
   std::vector<std::int64_t> torques;
   for (std::uint64_t cycle = 0; cycle < 100; cycle += 2) {
     Collect sink;
