@@ -1,0 +1,51 @@
+// The camera driver the daemon runs: a capture thread reads the source, stamps each frame with
+// the monotonic clock and hands it to a bounded queue (oldest dropped, counted) and an optional
+// callback. Sources that fail or end are reopened after a backoff (the watchdog); a read stuck
+// inside OpenCV shows as a stale heartbeat (health kDead) and stop() detaches such a thread
+// instead of hanging the daemon — its state is shared, so that is safe.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+
+#include "zeus/camera/camera.hpp"
+#include "zeus/hal/health.hpp"
+
+namespace zeus::camera {
+
+struct CameraDriverConfig {
+  CameraConfig camera;
+  double expected_rate_hz = 10.0;
+  std::size_t queue_depth = 2;
+  int reopen_backoff_ms = 500;
+  int hung_after_ms = 2000;      // a read blocking this long = driver dead
+  bool reopen_finished = false;  // restart a replay that reached its end
+};
+
+using FramePtr = std::shared_ptr<const Frame>;
+
+class CameraDriver {
+ public:
+  using FrameCallback = std::function<void(const FramePtr&)>;  // runs on the capture thread
+  explicit CameraDriver(CameraDriverConfig config, FrameCallback on_frame = {});
+  ~CameraDriver();
+  CameraDriver(const CameraDriver&) = delete;
+  CameraDriver& operator=(const CameraDriver&) = delete;
+
+  void start();
+  void stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+  FramePtr pop(std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
+  hal::DriverHealth health(std::int64_t now_monotonic_ns) const;
+  hal::DriverHealth health() const;
+  bool finished() const;
+
+  struct State;
+
+ private:
+  std::shared_ptr<State> state_;
+};
+
+std::int64_t monotonic_now_ns();
+
+}  // namespace zeus::camera

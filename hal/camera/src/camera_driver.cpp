@@ -1,0 +1,213 @@
+#include "zeus/camera/camera_driver.hpp"
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <future>
+#include <mutex>
+#include <thread>
+
+namespace zeus::camera {
+
+std::int64_t monotonic_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct CameraDriver::State {
+  CameraDriverConfig config;
+  FrameCallback on_frame;
+  std::atomic<bool> stop{false}, running{false}, finished{false};
+  std::atomic<std::int64_t> heartbeat_ns{0}, started_ns{0};
+  std::thread thread;
+  std::promise<void> exited;
+  std::future<void> exited_future;
+
+  mutable std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<FramePtr> queue;
+  std::deque<std::int64_t> recent;
+  std::int64_t last_frame_ns = 0;
+  std::uint64_t frames = 0, errors = 0, drops = 0;
+  std::string detail;
+
+  void fail(const std::string& why) {
+    std::lock_guard lock(mutex);
+    ++errors;
+    detail = why;
+  }
+  void pause(int ms) {
+    for (int slept = 0; slept < ms && !stop; slept += 20)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+
+  void deliver(Frame&& frame) {
+    auto shared = std::make_shared<const Frame>(std::move(frame));
+    {
+      std::lock_guard lock(mutex);
+      last_frame_ns = shared->stamp_ns;
+      ++frames;
+      recent.push_back(shared->stamp_ns);
+      while (!recent.empty() && recent.front() < shared->stamp_ns - 1'000'000'000)
+        recent.pop_front();
+      queue.push_back(shared);
+      while (queue.size() > std::max<std::size_t>(config.queue_depth, 1)) {
+        queue.pop_front();
+        ++drops;
+      }
+    }
+    ready.notify_one();
+    if (on_frame) {
+      try {
+        on_frame(shared);
+      } catch (const std::exception& e) {
+        fail(std::string("frame callback threw: ") + e.what());
+      }
+    }
+  }
+
+  void run() {
+    std::unique_ptr<FrameSource> source;
+    std::uint64_t sequence = 0;
+    cv::Mat image;
+    while (!stop) {
+      heartbeat_ns = monotonic_now_ns();
+      if (!source) {
+        try {
+          source = open_frame_source(config.camera);
+        } catch (const std::exception& e) {
+          fail(e.what());
+          pause(config.reopen_backoff_ms);
+          continue;
+        }
+      }
+      bool got = false;
+      try {
+        got = source->read(image);
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+      heartbeat_ns = monotonic_now_ns();
+      if (!got) {
+        if (source->finished() && !config.reopen_finished) {
+          finished = true;
+          break;
+        }
+        if (!source->finished())
+          fail("camera uri '" + config.camera.uri + "': read failed, reopening");
+        source.reset();
+        pause(config.reopen_backoff_ms);
+        continue;
+      }
+      Frame frame;
+      frame.stamp_ns = monotonic_now_ns();
+      frame.sequence = sequence;
+      try {
+        finish_frame(config.camera, image, frame);
+      } catch (const std::exception& e) {
+        fail(e.what());
+        continue;
+      }
+      ++sequence;
+      deliver(std::move(frame));
+    }
+  }
+};
+
+CameraDriver::CameraDriver(CameraDriverConfig config, FrameCallback on_frame)
+    : state_(std::make_shared<State>()) {
+  state_->config = std::move(config);
+  state_->on_frame = std::move(on_frame);
+}
+
+CameraDriver::~CameraDriver() {
+  stop();
+}
+
+void CameraDriver::start() {
+  if (state_->running) return;
+  state_->stop = false;
+  state_->finished = false;
+  state_->running = true;
+  state_->heartbeat_ns = monotonic_now_ns();
+  state_->started_ns = state_->heartbeat_ns.load();
+  state_->exited = std::promise<void>();
+  state_->exited_future = state_->exited.get_future();
+  std::shared_ptr<State> state = state_;
+  state_->thread = std::thread([state] {
+    try {
+      state->run();
+    } catch (const std::exception& e) {
+      state->fail(std::string("capture thread stopped: ") + e.what());
+    }
+    state->running = false;
+    state->exited.set_value();
+  });
+}
+
+void CameraDriver::stop(std::chrono::milliseconds timeout) {
+  if (!state_->thread.joinable()) return;
+  state_->stop = true;
+  if (state_->exited_future.wait_for(timeout) == std::future_status::ready) {
+    state_->thread.join();
+  } else {
+    state_->thread.detach();
+    std::lock_guard lock(state_->mutex);
+    state_->detail = "capture thread stuck in a read; detached";
+  }
+  state_->running = false;
+}
+
+FramePtr CameraDriver::pop(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(state_->mutex);
+  state_->ready.wait_for(lock, timeout, [&] { return !state_->queue.empty(); });
+  if (state_->queue.empty()) return nullptr;
+  FramePtr frame = std::move(state_->queue.front());
+  state_->queue.pop_front();
+  return frame;
+}
+
+bool CameraDriver::finished() const {
+  return state_->finished;
+}
+hal::DriverHealth CameraDriver::health() const {
+  return health(monotonic_now_ns());
+}
+
+hal::DriverHealth CameraDriver::health(std::int64_t now_ns) const {
+  const State& s = *state_;
+  hal::DriverHealth h;
+  h.name = s.config.camera.name;
+  h.expected_rate_hz = s.config.expected_rate_hz;
+  std::size_t recent = 0;
+  {
+    std::lock_guard lock(s.mutex);
+    h.last_sample_ns = s.last_frame_ns;
+    h.samples = s.frames;
+    h.errors = s.errors;
+    h.drops = s.drops;
+    h.detail = s.detail;
+    for (std::int64_t t : s.recent)
+      if (t >= now_ns - 1'000'000'000 && t <= now_ns) ++recent;
+  }
+  h.measured_rate_hz = static_cast<double>(recent);
+  if (!s.running) {
+    h.status = hal::HealthStatus::kDead;
+    if (h.detail.empty()) h.detail = s.finished ? "replay finished" : "not running";
+    return h;
+  }
+  if (now_ns - s.heartbeat_ns > std::int64_t{s.config.hung_after_ms} * 1'000'000) {
+    h.status = hal::HealthStatus::kDead;
+    h.detail = "capture thread unresponsive (read blocked)";
+    return h;
+  }
+  h.status = hal::status_from_age(now_ns, h.last_sample_ns, h.expected_rate_hz);
+  if (h.status == hal::HealthStatus::kDead) h.status = hal::HealthStatus::kStale;
+  if (h.status == hal::HealthStatus::kOk && now_ns - s.started_ns > 1'500'000'000 &&
+      h.measured_rate_hz < 0.8 * h.expected_rate_hz)
+    h.status = hal::HealthStatus::kDegraded;
+  return h;
+}
+
+}  // namespace zeus::camera
