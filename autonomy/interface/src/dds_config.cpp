@@ -25,9 +25,10 @@ std::string common_tail(unsigned max_participants, std::string_view peers_xml,
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers>{}</Peers></Discovery>"
+      // Warnings go to stderr: without OutputFile Cyclone writes cyclonedds.log into the cwd.
       "<Internal><SocketReceiveBufferSize min=\"default\" max=\"16MB\"/>"
       "<SocketSendBufferSize min=\"default\" max=\"4MB\"/></Internal>"
-      "<Tracing><Verbosity>warning</Verbosity></Tracing>"
+      "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>"
       "</Domain></CycloneDDS>",
       sizes_xml, max_participants, peers_xml);
 }
