@@ -64,7 +64,6 @@ class Parser {
 
   void run() {
     while (!sc_.at_end()) {
-      const Position at = sc_.position();
       if (Status e = statement()) {
         if (st_.options.strict) {
           st_.errors.push_back(diag(e->at, e->message));
@@ -72,11 +71,7 @@ class Parser {
         }
         st_.warnings.push_back(diag(e->at, e->message + " (statement skipped)"));
         if (in_message_header_) current_message_.reset();
-        if (sc_.position().line == at.line && sc_.position().column == at.column) {
-          sc_.skip_statement();  // guarantee progress
-        } else {
-          sc_.skip_statement();
-        }
+        sc_.skip_statement();  // always consumes at least one byte: progress
       }
     }
   }

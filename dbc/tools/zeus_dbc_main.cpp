@@ -290,7 +290,9 @@ int cmd_convert(const std::string& file, bool json, bool strict) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"zeus-dbc: DBC files and candump logs"};
   app.require_subcommand(1);
   bool no_strict = false;
@@ -345,4 +347,15 @@ int main(int argc, char** argv) {
   }
   if (conv->parsed()) return cmd_convert(file, json, strict);
   return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc, I/O stream failures
+    std::cerr << "zeus-dbc: " << e.what() << "\n";
+    return 1;
+  }
 }
