@@ -10,6 +10,12 @@
 
 namespace zeus::lidar {
 
+// PCL_ADD_POINT4D is PCL's anonymous-union layout; clang flags it under -Wpedantic.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wgnu-anonymous-struct"
+#pragma clang diagnostic ignored "-Wnested-anon-types"
+#endif
 struct EIGEN_ALIGN16 PointXYZIRT {
   PCL_ADD_POINT4D;
   float intensity;
@@ -17,6 +23,9 @@ struct EIGEN_ALIGN16 PointXYZIRT {
   float time;
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 // Header stamp in microseconds (PCL's convention), frame_id as given.
 pcl::PointCloud<PointXYZIRT> to_pcl(const PointCloud& cloud, const std::string& frame_id);
