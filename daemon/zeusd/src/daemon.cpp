@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/epoll.h>
 
+#include <algorithm>
 #include <deque>
 #include <optional>
 #include <vector>
@@ -78,6 +79,10 @@ struct Daemon::Impl {
   std::vector<std::unique_ptr<DriverWorker>> workers;
   EventLoop loop;
   std::optional<PeriodicTimer> timer;
+  OneShotTimer watchdog_timer;
+  std::int64_t watched_command_ns = 0;
+  std::uint64_t watchdog_steps = 0;
+  std::int64_t last_command_stamp_ns = 0;
   DeadlineMonitor monitor;
   WatchdogGate gate;
   SystemdNotifier notifier;
@@ -229,7 +234,19 @@ struct Daemon::Impl {
   void collect_link(std::optional<safety::Command>& command) {
     if (!link) return;
     link->tick();
-    if (auto authorized = link->take_command()) command = authorized->command;
+    if (auto authorized = link->take_command()) {
+      // Age a command from when the client made it if that is earlier than its arrival: time
+      // spent in transit counts against it (the safer reading). Never before the previous
+      // command's stamp (the core requires order) nor in the future.
+      const std::int64_t mono_now = monotonic_now_ns();
+      const std::int64_t made_mono =
+          authorized->sender_stamp_wall_ns - (realtime_now_ns() - mono_now);
+      std::int64_t stamp = std::min(authorized->command.stamp_ns, made_mono);
+      stamp = std::max(stamp, last_command_stamp_ns);
+      authorized->command.stamp_ns = std::min(stamp, mono_now);
+      last_command_stamp_ns = authorized->command.stamp_ns;
+      command = authorized->command;
+    }
     for (auto& request : link->take_requests()) {
       if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(request.request)) {
         link->refuse(request, "zeusd is shutting down", state.mode);
@@ -254,7 +271,38 @@ struct Daemon::Impl {
   void on_tick() {
     const std::uint64_t expirations = timer->consume();
     if (expirations == 0) return;
-    const std::int64_t deadline_ns = timer->last_deadline_ns();
+    control_step(timer->last_deadline_ns(), expirations, false);
+  }
+
+  // The command watchdog fires between two ticks: step once more right then, so the safe stop
+  // starts at timeout + wake-up latency instead of up to one period later. Only when the
+  // newest command is still the one that timed out (a new one re-arms the timer).
+  void on_watchdog() {
+    if (!watchdog_timer.consume()) return;
+    if (state.mode != safety::Mode::kEngaged || !state.last_command ||
+        state.last_command->stamp_ns != watched_command_ns) {
+      return;
+    }
+    ++watchdog_steps;
+    control_step(monotonic_now_ns(), 1, true);
+  }
+
+  void arm_watchdog(std::int64_t next_tick_ns) {
+    if (state.mode != safety::Mode::kEngaged || !state.last_command) {
+      if (watchdog_timer.armed()) watchdog_timer.cancel();
+      return;
+    }
+    const std::int64_t expiry_ns =
+        state.last_command->stamp_ns + safety_config.limits.command_timeout_ns + 1;
+    if (expiry_ns >= next_tick_ns) {  // the regular tick comes first and will see it
+      if (watchdog_timer.armed()) watchdog_timer.cancel();
+      return;
+    }
+    watched_command_ns = state.last_command->stamp_ns;
+    watchdog_timer.arm_at(expiry_ns);
+  }
+
+  void control_step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
     const std::int64_t started_ns = monotonic_now_ns();
 
     drain_bus();
@@ -294,7 +342,11 @@ struct Daemon::Impl {
 
     recorder.flush();
     const std::int64_t finished_ns = monotonic_now_ns();
-    if (monitor.record({deadline_ns, started_ns, finished_ns, expirations})) {
+    arm_watchdog(timer->last_deadline_ns() + timer->period_ns());
+    if (watchdog_step) {
+      spdlog::info("watchdog_step command_age_ms={:.2f}",
+                   static_cast<double>(result.outputs.command_age_ns) / 1e6);
+    } else if (monitor.record({deadline_ns, started_ns, finished_ns, expirations})) {
       // Reported to the core on the next step (this one is already decided).
       overruns_to_report += static_cast<std::uint32_t>(expirations > 1 ? expirations - 1 : 1);
     }
@@ -379,6 +431,7 @@ struct Daemon::Impl {
   int run() {
     timer.emplace(config.control_period_ns());
     loop.add(timer->fd(), EPOLLIN, [this](std::uint32_t) { on_tick(); });
+    loop.add(watchdog_timer.fd(), EPOLLIN, [this](std::uint32_t) { on_watchdog(); });
     loop.add(signals.fd(), EPOLLIN, [this](std::uint32_t) { on_signal(); });
     // Frames are drained as they arrive so the bus queue never backs up between ticks; they
     // are processed at the next tick, in order.

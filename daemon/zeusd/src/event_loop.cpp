@@ -102,6 +102,35 @@ std::uint64_t PeriodicTimer::consume() {
   return expirations;
 }
 
+OneShotTimer::OneShotTimer() : fd_(::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC)) {
+  if (!fd_) throw_errno("timerfd_create");
+}
+
+void OneShotTimer::arm_at(std::int64_t monotonic_ns) {
+  itimerspec spec{};
+  spec.it_value.tv_sec = monotonic_ns / 1'000'000'000;
+  spec.it_value.tv_nsec = monotonic_ns % 1'000'000'000;
+  if (spec.it_value.tv_sec == 0 && spec.it_value.tv_nsec == 0) spec.it_value.tv_nsec = 1;
+  if (::timerfd_settime(fd_.get(), TFD_TIMER_ABSTIME, &spec, nullptr) != 0) {
+    throw_errno("timerfd_settime");
+  }
+  armed_ = true;
+}
+
+void OneShotTimer::cancel() {
+  itimerspec spec{};
+  ::timerfd_settime(fd_.get(), 0, &spec, nullptr);
+  armed_ = false;
+}
+
+bool OneShotTimer::consume() {
+  std::uint64_t expirations = 0;
+  const bool fired = ::read(fd_.get(), &expirations, sizeof expirations) ==
+                     static_cast<ssize_t>(sizeof expirations);
+  if (fired) armed_ = false;
+  return fired;
+}
+
 SignalSet::SignalSet(const std::vector<int>& signals) : signals_(signals) {
   sigset_t mask;
   sigemptyset(&mask);

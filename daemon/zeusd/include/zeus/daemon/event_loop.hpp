@@ -72,6 +72,22 @@ class PeriodicTimer {
   std::int64_t last_deadline_ns_ = 0;
 };
 
+// CLOCK_MONOTONIC one-shot timer at an absolute time (re-armed or cancelled at will).
+class OneShotTimer {
+ public:
+  OneShotTimer();
+  int fd() const { return fd_.get(); }
+  void arm_at(std::int64_t monotonic_ns);
+  void cancel();
+  bool armed() const { return armed_; }
+  // Clears the expiration; true if the timer had fired.
+  bool consume();
+
+ private:
+  UniqueFd fd_;
+  bool armed_ = false;
+};
+
 // signalfd for the daemon's signals. Construct it before any thread starts: the signals are
 // blocked in the calling thread and every thread created afterwards inherits the mask.
 class SignalSet {

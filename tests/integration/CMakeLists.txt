@@ -1,0 +1,38 @@
+# Process-level integration tests (label integration): real zeusd, zeus-vehicle-sim and client
+# processes on a per-test vbus and DDS domain. tests/vm runs the same scenario on a real vcan.
+set(itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc)
+foreach(piece ${itest_pieces})
+  if(NOT TARGET ${piece})
+    message(STATUS "tests/integration: waiting for ${piece}")
+    return()
+  endif()
+endforeach()
+
+# The commanding client, a separate process so tests can SIGKILL/SIGSTOP it.
+zeus_executable(NAME zeus-itest-commander
+  SOURCES commander.cpp
+  LIBS zeus_client zeus_interface CLI11::CLI11 fmt::fmt)
+
+add_library(zeus_itest_support STATIC
+  support/bench.cpp
+  support/bus_probe.cpp
+  support/child_process.cpp
+  support/sim_control.cpp)
+zeus_target_defaults(zeus_itest_support)
+target_include_directories(zeus_itest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle zeus_hal_can zeus_dbc
+                                                nlohmann_json::nlohmann_json)
+
+zeus_gtest(NAME zeus_integration_tests
+  SOURCES zeusd_link_test.cpp zeusd_vehicle_test.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface
+  LABELS integration
+  TIMEOUT 90)
+# The processes under test are built with the tests.
+foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
+  if(TARGET ${exe})
+    add_dependencies(zeus_integration_tests ${exe})
+  endif()
+endforeach()

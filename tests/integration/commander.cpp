@@ -1,0 +1,127 @@
+// zeus-itest-commander: the commanding client of the integration tests, a separate process so
+// tests can SIGKILL or SIGSTOP it. It connects with zeus_client, arms, engages and drives a
+// steering/accel profile, writing one line per command sent ("sent seq=N wall_ns=T steer_rad=S
+// accel_mps2=A") with an unbuffered write, so the last line survives a SIGKILL.
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "zeus/client/client.hpp"
+#include "zeus/interface/time.hpp"
+
+namespace {
+
+void log_line(int fd, const std::string& line) {
+  const std::string text = line + "\n";
+  if (::write(fd, text.data(), text.size()) < 0) std::perror("write");
+}
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"integration-test commander: arm, engage, drive a profile"};
+  std::string name = "itest-commander";
+  std::string log_path;
+  std::string pattern = "sine";
+  double rate_hz = 50.0;
+  double duration_s = 0.0;
+  double accel_mps2 = 0.5;
+  double cruise_mps = 2.0;
+  double steer_amplitude_rad = 0.1;
+  bool engage = true;
+  app.add_option("--name", name, "commander name");
+  app.add_option("--log", log_path, "command log (one line per command)")->required();
+  app.add_option("--pattern", pattern, "sine: steer sine + accelerate to cruise; hold: constant")
+      ->check(CLI::IsMember({"sine", "hold"}));
+  app.add_option("--rate-hz", rate_hz, "command rate");
+  app.add_option("--duration-s", duration_s, "stop after this long (0 = until killed)");
+  app.add_option("--accel", accel_mps2, "accel while below --cruise");
+  app.add_option("--cruise", cruise_mps, "target speed [m/s]");
+  app.add_option("--steer-amplitude", steer_amplitude_rad, "sine amplitude [rad]");
+  app.add_option("--engage", engage, "arm and engage (false: only send commands)");
+  CLI11_PARSE(app, argc, argv);
+
+  const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
+  if (fd < 0) {
+    std::perror(log_path.c_str());
+    return 2;
+  }
+  zeus::client::ClientConfig config;
+  config.name = name;
+  zeus::client::Client car(config);
+  if (!car.wait_for_daemon(std::chrono::seconds(10))) {
+    log_line(fd, "error daemon not found");
+    return 1;
+  }
+  log_line(fd, "connected id=" + car.id());
+
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / rate_hz));
+  const auto start = std::chrono::steady_clock::now();
+  auto next = start;
+  bool engaged = !engage;
+  bool armed = false;
+  int attempts = 0;
+  while (duration_s <= 0.0 ||
+         std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration_s)) {
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto state = car.vehicle_state();
+    const double speed = state ? state->speed_mps : 0.0;
+    zeus::client::Command command;
+    command.gear = zeus::client::Gear::kDrive;
+    const bool in_drive = state && state->gear == zeus::client::Gear::kDrive;
+    if (!in_drive) {
+      // Shifting out of Park needs standstill with the brake held: hold it, ask for Drive.
+      command.brake_fraction = 0.6;
+      command.accel_mps2 = 0.0;
+    } else if (pattern == "sine") {
+      command.steer_rad = steer_amplitude_rad * std::sin(2.0 * M_PI * 0.25 * t);
+      command.accel_mps2 = speed < cruise_mps ? accel_mps2 : 0.0;
+    } else {
+      command.accel_mps2 = accel_mps2;
+    }
+    const std::uint64_t sequence = car.next_sequence();
+    if (car.send(command)) {
+      log_line(fd, fmt::format("sent seq={} wall_ns={} steer_rad={:.5f} accel_mps2={:.4f}",
+                               sequence, zeus::interface::now_realtime_ns(), command.steer_rad,
+                               command.accel_mps2));
+    }
+    // Engaging needs a fresh command first, so arm/engage after the first commands.
+    if (!engaged && t > 0.1 && attempts < 50) {
+      ++attempts;
+      if (!armed) {
+        const auto reply = car.arm();
+        log_line(fd, fmt::format("arm accepted={} reason=\"{}\" state={}", reply.accepted,
+                                 reply.reason, reply.state));
+        armed = reply.accepted;
+      }
+      if (armed) {
+        const auto reply = car.engage();
+        log_line(fd, fmt::format("engage accepted={} reason=\"{}\" state={}", reply.accepted,
+                                 reply.reason, reply.state));
+        engaged = reply.accepted;
+        armed = engaged || lower(reply.state) == "armed";
+      }
+      next = std::chrono::steady_clock::now();
+    }
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  car.disengage();
+  log_line(fd, "done");
+  return 0;
+}

@@ -1,0 +1,128 @@
+#include "bench.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace zeus::itest {
+
+namespace {
+
+std::uint32_t unique_domain() {
+  // Spread parallel ctest processes over domains 20..219 (Cyclone's port range stays valid).
+  return 20 + static_cast<std::uint32_t>(::getpid() % 200);
+}
+
+vehicle::Profile load_default_profile() {
+  auto profile = vehicle::load_profile(std::filesystem::path(ZEUS_SOURCE_DIR) /
+                                       "daemon/profiles/zeus_dbw.yaml");
+  if (!profile) throw std::runtime_error(profile.error_message());
+  return std::move(profile).value();
+}
+
+}  // namespace
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Bench::missing_binaries() {
+  std::string missing;
+  for (const char* name : {"zeusd", "zeus-vehicle-sim", "zeus-itest-commander"}) {
+    if (binary(name).empty()) missing += std::string(missing.empty() ? "" : ", ") + name;
+  }
+  return missing;
+}
+
+Bench::Bench(const std::string& test_name, BenchOptions options)
+    : dir_(test_dir(test_name)),
+      bus_uri_("vbus:" + unique_bus_name(test_name)),
+      domain_(unique_domain()),
+      config_(dir_ / "zeusd.yaml"),
+      profile_(load_default_profile()) {
+  std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(), "--bus", bus_uri_,
+                                       "--control", (dir_ / "sim.sock").string()};
+  sim_argv.insert(sim_argv.end(), options.sim_args.begin(), options.sim_args.end());
+  sim_ = std::make_unique<ChildProcess>(sim_argv, dir_ / "sim.log");
+  sim_->set_nice(-10);
+  control_ = std::make_unique<SimControl>(dir_ / "sim.sock", std::chrono::seconds(10));
+  probe_ = std::make_unique<BusProbe>(bus_uri_, profile_.dbc);
+
+  std::ofstream config(config_);
+  config << "vehicle:\n  profile: " << ZEUS_SOURCE_DIR << "/daemon/profiles/zeus_dbw.yaml\n"
+         << "can:\n  bus: \"" << bus_uri_ << "\"\n"
+         << "link:\n  domain_id: " << domain_ << "\n"
+         << "control:\n  status_period_s: 0.5\n  shutdown_timeout_s: 15\n"
+         << options.extra_yaml << "\n";
+  config.close();
+  if (options.start_zeusd) {
+    std::vector<std::string> argv = {binary("zeusd").string(), "--config", config_.string(),
+                                     "--record", (dir_ / "bus.log").string()};
+    argv.insert(argv.end(), options.zeusd_args.begin(), options.zeusd_args.end());
+    zeusd_ = std::make_unique<ChildProcess>(argv, dir_ / "zeusd.log");
+    zeusd_->set_nice(-10);
+    if (!zeusd_->wait_for_log("started profile=", std::chrono::seconds(10))) {
+      throw std::runtime_error("zeusd did not start:\n" + zeusd_->log());
+    }
+  }
+}
+
+Bench::~Bench() {
+  if (zeusd_) {
+    zeusd_->signal(SIGINT);
+    zeusd_->wait(std::chrono::seconds(20));
+  }
+  probe_.reset();
+  control_.reset();
+  if (sim_) {
+    sim_->signal(SIGTERM);
+    sim_->wait(std::chrono::seconds(5));
+  }
+}
+
+bool Bench::wait_for_mode(const std::string& mode, std::chrono::milliseconds timeout) {
+  return zeusd_->wait_for_log(" to=" + mode + " ", timeout);
+}
+
+bool Bench::wait_for_sim(const std::function<bool(const nlohmann::json&)>& pred,
+                         std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred(control_->state())) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return pred(control_->state());
+}
+
+std::unique_ptr<ChildProcess> Bench::start_commander(const std::string& name,
+                                                     std::vector<std::string> args) {
+  std::vector<std::string> argv = {binary("zeus-itest-commander").string(), "--name", name, "--log",
+                                   command_log(name).string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return std::make_unique<ChildProcess>(argv, dir_ / (name + ".log"),
+                                        std::vector<std::string>{domain_env()});
+}
+
+std::optional<SentCommand> last_sent(const std::filesystem::path& command_log) {
+  static const std::regex line(R"(sent seq=(\d+) wall_ns=(\d+) steer_rad=(\S+) accel_mps2=(\S+))");
+  std::optional<SentCommand> last;
+  std::istringstream in(read_file(command_log));
+  std::string text;
+  while (std::getline(in, text)) {
+    std::smatch m;
+    if (std::regex_search(text, m, line)) {
+      last = SentCommand{std::stoull(m[1]), std::stoll(m[2]), std::stod(m[3]), std::stod(m[4])};
+    }
+  }
+  return last;
+}
+
+}  // namespace zeus::itest

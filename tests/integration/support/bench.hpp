@@ -1,0 +1,81 @@
+// One bench per test: a fresh vbus and DDS domain, zeus-vehicle-sim (with its control socket
+// and ground-truth state), zeusd with a generated config, and a probe recording the bus.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bus_probe.hpp"
+#include "child_process.hpp"
+#include "sim_control.hpp"
+#include "zeus/vehicle/profile.hpp"
+
+namespace zeus::itest {
+
+struct BenchOptions {
+  std::string extra_yaml;  // appended to the generated zeusd.yaml
+  bool start_zeusd = true;
+  std::vector<std::string> zeusd_args;
+  std::vector<std::string> sim_args;
+};
+
+class Bench {
+ public:
+  Bench(const std::string& test_name, BenchOptions options = {});
+  ~Bench();
+
+  // Empty when everything needed is built; else what is missing (the test skips).
+  static std::string missing_binaries();
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::string& bus_uri() const { return bus_uri_; }
+  std::uint32_t domain() const { return domain_; }
+  std::string domain_env() const { return "ZEUS_DDS_DOMAIN=" + std::to_string(domain_); }
+  const std::filesystem::path& config_path() const { return config_; }
+  const vehicle::Profile& profile() const { return profile_; }
+
+  ChildProcess& zeusd() { return *zeusd_; }
+  ChildProcess& sim() { return *sim_; }
+  SimControl& control() { return *control_; }
+  BusProbe& probe() { return *probe_; }
+
+  // Waits for zeusd to log a transition into `mode` ("ENGAGED", "SAFE_STOP", ...).
+  bool wait_for_mode(const std::string& mode, std::chrono::milliseconds timeout);
+  // Waits until the simulator's ground truth satisfies pred.
+  bool wait_for_sim(const std::function<bool(const nlohmann::json&)>& pred,
+                    std::chrono::milliseconds timeout);
+  // Starts the commanding client process; its command log is dir()/<name>.cmdlog.
+  std::unique_ptr<ChildProcess> start_commander(const std::string& name,
+                                                std::vector<std::string> args = {});
+  std::filesystem::path command_log(const std::string& name) const {
+    return dir_ / (name + ".cmdlog");
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::string bus_uri_;
+  std::uint32_t domain_;
+  std::filesystem::path config_;
+  vehicle::Profile profile_;
+  std::unique_ptr<ChildProcess> sim_;
+  std::unique_ptr<SimControl> control_;
+  std::unique_ptr<BusProbe> probe_;
+  std::unique_ptr<ChildProcess> zeusd_;
+};
+
+// Last "sent" line of a commander log: wall-clock stamp and the accel it commanded.
+struct SentCommand {
+  std::uint64_t sequence = 0;
+  std::int64_t wall_ns = 0;
+  double steer_rad = 0.0;
+  double accel_mps2 = 0.0;
+};
+std::optional<SentCommand> last_sent(const std::filesystem::path& command_log);
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace zeus::itest

@@ -1,0 +1,230 @@
+// Issue 5's integration must-shows: zeusd (vbus + zeus-vehicle-sim) and real zeus_client
+// participants on a per-test DDS domain: drive and disengage, a second client rejected,
+// replayed and stale commands rejected. (Killing the client: zeusd_vehicle_test's SIGKILL test.)
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "support/bench.hpp"
+#include "zeus/client/client.hpp"
+#include "zeus/interface/time.hpp"
+
+namespace zeus::itest {
+namespace {
+
+using namespace std::chrono_literals;
+
+#define SKIP_UNLESS_BUILT()                                                 \
+  do {                                                                      \
+    if (const auto missing = Bench::missing_binaries(); !missing.empty()) { \
+      GTEST_SKIP() << "not built yet: " << missing;                         \
+    }                                                                       \
+  } while (false)
+
+client::ClientConfig config_for(const Bench& bench, const std::string& name) {
+  client::ClientConfig config;
+  config.name = name;
+  config.dds.domain_id = bench.domain();
+  return config;
+}
+
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return pred();
+}
+
+// Sends a command every 20 ms on its own thread while alive (the autonomy stack's loop).
+class CommandLoop {
+ public:
+  CommandLoop(client::Client& car, client::Command command) : car_(car), command_(command) {
+    thread_ = std::thread([this] {
+      while (!stop_) {
+        {
+          std::lock_guard lock(mutex_);
+          car_.send(command_);
+        }
+        std::this_thread::sleep_for(20ms);
+      }
+    });
+  }
+  ~CommandLoop() {
+    stop_ = true;
+    thread_.join();
+  }
+  void set(const client::Command& command) {
+    std::lock_guard lock(mutex_);
+    command_ = command;
+  }
+
+ private:
+  client::Client& car_;
+  std::mutex mutex_;
+  client::Command command_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+client::Command make_command(double steer_rad, double accel_mps2,
+                             std::optional<client::Gear> gear = std::nullopt) {
+  client::Command c;
+  c.steer_rad = steer_rad;
+  c.accel_mps2 = accel_mps2;
+  c.gear = gear;
+  return c;
+}
+
+// Out of Park needs standstill with the brake held: brake + Drive until the car reports Drive.
+client::Command shift_command() {
+  client::Command c = make_command(0.0, 0.0, client::Gear::kDrive);
+  c.brake_fraction = 0.6;
+  return c;
+}
+
+bool wait_for_drive(const client::Client& car) {
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < until) {
+    const auto s = car.vehicle_state();
+    if (s && s->gear == client::Gear::kDrive) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+std::string state_of(const client::Client& car) {
+  const auto s = car.status();
+  return s ? s->state : "";
+}
+
+TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
+  SKIP_UNLESS_BUILT();
+  Bench bench("link_drive");
+  client::Client car(config_for(bench, "itest-driver"));
+  ASSERT_TRUE(car.wait_for_daemon(10s));
+  ASSERT_TRUE(eventually([&] { return car.status().has_value(); }, 5s));
+  EXPECT_EQ(state_of(car), "STANDBY");
+  {
+    CommandLoop loop(car, shift_command());
+    std::this_thread::sleep_for(200ms);
+    const auto armed = car.arm();
+    ASSERT_TRUE(armed.accepted) << armed.reason << "\n" << bench.zeusd().log();
+    std::this_thread::sleep_for(100ms);  // commands count only once we hold the lease (armed)
+    const auto engaged = car.engage();
+    ASSERT_TRUE(engaged.accepted) << engaged.reason << "\n" << bench.zeusd().log();
+    ASSERT_TRUE(wait_for_drive(car)) << bench.control().state().dump();
+    loop.set(make_command(0.05, 0.6));
+    // Vehicle state comes back over DDS and follows the commands.
+    EXPECT_TRUE(eventually(
+        [&] { return car.vehicle_state() && car.vehicle_state()->speed_mps > 1.0; }, 10s))
+        << bench.control().state().dump();
+    const auto state = car.vehicle_state();
+    ASSERT_TRUE(state.has_value());
+    EXPECT_TRUE(state->bywire_enabled);
+    EXPECT_EQ(state->gear, client::Gear::kDrive);
+    EXPECT_GT(state->steer_rad, 0.01);
+    const auto status = car.status();
+    ASSERT_TRUE(status.has_value());
+    EXPECT_EQ(status->state, "ENGAGED");
+    EXPECT_EQ(status->commander_name, "itest-driver");
+    EXPECT_EQ(status->commander_id, car.id());
+    EXPECT_GT(status->commands_accepted, 20u);
+    EXPECT_GE(status->command_age_s, 0.0);
+    EXPECT_LT(status->command_age_s, 0.1);
+    EXPECT_DOUBLE_EQ(status->command_timeout_s, 0.1);
+    const auto disengaged = car.disengage();
+    EXPECT_TRUE(disengaged.accepted) << disengaged.reason;
+  }
+  // Disengaging brings the car to a stop (SAFE_STOP) and hands back to manual (STANDBY).
+  EXPECT_TRUE(eventually([&] { return state_of(car) == "STANDBY"; }, 10s)) << bench.zeusd().log();
+  EXPECT_LT(std::abs(bench.control().state().value("speed_mps", 1.0)), 0.05);
+}
+
+TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
+  SKIP_UNLESS_BUILT();
+  Bench bench("link_second");
+  auto commander = bench.start_commander("holder", {"--pattern", "hold", "--accel", "0.3"});
+  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
+  client::Client intruder(config_for(bench, "intruder"));
+  ASSERT_TRUE(intruder.wait_for_daemon(10s));
+  ASSERT_TRUE(eventually([&] { return intruder.status().has_value(); }, 5s));
+  const auto before = intruder.status()->rejected_not_commander;
+  for (int i = 0; i < 20; ++i) {
+    intruder.send(make_command(-0.3, -3.0));
+    std::this_thread::sleep_for(10ms);
+  }
+  const auto arm = intruder.engage();
+  EXPECT_FALSE(arm.accepted);
+  EXPECT_FALSE(arm.reason.empty());
+  ASSERT_TRUE(
+      eventually([&] { return intruder.status()->rejected_not_commander >= before + 20; }, 3s))
+      << intruder.status()->rejected_not_commander;
+  const auto status = intruder.status();
+  EXPECT_EQ(status->state, "ENGAGED");  // the holder still drives
+  EXPECT_EQ(status->commander_name, "holder");
+  EXPECT_NE(status->last_rejection.find(intruder.id()), std::string::npos)
+      << status->last_rejection;
+  // None of the intruder's steering reached the bus: every command frame stayed >= 0 rad
+  // (the holder commands straight ahead).
+  for (const auto& s : bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd")) {
+    ASSERT_GT(s.value, -0.01);
+  }
+}
+
+interface::Command wire_command(const client::Client& car, std::uint64_t sequence,
+                                std::int64_t stamp_ns) {
+  static char name[] = "itest-replay";
+  interface::Command c {};
+  c.header.stamp = interface::to_time(stamp_ns);
+  c.commander_name = name;
+  c.sequence_number = sequence;
+  c.steer_rad = 0.2;
+  c.accel_mps2 = 0.0;
+  c.gear = interface::kGearUnchanged;
+  (void)car;
+  return c;
+}
+
+TEST(ZeusdLink, ReplayedAndStaleCommandsAreRejected) {
+  SKIP_UNLESS_BUILT();
+  Bench bench("link_replay");
+  client::Client car(config_for(bench, "itest-replay"));
+  ASSERT_TRUE(car.wait_for_daemon(10s));
+  CommandLoop loop(car, shift_command());
+  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(car.arm().accepted) << bench.zeusd().log();
+  std::this_thread::sleep_for(100ms);  // commands count only once we hold the lease (armed)
+  ASSERT_TRUE(car.engage().accepted) << bench.zeusd().log();
+  ASSERT_TRUE(wait_for_drive(car)) << bench.control().state().dump();
+  loop.set(make_command(0.0, 0.3));
+  ASSERT_TRUE(eventually([&] { return car.status() && car.status()->state == "ENGAGED"; }, 3s));
+  const auto before = *car.status();
+
+  // A replay: a sequence number already used (1 was the loop's first command).
+  EXPECT_TRUE(car.send_wire(wire_command(car, 1, interface::now_realtime_ns())));
+  // Stale: a new sequence number but stamped a second ago.
+  EXPECT_TRUE(car.send_wire(
+      wire_command(car, car.next_sequence() + 1000, interface::now_realtime_ns() - 1'000'000'000)));
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto s = car.status();
+        return s->rejected_replayed > before.rejected_replayed &&
+               s->rejected_stale > before.rejected_stale;
+      },
+      3s))
+      << car.status()->last_rejection;
+  // Neither reached the actuators (both asked for 0.2 rad), and the car is still engaged.
+  for (const auto& s : bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd")) {
+    ASSERT_LT(std::abs(s.value), 0.01);
+  }
+  EXPECT_EQ(state_of(car), "ENGAGED");
+}
+
+}  // namespace
+}  // namespace zeus::itest
