@@ -1,5 +1,5 @@
 // vbus cost against the raw kernel primitive it is built on (an AF_UNIX SEQPACKET socketpair,
-// same 76-byte record), measured in the same run:
+// same 88-byte record), measured in the same run:
 //   *RoundTrip    one frame there and back through an echo thread (latency = half of it)
 //   *Throughput   one sender -> N receiver threads, flow-controlled so nothing is dropped
 #include <benchmark/benchmark.h>
@@ -20,7 +20,7 @@ using namespace std::chrono_literals;
 using zeus::can::CanFrame;
 using zeus::can::open_bus;
 
-constexpr std::size_t kRecordBytes = 76;  // sizeof the vbus wire record
+constexpr std::size_t kRecordBytes = 88;  // sizeof the vbus wire record
 
 // A private bus directory per process, removed at exit.
 struct BusDir {

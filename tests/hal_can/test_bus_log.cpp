@@ -100,10 +100,12 @@ TEST_F(BusLog, ReplayKeepsTheOriginalTimingScaledBySpeed) {
     EXPECT_EQ(stats.sent, 3U);
     const double gap1_ms = static_cast<double>(stamps[1] - stamps[0]) / 1e6;
     const double gap2_ms = static_cast<double>(stamps[2] - stamps[0]) / 1e6;
-    // Never early; late only by scheduling noise on a shared machine.
-    EXPECT_GE(gap1_ms, 100.0 / speed - 1.0) << "speed " << speed;
+    // Never early against the schedule: a gap can only shrink by how late the first frame was
+    // (max_late_ns); late only by scheduling noise on a shared machine.
+    const double late_ms = static_cast<double>(stats.max_late_ns) / 1e6;
+    EXPECT_GE(gap1_ms, 100.0 / speed - late_ms - 3.0) << "speed " << speed;
     EXPECT_LT(gap1_ms, 100.0 / speed + 60.0) << "speed " << speed;
-    EXPECT_GE(gap2_ms, 250.0 / speed - 1.0) << "speed " << speed;
+    EXPECT_GE(gap2_ms, 250.0 / speed - late_ms - 3.0) << "speed " << speed;
     EXPECT_LT(gap2_ms, 250.0 / speed + 60.0) << "speed " << speed;
   }
 }

@@ -59,7 +59,8 @@ ReplayStats replay(CanBus& bus, std::istream& in, const ReplayOptions& options,
   ReplayStats stats;
   dbc::CandumpReader reader(in, options.source_name);
   std::optional<std::int64_t> first_stamp_ns;
-  const Clock::time_point start = Clock::now();
+  // The schedule starts when the first stamped frame goes out, not when reading starts.
+  Clock::time_point start = Clock::now();
   Clock::time_point previous_due = start;
   while (!stop_now(stop)) {
     auto next = reader.next();
@@ -74,7 +75,10 @@ ReplayStats replay(CanBus& bus, std::istream& in, const ReplayOptions& options,
     // speed 0: no schedule, so nothing can be late.
     Clock::time_point due = options.speed > 0 ? previous_due : Clock::now();
     if (rec.has_stamp && options.speed > 0) {
-      if (!first_stamp_ns) first_stamp_ns = rec.frame.stamp_ns;
+      if (!first_stamp_ns) {
+        first_stamp_ns = rec.frame.stamp_ns;
+        start = std::max(previous_due, Clock::now());
+      }
       const double offset_ns =
           static_cast<double>(rec.frame.stamp_ns - *first_stamp_ns) / options.speed;
       due = std::max(previous_due,

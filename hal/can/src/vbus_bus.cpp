@@ -123,8 +123,6 @@ class VirtualBus final : public detail::BusBase {
       throw BusError(
           fmt::format("{}: cannot listen on {}: {}", uri(), final_path, errno_text(err)));
     }
-    const int on = 1;
-    ::setsockopt(listener_.get(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
     epoll_ = UniqueFd(::epoll_create1(EPOLL_CLOEXEC));
     if (!epoll_ || !watch(listener_.get())) {
       ::unlink(final_path.c_str());
@@ -181,7 +179,8 @@ class VirtualBus final : public detail::BusBase {
   // is dropped. Neither delays the others.
   WriteOutcome write_frame(const CanFrame& frame) override {
     refresh_peers();
-    const detail::VbusWire wire = detail::to_wire(frame);
+    detail::VbusWire wire = detail::to_wire(frame);
+    wire.sent_ns = realtime_ns();
     for (auto it = peers_.begin(); it != peers_.end();) {
       const ssize_t sent =
           ::send(it->second.get(), &wire, sizeof wire, MSG_DONTWAIT | MSG_NOSIGNAL);
@@ -219,8 +218,6 @@ class VirtualBus final : public detail::BusBase {
       UniqueFd connection(
           ::accept4(listener_.get(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
       if (!connection) return;
-      const int on = 1;
-      ::setsockopt(connection.get(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
       if (watch(connection.get())) {
         const int fd = connection.get();
         inbound_.emplace(fd, std::move(connection));
@@ -251,12 +248,9 @@ class VirtualBus final : public detail::BusBase {
   std::optional<CanFrame> read_one(int fd, std::uint32_t events, bool& again) {
     std::array<std::uint8_t, sizeof(detail::VbusWire) + 16> buffer;
     iovec iov{buffer.data(), buffer.size()};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
     msghdr message{};
     message.msg_iov = &iov;
     message.msg_iovlen = 1;
-    message.msg_control = control;
-    message.msg_controllen = sizeof control;
     const ssize_t got = ::recvmsg(fd, &message, MSG_DONTWAIT);
     if (got == 0 || (got < 0 && errno != EAGAIN && errno != EINTR)) {
       drop_inbound(fd);  // the sender closed or crashed
@@ -272,15 +266,7 @@ class VirtualBus final : public detail::BusBase {
       bump(counters_.rx_malformed);
       return std::nullopt;
     }
-    frame->stamp_ns = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec stamp;
-        std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-        frame->stamp_ns = static_cast<std::int64_t>(stamp.tv_sec) * 1'000'000'000 + stamp.tv_nsec;
-      }
-    }
-    if (frame->stamp_ns == 0) frame->stamp_ns = realtime_ns();
+    if (frame->stamp_ns == 0) frame->stamp_ns = realtime_ns();  // a sender that did not stamp
     if (frame->error) return on_error_frame(*frame) ? frame : std::nullopt;
     if (!accept_all_ && !passes(filters_, *frame)) {
       bump(counters_.rx_filtered);

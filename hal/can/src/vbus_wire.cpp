@@ -8,6 +8,7 @@ namespace zeus::can::detail {
 VbusWire to_wire(const dbc::CanFrame& frame) {
   VbusWire wire;
   wire.id = frame.id;
+  wire.sent_ns = frame.stamp_ns;
   wire.len = frame.len;
   wire.flags = static_cast<std::uint8_t>(
       (frame.fd ? VbusWire::kFd : 0) | (frame.brs ? VbusWire::kBrs : 0) |
@@ -25,6 +26,7 @@ std::optional<dbc::CanFrame> from_wire(const void* bytes, std::size_t size) {
   if (wire.magic != VbusWire::kMagic || wire.len > dbc::CanFrame::kMaxFdLen) return std::nullopt;
   dbc::CanFrame frame;
   frame.id = wire.id;
+  frame.stamp_ns = wire.sent_ns;
   frame.len = wire.len;
   frame.fd = (wire.flags & VbusWire::kFd) != 0;
   frame.brs = (wire.flags & VbusWire::kBrs) != 0;

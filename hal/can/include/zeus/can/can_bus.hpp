@@ -100,7 +100,7 @@ class CanBus {
 
   // Next frame that passes the filters, waiting at most `timeout` (0 = just poll). stamp_ns is
   // the receive time, CLOCK_REALTIME in ns (like candump): the kernel's SO_TIMESTAMPNS on
-  // socketcan, the enqueue time on vbus.
+  // socketcan, the moment the frame was put on the bus on vbus (as vcan does).
   virtual std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) = 0;
 
   // Replaces the filters (empty = receive nothing, like CAN_RAW_FILTER with zero entries).
