@@ -7,7 +7,8 @@
 # /lib/modules/<ver>) under TCG with a tiny busybox initramfs (built once into --cache), mounts
 # the host root read-only over 9p, chroots into it, loads vcan + can-raw + sch_tbf, and brings up
 #   vcan0  (mtu 72: CAN FD capable)     vcan1  (mtu 16: classic only)     lo
-# then runs CMD in the same working directory as on the host (read-only unless under /tmp).
+# then runs CMD in the same working directory as on the host (read-only; /tmp is a writable
+# tmpfs in which the host's /tmp directories are bound read-only).
 # Inside: ZEUS_VM=1, ZEUS_VM_OUT=/tmp/zeus-vm-out (a writable share; ends up in --out DIR).
 # CMD's stdout+stderr are printed on the host after the guest stops; the exit status is CMD's.
 # Special statuses: 77 = skipped (no qemu, kernel or modules; message says why),
@@ -93,7 +94,14 @@ while read -r m; do insmod "/modules/$m.ko" 2>/dev/null || fail "insmod $m"; don
 mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,cache=loose,ro host /host || fail "mount host root"
 mount -t proc proc /host/proc && mount -t sysfs sys /host/sys && mount -t devtmpfs dev /host/dev ||
   fail "mount proc/sys/dev"
+# A writable /tmp for the job, but the host's own /tmp entries stay visible (read-only) under
+# it: a checkout or build tree that lives in /tmp must still be reachable from the guest.
+mkdir -p /hosttmp && mount -o bind /host/tmp /hosttmp || fail "bind host /tmp"
 mount -t tmpfs -o mode=1777 tmp /host/tmp && mount -t tmpfs run /host/run || fail "mount tmpfs"
+for d in /hosttmp/*; do
+  [ -d "$d" ] || continue
+  mkdir -p "/host/tmp/${d##*/}" && mount -o bind "$d" "/host/tmp/${d##*/}"
+done
 mkdir -p /host/dev/shm /host/dev/pts /host/tmp/zeus-vm-out
 mount -t tmpfs -o mode=1777 shm /host/dev/shm
 mount -t devpts devpts /host/dev/pts
