@@ -86,6 +86,9 @@ for sim in gnss lidar camera; do
     warn "zeus-$sim-sim is not built: no simulated $sim"
   fi
 done
+# Said plainly until it changes: the sensor drivers exist (hal/gnss, hal/lidar, hal/camera) but
+# zeusd does not run them yet, so the sensor simulators above stream to nobody.
+warn "zeusd does not yet run the GNSS/LIDAR/camera drivers: no sensor streams on DDS, no sensor health"
 
 if [[ -x "$bin/zeusd" ]]; then
   config="$run_dir/zeusd.yaml"
