@@ -109,7 +109,7 @@ else
 fi
 
 if [[ -n "${ZEUS_BENCH_SECONDS:-}" ]]; then
-  (sleep "$ZEUS_BENCH_SECONDS" && kill -INT $$) &
+  (sleep "$ZEUS_BENCH_SECONDS" && kill -TERM $$) &  # TERM: a backgrounded script ignores INT
 fi
 
 sleep 1
