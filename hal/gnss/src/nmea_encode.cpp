@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <system_error>
 
 #include "zeus/gnss/framer.hpp"
 #include "zeus/gnss/nmea.hpp"
@@ -84,10 +85,12 @@ class Writer {
   }
 
  private:
+  // Room for any finite double in fixed notation (309 integer digits); a value that still does
+  // not fit (or is not finite) becomes an empty field, never garbage (found by fuzz_nmea).
   void append_fixed(double v, int decimals) {
-    char buf[64];
+    char buf[400];
     const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-    out_.append(buf, r.ptr);
+    if (r.ec == std::errc{}) out_.append(buf, r.ptr);
   }
   std::string out_;
 };
