@@ -1,9 +1,11 @@
 #include "zeus/interface/dds_config.hpp"
 
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <set>
 
@@ -14,10 +16,17 @@ DdsError::DdsError(std::string_view what, dds_return_t code)
 
 namespace {
 
+constexpr const char* kReceiveBufferWish = "32MB";
+constexpr const char* kSendBufferWish = "8MB";
+constexpr int kMmapThreshold = 32 << 20;   // glibc's maximum: samples up to 32 MiB stay on the heap
+constexpr int kTrimThreshold = 256 << 20;  // return memory to the kernel only beyond this
+
 // Large messages and fragments: loopback's MTU is 64 KiB, so a 2 MB cloud is ~35 datagrams
-// instead of ~1500 at Cyclone's defaults. Socket buffers: a whole cloud must fit in the receive
-// buffer while the receive thread is busy (the kernel caps it at net.core.rmem_max; "min
-// default" makes that a soft request rather than a start-up failure).
+// instead of ~1500 at Cyclone's defaults. Socket buffers: a whole image (6.9 MB) must fit in
+// the receive buffer while the receive thread is busy. The kernel caps the request at
+// net.core.rmem_max; Cyclone treats `max` as a wish (it continues with what it got) but `min`
+// as a requirement (dds_create_participant fails when the kernel grants less), so the size
+// goes in `max` and `min` stays Cyclone's soft default: it must start on any kernel.
 std::string common_tail(unsigned max_participants, std::string_view peers_xml,
                         std::string_view sizes_xml) {
   return fmt::format(
@@ -26,11 +35,22 @@ std::string common_tail(unsigned max_participants, std::string_view peers_xml,
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers>{}</Peers></Discovery>"
       // Warnings go to stderr: without OutputFile Cyclone writes cyclonedds.log into the cwd.
-      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"16MB\"/>"
-      "<SocketSendBufferSize min=\"default\" max=\"4MB\"/></Internal>"
+      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"{}\"/>"
+      "<SocketSendBufferSize min=\"default\" max=\"{}\"/></Internal>"
       "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>"
       "</Domain></CycloneDDS>",
-      sizes_xml, max_participants, peers_xml);
+      sizes_xml, max_participants, peers_xml, kReceiveBufferWish, kSendBufferWish);
+}
+
+// Every multi-MB sample is a fresh allocation in Cyclone (reassembly, deserialisation,
+// serialisation). With glibc's defaults the heap is trimmed or mmap'd anew each time, so every
+// copy page-faults in 1700 fresh pages: a 6.9 MB image round trip went from 890 ms (and 85%
+// lost) to 18 ms with the heap kept. A user who tuned malloc themselves keeps their settings.
+void keep_heap_for_large_samples() {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables != nullptr && std::strstr(tunables, "glibc.malloc.") != nullptr) return;
+  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
+  mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
 }
 
 }  // namespace
@@ -81,6 +101,8 @@ dds_entity_t create_participant(const DdsConfig& config) {
   // which we created so a second participant (client + daemon side in one test) just joins.
   static std::mutex mutex;
   static std::set<std::uint32_t> created;
+  static std::once_flag heap_tuned;
+  std::call_once(heap_tuned, keep_heap_for_large_samples);
   {
     std::lock_guard lock(mutex);
     if (!user_config_present() && !created.contains(config.domain_id)) {

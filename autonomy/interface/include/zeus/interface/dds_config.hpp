@@ -1,8 +1,10 @@
 // Which Cyclone DDS domain and configuration a zeus process joins.
 //
 // Unless the user points CYCLONEDDS_URI somewhere, zeus applies its own loopback-only
-// configuration: interface `lo`, no multicast, unicast discovery to 127.0.0.1, large socket
-// buffers for 2 MB clouds. Cyclone is never left to pick eth0 or to multicast by itself.
+// configuration: interface `lo`, no multicast, unicast discovery to 127.0.0.1, socket buffers
+// for 2 MB clouds and 7 MB images (as large as net.core.rmem_max/wmem_max allow; never a
+// start-up failure when the kernel caps them). Cyclone is never left to pick eth0 or to multicast
+// by itself.
 #pragma once
 
 #include <dds/dds.h>
@@ -47,7 +49,10 @@ std::uint32_t domain_from_env(std::uint32_t fallback = 0);
 
 // Creates a participant on config.domain_id with the configuration chosen as above. The first
 // participant of a domain in a process fixes its configuration (a Cyclone rule); later ones
-// share it. Throws DdsError.
+// share it. The first call in a process also keeps glibc's heap for multi-MB samples
+// (mallopt M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 256 MiB) unless GLIBC_TUNABLES sets
+// glibc.malloc.* itself: without it every cloud or image page-faults its buffers in afresh.
+// Throws DdsError.
 dds_entity_t create_participant(const DdsConfig& config);
 
 // Whether CYCLONEDDS_URI is set (so zeus's default configuration is not applied).
