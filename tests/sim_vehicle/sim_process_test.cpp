@@ -12,8 +12,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -73,6 +75,7 @@ class SimProcess {
     }
   }
   bool ready() const { return pid_ > 0 && fd_ >= 0; }
+  pid_t pid() const { return pid_; }
   const std::string& state_path() const { return state_; }
 
   json request(const json& r) {
@@ -196,6 +199,31 @@ TEST_F(SimProcessTest, ReportsArriveAtTheirCyclesWithValidCountersAndChecksums) 
       ASSERT_EQ(list[i], (list[i - 1] + 1) % 16) << spec.name << " counter at " << i;
     }
   }
+}
+
+// CPU seconds (user + system) the process has used so far, from /proc/<pid>/stat.
+double cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream fields(text.substr(text.rfind(')') + 2));  // after "pid (comm) "
+  std::string field;
+  double ticks = 0;
+  for (int i = 3; fields >> field && i <= 15; ++i) {
+    if (i == 14 || i == 15) ticks += std::stod(field);  // utime, stime
+  }
+  return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// Nothing commands the car (no zeusd): the simulator must sleep between its 1 ms ticks, not
+// spin. A spinning loop used 40-90% of a core here; sleeping uses a few percent. Load from
+// other processes only lowers the share this process gets, so the bound holds under load.
+TEST_F(SimProcessTest, IdleBusDoesNotSpinTheCpu) {
+  const double before = cpu_seconds(sim_->pid());
+  const auto start = Clock::now();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double share = (cpu_seconds(sim_->pid()) - before) / wall;
+  EXPECT_LT(share, 0.2) << "zeus-vehicle-sim used " << share * 100 << "% of a core while idle";
 }
 
 TEST_F(SimProcessTest, EngageDriveBrakeToStandstillAndPark) {

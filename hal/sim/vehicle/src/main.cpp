@@ -301,11 +301,13 @@ int main(int argc, char** argv) {
       for (const auto& c : control->clients()) fds.push_back({c.fd, POLLIN, 0});
     }
     if (stdin_control) fds.push_back({0, POLLIN, 0});
-    const std::int64_t now0 = monotonic_ns();
-    const int timeout_ms =
-        lockstep ? 20
-                 : static_cast<int>(std::max<std::int64_t>(0, next_tick_ns - now0) / 1'000'000);
-    ::poll(fds.data(), fds.size(), timeout_ms);
+    // Sleep until the next 1 ms tick to the nanosecond: a millisecond poll() timeout truncates
+    // the sub-millisecond wait to 0 and spins between ticks (~40% of a core on an idle bus).
+    const std::int64_t wait_ns =
+        lockstep ? 20'000'000 : std::max<std::int64_t>(0, next_tick_ns - monotonic_ns());
+    const timespec timeout{static_cast<time_t>(wait_ns / 1'000'000'000),
+                           static_cast<long>(wait_ns % 1'000'000'000)};
+    ::ppoll(fds.data(), fds.size(), &timeout, nullptr);
     const std::int64_t now = monotonic_ns();
 
     if (!lockstep) app.drain_bus(now);
