@@ -1,6 +1,8 @@
 #include "zeus/lidar/decoder.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace zeus::lidar {
@@ -24,10 +26,10 @@ const AzimuthTables& tables() {
 // Velodyne's two-point correction reference distances (HDL-64E manual).
 constexpr double kTwoPtNearX_m = 2.4, kTwoPtNearY_m = 1.93, kTwoPtFar_m = 25.04;
 
-// Azimuth advance of the k-th firing of a column; one expression for decode and encode.
-inline int interpolated_offset(std::uint16_t step, int k, float laser_over_block) {
-  return static_cast<int>(static_cast<float>(step) * (static_cast<float>(k) * laser_over_block) +
-                          0.5f);
+// Azimuth advance of a lane's firing within its column (fraction: VelodyneDecoder's
+// lane_fraction_); one expression for decode and encode (the simulator uses firing_azimuths).
+inline int interpolated_offset(float step, float fraction) {
+  return static_cast<int>(step * fraction + 0.5f);
 }
 
 std::uint16_t wrap_azimuth(int azimuth) {
@@ -56,35 +58,51 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
                            std::to_string(needed) + " lasers, calibration has " +
                            std::to_string(calibration_.lasers.size()));
   calibration_.truncate(needed);
+  laser_count_ = timing_.lasers;
   const std::vector<std::uint16_t> ring = calibration_.rings();
+  LaserTables& t = lasers_;
   for (std::size_t id = 0; id < needed; ++id) {
     const LaserCorrection& c = calibration_.lasers[id];
-    LaserTable t{};
-    t.cos_vert = static_cast<float>(std::cos(c.vert_correction_rad));
-    t.sin_vert = static_cast<float>(std::sin(c.vert_correction_rad));
-    t.cos_rot = static_cast<float>(std::cos(c.rot_correction_rad));
-    t.sin_rot = static_cast<float>(std::sin(c.rot_correction_rad));
-    t.dist_correction = static_cast<float>(c.dist_correction_m);
-    t.vert_offset_sin = static_cast<float>(c.vert_offset_m * std::sin(c.vert_correction_rad));
-    t.vert_offset_cos = static_cast<float>(c.vert_offset_m * std::cos(c.vert_correction_rad));
-    t.horiz_offset = static_cast<float>(c.horiz_offset_m);
-    t.two_pt = c.two_pt_correction_available;
-    // corr_x = (dc - dcx) * (xx - 2.4) / (25.04 - 2.4) + dcx - dc, folded into k*(xx-ref)+c.
-    t.kx = static_cast<float>((c.dist_correction_m - c.dist_correction_x_m) /
-                              (kTwoPtFar_m - kTwoPtNearX_m));
-    t.cx = static_cast<float>(c.dist_correction_x_m - c.dist_correction_m);
-    t.ky = static_cast<float>((c.dist_correction_m - c.dist_correction_y_m) /
-                              (kTwoPtFar_m - kTwoPtNearY_m));
-    t.cy = static_cast<float>(c.dist_correction_y_m - c.dist_correction_m);
-    t.focal = c.focal_slope != 0.0 || c.focal_distance_m != 0.0;
-    // The manual's focal offset uses distances in the raw 2 mm counts' full scale (131 m).
-    const double focal_ratio = 1.0 - c.focal_distance_m / (65535.0 * 0.002);
-    t.focal_offset = static_cast<float>(256.0 * focal_ratio * focal_ratio);
-    t.focal_slope = static_cast<float>(c.focal_slope);
-    t.min_intensity = static_cast<float>(c.min_intensity);
-    t.max_intensity = static_cast<float>(c.max_intensity);
-    t.ring = ring[id];
-    lasers_.push_back(t);
+    t.cos_vert[id] = static_cast<float>(std::cos(c.vert_correction_rad));
+    t.sin_vert[id] = static_cast<float>(std::sin(c.vert_correction_rad));
+    t.cos_rot[id] = static_cast<float>(std::cos(c.rot_correction_rad));
+    t.sin_rot[id] = static_cast<float>(std::sin(c.rot_correction_rad));
+    t.dist_correction[id] = static_cast<float>(c.dist_correction_m);
+    t.vert_offset_sin[id] = static_cast<float>(c.vert_offset_m * std::sin(c.vert_correction_rad));
+    t.vert_offset_cos[id] = static_cast<float>(c.vert_offset_m * std::cos(c.vert_correction_rad));
+    t.horiz_offset[id] = static_cast<float>(c.horiz_offset_m);
+    if (c.two_pt_correction_available) {
+      // corr_x = (dc - dcx) * (xx - 2.4) / (25.04 - 2.4) + dcx - dc, folded into k*(xx-ref)+c.
+      // Without two-point data k = c = 0 and the correction adds exactly nothing.
+      t.kx[id] = static_cast<float>((c.dist_correction_m - c.dist_correction_x_m) /
+                                    (kTwoPtFar_m - kTwoPtNearX_m));
+      t.cx[id] = static_cast<float>(c.dist_correction_x_m - c.dist_correction_m);
+      t.ky[id] = static_cast<float>((c.dist_correction_m - c.dist_correction_y_m) /
+                                    (kTwoPtFar_m - kTwoPtNearY_m));
+      t.cy[id] = static_cast<float>(c.dist_correction_y_m - c.dist_correction_m);
+    }
+    if (c.focal_slope != 0.0 || c.focal_distance_m != 0.0) {
+      // The manual's focal offset uses distances in the raw 2 mm counts' full scale (131 m).
+      const double focal_ratio = 1.0 - c.focal_distance_m / (65535.0 * 0.002);
+      t.focal_offset[id] = static_cast<float>(256.0 * focal_ratio * focal_ratio);
+      t.focal_slope[id] = static_cast<float>(c.focal_slope);
+      t.min_intensity[id] = static_cast<float>(c.min_intensity);
+      t.max_intensity[id] = static_cast<float>(c.max_intensity);
+    } else {
+      // Slope 0 and the full 0..255 clamp leave the raw intensity unchanged.
+      t.min_intensity[id] = 0.0f;
+      t.max_intensity[id] = 255.0f;
+    }
+    t.ring[id] = ring[id];
+  }
+  // Lasers of a firing group share a firing: lane r fires k = r / group laser periods after
+  // the column's first firing (k = 0 for every lane of an HDL-64E column).
+  const float laser_over_block =
+      static_cast<float>(timing_.laser_period_us / timing_.block_period_us);
+  for (int lane = 0; lane < kReturnsPerBlock; ++lane) {
+    const auto k = static_cast<float>(lane / timing_.lasers_per_firing_group);
+    lane_fraction_[lane] = k * laser_over_block;
+    lane_dt_us_[lane] = k * static_cast<float>(timing_.laser_period_us);
   }
   resolution_m_ = static_cast<float>(calibration_.distance_resolution_m);
   min_range_m_ = static_cast<float>(options_.min_range_m);
@@ -164,16 +182,13 @@ double VelodyneDecoder::firing_offset_us(const DataPacket& packet, int block,
 void VelodyneDecoder::firing_azimuths(const DataPacket& packet, FiringAzimuths& out) const {
   Columns cols;
   const int n = columns(packet, cols);
-  const float laser_over_block =
-      static_cast<float>(timing_.laser_period_us / timing_.block_period_us);
   for (int i = 0; i < n; ++i) {
     const Column& c = cols[i];
+    const auto step = static_cast<float>(c.azimuth_step);
     for (int b = c.first_block; b < c.first_block + c.block_count; ++b)
-      for (int r = c.first_return; r < c.first_return + c.return_count; ++r) {
-        const int k = (r - c.first_return) / timing_.lasers_per_firing_group;
-        out[b][r] =
-            wrap_azimuth(c.azimuth + interpolated_offset(c.azimuth_step, k, laser_over_block));
-      }
+      for (int lane = 0; lane < c.return_count; ++lane)
+        out[b][c.first_return + lane] =
+            wrap_azimuth(c.azimuth + interpolated_offset(step, lane_fraction_[lane]));
   }
 }
 
@@ -182,6 +197,92 @@ std::size_t VelodyneDecoder::decode(const DataPacket& packet, float time_base_s,
   Columns cols;
   const int n = columns(packet, cols);
   return decode_columns(packet, cols, 0, n, time_base_s, out);
+}
+
+// A column's lanes (return index within the column, up to 32): the firing azimuth before the
+// laser's rotational correction, and the time relative to the cloud. Shared by the column's
+// blocks (HDL-64E upper + lower, dual-return last + strongest).
+struct VelodyneDecoder::ColumnLanes {
+  std::array<float, kReturnsPerBlock> cos_az, sin_az, time_s;
+};
+
+// One block's run of returns: lane i is laser `laser_base + i`, so every table read is
+// contiguous and the geometry loop has no branch; the compiler vectorises it (SSE2: 4 lanes
+// at a time). Its outputs are locals, which the compiler knows alias nothing. The arithmetic is
+// the ROS velodyne_pointcloud form in float; its rounding stays far below the 2 mm range count
+// (the simulator round trip checks it against the double `point_at`).
+LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int count, int laser_base,
+                                          const ColumnLanes& column, std::uint8_t return_type,
+                                          LidarPoint* dst) const {
+  const LaserTables& t = lasers_;
+  const float* cos_vert = t.cos_vert.data() + laser_base;
+  const float* sin_vert = t.sin_vert.data() + laser_base;
+  const float* cos_rot = t.cos_rot.data() + laser_base;
+  const float* sin_rot = t.sin_rot.data() + laser_base;
+  const float* dist_correction = t.dist_correction.data() + laser_base;
+  const float* vert_offset_sin = t.vert_offset_sin.data() + laser_base;
+  const float* vert_offset_cos = t.vert_offset_cos.data() + laser_base;
+  const float* horiz_offset = t.horiz_offset.data() + laser_base;
+  const float* kx = t.kx.data() + laser_base;
+  const float* cx = t.cx.data() + laser_base;
+  const float* ky = t.ky.data() + laser_base;
+  const float* cy = t.cy.data() + laser_base;
+  const float* focal_offset = t.focal_offset.data() + laser_base;
+  const float* focal_slope = t.focal_slope.data() + laser_base;
+  const float* min_intensity = t.min_intensity.data() + laser_base;
+  const float* max_intensity = t.max_intensity.data() + laser_base;
+  const float resolution = resolution_m_, min_range = min_range_m_, max_range = max_range_m_;
+
+  // The raw returns as floats first: the 3-field RawReturn does not load as a vector.
+  std::array<float, kReturnsPerBlock> raw_distance, raw_intensity;
+  for (int i = 0; i < count; ++i) {
+    raw_distance[i] = returns[i].distance;
+    raw_intensity[i] = returns[i].intensity;
+  }
+  std::array<float, kReturnsPerBlock> x, y, z, intensity;
+  std::array<std::int32_t, kReturnsPerBlock> keep;  // 1 = a return within the range limits
+  for (int i = 0; i < count; ++i) {
+    const float distance = raw_distance[i] * resolution + dist_correction[i];
+    keep[i] = (raw_distance[i] != 0.0f) & (distance >= min_range) & (distance <= max_range);
+    // Beam azimuth: firing azimuth minus the laser's rotational correction (angle difference,
+    // exact, where a table index offset would round the correction to 0.01 deg).
+    const float ca = column.cos_az[i], sa = column.sin_az[i];
+    const float cos_a = ca * cos_rot[i] + sa * sin_rot[i];
+    const float sin_a = sa * cos_rot[i] - ca * sin_rot[i];
+    // Two-point correction: the range offset depends on the point's |x| and |y|.
+    const float xy = distance * cos_vert[i] - vert_offset_sin[i];
+    const float xx = std::fabs(xy * sin_a - horiz_offset[i] * cos_a);
+    const float yy = std::fabs(xy * cos_a + horiz_offset[i] * sin_a);
+    const float dx = distance + kx[i] * (xx - static_cast<float>(kTwoPtNearX_m)) + cx[i];
+    const float dy = distance + ky[i] * (yy - static_cast<float>(kTwoPtNearY_m)) + cy[i];
+    const float vx = (dx * cos_vert[i] - vert_offset_sin[i]) * sin_a - horiz_offset[i] * cos_a;
+    const float vy = (dy * cos_vert[i] - vert_offset_sin[i]) * cos_a + horiz_offset[i] * sin_a;
+    const float vz = dy * sin_vert[i] + vert_offset_cos[i];
+    // Velodyne frame (y forward, x right) to x forward, y left.
+    x[i] = vy;
+    y[i] = -vx;
+    z[i] = vz;
+    // Focal intensity compensation, clamped to the laser's range.
+    const float ratio = 1.0f - raw_distance[i] / 65535.0f;
+    const float compensated =
+        raw_intensity[i] + focal_slope[i] * std::fabs(focal_offset[i] - 256.0f * ratio * ratio);
+    intensity[i] = std::min(std::max(compensated, min_intensity[i]), max_intensity[i]);
+  }
+  // Compaction: every lane is written, the cursor only advances over kept ones (no branch; the
+  // caller's buffer holds every return of a packet, so a dropped lane's write stays inside it).
+  for (int i = 0; i < count; ++i) {
+    const int laser = laser_base + i;
+    dst->x = x[i];
+    dst->y = y[i];
+    dst->z = z[i];
+    dst->intensity = intensity[i];
+    dst->time_s = column.time_s[i];
+    dst->ring = t.ring[laser];
+    dst->return_type = return_type;
+    dst->laser_id = static_cast<std::uint8_t>(laser);
+    dst += keep[i];
+  }
+  return dst;
 }
 
 std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Columns& cols,
@@ -194,12 +295,20 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
   // through the vector it reloads end() after every store), then in one copy to `out`.
   std::array<LidarPoint, kBlocksPerPacket * kReturnsPerBlock> buffer;
   LidarPoint* dst = buffer.data();
-  const float laser_over_block =
-      static_cast<float>(timing_.laser_period_us / timing_.block_period_us);
-  const float laser_period = static_cast<float>(timing_.laser_period_us);
-  const int group = timing_.lasers_per_firing_group;
+  ColumnLanes lanes;
   for (int ci = first; ci < last; ++ci) {
     const Column& c = cols[ci];
+    const int count = c.return_count;
+    // Azimuth and time of each lane's firing. The azimuth is interpolated within the column
+    // (VLP and HDL-32E lasers fire one after another; an HDL-64E column fires at once).
+    const auto step = static_cast<float>(c.azimuth_step);
+    for (int i = 0; i < count; ++i) {
+      int azimuth = c.azimuth + interpolated_offset(step, lane_fraction_[i]);
+      if (azimuth >= kAzimuthCount) azimuth -= kAzimuthCount;
+      lanes.cos_az[i] = tab.cos[azimuth];
+      lanes.sin_az[i] = tab.sin[azimuth];
+      lanes.time_s[i] = time_base_s + (c.offset_us + lane_dt_us_[i]) * 1e-6f;
+    }
     for (int b = c.first_block; b < c.first_block + c.block_count; ++b) {
       // Dual-return columns: the first block holds the last return, the second the strongest.
       std::uint8_t return_type = static_cast<std::uint8_t>(
@@ -214,54 +323,8 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
       }
       const RawBlock& block = packet.blocks[b];
       const int laser_base = (is_hdl64(model_) && block.flag == kLowerBlockFlag) ? 32 : 0;
-      for (int r = c.first_return; r < c.first_return + c.return_count; ++r) {
-        const RawReturn raw = block.returns[r];
-        if (raw.distance == 0) continue;
-        const int laser = laser_base + (r - c.first_return);
-        const LaserTable& L = lasers_[laser];
-        const float distance = static_cast<float>(raw.distance) * resolution_m_ + L.dist_correction;
-        if (distance < min_range_m_ || distance > max_range_m_) continue;
-        const int k = (r - c.first_return) / group;
-        const float dt = static_cast<float>(k) * laser_period;
-        int azimuth = c.azimuth + interpolated_offset(c.azimuth_step, k, laser_over_block);
-        if (azimuth >= kAzimuthCount) azimuth -= kAzimuthCount;
-        const float ca = tab.cos[azimuth], sa = tab.sin[azimuth];
-        // Beam azimuth: firing azimuth minus the laser's rotational correction.
-        const float cos_a = ca * L.cos_rot + sa * L.sin_rot;
-        const float sin_a = sa * L.cos_rot - ca * L.sin_rot;
-        float vx, vy, vz;
-        if (L.two_pt) {
-          const float xy = distance * L.cos_vert - L.vert_offset_sin;
-          const float xx = std::fabs(xy * sin_a - L.horiz_offset * cos_a);
-          const float yy = std::fabs(xy * cos_a + L.horiz_offset * sin_a);
-          const float dx = distance + L.kx * (xx - static_cast<float>(kTwoPtNearX_m)) + L.cx;
-          const float dy = distance + L.ky * (yy - static_cast<float>(kTwoPtNearY_m)) + L.cy;
-          vx = (dx * L.cos_vert - L.vert_offset_sin) * sin_a - L.horiz_offset * cos_a;
-          vy = (dy * L.cos_vert - L.vert_offset_sin) * cos_a + L.horiz_offset * sin_a;
-          vz = dy * L.sin_vert + L.vert_offset_cos;
-        } else {
-          const float xy = distance * L.cos_vert - L.vert_offset_sin;
-          vx = xy * sin_a - L.horiz_offset * cos_a;
-          vy = xy * cos_a + L.horiz_offset * sin_a;
-          vz = distance * L.sin_vert + L.vert_offset_cos;
-        }
-        float intensity = raw.intensity;
-        if (L.focal) {
-          const float ratio = 1.0f - static_cast<float>(raw.distance) / 65535.0f;
-          intensity += L.focal_slope * std::fabs(L.focal_offset - 256.0f * ratio * ratio);
-          intensity = std::fmin(std::fmax(intensity, L.min_intensity), L.max_intensity);
-        }
-        // Velodyne frame (y forward, x right) to x forward, y left.
-        dst->x = vy;
-        dst->y = -vx;
-        dst->z = vz;
-        dst->intensity = intensity;
-        dst->time_s = time_base_s + (c.offset_us + dt) * 1e-6f;
-        dst->ring = L.ring;
-        dst->return_type = return_type;
-        dst->laser_id = static_cast<std::uint8_t>(laser);
-        ++dst;
-      }
+      dst =
+          decode_block(&block.returns[c.first_return], count, laser_base, lanes, return_type, dst);
     }
   }
   const auto kept = static_cast<std::size_t>(dst - buffer.data());
@@ -296,14 +359,14 @@ Point3 VelodyneDecoder::point_at(int laser, std::uint16_t azimuth_cdeg, double r
 
 double VelodyneDecoder::intensity_at(int laser, double raw_distance,
                                      std::uint8_t raw_intensity) const {
-  const LaserTable& L = lasers_.at(static_cast<std::size_t>(laser));
-  double intensity = raw_intensity;
-  if (L.focal) {
-    const double ratio = 1.0 - raw_distance / 65535.0;
-    intensity += L.focal_slope * std::fabs(L.focal_offset - 256.0 * ratio * ratio);
-    intensity = std::fmin(std::fmax(intensity, L.min_intensity), L.max_intensity);
-  }
-  return intensity;
+  const auto id = static_cast<std::size_t>(laser);
+  if (laser < 0 || laser >= laser_count_)
+    throw std::out_of_range("laser " + std::to_string(laser) + " out of range");
+  const double ratio = 1.0 - raw_distance / 65535.0;
+  const double intensity =
+      raw_intensity +
+      lasers_.focal_slope[id] * std::fabs(lasers_.focal_offset[id] - 256.0 * ratio * ratio);
+  return std::fmin(std::fmax(intensity, lasers_.min_intensity[id]), lasers_.max_intensity[id]);
 }
 
 }  // namespace zeus::lidar

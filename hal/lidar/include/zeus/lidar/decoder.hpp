@@ -38,7 +38,7 @@ class VelodyneDecoder {
 
   Model model() const { return model_; }
   const Calibration& calibration() const { return calibration_; }
-  std::uint16_t rings() const { return static_cast<std::uint16_t>(lasers_.size()); }
+  std::uint16_t rings() const { return static_cast<std::uint16_t>(laser_count_); }
 
   // Return mode of a packet: its factory byte; HDL-64E packets carry a status field there, so
   // they report DecoderOptions::hdl64_return_mode.
@@ -80,21 +80,35 @@ class VelodyneDecoder {
   double intensity_at(int laser, double raw_distance, std::uint8_t raw_intensity) const;
 
  private:
-  struct LaserTable {
-    float cos_vert, sin_vert, cos_rot, sin_rot;
-    float dist_correction, vert_offset_sin, vert_offset_cos, horiz_offset;
-    bool two_pt;
-    float kx, cx, ky, cy;  // two-point terms: corr = k * (|.| - ref) + c
-    bool focal;
-    float focal_offset, focal_slope;
-    float min_intensity, max_intensity;
-    std::uint16_t ring;
+  static constexpr int kMaxLasers = 64;
+  // Per-laser constants folded from the calibration at construction, one array per term
+  // (structure of arrays): the 32 lasers of a block are 32 consecutive floats of each array,
+  // so the per-block loop runs over contiguous lanes and the compiler vectorises it. Terms a
+  // laser does not use are neutral (two-point k/c = 0, focal slope 0 with a 0..255 clamp),
+  // so every laser runs the same branch-free arithmetic.
+  struct LaserTables {
+    std::array<float, kMaxLasers> cos_vert, sin_vert, cos_rot, sin_rot;
+    std::array<float, kMaxLasers> dist_correction, vert_offset_sin, vert_offset_cos, horiz_offset;
+    std::array<float, kMaxLasers> kx, cx, ky, cy;  // two-point terms: corr = k * (|.| - ref) + c
+    std::array<float, kMaxLasers> focal_offset, focal_slope, min_intensity, max_intensity;
+    std::array<std::uint16_t, kMaxLasers> ring;
   };
+  struct ColumnLanes;  // per-lane firing azimuth and time of one column
+  // Decodes `count` returns of a block (lane i = laser laser_base + i), writes the kept points
+  // from `dst` on and returns the new end.
+  LidarPoint* decode_block(const RawReturn* returns, int count, int laser_base,
+                           const ColumnLanes& column, std::uint8_t return_type,
+                           LidarPoint* dst) const;
+
   Model model_;
   ModelTiming timing_;
   Calibration calibration_;
   DecoderOptions options_;
-  std::vector<LaserTable> lasers_;
+  int laser_count_ = 0;
+  LaserTables lasers_{};
+  // Per lane (return index within a column): its firing's fraction of the block period (the
+  // azimuth interpolation factor) and its firing time after the column's first, microseconds.
+  std::array<float, kReturnsPerBlock> lane_fraction_{}, lane_dt_us_{};
   float min_range_m_, max_range_m_, resolution_m_;
 };
 
