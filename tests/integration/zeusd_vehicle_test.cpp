@@ -41,20 +41,27 @@ std::unique_ptr<ChildProcess> drive(Bench& bench, const std::string& name, doubl
   return commander;
 }
 
-// The first accel command frame after `after_ns` that departs from the commanded accel
-// downwards: the safe-stop ramp (jerk-limited, so the first one is ~0.025 m/s^2 lower).
+// The first accel command frame after the last command that departs from the commanded accel
+// downwards: the safe-stop ramp. It is jerk-limited over the time since the previous frame, so
+// when the watchdog step comes 1-2 ms after a tick the first frame is only ~0.005-0.01 m/s^2
+// lower: any step of at least the signal's resolution (0.001) counts.
 std::optional<std::int64_t> first_safe_stop_frame(Bench& bench, const SentCommand& last) {
   for (const auto& s : bench.probe().signal("DBW_AccelCmd", "AccelCmd", last.wall_ns)) {
-    if (s.value < last.accel_mps2 - 0.01) return s.stamp_ns;
+    if (s.value < last.accel_mps2 - 0.0005) return s.stamp_ns;
   }
   return std::nullopt;
 }
 
 void expect_safe_stop_after_losing_the_commander(Bench& bench, const std::string& name) {
   std::this_thread::sleep_for(300ms);  // let the frames after the loss be recorded
-  const auto last = last_sent(bench.command_log(name));
-  ASSERT_TRUE(last.has_value()) << read_file(bench.command_log(name));
   ASSERT_TRUE(bench.wait_for_mode("SAFE_STOP", 2s)) << bench.zeusd().log();
+  // The last valid command is the newest one zeusd held, matched by sequence in the client's
+  // log (written before each send, so a kill right after a send cannot hide it).
+  const auto sequence = last_command_before(bench.zeusd().log(), "SAFE_STOP");
+  ASSERT_TRUE(sequence.has_value()) << bench.zeusd().log();
+  const auto last = sent_with_sequence(bench.command_log(name), *sequence);
+  ASSERT_TRUE(last.has_value()) << "command #" << *sequence << " is not in the client's log\n"
+                                << read_file(bench.command_log(name));
   const auto first = first_safe_stop_frame(bench, *last);
   ASSERT_TRUE(first.has_value()) << "no safe-stop frame on the bus";
   const double latency_ms = static_cast<double>(*first - last->wall_ns) / 1e6;

@@ -399,8 +399,14 @@ struct Daemon::Impl {
 
   void report(safety::Mode before, const safety::Outputs& outputs, std::int64_t now_ns) {
     if (outputs.transition) {
-      spdlog::info("transition from={} to={} event={}", safety::to_string(before),
-                   safety::to_string(state.mode), static_cast<int>(outputs.transition->event));
+      // The last command's sequence lets a reader match the transition to the client's own
+      // send log (e.g. "how long after the last command did the safe stop start").
+      const std::uint64_t last_sequence = state.last_command ? state.last_command->sequence : 0;
+      spdlog::info(
+          "transition from={} to={} event={} last_command_sequence={} command_age_ms={:.2f}",
+          safety::to_string(before), safety::to_string(state.mode),
+          static_cast<int>(outputs.transition->event), last_sequence,
+          static_cast<double>(outputs.command_age_ns) / 1e6);
     }
     status.observe(outputs, state);
     if (outputs.faults.any()) spdlog::error("faults {}", status.fault_names(outputs.faults));

@@ -111,18 +111,50 @@ std::unique_ptr<ChildProcess> Bench::start_commander(const std::string& name,
                                         std::vector<std::string>{domain_env()});
 }
 
-std::optional<SentCommand> last_sent(const std::filesystem::path& command_log) {
-  static const std::regex line(R"(sent seq=(\d+) wall_ns=(\d+) steer_rad=(\S+) accel_mps2=(\S+))");
-  std::optional<SentCommand> last;
+namespace {
+
+std::vector<SentCommand> sent_commands(const std::filesystem::path& command_log) {
+  static const std::regex line(R"(^sent seq=(\d+) wall_ns=(\d+) steer_rad=(\S+) accel_mps2=(\S+))");
+  std::vector<SentCommand> sent;
   std::istringstream in(read_file(command_log));
   std::string text;
   while (std::getline(in, text)) {
     std::smatch m;
     if (std::regex_search(text, m, line)) {
-      last = SentCommand{std::stoull(m[1]), std::stoll(m[2]), std::stod(m[3]), std::stod(m[4])};
+      sent.push_back({std::stoull(m[1]), std::stoll(m[2]), std::stod(m[3]), std::stod(m[4])});
     }
   }
-  return last;
+  return sent;
+}
+
+}  // namespace
+
+std::optional<SentCommand> last_sent(const std::filesystem::path& command_log) {
+  const auto sent = sent_commands(command_log);
+  if (sent.empty()) return std::nullopt;
+  return sent.back();
+}
+
+std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& command_log,
+                                              std::uint64_t sequence) {
+  for (const auto& command : sent_commands(command_log)) {
+    if (command.sequence == sequence) return command;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log,
+                                                 const std::string& mode) {
+  const std::regex line("transition from=\\S+ to=" + mode +
+                        R"( event=\d+ last_command_sequence=(\d+))");
+  std::optional<std::uint64_t> sequence;
+  std::istringstream in(zeusd_log);
+  std::string text;
+  while (std::getline(in, text)) {
+    std::smatch m;
+    if (std::regex_search(text, m, line)) sequence = std::stoull(m[1]);
+  }
+  return sequence;
 }
 
 }  // namespace zeus::itest

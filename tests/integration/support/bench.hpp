@@ -76,6 +76,12 @@ struct SentCommand {
   double accel_mps2 = 0.0;
 };
 std::optional<SentCommand> last_sent(const std::filesystem::path& command_log);
+// The logged command with this sequence number (the client logs each one before sending it).
+std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& command_log,
+                                              std::uint64_t sequence);
+// The sequence of the newest command zeusd held when it entered `mode` (its transition log line).
+std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log,
+                                                 const std::string& mode);
 std::string read_file(const std::filesystem::path& path);
 
 }  // namespace zeus::itest
