@@ -33,6 +33,17 @@ TEST(Strings, EveryEnumValueHasADistinctName) {
   expect_all_named<Event>(kEventCount);
 }
 
+TEST(Strings, HealthReactionParsesBackFromItsName) {
+  for (int i = 0; i < 4; ++i) {
+    const auto reaction = static_cast<HealthReaction>(i);
+    EXPECT_EQ(parse_health_reaction(to_string(reaction)), reaction) << i;
+  }
+  EXPECT_EQ(parse_health_reaction("safe-stop"), std::nullopt);
+  EXPECT_EQ(parse_health_reaction("Warn"), std::nullopt);
+  EXPECT_EQ(parse_health_reaction(""), std::nullopt);
+  EXPECT_EQ(parse_health_reaction("?"), std::nullopt);
+}
+
 TEST(Strings, EventOfEveryRequest) {
   for (int i = 0; i < kRequestCount; ++i) {
     EXPECT_EQ(static_cast<int>(event_of(static_cast<Request>(i))), i);

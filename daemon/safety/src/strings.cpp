@@ -53,6 +53,14 @@ const char* to_string(HealthReaction reaction) {
   return "?";
 }
 
+std::optional<HealthReaction> parse_health_reaction(std::string_view text) {
+  for (const auto r : {HealthReaction::kIgnore, HealthReaction::kWarn, HealthReaction::kSlow,
+                       HealthReaction::kSafeStop}) {
+    if (text == to_string(r)) return r;
+  }
+  return std::nullopt;
+}
+
 const char* to_string(Request request) {
   switch (request) {
     case Request::kArm:

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "zeus/safety/types.hpp"
@@ -25,6 +27,8 @@ enum class HealthReaction : std::uint8_t {
   kSafeStop,  // ENGAGED -> SAFE_STOP; arming and engaging refused
 };
 const char* to_string(HealthReaction reaction);
+// Inverse of to_string (configuration files spell reactions this way); nullopt if unknown.
+std::optional<HealthReaction> parse_health_reaction(std::string_view text);
 
 struct HealthRule {
   std::string sensor;  // zeus::hal::DriverHealth::name, e.g. "gnss"
