@@ -34,7 +34,7 @@ struct ClientConfig {
   interface::DdsConfig dds {
     interface::domain_from_env(), {}
   };
-  interface::LinkTiming timing;
+  interface::LinkTiming timing {};
   std::chrono::milliseconds heartbeat_period{20};  // well inside timing.liveliness_lease_ns
   std::chrono::milliseconds reply_timeout{1000};
 };
@@ -42,9 +42,9 @@ struct ClientConfig {
 // One drive command. Steering by angle unless curvature is set; acceleration unless torque is.
 struct Command {
   double steer_rad = 0.0;
-  std::optional<double> curvature_1pm;
+  std::optional<double> curvature_1pm{};
   double accel_mps2 = 0.0;
-  std::optional<double> torque_nm;
+  std::optional<double> torque_nm{};
   double brake_fraction = 0.0;  // 0..1 of full braking
   std::optional<Gear> gear;     // nullopt = keep the current gear
 };
