@@ -1,11 +1,14 @@
-// Velodyne decode throughput in packets/s on one core. Packets come from the simulator
-// (HDL-64E S2, sztaki calibration, the default scene: one whole revolution). Baseline in the
-// same run: memcpy of the same packets, the floor any decoder must touch.
+// Velodyne decode throughput in packets/s on one core. Packets come from the simulator (the
+// default scene, one whole revolution): HDL-64E S2 through the sztaki calibration, VLP-16 and
+// HDL-32E through their builtin ones. Baselines in the same run: memcpy of the same packets
+// (the floor any decoder must touch) and the per-point scalar decoder the lane decoder
+// replaced (tests/lidar/reference_decoder.hpp), on the same packets.
 #include <benchmark/benchmark.h>
 
 #include <cstring>
 #include <filesystem>
 
+#include "../lidar/reference_decoder.hpp"
 #include "zeus/lidar/decoder.hpp"
 #include "zeus/lidar/scanner.hpp"
 #include "zeus/sim_lidar/velodyne_simulator.hpp"
@@ -53,6 +56,12 @@ const Capture& vlp16() {
   return capture;
 }
 
+const Capture& hdl32e() {
+  static const Capture capture =
+      make_capture(lidar::Model::kHdl32e, lidar::builtin_calibration(lidar::Model::kHdl32e));
+  return capture;
+}
+
 void BM_MemcpyPacketsBaseline(benchmark::State& state) {
   const Capture* c = hdl64();
   if (!c) return state.SkipWithError("shared corpus missing: 64e_s2.1-sztaki.xml");
@@ -67,8 +76,11 @@ void BM_MemcpyPacketsBaseline(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// Validate + decode each packet to points, as the scanner does; Decoder is the lane decoder or
+// the scalar reference.
+template <typename Decoder>
 void decode_bench(benchmark::State& state, const Capture& c) {
-  lidar::VelodyneDecoder decoder(c.model, c.calibration);
+  const Decoder decoder(c.model, c.calibration);
   lidar::DataPacket packet;
   std::vector<lidar::LidarPoint> points;
   points.reserve(400);
@@ -88,11 +100,29 @@ void decode_bench(benchmark::State& state, const Capture& c) {
 void BM_DecodeHdl64eS2Sztaki(benchmark::State& state) {
   const Capture* c = hdl64();
   if (!c) return state.SkipWithError("shared corpus missing: 64e_s2.1-sztaki.xml");
-  decode_bench(state, *c);
+  decode_bench<lidar::VelodyneDecoder>(state, *c);
+}
+
+void BM_ReferenceDecodeHdl64eS2Sztaki(benchmark::State& state) {
+  const Capture* c = hdl64();
+  if (!c) return state.SkipWithError("shared corpus missing: 64e_s2.1-sztaki.xml");
+  decode_bench<lidar::reference::ScalarDecoder>(state, *c);
 }
 
 void BM_DecodeVlp16(benchmark::State& state) {
-  decode_bench(state, vlp16());
+  decode_bench<lidar::VelodyneDecoder>(state, vlp16());
+}
+
+void BM_ReferenceDecodeVlp16(benchmark::State& state) {
+  decode_bench<lidar::reference::ScalarDecoder>(state, vlp16());
+}
+
+void BM_DecodeHdl32e(benchmark::State& state) {
+  decode_bench<lidar::VelodyneDecoder>(state, hdl32e());
+}
+
+void BM_ReferenceDecodeHdl32e(benchmark::State& state) {
+  decode_bench<lidar::reference::ScalarDecoder>(state, hdl32e());
 }
 
 // The whole per-packet path of the driver: validation, decode, revolution cut, time join.
@@ -119,9 +149,13 @@ void BM_ScannerHdl64eS2Sztaki(benchmark::State& state) {
 }
 
 BENCHMARK(BM_MemcpyPacketsBaseline);
+BENCHMARK(BM_ReferenceDecodeHdl64eS2Sztaki);
 BENCHMARK(BM_DecodeHdl64eS2Sztaki);
 BENCHMARK(BM_ScannerHdl64eS2Sztaki);
+BENCHMARK(BM_ReferenceDecodeVlp16);
 BENCHMARK(BM_DecodeVlp16);
+BENCHMARK(BM_ReferenceDecodeHdl32e);
+BENCHMARK(BM_DecodeHdl32e);
 
 }  // namespace
 

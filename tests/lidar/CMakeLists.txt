@@ -1,7 +1,8 @@
 # LIDAR tests: unit (codec, calibration, decoder, time, scanner), corpus (public captures and
 # calibrations), integration (the driver reading zeus-lidar-sim over loopback).
 zeus_gtest(NAME zeus_lidar_unit_tests
-  SOURCES packet_test.cpp calibration_unit_test.cpp decoder_test.cpp time_test.cpp scanner_test.cpp
+  SOURCES packet_test.cpp calibration_unit_test.cpp decoder_test.cpp decoder_reference_test.cpp
+          reference_decoder.cpp time_test.cpp scanner_test.cpp
   LIBS zeus_hal_lidar zeus_sim_lidar LABELS unit)
 zeus_gtest(NAME zeus_lidar_corpus_tests
   SOURCES corpus_test.cpp calibration_test.cpp sim_roundtrip_test.cpp
@@ -13,4 +14,5 @@ add_dependencies(zeus_lidar_live_tests zeus-lidar-sim)
 zeus_fuzzer(NAME fuzz_velodyne SOURCES ../fuzz/fuzz_velodyne.cpp LIBS zeus_hal_lidar)
 zeus_fuzzer(NAME fuzz_velodyne_calibration SOURCES ../fuzz/fuzz_velodyne_calibration.cpp
   LIBS zeus_hal_lidar)
-zeus_benchmark(NAME bench_lidar SOURCES ../bench/bench_lidar.cpp LIBS zeus_sim_lidar)
+zeus_benchmark(NAME bench_lidar SOURCES ../bench/bench_lidar.cpp reference_decoder.cpp
+  LIBS zeus_sim_lidar)

@@ -2,11 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace zeus::lidar {
 namespace {
+
+// decode_block copies x y z intensity as one 16-byte group.
+static_assert(offsetof(LidarPoint, y) == offsetof(LidarPoint, x) + 4 &&
+              offsetof(LidarPoint, z) == offsetof(LidarPoint, x) + 8 &&
+              offsetof(LidarPoint, intensity) == offsetof(LidarPoint, x) + 12);
 
 struct AzimuthTables {
   std::array<float, kAzimuthCount> cos{}, sin{};
@@ -104,6 +111,16 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
     lane_fraction_[lane] = k * laser_over_block;
     lane_dt_us_[lane] = k * static_cast<float>(timing_.laser_period_us);
   }
+  lanes_per_column_ = kReturnsPerBlock / timing_.sequences_per_block;
+  lanes_fire_together_ = timing_.lasers_per_firing_group >= lanes_per_column_;
+  const bool two_point =
+      std::any_of(calibration_.lasers.begin(), calibration_.lasers.end(),
+                  [](const LaserCorrection& c) { return c.two_pt_correction_available; });
+  const bool focal = std::any_of(
+      calibration_.lasers.begin(), calibration_.lasers.end(),
+      [](const LaserCorrection& c) { return c.focal_slope != 0.0 || c.focal_distance_m != 0.0; });
+  block_decoder_ = lanes_per_column_ == 16 ? block_decoder_for<16>(two_point, focal)
+                                           : block_decoder_for<32>(two_point, focal);
   resolution_m_ = static_cast<float>(calibration_.distance_resolution_m);
   min_range_m_ = static_cast<float>(options_.min_range_m);
   max_range_m_ =
@@ -211,71 +228,67 @@ struct VelodyneDecoder::ColumnLanes {
 // at a time). Its outputs are locals, which the compiler knows alias nothing. The arithmetic is
 // the ROS velodyne_pointcloud form in float; its rounding stays far below the 2 mm range count
 // (the simulator round trip checks it against the double `point_at`).
-LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int count, int laser_base,
+template <int kLanes, bool kTwoPoint, bool kFocal>
+LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int laser_base,
                                           const ColumnLanes& column, std::uint8_t return_type,
                                           LidarPoint* dst) const {
+  // One base (the tables) and one index (the laser) address every term: a pointer per term
+  // would not fit the registers.
   const LaserTables& t = lasers_;
-  const float* cos_vert = t.cos_vert.data() + laser_base;
-  const float* sin_vert = t.sin_vert.data() + laser_base;
-  const float* cos_rot = t.cos_rot.data() + laser_base;
-  const float* sin_rot = t.sin_rot.data() + laser_base;
-  const float* dist_correction = t.dist_correction.data() + laser_base;
-  const float* vert_offset_sin = t.vert_offset_sin.data() + laser_base;
-  const float* vert_offset_cos = t.vert_offset_cos.data() + laser_base;
-  const float* horiz_offset = t.horiz_offset.data() + laser_base;
-  const float* kx = t.kx.data() + laser_base;
-  const float* cx = t.cx.data() + laser_base;
-  const float* ky = t.ky.data() + laser_base;
-  const float* cy = t.cy.data() + laser_base;
-  const float* focal_offset = t.focal_offset.data() + laser_base;
-  const float* focal_slope = t.focal_slope.data() + laser_base;
-  const float* min_intensity = t.min_intensity.data() + laser_base;
-  const float* max_intensity = t.max_intensity.data() + laser_base;
   const float resolution = resolution_m_, min_range = min_range_m_, max_range = max_range_m_;
 
   // The raw returns as floats first: the 3-field RawReturn does not load as a vector.
-  std::array<float, kReturnsPerBlock> raw_distance, raw_intensity;
-  for (int i = 0; i < count; ++i) {
+  std::array<float, kLanes> raw_distance, raw_intensity;
+  for (int i = 0; i < kLanes; ++i) {
     raw_distance[i] = returns[i].distance;
     raw_intensity[i] = returns[i].intensity;
   }
-  std::array<float, kReturnsPerBlock> x, y, z, intensity;
-  std::array<std::int32_t, kReturnsPerBlock> keep;  // 1 = a return within the range limits
-  for (int i = 0; i < count; ++i) {
-    const float distance = raw_distance[i] * resolution + dist_correction[i];
+  // x y z intensity of each lane, in LidarPoint's order, so compaction copies 16 bytes a point.
+  std::array<std::array<float, 4>, kLanes> xyzi;
+  std::array<std::int32_t, kLanes> keep;  // 1 = a return within the range limits
+  for (int i = 0; i < kLanes; ++i) {
+    const int l = laser_base + i;
+    const float distance = raw_distance[i] * resolution + t.dist_correction[l];
     keep[i] = (raw_distance[i] != 0.0f) & (distance >= min_range) & (distance <= max_range);
     // Beam azimuth: firing azimuth minus the laser's rotational correction (angle difference,
     // exact, where a table index offset would round the correction to 0.01 deg).
     const float ca = column.cos_az[i], sa = column.sin_az[i];
-    const float cos_a = ca * cos_rot[i] + sa * sin_rot[i];
-    const float sin_a = sa * cos_rot[i] - ca * sin_rot[i];
-    // Two-point correction: the range offset depends on the point's |x| and |y|.
-    const float xy = distance * cos_vert[i] - vert_offset_sin[i];
-    const float xx = std::fabs(xy * sin_a - horiz_offset[i] * cos_a);
-    const float yy = std::fabs(xy * cos_a + horiz_offset[i] * sin_a);
-    const float dx = distance + kx[i] * (xx - static_cast<float>(kTwoPtNearX_m)) + cx[i];
-    const float dy = distance + ky[i] * (yy - static_cast<float>(kTwoPtNearY_m)) + cy[i];
-    const float vx = (dx * cos_vert[i] - vert_offset_sin[i]) * sin_a - horiz_offset[i] * cos_a;
-    const float vy = (dy * cos_vert[i] - vert_offset_sin[i]) * cos_a + horiz_offset[i] * sin_a;
-    const float vz = dy * sin_vert[i] + vert_offset_cos[i];
+    const float cos_a = ca * t.cos_rot[l] + sa * t.sin_rot[l];
+    const float sin_a = sa * t.cos_rot[l] - ca * t.sin_rot[l];
+    float dx = distance, dy = distance;
+    if constexpr (kTwoPoint) {
+      // Two-point correction: the range offset depends on the point's |x| and |y|.
+      const float xy = distance * t.cos_vert[l] - t.vert_offset_sin[l];
+      const float xx = std::fabs(xy * sin_a - t.horiz_offset[l] * cos_a);
+      const float yy = std::fabs(xy * cos_a + t.horiz_offset[l] * sin_a);
+      dx = distance + t.kx[l] * (xx - static_cast<float>(kTwoPtNearX_m)) + t.cx[l];
+      dy = distance + t.ky[l] * (yy - static_cast<float>(kTwoPtNearY_m)) + t.cy[l];
+    }
+    const float vx =
+        (dx * t.cos_vert[l] - t.vert_offset_sin[l]) * sin_a - t.horiz_offset[l] * cos_a;
+    const float vy =
+        (dy * t.cos_vert[l] - t.vert_offset_sin[l]) * cos_a + t.horiz_offset[l] * sin_a;
+    const float vz = dy * t.sin_vert[l] + t.vert_offset_cos[l];
     // Velodyne frame (y forward, x right) to x forward, y left.
-    x[i] = vy;
-    y[i] = -vx;
-    z[i] = vz;
-    // Focal intensity compensation, clamped to the laser's range.
-    const float ratio = 1.0f - raw_distance[i] / 65535.0f;
-    const float compensated =
-        raw_intensity[i] + focal_slope[i] * std::fabs(focal_offset[i] - 256.0f * ratio * ratio);
-    intensity[i] = std::min(std::max(compensated, min_intensity[i]), max_intensity[i]);
+    xyzi[i][0] = vy;
+    xyzi[i][1] = -vx;
+    xyzi[i][2] = vz;
+    if constexpr (kFocal) {
+      // Focal intensity compensation, clamped to the laser's range.
+      const float ratio = 1.0f - raw_distance[i] / 65535.0f;
+      const float compensated =
+          raw_intensity[i] +
+          t.focal_slope[l] * std::fabs(t.focal_offset[l] - 256.0f * ratio * ratio);
+      xyzi[i][3] = std::min(std::max(compensated, t.min_intensity[l]), t.max_intensity[l]);
+    } else {
+      xyzi[i][3] = raw_intensity[i];
+    }
   }
   // Compaction: every lane is written, the cursor only advances over kept ones (no branch; the
   // caller's buffer holds every return of a packet, so a dropped lane's write stays inside it).
-  for (int i = 0; i < count; ++i) {
+  for (int i = 0; i < kLanes; ++i) {
     const int laser = laser_base + i;
-    dst->x = x[i];
-    dst->y = y[i];
-    dst->z = z[i];
-    dst->intensity = intensity[i];
+    std::memcpy(&dst->x, xyzi[i].data(), sizeof xyzi[i]);
     dst->time_s = column.time_s[i];
     dst->ring = t.ring[laser];
     dst->return_type = return_type;
@@ -283,6 +296,15 @@ LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int count, i
     dst += keep[i];
   }
   return dst;
+}
+
+template <int kLanes>
+VelodyneDecoder::BlockDecoder VelodyneDecoder::block_decoder_for(bool two_point, bool focal) {
+  if (two_point)
+    return focal ? &VelodyneDecoder::decode_block<kLanes, true, true>
+                 : &VelodyneDecoder::decode_block<kLanes, true, false>;
+  return focal ? &VelodyneDecoder::decode_block<kLanes, false, true>
+               : &VelodyneDecoder::decode_block<kLanes, false, false>;
 }
 
 std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Columns& cols,
@@ -301,13 +323,21 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
     const int count = c.return_count;
     // Azimuth and time of each lane's firing. The azimuth is interpolated within the column
     // (VLP and HDL-32E lasers fire one after another; an HDL-64E column fires at once).
-    const auto step = static_cast<float>(c.azimuth_step);
-    for (int i = 0; i < count; ++i) {
-      int azimuth = c.azimuth + interpolated_offset(step, lane_fraction_[i]);
-      if (azimuth >= kAzimuthCount) azimuth -= kAzimuthCount;
-      lanes.cos_az[i] = tab.cos[azimuth];
-      lanes.sin_az[i] = tab.sin[azimuth];
-      lanes.time_s[i] = time_base_s + (c.offset_us + lane_dt_us_[i]) * 1e-6f;
+    if (lanes_fire_together_) {
+      const float cos_az = tab.cos[c.azimuth], sin_az = tab.sin[c.azimuth];
+      const float time_s = time_base_s + c.offset_us * 1e-6f;
+      lanes.cos_az.fill(cos_az);
+      lanes.sin_az.fill(sin_az);
+      lanes.time_s.fill(time_s);
+    } else {
+      const auto step = static_cast<float>(c.azimuth_step);
+      for (int i = 0; i < count; ++i) {
+        int azimuth = c.azimuth + interpolated_offset(step, lane_fraction_[i]);
+        if (azimuth >= kAzimuthCount) azimuth -= kAzimuthCount;
+        lanes.cos_az[i] = tab.cos[azimuth];
+        lanes.sin_az[i] = tab.sin[azimuth];
+        lanes.time_s[i] = time_base_s + (c.offset_us + lane_dt_us_[i]) * 1e-6f;
+      }
     }
     for (int b = c.first_block; b < c.first_block + c.block_count; ++b) {
       // Dual-return columns: the first block holds the last return, the second the strongest.
@@ -323,8 +353,8 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
       }
       const RawBlock& block = packet.blocks[b];
       const int laser_base = (is_hdl64(model_) && block.flag == kLowerBlockFlag) ? 32 : 0;
-      dst =
-          decode_block(&block.returns[c.first_return], count, laser_base, lanes, return_type, dst);
+      dst = (this->*block_decoder_)(&block.returns[c.first_return], laser_base, lanes, return_type,
+                                    dst);
     }
   }
   const auto kept = static_cast<std::size_t>(dst - buffer.data());

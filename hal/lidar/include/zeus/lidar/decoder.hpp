@@ -94,11 +94,18 @@ class VelodyneDecoder {
     std::array<std::uint16_t, kMaxLasers> ring;
   };
   struct ColumnLanes;  // per-lane firing azimuth and time of one column
-  // Decodes `count` returns of a block (lane i = laser laser_base + i), writes the kept points
-  // from `dst` on and returns the new end.
-  LidarPoint* decode_block(const RawReturn* returns, int count, int laser_base,
-                           const ColumnLanes& column, std::uint8_t return_type,
-                           LidarPoint* dst) const;
+  // Decodes kLanes returns of a block (lane i = laser laser_base + i), writes the kept points
+  // from `dst` on and returns the new end. Compiled per lane count (16: VLP-16 sequences, 32)
+  // and per correction the calibration uses at all, so a builtin calibration skips the
+  // two-point and focal arithmetic; picked once, at construction.
+  template <int kLanes, bool kTwoPoint, bool kFocal>
+  LidarPoint* decode_block(const RawReturn* returns, int laser_base, const ColumnLanes& column,
+                           std::uint8_t return_type, LidarPoint* dst) const;
+  using BlockDecoder = LidarPoint* (VelodyneDecoder::*)(const RawReturn*, int, const ColumnLanes&,
+                                                        std::uint8_t, LidarPoint*) const;
+  template <int kLanes>
+  static BlockDecoder block_decoder_for(bool two_point, bool focal);
+  BlockDecoder block_decoder_ = nullptr;
 
   Model model_;
   ModelTiming timing_;
@@ -106,6 +113,8 @@ class VelodyneDecoder {
   DecoderOptions options_;
   int laser_count_ = 0;
   LaserTables lasers_{};
+  int lanes_per_column_ = kReturnsPerBlock;  // returns per block of one firing sequence
+  bool lanes_fire_together_ = false;         // HDL-64E: a column's lasers share azimuth and time
   // Per lane (return index within a column): its firing's fraction of the block period (the
   // azimuth interpolation factor) and its firing time after the column's first, microseconds.
   std::array<float, kReturnsPerBlock> lane_fraction_{}, lane_dt_us_{};
