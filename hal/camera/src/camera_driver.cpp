@@ -1,11 +1,13 @@
 #include "zeus/camera/camera_driver.hpp"
 
 #include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <future>
 #include <mutex>
+#include <optional>
 #include <thread>
+
+#include "zeus/hal/bounded_queue.hpp"
 
 namespace zeus::camera {
 
@@ -24,12 +26,12 @@ struct CameraDriver::State {
   std::promise<void> exited;
   std::future<void> exited_future;
 
-  mutable std::mutex mutex;
-  std::condition_variable ready;
-  std::deque<FramePtr> queue;
+  std::optional<hal::BoundedQueue<FramePtr>> queue;  // sized from config in the constructor
+
+  mutable std::mutex mutex;  // guards everything below
   std::deque<std::int64_t> recent;
   std::int64_t last_frame_ns = 0;
-  std::uint64_t frames = 0, errors = 0, drops = 0;
+  std::uint64_t frames = 0, errors = 0;
   std::string detail;
 
   void fail(const std::string& why) {
@@ -51,13 +53,8 @@ struct CameraDriver::State {
       recent.push_back(shared->stamp_ns);
       while (!recent.empty() && recent.front() < shared->stamp_ns - 1'000'000'000)
         recent.pop_front();
-      queue.push_back(shared);
-      while (queue.size() > std::max<std::size_t>(config.queue_depth, 1)) {
-        queue.pop_front();
-        ++drops;
-      }
     }
-    ready.notify_one();
+    queue->push(shared);
     if (on_frame) {
       try {
         on_frame(shared);
@@ -92,6 +89,7 @@ struct CameraDriver::State {
       if (!got) {
         if (source->finished() && !config.reopen_finished) {
           finished = true;
+          queue->finish();  // wakes a consumer waiting in pop()
           break;
         }
         if (!source->finished())
@@ -119,6 +117,7 @@ CameraDriver::CameraDriver(CameraDriverConfig config, FrameCallback on_frame)
     : state_(std::make_shared<State>()) {
   state_->config = std::move(config);
   state_->on_frame = std::move(on_frame);
+  state_->queue.emplace(state_->config.queue_depth);
 }
 
 CameraDriver::~CameraDriver() {
@@ -129,6 +128,7 @@ void CameraDriver::start() {
   if (state_->running) return;
   state_->stop = false;
   state_->finished = false;
+  state_->queue->restart();
   state_->running = true;
   state_->heartbeat_ns = monotonic_now_ns();
   state_->started_ns = state_->heartbeat_ns.load();
@@ -160,12 +160,7 @@ void CameraDriver::stop(std::chrono::milliseconds timeout) {
 }
 
 FramePtr CameraDriver::pop(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(state_->mutex);
-  state_->ready.wait_for(lock, timeout, [&] { return !state_->queue.empty(); });
-  if (state_->queue.empty()) return nullptr;
-  FramePtr frame = std::move(state_->queue.front());
-  state_->queue.pop_front();
-  return frame;
+  return state_->queue->pop(timeout).value_or(nullptr);
 }
 
 bool CameraDriver::finished() const {
@@ -186,7 +181,7 @@ hal::DriverHealth CameraDriver::health(std::int64_t now_ns) const {
     h.last_sample_ns = s.last_frame_ns;
     h.samples = s.frames;
     h.errors = s.errors;
-    h.drops = s.drops;
+    h.drops = s.queue->drops();
     h.detail = s.detail;
     for (std::int64_t t : s.recent)
       if (t >= now_ns - 1'000'000'000 && t <= now_ns) ++recent;

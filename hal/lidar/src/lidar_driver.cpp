@@ -1,12 +1,13 @@
 #include "zeus/lidar/lidar_driver.hpp"
 
 #include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <future>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "zeus/hal/bounded_queue.hpp"
 #include "zeus/lidar/packet_source.hpp"
 
 namespace zeus::lidar {
@@ -30,14 +31,14 @@ struct LidarDriver::State {
   std::promise<void> exited;
   std::future<void> exited_future;
 
-  mutable std::mutex mutex;  // guards everything below
-  std::condition_variable queue_ready;
-  std::deque<CloudPtr> queue;
+  std::optional<hal::BoundedQueue<CloudPtr>> queue;  // sized from config in the constructor
+
+  mutable std::mutex mutex;                                   // guards everything below
   std::deque<std::pair<std::int64_t, std::uint32_t>> recent;  // (monotonic ns, lost packets)
   std::int64_t last_cloud_ns = 0;
   std::uint64_t clouds = 0;
   std::uint64_t scanner_errors = 0, source_errors = 0, callback_errors = 0;
-  std::uint64_t lost_packets = 0, queue_drops = 0;
+  std::uint64_t lost_packets = 0;
   std::string detail;
 
   std::int64_t now() const { return config.monotonic_ns ? config.monotonic_ns() : steady_now_ns(); }
@@ -56,13 +57,8 @@ struct LidarDriver::State {
       ++clouds;
       recent.emplace_back(t, shared->lost_packets);
       while (!recent.empty() && recent.front().first < t - 1'000'000'000) recent.pop_front();
-      queue.push_back(shared);
-      while (queue.size() > std::max<std::size_t>(config.queue_depth, 1)) {
-        queue.pop_front();
-        ++queue_drops;
-      }
     }
-    queue_ready.notify_one();
+    queue->push(shared);
     if (on_cloud) {
       try {
         on_cloud(shared);
@@ -119,6 +115,7 @@ struct LidarDriver::State {
         if (source->finished()) {
           scanner.flush();
           finished = true;
+          queue->finish();  // wakes a consumer waiting in pop()
           break;
         }
         if (now() - last_packet_ns > std::int64_t{config.reopen_after_silence_ms} * 1'000'000) {
@@ -152,6 +149,7 @@ LidarDriver::LidarDriver(LidarDriverConfig config, CloudCallback on_cloud)
     : state_(std::make_shared<State>()) {
   state_->config = std::move(config);
   state_->on_cloud = std::move(on_cloud);
+  state_->queue.emplace(state_->config.queue_depth);
   // Fail at configuration time, not on the thread, if model and calibration disagree.
   LidarScanner probe(state_->config.scanner, {});
 }
@@ -164,6 +162,7 @@ void LidarDriver::start() {
   if (state_->running) return;
   state_->stop = false;
   state_->finished = false;
+  state_->queue->restart();
   state_->running = true;
   state_->heartbeat_ns = state_->now();
   state_->started_ns = state_->heartbeat_ns.load();
@@ -197,12 +196,7 @@ void LidarDriver::stop(std::chrono::milliseconds timeout) {
 }
 
 CloudPtr LidarDriver::pop(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(state_->mutex);
-  state_->queue_ready.wait_for(lock, timeout, [&] { return !state_->queue.empty(); });
-  if (state_->queue.empty()) return nullptr;
-  CloudPtr cloud = std::move(state_->queue.front());
-  state_->queue.pop_front();
-  return cloud;
+  return state_->queue->pop(timeout).value_or(nullptr);
 }
 
 bool LidarDriver::finished() const {
@@ -228,7 +222,7 @@ hal::DriverHealth LidarDriver::health(std::int64_t now_ns) const {
     h.last_sample_ns = s.last_cloud_ns;
     h.samples = s.clouds;
     h.errors = s.scanner_errors + s.source_errors + s.callback_errors;
-    h.drops = s.lost_packets + s.queue_drops;
+    h.drops = s.lost_packets + s.queue->drops();
     h.detail = s.detail;
     for (const auto& [t, lost] : s.recent)
       if (t >= now_ns - 1'000'000'000 && t <= now_ns) {
