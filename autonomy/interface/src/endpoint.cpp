@@ -37,6 +37,14 @@ void ReaderBase::start() {
   if (events_.data_available) events_.data_available();
 }
 
+SampleSlots::SampleSlots(const dds_topic_descriptor_t* descriptor) : descriptor_(descriptor) {
+  for (auto& slot : slots_) slot = dds_alloc(descriptor_->m_size);  // zeroed: empty sequences
+}
+
+SampleSlots::~SampleSlots() {
+  for (auto* slot : slots_) dds_sample_free(slot, descriptor_, DDS_FREE_ALL);
+}
+
 // Deleting the reader waits for a running listener callback to finish, so `this` stays valid.
 ReaderBase::~ReaderBase() {
   reader_.reset();

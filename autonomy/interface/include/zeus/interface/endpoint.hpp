@@ -4,6 +4,8 @@
 #include <dds/dds.h>
 
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -85,6 +87,9 @@ class ReaderBase {
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
   ~ReaderBase();
+  // Deletes the DDS reader (waiting for a running listener callback); derived readers call it
+  // first so their members outlive every callback.
+  void close() { reader_.reset(); }
   // Installs the listener, then delivers whatever arrived before it.
   void start();
   dds_entity_t handle() const { return reader_.get(); }
@@ -102,41 +107,60 @@ class ReaderBase {
   Entity reader_;
 };
 
-// take(fn) hands every pending valid sample to fn(const T&, const dds_sample_info_t&) without
-// copying (Cyclone loans the buffers for the duration of the call); returns how many.
+// Samples a reader deserialises into, kept between takes: Cyclone reuses a sample's sequence
+// and string buffers when they are large enough, so a stream of 2-7 MB clouds or images costs
+// one copy per sample instead of a fresh allocation, a copy and a free (what the loaned take
+// did: ~3x the ddsperf round trip for a 2 MB cloud).
+class SampleSlots {
+ public:
+  static constexpr int kCount = 16;
+  explicit SampleSlots(const dds_topic_descriptor_t* descriptor);
+  ~SampleSlots();
+  SampleSlots(const SampleSlots&) = delete;
+  SampleSlots& operator=(const SampleSlots&) = delete;
+  void** get() { return slots_; }
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  const dds_topic_descriptor_t* descriptor_;
+  void* slots_[kCount] = {};
+  std::mutex mutex_;
+};
+
+// take(fn) hands every pending valid sample to fn(const T&, const dds_sample_info_t&); the
+// sample is valid for the duration of the call (the reader's slots are reused). Thread-safe:
+// takes from several threads are serialised. Returns how many were delivered.
 template <class T>
 class Reader : public ReaderBase {
  public:
   Reader(dds_entity_t participant, const std::string& topic, const dds_qos_t* qos,
          ReaderEvents events = {})
-      : ReaderBase(participant, TypeSupport<T>::descriptor(), topic, qos, std::move(events)) {}
+      : ReaderBase(participant, TypeSupport<T>::descriptor(), topic, qos, std::move(events)),
+        slots_(std::make_unique<SampleSlots>(TypeSupport<T>::descriptor())) {}
+  ~Reader() { close(); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
 
   template <class Fn>
   int take(Fn&& fn) const {
-    constexpr int kBatch = 16;
+    constexpr int kBatch = SampleSlots::kCount;
+    std::lock_guard lock(slots_->mutex());
     int delivered = 0;
     for (;;) {
-      void* samples[kBatch] = {};
       dds_sample_info_t infos[kBatch];
-      const dds_return_t n = dds_take(handle(), samples, infos, kBatch, kBatch);
+      const dds_return_t n = dds_take(handle(), slots_->get(), infos, kBatch, kBatch);
       if (n <= 0) return delivered;
-      {
-        // Returns the loan even if fn throws.
-        struct LoanGuard {
-          dds_entity_t reader;
-          void** samples;
-          dds_return_t count;
-          ~LoanGuard() { dds_return_loan(reader, samples, count); }
-        } guard{handle(), samples, n};
-        for (int i = 0; i < n; ++i) {
-          if (!infos[i].valid_data) continue;
-          fn(*static_cast<const T*>(samples[i]), infos[i]);
-          ++delivered;
-        }
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        fn(*static_cast<const T*>(slots_->get()[i]), infos[i]);
+        ++delivered;
       }
       if (n < kBatch) return delivered;
     }
   }
+
+ private:
+  std::unique_ptr<SampleSlots> slots_;
 };
 
 }  // namespace zeus::interface
