@@ -1,10 +1,16 @@
 // Round trips through the zeus link types and QoS over Cyclone DDS on the loopback config, for
 // comparison with ddsperf ping/pong on the same config (tests/bench/harness_dds.sh runs both):
-//   command  16 B-class zeus Command, reliable keep-last 1 (the command QoS), 100 Hz
-//   cloud    133k-point HDL-64 frame (2.1 MB PointCloud2), best-effort (sensor QoS), 10 Hz
-//   image    1920x1200 rgb8 (6.9 MB Image), best-effort, 30 Hz
+//   command       zeus Command (~100 B), the command QoS (reliable keep-last 1, deadline,
+//                 manual-by-participant liveliness), 100 Hz; also one way: the echo stamps its
+//                 receipt time (CLOCK_MONOTONIC, shared by both processes) into the reply
+//   command_bare  the same type with plain reliable keep-last 1 (ddsperf's ping/pong QoS), to
+//                 separate what the type costs from what deadline and liveliness cost
+//   cloud         133k-point HDL-64 frame (2.1 MB PointCloud2), best-effort (sensor QoS), 10 Hz
+//   image         1920x1200 rgb8 (6.9 MB Image), best-effort, 30 Hz
 // The echo is a second process (this binary with --echo) that writes each sample straight
-// back, as ddsperf pong does. Reported: p50/p99 round trip in us, and samples lost.
+// back, as ddsperf pong does. Reported: p50/p99 round trip in us, and samples lost. With
+// ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/<name>.txt ("send_s rtt_us oneway_us"),
+// so the harness can cut it into 1 s windows exactly as ddsperf reports.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -14,10 +20,13 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "zeus/interface/dds_config.hpp"
@@ -37,22 +46,76 @@ itf::DdsConfig dds() {
   return itf::DdsConfig{itf::domain_from_env(77), {}};
 }
 
-itf::QosPtr qos_for(bool reliable_command) {
-  return reliable_command ? itf::command_reader_qos(itf::LinkTiming{}) : itf::sensor_reader_qos();
+enum class Qos { kCommand, kBareReliable, kSensor };
+
+itf::QosPtr bare_reliable_qos() {
+  itf::QosPtr q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
 }
-itf::QosPtr writer_qos_for(bool reliable_command) {
-  return reliable_command ? itf::command_writer_qos(itf::LinkTiming{}) : itf::sensor_writer_qos();
+itf::QosPtr qos_for(Qos kind) {
+  switch (kind) {
+    case Qos::kCommand:
+      return itf::command_reader_qos(itf::LinkTiming{});
+    case Qos::kBareReliable:
+      return bare_reliable_qos();
+    case Qos::kSensor:
+      break;
+  }
+  return itf::sensor_reader_qos();
+}
+itf::QosPtr writer_qos_for(Qos kind) {
+  switch (kind) {
+    case Qos::kCommand:
+      return itf::command_writer_qos(itf::LinkTiming{});
+    case Qos::kBareReliable:
+      return bare_reliable_qos();
+    case Qos::kSensor:
+      break;
+  }
+  return itf::sensor_writer_qos();
+}
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+// Commands carry the echo's receipt time back in sequence_number; sensor samples go back as is.
+template <class T>
+void stamp_receipt(T&, std::int64_t) {}
+template <>
+void stamp_receipt(itf::Command& c, std::int64_t now_ns) {
+  c.sequence_number = static_cast<std::uint64_t>(now_ns);
+}
+template <class T>
+std::int64_t receipt_of(const T&) {
+  return 0;
+}
+template <>
+std::int64_t receipt_of(const itf::Command& c) {
+  return static_cast<std::int64_t>(c.sequence_number);
 }
 
 // The echo process: every ping goes straight back on the pong topic.
 template <class T>
 struct Echo {
-  Echo(dds_entity_t p, const std::string& name, bool command)
-      : pong(p, "rt/bench/" + name + "_pong", writer_qos_for(command).get()),
-        ping(p, "rt/bench/" + name + "_ping", qos_for(command).get(),
+  Echo(dds_entity_t p, const std::string& name, Qos qos)
+      : pong(p, "rt/bench/" + name + "_pong", writer_qos_for(qos).get()),
+        ping(p, "rt/bench/" + name + "_ping", qos_for(qos).get(),
              itf::ReaderEvents{
-                 [this] { ping.take([this](const T& s, auto&) { pong.write(s); }); }, {}, {}}) {
+                 [this] { ping.take([this](const T& s, auto&) { echo(s); }); }, {}, {}}) {
     ping.start();
+  }
+  void echo(const T& sample) {
+    if constexpr (std::is_same_v<T, itf::Command>) {
+      T copy = sample;  // shallow: the strings stay Cyclone's loan for this call
+      stamp_receipt(copy, monotonic_ns());
+      pong.write(copy);
+    } else {
+      pong.write(sample);
+    }
   }
   itf::Writer<T> pong;
   itf::Reader<T> ping;
@@ -60,9 +123,10 @@ struct Echo {
 
 int run_echo() {
   itf::Entity participant(itf::create_participant(dds()));
-  Echo<itf::Command> commands(participant.get(), "command", true);
-  Echo<itf::PointCloud2> clouds(participant.get(), "cloud", false);
-  Echo<itf::Image> images(participant.get(), "image", false);
+  Echo<itf::Command> commands(participant.get(), "command", Qos::kCommand);
+  Echo<itf::Command> bare(participant.get(), "command_bare", Qos::kBareReliable);
+  Echo<itf::PointCloud2> clouds(participant.get(), "cloud", Qos::kSensor);
+  Echo<itf::Image> images(participant.get(), "image", Qos::kSensor);
   std::puts("echo ready");
   std::fflush(stdout);
   pause();  // until the benchmark kills us
@@ -75,9 +139,15 @@ pid_t g_echo = -1;
 template <class T>
 class RoundTrip {
  public:
-  RoundTrip(dds_entity_t p, const std::string& name, bool command)
-      : ping_(p, "rt/bench/" + name + "_ping", writer_qos_for(command).get()),
-        pong_(p, "rt/bench/" + name + "_pong", qos_for(command).get(),
+  struct Sample {
+    double send_s;  // since the run started
+    double rtt_us;
+    double oneway_us;  // commands only, else 0
+  };
+
+  RoundTrip(dds_entity_t p, const std::string& name, Qos qos)
+      : ping_(p, "rt/bench/" + name + "_ping", writer_qos_for(qos).get()),
+        pong_(p, "rt/bench/" + name + "_pong", qos_for(qos).get(),
               itf::ReaderEvents{[this] { on_pong(); }, {}, {}}) {
     pong_.start();
   }
@@ -91,12 +161,13 @@ class RoundTrip {
     return false;
   }
 
-  // Sends `count` samples at `rate_hz`; returns round trips (us) and the number lost.
-  std::pair<std::vector<double>, int> run(T& sample, int count, double rate_hz) {
+  // Sends `count` samples at `rate_hz`; returns the samples that came back and the number lost.
+  std::pair<std::vector<Sample>, int> run(T& sample, int count, double rate_hz) {
     {
       std::lock_guard lock(mutex_);
       sent_.clear();
       rtt_us_.clear();
+      start_ = Clock::now();
     }
     const auto period =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
@@ -123,7 +194,13 @@ class RoundTrip {
       std::lock_guard lock(mutex_);
       const auto it = sent_.find(s.header.stamp.sec);
       if (it == sent_.end()) return;
-      rtt_us_.push_back(std::chrono::duration<double, std::micro>(now - it->second).count());
+      const std::int64_t sent_ns =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(it->second.time_since_epoch())
+              .count();
+      const std::int64_t receipt_ns = receipt_of(s);
+      rtt_us_.push_back({std::chrono::duration<double>(it->second - start_).count(),
+                         std::chrono::duration<double, std::micro>(now - it->second).count(),
+                         receipt_ns > 0 ? static_cast<double>(receipt_ns - sent_ns) / 1e3 : 0.0});
       sent_.erase(it);
       sent_[-1 - static_cast<int>(rtt_us_.size())] = now;  // keeps sent_.size() == total
     });
@@ -135,7 +212,8 @@ class RoundTrip {
   std::mutex mutex_;
   std::condition_variable done_;
   std::map<int, Clock::time_point> sent_;
-  std::vector<double> rtt_us_;
+  std::vector<Sample> rtt_us_;
+  Clock::time_point start_;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -144,20 +222,39 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
+template <class Sample>
+void write_samples(const std::string& name, const std::vector<Sample>& samples) {
+  const char* dir = std::getenv("ZEUS_BENCH_SAMPLES_DIR");
+  if (dir == nullptr || *dir == '\0') return;
+  std::ofstream out(std::string(dir) + "/" + name + ".txt");
+  for (const auto& s : samples) out << s.send_s << ' ' << s.rtt_us << ' ' << s.oneway_us << '\n';
+}
+
 template <class T>
-void report(benchmark::State& state, RoundTrip<T>& rt, T& sample, int count, double rate_hz) {
+void report(benchmark::State& state, const std::string& name, RoundTrip<T>& rt, T& sample,
+            int count, double rate_hz) {
   if (!rt.wait_matched(std::chrono::seconds(10))) {
     state.SkipWithError("echo process not matched");
     return;
   }
   rt.run(sample, std::min(count, 5), rate_hz);  // warm-up: discovery, buffers, page faults
   for (auto _ : state) {
-    auto [rtts, lost] = rt.run(sample, count, rate_hz);
+    auto [samples, lost] = rt.run(sample, count, rate_hz);
+    std::vector<double> rtts, oneway;
+    for (const auto& s : samples) {
+      rtts.push_back(s.rtt_us);
+      oneway.push_back(s.oneway_us);
+    }
     state.SetIterationTime(percentile(rtts, 0.5) / 1e6);
     state.counters["p50_us"] = percentile(rtts, 0.5);
     state.counters["p99_us"] = percentile(rtts, 0.99);
+    if (std::is_same_v<T, itf::Command>) {
+      state.counters["oneway_p50_us"] = percentile(oneway, 0.5);
+      state.counters["oneway_p99_us"] = percentile(oneway, 0.99);
+    }
     state.counters["lost"] = lost;
     state.counters["sent"] = count;
+    write_samples(name, samples);
   }
 }
 
@@ -169,18 +266,29 @@ Link& link() {
   return l;
 }
 
-void BM_CommandRoundTrip(benchmark::State& state) {
-  static RoundTrip<itf::Command> rt(link().participant.get(), "command", true);
+itf::Command bench_command() {
+  static char name[] = "bench";
   itf::Command c{};
-  char name[] = "bench";
   c.commander_name = name;
   c.header.frame_id = name;
   c.steer_rad = 0.1;
-  report(state, rt, c, 500, 100.0);
+  return c;
+}
+
+void BM_CommandRoundTrip(benchmark::State& state) {
+  static RoundTrip<itf::Command> rt(link().participant.get(), "command", Qos::kCommand);
+  itf::Command c = bench_command();
+  report(state, "command", rt, c, 500, 100.0);
+}
+
+void BM_CommandBareRoundTrip(benchmark::State& state) {
+  static RoundTrip<itf::Command> rt(link().participant.get(), "command_bare", Qos::kBareReliable);
+  itf::Command c = bench_command();
+  report(state, "command_bare", rt, c, 500, 100.0);
 }
 
 void BM_CloudRoundTrip(benchmark::State& state) {
-  static RoundTrip<itf::PointCloud2> rt(link().participant.get(), "cloud", false);
+  static RoundTrip<itf::PointCloud2> rt(link().participant.get(), "cloud", Qos::kSensor);
   static std::vector<std::uint8_t> bytes(kCloudPoints * 16, 0x5a);
   char fx[] = "x", fy[] = "y", fz[] = "z", fi[] = "intensity", frame[] = "velodyne";
   itf::PointField fields[4] = {{fx, 0, 7, 1}, {fy, 4, 7, 1}, {fz, 8, 7, 1}, {fi, 12, 7, 1}};
@@ -192,13 +300,13 @@ void BM_CloudRoundTrip(benchmark::State& state) {
   cloud.point_step = 16;
   cloud.row_step = 16 * kCloudPoints;
   itf::borrow(cloud.data, bytes.data(), bytes.size());
-  report(state, rt, cloud, 100, 10.0);
+  report(state, "cloud", rt, cloud, 100, 10.0);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * 100 *
                           static_cast<std::int64_t>(bytes.size()));
 }
 
 void BM_ImageRoundTrip(benchmark::State& state) {
-  static RoundTrip<itf::Image> rt(link().participant.get(), "image", false);
+  static RoundTrip<itf::Image> rt(link().participant.get(), "image", Qos::kSensor);
   static std::vector<std::uint8_t> pixels(std::size_t{kImageWidth} * kImageHeight * 3, 0x33);
   char rgb8[] = "rgb8", frame[] = "camera";
   itf::Image image{};
@@ -208,10 +316,11 @@ void BM_ImageRoundTrip(benchmark::State& state) {
   image.encoding = rgb8;
   image.step = kImageWidth * 3;
   itf::borrow(image.data, pixels.data(), pixels.size());
-  report(state, rt, image, 150, 30.0);
+  report(state, "image", rt, image, 150, 30.0);
 }
 
 BENCHMARK(BM_CommandRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CommandBareRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CloudRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ImageRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 

@@ -1,32 +1,69 @@
 #!/usr/bin/env bash
-# harness_dds.sh BUILD OUT — zeus link round trips (bench_dds_link) against ddsperf ping/pong
-# on the same loopback Cyclone configuration, payload by payload and back to back, so both see
-# the same machine load. Writes OUT/dds_vs_ddsperf.md. Bounded: about 70 s in all.
+# harness_dds.sh BUILD OUT — the zeus link against ddsperf (cyclonedds-tools) in one run, on the
+# same loopback Cyclone XML (the one zeus_interface applies by default: lo only, no multicast,
+# same socket buffers), payload by payload and back to back so both see the same load:
+#   command   ddsperf ping/pong 16 B reliable @100 Hz  vs  bench_dds_link Command round trip and
+#             one way (zeus type + command QoS), and bench_command_latency: client send -> the
+#             command's CAN frame on the bus through a real zeusd on vbus
+#   cloud     2.1 MB best-effort @10 Hz      image  6.9 MB best-effort @30 Hz (round trips)
+# Both sides are reduced the same way: 1 s windows, p50 = median of the windows' medians,
+# p99 = the largest window p99 (how ddsperf prints them). Writes OUT/dds_vs_ddsperf.md.
+# Bounded: about 2 minutes. As root it raises net.core.rmem_max/wmem_max for the run (restored
+# at exit); otherwise it says what the kernel caps the buffers at.
 set -euo pipefail
 build="$1"
-out="$2"
-mkdir -p "$out"
+out="$(mkdir -p "$2" && cd "$2" && pwd)"
 bench="$build/bench/bench_dds_link"
+e2e="$build/bench/bench_command_latency"
 if [[ ! -x "$bench" ]] || ! command -v ddsperf >/dev/null; then
   echo "harness_dds: needs $bench and ddsperf (cyclonedds-tools); skipped"
   exit 0
 fi
-# Same XML the zeus library applies by default (lo only, no multicast, big messages/buffers).
+
+# Socket buffers: the XML asks for 32 MB receive / 8 MB send as a wish (max=); the kernel grants
+# at most net.core.rmem_max / wmem_max.
+want=33554432
+old_r="$(sysctl -n net.core.rmem_max)"
+old_w="$(sysctl -n net.core.wmem_max)"
+restore() {
+  if [[ -n "${raised:-}" ]]; then
+    sysctl -q -w net.core.rmem_max="$old_r" net.core.wmem_max="$old_w" || true
+    echo "harness_dds: restored net.core.rmem_max=$old_r wmem_max=$old_w"
+  fi
+}
+trap restore EXIT
+if ((old_r < want || old_w < want)); then
+  if [[ "$(id -u)" == 0 ]] && sysctl -q -w net.core.rmem_max=$((old_r > want ? old_r : want)) \
+    net.core.wmem_max=$((old_w > want ? old_w : want)) 2>/dev/null; then
+    raised=1
+    echo "harness_dds: raised net.core.rmem_max $old_r -> $(sysctl -n net.core.rmem_max)," \
+      "wmem_max $old_w -> $(sysctl -n net.core.wmem_max) for this run"
+  else
+    echo "harness_dds: not root: net.core.rmem_max=$old_r wmem_max=$old_w stay; Cyclone runs" \
+      "with buffers capped there and large samples may be lost (as root:" \
+      "sysctl -w net.core.rmem_max=$want net.core.wmem_max=$want)"
+  fi
+fi
+
 "$bench" --print-config >"$out/cyclone-loopback.xml"
 export CYCLONEDDS_URI="file://$out/cyclone-loopback.xml"
+export ZEUS_BENCH_SAMPLES_DIR="$out"
 domain=$((100 + $$ % 100))
+# What zeus_interface sets with mallopt, for the "same heap" ddsperf rows.
+heap_tunables="glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456"
 
-# ddsperf_rtt NAME RATE SIZE SECONDS [-u]: "p50_us p99_us received expected"
+# ddsperf_rtt NAME RATE SIZE SECONDS [FLAGS] [GLIBC_TUNABLES]: "p50_us p99_us received expected"
 ddsperf_rtt() {
-  local name="$1" rate="$2" size="$3" secs="$4" flags="${5:-}"
-  ddsperf $flags -D $((secs + 3)) -i "$domain" pong >/dev/null 2>&1 &
+  local name="$1" rate="$2" size="$3" secs="$4" flags="${5:-}" tunables="${6:-}"
+  env ${tunables:+GLIBC_TUNABLES=$tunables} ddsperf $flags -D $((secs + 3)) -i "$domain" pong \
+    >/dev/null 2>&1 &
   local pong=$!
   sleep 0.5
-  ddsperf $flags -D "$secs" -i "$domain" ping "${rate}Hz" size "$size" >"$out/ddsperf_$name.log" 2>&1 || true
+  env ${tunables:+GLIBC_TUNABLES=$tunables} timeout $((secs + 10)) ddsperf $flags -D "$secs" \
+    -i "$domain" ping "${rate}Hz" size "$size" >"$out/ddsperf_$name.log" 2>&1 || true
   kill "$pong" 2>/dev/null || true
   wait "$pong" 2>/dev/null || true
-  # Per-second lines: take the median of the 50% column and the max of the 99% column;
-  # skip the first second (discovery).
+  # Per-second lines; the first second (discovery) is left out of the percentiles.
   python3 - "$out/ddsperf_$name.log" "$size" "$rate" "$secs" <<'PY'
 import re, statistics, sys
 log, size, rate, secs = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
@@ -37,46 +74,98 @@ for line in open(log):
         p50.append(float(m.group(1))); p99.append(float(m.group(2))); cnt += int(m.group(3))
 if not p50:
     print("nan nan 0 0"); sys.exit()
-print(statistics.median(p50[1:] or p50), max(p99[1:] or p99), cnt, int(rate * (secs - 1)))
+print(statistics.median(p50[1:] or p50), max(p99[1:] or p99), cnt, int(rate * secs))
 PY
 }
 
-# zeus_rtt FILTER: "p50_us p99_us received sent"
-zeus_rtt() {
-  ZEUS_DDS_DOMAIN="$domain" "$bench" --benchmark_filter="$1" \
-    --benchmark_out="$out/bench_dds_link_$1.json" --benchmark_out_format=json >/dev/null 2>&1 || true
-  python3 - "$out/bench_dds_link_$1.json" <<'PY'
+# windows FILE COLUMN SENT: the same reduction over a zeus samples file ("send_s rtt_us oneway_us")
+windows() {
+  python3 - "$1" "$2" "$3" <<'PY'
+import statistics, sys
+path, col, sent = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+try:
+    rows = [l.split() for l in open(path) if l.strip()]
+except OSError:
+    rows = []
+if not rows:
+    print("nan nan 0", sent); sys.exit()
+def pct(v, p):
+    v = sorted(v); return v[min(len(v) - 1, int(p * len(v)))]
+win = {}
+for r in rows:
+    win.setdefault(int(float(r[0])), []).append(float(r[col]))
+print(statistics.median(pct(v, 0.5) for v in win.values()),
+      max(pct(v, 0.99) for v in win.values()), len(rows), sent)
+PY
+}
+
+# zeus_run BINARY FILTER: runs one benchmark; prints "sent" from its JSON (0 if it failed).
+zeus_run() {
+  local bin="$1" filter="$2"
+  ZEUS_DDS_DOMAIN="$domain" timeout 60 "$bin" --benchmark_filter="$filter" \
+    --benchmark_out="$out/$(basename "$bin")_$filter.json" --benchmark_out_format=json \
+    >"$out/$(basename "$bin")_$filter.log" 2>&1 || true
+  python3 - "$out/$(basename "$bin")_$filter.json" <<'PY'
 import json, sys
 try:
     b = json.load(open(sys.argv[1]))["benchmarks"][0]
-    print(b["p50_us"], b["p99_us"], int(b["sent"] - b["lost"]), int(b["sent"]))
+    print(int(b["sent"]))
 except Exception:
-    print("nan nan 0 0")
+    print(0)
 PY
 }
 
+table="$out/dds_vs_ddsperf.md"
 {
   echo "## dds link vs ddsperf ($(date -u +%FT%TZ))"
-  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg), net.core.rmem_max $(sysctl -n net.core.rmem_max)"
+  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)," \
+    "load $(cut -d' ' -f1-3 /proc/loadavg) at start, net.core.rmem_max" \
+    "$(sysctl -n net.core.rmem_max) wmem_max $(sysctl -n net.core.wmem_max)"
   echo
-  echo "| payload | QoS | ddsperf p50 / p99 us | zeus p50 / p99 us | ratio p50 / p99 | ddsperf recv/exp | zeus recv/sent |"
+  echo "| zeus | ddsperf | ddsperf p50 / p99 µs | zeus p50 / p99 µs | ratio p50 / p99 |" \
+    "ddsperf recv/exp | zeus recv/sent |"
   echo "|---|---|---|---|---|---|---|"
-} >"$out/dds_vs_ddsperf.md"
+} >"$table"
 
+# row ZEUS_LABEL DDSPERF_LABEL "d50 d99 drx dexp" "z50 z99 zrx zsent" [DIVISOR for ddsperf]
 row() {
-  local label="$1" qos="$2" d z
-  d=($3)
-  z=($4)
-  python3 - "$label" "$qos" "${d[@]}" "${z[@]}" >>"$out/dds_vs_ddsperf.md" <<'PY'
+  python3 - "$1" "$2" $3 $4 "${5:-1}" >>"$table" <<'PY'
 import sys
-label, qos, d50, d99, drx, dexp, z50, z99, zrx, zsent = sys.argv[1:]
+zl, dl, d50, d99, drx, dexp, z50, z99, zrx, zsent, div = sys.argv[1:]
+d50, d99 = float(d50) / float(div), float(d99) / float(div)
 f = lambda x: "%.0f" % float(x)
-r = lambda a, b: ("%.2f" % (float(a) / float(b))) if float(b) > 0 else "-"
-print(f"| {label} | {qos} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)} / {r(z99, d99)} | {drx}/{dexp} | {zrx}/{zsent} |")
+r = lambda a, b: ("%.2f" % (float(a) / b)) if b > 0 else "-"
+print(f"| {zl} | {dl} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)} / {r(z99, d99)} "
+      f"| {drx}/{dexp} | {zrx}/{zsent} |")
 PY
 }
 
-row "command (16 B ddsperf, zeus Command)" "reliable" "$(ddsperf_rtt command 100 16 6)" "$(zeus_rtt Command)"
-row "HDL-64 cloud 2.1 MB @10 Hz" "best-effort" "$(ddsperf_rtt cloud 10 2128000 11 -u)" "$(zeus_rtt Cloud)"
-row "1920x1200 rgb8 6.9 MB @30 Hz" "best-effort" "$(ddsperf_rtt image 30 6912000 6 -u)" "$(zeus_rtt Image)"
-cat "$out/dds_vs_ddsperf.md"
+d_cmd="$(ddsperf_rtt command 100 16 6)"
+sent="$(zeus_run "$bench" CommandRoundTrip)"
+row "Command round trip, command QoS" "16 B round trip" "$d_cmd" "$(windows "$out/command.txt" 1 "$sent")"
+row "Command one way (client → reader process)" "16 B round trip / 2" "$d_cmd" \
+  "$(windows "$out/command.txt" 2 "$sent")" 2
+sent="$(zeus_run "$bench" CommandBareRoundTrip)"
+row "Command round trip, plain reliable QoS" "16 B round trip" "$d_cmd" \
+  "$(windows "$out/command_bare.txt" 1 "$sent")"
+if [[ -x "$e2e" ]]; then
+  sent="$(zeus_run "$e2e" CommandToCanFrame)"
+  e2e_row="$(windows "$out/command_e2e.txt" 1 "$sent")"
+  row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip" "$d_cmd" "$e2e_row"
+  row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip / 2" "$d_cmd" "$e2e_row" 2
+fi
+sent="$(zeus_run "$bench" CloudRoundTrip)"
+z_cloud="$(windows "$out/cloud.txt" 1 "$sent")"
+row "HDL-64 cloud 2.1 MB @10 Hz round trip" "2.1 MB -u" "$(ddsperf_rtt cloud 10 2128000 11 -u)" \
+  "$z_cloud"
+row "HDL-64 cloud 2.1 MB @10 Hz round trip" "2.1 MB -u, same heap" \
+  "$(ddsperf_rtt cloud_heap 10 2128000 11 -u "$heap_tunables")" "$z_cloud"
+sent="$(zeus_run "$bench" ImageRoundTrip)"
+z_image="$(windows "$out/image.txt" 1 "$sent")"
+row "1920×1200 rgb8 6.9 MB @30 Hz round trip" "6.9 MB -u" "$(ddsperf_rtt image 30 6912000 6 -u)" \
+  "$z_image"
+row "1920×1200 rgb8 6.9 MB @30 Hz round trip" "6.9 MB -u, same heap" \
+  "$(ddsperf_rtt image_heap 30 6912000 6 -u "$heap_tunables")" "$z_image"
+echo >>"$table"
+echo "load $(cut -d' ' -f1-3 /proc/loadavg) at end" >>"$table"
+cat "$table"

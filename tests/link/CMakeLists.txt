@@ -31,3 +31,18 @@ add_dependencies(link_netns_tests link_peer)
 # bench_dds_link lives in tests/bench (./zeus perf runs it; harness_dds.sh compares with ddsperf).
 zeus_benchmark(NAME bench_dds_link SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/bench_dds_link.cpp
   LIBS zeus_interface)
+
+# Command latency client send -> CAN frame on the bus, through a real zeusd on vbus (the
+# integration tests' bench support starts zeusd and the vehicle simulator).
+if(TARGET zeus_itest_support)
+  zeus_benchmark(NAME bench_command_latency
+    SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/bench_command_latency.cpp
+    LIBS zeus_itest_support zeus_client zeus_interface)
+  if(TARGET bench_command_latency)
+    foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
+      if(TARGET ${exe})
+        add_dependencies(bench_command_latency ${exe})
+      endif()
+    endforeach()
+  endif()
+endif()
