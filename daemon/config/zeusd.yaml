@@ -30,14 +30,44 @@ health:
   # whatever its last health said (a hung driver must not look healthy).
   driver_stall_timeout_s: 0.5
 
-# Sensor drivers, each on its own thread. reaction: what the safety core does when the driver
-# is stale or dead: ignore | warn | slow (cap speed) | safe_stop. None by default.
-# Example:
-#   - name: gnss
-#     kind: gnss            # gnss | lidar | camera
-#     uri: tcp:127.0.0.1:3001
-#     expected_rate_hz: 10
-#     reaction: slow
+# Sensor drivers, each on its own worker thread (a slow or hung device never delays a control
+# tick; publishing a 2 MB cloud happens there too). None by default. A driver whose device is
+# absent at start-up does not stop zeusd: it reports dead and is retried with back-off. Health
+# goes stale once the newest sample is older than 2 / expected_rate_hz and the safety core then
+# applies `reaction`. Keys common to every kind (all but reaction and frame_id are required):
+#   name              unique; the DDS topic and the health rule use it (rt/zeus/<kind>/<name>/...)
+#   kind              gnss | lidar | camera
+#   uri               the hal backend URI (see docs/gnss.md, docs/lidar.md, docs/camera.md)
+#   expected_rate_hz  fixes / revolutions / frames per second the device should deliver
+#   reaction: warn    ignore | warn (logged + status) | slow (speed capped at the profile's
+#                     slow_speed_mps) | safe_stop (ENGAGED -> SAFE_STOP, arming refused)
+#   frame_id: <name>  header.frame_id of every published sample
+# gnss (NMEA 0183 and NovAtel OEM7 are both decoded from one port):
+#   protocol: auto    auto | nmea | oem7: which receiver output is published (a receiver that
+#                     sends both would otherwise publish each fix twice)
+#   origin: none      [lat_deg, lon_deg, alt_hae_m] of the local ENU frame; with it ...
+#   bias_enu_m: [0, 0, 0]  ... this GNSS-minus-map offset (metres E, N, U) is removed from
+#                     every published fix (the Zeus paper measured [0.7, 0.9, 1.2])
+# lidar (Velodyne, udp:HOST:PORT?position=PORT or pcap:FILE):
+#   model: auto       auto (detected from the packets) | vlp16 | vlp32c | hdl32e | hdl64e_s2 |
+#                     hdl64e_s3
+#   calibration: ""   db.xml or ROS yaml; "" = builtin nominal angles (VLP-16, HDL-32E only)
+#   return_mode: all  all | strongest | last: which returns of a dual-return sensor are kept
+#   cut_azimuth_deg: 0  each revolution starts at this azimuth [0, 360)
+# camera (v4l2:, gst:, file:, folder:, mjpeg:http://..., rtsp://...):
+#   width: 0, height: 0  requested size, frames are resized to it (0 = the device's default)
+#   rate_hz: 0        frame rate asked of the device (0 = its default)
+#   pixel_format: ""  V4L2 FOURCC asked of the device, e.g. MJPG, YUYV ("" = default)
+#   encoding: rgb8    rgb8 | bgr8 of the raw sensor_msgs/Image (bgr8 skips a conversion)
+#   raw: true         publish rt/zeus/camera/<name>/image_raw
+#   jpeg: false       also publish .../image_raw/compressed (format "jpeg"), for streaming
+#   jpeg_quality: 85  1..100
+# Example (the bench's simulators):
+#   - {name: gnss, kind: gnss, uri: "tcp:127.0.0.1:5017", expected_rate_hz: 10, reaction: slow}
+#   - {name: lidar, kind: lidar, uri: "udp:127.0.0.1:2368?position=8308", expected_rate_hz: 10,
+#      model: vlp16, reaction: safe_stop}
+#   - {name: front, kind: camera, uri: "mjpeg:http://127.0.0.1:8090/stream.mjpg",
+#      expected_rate_hz: 20, jpeg: true, reaction: warn}
 drivers: []
 
 link:

@@ -2,7 +2,8 @@
 # link into one 100 Hz process.
 #  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, deadline monitor,
 #                    systemd notify, driver workers, shutdown sequencing), unit-tested directly
-#  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link)
+#  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link) and its
+#                    sensor adapters (zeus_hal_gnss, zeus_hal_lidar, zeus_hal_camera)
 #  zeusd             the executable
 zeus_library(NAME zeus_daemon_core
   SOURCES
@@ -16,7 +17,7 @@ zeus_library(NAME zeus_daemon_core
   PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads
   PRIVATE_LIBS yaml-cpp fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
-set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link)
+set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link zeus_hal_gnss zeus_hal_lidar zeus_hal_camera)
 set(zeusd_missing "")
 foreach(piece ${zeusd_pieces})
   if(NOT TARGET ${piece})
@@ -31,8 +32,14 @@ else()
     SOURCES
       src/bus_recorder.cpp
       src/daemon.cpp
+      src/sensor_hub.cpp
       src/status_report.cpp
+      src/drivers/camera_adapter.cpp
+      src/drivers/gnss_adapter.cpp
+      src/drivers/lidar_adapter.cpp
+      src/drivers/sensor_messages.cpp
     PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle zeus_link
+                zeus_hal_gnss zeus_hal_lidar zeus_hal_camera
     PRIVATE_LIBS fmt::fmt spdlog::spdlog)
   zeus_executable(NAME zeusd
     SOURCES src/main.cpp

@@ -3,26 +3,14 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
 namespace zeus::daemon {
-
-const char* to_string(HealthReaction reaction) {
-  switch (reaction) {
-    case HealthReaction::kIgnore:
-      return "ignore";
-    case HealthReaction::kWarn:
-      return "warn";
-    case HealthReaction::kSlow:
-      return "slow";
-    case HealthReaction::kSafeStop:
-      return "safe_stop";
-  }
-  return "?";
-}
 
 const char* to_string(DriverKind kind) {
   switch (kind) {
@@ -110,6 +98,35 @@ class MapReader {
     out = static_cast<std::uint32_t>(parsed);
   }
 
+  void integer(const std::string& key, int& out, int min, int max) {
+    std::uint32_t value = static_cast<std::uint32_t>(out);
+    count(key, value, static_cast<std::uint32_t>(min), static_cast<std::uint32_t>(max));
+    out = static_cast<int>(value);
+  }
+
+  // A list of exactly three numbers, e.g. [lat, lon, alt]; each bounded by [min[i], max[i]].
+  void triple(const std::string& key, std::optional<std::array<double, 3>>& out,
+              const std::array<double, 3>& min, const std::array<double, 3>& max) {
+    const YAML::Node value = child(key);
+    if (!value.IsDefined() || value.IsNull()) return;
+    if (!value.IsSequence() || value.size() != 3) {
+      fail(value, key, fmt::format("value '{}' is not a list of 3 numbers", scalar_text(value)));
+    }
+    std::array<double, 3> parsed{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      try {
+        parsed[i] = value[i].as<double>();
+      } catch (const YAML::Exception&) {
+        fail(value[i], key, fmt::format("value '{}' is not a number", scalar_text(value[i])));
+      }
+      if (!std::isfinite(parsed[i]) || parsed[i] < min[i] || parsed[i] > max[i]) {
+        fail(value[i], key,
+             fmt::format("value '{}' is outside [{}, {}]", scalar_text(value[i]), min[i], max[i]));
+      }
+    }
+    out = parsed;
+  }
+
   void flag(const std::string& key, bool& out) {
     const YAML::Node value = child(key);
     if (!value.IsDefined() || value.IsNull()) return;
@@ -166,17 +183,53 @@ class MapReader {
   std::set<std::string> known_;
 };
 
-HealthReaction parse_reaction(const std::string& text) {
-  if (text == "ignore") return HealthReaction::kIgnore;
-  if (text == "warn") return HealthReaction::kWarn;
-  if (text == "slow") return HealthReaction::kSlow;
-  return HealthReaction::kSafeStop;
-}
-
 DriverKind parse_kind(const std::string& text) {
   if (text == "gnss") return DriverKind::kGnss;
   if (text == "lidar") return DriverKind::kLidar;
   return DriverKind::kCamera;
+}
+
+void read_gnss(MapReader& item, GnssOptions& gnss) {
+  item.text("protocol", gnss.protocol, {"auto", "nmea", "oem7"});
+  item.triple("origin", gnss.origin, {-90.0, -180.0, -1000.0}, {90.0, 180.0, 20000.0});
+  std::optional<std::array<double, 3>> bias;
+  item.triple("bias_enu_m", bias, {-100.0, -100.0, -100.0}, {100.0, 100.0, 100.0});
+  if (bias) {
+    if (!gnss.origin) {
+      item.fail(item.child("bias_enu_m"), "bias_enu_m",
+                "needs 'origin' (the bias is removed in the local frame around it)");
+    }
+    gnss.bias_enu_m = *bias;
+  }
+}
+
+void read_lidar(MapReader& item, LidarOptions& lidar) {
+  item.text("model", lidar.model, {"auto", "vlp16", "vlp32c", "hdl32e", "hdl64e_s2", "hdl64e_s3"});
+  item.path("calibration", lidar.calibration);
+  item.text("return_mode", lidar.return_mode, {"all", "strongest", "last"});
+  item.number("cut_azimuth_deg", lidar.cut_azimuth_deg, 0.0, 359.99);
+  if (!lidar.calibration.empty() && !std::filesystem::is_regular_file(lidar.calibration)) {
+    item.fail(item.child("calibration"), "calibration",
+              fmt::format("value '{}' is not a readable file", lidar.calibration.string()));
+  }
+}
+
+void read_camera(MapReader& item, CameraOptions& camera) {
+  item.integer("width", camera.width, 0, 8192);
+  item.integer("height", camera.height, 0, 8192);
+  item.number("rate_hz", camera.rate_hz, 0.0, 1000.0);
+  item.text("pixel_format", camera.pixel_format);
+  item.text("encoding", camera.encoding, {"rgb8", "bgr8"});
+  item.flag("raw", camera.raw);
+  item.flag("jpeg", camera.jpeg);
+  item.integer("jpeg_quality", camera.jpeg_quality, 1, 100);
+  if (!camera.pixel_format.empty() && camera.pixel_format.size() != 4) {
+    item.fail(item.child("pixel_format"), "pixel_format",
+              fmt::format("value '{}' is not a 4-letter FOURCC", camera.pixel_format));
+  }
+  if (!camera.raw && !camera.jpeg) {
+    item.fail(item.child("raw"), "raw", "value 'false' with jpeg false publishes nothing");
+  }
 }
 
 void read_drivers(MapReader& parent, DaemonConfig& config) {
@@ -193,7 +246,12 @@ void read_drivers(MapReader& parent, DaemonConfig& config) {
     item.text("kind", kind, {"gnss", "lidar", "camera"});
     item.text("uri", driver.uri);
     item.number("expected_rate_hz", driver.expected_rate_hz, 0.01, 10000.0);
-    item.text("reaction", reaction, {"ignore", "warn", "slow", "safe_stop"});
+    item.text("reaction", reaction);
+    item.text("frame_id", driver.frame_id);
+    // Only the keys of the driver's own kind are known, so a camera key on a LIDAR is an error.
+    if (kind == "gnss") read_gnss(item, driver.gnss);
+    if (kind == "lidar") read_lidar(item, driver.lidar);
+    if (kind == "camera") read_camera(item, driver.camera);
     item.finish();
     if (driver.name.empty()) item.fail(list[i], "name", "missing (every driver needs a name)");
     if (kind.empty()) item.fail(list[i], "kind", "missing (gnss|lidar|camera)");
@@ -205,7 +263,18 @@ void read_drivers(MapReader& parent, DaemonConfig& config) {
       item.fail(list[i]["name"], "name", fmt::format("value '{}' is used twice", driver.name));
     }
     driver.kind = parse_kind(kind);
-    driver.reaction = parse_reaction(reaction);
+    const auto parsed_reaction = safety::parse_health_reaction(reaction);
+    if (!parsed_reaction) {
+      std::string choices;
+      for (const auto r : {HealthReaction::kIgnore, HealthReaction::kWarn, HealthReaction::kSlow,
+                           HealthReaction::kSafeStop}) {
+        choices += (choices.empty() ? "" : "|") + std::string(safety::to_string(r));
+      }
+      item.fail(list[i]["reaction"], "reaction",
+                fmt::format("value '{}' is not one of {}", reaction, choices));
+    }
+    driver.reaction = *parsed_reaction;
+    if (driver.frame_id.empty()) driver.frame_id = driver.name;
     config.drivers.push_back(std::move(driver));
   }
 }

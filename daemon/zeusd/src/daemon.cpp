@@ -13,8 +13,8 @@
 #include "zeus/can/open_bus.hpp"
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/deadline_monitor.hpp"
-#include "zeus/daemon/driver_worker.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/status_report.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
@@ -27,20 +27,6 @@
 namespace zeus::daemon {
 
 namespace {
-
-safety::HealthReaction to_safety(HealthReaction r) {
-  switch (r) {
-    case HealthReaction::kIgnore:
-      return safety::HealthReaction::kIgnore;
-    case HealthReaction::kWarn:
-      return safety::HealthReaction::kWarn;
-    case HealthReaction::kSlow:
-      return safety::HealthReaction::kSlow;
-    case HealthReaction::kSafeStop:
-      return safety::HealthReaction::kSafeStop;
-  }
-  return safety::HealthReaction::kSafeStop;
-}
 
 vehicle::Profile load_vehicle(const DaemonConfig& config) {
   vehicle::LoadOptions options;
@@ -76,7 +62,7 @@ struct Daemon::Impl {
   safety::State state;
   std::unique_ptr<can::CanBus> bus;
   std::unique_ptr<link::DaemonLink> link;
-  std::vector<std::unique_ptr<DriverWorker>> workers;
+  SensorHub sensors;
   EventLoop loop;
   std::optional<PeriodicTimer> timer;
   OneShotTimer watchdog_timer;
@@ -128,7 +114,7 @@ struct Daemon::Impl {
     decoder.emplace(profile);
     safety_config.limits = profile.limits;
     for (const auto& driver : config.drivers) {
-      safety_config.limits.health_rules.push_back({driver.name, to_safety(driver.reaction)});
+      safety_config.limits.health_rules.push_back({driver.name, driver.reaction});
     }
     safety_config.period_ns = config.control_period_ns();
     safety_config.rx = profile.rx_messages();
@@ -163,14 +149,7 @@ struct Daemon::Impl {
     }
   }
 
-  void start_drivers() {
-    for (const auto& driver : config.drivers) {
-      throw StartupError(fmt::format(
-          "{}: key 'drivers': driver '{}' of kind '{}' cannot be started: this build of zeusd "
-          "has no {} driver adapter yet (see docs/zeusd.md)",
-          config.source.string(), driver.name, to_string(driver.kind), to_string(driver.kind)));
-    }
-  }
+  void start_drivers() { sensors.start(config, link.get()); }
 
   void start_recording(const std::filesystem::path& path) {
     try {
@@ -316,9 +295,7 @@ struct Daemon::Impl {
       pending_requests.pop_front();
       requests.push_back(taken.back().request);
     }
-    std::vector<hal::DriverHealth> health;
-    health.reserve(workers.size());
-    for (const auto& worker : workers) health.push_back(worker->snapshot(started_ns));
+    const std::vector<hal::DriverHealth> health = sensors.snapshot(started_ns);
 
     safety::Inputs inputs;
     inputs.command = command;
@@ -418,10 +395,8 @@ struct Daemon::Impl {
     if (link) {
       link->publish_vehicle_state(status.vehicle_state(decoder->report(), outputs));
       if (now_ns >= next_supervisor_ns || outputs.transition) {
-        std::vector<hal::DriverHealth> health;
-        for (const auto& worker : workers) health.push_back(worker->snapshot(now_ns));
-        link->publish_status(
-            status.supervisor(state, outputs, safety_config.limits, health, now_ns));
+        link->publish_status(status.supervisor(state, outputs, safety_config.limits,
+                                               sensors.snapshot(now_ns), now_ns));
         next_supervisor_ns = now_ns + 50'000'000;  // 20 Hz, plus every transition
       }
     }
@@ -445,11 +420,11 @@ struct Daemon::Impl {
     spdlog::info(
         "started profile={} dbc={} bus={} rate_hz={} link={} domain={} drivers={} watchdog_s={}",
         profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
-        config.link.enabled, config.link.domain_id, workers.size(),
+        config.link.enabled, config.link.domain_id, sensors.size(),
         static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
     notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
     while (!exit_now) loop.run_once(100);
-    for (auto& worker : workers) worker->stop();
+    sensors.stop();
     recorder.stop();
     return exit_code;
   }

@@ -102,6 +102,15 @@ zeus::hal::DriverHealth DriverWorker::snapshot(std::int64_t now_ns) const {
     health.detail = fmt::format("driver thread stalled for {} ms", silent_ns / 1'000'000);
   } else if (!thread_.joinable()) {
     health.status = zeus::hal::HealthStatus::kDead;
+  } else if ((health.status == zeus::hal::HealthStatus::kOk ||
+              health.status == zeus::hal::HealthStatus::kDegraded) &&
+             zeus::hal::status_from_age(now_ns, health.last_sample_ns, health.expected_rate_hz) ==
+                 zeus::hal::HealthStatus::kStale) {
+    // The driver's own verdict is as old as its last poll (up to one poll timeout); judge the
+    // sample's age now, so "stale after 2x the period" holds to within one control tick.
+    health.status = zeus::hal::HealthStatus::kStale;
+    health.detail =
+        fmt::format("no sample for {} ms", (now_ns - health.last_sample_ns) / 1'000'000);
   }
   return health;
 }

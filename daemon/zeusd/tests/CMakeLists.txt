@@ -8,3 +8,11 @@ zeus_gtest(NAME zeus_daemon_unit_tests
     shutdown_sequencer_test.cpp
   LIBS zeus_daemon_core
   LABELS unit)
+
+# The sensor adapters' message conversions (needs the daemon library and its hal drivers).
+if(TARGET zeus_daemon)
+  zeus_gtest(NAME zeus_daemon_sensor_tests
+    SOURCES sensor_messages_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
+endif()

@@ -129,6 +129,69 @@ TEST(Config, ValidatesDrivers) {
   EXPECT_NE(error_of(head + "  - just-a-string").find("drivers[0]"), std::string::npos);
 }
 
+TEST(Config, ReadsPerKindDriverKeys) {
+  const DaemonConfig c = parse_config(R"(
+vehicle: {profile: a}
+drivers:
+  - {name: gnss, kind: gnss, uri: "tcp:127.0.0.1:5017", expected_rate_hz: 10, protocol: nmea,
+     origin: [43.66, -79.39, 76], bias_enu_m: [0.7, 0.9, 1.2], frame_id: gps}
+  - {name: lidar, kind: lidar, uri: "udp::2368", expected_rate_hz: 10, model: vlp16,
+     return_mode: strongest, cut_azimuth_deg: 180}
+  - {name: front, kind: camera, uri: "mjpeg:http://127.0.0.1:8090/stream.mjpg",
+     expected_rate_hz: 20, width: 320, height: 240, rate_hz: 20, encoding: bgr8, jpeg: true,
+     jpeg_quality: 70, pixel_format: MJPG}
+)",
+                                      kSource);
+  ASSERT_EQ(c.drivers.size(), 3u);
+  EXPECT_EQ(c.drivers[0].gnss.protocol, "nmea");
+  ASSERT_TRUE(c.drivers[0].gnss.origin.has_value());
+  EXPECT_EQ((*c.drivers[0].gnss.origin)[1], -79.39);
+  EXPECT_EQ(c.drivers[0].gnss.bias_enu_m[2], 1.2);
+  EXPECT_EQ(c.drivers[0].frame_id, "gps");
+  EXPECT_EQ(c.drivers[1].frame_id, "lidar");  // defaults to the name
+  EXPECT_EQ(c.drivers[1].lidar.model, "vlp16");
+  EXPECT_EQ(c.drivers[1].lidar.return_mode, "strongest");
+  EXPECT_EQ(c.drivers[1].lidar.cut_azimuth_deg, 180.0);
+  EXPECT_EQ(c.drivers[2].camera.width, 320);
+  EXPECT_EQ(c.drivers[2].camera.encoding, "bgr8");
+  EXPECT_TRUE(c.drivers[2].camera.jpeg);
+  EXPECT_EQ(c.drivers[2].camera.jpeg_quality, 70);
+  EXPECT_EQ(c.drivers[2].camera.pixel_format, "MJPG");
+  EXPECT_EQ(c.drivers[1].reaction, HealthReaction::kWarn);
+}
+
+TEST(Config, RejectsPerKindKeysOnTheWrongKindAndBadValues) {
+  const std::string head =
+      "vehicle: {profile: a}\ndrivers:\n  - {name: x, uri: u, expected_rate_hz: 1, ";
+  EXPECT_NE(
+      error_of(head + "kind: gnss, model: vlp16}").find("key 'drivers[0].model': unknown key"),
+      std::string::npos);
+  EXPECT_NE(error_of(head + "kind: lidar, model: hdl128}")
+                .find("key 'drivers[0].model': value 'hdl128' is not one of"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: lidar, calibration: /nonexistent/db.xml}")
+                .find("value '/nonexistent/db.xml' is not a readable file"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: gnss, origin: [91, 0, 0]}")
+                .find("key 'drivers[0].origin': value '91' is outside [-90, 90]"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: gnss, bias_enu_m: [1, 1, 1]}").find("needs 'origin'"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: camera, encoding: yuv}")
+                .find("key 'drivers[0].encoding': value 'yuv' is not one of"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: camera, raw: false}").find("publishes nothing"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: camera, reaction: stop}")
+                .find("key 'drivers[0].reaction': value 'stop' is not one of "
+                      "ignore|warn|slow|safe_stop"),
+            std::string::npos);
+  const std::string e = error_of(head + "kind: camera, width: wide}");
+  EXPECT_NE(e.find("/etc/zeus/zeusd.yaml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'drivers[0].width': value 'wide' is not an integer"), std::string::npos)
+      << e;
+}
+
 TEST(Config, ReportsSyntaxErrorsWithLocation) {
   const std::string e = error_of("vehicle: {profile: a\n");
   EXPECT_NE(e.find("/etc/zeus/zeusd.yaml:"), std::string::npos) << e;

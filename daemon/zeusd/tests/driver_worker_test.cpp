@@ -120,5 +120,39 @@ TEST(DriverWorker, StopAbandonsAHungDriverWithinGrace) {
   std::this_thread::sleep_for(20ms);
 }
 
+// A driver that last judged itself ok but whose newest sample is now older than 2 periods is
+// stale at the snapshot, not only at its next poll.
+class QuietDriver : public Driver {
+ public:
+  explicit QuietDriver(std::int64_t last_sample_ns) : last_sample_ns_(last_sample_ns) {}
+  const std::string& name() const override { return name_; }
+  void poll(std::chrono::milliseconds timeout) override { std::this_thread::sleep_for(timeout); }
+  zeus::hal::DriverHealth health(std::int64_t) const override {
+    zeus::hal::DriverHealth h;
+    h.name = name_;
+    h.expected_rate_hz = 10.0;
+    h.last_sample_ns = last_sample_ns_;
+    h.status = zeus::hal::HealthStatus::kOk;
+    return h;
+  }
+
+ private:
+  std::string name_ = "quiet";
+  std::int64_t last_sample_ns_;
+};
+
+TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
+  const std::int64_t last = monotonic_now_ns();
+  DriverWorker worker(std::make_unique<QuietDriver>(last), 5'000'000'000);
+  worker.start();
+  ASSERT_TRUE(eventually(
+      [&] { return worker.snapshot(last).status == zeus::hal::HealthStatus::kOk; }));  // polled
+  EXPECT_EQ(worker.snapshot(last + 200'000'000).status, zeus::hal::HealthStatus::kOk);
+  const auto stale = worker.snapshot(last + 200'000'001);  // just past 2 periods of 100 ms
+  EXPECT_EQ(stale.status, zeus::hal::HealthStatus::kStale);
+  EXPECT_NE(stale.detail.find("no sample for 200 ms"), std::string::npos) << stale.detail;
+  worker.stop();
+}
+
 }  // namespace
 }  // namespace zeus::daemon

@@ -4,12 +4,16 @@
 // daemon/config/zeusd.yaml and must match the defaults below (a test checks it).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "zeus/safety/limits.hpp"
 
 namespace zeus::daemon {
 
@@ -18,12 +22,38 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// What the safety core does when a driver is not healthy (mapped onto the safety core's type).
-enum class HealthReaction : std::uint8_t { kIgnore, kWarn, kSlow, kSafeStop };
+// What the safety core does when a driver is not healthy: the core's own type and names.
+using HealthReaction = safety::HealthReaction;
 enum class DriverKind : std::uint8_t { kGnss, kLidar, kCamera };
 
-const char* to_string(HealthReaction reaction);
 const char* to_string(DriverKind kind);
+
+// Per-kind keys (only the block of the driver's kind may be set; see daemon/config/zeusd.yaml).
+struct GnssOptions {
+  std::string protocol = "auto";  // auto | nmea | oem7: which receiver output is published
+  // Local East-North-Up frame (lat, lon, alt above the ellipsoid); with it the published fix
+  // has `bias_enu_m` (GNSS minus map) removed.
+  std::optional<std::array<double, 3>> origin;
+  std::array<double, 3> bias_enu_m{0.0, 0.0, 0.0};
+};
+
+struct LidarOptions {
+  std::string model = "auto";         // auto (from the packets) | vlp16 | hdl64e_s2 | ...
+  std::filesystem::path calibration;  // db.xml or ROS yaml; "" = builtin (VLP-16, HDL-32E)
+  std::string return_mode = "all";    // all | strongest | last: returns kept
+  double cut_azimuth_deg = 0.0;       // revolutions start at this azimuth
+};
+
+struct CameraOptions {
+  int width = 0;  // 0 = the device's default
+  int height = 0;
+  double rate_hz = 0.0;           // asked of the device; 0 = its default
+  std::string pixel_format;       // V4L2 FOURCC, "" = default
+  std::string encoding = "rgb8";  // rgb8 | bgr8: the raw Image topic's encoding
+  bool raw = true;                // publish sensor_msgs/Image
+  bool jpeg = false;              // publish sensor_msgs/CompressedImage (format "jpeg")
+  int jpeg_quality = 85;
+};
 
 struct DriverConfig {
   std::string name;  // unique, e.g. "gnss", "lidar_top", "camera_front"
@@ -31,6 +61,10 @@ struct DriverConfig {
   std::string uri;  // hal backend URI, e.g. "tcp:127.0.0.1:3001", "udp::2368"
   double expected_rate_hz = 0.0;
   HealthReaction reaction = HealthReaction::kWarn;
+  std::string frame_id;  // header.frame_id of the published samples ("" = the name)
+  GnssOptions gnss;
+  LidarOptions lidar;
+  CameraOptions camera;
 };
 
 struct LinkConfig {

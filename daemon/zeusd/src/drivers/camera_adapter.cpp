@@ -1,0 +1,63 @@
+// Camera -> rt/.../image_raw and/or image_raw/compressed. The capture thread lives in the hal
+// driver (OpenCV reads block); the worker pops frames, converts and publishes them.
+#include "zeus/camera/camera_driver.hpp"
+#include "zeus/daemon/sensor_hub.hpp"
+#include "zeus/daemon/sensor_messages.hpp"
+#include "zeus/link/daemon_link.hpp"
+
+namespace zeus::daemon {
+namespace {
+
+camera::CameraDriverConfig driver_config(const DriverConfig& config) {
+  camera::CameraDriverConfig c;
+  c.camera.name = config.name;
+  c.camera.uri = config.uri;
+  c.camera.width = config.camera.width;
+  c.camera.height = config.camera.height;
+  c.camera.rate_hz = config.camera.rate_hz;
+  c.camera.pixel_format = config.camera.pixel_format;
+  c.camera.jpeg = config.camera.jpeg;
+  c.camera.jpeg_quality = config.camera.jpeg_quality;
+  c.expected_rate_hz = config.expected_rate_hz;
+  c.reopen_finished = true;  // a camera that ends is a camera to reopen
+  return c;
+}
+
+class CameraAdapter final : public Driver {
+ public:
+  CameraAdapter(const DriverConfig& config, link::DaemonLink* link)
+      : config_(config), link_(link), driver_(driver_config(config)) {
+    driver_.start();
+  }
+  ~CameraAdapter() override { driver_.stop(); }
+
+  const std::string& name() const override { return config_.name; }
+
+  void poll(std::chrono::milliseconds timeout) override {
+    const camera::FramePtr frame = driver_.pop(timeout);
+    if (!frame || !link_) return;
+    if (config_.camera.raw) {
+      link_->publish_image(config_.name,
+                           to_image(*frame, config_.camera.encoding, config_.frame_id, scratch_));
+    }
+    if (config_.camera.jpeg && !frame->jpeg.empty()) {
+      link_->publish_compressed_image(config_.name, to_compressed_image(*frame, config_.frame_id));
+    }
+  }
+
+  hal::DriverHealth health(std::int64_t now_ns) const override { return driver_.health(now_ns); }
+
+ private:
+  DriverConfig config_;
+  link::DaemonLink* link_;
+  camera::CameraDriver driver_;
+  cv::Mat scratch_;
+};
+
+}  // namespace
+
+std::unique_ptr<Driver> make_camera_adapter(const DriverConfig& config, link::DaemonLink* link) {
+  return std::make_unique<CameraAdapter>(config, link);
+}
+
+}  // namespace zeus::daemon

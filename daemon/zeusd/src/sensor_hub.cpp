@@ -1,0 +1,71 @@
+#include "zeus/daemon/sensor_hub.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "zeus/daemon/daemon.hpp"
+
+namespace zeus::daemon {
+
+SensorHub::~SensorHub() {
+  stop();
+}
+
+void SensorHub::start(const DaemonConfig& config, link::DaemonLink* link) {
+  const auto stall_ns = static_cast<std::int64_t>(config.driver_stall_timeout_s * 1e9);
+  for (std::size_t i = 0; i < config.drivers.size(); ++i) {
+    const DriverConfig& driver = config.drivers[i];
+    std::unique_ptr<Driver> adapter;
+    try {
+      switch (driver.kind) {
+        case DriverKind::kGnss:
+          adapter = make_gnss_adapter(driver, link);
+          break;
+        case DriverKind::kLidar:
+          adapter = make_lidar_adapter(driver, link);
+          break;
+        case DriverKind::kCamera:
+          adapter = make_camera_adapter(driver, link);
+          break;
+      }
+    } catch (const std::exception& e) {
+      throw StartupError(fmt::format("{}: key 'drivers[{}]' ({} '{}'): {}", config.source.string(),
+                                     i, to_string(driver.kind), driver.name, e.what()));
+    }
+    workers_.push_back(std::make_unique<DriverWorker>(std::move(adapter), stall_ns));
+    reported_.push_back(hal::HealthStatus::kDead);
+    spdlog::info("driver_started name={} kind={} uri={} expected_rate_hz={} reaction={}",
+                 driver.name, to_string(driver.kind), driver.uri, driver.expected_rate_hz,
+                 safety::to_string(driver.reaction));
+  }
+  for (auto& worker : workers_) worker->start();
+}
+
+std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns) {
+  std::vector<hal::DriverHealth> health;
+  health.reserve(workers_.size());
+  for (std::size_t i = 0; i < workers_.size(); ++i) {
+    health.push_back(workers_[i]->snapshot(now_ns));
+    const hal::DriverHealth& h = health.back();
+    if (h.status == reported_[i]) continue;
+    // age_ms is measured here, when the control step first sees the new status: the health
+    // fault's latency after the newest sample.
+    const double age_ms =
+        h.last_sample_ns == 0 ? -1.0 : static_cast<double>(now_ns - h.last_sample_ns) / 1e6;
+    const auto level =
+        h.status == hal::HealthStatus::kOk ? spdlog::level::info : spdlog::level::warn;
+    spdlog::log(level,
+                "driver_health name={} status={} previous={} age_ms={:.1f} expected_rate_hz={} "
+                "samples={} errors={} drops={} detail=\"{}\"",
+                h.name, hal::to_string(h.status), hal::to_string(reported_[i]), age_ms,
+                h.expected_rate_hz, h.samples, h.errors, h.drops, h.detail);
+    reported_[i] = h.status;
+  }
+  return health;
+}
+
+void SensorHub::stop() {
+  for (auto& worker : workers_) worker->stop();
+}
+
+}  // namespace zeus::daemon
