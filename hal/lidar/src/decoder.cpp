@@ -1,6 +1,7 @@
 #include "zeus/lidar/decoder.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -10,6 +11,10 @@
 namespace zeus::lidar {
 namespace {
 
+// decode_block reads a RawReturn as one little-endian word: distance bits 0-15, intensity 16-23.
+static_assert(sizeof(RawReturn) == 4 && offsetof(RawReturn, distance) == 0 &&
+              offsetof(RawReturn, intensity) == 2);
+static_assert(std::endian::native == std::endian::little);
 // decode_block copies x y z intensity as one 16-byte group.
 static_assert(offsetof(LidarPoint, y) == offsetof(LidarPoint, x) + 4 &&
               offsetof(LidarPoint, z) == offsetof(LidarPoint, x) + 8 &&
@@ -237,11 +242,14 @@ LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int laser_ba
   const LaserTables& t = lasers_;
   const float resolution = resolution_m_, min_range = min_range_m_, max_range = max_range_m_;
 
-  // The raw returns as floats first: the 3-field RawReturn does not load as a vector.
+  // The raw returns as floats first. Each RawReturn is read as one 32-bit word (distance in
+  // the low half, intensity above it) so the loop vectorises; field by field it does not.
   std::array<float, kLanes> raw_distance, raw_intensity;
   for (int i = 0; i < kLanes; ++i) {
-    raw_distance[i] = returns[i].distance;
-    raw_intensity[i] = returns[i].intensity;
+    std::uint32_t word;
+    std::memcpy(&word, &returns[i], sizeof word);
+    raw_distance[i] = static_cast<float>(static_cast<std::int32_t>(word & 0xFFFFu));
+    raw_intensity[i] = static_cast<float>(static_cast<std::int32_t>((word >> 16) & 0xFFu));
   }
   // x y z intensity of each lane, in LidarPoint's order, so compaction copies 16 bytes a point.
   std::array<std::array<float, 4>, kLanes> xyzi;
