@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # run_in_vm.sh — run one command inside a throw-away QEMU guest that has real kernel CAN.
 #
-#   tests/vm/run_in_vm.sh [--cache DIR] [--out DIR] [--timeout S] [--mem MB] [--smp N] -- CMD [ARGS...]
+#   tests/vm/run_in_vm.sh [--cache DIR] [--out DIR] [--timeout S] [--mem MB] [--smp N]
+#                         [--icount SHIFT] -- CMD [ARGS...]
 #
 # The guest boots the host's own Debian kernel (/boot/vmlinuz-<ver>, modules from
 # /lib/modules/<ver>) under TCG with a tiny busybox initramfs (built once into --cache), mounts
@@ -11,6 +12,8 @@
 # tmpfs in which the host's /tmp directories are bound read-only).
 # Inside: ZEUS_VM=1, ZEUS_VM_OUT=/tmp/zeus-vm-out (a writable share; ends up in --out DIR).
 # CMD's stdout+stderr are printed on the host after the guest stops; the exit status is CMD's.
+# --icount SHIFT: the guest's clocks advance 2^SHIFT ns per emulated instruction and skip idle
+# time (-icount shift=SHIFT,sleep=off): guest timing measures the guest, not the host's load.
 # Special statuses: 77 = skipped (no qemu, kernel or modules; message says why),
 #                   124 = timeout (guest killed), 125 = guest died before CMD reported.
 set -euo pipefail
@@ -21,6 +24,7 @@ out=""
 timeout_s="${ZEUS_VM_TIMEOUT:-90}"
 mem_mb=1024
 smp=2
+icount=""
 
 die() { echo "run_in_vm: $*" >&2; exit 125; }
 skip() { echo "run_in_vm: SKIP: $*" >&2; exit 77; }
@@ -32,14 +36,18 @@ while (($#)); do
     --timeout) timeout_s="$2"; shift 2 ;;
     --mem) mem_mb="$2"; shift 2 ;;
     --smp) smp="$2"; shift 2 ;;
+    --icount) icount="$2"; shift 2 ;;
     --) shift; break ;;
-    -h | --help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) die "unknown option '$1' (see --help)" ;;
     *) break ;;
   esac
 done
 (($#)) || die "no command given (usage: run_in_vm.sh [options] -- CMD [ARGS...])"
 [[ "$timeout_s" =~ ^[0-9]+$ ]] || die "--timeout must be whole seconds, got '$timeout_s'"
+[[ -z "$icount" || "$icount" =~ ^[0-9]+$ ]] || die "--icount must be a shift 0..10, got '$icount'"
+accel=(-machine pc)
+[[ -n "$icount" ]] && accel+=(-icount "shift=$icount,sleep=off")
 
 qemu="$(command -v qemu-system-x86_64 || true)"
 [[ -n "$qemu" ]] || skip "qemu-system-x86_64 not installed (apt-get install qemu-system-x86)"
@@ -150,7 +158,7 @@ chmod 0777 "$share"
 
 console="$share/console.log"
 set +e
-timeout --kill-after=5 "$timeout_s" "$qemu" -machine pc -cpu max -m "$mem_mb" -smp "$smp" \
+timeout --kill-after=5 "$timeout_s" "$qemu" "${accel[@]}" -cpu max -m "$mem_mb" -smp "$smp" \
   -nographic -no-reboot -nic none -monitor none -serial "file:$console" \
   -kernel "$kernel" -initrd "$initrd" -append "console=ttyS0 quiet panic=-1 loglevel=3" \
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \

@@ -1,0 +1,133 @@
+#!/bin/sh
+# zeusd_scenario.sh BUILD_DIR — runs INSIDE the guest (see run_in_vm.sh): zeusd, zeus-vehicle-sim
+# and zeus-itest-commander on the kernel's vcan0 (socketcan:vcan0), DDS on the guest's loopback,
+# the bus recorded by can-utils' `candump -L vcan0` and decoded by `zeus-dbc decode`:
+#   1. engage and follow the client's steering/accel profile;
+#   2. SIGKILL the client -> first safe-stop frame <= 110 ms after its last command, standstill,
+#      Park, STANDBY;
+#   3. re-engage a second client, inject a driver-override report with `cansend vcan0` (valid
+#      counter and CRC from `zeus-dbc encode`) -> STANDBY, actuation released;
+#   4. the ECU stays frozen (feedback silence) -> FAULT (rx_lag).
+# Every wait is bounded; logs land in $ZEUS_VM_OUT/zeusd. Verdict: zeusd_checks.awk.
+set -u
+build="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+src="$(cd "$here/../.." && pwd)"
+dbc="$src/dbc/zeus_dbw.dbc"
+work="$(mktemp -d /tmp/zeusd-vm.XXXXXX)"  # tmpfs: the sim's UNIX socket cannot live on 9p
+domain=42
+pids=""
+
+say() { echo "[vm.zeusd $(date -u +%T)] $*"; }
+now_ns() { date +%s%N; }
+start() { # start NAME NICE CMD...: background process, output in $work/NAME.log
+  name="$1" nice="$2"; shift 2
+  nice -n "$nice" "$@" >"$work/$name.log" 2>&1 &
+  eval "pid_$name=$!"
+  pids="$! $pids"
+}
+stop_all() {
+  for p in $pids; do kill -KILL "$p" 2>/dev/null; done
+  for p in $pids; do wait "$p" 2>/dev/null; done
+  pids=""
+  if [ -n "${ZEUS_VM_OUT:-}" ]; then mkdir -p "$ZEUS_VM_OUT/zeusd" && for f in "$work"/*; do
+    [ -f "$f" ] && cp "$f" "$ZEUS_VM_OUT/zeusd/"  # not the sim's socket
+  done; fi
+}
+fail() {
+  say "FAIL: $*"
+  for f in zeusd c1 c2 sim inject; do
+    [ -f "$work/$f.log" ] && { echo "--- $f.log (tail)"; tail -n 15 "$work/$f.log"; }
+  done
+  stop_all
+  exit 1
+}
+# wait_count FILE PATTERN N SECONDS: until FILE has N lines matching PATTERN.
+wait_count() {
+  deadline=$(($(date +%s) + $4))
+  while [ "$(grep -c -- "$2" "$1" 2>/dev/null)" -lt "$3" ]; do
+    [ "$(date +%s)" -ge "$deadline" ] && return 1
+    sleep 0.2
+  done
+}
+mark() { echo "$1=$(now_ns)" >>"$work/marks"; }
+
+for exe in zeusd zeus-vehicle-sim zeus-itest-commander zeus-dbc zeus-vm-freeze-inject; do
+  [ -x "$build/bin/$exe" ] || { echo "vm.zeusd: $build/bin/$exe not built"; exit 1; }
+done
+command -v candump >/dev/null && command -v cansend >/dev/null || { echo "vm.zeusd: can-utils missing"; exit 1; }
+
+cat >"$work/zeusd.yaml" <<EOF
+vehicle:
+  profile: $src/daemon/profiles/zeus_dbw.yaml
+can:
+  bus: "socketcan:vcan0"
+link:
+  domain_id: $domain
+control:
+  status_period_s: 0.5
+EOF
+export ZEUS_DDS_DOMAIN=$domain
+: >"$work/marks"
+t0=$(date +%s)
+
+start bus 0 candump -L vcan0
+start sim -10 "$build/bin/zeus-vehicle-sim" --bus socketcan:vcan0 --control "$work/sim.sock"
+start zeusd -10 "$build/bin/zeusd" --config "$work/zeusd.yaml"
+# One override frame per counter value, encoded while zeusd starts (see zeus-vm-freeze-inject).
+c=0
+while [ $c -lt 16 ]; do
+  "$build/bin/zeus-dbc" encode "$dbc" DBW_SteeringReport DriverTorque=6 SteerEnabled=1 \
+    --counter $c --integrity crc8_j1850:Checksum:Counter >>"$work/override_frames" || fail "zeus-dbc encode"
+  c=$((c + 1))
+done
+wait_count "$work/zeusd.log" "started profile=" 1 60 || fail "zeusd did not start"
+wait_count "$work/bus.log" " vcan0 100#" 1 10 || fail "no simulator frames on vcan0 (candump)"
+say "zeusd up after $(($(date +%s) - t0)) s"
+
+# 1. Engage and follow.
+start c1 0 "$build/bin/zeus-itest-commander" --name c1 --log "$work/c1.cmdlog" --cruise 3.0
+wait_count "$work/zeusd.log" " to=ENGAGED " 1 40 || fail "client 1 did not engage"
+mark engaged1
+say "engaged; following for 4 s"
+sleep 4
+
+# 2. SIGKILL of the client.
+kill -KILL "$pid_c1"
+mark killed1
+wait_count "$work/zeusd.log" " to=SAFE_STOP " 1 5 || fail "no SAFE_STOP after SIGKILL"
+wait_count "$work/zeusd.log" " to=STANDBY " 1 20 || fail "safe stop did not complete (standstill, Park)"
+mark standby1
+say "safe stop complete"
+
+# 3. Driver override from the bus.
+start c2 0 "$build/bin/zeus-itest-commander" --name c2 --log "$work/c2.cmdlog" --cruise 3.0
+wait_count "$work/zeusd.log" " to=ENGAGED " 2 40 || fail "client 2 did not engage"
+sleep 1.5
+mark override
+"$build/bin/zeus-vm-freeze-inject" socketcan:vcan0 "$pid_sim" "$dbc" DBW_SteeringReport \
+  "$work/override_frames" 10 >"$work/inject.log" 2>&1 || fail "override injection failed"
+wait_count "$work/zeusd.log" " to=STANDBY " 2 5 || fail "no STANDBY after the override frame"
+# 4. The frozen ECU is feedback silence.
+wait_count "$work/zeusd.log" " to=FAULT " 1 5 || fail "no FAULT after feedback silence"
+mark fault
+sleep 0.5
+say "override and silence done after $(($(date +%s) - t0)) s"
+
+kill -KILL "$pid_c2"
+kill -INT "$pid_zeusd"
+n=0
+while kill -0 "$pid_zeusd" 2>/dev/null && [ $n -lt 50 ]; do sleep 0.2; n=$((n + 1)); done
+kill -TERM "$pid_bus"
+sleep 0.3
+stop_all
+
+"$build/bin/zeus-dbc" decode --single-line "$dbc" "$work/bus.log" >"$work/bus.decoded" ||
+  { echo "zeus-dbc decode failed"; exit 1; }
+[ -n "${ZEUS_VM_OUT:-}" ] && cp "$work/bus.decoded" "$ZEUS_VM_OUT/zeusd/"
+awk -f "$here/zeusd_checks.awk" -v marks="$work/marks" -v c1="$work/c1.cmdlog" \
+  -v zeusd="$work/zeusd.log" -v steer_max="0.55" "$work/bus.decoded"
+verdict=$?
+say "total $(($(date +%s) - t0)) s in the guest"
+rm -rf "$work"
+exit $verdict
