@@ -15,6 +15,10 @@ namespace {
 static_assert(sizeof(RawReturn) == 4 && offsetof(RawReturn, distance) == 0 &&
               offsetof(RawReturn, intensity) == 2);
 static_assert(std::endian::native == std::endian::little);
+// decode_block writes ring, return_type, laser_id as one little-endian word (point_tail).
+static_assert(offsetof(LidarPoint, return_type) == offsetof(LidarPoint, ring) + 2 &&
+              offsetof(LidarPoint, laser_id) == offsetof(LidarPoint, ring) + 3 &&
+              sizeof(LidarPoint::ring) == 2);
 // decode_block copies x y z intensity as one 16-byte group.
 static_assert(offsetof(LidarPoint, y) == offsetof(LidarPoint, x) + 4 &&
               offsetof(LidarPoint, z) == offsetof(LidarPoint, x) + 8 &&
@@ -105,7 +109,7 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
       t.min_intensity[id] = 0.0f;
       t.max_intensity[id] = 255.0f;
     }
-    t.ring[id] = ring[id];
+    t.point_tail[id] = ring[id] | (static_cast<std::uint32_t>(id) << 24);
   }
   // Lasers of a firing group share a firing: lane r fires k = r / group laser periods after
   // the column's first firing (k = 0 for every lane of an HDL-64E column).
@@ -294,13 +298,12 @@ LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int laser_ba
   }
   // Compaction: every lane is written, the cursor only advances over kept ones (no branch; the
   // caller's buffer holds every return of a packet, so a dropped lane's write stays inside it).
+  const std::uint32_t return_bits = static_cast<std::uint32_t>(return_type) << 16;
   for (int i = 0; i < kLanes; ++i) {
-    const int laser = laser_base + i;
     std::memcpy(&dst->x, xyzi[i].data(), sizeof xyzi[i]);
     dst->time_s = column.time_s[i];
-    dst->ring = t.ring[laser];
-    dst->return_type = return_type;
-    dst->laser_id = static_cast<std::uint8_t>(laser);
+    const std::uint32_t tail = t.point_tail[laser_base + i] | return_bits;
+    std::memcpy(&dst->ring, &tail, sizeof tail);  // ring, return_type, laser_id
     dst += keep[i];
   }
   return dst;

@@ -91,7 +91,9 @@ class VelodyneDecoder {
     std::array<float, kMaxLasers> dist_correction, vert_offset_sin, vert_offset_cos, horiz_offset;
     std::array<float, kMaxLasers> kx, cx, ky, cy;  // two-point terms: corr = k * (|.| - ref) + c
     std::array<float, kMaxLasers> focal_offset, focal_slope, min_intensity, max_intensity;
-    std::array<std::uint16_t, kMaxLasers> ring;
+    // A point's last 4 bytes as one word: ring | laser_id << 24 (return_type, << 16, added per
+    // block).
+    std::array<std::uint32_t, kMaxLasers> point_tail;
   };
   struct ColumnLanes;  // per-lane firing azimuth and time of one column
   // Decodes kLanes returns of a block (lane i = laser laser_base + i), writes the kept points
