@@ -17,6 +17,7 @@ add_library(zeus_itest_support STATIC
   support/bench.cpp
   support/bus_probe.cpp
   support/child_process.cpp
+  support/ports.cpp
   support/sim_control.cpp)
 zeus_target_defaults(zeus_itest_support)
 target_include_directories(zeus_itest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -34,5 +35,19 @@ zeus_gtest(NAME zeus_integration_tests
 foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
   if(TARGET ${exe})
     add_dependencies(zeus_integration_tests ${exe})
+  endif()
+endforeach()
+
+# Issue 6's live must-show: zeusd running the GNSS, LIDAR and camera drivers against their
+# simulators; its own binary because it alone needs the sensor simulators.
+zeus_gtest(NAME zeus_driver_integration_tests
+  SOURCES zeusd_drivers_test.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface
+  LABELS integration
+  TIMEOUT 120)
+foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-gnss-sim zeus-lidar-sim
+            zeus-camera-sim)
+  if(TARGET ${exe})
+    add_dependencies(zeus_driver_integration_tests ${exe})
   endif()
 endforeach()
