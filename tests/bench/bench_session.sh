@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # bench_session.sh BUILD_DIR — what `./zeus bench` runs: a whole bench on this machine.
 # On a fresh vbus it starts the by-wire vehicle simulator, the sensor simulators that are
-# built, zeusd, and a live status view (zeusctl watch, else zeusd's status log). Anything not
-# built is named, never faked. Ctrl-C stops zeusd first (so an engaged car is brought to a
-# stop while the simulated car still answers), then the simulators, and exits 0.
+# built, zeusd (running a GNSS, LIDAR and camera driver against each simulator it started),
+# and a live status view (zeusctl watch, else zeusd's status log). Anything not built is
+# named, never faked. Ctrl-C stops zeusd first (so an engaged car is brought to a stop while
+# the simulated car still answers), then the simulators, and exits 0.
 # Environment: ZEUS_BENCH_BUS (default bench-<pid>), ZEUS_DDS_DOMAIN (default 0),
-#   ZEUS_BENCH_PROFILE (zeus_dbw), ZEUS_BENCH_SECONDS (stop by itself after N s; for CI).
+#   ZEUS_BENCH_PROFILE (zeus_dbw), ZEUS_BENCH_SECONDS (stop by itself after N s; for CI),
+#   ZEUS_BENCH_PORT_BASE (sensor ports base..base+3 on 127.0.0.1 instead of the simulators'
+#   defaults 5017, 2368, 8308, 8090; for two benches on one machine).
 set -uo pipefail
 
 build="${1:?usage: bench_session.sh BUILD_DIR}"
@@ -79,16 +82,35 @@ else
   warn "zeus-vehicle-sim is not built: no simulated car on the bus (zeusd will report feedback missing)"
 fi
 
-for sim in gnss lidar camera; do
-  if [[ -x "$bin/zeus-$sim-sim" ]]; then
-    start "$sim-sim" "$bin/zeus-$sim-sim"
-  else
-    warn "zeus-$sim-sim is not built: no simulated $sim"
-  fi
-done
-# Said plainly until it changes: the sensor drivers exist (hal/gnss, hal/lidar, hal/camera) but
-# zeusd does not run them yet, so the sensor simulators above stream to nobody.
-warn "zeusd does not yet run the GNSS/LIDAR/camera drivers: no sensor streams on DDS, no sensor health"
+base="${ZEUS_BENCH_PORT_BASE:-}"
+gnss_port="${base:-5017}" lidar_port="${base:+$((base + 1))}" position_port="${base:+$((base + 2))}"
+camera_port="${base:+$((base + 3))}"
+lidar_port="${lidar_port:-2368}" position_port="${position_port:-8308}" camera_port="${camera_port:-8090}"
+# zeusd runs one driver per simulator started; reactions: losing the LIDAR while engaged stops
+# the car, a lost GNSS caps the speed, a lost camera is reported.
+drivers=""
+if [[ -x "$bin/zeus-gnss-sim" ]]; then
+  start gnss-sim "$bin/zeus-gnss-sim" --output "tcp-listen:127.0.0.1:$gnss_port"
+  drivers+="  - {name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:$gnss_port\", expected_rate_hz: 10, reaction: slow}
+"
+else
+  warn "zeus-gnss-sim is not built: no simulated GNSS, no GNSS driver"
+fi
+if [[ -x "$bin/zeus-lidar-sim" ]]; then
+  start lidar-sim "$bin/zeus-lidar-sim" --model vlp16 --data "127.0.0.1:$lidar_port" \
+    --position "127.0.0.1:$position_port"
+  drivers+="  - {name: lidar, kind: lidar, uri: \"udp:127.0.0.1:$lidar_port?position=$position_port\", expected_rate_hz: 10, model: vlp16, reaction: safe_stop}
+"
+else
+  warn "zeus-lidar-sim is not built: no simulated LIDAR, no LIDAR driver"
+fi
+if [[ -x "$bin/zeus-camera-sim" ]]; then
+  start camera-sim "$bin/zeus-camera-sim" --port "$camera_port"
+  drivers+="  - {name: front, kind: camera, uri: \"mjpeg:http://127.0.0.1:$camera_port/stream.mjpg\", expected_rate_hz: 20, jpeg: true, reaction: warn}
+"
+else
+  warn "zeus-camera-sim is not built: no simulated camera, no camera driver"
+fi
 
 if [[ -x "$bin/zeusd" ]]; then
   config="$run_dir/zeusd.yaml"
@@ -102,6 +124,8 @@ link:
   domain_id: $domain
 recording:
   directory: $run_dir
+drivers:
+${drivers:-  []}
 EOF
   start zeusd "$bin/zeusd" --config "$config"
 else
