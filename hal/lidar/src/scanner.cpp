@@ -11,13 +11,6 @@ int forward_cdeg(int from, int to) {
   return delta;
 }
 
-// Every return of one revolution at the nominal 600 rpm: the first cloud's reservation, so it
-// does not grow (and copy) while packets arrive; later clouds reserve what the last one held.
-std::size_t nominal_revolution_points(Model model) {
-  return static_cast<std::size_t>(timing(model).packets_per_second / 10.0) * kBlocksPerPacket *
-         kReturnsPerBlock;
-}
-
 // True if rotating forward from `from` to `to` passes `cut` (reaching it counts).
 bool crosses(int from, int to, int cut) {
   if (from < 0) return false;
@@ -38,7 +31,6 @@ LidarScanner::LidarScanner(ScannerConfig config, CloudCallback on_cloud)
         config_.calibration ? *config_.calibration : builtin_calibration(*config_.model);
     decoder_ =
         std::make_unique<VelodyneDecoder>(*config_.model, std::move(calibration), config_.decoder);
-    reserve_points_ = nominal_revolution_points(*config_.model);
   }
 }
 
@@ -72,7 +64,6 @@ bool LidarScanner::ensure_decoder(const DataPacket& packet) {
     Calibration calibration =
         config_.calibration ? *config_.calibration : builtin_calibration(*model);
     decoder_ = std::make_unique<VelodyneDecoder>(*model, std::move(calibration), config_.decoder);
-    reserve_points_ = nominal_revolution_points(*model);
   } catch (const CalibrationError& e) {
     reject(std::string("detected ") + std::string(to_string(*model)) + ": " + e.what());
     detector_ = ModelDetector{};
