@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 
 #include <atomic>
+#include <cinttypes>
 #include <cmath>
 #include <mutex>
 #include <regex>
@@ -51,6 +52,8 @@ struct Sensors {
   std::uint16_t lidar_port = free_loopback_port(SOCK_DGRAM);
   std::uint16_t position_port = free_loopback_port(SOCK_DGRAM);
   std::uint16_t camera_port = free_loopback_port(SOCK_STREAM);
+  std::string lidar_model = "vlp16";
+  std::filesystem::path lidar_calibration;  // "" = builtin (VLP-16)
   std::filesystem::path dir;
   std::unique_ptr<ChildProcess> gnss, lidar, camera;
   int starts = 0;
@@ -67,9 +70,14 @@ struct Sensors {
                         "--rate-hz", "10"});
   }
   void start_lidar() {
-    lidar = run("lidar", {"--model", "vlp16", "--rpm", "600", "--data",
-                          "127.0.0.1:" + std::to_string(lidar_port), "--position",
-                          "127.0.0.1:" + std::to_string(position_port)});
+    std::vector<std::string> argv = {"--model",    lidar_model,
+                                     "--rpm",      "600",
+                                     "--data",     "127.0.0.1:" + std::to_string(lidar_port),
+                                     "--position", "127.0.0.1:" + std::to_string(position_port)};
+    if (!lidar_calibration.empty()) {
+      argv.insert(argv.end(), {"--calibration", lidar_calibration.string()});
+    }
+    lidar = run("lidar", argv);
   }
   void start_camera() {
     camera = run("camera", {"--port", std::to_string(camera_port), "--width", "320", "--height",
@@ -97,7 +105,10 @@ struct Sensors {
            "}\n" +
            "  - {name: lidar, kind: lidar, uri: \"udp:127.0.0.1:" + std::to_string(lidar_port) +
            "?position=" + std::to_string(position_port) +
-           "\", expected_rate_hz: 10, model: vlp16, reaction: " + lidar_reaction + "}\n" +
+           "\", expected_rate_hz: 10, model: " + lidar_model +
+           (lidar_calibration.empty() ? ""
+                                      : ", calibration: \"" + lidar_calibration.string() + "\"") +
+           ", reaction: " + lidar_reaction + "}\n" +
            "  - {name: front, kind: camera, uri: \"mjpeg:http://127.0.0.1:" +
            std::to_string(camera_port) +
            "/stream.mjpg\", expected_rate_hz: 10, width: 320, height: 240, jpeg: true, "
@@ -400,6 +411,57 @@ TEST(ZeusdDrivers, DeadLidarWithSlowReactionCapsTheSpeed) {
       << bench.zeusd().log();
   commander->signal(SIGTERM);
   commander->wait(5s);
+}
+
+// The HDL-64E S2 through the sztaki calibration: ~2-3 MB per revolution published from the
+// worker thread. The control loop's own work per tick (zeusd's max_work_us) must stay far below
+// its 10 ms period while the clouds flow, and the clouds arrive whole.
+TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
+  SKIP_UNLESS_BUILT();
+  const auto calibration =
+      std::filesystem::path(ZEUS_SHARED_DATA) / "velodyne" / "calibration" / "64e_s2.1-sztaki.xml";
+  if (!std::filesystem::exists(calibration)) GTEST_SKIP() << "shared corpus not present";
+  Sensors sensors;
+  sensors.lidar_model = "hdl64e_s2";
+  sensors.lidar_calibration = calibration;
+  BenchOptions options;
+  options.extra_yaml = sensors.yaml("warn", "warn");
+  Bench bench("drivers-hdl64", options);
+  sensors.dir = bench.dir();
+  sensors.start_all();
+  Received r;
+  Subscriber subscriber(bench, r);
+  ASSERT_TRUE(eventually(
+      [&] {
+        std::lock_guard lock(r.mutex);
+        return r.clouds >= 20;
+      },
+      30s))
+      << "clouds=" << r.clouds << "\n"
+      << bench.zeusd().log();
+  std::uint32_t points = 0, bytes = 0;
+  {
+    std::lock_guard lock(r.mutex);
+    points = r.cloud_width;
+    bytes = r.data_size;
+  }
+  // 64 lasers x ~2083 firings at 600 rpm; most of the simulated scene returns.
+  EXPECT_GT(points, 60'000u);
+  EXPECT_LE(points, 64u * 2100u);
+  EXPECT_EQ(bytes, points * 24u);
+  // zeusd logs max_work_us (the worst tick's own work since start) in every status line.
+  const std::string log = bench.zeusd().log();
+  double worst_us = 0;
+  const std::regex work("max_work_us=([0-9]+)");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), work); it != std::sregex_iterator();
+       ++it) {
+    worst_us = std::max(worst_us, std::stod((*it)[1]));
+  }
+  std::printf("HDL-64E: %u points (%.2f MB) per cloud, %" PRIu64
+              " clouds; worst control tick work %.0f us\n",
+              points, bytes / 1e6, r.clouds, worst_us);
+  ::testing::Test::RecordProperty("hdl64_worst_tick_work_us", std::to_string(worst_us));
+  EXPECT_LT(worst_us, 10'000.0) << "a tick took longer than the control period";
 }
 
 }  // namespace
