@@ -152,6 +152,8 @@ class RoundTrip {
     pong_.start();
   }
 
+  const std::vector<double>& write_us() const { return write_us_; }
+
   bool wait_matched(std::chrono::seconds timeout) {
     const auto end = Clock::now() + timeout;
     while (Clock::now() < end) {
@@ -167,6 +169,7 @@ class RoundTrip {
       std::lock_guard lock(mutex_);
       sent_.clear();
       rtt_us_.clear();
+      write_us_.clear();
       start_ = Clock::now();
     }
     const auto period =
@@ -178,7 +181,9 @@ class RoundTrip {
         std::lock_guard lock(mutex_);
         sent_[i] = Clock::now();
       }
+      const auto before = Clock::now();
       ping_.write(sample);
+      write_us_.push_back(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
       next += period;
       std::this_thread::sleep_until(next);
     }
@@ -213,6 +218,7 @@ class RoundTrip {
   std::condition_variable done_;
   std::map<int, Clock::time_point> sent_;
   std::vector<Sample> rtt_us_;
+  std::vector<double> write_us_;  // time inside dds_write (serialise + send), main thread only
   Clock::time_point start_;
 };
 
@@ -252,6 +258,7 @@ void report(benchmark::State& state, const std::string& name, RoundTrip<T>& rt, 
       state.counters["oneway_p50_us"] = percentile(oneway, 0.5);
       state.counters["oneway_p99_us"] = percentile(oneway, 0.99);
     }
+    state.counters["write_p50_us"] = percentile(rt.write_us(), 0.5);
     state.counters["lost"] = lost;
     state.counters["sent"] = count;
     write_samples(name, samples);
