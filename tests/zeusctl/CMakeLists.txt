@@ -1,0 +1,22 @@
+# zeusctl: the action parser (unit), and zeusctl driven by hand against real zeusd and
+# zeus-vehicle-sim processes (integration): in tmux panes, as a chain, interrupted; plus the
+# client example's shift to D.
+zeus_gtest(NAME zeusctl_unit_tests
+  SOURCES actions_test.cpp
+  LIBS zeusctl_core
+  LABELS unit)
+
+if(NOT TARGET zeus_itest_support)
+  message(STATUS "tests/zeusctl: integration tests need tests/integration's support library")
+  return()
+endif()
+zeus_gtest(NAME zeusctl_integration_tests
+  SOURCES bench.cpp support.cpp tmux_test.cpp chain_test.cpp example_sine_test.cpp
+  LIBS zeus_itest_support nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 60)
+foreach(exe zeusd zeus-vehicle-sim zeusctl zeus-example-sine)
+  if(TARGET ${exe})
+    add_dependencies(zeusctl_integration_tests ${exe})
+  endif()
+endforeach()

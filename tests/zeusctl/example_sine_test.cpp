@@ -1,0 +1,40 @@
+// The client example against zeusd and zeus-vehicle-sim: it must shift the simulated car into
+// D and drive. It used to engage and steer while the car stayed in P, because its brake
+// (0.3 x 4 m/s^2) was under the profile's brake_hold_decel (1.5 m/s^2), so zeusd's gear rule
+// (standstill and brake held) never let the shift through, and nothing checked the gear.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include "bench.hpp"
+
+namespace zeus::zeusctl::test {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+TEST(ClientExample, SineShiftsToDriveAtStandstillAndDrives) {
+  for (const char* exe : {"zeusd", "zeus-vehicle-sim", "zeus-example-sine"}) {
+    if (itest::binary(exe).empty()) GTEST_SKIP() << exe << " is not built";
+  }
+  SimBench bench("example_sine");
+  // At nice -10 like zeusd: its 50 Hz commands must not starve on a machine shared with builds.
+  itest::ChildProcess sine(
+      {"/usr/bin/nice", "-n", "-10", itest::binary("zeus-example-sine").string()},
+      bench.dir() / "sine.log", {bench.domain_env()});
+  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 10s)) << sine.log() << bench.zeusd().log();
+  // The shift takes ~0.2 s (brake ramp to the hold level, one 50 ms gear frame, the report);
+  // the bound leaves room for a loaded machine.
+  EXPECT_TRUE(bench.wait_for_sim([](const json& s) { return s["gear"] == "drive"; }, 2s))
+      << bench.sim_state().dump() << "\n"
+      << sine.log();
+  EXPECT_TRUE(bench.wait_for_sim([](const json& s) { return s["speed_mps"] > 0.3; }, 10s))
+      << bench.sim_state().dump() << "\n"
+      << sine.log();
+  EXPECT_TRUE(sine.running()) << sine.log();
+  sine.signal(SIGTERM);  // zeusd's command watchdog then stops the car
+  EXPECT_TRUE(bench.wait_for_mode("SAFE_STOP", 5s)) << bench.zeusd().log();
+}
+
+}  // namespace
+}  // namespace zeus::zeusctl::test
