@@ -3,14 +3,18 @@
 // A real bench (zeus-vehicle-sim + zeusd on a private vbus and DDS domain, from the integration
 // test support) and, in this process, a zeus_client commander and a passive vbus probe. Once
 // engaged, the client alternates the steering command between two angles (a step small enough
-// for zeusd's standstill rate limit, so one control step reaches it) at a jittered ~18 Hz; the
+// for zeusd's standstill rate limit, so one control step reaches it) at a jittered ~33 Hz; the
 // latency of a command is from just before Client::send() to the first DBW_SteeringCmd frame
 // carrying its angle (both CLOCK_REALTIME: the client's stamp and vbus's put-on-bus stamp).
 //
 // zeusd sends command frames on its 100 Hz tick, so this includes 0..10 ms of waiting for the
 // next tick; the DDS hop alone is bench_dds_link's command one-way figure. The send times are
-// jittered so they fall uniformly over the tick. With ZEUS_BENCH_SAMPLES_DIR set, every sample
-// goes to DIR/command_e2e.txt ("send_s latency_us 0").
+// jittered so they fall uniformly over the tick, which also measures the hop into the real
+// zeusd: a command that takes d to reach zeusd's drain misses the first tick after its send
+// with probability d / 10 ms, seen on the bus as a frame with the old angle sent after it
+// (missed_ticks; transit_est_us = their fraction x 10 ms, +-1 miss = +-25 us at 400 commands).
+// With ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/command_e2e.txt
+// ("send_s latency_us 0").
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -31,7 +35,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr int kCommands = 200;
+constexpr int kCommands = 400;
+constexpr double kTickUs = 10'000;     // zeusd's control period (100 Hz)
 constexpr double kStepRad = 0.0025;    // +-: 5 mrad per change, under 0.6 rad/s * 10 ms
 constexpr double kMatchRad = 0.00005;  // half the DBC resolution (0.0001 rad)
 
@@ -75,6 +80,58 @@ struct Sent {
   double steer_rad;
 };
 
+struct Run {
+  std::vector<double> latency_us;
+  int missed_ticks = 0;
+  std::size_t frames = 0;
+};
+
+// Sends kCommands alternating angles; each one's latency is to the first frame that changes
+// to its angle (a frame already at that angle, e.g. after a safe stop, is no match).
+Run measure(zeus::client::Client& car, zeus::itest::Bench& bench) {
+  std::mt19937 rng(5);  // fixed: the same schedule every run
+  std::uniform_int_distribution<int> jitter_us(0, 10'000);
+  std::vector<Sent> sent;
+  const std::int64_t start_wall = zeus::interface::now_realtime_ns();
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < kCommands; ++i) {
+    const double rad = (i % 2 == 0) ? kStepRad : -kStepRad;
+    sent.push_back({zeus::interface::now_realtime_ns(), rad});
+    car.send(steer(rad));
+    next += 25ms + std::chrono::microseconds(jitter_us(rng));
+    std::this_thread::sleep_until(next);
+  }
+  std::this_thread::sleep_for(50ms);  // the last frame
+
+  const auto frames = bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd", start_wall);
+  Run run;
+  run.frames = frames.size();
+  std::ofstream samples;
+  if (const char* dir = std::getenv("ZEUS_BENCH_SAMPLES_DIR"); dir != nullptr && *dir) {
+    samples.open(std::string(dir) + "/command_e2e.txt");
+  }
+  const auto at = [](const auto& frame, double rad) {
+    return std::abs(frame.value - rad) < kMatchRad;
+  };
+  std::size_t f = 0;
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    const std::int64_t until = i + 1 < sent.size() ? sent[i + 1].wall_ns : INT64_MAX;
+    while (f < frames.size() && frames[f].stamp_ns < sent[i].wall_ns) ++f;
+    for (std::size_t g = f; g < frames.size() && frames[g].stamp_ns < until; ++g) {
+      if (!at(frames[g], sent[i].steer_rad)) continue;
+      if (g == 0 || at(frames[g - 1], sent[i].steer_rad)) break;  // not a change: no match
+      const double us = static_cast<double>(frames[g].stamp_ns - sent[i].wall_ns) / 1e3;
+      run.latency_us.push_back(us);
+      if (frames[g - 1].stamp_ns > sent[i].wall_ns) ++run.missed_ticks;
+      if (samples) {
+        samples << static_cast<double>(sent[i].wall_ns - start_wall) / 1e9 << ' ' << us << " 0\n";
+      }
+      break;
+    }
+  }
+  return run;
+}
+
 void BM_CommandToCanFrame(benchmark::State& state) {
   const std::string missing = zeus::itest::Bench::missing_binaries();
   if (!missing.empty()) {
@@ -97,49 +154,34 @@ void BM_CommandToCanFrame(benchmark::State& state) {
   }
 
   for (auto _ : state) {
-    std::mt19937 rng(5);  // fixed: the same schedule every run
-    std::uniform_int_distribution<int> jitter_us(0, 10'000);
-    std::vector<Sent> sent;
-    const std::int64_t start_wall = zeus::interface::now_realtime_ns();
-    auto next = std::chrono::steady_clock::now();
-    for (int i = 0; i < kCommands; ++i) {
-      const double rad = (i % 2 == 0) ? kStepRad : -kStepRad;
-      sent.push_back({zeus::interface::now_realtime_ns(), rad});
-      car.send(steer(rad));
-      next += 50ms + std::chrono::microseconds(jitter_us(rng));
-      std::this_thread::sleep_until(next);
-    }
-    std::this_thread::sleep_for(50ms);  // the last frame
-
-    const auto frames = bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd", start_wall);
-    std::vector<double> latency_us;
-    std::ofstream samples;
-    if (const char* dir = std::getenv("ZEUS_BENCH_SAMPLES_DIR"); dir != nullptr && *dir) {
-      samples.open(std::string(dir) + "/command_e2e.txt");
-    }
-    std::size_t f = 0;
-    for (std::size_t i = 0; i < sent.size(); ++i) {
-      const std::int64_t until = i + 1 < sent.size() ? sent[i + 1].wall_ns : INT64_MAX;
-      while (f < frames.size() && frames[f].stamp_ns < sent[i].wall_ns) ++f;
-      for (std::size_t g = f; g < frames.size() && frames[g].stamp_ns < until; ++g) {
-        if (std::abs(frames[g].value - sent[i].steer_rad) < kMatchRad) {
-          const double us = static_cast<double>(frames[g].stamp_ns - sent[i].wall_ns) / 1e3;
-          latency_us.push_back(us);
-          if (samples) {
-            samples << static_cast<double>(sent[i].wall_ns - start_wall) / 1e9 << ' ' << us
-                    << " 0\n";
-          }
-          break;
-        }
+    // A load spike can starve the client past the command timeout; zeusd then safe-stops and
+    // the run measures nothing. Re-engage and run again (at most twice more).
+    Run run;
+    int attempts = 0;
+    while (true) {
+      ++attempts;
+      run = measure(car, bench);
+      const auto status = car.status();
+      if (status && status->state == "ENGAGED") break;
+      if (attempts == 3 || !engage(car, why)) {
+        state.SkipWithError("dropped out of ENGAGED during every run (machine too loaded?)");
+        return;
       }
     }
+    const auto& latency_us = run.latency_us;
     state.SetIterationTime(percentile(latency_us, 0.5) / 1e6);
     state.counters["p50_us"] = percentile(latency_us, 0.5);
     state.counters["p99_us"] = percentile(latency_us, 0.99);
     state.counters["max_us"] = percentile(latency_us, 1.0);
-    state.counters["sent"] = static_cast<double>(sent.size());
-    state.counters["lost"] = static_cast<double>(sent.size() - latency_us.size());
-    state.counters["frames"] = static_cast<double>(frames.size());
+    state.counters["sent"] = kCommands;
+    // Not on the bus before the next command replaced it (zeusd only ever sends the newest).
+    state.counters["superseded"] = static_cast<double>(kCommands - latency_us.size());
+    state.counters["frames"] = static_cast<double>(run.frames);
+    state.counters["attempts"] = attempts;
+    state.counters["missed_ticks"] = run.missed_ticks;
+    state.counters["transit_est_us"] =
+        latency_us.empty() ? -1.0
+                           : kTickUs * run.missed_ticks / static_cast<double>(latency_us.size());
   }
   car.disengage();
 }
