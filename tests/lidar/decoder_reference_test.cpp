@@ -128,5 +128,30 @@ TEST(LidarDecoderReference, BuiltinCalibrationsMatchTheReference) {
   }
 }
 
+// Revolution cuts decode a packet in two column ranges; the split halves must give exactly the
+// whole packet's points (a VLP-16 block is decoded whole when both its columns are in range,
+// half by half otherwise).
+TEST(LidarDecoderReference, ColumnRangesSplitAnywhereGiveTheWholePacket) {
+  std::mt19937 rng(31);
+  for (const Model model : {Model::kVlp16, Model::kVlp32c, Model::kHdl32e, Model::kHdl64eS2}) {
+    const VelodyneDecoder decoder(model, mixed_calibration(timing(model).lasers));
+    for (int n = 0; n < 20; ++n) {
+      const DataPacket packet = random_packet(model, ReturnMode::kStrongest, rng);
+      VelodyneDecoder::Columns cols;
+      const int count = decoder.columns(packet, cols);
+      std::vector<LidarPoint> whole;
+      decoder.decode_columns(packet, cols, 0, count, 0.25f, whole);
+      for (int split = 0; split <= count; ++split) {
+        SCOPED_TRACE(std::string(to_string(model)) + " split at column " + std::to_string(split));
+        std::vector<LidarPoint> halves;
+        const std::size_t head = decoder.decode_columns(packet, cols, 0, split, 0.25f, halves);
+        const std::size_t tail = decoder.decode_columns(packet, cols, split, count, 0.25f, halves);
+        EXPECT_EQ(head + tail, whole.size());
+        ASSERT_NO_FATAL_FAILURE(expect_same(halves, whole));
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace zeus::lidar

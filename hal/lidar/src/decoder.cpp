@@ -77,8 +77,11 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
   laser_count_ = timing_.lasers;
   const std::vector<std::uint16_t> ring = calibration_.rings();
   LaserTables& t = lasers_;
-  for (std::size_t id = 0; id < needed; ++id) {
-    const LaserCorrection& c = calibration_.lasers[id];
+  // Slot s holds laser s % lasers: VLP-16 slots 16..31 repeat lasers 0..15 (see kSlots).
+  const std::size_t slots = std::max<std::size_t>(needed, kReturnsPerBlock);
+  for (std::size_t id = 0; id < slots; ++id) {
+    const std::size_t laser = id % needed;
+    const LaserCorrection& c = calibration_.lasers[laser];
     t.cos_vert[id] = static_cast<float>(std::cos(c.vert_correction_rad));
     t.sin_vert[id] = static_cast<float>(std::sin(c.vert_correction_rad));
     t.cos_rot[id] = static_cast<float>(std::cos(c.rot_correction_rad));
@@ -109,7 +112,7 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
       t.min_intensity[id] = 0.0f;
       t.max_intensity[id] = 255.0f;
     }
-    t.point_tail[id] = ring[id] | (static_cast<std::uint32_t>(id) << 24);
+    t.point_tail[id] = ring[laser] | (static_cast<std::uint32_t>(laser) << 24);
   }
   // Lasers of a firing group share a firing: lane r fires k = r / group laser periods after
   // the column's first firing (k = 0 for every lane of an HDL-64E column).
@@ -120,16 +123,17 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
     lane_fraction_[lane] = k * laser_over_block;
     lane_dt_us_[lane] = k * static_cast<float>(timing_.laser_period_us);
   }
-  lanes_per_column_ = kReturnsPerBlock / timing_.sequences_per_block;
-  lanes_fire_together_ = timing_.lasers_per_firing_group >= lanes_per_column_;
+  const int lanes_per_column = kReturnsPerBlock / timing_.sequences_per_block;
+  lanes_fire_together_ = timing_.lasers_per_firing_group >= lanes_per_column;
   const bool two_point =
       std::any_of(calibration_.lasers.begin(), calibration_.lasers.end(),
                   [](const LaserCorrection& c) { return c.two_pt_correction_available; });
   const bool focal = std::any_of(
       calibration_.lasers.begin(), calibration_.lasers.end(),
       [](const LaserCorrection& c) { return c.focal_slope != 0.0 || c.focal_distance_m != 0.0; });
-  block_decoder_ = lanes_per_column_ == 16 ? block_decoder_for<16>(two_point, focal)
-                                           : block_decoder_for<32>(two_point, focal);
+  block_decoder_ = block_decoder_for<32>(two_point, focal);
+  column_decoder_ =
+      lanes_per_column == 16 ? block_decoder_for<16>(two_point, focal) : block_decoder_;
   resolution_m_ = static_cast<float>(calibration_.distance_resolution_m);
   min_range_m_ = static_cast<float>(options_.min_range_m);
   max_range_m_ =
@@ -225,21 +229,47 @@ std::size_t VelodyneDecoder::decode(const DataPacket& packet, float time_base_s,
   return decode_columns(packet, cols, 0, n, time_base_s, out);
 }
 
-// A column's lanes (return index within the column, up to 32): the firing azimuth before the
-// laser's rotational correction, and the time relative to the cloud. Shared by the column's
-// blocks (HDL-64E upper + lower, dual-return last + strongest).
-struct VelodyneDecoder::ColumnLanes {
+// The lanes of a run (up to a block's 32 returns): the firing azimuth before the laser's
+// rotational correction, and the time relative to the cloud. Shared by a column's blocks
+// (HDL-64E upper + lower, dual-return last + strongest).
+struct VelodyneDecoder::LaneFirings {
   std::array<float, kReturnsPerBlock> cos_az, sin_az, time_s;
 };
 
-// One block's run of returns: lane i is laser `laser_base + i`, so every table read is
+void VelodyneDecoder::fill_firings(const Column& c, float time_base_s, LaneFirings& lanes,
+                                   int offset) const {
+  const AzimuthTables& tab = tables();
+  const int count = c.return_count;
+  if (lanes_fire_together_) {
+    std::fill_n(lanes.cos_az.begin() + offset, count, tab.cos[c.azimuth]);
+    std::fill_n(lanes.sin_az.begin() + offset, count, tab.sin[c.azimuth]);
+    std::fill_n(lanes.time_s.begin() + offset, count, time_base_s + c.offset_us * 1e-6f);
+    return;
+  }
+  // Interpolated within the column: VLP and HDL-32E lasers fire one after another. Indices
+  // and times first (vectorised), then the table lookups (a gather, one lane at a time).
+  const auto step = static_cast<float>(c.azimuth_step);
+  std::array<std::int32_t, kReturnsPerBlock> index;
+  for (int i = 0; i < count; ++i) {
+    const int azimuth = c.azimuth + interpolated_offset(step, lane_fraction_[i]);
+    index[i] = azimuth >= kAzimuthCount ? azimuth - kAzimuthCount : azimuth;
+  }
+  for (int i = 0; i < count; ++i)
+    lanes.time_s[offset + i] = time_base_s + (c.offset_us + lane_dt_us_[i]) * 1e-6f;
+  for (int i = 0; i < count; ++i) {
+    lanes.cos_az[offset + i] = tab.cos[index[i]];
+    lanes.sin_az[offset + i] = tab.sin[index[i]];
+  }
+}
+
+// One block's run of returns: lane i is slot `first_slot + i`, so every table read is
 // contiguous and the geometry loop has no branch; the compiler vectorises it (SSE2: 4 lanes
 // at a time). Its outputs are locals, which the compiler knows alias nothing. The arithmetic is
 // the ROS velodyne_pointcloud form in float; its rounding stays far below the 2 mm range count
 // (the simulator round trip checks it against the double `point_at`).
 template <int kLanes, bool kTwoPoint, bool kFocal>
-LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int laser_base,
-                                          const ColumnLanes& column, std::uint8_t return_type,
+LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int first_slot,
+                                          const LaneFirings& lanes, std::uint8_t return_type,
                                           LidarPoint* dst) const {
   // One base (the tables) and one index (the laser) address every term: a pointer per term
   // would not fit the registers.
@@ -259,12 +289,12 @@ LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int laser_ba
   std::array<std::array<float, 4>, kLanes> xyzi;
   std::array<std::int32_t, kLanes> keep;  // 1 = a return within the range limits
   for (int i = 0; i < kLanes; ++i) {
-    const int l = laser_base + i;
+    const int l = first_slot + i;
     const float distance = raw_distance[i] * resolution + t.dist_correction[l];
     keep[i] = (raw_distance[i] != 0.0f) & (distance >= min_range) & (distance <= max_range);
     // Beam azimuth: firing azimuth minus the laser's rotational correction (angle difference,
     // exact, where a table index offset would round the correction to 0.01 deg).
-    const float ca = column.cos_az[i], sa = column.sin_az[i];
+    const float ca = lanes.cos_az[i], sa = lanes.sin_az[i];
     const float cos_a = ca * t.cos_rot[l] + sa * t.sin_rot[l];
     const float sin_a = sa * t.cos_rot[l] - ca * t.sin_rot[l];
     float dx = distance, dy = distance;
@@ -301,8 +331,8 @@ LidarPoint* VelodyneDecoder::decode_block(const RawReturn* returns, int laser_ba
   const std::uint32_t return_bits = static_cast<std::uint32_t>(return_type) << 16;
   for (int i = 0; i < kLanes; ++i) {
     std::memcpy(&dst->x, xyzi[i].data(), sizeof xyzi[i]);
-    dst->time_s = column.time_s[i];
-    const std::uint32_t tail = t.point_tail[laser_base + i] | return_bits;
+    dst->time_s = lanes.time_s[i];
+    const std::uint32_t tail = t.point_tail[first_slot + i] | return_bits;
     std::memcpy(&dst->ring, &tail, sizeof tail);  // ring, return_type, laser_id
     dst += keep[i];
   }
@@ -321,34 +351,24 @@ VelodyneDecoder::BlockDecoder VelodyneDecoder::block_decoder_for(bool two_point,
 std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Columns& cols,
                                             int first, int last, float time_base_s,
                                             std::vector<LidarPoint>& out) const {
-  const AzimuthTables& tab = tables();
   const ReturnMode mode = return_mode(packet);
   const bool dual = mode == ReturnMode::kDual;
   // Points go to a stack buffer through a plain pointer (the compiler keeps it in a register;
   // through the vector it reloads end() after every store), then in one copy to `out`.
   std::array<LidarPoint, kBlocksPerPacket * kReturnsPerBlock> buffer;
   LidarPoint* dst = buffer.data();
-  ColumnLanes lanes;
+  LaneFirings lanes;
   for (int ci = first; ci < last; ++ci) {
     const Column& c = cols[ci];
-    const int count = c.return_count;
-    // Azimuth and time of each lane's firing. The azimuth is interpolated within the column
-    // (VLP and HDL-32E lasers fire one after another; an HDL-64E column fires at once).
-    if (lanes_fire_together_) {
-      const float cos_az = tab.cos[c.azimuth], sin_az = tab.sin[c.azimuth];
-      const float time_s = time_base_s + c.offset_us * 1e-6f;
-      lanes.cos_az.fill(cos_az);
-      lanes.sin_az.fill(sin_az);
-      lanes.time_s.fill(time_s);
-    } else {
-      const auto step = static_cast<float>(c.azimuth_step);
-      for (int i = 0; i < count; ++i) {
-        int azimuth = c.azimuth + interpolated_offset(step, lane_fraction_[i]);
-        if (azimuth >= kAzimuthCount) azimuth -= kAzimuthCount;
-        lanes.cos_az[i] = tab.cos[azimuth];
-        lanes.sin_az[i] = tab.sin[azimuth];
-        lanes.time_s[i] = time_base_s + (c.offset_us + lane_dt_us_[i]) * 1e-6f;
-      }
+    fill_firings(c, time_base_s, lanes, 0);
+    // A single-return VLP-16 block holds two columns (firing sequences); when both are
+    // decoded, its 32 returns go through in one run (same point order as column by column).
+    BlockDecoder decoder = column_decoder_;
+    if (c.return_count < kReturnsPerBlock && c.first_return == 0 && c.block_count == 1 &&
+        ci + 1 < last && cols[ci + 1].first_block == c.first_block) {
+      fill_firings(cols[ci + 1], time_base_s, lanes, c.return_count);
+      decoder = block_decoder_;
+      ++ci;
     }
     for (int b = c.first_block; b < c.first_block + c.block_count; ++b) {
       // Dual-return columns: the first block holds the last return, the second the strongest.
@@ -363,9 +383,9 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
           continue;
       }
       const RawBlock& block = packet.blocks[b];
-      const int laser_base = (is_hdl64(model_) && block.flag == kLowerBlockFlag) ? 32 : 0;
-      dst = (this->*block_decoder_)(&block.returns[c.first_return], laser_base, lanes, return_type,
-                                    dst);
+      const int first_slot =
+          (is_hdl64(model_) && block.flag == kLowerBlockFlag ? 32 : 0) + c.first_return;
+      dst = (this->*decoder)(&block.returns[c.first_return], first_slot, lanes, return_type, dst);
     }
   }
   const auto kept = static_cast<std::size_t>(dst - buffer.data());

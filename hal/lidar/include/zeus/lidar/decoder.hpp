@@ -80,34 +80,41 @@ class VelodyneDecoder {
   double intensity_at(int laser, double raw_distance, std::uint8_t raw_intensity) const;
 
  private:
-  static constexpr int kMaxLasers = 64;
-  // Per-laser constants folded from the calibration at construction, one array per term
-  // (structure of arrays): the 32 lasers of a block are 32 consecutive floats of each array,
-  // so the per-block loop runs over contiguous lanes and the compiler vectorises it. Terms a
-  // laser does not use are neutral (two-point k/c = 0, focal slope 0 with a 0..255 clamp),
-  // so every laser runs the same branch-free arithmetic.
+  // Table slots: the position of a return in a block (0..31), plus 32 for HDL-64E lower
+  // blocks. A VLP-16 block carries its 16 lasers twice (two firing sequences), so its slots
+  // 16..31 repeat lasers 0..15 and a whole block is one run of 32 consecutive slots.
+  static constexpr int kSlots = 64;
+  // Per-slot constants folded from the calibration at construction, one array per term
+  // (structure of arrays): a block's returns read consecutive floats of each array, so the
+  // per-block loop runs over contiguous lanes and the compiler vectorises it. Terms a laser
+  // does not use are neutral (two-point k/c = 0, focal slope 0 with a 0..255 clamp), so every
+  // laser runs the same branch-free arithmetic.
   struct LaserTables {
-    std::array<float, kMaxLasers> cos_vert, sin_vert, cos_rot, sin_rot;
-    std::array<float, kMaxLasers> dist_correction, vert_offset_sin, vert_offset_cos, horiz_offset;
-    std::array<float, kMaxLasers> kx, cx, ky, cy;  // two-point terms: corr = k * (|.| - ref) + c
-    std::array<float, kMaxLasers> focal_offset, focal_slope, min_intensity, max_intensity;
-    // A point's last 4 bytes as one word: ring | laser_id << 24 (return_type, << 16, added per
-    // block).
-    std::array<std::uint32_t, kMaxLasers> point_tail;
+    std::array<float, kSlots> cos_vert, sin_vert, cos_rot, sin_rot;
+    std::array<float, kSlots> dist_correction, vert_offset_sin, vert_offset_cos, horiz_offset;
+    std::array<float, kSlots> kx, cx, ky, cy;  // two-point terms: corr = k * (|.| - ref) + c
+    std::array<float, kSlots> focal_offset, focal_slope, min_intensity, max_intensity;
+    // A point's last 4 bytes as one word: ring | laser_id << 24 (return_type << 16 is added
+    // per block).
+    std::array<std::uint32_t, kSlots> point_tail;
   };
-  struct ColumnLanes;  // per-lane firing azimuth and time of one column
-  // Decodes kLanes returns of a block (lane i = laser laser_base + i), writes the kept points
-  // from `dst` on and returns the new end. Compiled per lane count (16: VLP-16 sequences, 32)
-  // and per correction the calibration uses at all, so a builtin calibration skips the
-  // two-point and focal arithmetic; picked once, at construction.
+  struct LaneFirings;  // per lane of a run: firing azimuth and time
+  // Azimuth and time of column `c`'s firings, into lanes [offset, offset + c.return_count).
+  void fill_firings(const Column& c, float time_base_s, LaneFirings& lanes, int offset) const;
+  // Decodes kLanes returns of a block (lane i = slot first_slot + i), writes the kept points
+  // from `dst` on and returns the new end. Compiled per lane count (32: a block; 16: half a
+  // VLP-16 block, when a revolution cut splits it) and per correction the calibration uses at
+  // all, so a builtin calibration skips the two-point and focal arithmetic; picked once, at
+  // construction.
   template <int kLanes, bool kTwoPoint, bool kFocal>
-  LidarPoint* decode_block(const RawReturn* returns, int laser_base, const ColumnLanes& column,
+  LidarPoint* decode_block(const RawReturn* returns, int first_slot, const LaneFirings& lanes,
                            std::uint8_t return_type, LidarPoint* dst) const;
-  using BlockDecoder = LidarPoint* (VelodyneDecoder::*)(const RawReturn*, int, const ColumnLanes&,
+  using BlockDecoder = LidarPoint* (VelodyneDecoder::*)(const RawReturn*, int, const LaneFirings&,
                                                         std::uint8_t, LidarPoint*) const;
   template <int kLanes>
   static BlockDecoder block_decoder_for(bool two_point, bool focal);
-  BlockDecoder block_decoder_ = nullptr;
+  BlockDecoder block_decoder_ = nullptr;   // a whole block (or column of 32)
+  BlockDecoder column_decoder_ = nullptr;  // one column (the same but for VLP-16)
 
   Model model_;
   ModelTiming timing_;
@@ -115,8 +122,7 @@ class VelodyneDecoder {
   DecoderOptions options_;
   int laser_count_ = 0;
   LaserTables lasers_{};
-  int lanes_per_column_ = kReturnsPerBlock;  // returns per block of one firing sequence
-  bool lanes_fire_together_ = false;         // HDL-64E: a column's lasers share azimuth and time
+  bool lanes_fire_together_ = false;  // HDL-64E: a column's lasers share azimuth and time
   // Per lane (return index within a column): its firing's fraction of the block period (the
   // azimuth interpolation factor) and its firing time after the column's first, microseconds.
   std::array<float, kReturnsPerBlock> lane_fraction_{}, lane_dt_us_{};
