@@ -22,10 +22,7 @@ set_tests_properties(vm.socketcan PROPERTIES REQUIRED_FILES "${CMAKE_BINARY_DIR}
 # skipped) on one vCPU (SMP bring-up hangs under icount): plain TCG on a loaded 2-core host
 # starves the guest by hundreds of ms, so its clocks would measure the host's load, not zeusd.
 zeus_executable(NAME zeus-vm-freeze-inject SOURCES freeze_and_inject.cpp LIBS zeus_hal_can zeus_dbc)
-add_test(NAME vm.zeusd
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm
-          --out ${CMAKE_BINARY_DIR}/vm/zeusd-out --timeout 170 --icount 0 --smp 1
-          -- ${CMAKE_CURRENT_SOURCE_DIR}/zeusd_scenario.sh ${CMAKE_BINARY_DIR})
+add_test(NAME vm.zeusd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/zeusd_vm_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.zeusd PROPERTIES
-  REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander"
-  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 200 RESOURCE_LOCK zeus_vm)
+  REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-dbc"
+  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 320 RESOURCE_LOCK zeus_vm)

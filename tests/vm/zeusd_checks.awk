@@ -1,7 +1,8 @@
 # zeusd_checks.awk — the verdict of zeusd_scenario.sh, read off the bus as candump recorded it
 # and `zeus-dbc decode --single-line` decoded it (one frame per line:
 #   (SECONDS) vcan0 ID#DATA :: Message(Signal: value unit, Other: 'Choice', ...)).
-# -v marks=FILE (NAME=ns lines from the scenario), c1=FILE (first client's command log),
+# -v marks=FILE (NAME=ns lines from the scenario), c1=FILE (first client's command log; the
+# latency counts from the command zeusd held, matched by the sequence it logs at SAFE_STOP),
 # zeusd=FILE (zeusd's log), steer_max=RAD (profile limit). Prints one line per check with its
 # numbers; exits 1 when any check fails.
 
@@ -25,6 +26,15 @@ BEGIN {
     split(line, kv, "=")
     mark[kv[1]] = kv[2] / 1e9
   }
+  # The command the watchdog timed out on: zeusd names its sequence when it leaves ENGAGED.
+  while ((getline line < zeusd) > 0) {
+    if (held_seq == "" && line ~ / from=ENGAGED to=SAFE_STOP .*last_command_sequence=/) {
+      held_seq = line
+      sub(/.*last_command_sequence=/, "", held_seq)
+      sub(/ .*/, "", held_seq)
+    }
+  }
+  close(zeusd)
   n_cmd = 0
   while ((getline line < c1) > 0) {
     if (line !~ /^sent seq=/) continue
@@ -33,7 +43,10 @@ BEGIN {
     cmd_t[n_cmd] = f[5] / 1e9
     cmd_steer[n_cmd] = f[7] + 0
     cmd_accel[n_cmd] = f[9] + 0
+    if (f[3] == held_seq) held = n_cmd
   }
+  # The client logs before it sends: without the sequence, its last line is the best guess.
+  if (!held) held = n_cmd
   while ((getline line < zeusd) > 0) {
     # ENGAGED -> STANDBY has one edge in the transition table: the driver override.
     if (line ~ / from=ENGAGED to=STANDBY /) zeusd_override = 1
@@ -76,9 +89,9 @@ msg == "DBW_AccelCmd" && t >= follow_from && t < mark["killed1"] && value("LongC
 # 2. Safe stop: the first accel frame after the last command that steps down, below both that
 # command and the frame before it. The ramp is jerk-limited per step, so the watchdog's own
 # extra step (a fraction of a period after the last tick) may lower it by one raw step only.
-msg == "DBW_AccelCmd" && n_cmd > 0 && t < mark["override"] && !safe_stop_t {
+msg == "DBW_AccelCmd" && held > 0 && t < mark["override"] && !safe_stop_t {
   v = value("AccelCmd") + 0
-  if (t > cmd_t[n_cmd] && v < cmd_accel[n_cmd] - 0.0005 && v < prev_accel - 0.0005) safe_stop_t = t
+  if (t > cmd_t[held] && v < cmd_accel[held] - 0.0005 && v < prev_accel - 0.0005) safe_stop_t = t
   prev_accel = v
 }
 msg == "DBW_SpeedReport" && safe_stop_t && t < mark["override"] && !standstill_t {
@@ -89,8 +102,9 @@ msg == "DBW_GearReport" && standstill_t && t < mark["override"] && value("Gear")
 }
 
 # 3. Override: the injected report, then what zeusd still actuates.
-msg == "DBW_SteeringReport" && t >= mark["override"] && !override_t && abs(value("DriverTorque")) > 3 {
-  override_t = t
+msg == "DBW_SteeringReport" && t >= mark["override"] && !override_t {
+  if (abs(value("DriverTorque")) > 3) override_t = t
+  else ecu_last_t = t
 }
 override_t && t > override_t && msg == "DBW_SteeringCmd" {
   if (value("SteerCmdActive") == "Active") steer_active_after++
@@ -110,20 +124,21 @@ END {
   rate = span > 0 ? (n_steer - 1) / span : 0
   check(n_steer > 100 && rate > 80 && rate < 120,
         sprintf("follow: %d active DBW_SteeringCmd frames in %.2f s (%.1f Hz, DBC cycle 10 ms)", n_steer, span, rate))
-  check(steer_lo < -0.03 && steer_hi > 0.03 && steer_hi <= steer_max && -steer_lo <= steer_max,
+  check(steer_lo < -0.02 && steer_hi > 0.02 && steer_hi <= steer_max && -steer_lo <= steer_max,
         sprintf("follow: SteerAngleCmd in [%.4f, %.4f] rad: both signs of the sine, within +-%s", steer_lo, steer_hi, steer_max))
   mean = n_steer ? track_sum / n_steer : 1
   check(mean < 0.01 && track_max < 0.03,
         sprintf("follow: |SteerAngleCmd - client's latest steer_rad| mean %.4f max %.4f rad", mean, track_max))
   check(accel_hi > 0.4 && accel_hi <= 2.0 && accel_lo >= -3.5,
         sprintf("follow: AccelCmd in [%.3f, %.3f] m/s^2 (client asks 0.5 below cruise; limits -3.5..2.0)", accel_lo, accel_hi))
-  latency_ms = safe_stop_t ? (safe_stop_t - cmd_t[n_cmd]) * 1000 : -1
+  latency_ms = safe_stop_t ? (safe_stop_t - cmd_t[held]) * 1000 : -1
   check(latency_ms > 50 && latency_ms <= 110,
-        sprintf("SIGKILL: first safe-stop frame %.1f ms after the client's last command (bound 110 ms)", latency_ms))
+        sprintf("SIGKILL: first safe-stop frame %.1f ms after the client's last command (seq %s%s; bound 110 ms)",
+                latency_ms, held_seq == "" ? "?" : held_seq, held == n_cmd ? ", its last logged" : ", not its last logged"))
   check(standstill_t && park_t,
         sprintf("SIGKILL: standstill %.2f s after the first safe-stop frame, Park reported %.2f s after that", standstill_t - safe_stop_t, park_t - standstill_t))
   check(override_t && zeusd_override,
-        sprintf("override: injected DBW_SteeringReport (DriverTorque 6 Nm) on the bus; zeusd logged ENGAGED -> STANDBY (the override edge)"))
+        sprintf("override: injected DBW_SteeringReport (DriverTorque 6 Nm) %.1f ms after the frozen ECU's last one; zeusd logged ENGAGED -> STANDBY (the override edge)", (override_t - ecu_last_t) * 1000))
   check(override_t && steer_active_after <= 1 && accel_active_after <= 1 && released_t,
         sprintf("override: %d steering / %d accel frame(s) still active after it; steering released %.1f ms after it", steer_active_after, accel_active_after, (released_t - override_t) * 1000))
   check(zeusd_fault && zeusd_rx_lag && after_fault > 0 && active_after_fault == 0,

@@ -8,7 +8,9 @@
 #   3. re-engage a second client, inject a driver-override report with `cansend vcan0` (valid
 #      counter and CRC from `zeus-dbc encode`) -> STANDBY, actuation released;
 #   4. the ECU stays frozen (feedback silence) -> FAULT (rx_lag).
-# Every wait is bounded; logs land in $ZEUS_VM_OUT/zeusd. Verdict: zeusd_checks.awk.
+# Every wait is bounded (exit 1 with the logs' tails when one expires); the logs land in
+# $ZEUS_VM_OUT/zeusd, where zeusd_vm_test.sh decodes and judges them on the host (native speed:
+# the guest is an emulated CPU).
 set -u
 build="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -30,9 +32,10 @@ stop_all() {
   for p in $pids; do kill -KILL "$p" 2>/dev/null; done
   for p in $pids; do wait "$p" 2>/dev/null; done
   pids=""
-  if [ -n "${ZEUS_VM_OUT:-}" ]; then mkdir -p "$ZEUS_VM_OUT/zeusd" && for f in "$work"/*; do
+  rm -rf "$ZEUS_VM_OUT/zeusd" && mkdir -p "$ZEUS_VM_OUT/zeusd"
+  for f in "$work"/*; do
     [ -f "$f" ] && cp "$f" "$ZEUS_VM_OUT/zeusd/"  # not the sim's socket
-  done; fi
+  done
 }
 fail() {
   say "FAIL: $*"
@@ -52,6 +55,7 @@ wait_count() {
 }
 mark() { echo "$1=$(now_ns)" >>"$work/marks"; }
 
+[ -n "${ZEUS_VM_OUT:-}" ] || { echo "vm.zeusd: runs inside run_in_vm.sh (needs ZEUS_VM_OUT)"; exit 1; }
 for exe in zeusd zeus-vehicle-sim zeus-itest-commander zeus-dbc zeus-vm-freeze-inject; do
   [ -x "$build/bin/$exe" ] || { echo "vm.zeusd: $build/bin/$exe not built"; exit 1; }
 done
@@ -84,13 +88,18 @@ done
 wait_count "$work/zeusd.log" "started profile=" 1 60 || fail "zeusd did not start"
 wait_count "$work/bus.log" " vcan0 100#" 1 10 || fail "no simulator frames on vcan0 (candump)"
 say "zeusd up after $(($(date +%s) - t0)) s"
+# Page in cansend and the injector now: loading them over 9p inside the override window would
+# let the frozen ECU's silence (rx_lag after 100 ms) win the race (under icount, time spent
+# waiting for the host's disk passes in the guest at full speed).
+cansend >/dev/null 2>&1
+"$build/bin/zeus-vm-freeze-inject" >/dev/null 2>&1
 
 # 1. Engage and follow.
 start c1 0 "$build/bin/zeus-itest-commander" --name c1 --log "$work/c1.cmdlog" --cruise 3.0
 wait_count "$work/zeusd.log" " to=ENGAGED " 1 40 || fail "client 1 did not engage"
 mark engaged1
-say "engaged; following for 4 s"
-sleep 4
+say "engaged; following for 3 s"
+sleep 3
 
 # 2. SIGKILL of the client.
 kill -KILL "$pid_c1"
@@ -103,7 +112,7 @@ say "safe stop complete"
 # 3. Driver override from the bus.
 start c2 0 "$build/bin/zeus-itest-commander" --name c2 --log "$work/c2.cmdlog" --cruise 3.0
 wait_count "$work/zeusd.log" " to=ENGAGED " 2 40 || fail "client 2 did not engage"
-sleep 1.5
+sleep 0.5
 mark override
 "$build/bin/zeus-vm-freeze-inject" socketcan:vcan0 "$pid_sim" "$dbc" DBW_SteeringReport \
   "$work/override_frames" 10 >"$work/inject.log" 2>&1 || fail "override injection failed"
@@ -122,12 +131,5 @@ kill -TERM "$pid_bus"
 sleep 0.3
 stop_all
 
-"$build/bin/zeus-dbc" decode --single-line "$dbc" "$work/bus.log" >"$work/bus.decoded" ||
-  { echo "zeus-dbc decode failed"; exit 1; }
-[ -n "${ZEUS_VM_OUT:-}" ] && cp "$work/bus.decoded" "$ZEUS_VM_OUT/zeusd/"
-awk -f "$here/zeusd_checks.awk" -v marks="$work/marks" -v c1="$work/c1.cmdlog" \
-  -v zeusd="$work/zeusd.log" -v steer_max="0.55" "$work/bus.decoded"
-verdict=$?
-say "total $(($(date +%s) - t0)) s in the guest"
+say "scenario done after $(($(date +%s) - t0)) s in the guest"
 rm -rf "$work"
-exit $verdict
