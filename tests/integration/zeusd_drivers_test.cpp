@@ -177,7 +177,7 @@ class Subscriber {
       r.data_size = c.data._length;
       r.fields.clear();
       for (std::uint32_t i = 0; i < c.fields._length; ++i)
-        r.fields.push_back(c.fields._buffer[i].name);
+        r.fields.emplace_back(c.fields._buffer[i].name);
     });
     image_ = car_.image("front", [&r](const interface::Image& i) {
       std::lock_guard lock(r.mutex);

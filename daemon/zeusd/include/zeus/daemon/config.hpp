@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -108,7 +109,7 @@ struct DaemonConfig {
   LogConfig log;
 
   std::int64_t control_period_ns() const {
-    return static_cast<std::int64_t>(1e9 / control_rate_hz + 0.5);
+    return std::llround(1e9 / control_rate_hz);
   }
 };
 
