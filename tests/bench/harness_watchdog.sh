@@ -2,12 +2,15 @@
 # harness_watchdog.sh BUILD OUT — command-watchdog trip latency distribution on vbus.
 # One zeus-vehicle-sim + zeusd; per trial a fresh zeus-itest-commander engages, drives for
 # 0.5 s and is SIGKILLed; latency = first safe-stop DBW_AccelCmd frame on the bus (recorded by
-# `zeus-can record`, decoded by `zeus-dbc decode`) minus the client's last send stamp (both
+# `zeus-can record`, decoded by `zeus-dbc decode`) minus the send stamp of the last command
+# zeusd held (the sequence zeusd logs at SAFE_STOP, looked up in the client's log; both
 # CLOCK_REALTIME). The ideal is the profile's command timeout, 100 ms.
 # "0.5 s": until it has sent 25 accel commands in Drive.
 # Baseline, same run, same bus kind: the lateness of frames `zeus-can replay` puts on a vbus on
 # a plain 100 Hz schedule (timer wake-up + vbus put, nothing else).
 # ZEUS_WATCHDOG_TRIALS (default 30), ZEUS_WATCHDOG_BUDGET_S (default 300: stops early, says so).
+# A FAULT between trials (the simulator starved by the machine's load: rx_lag) is reset with
+# `zeusctl reset` and counted; a trial not ended by the watchdog is reported, not measured.
 # Writes OUT/watchdog.md and OUT/watchdog/ (logs).
 set -euo pipefail
 build="$1"
@@ -16,7 +19,7 @@ trials="${ZEUS_WATCHDOG_TRIALS:-30}"
 budget_s="${ZEUS_WATCHDOG_BUDGET_S:-300}"
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 dbc="$src/dbc/zeus_dbw.dbc"
-for exe in zeusd zeus-vehicle-sim zeus-itest-commander zeus-can zeus-dbc; do
+for exe in zeusd zeus-vehicle-sim zeus-itest-commander zeus-can zeus-dbc zeusctl; do
   if [[ ! -x "$build/bin/$exe" ]]; then
     echo "harness_watchdog: needs $build/bin/$exe; skipped"
     exit 0
@@ -87,28 +90,51 @@ pids+=($recorder)
 zeusd=$!
 pids+=($zeusd)
 wait_count "$dir/zeusd.log" "started profile=" 1 30 || { echo "harness_watchdog: zeusd did not start"; tail "$dir/zeusd.log"; exit 1; }
+# The starved simulator can make zeusd FAULT (rx_lag, latched): reset it and go on, counted.
+resets=0
+reset_if_faulted() {
+  [[ "$(grep -o ' to=[A-Z_]* ' "$dir/zeusd.log" | tail -n 1)" == " to=FAULT " ]] || return 0
+  local n
+  n=$(count "$dir/zeusd.log" " to=STANDBY ")
+  "$build/bin/zeusctl" reset >>"$dir/zeusctl.log" 2>&1 || true
+  resets=$((resets + 1))
+  wait_count "$dir/zeusd.log" " to=STANDBY " $((n + 1)) 10
+}
 done_trials=0
+failed_trials=0
 for ((i = 1; i <= trials; i++)); do
   if ((SECONDS > budget_s)); then
     echo "harness_watchdog: time budget ${budget_s}s reached after $done_trials trials"
     break
   fi
+  reset_if_faulted || { echo "harness_watchdog: zeusd stays in FAULT"; break; }
+  engaged=$(count "$dir/zeusd.log" " to=ENGAGED ")
+  stops=$(count "$dir/zeusd.log" "from=ENGAGED to=SAFE_STOP ")
+  ends=$(count "$dir/zeusd.log" " to=\(STANDBY\|FAULT\) ")
   "$build/bin/zeus-itest-commander" --name "wd$i" --log "$dir/wd$i.cmdlog" --pattern hold \
     --accel 0.5 >"$dir/wd$i.log" 2>&1 &
   client=$!
-  if ! wait_count "$dir/zeusd.log" " to=ENGAGED " "$i" 30; then
-    echo "harness_watchdog: trial $i did not engage"; kill -KILL "$client"; break
-  fi
+  ok=true
+  wait_count "$dir/zeusd.log" " to=ENGAGED " $((engaged + 1)) 30 || ok=false
   # Killed while driving: 0.5 s of accel commands sent in Drive.
-  wait_count "$dir/wd$i.cmdlog" "accel_mps2=0.5000" 25 30 || echo "harness_watchdog: trial $i never drove"
+  $ok && { wait_count "$dir/wd$i.cmdlog" "accel_mps2=0.5000" 25 30 || ok=false; }
   kill -KILL "$client"
   wait "$client" 2>/dev/null || true
-  if ! wait_count "$dir/zeusd.log" " to=STANDBY " "$i" 30; then
-    echo "harness_watchdog: trial $i did not complete its safe stop"; break
+  $ok && { wait_count "$dir/zeusd.log" " to=\(STANDBY\|FAULT\) " $((ends + 1)) 30 || ok=false; }
+  # Only a trial the command watchdog ended counts (not one a fault cut short).
+  if $ok && (($(count "$dir/zeusd.log" "from=ENGAGED to=SAFE_STOP ") == stops + 1)); then
+    # The command zeusd held (it names the sequence); the client logs before sending, so its
+    # last line may be one that never arrived.
+    seq=$(grep "from=ENGAGED to=SAFE_STOP " "$dir/zeusd.log" | tail -n 1 |
+      sed -n 's/.*last_command_sequence=\([0-9]*\).*/\1/p')
+    line=$(grep "^sent seq=${seq:-none} " "$dir/wd$i.cmdlog" || grep '^sent ' "$dir/wd$i.cmdlog" | tail -n 1)
+    sed 's/.*wall_ns=\([0-9]*\) .*accel_mps2=\(.*\)/\1 \2/' <<<"$line" >>"$dir/last_commands.txt"
+    done_trials=$((done_trials + 1))
+  else
+    echo "harness_watchdog: trial $i not counted (no engage, no drive or no watchdog safe stop)"
+    failed_trials=$((failed_trials + 1))
+    ((failed_trials < 5)) || break
   fi
-  grep '^sent ' "$dir/wd$i.cmdlog" | tail -n 1 | sed 's/.*wall_ns=\([0-9]*\) .*accel_mps2=\(.*\)/\1 \2/' \
-    >>"$dir/last_commands.txt"
-  done_trials=$i
 done
 load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
 kill -INT "$zeusd" 2>/dev/null || true
@@ -139,7 +165,7 @@ over_p99=$(awk -v x="$w_p99" 'BEGIN { printf "%.1f", x - 100 }')
 {
   echo "## watchdog trip latency ($(date -u +%FT%TZ))"
   echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $load_before before, $load_after after"
-  echo "command: tests/bench/harness_watchdog.sh $build $out  (trials $done_trials of $trials, measured $measured)"
+  echo "command: tests/bench/harness_watchdog.sh $build $out  (trials counted $done_trials of $trials, not counted $failed_trials, FAULT resets $resets, safe-stop frames found $measured)"
   echo
   echo "| ms | min | p50 | p90 | p99 | max |"
   echo "|---|---|---|---|---|---|"
