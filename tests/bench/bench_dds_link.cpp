@@ -10,7 +10,8 @@
 // The echo is a second process (this binary with --echo) that writes each sample straight
 // back, as ddsperf pong does. Reported: p50/p99 round trip in us, and samples lost. With
 // ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/<name>.txt ("send_s rtt_us oneway_us"),
-// so the harness can cut it into 1 s windows exactly as ddsperf reports.
+// so the harness can cut it into 1 s windows exactly as ddsperf reports; ZEUS_BENCH_COUNT_SCALE
+// runs a fraction of the samples (for rounds interleaved with ddsperf).
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -238,7 +239,12 @@ void write_samples(const std::string& name, const std::vector<Sample>& samples) 
 
 template <class T>
 void report(benchmark::State& state, const std::string& name, RoundTrip<T>& rt, T& sample,
-            int count, double rate_hz) {
+            int full_count, double rate_hz) {
+  // ZEUS_BENCH_COUNT_SCALE (0..1] runs a fraction of the samples: the harness interleaves short
+  // rounds with ddsperf so both see the same load.
+  const char* scale_text = std::getenv("ZEUS_BENCH_COUNT_SCALE");
+  const double scale = scale_text != nullptr ? std::clamp(std::atof(scale_text), 0.01, 1.0) : 1.0;
+  const int count = std::max(10, static_cast<int>(full_count * scale));
   if (!rt.wait_matched(std::chrono::seconds(10))) {
     state.SkipWithError("echo process not matched");
     return;

@@ -8,7 +8,7 @@
 #   cloud     2.1 MB best-effort @10 Hz      image  6.9 MB best-effort @30 Hz (round trips)
 # Both sides are reduced the same way: 1 s windows, p50 = median of the windows' medians,
 # p99 = the largest window p99 (how ddsperf prints them). Writes OUT/dds_vs_ddsperf.md.
-# Bounded: about 2 minutes. As root it raises net.core.rmem_max/wmem_max for the run (restored
+# Large samples run in three interleaved rounds. Bounded: about 2.5 minutes. As root it raises net.core.rmem_max/wmem_max for the run (restored
 # at exit); otherwise it says what the kernel caps the buffers at.
 set -euo pipefail
 build="$1"
@@ -52,29 +52,39 @@ domain=$((100 + $$ % 100))
 # What zeus_interface sets with mallopt, for the "same heap" ddsperf rows.
 heap_tunables="glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456"
 
-# ddsperf_rtt NAME RATE SIZE SECONDS [FLAGS] [GLIBC_TUNABLES]: "p50_us p99_us received expected"
-ddsperf_rtt() {
-  local name="$1" rate="$2" size="$3" secs="$4" flags="${5:-}" tunables="${6:-}"
+# ddsperf_run LOG RATE SIZE SECONDS [FLAGS] [GLIBC_TUNABLES]: one ddsperf ping/pong run.
+ddsperf_run() {
+  local log="$1" rate="$2" size="$3" secs="$4" flags="${5:-}" tunables="${6:-}"
   env ${tunables:+GLIBC_TUNABLES=$tunables} ddsperf $flags -D $((secs + 3)) -i "$domain" pong \
     >/dev/null 2>&1 &
   local pong=$!
   sleep 0.5
   env ${tunables:+GLIBC_TUNABLES=$tunables} timeout $((secs + 10)) ddsperf $flags -D "$secs" \
-    -i "$domain" ping "${rate}Hz" size "$size" >"$out/ddsperf_$name.log" 2>&1 || true
+    -i "$domain" ping "${rate}Hz" size "$size" >"$log" 2>&1 || true
   kill "$pong" 2>/dev/null || true
   wait "$pong" 2>/dev/null || true
-  # Per-second lines; the first second (discovery) is left out of the percentiles.
-  python3 - "$out/ddsperf_$name.log" "$size" "$rate" "$secs" <<'PY'
+}
+
+# ddsperf_stats SIZE RATE SECONDS LOG...: "p50_us p99_us received expected" over the per-second
+# lines of all logs; each log's first second (discovery) is left out of the percentiles.
+ddsperf_stats() {
+  python3 - "$@" <<'PY'
 import re, statistics, sys
-log, size, rate, secs = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
+size, rate, secs, logs = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), sys.argv[4:]
 p50, p99, cnt = [], [], 0
-for line in open(log):
-    m = re.search(r"size %s .* 50%% ([0-9.]+)us .* 99%% ([0-9.]+)us .* cnt (\d+)" % size, line)
-    if m:
-        p50.append(float(m.group(1))); p99.append(float(m.group(2))); cnt += int(m.group(3))
+for log in logs:
+    first = True
+    for line in open(log):
+        m = re.search(r"size %s .* 50%% ([0-9.]+)us .* 99%% ([0-9.]+)us .* cnt (\d+)" % size, line)
+        if not m:
+            continue
+        cnt += int(m.group(3))
+        if not first:
+            p50.append(float(m.group(1))); p99.append(float(m.group(2)))
+        first = False
 if not p50:
-    print("nan nan 0 0"); sys.exit()
-print(statistics.median(p50[1:] or p50), max(p99[1:] or p99), cnt, int(rate * secs))
+    print("nan nan", cnt, int(rate * secs * len(logs))); sys.exit()
+print(statistics.median(p50), max(p99), cnt, int(rate * secs * len(logs)))
 PY
 }
 
@@ -99,10 +109,11 @@ print(statistics.median(pct(v, 0.5) for v in win.values()),
 PY
 }
 
-# zeus_run BINARY FILTER: runs one benchmark; prints "sent" from its JSON (0 if it failed).
+# zeus_run BINARY FILTER [SCALE]: runs one benchmark (SCALE: fraction of its samples); prints
+# "sent" from its JSON (0 if it failed).
 zeus_run() {
-  local bin="$1" filter="$2"
-  ZEUS_DDS_DOMAIN="$domain" timeout 60 "$bin" --benchmark_filter="$filter" \
+  local bin="$1" filter="$2" scale="${3:-1}"
+  ZEUS_BENCH_COUNT_SCALE="$scale" ZEUS_DDS_DOMAIN="$domain" timeout 60 "$bin" --benchmark_filter="$filter" \
     --benchmark_out="$out/$(basename "$bin")_$filter.json" --benchmark_out_format=json \
     >"$out/$(basename "$bin")_$filter.log" 2>&1 || true
   python3 - "$out/$(basename "$bin")_$filter.json" <<'PY'
@@ -140,7 +151,8 @@ print(f"| {zl} | {dl} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)
 PY
 }
 
-d_cmd="$(ddsperf_rtt command 100 16 6)"
+ddsperf_run "$out/ddsperf_command.log" 100 16 6
+d_cmd="$(ddsperf_stats 16 100 6 "$out/ddsperf_command.log")"
 sent="$(zeus_run "$bench" CommandRoundTrip)"
 row "Command round trip, command QoS" "16 B round trip" "$d_cmd" "$(windows "$out/command.txt" 1 "$sent")"
 row "Command one way (client → reader process)" "16 B round trip / 2" "$d_cmd" \
@@ -154,18 +166,49 @@ if [[ -x "$e2e" ]]; then
   row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip" "$d_cmd" "$e2e_row"
   row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip / 2" "$d_cmd" "$e2e_row" 2
 fi
-sent="$(zeus_run "$bench" CloudRoundTrip)"
-z_cloud="$(windows "$out/cloud.txt" 1 "$sent")"
-row "HDL-64 cloud 2.1 MB @10 Hz round trip" "2.1 MB -u" "$(ddsperf_rtt cloud 10 2128000 11 -u)" \
-  "$z_cloud"
-row "HDL-64 cloud 2.1 MB @10 Hz round trip" "2.1 MB -u, same heap" \
-  "$(ddsperf_rtt cloud_heap 10 2128000 11 -u "$heap_tunables")" "$z_cloud"
-sent="$(zeus_run "$bench" ImageRoundTrip)"
-z_image="$(windows "$out/image.txt" 1 "$sent")"
-row "1920×1200 rgb8 6.9 MB @30 Hz round trip" "6.9 MB -u" "$(ddsperf_rtt image 30 6912000 6 -u)" \
-  "$z_image"
-row "1920×1200 rgb8 6.9 MB @30 Hz round trip" "6.9 MB -u, same heap" \
-  "$(ddsperf_rtt image_heap 30 6912000 6 -u "$heap_tunables")" "$z_image"
+
+# Large samples: three rounds of ddsperf (glibc's default heap), ddsperf with the heap settings
+# zeus applies, and zeus, so a load change on the shared machine hits all three alike.
+rounds=3
+interleaved() {
+  local name="$1" label="$2" filter="$3" rate="$4" size="$5" secs="$6" sent total=0 r
+  local plain=() heap=()
+  : >"$out/${name}_rounds.txt"
+  for ((r = 1; r <= rounds; r++)); do
+    ddsperf_run "$out/ddsperf_${name}_$r.log" "$rate" "$size" "$secs" -u
+    plain+=("$out/ddsperf_${name}_$r.log")
+    ddsperf_run "$out/ddsperf_${name}_heap_$r.log" "$rate" "$size" "$secs" -u "$heap_tunables"
+    heap+=("$out/ddsperf_${name}_heap_$r.log")
+    rm -f "$out/$name.txt"
+    sent="$(zeus_run "$bench" "$filter" 0.34)"
+    total=$((total + sent))
+    [[ -f "$out/$name.txt" ]] && awk -v r="$r" '{ $1 = $1 + 1000 * r; print }' "$out/$name.txt" \
+      >>"$out/${name}_rounds.txt"
+  done
+  local z
+  z="$(windows "$out/${name}_rounds.txt" 1 "$total")"
+  row "$label" "$size B -u" "$(ddsperf_stats "$size" "$rate" "$secs" "${plain[@]}")" "$z"
+  row "$label" "$size B -u, same heap" "$(ddsperf_stats "$size" "$rate" "$secs" "${heap[@]}")" "$z"
+}
+interleaved cloud "HDL-64 cloud 2.1 MB @10 Hz round trip" CloudRoundTrip 10 2128000 4
+interleaved image "1920×1200 rgb8 6.9 MB @30 Hz round trip" ImageRoundTrip 30 6912000 3
 echo >>"$table"
+python3 - "$out" >>"$table" <<'PY'
+import json, sys
+def bench(name):
+    try:
+        return json.load(open(f"{sys.argv[1]}/{name}.json"))["benchmarks"][0]
+    except Exception:
+        return None
+e = bench("bench_command_latency_CommandToCanFrame")
+if e:
+    print(f"send → CAN frame: {int(e['superseded'])} of {int(e['sent'])} commands superseded before "
+          f"reaching the bus, {int(e['attempts'])} attempt(s); hop into zeusd estimated from ticks "
+          f"missed: {e['transit_est_us']:.0f} µs mean ({int(e['missed_ticks'])} missed).")
+for name in ("CommandRoundTrip", "CommandBareRoundTrip", "CloudRoundTrip", "ImageRoundTrip"):
+    b = bench(f"bench_dds_link_{name}")
+    if b:
+        print(f"{name}: p50 time inside dds_write {b['write_p50_us']:.0f} µs.")
+PY
 echo "load $(cut -d' ' -f1-3 /proc/loadavg) at end" >>"$table"
 cat "$table"
