@@ -57,6 +57,8 @@ SimBench::SimBench(const std::string& test_name) : dir_(itest::test_dir(test_nam
       std::vector<std::string>{itest::binary("zeusd").string(), "--config", config.string()},
       dir_ / "zeusd.log");
   zeusd_->set_nice(-10);
+  reaper_ = std::make_unique<Reaper>("kill -INT " + std::to_string(zeusd_->pid()) +
+                                     "; sleep 3; kill -TERM " + std::to_string(sim_->pid()));
   if (!zeusd_->wait_for_log("started profile=", std::chrono::seconds(10))) {
     throw std::runtime_error("zeusd did not start:\n" + zeusd_->log());
   }

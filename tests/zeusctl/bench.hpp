@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support.hpp"
 #include "support/child_process.hpp"
 #include "support/sim_control.hpp"
 
@@ -53,6 +54,7 @@ class SimBench {
   std::unique_ptr<itest::ChildProcess> sim_;
   std::unique_ptr<itest::SimControl> control_;
   std::unique_ptr<itest::ChildProcess> zeusd_;
+  std::unique_ptr<Reaper> reaper_;  // stops zeusd and the simulator if this process is killed
 };
 
 }  // namespace zeus::zeusctl::test

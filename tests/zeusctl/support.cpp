@@ -1,5 +1,6 @@
 #include "support.hpp"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -46,6 +47,22 @@ std::string run_capture(const std::vector<std::string>& argv, int* status) {
   return text;
 }
 
+Reaper::Reaper(const std::string& cleanup) {
+  const std::string script = "while kill -0 " + std::to_string(::getpid()) +
+                             " 2>/dev/null; do sleep 0.5; done; " + cleanup;
+  const char* argv[] = {"/bin/sh", "-c", script.c_str(), nullptr};
+  if (posix_spawn(&pid_, argv[0], nullptr, nullptr, const_cast<char**>(argv), environ) != 0) {
+    pid_ = -1;
+  }
+}
+
+Reaper::~Reaper() {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+}
+
 Tmux::Tmux(std::string socket_name) : socket_(std::move(socket_name)) {}
 
 Tmux::~Tmux() {
@@ -72,6 +89,7 @@ std::string trim(std::string s) {
 
 std::string Tmux::start(const std::string& command) {
   started_ = true;
+  reaper_ = std::make_unique<Reaper>("tmux -L " + socket_ + " kill-server");
   const auto pane =
       trim(tmux({"new-session", "-d", "-x", "160", "-y", "60", "-P", "-F", "#{pane_id}", command}));
   // A pane whose program exited stays readable.

@@ -4,10 +4,24 @@
 
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace zeus::zeusctl::test {
+
+// A watcher that runs `cleanup` (sh) once this test process has died, e.g. killed by ctest's
+// timeout before any destructor ran; destroying the watcher (the normal end) cancels it.
+class Reaper {
+ public:
+  explicit Reaper(const std::string& cleanup);
+  ~Reaper();
+  Reaper(const Reaper&) = delete;
+  Reaper& operator=(const Reaper&) = delete;
+
+ private:
+  int pid_ = -1;
+};
 
 // Runs argv (no shell), returns its stdout; exit status in *status when given.
 std::string run_capture(const std::vector<std::string>& argv, int* status = nullptr);
@@ -40,6 +54,7 @@ class Tmux {
   std::string tmux(std::vector<std::string> args);
   std::string socket_;
   bool started_ = false;
+  std::unique_ptr<Reaper> reaper_;
 };
 
 }  // namespace zeus::zeusctl::test

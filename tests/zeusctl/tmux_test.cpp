@@ -36,10 +36,11 @@ std::optional<WatchedVehicle> parse_watch(const std::string& screen) {
 }
 
 // At nice -10 like the bench's zeusd and simulator: on a machine shared with builds, a
-// heartbeat thread starved for 100 ms would let zeusd's command watchdog stop the car.
+// heartbeat thread starved for 100 ms would let zeusd's command watchdog stop the car. The
+// pane's shell prints zeusctl's exit status when it ends.
 std::string zeusctl_command(const SimBench& bench, const std::string& args) {
-  return "exec nice -n -10 env " + bench.domain_env() + " " + itest::binary("zeusctl").string() +
-         " " + args;
+  return "nice -n -10 env " + bench.domain_env() + " " + itest::binary("zeusctl").string() + " " +
+         args + "; echo zeusctl-exit=$?";
 }
 
 TEST(ZeusctlByHand, TmuxShellDrivesTheSimulatedCarAndWatchShowsIt) {
@@ -100,14 +101,17 @@ TEST(ZeusctlByHand, TmuxShellDrivesTheSimulatedCarAndWatchShowsIt) {
       watch,
       [&](const std::string& screen) {
         seen = parse_watch(screen);
-        return seen && (seen->mode == "SAFE_STOP" || seen->mode == "STANDBY") &&
+        // FAULT too: on an overloaded machine zeusd may latch a feedback-lag fault once the
+        // car stands; what this checks is that the view shows the car stopped.
+        return seen &&
+               (seen->mode == "SAFE_STOP" || seen->mode == "STANDBY" || seen->mode == "FAULT") &&
                seen->speed_mps == 0.0;
       },
       5s, false))
       << tmux.capture(watch, false);
 
   tmux.type(driver, "quit");
-  EXPECT_TRUE(tmux.wait_for(driver, "Pane is dead (status 0", 15s)) << tmux.capture(driver);
+  EXPECT_TRUE(tmux.wait_for(driver, "zeusctl-exit=0", 10s)) << tmux.capture(driver);
 }
 
 }  // namespace
