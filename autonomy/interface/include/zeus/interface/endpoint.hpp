@@ -129,7 +129,8 @@ class SampleSlots {
 
 // take(fn) hands every pending valid sample to fn(const T&, const dds_sample_info_t&); the
 // sample is valid for the duration of the call (the reader's slots are reused). Thread-safe:
-// takes from several threads are serialised. Returns how many were delivered.
+// takes from several threads are serialised, so fn must not take from the same reader again.
+// Returns how many were delivered.
 template <class T>
 class Reader : public ReaderBase {
  public:
