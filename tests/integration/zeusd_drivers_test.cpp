@@ -290,10 +290,21 @@ TEST(ZeusdDrivers, StreamsAllSensorsAndRecoversFromDevicesThatStopOrStartLate) {
   ::testing::Test::RecordProperty("gnss_fault_age_ms", std::to_string(*gnss_age));
   EXPECT_LE(*gnss_age, kFaultBudgetMs);
 
-  // Both restored without touching zeusd: the driver reconnects / the source is reopened.
+  // Kill the camera (its MJPEG connection drops mid-stream).
+  const std::size_t before_camera_kill = log_mark(bench.zeusd());
+  sensors.camera->signal(SIGKILL);
+  const auto camera_age = wait_for_health(bench.zeusd(), "front", "stale", before_camera_kill, 3s);
+  ASSERT_TRUE(camera_age.has_value()) << bench.zeusd().log();
+  std::printf("camera killed: stale seen %.1f ms after its last frame\n", *camera_age);
+  EXPECT_LE(*camera_age, kFaultBudgetMs);
+
+  // All restored without touching zeusd: the driver reconnects / the source is reopened.
   const std::size_t before_restart = log_mark(bench.zeusd());
   sensors.gnss->signal(SIGCONT);
   sensors.start_lidar();
+  sensors.start_camera();
+  EXPECT_TRUE(wait_for_health(bench.zeusd(), "front", "ok", before_restart, 10s))
+      << bench.zeusd().log();
   EXPECT_TRUE(wait_for_health(bench.zeusd(), "gnss", "ok", before_restart, 5s))
       << bench.zeusd().log();
   EXPECT_TRUE(wait_for_health(bench.zeusd(), "lidar", "ok", before_restart, 10s))

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "zeus/daemon/daemon.hpp"
+#include "zeus/daemon/event_loop.hpp"
 
 namespace zeus::daemon {
 
@@ -48,10 +51,13 @@ std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns) {
     health.push_back(workers_[i]->snapshot(now_ns));
     const hal::DriverHealth& h = health.back();
     if (h.status == reported_[i]) continue;
-    // age_ms is measured here, when the control step first sees the new status: the health
-    // fault's latency after the newest sample.
+    // age_ms: the newest sample's age now, as the control step first sees the new status — an
+    // upper bound of the fault's latency (a worker's verdict can be newer than the step's
+    // start when the control thread was preempted in between).
     const double age_ms =
-        h.last_sample_ns == 0 ? -1.0 : static_cast<double>(now_ns - h.last_sample_ns) / 1e6;
+        h.last_sample_ns == 0
+            ? -1.0
+            : static_cast<double>(std::max(now_ns, monotonic_now_ns()) - h.last_sample_ns) / 1e6;
     const auto level =
         h.status == hal::HealthStatus::kOk ? spdlog::level::info : spdlog::level::warn;
     spdlog::log(level,
