@@ -8,9 +8,10 @@ namespace {
 
 constexpr double kTwoPtNearX_m = 2.4, kTwoPtNearY_m = 1.93, kTwoPtFar_m = 25.04;
 
+// Non-negative, so truncating x + 0.5 rounds to nearest.
 int interpolated_offset(std::uint16_t step, int k, float laser_over_block) {
-  return static_cast<int>(static_cast<float>(step) * (static_cast<float>(k) * laser_over_block) +
-                          0.5f);
+  const float offset = static_cast<float>(step) * (static_cast<float>(k) * laser_over_block);
+  return static_cast<int>(offset + 0.5f);  // NOLINT(bugprone-incorrect-roundings)
 }
 
 }  // namespace

@@ -44,8 +44,9 @@ constexpr double kTwoPtNearX_m = 2.4, kTwoPtNearY_m = 1.93, kTwoPtFar_m = 25.04;
 
 // Azimuth advance of a lane's firing within its column (fraction: VelodyneDecoder's
 // lane_fraction_); one expression for decode and encode (the simulator uses firing_azimuths).
+// Both factors are non-negative, so truncating x + 0.5 rounds to nearest, and vectorises.
 inline int interpolated_offset(float step, float fraction) {
-  return static_cast<int>(step * fraction + 0.5f);
+  return static_cast<int>(step * fraction + 0.5f);  // NOLINT(bugprone-incorrect-roundings)
 }
 
 std::uint16_t wrap_azimuth(int azimuth) {
@@ -119,7 +120,8 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
   const float laser_over_block =
       static_cast<float>(timing_.laser_period_us / timing_.block_period_us);
   for (int lane = 0; lane < kReturnsPerBlock; ++lane) {
-    const auto k = static_cast<float>(lane / timing_.lasers_per_firing_group);
+    const int group = lane / timing_.lasers_per_firing_group;  // firing group of the lane
+    const auto k = static_cast<float>(group);
     lane_fraction_[lane] = k * laser_over_block;
     lane_dt_us_[lane] = k * static_cast<float>(timing_.laser_period_us);
   }
