@@ -85,6 +85,7 @@ int run_shell(Session& session) {
     }
     last = run_chain(session, chain.actions);  // a refusal is printed; the shell goes on
   }
+  if (g_interrupted && tty) std::cout << "\n";  // off the prompt line
   return g_interrupted ? kInterrupted : last;
 }
 
