@@ -51,3 +51,10 @@ foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-gnss-sim zeus-lidar
     add_dependencies(zeus_driver_integration_tests ${exe})
   endif()
 endforeach()
+# Each driver test runs six processes plus ~3 MB/s of DDS traffic: two at once on a 2-core
+# machine starve each other's control loops, so ctest -j runs them one after the other (other
+# tests still run beside them).
+set(driver_lock_file "${CMAKE_CURRENT_BINARY_DIR}/zeus_driver_integration_tests_lock.cmake")
+file(WRITE "${driver_lock_file}"
+  "if(zeus_driver_integration_tests_TESTS)\n  set_tests_properties(\${zeus_driver_integration_tests_TESTS} PROPERTIES RESOURCE_LOCK zeus_sensor_simulators)\nendif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${driver_lock_file}")

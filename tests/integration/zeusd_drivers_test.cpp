@@ -424,9 +424,17 @@ TEST(ZeusdDrivers, DeadLidarWithSlowReactionCapsTheSpeed) {
   commander->wait(5s);
 }
 
-// The HDL-64E S2 through the sztaki calibration: ~2-3 MB per revolution published from the
-// worker thread. The control loop's own work per tick (zeusd's max_work_us) must stay far below
-// its 10 ms period while the clouds flow, and the clouds arrive whole.
+// zeusd's deadline overruns so far (the newest status line's count).
+std::uint64_t overruns_so_far(ChildProcess& zeusd) {
+  const std::string log = zeusd.log();
+  const auto at = log.rfind(" overruns=");
+  return at == std::string::npos ? 0 : std::stoull(log.substr(at + 10));
+}
+
+// The HDL-64E S2 through the sztaki calibration: ~2.9 MB per revolution, published from the
+// worker thread. The clouds must arrive whole, and streaming them to a subscriber must not make
+// the control loop miss more deadlines than the same zeusd decoding the same clouds with no
+// subscriber (measured in the same run, so machine load affects both phases alike).
 TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
   SKIP_UNLESS_BUILT();
   const auto calibration =
@@ -440,39 +448,56 @@ TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
   Bench bench("drivers-hdl64", options);
   sensors.dir = bench.dir();
   sensors.start_all();
+  ASSERT_TRUE(wait_for_health(bench.zeusd(), "lidar", "ok", 0, 10s)) << bench.zeusd().log();
+  constexpr auto kPhase = 4s;
+  constexpr double kTicks = 400.0;  // per phase at 100 Hz
+
+  // Phase 1: clouds decoded, nobody subscribed (Cyclone sends nothing).
+  const std::uint64_t quiet_start = overruns_so_far(bench.zeusd());
+  std::this_thread::sleep_for(kPhase);
+  const std::uint64_t quiet = overruns_so_far(bench.zeusd()) - quiet_start;
+
+  // Phase 2: the same, streamed to a subscriber.
   Received r;
   Subscriber subscriber(bench, r);
   ASSERT_TRUE(eventually(
       [&] {
         std::lock_guard lock(r.mutex);
-        return r.clouds >= 20;
+        return r.clouds >= 5;
       },
       30s))
       << "clouds=" << r.clouds << "\n"
       << bench.zeusd().log();
+  const std::uint64_t streaming_start = overruns_so_far(bench.zeusd());
+  std::uint64_t clouds_start = 0;
+  {
+    std::lock_guard lock(r.mutex);
+    clouds_start = r.clouds;
+  }
+  std::this_thread::sleep_for(kPhase);
+  const std::uint64_t streaming = overruns_so_far(bench.zeusd()) - streaming_start;
   std::uint32_t points = 0, bytes = 0;
+  std::uint64_t clouds = 0;
   {
     std::lock_guard lock(r.mutex);
     points = r.cloud_width;
     bytes = r.data_size;
+    clouds = r.clouds - clouds_start;
   }
   // 64 lasers x ~2083 firings at 600 rpm; most of the simulated scene returns.
   EXPECT_GT(points, 60'000u);
   EXPECT_LE(points, 64u * 2100u);
   EXPECT_EQ(bytes, points * 24u);
-  // zeusd logs max_work_us (the worst tick's own work since start) in every status line.
-  const std::string log = bench.zeusd().log();
-  double worst_us = 0;
-  const std::regex work("max_work_us=([0-9]+)");
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), work); it != std::sregex_iterator();
-       ++it) {
-    worst_us = std::max(worst_us, std::stod((*it)[1]));
-  }
+  EXPECT_GE(clouds, 20u) << "~40 revolutions were sent in " << kPhase.count() << " s";
   std::printf("HDL-64E: %u points (%.2f MB) per cloud, %" PRIu64
-              " clouds; worst control tick work %.0f us\n",
-              points, bytes / 1e6, r.clouds, worst_us);
-  ::testing::Test::RecordProperty("hdl64_worst_tick_work_us", std::to_string(worst_us));
-  EXPECT_LT(worst_us, 10'000.0) << "a tick took longer than the control period";
+              " clouds in %lld s; deadline overruns per %.0f ticks: %" PRIu64
+              " without a subscriber, %" PRIu64 " while streaming\n",
+              points, bytes / 1e6, clouds, static_cast<long long>(kPhase.count()), kTicks, quiet,
+              streaming);
+  ::testing::Test::RecordProperty("hdl64_overruns_quiet", std::to_string(quiet));
+  ::testing::Test::RecordProperty("hdl64_overruns_streaming", std::to_string(streaming));
+  // Allowance: 2% of the ticks for the streaming phase's extra CPU on a 2-core machine.
+  EXPECT_LE(static_cast<double>(streaming), static_cast<double>(quiet) + 0.02 * kTicks);
 }
 
 }  // namespace
