@@ -123,7 +123,10 @@ TEST_F(LinkRoundTrip, SecondClientIsRejectedAndCounted) {
   Client second(config("second"));
   ASSERT_TRUE(first.wait_for_daemon(10s));
   ASSERT_TRUE(second.wait_for_daemon(10s));
-  ASSERT_TRUE(first.arm());
+  const auto armed = first.arm();
+  ASSERT_TRUE(armed) << "reason=\"" << armed.reason << "\" timed_out=" << armed.timed_out
+                     << " state=" << armed.state << "\n"
+                     << daemon_->history_text();
   const auto stolen = second.arm();
   EXPECT_FALSE(stolen);
   EXPECT_EQ(stolen.reason, "first holds the lease");
