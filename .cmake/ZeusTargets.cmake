@@ -47,13 +47,20 @@ function(zeus_executable)
   set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endfunction()
 
-# zeus_gtest(NAME test_x SOURCES ... LIBS ... LABELS unit|integration|corpus|vm|slow [TIMEOUT s])
+# zeus_gtest(NAME test_x SOURCES ... LIBS ... LABELS unit|integration|corpus|vm|slow [TIMEOUT s]
+#            [PROCESSORS n])
 # Each TEST() becomes its own ctest entry carrying the labels; GTEST_SKIP shows as skipped.
+# PROCESSORS: cores a test's process tree keeps busy. Tests with hard timing bounds (a zeusd,
+# a simulated car and a client, each with its own deadlines) declare 2 so that `ctest -j2` on a
+# 2-core machine runs them alone instead of letting a neighbour starve the simulated car.
 include(GoogleTest)
 function(zeus_gtest)
-  cmake_parse_arguments(Z "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(Z "" "NAME;TIMEOUT;PROCESSORS" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT Z_LABELS)
     set(Z_LABELS unit)
+  endif()
+  if(NOT Z_PROCESSORS)
+    set(Z_PROCESSORS 1)
   endif()
   if(NOT Z_TIMEOUT)
     set(Z_TIMEOUT 60)
@@ -71,7 +78,7 @@ function(zeus_gtest)
     PROPERTIES TIMEOUT ${Z_TIMEOUT} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${Z_NAME}_labels.cmake")
   file(WRITE "${labels_file}"
-    "if(${Z_NAME}_TESTS)\n  set_tests_properties(\${${Z_NAME}_TESTS} PROPERTIES LABELS \"${Z_LABELS}\")\nendif()\n")
+    "if(${Z_NAME}_TESTS)\n  set_tests_properties(\${${Z_NAME}_TESTS} PROPERTIES LABELS \"${Z_LABELS}\" PROCESSORS ${Z_PROCESSORS})\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()
 

@@ -30,7 +30,8 @@ zeus_gtest(NAME zeus_integration_tests
   SOURCES zeusd_link_test.cpp zeusd_vehicle_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface
   LABELS integration
-  TIMEOUT 90)
+  TIMEOUT 90
+  PROCESSORS 2)
 # The processes under test are built with the tests.
 foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
   if(TARGET ${exe})
@@ -44,7 +45,8 @@ zeus_gtest(NAME zeus_driver_integration_tests
   SOURCES zeusd_drivers_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface
   LABELS integration
-  TIMEOUT 120)
+  TIMEOUT 120
+  PROCESSORS 2)
 foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-gnss-sim zeus-lidar-sim
             zeus-camera-sim)
   if(TARGET ${exe})

@@ -15,7 +15,7 @@ add_test(NAME vm.socketcan
 # 77 = no qemu/kernel on this machine; one guest at a time (each takes both cores).
 set_tests_properties(vm.socketcan PROPERTIES REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeus-can"
  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 240
-  RESOURCE_LOCK zeus_vm)
+  RESOURCE_LOCK zeus_vm PROCESSORS 2)
 
 # zeusd scenario on vcan0: engage/follow, SIGKILL safe stop, cansend override, silence FAULT.
 # Timed in the guest's instruction-counted clock (--icount 0: 1 ns per instruction, idle time
@@ -25,4 +25,4 @@ zeus_executable(NAME zeus-vm-freeze-inject SOURCES freeze_and_inject.cpp LIBS ze
 add_test(NAME vm.zeusd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/zeusd_vm_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.zeusd PROPERTIES
   REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-dbc"
-  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 320 RESOURCE_LOCK zeus_vm)
+  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 320 RESOURCE_LOCK zeus_vm PROCESSORS 2)

@@ -14,7 +14,8 @@ zeus_gtest(NAME zeusctl_integration_tests
   SOURCES bench.cpp support.cpp tmux_test.cpp chain_test.cpp example_sine_test.cpp
   LIBS zeus_itest_support nlohmann_json::nlohmann_json
   LABELS integration
-  TIMEOUT 60)
+  TIMEOUT 60
+  PROCESSORS 2)
 foreach(exe zeusd zeus-vehicle-sim zeusctl zeus-example-sine)
   if(TARGET ${exe})
     add_dependencies(zeusctl_integration_tests ${exe})
