@@ -10,9 +10,11 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -43,6 +45,20 @@ long number(const std::string& text, const char* what) {
     throw std::invalid_argument(std::string(what) + ": '" + text + "' is not a positive number");
   }
   return value;
+}
+
+// cansend's absolute path, found before the timed part: a PATH search on the guest's 9p root
+// is a round trip to the host per directory.
+std::string find_in_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (std::size_t start = 0; start <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string candidate = dirs.substr(start, end - start) + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  throw std::runtime_error(name + " not found in PATH (apt-get install can-utils)");
 }
 
 std::vector<std::string> read_lines(const std::string& path) {
@@ -79,6 +95,7 @@ int run(int argc, char** argv) {
   }
   const auto timeout = std::chrono::seconds(argc > 6 ? number(argv[6], "TIMEOUT_S") : 10);
 
+  const std::string cansend = find_in_path("cansend");
   auto bus = zeus::can::open_bus(bus_uri);
   const zeus::can::CanFilter only[] = {zeus::can::CanFilter::standard(message->id)};
   bus->set_filters(only);
@@ -105,8 +122,8 @@ int run(int argc, char** argv) {
   std::cerr << "ECU frozen after " << message->name << " counter " << counter << "; cansend "
             << iface << " " << frame << "\n";
   bus.reset();
-  ::execlp("cansend", "cansend", iface.c_str(), frame.c_str(), static_cast<char*>(nullptr));
-  std::perror("cansend");
+  ::execl(cansend.c_str(), "cansend", iface.c_str(), frame.c_str(), static_cast<char*>(nullptr));
+  std::perror(cansend.c_str());
   return 1;
 }
 
