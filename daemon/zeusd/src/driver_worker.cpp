@@ -1,7 +1,12 @@
 #include "zeus/daemon/driver_worker.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <condition_variable>
 #include <exception>
 
@@ -21,9 +26,11 @@ struct DriverWorker::Shared {
   zeus::hal::DriverHealth health;  // guarded by mutex
 };
 
-DriverWorker::DriverWorker(std::unique_ptr<Driver> driver, std::int64_t stall_timeout_ns)
+DriverWorker::DriverWorker(std::unique_ptr<Driver> driver, std::int64_t stall_timeout_ns,
+                           int nice_increment)
     : name_(driver->name()),
       stall_timeout_ns_(stall_timeout_ns),
+      nice_increment_(std::max(nice_increment, 0)),
       shared_(std::make_shared<Shared>()) {
   shared_->health.name = name_;
   shared_->health.detail = "not started";
@@ -37,7 +44,20 @@ DriverWorker::~DriverWorker() {
 void DriverWorker::start() {
   if (thread_.joinable()) return;
   shared_->heartbeat_ns = monotonic_now_ns();
-  thread_ = std::thread([shared = shared_] { run(shared); });
+  thread_ = std::thread([shared = shared_, increment = nice_increment_] {
+    if (increment > 0) lower_priority(increment);
+    run(shared);
+  });
+}
+
+// Linux keeps a nice value per thread: only this worker thread is lowered. Raising a nice
+// value needs no privilege, so this cannot fail for lack of one; if it fails anyway the worker
+// simply runs at the process's priority.
+void DriverWorker::lower_priority(int increment) {
+  const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+  errno = 0;
+  const int current = ::getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(current + increment, 19));
 }
 
 void DriverWorker::run(const std::shared_ptr<Shared>& shared) {

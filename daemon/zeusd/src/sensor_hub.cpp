@@ -10,6 +10,12 @@
 
 namespace zeus::daemon {
 
+namespace {
+// Workers publish up to ~30 MB/s (an HDL-64E); below the control thread they can only delay
+// their own stream (bounded queues, drops counted), never a tick.
+constexpr int kWorkerNiceIncrement = 5;
+}  // namespace
+
 SensorHub::~SensorHub() {
   stop();
 }
@@ -35,7 +41,8 @@ void SensorHub::start(const DaemonConfig& config, link::DaemonLink* link) {
       throw StartupError(fmt::format("{}: key 'drivers[{}]' ({} '{}'): {}", config.source.string(),
                                      i, to_string(driver.kind), driver.name, e.what()));
     }
-    workers_.push_back(std::make_unique<DriverWorker>(std::move(adapter), stall_ns));
+    workers_.push_back(
+        std::make_unique<DriverWorker>(std::move(adapter), stall_ns, kWorkerNiceIncrement));
     reported_.push_back(hal::HealthStatus::kDead);
     spdlog::info("driver_started name={} kind={} uri={} expected_rate_hz={} reaction={}",
                  driver.name, to_string(driver.kind), driver.uri, driver.expected_rate_hz,

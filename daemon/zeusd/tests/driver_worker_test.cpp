@@ -1,6 +1,9 @@
 #include "zeus/daemon/driver_worker.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -151,6 +154,34 @@ TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
   const auto stale = worker.snapshot(last + 200'000'001);  // just past 2 periods of 100 ms
   EXPECT_EQ(stale.status, zeus::hal::HealthStatus::kStale);
   EXPECT_NE(stale.detail.find("no sample for 200 ms"), std::string::npos) << stale.detail;
+  worker.stop();
+}
+
+// Records the nice value its poll runs at.
+class NiceProbe : public Driver {
+ public:
+  explicit NiceProbe(std::atomic<int>& seen) : seen_(seen) {}
+  const std::string& name() const override { return name_; }
+  void poll(std::chrono::milliseconds timeout) override {
+    seen_ = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)));
+    std::this_thread::sleep_for(timeout);
+  }
+  zeus::hal::DriverHealth health(std::int64_t) const override { return {}; }
+
+ private:
+  std::string name_ = "nice";
+  std::atomic<int>& seen_;
+};
+
+TEST(DriverWorker, RunsBelowTheControlThreadsPriority) {
+  const int base = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)));
+  std::atomic<int> seen{-100};
+  DriverWorker worker(std::make_unique<NiceProbe>(seen), 5'000'000'000, 5);
+  worker.start();
+  ASSERT_TRUE(eventually([&] { return seen.load() != -100; }));
+  EXPECT_EQ(seen.load(), std::min(base + 5, 19));
+  // The calling (control) thread keeps its own priority.
+  EXPECT_EQ(::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid))), base);
   worker.stop();
 }
 

@@ -29,7 +29,10 @@ class Driver {
 
 class DriverWorker {
  public:
-  DriverWorker(std::unique_ptr<Driver> driver, std::int64_t stall_timeout_ns);
+  // `nice_increment` > 0 runs the worker below the process's priority (the control thread
+  // must win the CPU over a worker publishing a 2 MB cloud); never raises it.
+  DriverWorker(std::unique_ptr<Driver> driver, std::int64_t stall_timeout_ns,
+               int nice_increment = 0);
   ~DriverWorker();
   DriverWorker(const DriverWorker&) = delete;
   DriverWorker& operator=(const DriverWorker&) = delete;
@@ -47,9 +50,11 @@ class DriverWorker {
  private:
   struct Shared;
   static void run(const std::shared_ptr<Shared>& shared);
+  static void lower_priority(int increment);
 
   std::string name_;
   std::int64_t stall_timeout_ns_;
+  int nice_increment_;
   std::shared_ptr<Shared> shared_;
   std::thread thread_;
 };
