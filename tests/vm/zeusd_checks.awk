@@ -67,6 +67,11 @@ BEGIN {
   sub(/\(.*/, "", msg)
 }
 
+# Every command frame of the run inside the profile's envelope (whatever the mode).
+msg == "DBW_SteeringCmd" { n_env++; if (abs(value("SteerAngleCmd")) > steer_max + 1e-9) out_env++ }
+msg == "DBW_AccelCmd" { n_env++; v = value("AccelCmd") + 0; if (v > 2.0 + 1e-9 || v < -3.5 - 1e-9) out_env++ }
+msg == "DBW_BrakeCmd" { n_env++; if (value("BrakeDecelCmd") + 0 > 4.0 + 1e-9) out_env++ }
+
 # 1. Following: active command frames between engagement (+0.5 s to settle) and the kill.
 msg == "DBW_SteeringCmd" && t >= follow_from && t < mark["killed1"] && value("SteerCmdActive") == "Active" {
   v = value("SteerAngleCmd") + 0
@@ -131,6 +136,8 @@ END {
         sprintf("follow: |SteerAngleCmd - client's latest steer_rad| mean %.4f max %.4f rad", mean, track_max))
   check(accel_hi > 0.4 && accel_hi <= 2.0 && accel_lo >= -3.5,
         sprintf("follow: AccelCmd in [%.3f, %.3f] m/s^2 (client asks 0.5 below cruise; limits -3.5..2.0)", accel_lo, accel_hi))
+  check(n_env > 0 && out_env == 0,
+        sprintf("envelope: %d steering/accel/brake command frames, %d outside |steer| <= %s rad, accel -3.5..2.0, brake <= 4.0", n_env, out_env, steer_max))
   latency_ms = safe_stop_t ? (safe_stop_t - cmd_t[held]) * 1000 : -1
   check(latency_ms > 50 && latency_ms <= 110,
         sprintf("SIGKILL: first safe-stop frame %.1f ms after the client's last command (seq %s%s; bound 110 ms)",

@@ -17,5 +17,7 @@ logs="$out/zeusd"
   { echo "vm.zeusd: zeus-dbc decode failed on $logs/bus.log"; exit 1; }
 echo "candump -L vcan0 in the guest, decoded by zeus-dbc: $(wc -l <"$logs/bus.decoded") frames, e.g."
 grep -m1 "DBW_SteeringCmd(.*'Active'" "$logs/bus.decoded" || true
+echo "the override frame cansend injected, decoded:"
+grep -m1 "DriverTorque: 6" "$logs/bus.decoded" || true
 awk -f "$here/zeusd_checks.awk" -v marks="$logs/marks" -v c1="$logs/c1.cmdlog" \
   -v zeusd="$logs/zeusd.log" -v steer_max=0.55 "$logs/bus.decoded"
