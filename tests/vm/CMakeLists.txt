@@ -1,5 +1,6 @@
 # Real-kernel CAN tests in a QEMU guest (label vm). run_in_vm.sh boots the host's kernel with
-# vcan0/vcan1 up and runs one command inside; the socketcan tests run as one batch per boot.
+# vcan0/vcan1 up and runs one command inside; the socketcan tests run as one batch per boot,
+# the zeusd scenario (zeusd_vm_test.sh) as another.
 # Other folders reuse it: see docs/can.md ("VM harness").
 
 # Not a zeus_gtest: its tests need vcan, so ctest runs the binary inside the guest only.
