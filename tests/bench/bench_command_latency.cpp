@@ -53,7 +53,8 @@ zeus::client::Command steer(double rad) {
   return c;
 }
 
-// Streams the current command at 50 Hz until engaged (zeusd engages only with a fresh one).
+// Streams the current command at 50 Hz until engaged (zeusd engages only with a fresh one);
+// after a load-spike FAULT (feedback lagged) it resets first, as an operator would.
 bool engage(zeus::client::Client& car, std::string& why) {
   const auto until = std::chrono::steady_clock::now() + 10s;
   bool armed = false;
@@ -61,6 +62,11 @@ bool engage(zeus::client::Client& car, std::string& why) {
     car.send(steer(0.0));
     std::this_thread::sleep_for(20ms);
     car.send(steer(0.0));
+    if (const auto status = car.status(); status && status->state == "FAULT") {
+      const auto reply = car.reset();
+      why = "reset: " + reply.reason;
+      continue;
+    }
     if (!armed) {
       const auto reply = car.arm();
       armed = reply.accepted;
@@ -71,6 +77,7 @@ bool engage(zeus::client::Client& car, std::string& why) {
     const auto reply = car.engage();
     if (reply.accepted) return true;
     why = "engage: " + reply.reason;
+    armed = reply.state == "ARMED";
   }
   return false;
 }
@@ -164,7 +171,9 @@ void BM_CommandToCanFrame(benchmark::State& state) {
       const auto status = car.status();
       if (status && status->state == "ENGAGED") break;
       if (attempts == 3 || !engage(car, why)) {
-        state.SkipWithError("dropped out of ENGAGED during every run (machine too loaded?)");
+        state.SkipWithError(("dropped out of ENGAGED in every run (machine too loaded?); last: " +
+                             (status ? status->state : std::string("no status")) + ", " + why)
+                                .c_str());
         return;
       }
     }

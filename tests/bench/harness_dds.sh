@@ -161,10 +161,17 @@ sent="$(zeus_run "$bench" CommandBareRoundTrip)"
 row "Command round trip, plain reliable QoS" "16 B round trip" "$d_cmd" \
   "$(windows "$out/command_bare.txt" 1 "$sent")"
 if [[ -x "$e2e" ]]; then
+  rm -f "$out/command_e2e.txt"
   sent="$(zeus_run "$e2e" CommandToCanFrame)"
-  e2e_row="$(windows "$out/command_e2e.txt" 1 "$sent")"
-  row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip" "$d_cmd" "$e2e_row"
-  row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip / 2" "$d_cmd" "$e2e_row" 2
+  if ((sent > 0)); then
+    e2e_row="$(windows "$out/command_e2e.txt" 1 "$sent")"
+    row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip" "$d_cmd" "$e2e_row"
+    row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip / 2" "$d_cmd" "$e2e_row" 2
+  else
+    echo "| Command send → CAN frame | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
+      "$out/bench_command_latency_CommandToCanFrame.log" || echo 'see its log') | | | | | |" \
+      >>"$table"
+  fi
 fi
 
 # Large samples: three rounds of ddsperf (glibc's default heap), ddsperf with the heap settings
@@ -201,13 +208,13 @@ def bench(name):
     except Exception:
         return None
 e = bench("bench_command_latency_CommandToCanFrame")
-if e:
+if e and "superseded" in e:
     print(f"send → CAN frame: {int(e['superseded'])} of {int(e['sent'])} commands superseded before "
           f"reaching the bus, {int(e['attempts'])} attempt(s); hop into zeusd estimated from ticks "
           f"missed: {e['transit_est_us']:.0f} µs mean ({int(e['missed_ticks'])} missed).")
 for name in ("CommandRoundTrip", "CommandBareRoundTrip", "CloudRoundTrip", "ImageRoundTrip"):
     b = bench(f"bench_dds_link_{name}")
-    if b:
+    if b and "write_p50_us" in b:
         print(f"{name}: p50 time inside dds_write {b['write_p50_us']:.0f} µs.")
 PY
 echo "load $(cut -d' ' -f1-3 /proc/loadavg) at end" >>"$table"
