@@ -24,7 +24,7 @@ target_include_directories(zeus_itest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle zeus_hal_can zeus_dbc
-                                                nlohmann_json::nlohmann_json)
+                                                nlohmann_json::nlohmann_json zeus_test_common)
 
 zeus_gtest(NAME zeus_integration_tests
   SOURCES zeusd_link_test.cpp zeusd_vehicle_test.cpp

@@ -13,7 +13,7 @@ set_target_properties(link_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 
 zeus_gtest(NAME link_integration_tests
   SOURCES roundtrip_test.cpp liveliness_test.cpp zeusctl_test.cpp process.cpp
-  LIBS zeus_link zeus_client
+  LIBS zeus_link zeus_client zeus_test_common
   LABELS integration
   TIMEOUT 60)
 add_dependencies(link_integration_tests link_peer)
@@ -23,7 +23,7 @@ endif()
 
 zeus_gtest(NAME link_netns_tests
   SOURCES netns_test.cpp process.cpp
-  LIBS zeus_link zeus_client
+  LIBS zeus_link zeus_client zeus_test_common
   LABELS integration
   TIMEOUT 60)
 add_dependencies(link_netns_tests link_peer)

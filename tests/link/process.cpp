@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "zeus/testing/dds_domain.hpp"
+
 namespace zeus::link::test {
 
 namespace {
@@ -164,8 +166,8 @@ RunResult run(const std::vector<std::string>& argv, std::vector<std::string> ext
 }
 
 unsigned test_domain() {
-  static const unsigned domain = 10 + static_cast<unsigned>(getpid()) % 200;
-  return domain;
+  static const zeus::testing::DdsDomainLease lease;  // held until the test process ends
+  return lease.id();
 }
 
 std::string domain_env() {

@@ -11,33 +11,6 @@
 
 namespace zeus::zeusctl::test {
 
-namespace {
-constexpr std::uint32_t kFirstDomain = 220, kLastDomain = 229;
-}
-
-DomainLease::DomainLease() {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < until) {
-    for (std::uint32_t d = kFirstDomain; d <= kLastDomain; ++d) {
-      const auto path = "/tmp/zeus-test-dds-domain-" + std::to_string(d) + ".lock";
-      const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0600);
-      if (fd < 0) continue;
-      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
-        fd_ = fd;
-        id_ = d;
-        return;
-      }
-      ::close(fd);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  throw std::runtime_error("no free DDS domain in 220..229 within 60 s");
-}
-
-DomainLease::~DomainLease() {
-  if (fd_ >= 0) ::close(fd_);  // releases the lock
-}
-
 SimBench::SimBench(const std::string& test_name) : dir_(itest::test_dir(test_name)) {
   const std::string bus = "vbus:" + itest::unique_bus_name(test_name);
   sim_ = std::make_unique<itest::ChildProcess>(

@@ -1,8 +1,6 @@
 // A bench for one test: zeus-vehicle-sim (control socket, ground truth) and zeusd on a fresh
-// vbus and on a DDS domain reserved for this test. The domains come from 220..229, which the
-// other test folders' pid-based choices (10..219) never use, and a lock file per domain
-// keeps two zeusctl tests running at once apart: two zeusds on one domain would both answer
-// every client.
+// vbus and on a DDS domain reserved for this test (zeus::testing::DdsDomainLease, shared by
+// every test folder): two zeusds on one domain would both answer every client.
 #pragma once
 
 #include <chrono>
@@ -16,21 +14,11 @@
 #include "support.hpp"
 #include "support/child_process.hpp"
 #include "support/sim_control.hpp"
+#include "zeus/testing/dds_domain.hpp"
 
 namespace zeus::zeusctl::test {
 
-class DomainLease {
- public:
-  DomainLease();  // waits (up to 60 s) for a free domain; throws when none frees up
-  ~DomainLease();
-  DomainLease(const DomainLease&) = delete;
-  DomainLease& operator=(const DomainLease&) = delete;
-  std::uint32_t id() const { return id_; }
-
- private:
-  int fd_ = -1;
-  std::uint32_t id_ = 0;
-};
+using DomainLease = zeus::testing::DdsDomainLease;
 
 class SimBench {
  public:

@@ -13,11 +13,6 @@ namespace zeus::itest {
 
 namespace {
 
-std::uint32_t unique_domain() {
-  // Spread parallel ctest processes over domains 20..219 (Cyclone's port range stays valid).
-  return 20 + static_cast<std::uint32_t>(::getpid() % 200);
-}
-
 vehicle::Profile load_default_profile() {
   auto profile = vehicle::load_profile(std::filesystem::path(ZEUS_SOURCE_DIR) /
                                        "daemon/profiles/zeus_dbw.yaml");
@@ -45,7 +40,7 @@ std::string Bench::missing_binaries() {
 Bench::Bench(const std::string& test_name, BenchOptions options)
     : dir_(test_dir(test_name)),
       bus_uri_("vbus:" + unique_bus_name(test_name)),
-      domain_(unique_domain()),
+      domain_(domain_lease_.id()),
       config_(dir_ / "zeusd.yaml"),
       profile_(load_default_profile()) {
   std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(), "--bus", bus_uri_,

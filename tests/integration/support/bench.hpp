@@ -13,6 +13,7 @@
 #include "bus_probe.hpp"
 #include "child_process.hpp"
 #include "sim_control.hpp"
+#include "zeus/testing/dds_domain.hpp"
 #include "zeus/vehicle/profile.hpp"
 
 namespace zeus::itest {
@@ -59,6 +60,7 @@ class Bench {
  private:
   std::filesystem::path dir_;
   std::string bus_uri_;
+  zeus::testing::DdsDomainLease domain_lease_;  // exclusive among parallel tests
   std::uint32_t domain_;
   std::filesystem::path config_;
   vehicle::Profile profile_;
