@@ -143,7 +143,7 @@ done
 
 if [[ -x "$bin/zeusctl" && -t 1 ]]; then
   say "live view: zeusctl watch (Ctrl-C ends the bench; drive from another terminal with"
-  say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl arm | engage | steer 5 | accel 0.5 | estop)"
+  say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   then: arm, engage, steer 5, gear D, accel 0.5, estop)"
   "$bin/zeusctl" watch &
   view_pid=$!
 else
