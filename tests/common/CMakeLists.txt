@@ -1,3 +1,10 @@
 # Helpers every test folder may use (header-only): the DDS domain allocator.
 add_library(zeus_test_common INTERFACE)
 target_include_directories(zeus_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# The README's client example is the compiled, tested example file, character for character.
+add_test(NAME Docs.ReadmeShowsTheCompiledClientExample
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DEXAMPLE=${PROJECT_SOURCE_DIR}/autonomy/client/examples/sine.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_check.cmake)
+set_tests_properties(Docs.ReadmeShowsTheCompiledClientExample PROPERTIES LABELS unit)

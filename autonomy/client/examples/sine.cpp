@@ -1,4 +1,3 @@
-// Arms, engages, shifts to D with the brake held and steers a 0.2 Hz sine wave for 20 s.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,8 +8,8 @@ int main() {
   using namespace zeus::client;
   Client car({.name = "sine-example"});
   if (!car.wait_for_daemon(5s)) return std::puts("zeusd not found"), 1;
-  // Engaging needs a fresh command; shifting needs standstill and brake >= brake_hold_decel.
-  Command command{.brake_fraction = 0.5, .gear = Gear::kDrive};  // 0.5 x 4 m/s^2 > 1.5 m/s^2
+  // Steers a 0.2 Hz sine for 20 s. Engaging needs a fresh command; D needs the brake held.
+  Command command{.brake_fraction = 0.5, .gear = Gear::kDrive};
   auto reply = car.arm();
   for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
   if (reply) reply = car.engage();
