@@ -92,6 +92,16 @@ TEST(InterfaceConfig, LoopbackDefaultNeverUsesOtherInterfacesOrMulticast) {
   EXPECT_EQ(xml.find("eth"), std::string::npos);
 }
 
+// Cyclone treats a socket buffer `min` as a requirement: participant creation fails when the
+// kernel's rmem_max grants less. The wish goes in `max`, so the default starts on any kernel.
+TEST(InterfaceConfig, SocketBuffersAreAWishNotARequirement) {
+  for (const std::string& xml :
+       {loopback_config_xml(), two_host_config_xml("eth1", {"192.168.10.2"})}) {
+    EXPECT_NE(xml.find("<SocketReceiveBufferSize min=\"default\" max="), std::string::npos) << xml;
+    EXPECT_NE(xml.find("<SocketSendBufferSize min=\"default\" max="), std::string::npos) << xml;
+  }
+}
+
 TEST(InterfaceConfig, TwoHostConfigNamesInterfaceAndPeers) {
   const std::string xml = two_host_config_xml("eth1", {"192.168.10.2", "192.168.10.3"});
   EXPECT_NE(xml.find("<NetworkInterface name=\"eth1\"/>"), std::string::npos);
