@@ -2,11 +2,11 @@
 
 #include <atomic>
 #include <deque>
-#include <future>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "zeus/hal/abandonable_thread.hpp"
 #include "zeus/hal/bounded_queue.hpp"
 
 namespace zeus::camera {
@@ -22,9 +22,7 @@ struct CameraDriver::State {
   FrameCallback on_frame;
   std::atomic<bool> stop{false}, running{false}, finished{false};
   std::atomic<std::int64_t> heartbeat_ns{0}, started_ns{0};
-  std::thread thread;
-  std::promise<void> exited;
-  std::future<void> exited_future;
+  hal::AbandonableThread thread;
 
   std::optional<hal::BoundedQueue<FramePtr>> queue;  // sized from config in the constructor
 
@@ -132,27 +130,21 @@ void CameraDriver::start() {
   state_->running = true;
   state_->heartbeat_ns = monotonic_now_ns();
   state_->started_ns = state_->heartbeat_ns.load();
-  state_->exited = std::promise<void>();
-  state_->exited_future = state_->exited.get_future();
   std::shared_ptr<State> state = state_;
-  state_->thread = std::thread([state] {
+  state_->thread.start([state] {
     try {
       state->run();
     } catch (const std::exception& e) {
       state->fail(std::string("capture thread stopped: ") + e.what());
     }
     state->running = false;
-    state->exited.set_value();
   });
 }
 
 void CameraDriver::stop(std::chrono::milliseconds timeout) {
   if (!state_->thread.joinable()) return;
   state_->stop = true;
-  if (state_->exited_future.wait_for(timeout) == std::future_status::ready) {
-    state_->thread.join();
-  } else {
-    state_->thread.detach();
+  if (!state_->thread.finish(timeout)) {
     std::lock_guard lock(state_->mutex);
     state_->detail = "capture thread stuck in a read; detached";
   }

@@ -2,11 +2,11 @@
 
 #include <atomic>
 #include <deque>
-#include <future>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "zeus/hal/abandonable_thread.hpp"
 #include "zeus/hal/bounded_queue.hpp"
 #include "zeus/lidar/packet_source.hpp"
 
@@ -27,9 +27,7 @@ struct LidarDriver::State {
   std::atomic<std::int64_t> heartbeat_ns{0};
   std::atomic<std::int64_t> started_ns{0};
   std::atomic<std::uint64_t> reopens{0};
-  std::thread thread;
-  std::promise<void> exited;
-  std::future<void> exited_future;
+  hal::AbandonableThread thread;
 
   std::optional<hal::BoundedQueue<CloudPtr>> queue;  // sized from config in the constructor
 
@@ -166,10 +164,8 @@ void LidarDriver::start() {
   state_->running = true;
   state_->heartbeat_ns = state_->now();
   state_->started_ns = state_->heartbeat_ns.load();
-  state_->exited = std::promise<void>();
-  state_->exited_future = state_->exited.get_future();
   std::shared_ptr<State> state = state_;
-  state_->thread = std::thread([state] {
+  state_->thread.start([state] {
     try {
       LidarScanner scanner(state->config.scanner,
                            [&](PointCloud&& cloud) { state->deliver(std::move(cloud)); });
@@ -178,17 +174,13 @@ void LidarDriver::start() {
       state->set_detail(std::string("driver thread stopped: ") + e.what());
     }
     state->running = false;
-    state->exited.set_value();
   });
 }
 
 void LidarDriver::stop(std::chrono::milliseconds timeout) {
   if (!state_->thread.joinable()) return;
   state_->stop = true;
-  if (state_->exited_future.wait_for(timeout) == std::future_status::ready) {
-    state_->thread.join();
-  } else {
-    state_->thread.detach();
+  if (!state_->thread.finish(timeout)) {
     state_->set_detail("driver thread did not stop within " + std::to_string(timeout.count()) +
                        " ms; detached");
   }
