@@ -26,9 +26,12 @@ using namespace std::chrono_literals;
 
 constexpr double kRateHz = 10.0;  // GNSS epochs and LIDAR revolutions (600 rpm) per second
 constexpr double kPeriodMs = 1000.0 / kRateHz;
-// A fault is raised once the newest sample is older than 2 periods, at the next control tick
-// (10 ms); one more tick of slack for a loaded machine.
-constexpr double kFaultBudgetMs = 2 * kPeriodMs + 20.0;
+// zeusd judges staleness one control tick (10 ms) ahead, so the fault is raised at the last
+// tick before the newest sample is 2 periods old: its logged age is in (2P - 10 ms, 2P]. The
+// logged age is an upper bound (taken after the step); 10 ms of slack covers a control thread
+// preempted on a loaded machine.
+constexpr double kTickMs = 10.0;
+constexpr double kFaultBudgetMs = 2 * kPeriodMs + kTickMs;
 // zeusd's log line for a transition caused by a safe_stop health rule.
 const std::string kHealthSafeStop =
     " to=SAFE_STOP event=" + std::to_string(static_cast<int>(safety::Event::kHealthSafeStop)) + " ";
@@ -277,7 +280,7 @@ TEST(ZeusdDrivers, StreamsAllSensorsAndRecoversFromDevicesThatStopOrStartLate) {
   ASSERT_TRUE(lidar_age.has_value()) << bench.zeusd().log();
   std::printf("lidar killed: stale seen %.1f ms after its last revolution\n", *lidar_age);
   ::testing::Test::RecordProperty("lidar_fault_age_ms", std::to_string(*lidar_age));
-  EXPECT_GT(*lidar_age, 2 * kPeriodMs);
+  EXPECT_GT(*lidar_age, 2 * kPeriodMs - kTickMs);
   EXPECT_LE(*lidar_age, kFaultBudgetMs);
   EXPECT_EQ(bench.zeusd().log().find(" to=SAFE_STOP "), std::string::npos);
 

@@ -110,7 +110,8 @@ std::uint64_t DriverWorker::restarts() const {
   return shared_->restarts.load();
 }
 
-zeus::hal::DriverHealth DriverWorker::snapshot(std::int64_t now_ns) const {
+zeus::hal::DriverHealth DriverWorker::snapshot(std::int64_t now_ns,
+                                               std::int64_t stale_horizon_ns) const {
   zeus::hal::DriverHealth health;
   {
     std::lock_guard lock(shared_->mutex);
@@ -124,10 +125,11 @@ zeus::hal::DriverHealth DriverWorker::snapshot(std::int64_t now_ns) const {
     health.status = zeus::hal::HealthStatus::kDead;
   } else if ((health.status == zeus::hal::HealthStatus::kOk ||
               health.status == zeus::hal::HealthStatus::kDegraded) &&
-             zeus::hal::status_from_age(now_ns, health.last_sample_ns, health.expected_rate_hz) ==
+             zeus::hal::status_from_age(now_ns + stale_horizon_ns, health.last_sample_ns,
+                                        health.expected_rate_hz) ==
                  zeus::hal::HealthStatus::kStale) {
     // The driver's own verdict is as old as its last poll (up to one poll timeout); judge the
-    // sample's age now, so "stale after 2x the period" holds to within one control tick.
+    // sample's age at the control loop's horizon, so "stale within 2x the period" holds.
     health.status = zeus::hal::HealthStatus::kStale;
     health.detail =
         fmt::format("no sample for {} ms", (now_ns - health.last_sample_ns) / 1'000'000);

@@ -22,6 +22,7 @@ SensorHub::~SensorHub() {
 
 void SensorHub::start(const DaemonConfig& config, link::DaemonLink* link) {
   const auto stall_ns = static_cast<std::int64_t>(config.driver_stall_timeout_s * 1e9);
+  control_period_ns_ = config.control_period_ns();
   for (std::size_t i = 0; i < config.drivers.size(); ++i) {
     const DriverConfig& driver = config.drivers[i];
     std::unique_ptr<Driver> adapter;
@@ -55,7 +56,7 @@ std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns) {
   std::vector<hal::DriverHealth> health;
   health.reserve(workers_.size());
   for (std::size_t i = 0; i < workers_.size(); ++i) {
-    health.push_back(workers_[i]->snapshot(now_ns));
+    health.push_back(workers_[i]->snapshot(now_ns, control_period_ns_));
     const hal::DriverHealth& h = health.back();
     if (h.status == reported_[i]) continue;
     // age_ms: the newest sample's age now, as the control step first sees the new status — an

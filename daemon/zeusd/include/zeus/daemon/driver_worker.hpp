@@ -43,8 +43,11 @@ class DriverWorker {
   void stop(std::chrono::milliseconds grace = std::chrono::milliseconds(1000));
 
   const std::string& name() const { return name_; }
-  // The driver's last health, downgraded to kDead when the worker has stalled.
-  zeus::hal::DriverHealth snapshot(std::int64_t now_ns) const;
+  // The driver's last health, downgraded to kDead when the worker has stalled. Staleness is
+  // judged `stale_horizon_ns` ahead of now: the control loop passes its period, so a sample
+  // that will be over 2 periods old before the next tick is stale at this one, and the fault
+  // is raised within 2 periods, not up to one tick later.
+  zeus::hal::DriverHealth snapshot(std::int64_t now_ns, std::int64_t stale_horizon_ns = 0) const;
   std::uint64_t restarts() const;
 
  private:

@@ -43,6 +43,7 @@ class SensorHub {
  private:
   std::vector<std::unique_ptr<DriverWorker>> workers_;
   std::vector<hal::HealthStatus> reported_;
+  std::int64_t control_period_ns_ = 0;  // staleness is judged one tick ahead
 };
 
 }  // namespace zeus::daemon
