@@ -157,6 +157,20 @@ TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
   worker.stop();
 }
 
+// The control loop passes its period as the horizon: a sample that will be over 2 periods old
+// before the next tick is stale at this one, so the fault lands within 2 periods.
+TEST(DriverWorker, StalenessIsJudgedOneTickAhead) {
+  const std::int64_t last = monotonic_now_ns();
+  constexpr std::int64_t kTick = 10'000'000;
+  DriverWorker worker(std::make_unique<QuietDriver>(last), 5'000'000'000);
+  worker.start();
+  ASSERT_TRUE(eventually(
+      [&] { return worker.snapshot(last, kTick).status == zeus::hal::HealthStatus::kOk; }));
+  EXPECT_EQ(worker.snapshot(last + 190'000'000, kTick).status, zeus::hal::HealthStatus::kOk);
+  EXPECT_EQ(worker.snapshot(last + 190'000'001, kTick).status, zeus::hal::HealthStatus::kStale);
+  worker.stop();
+}
+
 // Records the nice value its poll runs at.
 class NiceProbe : public Driver {
  public:
