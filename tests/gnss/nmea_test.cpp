@@ -294,5 +294,26 @@ TEST(GnssDecoder, RandomBytesNeverCrashAndAreCounted) {
   EXPECT_EQ(headings, 1);
 }
 
+// A checksum-valid ZDA from the year 9018 once overflowed UTC nanoseconds (found by fuzz_nmea
+// under UBSan): dates beyond int64 nanoseconds are ignored; a sane ZDA still gives the time.
+TEST(GnssDecoder, ZdaYearBeyondInt64NanosecondsIsIgnoredNotOverflowed) {
+  GnssDecoder decoder;
+  int times = 0;
+  std::int64_t utc_ns = 0;
+  const auto count = [&](const GnssSample& s) {
+    if (const auto* t = std::get_if<GnssTime>(&s)) {
+      ++times;
+      utc_ns = t->utc_ns;
+    }
+  };
+  for (const std::string body :
+       {"GPZDA,120000.00,01,01,9018,00,00", "GPZDA,120000.00,14,12,2026,00,00"}) {
+    const std::string line = with_checksum(body) + "\r\n";
+    decoder.feed({reinterpret_cast<const std::uint8_t*>(line.data()), line.size()}, 1, count);
+  }
+  EXPECT_EQ(times, 1);
+  EXPECT_EQ(utc_ns, 1'797'249'600'000'000'000);  // 2026-12-14T12:00:00Z
+}
+
 }  // namespace
 }  // namespace zeus::gnss

@@ -10,6 +10,12 @@ constexpr std::int64_t kDayNs = 86'400'000'000'000;
 constexpr double kKnotsToMps = 1852.0 / 3600.0;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
+// UTC nanoseconds since 1970 fit an int64 until April 2262. A ZDA can carry any four-digit year
+// (corrupt or hostile input with a valid checksum): such a date is ignored, never overflowed.
+bool representable(const nmea::Date& d) {
+  return d.valid() && d.year >= 1970 && d.year <= 2261;
+}
+
 FixType from_gga_quality(int q) {
   switch (q) {
     case 1:
@@ -90,7 +96,7 @@ void NmeaAssembler::add(const nmea::Sentence& sentence, std::int64_t stamp_ns, c
     if (sink) sink(h);
   }
   if (const auto* zda = std::get_if<nmea::Zda>(&sentence.body);
-      zda && zda->date.valid() && zda->utc.valid()) {
+      zda && representable(zda->date) && zda->utc.valid()) {
     GnssTime t;
     t.stamp_ns = stamp_ns;
     t.utc_ns = days_from_civil(zda->date.year, zda->date.month, zda->date.day) * kDayNs +
@@ -131,7 +137,7 @@ void NmeaAssembler::merge(const nmea::Sentence& s) {
     has_position_ = true;
   };
   auto set_date = [&](const nmea::Date& d, nmea::Utc utc) {
-    if (!d.valid()) return;
+    if (!representable(d)) return;
     date_ = d;
     date_tod_ns_ = utc.time_of_day_ns;
   };
