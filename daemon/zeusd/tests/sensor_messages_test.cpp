@@ -116,7 +116,8 @@ TEST(SensorMessages, PointCloudBorrowsThePointsWithVelodyneFields) {
   cloud.points[1].x = 1.5f;
   cloud.points[1].ring = 7;
   PointCloudMessage out;
-  to_point_cloud(cloud, "velodyne", out);
+  const std::string frame_id = "velodyne";  // borrowed by the message: must outlive it
+  to_point_cloud(cloud, frame_id, out);
   const auto& m = out.message;
   EXPECT_EQ(m.width, 3u);
   EXPECT_EQ(m.height, 1u);
@@ -145,7 +146,9 @@ TEST(SensorMessages, ImageRgb8SwapsChannelsAndBgr8Borrows) {
   frame.stamp_ns = monotonic_now_ns();
   frame.image = cv::Mat(2, 3, CV_8UC3, cv::Scalar(10, 20, 30));  // B G R
   cv::Mat scratch;
-  auto m = to_image(frame, "rgb8", "cam", scratch);
+  // Named strings: the message borrows them (a temporary would dangle after the call).
+  const std::string rgb8 = "rgb8", bgr8 = "bgr8", cam = "cam";
+  auto m = to_image(frame, rgb8, cam, scratch);
   EXPECT_EQ(m.width, 3u);
   EXPECT_EQ(m.height, 2u);
   EXPECT_EQ(m.step, 9u);
@@ -153,11 +156,11 @@ TEST(SensorMessages, ImageRgb8SwapsChannelsAndBgr8Borrows) {
   ASSERT_EQ(m.data._length, 18u);
   EXPECT_EQ(m.data._buffer[0], 30);
   EXPECT_EQ(m.data._buffer[2], 10);
-  m = to_image(frame, "bgr8", "cam", scratch);
+  m = to_image(frame, bgr8, cam, scratch);
   EXPECT_EQ(m.data._buffer, frame.image.data);
   EXPECT_EQ(m.data._buffer[0], 10);
   frame.jpeg = {0xFF, 0xD8, 0xFF, 0xD9};
-  const auto c = to_compressed_image(frame, "cam");
+  const auto c = to_compressed_image(frame, cam);
   EXPECT_STREQ(c.format, "jpeg");
   EXPECT_EQ(c.data._length, 4u);
 }
