@@ -179,21 +179,11 @@ hal::DriverHealth CameraDriver::health(std::int64_t now_ns) const {
       if (t >= now_ns - 1'000'000'000 && t <= now_ns) ++recent;
   }
   h.measured_rate_hz = static_cast<double>(recent);
-  if (!s.running) {
-    h.status = hal::HealthStatus::kDead;
-    if (h.detail.empty()) h.detail = s.finished ? "replay finished" : "not running";
-    return h;
-  }
-  if (now_ns - s.heartbeat_ns > std::int64_t{s.config.hung_after_ms} * 1'000'000) {
-    h.status = hal::HealthStatus::kDead;
-    h.detail = "capture thread unresponsive (read blocked)";
-    return h;
-  }
-  h.status = hal::status_from_age(now_ns, h.last_sample_ns, h.expected_rate_hz);
-  if (h.status == hal::HealthStatus::kDead) h.status = hal::HealthStatus::kStale;
-  if (h.status == hal::HealthStatus::kOk && now_ns - s.started_ns > 1'500'000'000 &&
-      h.measured_rate_hz < 0.8 * h.expected_rate_hz)
-    h.status = hal::HealthStatus::kDegraded;
+  hal::judge_reading_thread(h,
+                            {s.running, s.finished, s.started_ns, s.heartbeat_ns,
+                             std::int64_t{s.config.hung_after_ms} * 1'000'000,
+                             "capture thread unresponsive (read blocked)"},
+                            now_ns);
   return h;
 }
 
