@@ -44,11 +44,6 @@ std::string missing() {
   return m;
 }
 
-#define SKIP_UNLESS_BUILT()                                                           \
-  do {                                                                                \
-    if (const auto m = missing(); !m.empty()) GTEST_SKIP() << "not built yet: " << m; \
-  } while (false)
-
 // The three simulated devices on ports of their own.
 struct Sensors {
   std::uint16_t gnss_port = free_loopback_port(SOCK_STREAM);
@@ -223,7 +218,7 @@ bool eventually(Pred pred, std::chrono::milliseconds limit) {
 }
 
 TEST(ZeusdDrivers, StreamsAllSensorsAndRecoversFromDevicesThatStopOrStartLate) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(missing());
   Sensors sensors;
   // The GNSS receiver is absent when zeusd starts: zeusd must start anyway and keep retrying.
   BenchOptions options;
@@ -340,7 +335,7 @@ std::unique_ptr<ChildProcess> drive(Bench& bench, const std::string& name, doubl
 }
 
 TEST(ZeusdDrivers, StalledGnssWhileEngagedSafeStops) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(missing());
   Sensors sensors;
   BenchOptions options;
   options.extra_yaml = sensors.yaml("safe_stop", "warn");
@@ -390,7 +385,7 @@ TEST(ZeusdDrivers, StalledGnssWhileEngagedSafeStops) {
 }
 
 TEST(ZeusdDrivers, DeadLidarWithSlowReactionCapsTheSpeed) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(missing());
   Sensors sensors;
   BenchOptions options;
   options.extra_yaml = sensors.yaml("warn", "slow");
@@ -439,7 +434,7 @@ std::uint64_t overruns_so_far(ChildProcess& zeusd) {
 // the control loop miss more deadlines than the same zeusd decoding the same clouds with no
 // subscriber (measured in the same run, so machine load affects both phases alike).
 TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(missing());
   const auto calibration =
       std::filesystem::path(ZEUS_SHARED_DATA) / "velodyne" / "calibration" / "64e_s2.1-sztaki.xml";
   if (!std::filesystem::exists(calibration)) GTEST_SKIP() << "shared corpus not present";

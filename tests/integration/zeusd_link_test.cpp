@@ -17,13 +17,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-#define SKIP_UNLESS_BUILT()                                                 \
-  do {                                                                      \
-    if (const auto missing = Bench::missing_binaries(); !missing.empty()) { \
-      GTEST_SKIP() << "not built yet: " << missing;                         \
-    }                                                                       \
-  } while (false)
-
 client::ClientConfig config_for(const Bench& bench, const std::string& name) {
   client::ClientConfig config;
   config.name = name;
@@ -104,7 +97,7 @@ std::string state_of(const client::Client& car) {
 }
 
 TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("link_drive");
   client::Client car(config_for(bench, "itest-driver"));
   ASSERT_TRUE(car.wait_for_daemon(10s));
@@ -147,7 +140,7 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
 }
 
 TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("link_second");
   auto commander = bench.start_commander("holder", {"--pattern", "hold", "--accel", "0.3"});
   ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
@@ -192,7 +185,7 @@ interface::Command wire_command(const client::Client& car, std::uint64_t sequenc
 }
 
 TEST(ZeusdLink, ReplayedAndStaleCommandsAreRejected) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("link_replay");
   client::Client car(config_for(bench, "itest-replay"));
   ASSERT_TRUE(car.wait_for_daemon(10s));

@@ -16,13 +16,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-#define SKIP_UNLESS_BUILT()                                                 \
-  do {                                                                      \
-    if (const auto missing = Bench::missing_binaries(); !missing.empty()) { \
-      GTEST_SKIP() << "not built yet: " << missing;                         \
-    }                                                                       \
-  } while (false)
-
 double speed_of(const nlohmann::json& state) {
   return state.value("speed_mps", 0.0);
 }
@@ -78,7 +71,7 @@ void expect_safe_stop_after_losing_the_commander(Bench& bench, const std::string
 }
 
 TEST(ZeusdVehicle, EngagesAndFollowsASteeringAndAccelProfile) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("follow");
   const auto commander = drive(bench, "follow", 1.0, {"--cruise", "3.0"});
   const std::int64_t from_ns = last_sent(bench.command_log("follow"))->wall_ns;
@@ -103,7 +96,7 @@ TEST(ZeusdVehicle, EngagesAndFollowsASteeringAndAccelProfile) {
 }
 
 TEST(ZeusdVehicle, SigkillOfTheClientSafeStopsWithin110Ms) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("sigkill");
   auto commander = drive(bench, "killed", 1.0);
   commander->signal(SIGKILL);
@@ -111,7 +104,7 @@ TEST(ZeusdVehicle, SigkillOfTheClientSafeStopsWithin110Ms) {
 }
 
 TEST(ZeusdVehicle, SigstopOfTheClientSafeStopsWithin110Ms) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("sigstop");
   auto commander = drive(bench, "frozen", 1.0);
   commander->signal(SIGSTOP);
@@ -123,7 +116,7 @@ TEST(ZeusdVehicle, SigstopOfTheClientSafeStopsWithin110Ms) {
 }
 
 TEST(ZeusdVehicle, DriverOverrideDropsToStandbyWithinOneCycle) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("override");
   const auto commander = drive(bench, "override", 0.5);
   const auto reply =
@@ -167,27 +160,27 @@ void expect_fault(Bench& bench, const nlohmann::json& injection, const std::stri
 }
 
 TEST(ZeusdVehicle, FeedbackSilenceFaults) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("silence");
   expect_fault(bench, {{"cmd", "silence"}, {"duration_s", 1.0}}, "rx_lag");
 }
 
 TEST(ZeusdVehicle, BadCountersFault) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("counter");
   expect_fault(bench, {{"cmd", "bad_counter"}, {"message", "DBW_SteeringReport"}, {"frames", 3}},
                "rx_counter");
 }
 
 TEST(ZeusdVehicle, BadChecksumsFault) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("checksum");
   expect_fault(bench, {{"cmd", "bad_checksum"}, {"message", "DBW_SpeedReport"}, {"frames", 3}},
                "rx_checksum");
 }
 
 TEST(ZeusdVehicle, SigtermWhileEngagedSafeStopsThenExits) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("sigterm");
   const auto commander = drive(bench, "sigterm", 1.5);
   const std::int64_t term_ns = last_sent(bench.command_log("sigterm"))->wall_ns;
@@ -214,7 +207,7 @@ TEST(ZeusdVehicle, SigtermWhileEngagedSafeStopsThenExits) {
 }
 
 TEST(ZeusdVehicle, BadConfigIsAClearErrorAndNonZeroExit) {
-  SKIP_UNLESS_BUILT();
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   const auto dir = test_dir("badconfig");
   const auto run = [&](const std::string& name, const std::string& yaml) {
     const auto path = dir / (name + ".yaml");

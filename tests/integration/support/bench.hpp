@@ -77,6 +77,15 @@ struct SentCommand {
   double steer_rad = 0.0;
   double accel_mps2 = 0.0;
 };
+// In a TEST body: skips it (GTEST_SKIP) naming what is not built; `missing` is a string
+// expression, empty when every binary the test runs is there (e.g. Bench::missing_binaries()).
+#define ZEUS_SKIP_UNLESS_BUILT(missing)                                      \
+  do {                                                                       \
+    if (const std::string zeus_missing = (missing); !zeus_missing.empty()) { \
+      GTEST_SKIP() << "not built yet: " << zeus_missing;                     \
+    }                                                                        \
+  } while (false)
+
 std::optional<SentCommand> last_sent(const std::filesystem::path& command_log);
 // The logged command with this sequence number (the client logs each one before sending it).
 std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& command_log,
