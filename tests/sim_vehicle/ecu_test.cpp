@@ -7,6 +7,7 @@
 #include "zeus/dbc/codec.hpp"
 #include "zeus/sim_vehicle/dbw_ecu.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
+#include "zeus/testing/frame_collector.hpp"
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/encoder.hpp"
 
@@ -21,10 +22,7 @@ vehicle::Profile load_zeus_dbw() {
   return std::move(p).value();
 }
 
-struct Collect final : safety::FrameSink {
-  std::vector<dbc::CanFrame> frames;
-  void send(const dbc::CanFrame& frame) override { frames.push_back(frame); }
-};
+using Collect = ::zeus::testing::FrameCollector;
 
 class EcuTest : public ::testing::Test {
  protected:

@@ -6,16 +6,14 @@
 #include <vector>
 
 #include "zeus/sim_vehicle/simulator.hpp"
+#include "zeus/testing/frame_collector.hpp"
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/encoder.hpp"
 
 namespace zeus::sim_vehicle {
 namespace {
 
-struct Collect final : safety::FrameSink {
-  std::vector<dbc::CanFrame> frames;
-  void send(const dbc::CanFrame& frame) override { frames.push_back(frame); }
-};
+using Collect = ::zeus::testing::FrameCollector;
 
 TEST(GmSimulator, TorqueSteeringAndLongitudinalFollowTheCore) {
   const auto dbc =

@@ -7,6 +7,7 @@
 
 #include "test_util.hpp"
 #include "zeus/dbc/integrity.hpp"
+#include "zeus/testing/frame_collector.hpp"
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
 #include "zeus/vehicle/encoder.hpp"
@@ -16,10 +17,7 @@ namespace {
 
 constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
 
-struct Collect final : safety::FrameSink {
-  std::vector<dbc::CanFrame> frames;
-  void send(const dbc::CanFrame& frame) override { frames.push_back(frame); }
-};
+using Collect = ::zeus::testing::FrameCollector;
 
 class ZeusDbwCodec : public ::testing::Test {
  protected:
