@@ -1,12 +1,3 @@
 #!/usr/bin/env bash
-# Seeds for fuzz_nmea: the first 4 KiB of each shared gnss/nmea file (small inputs keep libFuzzer
-# fast; whole multi-hundred-kB logs would cap it at a few runs per second).
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-src="$here/../../../../shared/data/gnss/nmea"
-[[ -d "$src" ]] || exit 0
-out="${TMPDIR:-/tmp}/zeus_fuzz_seeds_nmea"
-rm -rf "$out" && mkdir -p "$out"
-for f in "$src"/*; do
-  [[ -f "$f" && -s "$f" ]] && head -c 4096 "$f" >"$out/$(basename "$f")"
-done
-echo "$out"
+# Seeds for fuzz_nmea: the head of each shared gnss/nmea log.
+exec "$(dirname "${BASH_SOURCE[0]}")/head_seeds.sh" gnss/nmea nmea
