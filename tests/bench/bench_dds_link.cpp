@@ -12,6 +12,9 @@
 // ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/<name>.txt ("send_s rtt_us oneway_us"),
 // so the harness can cut it into 1 s windows exactly as ddsperf reports; ZEUS_BENCH_COUNT_SCALE
 // runs a fraction of the samples (for rounds interleaved with ddsperf).
+// A round trip runs from just before dds_write of the ping to the pong deserialised in the
+// pinging process, as in ddsperf; but ddsperf *prints* half of it (round trip / 2, its
+// latency estimate), so its printed numbers are doubled before being compared with these.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -195,8 +198,10 @@ class RoundTrip {
 
  private:
   void on_pong() {
-    const auto now = Clock::now();
     pong_.take([&](const T& s, auto&) {
+      // Stamped with the sample in hand (deserialised), where ddsperf stamps its pongs: after
+      // dds_take (for a 2-7 MB sample the take is a multi-MB copy).
+      const auto now = Clock::now();
       std::lock_guard lock(mutex_);
       const auto it = sent_.find(s.header.stamp.sec);
       if (it == sent_.end()) return;
