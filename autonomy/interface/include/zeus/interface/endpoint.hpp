@@ -110,7 +110,7 @@ class ReaderBase {
 // Samples a reader deserialises into, kept between takes: Cyclone reuses a sample's sequence
 // and string buffers when they are large enough, so a stream of 2-7 MB clouds or images costs
 // one copy per sample instead of a fresh allocation, a copy and a free (what the loaned take
-// did: ~3x the ddsperf round trip for a 2 MB cloud).
+// did: a 2.1 MB cloud round trip took 5.1 ms instead of 3.0 ms).
 class SampleSlots {
  public:
   static constexpr int kCount = 16;
