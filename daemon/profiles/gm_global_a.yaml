@@ -11,6 +11,8 @@ description: Chevrolet Bolt EV/EUV (GM Global-A), torque steering, gas/regen + f
 dbc: ../../../shared/data/dbc/opendbc_gm/gm_global_a_powertrain.dbc   # overridden by --dbc
 # opendbc's file has a VAL_ for a signal it does not define; load it leniently (warnings).
 dbc_strict: false
+# GM's ECUs check the command messages' cycle time: frames go out on the control tick only.
+tx_timing: periodic
 
 longitudinal:
   # Regen serves decelerations down to -1 m/s^2 (openpilot's max_regen_acceleration on EVs);

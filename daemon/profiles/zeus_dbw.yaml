@@ -4,6 +4,9 @@
 name: zeus_dbw
 description: zeus by-wire ECU, road-wheel angle steering, acceleration + brake requests
 dbc: ../../dbc/zeus_dbw.dbc   # relative to this file; zeusd.yaml vehicle.dbc overrides it
+# The zeus ECU takes its command messages cyclic-and-on-event: zeusd sends them as soon as a fresh
+# command arrives (never closer than half a period, see docs/zeusd.md), not only on its tick.
+tx_timing: on_command
 
 longitudinal:
   # The ECU blends propulsion and regeneration down to this; the friction brake the rest.

@@ -1,7 +1,8 @@
 # zeusd: wires the CAN HAL, the vehicle profile, the pure safety core, the drivers and the DDS
 # link into one 100 Hz process.
-#  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, deadline monitor,
-#                    systemd notify, driver workers, shutdown sequencing), unit-tested directly
+#  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, step
+#                    scheduler, deadline monitor, systemd notify, driver workers, shutdown
+#                    sequencing), unit-tested directly
 #  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link) and its
 #                    sensor adapters (zeus_hal_gnss, zeus_hal_lidar, zeus_hal_camera)
 #  zeusd             the executable
@@ -13,6 +14,7 @@ zeus_library(NAME zeus_daemon_core
     src/event_loop.cpp
     src/logging.cpp
     src/shutdown_sequencer.cpp
+    src/step_scheduler.cpp
     src/systemd_notifier.cpp
   PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads
   PRIVATE_LIBS yaml-cpp fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)

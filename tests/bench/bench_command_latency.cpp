@@ -2,18 +2,20 @@
 //
 // A real bench (zeus-vehicle-sim + zeusd on a private vbus and DDS domain, from the integration
 // test support) and, in this process, a zeus_client commander and a passive vbus probe. Once
-// engaged, the client alternates the steering command between two angles (a step small enough
-// for zeusd's standstill rate limit, so one control step reaches it) at a jittered ~33 Hz; the
+// engaged, the client alternates the steering command between two angles 5 mrad apart; the
 // latency of a command is from just before Client::send() to the first DBW_SteeringCmd frame
 // carrying its angle (both CLOCK_REALTIME: the client's stamp and vbus's put-on-bus stamp).
 //
-// zeusd sends command frames on its 100 Hz tick, so this includes 0..10 ms of waiting for the
-// next tick; the DDS hop alone is bench_dds_link's command one-way figure. The send times are
-// jittered so they fall uniformly over the tick, which also measures the hop into the real
-// zeusd: a command that takes d to reach zeusd's drain misses the first tick after its send
-// with probability d / 10 ms, seen on the bus as a frame with the old angle sent after it
-// (missed_ticks; transit_est_us = their fraction x 10 ms, +-1 miss = +-25 us at 400 commands).
-// With ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/command_e2e.txt
+// zeus_dbw sends on command (docs/zeusd.md, "When frames go out"): zeusd steps as soon as a
+// fresh command arrives. Two clients:
+//   Steady     100 Hz on an absolute schedule, as a controller runs: zeusd locks to it and
+//              every command is stepped on arrival, a full period after the previous one, so
+//              the 5 mrad step is inside the standstill rate limit (0.6 rad/s x 10 ms).
+//   Irregular  ~33 Hz, jittered so sends fall anywhere in zeusd's period: a command may arrive
+//              just after a periodic step; it is stepped at once, but the rate limit over that
+//              short interval allows only part of the 5 mrad, so the frame carrying all of it is
+//              the next one. This is the rate limit at work, not transport: shown for honesty.
+// With ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/command_e2e_<client>.txt
 // ("send_s latency_us 0").
 #include <benchmark/benchmark.h>
 
@@ -36,7 +38,6 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr int kCommands = 400;
-constexpr double kTickUs = 10'000;     // zeusd's control period (100 Hz)
 constexpr double kStepRad = 0.0025;    // +-: 5 mrad per change, under 0.6 rad/s * 10 ms
 constexpr double kMatchRad = 0.00005;  // half the DBC resolution (0.0001 rad)
 
@@ -89,23 +90,36 @@ struct Sent {
 
 struct Run {
   std::vector<double> latency_us;
-  int missed_ticks = 0;
   std::size_t frames = 0;
+  double seconds = 0;
 };
+
+enum class Pattern { kSteady, kIrregular };
 
 // Sends kCommands alternating angles; each one's latency is to the first frame that changes
 // to its angle (a frame already at that angle, e.g. after a safe stop, is no match).
-Run measure(zeus::client::Client& car, zeus::itest::Bench& bench) {
+Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern pattern,
+            const std::string& samples_name) {
   std::mt19937 rng(5);  // fixed: the same schedule every run
   std::uniform_int_distribution<int> jitter_us(0, 10'000);
+  const auto interval = [&] {
+    return pattern == Pattern::kSteady
+               ? std::chrono::microseconds(10'000)
+               : std::chrono::microseconds(25'000) + std::chrono::microseconds(jitter_us(rng));
+  };
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < 50; ++i) {  // lead-in at the same cadence, not measured
+    car.send(steer(0.0));
+    next += interval();
+    std::this_thread::sleep_until(next);
+  }
   std::vector<Sent> sent;
   const std::int64_t start_wall = zeus::interface::now_realtime_ns();
-  auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < kCommands; ++i) {
     const double rad = (i % 2 == 0) ? kStepRad : -kStepRad;
     sent.push_back({zeus::interface::now_realtime_ns(), rad});
     car.send(steer(rad));
-    next += 25ms + std::chrono::microseconds(jitter_us(rng));
+    next += interval();
     std::this_thread::sleep_until(next);
   }
   std::this_thread::sleep_for(50ms);  // the last frame
@@ -113,9 +127,10 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench) {
   const auto frames = bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd", start_wall);
   Run run;
   run.frames = frames.size();
+  run.seconds = static_cast<double>(zeus::interface::now_realtime_ns() - start_wall) / 1e9;
   std::ofstream samples;
   if (const char* dir = std::getenv("ZEUS_BENCH_SAMPLES_DIR"); dir != nullptr && *dir) {
-    samples.open(std::string(dir) + "/command_e2e.txt");
+    samples.open(std::string(dir) + "/" + samples_name + ".txt");
   }
   const auto at = [](const auto& frame, double rad) {
     return std::abs(frame.value - rad) < kMatchRad;
@@ -129,7 +144,6 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench) {
       if (g == 0 || at(frames[g - 1], sent[i].steer_rad)) break;  // not a change: no match
       const double us = static_cast<double>(frames[g].stamp_ns - sent[i].wall_ns) / 1e3;
       run.latency_us.push_back(us);
-      if (frames[g - 1].stamp_ns > sent[i].wall_ns) ++run.missed_ticks;
       if (samples) {
         samples << static_cast<double>(sent[i].wall_ns - start_wall) / 1e9 << ' ' << us << " 0\n";
       }
@@ -139,7 +153,7 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench) {
   return run;
 }
 
-void BM_CommandToCanFrame(benchmark::State& state) {
+void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::string& name) {
   const std::string missing = zeus::itest::Bench::missing_binaries();
   if (!missing.empty()) {
     state.SkipWithError(("not built: " + missing).c_str());
@@ -167,7 +181,7 @@ void BM_CommandToCanFrame(benchmark::State& state) {
     int attempts = 0;
     while (true) {
       ++attempts;
-      run = measure(car, bench);
+      run = measure(car, bench, pattern, name);
       const auto status = car.status();
       if (status && status->state == "ENGAGED") break;
       if (attempts == 3 || !engage(car, why)) {
@@ -187,15 +201,27 @@ void BM_CommandToCanFrame(benchmark::State& state) {
     state.counters["superseded"] = static_cast<double>(kCommands - latency_us.size());
     state.counters["frames"] = static_cast<double>(run.frames);
     state.counters["attempts"] = attempts;
-    state.counters["missed_ticks"] = run.missed_ticks;
-    state.counters["transit_est_us"] =
-        latency_us.empty() ? -1.0
-                           : kTickUs * run.missed_ticks / static_cast<double>(latency_us.size());
+    // What the bus sees: stepping on command must not push the frame rate much past 100 Hz.
+    state.counters["frame_rate_hz"] = static_cast<double>(run.frames) / run.seconds;
   }
   car.disengage();
 }
 
-BENCHMARK(BM_CommandToCanFrame)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
+void BM_CommandToCanFrameSteady(benchmark::State& state) {
+  command_to_can_frame(state, Pattern::kSteady, "command_e2e_steady");
+}
+void BM_CommandToCanFrameIrregular(benchmark::State& state) {
+  command_to_can_frame(state, Pattern::kIrregular, "command_e2e_irregular");
+}
+
+BENCHMARK(BM_CommandToCanFrameSteady)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CommandToCanFrameIrregular)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -4,7 +4,8 @@
 # same socket buffers), payload by payload and back to back so both see the same load:
 #   command   ddsperf ping/pong 16 B reliable @100 Hz  vs  bench_dds_link Command round trip and
 #             one way (zeus type + command QoS), and bench_command_latency: client send -> the
-#             command's CAN frame on the bus through a real zeusd on vbus
+#             command's CAN frame on the bus through a real zeusd on vbus (a 100 Hz client, the
+#             headline, and an irregular one)
 #   cloud     2.1 MB best-effort @10 Hz      image  6.9 MB best-effort @30 Hz (round trips)
 # Both sides are reduced the same way: 1 s windows, p50 = median of the windows' medians,
 # p99 = the largest window p99 (how ddsperf prints them). Writes OUT/dds_vs_ddsperf.md.
@@ -161,17 +162,23 @@ sent="$(zeus_run "$bench" CommandBareRoundTrip)"
 row "Command round trip, plain reliable QoS" "16 B round trip" "$d_cmd" \
   "$(windows "$out/command_bare.txt" 1 "$sent")"
 if [[ -x "$e2e" ]]; then
-  rm -f "$out/command_e2e.txt"
-  sent="$(zeus_run "$e2e" CommandToCanFrame)"
-  if ((sent > 0)); then
-    e2e_row="$(windows "$out/command_e2e.txt" 1 "$sent")"
-    row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip" "$d_cmd" "$e2e_row"
-    row "Command send → CAN frame (zeusd 100 Hz tick)" "16 B round trip / 2" "$d_cmd" "$e2e_row" 2
-  else
-    echo "| Command send → CAN frame | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
-      "$out/bench_command_latency_CommandToCanFrame.log" || echo 'see its log') | | | | | |" \
-      >>"$table"
-  fi
+  # e2e_row FILTER SAMPLES LABEL: client send -> the command's CAN frame through a real zeusd.
+  e2e_row() {
+    rm -f "$out/$2.txt"
+    sent="$(zeus_run "$e2e" "$1")"
+    if ((sent > 0)); then
+      local z
+      z="$(windows "$out/$2.txt" 1 "$sent")"
+      row "$3" "16 B round trip" "$d_cmd" "$z"
+    else
+      echo "| $3 | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
+        "$out/bench_command_latency_$1.log" || echo 'see its log') | | | | | |" >>"$table"
+    fi
+  }
+  e2e_row CommandToCanFrameSteady command_e2e_steady \
+    "Command send → CAN frame, client at 100 Hz (zeusd steps on arrival)"
+  e2e_row CommandToCanFrameIrregular command_e2e_irregular \
+    "Command send → CAN frame, irregular ~33 Hz client (rate limit over short steps)"
 fi
 
 # Large samples: three rounds of ddsperf (glibc's default heap), ddsperf with the heap settings
@@ -207,11 +214,12 @@ def bench(name):
         return json.load(open(f"{sys.argv[1]}/{name}.json"))["benchmarks"][0]
     except Exception:
         return None
-e = bench("bench_command_latency_CommandToCanFrame")
-if e and "superseded" in e:
-    print(f"send → CAN frame: {int(e['superseded'])} of {int(e['sent'])} commands superseded before "
-          f"reaching the bus, {int(e['attempts'])} attempt(s); hop into zeusd estimated from ticks "
-          f"missed: {e['transit_est_us']:.0f} µs mean ({int(e['missed_ticks'])} missed).")
+for name in ("CommandToCanFrameSteady", "CommandToCanFrameIrregular"):
+    e = bench(f"bench_command_latency_{name}")
+    if e and "frame_rate_hz" in e:
+        print(f"{name}: {int(e['superseded'])} of {int(e['sent'])} commands superseded before "
+              f"reaching the bus, {int(e['attempts'])} attempt(s), DBW_SteeringCmd at "
+              f"{e['frame_rate_hz']:.1f} Hz on the bus.")
 for name in ("CommandRoundTrip", "CommandBareRoundTrip", "CloudRoundTrip", "ImageRoundTrip"):
     b = bench(f"bench_dds_link_{name}")
     if b and "write_p50_us" in b:

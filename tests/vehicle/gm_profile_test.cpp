@@ -53,6 +53,7 @@ TEST_F(GmProfile, WhitelistIsTheThreeOpenpilotCommandMessages) {
   EXPECT_EQ(tx[2].id, 0x315U);
   EXPECT_EQ(tx[2].len, 5U);
   EXPECT_NE(profile->find_report("ECMPRDNL2"), nullptr);
+  EXPECT_EQ(profile->tx_timing, TxTiming::kPeriodic);  // GM ECUs check the cycle time
 }
 
 TEST_F(GmProfile, ChecksumsFollowOpenpilotsFormulas) {

@@ -46,6 +46,19 @@ TEST(Profile, ZeusDbwLoadsWithItsWhitelistAndRxChecks) {
   EXPECT_EQ(p.limits.command_timeout_ns, 100'000'000);
 }
 
+TEST(Profile, TxTimingIsOnCommandForZeusDbwPeriodicByDefaultAndValidated) {
+  EXPECT_EQ(testing::load_or_die(testing::zeus_dbw_yaml()).tx_timing, TxTiming::kOnCommand);
+  const auto without = zeus_dbw_text_with("tx_timing: on_command", "");
+  TempProfile file(without);
+  auto loaded = load_profile(file.path());
+  ASSERT_TRUE(loaded.ok()) << loaded.error_message();
+  EXPECT_EQ(loaded.value().tx_timing, TxTiming::kPeriodic);  // the safe reading for an unknown ECU
+  const auto e = load_error(zeus_dbw_text_with("tx_timing: on_command", "tx_timing: asap"));
+  EXPECT_NE(e.find("tx_timing"), std::string::npos) << e;
+  EXPECT_NE(e.find("'asap'"), std::string::npos) << e;
+  EXPECT_NE(e.find("periodic or on_command"), std::string::npos) << e;
+}
+
 TEST(Profile, ShippedProfileLookupByName) {
   EXPECT_EQ(shipped_profile("zeus_dbw").filename(), "zeus_dbw.yaml");
   EXPECT_TRUE(std::filesystem::exists(shipped_profile("zeus_dbw")));

@@ -157,7 +157,7 @@ struct DaemonLink::Impl {
   std::optional<AuthorizedCommand> pending_command;
   std::vector<IncomingRequest> pending_requests;
   std::deque<LinkEvent> events;
-  std::function<void()> input_callback;
+  std::function<void(DaemonLink::Input)> input_callback;
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
   std::string last_mode = safety::to_string(safety::Mode::kStandby);
   // Clients resend a request until answered (discovery may not have matched the reply path
@@ -264,17 +264,18 @@ struct DaemonLink::Impl {
     if (loss) push_event(LinkEvent::Kind::kLeaseLost, loss->holder, to_string(loss->why), mono_ns);
   }
 
-  void notify() {
-    std::function<void()> callback;
+  void notify(DaemonLink::Input what) {
+    std::function<void(DaemonLink::Input)> callback;
     {
       std::lock_guard lock(mutex);
       callback = input_callback;
     }
-    if (callback) callback();
+    if (callback) callback(what);
   }
 
   void on_commands() {
     bool queued = false;
+    bool accepted = false;
     command_reader->take([&](const itf::Command& wire, const dds_sample_info_t& info) {
       const Instant now = clock();
       const std::string sender = owner_of(command_reader->handle(), info.publication_handle);
@@ -296,8 +297,9 @@ struct DaemonLink::Impl {
       pending_command = AuthorizedCommand{std::get<safety::Command>(adapted), sender,
                                           itf::to_ns(wire.header.stamp)};
       deadline_watch = true;
+      accepted = true;
     });
-    if (queued) notify();
+    if (queued) notify(accepted ? DaemonLink::Input::kCommand : DaemonLink::Input::kEvent);
   }
 
   static std::string request_key(const std::string& client_id, std::uint64_t request_id) {
@@ -342,6 +344,7 @@ struct DaemonLink::Impl {
 
   void on_requests() {
     bool queued = false;
+    bool for_core = false;
     request_reader->take([&](const itf::Request& wire, const dds_sample_info_t& info) {
       const Instant now = clock();
       const std::string sender = owner_of(request_reader->handle(), info.publication_handle);
@@ -377,6 +380,7 @@ struct DaemonLink::Impl {
               pending_requests.push_back(IncomingRequest{sender, name, wire.request_id,
                                                          to_safety_request(type), now.mono_ns});
               log_request(key, CachedReply{});
+              for_core = true;
               return;
             }
           } else {
@@ -387,7 +391,7 @@ struct DaemonLink::Impl {
       }
       answer(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason, mode);
     });
-    if (queued) notify();
+    if (queued) notify(for_core ? DaemonLink::Input::kRequest : DaemonLink::Input::kEvent);
   }
 
   void on_heartbeats() {
@@ -420,7 +424,7 @@ struct DaemonLink::Impl {
       }
       push_loss(authority.on_liveliness_lost(who), now.mono_ns);
     }
-    notify();
+    notify(DaemonLink::Input::kEvent);
   }
 
   void on_deadline_missed() {
@@ -434,7 +438,7 @@ struct DaemonLink::Impl {
                  fmt::format("no command for {} ms", config.timing.command_deadline_ns / 1'000'000),
                  now.mono_ns);
     }
-    notify();
+    notify(DaemonLink::Input::kEvent);
   }
 };
 
@@ -443,7 +447,7 @@ DaemonLink::DaemonLink(LinkConfig config, Clock clock)
 
 DaemonLink::~DaemonLink() = default;
 
-void DaemonLink::set_input_callback(std::function<void()> callback) {
+void DaemonLink::set_input_callback(std::function<void(Input)> callback) {
   std::lock_guard lock(impl_->mutex);
   impl_->input_callback = std::move(callback);
 }

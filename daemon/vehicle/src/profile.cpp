@@ -434,8 +434,8 @@ Profile Loader::load(const LoadOptions& options) {
   }
   if (!root.IsMap()) throw LoadError{fmt::format("{}: expected a YAML mapping", path_.string())};
   only_keys(root, "",
-            {"name", "description", "dbc", "dbc_strict", "longitudinal", "limits", "commands",
-             "reports", "hooks"});
+            {"name", "description", "dbc", "dbc_strict", "tx_timing", "longitudinal", "limits",
+             "commands", "reports", "hooks"});
 
   Profile profile;
   profile.yaml_path = path_;
@@ -460,6 +460,14 @@ Profile Loader::load(const LoadOptions& options) {
   }
   auto db = std::make_shared<dbc::Database>(std::move(*parsed.database));
 
+  if (const auto timing = root["tx_timing"]) {
+    const std::string value = string(timing, "tx_timing");
+    if (value == "on_command") {
+      profile.tx_timing = TxTiming::kOnCommand;
+    } else if (value != "periodic") {
+      fail(timing, "tx_timing", fmt::format("must be periodic or on_command, found '{}'", value));
+    }
+  }
   if (const auto lon = root["longitudinal"]) {
     require_map(lon, "longitudinal");
     only_keys(lon, "longitudinal", {"propulsion_min_mps2"});

@@ -6,7 +6,9 @@
 #include <sys/epoll.h>
 
 #include <algorithm>
+#include <atomic>
 #include <deque>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/status_report.hpp"
+#include "zeus/daemon/step_scheduler.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
@@ -61,10 +64,16 @@ struct Daemon::Impl {
   safety::Config safety_config;
   safety::State state;
   std::unique_ptr<can::CanBus> bus;
+  // One step at a time: the loop's handlers and a command arriving on Cyclone's thread (which
+  // steps right there, saving a thread wake-up) take it. Declared before `link`, whose
+  // destructor waits for a running callback.
+  std::mutex step_mutex;
+  bool running = false;  // under step_mutex: arrivals are ignored before run() and after it
   std::unique_ptr<link::DaemonLink> link;
   SensorHub sensors;
   EventLoop loop;
-  std::optional<PeriodicTimer> timer;
+  std::optional<StepScheduler> scheduler;
+  OneShotTimer step_timer;
   OneShotTimer watchdog_timer;
   std::int64_t watched_command_ns = 0;
   std::uint64_t watchdog_steps = 0;
@@ -83,7 +92,7 @@ struct Daemon::Impl {
   std::uint64_t tx_failures = 0;
   std::int64_t next_status_ns = 0;
   std::int64_t next_supervisor_ns = 0;
-  bool exit_now = false;
+  std::atomic<bool> exit_now = false;
   int exit_code = 0;
 
   Impl(DaemonConfig cfg, RunOptions opts)
@@ -147,6 +156,12 @@ struct Daemon::Impl {
     } catch (const std::exception& e) {
       throw StartupError(fmt::format("DDS link (domain {}): {}", config.link.domain_id, e.what()));
     }
+    // A fresh command or a request may step at once (the scheduler decides); events
+    // (rejections, liveliness) wait for the next step, so a rejected client sending fast
+    // cannot make zeusd step faster.
+    link->set_input_callback([this](link::DaemonLink::Input what) {
+      if (what != link::DaemonLink::Input::kEvent) on_link_input();
+    });
   }
 
   void start_drivers() { sensors.start(config, link.get()); }
@@ -245,12 +260,39 @@ struct Daemon::Impl {
     }
   }
 
-  // ---- the control tick ---------------------------------------------------------------------
+  // ---- the control step ---------------------------------------------------------------------
 
-  void on_tick() {
-    const std::uint64_t expirations = timer->consume();
-    if (expirations == 0) return;
-    control_step(timer->last_deadline_ns(), expirations, false);
+  void on_step_timer() {
+    if (!step_timer.consume()) return;
+    const std::int64_t now = monotonic_now_ns();
+    if (scheduler->due(now)) {
+      scheduled_step(now);
+    } else {
+      step_timer.arm_at(scheduler->deadline_ns());
+    }
+  }
+
+  // A command or request arrived (on Cyclone's receive thread): step right here when the
+  // scheduler allows it, so the command reaches the bus after the DDS hop instead of waiting
+  // for the next period, and without waking the loop's thread first.
+  void on_link_input() {
+    std::lock_guard lock(step_mutex);
+    if (!running) return;
+    const std::int64_t now = monotonic_now_ns();
+    if (!scheduler->arrival(now)) return;
+    if (scheduler->due(now)) {
+      scheduled_step(now);
+    } else {
+      step_timer.arm_at(scheduler->deadline_ns());
+    }
+  }
+
+  void scheduled_step(std::int64_t now_ns) {
+    const ScheduledStep step = scheduler->begin(now_ns);
+    const bool carried_command = control_step(step.deadline_ns, step.expirations, false);
+    scheduler->end(carried_command);
+    step_timer.arm_at(scheduler->deadline_ns());
+    arm_watchdog(scheduler->deadline_ns());
   }
 
   // The command watchdog fires between two ticks: step once more right then, so the safe stop
@@ -264,6 +306,7 @@ struct Daemon::Impl {
     }
     ++watchdog_steps;
     control_step(monotonic_now_ns(), 1, true);
+    arm_watchdog(scheduler->deadline_ns());
   }
 
   void arm_watchdog(std::int64_t next_tick_ns) {
@@ -281,7 +324,8 @@ struct Daemon::Impl {
     watchdog_timer.arm_at(expiry_ns);
   }
 
-  void control_step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
+  // One pass of read, decide, send. Returns whether it consumed a fresh command.
+  bool control_step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
     const std::int64_t started_ns = monotonic_now_ns();
 
     drain_bus();
@@ -319,7 +363,6 @@ struct Daemon::Impl {
 
     recorder.flush();
     const std::int64_t finished_ns = monotonic_now_ns();
-    arm_watchdog(timer->last_deadline_ns() + timer->period_ns());
     if (watchdog_step) {
       spdlog::info("watchdog_step command_age_ms={:.2f}",
                    static_cast<double>(result.outputs.command_age_ns) / 1e6);
@@ -339,6 +382,7 @@ struct Daemon::Impl {
       }
       exit_now = true;
     }
+    return command.has_value();
   }
 
   void send_frames(const safety::Outputs& outputs) {
@@ -410,20 +454,37 @@ struct Daemon::Impl {
   }
 
   int run() {
-    timer.emplace(config.control_period_ns());
-    loop.add(timer->fd(), EPOLLIN, [this](std::uint32_t) { on_tick(); });
-    loop.add(watchdog_timer.fd(), EPOLLIN, [this](std::uint32_t) { on_watchdog(); });
-    loop.add(signals.fd(), EPOLLIN, [this](std::uint32_t) { on_signal(); });
+    const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
+    scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
+    step_timer.arm_at(scheduler->deadline_ns());
+    const auto locked = [this](void (Impl::*handler)()) {
+      return [this, handler](std::uint32_t) {
+        std::lock_guard lock(step_mutex);
+        (this->*handler)();
+      };
+    };
+    loop.add(step_timer.fd(), EPOLLIN, locked(&Impl::on_step_timer));
+    loop.add(watchdog_timer.fd(), EPOLLIN, locked(&Impl::on_watchdog));
+    loop.add(signals.fd(), EPOLLIN, locked(&Impl::on_signal));
     // Frames are drained as they arrive so the bus queue never backs up between ticks; they
     // are processed at the next tick, in order.
-    loop.add(bus->fd(), EPOLLIN, [this](std::uint32_t) { drain_bus(); });
+    loop.add(bus->fd(), EPOLLIN, locked(&Impl::drain_bus));
     spdlog::info(
-        "started profile={} dbc={} bus={} rate_hz={} link={} domain={} drivers={} watchdog_s={}",
+        "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} drivers={} "
+        "watchdog_s={}",
         profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
-        config.link.enabled, config.link.domain_id, sensors.size(),
-        static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
+        on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
+        sensors.size(), static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
     notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
+    {
+      std::lock_guard lock(step_mutex);
+      running = true;
+    }
     while (!exit_now) loop.run_once(100);
+    {
+      std::lock_guard lock(step_mutex);
+      running = false;
+    }
     sensors.stop();
     recorder.stop();
     return exit_code;

@@ -77,31 +77,6 @@ int EventLoop::run_once(int timeout_ms) {
   return ran;
 }
 
-PeriodicTimer::PeriodicTimer(std::int64_t period_ns)
-    : fd_(::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC)), period_ns_(period_ns) {
-  if (!fd_) throw_errno("timerfd_create");
-  if (period_ns <= 0) throw std::invalid_argument("PeriodicTimer: period must be positive");
-  first_deadline_ns_ = monotonic_now_ns() + period_ns;
-  itimerspec spec{};
-  spec.it_value.tv_sec = first_deadline_ns_ / 1'000'000'000;
-  spec.it_value.tv_nsec = first_deadline_ns_ % 1'000'000'000;
-  spec.it_interval.tv_sec = period_ns / 1'000'000'000;
-  spec.it_interval.tv_nsec = period_ns % 1'000'000'000;
-  if (::timerfd_settime(fd_.get(), TFD_TIMER_ABSTIME, &spec, nullptr) != 0) {
-    throw_errno("timerfd_settime");
-  }
-}
-
-std::uint64_t PeriodicTimer::consume() {
-  std::uint64_t expirations = 0;
-  const ssize_t n = ::read(fd_.get(), &expirations, sizeof expirations);
-  if (n != static_cast<ssize_t>(sizeof expirations)) return 0;
-  expirations_total_ += expirations;
-  last_deadline_ns_ =
-      first_deadline_ns_ + static_cast<std::int64_t>(expirations_total_ - 1) * period_ns_;
-  return expirations;
-}
-
 OneShotTimer::OneShotTimer() : fd_(::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC)) {
   if (!fd_) throw_errno("timerfd_create");
 }

@@ -8,21 +8,26 @@
 namespace zeus::daemon {
 namespace {
 
-TEST(PeriodicTimer, TicksOnAnAbsoluteScheduleAndReportsMissedExpirations) {
-  constexpr std::int64_t kPeriod = 5'000'000;
-  PeriodicTimer timer(kPeriod);
+TEST(OneShotTimer, FiresOnceAtItsAbsoluteTimeAndCanBeRearmedEarlier) {
+  OneShotTimer timer;
   EventLoop loop;
-  std::uint64_t total = 0;
-  loop.add(timer.fd(), EPOLLIN, [&](std::uint32_t) { total += timer.consume(); });
+  int fired = 0;
+  std::int64_t fired_at = 0;
+  loop.add(timer.fd(), EPOLLIN, [&](std::uint32_t) {
+    if (timer.consume()) {
+      ++fired;
+      fired_at = monotonic_now_ns();
+    }
+  });
   const std::int64_t begin = monotonic_now_ns();
-  while (total < 4) loop.run_once(100);
-  const std::int64_t deadline = timer.last_deadline_ns();
-  EXPECT_LE(deadline, monotonic_now_ns());
-  EXPECT_GE(monotonic_now_ns() - begin, 3 * kPeriod);
-  usleep(20'000);  // sleep through ~4 periods: they must show up as expirations, not drift
-  loop.run_once(100);
-  EXPECT_GE(total, 7u);
-  EXPECT_EQ((timer.last_deadline_ns() - deadline) % kPeriod, 0);
+  timer.arm_at(begin + 500'000'000);
+  timer.arm_at(begin + 5'000'000);  // pulled in: the later time is forgotten
+  while (fired == 0) loop.run_once(1000);
+  EXPECT_GE(fired_at, begin + 5'000'000);
+  EXPECT_LT(fired_at, begin + 500'000'000);
+  EXPECT_FALSE(timer.armed());
+  EXPECT_EQ(loop.run_once(20), 0);  // one-shot: nothing more
+  EXPECT_EQ(fired, 1);
 }
 
 TEST(SignalSet, DeliversSignalsThroughTheFd) {

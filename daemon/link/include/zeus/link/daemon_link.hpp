@@ -95,8 +95,11 @@ class DaemonLink {
   DaemonLink(const DaemonLink&) = delete;
   DaemonLink& operator=(const DaemonLink&) = delete;
 
-  // Called from a DDS thread whenever a command, request or event was queued.
-  void set_input_callback(std::function<void()> callback);
+  // What was just queued: an accepted command, a request for the core, or an event (rejections,
+  // liveliness, deadline). zeusd steps at once on the first two.
+  enum class Input : std::uint8_t { kCommand, kRequest, kEvent };
+  // Called from a DDS thread whenever something was queued; must be quick and thread-safe.
+  void set_input_callback(std::function<void(Input)> callback);
 
   std::optional<AuthorizedCommand> take_command();  // the newest accepted one since last call
   std::vector<IncomingRequest> take_requests();

@@ -82,12 +82,18 @@ struct Hooks {
   std::optional<SteerTorqueHook> steer_torque_from_angle;
 };
 
+// When command frames go out. periodic: on the control tick only, for ECUs that check the
+// cycle time (GM). on_command: also as soon as a fresh command arrives, so its frames reach the
+// bus after the DDS hop instead of up to a period later (the ECU takes cyclic-and-on-event).
+enum class TxTiming : std::uint8_t { kPeriodic, kOnCommand };
+
 struct Profile {
   std::string name;
   std::filesystem::path yaml_path;
   std::filesystem::path dbc_path;
   std::shared_ptr<const dbc::Database> dbc;  // integrity configured from the profile
   safety::Limits limits;
+  TxTiming tx_timing = TxTiming::kPeriodic;
   double propulsion_min_mps2 = -10.0;  // most negative accel the powertrain alone serves
   std::vector<MessageSpec> commands;   // the TX whitelist, in YAML order
   std::vector<MessageSpec> reports;    // the RX checks, in YAML order

@@ -108,9 +108,7 @@ struct DaemonConfig {
   RecordingConfig recording;
   LogConfig log;
 
-  std::int64_t control_period_ns() const {
-    return std::llround(1e9 / control_rate_hz);
-  }
+  std::int64_t control_period_ns() const { return std::llround(1e9 / control_rate_hz); }
 };
 
 // Parses YAML text; `source` names the file in error messages and anchors relative paths.

@@ -1,8 +1,10 @@
 // zeusd as a library object: constructed from a validated config (everything that can fail at
 // start-up fails in the constructor, with a message naming file and field), then run() until a
-// termination signal. One thread runs the 100 Hz control loop (timer, signals and the CAN bus
-// on one epoll set); drivers run on worker threads; the DDS link has Cyclone's own threads and
-// hands commands over through a lock-free-ish queue read once per tick.
+// termination signal. One thread runs the 100 Hz control loop (step timer, signals and the CAN
+// bus on one epoll set); drivers run on worker threads; the DDS link has Cyclone's own threads
+// and queues what it accepted. When the profile sends on command, a fresh command is stepped at
+// once on the Cyclone thread it arrived on (StepScheduler decides when; one mutex keeps steps
+// one at a time), else at the loop's next period.
 #pragma once
 
 #include <memory>

@@ -1,6 +1,6 @@
-// The daemon's single-threaded core: one epoll set watching the control timer, the signal fd
-// and the CAN bus. Drivers never run here (they have their own threads) so nothing slow can sit
-// between two control ticks.
+// The daemon's loop: one epoll set watching the step timer, the command watchdog timer, the
+// signal fd and the CAN bus. Drivers never run here (they have their own threads) so nothing
+// slow can sit between two control ticks.
 #pragma once
 
 #include <sys/types.h>
@@ -50,26 +50,6 @@ class EventLoop {
  private:
   UniqueFd epoll_;
   std::map<int, Handler> handlers_;
-};
-
-// CLOCK_MONOTONIC periodic timer with absolute deadlines, so ticks never drift and a late tick
-// is reported as missed expirations rather than silently shifting the schedule.
-class PeriodicTimer {
- public:
-  explicit PeriodicTimer(std::int64_t period_ns);
-  int fd() const { return fd_.get(); }
-  std::int64_t period_ns() const { return period_ns_; }
-  // Reads the expiration count (>= 1 when the fd was readable, 0 when nothing expired yet).
-  std::uint64_t consume();
-  // The deadline the most recent expiration belonged to.
-  std::int64_t last_deadline_ns() const { return last_deadline_ns_; }
-
- private:
-  UniqueFd fd_;
-  std::int64_t period_ns_;
-  std::int64_t first_deadline_ns_ = 0;
-  std::uint64_t expirations_total_ = 0;
-  std::int64_t last_deadline_ns_ = 0;
 };
 
 // CLOCK_MONOTONIC one-shot timer at an absolute time (re-armed or cancelled at will).
