@@ -8,7 +8,9 @@
 #             headline, and an irregular one)
 #   cloud     2.1 MB best-effort @10 Hz      image  6.9 MB best-effort @30 Hz (round trips)
 # Both sides are reduced the same way: 1 s windows, p50 = median of the windows' medians,
-# p99 = the largest window p99 (how ddsperf prints them). Writes OUT/dds_vs_ddsperf.md.
+# p99 = the largest window p99 (how ddsperf prints them). ddsperf prints half the round trip
+# (a one-way estimate, docs/link.md): one-way rows compare with that figure, round-trip rows
+# with twice it. Writes OUT/dds_vs_ddsperf.md.
 # Large samples run in three interleaved rounds. Bounded: about 2.5 minutes. As root it raises net.core.rmem_max/wmem_max for the run (restored
 # at exit); otherwise it says what the kernel caps the buffers at.
 set -euo pipefail
@@ -139,12 +141,12 @@ table="$out/dds_vs_ddsperf.md"
   echo "|---|---|---|---|---|---|---|"
 } >"$table"
 
-# row ZEUS_LABEL DDSPERF_LABEL "d50 d99 drx dexp" "z50 z99 zrx zsent" [DIVISOR for ddsperf]
+# row ZEUS_LABEL DDSPERF_LABEL "d50 d99 drx dexp" "z50 z99 zrx zsent" [FACTOR on ddsperf's figure]
 row() {
   python3 - "$1" "$2" $3 $4 "${5:-1}" >>"$table" <<'PY'
 import sys
-zl, dl, d50, d99, drx, dexp, z50, z99, zrx, zsent, div = sys.argv[1:]
-d50, d99 = float(d50) / float(div), float(d99) / float(div)
+zl, dl, d50, d99, drx, dexp, z50, z99, zrx, zsent, factor = sys.argv[1:]
+d50, d99 = float(d50) * float(factor), float(d99) * float(factor)
 f = lambda x: "%.0f" % float(x)
 r = lambda a, b: ("%.2f" % (float(a) / b)) if b > 0 else "-"
 print(f"| {zl} | {dl} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)} / {r(z99, d99)} "
@@ -155,12 +157,13 @@ PY
 ddsperf_run "$out/ddsperf_command.log" 100 16 6
 d_cmd="$(ddsperf_stats 16 100 6 "$out/ddsperf_command.log")"
 sent="$(zeus_run "$bench" CommandRoundTrip)"
-row "Command round trip, command QoS" "16 B round trip" "$d_cmd" "$(windows "$out/command.txt" 1 "$sent")"
-row "Command one way (client → reader process)" "16 B round trip / 2" "$d_cmd" \
-  "$(windows "$out/command.txt" 2 "$sent")" 2
+row "Command round trip, command QoS" "16 B, printed × 2 (round trip)" "$d_cmd" \
+  "$(windows "$out/command.txt" 1 "$sent")" 2
+row "Command one way (client → reader process)" "16 B as printed (one way)" "$d_cmd" \
+  "$(windows "$out/command.txt" 2 "$sent")"
 sent="$(zeus_run "$bench" CommandBareRoundTrip)"
-row "Command round trip, plain reliable QoS" "16 B round trip" "$d_cmd" \
-  "$(windows "$out/command_bare.txt" 1 "$sent")"
+row "Command round trip, plain reliable QoS" "16 B, printed × 2 (round trip)" "$d_cmd" \
+  "$(windows "$out/command_bare.txt" 1 "$sent")" 2
 if [[ -x "$e2e" ]]; then
   # e2e_row FILTER SAMPLES LABEL: client send -> the command's CAN frame through a real zeusd.
   e2e_row() {
@@ -169,7 +172,8 @@ if [[ -x "$e2e" ]]; then
     if ((sent > 0)); then
       local z
       z="$(windows "$out/$2.txt" 1 "$sent")"
-      row "$3" "16 B round trip" "$d_cmd" "$z"
+      row "$3" "16 B as printed (one way)" "$d_cmd" "$z"
+      row "$3" "16 B, printed × 2 (round trip)" "$d_cmd" "$z" 2
     else
       echo "| $3 | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
         "$out/bench_command_latency_$1.log" || echo 'see its log') | | | | | |" >>"$table"
@@ -201,8 +205,10 @@ interleaved() {
   done
   local z
   z="$(windows "$out/${name}_rounds.txt" 1 "$total")"
-  row "$label" "$size B -u" "$(ddsperf_stats "$size" "$rate" "$secs" "${plain[@]}")" "$z"
-  row "$label" "$size B -u, same heap" "$(ddsperf_stats "$size" "$rate" "$secs" "${heap[@]}")" "$z"
+  row "$label" "$size B -u, printed × 2" "$(ddsperf_stats "$size" "$rate" "$secs" "${plain[@]}")" \
+    "$z" 2
+  row "$label" "$size B -u, same heap, printed × 2" \
+    "$(ddsperf_stats "$size" "$rate" "$secs" "${heap[@]}")" "$z" 2
 }
 interleaved cloud "HDL-64 cloud 2.1 MB @10 Hz round trip" CloudRoundTrip 10 2128000 4
 interleaved image "1920×1200 rgb8 6.9 MB @30 Hz round trip" ImageRoundTrip 30 6912000 3
