@@ -13,8 +13,11 @@
 //              the 5 mrad step is inside the standstill rate limit (0.6 rad/s x 10 ms).
 //   Irregular  ~33 Hz, jittered so sends fall anywhere in zeusd's period: a command may arrive
 //              just after a periodic step; it is stepped at once, but the rate limit over that
-//              short interval allows only part of the 5 mrad, so the frame carrying all of it is
-//              the next one. This is the rate limit at work, not transport: shown for honesty.
+//              short interval allows only part of the 5 mrad (0.6 rad/s x the time since that
+//              step), so the frame carrying all of it is the next one. The latency is to the
+//              first frame moved toward the command by at least one DBC step (0.1 mrad, which
+//              needs ~0.1 ms since the previous step); full_p50/p99 is to the frame carrying all
+//              of it: that is the rate limit at work, not transport.
 // With ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/command_e2e_<client>.txt
 // ("send_s latency_us 0").
 #include <benchmark/benchmark.h>
@@ -89,7 +92,8 @@ struct Sent {
 };
 
 struct Run {
-  std::vector<double> latency_us;
+  std::vector<double> latency_us;       // to the first frame moved toward the command
+  std::vector<double> full_latency_us;  // to the first frame carrying all of it
   std::size_t frames = 0;
   double seconds = 0;
 };
@@ -135,19 +139,34 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern patter
   const auto at = [](const auto& frame, double rad) {
     return std::abs(frame.value - rad) < kMatchRad;
   };
+  const auto us_after = [](const auto& frame, const Sent& s) {
+    return static_cast<double>(frame.stamp_ns - s.wall_ns) / 1e3;
+  };
   std::size_t f = 0;
   for (std::size_t i = 0; i < sent.size(); ++i) {
+    const Sent& s = sent[i];
     const std::int64_t until = i + 1 < sent.size() ? sent[i + 1].wall_ns : INT64_MAX;
-    while (f < frames.size() && frames[f].stamp_ns < sent[i].wall_ns) ++f;
+    while (f < frames.size() && frames[f].stamp_ns < s.wall_ns) ++f;
+    if (f == 0 || f >= frames.size() || at(frames[f - 1], s.steer_rad)) continue;  // no change
+    // Before the send the frames hold the previous angle; the first one moved toward this
+    // command by at least one DBC step is its effect reaching the bus (the rate limit may
+    // spread the rest over the next steps).
+    const double before = frames[f - 1].value;
+    const double toward = s.steer_rad > before ? 1.0 : -1.0;
+    bool moved = false;
     for (std::size_t g = f; g < frames.size() && frames[g].stamp_ns < until; ++g) {
-      if (!at(frames[g], sent[i].steer_rad)) continue;
-      if (g == 0 || at(frames[g - 1], sent[i].steer_rad)) break;  // not a change: no match
-      const double us = static_cast<double>(frames[g].stamp_ns - sent[i].wall_ns) / 1e3;
-      run.latency_us.push_back(us);
-      if (samples) {
-        samples << static_cast<double>(sent[i].wall_ns - start_wall) / 1e9 << ' ' << us << " 0\n";
+      if (!moved && (frames[g].value - before) * toward > kMatchRad) {
+        moved = true;
+        run.latency_us.push_back(us_after(frames[g], s));
+        if (samples) {
+          samples << static_cast<double>(s.wall_ns - start_wall) / 1e9 << ' '
+                  << run.latency_us.back() << " 0\n";
+        }
       }
-      break;
+      if (at(frames[g], s.steer_rad)) {
+        run.full_latency_us.push_back(us_after(frames[g], s));
+        break;
+      }
     }
   }
   return run;
@@ -196,6 +215,8 @@ void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::s
     state.counters["p50_us"] = percentile(latency_us, 0.5);
     state.counters["p99_us"] = percentile(latency_us, 0.99);
     state.counters["max_us"] = percentile(latency_us, 1.0);
+    state.counters["full_p50_us"] = percentile(run.full_latency_us, 0.5);
+    state.counters["full_p99_us"] = percentile(run.full_latency_us, 0.99);
     state.counters["sent"] = kCommands;
     // Not on the bus before the next command replaced it (zeusd only ever sends the newest).
     state.counters["superseded"] = static_cast<double>(kCommands - latency_us.size());

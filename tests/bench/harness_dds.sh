@@ -182,7 +182,7 @@ if [[ -x "$e2e" ]]; then
   e2e_row CommandToCanFrameSteady command_e2e_steady \
     "Command send → CAN frame, client at 100 Hz (zeusd steps on arrival)"
   e2e_row CommandToCanFrameIrregular command_e2e_irregular \
-    "Command send → CAN frame, irregular ~33 Hz client (rate limit over short steps)"
+    "Command send → CAN frame, irregular ~33 Hz client (first frame moved toward it)"
 fi
 
 # Large samples: three rounds of ddsperf (glibc's default heap), ddsperf with the heap settings
@@ -225,7 +225,9 @@ for name in ("CommandToCanFrameSteady", "CommandToCanFrameIrregular"):
     if e and "frame_rate_hz" in e:
         print(f"{name}: {int(e['superseded'])} of {int(e['sent'])} commands superseded before "
               f"reaching the bus, {int(e['attempts'])} attempt(s), DBW_SteeringCmd at "
-              f"{e['frame_rate_hz']:.1f} Hz on the bus.")
+              f"{e['frame_rate_hz']:.1f} Hz on the bus; to the frame carrying all of the 5 mrad "
+              f"step (the rate limit spreads it over short steps): p50 {e['full_p50_us']:.0f} / "
+              f"p99 {e['full_p99_us']:.0f} µs.")
 for name in ("CommandRoundTrip", "CommandBareRoundTrip", "CloudRoundTrip", "ImageRoundTrip"):
     b = bench(f"bench_dds_link_{name}")
     if b and "write_p50_us" in b:
