@@ -5,6 +5,8 @@
 //                 receipt time (CLOCK_MONOTONIC, shared by both processes) into the reply
 //   command_bare  the same type with plain reliable keep-last 1 (ddsperf's ping/pong QoS), to
 //                 separate what the type costs from what deadline and liveliness cost
+//   command_qos_interleaved  plain, deadline only, liveliness only and the command QoS taking
+//                 turns sample by sample in one run (the fair A/B on a shared machine)
 //   cloud         133k-point HDL-64 frame (2.1 MB PointCloud2), best-effort (sensor QoS), 10 Hz
 //   image         1920x1200 rgb8 (6.9 MB Image), best-effort, 30 Hz
 // The echo is a second process (this binary with --echo) that writes each sample straight
@@ -28,7 +30,9 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -50,12 +54,22 @@ itf::DdsConfig dds() {
   return itf::DdsConfig{itf::domain_from_env(77), {}};
 }
 
-enum class Qos { kCommand, kBareReliable, kSensor };
+enum class Qos { kCommand, kBareReliable, kDeadlineOnly, kLivelinessOnly, kSensor };
 
 itf::QosPtr bare_reliable_qos() {
   itf::QosPtr q(dds_create_qos());
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
+}
+// Plain reliable plus one of the command QoS's two extras, to tell which one costs.
+itf::QosPtr one_extra_qos(Qos kind, dds_duration_t lease) {
+  itf::QosPtr q = bare_reliable_qos();
+  const itf::LinkTiming timing;
+  if (kind == Qos::kDeadlineOnly) dds_qset_deadline(q.get(), timing.command_deadline_ns);
+  if (kind == Qos::kLivelinessOnly) {
+    dds_qset_liveliness(q.get(), DDS_LIVELINESS_MANUAL_BY_PARTICIPANT, lease);
+  }
   return q;
 }
 itf::QosPtr qos_for(Qos kind) {
@@ -64,6 +78,9 @@ itf::QosPtr qos_for(Qos kind) {
       return itf::command_reader_qos(itf::LinkTiming{});
     case Qos::kBareReliable:
       return bare_reliable_qos();
+    case Qos::kDeadlineOnly:
+    case Qos::kLivelinessOnly:
+      return one_extra_qos(kind, itf::LinkTiming{}.max_client_lease_ns);
     case Qos::kSensor:
       break;
   }
@@ -75,6 +92,9 @@ itf::QosPtr writer_qos_for(Qos kind) {
       return itf::command_writer_qos(itf::LinkTiming{});
     case Qos::kBareReliable:
       return bare_reliable_qos();
+    case Qos::kDeadlineOnly:
+    case Qos::kLivelinessOnly:
+      return one_extra_qos(kind, itf::LinkTiming{}.liveliness_lease_ns);
     case Qos::kSensor:
       break;
   }
@@ -129,6 +149,11 @@ int run_echo() {
   itf::Entity participant(itf::create_participant(dds()));
   Echo<itf::Command> commands(participant.get(), "command", Qos::kCommand);
   Echo<itf::Command> bare(participant.get(), "command_bare", Qos::kBareReliable);
+  Echo<itf::Command> plain_ab(participant.get(), "command_plain_ab", Qos::kBareReliable);
+  Echo<itf::Command> deadline_ab(participant.get(), "command_deadline_ab", Qos::kDeadlineOnly);
+  Echo<itf::Command> liveliness_ab(participant.get(), "command_liveliness_ab",
+                                   Qos::kLivelinessOnly);
+  Echo<itf::Command> command_ab(participant.get(), "command_command_ab", Qos::kCommand);
   Echo<itf::PointCloud2> clouds(participant.get(), "cloud", Qos::kSensor);
   Echo<itf::Image> images(participant.get(), "image", Qos::kSensor);
   std::puts("echo ready");
@@ -169,28 +194,37 @@ class RoundTrip {
 
   // Sends `count` samples at `rate_hz`; returns the samples that came back and the number lost.
   std::pair<std::vector<Sample>, int> run(T& sample, int count, double rate_hz) {
-    {
-      std::lock_guard lock(mutex_);
-      sent_.clear();
-      rtt_us_.clear();
-      write_us_.clear();
-      start_ = Clock::now();
-    }
+    begin();
     const auto period =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
     auto next = Clock::now();
     for (int i = 0; i < count; ++i) {
-      sample.header.stamp.sec = i;
-      {
-        std::lock_guard lock(mutex_);
-        sent_[i] = Clock::now();
-      }
-      const auto before = Clock::now();
-      ping_.write(sample);
-      write_us_.push_back(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
+      send(sample, i);
       next += period;
       std::this_thread::sleep_until(next);
     }
+    return finish();
+  }
+
+  // run() in three steps, so several round trips can take turns sample by sample.
+  void begin() {
+    std::lock_guard lock(mutex_);
+    sent_.clear();
+    rtt_us_.clear();
+    write_us_.clear();
+    start_ = Clock::now();
+  }
+  void send(T& sample, int id) {
+    sample.header.stamp.sec = id;
+    {
+      std::lock_guard lock(mutex_);
+      sent_[id] = Clock::now();
+    }
+    const auto before = Clock::now();
+    ping_.write(sample);
+    write_us_.push_back(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
+  }
+  std::pair<std::vector<Sample>, int> finish() {
     std::unique_lock lock(mutex_);
     done_.wait_for(lock, std::chrono::seconds(1), [&] { return rtt_us_.size() >= sent_.size(); });
     return {rtt_us_, static_cast<int>(sent_.size() - rtt_us_.size())};
@@ -305,6 +339,70 @@ void BM_CommandBareRoundTrip(benchmark::State& state) {
   report(state, "command_bare", rt, c, 500, 100.0);
 }
 
+// The command QoS against plain reliable, deadline only and liveliness only, taking turns
+// sample by sample (each at a quarter of 100 Hz) in one run, so a load change on the shared
+// machine hits all four alike; sequential runs differ by more than the QoS does.
+void BM_CommandQosInterleaved(benchmark::State& state) {
+  struct Variant {
+    const char* name;
+    Qos qos;
+  };
+  static const Variant variants[] = {{"plain", Qos::kBareReliable},
+                                     {"deadline", Qos::kDeadlineOnly},
+                                     {"liveliness", Qos::kLivelinessOnly},
+                                     {"command", Qos::kCommand}};
+  static std::vector<std::unique_ptr<RoundTrip<itf::Command>>> trips;
+  if (trips.empty()) {
+    for (const auto& v : variants) {
+      trips.push_back(std::make_unique<RoundTrip<itf::Command>>(
+          link().participant.get(), "command_" + std::string(v.name) + "_ab", v.qos));
+    }
+  }
+  for (auto& rt : trips) {
+    if (!rt->wait_matched(std::chrono::seconds(10))) {
+      state.SkipWithError("echo process not matched");
+      return;
+    }
+  }
+  const char* scale_text = std::getenv("ZEUS_BENCH_COUNT_SCALE");
+  const double scale = scale_text != nullptr ? std::clamp(std::atof(scale_text), 0.01, 1.0) : 1.0;
+  const int per_variant = std::max(10, static_cast<int>(250 * scale));
+  itf::Command c = bench_command();
+  const auto period = std::chrono::milliseconds(10);
+  for (auto _ : state) {
+    for (int round = 0; round < 2; ++round) {  // round 0 warms up: discovery, buffers
+      for (auto& rt : trips) rt->begin();
+      auto next = Clock::now();
+      const int count = round == 0 ? 5 : per_variant;
+      for (int i = 0; i < count; ++i) {
+        for (auto& rt : trips) {
+          rt->send(c, i);
+          next += period;
+          std::this_thread::sleep_until(next);
+        }
+      }
+      if (round == 0) {
+        for (auto& rt : trips) rt->finish();
+        continue;
+      }
+      double command_p50 = 0;
+      for (std::size_t v = 0; v < trips.size(); ++v) {
+        auto [samples, lost] = trips[v]->finish();
+        std::vector<double> rtts;
+        for (const auto& s : samples) rtts.push_back(s.rtt_us);
+        const std::string name = variants[v].name;
+        state.counters[name + "_p50_us"] = percentile(rtts, 0.5);
+        state.counters[name + "_p99_us"] = percentile(rtts, 0.99);
+        state.counters[name + "_write_p50_us"] = percentile(trips[v]->write_us(), 0.5);
+        state.counters[name + "_lost"] = lost;
+        if (variants[v].qos == Qos::kCommand) command_p50 = percentile(rtts, 0.5);
+      }
+      state.SetIterationTime(command_p50 / 1e6);
+      state.counters["sent"] = per_variant * static_cast<int>(trips.size());
+    }
+  }
+}
+
 void BM_CloudRoundTrip(benchmark::State& state) {
   static RoundTrip<itf::PointCloud2> rt(link().participant.get(), "cloud", Qos::kSensor);
   static std::vector<std::uint8_t> bytes(kCloudPoints * 16, 0x5a);
@@ -339,6 +437,7 @@ void BM_ImageRoundTrip(benchmark::State& state) {
 
 BENCHMARK(BM_CommandRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CommandBareRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CommandQosInterleaved)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CloudRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ImageRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
