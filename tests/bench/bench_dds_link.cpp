@@ -375,8 +375,8 @@ void BM_CommandQosInterleaved(benchmark::State& state) {
       auto next = Clock::now();
       const int count = round == 0 ? 5 : per_variant;
       for (int i = 0; i < count; ++i) {
-        for (auto& rt : trips) {
-          rt->send(c, i);
+        for (std::size_t j = 0; j < trips.size(); ++j) {  // rotated: no variant keeps a slot
+          trips[(i + j) % trips.size()]->send(c, i);
           next += period;
           std::this_thread::sleep_until(next);
         }
