@@ -2,14 +2,18 @@
 // process, every timing measured on the recorded bus (probe stamps, CLOCK_REALTIME) against
 // the client's own send stamps.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include "support/bench.hpp"
+#include "zeus/testing/dds_domain.hpp"
 
 namespace zeus::itest {
 namespace {
@@ -241,6 +245,50 @@ TEST(ZeusdVehicle, BadConfigIsAClearErrorAndNonZeroExit) {
     EXPECT_NE(log.find("key 'can.bus'"), std::string::npos) << log;
     EXPECT_NE(log.find("carrier:pigeon"), std::string::npos) << log;
   }
+}
+
+// control.realtime_priority: the control thread (the process's main thread, tid = pid) runs
+// SCHED_FIFO, every other thread (Cyclone's, the drivers') keeps normal scheduling; without the
+// privilege zeusd refuses to start and says why.
+TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root (CAP_SYS_NICE) to grant SCHED_FIFO";
+  const auto dir = test_dir("realtime");
+  const auto config = dir / "zeusd.yaml";
+  const zeus::testing::DdsDomainLease domain;
+  std::ofstream(config) << "vehicle: {profile: " << ZEUS_SOURCE_DIR
+                        << "/daemon/profiles/zeus_dbw.yaml}\n"
+                        << "can: {bus: 'vbus:" << unique_bus_name("realtime") << "'}\n"
+                        << "link: {domain_id: " << domain.id() << "}\n"
+                        << "control: {realtime_priority: 20}\n";
+  {
+    ChildProcess zeusd({binary("zeusd").string(), "--config", config.string()}, dir / "rt.log");
+    ASSERT_TRUE(zeusd.wait_for_log("started profile=", 10s)) << zeusd.log();
+    EXPECT_NE(zeusd.log().find("realtime_priority policy=SCHED_FIFO priority=20"),
+              std::string::npos);
+    EXPECT_EQ(::sched_getscheduler(zeusd.pid()), SCHED_FIFO);
+    int others = 0, fifo_others = 0;
+    for (const auto& task : std::filesystem::directory_iterator(
+             std::filesystem::path("/proc") / std::to_string(zeusd.pid()) / "task")) {
+      const pid_t tid = std::stoi(task.path().filename().string());
+      if (tid == zeusd.pid()) continue;
+      ++others;
+      fifo_others += ::sched_getscheduler(tid) == SCHED_FIFO ? 1 : 0;
+    }
+    EXPECT_GT(others, 3);  // Cyclone's threads at least
+    EXPECT_EQ(fifo_others, 0);
+    zeusd.signal(SIGINT);
+    EXPECT_EQ(zeusd.exit_code(10s).value_or(-1), 0);
+  }
+  // Without CAP_SYS_NICE (and RLIMIT_RTPRIO 0, the default) the request cannot be granted.
+  ChildProcess denied({"/usr/bin/setpriv", "--bounding-set=-sys_nice", "--inh-caps=-sys_nice",
+                       binary("zeusd").string(), "--config", config.string()},
+                      dir / "denied.log");
+  EXPECT_EQ(denied.exit_code(10s).value_or(-1), 2);
+  EXPECT_NE(denied.log().find("key 'control.realtime_priority': value 20: cannot run the control "
+                              "thread at SCHED_FIFO 20"),
+            std::string::npos)
+      << denied.log();
 }
 
 }  // namespace

@@ -319,6 +319,7 @@ DaemonConfig parse_config(std::string_view yaml_text, const std::filesystem::pat
     control.number("status_period_s", config.status_period_s, 0.05, 3600.0);
     control.number("shutdown_timeout_s", config.shutdown_timeout_s, 0.0, 600.0);
     control.count("overrun_streak_unhealthy", config.overrun_streak_unhealthy, 1, 100000);
+    control.count("realtime_priority", config.realtime_priority, 0, 99);
     control.finish();
   }
   if (const YAML::Node node = top.child("health"); node.IsDefined()) {

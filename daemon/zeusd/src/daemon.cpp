@@ -1,12 +1,15 @@
 #include "zeus/daemon/daemon.hpp"
 
 #include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/epoll.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -453,7 +456,24 @@ struct Daemon::Impl {
     }
   }
 
+  // Only the calling (control) thread: Cyclone's and the driver workers' threads were all
+  // started in the constructor and keep normal scheduling (threads inherit at creation).
+  void apply_realtime_priority() const {
+    if (config.realtime_priority == 0) return;
+    sched_param param{};
+    param.sched_priority = static_cast<int>(config.realtime_priority);
+    if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); err != 0) {
+      throw StartupError(fmt::format(
+          "{}: key 'control.realtime_priority': value {}: cannot run the control thread at "
+          "SCHED_FIFO {}: {} (needs CAP_SYS_NICE or RLIMIT_RTPRIO >= {}; 0 = normal scheduling)",
+          config.source.string(), config.realtime_priority, config.realtime_priority,
+          std::strerror(err), config.realtime_priority));
+    }
+    spdlog::info("realtime_priority policy=SCHED_FIFO priority={}", config.realtime_priority);
+  }
+
   int run() {
+    apply_realtime_priority();
     const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
     scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
     step_timer.arm_at(scheduler->deadline_ns());

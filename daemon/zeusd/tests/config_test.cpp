@@ -31,6 +31,8 @@ TEST(Config, ShippedDefaultsMatchBuiltInDefaults) {
   EXPECT_EQ(shipped.status_period_s, builtin.status_period_s);
   EXPECT_EQ(shipped.shutdown_timeout_s, builtin.shutdown_timeout_s);
   EXPECT_EQ(shipped.overrun_streak_unhealthy, builtin.overrun_streak_unhealthy);
+  EXPECT_EQ(shipped.realtime_priority, 0u);
+  EXPECT_EQ(builtin.realtime_priority, 0u);
   EXPECT_EQ(shipped.driver_stall_timeout_s, builtin.driver_stall_timeout_s);
   EXPECT_TRUE(shipped.drivers.empty());
   EXPECT_EQ(shipped.link.enabled, builtin.link.enabled);
@@ -46,7 +48,8 @@ TEST(Config, ReadsEveryKey) {
   const DaemonConfig c = parse_config(R"(
 vehicle: {profile: p/gm.yaml, dbc: /opt/opendbc/gm.dbc}
 can: {bus: "socketcan:vcan0"}
-control: {rate_hz: 50, status_period_s: 2, shutdown_timeout_s: 3, overrun_streak_unhealthy: 4}
+control: {rate_hz: 50, status_period_s: 2, shutdown_timeout_s: 3, overrun_streak_unhealthy: 4,
+          realtime_priority: 50}
 health: {driver_stall_timeout_s: 0.25}
 drivers:
   - {name: gnss, kind: gnss, uri: "tcp:127.0.0.1:3001", expected_rate_hz: 10, reaction: slow}
@@ -64,6 +67,7 @@ log: {level: debug, format: json}
   EXPECT_EQ(c.status_period_s, 2.0);
   EXPECT_EQ(c.shutdown_timeout_s, 3.0);
   EXPECT_EQ(c.overrun_streak_unhealthy, 4u);
+  EXPECT_EQ(c.realtime_priority, 50u);
   EXPECT_EQ(c.driver_stall_timeout_s, 0.25);
   ASSERT_EQ(c.drivers.size(), 2u);
   EXPECT_EQ(c.drivers[1].name, "lidar");
@@ -91,6 +95,10 @@ TEST(Config, RejectsOutOfRangeAndNonFinite) {
             std::string::npos);
   EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {domain_id: -1}").find("link.domain_id"),
             std::string::npos);
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {realtime_priority: 100}")
+                .find("key 'control.realtime_priority': value '100' is outside [0, 99]"),
+            std::string::npos)
+      << error_of("vehicle: {profile: a}\ncontrol: {realtime_priority: 100}");
 }
 
 TEST(Config, RejectsUnknownKeysWithTheirLocation) {

@@ -99,6 +99,7 @@ struct DaemonConfig {
   double status_period_s = 1.0;      // status log line / systemd STATUS= refresh
   double shutdown_timeout_s = 15.0;  // SIGTERM while engaged: give up waiting for standstill
   std::uint32_t overrun_streak_unhealthy = 10;  // consecutive overruns that stop the watchdog pet
+  std::uint32_t realtime_priority = 0;  // SCHED_FIFO priority of the control thread; 0 = normal
 
   // drivers:
   double driver_stall_timeout_s = 0.5;  // a worker silent this long is reported dead
