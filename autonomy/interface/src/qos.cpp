@@ -12,6 +12,8 @@ QosPtr make() {
 // a stuck reader can never stall the daemon's loop.
 constexpr dds_duration_t kMaxBlocking = DDS_MSECS(10);
 
+// Deadline and manual liveliness add no measurable latency per command (round trips within 3 % of
+// plain reliable keep-last 1, sample-interleaved; docs/link.md), so both stay on both sides.
 QosPtr live_command_qos(const LinkTiming& timing, dds_duration_t lease) {
   QosPtr q = make();
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
