@@ -40,7 +40,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr int kCommands = 400;
+constexpr int kCommands = 400;  // ZEUS_BENCH_COUNT_SCALE (0..1] runs a fraction (min 50)
+
+int command_count() {
+  const char* scale = std::getenv("ZEUS_BENCH_COUNT_SCALE");
+  const double f = scale != nullptr ? std::clamp(std::atof(scale), 0.01, 1.0) : 1.0;
+  return std::max(50, static_cast<int>(kCommands * f));
+}
 constexpr double kStepRad = 0.0025;    // +-: 5 mrad per change, under 0.6 rad/s * 10 ms
 constexpr double kMatchRad = 0.00005;  // half the DBC resolution (0.0001 rad)
 
@@ -100,7 +106,7 @@ struct Run {
 
 enum class Pattern { kSteady, kIrregular };
 
-// Sends kCommands alternating angles; each one's latency is to the first frame that changes
+// Sends command_count() alternating angles; each one's latency is to the first frame that changes
 // to its angle (a frame already at that angle, e.g. after a safe stop, is no match).
 Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern pattern,
             const std::string& samples_name) {
@@ -119,7 +125,8 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern patter
   }
   std::vector<Sent> sent;
   const std::int64_t start_wall = zeus::interface::now_realtime_ns();
-  for (int i = 0; i < kCommands; ++i) {
+  const int count = command_count();
+  for (int i = 0; i < count; ++i) {
     const double rad = (i % 2 == 0) ? kStepRad : -kStepRad;
     sent.push_back({zeus::interface::now_realtime_ns(), rad});
     car.send(steer(rad));
@@ -217,9 +224,10 @@ void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::s
     state.counters["max_us"] = percentile(latency_us, 1.0);
     state.counters["full_p50_us"] = percentile(run.full_latency_us, 0.5);
     state.counters["full_p99_us"] = percentile(run.full_latency_us, 0.99);
-    state.counters["sent"] = kCommands;
+    state.counters["sent"] = command_count();
     // Not on the bus before the next command replaced it (zeusd only ever sends the newest).
-    state.counters["superseded"] = static_cast<double>(kCommands - latency_us.size());
+    state.counters["superseded"] =
+        static_cast<double>(command_count()) - static_cast<double>(latency_us.size());
     state.counters["frames"] = static_cast<double>(run.frames);
     state.counters["attempts"] = attempts;
     // What the bus sees: stepping on command must not push the frame rate much past 100 Hz.

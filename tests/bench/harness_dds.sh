@@ -2,17 +2,18 @@
 # harness_dds.sh BUILD OUT — the zeus link against ddsperf (cyclonedds-tools) in one run, on the
 # same loopback Cyclone XML (the one zeus_interface applies by default: lo only, no multicast,
 # same socket buffers), payload by payload and back to back so both see the same load:
-#   command   ddsperf ping/pong 16 B reliable @100 Hz  vs  bench_dds_link Command round trip and
-#             one way (zeus type + command QoS), and bench_command_latency: client send -> the
-#             command's CAN frame on the bus through a real zeusd on vbus (a 100 Hz client, the
-#             headline, and an irregular one)
+#   command   ddsperf ping/pong 16 B reliable @100 Hz (round trip) and pub -> sub -l (one way)
+#             vs bench_dds_link Command round trip and one way (zeus type + command QoS), and
+#             bench_command_latency: client send -> the command's CAN frame on the bus through a
+#             real zeusd on vbus (a 100 Hz client, the headline, and an irregular one)
 #   cloud     2.1 MB best-effort @10 Hz      image  6.9 MB best-effort @30 Hz (round trips)
 # Both sides are reduced the same way: 1 s windows, p50 = median of the windows' medians,
-# p99 = the largest window p99 (how ddsperf prints them). ddsperf prints half the round trip
-# (a one-way estimate, docs/link.md): one-way rows compare with that figure, round-trip rows
-# with twice it. Writes OUT/dds_vs_ddsperf.md.
-# Large samples run in three interleaved rounds. Bounded: about 2.5 minutes. As root it raises net.core.rmem_max/wmem_max for the run (restored
-# at exit); otherwise it says what the kernel caps the buffers at.
+# p99 = the largest window p99 (how ddsperf prints them). ddsperf ping prints half the round
+# trip (docs/link.md): round-trip rows compare with twice it; one-way rows with ddsperf's own
+# one way (pub -> sub -l). Commands and large samples each run in three interleaved rounds.
+# Bounded: about 3.5 minutes. Writes OUT/dds_vs_ddsperf.md. As root it raises
+# net.core.rmem_max/wmem_max for the run (restored at exit); otherwise it says what the kernel
+# caps the buffers at.
 set -euo pipefail
 build="$1"
 out="$(mkdir -p "$2" && cd "$2" && pwd)"
@@ -66,6 +67,20 @@ ddsperf_run() {
     -i "$domain" ping "${rate}Hz" size "$size" >"$log" 2>&1 || true
   kill "$pong" 2>/dev/null || true
   wait "$pong" 2>/dev/null || true
+}
+
+# ddsperf_oneway LOG SECONDS: ddsperf pub 100 Hz 16 B -> sub with latency (-l); the sub's
+# "sublat" lines, one way on one clock, go to LOG in the ping/pong line format ddsperf_stats reads.
+ddsperf_oneway() {
+  local log="$1" secs="$2"
+  ddsperf -l -D $((secs + 3)) -i "$domain" sub >"$log.raw" 2>&1 &
+  local sub=$!
+  sleep 0.5
+  timeout $((secs + 10)) ddsperf -D "$secs" -i "$domain" pub 100Hz size 16 >/dev/null 2>&1 || true
+  sleep 1.2  # the sub prints a second's line at the end of it
+  kill "$sub" 2>/dev/null || true
+  wait "$sub" 2>/dev/null || true
+  grep sublat "$log.raw" >"$log" || true
 }
 
 # ddsperf_stats SIZE RATE SECONDS LOG...: "p50_us p99_us received expected" over the per-second
@@ -154,35 +169,56 @@ print(f"| {zl} | {dl} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)
 PY
 }
 
-ddsperf_run "$out/ddsperf_command.log" 100 16 6
-d_cmd="$(ddsperf_stats 16 100 6 "$out/ddsperf_command.log")"
-sent="$(zeus_run "$bench" CommandRoundTrip)"
-row "Command round trip, command QoS" "16 B, printed × 2 (round trip)" "$d_cmd" \
-  "$(windows "$out/command.txt" 1 "$sent")" 2
-row "Command one way (client → reader process)" "16 B as printed (one way)" "$d_cmd" \
-  "$(windows "$out/command.txt" 2 "$sent")"
-sent="$(zeus_run "$bench" CommandBareRoundTrip)"
-row "Command round trip, plain reliable QoS" "16 B, printed × 2 (round trip)" "$d_cmd" \
-  "$(windows "$out/command_bare.txt" 1 "$sent")" 2
+# Commands: three rounds of ddsperf ping/pong (round trip), ddsperf pub -> sub -l (one way:
+# ddsperf's own, one cold leg, stamped on one clock), zeus's command round trip and zeus's send
+# -> CAN frame with a 100 Hz client, so a load change hits all of them alike.
+: >"$out/command_rounds.txt"
+: >"$out/command_e2e_steady_rounds.txt"
+pings=() subs=() cmd_sent=0 e2e_sent=0
+for ((r = 1; r <= 3; r++)); do
+  ddsperf_run "$out/ddsperf_command_$r.log" 100 16 4
+  pings+=("$out/ddsperf_command_$r.log")
+  ddsperf_oneway "$out/ddsperf_oneway_$r.log" 4
+  subs+=("$out/ddsperf_oneway_$r.log")
+  rm -f "$out/command.txt"
+  cmd_sent=$((cmd_sent + $(zeus_run "$bench" CommandRoundTrip 0.34)))
+  [[ -f "$out/command.txt" ]] && awk -v r="$r" '{ $1 = $1 + 1000 * r; print }' \
+    "$out/command.txt" >>"$out/command_rounds.txt"
+  if [[ -x "$e2e" ]]; then
+    rm -f "$out/command_e2e_steady.txt"
+    e2e_sent=$((e2e_sent + $(zeus_run "$e2e" CommandToCanFrameSteady 0.34)))
+    [[ -f "$out/command_e2e_steady.txt" ]] && awk -v r="$r" '{ $1 = $1 + 1000 * r; print }' \
+      "$out/command_e2e_steady.txt" >>"$out/command_e2e_steady_rounds.txt"
+  fi
+done
+d_rtt="$(ddsperf_stats 16 100 4 "${pings[@]}")"
+d_oneway="$(ddsperf_stats 16 100 4 "${subs[@]}")"
+row "Command round trip, command QoS" "16 B ping/pong, printed × 2 (round trip)" "$d_rtt" \
+  "$(windows "$out/command_rounds.txt" 1 "$cmd_sent")" 2
+row "Command one way (client → reader process)" "16 B pub → sub (one way)" "$d_oneway" \
+  "$(windows "$out/command_rounds.txt" 2 "$cmd_sent")"
+e2e_failed() {
+  echo "| $2 | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
+    "$out/bench_command_latency_$1.log" || echo 'see its log') | | | | | |" >>"$table"
+}
 if [[ -x "$e2e" ]]; then
-  # e2e_row FILTER SAMPLES LABEL: client send -> the command's CAN frame through a real zeusd.
-  e2e_row() {
-    rm -f "$out/$2.txt"
-    sent="$(zeus_run "$e2e" "$1")"
-    if ((sent > 0)); then
-      local z
-      z="$(windows "$out/$2.txt" 1 "$sent")"
-      row "$3" "16 B as printed (one way)" "$d_cmd" "$z"
-      row "$3" "16 B, printed × 2 (round trip)" "$d_cmd" "$z" 2
-    else
-      echo "| $3 | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
-        "$out/bench_command_latency_$1.log" || echo 'see its log') | | | | | |" >>"$table"
-    fi
-  }
-  e2e_row CommandToCanFrameSteady command_e2e_steady \
-    "Command send → CAN frame, client at 100 Hz (zeusd steps on arrival)"
-  e2e_row CommandToCanFrameIrregular command_e2e_irregular \
-    "Command send → CAN frame, irregular ~33 Hz client (first frame moved toward it)"
+  label="Command send → CAN frame, client at 100 Hz (zeusd steps on arrival)"
+  if ((e2e_sent > 0)); then
+    z="$(windows "$out/command_e2e_steady_rounds.txt" 1 "$e2e_sent")"
+    row "$label" "16 B pub → sub (one way)" "$d_oneway" "$z"
+    row "$label" "16 B ping/pong, printed × 2 (round trip)" "$d_rtt" "$z" 2
+  else
+    e2e_failed CommandToCanFrameSteady "$label"
+  fi
+  label="Command send → CAN frame, irregular ~33 Hz client (first frame moved toward it)"
+  rm -f "$out/command_e2e_irregular.txt"
+  sent="$(zeus_run "$e2e" CommandToCanFrameIrregular)"
+  if ((sent > 0)); then
+    row "$label" "16 B pub → sub (one way)" "$d_oneway" \
+      "$(windows "$out/command_e2e_irregular.txt" 1 "$sent")"
+  else
+    e2e_failed CommandToCanFrameIrregular "$label"
+  fi
 fi
 
 # Large samples: three rounds of ddsperf (glibc's default heap), ddsperf with the heap settings
@@ -228,7 +264,7 @@ for name in ("CommandToCanFrameSteady", "CommandToCanFrameIrregular"):
               f"{e['frame_rate_hz']:.1f} Hz on the bus; to the frame carrying all of the 5 mrad "
               f"step (the rate limit spreads it over short steps): p50 {e['full_p50_us']:.0f} / "
               f"p99 {e['full_p99_us']:.0f} µs.")
-for name in ("CommandRoundTrip", "CommandBareRoundTrip", "CloudRoundTrip", "ImageRoundTrip"):
+for name in ("CommandRoundTrip", "CloudRoundTrip", "ImageRoundTrip"):
     b = bench(f"bench_dds_link_{name}")
     if b and "write_p50_us" in b:
         print(f"{name}: p50 time inside dds_write {b['write_p50_us']:.0f} µs.")
