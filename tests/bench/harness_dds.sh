@@ -101,8 +101,8 @@ for log in logs:
             p50.append(float(m.group(1))); p99.append(float(m.group(2)))
         first = False
 if not p50:
-    print("nan nan", cnt, int(rate * secs * len(logs))); sys.exit()
-print(statistics.median(p50), max(p99), cnt, int(rate * secs * len(logs)))
+    print("nan nan", cnt, int(rate * secs * len(logs)), "nan"); sys.exit()
+print(statistics.median(p50), max(p99), cnt, int(rate * secs * len(logs)), statistics.median(p99))
 PY
 }
 
@@ -116,14 +116,15 @@ try:
 except OSError:
     rows = []
 if not rows:
-    print("nan nan 0", sent); sys.exit()
+    print("nan nan 0", sent, "nan"); sys.exit()
 def pct(v, p):
     v = sorted(v); return v[min(len(v) - 1, int(p * len(v)))]
 win = {}
 for r in rows:
     win.setdefault(int(float(r[0])), []).append(float(r[col]))
 print(statistics.median(pct(v, 0.5) for v in win.values()),
-      max(pct(v, 0.99) for v in win.values()), len(rows), sent)
+      max(pct(v, 0.99) for v in win.values()), len(rows), sent,
+      statistics.median(pct(v, 0.99) for v in win.values()))
 PY
 }
 
@@ -152,20 +153,22 @@ table="$out/dds_vs_ddsperf.md"
     "$(sysctl -n net.core.rmem_max) wmem_max $(sysctl -n net.core.wmem_max)"
   echo
   echo "| zeus | ddsperf | ddsperf p50 / p99 µs | zeus p50 / p99 µs | ratio p50 / p99 |" \
-    "ddsperf recv/exp | zeus recv/sent |"
-  echo "|---|---|---|---|---|---|---|"
+    "ratio median-window p99 | ddsperf recv/exp | zeus recv/sent |"
+  echo "|---|---|---|---|---|---|---|---|"
 } >"$table"
 
-# row ZEUS_LABEL DDSPERF_LABEL "d50 d99 drx dexp" "z50 z99 zrx zsent" [FACTOR on ddsperf's figure]
+# row ZEUS_LABEL DDSPERF_LABEL "d50 d99 drx dexp dmed99" "z50 z99 zrx zsent zmed99" [FACTOR on
+# ddsperf's figure]. p99 is the worst 1 s window's (one stall decides it); the median window p99
+# beside it is the steadier figure.
 row() {
   python3 - "$1" "$2" $3 $4 "${5:-1}" >>"$table" <<'PY'
 import sys
-zl, dl, d50, d99, drx, dexp, z50, z99, zrx, zsent, factor = sys.argv[1:]
-d50, d99 = float(d50) * float(factor), float(d99) * float(factor)
+zl, dl, d50, d99, drx, dexp, dm99, z50, z99, zrx, zsent, zm99, factor = sys.argv[1:]
+d50, d99, dm99 = (float(x) * float(factor) for x in (d50, d99, dm99))
 f = lambda x: "%.0f" % float(x)
 r = lambda a, b: ("%.2f" % (float(a) / b)) if b > 0 else "-"
 print(f"| {zl} | {dl} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)} / {r(z99, d99)} "
-      f"| {drx}/{dexp} | {zrx}/{zsent} |")
+      f"| {r(zm99, dm99)} | {drx}/{dexp} | {zrx}/{zsent} |")
 PY
 }
 
@@ -199,7 +202,7 @@ row "Command one way (client → reader process)" "16 B pub → sub (one way)" "
   "$(windows "$out/command_rounds.txt" 2 "$cmd_sent")"
 e2e_failed() {
   echo "| $2 | failed: $(grep -m1 -o 'ERROR OCCURRED.*' \
-    "$out/bench_command_latency_$1.log" || echo 'see its log') | | | | | |" >>"$table"
+    "$out/bench_command_latency_$1.log" || echo 'see its log') | | | | | | |" >>"$table"
 }
 if [[ -x "$e2e" ]]; then
   label="Command send → CAN frame, client at 100 Hz (zeusd steps on arrival)"
