@@ -24,12 +24,11 @@ control:
   # This many consecutive deadline overruns (10 = 100 ms at 100 Hz) make the loop unhealthy:
   # zeusd stops petting the systemd watchdog so systemd restarts it.
   overrun_streak_unhealthy: 10
-  # SCHED_FIFO priority (1-99) for the control thread only, so a busy computer cannot delay a
-  # step; 0 = normal scheduling. On a car, set one (e.g. 50) and give zeusd CAP_SYS_NICE or an
-  # RLIMIT_RTPRIO (the shipped unit forbids it: see daemon/systemd/zeusd.service); zeusd then
-  # refuses to start rather than run without it. Driver threads stay at normal priority;
-  # commands stepped on arrival run on Cyclone's receive thread (its priority: Cyclone XML,
-  # Threads/Thread name="recvUC"/Scheduling).
+  # SCHED_FIFO priority (1-99) for the control thread and Cyclone's receive threads (which step
+  # commands on arrival), so a busy computer cannot delay a step; 0 = normal scheduling. On a
+  # car, set one (e.g. 50) and give zeusd CAP_SYS_NICE or an RLIMIT_RTPRIO (the shipped unit
+  # forbids it: see daemon/systemd/zeusd.service); zeusd then refuses to start rather than run
+  # without it. Driver threads and Cyclone's other threads stay at normal priority.
   realtime_priority: 0
 
 health:

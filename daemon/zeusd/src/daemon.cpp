@@ -9,10 +9,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "zeus/can/open_bus.hpp"
@@ -456,20 +460,37 @@ struct Daemon::Impl {
     }
   }
 
-  // Only the calling (control) thread: Cyclone's and the driver workers' threads were all
-  // started in the constructor and keep normal scheduling (threads inherit at creation).
+  // The control thread, and Cyclone's receive threads (which deliver commands and step them on
+  // arrival): every thread exists already (all started in the constructor) and the others keep
+  // normal scheduling. Cyclone 0.10's XML can set only "recv", not "recvUC", so zeusd finds its
+  // receive threads by name.
   void apply_realtime_priority() const {
     if (config.realtime_priority == 0) return;
     sched_param param{};
     param.sched_priority = static_cast<int>(config.realtime_priority);
-    if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); err != 0) {
-      throw StartupError(fmt::format(
-          "{}: key 'control.realtime_priority': value {}: cannot run the control thread at "
-          "SCHED_FIFO {}: {} (needs CAP_SYS_NICE or RLIMIT_RTPRIO >= {}; 0 = normal scheduling)",
-          config.source.string(), config.realtime_priority, config.realtime_priority,
+    const auto refuse = [&](const std::string& thread, int err) {
+      return StartupError(fmt::format(
+          "{}: key 'control.realtime_priority': value {}: cannot run the {} at SCHED_FIFO {}: {} "
+          "(needs CAP_SYS_NICE or RLIMIT_RTPRIO >= {}; 0 = normal scheduling)",
+          config.source.string(), config.realtime_priority, thread, config.realtime_priority,
           std::strerror(err), config.realtime_priority));
+    };
+    if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); err != 0) {
+      throw refuse("control thread", err);
     }
-    spdlog::info("realtime_priority policy=SCHED_FIFO priority={}", config.realtime_priority);
+    int receive_threads = 0;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+      std::string name;
+      std::getline(std::ifstream(task.path() / "comm"), name);
+      if (name != "recv" && name != "recvUC" && name != "recvMC") continue;
+      const auto tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+      if (::sched_setscheduler(tid, SCHED_FIFO, &param) != 0) {
+        throw refuse("DDS receive thread " + name, errno);
+      }
+      ++receive_threads;
+    }
+    spdlog::info("realtime_priority policy=SCHED_FIFO priority={} dds_receive_threads={}",
+                 config.realtime_priority, receive_threads);
   }
 
   int run() {
