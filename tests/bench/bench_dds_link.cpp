@@ -72,33 +72,22 @@ itf::QosPtr one_extra_qos(Qos kind, dds_duration_t lease) {
   }
   return q;
 }
-itf::QosPtr qos_for(Qos kind) {
+enum class Side { kReader, kWriter };
+itf::QosPtr qos_for(Qos kind, Side side) {
+  const bool writer = side == Side::kWriter;
+  const itf::LinkTiming timing;
   switch (kind) {
     case Qos::kCommand:
-      return itf::command_reader_qos(itf::LinkTiming{});
+      return writer ? itf::command_writer_qos(timing) : itf::command_reader_qos(timing);
     case Qos::kBareReliable:
       return bare_reliable_qos();
     case Qos::kDeadlineOnly:
     case Qos::kLivelinessOnly:
-      return one_extra_qos(kind, itf::LinkTiming{}.max_client_lease_ns);
+      return one_extra_qos(kind, writer ? timing.liveliness_lease_ns : timing.max_client_lease_ns);
     case Qos::kSensor:
       break;
   }
-  return itf::sensor_reader_qos();
-}
-itf::QosPtr writer_qos_for(Qos kind) {
-  switch (kind) {
-    case Qos::kCommand:
-      return itf::command_writer_qos(itf::LinkTiming{});
-    case Qos::kBareReliable:
-      return bare_reliable_qos();
-    case Qos::kDeadlineOnly:
-    case Qos::kLivelinessOnly:
-      return one_extra_qos(kind, itf::LinkTiming{}.liveliness_lease_ns);
-    case Qos::kSensor:
-      break;
-  }
-  return itf::sensor_writer_qos();
+  return writer ? itf::sensor_writer_qos() : itf::sensor_reader_qos();
 }
 
 std::int64_t monotonic_ns() {
@@ -126,8 +115,8 @@ std::int64_t receipt_of(const itf::Command& c) {
 template <class T>
 struct Echo {
   Echo(dds_entity_t p, const std::string& name, Qos qos)
-      : pong(p, "rt/bench/" + name + "_pong", writer_qos_for(qos).get()),
-        ping(p, "rt/bench/" + name + "_ping", qos_for(qos).get(),
+      : pong(p, "rt/bench/" + name + "_pong", qos_for(qos, Side::kWriter).get()),
+        ping(p, "rt/bench/" + name + "_ping", qos_for(qos, Side::kReader).get(),
              itf::ReaderEvents{
                  [this] { ping.take([this](const T& s, auto&) { echo(s); }); }, {}, {}}) {
     ping.start();
@@ -175,8 +164,8 @@ class RoundTrip {
   };
 
   RoundTrip(dds_entity_t p, const std::string& name, Qos qos)
-      : ping_(p, "rt/bench/" + name + "_ping", writer_qos_for(qos).get()),
-        pong_(p, "rt/bench/" + name + "_pong", qos_for(qos).get(),
+      : ping_(p, "rt/bench/" + name + "_ping", qos_for(qos, Side::kWriter).get()),
+        pong_(p, "rt/bench/" + name + "_pong", qos_for(qos, Side::kReader).get(),
               itf::ReaderEvents{[this] { on_pong(); }, {}, {}}) {
     pong_.start();
   }

@@ -83,8 +83,8 @@ ddsperf_oneway() {
   grep sublat "$log.raw" >"$log" || true
 }
 
-# ddsperf_stats SIZE RATE SECONDS LOG...: "p50_us p99_us received expected" over the per-second
-# lines of all logs; each log's first second (discovery) is left out of the percentiles.
+# ddsperf_stats SIZE RATE SECONDS LOG...: "p50_us p99_us received expected median_p99_us" over
+# the per-second lines of all logs; each log's first second (discovery) is left out of the percentiles.
 ddsperf_stats() {
   python3 - "$@" <<'PY'
 import re, statistics, sys
@@ -106,7 +106,8 @@ print(statistics.median(p50), max(p99), cnt, int(rate * secs * len(logs)), stati
 PY
 }
 
-# windows FILE COLUMN SENT: the same reduction over a zeus samples file ("send_s rtt_us oneway_us")
+# windows FILE COLUMN SENT: the same reduction over a zeus samples file ("send_s rtt_us oneway_us"):
+# "p50_us p99_us received sent median_p99_us"
 windows() {
   python3 - "$1" "$2" "$3" <<'PY'
 import statistics, sys

@@ -235,22 +235,7 @@ int Session::send_once(const std::string& what) {
     std::lock_guard lock(send_mutex_);
     send_locked(m);
   }
-  const auto deadline = Clock::now() + client_.config().reply_timeout;
-  while (Clock::now() < deadline && !g_interrupted) {
-    if (const auto why = my_rejection(before)) {
-      std::cout << what << ": refused: " << *why << "\n";
-      return kRefused;
-    }
-    const auto s = client_.status();
-    if (s && s->commands_accepted > s0->commands_accepted) {
-      std::cout << what << ": sent (" << describe(m) << ")\n";
-      return kOk;
-    }
-    std::this_thread::sleep_for(kPoll);
-  }
-  if (g_interrupted) return kInterrupted;
-  std::cerr << "zeusctl: " << what << ": no confirmation from zeusd\n";
-  return kNoDaemon;
+  return await_accepted(what, m, before, s0->commands_accepted, s0->stamp_ns - 1);
 }
 
 // Streaming: the heartbeat carries the change; confirm zeusd took a command sent after it.
@@ -269,14 +254,22 @@ int Session::confirm(const std::string& what) {
     std::lock_guard lock(mutex_);
     m = manual_;
   }
-  const auto deadline = Clock::now() + timeout;
+  return await_accepted(what, m, before, accepted_before, sent_ns);
+}
+
+// Polls the supervisor status until zeusd counts one more accepted command in a status stamped
+// after `after_ns`, or reports this session's command rejected, for reply_timeout.
+int Session::await_accepted(const std::string& what, const ManualCommand& m,
+                            std::uint64_t rejections_before, std::uint64_t accepted_before,
+                            std::int64_t after_ns) {
+  const auto deadline = Clock::now() + client_.config().reply_timeout;
   while (Clock::now() < deadline && !g_interrupted) {
-    if (const auto why = my_rejection(before)) {
+    if (const auto why = my_rejection(rejections_before)) {
       std::cout << what << ": refused: " << *why << "\n";
       return kRefused;
     }
     const auto s = client_.status();
-    if (s && s->stamp_ns > sent_ns && s->commands_accepted > accepted_before) {
+    if (s && s->stamp_ns > after_ns && s->commands_accepted > accepted_before) {
       std::cout << what << ": sent (" << describe(m) << ")\n";
       return kOk;
     }

@@ -49,6 +49,9 @@ class Session {
   int set(const Action& action);
   int send_once(const std::string& what);
   int confirm(const std::string& what);
+  int await_accepted(const std::string& what, const ManualCommand& m,
+                     std::uint64_t rejections_before, std::uint64_t accepted_before,
+                     std::int64_t after_ns);
   int wait_for_gear(interface::Gear gear);
   int hold(double seconds);
   int status();

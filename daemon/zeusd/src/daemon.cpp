@@ -270,13 +270,7 @@ struct Daemon::Impl {
   // ---- the control step ---------------------------------------------------------------------
 
   void on_step_timer() {
-    if (!step_timer.consume()) return;
-    const std::int64_t now = monotonic_now_ns();
-    if (scheduler->due(now)) {
-      scheduled_step(now);
-    } else {
-      step_timer.arm_at(scheduler->deadline_ns());
-    }
+    if (step_timer.consume()) step_or_wait(monotonic_now_ns());
   }
 
   // A command or request arrived (on Cyclone's receive thread): step right here when the
@@ -286,9 +280,12 @@ struct Daemon::Impl {
     std::lock_guard lock(step_mutex);
     if (!running) return;
     const std::int64_t now = monotonic_now_ns();
-    if (!scheduler->arrival(now)) return;
-    if (scheduler->due(now)) {
-      scheduled_step(now);
+    if (scheduler->arrival(now)) step_or_wait(now);
+  }
+
+  void step_or_wait(std::int64_t now_ns) {
+    if (scheduler->due(now_ns)) {
+      scheduled_step(now_ns);
     } else {
       step_timer.arm_at(scheduler->deadline_ns());
     }

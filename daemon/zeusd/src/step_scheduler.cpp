@@ -15,8 +15,7 @@ bool StepScheduler::arrival(std::int64_t now_ns) {
   // Right after a fallback step a command goes out at once (it may not wait for the gap: a
   // client slower than the loop would then wait up to half a period half the time); after a
   // pulled-in step the next one keeps the gap, which caps the rate at two steps per period.
-  const std::int64_t earliest =
-      stepped_ && last_pulled_in_ ? step_started_ns_ + period_ns_ / 2 : now_ns;
+  const std::int64_t earliest = last_pulled_in_ ? step_started_ns_ + period_ns_ / 2 : now_ns;
   const std::int64_t wanted = std::max(now_ns, earliest);
   if (wanted >= deadline_ns_) return false;
   deadline_ns_ = wanted;
@@ -35,7 +34,6 @@ ScheduledStep StepScheduler::begin(std::int64_t now_ns) {
   step.pulled_in = pulled_in_;
   step_deadline_ns_ = step.deadline_ns;
   step_started_ns_ = now_ns;
-  stepped_ = true;
   last_pulled_in_ = pulled_in_;
   pulled_in_ = false;
   return step;

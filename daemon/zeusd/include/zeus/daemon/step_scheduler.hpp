@@ -31,8 +31,6 @@ class StepScheduler {
  public:
   StepScheduler(std::int64_t period_ns, bool step_on_command, std::int64_t start_ns);
 
-  std::int64_t period_ns() const { return period_ns_; }
-  bool step_on_command() const { return step_on_command_; }
   // The next time the loop must step (CLOCK_MONOTONIC).
   std::int64_t deadline_ns() const { return deadline_ns_; }
   bool due(std::int64_t now_ns) const { return now_ns >= deadline_ns_; }
@@ -52,8 +50,7 @@ class StepScheduler {
   bool pulled_in_ = false;
   std::int64_t step_started_ns_ = 0;
   std::int64_t step_deadline_ns_ = 0;
-  bool stepped_ = false;
-  bool last_pulled_in_ = false;
+  bool last_pulled_in_ = false;  // the previous step was pulled in (false before the first)
 };
 
 }  // namespace zeus::daemon
