@@ -524,10 +524,7 @@ class Parser {
 
   AttributeDefinition* definition(const std::string& name, bool relation) {
     for (AttributeDefinition& d : st_.db.attribute_definitions) {
-      const bool is_rel = d.object == ObjectKind::kNodeMessage ||
-                          d.object == ObjectKind::kNodeSignal ||
-                          d.object == ObjectKind::kNodeEnvVar;
-      if (d.name == name && is_rel == relation) return &d;
+      if (d.name == name && is_relation(d.object) == relation) return &d;
     }
     return nullptr;
   }

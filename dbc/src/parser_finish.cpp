@@ -32,6 +32,32 @@ std::optional<std::string> enum_name(const AttributeDefinition* def, const Attri
   return def->enum_values[static_cast<std::size_t>(*index)];
 }
 
+// A value parsed before its BA_DEF_ was read as an integer for want of a type; give every value
+// of a FLOAT attribute a double now, as a file with its definitions first would have, so the
+// model does not depend on statement order (and the writer's output reads back equal).
+void type_values_by_definition(Database& db) {
+  const auto fix = [&](const std::string& name, bool relation, AttributeValue& v) {
+    const auto* integer = std::get_if<std::int64_t>(&v);
+    if (integer == nullptr) return;
+    for (const AttributeDefinition& d : db.attribute_definitions) {
+      if (d.name != name || is_relation(d.object) != relation) continue;
+      if (d.type == AttributeType::kFloat) v = static_cast<double>(*integer);
+      return;  // the first match, as the parser's lookup
+    }
+  };
+  const auto fix_all = [&](std::vector<Attribute>& attributes) {
+    for (Attribute& a : attributes) fix(a.name, false, a.value);
+  };
+  fix_all(db.attributes);
+  for (Node& n : db.nodes) fix_all(n.attributes);
+  for (Message& m : db.messages) {
+    fix_all(m.attributes);
+    for (Signal& sig : m.signals) fix_all(sig.attributes);
+  }
+  for (EnvironmentVariable& e : db.env_vars) fix_all(e.attributes);
+  for (RelationAttribute& r : db.relation_attributes) fix(r.name, true, r.value);
+}
+
 void apply_message_attributes(ParseState& st, Message& m, const MessageSource& src) {
   const Database& db = st.db;
   if (const Attribute* a = m.find_attribute("GenMsgCycleTime")) {
@@ -234,6 +260,7 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
 }  // namespace
 
 void finish_and_validate(ParseState& st) {
+  type_values_by_definition(st.db);
   std::unordered_map<std::string, std::size_t> names;
   for (std::size_t k = 0; k < st.db.messages.size(); ++k) {
     Message& m = st.db.messages[k];

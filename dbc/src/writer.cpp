@@ -79,11 +79,6 @@ const char* object_keyword(ObjectKind k) {
   return "";
 }
 
-bool is_relation(ObjectKind k) {
-  return k == ObjectKind::kNodeMessage || k == ObjectKind::kNodeSignal ||
-         k == ObjectKind::kNodeEnvVar;
-}
-
 void write_signal(Out& o, const Signal& s) {
   o << " SG_ " << s.name << ' ';
   if (s.mux) o << 'm' << (s.mux->ranges.empty() ? 0 : s.mux->ranges.front().low);

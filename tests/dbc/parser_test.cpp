@@ -130,6 +130,35 @@ TEST(DbcParser, WriterRoundTripsExactly) {
   EXPECT_EQ(write_string(second.value()), text);  // the writer is a fixed point
 }
 
+// A value before its definition (malformed order, found by fuzzing) is typed by the definition
+// all the same, so the model does not depend on statement order and the writer's output (which
+// puts definitions first) reads back equal.
+TEST(DbcParser, AttributeValuesBeforeTheirDefinitionAreTypedByIt) {
+  constexpr const char* kText = R"(VERSION ""
+BU_: FOO
+BO_ 1 M: 8 FOO
+ SG_ S : 0|8@1+ (1,0) [0|255] "" FOO
+BA_ "Gain" BO_ 1 500;
+BA_REL_ "Weight" BU_SG_REL_ FOO SG_ 1 S 7;
+BA_DEF_ BO_ "Gain" FLOAT 0 1000;
+BA_DEF_REL_ BU_SG_REL_ "Weight" FLOAT 0 10;
+)";
+  ParseOptions lenient;
+  lenient.strict = false;
+  const ParseResult first = parse_string(kText, lenient);
+  ASSERT_TRUE(first.ok()) << first.error_message();
+  const Database& db = first.value();
+  ASSERT_EQ(db.messages.size(), 1U);
+  ASSERT_NE(db.messages[0].find_attribute("Gain"), nullptr);
+  EXPECT_EQ(db.messages[0].find_attribute("Gain")->value, AttributeValue{500.0});
+  ASSERT_EQ(db.relation_attributes.size(), 1U);
+  EXPECT_EQ(db.relation_attributes[0].value, AttributeValue{7.0});
+  const std::string text = write_string(db);
+  const ParseResult second = parse_string(text, lenient);
+  ASSERT_TRUE(second.ok()) << second.error_message();
+  EXPECT_TRUE(second.value() == db) << text;
+}
+
 struct BadInput {
   const char* text;
   std::uint32_t line;

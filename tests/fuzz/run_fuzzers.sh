@@ -22,6 +22,12 @@ for target in "${targets[@]}"; do
   if ! "$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$work/" "$work" "${seeds[@]}" >"$work/log" 2>&1; then
     echo "fuzz: $name FAILED"; tail -40 "$work/log"; status=1
+    # Keep the reproducer (the work dir goes): rerun with "$target" FILE.
+    mkdir -p "$bin_dir/crashes"
+    for artifact in "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-*; do
+      cp "$artifact" "$bin_dir/crashes/$name-$(basename "$artifact")"
+      echo "fuzz: reproducer kept: $bin_dir/crashes/$name-$(basename "$artifact")"
+    done
   else
     grep -E 'stat::number_of_executed_units|Done' "$work/log" | tail -2
   fi

@@ -61,6 +61,11 @@ enum class ObjectKind : std::uint8_t {
   kNodeSignal,
   kNodeEnvVar,
 };
+// The BA_DEF_REL_ / BA_REL_ kinds (a node's relation to a message, signal or env var).
+constexpr bool is_relation(ObjectKind k) {
+  return k == ObjectKind::kNodeMessage || k == ObjectKind::kNodeSignal ||
+         k == ObjectKind::kNodeEnvVar;
+}
 
 // Integers (INT, HEX, ENUM index) as int64, FLOAT as double, STRING (and enum names in
 // BA_DEF_DEF_) as string — exactly as the file wrote them, so the writer reproduces them.
