@@ -95,6 +95,7 @@ TEST(LinkLiveliness, KilledClientIsDetectedWithinItsLease) {
   const auto lease_lost = daemon.wait_event(LinkEvent::Kind::kLeaseLost, 100ms);
   ASSERT_TRUE(lease_lost);
   EXPECT_EQ(lease_lost->first.detail, "liveliness lost");
+  EXPECT_EQ(lease_lost->first.lease_end, LeaseEnd::kLivelinessLost);
   EXPECT_FALSE(daemon.link().stats().lease);
   EXPECT_EQ(daemon.link().stats().authority.liveliness_lost, 1u);
 }
@@ -124,6 +125,9 @@ TEST(LinkLiveliness, CleanExitReleasesLease) {
   }  // SIGTERM: the client deletes its participant
   const auto lost = daemon.wait_event(LinkEvent::Kind::kLeaseLost, 2s);
   ASSERT_TRUE(lost);
+  // Deleting the participant is liveliness lost, not a release (only disarm releases): an
+  // engaged zeusd safe-stops at once instead of waiting for the command timeout.
+  EXPECT_EQ(lost->first.lease_end, LeaseEnd::kLivelinessLost);
   EXPECT_FALSE(daemon.link().stats().lease);
 }
 

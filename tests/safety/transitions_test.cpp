@@ -157,13 +157,19 @@ TEST(Guards, ArmNeedsFeedbackFromEveryMessage) {
   rig.send_report = false;
   rig.tick(std::nullopt, {Request::kArm});
   EXPECT_EQ(rig.reply().reason, Refusal::kNoFeedback);
+  EXPECT_FALSE(rig.out.feedback_complete);
   Rig partial;
   partial.config.rx.push_back({"never_sent", kPeriod, 0, false});
   partial.fed_messages = 3;
   partial.tick(std::nullopt, {Request::kArm});
   EXPECT_FALSE(partial.reply().accepted);
   EXPECT_EQ(partial.reply().reason, Refusal::kNoFeedback);
+  EXPECT_FALSE(partial.out.feedback_complete);
   EXPECT_EQ(partial.mode(), Mode::kStandby);
+  Rig complete;
+  complete.tick(std::nullopt, {Request::kArm});
+  EXPECT_TRUE(complete.out.feedback_complete);
+  EXPECT_TRUE(complete.reply().accepted);
 }
 
 TEST(Guards, ArmRefusedDuringOverride) {

@@ -18,11 +18,6 @@ TEST(ClientExample, SineShiftsToDriveAtStandstillAndDrives) {
     if (itest::binary(exe).empty()) GTEST_SKIP() << exe << " is not built";
   }
   SimBench bench("example_sine");
-  // zeusd refuses to arm until it has heard every report message once (the first status line
-  // can come before that, with gear=none); a user starts the example on a running bench.
-  ASSERT_TRUE(bench.zeusd().wait_for_log(
-      [](const std::string& log) { return log.find(" gear=P ") != std::string::npos; }, 10s))
-      << bench.zeusd().log();
   // At nice -10 like zeusd: its 50 Hz commands must not starve on a machine shared with builds.
   itest::ChildProcess sine(
       {"/usr/bin/nice", "-n", "-10", itest::binary("zeus-example-sine").string()},

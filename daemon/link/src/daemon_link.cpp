@@ -257,11 +257,13 @@ struct DaemonLink::Impl {
       events.pop_front();
       ++dropped_events;
     }
-    events.push_back(LinkEvent{kind, std::move(participant_id), std::move(detail), mono_ns});
+    events.push_back(LinkEvent{kind, std::move(participant_id), std::move(detail), mono_ns, {}});
   }
 
   void push_loss(const std::optional<LeaseLoss>& loss, std::int64_t mono_ns) {
-    if (loss) push_event(LinkEvent::Kind::kLeaseLost, loss->holder, to_string(loss->why), mono_ns);
+    if (!loss) return;
+    push_event(LinkEvent::Kind::kLeaseLost, loss->holder, to_string(loss->why), mono_ns);
+    events.back().lease_end = loss->why;
   }
 
   void notify(DaemonLink::Input what) {

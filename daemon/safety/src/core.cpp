@@ -57,7 +57,6 @@ struct Step {
   TimeNs now_ns;
   double dt_s = 0.0;
   double speed_mps = 0.0;  // |measured speed|, 0 without a report
-  bool all_rx_seen = false;
 };
 
 bool valid_gear(Gear gear) {
@@ -171,7 +170,7 @@ Refusal guard(const Step& s, Request request) {
   const std::optional<VehicleReport>& report = s.state.report;
   switch (request) {
     case Request::kArm:
-      if (!report || !s.all_rx_seen) return Refusal::kNoFeedback;
+      if (!s.out.feedback_complete) return Refusal::kNoFeedback;
       if (s.out.override_active) return Refusal::kOverrideActive;
       if (s.out.health_reaction == HealthReaction::kSafeStop) return Refusal::kHealth;
       return Refusal::kNone;
@@ -307,7 +306,8 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   for (const RxEvent& event : inputs.rx_events) {
     detail::check_rx_event(config, state, event, now_ns, out.faults);
   }
-  s.all_rx_seen = detail::check_rx_lag(config, state, now_ns, out.faults);
+  const bool all_rx_seen = detail::check_rx_lag(config, state, now_ns, out.faults);
+  out.feedback_complete = all_rx_seen && state.report;
   if (state.report && state.report->dbw_fault) out.faults.set(Fault::kEcuFault);
   if (state.report) s.speed_mps = std::fabs(state.report->speed_mps);
   const bool standstill = state.report && s.speed_mps <= config.limits.standstill_speed_mps;

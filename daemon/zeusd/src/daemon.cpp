@@ -99,6 +99,7 @@ struct Daemon::Impl {
   std::uint64_t tx_failures = 0;
   std::int64_t next_status_ns = 0;
   std::int64_t next_supervisor_ns = 0;
+  bool feedback_complete = false;
   std::atomic<bool> exit_now = false;
   int exit_code = 0;
 
@@ -261,7 +262,7 @@ struct Daemon::Impl {
       // The commander vanished (process died, network down): don't wait for the command
       // timeout to notice, start the safe stop now.
       if (event.kind == link::LinkEvent::Kind::kLeaseLost && state.mode == safety::Mode::kEngaged &&
-          event.detail.find("released") == std::string::npos) {
+          event.lease_end != link::LeaseEnd::kReleased) {
         pending_requests.push_front({safety::Request::kDisengage, std::nullopt, "commander lost"});
       }
     }
@@ -434,6 +435,11 @@ struct Daemon::Impl {
           static_cast<double>(outputs.command_age_ns) / 1e6);
     }
     status.observe(outputs, state);
+    if (outputs.feedback_complete && !feedback_complete) {
+      // Arm is refused until this line: scripts and tests wait for it instead of guessing.
+      spdlog::info("feedback_complete report_messages={}", safety_config.rx.size());
+    }
+    feedback_complete = outputs.feedback_complete;
     if (outputs.faults.any()) spdlog::error("faults {}", status.fault_names(outputs.faults));
     if (outputs.rejected) {
       spdlog::warn("command_rejected field={} value={} sequence={}",

@@ -67,6 +67,11 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
     if (!zeusd_->wait_for_log("started profile=", std::chrono::seconds(10))) {
       throw std::runtime_error("zeusd did not start:\n" + zeusd_->log());
     }
+    // zeusd refuses to arm until it has heard every report message once; tests start from a
+    // bench a user would see as running, not from the first milliseconds of zeusd's life.
+    if (!zeusd_->wait_for_log("feedback_complete ", std::chrono::seconds(10))) {
+      throw std::runtime_error("zeusd never heard every report message:\n" + zeusd_->log());
+    }
   }
 }
 

@@ -54,7 +54,7 @@ struct LinkEvent {
     kCommandRejected,
     kRequestRejected,
     kLeaseAcquired,
-    kLeaseLost,       // detail says why: released | liveliness lost | timed out
+    kLeaseLost,       // lease_end says why (detail: its text)
     kLivelinessLost,  // any client's liveliness (lease holder or not)
     kDeadlineMissed,  // the commander's command stream paused longer than the deadline
   };
@@ -62,6 +62,7 @@ struct LinkEvent {
   std::string participant;
   std::string detail;
   std::int64_t mono_ns = 0;
+  std::optional<LeaseEnd> lease_end;  // set for kLeaseLost only
 };
 const char* to_string(LinkEvent::Kind kind);
 

@@ -91,7 +91,8 @@ struct Outputs {
   TimeNs command_age_ns = -1;  // age of the newest accepted command, -1 = none yet
   bool command_fresh = false;  // age <= Limits::command_timeout_ns
   bool override_active = false;
-  TimeNs standstill_ns = 0;  // how long at standstill (SAFE_STOP Park timer), 0 = moving
+  bool feedback_complete = false;  // a report decoded, every report message heard (arm needs it)
+  TimeNs standstill_ns = 0;        // how long at standstill (SAFE_STOP Park timer), 0 = moving
 };
 
 struct StepResult {
