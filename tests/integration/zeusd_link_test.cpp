@@ -125,6 +125,7 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
     const auto status = car.status();
     ASSERT_TRUE(status.has_value());
     EXPECT_EQ(status->state, "ENGAGED");
+    EXPECT_TRUE(status->feedback_complete);
     EXPECT_EQ(status->commander_name, "itest-driver");
     EXPECT_EQ(status->commander_id, car.id());
     EXPECT_GT(status->commands_accepted, 20u);

@@ -180,6 +180,7 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
     if (step % 5 == 0) {
       zeus::link::StatusInputs in;
       in.mode = mode;
+      in.feedback_complete = true;  // this stand-in daemon has no car to wait for
       in.command_timeout_s = 0.1;
       in.now_mono_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                            std::chrono::steady_clock::now().time_since_epoch())

@@ -139,6 +139,7 @@ TEST_F(Zeusctl, StatusPrintsOnce) {
   const auto r = zeusctl({"status"});
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("supervisor  STANDBY"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("car heard"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("commander   none"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("lidar_top"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("vehicle     speed 0.00 m/s"), std::string::npos) << r.output;

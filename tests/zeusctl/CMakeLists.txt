@@ -1,8 +1,8 @@
-# zeusctl: the action parser (unit), and zeusctl driven by hand against real zeusd and
+# zeusctl: the action parser and the status view (unit), and zeusctl driven by hand against real zeusd and
 # zeus-vehicle-sim processes (integration): in tmux panes, as a chain, interrupted; plus the
 # client example's shift to D.
 zeus_gtest(NAME zeusctl_unit_tests
-  SOURCES actions_test.cpp
+  SOURCES actions_test.cpp view_test.cpp
   LIBS zeusctl_core
   LABELS unit)
 

@@ -47,6 +47,7 @@ Status from_wire(const itf::SupervisorStatus& w) {
   s.stamp_ns = itf::to_ns(w.header.stamp);
   s.state = str(w.state);
   for (std::uint32_t i = 0; i < w.faults._length; ++i) s.faults.push_back(str(w.faults._buffer[i]));
+  s.feedback_complete = w.feedback_complete;
   s.commander_id = str(w.commander_id);
   s.commander_name = str(w.commander_name);
   s.commands_accepted = w.commands_accepted;

@@ -22,8 +22,10 @@ std::string render_status(const std::optional<client::Status>& status,
     out += "supervisor  (no status received: is zeusd running on this DDS domain?)\n";
   } else {
     const auto& s = *status;
-    out += fmt::format("supervisor  {:<10} status age {}\n", s.state,
-                       age(static_cast<double>(now_ns - s.stamp_ns) / 1e9));
+    out += fmt::format(
+        "supervisor  {:<10} status age {}  {}\n", s.state,
+        age(static_cast<double>(now_ns - s.stamp_ns) / 1e9),
+        s.feedback_complete ? "car heard" : "waiting for every report message (arm refused)");
     const std::string who =
         s.commander_id.empty()
             ? std::string("none")

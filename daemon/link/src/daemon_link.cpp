@@ -541,6 +541,7 @@ void DaemonLink::publish_status(const StatusInputs& in) {
   s.header.stamp = itf::to_time(itf::now_realtime_ns());
   s.header.frame_id = c_str(impl_->self_id);
   s.state = c_str(mode);
+  s.feedback_complete = in.feedback_complete;
   s.commander_id = c_str(commander_id);
   s.commander_name = c_str(commander_name);
   s.last_rejection = c_str(last_rejection);

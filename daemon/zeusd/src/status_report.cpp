@@ -57,6 +57,7 @@ link::StatusInputs StatusReport::supervisor(const safety::State& state,
     const auto fault = static_cast<safety::Fault>(i);
     if (faults.has(fault)) in.faults.emplace_back(safety::to_string(fault));
   }
+  in.feedback_complete = outputs.feedback_complete;
   in.clamp_events = clamp_events_;
   in.command_age_s =
       outputs.command_age_ns < 0 ? -1.0 : static_cast<double>(outputs.command_age_ns) / 1e9;

@@ -85,6 +85,7 @@ struct Status {
   std::int64_t stamp_ns = 0;
   std::string state;
   std::vector<std::string> faults;
+  bool feedback_complete = false;  // zeusd has heard every report message; arm is refused before
   std::string commander_id;
   std::string commander_name;
   std::uint64_t commands_accepted = 0;

@@ -70,6 +70,7 @@ const char* to_string(LinkEvent::Kind kind);
 struct StatusInputs {
   safety::Mode mode = safety::Mode::kStandby;
   std::vector<std::string> faults;
+  bool feedback_complete = false;  // safety::Outputs::feedback_complete
   std::uint64_t clamp_events = 0;
   double command_age_s = -1.0;
   double command_timeout_s = 0.0;
