@@ -2,11 +2,14 @@
 # bench_session.sh BUILD_DIR — what `./zeus bench` runs: a whole bench on this machine.
 # On a fresh vbus it starts the by-wire vehicle simulator, the sensor simulators that are
 # built, zeusd (running a GNSS, LIDAR and camera driver against each simulator it started),
-# and a live status view (zeusctl watch, else zeusd's status log). Anything not built is
+# an autonomy client (zeus-example-sine: arms, engages, steers a sine wave for 20 s, then
+# disengages and exits; the car is then free for zeusctl), and a live status view
+# (zeusctl watch, else zeusd's status log). Anything not built is
 # named, never faked. Ctrl-C stops zeusd first (so an engaged car is brought to a stop while
 # the simulated car still answers), then the simulators, and exits 0.
 # Environment: ZEUS_BENCH_BUS (default bench-<pid>), ZEUS_DDS_DOMAIN (default 0),
 #   ZEUS_BENCH_PROFILE (zeus_dbw), ZEUS_BENCH_SECONDS (stop by itself after N s; for CI),
+#   ZEUS_BENCH_CLIENT (sine, the default, or none: no autonomy client, drive by hand only),
 #   ZEUS_BENCH_PORT_BASE (sensor ports base..base+3 on 127.0.0.1 instead of the simulators'
 #   defaults 5017, 2368, 8308, 8090; for two benches on one machine).
 set -uo pipefail
@@ -141,6 +144,16 @@ for i in "${!names[@]}"; do
   kill -0 "${pids[$i]}" 2>/dev/null || warn "${names[$i]} exited at start-up; see $run_dir/${names[$i]}.log"
 done
 
+client="${ZEUS_BENCH_CLIENT:-sine}"
+if [[ "$client" == sine && -x "$bin/zeus-example-sine" && -x "$bin/zeusd" ]]; then
+  start autonomy "$bin/zeus-example-sine"
+  say "autonomy client: zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages"
+elif [[ "$client" == sine ]]; then
+  warn "zeus-example-sine or zeusd is not built: no autonomy client"
+elif [[ "$client" != none ]]; then
+  warn "ZEUS_BENCH_CLIENT=$client is not known (sine or none): no autonomy client"
+fi
+
 if [[ -x "$bin/zeusctl" && -t 1 ]]; then
   say "live view: zeusctl watch (Ctrl-C ends the bench; drive from another terminal with"
   say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   then: arm, engage, steer 5, gear D, accel 0.5, estop)"
@@ -162,7 +175,13 @@ while true; do
   wait $! 2>/dev/null
   for i in "${!names[@]}"; do
     if [[ -n "${pids[$i]}" ]] && ! kill -0 "${pids[$i]}" 2>/dev/null; then
-      warn "${names[$i]} exited unexpectedly; see $run_dir/${names[$i]}.log"
+      if [[ "${names[$i]}" == autonomy ]]; then
+        wait "${pids[$i]}"
+        say "autonomy client finished (exit $?; its output: $run_dir/autonomy.log); drive by hand:"
+        say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   (arm, engage, steer 5, gear D, accel 0.5, estop)"
+      else
+        warn "${names[$i]} exited unexpectedly; see $run_dir/${names[$i]}.log"
+      fi
       pids[$i]=""
     fi
   done

@@ -220,5 +220,28 @@ TEST(ZeusdLink, ReplayedAndStaleCommandsAreRejected) {
   EXPECT_EQ(state_of(car), "ENGAGED");
 }
 
+// A stack started together with zeusd: while one report message has not been heard zeusd
+// refuses to arm, and wait_for_vehicle() is how a client waits for that instead of retrying.
+TEST(ZeusdLink, ClientWaitsUntilZeusdHasHeardTheCar) {
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
+  BenchOptions options;
+  options.sim_requests = {
+      {{"cmd", "silence"}, {"message", "DBW_SteeringReport"}, {"duration_s", 4.0}}};
+  options.wait_for_feedback = false;
+  Bench bench("link_wait_for_car", options);
+  client::Client car(config_for(bench, "itest-early"));
+  ASSERT_TRUE(car.wait_for_daemon(10s));
+  ASSERT_TRUE(eventually([&] { return car.status().has_value(); }, 3s));
+  EXPECT_FALSE(car.status()->feedback_complete);
+  EXPECT_FALSE(car.wait_for_vehicle(300ms));
+  const auto early = car.arm();
+  EXPECT_FALSE(early.accepted);
+  EXPECT_NE(early.reason.find("no vehicle feedback"), std::string::npos) << early.reason;
+
+  ASSERT_TRUE(car.wait_for_vehicle(10s)) << bench.zeusd().log();
+  EXPECT_TRUE(bench.zeusd().wait_for_log("feedback_complete report_messages=", 1s));
+  EXPECT_TRUE(car.arm().accepted) << bench.zeusd().log();
+}
+
 }  // namespace
 }  // namespace zeus::itest

@@ -7,7 +7,7 @@ int main() {
   using namespace std::chrono_literals;
   using namespace zeus::client;
   Client car({.name = "sine-example"});
-  if (!car.wait_for_daemon(5s)) return std::puts("zeusd not found"), 1;
+  if (!car.wait_for_daemon(5s) || !car.wait_for_vehicle(5s)) return std::puts("no zeusd/car"), 1;
   // Steers a 0.2 Hz sine for 20 s. Engaging needs a fresh command; D needs the brake held.
   Command command{.brake_fraction = 0.5, .gear = Gear::kDrive};
   auto reply = car.arm();

@@ -81,6 +81,7 @@ struct Client::Impl {
 
   mutable std::mutex mutex;
   std::condition_variable reply_arrived;
+  std::condition_variable status_arrived;
   std::map<std::uint64_t, Reply> replies;  // by request id, until the caller collects
   std::optional<VehicleState> latest_state;
   std::optional<Status> latest_status;
@@ -178,6 +179,7 @@ struct Client::Impl {
         latest_status = s;
         cb = status_callback;
       }
+      status_arrived.notify_all();
       if (cb) cb(s);
     });
   }
@@ -197,6 +199,13 @@ bool Client::wait_for_daemon(std::chrono::milliseconds timeout) {
     if (std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+}
+
+bool Client::wait_for_vehicle(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(impl_->mutex);
+  return impl_->status_arrived.wait_for(lock, timeout, [&] {
+    return impl_->latest_status && impl_->latest_status->feedback_complete;
+  });
 }
 
 Reply Client::request(RequestKind kind) {

@@ -439,6 +439,8 @@ struct Daemon::Impl {
       // Arm is refused until this line: scripts and tests wait for it instead of guessing.
       spdlog::info("feedback_complete report_messages={}", safety_config.rx.size());
     }
+    // Published at once when it changes: clients waiting to arm should not wait a status period.
+    const bool feedback_changed = outputs.feedback_complete != feedback_complete;
     feedback_complete = outputs.feedback_complete;
     if (outputs.faults.any()) spdlog::error("faults {}", status.fault_names(outputs.faults));
     if (outputs.rejected) {
@@ -448,7 +450,7 @@ struct Daemon::Impl {
     }
     if (link) {
       link->publish_vehicle_state(status.vehicle_state(decoder->report(), outputs));
-      if (now_ns >= next_supervisor_ns || outputs.transition) {
+      if (now_ns >= next_supervisor_ns || outputs.transition || feedback_changed) {
         link->publish_status(status.supervisor(state, outputs, safety_config.limits,
                                                sensors.snapshot(now_ns), now_ns));
         next_supervisor_ns = now_ns + 50'000'000;  // 20 Hz, plus every transition

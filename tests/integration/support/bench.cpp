@@ -50,6 +50,11 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   sim_->set_nice(-10);
   control_ = std::make_unique<SimControl>(dir_ / "sim.sock", std::chrono::seconds(10));
   probe_ = std::make_unique<BusProbe>(bus_uri_, profile_.dbc);
+  for (const auto& request : options.sim_requests) {
+    if (const auto reply = control_->request(request); !reply.value("ok", false)) {
+      throw std::runtime_error("simulator refused " + request.dump() + ": " + reply.dump());
+    }
+  }
 
   std::ofstream config(config_);
   config << "vehicle:\n  profile: " << ZEUS_SOURCE_DIR << "/daemon/profiles/zeus_dbw.yaml\n"
@@ -69,7 +74,8 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
     }
     // zeusd refuses to arm until it has heard every report message once; tests start from a
     // bench a user would see as running, not from the first milliseconds of zeusd's life.
-    if (!zeusd_->wait_for_log("feedback_complete ", std::chrono::seconds(10))) {
+    if (options.wait_for_feedback &&
+        !zeusd_->wait_for_log("feedback_complete ", std::chrono::seconds(10))) {
       throw std::runtime_error("zeusd never heard every report message:\n" + zeusd_->log());
     }
   }

@@ -23,6 +23,8 @@ struct BenchOptions {
   bool start_zeusd = true;
   std::vector<std::string> zeusd_args;
   std::vector<std::string> sim_args;
+  std::vector<nlohmann::json> sim_requests;  // sent to the simulator before zeusd starts
+  bool wait_for_feedback = true;  // false: zeusd may still be waiting for some report message
 };
 
 class Bench {

@@ -1,7 +1,7 @@
 // zeus client library: what an autonomy stack links to talk to zeusd.
 //
 //   zeus::client::Client car({.name = "planner"});
-//   car.wait_for_daemon(2s);
+//   car.wait_for_daemon(2s) && car.wait_for_vehicle(2s);
 //   if (!car.arm() || !car.engage()) ...;         // replies say why not
 //   car.send({.steer_rad = 0.1, .accel_mps2 = 0.5});
 //   car.on_vehicle_state([](const VehicleState& s) { ... });
@@ -112,6 +112,9 @@ class Client {
 
   // True once the daemon's command, request and reply endpoints are matched.
   bool wait_for_daemon(std::chrono::milliseconds timeout);
+  // True once zeusd's status says it has heard every report message of the car: before that it
+  // refuses to arm. A stack started together with zeusd waits here rather than retrying arm.
+  bool wait_for_vehicle(std::chrono::milliseconds timeout);
 
   Reply arm() { return request(RequestKind::kArm); }
   Reply disarm() { return request(RequestKind::kDisarm); }
