@@ -125,12 +125,12 @@ struct Client::Impl {
                                static_cast<itf::ReaderBase*>(status_reader.get())}) {
       r->start();
     }
-    heartbeat_thread = std::jthread([this](std::stop_token stop) { heartbeat_loop(stop); });
+    heartbeat_thread = std::jthread([this](const std::stop_token& stop) { heartbeat_loop(stop); });
   }
 
   // Each write asserts the participant's liveliness (MANUAL_BY_PARTICIPANT), so this one loop
   // keeps every writer of this client alive.
-  void heartbeat_loop(std::stop_token stop) {
+  void heartbeat_loop(const std::stop_token& stop) {
     std::mutex m;
     std::condition_variable_any cv;
     std::uint64_t n = 0;
