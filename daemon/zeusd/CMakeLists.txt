@@ -13,6 +13,7 @@ zeus_library(NAME zeus_daemon_core
     src/driver_worker.cpp
     src/event_loop.cpp
     src/logging.cpp
+    src/process_threads.cpp
     src/shutdown_sequencer.cpp
     src/step_scheduler.cpp
     src/systemd_notifier.cpp

@@ -13,9 +13,9 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -23,6 +23,7 @@
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/deadline_monitor.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/daemon/process_threads.hpp"
 #include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/status_report.hpp"
@@ -77,6 +78,7 @@ struct Daemon::Impl {
   std::mutex step_mutex;
   bool running = false;  // under step_mutex: arrivals are ignored before run() and after it
   std::unique_ptr<link::DaemonLink> link;
+  std::set<pid_t> dds_threads;  // started by Cyclone while the link was opened
   SensorHub sensors;
   EventLoop loop;
   std::optional<StepScheduler> scheduler;
@@ -159,10 +161,15 @@ struct Daemon::Impl {
         static_cast<std::int64_t>(config.link.max_command_age_s * 1e9);
     link_config.adapter.wheelbase_m = profile.limits.wheelbase_m;
     link_config.adapter.full_brake_decel_mps2 = profile.limits.brake_decel_max_mps2;
+    const auto threads_before = process_thread_ids();
     try {
       link = std::make_unique<link::DaemonLink>(link_config);
     } catch (const std::exception& e) {
       throw StartupError(fmt::format("DDS link (domain {}): {}", config.link.domain_id, e.what()));
+    }
+    // Only Cyclone starts threads while the participant is created (the drivers start later).
+    for (const pid_t tid : process_thread_ids()) {
+      if (!threads_before.contains(tid)) dds_threads.insert(tid);
     }
     // A fresh command or a request may step at once (the scheduler decides); events
     // (rejections, liveliness) wait for the next step, so a rejected client sending fast
@@ -483,12 +490,16 @@ struct Daemon::Impl {
     if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); err != 0) {
       throw refuse("control thread", err);
     }
+    // Cyclone's threads name themselves once they run: one not yet scheduled still has the
+    // creator's name and would be missed (seen under load: recvUC left at normal scheduling).
+    const std::string creator = thread_name(::getpid());
+    if (!wait_until_named(dds_threads, creator, std::chrono::seconds(2))) {
+      spdlog::warn("realtime_priority dds_threads_unnamed_after_s=2 (left at normal scheduling)");
+    }
     int receive_threads = 0;
-    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-      std::string name;
-      std::getline(std::ifstream(task.path() / "comm"), name);
+    for (const pid_t tid : dds_threads) {
+      const std::string name = thread_name(tid);
       if (name != "recv" && name != "recvUC" && name != "recvMC") continue;
-      const auto tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
       if (::sched_setscheduler(tid, SCHED_FIFO, &param) != 0) {
         throw refuse("DDS receive thread " + name, errno);
       }

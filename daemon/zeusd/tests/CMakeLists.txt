@@ -5,6 +5,7 @@ zeus_gtest(NAME zeus_daemon_unit_tests
     deadline_monitor_test.cpp
     driver_worker_test.cpp
     event_loop_test.cpp
+    process_threads_test.cpp
     shutdown_sequencer_test.cpp
     step_scheduler_test.cpp
   LIBS zeus_daemon_core
