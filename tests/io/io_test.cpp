@@ -200,8 +200,8 @@ TEST(PtyTransport, SerialOpensTheSlaveAndBytesFlowBothWays) {
   EXPECT_EQ(pty->endpoint(), link.string());
   ASSERT_TRUE(std::filesystem::is_symlink(link));
   auto serial = open_stream("serial:" + link.string() + "?baud=115200");
-  // Bytes a raw line would mangle (CR, ^C, ^S, 0xFF) must pass unchanged.
-  const std::string binary("\xaa\x44\x12\r\n\x03\x13\xff$", 10);
+  // Bytes a raw line would mangle (CR, ^C, ^S, 0xFF, NUL) must pass unchanged.
+  const std::string binary("\xaa\x44\x12\r\n\x03\x13\xff$\0", 10);
   EXPECT_EQ(pty->write(bytes_of(binary)), binary.size());
   EXPECT_EQ(read_some(*serial, binary.size()), binary);
   EXPECT_EQ(serial->write(bytes_of("unlogall\r\n")), 10U);

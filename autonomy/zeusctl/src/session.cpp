@@ -45,7 +45,7 @@ const char* verb_name(Verb v) {
 }  // namespace
 
 Session::Session(const client::ClientConfig& config)
-    : client_(config), heartbeat_([this](std::stop_token stop) { heartbeat_loop(stop); }) {}
+    : client_(config), heartbeat_([this](const std::stop_token& stop) { heartbeat_loop(stop); }) {}
 
 Session::~Session() {
   heartbeat_.request_stop();
@@ -394,7 +394,7 @@ void Session::stop_stream() {
   changed_.notify_all();
 }
 
-void Session::heartbeat_loop(std::stop_token stop) {
+void Session::heartbeat_loop(const std::stop_token& stop) {
   std::unique_lock lock(mutex_);
   auto next = Clock::now();
   while (!stop.stop_requested()) {

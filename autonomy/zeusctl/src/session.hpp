@@ -59,7 +59,7 @@ class Session {
 
   void start_stream();
   void stop_stream();
-  void heartbeat_loop(std::stop_token stop);
+  void heartbeat_loop(const std::stop_token& stop);
   void send_locked(const ManualCommand& m);  // send_mutex_ held
   // Waits until the heartbeat sent the manual command as it is now; false if it stopped.
   bool wait_sent(std::chrono::milliseconds timeout);
