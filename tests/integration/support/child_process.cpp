@@ -7,10 +7,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
 extern char** environ;
@@ -37,8 +39,19 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::filesystem::path 
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
+  // extra_env overrides: getenv() returns the first match, so an inherited ZEUS_DDS_DOMAIN
+  // (a developer's shell) would otherwise win over the test's own domain.
+  const auto overridden = [&](std::string_view entry) {
+    const auto eq = entry.find('=');
+    if (eq == std::string_view::npos) return false;
+    const auto name = entry.substr(0, eq + 1);
+    return std::any_of(extra_env.begin(), extra_env.end(),
+                       [&](const std::string& e) { return e.starts_with(name); });
+  };
   std::vector<std::string> env_storage;
-  for (char** e = environ; *e != nullptr; ++e) env_storage.emplace_back(*e);
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (!overridden(*e)) env_storage.emplace_back(*e);
+  }
   for (auto& e : extra_env) env_storage.push_back(e);
   std::vector<char*> env;
   for (auto& e : env_storage) env.push_back(e.data());
