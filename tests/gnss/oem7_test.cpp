@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -265,6 +266,45 @@ TEST(Oem7Converter, BestPosBecomesAFixWithCovarianceAndUtc) {
   EXPECT_EQ(f.utc_ns, gps_to_utc_ns(2237, 270605.25, 18.0));
   EXPECT_EQ(f.utc_ns,
             (3657LL * 86400 + 2237LL * 604800 + 270605 - 18) * 1'000'000'000 + 250'000'000);
+}
+
+// A corrupt header can carry any week (the fuzzer found 65535 * 604800 s overflowing int64 ns):
+// such a time is unknown (0), never undefined arithmetic.
+TEST(Oem7Converter, WeeksAndSecondsBeyondInt64NanosecondsGiveAnUnknownTime) {
+  for (const std::uint16_t week : {std::uint16_t{14'800}, std::uint16_t{65'535}}) {
+    auto m = message_with(sample_bodies()[0]);
+    m.header.week = week;
+    Oem7Converter converter;
+    std::vector<GnssSample> out;
+    converter.add(m, 1, [&](const GnssSample& s) { out.push_back(s); });
+    ASSERT_EQ(out.size(), 1U);
+    EXPECT_EQ(std::get<GnssFix>(out[0]).utc_ns, 0) << "week " << week;
+  }
+  EXPECT_GT(gps_to_utc_ns(14'600, 604'800.0, 18.0), gps_to_utc_ns(2237, 0.0));  // year 2259
+  EXPECT_EQ(gps_to_utc_ns(-1, 0.0), 0);
+  EXPECT_EQ(gps_to_utc_ns(2237, -0.5), 0);
+  EXPECT_EQ(gps_to_utc_ns(2237, 604'800.5), 0);
+  EXPECT_EQ(gps_to_utc_ns(2237, std::nan("")), 0);
+  EXPECT_EQ(gps_to_utc_ns(2237, 1.0, std::numeric_limits<double>::infinity()), 0);
+}
+
+TEST(Oem7Converter, TimeLogWithAnImpossibleDateGivesAnUnknownTime) {
+  const auto time_with = [](auto&& corrupt) {
+    auto t = std::get<oem7::Time>(sample_bodies()[8]);
+    corrupt(t);
+    Oem7Converter converter;
+    std::vector<GnssSample> out;
+    converter.add(message_with(t), 1, [&](const GnssSample& s) { out.push_back(s); });
+    EXPECT_EQ(out.size(), 1U);
+    return out.empty() ? -1 : std::get<GnssTime>(out[0]).utc_ns;
+  };
+  EXPECT_EQ(time_with([](oem7::Time&) {}), 1'797'201'719'250'000'000);  // 2026-12-13T22:41:59.25Z
+  EXPECT_EQ(time_with([](oem7::Time& t) { t.utc_year = 4'000'000'000U; }), 0);
+  EXPECT_EQ(time_with([](oem7::Time& t) { t.utc_year = 1969; }), 0);
+  EXPECT_EQ(time_with([](oem7::Time& t) { t.utc_day = 0; }), 0);
+  EXPECT_EQ(time_with([](oem7::Time& t) { t.utc_hour = 24; }), 0);
+  EXPECT_EQ(time_with([](oem7::Time& t) { t.utc_minute = 60; }), 0);
+  EXPECT_EQ(time_with([](oem7::Time& t) { t.utc_ms = 61'000; }), 0);
 }
 
 TEST(Oem7Converter, CorrimusSumsBecomeRatesAtTheConfiguredImuRate) {

@@ -204,13 +204,8 @@ void Oem7Converter::add(const oem7::Message& message, std::int64_t stamp_ns, con
           t.valid = m.utc_status == 1 && m.clock_status == 0;
           t.utc_offset_s = -m.utc_offset_s;
           if (t.valid) gps_minus_utc_s_ = -m.utc_offset_s;
-          if (m.utc_year > 0 && m.utc_month >= 1 && m.utc_month <= 12) {
-            t.utc_ns =
-                days_from_civil(static_cast<int>(m.utc_year), m.utc_month, m.utc_day) *
-                    86'400'000'000'000 +
-                (static_cast<std::int64_t>(m.utc_hour) * 3600 + m.utc_minute * 60) * 1'000'000'000 +
-                static_cast<std::int64_t>(m.utc_ms) * 1'000'000;
-          }
+          t.utc_ns = utc_from_civil_ns(m.utc_year, m.utc_month, m.utc_day, m.utc_hour,
+                                       m.utc_minute, m.utc_ms);
           emit(t);
         }
       },

@@ -1,5 +1,6 @@
 #include "zeus/lidar/packet.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -145,13 +146,10 @@ bool two_digits(std::string_view text, std::size_t at, int& value) {
 }
 
 std::int64_t days_from_civil(int y, int m, int d) {
-  // Howard Hinnant's proleptic Gregorian day count (public-domain algorithm).
-  y -= m <= 2;
-  const int era = (y >= 0 ? y : y - 399) / 400;
-  const int yoe = y - era * 400;
-  const int doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const int doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return static_cast<std::int64_t>(era) * 146097 + doe - 719468;
+  using namespace std::chrono;
+  return sys_days{year{y} / month{static_cast<unsigned>(m)} / day{static_cast<unsigned>(d)}}
+      .time_since_epoch()
+      .count();
 }
 
 std::optional<RmcTime> rmc_error(std::string* error, std::string message) {

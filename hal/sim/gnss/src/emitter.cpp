@@ -1,5 +1,6 @@
 #include "zeus/gnss_sim/emitter.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -23,18 +24,12 @@ void append(std::vector<std::uint8_t>& out, const std::vector<std::uint8_t>& b) 
   out.insert(out.end(), b.begin(), b.end());
 }
 
-// Civil date of a day count since 1970 (inverse of gnss::days_from_civil).
+// Civil date of a day count since 1970.
 gnss::nmea::Date civil_from_days(std::int64_t z) {
-  z += 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const auto doe = static_cast<unsigned>(z - era * 146097);
-  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const unsigned mp = (5 * doy + 2) / 153;
-  const unsigned d = doy - (153 * mp + 2) / 5 + 1;
-  const unsigned m = mp < 10 ? mp + 3 : mp - 9;
-  const auto y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2 ? 1 : 0));
-  return {y, m, d};
+  using namespace std::chrono;
+  const year_month_day date{sys_days{days{z}}};
+  return {static_cast<int>(date.year()), static_cast<unsigned>(date.month()),
+          static_cast<unsigned>(date.day())};
 }
 
 double course_deg(const TrajectoryPoint& p) {

@@ -118,9 +118,19 @@ struct GnssLocalPosition {
 using GnssSample = std::variant<GnssFix, GnssVelocity, GnssHeading, GnssTime, GnssAttitude, GnssImu,
                                 GnssLocalPosition>;
 
+// The years a UTC time in zeus may fall in: int64 nanoseconds since 1970 end in April 2262.
+inline constexpr int kFirstUtcYear = 1970;
+inline constexpr int kLastUtcYear = 2261;
+
 // GPS time (week + seconds) to UTC ns; GPS is ahead of UTC by `gps_minus_utc_s` (18 since 2017).
+// 0, the "unknown" of every utc_ns, when the week, the seconds of week or the offset (a corrupt
+// log can carry any) do not make a time within kFirstUtcYear..kLastUtcYear.
 std::int64_t gps_to_utc_ns(int week, double seconds_of_week, double gps_minus_utc_s = 18.0);
 // Days since 1970-01-01 of a proleptic Gregorian date.
 std::int64_t days_from_civil(int year, unsigned month, unsigned day);
+// UTC ns of a calendar date and time of day; 0 (unknown) when a field is out of its range or the
+// year outside kFirstUtcYear..kLastUtcYear. `ms` may reach 60999 (a leap second).
+std::int64_t utc_from_civil_ns(std::int64_t year, unsigned month, unsigned day, unsigned hour,
+                               unsigned minute, std::int64_t ms);
 
 }  // namespace zeus::gnss
