@@ -127,6 +127,11 @@ class LineParser {
     if (!first) return error("a timestamp");
     std::int64_t seconds = 0;
     if (peek() == '-' && i_ - start == 4) {
+      // Unix time: the -L form writes it back as seconds, which cannot be negative.
+      if (*first < 1970) {
+        return LineError{start + 1, "year " + std::to_string(*first) +
+                                        " is before 1970 (candump stamps are Unix time)"};
+      }
       ++i_;
       auto month = digits(2, 2);
       if (!month || *month < 1 || *month > 12) return error("a month 01..12");
@@ -162,7 +167,7 @@ class LineParser {
     if (auto e = expect(')', "')'")) return e;
     // Nanoseconds in int64 reach year 2262; anything beyond is not a real capture.
     constexpr std::int64_t kMaxSeconds = INT64_MAX / 1000000000LL - 1;
-    if (seconds > kMaxSeconds || seconds < -kMaxSeconds) {
+    if (seconds > kMaxSeconds) {
       return LineError{start + 1, "timestamp " + std::to_string(seconds) +
                                       " s is out of range (at most " + std::to_string(kMaxSeconds) +
                                       " s)"};

@@ -108,7 +108,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"  vcan0  1F0   8  80", "col 16: expected '[' and the payload length, found '8'"},
         BadLine{"(1.0) can0 1F0#00 junk", "col 19: expected end of line, found 'junk'"},
         BadLine{"(15798345944) can0 1F0#00",
-                "col 2: timestamp 15798345944 s is out of range (at most 9223372035 s)"}),
+                "col 2: timestamp 15798345944 s is out of range (at most 9223372035 s)"},
+        BadLine{"(2263-01-01 00:00:00.0) can0 1F0#00",
+                "col 2: timestamp 9246182400 s is out of range (at most 9223372035 s)"},
+        BadLine{"(1864-01-24 10:10:14.345944) can0 1F0#00",
+                "col 2: year 1864 is before 1970 (candump stamps are Unix time)"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(Candump, WriterReaderRoundTripInEveryFormat) {
