@@ -67,6 +67,27 @@ TEST(LidarCalibration, XmlErrorsNameFileLineAndField) {
             std::string::npos);
 }
 
+// Values beyond int (the fuzzer's 2.6e41) are errors naming the field, never a conversion.
+TEST(LidarCalibration, XmlIdOrIntensityOutOfRangeIsAnErrorNamingTheField) {
+  const auto db = [](const std::string& id, const std::string& intensity) {
+    return "<DB><distLSB_>0.2</distLSB_><minIntensity_><item>" + intensity +
+           "</item></minIntensity_><points_><item><px><id_>" + id +
+           "</id_><rotCorrection_>0</rotCorrection_><vertCorrection_>1</vertCorrection_>"
+           "<distCorrection_>0</distCorrection_><vertOffsetCorrection_>0</vertOffsetCorrection_>"
+           "<horizOffsetCorrection_>0</horizOffsetCorrection_></px></item></points_></DB>";
+  };
+  EXPECT_EQ(error_of([&] { parse_calibration_db_xml(db("0", "3"), "db.xml"); }), "");
+  EXPECT_NE(error_of([&] { parse_calibration_db_xml(db("2.6e41", "3"), "db.xml"); })
+                .find("field 'id_' is not a laser index"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { parse_calibration_db_xml(db("-1", "3"), "db.xml"); })
+                .find("field 'id_' is not a laser index"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { parse_calibration_db_xml(db("0", "2.6e41"), "db.xml"); })
+                .find("field 'minIntensity_' outside 0..255 (2.6e41)"),
+            std::string::npos);
+}
+
 TEST(LidarCalibration, YamlWriterRoundTrips) {
   Calibration c = builtin_calibration(Model::kVlp16);
   c.lasers[3].dist_correction_m = 1.25;

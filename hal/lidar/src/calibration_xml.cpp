@@ -91,7 +91,12 @@ LaserCorrection laser_from_px(XmlState& state) {
   if (!state.error.empty()) return laser;
   const double deg = M_PI / 180.0, cm = 0.01;
   auto get = [&](const char* key) { return state.px.count(key) ? state.px[key] : 0.0; };
-  laser.laser_id = static_cast<int>(get("id_"));
+  const double id = get("id_");
+  if (!(id >= 0 && id <= 1e6) || id != std::floor(id)) {
+    fail(state, state.px_place + ": field 'id_' is not a laser index (" + std::to_string(id) + ")");
+    return laser;
+  }
+  laser.laser_id = static_cast<int>(id);
   laser.rot_correction_rad = get("rotCorrection_") * deg;
   laser.vert_correction_rad = get("vertCorrection_") * deg;
   laser.dist_correction_m = get("distCorrection_") * cm;
@@ -119,10 +124,12 @@ void on_end(void* data, const XML_Char*) {
              path_ends_with(path, {"maxIntensity_", "item"})) {
     const bool is_min = path[path.size() - 2] == "minIntensity_";
     if (const auto value = number(state, path[path.size() - 2])) {
+      // fail() only records the error (expat stops later): never convert the bad value.
       if (*value < 0 || *value > 255 || *value != std::floor(*value))
         fail(state, state.text_place + ": field '" + path[path.size() - 2] + "' outside 0..255 (" +
                         state.text + ")");
-      (is_min ? state.min_intensity : state.max_intensity).push_back(static_cast<int>(*value));
+      else
+        (is_min ? state.min_intensity : state.max_intensity).push_back(static_cast<int>(*value));
     }
   } else if (path.size() >= 2 && path[path.size() - 2] == "px") {
     if (const auto value = number(state, leaf)) state.px[leaf] = *value;
