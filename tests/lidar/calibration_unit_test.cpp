@@ -77,14 +77,17 @@ TEST(LidarCalibration, XmlIdOrIntensityOutOfRangeIsAnErrorNamingTheField) {
            "<horizOffsetCorrection_>0</horizOffsetCorrection_></px></item></points_></DB>";
   };
   EXPECT_EQ(error_of([&] { parse_calibration_db_xml(db("0", "3"), "db.xml"); }), "");
-  EXPECT_NE(error_of([&] { parse_calibration_db_xml(db("2.6e41", "3"), "db.xml"); })
-                .find("field 'id_' is not a laser index"),
+  EXPECT_NE(error_of([&] {
+              parse_calibration_db_xml(db("2.6e41", "3"), "db.xml");
+            }).find("field 'id_' is not a laser index"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { parse_calibration_db_xml(db("-1", "3"), "db.xml"); })
-                .find("field 'id_' is not a laser index"),
+  EXPECT_NE(error_of([&] {
+              parse_calibration_db_xml(db("-1", "3"), "db.xml");
+            }).find("field 'id_' is not a laser index"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { parse_calibration_db_xml(db("0", "2.6e41"), "db.xml"); })
-                .find("field 'minIntensity_' outside 0..255 (2.6e41)"),
+  EXPECT_NE(error_of([&] {
+              parse_calibration_db_xml(db("0", "2.6e41"), "db.xml");
+            }).find("field 'minIntensity_' outside 0..255 (2.6e41)"),
             std::string::npos);
 }
 

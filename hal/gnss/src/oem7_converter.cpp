@@ -204,8 +204,8 @@ void Oem7Converter::add(const oem7::Message& message, std::int64_t stamp_ns, con
           t.valid = m.utc_status == 1 && m.clock_status == 0;
           t.utc_offset_s = -m.utc_offset_s;
           if (t.valid) gps_minus_utc_s_ = -m.utc_offset_s;
-          t.utc_ns = utc_from_civil_ns(m.utc_year, m.utc_month, m.utc_day, m.utc_hour,
-                                       m.utc_minute, m.utc_ms);
+          t.utc_ns = utc_from_civil_ns(m.utc_year, m.utc_month, m.utc_day, m.utc_hour, m.utc_minute,
+                                       m.utc_ms);
           emit(t);
         }
       },

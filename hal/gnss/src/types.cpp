@@ -52,7 +52,9 @@ namespace {
 constexpr std::int64_t kGpsEpochDays = 3657;
 constexpr int kLastGpsWeek = static_cast<int>(
     (std::chrono::sys_days{std::chrono::year{kLastUtcYear + 1} / 1 / 1}.time_since_epoch().count() -
-     kGpsEpochDays) / 7 - 1);
+     kGpsEpochDays) /
+        7 -
+    1);
 constexpr double kSecondsPerWeek = 604'800.0;
 // Far beyond the 18 s of today, yet enough to keep the sum inside int64.
 constexpr double kLargestGpsMinusUtcS = 86'400.0;
