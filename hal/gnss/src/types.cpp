@@ -31,11 +31,15 @@ const char* to_string(FixType type) {
   return "?";
 }
 
+namespace {
+constexpr std::int64_t days_since_1970(std::chrono::year_month_day date) {
+  return std::chrono::sys_days{date}.time_since_epoch().count();
+}
+}  // namespace
+
 std::int64_t days_from_civil(int year, unsigned month, unsigned day) {
-  using namespace std::chrono;
-  return sys_days{std::chrono::year{year} / std::chrono::month{month} / std::chrono::day{day}}
-      .time_since_epoch()
-      .count();
+  return days_since_1970(std::chrono::year{year} / std::chrono::month{month} /
+                         std::chrono::day{day});
 }
 
 std::int64_t utc_from_civil_ns(std::int64_t year, unsigned month, unsigned day, unsigned hour,
@@ -48,13 +52,11 @@ std::int64_t utc_from_civil_ns(std::int64_t year, unsigned month, unsigned day, 
 }
 
 namespace {
-// GPS week 0 began 1980-01-06; the last week that still ends before kLastUtcYear is over.
-constexpr std::int64_t kGpsEpochDays = 3657;
-constexpr int kLastGpsWeek = static_cast<int>(
-    (std::chrono::sys_days{std::chrono::year{kLastUtcYear + 1} / 1 / 1}.time_since_epoch().count() -
-     kGpsEpochDays) /
-        7 -
-    1);
+using std::chrono::year;
+constexpr std::int64_t kGpsEpochDays = days_since_1970(year{1980} / 1 / 6);  // GPS week 0
+// The last GPS week that ends before the year after kLastUtcYear begins.
+constexpr std::int64_t kLastGpsWeek =
+    (days_since_1970(year{kLastUtcYear + 1} / 1 / 1) - kGpsEpochDays) / 7 - 1;
 constexpr double kSecondsPerWeek = 604'800.0;
 // Far beyond the 18 s of today, yet enough to keep the sum inside int64.
 constexpr double kLargestGpsMinusUtcS = 86'400.0;
