@@ -141,6 +141,18 @@ const char* to_string(Fault fault) {
       return "clock_backwards";
     case Fault::kEstop:
       return "estop";
+    case Fault::kForeignSender:
+      return "foreign_sender";
+    case Fault::kBusError:
+      return "bus_error";
+    case Fault::kEcuEnableMismatch:
+      return "ecu_enable_mismatch";
+    case Fault::kSpeedMismatch:
+      return "speed_mismatch";
+    case Fault::kTxRate:
+      return "tx_rate";
+    case Fault::kTxMismatch:
+      return "tx_mismatch";
   }
   return "?";
 }

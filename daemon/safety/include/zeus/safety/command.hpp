@@ -20,6 +20,9 @@ struct Command {
   double brake_decel_mps2 = 0.0;  // explicit friction-brake demand, >= 0 (standstill hold)
   Gear gear = Gear::kNone;        // kNone = no change
   std::uint64_t sequence = 0;     // sender's sequence number, reported back (not checked)
+  // The lease (commander generation) it was authorised under: only a command of the lease in
+  // force (Inputs::lease) counts as fresh, so one commander never drives on another's command.
+  std::uint64_t lease = 0;
 };
 
 // Operator requests (zeusctl / DDS request topic). Each gets a reply in the same step.

@@ -46,6 +46,13 @@ struct Inputs {
   std::span<const RxEvent> rx_events;               // every feedback frame, in arrival order
   std::span<const zeus::hal::DriverHealth> health;  // latest health of (some) drivers
   std::uint32_t deadline_overruns = 0;              // control-loop deadlines missed since last step
+  std::uint64_t lease = 0;  // the lease in force (0 = none); see Command::lease
+  // Frames received since the last step carrying one of our own TX ids: another node sends
+  // them (panda's relay-malfunction check). Any -> FAULT.
+  std::uint32_t foreign_frames = 0;
+  std::uint32_t foreign_id = 0;  // the first such id, for the report
+  BusHealth bus_health = BusHealth::kOk;
+  std::optional<double> reference_speed_mps;  // an independent speed (GNSS), when fresh
 };
 
 struct RxTrack {

@@ -9,17 +9,23 @@ namespace zeus::safety {
 
 // Conditions that latch FAULT (bits of FaultSet).
 enum class Fault : std::uint8_t {
-  kRxCounter,         // rolling counter skipped or repeated
-  kRxChecksum,        // checksum wrong
-  kRxLag,             // a feedback message older than feedback_lag_periods periods
-  kRxUnknown,         // an RxEvent names a message not in Config::rx
-  kEcuFault,          // the by-wire ECU reports a fault
-  kTxNotWhitelisted,  // the encoder produced a frame not on the TX whitelist
-  kTxOverflow,        // the encoder produced more frames than a step may send
-  kClockBackwards,    // `now` earlier than the previous step
-  kEstop,             // operator e-stop while not actuating
+  kRxCounter,          // rolling counter skipped or repeated
+  kRxChecksum,         // checksum wrong
+  kRxLag,              // a feedback message older than feedback_lag_periods periods
+  kRxUnknown,          // an RxEvent names a message not in Config::rx
+  kEcuFault,           // the by-wire ECU reports a fault
+  kTxNotWhitelisted,   // the encoder produced a frame not on the TX whitelist
+  kTxOverflow,         // the encoder produced more frames than a step may send
+  kClockBackwards,     // `now` earlier than the previous step
+  kEstop,              // operator e-stop while not actuating
+  kForeignSender,      // a frame with one of our own TX ids was received: someone else sends it
+  kBusError,           // the CAN controller is error-passive or bus-off
+  kEcuEnableMismatch,  // the ECU's reported enable state disagrees with ours beyond the grace
+  kSpeedMismatch,      // the speed sources (vehicle, wheels) disagree beyond the tolerance
+  kTxRate,             // a command frame would leave sooner than its message's minimum interval
+  kTxMismatch,         // an outgoing frame, decoded by the profile, differs from the actuation
 };
-constexpr int kFaultCount = 9;
+constexpr int kFaultCount = 15;
 
 class FaultSet {
  public:

@@ -31,6 +31,9 @@ enum class Gear : std::uint8_t {
 };
 constexpr int kGearCount = 5;
 
+// The CAN controller's state as the bus reports it (error-passive or bus-off faults).
+enum class BusHealth : std::uint8_t { kOk, kWarning, kPassive, kBusOff };
+
 const char* to_string(Mode mode);
 const char* to_string(Gear gear);
 
