@@ -1,7 +1,7 @@
 # The safety core's tests: pure, fake clock, label `safety` (the CI coverage tree runs -L safety).
 
-# The fake car (rig) and the random-stream property checker, shared by tests and bench_safety.
-add_library(zeus_safety_test_support STATIC rig.cpp property_streams.cpp)
+# The fake car (rig) and the random-stream property checkers, shared by tests and bench_safety.
+add_library(zeus_safety_test_support STATIC rig.cpp property_streams.cpp safe_stop_streams.cpp)
 zeus_target_defaults(zeus_safety_test_support)
 target_include_directories(zeus_safety_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeus_safety_test_support PUBLIC zeus_safety)
@@ -19,6 +19,11 @@ zeus_gtest(NAME zeus_safety_tests
     validate_test.cpp
     strings_test.cpp
     property_test.cpp
+    safe_stop_property_test.cpp
+    gear_test.cpp
+    lease_test.cpp
+    bus_ecu_test.cpp
+    speed_test.cpp
   LIBS zeus_safety_test_support
   LABELS unit
   TIMEOUT 120)

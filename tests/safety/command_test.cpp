@@ -150,7 +150,7 @@ TEST(Command, GearChangeThroughStep) {
   Rig rig;
   rig.to_engaged();
   rig.tick(rig.command(0.0, 0.0, 0.0, Gear::kReverse));  // brake not held yet
-  EXPECT_EQ(rig.out.actuation.gear, Gear::kNone);
+  EXPECT_EQ(rig.out.actuation.gear, Gear::kDrive);       // the reported gear: no shift
   ASSERT_FALSE(rig.out.clamps.empty());
   EXPECT_EQ(rig.out.clamps[0].bound, Bound::kGearNotAllowed);
   for (int i = 0; i < 30 && rig.out.actuation.gear != Gear::kReverse; ++i) {

@@ -212,25 +212,61 @@ TEST(Envelope, BrakeBoundsAndRate) {
   }
 }
 
-TEST(Envelope, GearOnlyAtStandstillWithBrakeHeld) {
+TEST(Envelope, GearOnlyAtStandstillWithBrakeHeldAndNoPropulsion) {
   Limits l;
   const double hold = l.brake_hold_decel_mps2;
   struct Case {
     bool standstill;
     double brake;
+    double accel;
     Gear expect;
   };
-  for (const Case& c : {Case{true, hold, Gear::kReverse}, Case{true, hold + 0.1, Gear::kReverse},
-                        Case{true, hold - 0.01, Gear::kDrive}, Case{false, hold, Gear::kDrive}}) {
+  const Actuation last;  // no shift pending before
+  for (const Case& c :
+       {Case{true, hold, 0.0, Gear::kReverse}, Case{true, hold + 0.1, -1.0, Gear::kReverse},
+        Case{true, hold - 0.01, 0.0, Gear::kDrive}, Case{false, hold, 0.0, Gear::kDrive},
+        Case{true, hold, 1e-9, Gear::kDrive}}) {
     Log g;
-    EXPECT_EQ(detail::limit_gear(l, Gear::kReverse, Gear::kDrive, c.standstill, c.brake, g.log),
+    Actuation a;
+    a.brake_decel_mps2 = c.brake;
+    a.accel_mps2 = c.accel;
+    EXPECT_EQ(detail::limit_gear(l, Gear::kReverse, last, {Gear::kDrive, c.standstill}, a, g.log),
               c.expect);
     EXPECT_EQ(g.clamped(Bound::kGearNotAllowed), c.expect == Gear::kDrive);
+    EXPECT_DOUBLE_EQ(a.brake_decel_mps2, c.brake);  // a new request never moves a setpoint
+    EXPECT_DOUBLE_EQ(a.accel_mps2, c.accel);
   }
+  // No request, or a request for the gear the car is in: nothing pending, nothing checked.
   Log none;
-  EXPECT_EQ(detail::limit_gear(l, Gear::kNone, Gear::kDrive, false, 0.0, none.log), Gear::kDrive);
-  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, Gear::kDrive, false, 0.0, none.log), Gear::kDrive);
+  Actuation moving;
+  EXPECT_EQ(detail::limit_gear(l, Gear::kNone, last, {Gear::kDrive, false}, moving, none.log),
+            Gear::kNone);
+  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kDrive, false}, moving, none.log),
+            Gear::kDrive);
   EXPECT_TRUE(none.out.clamps.empty());
+}
+
+TEST(Envelope, APendingShiftHoldsTheBrakeAndKeepsPropulsionOff) {
+  Limits l;
+  const double hold = l.brake_hold_decel_mps2;
+  Actuation last;
+  last.gear = Gear::kDrive;  // requested, the car still reports Park
+  last.brake_decel_mps2 = hold;
+  Log g;
+  Actuation a;
+  a.brake_decel_mps2 = hold - 0.1;  // the client releases the brake
+  a.accel_mps2 = 0.5;               // and asks for propulsion
+  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kPark, true}, a, g.log), Gear::kDrive);
+  EXPECT_DOUBLE_EQ(a.brake_decel_mps2, hold);
+  EXPECT_DOUBLE_EQ(a.accel_mps2, 0.0);
+  EXPECT_TRUE(g.out.clamps.empty());
+  // Rolling with the shift pending: the request falls back to the reported gear.
+  Log rolling;
+  Actuation b;
+  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kPark, false}, b, rolling.log),
+            Gear::kPark);
+  EXPECT_TRUE(rolling.clamped(Bound::kGearNotAllowed));
+  EXPECT_DOUBLE_EQ(b.brake_decel_mps2, hold);  // still braking while it falls back
 }
 
 TEST(Envelope, SilentLogRecordsNothing) {

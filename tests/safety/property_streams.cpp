@@ -78,6 +78,7 @@ class Stream {
     report_.driver_torque_nm = chance(0.01) ? 5.0 : 0.0;
     const bool overriding = report_.driver_torque_nm > config_.limits.override_steer_torque_nm;
     report_.stamp_ns = now_;
+    report_.dbw_enabled = state_.last_sent.enable;  // the ECU follows our enable request
     std::array<RxEvent, 3> events{};
     for (std::uint32_t i = 0; i < events.size(); ++i) {
       events[i] = {i, now_, counter_, true};
@@ -131,7 +132,6 @@ class Stream {
       const double prev_steer = prev_enabled_ ? prev_.steer_angle_rad : report_.steer_angle_rad;
       const double prev_accel = prev_enabled_ ? prev_.accel_mps2 : 0.0;
       const double prev_brake = prev_enabled_ ? prev_.brake_decel_mps2 : 0.0;
-      const Gear prev_gear = prev_enabled_ ? prev_.gear : Gear::kNone;
       const double eps = 1e-9;
       if (std::fabs(a.steer_angle_rad) > l.steer_angle_max_rad + eps) return "steer angle";
       if (std::fabs(a.steer_angle_rad - prev_steer) > max_steer_rate_radps(l, v) * dt_s + eps) {
@@ -149,9 +149,16 @@ class Stream {
       if (a.accel_mps2 > l.accel_max_mps2 + eps || a.accel_mps2 < l.accel_min_mps2 - eps) {
         return "accel bounds";
       }
-      const double up = std::max(l.jerk_up_max_mps3, l.safe_stop_jerk_mps3) * dt_s;
-      const double down = std::max(l.jerk_down_max_mps3, l.safe_stop_jerk_mps3) * dt_s;
-      if (a.accel_mps2 - prev_accel > up + eps || prev_accel - a.accel_mps2 > down + eps) {
+      if (r.state.mode == Mode::kSafeStop) {
+        // Propulsion goes at once, then the deceleration ramps at the stop's jerk and the
+        // brake never eases off (safe_stop_streams checks the whole profile).
+        if (a.accel_mps2 > eps) return "propulsion in a safe stop";
+        if (std::min(prev_accel, 0.0) - a.accel_mps2 > l.safe_stop_jerk_mps3 * dt_s + eps) {
+          return "safe-stop jerk";
+        }
+        if (a.brake_decel_mps2 < prev_brake - eps) return "safe stop eased the brake";
+      } else if (a.accel_mps2 - prev_accel > l.jerk_up_max_mps3 * dt_s + eps ||
+                 prev_accel - a.accel_mps2 > l.jerk_down_max_mps3 * dt_s + eps) {
         return "longitudinal jerk";
       }
       if (v >= l.speed_max_mps && a.accel_mps2 > std::max(0.0, prev_accel) + eps) {
@@ -161,9 +168,12 @@ class Stream {
           std::fabs(a.brake_decel_mps2 - prev_brake) > l.brake_rate_max_mps3 * dt_s + eps) {
         return "brake bounds or rate";
       }
-      if (a.gear != prev_gear && a.gear != Gear::kNone &&
-          (v > l.standstill_speed_mps || a.brake_decel_mps2 < l.brake_hold_decel_mps2)) {
-        return "gear change while moving or without the brake held";
+      // The gear rule as sent: a request other than the reported gear (a shift pending) only
+      // at standstill with the brake held and no propulsion, in every frame.
+      if (a.gear != Gear::kNone && a.gear != report_.gear &&
+          (v > l.standstill_speed_mps || a.brake_decel_mps2 < l.brake_hold_decel_mps2 ||
+           a.accel_mps2 > 0.0)) {
+        return "gear request pending while moving, without the brake held or with propulsion";
       }
     }
     engaged_steps += r.state.mode == Mode::kEngaged;

@@ -85,7 +85,6 @@ zeus::hal::DriverHealth health_of(const std::string& name, zeus::hal::HealthStat
 
 Rig::Rig() : config(make_config(&encoder)), counters_(kMaxRxMessages, 0) {
   report.gear = Gear::kDrive;
-  report.dbw_enabled = true;
 }
 
 const Outputs& Rig::tick(std::optional<Command> command, std::vector<Request> requests, TimeNs dt) {
@@ -99,7 +98,13 @@ const Outputs& Rig::tick(std::optional<Command> command, std::vector<Request> re
   }
   events.insert(events.end(), extra_events.begin(), extra_events.end());
   extra_events.clear();
-  Inputs in;
+  if (ecu_follows_enable) report.dbw_enabled = state.last_sent.enable;
+  if (wheel_speeds_follow) {
+    report.has_wheel_speeds = true;
+    report.wheel_speed_mps.fill(report.speed_mps);
+  }
+  Inputs in = inputs;
+  in.lease = lease;
   in.command = command;
   in.requests = requests;
   if (send_report && !feedback_silent) {
@@ -123,6 +128,7 @@ Command Rig::command(double steer_rad, double accel_mps2, double brake_mps2, Gea
   c.accel_mps2 = accel_mps2;
   c.brake_decel_mps2 = brake_mps2;
   c.gear = gear;
+  c.lease = lease;
   return c;
 }
 

@@ -79,6 +79,12 @@ class Rig {
   std::uint32_t overruns = 0;
   double hold_steer = 0.0;
   double hold_accel = 0.0;
+  std::uint64_t lease = 0;  // Inputs::lease, and the lease command() stamps
+  // The ECU reports dbw_enabled = the enable we sent in the previous step (it follows).
+  bool ecu_follows_enable = true;
+  // Wheel speeds reported (has_wheel_speeds) and set to the vehicle speed at every tick.
+  bool wheel_speeds_follow = false;
+  Inputs inputs;  // the fields tick() does not set (bus health, foreign frames, GNSS speed)
 
  private:
   std::vector<std::uint32_t> counters_;

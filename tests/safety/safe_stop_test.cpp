@@ -14,6 +14,126 @@ void drive(Rig& rig) {
   rig.report.speed_mps = std::max(0.0, rig.report.speed_mps + a * 0.01);
 }
 
+// What the profile's encoder makes of an actuation (daemon/vehicle command_values), written
+// out here independently of the core: propulsion max(accel, floor), friction brake
+// max(brake, floor - accel, 0); the car decelerates by brake - propulsion.
+struct Split {
+  double propulsion;
+  double brake;
+  double decel() const { return brake - propulsion; }
+};
+Split split(const Limits& l, const Actuation& a) {
+  const double floor = l.propulsion_min_mps2;
+  return {std::max(a.accel_mps2, floor),
+          std::max(a.brake_decel_mps2, std::max(0.0, floor - a.accel_mps2))};
+}
+
+// A point mass driven by what the frames command.
+void drive_frames(Rig& rig) {
+  if (!rig.out.actuation.enable) return;
+  const double decel = split(rig.config.limits, rig.out.actuation).decel();
+  rig.report.speed_mps = std::max(0.0, rig.report.speed_mps - decel * 0.01);
+}
+
+// Engaged at `speed` with the client's setpoints settled on (accel, brake); the speed is held
+// there (a test-only treadmill) until the stop.
+Rig settled(double speed, double accel, double brake) {
+  Rig rig;
+  rig.config.limits.propulsion_min_mps2 = -1.0;  // like both shipped profiles
+  rig.report.speed_mps = speed;
+  rig.hold_accel = accel;
+  rig.to_engaged();
+  for (int i = 0; i < 200; ++i) rig.tick(rig.command(0.0, accel, brake));
+  EXPECT_NEAR(rig.out.actuation.accel_mps2, accel, 1e-9);
+  EXPECT_NEAR(rig.out.actuation.brake_decel_mps2, brake, 1e-9);
+  return rig;
+}
+
+// Issue #11: braking at 4 m/s^2 at 12 m/s, then `estop`: the old ramp released the brake and
+// stopped in 29.9 m instead of 17.8 m.
+TEST(SafeStop, AnEstopWhileBrakingHardNeverBrakesLess) {
+  Rig rig = settled(12.0, 0.0, 4.0);
+  const Limits& l = rig.config.limits;
+  const double before = split(l, rig.out.actuation).decel();
+  ASSERT_NEAR(before, 4.0, 1e-9);
+  double brake = rig.out.actuation.brake_decel_mps2;
+  double distance = 0.0;
+  rig.tick(rig.command(0.0, 0.0, 4.0), {Request::kEstop});
+  ASSERT_EQ(rig.mode(), Mode::kSafeStop);
+  int steps = 0;
+  while (rig.report.speed_mps > l.standstill_speed_mps && steps++ < 1000) {
+    const Actuation& a = rig.out.actuation;
+    EXPECT_GE(split(l, a).decel(), before - 1e-9) << "step " << steps;
+    EXPECT_GE(a.brake_decel_mps2, brake - 1e-12) << "step " << steps;
+    EXPECT_LE(split(l, a).propulsion, 0.0);
+    brake = a.brake_decel_mps2;
+    distance += rig.report.speed_mps * 0.01;
+    drive_frames(rig);
+    rig.tick();
+  }
+  EXPECT_LT(distance, 12.0 * 12.0 / (2 * 4.0) + 0.2);  // 18 m, not 30
+  for (int i = 0; i < 50; ++i) rig.tick();
+  EXPECT_GE(rig.out.actuation.brake_decel_mps2, l.brake_hold_decel_mps2);
+  EXPECT_TRUE(rig.out.actuation.brake_hold);
+}
+
+// Issue #11: brake 4 with accel +2, then the client dies: the old ramp released the brake with
+// propulsion still positive, and the car sped up during the safe stop (8.44 -> 8.88 m/s).
+TEST(SafeStop, ACommandTimeoutWithBrakeAndPropulsionNeverSpeedsUp) {
+  Rig rig = settled(9.1, 2.0, 4.0);
+  const Limits& l = rig.config.limits;
+  rig.tick(std::nullopt, {}, 110 * kMillisecond);  // the commander died
+  ASSERT_EQ(rig.mode(), Mode::kSafeStop);
+  EXPECT_LE(split(l, rig.out.actuation).propulsion, 0.0);  // at once, not ramped
+  EXPECT_GE(rig.out.actuation.brake_decel_mps2, 4.0);
+  double speed = rig.report.speed_mps;
+  int steps = 0;
+  while (rig.report.speed_mps > l.standstill_speed_mps && steps++ < 1000) {
+    EXPECT_LE(split(l, rig.out.actuation).propulsion, 0.0) << "step " << steps;
+    drive_frames(rig);
+    EXPECT_LE(rig.report.speed_mps, speed) << "step " << steps;
+    speed = rig.report.speed_mps;
+    rig.tick();
+  }
+  EXPECT_LT(steps, 1000);
+}
+
+// Decelerating harder than the stop's own target: the stop keeps it, it never eases off.
+TEST(SafeStop, KeepsADecelerationAboveItsTarget) {
+  Rig rig = settled(20.0, -3.5, 0.0);
+  const Limits& l = rig.config.limits;
+  ASSERT_NEAR(split(l, rig.out.actuation).decel(), 3.5, 1e-9);
+  rig.tick(rig.command(0.0, -3.5), {Request::kDisengage});
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_NEAR(split(l, rig.out.actuation).decel(), 3.5, 1e-9) << i;
+    EXPECT_LE(rig.out.actuation.accel_mps2, 0.0);
+    EXPECT_GE(rig.out.actuation.accel_mps2, l.propulsion_min_mps2);  // regen, the brake the rest
+    rig.tick();
+  }
+}
+
+// Regeneration first, then the friction brake, within the stop's jerk.
+TEST(SafeStop, RampsThroughRegenerationThenTheBrake) {
+  Rig rig = settled(20.0, 0.0, 0.0);
+  const Limits& l = rig.config.limits;
+  rig.tick(rig.command(0.0, 0.0), {Request::kDisengage});
+  double previous = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const Actuation& a = rig.out.actuation;
+    const double decel = split(l, a).decel();
+    EXPECT_LE(decel - previous, l.safe_stop_jerk_mps3 * 0.01 + 1e-12) << i;
+    EXPECT_GE(decel, previous - 1e-12) << i;
+    if (a.brake_decel_mps2 > 0.0) {
+      EXPECT_DOUBLE_EQ(a.accel_mps2, l.propulsion_min_mps2) << i;
+    }
+    previous = decel;
+    rig.tick();
+  }
+  EXPECT_NEAR(previous, -l.safe_stop_decel_mps2, 1e-9);
+  EXPECT_NEAR(rig.out.actuation.brake_decel_mps2, -l.safe_stop_decel_mps2 + l.propulsion_min_mps2,
+              1e-9);
+}
+
 TEST(SafeStop, RampsToTheDecelWithinItsJerkAndStops) {
   Rig rig;
   rig.report.speed_mps = 15.0;
@@ -25,7 +145,9 @@ TEST(SafeStop, RampsToTheDecelWithinItsJerkAndStops) {
   rig.tick(std::nullopt, {}, 110 * kMillisecond);  // commander died
   ASSERT_EQ(rig.mode(), Mode::kSafeStop);
   const Limits& l = rig.config.limits;
-  double previous = 1.0;
+  // Propulsion is removed at once (it does not ramp down from +1), then the ramp starts at 0.
+  EXPECT_DOUBLE_EQ(rig.out.actuation.accel_mps2, -l.safe_stop_jerk_mps3 * 0.01);
+  double previous = 0.0;
   int steps = 0;
   while (rig.report.speed_mps > l.standstill_speed_mps && steps++ < 2000) {
     const double a = rig.out.actuation.accel_mps2;
@@ -40,8 +162,8 @@ TEST(SafeStop, RampsToTheDecelWithinItsJerkAndStops) {
     rig.tick();
   }
   EXPECT_LT(steps, 2000);
-  // 1.0 -> -2.4 at 2.5 m/s^3 takes 1.36 s; from then on exactly the target.
-  EXPECT_DOUBLE_EQ(previous, l.safe_stop_decel_mps2);
+  // 0 -> -2.4 at 2.5 m/s^3 takes 0.96 s; from then on exactly the target.
+  EXPECT_NEAR(previous, l.safe_stop_decel_mps2, 1e-12);
   EXPECT_EQ(rig.state.counters.safe_stops, 1u);
 }
 
@@ -83,8 +205,9 @@ TEST(SafeStop, RollingAgainRestartsTheParkTimer) {
   rig.report.speed_mps = 0.5;  // pushed, rolling
   rig.tick();
   EXPECT_EQ(rig.out.standstill_ns, 0);
-  rig.report.speed_mps = 0.0;
-  rig.tick();
+  rig.report.speed_mps = 0.0;  // stopped again (the plausible speed falls at its bound)
+  for (int i = 0; i < 10 && !rig.state.standstill; ++i) rig.tick();
+  ASSERT_TRUE(rig.state.standstill);
   const TimeNs restart = rig.now_ns;
   EXPECT_EQ(rig.state.standstill_since_ns, restart);
   for (int i = 0; i < 150; ++i) rig.tick();

@@ -31,6 +31,7 @@ TEST(Strings, EveryEnumValueHasADistinctName) {
   expect_all_named<Fault>(kFaultCount);
   expect_all_named<Bound>(kBoundCount);
   expect_all_named<Event>(kEventCount);
+  expect_all_named<BusHealth>(kBusHealthCount);
 }
 
 TEST(Strings, HealthReactionParsesBackFromItsName) {

@@ -75,6 +75,85 @@ TEST(TxWhitelist, TooManyFramesOverflowAndFault) {
   EXPECT_GT(rig.state.counters.tx_dropped, 0u);
 }
 
+// The profile's allowed transmit rate (TxMessage::min_interval_ns), checked in the core.
+Rig rate_rig(TimeNs steer_min_interval) {
+  Rig rig;
+  rig.config.tx_whitelist[0].min_interval_ns = steer_min_interval;
+  return rig;
+}
+
+bool has_id(const Outputs& out, std::uint32_t id) {
+  for (const dbc::CanFrame& f : out.frames) {
+    if (f.id == id) return true;
+  }
+  return false;
+}
+
+TEST(TxRate, FramesAtTheAllowedIntervalLeave) {
+  Rig rig = rate_rig(kPeriod);
+  rig.to_engaged();
+  for (int i = 0; i < 20; ++i) rig.tick(rig.current());
+  EXPECT_EQ(rig.mode(), Mode::kEngaged);
+  EXPECT_EQ(rig.out.frames.size(), 2u);
+  EXPECT_EQ(rig.state.tx[0].last_ns, rig.now_ns);
+  EXPECT_TRUE(rig.state.tx[1].sent);
+}
+
+// Issue #11: command frames reached 200 Hz against their 10 ms cycle. A step sooner than the
+// interval faults, and its re-encoded disabled frame of that id is dropped as well: nothing of
+// that id leaves sooner than allowed, not even the disabling frame.
+TEST(TxRate, AFrameSoonerThanTheIntervalIsDroppedAndFaults) {
+  Rig rig = rate_rig(kPeriod);
+  rig.to_engaged();
+  const TimeNs last_steer = rig.now_ns;
+  const std::uint64_t dropped = rig.state.counters.tx_dropped;
+  rig.tick(rig.command(0, 0, 0, Gear::kNone, kPeriod / 2), {}, kPeriod / 2);
+  EXPECT_TRUE(rig.out.faults.has(Fault::kTxRate));
+  EXPECT_EQ(rig.mode(), Mode::kFault);
+  EXPECT_FALSE(rig.out.actuation.enable);
+  EXPECT_FALSE(has_id(rig.out, kSteerCmdId));  // neither the enabled nor the disabled one
+  ASSERT_TRUE(has_id(rig.out, kLongCmdId));    // not rate-limited: the disabled frame leaves
+  EXPECT_EQ(rig.out.frames.size(), 1u);
+  EXPECT_EQ(rig.out.frames[0].data[0] & 1, 0);  // disabled
+  EXPECT_EQ(rig.state.tx[0].last_ns, last_steer);
+  EXPECT_EQ(rig.state.counters.tx_dropped, dropped + 2);
+  rig.tick({}, {}, kPeriod / 2);  // a full interval after the last one: the disabled frame
+  EXPECT_TRUE(has_id(rig.out, kSteerCmdId));
+  EXPECT_FALSE(rig.out.faults.has(Fault::kTxRate));
+}
+
+TEST(TxRate, TwoFramesOfOneIdInOneStepFault) {
+  Rig rig = rate_rig(kPeriod);
+  rig.encoder.extra_frames = 1;  // a second steering frame
+  rig.tick();
+  EXPECT_TRUE(rig.out.faults.has(Fault::kTxRate));
+  EXPECT_EQ(rig.mode(), Mode::kFault);
+  EXPECT_EQ(rig.out.frames.size(), 2u);  // one of each id
+}
+
+// The re-encode after a violation replaces the first encoding's frames, and their times: the
+// disabled frame of an id the first encoding already sent is not "too soon" after itself.
+TEST(TxRate, TheDisabledReencodeIsCheckedAgainstThePreviousStep) {
+  Rig rig = rate_rig(kPeriod);
+  rig.config.tx_whitelist[1].min_interval_ns = kPeriod;
+  rig.encoder.extra_frame_id = 0x123;
+  rig.encoder.bad_only_when_enabled = true;
+  rig.to_armed();
+  rig.tick(rig.current(), {Request::kEngage});
+  EXPECT_TRUE(rig.out.faults.has(Fault::kTxNotWhitelisted));
+  EXPECT_FALSE(rig.out.faults.has(Fault::kTxRate));
+  EXPECT_EQ(rig.out.frames.size(), 2u);
+  EXPECT_EQ(rig.state.tx[0].last_ns, rig.now_ns);
+}
+
+TEST(TxRate, AClockGoingBackwardsSendsNothingRateLimited) {
+  Rig rig = rate_rig(kPeriod);
+  rig.tick();
+  rig.tick({}, {}, -kPeriod);
+  EXPECT_TRUE(rig.state.latched.has(Fault::kClockBackwards));
+  EXPECT_FALSE(has_id(rig.out, kSteerCmdId));
+}
+
 TEST(TxWhitelist, NoEncoderNoFrames) {
   Rig rig;
   rig.config.encoder = nullptr;

@@ -84,6 +84,23 @@ TEST(Validate, EachBrokenFieldIsNamed) {
       {"rx[0] steering_report.counter_modulo: 1", [](Config& c) { c.rx[0].counter_modulo = 1; }},
       {"tx_whitelist[0].id: 2048", [](Config& c) { c.tx_whitelist[0].id = 0x800; }},
       {"tx_whitelist[1].len: 9", [](Config& c) { c.tx_whitelist[1].len = 9; }},
+      {"tx_whitelist[0].min_interval_ns: -1",
+       [](Config& c) { c.tx_whitelist[0].min_interval_ns = -1; }},
+      {"tx_whitelist[1].min_interval_ns: 1.1e+10",
+       [](Config& c) { c.tx_whitelist[1].min_interval_ns = 11 * kSecond; }},
+      {"tx_whitelist (count): 17",
+       [](Config& c) {
+         c.tx_whitelist.assign(17, {0x10, false, 8});
+       }},
+      {"limits.propulsion_min_mps2: 0.5", [](Config& c) { c.limits.propulsion_min_mps2 = 0.5; }},
+      {"limits.propulsion_min_mps2: -21", [](Config& c) { c.limits.propulsion_min_mps2 = -21; }},
+      {"limits.ecu_enable_grace_ns: 0", [](Config& c) { c.limits.ecu_enable_grace_ns = 0; }},
+      {"limits.plausible_decel_mps2: 0", [](Config& c) { c.limits.plausible_decel_mps2 = 0; }},
+      {"limits.speed_mismatch_mps: nan", [](Config& c) { c.limits.speed_mismatch_mps = NAN; }},
+      {"limits.speed_mismatch_fraction: 2",
+       [](Config& c) { c.limits.speed_mismatch_fraction = 2; }},
+      {"limits.speed_mismatch_debounce_ns: 0",
+       [](Config& c) { c.limits.speed_mismatch_debounce_ns = 0; }},
   };
   for (const Case& c : cases) {
     Config config = make_config(nullptr);
@@ -95,6 +112,11 @@ TEST(Validate, EachBrokenFieldIsNamed) {
   Config with_rules = make_config(nullptr);
   with_rules.limits.health_rules = {{"gnss", HealthReaction::kSlow}};
   EXPECT_EQ(validate(with_rules), std::nullopt);
+  Config edges = make_config(nullptr);
+  edges.limits.propulsion_min_mps2 = 0.0;  // a car whose powertrain does not brake
+  edges.limits.speed_mismatch_fraction = 0.0;
+  edges.tx_whitelist[0].min_interval_ns = 10 * kSecond;
+  EXPECT_EQ(validate(edges), std::nullopt);
   Config extended = make_config(nullptr);
   extended.tx_whitelist[0] = {0x1FFFFFFF, true, 64};
   EXPECT_EQ(validate(extended), std::nullopt);

@@ -108,7 +108,13 @@ class PropertyHarness {
       rv[idx(ReportQuantity::kSpeed)] = speed;
       rv[idx(ReportQuantity::kSteerAngle)] = steer;
       rv[idx(ReportQuantity::kGear)] = 4.0;
-      rv[idx(ReportQuantity::kDbwEnabled)] = 1.0;
+      // The ECU follows our enable request, and its wheels agree with its speed (the core
+      // cross-checks both).
+      rv[idx(ReportQuantity::kDbwEnabled)] = state.last_sent.enable ? 1.0 : 0.0;
+      for (const auto w : {ReportQuantity::kWheelSpeedFL, ReportQuantity::kWheelSpeedFR,
+                           ReportQuantity::kWheelSpeedRL, ReportQuantity::kWheelSpeedRR}) {
+        rv[idx(w)] = speed;
+      }
       const bool override_now = k > 2 && unit(rng) < 0.01;
       rv[idx(ReportQuantity::kDriverTorque)] = override_now ? 5.0 : 0.0;
       events_.clear();
@@ -135,7 +141,7 @@ class PropertyHarness {
       ++steps_;
       if (state.mode == safety::Mode::kEngaged) ++engaged_steps_;
       if (state.mode == safety::Mode::kSafeStop) ++safe_stop_steps_;
-      check_frames(result.outputs, speed);
+      check_frames(result.outputs, speed, state.mode == safety::Mode::kSafeStop);
       // Plant update from what was actually sent.
       if (result.outputs.actuation.enable) {
         steer = result.outputs.actuation.steer_angle_rad;
@@ -186,7 +192,7 @@ class PropertyHarness {
     return c;
   }
 
-  void check_frames(const safety::Outputs& out, double speed) {
+  void check_frames(const safety::Outputs& out, double speed, bool safe_stop) {
     const auto& lim = profile_.limits;
     const auto whitelist = config_.tx_whitelist;
     bool steer_seen = false;
@@ -248,14 +254,20 @@ class PropertyHarness {
         }
         const double p = v[idx(CommandQuantity::kPropulsion)];
         ASSERT_LE(p, lim.accel_max_mps2 + kAccelEps);
-        ASSERT_GE(p, std::max(lim.accel_min_mps2, profile_.propulsion_min_mps2) - kAccelEps);
+        ASSERT_GE(p, std::max(lim.accel_min_mps2, profile_.limits.propulsion_min_mps2) - kAccelEps);
+        if (safe_stop) {
+          ASSERT_LE(p, kAccelEps) << "propulsion in a safe stop";
+        }
         if (last_propulsion_.valid) {
           const double jerk = (p - last_propulsion_.value) / kDt;
           ASSERT_LE(jerk, std::max(lim.jerk_up_max_mps3, lim.safe_stop_jerk_mps3) + kAccelEps / kDt)
               << "jerk up";
-          ASSERT_GE(jerk,
-                    -std::max(lim.jerk_down_max_mps3, lim.safe_stop_jerk_mps3) - kAccelEps / kDt)
-              << "jerk down";
+          // A safe stop removes propulsion at once (jerk limits bound its increase, not its
+          // removal); from there on it ramps at the stop's jerk.
+          const double from =
+              safe_stop ? std::min(last_propulsion_.value, 0.0) : last_propulsion_.value;
+          const double down = safe_stop ? lim.safe_stop_jerk_mps3 : lim.jerk_down_max_mps3;
+          ASSERT_GE((p - from) / kDt, -down - kAccelEps / kDt) << "jerk down";
         }
         last_propulsion_ = {true, p};
       } else if (name == "DBW_BrakeCmd") {
@@ -265,7 +277,7 @@ class PropertyHarness {
         }
         const double b = v[idx(CommandQuantity::kBrakeDecel)];
         ASSERT_GE(b, -kAccelEps);
-        const double from_accel = profile_.propulsion_min_mps2 - lim.accel_min_mps2;
+        const double from_accel = profile_.limits.propulsion_min_mps2 - lim.accel_min_mps2;
         ASSERT_LE(b, std::max(lim.brake_decel_max_mps2, from_accel) + kAccelEps);
         if (last_brake_.valid) {
           // 20 ms between brake frames; either demand may drive it.

@@ -16,36 +16,56 @@ namespace {
 
 using detail::ClampLog;
 
-// The frames an encoder emits, each checked against the whitelist before it is kept.
+// The frames an encoder emits, each checked against the whitelist and its message's minimum
+// interval before it is kept. `tracks` are the step's working copy of State::tx.
 class CheckedSink final : public FrameSink {
  public:
-  CheckedSink(const Config& config, Outputs& outputs, Counters& counters)
-      : config_(config), outputs_(outputs), counters_(counters) {}
+  CheckedSink(const Config& config, Outputs& outputs, Counters& counters,
+              std::array<TxTrack, kMaxTxMessages>& tracks, TimeNs now_ns)
+      : config_(config), outputs_(outputs), counters_(counters), tracks_(tracks), now_ns_(now_ns) {}
 
   void send(const dbc::CanFrame& frame) override {
-    if (!whitelisted(frame)) {
+    const std::optional<std::size_t> entry = whitelist_entry(frame);
+    if (!entry) {
       outputs_.faults.set(Fault::kTxNotWhitelisted);
+      ++counters_.tx_dropped;
+    } else if (too_soon(*entry)) {
+      outputs_.faults.set(Fault::kTxRate);
       ++counters_.tx_dropped;
     } else if (!outputs_.frames.push_back(frame)) {
       outputs_.faults.set(Fault::kTxOverflow);
       ++counters_.tx_dropped;
     } else {
       ++counters_.tx_frames;
+      if (*entry < tracks_.size()) tracks_[*entry] = TxTrack{true, now_ns_};
     }
   }
 
  private:
-  bool whitelisted(const dbc::CanFrame& frame) const {
-    if (frame.error || frame.remote) return false;
-    return std::any_of(
-        config_.tx_whitelist.begin(), config_.tx_whitelist.end(), [&](const TxMessage& m) {
-          return m.id == frame.id && m.extended == frame.extended && m.len == frame.len;
-        });
+  std::optional<std::size_t> whitelist_entry(const dbc::CanFrame& frame) const {
+    if (frame.error || frame.remote) return std::nullopt;
+    const auto& list = config_.tx_whitelist;
+    const auto it = std::find_if(list.begin(), list.end(), [&](const TxMessage& m) {
+      return m.id == frame.id && m.extended == frame.extended && m.len == frame.len;
+    });
+    if (it == list.end()) return std::nullopt;
+    return static_cast<std::size_t>(it - list.begin());
+  }
+
+  // Sooner after this message's previous frame than its minimum interval (also a second frame
+  // of one id within one step).
+  bool too_soon(std::size_t entry) const {
+    const TimeNs min_interval = config_.tx_whitelist[entry].min_interval_ns;
+    if (min_interval <= 0 || entry >= tracks_.size()) return false;
+    const TxTrack& track = tracks_[entry];
+    return track.sent && now_ns_ - track.last_ns < min_interval;
   }
 
   const Config& config_;
   Outputs& outputs_;
   Counters& counters_;
+  std::array<TxTrack, kMaxTxMessages>& tracks_;
+  TimeNs now_ns_;
 };
 
 // Everything one step works on, so the helpers below stay small.
@@ -56,7 +76,8 @@ struct Step {
   Outputs& out;
   TimeNs now_ns;
   double dt_s = 0.0;
-  double speed_mps = 0.0;  // |measured speed|, 0 without a report
+  double speed_mps = 0.0;  // the plausible speed (Outputs::plausible_speed_mps)
+  std::array<TxTrack, kMaxTxMessages> tx_before{};  // State::tx of the previous step
 };
 
 bool valid_gear(Gear gear) {
@@ -87,6 +108,72 @@ void take_command(Step& s, const Command& command) {
   }
   s.state.last_command = command;
   ++s.state.counters.commands_accepted;
+}
+
+// Commands are per lease: one commander never drives (or engages) on another's command.
+bool command_fresh(const Step& s, const Inputs& inputs) {
+  return s.out.command_age_ns <= s.limits.command_timeout_ns &&
+         s.state.last_command->lease == inputs.lease;
+}
+
+// A condition that faults once it has held for longer than `grace` (restarts when it clears).
+void fault_if_persistent(Step& s, std::optional<TimeNs>& since, bool condition, TimeNs grace,
+                         Fault fault) {
+  if (!condition) {
+    since.reset();
+    return;
+  }
+  if (!since) since = s.now_ns;
+  if (s.now_ns - *since > grace) s.out.faults.set(fault);
+}
+
+// Keeps `v` the largest finite |speed| seen.
+void consider_speed(double& v, double speed_mps) {
+  if (std::isfinite(speed_mps)) v = std::max(v, std::fabs(speed_mps));
+}
+
+// The highest speed the car can plausibly have: a source reading low (forged, stuck, late)
+// never lowers it faster than a car can brake.
+double plausible_speed(const Step& s, const Inputs& inputs) {
+  double v = 0.0;
+  if (s.state.report) {
+    consider_speed(v, s.state.report->speed_mps);
+    if (s.state.report->has_wheel_speeds) {
+      for (const double w : s.state.report->wheel_speed_mps) consider_speed(v, w);
+    }
+  }
+  if (inputs.reference_speed_mps) consider_speed(v, *inputs.reference_speed_mps);
+  return std::max(v, s.state.plausible_speed_mps - s.limits.plausible_decel_mps2 * s.dt_s);
+}
+
+// Vehicle speed against the mean wheel speed, where the profile reports both.
+bool speeds_disagree(const Limits& l, const std::optional<VehicleReport>& report) {
+  if (!report || !report->has_wheel_speeds) return false;
+  double mean = 0.0;
+  for (const double w : report->wheel_speed_mps) mean += std::fabs(w) / 4.0;
+  const double v = std::fabs(report->speed_mps);
+  const double tolerance =
+      std::max(l.speed_mismatch_mps, l.speed_mismatch_fraction * std::max(v, mean));
+  return !(std::fabs(v - mean) <= tolerance);  // NaN disagrees
+}
+
+// The bus and the ECU: another sender of our ids, a sick controller, an ECU whose enable
+// state is not the one we request, speed sources that disagree.
+void check_bus_and_ecu(Step& s, const Inputs& inputs) {
+  State& state = s.state;
+  s.out.foreign_frames = inputs.foreign_frames;
+  if (inputs.foreign_frames > 0) {
+    s.out.faults.set(Fault::kForeignSender);
+    state.counters.foreign_frames += inputs.foreign_frames;
+    if (!state.foreign_id) state.foreign_id = inputs.foreign_id;
+  }
+  s.out.bus_health = inputs.bus_health;
+  if (inputs.bus_health >= BusHealth::kPassive) s.out.faults.set(Fault::kBusError);
+  const bool enable_differs = state.report && state.report->dbw_enabled != state.last_sent.enable;
+  fault_if_persistent(s, state.ecu_enable_mismatch_since_ns, enable_differs,
+                      s.limits.ecu_enable_grace_ns, Fault::kEcuEnableMismatch);
+  fault_if_persistent(s, state.speed_mismatch_since_ns, speeds_disagree(s.limits, state.report),
+                      s.limits.speed_mismatch_debounce_ns, Fault::kSpeedMismatch);
 }
 
 void update_health(Step& s, std::span<const zeus::hal::DriverHealth> reports) {
@@ -205,7 +292,10 @@ RequestReply handle_request(Step& s, Request request) {
         s.state.mode != Mode::kSafeStop) {
       s.state.latched.set(Fault::kEstop);  // e-stop while not actuating: block arming
     }
-    if (request == Request::kReset) s.state.latched.clear();
+    if (request == Request::kReset) {
+      s.state.latched.clear();
+      s.state.foreign_id.reset();
+    }
     apply(s, event_of(request));
     reply.accepted = true;
   } else {
@@ -213,6 +303,10 @@ RequestReply handle_request(Step& s, Request request) {
   }
   reply.mode_after = s.state.mode;
   return reply;
+}
+
+detail::ShiftContext shift_context(const Step& s) {
+  return {s.state.report ? s.state.report->gear : Gear::kNone, s.state.standstill};
 }
 
 Actuation engaged_actuation(Step& s) {
@@ -229,12 +323,14 @@ Actuation engaged_actuation(Step& s) {
       detail::limit_accel(l, bounds, cmd.accel_mps2, last.accel_mps2, s.speed_mps, s.dt_s, log);
   a.brake_decel_mps2 =
       detail::limit_brake(l, cmd.brake_decel_mps2, last.brake_decel_mps2, s.dt_s, log);
-  a.gear = detail::limit_gear(l, cmd.gear, last.gear, s.state.standstill, a.brake_decel_mps2, log);
+  const Gear target = cmd.gear == Gear::kNone ? last.gear : cmd.gear;
+  a.gear = detail::limit_gear(l, target, last, shift_context(s), a, log);
   return a;
 }
 
-// Ramp to safe_stop_decel within its jerk, hold the steering, hold the brake at standstill,
-// then ask for Park. These are the core's own targets, so nothing is logged as a clamp.
+// Never brake less than before the stop (see detail::safe_stop_longitudinal), hold the
+// steering, hold the brake at standstill, then ask for Park. These are the core's own targets,
+// so nothing is logged as a clamp.
 Actuation safe_stop_actuation(Step& s) {
   const Limits& l = s.limits;
   const Actuation& last = s.state.last_sent;
@@ -243,15 +339,14 @@ Actuation safe_stop_actuation(Step& s) {
   a.enable = true;
   a.steer_angle_rad =
       detail::limit_steer(l, last.steer_angle_rad, last.steer_angle_rad, s.speed_mps, s.dt_s, log);
-  const detail::AccelBounds bounds{speed_cap(s), l.safe_stop_jerk_mps3, l.safe_stop_jerk_mps3};
-  a.accel_mps2 = detail::limit_accel(l, bounds, l.safe_stop_decel_mps2, last.accel_mps2,
-                                     s.speed_mps, s.dt_s, log);
-  const double brake_target = s.state.standstill ? l.brake_hold_decel_mps2 : 0.0;
-  a.brake_decel_mps2 = detail::limit_brake(l, brake_target, last.brake_decel_mps2, s.dt_s, log);
+  const detail::Longitudinal lon =
+      detail::safe_stop_longitudinal(l, last, s.state.standstill, s.dt_s);
+  a.accel_mps2 = lon.accel_mps2;
+  a.brake_decel_mps2 = lon.brake_decel_mps2;
   const bool park_due =
       s.state.standstill && s.now_ns - s.state.standstill_since_ns >= l.park_after_standstill_ns;
-  a.gear = detail::limit_gear(l, park_due ? Gear::kPark : Gear::kNone, last.gear,
-                              s.state.standstill, a.brake_decel_mps2, log);
+  a.gear =
+      detail::limit_gear(l, park_due ? Gear::kPark : last.gear, last, shift_context(s), a, log);
   return a;
 }
 
@@ -277,8 +372,9 @@ void finish_actuation(Step& s, Actuation a) {
 
 void encode(Step& s) {
   s.out.frames.clear();
+  s.state.tx = s.tx_before;  // a re-encode replaces the frames: their times too
   if (s.config.encoder == nullptr) return;
-  CheckedSink sink(s.config, s.out, s.state.counters);
+  CheckedSink sink(s.config, s.out, s.state.counters, s.state.tx, s.now_ns);
   s.config.encoder->encode(s.out.actuation, TxTick{s.now_ns, s.state.cycle}, sink);
 }
 
@@ -287,6 +383,7 @@ void encode(Step& s) {
 StepResult step(const Config& config, const State& previous, const Inputs& inputs, TimeNs now_ns) {
   StepResult result{previous, {}};
   Step s{config, config.limits, result.state, result.outputs, now_ns};
+  s.tx_before = previous.tx;
   State& state = result.state;
   Outputs& out = result.outputs;
 
@@ -309,7 +406,10 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   const bool all_rx_seen = detail::check_rx_lag(config, state, now_ns, out.faults);
   out.feedback_complete = all_rx_seen && state.report;
   if (state.report && state.report->dbw_fault) out.faults.set(Fault::kEcuFault);
-  if (state.report) s.speed_mps = std::fabs(state.report->speed_mps);
+  check_bus_and_ecu(s, inputs);
+  s.speed_mps = plausible_speed(s, inputs);
+  state.plausible_speed_mps = s.speed_mps;
+  out.plausible_speed_mps = s.speed_mps;
   const bool standstill = state.report && s.speed_mps <= config.limits.standstill_speed_mps;
   if (standstill && !state.standstill) state.standstill_since_ns = now_ns;
   state.standstill = standstill;
@@ -320,7 +420,7 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   if (inputs.command) take_command(s, *inputs.command);
   if (state.last_command) {
     out.command_age_ns = now_ns - state.last_command->stamp_ns;
-    out.command_fresh = out.command_age_ns <= config.limits.command_timeout_ns;
+    out.command_fresh = command_fresh(s, inputs);
   }
 
   // 4. Health.
@@ -344,11 +444,13 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   }
   state.counters.requests_refused += inputs.requests.size() - handled;
 
-  // 7. Actuation. 8. Frames; a whitelist violation faults at once and the step is re-encoded
-  // disabled, so no frame of the offending actuation leaves.
+  // 7. Actuation. 8. Frames; a whitelist or rate violation faults at once and the step is
+  // re-encoded disabled, so no frame of the offending actuation leaves (and the disabled frames
+  // pass the same checks: one that would leave too soon is dropped too).
   finish_actuation(s, actuation_for_mode(s));
   encode(s);
-  if (out.faults.has(Fault::kTxNotWhitelisted) || out.faults.has(Fault::kTxOverflow)) {
+  if (out.faults.has(Fault::kTxNotWhitelisted) || out.faults.has(Fault::kTxOverflow) ||
+      out.faults.has(Fault::kTxRate)) {
     state.latched.merge(out.faults);
     apply(s, Event::kFaultDetected);
     finish_actuation(s, disabled(state));

@@ -78,12 +78,41 @@ double limit_brake(const Limits& limits, double target_mps2, double last_mps2, d
   return log.clamp(v, last_mps2 - step, last_mps2 + step, Bound::kBrakeRate, Bound::kBrakeRate);
 }
 
-Gear limit_gear(const Limits& limits, Gear requested, Gear current, bool standstill,
-                double brake_decel_mps2, ClampLog& log) {
-  if (requested == Gear::kNone || requested == current) return current;
-  if (standstill && brake_decel_mps2 >= limits.brake_hold_decel_mps2) return requested;
-  log.record(Bound::kGearNotAllowed, static_cast<double>(requested), static_cast<double>(current));
-  return current;
+Gear limit_gear(const Limits& limits, Gear target, const Actuation& last, const ShiftContext& car,
+                Actuation& actuation, ClampLog& log) {
+  if (target == Gear::kNone || target == car.reported) return target;
+  const double hold = limits.brake_hold_decel_mps2;
+  if (target == last.gear && last.brake_decel_mps2 >= hold) {
+    actuation.brake_decel_mps2 = std::max(actuation.brake_decel_mps2, hold);
+    actuation.accel_mps2 = std::min(actuation.accel_mps2, 0.0);
+  }
+  if (car.standstill && actuation.brake_decel_mps2 >= hold && actuation.accel_mps2 <= 0.0) {
+    return target;
+  }
+  log.record(Bound::kGearNotAllowed, static_cast<double>(target),
+             static_cast<double>(car.reported));
+  return car.reported;
+}
+
+Longitudinal safe_stop_longitudinal(const Limits& limits, const Actuation& last, bool standstill,
+                                    double dt_s) {
+  // What reached the car, without propulsion: the same friction brake, no positive accel. Its
+  // deceleration is at least the one commanded before (removing propulsion only adds).
+  const double accel_now = std::max(std::min(last.accel_mps2, 0.0), limits.propulsion_min_mps2);
+  const double brake_now = friction_brake_mps2(limits, last);
+  const double now = brake_now - accel_now;
+  const double stop = -limits.safe_stop_decel_mps2;
+  const double target = now < stop ? std::min(stop, now + limits.safe_stop_jerk_mps3 * dt_s) : now;
+  const double missing = target - now;
+  const double lowest = std::max(limits.propulsion_min_mps2, limits.accel_min_mps2);
+  const double regen = std::min(missing, std::max(0.0, accel_now - lowest));
+  Longitudinal out{accel_now - regen, brake_now + missing - regen};
+  if (standstill) {
+    const double ramp = brake_now + limits.brake_rate_max_mps3 * dt_s;
+    out.brake_decel_mps2 =
+        std::max(out.brake_decel_mps2, std::min(limits.brake_hold_decel_mps2, ramp));
+  }
+  return out;
 }
 
 }  // namespace zeus::safety::detail

@@ -40,8 +40,34 @@ double limit_accel(const Limits& limits, const AccelBounds& bounds, double targe
 double limit_brake(const Limits& limits, double target_mps2, double last_mps2, double dt_s,
                    ClampLog& log);
 
-// A gear change passes only at standstill with the brake held; otherwise the gear stays.
-Gear limit_gear(const Limits& limits, Gear requested, Gear current, bool standstill,
-                double brake_decel_mps2, ClampLog& log);
+// The gear rule, for every frame as sent (gear frames repeat the request until the car has
+// shifted): while the requested gear differs from the reported one (a shift is pending) the
+// car stands still with the brake demand >= brake_hold_decel_mps2 and no propulsion
+// (accel <= 0). A pending shift that held in the last step is held: its brake floor stays at
+// brake_hold and its accel at <= 0 (never a step: they were there already). One that does not
+// hold falls back to the reported gear (logged as kGearNotAllowed).
+struct ShiftContext {
+  Gear reported = Gear::kNone;  // the car's gear (kNone: unknown)
+  bool standstill = false;
+};
+Gear limit_gear(const Limits& limits, Gear target, const Actuation& last, const ShiftContext& car,
+                Actuation& actuation, ClampLog& log);
+
+// The safe stop's longitudinal setpoints, from the last sent ones: it never brakes less.
+//  - Propulsion is removed at once (jerk limits bound propulsion increases, not its removal),
+//    and the friction brake the encoder applied moves into the explicit demand, which then
+//    never decreases; so accel stays in [propulsion_min, 0].
+//  - The total deceleration (total_decel_mps2; removing propulsion only raised it) then ramps
+//    at safe_stop_jerk_mps3 toward |safe_stop_decel_mps2| where it is below, and is never
+//    lowered: regeneration first (down to propulsion_min and accel_min), the friction brake
+//    the rest. So it is at least max(the one commanded before the stop, |safe_stop_decel|)
+//    once the ramp is done, and never below the one before.
+//  - At standstill the brake demand also rises to brake_hold_decel_mps2 at brake_rate_max.
+struct Longitudinal {
+  double accel_mps2 = 0.0;
+  double brake_decel_mps2 = 0.0;
+};
+Longitudinal safe_stop_longitudinal(const Limits& limits, const Actuation& last, bool standstill,
+                                    double dt_s);
 
 }  // namespace zeus::safety::detail

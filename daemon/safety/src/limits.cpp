@@ -1,6 +1,7 @@
-// Geometry helpers and the rate-table interpolation.
+// Geometry helpers, the rate-table interpolation and the longitudinal split.
 #include "zeus/safety/limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace zeus::safety {
@@ -26,6 +27,19 @@ double max_steer_rate_radps(const Limits& limits, double speed_mps) {
     }
   }
   return table.back().max_rate_radps;
+}
+
+double propulsion_mps2(const Limits& limits, const Actuation& actuation) {
+  return std::max(actuation.accel_mps2, limits.propulsion_min_mps2);
+}
+
+double friction_brake_mps2(const Limits& limits, const Actuation& actuation) {
+  return std::max(actuation.brake_decel_mps2,
+                  std::max(0.0, limits.propulsion_min_mps2 - actuation.accel_mps2));
+}
+
+double total_decel_mps2(const Limits& limits, const Actuation& actuation) {
+  return friction_brake_mps2(limits, actuation) - propulsion_mps2(limits, actuation);
 }
 
 }  // namespace zeus::safety

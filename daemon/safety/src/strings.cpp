@@ -39,6 +39,20 @@ const char* to_string(Gear gear) {
   return "?";
 }
 
+const char* to_string(BusHealth health) {
+  switch (health) {
+    case BusHealth::kOk:
+      return "ok";
+    case BusHealth::kWarning:
+      return "warning";
+    case BusHealth::kPassive:
+      return "error_passive";
+    case BusHealth::kBusOff:
+      return "bus_off";
+  }
+  return "?";
+}
+
 const char* to_string(HealthReaction reaction) {
   switch (reaction) {
     case HealthReaction::kIgnore:

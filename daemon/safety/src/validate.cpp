@@ -71,6 +71,15 @@ std::optional<std::string> validate(const Config& config) {
        static_cast<double>(kMaxHealthRules), false},
       {"steer_rate_table (count)", static_cast<double>(l.steer_rate_table.size()), 1.0, 64.0,
        false},
+      // <= 0: the powertrain cannot brake harder than the car does in a safe stop's split.
+      {"propulsion_min_mps2", l.propulsion_min_mps2, -20.0, 0.0, false},
+      {"ecu_enable_grace_ns", static_cast<double>(l.ecu_enable_grace_ns), 0.0,
+       10.0 * static_cast<double>(kSecond)},
+      {"plausible_decel_mps2", l.plausible_decel_mps2, 0.0, 100.0},
+      {"speed_mismatch_mps", l.speed_mismatch_mps, 0.0, 50.0},
+      {"speed_mismatch_fraction", l.speed_mismatch_fraction, 0.0, 1.0, false},
+      {"speed_mismatch_debounce_ns", static_cast<double>(l.speed_mismatch_debounce_ns), 0.0,
+       10.0 * static_cast<double>(kSecond)},
   };
   for (const Rule& r : rules) {
     if (auto err = check(r)) return err;
@@ -107,6 +116,10 @@ std::optional<std::string> validate(const Config& config) {
       return problem(at + ".counter_modulo", 1.0, "0 (no counter) or >= 2");
     }
   }
+  if (config.tx_whitelist.size() > kMaxTxMessages) {
+    return problem("tx_whitelist (count)", static_cast<double>(config.tx_whitelist.size()),
+                   "at most 16 messages");
+  }
   for (std::size_t i = 0; i < config.tx_whitelist.size(); ++i) {
     const TxMessage& m = config.tx_whitelist[i];
     const std::string at = "tx_whitelist[" + std::to_string(i) + "]";
@@ -114,6 +127,10 @@ std::optional<std::string> validate(const Config& config) {
     if (m.id > max_id) return problem(at + ".id", static_cast<double>(m.id), "beyond the id range");
     if (!dbc::is_valid_fd_len(m.len)) {
       return problem(at + ".len", static_cast<double>(m.len), "not a CAN (FD) length");
+    }
+    if (m.min_interval_ns < 0 || m.min_interval_ns > 10 * kSecond) {
+      return problem(at + ".min_interval_ns", static_cast<double>(m.min_interval_ns),
+                     "0 (unchecked) .. 10 s");
     }
   }
   return std::nullopt;

@@ -50,7 +50,8 @@ struct TxMessage {
   std::uint32_t id = 0;
   bool extended = false;
   std::uint8_t len = 8;  // exact payload length
-  // Two frames of this id never closer than this (the profile's allowed transmit rate).
+  // Two frames of this id never closer than this (the profile's allowed transmit rate): a
+  // frame sooner after the previous one is dropped and FAULTs. 0 = unchecked.
   TimeNs min_interval_ns = 0;
 };
 

@@ -24,12 +24,13 @@ namespace zeus::safety {
 constexpr std::size_t kMaxTxFramesPerStep = 16;
 constexpr std::size_t kMaxRequestsPerStep = 8;
 constexpr std::size_t kMaxHealthRules = 8;
+constexpr std::size_t kMaxTxMessages = 16;  // TX whitelist entries
 
 struct Config {
   Limits limits;
   TimeNs period_ns = 10 * kMillisecond;     // nominal step period; rates use min(actual, this)
   std::vector<RxMessage> rx;                // feedback messages checked (<= kMaxRxMessages)
-  std::vector<TxMessage> tx_whitelist;      // the only frames step() lets out
+  std::vector<TxMessage> tx_whitelist;      // the only frames step() lets out (<= kMaxTxMessages)
   const CommandEncoder* encoder = nullptr;  // not owned; nullptr = no frames (pure-logic use)
 };
 
@@ -62,6 +63,12 @@ struct RxTrack {
   std::uint32_t last_counter = 0;
 };
 
+// When a whitelisted message last left (for TxMessage::min_interval_ns).
+struct TxTrack {
+  bool sent = false;
+  TimeNs last_ns = 0;
+};
+
 // Sensors are dead until their driver reports otherwise.
 constexpr std::array<zeus::hal::HealthStatus, kMaxHealthRules> all_dead() {
   std::array<zeus::hal::HealthStatus, kMaxHealthRules> out{};
@@ -83,6 +90,12 @@ struct State {
   bool standstill = false;
   TimeNs standstill_since_ns = 0;
   Counters counters;
+  std::array<TxTrack, kMaxTxMessages> tx{};  // per Config::tx_whitelist
+  // The highest speed the car can plausibly have (see Outputs::plausible_speed_mps).
+  double plausible_speed_mps = 0.0;
+  std::optional<TimeNs> ecu_enable_mismatch_since_ns;  // ECU enable != ours since
+  std::optional<TimeNs> speed_mismatch_since_ns;       // vehicle vs wheel speed apart since
+  std::optional<std::uint32_t> foreign_id;  // first foreign sender's id since the last reset
 };
 
 struct Outputs {
@@ -100,6 +113,12 @@ struct Outputs {
   bool override_active = false;
   bool feedback_complete = false;  // a report decoded, every report message heard (arm needs it)
   TimeNs standstill_ns = 0;        // how long at standstill (SAFE_STOP Park timer), 0 = moving
+  // Every speed-dependent bound, guard and standstill uses this: the largest of |vehicle
+  // speed|, |wheel speeds|, |reference speed| and the previous value minus
+  // plausible_decel_mps2 * dt (one forged low speed cannot open the envelope).
+  double plausible_speed_mps = 0.0;
+  BusHealth bus_health = BusHealth::kOk;  // as reported; passive or bus-off faults
+  std::uint32_t foreign_frames = 0;       // Inputs::foreign_frames (any faults)
 };
 
 struct StepResult {

@@ -83,6 +83,7 @@ struct Counters {
   std::uint64_t deadline_overruns = 0;
   std::uint64_t safe_stops = 0;
   std::uint64_t faults = 0;
+  std::uint64_t foreign_frames = 0;  // frames with our own TX ids sent by someone else
 };
 
 const char* to_string(Fault fault);

@@ -27,6 +27,9 @@ struct VehicleReport {
   bool override_steer = false;
   bool override_accel = false;
   bool override_brake = false;
+  // The profile maps all four wheel speeds (set by its decoder): wheel_speed_mps is a second
+  // speed source, cross-checked against speed_mps and counted in the plausible speed.
+  bool has_wheel_speeds = false;
 };
 
 // One feedback message the core watches: period from the DBC cycle time.

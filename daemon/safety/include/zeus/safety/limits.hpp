@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "zeus/safety/actuation.hpp"
 #include "zeus/safety/types.hpp"
 
 namespace zeus::safety {
@@ -79,6 +80,19 @@ struct Limits {
   // Health reactions, per sensor; sensors not listed are ignored.
   std::vector<HealthRule> health_rules;
   double slow_speed_mps = 5.0;  // speed cap while a `slow` reaction is active
+
+  // The powertrain serves accelerations down to this (regeneration, engine braking); the
+  // friction brake the rest. The profile's longitudinal.propulsion_min_mps2: the encoder splits
+  // an Actuation with propulsion_mps2() / friction_brake_mps2() below, so the core's idea of
+  // the commanded deceleration is the frames'.
+  double propulsion_min_mps2 = -10.0;
+
+  // Cross-checks of what the car says.
+  TimeNs ecu_enable_grace_ns = 100 * kMillisecond;  // ECU enable may differ from ours this long
+  double plausible_decel_mps2 = 12.0;    // no car slows faster: bounds how fast a speed may fall
+  double speed_mismatch_mps = 1.5;       // |vehicle speed - mean wheel speed| tolerated, or ...
+  double speed_mismatch_fraction = 0.1;  // ... this fraction of the speed, whichever is larger
+  TimeNs speed_mismatch_debounce_ns = 100 * kMillisecond;  // a mismatch this long faults
 };
 
 // Pure geometry helpers (also used by clients that think in curvature).
@@ -86,5 +100,13 @@ double curvature_from_steer(const Limits& limits, double steer_angle_rad);
 double steer_from_curvature(const Limits& limits, double curvature_1pm);
 // Max |steer rate| at this speed from the table.
 double max_steer_rate_radps(const Limits& limits, double speed_mps);
+
+// How a profile's encoder splits an Actuation between the actuators (one definition, used by
+// the encoder and by the core's safe-stop rule): the powertrain takes max(accel,
+// propulsion_min); the friction brake max(explicit brake, propulsion_min - accel, 0).
+double propulsion_mps2(const Limits& limits, const Actuation& actuation);
+double friction_brake_mps2(const Limits& limits, const Actuation& actuation);
+// The total deceleration those two command: friction brake - propulsion (> 0 slows the car).
+double total_decel_mps2(const Limits& limits, const Actuation& actuation);
 
 }  // namespace zeus::safety

@@ -33,8 +33,10 @@ constexpr int kGearCount = 5;
 
 // The CAN controller's state as the bus reports it (error-passive or bus-off faults).
 enum class BusHealth : std::uint8_t { kOk, kWarning, kPassive, kBusOff };
+constexpr int kBusHealthCount = 4;
 
 const char* to_string(Mode mode);
 const char* to_string(Gear gear);
+const char* to_string(BusHealth health);
 
 }  // namespace zeus::safety
