@@ -55,9 +55,13 @@ hooks:
     driver_factor: 4
     driver_torque_per_nm: 100
 
+# min_interval_ms: the allowed transmit rate the safety core enforces (a frame sooner faults):
+# half the cycle, what zeusd's scheduler guarantees (no step sooner than half a control period
+# after the previous one) when a late or watchdog step shifts the cycle.
 commands:
   ASCMLKASteeringCmd:
     cycle_ms: 20
+    min_interval_ms: 10
     counter: RollingCounter
     checksum: {signal: LKASteeringCmdChecksum, scheme: gm_lkas_steer_12bit}
     fields:
@@ -65,6 +69,7 @@ commands:
       LKASteeringCmd: {from: steer_torque, raw: true}
   ASCMGasRegenCmd:
     cycle_ms: 40
+    min_interval_ms: 20
     counter: RollingCounter
     checksum: {signal: GasRegenChecksum, scheme: gm_gas_regen}
     fields:
@@ -75,6 +80,7 @@ commands:
       GasRegenCmd: {from: propulsion_mps2, raw: true, table: [[-1.0, 1404], [0.0, 2048], [2.0, 3072]]}
   EBCMFrictionBrakeCmd:
     cycle_ms: 40
+    min_interval_ms: 20
     counter: RollingCounter
     checksum: {signal: FrictionBrakeChecksum, scheme: gm_friction_brake}
     fields:

@@ -38,15 +38,24 @@ limits:
   override_steer_torque_nm: 3.0
   override_brake_pedal: 0.05
   override_accel_pedal: 0.05
+  ecu_enable_grace_ms: 100              # DbwEnabled must follow EnableRequest within this
+  plausible_decel_mps2: 12.0            # no speed source may fall faster than this
+  speed_mismatch_mps: 1.5               # VehicleSpeed vs mean wheel speed: max(1.5, 10 %)
+  speed_mismatch_fraction: 0.1
+  speed_mismatch_debounce_ms: 100
 
+# min_interval_ms: the allowed transmit rate the safety core enforces (a frame sooner faults).
+# Half the DBC cycle: zeusd steps on command at most every half control period.
 commands:
   DBW_EnableCmd:
+    min_interval_ms: 10
     counter: Counter
     checksum: {signal: Checksum, scheme: crc8_j1850}
     fields:
       EnableRequest: enable
       ClearFaults: {value: 0}
   DBW_SteeringCmd:
+    min_interval_ms: 5
     counter: Counter
     checksum: {signal: Checksum, scheme: crc8_j1850}
     fields:
@@ -54,6 +63,7 @@ commands:
       SteerRateLimit: steer_rate_limit_radps   # the ECU's own guard: the core's fastest rate
       SteerCmdActive: steer_active
   DBW_AccelCmd:
+    min_interval_ms: 5
     counter: Counter
     checksum: {signal: Checksum, scheme: crc8_j1850}
     fields:
@@ -62,6 +72,7 @@ commands:
       LongMode: {value: 0}              # 0 = follow AccelCmd
       LongCmdActive: long_active
   DBW_BrakeCmd:
+    min_interval_ms: 10
     counter: Counter
     checksum: {signal: Checksum, scheme: crc8_j1850}
     fields:
@@ -69,6 +80,7 @@ commands:
       BrakeHold: brake_hold
       BrakeCmdActive: brake_active
   DBW_GearCmd:
+    min_interval_ms: 25
     counter: Counter
     checksum: {signal: Checksum, scheme: crc8_j1850}
     fields:

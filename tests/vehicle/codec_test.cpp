@@ -140,6 +140,7 @@ TEST_F(ZeusDbwCodec, ReportsRoundTripIntoTheVehicleReport) {
   EXPECT_NEAR(r.steer_rate_radps, -0.5, 1e-3);
   EXPECT_NEAR(r.driver_torque_nm, 1.75, 0.005);
   EXPECT_NEAR(r.wheel_speed_mps[3], 12.34, 0.01);
+  EXPECT_TRUE(r.has_wheel_speeds);  // all four mapped: the core cross-checks them
   EXPECT_NEAR(r.accel_pedal, 0.42, 0.001);
   EXPECT_NEAR(r.brake_pedal, 0.1, 0.001);
   EXPECT_EQ(r.gear, safety::Gear::kReverse);
@@ -149,6 +150,20 @@ TEST_F(ZeusDbwCodec, ReportsRoundTripIntoTheVehicleReport) {
   EXPECT_TRUE(r.dbw_fault);
   EXPECT_NE(r.dbw_fault_bits, 0U);
   EXPECT_EQ(r.stamp_ns, 1005);
+}
+
+TEST(WheelSpeeds, AProfileMappingFewerThanFourHasNone) {
+  testing::TempProfile file(
+      testing::zeus_dbw_text_with("      WheelSpeedRR: wheel_speed_rr_mps\n", ""));
+  const auto profile = testing::load_or_die(file.path());
+  FeedbackDecoder decoder(profile);
+  EXPECT_FALSE(decoder.report().has_wheel_speeds);
+  safety::VehicleReport report;
+  apply_report_values(profile, ReportValues{}, report);
+  EXPECT_FALSE(report.has_wheel_speeds);
+  const auto full = testing::load_or_die(testing::zeus_dbw_yaml());
+  apply_report_values(full, ReportValues{}, report);
+  EXPECT_TRUE(report.has_wheel_speeds);
 }
 
 TEST_F(ZeusDbwCodec, CorruptedAndShortFramesAreFlaggedNotApplied) {

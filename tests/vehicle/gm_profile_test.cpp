@@ -170,6 +170,7 @@ TEST_F(GmProfile, ReportsDecodeInSiUnits) {
   EXPECT_NEAR(r.driver_torque_nm, 2.5, 0.01);
   EXPECT_NEAR(r.brake_pedal, 0.5, 0.003);
   EXPECT_NEAR(r.wheel_speed_mps[2], 13.0, 0.01);
+  EXPECT_TRUE(r.has_wheel_speeds);
   EXPECT_EQ(r.gear, safety::Gear::kDrive);
   EXPECT_TRUE(r.dbw_enabled);
 

@@ -59,6 +59,50 @@ TEST(Profile, TxTimingIsOnCommandForZeusDbwPeriodicByDefaultAndValidated) {
   EXPECT_NE(e.find("periodic or on_command"), std::string::npos) << e;
 }
 
+TEST(Profile, CommandsStateTheirMinimumIntervalHalfTheCycleByDefault) {
+  const auto p = testing::load_or_die(testing::zeus_dbw_yaml());
+  const auto tx = p.tx_whitelist();
+  ASSERT_EQ(tx.size(), p.commands.size());
+  for (std::size_t i = 0; i < tx.size(); ++i) {
+    EXPECT_EQ(tx[i].min_interval_ns, p.commands[i].cycle_ns / 2) << p.commands[i].name;
+  }
+  // Without the key: half the cycle too; with it: that value.
+  const auto text = zeus_dbw_text_with("    min_interval_ms: 25\n", "");
+  TempProfile file(zeus_dbw_text_with("    min_interval_ms: 5\n", "    min_interval_ms: 7.5\n"));
+  const auto explicit_one = testing::load_or_die(file.path());
+  EXPECT_EQ(explicit_one.find_command("DBW_SteeringCmd")->min_interval_ns, 7'500'000);
+  TempProfile without(text);
+  EXPECT_EQ(testing::load_or_die(without.path()).find_command("DBW_GearCmd")->min_interval_ns,
+            25'000'000);
+  for (const char* bad : {"0", "11", "-1"}) {
+    const auto e = load_error(zeus_dbw_text_with(
+        "    min_interval_ms: 5\n", std::string("    min_interval_ms: ") + bad + "\n"));
+    EXPECT_NE(e.find("commands.DBW_SteeringCmd.min_interval_ms"), std::string::npos) << e;
+    EXPECT_NE(e.find("at most the cycle (10 ms)"), std::string::npos) << e;
+  }
+  const auto report = load_error(zeus_dbw_text_with(
+      "  DBW_SteeringReport:\n", "  DBW_SteeringReport:\n    min_interval_ms: 5\n"));
+  EXPECT_NE(report.find("reports.DBW_SteeringReport.min_interval_ms"), std::string::npos) << report;
+}
+
+TEST(Profile, PropulsionFloorAndCrossCheckLimitsLoadIntoTheLimits) {
+  const auto p = testing::load_or_die(testing::zeus_dbw_yaml());
+  EXPECT_DOUBLE_EQ(p.limits.propulsion_min_mps2, -1.0);
+  EXPECT_EQ(p.limits.ecu_enable_grace_ns, 100'000'000);
+  EXPECT_DOUBLE_EQ(p.limits.plausible_decel_mps2, 12.0);
+  EXPECT_DOUBLE_EQ(p.limits.speed_mismatch_mps, 1.5);
+  EXPECT_DOUBLE_EQ(p.limits.speed_mismatch_fraction, 0.1);
+  EXPECT_EQ(p.limits.speed_mismatch_debounce_ns, 100'000'000);
+  TempProfile file(zeus_dbw_text_with("ecu_enable_grace_ms: 100", "ecu_enable_grace_ms: 250"));
+  EXPECT_EQ(testing::load_or_die(file.path()).limits.ecu_enable_grace_ns, 250'000'000);
+  const auto e = load_error(
+      zeus_dbw_text_with("speed_mismatch_debounce_ms: 100", "speed_mismatch_debounce_ms: 0"));
+  EXPECT_NE(e.find("speed_mismatch_debounce_ns: 0"), std::string::npos) << e;
+  const auto floor =
+      load_error(zeus_dbw_text_with("propulsion_min_mps2: -1.0", "propulsion_min_mps2: 0.5"));
+  EXPECT_NE(floor.find("longitudinal.propulsion_min_mps2"), std::string::npos) << floor;
+}
+
 TEST(Profile, ShippedProfileLookupByName) {
   EXPECT_EQ(shipped_profile("zeus_dbw").filename(), "zeus_dbw.yaml");
   EXPECT_TRUE(std::filesystem::exists(shipped_profile("zeus_dbw")));

@@ -69,6 +69,19 @@ void assign(ReportQuantity q, double v, safety::VehicleReport& r) {
   }
 }
 
+// The profile maps all four wheel speeds: the core may cross-check them with the vehicle speed.
+bool maps_wheel_speeds(const Profile& profile) {
+  int mapped = 0;
+  for (const auto& spec : profile.reports) {
+    for (const auto& field : spec.fields) {
+      const auto q = static_cast<ReportQuantity>(field.quantity);
+      mapped += q == ReportQuantity::kWheelSpeedFL || q == ReportQuantity::kWheelSpeedFR ||
+                q == ReportQuantity::kWheelSpeedRL || q == ReportQuantity::kWheelSpeedRR;
+    }
+  }
+  return mapped >= 4;
+}
+
 }  // namespace
 
 void apply_report_values(const Profile& profile, const ReportValues& values,
@@ -89,6 +102,7 @@ void apply_report_values(const Profile& profile, const ReportValues& values,
     }
   }
   report.dbw_fault = report.dbw_fault_bits != 0;
+  report.has_wheel_speeds = maps_wheel_speeds(profile);
 }
 
 MessageIndex::MessageIndex(const std::vector<MessageSpec>& specs) {
@@ -119,6 +133,7 @@ std::optional<std::size_t> MessageIndex::find(const dbc::CanFrame& frame) const 
 
 FeedbackDecoder::FeedbackDecoder(const Profile& profile)
     : profile_(&profile), index_(profile.reports) {
+  report_.has_wheel_speeds = maps_wheel_speeds(profile);
   int bit = 0;
   for (const auto& spec : profile.reports) {
     auto& bits = fault_bit_.emplace_back();

@@ -33,10 +33,10 @@ CommandValues command_values(const Profile& profile, const safety::Actuation& a,
   set(v, CommandQuantity::kSteerAngle, a.steer_angle_rad);
   set(v, CommandQuantity::kSteerTorque, a.enable ? steer_torque_value : 0.0);
   set(v, CommandQuantity::kAccel, a.accel_mps2);
-  // The powertrain serves accelerations down to propulsion_min; the friction brake the rest.
-  const double floor = profile.propulsion_min_mps2;
-  set(v, CommandQuantity::kPropulsion, std::max(a.accel_mps2, floor));
-  const double brake = std::max(a.brake_decel_mps2, std::max(0.0, floor - a.accel_mps2));
+  // The powertrain serves accelerations down to propulsion_min; the friction brake the rest
+  // (the core's split: its safe stop reasons about these same two values).
+  set(v, CommandQuantity::kPropulsion, safety::propulsion_mps2(profile.limits, a));
+  const double brake = safety::friction_brake_mps2(profile.limits, a);
   set(v, CommandQuantity::kBrakeDecel, brake);
   set(v, CommandQuantity::kBrakeHold, flag(a.brake_hold));
   set(v, CommandQuantity::kStandstillHold, flag(a.brake_hold));

@@ -253,7 +253,7 @@ MessageSpec Loader::load_message(const YAML::Node& key_node, const YAML::Node& n
   if (!message) fail(key_node, key, fmt::format("no message '{}' in the DBC", spec.name));
   spec.message = message;
   require_map(node, key);
-  only_keys(node, key, {"counter", "checksum", "cycle_ms", "fields"});
+  only_keys(node, key, {"counter", "checksum", "cycle_ms", "min_interval_ms", "fields"});
 
   dbc::IntegritySpec integrity;
   if (const auto counter = node["counter"]) {
@@ -299,6 +299,20 @@ MessageSpec Loader::load_message(const YAML::Node& key_node, const YAML::Node& n
   } else {
     fail(node, key, "the DBC gives no GenMsgCycleTime for this message: set cycle_ms");
   }
+  // The allowed transmit rate the core enforces. Half the cycle by default: zeusd never steps
+  // sooner than half a control period after the previous step, so a message sent every n-th
+  // step leaves at least n half periods apart.
+  spec.min_interval_ns = spec.cycle_ns / 2;
+  if (const auto interval = node["min_interval_ms"]) {
+    if (!command) fail(interval, key + ".min_interval_ms", "only command messages are sent");
+    const double ms = number(interval, key + ".min_interval_ms");
+    if (!(ms > 0.0) || ms * 1e6 > static_cast<double>(spec.cycle_ns)) {
+      fail(interval, key + ".min_interval_ms",
+           fmt::format("must be > 0 and at most the cycle ({} ms), found {}",
+                       static_cast<double>(spec.cycle_ns) / 1e6, ms));
+    }
+    spec.min_interval_ns = std::llround(ms * 1e6);
+  }
 
   const auto fields = node["fields"];
   if (!fields) fail(node, key, "needs 'fields'");
@@ -341,7 +355,12 @@ void Loader::load_limits(const YAML::Node& node, safety::Limits& l) const {
              "override_steer_torque_nm",
              "override_brake_pedal",
              "override_accel_pedal",
-             "slow_speed_mps"});
+             "slow_speed_mps",
+             "ecu_enable_grace_ms",
+             "plausible_decel_mps2",
+             "speed_mismatch_mps",
+             "speed_mismatch_fraction",
+             "speed_mismatch_debounce_ms"});
   const auto get = [&](const char* name, double& out) {
     if (node[name]) out = number(node[name], std::string("limits.") + name);
   };
@@ -366,6 +385,14 @@ void Loader::load_limits(const YAML::Node& node, safety::Limits& l) const {
   get("override_brake_pedal", l.override_brake_pedal);
   get("override_accel_pedal", l.override_accel_pedal);
   get("slow_speed_mps", l.slow_speed_mps);
+  get("plausible_decel_mps2", l.plausible_decel_mps2);
+  get("speed_mismatch_mps", l.speed_mismatch_mps);
+  get("speed_mismatch_fraction", l.speed_mismatch_fraction);
+  const auto milliseconds = [&](const char* name, safety::TimeNs& out) {
+    if (node[name]) out = integer(node[name], std::string("limits.") + name) * safety::kMillisecond;
+  };
+  milliseconds("ecu_enable_grace_ms", l.ecu_enable_grace_ns);
+  milliseconds("speed_mismatch_debounce_ms", l.speed_mismatch_debounce_ns);
   if (node["park_after_standstill_s"]) {
     l.park_after_standstill_ns = static_cast<safety::TimeNs>(std::llround(
         number(node["park_after_standstill_s"], "limits.park_after_standstill_s") * 1e9));
@@ -471,12 +498,12 @@ Profile Loader::load(const LoadOptions& options) {
   if (const auto lon = root["longitudinal"]) {
     require_map(lon, "longitudinal");
     only_keys(lon, "longitudinal", {"propulsion_min_mps2"});
-    if (lon["propulsion_min_mps2"]) {
-      profile.propulsion_min_mps2 =
-          number(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2");
-      if (profile.propulsion_min_mps2 > 0.0) {
-        fail(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2",
-             fmt::format("must be <= 0, found {}", profile.propulsion_min_mps2));
+    if (const auto floor = lon["propulsion_min_mps2"]) {
+      // One value, in the limits: the encoder's split and the core's safe stop both use it.
+      const std::string key = "longitudinal.propulsion_min_mps2";
+      profile.limits.propulsion_min_mps2 = number(floor, key);
+      if (profile.limits.propulsion_min_mps2 > 0.0) {
+        fail(floor, key, fmt::format("must be <= 0, found {}", profile.limits.propulsion_min_mps2));
       }
     }
   }
@@ -559,7 +586,7 @@ std::vector<safety::TxMessage> Profile::tx_whitelist() const {
   std::vector<safety::TxMessage> out;
   for (const auto& spec : commands) {
     out.push_back({spec.message->id, spec.message->extended,
-                   static_cast<std::uint8_t>(spec.message->length)});
+                   static_cast<std::uint8_t>(spec.message->length), spec.min_interval_ns});
   }
   return out;
 }

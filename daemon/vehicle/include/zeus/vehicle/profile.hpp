@@ -63,6 +63,9 @@ struct MessageSpec {
   std::string checksum_signal;
   std::uint64_t counter_modulus = 0;  // 0 without a counter
   std::vector<FieldSpec> fields;
+  // Commands: two frames never closer than this (YAML min_interval_ms, default half the cycle:
+  // zeusd never steps sooner than half a control period after the previous step).
+  std::int64_t min_interval_ns = 0;
 };
 
 // steer_torque_from_angle: for torque-steered cars, the angle the core allows becomes an
@@ -94,9 +97,9 @@ struct Profile {
   std::shared_ptr<const dbc::Database> dbc;  // integrity configured from the profile
   safety::Limits limits;
   TxTiming tx_timing = TxTiming::kPeriodic;
-  double propulsion_min_mps2 = -10.0;  // most negative accel the powertrain alone serves
-  std::vector<MessageSpec> commands;   // the TX whitelist, in YAML order
-  std::vector<MessageSpec> reports;    // the RX checks, in YAML order
+  // longitudinal.propulsion_min_mps2 lives in limits (the core's safe stop uses the split too).
+  std::vector<MessageSpec> commands;  // the TX whitelist, in YAML order
+  std::vector<MessageSpec> reports;   // the RX checks, in YAML order
   Hooks hooks;
 
   std::vector<safety::TxMessage> tx_whitelist() const;
