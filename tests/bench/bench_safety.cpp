@@ -3,7 +3,8 @@
 // engaged driving, in a safe stop and in standby, against a baseline in the same run: a plain
 // clamp of the same command to static bounds (what a core without state, rates, watchdogs and
 // RX checks would cost). Also runs the random-stream property check at 10^6 streams
-// (ZEUS_SAFETY_PROPERTY_STREAMS overrides), reported as streams per second.
+// (ZEUS_SAFETY_PROPERTY_STREAMS overrides) and the safe-stop dominance check at 10^6 stops
+// (ZEUS_SAFETY_SAFE_STOP_STREAMS overrides), reported per second.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include "property_streams.hpp"
 #include "rig.hpp"
+#include "safe_stop_streams.hpp"
 
 namespace zeus::safety::test {
 namespace {
@@ -30,6 +32,7 @@ class Loop {
     for (std::uint32_t i = 0; i < events_.size(); ++i) events_[i] = {i, now_, counter_, true};
     counter_ = (counter_ + 1) % 16;
     report_.stamp_ns = now_;
+    report_.dbw_enabled = result_.state.last_sent.enable;  // the ECU follows (cross-checked)
     Inputs in;
     if (with_command) {
       Command c;
@@ -119,6 +122,18 @@ void BM_PropertyStreams(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(summary.streams), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PropertyStreams)->Iterations(1)->Unit(benchmark::kSecond);  // rate per CPU second
+
+void BM_SafeStopDominance(benchmark::State& state) {
+  const long stops = safe_stop_streams_from_env(1000000);
+  SafeStopSummary summary;
+  for (auto _ : state) summary = run_safe_stop_streams(stops);
+  if (summary.failures != 0) state.SkipWithError(summary.first_failure.c_str());
+  state.counters["stops"] = static_cast<double>(summary.stops);
+  state.counters["steps"] = static_cast<double>(summary.steps);
+  state.counters["stops_per_s"] =
+      benchmark::Counter(static_cast<double>(summary.stops), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SafeStopDominance)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace zeus::safety::test

@@ -326,8 +326,10 @@ struct Daemon::Impl {
       if (watchdog_timer.armed()) watchdog_timer.cancel();
       return;
     }
+    // Never sooner than half a period after the previous step (the core's TX rate check).
     const std::int64_t expiry_ns =
-        state.last_command->stamp_ns + safety_config.limits.command_timeout_ns + 1;
+        std::max(state.last_command->stamp_ns + safety_config.limits.command_timeout_ns + 1,
+                 scheduler->earliest_ns());
     if (expiry_ns >= next_tick_ns) {  // the regular tick comes first and will see it
       if (watchdog_timer.armed()) watchdog_timer.cancel();
       return;
@@ -339,6 +341,7 @@ struct Daemon::Impl {
   // One pass of read, decide, send. Returns whether it consumed a fresh command.
   bool control_step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
     const std::int64_t started_ns = monotonic_now_ns();
+    scheduler->started(started_ns);  // the next step keeps half a period from the core's now
 
     drain_bus();
     std::optional<safety::Command> command;

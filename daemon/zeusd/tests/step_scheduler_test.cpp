@@ -102,7 +102,9 @@ TEST(StepScheduler, SlowerCommandsStepAtOnceAndTheFallbackFillsIn) {
   }
 }
 
-TEST(StepScheduler, IrregularSlowCommandsNeverWaitForTheGap) {
+// No two steps closer than half a period, also right after a fallback step (the safety core
+// faults a command frame sooner than half its cycle): an irregular client waits at most that.
+TEST(StepScheduler, IrregularSlowCommandsKeepTheGapAndWaitAtMostHalfAPeriod) {
   std::vector<std::int64_t> arrivals;  // ~33 Hz with the phase moving over the whole period
   for (std::int64_t t = 3 * kMs, i = 0; t < 2000 * kMs; ++i) {
     arrivals.push_back(t);
@@ -110,15 +112,13 @@ TEST(StepScheduler, IrregularSlowCommandsNeverWaitForTheGap) {
   }
   const LoopRun run = simulate(true, arrivals, 2000 * kMs);
   ASSERT_GT(run.waits.size(), 50u);
-  EXPECT_EQ(max_of(run.waits), 0);
+  EXPECT_LE(max_of(run.waits), kPeriod / 2);
+  for (const auto g : gaps(run.steps)) EXPECT_GE(g, kPeriod / 2);
 }
 
 TEST(StepScheduler, FasterCommandsAreCappedAtTwiceTheLoopRate) {
   const LoopRun run = simulate(true, every(1 * kMs, kPeriod / 4, 400), 1000 * kMs);  // 400 Hz
-  // Only the first command (right after the first periodic step) skips the gap.
-  int short_gaps = 0;
-  for (const auto g : gaps(run.steps)) short_gaps += g < kPeriod / 2 ? 1 : 0;
-  EXPECT_LE(short_gaps, 1);
+  for (const auto g : gaps(run.steps)) EXPECT_GE(g, kPeriod / 2);
   EXPECT_LE(run.steps.size(), 201u);
   EXPECT_LE(max_of(run.waits), kPeriod / 2);  // the newest command still goes out within 5 ms
 }
@@ -146,12 +146,38 @@ TEST(StepScheduler, ArrivalRightAfterAPulledInStepWaitsHalfAPeriod) {
   EXPECT_TRUE(s.begin(kPeriod - kMs + kPeriod / 2).pulled_in);
 }
 
-TEST(StepScheduler, ArrivalRightAfterAPeriodicStepGoesAtOnce) {
+TEST(StepScheduler, ArrivalRightAfterAPeriodicStepWaitsHalfAPeriod) {
   StepScheduler s(kPeriod, true, 0);
   s.begin(kPeriod);
   s.end(false);
   EXPECT_TRUE(s.arrival(kPeriod + 100'000));
-  EXPECT_TRUE(s.due(kPeriod + 100'000));
+  EXPECT_FALSE(s.due(kPeriod + 100'000));
+  EXPECT_EQ(s.deadline_ns(), kPeriod + kPeriod / 2);
+}
+
+TEST(StepScheduler, ALateStepPushesTheNextOneToKeepTheGap) {
+  StepScheduler s(kPeriod, false, 0);
+  s.begin(kPeriod + 7 * kMs);  // woke 7 ms late
+  s.end(false);
+  EXPECT_EQ(s.deadline_ns(), kPeriod + 7 * kMs + kPeriod / 2);  // not 2 periods: 3 ms later
+  s.begin(s.deadline_ns());
+  s.end(false);
+  EXPECT_EQ(s.deadline_ns(), 3 * kPeriod);  // back on the grid
+}
+
+TEST(StepScheduler, TheStepsTrueStartAndUnscheduledStepsKeepTheGap) {
+  StepScheduler s(kPeriod, true, 0);
+  EXPECT_EQ(s.earliest_ns(), 0);
+  s.begin(kPeriod);
+  s.started(kPeriod + kMs);  // the time the core was given, after the scheduler's
+  s.end(false);
+  EXPECT_EQ(s.earliest_ns(), kPeriod + kMs + kPeriod / 2);
+  EXPECT_EQ(s.deadline_ns(), 2 * kPeriod);
+  s.started(2 * kPeriod - kMs);  // the command watchdog stepped in between
+  EXPECT_EQ(s.deadline_ns(), 2 * kPeriod - kMs + kPeriod / 2);
+  EXPECT_FALSE(s.due(2 * kPeriod));
+  s.started(0);  // an earlier time never moves the gap back
+  EXPECT_EQ(s.earliest_ns(), 2 * kPeriod - kMs + kPeriod / 2);
 }
 
 TEST(StepScheduler, PeriodicProfilesIgnoreArrivals) {

@@ -7,14 +7,19 @@
 // On command (profiles whose ECU takes cyclic-and-on-event frames): a fresh command also pulls
 // the next step in to the moment it arrives, so its frames reach the bus after the DDS hop
 // instead of up to a period later. Two rules keep the bus and the loop sane:
-//   - a pulled-in step comes no sooner than half a period after the previous pulled-in step
-//     (a client sending faster than the loop gets its newest command stepped at most at twice
-//     the loop's rate); right after a periodic step it comes at once;
+//   - a pulled-in step comes no sooner than half a period after the previous step (a client
+//     sending faster than the loop gets its newest command stepped at most at twice the loop's
+//     rate);
 //   - after a step that carried a fresh command the periodic fallback waits a period and a
 //     quarter, not one period: a client sending at the loop's rate then locks the loop to its
 //     own cadence (each command arrives just before the fallback and is stepped at once)
 //     instead of racing the fallback tick and losing half its commands to it.
 // The fallback keeps frames flowing (and the safety core judging time) when commands stop.
+//
+// No two steps of any kind (periodic, pulled in, late, the command watchdog's) start closer
+// than half a period: the safety core faults a command frame sooner than its message's minimum
+// interval (by default half its cycle), and a message sent every n-th step is then at least
+// n half periods apart.
 #pragma once
 
 #include <cstdint>
@@ -42,15 +47,21 @@ class StepScheduler {
   ScheduledStep begin(std::int64_t now_ns);
   // The step has run; carried_command: it consumed a fresh command (decides the fallback).
   void end(bool carried_command);
+  // A step started at now_ns, the time the safety core is given (every step: also the command
+  // watchdog's, which the scheduler does not begin): later steps keep the gap from it.
+  void started(std::int64_t now_ns);
+  // The soonest any step may start: half a period after the previous one.
+  std::int64_t earliest_ns() const;
 
  private:
   std::int64_t period_ns_;
   bool step_on_command_;
   std::int64_t deadline_ns_;
+  std::int64_t nominal_ns_;  // the fallback's grid point (deadline_ns_ may be pushed past it)
   bool pulled_in_ = false;
   std::int64_t step_started_ns_ = 0;
   std::int64_t step_deadline_ns_ = 0;
-  bool last_pulled_in_ = false;  // the previous step was pulled in (false before the first)
+  bool stepped_ = false;  // a step has started (step_started_ns_ is valid)
 };
 
 }  // namespace zeus::daemon
