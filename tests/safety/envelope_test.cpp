@@ -269,6 +269,27 @@ TEST(Envelope, APendingShiftHoldsTheBrakeAndKeepsPropulsionOff) {
   EXPECT_DOUBLE_EQ(b.brake_decel_mps2, hold);  // still braking while it falls back
 }
 
+// The split the profile encoders use and the safe stop reasons about.
+TEST(Envelope, TheLongitudinalSplitBetweenPowertrainAndBrake) {
+  Limits l;
+  l.propulsion_min_mps2 = -1.0;
+  struct Case {
+    double accel, brake, propulsion, friction, decel;
+  };
+  for (const Case& c : {Case{1.5, 0.0, 1.5, 0.0, -1.5},    // driving
+                        Case{-0.5, 0.0, -0.5, 0.0, 0.5},   // regeneration only
+                        Case{-2.5, 0.0, -1.0, 1.5, 2.5},   // regeneration, the brake the rest
+                        Case{-2.5, 2.0, -1.0, 2.0, 3.0},   // an explicit brake covers it
+                        Case{2.0, 4.0, 2.0, 4.0, 2.0}}) {  // brake against propulsion
+    Actuation a;
+    a.accel_mps2 = c.accel;
+    a.brake_decel_mps2 = c.brake;
+    EXPECT_DOUBLE_EQ(propulsion_mps2(l, a), c.propulsion) << c.accel << " " << c.brake;
+    EXPECT_DOUBLE_EQ(friction_brake_mps2(l, a), c.friction) << c.accel << " " << c.brake;
+    EXPECT_DOUBLE_EQ(total_decel_mps2(l, a), c.decel) << c.accel << " " << c.brake;
+  }
+}
+
 TEST(Envelope, SilentLogRecordsNothing) {
   Limits l;
   ClampLog log = ClampLog::silent();
