@@ -103,6 +103,11 @@ TEST(Profile, PropulsionFloorAndCrossCheckLimitsLoadIntoTheLimits) {
   EXPECT_NE(floor.find("longitudinal.propulsion_min_mps2"), std::string::npos) << floor;
 }
 
+TEST(Profile, ReportsMustMapTheEcusEnable) {
+  const auto e = load_error(zeus_dbw_text_with("      DbwEnabled: dbw_enabled\n", ""));
+  EXPECT_NE(e.find("reports: no field maps dbw_enabled"), std::string::npos) << e;
+}
+
 TEST(Profile, ShippedProfileLookupByName) {
   EXPECT_EQ(shipped_profile("zeus_dbw").filename(), "zeus_dbw.yaml");
   EXPECT_TRUE(std::filesystem::exists(shipped_profile("zeus_dbw")));

@@ -525,6 +525,16 @@ Profile Loader::load(const LoadOptions& options) {
     }
   }
   if (profile.commands.empty()) fail(root["commands"], "commands", "needs at least one message");
+  const bool reports_enable =
+      std::any_of(profile.reports.begin(), profile.reports.end(), [](auto& m) {
+        return std::any_of(m.fields.begin(), m.fields.end(), [](auto& f) {
+          return f.quantity == static_cast<int>(ReportQuantity::kDbwEnabled);
+        });
+      });
+  if (!reports_enable) {
+    fail(root["reports"], "reports",
+         "no field maps dbw_enabled (the safety core cross-checks the ECU's enable with its own)");
+  }
   if (profile.reports.size() > safety::kMaxRxMessages) {
     fail(root["reports"], "reports",
          fmt::format("at most {} messages, found {}", safety::kMaxRxMessages,
