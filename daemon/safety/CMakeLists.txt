@@ -5,8 +5,10 @@ zeus_library(NAME zeus_safety
   SOURCES
     src/core.cpp
     src/envelope.cpp
+    src/frame_check.cpp
     src/limits.cpp
     src/rx_checks.cpp
+    src/steer_torque.cpp
     src/strings.cpp
     src/transitions.cpp
     src/validate.cpp

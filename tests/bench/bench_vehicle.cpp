@@ -127,7 +127,6 @@ void control_cycle(benchmark::State& state, const std::string& name) {
     for (const auto& frame : f->feedback[c % kCycles]) {
       benchmark::DoNotOptimize(decoder.decode(frame, static_cast<safety::TimeNs>(c)));
     }
-    f->encoder->observe(decoder.report());
     f->encoder->encode(actuation(c), {static_cast<safety::TimeNs>(c) * kPeriod, c}, sink);
     ++c;
   }

@@ -16,6 +16,8 @@ zeus_gtest(NAME zeus_safety_tests
     rx_checks_test.cpp
     health_test.cpp
     tx_whitelist_test.cpp
+    tx_decode_test.cpp
+    steer_torque_test.cpp
     validate_test.cpp
     strings_test.cpp
     property_test.cpp

@@ -11,6 +11,16 @@ void put_i32(dbc::CanFrame& f, std::size_t at, std::int32_t v) {
   for (std::size_t i = 0; i < 4; ++i) f.data[at + i] = static_cast<std::uint8_t>(u >> (8 * i));
 }
 
+void put_i16(dbc::CanFrame& f, std::size_t at, std::int16_t v) {
+  const auto u = static_cast<std::uint16_t>(v);
+  f.data[at] = static_cast<std::uint8_t>(u);
+  f.data[at + 1] = static_cast<std::uint8_t>(u >> 8);
+}
+
+std::int16_t get_i16(const dbc::CanFrame& f, std::size_t at) {
+  return static_cast<std::int16_t>(f.data[at] | (f.data[at + 1] << 8));
+}
+
 std::int32_t get_i32(const dbc::CanFrame& f, std::size_t at) {
   std::uint32_t u = 0;
   for (std::size_t i = 0; i < 4; ++i) u |= static_cast<std::uint32_t>(f.data[at + i]) << (8 * i);
@@ -30,6 +40,7 @@ void TestEncoder::encode(const Actuation& a, const TxTick& tick, FrameSink& sink
   dbc::CanFrame steer = frame(kSteerCmdId);
   steer.data[0] = a.enable ? 1 : 0;
   steer.data[1] = static_cast<std::uint8_t>(tick.cycle % 16);
+  put_i16(steer, 2, static_cast<std::int16_t>(std::lround(a.enable ? a.steer_torque : 0.0)));
   put_i32(steer, 4, static_cast<std::int32_t>(std::lround(a.steer_angle_rad * 1e6)));
   sink.send(steer);
 
@@ -44,6 +55,31 @@ void TestEncoder::encode(const Actuation& a, const TxTick& tick, FrameSink& sink
   for (int i = 0; i < extra_frames; ++i) sink.send(frame(kSteerCmdId));
 }
 
+std::optional<DecodedCommand> TestDecoder::decode(const dbc::CanFrame& f) const {
+  DecodedCommand d;
+  const auto add = [&](TxQuantity q, double value, double resolution) {
+    d.values.push_back({q, value, resolution * 0.5 * (1.0 + 1e-9)});
+  };
+  if (f.id == kSteerCmdId) {
+    add(TxQuantity::kEnable, f.data[0], 0.0);
+    add(TxQuantity::kSteerTorque, get_i16(f, 2), 1.0);
+    add(TxQuantity::kSteerAngle, get_i32(f, 4) * 1e-6, 1e-6);
+  } else if (f.id == kLongCmdId) {
+    add(TxQuantity::kEnable, f.data[0] & 1, 0.0);
+    add(TxQuantity::kGear, f.data[0] >> 1, 0.0);
+    add(TxQuantity::kAccel, get_i32(f, 1) * 1e-3, 1e-3);
+    add(TxQuantity::kBrakeDecel, f.data[5] / 50.0, 1.0 / 50.0);
+  } else {
+    return std::nullopt;
+  }
+  return d;
+}
+
+const TestDecoder& test_decoder() {
+  static const TestDecoder decoder;
+  return decoder;
+}
+
 std::optional<DecodedFrames> decode(const Outputs& out) {
   DecodedFrames d;
   bool steer = false;
@@ -53,6 +89,7 @@ std::optional<DecodedFrames> decode(const Outputs& out) {
       steer = true;
       d.steer_enable = f.data[0] == 1;
       d.cycle = f.data[1];
+      d.steer_torque = get_i16(f, 2);
       d.steer_angle_rad = get_i32(f, 4) * 1e-6;
     } else if (f.id == kLongCmdId) {
       lon = true;
@@ -73,6 +110,7 @@ Config make_config(const CommandEncoder* encoder) {
           {"status", 20 * kMillisecond, 0, false}};
   c.tx_whitelist = {{kSteerCmdId, false, 8}, {kLongCmdId, false, 8}};
   c.encoder = encoder;
+  if (encoder != nullptr) c.decoder = &test_decoder();
   return c;
 }
 

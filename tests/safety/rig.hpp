@@ -16,8 +16,9 @@ constexpr TimeNs kPeriod = 10 * kMillisecond;
 constexpr std::uint32_t kSteerCmdId = 0x61;
 constexpr std::uint32_t kLongCmdId = 0x62;
 
-// Packs an Actuation into two 8-byte frames: steering (enable, angle in urad) and
-// longitudinal (accel and brake in mm/s^2, gear). Optional misbehaviour for TX tests.
+// Packs an Actuation into two 8-byte frames: steering (enable, torque in units, angle in urad)
+// and longitudinal (accel in mm/s^2, brake in 1/50 m/s^2, gear). Optional misbehaviour for TX
+// tests.
 class TestEncoder final : public CommandEncoder {
  public:
   void encode(const Actuation& a, const TxTick& tick, FrameSink& sink) const override;
@@ -27,10 +28,18 @@ class TestEncoder final : public CommandEncoder {
   bool bad_only_when_enabled = false;  // misbehave only while enable is set
 };
 
+// The TestEncoder's frames read back for the core's TX decode check (make_config sets it).
+class TestDecoder final : public CommandDecoder {
+ public:
+  std::optional<DecodedCommand> decode(const dbc::CanFrame& frame) const override;
+};
+const TestDecoder& test_decoder();
+
 // What a frame pair says, decoded back (the property test checks frames, not just setpoints).
 struct DecodedFrames {
   bool steer_enable = false;
   double steer_angle_rad = 0.0;
+  double steer_torque = 0.0;
   bool long_enable = false;
   double accel_mps2 = 0.0;
   double brake_decel_mps2 = 0.0;
@@ -39,6 +48,7 @@ struct DecodedFrames {
 };
 std::optional<DecodedFrames> decode(const Outputs& out);
 
+// The rig's messages; with an encoder also test_decoder() as Config::decoder.
 Config make_config(const CommandEncoder* encoder);
 
 zeus::hal::DriverHealth health_of(const std::string& name, zeus::hal::HealthStatus status);

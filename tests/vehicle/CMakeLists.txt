@@ -9,6 +9,10 @@ zeus_gtest(NAME zeus_vehicle_property_tests
   LIBS zeus_vehicle zeus_safety zeus_test_common
   LABELS unit slow
   TIMEOUT 120)
+zeus_gtest(NAME zeus_vehicle_frame_check_tests
+  SOURCES frame_check_test.cpp
+  LIBS zeus_vehicle zeus_safety zeus_test_common
+  LABELS unit)
 zeus_gtest(NAME zeus_vehicle_gm_tests
   SOURCES gm_profile_test.cpp
   LIBS zeus_vehicle zeus_test_common

@@ -11,6 +11,7 @@
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
 #include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
@@ -79,7 +80,6 @@ TEST_F(ZeusDbwCodec, CommandsRoundTripThroughTheEcuDecoder) {
   EXPECT_NEAR(v[idx(CommandQuantity::kPropulsion)], -1.0, 1e-3);
   EXPECT_NEAR(v[idx(CommandQuantity::kBrakeDecel)], 1.5, 1e-3);
   EXPECT_EQ(v[idx(CommandQuantity::kGear)], 4.0);
-  EXPECT_EQ(encoder->saturations(), 0U);
 }
 
 TEST_F(ZeusDbwCodec, CountersRollPerMessageAndChecksumsMatchCrc8) {
@@ -99,7 +99,7 @@ TEST_F(ZeusDbwCodec, CountersRollPerMessageAndChecksumsMatchCrc8) {
   for (std::size_t i = 0; i < steer_counters.size(); ++i) EXPECT_EQ(steer_counters[i], i % 16);
 }
 
-TEST_F(ZeusDbwCodec, OutOfRangeValuesSaturateAndAreCounted) {
+TEST_F(ZeusDbwCodec, OutOfRangeValuesSaturate) {
   auto encoder = ProfileEncoder::create(profile, kPeriod);
   ASSERT_TRUE(encoder.ok());
   CommandFrameDecoder ecu(profile);
@@ -108,7 +108,12 @@ TEST_F(ZeusDbwCodec, OutOfRangeValuesSaturateAndAreCounted) {
   const auto frame = encoder->encode_message(1, values, 3);
   ASSERT_TRUE(ecu.decode(frame).has_value());
   EXPECT_NEAR(ecu.values()[idx(CommandQuantity::kSteerAngle)], 1.0, 1e-4);
-  EXPECT_EQ(encoder->saturations(), 1U);
+  // The core's TX decode check sees the frame differ from the actuation it was made from.
+  safety::Actuation a;
+  a.steer_angle_rad = 7.0;
+  const auto decoded = ProfileCommandDecoder(profile).decode(frame);
+  ASSERT_TRUE(decoded.has_value());
+  EXPECT_FALSE(safety::matches(*decoded, a, profile.limits));
 }
 
 TEST_F(ZeusDbwCodec, ReportsRoundTripIntoTheVehicleReport) {

@@ -1,5 +1,5 @@
 // The gm_global_a profile on opendbc's GM powertrain DBC (label corpus): whitelist, openpilot's
-// checksum formulas re-derived independently here, the torque hook, and report decoding.
+// checksum formulas re-derived independently here, the torque hook's limits, report decoding.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -59,13 +59,10 @@ TEST_F(GmProfile, WhitelistIsTheThreeOpenpilotCommandMessages) {
 TEST_F(GmProfile, ChecksumsFollowOpenpilotsFormulas) {
   auto encoder = ProfileEncoder::create(*profile, kPeriod);
   ASSERT_TRUE(encoder.ok()) << encoder.error_message();
-  safety::VehicleReport measured;
-  measured.steer_angle_rad = 0.0;
-  encoder.value().observe(measured);
   safety::Actuation a;
   a.enable = true;
-  a.steer_angle_rad = 0.3;  // -> positive torque, rate-limited from 0
-  a.accel_mps2 = -2.0;      // regen at its limit, 1 m/s^2 of friction brake
+  a.steer_torque = 10;  // what the core's torque rule gives first from 0
+  a.accel_mps2 = -2.0;  // regen at its limit, 1 m/s^2 of friction brake
   int lkas = 0, gas = 0, brake = 0;
   for (std::uint64_t cycle = 0; cycle < 40; ++cycle) {
     Collect sink;
@@ -77,6 +74,7 @@ TEST_F(GmProfile, ChecksumsFollowOpenpilotsFormulas) {
         const auto active = signal(f, "LKASteeringCmdActive");
         const auto steer = signal(f, "LKASteeringCmd");
         EXPECT_EQ(active, 1U);
+        EXPECT_EQ(steer, 10U);
         EXPECT_EQ(signal(f, "LKASteeringCmdChecksum"),
                   (0x1000 - (active << 11) - (steer & 0x7FF) - idx) & 0xFFF);
       } else if (f.id == 0x2CB) {
@@ -103,51 +101,47 @@ TEST_F(GmProfile, ChecksumsFollowOpenpilotsFormulas) {
   EXPECT_EQ(brake, 10);
 }
 
-TEST_F(GmProfile, TorqueHookRampsAtPandasRateAndSaturates) {
+TEST_F(GmProfile, TheHookConfiguresTheCoresTorqueRule) {
+  // The rule itself is the safety core's (tests/safety/steer_torque_test.cpp); the profile only
+  // supplies panda's GM numbers and the torque message's period (rate limits are per frame).
+  ASSERT_TRUE(profile->limits.steer_torque.has_value());
+  const auto& t = *profile->limits.steer_torque;
+  EXPECT_EQ(t.kp_per_rad, 150.0);
+  EXPECT_EQ(t.max_torque, 300.0);
+  EXPECT_EQ(t.max_rate_up, 10.0);
+  EXPECT_EQ(t.max_rate_down, 15.0);
+  EXPECT_EQ(t.driver_allowance, 65.0);
+  EXPECT_EQ(t.driver_factor, 4.0);
+  EXPECT_EQ(t.driver_torque_per_nm, 100.0);
+  EXPECT_EQ(t.frame_period_ns, 20 * safety::kMillisecond);  // ASCMLKASteeringCmd's cycle
+  EXPECT_EQ(profile->limits.propulsion_min_mps2, -1.0);
+}
+
+TEST_F(GmProfile, TheEncoderWritesTheCoresTorqueAsIs) {
   auto encoder = ProfileEncoder::create(*profile, kPeriod);
   ASSERT_TRUE(encoder.ok());
-  encoder.value().observe({});
   safety::Actuation a;
   a.enable = true;
-  a.steer_angle_rad = 4.0;  // 150 * 4 = 600 units wanted, 300 allowed
-  std::vector<std::int64_t> torques;
-  for (std::uint64_t cycle = 0; cycle < 100; cycle += 2) {
-    Collect sink;
-    encoder->encode(a, {0, cycle}, sink);
-    for (const auto& f : sink.frames) {
-      if (f.id != 0x180) continue;
-      const auto raw = signal(f, "LKASteeringCmd");
-      torques.push_back(raw >= 1024 ? static_cast<std::int64_t>(raw) - 2048
-                                    : static_cast<std::int64_t>(raw));
+  for (const double torque : {300.0, -300.0, 123.0, -1.0, 0.0}) {
+    a.steer_torque = torque;
+    // Pure: the same actuation gives the same frame, whatever came before.
+    for (int repeat = 0; repeat < 2; ++repeat) {
+      Collect sink;
+      encoder->encode(a, {0, 0}, sink);
+      ASSERT_FALSE(sink.frames.empty());
+      const auto raw = signal(sink.frames.front(), "LKASteeringCmd");
+      const auto value =
+          raw >= 1024 ? static_cast<std::int64_t>(raw) - 2048 : static_cast<std::int64_t>(raw);
+      EXPECT_EQ(value, static_cast<std::int64_t>(torque));
     }
   }
-  ASSERT_EQ(torques.size(), 50U);
-  EXPECT_EQ(torques[0], 10);
-  for (std::size_t i = 1; i < torques.size(); ++i) {
-    EXPECT_LE(torques[i] - torques[i - 1], 10);
-    EXPECT_LE(torques[i], 300);
-  }
-  EXPECT_EQ(torques.back(), 300);
-  // Disengaging drops the torque to zero at once (panda allows it: it is not an increase).
+  // Nothing actuated: no torque and the active bit off, whatever the actuation carries.
   a.enable = false;
+  a.steer_torque = 200;
   Collect sink;
   encoder->encode(a, {0, 100}, sink);
   EXPECT_EQ(signal(sink.frames.front(), "LKASteeringCmd"), 0U);
   EXPECT_EQ(signal(sink.frames.front(), "LKASteeringCmdActive"), 0U);
-}
-
-TEST_F(GmProfile, DriverTorqueLimitsTheHook) {
-  SteerTorqueHook hook = *profile->hooks.steer_torque_from_angle;
-  SteerTorqueState state;
-  state.last_torque = 300;
-  safety::Actuation a;
-  a.enable = true;
-  a.steer_angle_rad = 2.0;
-  safety::VehicleReport measured;
-  measured.driver_torque_nm = -1.5;  // driver pushes the other way: 300 + (65 - 150) * 4 = -40
-  EXPECT_EQ(steer_torque(hook, a, measured, state), 285);  // falls at max_rate_down
-  for (int i = 0; i < 40; ++i) (void)steer_torque(hook, a, measured, state);
-  EXPECT_EQ(state.last_torque, 0);
 }
 
 TEST_F(GmProfile, ReportsDecodeInSiUnits) {

@@ -18,6 +18,7 @@
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
 #include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
@@ -69,6 +70,7 @@ class PropertyHarness {
   PropertyHarness()
       : profile_(testing::load_or_die(testing::zeus_dbw_yaml())),
         encoder_(make_encoder(profile_)),
+        command_decoder_(profile_),
         ecu_(profile_),
         reports_(profile_),
         feedback_(profile_) {
@@ -77,6 +79,7 @@ class PropertyHarness {
     config_.rx = profile_.rx_messages();
     config_.tx_whitelist = profile_.tx_whitelist();
     config_.encoder = &encoder_;
+    config_.decoder = &command_decoder_;
     if (const auto problem = safety::validate(config_)) throw std::runtime_error(*problem);
     report_counters_.assign(profile_.reports.size(), 0);
     last_counter_.assign(profile_.commands.size(), -1);
@@ -117,7 +120,6 @@ class PropertyHarness {
         report_counters_[i] = (report_counters_[i] + 1) % 16;
         if (auto e = feedback_.decode(frame, now)) events_.push_back(*e);
       }
-      encoder_.observe(feedback_.report());
 
       safety::Inputs inputs;
       inputs.report = feedback_.report();
@@ -133,6 +135,8 @@ class PropertyHarness {
       const auto result = safety::step(config_, state, inputs, now);
       state = result.state;
       ++steps_;
+      // The real profile's frames always say the actuation: no false positive of the check.
+      ASSERT_FALSE(result.outputs.faults.has(safety::Fault::kTxMismatch)) << "step " << k;
       if (state.mode == safety::Mode::kEngaged) ++engaged_steps_;
       if (state.mode == safety::Mode::kSafeStop) ++safe_stop_steps_;
       check_frames(result.outputs, speed);
@@ -248,7 +252,7 @@ class PropertyHarness {
         }
         const double p = v[idx(CommandQuantity::kPropulsion)];
         ASSERT_LE(p, lim.accel_max_mps2 + kAccelEps);
-        ASSERT_GE(p, std::max(lim.accel_min_mps2, profile_.propulsion_min_mps2) - kAccelEps);
+        ASSERT_GE(p, std::max(lim.accel_min_mps2, lim.propulsion_min_mps2) - kAccelEps);
         if (last_propulsion_.valid) {
           const double jerk = (p - last_propulsion_.value) / kDt;
           ASSERT_LE(jerk, std::max(lim.jerk_up_max_mps3, lim.safe_stop_jerk_mps3) + kAccelEps / kDt)
@@ -265,7 +269,7 @@ class PropertyHarness {
         }
         const double b = v[idx(CommandQuantity::kBrakeDecel)];
         ASSERT_GE(b, -kAccelEps);
-        const double from_accel = profile_.propulsion_min_mps2 - lim.accel_min_mps2;
+        const double from_accel = lim.propulsion_min_mps2 - lim.accel_min_mps2;
         ASSERT_LE(b, std::max(lim.brake_decel_max_mps2, from_accel) + kAccelEps);
         if (last_brake_.valid) {
           // 20 ms between brake frames; either demand may drive it.
@@ -281,6 +285,7 @@ class PropertyHarness {
 
   Profile profile_;
   ProfileEncoder encoder_;
+  ProfileCommandDecoder command_decoder_;
   CommandFrameDecoder ecu_;
   ReportFrameEncoder reports_;
   FeedbackDecoder feedback_;

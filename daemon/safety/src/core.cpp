@@ -10,21 +10,27 @@
 
 #include "envelope.hpp"
 #include "rx_checks.hpp"
+#include "steer_torque.hpp"
 
 namespace zeus::safety {
 namespace {
 
 using detail::ClampLog;
 
-// The frames an encoder emits, each checked against the whitelist before it is kept.
+// The frames an encoder emits, each checked against the whitelist and read back by the
+// profile's decoder before it is kept.
 class CheckedSink final : public FrameSink {
  public:
-  CheckedSink(const Config& config, Outputs& outputs, Counters& counters)
-      : config_(config), outputs_(outputs), counters_(counters) {}
+  CheckedSink(const Config& config, const Actuation& actuation, Outputs& outputs,
+              Counters& counters)
+      : config_(config), actuation_(actuation), outputs_(outputs), counters_(counters) {}
 
   void send(const dbc::CanFrame& frame) override {
     if (!whitelisted(frame)) {
       outputs_.faults.set(Fault::kTxNotWhitelisted);
+      ++counters_.tx_dropped;
+    } else if (!says_the_actuation(frame)) {
+      outputs_.faults.set(Fault::kTxMismatch);
       ++counters_.tx_dropped;
     } else if (!outputs_.frames.push_back(frame)) {
       outputs_.faults.set(Fault::kTxOverflow);
@@ -43,7 +49,16 @@ class CheckedSink final : public FrameSink {
         });
   }
 
+  // The frame's bytes, decoded by the profile, against the step's actuation; without a
+  // decoder nothing can be checked, so nothing leaves.
+  bool says_the_actuation(const dbc::CanFrame& frame) const {
+    if (config_.decoder == nullptr) return false;
+    const std::optional<DecodedCommand> decoded = config_.decoder->decode(frame);
+    return decoded && matches(*decoded, actuation_, config_.limits);
+  }
+
   const Config& config_;
+  const Actuation& actuation_;
   Outputs& outputs_;
   Counters& counters_;
 };
@@ -269,16 +284,35 @@ Actuation actuation_for_mode(Step& s) {
   return disabled(s.state);
 }
 
+// Torque-steered profiles: the EPS torque for this step's limited angle. A new value only on
+// steps that send a torque frame (the rate limits are per frame, as panda checks them); the
+// last sent torque held in between. Pure in the step's inputs, so re-encoding cannot advance it.
+double steer_torque(const Step& s, const Actuation& a) {
+  const std::optional<SteerTorqueLimits>& limits = s.limits.steer_torque;
+  if (!limits || !a.enable) return 0.0;
+  const double last = s.state.last_sent.steer_torque;
+  const auto divider = static_cast<std::uint64_t>(limits->frame_period_ns / s.config.period_ns);
+  if (s.state.cycle % divider != 0) return last;
+  return detail::limit_steer_torque(*limits, a.steer_angle_rad,
+                                    s.state.report.value_or(VehicleReport{}), last);
+}
+
 void finish_actuation(Step& s, Actuation a) {
   a.brake_hold =
       a.enable && s.state.standstill && a.brake_decel_mps2 >= s.limits.brake_hold_decel_mps2;
+  a.steer_torque = steer_torque(s, a);
   s.out.actuation = a;
+}
+
+bool tx_violation(FaultSet faults) {
+  return faults.has(Fault::kTxNotWhitelisted) || faults.has(Fault::kTxOverflow) ||
+         faults.has(Fault::kTxMismatch);
 }
 
 void encode(Step& s) {
   s.out.frames.clear();
   if (s.config.encoder == nullptr) return;
-  CheckedSink sink(s.config, s.out, s.state.counters);
+  CheckedSink sink(s.config, s.out.actuation, s.out, s.state.counters);
   s.config.encoder->encode(s.out.actuation, TxTick{s.now_ns, s.state.cycle}, sink);
 }
 
@@ -344,11 +378,12 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   }
   state.counters.requests_refused += inputs.requests.size() - handled;
 
-  // 7. Actuation. 8. Frames; a whitelist violation faults at once and the step is re-encoded
-  // disabled, so no frame of the offending actuation leaves.
+  // 7. Actuation. 8. Frames; a whitelist violation or a frame that does not say the actuation
+  // faults at once and the step is re-encoded disabled, so no frame of the offending actuation
+  // leaves (a disabled frame that still mismatches is dropped too).
   finish_actuation(s, actuation_for_mode(s));
   encode(s);
-  if (out.faults.has(Fault::kTxNotWhitelisted) || out.faults.has(Fault::kTxOverflow)) {
+  if (tx_violation(out.faults)) {
     state.latched.merge(out.faults);
     apply(s, Event::kFaultDetected);
     finish_actuation(s, disabled(state));

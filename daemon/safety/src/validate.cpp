@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "steer_torque.hpp"
 #include "zeus/safety/core.hpp"
 
 namespace zeus::safety {
@@ -116,7 +117,7 @@ std::optional<std::string> validate(const Config& config) {
       return problem(at + ".len", static_cast<double>(m.len), "not a CAN (FD) length");
     }
   }
-  return std::nullopt;
+  return detail::validate_frame_rules(config);
 }
 
 }  // namespace zeus::safety

@@ -103,7 +103,8 @@ class Loader {
                            dbc::Database& db, const std::string& section) const;
   FieldSpec load_field(const YAML::Node& key_node, const YAML::Node& node, bool command,
                        const dbc::Message& message, const std::string& key) const;
-  void load_hooks(const YAML::Node& node, Hooks& hooks) const;
+  void load_hooks(const YAML::Node& node, safety::Limits& limits) const;
+  void bind_torque_frame(const YAML::Node& root, Profile& profile) const;
 
   std::filesystem::path path_;
 };
@@ -303,6 +304,11 @@ MessageSpec Loader::load_message(const YAML::Node& key_node, const YAML::Node& n
   const auto fields = node["fields"];
   if (!fields) fail(node, key, "needs 'fields'");
   require_map(fields, key + ".fields");
+  if (command && fields.size() > safety::kMaxTxValues) {
+    fail(fields, key + ".fields",
+         fmt::format("at most {} fields (what the TX decode check reads back), found {}",
+                     safety::kMaxTxValues, fields.size()));
+  }
   for (const auto& kv : fields) {
     spec.fields.push_back(
         load_field(kv.first, kv.second, command, *message, key + ".fields." + kv.first.Scalar()));
@@ -394,7 +400,9 @@ void Loader::load_limits(const YAML::Node& node, safety::Limits& l) const {
   }
 }
 
-void Loader::load_hooks(const YAML::Node& node, Hooks& hooks) const {
+// The hook configures the safety core's torque rule (Limits::steer_torque); the torque frame's
+// period is filled once the command messages are known.
+void Loader::load_hooks(const YAML::Node& node, safety::Limits& limits) const {
   require_map(node, "hooks");
   only_keys(node, "hooks", {"steer_torque_from_angle"});
   if (const auto h = node["steer_torque_from_angle"]) {
@@ -403,7 +411,7 @@ void Loader::load_hooks(const YAML::Node& node, Hooks& hooks) const {
     only_keys(h, key,
               {"kp_per_rad", "max_torque", "max_rate_up", "max_rate_down", "driver_allowance",
                "driver_factor", "driver_torque_per_nm"});
-    SteerTorqueHook hook;
+    safety::SteerTorqueLimits hook;
     const auto need = [&](const char* name, double& out, bool positive) {
       if (!h[name]) fail(h, key, fmt::format("needs '{}'", name));
       out = number(h[name], key + "." + name);
@@ -418,7 +426,38 @@ void Loader::load_hooks(const YAML::Node& node, Hooks& hooks) const {
     if (h["driver_allowance"]) need("driver_allowance", hook.driver_allowance, false);
     if (h["driver_factor"]) need("driver_factor", hook.driver_factor, true);
     if (h["driver_torque_per_nm"]) need("driver_torque_per_nm", hook.driver_torque_per_nm, true);
-    hooks.steer_torque_from_angle = hook;
+    limits.steer_torque = hook;
+  }
+}
+
+// The one command message that carries the torque sets the torque rule's frame period (its
+// rate limits are per frame); a torque field without the hook has nothing to compute it.
+void Loader::bind_torque_frame(const YAML::Node& root, Profile& profile) const {
+  const MessageSpec* torque_message = nullptr;
+  for (const auto& spec : profile.commands) {
+    const auto uses_torque = std::any_of(spec.fields.begin(), spec.fields.end(), [](auto& f) {
+      return f.quantity == static_cast<int>(CommandQuantity::kSteerTorque);
+    });
+    if (!uses_torque) continue;
+    const auto where = root["commands"][spec.name];
+    if (!profile.limits.steer_torque) {
+      fail(where, "commands." + spec.name,
+           "maps steer_torque but hooks.steer_torque_from_angle is not configured");
+    }
+    if (torque_message) {
+      fail(where, "commands." + spec.name,
+           fmt::format("maps steer_torque, and so does {}: one torque message only (the "
+                       "torque rate limits are per frame)",
+                       torque_message->name));
+    }
+    torque_message = &spec;
+  }
+  if (profile.limits.steer_torque) {
+    if (!torque_message) {
+      fail(root["hooks"]["steer_torque_from_angle"], "hooks.steer_torque_from_angle",
+           "no command message maps steer_torque");
+    }
+    profile.limits.steer_torque->frame_period_ns = torque_message->cycle_ns;
   }
 }
 
@@ -472,16 +511,16 @@ Profile Loader::load(const LoadOptions& options) {
     require_map(lon, "longitudinal");
     only_keys(lon, "longitudinal", {"propulsion_min_mps2"});
     if (lon["propulsion_min_mps2"]) {
-      profile.propulsion_min_mps2 =
-          number(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2");
-      if (profile.propulsion_min_mps2 > 0.0) {
+      auto& floor = profile.limits.propulsion_min_mps2;
+      floor = number(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2");
+      if (floor > 0.0) {
         fail(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2",
-             fmt::format("must be <= 0, found {}", profile.propulsion_min_mps2));
+             fmt::format("must be <= 0, found {}", floor));
       }
     }
   }
   if (root["limits"]) load_limits(root["limits"], profile.limits);
-  if (root["hooks"]) load_hooks(root["hooks"], profile.hooks);
+  if (root["hooks"]) load_hooks(root["hooks"], profile.limits);
 
   std::set<std::uint32_t> ids;
   for (const char* section : {"commands", "reports"}) {
@@ -503,17 +542,7 @@ Profile Loader::load(const LoadOptions& options) {
          fmt::format("at most {} messages, found {}", safety::kMaxRxMessages,
                      profile.reports.size()));
   }
-  for (auto& list : {&profile.commands, &profile.reports}) {
-    for (auto& spec : *list) {
-      const auto uses_torque = std::any_of(spec.fields.begin(), spec.fields.end(), [](auto& f) {
-        return f.quantity == static_cast<int>(CommandQuantity::kSteerTorque);
-      });
-      if (list == &profile.commands && uses_torque && !profile.hooks.steer_torque_from_angle) {
-        fail(root["commands"][spec.name], "commands." + spec.name,
-             "maps steer_torque but hooks.steer_torque_from_angle is not configured");
-      }
-    }
-  }
+  bind_torque_frame(root, profile);
 
   // The counter/checksum bindings changed the messages: rebuild plans, then point at them.
   db->finalize();
@@ -527,6 +556,7 @@ Profile Loader::load(const LoadOptions& options) {
   profile.dbc = std::move(db);
 
   safety::Config config;
+  config.period_ns = safety::kMillisecond;  // cycles are whole ms; zeusd checks its own period
   config.limits = profile.limits;
   config.rx = profile.rx_messages();
   config.tx_whitelist = profile.tx_whitelist();

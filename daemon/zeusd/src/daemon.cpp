@@ -34,6 +34,7 @@
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/encoder.hpp"
 #include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle/tx_decoder.hpp"
 
 namespace zeus::daemon {
 
@@ -69,6 +70,7 @@ struct Daemon::Impl {
   vehicle::Profile profile;
   std::optional<vehicle::ProfileEncoder> encoder;
   std::optional<vehicle::FeedbackDecoder> decoder;
+  std::optional<vehicle::ProfileCommandDecoder> command_decoder;  // the core's TX decode check
   safety::Config safety_config;
   safety::State state;
   std::unique_ptr<can::CanBus> bus;
@@ -131,6 +133,7 @@ struct Daemon::Impl {
     }
     encoder.emplace(std::move(created).value());
     decoder.emplace(profile);
+    command_decoder.emplace(profile);
     safety_config.limits = profile.limits;
     for (const auto& driver : config.drivers) {
       safety_config.limits.health_rules.push_back({driver.name, driver.reaction});
@@ -139,6 +142,7 @@ struct Daemon::Impl {
     safety_config.rx = profile.rx_messages();
     safety_config.tx_whitelist = profile.tx_whitelist();
     safety_config.encoder = &*encoder;
+    safety_config.decoder = &*command_decoder;
     if (auto problem = safety::validate(safety_config)) {
       throw StartupError(fmt::format("{}: profile '{}' is not usable by the safety core: {}",
                                      config.source.string(), profile.yaml_path.string(), *problem));
@@ -360,7 +364,6 @@ struct Daemon::Impl {
     inputs.rx_events = rx_events;
     inputs.health = health;
     inputs.deadline_overruns = overruns_to_report;
-    encoder->observe(decoder->report());
 
     const safety::StepResult result = safety::step(safety_config, state, inputs, started_ns);
     const safety::Mode before = state.mode;

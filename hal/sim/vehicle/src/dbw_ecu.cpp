@@ -164,12 +164,11 @@ ActuatorRequest DbwEcu::request() const {
         r.steer_rate_limit_radps = v[idx(CommandQuantity::kSteerRateLimit)] / ratio;
       }
     }
-    if (has(CommandQuantity::kSteerTorque) && profile_->hooks.steer_torque_from_angle) {
+    if (has(CommandQuantity::kSteerTorque) && lim.steer_torque) {
       r.steer_torque_mode = true;
       r.steer_active =
           !has(CommandQuantity::kSteerActive) || v[idx(CommandQuantity::kSteerActive)] >= 0.5;
-      r.steer_torque_norm = v[idx(CommandQuantity::kSteerTorque)] /
-                            profile_->hooks.steer_torque_from_angle->max_torque;
+      r.steer_torque_norm = v[idx(CommandQuantity::kSteerTorque)] / lim.steer_torque->max_torque;
     }
     if (has(CommandQuantity::kPropulsion) || has(CommandQuantity::kAccel)) {
       r.long_active =

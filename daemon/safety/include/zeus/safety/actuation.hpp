@@ -17,6 +17,9 @@ struct Actuation {
   double brake_decel_mps2 = 0.0;
   bool brake_hold = false;  // at standstill with brake_decel >= Limits::brake_hold_decel_mps2
   Gear gear = Gear::kNone;  // gear to request; kNone = no request
+  // Torque-steered profiles (Limits::steer_torque): the EPS torque in raw actuator units, from
+  // the steering angle above through panda's torque rules; 0 when disabled or not configured.
+  double steer_torque = 0.0;
 };
 
 // Where an encoder puts frames. Implemented inside step() (whitelist check, bounded list).

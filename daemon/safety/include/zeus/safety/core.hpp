@@ -15,6 +15,7 @@
 #include "zeus/safety/diagnostics.hpp"
 #include "zeus/safety/feedback.hpp"
 #include "zeus/safety/fixed_vector.hpp"
+#include "zeus/safety/frame_check.hpp"
 #include "zeus/safety/limits.hpp"
 #include "zeus/safety/transitions.hpp"
 #include "zeus/safety/types.hpp"
@@ -31,6 +32,9 @@ struct Config {
   std::vector<RxMessage> rx;                // feedback messages checked (<= kMaxRxMessages)
   std::vector<TxMessage> tx_whitelist;      // the only frames step() lets out
   const CommandEncoder* encoder = nullptr;  // not owned; nullptr = no frames (pure-logic use)
+  // Not owned. Reads every emitted frame back; required with an encoder (a frame it cannot
+  // decode, or that differs from the actuation, is dropped and FAULTs: Fault::kTxMismatch).
+  const CommandDecoder* decoder = nullptr;
 };
 
 // First problem in a config, naming the field and value ("limits.accel_max_mps2: -1 ..."), or

@@ -35,6 +35,24 @@ struct HealthRule {
   HealthReaction reaction = HealthReaction::kWarn;
 };
 
+// Torque-steered cars (GM): the EPS takes a torque, not an angle. The core turns the limited
+// steering angle into `torque = kp_per_rad * (angle - measured angle)` and limits it the way
+// panda limits GM torque: |torque| <= max_torque, reduced by the driver's opposing torque, and
+// changed by at most max_rate_up / max_rate_down per torque frame. Units are the actuator's raw
+// torque units (GM: LKASteeringCmd counts).
+struct SteerTorqueLimits {
+  double kp_per_rad = 0.0;            // torque units per rad of angle error
+  double max_torque = 0.0;            // |torque| bound
+  double max_rate_up = 0.0;           // per torque frame, growing |torque|
+  double max_rate_down = 0.0;         // per torque frame, shrinking |torque|
+  double driver_allowance = 0.0;      // driver torque (units) tolerated before limiting
+  double driver_factor = 1.0;         // torque units removed per unit of driver torque beyond it
+  double driver_torque_per_nm = 1.0;  // VehicleReport::driver_torque_nm -> torque units
+  // The torque message's cycle (a whole multiple of Config::period_ns): a new torque only on
+  // the steps that send a torque frame, so the rate limits hold between frames as panda checks.
+  TimeNs frame_period_ns = 0;
+};
+
 struct Limits {
   // Geometry for lateral limits: road-wheel angle = steer_angle / steer_ratio,
   // curvature = tan(road-wheel angle) / wheelbase, lateral accel = speed^2 * curvature.
@@ -79,6 +97,11 @@ struct Limits {
   // Health reactions, per sensor; sensors not listed are ignored.
   std::vector<HealthRule> health_rules;
   double slow_speed_mps = 5.0;  // speed cap while a `slow` reaction is active
+
+  // How command frames split the longitudinal demand: the powertrain serves accelerations down
+  // to this (regen), the friction brake the rest (see tx_expected() in frame_check.hpp).
+  double propulsion_min_mps2 = -10.0;
+  std::optional<SteerTorqueLimits> steer_torque;  // set: the profile steers by torque
 };
 
 // Pure geometry helpers (also used by clients that think in curvature).

@@ -1,6 +1,7 @@
 // A vehicle profile: a DBC plus a YAML file saying which messages carry the commands and the
 // reports, how each signal maps to a quantity, the counter/checksum schemes, the limits, and a
-// few named hooks. Loaded once, validated with errors naming file:line:col, key and value.
+// few named hooks (which configure the safety core's limits). Loaded once, validated with errors
+// naming file:line:col, key and value.
 #pragma once
 
 #include <cstdint>
@@ -65,23 +66,6 @@ struct MessageSpec {
   std::vector<FieldSpec> fields;
 };
 
-// steer_torque_from_angle: for torque-steered cars, the angle the core allows becomes an
-// actuator torque with a proportional law on the measured angle, rate- and driver-limited the
-// way panda limits GM torque.
-struct SteerTorqueHook {
-  double kp_per_rad = 0.0;            // raw torque units per rad of angle error
-  double max_torque = 0.0;            // |torque| bound, raw units
-  double max_rate_up = 0.0;           // raw units per command frame, growing |torque|
-  double max_rate_down = 0.0;         // raw units per command frame, shrinking |torque|
-  double driver_allowance = 0.0;      // driver torque (raw units) tolerated before limiting
-  double driver_factor = 1.0;         // torque units removed per unit of driver torque beyond it
-  double driver_torque_per_nm = 1.0;  // conversion of VehicleReport::driver_torque_nm to units
-};
-
-struct Hooks {
-  std::optional<SteerTorqueHook> steer_torque_from_angle;
-};
-
 // When command frames go out. periodic: on the control tick only, for ECUs that check the
 // cycle time (GM). on_command: also as soon as a fresh command arrives, so its frames reach the
 // bus after the DDS hop instead of up to a period later (the ECU takes cyclic-and-on-event).
@@ -92,12 +76,12 @@ struct Profile {
   std::filesystem::path yaml_path;
   std::filesystem::path dbc_path;
   std::shared_ptr<const dbc::Database> dbc;  // integrity configured from the profile
+  // The safety core's limits, including what shapes frames: `longitudinal.propulsion_min_mps2`
+  // and the `steer_torque_from_angle` hook (torque-steered cars) configure Limits too.
   safety::Limits limits;
   TxTiming tx_timing = TxTiming::kPeriodic;
-  double propulsion_min_mps2 = -10.0;  // most negative accel the powertrain alone serves
-  std::vector<MessageSpec> commands;   // the TX whitelist, in YAML order
-  std::vector<MessageSpec> reports;    // the RX checks, in YAML order
-  Hooks hooks;
+  std::vector<MessageSpec> commands;  // the TX whitelist, in YAML order
+  std::vector<MessageSpec> reports;   // the RX checks, in YAML order
 
   std::vector<safety::TxMessage> tx_whitelist() const;
   std::vector<safety::RxMessage> rx_messages() const;

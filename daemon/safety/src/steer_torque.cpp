@@ -1,0 +1,76 @@
+// panda's GM torque limits (opendbc safety: steer_torque_cmd_checks with driver limiting),
+// moved out of the profile's encoder so they sit behind the core's coverage gate.
+#include "steer_torque.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+namespace zeus::safety::detail {
+namespace {
+
+std::string problem(const std::string& field, double value, const char* rule) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, value);
+  return field + ": " + std::string(buf, res.ptr) + " (" + rule + ")";
+}
+
+}  // namespace
+
+double limit_steer_torque(const SteerTorqueLimits& l, double target_rad,
+                          const VehicleReport& measured, double last_torque) {
+  double desired = l.kp_per_rad * (target_rad - measured.steer_angle_rad);
+  double driver = measured.driver_torque_nm * l.driver_torque_per_nm;
+  if (!std::isfinite(desired) || !std::isfinite(driver)) {
+    desired = 0.0;  // an unusable measurement: let go, within the rate limit
+    driver = 0.0;
+  }
+  // The harder the driver steers against us, the less we may apply (never past zero).
+  const double hi = std::max(
+      std::min(l.max_torque, l.max_torque + (l.driver_allowance + driver) * l.driver_factor), 0.0);
+  const double lo = std::min(
+      std::max(-l.max_torque, -l.max_torque + (-l.driver_allowance + driver) * l.driver_factor),
+      0.0);
+  desired = std::clamp(desired, lo, hi);
+  const double up = last_torque + (last_torque >= 0.0 ? l.max_rate_up : l.max_rate_down);
+  const double down = last_torque - (last_torque > 0.0 ? l.max_rate_down : l.max_rate_up);
+  return std::round(std::clamp(desired, down, up));
+}
+
+std::optional<std::string> validate_frame_rules(const Config& config) {
+  const Limits& l = config.limits;
+  if (!std::isfinite(l.propulsion_min_mps2) || l.propulsion_min_mps2 > 0.0) {
+    return problem("limits.propulsion_min_mps2", l.propulsion_min_mps2, "must be <= 0");
+  }
+  if (config.encoder != nullptr && config.decoder == nullptr) {
+    return std::string("decoder: missing (every frame the encoder emits is decoded and checked)");
+  }
+  if (!l.steer_torque) return std::nullopt;
+  const SteerTorqueLimits& t = *l.steer_torque;
+  const struct {
+    const char* field;
+    double value;
+    bool zero_ok;
+  } positive[] = {
+      {"kp_per_rad", t.kp_per_rad, false},
+      {"max_torque", t.max_torque, false},
+      {"max_rate_up", t.max_rate_up, false},
+      {"max_rate_down", t.max_rate_down, false},
+      {"driver_allowance", t.driver_allowance, true},
+      {"driver_factor", t.driver_factor, false},
+      {"driver_torque_per_nm", t.driver_torque_per_nm, false},
+  };
+  for (const auto& p : positive) {
+    if (!std::isfinite(p.value) || p.value < 0.0 || (!p.zero_ok && p.value == 0.0)) {
+      return problem(std::string("limits.steer_torque.") + p.field, p.value,
+                     p.zero_ok ? "must be >= 0" : "must be > 0");
+    }
+  }
+  if (t.frame_period_ns <= 0 || t.frame_period_ns % config.period_ns != 0) {
+    return problem("limits.steer_torque.frame_period_ns", static_cast<double>(t.frame_period_ns),
+                   "must be a whole multiple of period_ns");
+  }
+  return std::nullopt;
+}
+
+}  // namespace zeus::safety::detail
