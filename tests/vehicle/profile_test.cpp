@@ -157,5 +157,38 @@ TEST(Profile, TorqueWithoutHookIsAnError) {
   EXPECT_NE(e.find("steer_torque_from_angle"), std::string::npos) << e;
 }
 
+// The zeus_dbw text with a torque hook, and `from` -> `to` applied on top.
+std::string with_torque_hook(const std::string& from, const std::string& to) {
+  auto text = zeus_dbw_text_with(from, to);
+  text +=
+      "hooks:\n  steer_torque_from_angle: {kp_per_rad: 10, max_torque: 100, max_rate_up: 5, "
+      "max_rate_down: 5}\n";
+  return text;
+}
+
+TEST(Profile, TheTorqueHookConfiguresTheCoreWithTheTorqueMessagesCycle) {
+  TempProfile file(with_torque_hook("AccelCmd: propulsion_mps2", "AccelCmd: steer_torque"));
+  const auto p = testing::load_or_die(file.path());
+  ASSERT_TRUE(p.limits.steer_torque.has_value());
+  EXPECT_EQ(p.limits.steer_torque->kp_per_rad, 10.0);
+  EXPECT_EQ(p.limits.steer_torque->driver_factor, 1.0);           // default
+  EXPECT_EQ(p.limits.steer_torque->frame_period_ns, 10'000'000);  // DBW_AccelCmd: 10 ms
+  EXPECT_EQ(p.limits.propulsion_min_mps2, -1.0);  // longitudinal.propulsion_min_mps2
+}
+
+TEST(Profile, TheTorqueHookNeedsExactlyOneTorqueMessage) {
+  const auto none = load_error(with_torque_hook("", ""));
+  EXPECT_NE(none.find("hooks.steer_torque_from_angle: no command message maps steer_torque"),
+            std::string::npos)
+      << none;
+  auto two = with_torque_hook("AccelCmd: propulsion_mps2", "AccelCmd: steer_torque");
+  two.replace(two.find("BrakeDecelCmd: brake_decel_mps2"),
+              std::string("BrakeDecelCmd: brake_decel_mps2").size(), "BrakeDecelCmd: steer_torque");
+  const auto e = load_error(two);
+  EXPECT_NE(e.find("commands.DBW_BrakeCmd: maps steer_torque, and so does DBW_AccelCmd"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace zeus::vehicle
