@@ -35,6 +35,7 @@ class Stop {
     // Powertrains from "brakes only" to "regenerates a lot".
     static constexpr std::array kFloors{0.0, -0.5, -1.0, -2.0, -10.0};
     l.propulsion_min_mps2 = kFloors[rng_() % kFloors.size()];
+    encoder_.propulsion_min_mps2 = l.propulsion_min_mps2;
     slow_ = chance(0.5);
     speed_ = slow_ ? uniform(0.0, 2.5) : uniform(2.5, 29.9);
     report_.speed_mps = speed_;

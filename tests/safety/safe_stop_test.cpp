@@ -40,6 +40,7 @@ void drive_frames(Rig& rig) {
 Rig settled(double speed, double accel, double brake) {
   Rig rig;
   rig.config.limits.propulsion_min_mps2 = -1.0;  // like both shipped profiles
+  rig.encoder.propulsion_min_mps2 = -1.0;
   rig.report.speed_mps = speed;
   rig.hold_accel = accel;
   rig.to_engaged();

@@ -10,19 +10,26 @@
 
 #include "envelope.hpp"
 #include "rx_checks.hpp"
+#include "steer_torque.hpp"
 
 namespace zeus::safety {
 namespace {
 
 using detail::ClampLog;
 
-// The frames an encoder emits, each checked against the whitelist and its message's minimum
-// interval before it is kept. `tracks` are the step's working copy of State::tx.
+// The frames an encoder emits, each checked against the whitelist, its message's minimum
+// interval and read back by the profile's decoder before it is kept. `tracks` are the step's
+// working copy of State::tx.
 class CheckedSink final : public FrameSink {
  public:
-  CheckedSink(const Config& config, Outputs& outputs, Counters& counters,
-              std::array<TxTrack, kMaxTxMessages>& tracks, TimeNs now_ns)
-      : config_(config), outputs_(outputs), counters_(counters), tracks_(tracks), now_ns_(now_ns) {}
+  CheckedSink(const Config& config, const Actuation& actuation, Outputs& outputs,
+              Counters& counters, std::array<TxTrack, kMaxTxMessages>& tracks, TimeNs now_ns)
+      : config_(config),
+        actuation_(actuation),
+        outputs_(outputs),
+        counters_(counters),
+        tracks_(tracks),
+        now_ns_(now_ns) {}
 
   void send(const dbc::CanFrame& frame) override {
     const std::optional<std::size_t> entry = whitelist_entry(frame);
@@ -31,6 +38,9 @@ class CheckedSink final : public FrameSink {
       ++counters_.tx_dropped;
     } else if (too_soon(*entry)) {
       outputs_.faults.set(Fault::kTxRate);
+      ++counters_.tx_dropped;
+    } else if (!says_the_actuation(frame)) {
+      outputs_.faults.set(Fault::kTxMismatch);
       ++counters_.tx_dropped;
     } else if (!outputs_.frames.push_back(frame)) {
       outputs_.faults.set(Fault::kTxOverflow);
@@ -61,7 +71,16 @@ class CheckedSink final : public FrameSink {
     return track.sent && now_ns_ - track.last_ns < min_interval;
   }
 
+  // The frame's bytes, decoded by the profile, against the step's actuation; without a
+  // decoder nothing can be checked, so nothing leaves.
+  bool says_the_actuation(const dbc::CanFrame& frame) const {
+    if (config_.decoder == nullptr) return false;
+    const std::optional<DecodedCommand> decoded = config_.decoder->decode(frame);
+    return decoded && matches(*decoded, actuation_, config_.limits);
+  }
+
   const Config& config_;
+  const Actuation& actuation_;
   Outputs& outputs_;
   Counters& counters_;
   std::array<TxTrack, kMaxTxMessages>& tracks_;
@@ -364,17 +383,36 @@ Actuation actuation_for_mode(Step& s) {
   return disabled(s.state);
 }
 
+// Torque-steered profiles: the EPS torque for this step's limited angle. A new value only on
+// steps that send a torque frame (the rate limits are per frame, as panda checks them); the
+// last sent torque held in between. Pure in the step's inputs, so re-encoding cannot advance it.
+double steer_torque(const Step& s, const Actuation& a) {
+  const std::optional<SteerTorqueLimits>& limits = s.limits.steer_torque;
+  if (!limits || !a.enable) return 0.0;
+  const double last = s.state.last_sent.steer_torque;
+  const auto divider = static_cast<std::uint64_t>(limits->frame_period_ns / s.config.period_ns);
+  if (s.state.cycle % divider != 0) return last;
+  return detail::limit_steer_torque(*limits, a.steer_angle_rad,
+                                    s.state.report.value_or(VehicleReport{}), last);
+}
+
 void finish_actuation(Step& s, Actuation a) {
   a.brake_hold =
       a.enable && s.state.standstill && a.brake_decel_mps2 >= s.limits.brake_hold_decel_mps2;
+  a.steer_torque = steer_torque(s, a);
   s.out.actuation = a;
+}
+
+bool tx_violation(FaultSet faults) {
+  return faults.has(Fault::kTxNotWhitelisted) || faults.has(Fault::kTxOverflow) ||
+         faults.has(Fault::kTxMismatch) || faults.has(Fault::kTxRate);
 }
 
 void encode(Step& s) {
   s.out.frames.clear();
   s.state.tx = s.tx_before;  // a re-encode replaces the frames: their times too
   if (s.config.encoder == nullptr) return;
-  CheckedSink sink(s.config, s.out, s.state.counters, s.state.tx, s.now_ns);
+  CheckedSink sink(s.config, s.out.actuation, s.out, s.state.counters, s.state.tx, s.now_ns);
   s.config.encoder->encode(s.out.actuation, TxTick{s.now_ns, s.state.cycle}, sink);
 }
 
@@ -444,13 +482,13 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   }
   state.counters.requests_refused += inputs.requests.size() - handled;
 
-  // 7. Actuation. 8. Frames; a whitelist or rate violation faults at once and the step is
-  // re-encoded disabled, so no frame of the offending actuation leaves (and the disabled frames
-  // pass the same checks: one that would leave too soon is dropped too).
+  // 7. Actuation. 8. Frames; a whitelist or rate violation or a frame that does not say the
+  // actuation faults at once and the step is re-encoded disabled, so no frame of the offending
+  // actuation leaves (and the disabled frames pass the same checks: one that would leave too
+  // soon or still mismatches is dropped too).
   finish_actuation(s, actuation_for_mode(s));
   encode(s);
-  if (out.faults.has(Fault::kTxNotWhitelisted) || out.faults.has(Fault::kTxOverflow) ||
-      out.faults.has(Fault::kTxRate)) {
+  if (tx_violation(out.faults)) {
     state.latched.merge(out.faults);
     apply(s, Event::kFaultDetected);
     finish_actuation(s, disabled(state));

@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "steer_torque.hpp"
 #include "zeus/safety/core.hpp"
 
 namespace zeus::safety {
@@ -133,7 +134,7 @@ std::optional<std::string> validate(const Config& config) {
                      "0 (unchecked) .. 10 s");
     }
   }
-  return std::nullopt;
+  return detail::validate_frame_rules(config);
 }
 
 }  // namespace zeus::safety
