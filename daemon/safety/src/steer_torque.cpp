@@ -38,10 +38,7 @@ double limit_steer_torque(const SteerTorqueLimits& l, double target_rad,
 }
 
 std::optional<std::string> validate_frame_rules(const Config& config) {
-  const Limits& l = config.limits;
-  if (!std::isfinite(l.propulsion_min_mps2) || l.propulsion_min_mps2 > 0.0) {
-    return problem("limits.propulsion_min_mps2", l.propulsion_min_mps2, "must be <= 0");
-  }
+  const Limits& l = config.limits;  // propulsion_min_mps2: validate()'s table
   if (config.encoder != nullptr && config.decoder == nullptr) {
     return std::string("decoder: missing (every frame the encoder emits is decoded and checked)");
   }
