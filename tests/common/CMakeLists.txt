@@ -1,6 +1,11 @@
-# Helpers every test folder may use (header-only): the DDS domain allocator.
+# Helpers every test folder may use: the DDS domain allocator, frame collector (header-only).
 add_library(zeus_test_common INTERFACE)
 target_include_directories(zeus_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# A counting global operator new for "allocates nothing" tests (replaces it in whatever links it).
+add_library(zeus_test_counting_new STATIC src/counting_new.cpp)
+zeus_target_defaults(zeus_test_counting_new)
+target_link_libraries(zeus_test_counting_new PUBLIC zeus_test_common)
 
 # The README's client example is the compiled, tested example file, character for character.
 add_test(NAME Docs.ReadmeShowsTheCompiledClientExample

@@ -5,7 +5,7 @@ zeus_gtest(NAME zeus_dbc_unit_tests
   LABELS unit)
 
 # Separate binary: it replaces the global operator new to count allocations.
-zeus_gtest(NAME zeus_dbc_alloc_tests SOURCES alloc_test.cpp LIBS zeus_dbc LABELS unit)
+zeus_gtest(NAME zeus_dbc_alloc_tests SOURCES alloc_test.cpp LIBS zeus_dbc zeus_test_counting_new LABELS unit)
 
 zeus_gtest(NAME zeus_dbc_corpus_tests SOURCES corpus_test.cpp LIBS zeus_dbc LABELS corpus)
 

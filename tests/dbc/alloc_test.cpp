@@ -2,38 +2,11 @@
 // around decode() of plain and multiplexed messages.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "zeus/dbc/codec.hpp"
 #include "zeus/dbc/parser.hpp"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "zeus/testing/counting_new.hpp"
 
 namespace zeus::dbc {
 namespace {
@@ -57,7 +30,7 @@ TEST(DbcAllocation, DecodeAllocatesNothing) {
   std::array<std::uint8_t, 64> payload{};
   std::mt19937_64 rng(1);
   std::size_t present = 0;
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = zeus::testing::allocations();
   for (int i = 0; i < 10000; ++i) {
     for (auto& b : payload) b = static_cast<std::uint8_t>(rng());
     payload[0] = static_cast<std::uint8_t>(i % 3);
@@ -65,13 +38,13 @@ TEST(DbcAllocation, DecodeAllocatesNothing) {
     present += decode(*m, std::span<const std::uint8_t>(payload.data(), m->length), out);
     present += m->signals[0].choice_label(out[0].raw_bits).size();
   }
-  const std::size_t allocations = g_allocations.load() - before;
+  const std::size_t allocations = zeus::testing::allocations() - before;
   EXPECT_EQ(allocations, 0U);
   EXPECT_GT(present, 10000U);
   // The counter itself works: a vector-returning decode does allocate.
-  const std::size_t mark = g_allocations.load();
+  const std::size_t mark = zeus::testing::allocations();
   auto vec = decode(db.messages[0], payload);
-  EXPECT_GT(g_allocations.load(), mark);
+  EXPECT_GT(zeus::testing::allocations(), mark);
   EXPECT_EQ(vec.size(), 3U);
 }
 

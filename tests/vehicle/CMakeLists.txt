@@ -16,7 +16,7 @@ zeus_gtest(NAME zeus_vehicle_frame_check_tests
 # Separate binary: it replaces the global operator new to count allocations in step().
 zeus_gtest(NAME zeus_vehicle_alloc_tests
   SOURCES step_alloc_test.cpp
-  LIBS zeus_vehicle zeus_safety zeus_test_common
+  LIBS zeus_vehicle zeus_safety zeus_test_common zeus_test_counting_new
   LABELS unit)
 zeus_gtest(NAME zeus_vehicle_gm_tests
   SOURCES gm_profile_test.cpp

@@ -2,44 +2,17 @@
 // check runs inside the step): a counting global operator new (this binary only) around it.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <new>
 #include <vector>
 
 #include "test_util.hpp"
 #include "zeus/safety/core.hpp"
+#include "zeus/testing/counting_new.hpp"
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
 #include "zeus/vehicle/encoder.hpp"
 #include "zeus/vehicle/tx_decoder.hpp"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace zeus::vehicle {
 namespace {
@@ -91,9 +64,9 @@ std::size_t allocations_in_step(const Profile& profile, int steps) {
     command.steer_angle_rad = 0.2 * std::sin(k * 0.05);
     command.accel_mps2 = std::cos(k * 0.03) - 0.5;
     inputs.command = command;
-    const std::size_t before = g_allocations.load();
+    const std::size_t before = zeus::testing::allocations();
     const safety::StepResult result = safety::step(config, state, inputs, now);
-    counted += g_allocations.load() - before;
+    counted += zeus::testing::allocations() - before;
     state = result.state;
     EXPECT_FALSE(result.outputs.faults.any()) << k;
   }
@@ -105,10 +78,10 @@ TEST(StepAllocations, ZeusDbwStepAllocatesNothing) {
   const auto profile = testing::load_or_die(testing::zeus_dbw_yaml());
   EXPECT_EQ(allocations_in_step(profile, 300), 0U);
   // The counter itself works.
-  const std::size_t mark = g_allocations.load();
+  const std::size_t mark = zeus::testing::allocations();
   auto* p = new std::vector<int>(4);
   delete p;
-  EXPECT_GT(g_allocations.load(), mark);
+  EXPECT_GT(zeus::testing::allocations(), mark);
 }
 
 TEST(StepAllocations, GmStepAllocatesNothing) {
