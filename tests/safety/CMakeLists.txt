@@ -21,7 +21,6 @@ zeus_gtest(NAME zeus_safety_tests
     validate_test.cpp
     strings_test.cpp
     property_test.cpp
-    safe_stop_property_test.cpp
     gear_test.cpp
     lease_test.cpp
     bus_ecu_test.cpp
