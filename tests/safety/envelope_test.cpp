@@ -230,12 +230,21 @@ TEST(Envelope, GearOnlyAtStandstillWithBrakeHeldAndNoPropulsion) {
     Actuation a;
     a.brake_decel_mps2 = c.brake;
     a.accel_mps2 = c.accel;
-    EXPECT_EQ(detail::limit_gear(l, Gear::kReverse, last, {Gear::kDrive, c.standstill}, a, g.log),
-              c.expect);
+    EXPECT_EQ(
+        detail::limit_gear(l, Gear::kReverse, last, {Gear::kDrive, c.standstill, hold}, a, g.log),
+        c.expect);
     EXPECT_EQ(g.clamped(Bound::kGearNotAllowed), c.expect == Gear::kDrive);
     EXPECT_DOUBLE_EQ(a.brake_decel_mps2, c.brake);  // a new request never moves a setpoint
     EXPECT_DOUBLE_EQ(a.accel_mps2, c.accel);
   }
+  // The brake frame the ECU holds (an earlier step's) below the hold: no shift yet.
+  Log bus;
+  Actuation held;
+  held.brake_decel_mps2 = hold;
+  EXPECT_EQ(
+      detail::limit_gear(l, Gear::kReverse, last, {Gear::kDrive, true, hold - 0.01}, held, bus.log),
+      Gear::kDrive);
+  EXPECT_TRUE(bus.clamped(Bound::kGearNotAllowed));
   // No request, or a request for the gear the car is in: nothing pending, nothing checked.
   Log none;
   Actuation moving;
@@ -256,14 +265,15 @@ TEST(Envelope, APendingShiftHoldsTheBrakeAndKeepsPropulsionOff) {
   Actuation a;
   a.brake_decel_mps2 = hold - 0.1;  // the client releases the brake
   a.accel_mps2 = 0.5;               // and asks for propulsion
-  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kPark, true}, a, g.log), Gear::kDrive);
+  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kPark, true, hold}, a, g.log),
+            Gear::kDrive);
   EXPECT_DOUBLE_EQ(a.brake_decel_mps2, hold);
   EXPECT_DOUBLE_EQ(a.accel_mps2, 0.0);
   EXPECT_TRUE(g.out.clamps.empty());
   // Rolling with the shift pending: the request falls back to the reported gear.
   Log rolling;
   Actuation b;
-  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kPark, false}, b, rolling.log),
+  EXPECT_EQ(detail::limit_gear(l, Gear::kDrive, last, {Gear::kPark, false, hold}, b, rolling.log),
             Gear::kPark);
   EXPECT_TRUE(rolling.clamped(Bound::kGearNotAllowed));
   EXPECT_DOUBLE_EQ(b.brake_decel_mps2, hold);  // still braking while it falls back

@@ -23,12 +23,14 @@ using detail::ClampLog;
 class CheckedSink final : public FrameSink {
  public:
   CheckedSink(const Config& config, const Actuation& actuation, Outputs& outputs,
-              Counters& counters, std::array<TxTrack, kMaxTxMessages>& tracks, TimeNs now_ns)
+              Counters& counters, std::array<TxTrack, kMaxTxMessages>& tracks, double& brake_on_bus,
+              TimeNs now_ns)
       : config_(config),
         actuation_(actuation),
         outputs_(outputs),
         counters_(counters),
         tracks_(tracks),
+        brake_on_bus_(brake_on_bus),
         now_ns_(now_ns) {}
 
   void send(const dbc::CanFrame& frame) override {
@@ -39,7 +41,8 @@ class CheckedSink final : public FrameSink {
     } else if (too_soon(*entry)) {
       outputs_.faults.set(Fault::kTxRate);
       ++counters_.tx_dropped;
-    } else if (!says_the_actuation(frame)) {
+    } else if (const auto decoded = read_back(frame);
+               !decoded || !matches(*decoded, actuation_, config_.limits)) {
       outputs_.faults.set(Fault::kTxMismatch);
       ++counters_.tx_dropped;
     } else if (!outputs_.frames.push_back(frame)) {
@@ -48,6 +51,7 @@ class CheckedSink final : public FrameSink {
     } else {
       ++counters_.tx_frames;
       if (*entry < tracks_.size()) tracks_[*entry] = TxTrack{true, now_ns_};
+      remember_brake(*decoded);
     }
   }
 
@@ -71,12 +75,17 @@ class CheckedSink final : public FrameSink {
     return track.sent && now_ns_ - track.last_ns < min_interval;
   }
 
-  // The frame's bytes, decoded by the profile, against the step's actuation; without a
-  // decoder nothing can be checked, so nothing leaves.
-  bool says_the_actuation(const dbc::CanFrame& frame) const {
-    if (config_.decoder == nullptr) return false;
-    const std::optional<DecodedCommand> decoded = config_.decoder->decode(frame);
-    return decoded && matches(*decoded, actuation_, config_.limits);
+  // The frame's bytes, decoded by the profile (checked against the step's actuation); without
+  // a decoder nothing can be checked, so nothing leaves.
+  std::optional<DecodedCommand> read_back(const dbc::CanFrame& frame) const {
+    if (config_.decoder == nullptr) return std::nullopt;
+    return config_.decoder->decode(frame);
+  }
+
+  void remember_brake(const DecodedCommand& decoded) {
+    for (const TxValue& v : decoded.values) {
+      if (v.quantity == TxQuantity::kBrakeDecel) brake_on_bus_ = v.value;
+    }
   }
 
   const Config& config_;
@@ -84,6 +93,7 @@ class CheckedSink final : public FrameSink {
   Outputs& outputs_;
   Counters& counters_;
   std::array<TxTrack, kMaxTxMessages>& tracks_;
+  double& brake_on_bus_;
   TimeNs now_ns_;
 };
 
@@ -97,6 +107,7 @@ struct Step {
   double dt_s = 0.0;
   double speed_mps = 0.0;  // the plausible speed (Outputs::plausible_speed_mps)
   std::array<TxTrack, kMaxTxMessages> tx_before{};  // State::tx of the previous step
+  double brake_on_bus_before = 0.0;                 // State::brake_on_bus_mps2 likewise
 };
 
 bool valid_gear(Gear gear) {
@@ -325,7 +336,8 @@ RequestReply handle_request(Step& s, Request request) {
 }
 
 detail::ShiftContext shift_context(const Step& s) {
-  return {s.state.report ? s.state.report->gear : Gear::kNone, s.state.standstill};
+  return {s.state.report ? s.state.report->gear : Gear::kNone, s.state.standstill,
+          s.state.brake_on_bus_mps2};
 }
 
 Actuation engaged_actuation(Step& s) {
@@ -410,9 +422,11 @@ bool tx_violation(FaultSet faults) {
 
 void encode(Step& s) {
   s.out.frames.clear();
-  s.state.tx = s.tx_before;  // a re-encode replaces the frames: their times too
+  s.state.tx = s.tx_before;  // a re-encode replaces the frames: their times and values too
+  s.state.brake_on_bus_mps2 = s.brake_on_bus_before;
   if (s.config.encoder == nullptr) return;
-  CheckedSink sink(s.config, s.out.actuation, s.out, s.state.counters, s.state.tx, s.now_ns);
+  CheckedSink sink(s.config, s.out.actuation, s.out, s.state.counters, s.state.tx,
+                   s.state.brake_on_bus_mps2, s.now_ns);
   s.config.encoder->encode(s.out.actuation, TxTick{s.now_ns, s.state.cycle}, sink);
 }
 
@@ -422,6 +436,7 @@ StepResult step(const Config& config, const State& previous, const Inputs& input
   StepResult result{previous, {}};
   Step s{config, config.limits, result.state, result.outputs, now_ns};
   s.tx_before = previous.tx;
+  s.brake_on_bus_before = previous.brake_on_bus_mps2;
   State& state = result.state;
   Outputs& out = result.outputs;
 

@@ -86,7 +86,10 @@ Gear limit_gear(const Limits& limits, Gear target, const Actuation& last, const 
     actuation.brake_decel_mps2 = std::max(actuation.brake_decel_mps2, hold);
     actuation.accel_mps2 = std::min(actuation.accel_mps2, 0.0);
   }
-  if (car.standstill && actuation.brake_decel_mps2 >= hold && actuation.accel_mps2 <= 0.0) {
+  // This step's brake frame may not be due: the ECU then acts on the newest one already sent,
+  // so that one must hold the car too.
+  if (car.standstill && actuation.brake_decel_mps2 >= hold && actuation.accel_mps2 <= 0.0 &&
+      car.brake_on_bus_mps2 >= hold) {
     return target;
   }
   log.record(Bound::kGearNotAllowed, static_cast<double>(target),

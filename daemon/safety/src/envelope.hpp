@@ -49,6 +49,7 @@ double limit_brake(const Limits& limits, double target_mps2, double last_mps2, d
 struct ShiftContext {
   Gear reported = Gear::kNone;  // the car's gear (kNone: unknown)
   bool standstill = false;
+  double brake_on_bus_mps2 = 0.0;  // State::brake_on_bus_mps2 (frames of earlier steps)
 };
 Gear limit_gear(const Limits& limits, Gear target, const Actuation& last, const ShiftContext& car,
                 Actuation& actuation, ClampLog& log);

@@ -95,6 +95,9 @@ struct State {
   TimeNs standstill_since_ns = 0;
   Counters counters;
   std::array<TxTrack, kMaxTxMessages> tx{};  // per Config::tx_whitelist
+  // The friction brake of the newest frame that carried one: what the ECU holds between brake
+  // frames (a gear shift may start only while it is at the hold value).
+  double brake_on_bus_mps2 = 0.0;
   // The highest speed the car can plausibly have (see Outputs::plausible_speed_mps).
   double plausible_speed_mps = 0.0;
   std::optional<TimeNs> ecu_enable_mismatch_since_ns;  // ECU enable != ours since
