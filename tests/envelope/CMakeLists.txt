@@ -1,0 +1,43 @@
+# The independent envelope checker (issue #11): its own DBC-text reader, bit extraction and CRC,
+# so it must never link zeus_dbc, zeus_vehicle or zeus_safety (tests/envelope/README.md).
+add_library(zeus_envelope STATIC
+  src/bits.cpp
+  src/checker.cpp
+  src/crc.cpp
+  src/dbc_text.cpp
+  src/profile.cpp
+  src/rate_window.cpp
+  src/recording.cpp)
+zeus_target_defaults(zeus_envelope)
+target_include_directories(zeus_envelope PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(zeus_envelope PUBLIC fmt::fmt PRIVATE yaml-cpp)
+
+zeus_executable(NAME zeus-envelope-check
+  SOURCES tools/zeus_envelope_check_main.cpp
+  LIBS zeus_envelope CLI11::CLI11 fmt::fmt)
+
+# Independence is checked, not promised: nothing the checker is built from links or includes
+# the product's DBC, vehicle or safety code.
+foreach(target zeus_envelope zeus-envelope-check)
+  get_target_property(libs ${target} LINK_LIBRARIES)
+  if(libs MATCHES "zeus_(dbc|vehicle|safety)")
+    message(FATAL_ERROR "${target} must not link the product's libraries (found: ${libs})")
+  endif()
+endforeach()
+add_test(NAME Envelope.IncludesNoProductHeader
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -P
+          ${CMAKE_CURRENT_SOURCE_DIR}/independence_check.cmake)
+set_tests_properties(Envelope.IncludesNoProductHeader PROPERTIES LABELS unit)
+
+zeus_gtest(NAME zeus_envelope_unit_tests
+  SOURCES bits_test.cpp crc_test.cpp dbc_text_test.cpp recording_test.cpp profile_test.cpp
+          checker_test.cpp cli_test.cpp
+  LIBS zeus_envelope
+  LABELS unit)
+add_dependencies(zeus_envelope_unit_tests zeus-envelope-check)
+
+# The one test that reads the product: the checker's limit defaults are the safety core's.
+zeus_gtest(NAME zeus_envelope_defaults_tests
+  SOURCES defaults_test.cpp
+  LIBS zeus_envelope zeus_safety
+  LABELS unit)
