@@ -36,24 +36,23 @@ void BusRecorder::start(const std::filesystem::path& path) {
   }
   path_ = path;
   frames_ = 0;
-  writer_ = std::make_unique<dbc::CandumpWriter>(out_, dbc::CandumpFormat::kLog);
 }
 
 void BusRecorder::stop() {
-  if (!writer_) return;
-  writer_.reset();
+  if (!out_.is_open()) return;
   out_.flush();
   out_.close();
 }
 
-void BusRecorder::write(const dbc::CanFrame& frame) {
-  if (!writer_) return;
-  writer_->write(frame, interface_);
+void BusRecorder::write(const dbc::CanFrame& frame, FrameOrigin origin) {
+  if (!out_.is_open()) return;
+  out_ << dbc::format_candump({frame, interface_, true}, dbc::CandumpFormat::kLog)
+       << (origin == FrameOrigin::kSent ? " T\n" : " R\n");
   ++frames_;
 }
 
 void BusRecorder::flush() {
-  if (writer_) out_.flush();
+  if (out_.is_open()) out_.flush();
 }
 
 std::filesystem::path BusRecorder::timestamped_path(const std::filesystem::path& directory,

@@ -194,7 +194,7 @@ struct Daemon::Impl {
 
   void drain_bus() {
     while (auto frame = bus->receive(std::chrono::nanoseconds(0))) {
-      recorder.write(*frame);
+      recorder.write(*frame, FrameOrigin::kReceived);
       if (auto event = decoder->decode(*frame, monotonic_now_ns())) {
         rx_events.push_back(*event);
         report_changed = true;
@@ -404,7 +404,7 @@ struct Daemon::Impl {
       if (sent == can::SendResult::kSent || sent == can::SendResult::kQueued) {
         dbc::CanFrame stamped = frame;
         stamped.stamp_ns = wall_ns;
-        recorder.write(stamped);
+        recorder.write(stamped, FrameOrigin::kSent);
       } else {
         ++tx_failures;
         spdlog::warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),

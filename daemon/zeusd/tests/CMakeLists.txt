@@ -17,4 +17,8 @@ if(TARGET zeus_daemon)
     SOURCES sensor_messages_test.cpp
     LIBS zeus_daemon
     LABELS unit)
+  zeus_gtest(NAME zeus_daemon_recorder_tests
+    SOURCES bus_recorder_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
 endif()

@@ -1,22 +1,21 @@
 // Records what is on the vehicle bus — frames received AND the daemon's own transmissions
 // (a CAN node does not receive its own frames) — to a candump -L log (zeus_dbc's writer), so a
-// drive can be replayed with `zeus-can replay` or can-utils' canplayer. Lines are flushed per
-// control tick, so a crash loses at most one tick.
+// drive can be replayed with `zeus-can replay` or can-utils' canplayer. Each line ends with
+// candump -x's direction mark, T for zeusd's own frames and R for received ones, so a reader
+// can tell what zeusd put on the bus from another sender using the same id (the envelope
+// checker relies on it). Lines are flushed per control tick, so a crash loses at most one tick.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <string>
 
 #include "zeus/dbc/can_frame.hpp"
 
-namespace zeus::dbc {
-class CandumpWriter;
-}
-
 namespace zeus::daemon {
+
+enum class FrameOrigin : std::uint8_t { kReceived, kSent };
 
 class BusRecorder {
  public:
@@ -29,12 +28,12 @@ class BusRecorder {
   void start(const std::filesystem::path& path);
   void set_interface(std::string name) { interface_ = std::move(name); }
   void stop();
-  bool active() const { return writer_ != nullptr; }
+  bool active() const { return out_.is_open(); }
   const std::filesystem::path& path() const { return path_; }
   std::uint64_t frames() const { return frames_; }
 
   // stamp_ns of the frame must be CLOCK_REALTIME (what candump writes).
-  void write(const dbc::CanFrame& frame);
+  void write(const dbc::CanFrame& frame, FrameOrigin origin);
   void flush();
 
   // "zeusd-20261213T221400Z.log" inside `directory`.
@@ -45,7 +44,6 @@ class BusRecorder {
   std::string interface_;
   std::filesystem::path path_;
   std::ofstream out_;
-  std::unique_ptr<dbc::CandumpWriter> writer_;
   std::uint64_t frames_ = 0;
 };
 
