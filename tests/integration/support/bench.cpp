@@ -1,5 +1,6 @@
 #include "bench.hpp"
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -9,18 +10,37 @@
 #include <stdexcept>
 #include <thread>
 
+#include "zeus/envelope/checker.hpp"
+#include "zeus/envelope/error.hpp"
+
 namespace zeus::itest {
 
 namespace {
 
+const std::filesystem::path kDefaultProfile =
+    std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/zeus_dbw.yaml";
+
 vehicle::Profile load_default_profile() {
-  auto profile = vehicle::load_profile(std::filesystem::path(ZEUS_SOURCE_DIR) /
-                                       "daemon/profiles/zeus_dbw.yaml");
+  auto profile = vehicle::load_profile(kDefaultProfile);
   if (!profile) throw std::runtime_error(profile.error_message());
   return std::move(profile).value();
 }
 
 }  // namespace
+
+std::vector<std::string> envelope_violations(const std::filesystem::path& recording,
+                                             const std::filesystem::path& profile_yaml) {
+  std::vector<std::string> lines;
+  try {
+    const auto checker = envelope::make_checker(profile_yaml);
+    for (const auto& v : checker.check(envelope::read_recording(recording)).violations) {
+      lines.push_back(envelope::to_string(v));
+    }
+  } catch (const envelope::InputError& e) {
+    lines.push_back(std::string("envelope checker: bad input: ") + e.what());
+  }
+  return lines;
+}
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -42,7 +62,9 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
       bus_uri_("vbus:" + unique_bus_name(test_name)),
       domain_(domain_lease_.id()),
       config_(dir_ / "zeusd.yaml"),
-      profile_(load_default_profile()) {
+      profile_path_(kDefaultProfile),
+      profile_(load_default_profile()),
+      check_envelope_(options.check_envelope) {
   std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(), "--bus", bus_uri_,
                                        "--control", (dir_ / "sim.sock").string()};
   sim_argv.insert(sim_argv.end(), options.sim_args.begin(), options.sim_args.end());
@@ -57,7 +79,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   }
 
   std::ofstream config(config_);
-  config << "vehicle:\n  profile: " << ZEUS_SOURCE_DIR << "/daemon/profiles/zeus_dbw.yaml\n"
+  config << "vehicle:\n  profile: " << profile_path_.string() << "\n"
          << "can:\n  bus: \"" << bus_uri_ << "\"\n"
          << "link:\n  domain_id: " << domain_ << "\n"
          << "control:\n  status_period_s: 0.5\n  shutdown_timeout_s: 15\n"
@@ -65,7 +87,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   config.close();
   if (options.start_zeusd) {
     std::vector<std::string> argv = {binary("zeusd").string(), "--config", config_.string(),
-                                     "--record", (dir_ / "bus.log").string()};
+                                     "--record", recording().string()};
     argv.insert(argv.end(), options.zeusd_args.begin(), options.zeusd_args.end());
     zeusd_ = std::make_unique<ChildProcess>(argv, dir_ / "zeusd.log");
     zeusd_->set_nice(-10);
@@ -82,16 +104,32 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
 }
 
 Bench::~Bench() {
-  if (zeusd_) {
-    zeusd_->signal(SIGINT);
-    zeusd_->wait(std::chrono::seconds(20));
-  }
+  if (zeusd_) stop_zeusd_and_check_envelope();
   probe_.reset();
   control_.reset();
   if (sim_) {
     sim_->signal(SIGTERM);
     sim_->wait(std::chrono::seconds(5));
   }
+}
+
+void Bench::stop_zeusd_and_check_envelope() {
+  if (!zeusd_) return;
+  zeusd_->signal(SIGINT);
+  zeusd_->wait(std::chrono::seconds(20));
+  if (!check_envelope_) return;
+  check_envelope_ = false;  // once per bench
+  // The checker takes milliseconds; its full report stays beside the recording.
+  const auto violations = envelope_violations(recording(), profile_path_);
+  std::ofstream report(dir_ / "envelope.txt");
+  for (const auto& line : violations) report << line << '\n';
+  if (violations.empty()) return;
+  std::string text;
+  for (std::size_t i = 0; i < violations.size() && i < 20; ++i) text += violations[i] + '\n';
+  ADD_FAILURE() << "the envelope checker found " << violations.size() << " violation(s) in "
+                << recording().string() << " (all of them in " << (dir_ / "envelope.txt").string()
+                << "):\n"
+                << text;
 }
 
 bool Bench::wait_for_mode(const std::string& mode, std::chrono::milliseconds timeout) {

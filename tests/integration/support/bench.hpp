@@ -1,5 +1,7 @@
 // One bench per test: a fresh vbus and DDS domain, zeus-vehicle-sim (with its control socket
 // and ground-truth state), zeusd with a generated config, and a probe recording the bus.
+// When the bench ends, the independent envelope checker (tests/envelope) reads zeusd's own
+// recording (dir()/bus.log, its frames marked T) and every violation fails the test.
 #pragma once
 
 #include <chrono>
@@ -25,6 +27,9 @@ struct BenchOptions {
   std::vector<std::string> sim_args;
   std::vector<nlohmann::json> sim_requests;  // sent to the simulator before zeusd starts
   bool wait_for_feedback = true;  // false: zeusd may still be waiting for some report message
+  // Only for a test that makes zeusd put frames outside the envelope on the bus on purpose:
+  // say why in the test.
+  bool check_envelope = true;
 };
 
 class Bench {
@@ -58,6 +63,11 @@ class Bench {
   std::filesystem::path command_log(const std::string& name) const {
     return dir_ / (name + ".cmdlog");
   }
+  // zeusd's recording of the bus (--record): every frame it received (R) and sent (T).
+  std::filesystem::path recording() const { return dir_ / "bus.log"; }
+  // Stops zeusd (SIGINT, as the destructor does) and runs the envelope checker over its
+  // recording now; the destructor then has nothing left to check.
+  void stop_zeusd_and_check_envelope();
 
  private:
   std::filesystem::path dir_;
@@ -65,7 +75,9 @@ class Bench {
   zeus::testing::DdsDomainLease domain_lease_;  // exclusive among parallel tests
   std::uint32_t domain_;
   std::filesystem::path config_;
+  std::filesystem::path profile_path_;
   vehicle::Profile profile_;
+  bool check_envelope_ = true;
   std::unique_ptr<ChildProcess> sim_;
   std::unique_ptr<SimControl> control_;
   std::unique_ptr<BusProbe> probe_;
@@ -96,5 +108,10 @@ std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& comma
 std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log,
                                                  const std::string& mode);
 std::string read_file(const std::filesystem::path& path);
+// The envelope checker over a zeusd recording: every violation as one line (the checker's
+// file:line: rule: value (bound): detail | frame); a line naming the problem if the recording
+// or the profile cannot be read.
+std::vector<std::string> envelope_violations(const std::filesystem::path& recording,
+                                             const std::filesystem::path& profile_yaml);
 
 }  // namespace zeus::itest
