@@ -41,3 +41,28 @@ zeus_gtest(NAME zeus_envelope_defaults_tests
   SOURCES defaults_test.cpp
   LIBS zeus_envelope zeus_safety
   LABELS unit)
+
+# The must-show: a recording of the real stack on vbus passes, faults planted into copies of it
+# are caught. Needs tests/integration's bench (configured after this directory; its target
+# exists whenever the pieces below do).
+set(envelope_itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc)
+set(envelope_itest_ready TRUE)
+foreach(piece ${envelope_itest_pieces})
+  if(NOT TARGET ${piece})
+    set(envelope_itest_ready FALSE)
+  endif()
+endforeach()
+if(envelope_itest_ready)
+  zeus_gtest(NAME zeus_envelope_integration_tests
+    SOURCES planted_fault_test.cpp
+    LIBS zeus_envelope zeus_itest_support
+    LABELS integration
+    TIMEOUT 120
+    PROCESSORS 2)
+  foreach(exe zeusd zeus-vehicle-sim)
+    if(TARGET ${exe})
+      add_dependencies(zeus_envelope_integration_tests ${exe})
+    endif()
+  endforeach()
+  add_dependencies(zeus_envelope_integration_tests zeus-itest-commander)  # tests/integration's
+endif()

@@ -37,6 +37,9 @@ std::optional<RateExcess> RateWindow::push(std::int64_t stamp_ns, double value, 
       interval_down = it->down_rate;
     }
   }
+  // After a violation the run starts again from this point: one bad frame is reported once
+  // (and the way back from it once), not by every later frame within the window.
+  if (worst) points_.clear();
   points_.push_back({stamp_ns, value, up_rate, down_rate});
   while (!points_.empty() && stamp_ns - points_.front().stamp_ns > window_ns_) points_.pop_front();
   return worst;

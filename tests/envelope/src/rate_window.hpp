@@ -28,7 +28,8 @@ class RateWindow {
   bool empty() const { return points_.empty(); }
 
   // Adds a point; up/down_rate are the limits (per second) over the interval since the previous
-  // point. With `check`, returns the worst pair that moved further than allowed.
+  // point. With `check`, returns the worst pair that moved further than allowed (and the
+  // window then restarts at this point).
   std::optional<RateExcess> push(std::int64_t stamp_ns, double value, double up_rate,
                                  double down_rate, double tolerance, bool check);
 
