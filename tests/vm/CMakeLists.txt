@@ -25,5 +25,5 @@ set_tests_properties(vm.socketcan PROPERTIES REQUIRED_FILES "${CMAKE_BINARY_DIR}
 zeus_executable(NAME zeus-vm-freeze-inject SOURCES freeze_and_inject.cpp LIBS zeus_hal_can zeus_dbc)
 add_test(NAME vm.zeusd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/zeusd_vm_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(vm.zeusd PROPERTIES
-  REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-dbc"
+  REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-dbc;${CMAKE_BINARY_DIR}/bin/zeus-envelope-check"
   LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 320 RESOURCE_LOCK zeus_vm PROCESSORS 2)

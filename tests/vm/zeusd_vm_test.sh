@@ -19,5 +19,13 @@ echo "candump -L vcan0 in the guest, decoded by zeus-dbc: $(wc -l <"$logs/bus.de
 grep -m1 "DBW_SteeringCmd(.*'Active'" "$logs/bus.decoded" || true
 echo "the override frame cansend injected, decoded:"
 grep -m1 "DriverTorque: 6" "$logs/bus.decoded" || true
+# The independent envelope checker (tests/envelope) over the same log: candump -L has no
+# direction marks, so every command-id frame counts as zeusd's (cansend injects reports only).
+"$build/bin/zeus-envelope-check" --profile "$src/daemon/profiles/zeus_dbw.yaml" "$logs/bus.log" \
+  >"$logs/envelope.txt" 2>&1
+envelope_rc=$?
+echo "envelope checker (exit $envelope_rc): $(tail -n 1 "$logs/envelope.txt")"
+((envelope_rc == 0)) || head -n 20 "$logs/envelope.txt"
 awk -f "$here/zeusd_checks.awk" -v marks="$logs/marks" -v c1="$logs/c1.cmdlog" \
-  -v zeusd="$logs/zeusd.log" -v steer_max=0.55 "$logs/bus.decoded"
+  -v zeusd="$logs/zeusd.log" -v steer_max=0.55 "$logs/bus.decoded" || exit 1
+((envelope_rc == 0)) || { echo "vm.zeusd: the envelope checker failed on $logs/bus.log"; exit 1; }
