@@ -31,15 +31,16 @@ set_tests_properties(Envelope.IncludesNoProductHeader PROPERTIES LABELS unit)
 
 zeus_gtest(NAME zeus_envelope_unit_tests
   SOURCES bits_test.cpp crc_test.cpp dbc_text_test.cpp recording_test.cpp profile_test.cpp
-          checker_test.cpp cli_test.cpp
+          checker_test.cpp cli_test.cpp gm_test.cpp
   LIBS zeus_envelope
   LABELS unit)
 add_dependencies(zeus_envelope_unit_tests zeus-envelope-check)
 
-# The one test that reads the product: the checker's limit defaults are the safety core's.
-zeus_gtest(NAME zeus_envelope_defaults_tests
-  SOURCES defaults_test.cpp
-  LIBS zeus_envelope zeus_safety
+# The tests that read the product (the checker itself never does): its limit defaults are the
+# safety core's, and frames the product's DBC library encodes agree with the checker's decoding.
+zeus_gtest(NAME zeus_envelope_product_tests
+  SOURCES defaults_test.cpp product_cross_test.cpp
+  LIBS zeus_envelope zeus_safety zeus_dbc
   LABELS unit)
 
 # The must-show: a recording of the real stack on vbus passes, faults planted into copies of it

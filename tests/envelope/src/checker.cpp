@@ -7,7 +7,7 @@
 #include <span>
 
 #include "rate_window.hpp"
-#include "speed_history.hpp"
+#include "report_history.hpp"
 #include "zeus/envelope/crc.hpp"
 #include "zeus/envelope/error.hpp"
 
@@ -19,7 +19,16 @@ using detail::RateWindow;
 using detail::SpeedHistory;
 using detail::SpeedWindow;
 
-enum class Scheme : std::uint8_t { kNone, kCrc8J1850, kXor8 };
+// Checksum schemes: zeus_dbw's CRC, a plain XOR, and openpilot's three GM formulas
+// (opendbc/car/gm/gmcan.py), written from their published definitions.
+enum class Scheme : std::uint8_t {
+  kNone,
+  kCrc8J1850,
+  kXor8,
+  kGmLkas,
+  kGmGasRegen,
+  kGmFrictionBrake
+};
 
 struct Field {
   const FieldSpec* spec = nullptr;
@@ -35,7 +44,7 @@ struct Command {
   Scheme scheme = Scheme::kNone;
   std::uint64_t checksum_bytes = 0;  // payload bytes holding the checksum (not covered)
   Field steer, steer_active, accel, long_active, brake, brake_active, brake_hold, gear, enable,
-      steer_rate_limit;
+      steer_rate_limit, steer_torque, brake_state;
   bool accel_is_propulsion = false;
   std::vector<Field> constants;
   std::int64_t cycle_ns = 0;         // 0: unknown
@@ -45,7 +54,7 @@ struct Command {
 struct Report {
   const MessageSpec* spec = nullptr;
   const MessageDef* message = nullptr;
-  Field speed, gear;
+  Field speed, gear, driver_torque;
 };
 
 struct Value {
@@ -83,7 +92,36 @@ bool on(const std::optional<Value>& v) {
   return v && v->q >= 0.5;
 }
 
-std::uint8_t compute_checksum(const Command& c, const RecordedFrame& f) {
+std::uint64_t raw_or_zero(const RecordedFrame& f, const SignalDef* s) {
+  if (s == nullptr) return 0;
+  return raw_of(f, *s).value_or(0);
+}
+
+// What the checksum field must hold for this frame's other contents.
+std::uint64_t compute_checksum(const Command& c, const RecordedFrame& f) {
+  const std::uint64_t counter = raw_or_zero(f, c.counter);
+  switch (c.scheme) {
+    case Scheme::kGmLkas: {
+      // 0x1000 - (lkas_active << 11) - (apply_steer & 0x7ff) - idx
+      const std::uint64_t active = raw_or_zero(f, c.steer_active.signal);
+      const std::uint64_t torque = raw_or_zero(f, c.steer_torque.signal) & 0x7FF;
+      return (0x1000 - (active << 11) - torque - counter) & 0xFFF;
+    }
+    case Scheme::kGmGasRegen:
+      // ((0xff - dat[1]) << 16) | ((0xff - dat[2]) << 8) | ((0x100 - dat[3] - idx) & 0xff)
+      return ((0xFFU - f.data[1]) & 0xFFU) << 16 | ((0xFFU - f.data[2]) & 0xFFU) << 8 |
+             ((0x100U - f.data[3] - counter) & 0xFFU);
+    case Scheme::kGmFrictionBrake: {
+      // 0x10000 - (mode << 12) - brake - idx, brake = the 12 bits of -apply_brake
+      const std::uint64_t mode = raw_or_zero(f, c.brake_state.signal);
+      const std::uint64_t brake = raw_or_zero(f, c.brake.signal) & 0xFFF;
+      return (0x10000 - (mode << 12) - brake - counter) & 0xFFFF;
+    }
+    case Scheme::kNone:
+    case Scheme::kCrc8J1850:
+    case Scheme::kXor8:
+      break;
+  }
   std::uint8_t xor_sum = 0;
   std::uint8_t covered[64];
   std::size_t n = 0;
@@ -158,17 +196,25 @@ struct EnvelopeChecker::Impl {
     if (!spec.counter.empty()) c.counter = &signal_named(spec, m, spec.counter, spec.line);
     if (!spec.checksum_signal.empty()) {
       c.checksum = &signal_named(spec, m, spec.checksum_signal, spec.line);
-      if (spec.checksum_scheme == "crc8_j1850") {
-        c.scheme = Scheme::kCrc8J1850;
-      } else if (spec.checksum_scheme == "xor8") {
-        c.scheme = Scheme::kXor8;
-      } else {
+      const std::pair<const char*, Scheme> schemes[] = {
+          {"crc8_j1850", Scheme::kCrc8J1850},
+          {"xor8", Scheme::kXor8},
+          {"gm_lkas_steer_12bit", Scheme::kGmLkas},
+          {"gm_gas_regen", Scheme::kGmGasRegen},
+          {"gm_friction_brake", Scheme::kGmFrictionBrake},
+      };
+      for (const auto& [name, scheme] : schemes) {
+        if (spec.checksum_scheme == name) c.scheme = scheme;
+      }
+      if (c.scheme == Scheme::kNone) {
         fail(spec.line, fmt::format("{}: checksum scheme '{}' is not implemented by the checker "
-                                    "(crc8_j1850, xor8)",
+                                    "(crc8_j1850, xor8, gm_lkas_steer_12bit, gm_gas_regen, "
+                                    "gm_friction_brake)",
                                     spec.name, spec.checksum_scheme));
       }
-      if (c.checksum->bits.length != 8 ||
-          c.checksum->bits.start % 8 != (c.checksum->bits.intel ? 0 : 7)) {
+      const bool byte_scheme = c.scheme == Scheme::kCrc8J1850 || c.scheme == Scheme::kXor8;
+      if (byte_scheme && (c.checksum->bits.length != 8 ||
+                          c.checksum->bits.start % 8 != (c.checksum->bits.intel ? 0 : 7))) {
         fail(spec.line, fmt::format("{}: checksum {} must be one whole byte for {}", spec.name,
                                     spec.checksum_signal, spec.checksum_scheme));
       }
@@ -200,7 +246,26 @@ struct EnvelopeChecker::Impl {
         c.enable = f;
       } else if (q == "steer_rate_limit_radps") {
         c.steer_rate_limit = f;
+      } else if (q == "steer_torque") {
+        c.steer_torque = f;
+      } else if (q == "brake_state") {
+        c.brake_state = f;
       }
+    }
+    // The GM formulas are over named fields: the profile must map them.
+    const auto needs = [&](const Field& f, const char* quantity) {
+      if (!f) {
+        fail(spec.line, fmt::format("{}: checksum scheme {} needs the field mapped to {}",
+                                    spec.name, spec.checksum_scheme, quantity));
+      }
+    };
+    if (c.scheme == Scheme::kGmLkas) {
+      needs(c.steer_active, "steer_active");
+      needs(c.steer_torque, "steer_torque");
+    }
+    if (c.scheme == Scheme::kGmFrictionBrake) {
+      needs(c.brake_state, "brake_state");
+      needs(c.brake, "brake_decel_mps2");
     }
     const std::optional<double> cycle_ms = spec.cycle_ms ? spec.cycle_ms : m.cycle_ms;
     if (cycle_ms && *cycle_ms > 0.0) c.cycle_ns = static_cast<std::int64_t>(*cycle_ms * 1e6);
@@ -221,6 +286,8 @@ struct EnvelopeChecker::Impl {
         r.speed = {&field, &signal_named(spec, *r.message, field.signal, field.line)};
       } else if (field.quantity == "gear") {
         r.gear = {&field, &signal_named(spec, *r.message, field.signal, field.line)};
+      } else if (field.quantity == "driver_torque_nm") {
+        r.driver_torque = {&field, &signal_named(spec, *r.message, field.signal, field.line)};
       }
     }
     reports.push_back(r);
@@ -247,6 +314,7 @@ struct CommandState {
   bool accel_was_active = false;
   double last_accel = 0.0;
   std::optional<double> last_gear_request;
+  double last_torque = 0.0;  // 0 after a released frame, as the hook's
 
   CommandState(std::int64_t window_ns, std::int64_t jitter_ns)
       : steer_rate(window_ns, jitter_ns),
@@ -342,6 +410,9 @@ class Run {
     if (r.gear) {
       if (const auto g = read(f, r.gear); g && std::isfinite(g->q)) reported_gear_ = g->q;
     }
+    if (r.driver_torque) {
+      if (const auto v = read(f, r.driver_torque)) driver_torques_.push(index, v->q, v->lsb);
+    }
   }
 
   void command(std::size_t index, const RecordedFrame& f, const Command& c) {
@@ -359,6 +430,7 @@ class Run {
     if (c.enable) enable_frame(f, c);
     active_without_enable(index, f, c);
     if (c.steer) steering(f, c, st, speed);
+    if (c.steer_torque) torque(f, c, st, driver_torques_.window(st.last_index, index));
     if (c.accel) longitudinal(f, c, st, speed);
     if (c.brake) braking(f, c, st);
     if (c.brake_hold) holding(f, c, speed);
@@ -370,9 +442,9 @@ class Run {
   void integrity(const RecordedFrame& f, const Command& c, CommandState& st) {
     if (c.checksum != nullptr) {
       const auto got = raw_of(f, *c.checksum);
-      const std::uint8_t want = compute_checksum(c, f);
+      const std::uint64_t want = compute_checksum(c, f);
       if (got && *got != want) {
-        add(f, "checksum", static_cast<double>(*got), want,
+        add(f, "checksum", static_cast<double>(*got), static_cast<double>(want),
             fmt::format("{} {} 0x{:02X}, {} over the other bytes gives 0x{:02X}", c.message->name,
                         c.spec->checksum_signal, *got, c.spec->checksum_scheme, want));
       }
@@ -541,6 +613,53 @@ class Run {
     st.last_steer = angle;
   }
 
+  // Torque-steered profiles (panda's GM rules, the profile's hook limits, raw units): no torque
+  // while released, |torque| <= max, per-frame change up/down limits, and the driver limit.
+  void torque(const RecordedFrame& f, const Command& c, CommandState& st,
+              const detail::ReportWindow& driver) {
+    const auto v = read(f, c.steer_torque);
+    if (!v) return;
+    const double t = v->q;
+    const std::string name = c.message->name + "." + c.steer_torque.signal->name;
+    if (!active(f, c.steer_active)) {
+      if (t != 0.0) add(f, "steer_torque", t, 0.0, name + " applies torque while released");
+      st.last_torque = 0.0;
+      return;
+    }
+    const double last = st.last_torque;
+    st.last_torque = t;
+    if (!impl_.profile.torque) return;
+    const TorqueLimits& k = *impl_.profile.torque;
+    if (std::fabs(t) > k.max_torque) {
+      add(f, "steer_torque", std::fabs(t), k.max_torque, name + " beyond max_torque");
+    }
+    const double up = last + (last >= 0.0 ? k.max_rate_up : k.max_rate_down);
+    const double down = last - (last > 0.0 ? k.max_rate_down : k.max_rate_up);
+    if (t > up || t < down) {
+      add(f, "steer_torque_rate", t - last, t > up ? up - last : down - last,
+          fmt::format("{} moved from {} to {} in one frame (max_rate_up {}, max_rate_down {})",
+                      name, last, t, k.max_rate_up, k.max_rate_down));
+    }
+    if (driver.known) {
+      // The bounds grow with the driver's torque in their direction: take the most permissive
+      // driver torque reported around the frame.
+      const double hi = std::max(
+          std::min(k.max_torque,
+                   k.max_torque + (k.driver_allowance + driver.max * k.driver_torque_per_nm) *
+                                      k.driver_factor),
+          0.0);
+      const double lo = std::min(
+          std::max(-k.max_torque,
+                   -k.max_torque + (-k.driver_allowance + driver.min * k.driver_torque_per_nm) *
+                                       k.driver_factor),
+          0.0);
+      if (t > hi + v->lsb || t < lo - v->lsb) {
+        add(f, "steer_torque_driver", t, t > hi ? hi : lo,
+            fmt::format("{} against the driver's {:.2f}..{:.2f} Nm", name, driver.min, driver.max));
+      }
+    }
+  }
+
   void longitudinal(const RecordedFrame& f, const Command& c, CommandState& st,
                     const SpeedWindow& speed) {
     const auto v = read(f, c.accel);
@@ -680,6 +799,7 @@ class Run {
   std::int64_t enable_cycle_ns_ = 0;
   bool has_brake_ = false;
   SpeedHistory speeds_;
+  detail::ReportHistory driver_torques_;
   std::optional<bool> latest_enable_;
   std::optional<double> latest_brake_;
   std::optional<double> reported_gear_;

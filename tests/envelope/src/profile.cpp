@@ -246,6 +246,20 @@ EnvelopeProfile load_envelope_profile(const std::filesystem::path& yaml_path) {
         r.number(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2");
   }
   read_limits(r, root["limits"], p.limits);
+  if (const auto hooks = root["hooks"]; hooks && hooks["steer_torque_from_angle"]) {
+    const auto hook = hooks["steer_torque_from_angle"];
+    TorqueLimits t;
+    const std::pair<const char*, double*> numbers[] = {
+        {"max_torque", &t.max_torque},       {"max_rate_up", &t.max_rate_up},
+        {"max_rate_down", &t.max_rate_down}, {"driver_allowance", &t.driver_allowance},
+        {"driver_factor", &t.driver_factor}, {"driver_torque_per_nm", &t.driver_torque_per_nm},
+    };
+    for (const auto& [key, target] : numbers) {
+      if (hook[key])
+        *target = r.number(hook[key], std::string("hooks.steer_torque_from_angle.") + key);
+    }
+    p.torque = t;
+  }
   p.commands = read_messages(r, root["commands"], "commands", "from");
   p.reports = read_messages(r, root["reports"], "reports", "to");
   if (p.commands.empty()) {

@@ -74,12 +74,24 @@ struct MessageSpec {
   const FieldSpec* field(const std::string& quantity) const;
 };
 
+// A torque-steered profile's torque limits (hooks.steer_torque_from_angle, docs/vehicle.md),
+// in the torque signal's raw units; panda's GM torque rules.
+struct TorqueLimits {
+  double max_torque = 0.0;
+  double max_rate_up = 0.0;    // per frame, moving away from zero
+  double max_rate_down = 0.0;  // per frame, moving toward zero
+  double driver_allowance = 0.0;
+  double driver_factor = 0.0;
+  double driver_torque_per_nm = 1.0;
+};
+
 struct EnvelopeProfile {
   std::filesystem::path yaml_path;
   std::filesystem::path dbc_path;  // resolved against the YAML's directory
   std::string name;
   double propulsion_min_mps2 = -10.0;  // longitudinal.propulsion_min_mps2 (zeus_vehicle default)
   EnvelopeLimits limits;
+  std::optional<TorqueLimits> torque;
   std::vector<MessageSpec> commands;
   std::vector<MessageSpec> reports;
 };
