@@ -11,7 +11,9 @@
 #   ZEUS_BENCH_PROFILE (zeus_dbw), ZEUS_BENCH_SECONDS (stop by itself after N s; for CI),
 #   ZEUS_BENCH_CLIENT (sine, the default, or none: no autonomy client, drive by hand only),
 #   ZEUS_BENCH_PORT_BASE (sensor ports base..base+3 on 127.0.0.1 instead of the simulators'
-#   defaults 5017, 2368, 8308, 8090; for two benches on one machine).
+#   defaults 5017, 2368, 8308, 8090; for two benches on one machine),
+#   ZEUS_BENCH_RECORD (zeusd records the bus from start-up into this file; default: only on
+#   SIGUSR1, into the logs directory).
 set -uo pipefail
 
 build="${1:?usage: bench_session.sh BUILD_DIR}"
@@ -127,6 +129,7 @@ link:
   domain_id: $domain
 recording:
   directory: $run_dir
+${ZEUS_BENCH_RECORD:+  path: $ZEUS_BENCH_RECORD}
 drivers:
 ${drivers:-  []}
 EOF

@@ -42,7 +42,8 @@ TEST(BenchSession, RunsTheBenchWithTheAutonomyClientAndStopsInOrder) {
       dir / "session.log",
       {"ZEUS_DDS_DOMAIN=" + std::to_string(domain.id()), "ZEUS_BENCH_SECONDS=30",
        "ZEUS_BENCH_BUS=" + itest::unique_bus_name("bench_session"),
-       "ZEUS_BENCH_PORT_BASE=" + std::to_string(port_base)});
+       "ZEUS_BENCH_PORT_BASE=" + std::to_string(port_base),
+       "ZEUS_BENCH_RECORD=" + (dir / "bus.log").string()});
   StopOnExit stop{session};
 
   // The status view (zeusd's log, as there is no terminal) shows the client taking the car.
@@ -59,6 +60,12 @@ TEST(BenchSession, RunsTheBenchWithTheAutonomyClientAndStopsInOrder) {
   }
   EXPECT_EQ(log.find("exited unexpectedly"), std::string::npos) << log;
   EXPECT_EQ(log.find("exited at start-up"), std::string::npos) << log;
+  // Every frame zeusd sent in the session inside the envelope (the independent checker).
+  const auto violations = itest::envelope_violations(
+      dir / "bus.log", std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/zeus_dbw.yaml");
+  std::string text;
+  for (std::size_t i = 0; i < violations.size() && i < 20; ++i) text += violations[i] + "\n";
+  EXPECT_TRUE(violations.empty()) << violations.size() << " envelope violation(s):\n" << text;
 }
 
 }  // namespace
