@@ -139,6 +139,28 @@ TEST_F(Gm, TorqueLimitsPerFrame) {
   EXPECT_EQ(s.violations.size(), 1U) << listing(s);  // only 310
 }
 
+TEST_F(Gm, TorqueAgainstTheDriver) {
+  // Driver torque -2 Nm (PSCMStatus): hi = max(min(300, 300 + (65 - 200) * 4), 0) = 0, so no
+  // positive torque may grow; one that shrinks toward the bound is the core bringing it down.
+  const MessageDef* status = checker_->dbc().find("PSCMStatus");
+  auto frames = torque_frames(*checker_, {0, 10, 20, 10, 20});
+  std::vector<RecordedFrame> all;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    RecordedFrame report;
+    report.stamp_ns = frames[i].stamp_ns - 1'000'000;
+    report.id = status->id;
+    report.length = static_cast<std::uint8_t>(status->length);
+    report.direction = Direction::kReceived;
+    checker_->set_physical(report, "LKADriverAppldTrq", i < 2 ? 0.0 : -2.0);
+    all.push_back(report);
+    all.push_back(frames[i]);
+  }
+  const auto s = check(all);
+  EXPECT_TRUE(rules_at(s, 6).empty()) << listing(s);  // 20 while the driver still read 0 nearby
+  EXPECT_TRUE(rules_at(s, 8).empty()) << listing(s);  // 20 -> 10: coming down
+  EXPECT_EQ(rules_at(s, 10), std::set<std::string>{"steer_torque_driver"}) << listing(s);
+}
+
 TEST_F(Gm, TorqueWhileReleased) {
   auto frames = torque_frames(*checker_, {0, 10});
   checker_->set_physical(frames[1], "LKASteeringCmdActive", 0);

@@ -653,7 +653,11 @@ class Run {
                    -k.max_torque + (-k.driver_allowance + driver.min * k.driver_torque_per_nm) *
                                        k.driver_factor),
           0.0);
-      if (t > hi + v->lsb || t < lo - v->lsb) {
+      // Above the bound the core brings the torque down at max_rate_down (the rate rule above
+      // checks how fast): only a torque that does not shrink toward the bound violates it.
+      const bool above = t > hi + v->lsb && t >= last;
+      const bool below = t < lo - v->lsb && t <= last;
+      if (above || below) {
         add(f, "steer_torque_driver", t, t > hi ? hi : lo,
             fmt::format("{} against the driver's {:.2f}..{:.2f} Nm", name, driver.min, driver.max));
       }
