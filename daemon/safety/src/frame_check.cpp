@@ -13,10 +13,6 @@ double flag(bool b) {
   return b ? 1.0 : 0.0;
 }
 
-double friction_brake(const Actuation& a, const Limits& limits) {
-  return std::max(a.brake_decel_mps2, std::max(0.0, limits.propulsion_min_mps2 - a.accel_mps2));
-}
-
 double fastest_steer_rate(const Limits& limits) {
   double fastest = 0.0;
   for (const RateBreakpoint& point : limits.steer_rate_table) {
@@ -38,15 +34,15 @@ double tx_expected(TxQuantity quantity, const Actuation& a, const Limits& limits
     case TxQuantity::kAccel:
       return a.accel_mps2;
     case TxQuantity::kPropulsion:
-      return std::max(a.accel_mps2, limits.propulsion_min_mps2);
+      return propulsion_mps2(limits, a);
     case TxQuantity::kBrakeDecel:
-      return friction_brake(a, limits);
+      return friction_brake_mps2(limits, a);
     case TxQuantity::kBrakeHold:
       return flag(a.brake_hold);
     case TxQuantity::kBrakeState:
       if (!a.enable) return 0.0;
       if (a.brake_hold) return 2.0;
-      return friction_brake(a, limits) > 0.0 ? 1.0 : 0.0;
+      return friction_brake_mps2(limits, a) > 0.0 ? 1.0 : 0.0;
     case TxQuantity::kGear:
       return static_cast<double>(a.gear);
     case TxQuantity::kSteerRateLimit:

@@ -64,6 +64,9 @@ struct MessageSpec {
   std::string checksum_signal;
   std::uint64_t counter_modulus = 0;  // 0 without a counter
   std::vector<FieldSpec> fields;
+  // Commands: two frames never closer than this (YAML min_interval_ms, default half the cycle:
+  // zeusd never steps sooner than half a control period after the previous step).
+  std::int64_t min_interval_ns = 0;
 };
 
 // When command frames go out. periodic: on the control tick only, for ECUs that check the
