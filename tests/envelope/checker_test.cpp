@@ -137,18 +137,38 @@ TEST(Checker, SteeringJumpBeyondTheRateAtSpeed) {
 }
 
 TEST(Checker, SustainedRateExcessHiddenPerFrameIsCaughtOverTheWindow) {
-  const auto c = checker();
+  CheckOptions loose;
+  loose.stamp_slack_ms = 2.0;
+  loose.control_period_ms = 20.0;  // per frame: 0.48 * 12 ms + 1 LSB = 0.0059 rad allowed
+  const auto c = checker(loose);
   Drive d;
   // At 3 m/s the table allows 0.48 rad/s (and lateral jerk does not bind: 9 * 0.56 / 2.7).
   d.speed = [](int) { return 3.0; };
   d.values = [](int k) {
     StepValues v;
-    v.steer_rad = std::min(0.3, 0.0056 * k);  // 0.56 rad/s: per 10 ms inside 1 LSB + 2 ms jitter
+    v.steer_rad = std::min(0.3, 0.0056 * k);  // 0.56 rad/s: inside the per-frame slack
     v.gear = 4;
     return v;
   };
   const auto s = c.check(drive(c, d));
   EXPECT_EQ(all_rules(s), std::set<std::string>{"steer_rate"}) << listing(s);
+}
+
+TEST(Checker, ALateStepNeverAllowsABiggerJump) {
+  // The core's dt is at most one period: after 40 ms without a frame the angle may still move
+  // only one period's worth.
+  const auto c = checker();
+  Drive d;
+  d.speed = [](int) { return 3.0; };  // 0.48 rad/s: 0.0048 rad per period
+  auto r = drive(c, d);
+  const auto steering = frames_of(c, r, "DBW_SteeringCmd");
+  for (std::size_t i = steering[150]; i < r.frames.size(); ++i) {
+    r.frames[i].stamp_ns += 30'000'000;  // a 40 ms gap before steering frame 150
+  }
+  auto& f = r.frames[steering[150]];
+  set(c, f, "SteerAngleCmd", *c.physical(r.frames[steering[149]], "SteerAngleCmd") + 0.01);
+  const auto s = c.check(r);
+  EXPECT_TRUE(rules_at(s, f.line).contains("steer_rate")) << listing(s);
 }
 
 TEST(Checker, SteeringAtTheRateLimitPasses) {

@@ -49,6 +49,7 @@ struct Command {
   std::vector<Field> constants;
   std::int64_t cycle_ns = 0;         // 0: unknown
   std::int64_t min_interval_ns = 0;  // 0: not checked
+  double step_cap_s = kUnlimited;    // core time between two frames: steps per frame × period
 };
 
 struct Report {
@@ -269,6 +270,11 @@ struct EnvelopeChecker::Impl {
     }
     const std::optional<double> cycle_ms = spec.cycle_ms ? spec.cycle_ms : m.cycle_ms;
     if (cycle_ms && *cycle_ms > 0.0) c.cycle_ns = static_cast<std::int64_t>(*cycle_ms * 1e6);
+    const double period_ns = options.control_period_ms * 1e6;
+    if (c.cycle_ns > 0 && period_ns > 0) {
+      const double steps = std::max(1.0, std::round(static_cast<double>(c.cycle_ns) / period_ns));
+      c.step_cap_s = steps * period_ns * 1e-9;
+    }
     if (spec.min_interval_ms) {
       c.min_interval_ns = static_cast<std::int64_t>(*spec.min_interval_ms * 1e6);
     } else {
@@ -316,12 +322,12 @@ struct CommandState {
   std::optional<double> last_gear_request;
   double last_torque = 0.0;  // 0 after a released frame, as the hook's
 
-  CommandState(std::int64_t window_ns, std::int64_t jitter_ns)
-      : steer_rate(window_ns, jitter_ns),
-        lat_jerk(window_ns, jitter_ns),
-        jerk_up(window_ns, jitter_ns),
-        jerk_down(window_ns, jitter_ns),
-        brake_rate(window_ns, jitter_ns) {}
+  CommandState(std::int64_t window_ns, std::int64_t slack_ns)
+      : steer_rate(window_ns, slack_ns),
+        lat_jerk(window_ns, slack_ns),
+        jerk_up(window_ns, slack_ns),
+        jerk_down(window_ns, slack_ns),
+        brake_rate(window_ns, slack_ns) {}
 };
 
 // A frame with an actuator active while the newest enable frame said off: fine if the next
@@ -339,11 +345,15 @@ class Run {
       : impl_(impl),
         limits_(impl.profile.limits),
         recording_(recording),
-        jitter_ns_(static_cast<std::int64_t>(impl.options.stamp_jitter_ms * 1e6)),
-        jitter_s_(impl.options.stamp_jitter_ms * 1e-3) {
+        jitter_ns_(static_cast<std::int64_t>(impl.options.interval_jitter_ms * 1e6)),
+        slack_s_((impl.options.stamp_slack_ms < 0 ? impl.options.control_period_ms
+                                                  : impl.options.stamp_slack_ms) *
+                 1e-3) {
     const auto window_ns = static_cast<std::int64_t>(impl.options.window_ms * 1e6);
-    for (std::size_t i = 0; i < impl.commands.size(); ++i)
-      states_.emplace_back(window_ns, jitter_ns_);
+    const auto slack_ns = static_cast<std::int64_t>(slack_s_ * 1e9);
+    for (std::size_t i = 0; i < impl.commands.size(); ++i) {
+      states_.emplace_back(window_ns, slack_ns);
+    }
     for (const auto& c : impl.commands) {
       if (c.enable) enable_cycle_ns_ = std::max(enable_cycle_ns_, c.cycle_ns);
       if (c.brake) has_brake_ = true;
@@ -474,7 +484,7 @@ class Run {
       add(f, "min_interval", static_cast<double>(interval) / 1e6,
           static_cast<double>(c.min_interval_ns) / 1e6,
           fmt::format("{} frames {:.3f} ms apart, never closer than {:.3f} ms (less {:.1f} ms "
-                      "stamp jitter)",
+                      "interval jitter)",
                       c.message->name, static_cast<double>(interval) / 1e6,
                       static_cast<double>(c.min_interval_ns) / 1e6,
                       static_cast<double>(jitter_ns_) / 1e6));
@@ -586,19 +596,19 @@ class Run {
                       limits_.steer_ratio, limits_.wheelbase_m, describe_speed(speed)));
     }
     const double rate = steer_rate_for(speed);
-    if (const auto e = st.steer_rate.push(f.stamp_ns, angle, rate, rate, lsb, true)) {
+    if (const auto e =
+            st.steer_rate.push(f.stamp_ns, angle, {rate, rate, c.step_cap_s}, lsb, true)) {
       add(f, "steer_rate", std::fabs(e->change), e->bound,
           fmt::format("{} moved {:+.5f} rad in {:.1f} ms; the rate table allows {:.3f} rad/s at "
-                      "{} (+{:.1f} ms stamp jitter, 1 LSB)",
-                      name, e->change, e->span_s * 1e3, rate, describe_speed(speed),
-                      jitter_s_ * 1e3));
+                      "{} ({})",
+                      name, e->change, e->span_s * 1e3, rate, describe_speed(speed), slack()));
     }
     if (speed.known && v2 > 1e-6) {
       const double k_rate = limits_.lat_jerk_max_mps3 / v2;
       const double k_lsb =
           std::fabs(curvature(std::fabs(angle) + lsb) - curvature(std::fabs(angle)));
-      if (const auto e =
-              st.lat_jerk.push(f.stamp_ns, curvature(angle), k_rate, k_rate, k_lsb, true)) {
+      if (const auto e = st.lat_jerk.push(f.stamp_ns, curvature(angle),
+                                          {k_rate, k_rate, c.step_cap_s}, k_lsb, true)) {
         add(f, "lat_jerk", std::fabs(e->change) * v2 / std::max(e->span_s, 1e-9),
             e->bound * v2 / std::max(e->span_s, 1e-9),
             fmt::format("{}: curvature moved {:+.6f} 1/m in {:.1f} ms at {}; lat_jerk_max_mps3 "
@@ -607,7 +617,7 @@ class Run {
                         limits_.lat_jerk_max_mps3, e->bound));
       }
     } else {
-      st.lat_jerk.push(f.stamp_ns, curvature(angle), kUnlimited, kUnlimited, 0, false);
+      st.lat_jerk.push(f.stamp_ns, curvature(angle), {}, 0, false);
     }
     st.steer_was_active = true;
     st.last_steer = angle;
@@ -674,8 +684,8 @@ class Run {
       // Released: the next run starts from this (zero) setpoint, as the core's does.
       st.jerk_up.reset();
       st.jerk_down.reset();
-      st.jerk_up.push(f.stamp_ns, accel, kUnlimited, kUnlimited, 0, false);
-      st.jerk_down.push(f.stamp_ns, std::min(accel, 0.0), kUnlimited, kUnlimited, 0, false);
+      st.jerk_up.push(f.stamp_ns, accel, {}, 0, false);
+      st.jerk_down.push(f.stamp_ns, std::min(accel, 0.0), {}, 0, false);
       st.accel_was_active = false;
       st.last_accel = accel;
       return;
@@ -701,18 +711,19 @@ class Run {
     // free (a stop takes it away at once); below zero the deceleration grows at jerk_down.
     const double up = std::max(limits_.jerk_up_max_mps3, limits_.safe_stop_jerk_mps3);
     const double down = std::max(limits_.jerk_down_max_mps3, limits_.safe_stop_jerk_mps3);
-    if (const auto e = st.jerk_up.push(f.stamp_ns, accel, up, kUnlimited, lsb, true)) {
+    if (const auto e =
+            st.jerk_up.push(f.stamp_ns, accel, {up, kUnlimited, c.step_cap_s}, lsb, true)) {
       add(f, "jerk", e->change / std::max(e->span_s, 1e-9), up,
           fmt::format("{} rose {:+.4f} m/s² in {:.1f} ms; allowed {:.4f} (jerk_up_max_mps3 {}, "
-                      "+{:.1f} ms stamp jitter, 1 LSB)",
-                      name, e->change, e->span_s * 1e3, e->bound, up, jitter_s_ * 1e3));
+                      "{})",
+                      name, e->change, e->span_s * 1e3, e->bound, up, slack()));
     }
-    if (const auto e =
-            st.jerk_down.push(f.stamp_ns, std::min(accel, 0.0), kUnlimited, down, lsb, true)) {
+    if (const auto e = st.jerk_down.push(f.stamp_ns, std::min(accel, 0.0),
+                                         {kUnlimited, down, c.step_cap_s}, lsb, true)) {
       add(f, "jerk", e->change / std::max(e->span_s, 1e-9), -down,
           fmt::format("{} fell {:+.4f} m/s² below zero in {:.1f} ms; allowed {:.4f} "
-                      "(jerk_down_max_mps3 {}, +{:.1f} ms stamp jitter, 1 LSB)",
-                      name, e->change, e->span_s * 1e3, e->bound, down, jitter_s_ * 1e3));
+                      "(jerk_down_max_mps3 {}, {})",
+                      name, e->change, e->span_s * 1e3, e->bound, down, slack()));
     }
     st.accel_was_active = true;
     st.last_accel = accel;
@@ -727,7 +738,7 @@ class Run {
     latest_brake_ = is_active ? brake : 0.0;
     if (!is_active) {
       st.brake_rate.reset();
-      st.brake_rate.push(f.stamp_ns, brake, kUnlimited, kUnlimited, 0, false);
+      st.brake_rate.push(f.stamp_ns, brake, {}, 0, false);
       return;
     }
     const std::string name = c.message->name + "." + c.brake.signal->name;
@@ -739,13 +750,20 @@ class Run {
     // The frame carries max(brake demand, propulsion floor - accel): either may move it.
     const double rate = std::max({limits_.brake_rate_max_mps3, limits_.jerk_down_max_mps3,
                                   limits_.jerk_up_max_mps3, limits_.safe_stop_jerk_mps3});
-    if (const auto e = st.brake_rate.push(f.stamp_ns, brake, rate, rate, lsb, true)) {
+    if (const auto e =
+            st.brake_rate.push(f.stamp_ns, brake, {rate, rate, c.step_cap_s}, lsb, true)) {
       add(f, "brake_rate", e->change / std::max(e->span_s, 1e-9), rate,
           fmt::format("{} moved {:+.4f} m/s² in {:.1f} ms; allowed {:.4f} (brake_rate_max_mps3 "
-                      "{}, +{:.1f} ms stamp jitter, 1 LSB)",
+                      "{}, {})",
                       name, e->change, e->span_s * 1e3, e->bound, limits_.brake_rate_max_mps3,
-                      jitter_s_ * 1e3));
+                      slack()));
     }
+  }
+
+  // How the rate allowance was computed, for the messages.
+  std::string slack() const {
+    return fmt::format("at most one {:.0f} ms period per step, +{:.1f} ms stamp slack, 1 LSB",
+                       impl_.options.control_period_ms, slack_s_ * 1e3);
   }
 
   bool standstill(const SpeedWindow& speed) const {
@@ -797,8 +815,8 @@ class Run {
   const Impl& impl_;
   const EnvelopeLimits& limits_;
   const Recording& recording_;
-  std::int64_t jitter_ns_;
-  double jitter_s_;
+  std::int64_t jitter_ns_;  // min_interval and enable timing
+  double slack_s_;          // rates
   std::vector<CommandState> states_;
   std::int64_t enable_cycle_ns_ = 0;
   bool has_brake_ = false;

@@ -4,27 +4,47 @@
 #include <cmath>
 
 namespace zeus::envelope::detail {
+namespace {
 
-std::optional<RateExcess> RateWindow::push(std::int64_t stamp_ns, double value, double up_rate,
-                                           double down_rate, double tolerance, bool check) {
+// rate × duration where an unlimited rate allows anything (inf × 0 would be NaN).
+double allowance(double rate, double seconds) {
+  return std::isinf(rate) ? kUnlimited : rate * seconds;
+}
+
+struct Allowed {
+  double by_time = 0.0;
+  double by_steps = 0.0;
+  double fastest = 0.0;
+
+  void add(double rate, double dt_s, double cap_s) {
+    by_time += allowance(rate, dt_s);
+    by_steps += allowance(rate, cap_s);
+    fastest = std::max(fastest, rate);
+  }
+  double bound(double slack_s, double tolerance) const {
+    return std::min(by_time + allowance(fastest, slack_s), by_steps) + tolerance;
+  }
+};
+
+}  // namespace
+
+std::optional<RateExcess> RateWindow::push(std::int64_t stamp_ns, double value,
+                                           const Interval& interval, double tolerance, bool check) {
   std::optional<RateExcess> worst;
   double worst_excess = 0.0;
   if (check && !points_.empty()) {
-    const double jitter_s = static_cast<double>(jitter_ns_) * 1e-9;
-    double allowed_up = 0.0, allowed_down = 0.0, fastest_up = 0.0, fastest_down = 0.0;
+    const double slack_s = static_cast<double>(slack_ns_) * 1e-9;
+    Allowed up, down;
     std::int64_t later_ns = stamp_ns;
-    double interval_up = up_rate, interval_down = down_rate;
+    Interval between = interval;
     for (auto it = points_.rbegin(); it != points_.rend(); ++it) {
       const double dt_s =
           static_cast<double>(std::max<std::int64_t>(0, later_ns - it->stamp_ns)) * 1e-9;
-      // inf * 0 would be NaN: an unlimited interval allows anything across it.
-      allowed_up += std::isinf(interval_up) ? kUnlimited : interval_up * dt_s;
-      allowed_down += std::isinf(interval_down) ? kUnlimited : interval_down * dt_s;
-      fastest_up = std::max(fastest_up, interval_up);
-      fastest_down = std::max(fastest_down, interval_down);
+      up.add(between.up_rate, dt_s, between.step_cap_s);
+      down.add(between.down_rate, dt_s, between.step_cap_s);
       const double change = value - it->value;
-      const double bound = change >= 0.0 ? allowed_up + fastest_up * jitter_s + tolerance
-                                         : allowed_down + fastest_down * jitter_s + tolerance;
+      const double bound =
+          change >= 0.0 ? up.bound(slack_s, tolerance) : down.bound(slack_s, tolerance);
       if (std::isfinite(bound) && std::fabs(change) > bound + 1e-12) {
         const double excess = std::fabs(change) - bound;
         if (!worst || excess > worst_excess) {
@@ -33,14 +53,13 @@ std::optional<RateExcess> RateWindow::push(std::int64_t stamp_ns, double value, 
         }
       }
       later_ns = it->stamp_ns;
-      interval_up = it->up_rate;
-      interval_down = it->down_rate;
+      between = it->interval;
     }
   }
   // After a violation the run starts again from this point: one bad frame is reported once
   // (and the way back from it once), not by every later frame within the window.
   if (worst) points_.clear();
-  points_.push_back({stamp_ns, value, up_rate, down_rate});
+  points_.push_back({stamp_ns, value, interval});
   while (!points_.empty() && stamp_ns - points_.front().stamp_ns > window_ns_) points_.pop_front();
   return worst;
 }

@@ -21,8 +21,14 @@ int main(int argc, char** argv) {
   app.add_option("--profile", profile, "vehicle profile YAML (limits, command/report messages)")
       ->required();
   app.add_option("--dbc", dbc, "DBC file (default: the profile's dbc: key)");
-  app.add_option("--stamp-jitter-ms", options.stamp_jitter_ms,
-                 "slack added to every time difference between frame stamps")
+  app.add_option("--control-period-ms", options.control_period_ms,
+                 "zeusd's control period (control.rate_hz); a step's dt is at most this")
+      ->check(CLI::Range(0.1, 1000.0));
+  app.add_option("--stamp-slack-ms", options.stamp_slack_ms,
+                 "how much later than its step a frame may be stamped (default: one period)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--interval-jitter-ms", options.interval_jitter_ms,
+                 "slack on the minimum interval between two frames of a message")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--window-ms", options.window_ms, "longest span over which rates are checked")
       ->check(CLI::Range(1.0, 60000.0));

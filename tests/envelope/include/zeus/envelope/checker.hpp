@@ -17,9 +17,16 @@
 namespace zeus::envelope {
 
 struct CheckOptions {
-  // Added to every time difference taken from the stamps: zeusd stamps its frames after the
-  // step that computed them, so two stamps can be closer than the two steps were.
-  double stamp_jitter_ms = 2.0;
+  // zeusd's control period (zeusd.yaml control.rate_hz, default 100 Hz): the safety core's dt
+  // per step is at most this, so a late step never allows a bigger change.
+  double control_period_ms = 10.0;
+  // How much later than its step a frame may be stamped (zeusd stamps a frame after the step
+  // that computed it; a step longer than a period is an overrun): slack on rates between frames
+  // closer than their steps' periods. Negative: one control period.
+  double stamp_slack_ms = -1.0;
+  // Slack on the minimum interval between two frames of a message, which is judged on the
+  // stamps (the wire) alone.
+  double interval_jitter_ms = 2.0;
   // Rate limits are checked between every two frames of a run up to this far apart, so a
   // sustained excess smaller than the per-frame slack is still caught.
   double window_ms = 500.0;
