@@ -2,6 +2,7 @@
 // logic, its own command timeout, counter/checksum checks, driver override, fault injection.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "zeus/dbc/codec.hpp"
@@ -119,7 +120,9 @@ TEST_F(EcuTest, SkippedCounterWhileEnabledFaults) {
   cycle(engaged());
   EXPECT_FALSE(ecu.status().enabled);
   EXPECT_GE(ecu.status().commands_bad_counter, 1U);
-  cycle({});  // releasing clears the command faults
+  // Releasing clears the command faults; the release must itself be a valid frame: the first
+  // DBW_EnableCmd after the skip is out of sequence too (the ECU resynchronises on it).
+  for (int i = 0; i < 3; ++i) cycle({});
   EXPECT_EQ(ecu.reported_faults(), 0U);
 }
 
@@ -132,6 +135,85 @@ TEST_F(EcuTest, InjectedFaultBlocksEnabling) {
   ecu.clear_injected_faults();
   cycle(engaged());
   EXPECT_TRUE(ecu.status().enabled);
+}
+
+// DBW_EnableCmd's comment: "0 releases every actuator to the driver". Seen in issue 11: the
+// simulated ECU kept DbwEnabled=1 for 3.4 s while zeusd (in FAULT) sent EnableRequest=0.
+TEST_F(EcuTest, EnableRequestZeroReleasesAtOnce) {
+  for (int i = 0; i < 6; ++i) cycle(engaged(0.2, 1.0));
+  ASSERT_TRUE(ecu.status().enabled);
+  cycle({});  // one frame set with EnableRequest=0 (DBW_EnableCmd is due on even cycles)
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_EQ(ecu.status().state, EcuState::kStandby);
+  EXPECT_EQ(ecu.reported_faults(), 0U);  // a release is not a fault
+  const auto r = ecu.request();
+  EXPECT_FALSE(r.steer_active);
+  EXPECT_FALSE(r.long_active);
+  EXPECT_FALSE(r.brake_active);
+  cycle(engaged());
+  cycle(engaged());  // asking again engages again (the release was the 0 -> 1 edge)
+  EXPECT_TRUE(ecu.status().enabled);
+}
+
+// The release must not wait for update(): between two ticks a released ECU actuates nothing.
+TEST_F(EcuTest, EnableRequestZeroReleasesOnTheFrame) {
+  for (int i = 0; i < 6; ++i) cycle(engaged());
+  ASSERT_TRUE(ecu.status().enabled);
+  Collect sink;
+  encoder.encode({}, {now, tick++}, sink);
+  for (const auto& f : sink.frames) ecu.on_frame(f, now);
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_FALSE(ecu.request().steer_active);
+}
+
+// "The ECU engages only while this arrives on time with a valid counter and checksum and
+// EnableRequest=1": a frame out of counter sequence is not a valid command, in any state.
+TEST_F(EcuTest, FrameOutOfCounterSequenceIsNotApplied) {
+  for (int i = 0; i < 5; ++i) cycle({});
+  // Another sender's enable frame repeating the daemon's last counter: must not engage.
+  Collect sink;
+  encoder.encode(engaged(), {now, tick - 1}, sink);  // same cycle = same counters as before
+  for (const auto& f : sink.frames) ecu.on_frame(f, now);
+  ecu.update(now, {});
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_GE(ecu.status().commands_bad_counter, 1U);
+  EXPECT_FALSE(ecu.request().steer_active);
+}
+
+// A frame out of sequence refreshes no timeout: a stuck sender repeating one frame (the same
+// counter every time) lets the ECU time out instead of holding it enabled.
+TEST_F(EcuTest, RepeatedFrameDoesNotHoldTheEnable) {
+  for (int i = 0; i < 6; ++i) cycle(engaged());  // the next cycle carries DBW_EnableCmd
+  ASSERT_TRUE(ecu.status().enabled);
+  Collect sink;
+  encoder.encode(engaged(), {now, tick++}, sink);
+  for (int i = 0; i < 30; ++i) {  // 300 ms of the same frames
+    for (const auto& f : sink.frames) ecu.on_frame(f, now);
+    now += kPeriod;
+    ecu.update(now, {});
+  }
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_NE(ecu.reported_faults(), 0U);
+}
+
+// Values of a frame that is not applied (wrong counter) never reach the actuators later.
+TEST_F(EcuTest, RejectedFrameValuesAreNeverUsed) {
+  for (int i = 0; i < 6; ++i) cycle({});
+  Collect forged;
+  encoder.encode(engaged(0.5), {now, tick - 1}, forged);  // repeats the counters: rejected
+  for (const auto& f : forged.frames) {
+    if (f.id == 0x061) ecu.on_frame(f, now);  // only the steering command
+  }
+  Collect good;
+  encoder.encode(engaged(0.1), {now, tick++}, good);
+  for (const auto& f : good.frames) {
+    if (f.id != 0x061) ecu.on_frame(f, now);  // a valid enable, no new steering command
+  }
+  now += kPeriod;
+  ecu.update(now, {});
+  ASSERT_TRUE(ecu.status().enabled);
+  EXPECT_GT(std::abs(ecu.request().steer_angle_rad - 0.5), 0.1)
+      << "the rejected 0.5 rad steering command was applied";
 }
 
 TEST_F(EcuTest, SimulatorReportsDecodeToTheGroundTruth) {

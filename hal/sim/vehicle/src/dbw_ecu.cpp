@@ -43,7 +43,11 @@ const char* to_string(EcuState state) {
 }
 
 DbwEcu::DbwEcu(const vehicle::Profile& profile, EcuParams params)
-    : profile_(&profile), params_(params), decoder_(profile), tracks_(profile.commands.size()) {
+    : profile_(&profile),
+      params_(params),
+      decoder_(profile),
+      tracks_(profile.commands.size()),
+      accepted_(profile.commands.size()) {
   for (std::size_t i = 0; i < profile.commands.size(); ++i) {
     if (decoder_.carries(i, CommandQuantity::kEnable)) enable_message_ = i;
   }
@@ -55,6 +59,24 @@ void DbwEcu::disengage(EcuState why, const std::string& event) {
   status_.state = why;
   status_.last_event = event;
   needs_release_ = true;
+}
+
+bool DbwEcu::fresh(std::size_t message, std::int64_t now_ns) const {
+  const auto last = tracks_[message].last_ok_ns;
+  return last > 0 && now_ns - last <= params_.command_timeout_ns;
+}
+
+bool DbwEcu::actuator_requested(std::int64_t now_ns) const {
+  for (std::size_t i = 0; i < accepted_.size(); ++i) {
+    if (!fresh(i, now_ns)) continue;
+    const auto& v = accepted_[i];
+    if (v[idx(CommandQuantity::kSteerActive)] >= 0.5 ||
+        v[idx(CommandQuantity::kLongActive)] >= 0.5 ||
+        v[idx(CommandQuantity::kBrakeActive)] >= 0.5) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void DbwEcu::on_frame(const dbc::CanFrame& frame, std::int64_t now_ns) {
@@ -74,30 +96,38 @@ void DbwEcu::on_frame(const dbc::CanFrame& frame, std::int64_t now_ns) {
     }
     return;
   }
-  if (rx->counter && track.last_counter &&
-      !dbc::counter_follows(*spec.message, *track.last_counter, *rx->counter)) {
+  const bool in_sequence = !rx->counter || !track.last_counter ||
+                           dbc::counter_follows(*spec.message, *track.last_counter, *rx->counter);
+  track.last_counter = rx->counter;  // resynchronise on whatever arrived
+  if (!in_sequence) {
+    // Not a valid command (a stuck sender repeating itself, or a second sender on the bus):
+    // never applied, refreshes no timeout, and faults an engaged ECU.
     ++status_.commands_bad_counter;
     if (status_.enabled) {
       status_.faults |= bit(FaultKind::kCmdCounter);
       disengage(EcuState::kFault, "counter did not increment on " + spec.name);
     }
+    return;
   }
-  track.last_counter = rx->counter;
   track.last_ok_ns = now_ns;
   ++status_.commands_ok;
+  accepted_[rx->message] = decoder_.message_values(rx->message);
 
-  const auto& v = decoder_.values();
   if (enable_message_) {
     if (rx->message != *enable_message_) return;
-    enable_requested_ = v[idx(CommandQuantity::kEnable)] >= 0.5;
+    enable_requested_ = accepted_[rx->message][idx(CommandQuantity::kEnable)] >= 0.5;
   } else {
     // No enable message (e.g. GM): engaged while any actuator is asked to be active.
-    enable_requested_ = v[idx(CommandQuantity::kSteerActive)] >= 0.5 ||
-                        v[idx(CommandQuantity::kLongActive)] >= 0.5 ||
-                        v[idx(CommandQuantity::kBrakeActive)] >= 0.5;
+    enable_requested_ = actuator_requested(now_ns);
   }
   if (!enable_requested_) {
-    // Releasing is the operator's acknowledgement: command faults clear, re-enable allowed.
+    // "0 releases every actuator to the driver", at once (not at the next tick). Releasing is
+    // also the operator's acknowledgement: command faults clear, re-enable allowed.
+    if (status_.enabled) {
+      status_.enabled = false;
+      status_.state = EcuState::kStandby;
+      status_.last_event = "released (enable request 0)";
+    }
     needs_release_ = false;
     status_.faults &= ~kCommandFaults;
   }
@@ -111,26 +141,30 @@ void DbwEcu::update(std::int64_t now_ns, const DriverInput& driver) {
   const bool overriding =
       status_.override_steer || status_.override_accel || status_.override_brake;
 
-  std::int64_t newest_ns = 0;
+  bool commands_fresh = false;
   if (enable_message_) {
-    newest_ns = tracks_[*enable_message_].last_ok_ns;
+    commands_fresh = fresh(*enable_message_, now_ns);
   } else {
-    for (const auto& t : tracks_) newest_ns = std::max(newest_ns, t.last_ok_ns);
+    for (std::size_t i = 0; i < tracks_.size(); ++i) commands_fresh |= fresh(i, now_ns);
+    // Each actuator's own command going stale releases it; with none left asked, disengage.
+    enable_requested_ = actuator_requested(now_ns);
   }
-  const bool fresh = newest_ns > 0 && now_ns - newest_ns <= params_.command_timeout_ns;
   const std::uint32_t faults = status_.faults | injected_faults_;
 
   if (status_.enabled) {
     if (overriding) {
       disengage(EcuState::kOverride, "driver override");
-    } else if (!fresh) {
+    } else if (!commands_fresh) {
       ++status_.timeouts;
       status_.faults |= bit(FaultKind::kCmdTimeout);
       disengage(EcuState::kFault, "command timeout");
     } else if (faults != 0) {
       disengage(EcuState::kFault, "fault");
+    } else if (!enable_requested_) {
+      status_.enabled = false;
+      status_.last_event = "released (no actuator requested)";
     }
-  } else if (enable_requested_ && !needs_release_ && fresh && faults == 0 && !overriding) {
+  } else if (enable_requested_ && !needs_release_ && commands_fresh && faults == 0 && !overriding) {
     status_.enabled = true;
     status_.last_event = "enabled";
   }
@@ -151,10 +185,8 @@ ActuatorRequest DbwEcu::request() const {
   const auto& lim = profile_->limits;
   const double ratio = lim.steer_ratio > 0.0 ? lim.steer_ratio : 1.0;
   for (std::size_t i = 0; i < profile_->commands.size(); ++i) {
-    const bool fresh =
-        tracks_[i].last_ok_ns > 0 && now_ns_ - tracks_[i].last_ok_ns <= params_.command_timeout_ns;
-    if (!fresh) continue;  // each actuator releases on its own stale command
-    const auto& v = decoder_.message_values(i);
+    if (!fresh(i, now_ns_)) continue;  // each actuator releases on its own stale command
+    const auto& v = accepted_[i];
     const auto has = [&](CommandQuantity q) { return decoder_.carries(i, q); };
     if (has(CommandQuantity::kSteerAngle)) {
       r.steer_active =

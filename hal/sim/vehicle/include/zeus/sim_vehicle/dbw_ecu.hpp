@@ -66,12 +66,19 @@ class DbwEcu {
     std::optional<std::uint64_t> last_counter;
   };
   void disengage(EcuState why, const std::string& event);
+  // Message i's last valid frame is younger than the ECU's command timeout.
+  bool fresh(std::size_t message, std::int64_t now_ns) const;
+  // Some fresh command asks its actuator to be active (profiles without an enable message).
+  bool actuator_requested(std::int64_t now_ns) const;
 
   const vehicle::Profile* profile_;
   EcuParams params_;
   vehicle::CommandFrameDecoder decoder_;
   std::optional<std::size_t> enable_message_;  // the message carrying `enable`, if any
   std::vector<Track> tracks_;
+  // Per message, the quantities of its last valid frame (in sequence, checksum right): what the
+  // ECU acts on. The decoder's own copy also holds frames the ECU rejected.
+  std::vector<vehicle::CommandValues> accepted_;
   bool enable_requested_ = false;
   bool needs_release_ = false;  // after a disengagement: enable only after a 0 -> 1 edge
   std::int64_t now_ns_ = 0;
