@@ -39,6 +39,20 @@ foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
   endif()
 endforeach()
 
+# Issue 11's bus-side must-shows (zeusd's view of its bus, the simulated ECU, curvature in
+# closed loop): their own binary, so the findings run and fail on their own.
+zeus_gtest(NAME zeus_bus_integration_tests
+  SOURCES zeusd_curvature_test.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface
+  LABELS integration
+  TIMEOUT 90
+  PROCESSORS 2)
+foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-can)
+  if(TARGET ${exe})
+    add_dependencies(zeus_bus_integration_tests ${exe})
+  endif()
+endforeach()
+
 # Issue 6's live must-show: zeusd running the GNSS, LIDAR and camera drivers against their
 # simulators; its own binary because it alone needs the sensor simulators.
 zeus_gtest(NAME zeus_driver_integration_tests

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   double cruise_mps = 2.0;
   double steer_amplitude_rad = 0.1;
   bool engage = true;
+  double curvature_1pm = std::nan("");
   app.add_option("--name", name, "commander name");
   app.add_option("--log", log_path, "command log (one line per command)")->required();
   app.add_option("--pattern", pattern, "sine: steer sine + accelerate to cruise; hold: constant")
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   app.add_option("--cruise", cruise_mps, "target speed [m/s]");
   app.add_option("--steer-amplitude", steer_amplitude_rad, "sine amplitude [rad]");
   app.add_option("--engage", engage, "arm and engage (false: only send commands)");
+  app.add_option("--curvature", curvature_1pm, "steer by this path curvature [1/m] once in Drive");
   CLI11_PARSE(app, argc, argv);
 
   const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
@@ -94,6 +96,7 @@ int main(int argc, char** argv) {
     } else {
       command.accel_mps2 = accel_mps2;
     }
+    if (in_drive && std::isfinite(curvature_1pm)) command.curvature_1pm = curvature_1pm;
     // Logged before sending, stamped no later than the command itself: a SIGKILL between the
     // send and the log line must not hide a command the daemon did receive.
     const std::uint64_t sequence = car.next_sequence();

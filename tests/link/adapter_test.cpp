@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "zeus/link/command_adapter.hpp"
+#include "zeus/safety/limits.hpp"
 
 namespace zeus::link {
 namespace {
@@ -39,16 +40,36 @@ TEST(CommandAdapter, GearUnchangedMapsToNone) {
   EXPECT_EQ(std::get<safety::Command>(to_safety_command(w, 0, {})).gear, safety::Gear::kNone);
 }
 
-TEST(CommandAdapter, CurvatureNeedsWheelbase) {
+TEST(CommandAdapter, CurvatureNeedsWheelbaseAndSteerRatio) {
   auto w = wire_command();
   w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_CURVATURE;
   w.curvature_1pm = 0.1;
-  const auto refused = to_safety_command(w, 0, AdapterConfig{8.0, 0.0});
-  ASSERT_TRUE(std::holds_alternative<AdapterError>(refused));
-  EXPECT_EQ(std::get<AdapterError>(refused).field, "steer_mode");
-  const auto ok = to_safety_command(w, 0, AdapterConfig{8.0, 2.7});
-  ASSERT_TRUE(std::holds_alternative<safety::Command>(ok));
-  EXPECT_NEAR(std::get<safety::Command>(ok).steer_angle_rad, std::atan(0.27), 1e-12);
+  for (const auto& missing : {AdapterConfig{8.0, 0.0, 16.8}, AdapterConfig{8.0, 2.7, 0.0}}) {
+    const auto refused = to_safety_command(w, 0, missing);
+    ASSERT_TRUE(std::holds_alternative<AdapterError>(refused));
+    EXPECT_EQ(std::get<AdapterError>(refused).field, "steer_mode");
+  }
+}
+
+// The angle a curvature becomes is the profile's commanded angle (what steer_rad means on the
+// wire): the steering-wheel angle on GM (steer_ratio 16.8), the road-wheel angle on zeus_dbw
+// (steer_ratio 1). Issue 11: atan(L*k) alone steered a GM car 16.8x too little.
+TEST(CommandAdapter, CurvatureBecomesTheProfilesCommandedAngle) {
+  auto w = wire_command();
+  w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_CURVATURE;
+  w.curvature_1pm = 0.1;
+  const auto gm = to_safety_command(w, 0, AdapterConfig{8.0, 2.6, 16.8});
+  ASSERT_TRUE(std::holds_alternative<safety::Command>(gm));
+  EXPECT_NEAR(std::get<safety::Command>(gm).steer_angle_rad, 16.8 * std::atan(0.26), 1e-12);
+  const auto road = to_safety_command(w, 0, AdapterConfig{8.0, 2.7, 1.0});
+  ASSERT_TRUE(std::holds_alternative<safety::Command>(road));
+  EXPECT_NEAR(std::get<safety::Command>(road).steer_angle_rad, std::atan(0.27), 1e-12);
+  // ... and the core's own geometry maps that angle back to the commanded curvature.
+  safety::Limits limits;
+  limits.wheelbase_m = 2.6;
+  limits.steer_ratio = 16.8;
+  EXPECT_NEAR(safety::curvature_from_steer(limits, std::get<safety::Command>(gm).steer_angle_rad),
+              0.1, 1e-12);
 }
 
 TEST(CommandAdapter, GarbageIsNamed) {

@@ -4,11 +4,22 @@
 
 #include <cmath>
 
+#include "zeus/safety/limits.hpp"
+
 namespace zeus::link {
 
 namespace {
 AdapterError error(const char* field, double value, std::string_view why) {
   return AdapterError{field, value, fmt::format("{}={}: {}", field, value, why)};
+}
+
+// The core's geometry, so a curvature becomes the angle the core's lateral limits read back
+// as that curvature: the profile's commanded angle, not always the road wheel's.
+safety::Limits geometry(const AdapterConfig& config) {
+  safety::Limits limits;
+  limits.wheelbase_m = config.wheelbase_m;
+  limits.steer_ratio = config.steer_ratio;
+  return limits;
 }
 }  // namespace
 
@@ -28,11 +39,12 @@ std::variant<safety::Command, AdapterError> to_safety_command(const interface::C
       if (!std::isfinite(wire.curvature_1pm)) {
         return error("curvature_1pm", wire.curvature_1pm, "not finite");
       }
-      if (config.wheelbase_m <= 0.0) {
+      if (!(config.wheelbase_m > 0.0) || !(config.steer_ratio > 0.0)) {
         return error("steer_mode", wire.steer_mode,
-                     "curvature steering needs the vehicle's wheelbase (not configured)");
+                     "curvature steering needs the vehicle's wheelbase and steer ratio (not "
+                     "configured)");
       }
-      out.steer_angle_rad = std::atan(config.wheelbase_m * wire.curvature_1pm);
+      out.steer_angle_rad = safety::steer_from_curvature(geometry(config), wire.curvature_1pm);
       break;
     default:
       return error("steer_mode", wire.steer_mode, "unknown steering mode");

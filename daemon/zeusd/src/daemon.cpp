@@ -160,6 +160,7 @@ struct Daemon::Impl {
     link_config.authority.max_command_age_ns =
         static_cast<std::int64_t>(config.link.max_command_age_s * 1e9);
     link_config.adapter.wheelbase_m = profile.limits.wheelbase_m;
+    link_config.adapter.steer_ratio = profile.limits.steer_ratio;
     link_config.adapter.full_brake_decel_mps2 = profile.limits.brake_decel_max_mps2;
     const auto threads_before = process_thread_ids();
     try {

@@ -13,9 +13,16 @@ namespace zeus::itest {
 
 namespace {
 
-vehicle::Profile load_default_profile() {
-  auto profile = vehicle::load_profile(std::filesystem::path(ZEUS_SOURCE_DIR) /
-                                       "daemon/profiles/zeus_dbw.yaml");
+std::filesystem::path profile_path(const BenchOptions& options) {
+  return options.profile.empty()
+             ? std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/zeus_dbw.yaml"
+             : options.profile;
+}
+
+vehicle::Profile load_bench_profile(const BenchOptions& options) {
+  vehicle::LoadOptions load;
+  if (!options.dbc.empty()) load.dbc_override = options.dbc;
+  auto profile = vehicle::load_profile(profile_path(options), load);
   if (!profile) throw std::runtime_error(profile.error_message());
   return std::move(profile).value();
 }
@@ -42,9 +49,15 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
       bus_uri_("vbus:" + unique_bus_name(test_name)),
       domain_(domain_lease_.id()),
       config_(dir_ / "zeusd.yaml"),
-      profile_(load_default_profile()) {
-  std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(), "--bus", bus_uri_,
-                                       "--control", (dir_ / "sim.sock").string()};
+      profile_(load_bench_profile(options)) {
+  std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(),
+                                       "--bus",
+                                       bus_uri_,
+                                       "--control",
+                                       (dir_ / "sim.sock").string(),
+                                       "--profile",
+                                       profile_path(options).string()};
+  if (!options.dbc.empty()) sim_argv.insert(sim_argv.end(), {"--dbc", options.dbc.string()});
   sim_argv.insert(sim_argv.end(), options.sim_args.begin(), options.sim_args.end());
   sim_ = std::make_unique<ChildProcess>(sim_argv, dir_ / "sim.log");
   sim_->set_nice(-10);
@@ -57,7 +70,8 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   }
 
   std::ofstream config(config_);
-  config << "vehicle:\n  profile: " << ZEUS_SOURCE_DIR << "/daemon/profiles/zeus_dbw.yaml\n"
+  config << "vehicle:\n  profile: " << profile_path(options).string() << "\n"
+         << (options.dbc.empty() ? "" : "  dbc: " + options.dbc.string() + "\n")
          << "can:\n  bus: \"" << bus_uri_ << "\"\n"
          << "link:\n  domain_id: " << domain_ << "\n"
          << "control:\n  status_period_s: 0.5\n  shutdown_timeout_s: 15\n"

@@ -25,6 +25,10 @@ struct BenchOptions {
   std::vector<std::string> sim_args;
   std::vector<nlohmann::json> sim_requests;  // sent to the simulator before zeusd starts
   bool wait_for_feedback = true;  // false: zeusd may still be waiting for some report message
+  // The vehicle profile zeusd and the simulator run (empty: daemon/profiles/zeus_dbw.yaml),
+  // and a DBC overriding the profile's (empty: the profile's own).
+  std::filesystem::path profile;
+  std::filesystem::path dbc;
 };
 
 class Bench {

@@ -15,8 +15,11 @@ namespace zeus::link {
 struct AdapterConfig {
   // brake_fraction 1.0 is this deceleration (the vehicle profile's full friction braking).
   double full_brake_decel_mps2 = 8.0;
-  // > 0 enables curvature commands: road-wheel angle = atan(wheelbase * curvature).
+  // Both > 0 enable curvature commands. A curvature becomes the profile's commanded angle
+  // (safety::steer_from_curvature: steer_ratio * atan(wheelbase * curvature)), the angle
+  // steer_rad means on the wire: the steering wheel's on GM, the road wheel's on zeus_dbw.
   double wheelbase_m = 0.0;
+  double steer_ratio = 0.0;  // the profile's Limits::steer_ratio
 };
 
 struct AdapterError {
