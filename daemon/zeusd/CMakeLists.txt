@@ -33,6 +33,7 @@ if(zeusd_missing)
 else()
   zeus_library(NAME zeus_daemon
     SOURCES
+      src/bus_intake.cpp
       src/bus_recorder.cpp
       src/daemon.cpp
       src/sensor_hub.cpp

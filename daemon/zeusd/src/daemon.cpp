@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "zeus/can/open_bus.hpp"
+#include "zeus/daemon/bus_intake.hpp"
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/deadline_monitor.hpp"
 #include "zeus/daemon/event_loop.hpp"
@@ -72,6 +73,7 @@ struct Daemon::Impl {
   safety::Config safety_config;
   safety::State state;
   std::unique_ptr<can::CanBus> bus;
+  std::optional<BusIntake> intake;  // the bus's side of each step's Inputs
   // One step at a time: the loop's handlers and a command arriving on Cyclone's thread (which
   // steps right there, saving a thread wake-up) take it. Declared before `link`, whose
   // destructor waits for a running callback.
@@ -146,8 +148,14 @@ struct Daemon::Impl {
   }
 
   void open_bus() {
+    // Every frame, no filters: frames with our own TX ids must be seen (another sender), and
+    // neither backend delivers a node's own frames. Error frames come back too, so a
+    // controller state that changes twice between two receives is still seen.
+    can::BusOptions bus_options;
+    bus_options.deliver_error_frames = true;
+    intake.emplace(safety_config.tx_whitelist);
     try {
-      bus = can::open_bus(config.bus_uri);
+      bus = can::open_bus(config.bus_uri, bus_options);
       recorder.set_interface(bus->name());  // "vcan0", "bench": what candump would print
     } catch (const std::exception& e) {
       throw StartupError(fmt::format("{}: key 'can.bus': {}", config.source.string(), e.what()));
@@ -193,14 +201,20 @@ struct Daemon::Impl {
 
   // ---- inputs -------------------------------------------------------------------------------
 
+  // Feedback is stamped with its receive time (kernel / vbus stamp), not the drain time: a
+  // frame that waited in the queue while zeusd stalled must look as old as it is.
   void drain_bus() {
+    intake->begin_drain({monotonic_now_ns(), realtime_now_ns()});
     while (auto frame = bus->receive(std::chrono::nanoseconds(0))) {
       recorder.write(*frame);
-      if (auto event = decoder->decode(*frame, monotonic_now_ns())) {
+      intake->on_bus_state(bus->state());
+      const std::int64_t received_ns = intake->on_frame(*frame);
+      if (auto event = decoder->decode(*frame, received_ns)) {
         rx_events.push_back(*event);
         report_changed = true;
       }
     }
+    intake->on_bus_state(bus->state());  // error frames consumed by the last receive
   }
 
   void on_signal() {
@@ -361,12 +375,16 @@ struct Daemon::Impl {
     inputs.rx_events = rx_events;
     inputs.health = health;
     inputs.deadline_overruns = overruns_to_report;
+    inputs.foreign_frames = intake->foreign_frames();
+    inputs.foreign_id = intake->foreign_id();
+    inputs.bus_health = intake->bus_health();
     encoder->observe(decoder->report());
 
     const safety::StepResult result = safety::step(safety_config, state, inputs, started_ns);
     const safety::Mode before = state.mode;
     state = result.state;
     rx_events.clear();
+    intake->end_step(bus->state());
     report_changed = false;
     overruns_to_report = 0;
 

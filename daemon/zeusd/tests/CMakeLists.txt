@@ -17,4 +17,9 @@ if(TARGET zeus_daemon)
     SOURCES sensor_messages_test.cpp
     LIBS zeus_daemon
     LABELS unit)
+  # The bus side: receive stamps, foreign senders, controller state (issue 11).
+  zeus_gtest(NAME zeus_daemon_bus_tests
+    SOURCES bus_intake_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
 endif()
