@@ -42,7 +42,7 @@ endforeach()
 # Issue 11's bus-side must-shows (zeusd's view of its bus, the simulated ECU, curvature in
 # closed loop): their own binary, so the findings run and fail on their own.
 zeus_gtest(NAME zeus_bus_integration_tests
-  SOURCES zeusd_bus_test.cpp zeusd_curvature_test.cpp
+  SOURCES zeusd_bus_test.cpp zeusd_curvature_test.cpp zeusd_frames_on_bus_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface
   LABELS integration
   TIMEOUT 90

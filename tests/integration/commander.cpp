@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -45,8 +46,10 @@ int main(int argc, char** argv) {
   double curvature_1pm = std::nan("");
   app.add_option("--name", name, "commander name");
   app.add_option("--log", log_path, "command log (one line per command)")->required();
-  app.add_option("--pattern", pattern, "sine: steer sine + accelerate to cruise; hold: constant")
-      ->check(CLI::IsMember({"sine", "hold"}));
+  app.add_option("--pattern", pattern,
+                 "sine: steer sine + accelerate to cruise; hold: constant; shift_pulses: at "
+                 "standstill, shift Drive <-> Neutral with brake pulses just long enough")
+      ->check(CLI::IsMember({"sine", "hold", "shift_pulses"}));
   app.add_option("--rate-hz", rate_hz, "command rate");
   app.add_option("--duration-s", duration_s, "stop after this long (0 = until killed)");
   app.add_option("--accel", accel_mps2, "accel while below --cruise");
@@ -75,6 +78,11 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   auto next = start;
   bool engaged = !engage;
+  // shift_pulses: the gear asked for, and the brake pulse (full brake, then released for
+  // 0.35 s) that grows by 10 ms per try until the shift happens, then starts 30 ms shorter.
+  zeus::client::Gear shift_target = zeus::client::Gear::kDrive;
+  double pulse_s = 0.12;
+  double pulse_start_s = 0.0;
   bool armed = false;
   int attempts = 0;
   while (duration_s <= 0.0 ||
@@ -86,7 +94,23 @@ int main(int argc, char** argv) {
     zeus::client::Command command;
     command.gear = zeus::client::Gear::kDrive;
     const bool in_drive = state && state->gear == zeus::client::Gear::kDrive;
-    if (!in_drive) {
+    if (pattern == "shift_pulses") {
+      // A client braking just long enough for a shift and letting go at once: the brake
+      // reaches the hold threshold only at the end of a pulse, the gear request staying up
+      // (issue 11: gear frames left with the brake below the threshold).
+      if (state && state->gear == shift_target) {
+        shift_target = shift_target == zeus::client::Gear::kDrive ? zeus::client::Gear::kNeutral
+                                                                  : zeus::client::Gear::kDrive;
+        pulse_s = std::max(0.05, pulse_s - 0.04);  // the next try (this pulse ends as it was)
+        if (t - pulse_start_s < pulse_s) pulse_start_s = t - pulse_s;
+      } else if (t - pulse_start_s > pulse_s + 0.35) {
+        pulse_s += 0.01;
+        pulse_start_s = t;
+      }
+      command.gear = shift_target;
+      command.brake_fraction = t - pulse_start_s < pulse_s ? 1.0 : 0.0;
+      command.accel_mps2 = 0.0;
+    } else if (!in_drive) {
       // Shifting out of Park needs standstill with the brake held: hold it, ask for Drive.
       command.brake_fraction = 0.6;
       command.accel_mps2 = 0.0;

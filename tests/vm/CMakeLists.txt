@@ -27,3 +27,14 @@ add_test(NAME vm.zeusd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/zeusd_vm_test.sh ${CM
 set_tests_properties(vm.zeusd PROPERTIES
   REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-dbc"
   LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 320 RESOURCE_LOCK zeus_vm PROCESSORS 2)
+
+# Issue 11's CAN findings on vcan0 (zeusd_bus_scenario.sh): a stall's queued feedback judged by
+# its kernel receive stamp, cansend / zeus-can replay of zeusd's own ids, a controller error
+# frame. STANDBY only, so no client: one boot, four injections, each a bounded wait.
+add_test(NAME vm.zeusd_bus
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm
+          --out ${CMAKE_BINARY_DIR}/vm/zeusd-bus-out --timeout 240 --icount 0 --smp 1
+          -- ${CMAKE_CURRENT_SOURCE_DIR}/zeusd_bus_scenario.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(vm.zeusd_bus PROPERTIES
+  REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-dbc;${CMAKE_BINARY_DIR}/bin/zeus-can"
+  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 280 RESOURCE_LOCK zeus_vm PROCESSORS 2)

@@ -27,6 +27,17 @@ std::vector<dbc::CanFrame> BusProbe::frames() const {
   return frames_;
 }
 
+std::size_t BusProbe::size() const {
+  std::lock_guard lock(mutex_);
+  return frames_.size();
+}
+
+std::vector<dbc::CanFrame> BusProbe::frames_since(std::size_t first) const {
+  std::lock_guard lock(mutex_);
+  if (first >= frames_.size()) return {};
+  return {frames_.begin() + static_cast<std::ptrdiff_t>(first), frames_.end()};
+}
+
 const dbc::Message* BusProbe::message(const std::string& name) const {
   return dbc_->find_message(name);
 }

@@ -25,6 +25,9 @@ class BusProbe {
   BusProbe& operator=(const BusProbe&) = delete;
 
   std::vector<dbc::CanFrame> frames() const;
+  // How many frames are recorded, and the ones from index `first` on (cheap to poll).
+  std::size_t size() const;
+  std::vector<dbc::CanFrame> frames_since(std::size_t first) const;
   // Frames of message `name` after `since_wall_ns`, with the value of `signal`.
   struct Sample {
     std::int64_t stamp_ns;

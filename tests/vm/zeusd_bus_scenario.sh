@@ -1,0 +1,122 @@
+#!/bin/sh
+# zeusd_bus_scenario.sh BUILD_DIR — runs INSIDE the guest (see run_in_vm.sh): issue 11's CAN
+# findings on the kernel's vcan0, zeusd + zeus-vehicle-sim in STANDBY (no client needed):
+#   1. zeusd stalls (SIGSTOP), the ECU falls silent, zeusd resumes and steps before the ECU
+#      does: the queued frames carry their kernel receive stamps -> FAULT rx_lag;
+#   2. `cansend` of a valid DBW_EnableCmd (counter and CRC from `zeus-dbc encode`): one of
+#      zeusd's own ids from another sender -> foreign_sender;
+#   3. `zeus-can replay` of the bus recorded so far (candump -L) -> foreign_sender again;
+#   4. `cansend` of a controller error frame (error-passive, as a CAN driver emits it; vcan has
+#      no controller of its own) -> bus_error.
+# zeusd stays in FAULT from 1 on and keeps reporting what it detects each step ("faults ..."
+# lines), so each injection is judged by a new line naming its fault. Every wait is bounded;
+# the logs land in $ZEUS_VM_OUT/zeusd_bus.
+set -u
+build="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+src="$(cd "$here/../.." && pwd)"
+dbc="$src/dbc/zeus_dbw.dbc"
+work="$(mktemp -d /tmp/zeusd-bus-vm.XXXXXX)"  # tmpfs: the sim's UNIX socket cannot live on 9p
+pids=""
+
+say() { echo "[vm.zeusd_bus $(date -u +%T)] $*"; }
+start() { # start NAME NICE CMD...: background process, output in $work/NAME.log
+  name="$1" nice="$2"; shift 2
+  nice -n "$nice" "$@" >"$work/$name.log" 2>&1 &
+  eval "pid_$name=$!"
+  pids="$! $pids"
+}
+stop_all() {
+  for p in $pids; do kill -KILL "$p" 2>/dev/null; done
+  for p in $pids; do wait "$p" 2>/dev/null; done
+  pids=""
+  rm -rf "$ZEUS_VM_OUT/zeusd_bus" && mkdir -p "$ZEUS_VM_OUT/zeusd_bus"
+  for f in "$work"/*; do
+    [ -f "$f" ] && cp "$f" "$ZEUS_VM_OUT/zeusd_bus/"
+  done
+}
+fail() {
+  say "FAIL: $*"
+  for f in zeusd sim bus replay; do
+    [ -f "$work/$f.log" ] && { echo "--- $f.log (tail)"; tail -n 15 "$work/$f.log"; }
+  done
+  stop_all
+  exit 1
+}
+count() { grep -c -- "$2" "$1" 2>/dev/null; }
+# wait_count FILE PATTERN N SECONDS: until FILE has N lines matching PATTERN.
+wait_count() {
+  deadline=$(($(date +%s) + $4))
+  while [ "$(count "$1" "$2")" -lt "$3" ]; do
+    [ "$(date +%s)" -ge "$deadline" ] && return 1
+    sleep 0.05
+  done
+}
+
+[ -n "${ZEUS_VM_OUT:-}" ] || { echo "vm.zeusd_bus: runs inside run_in_vm.sh (needs ZEUS_VM_OUT)"; exit 1; }
+for exe in zeusd zeus-vehicle-sim zeus-dbc zeus-can; do
+  [ -x "$build/bin/$exe" ] || { echo "vm.zeusd_bus: $build/bin/$exe not built"; exit 1; }
+done
+command -v candump >/dev/null && command -v cansend >/dev/null || { echo "vm.zeusd_bus: can-utils missing"; exit 1; }
+
+cat >"$work/zeusd.yaml" <<EOF
+vehicle:
+  profile: $src/daemon/profiles/zeus_dbw.yaml
+can:
+  bus: "socketcan:vcan0"
+link:
+  enabled: false
+control:
+  status_period_s: 0.5
+EOF
+t0=$(date +%s)
+start bus 0 candump -L vcan0
+start sim -10 "$build/bin/zeus-vehicle-sim" --bus socketcan:vcan0 --control "$work/sim.sock"
+start zeusd -10 "$build/bin/zeusd" --config "$work/zeusd.yaml"
+enable_frame="$("$build/bin/zeus-dbc" encode "$dbc" DBW_EnableCmd EnableRequest=1 --counter 5 \
+  --integrity crc8_j1850:Checksum:Counter)" || fail "zeus-dbc encode"
+wait_count "$work/zeusd.log" "feedback_complete " 1 60 || fail "zeusd never heard every report"
+say "zeusd up after $(($(date +%s) - t0)) s"
+cansend >/dev/null 2>&1  # paged in now, not inside a timed phase
+
+# 1. A stall hides no feedback gap.
+kill -STOP "$pid_zeusd"
+sleep 0.02
+kill -STOP "$pid_sim"
+sleep 0.4
+sent="$(count "$work/bus.log" " vcan0 061#")"
+kill -CONT "$pid_zeusd"
+# zeusd's next DBW_SteeringCmd on the bus: it has stepped once since it resumed.
+wait_count "$work/bus.log" " vcan0 061#" $((sent + 1)) 10 || fail "zeusd did not step after SIGCONT"
+kill -CONT "$pid_sim"
+wait_count "$work/zeusd.log" " to=FAULT " 1 5 || fail "no FAULT after the stall (rx_lag hidden)"
+wait_count "$work/zeusd.log" "faults .*rx_lag" 1 5 || fail "FAULT after the stall, but not rx_lag"
+say "stall: FAULT rx_lag"
+sleep 0.5  # the ECU's feedback is fresh again; zeusd stays in FAULT
+
+# 2. Another sender of zeusd's own DBW_EnableCmd.
+cansend vcan0 "$enable_frame" || fail "cansend $enable_frame"
+wait_count "$work/zeusd.log" "faults .*foreign_sender" 1 5 || fail "no foreign_sender after cansend"
+say "cansend $enable_frame: foreign_sender"
+
+# 3. The recording so far, replayed.
+seen="$(count "$work/zeusd.log" "faults .*foreign_sender")"
+cp "$work/bus.log" "$work/old.log"
+start replay 0 "$build/bin/zeus-can" replay socketcan:vcan0 "$work/old.log"
+wait_count "$work/zeusd.log" "faults .*foreign_sender" $((seen + 1)) 20 || fail "no foreign_sender during zeus-can replay"
+kill -INT "$pid_replay" 2>/dev/null
+say "zeus-can replay: foreign_sender"
+
+# 4. The controller goes error-passive (CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE).
+cansend vcan0 20000004#0020000000000000 || fail "cansend of an error frame refused"
+wait_count "$work/zeusd.log" "faults .*bus_error" 1 5 || fail "no bus_error after an error-passive error frame"
+say "error-passive error frame: bus_error"
+
+kill -INT "$pid_zeusd"
+n=0
+while kill -0 "$pid_zeusd" 2>/dev/null && [ $n -lt 50 ]; do sleep 0.2; n=$((n + 1)); done
+kill -TERM "$pid_bus"
+sleep 0.3
+stop_all
+say "scenario done after $(($(date +%s) - t0)) s in the guest"
+rm -rf "$work"
