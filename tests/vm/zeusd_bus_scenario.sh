@@ -83,12 +83,19 @@ cansend >/dev/null 2>&1  # paged in now, not inside a timed phase
 kill -STOP "$pid_zeusd"
 sleep 0.02
 kill -STOP "$pid_sim"
+# Listening for zeusd's next DBW_SteeringCmd before it resumes: candump exits on that frame, so
+# the ECU resumes right after zeusd's first step (polling a log would take longer than the
+# 100 ms lag limit in guest time, and the drain-time stamps would fault too).
+candump -n 1 vcan0,061:7FF >"$work/first_step.log" 2>&1 &
+first_step=$!
 sleep 0.4
-sent="$(count "$work/bus.log" " vcan0 061#")"
+(sleep 10; kill "$first_step" 2>/dev/null) &
+bound=$!
 kill -CONT "$pid_zeusd"
-# zeusd's next DBW_SteeringCmd on the bus: it has stepped once since it resumed.
-wait_count "$work/bus.log" " vcan0 061#" $((sent + 1)) 10 || fail "zeusd did not step after SIGCONT"
+wait "$first_step"
 kill -CONT "$pid_sim"
+kill "$bound" 2>/dev/null
+grep -q " 061 " "$work/first_step.log" || fail "zeusd did not step within 10 s after SIGCONT"
 wait_count "$work/zeusd.log" " to=FAULT " 1 5 || fail "no FAULT after the stall (rx_lag hidden)"
 wait_count "$work/zeusd.log" "faults .*rx_lag" 1 5 || fail "FAULT after the stall, but not rx_lag"
 say "stall: FAULT rx_lag"
