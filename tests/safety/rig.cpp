@@ -47,7 +47,9 @@ void TestEncoder::encode(const Actuation& a, const TxTick& tick, FrameSink& sink
   dbc::CanFrame lon = frame(kLongCmdId);
   lon.data[0] = static_cast<std::uint8_t>((a.enable ? 1 : 0) | (static_cast<int>(a.gear) << 1));
   put_i32(lon, 1, static_cast<std::int32_t>(std::lround(a.accel_mps2 * 1e3)));
-  lon.data[5] = static_cast<std::uint8_t>(std::lround(a.brake_decel_mps2 * 50.0));
+  Limits split;
+  split.propulsion_min_mps2 = propulsion_min_mps2;
+  lon.data[5] = static_cast<std::uint8_t>(std::lround(friction_brake_mps2(split, a) * 50.0));
   sink.send(lon);
 
   if (bad_only_when_enabled && !a.enable) return;
@@ -123,7 +125,6 @@ zeus::hal::DriverHealth health_of(const std::string& name, zeus::hal::HealthStat
 
 Rig::Rig() : config(make_config(&encoder)), counters_(kMaxRxMessages, 0) {
   report.gear = Gear::kDrive;
-  report.dbw_enabled = true;
 }
 
 const Outputs& Rig::tick(std::optional<Command> command, std::vector<Request> requests, TimeNs dt) {
@@ -137,7 +138,13 @@ const Outputs& Rig::tick(std::optional<Command> command, std::vector<Request> re
   }
   events.insert(events.end(), extra_events.begin(), extra_events.end());
   extra_events.clear();
-  Inputs in;
+  if (ecu_follows_enable) report.dbw_enabled = state.last_sent.enable;
+  if (wheel_speeds_follow) {
+    report.has_wheel_speeds = true;
+    report.wheel_speed_mps.fill(report.speed_mps);
+  }
+  Inputs in = inputs;
+  in.lease = lease;
   in.command = command;
   in.requests = requests;
   if (send_report && !feedback_silent) {
@@ -161,6 +168,7 @@ Command Rig::command(double steer_rad, double accel_mps2, double brake_mps2, Gea
   c.accel_mps2 = accel_mps2;
   c.brake_decel_mps2 = brake_mps2;
   c.gear = gear;
+  c.lease = lease;
   return c;
 }
 

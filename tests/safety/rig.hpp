@@ -26,6 +26,9 @@ class TestEncoder final : public CommandEncoder {
   std::uint32_t extra_frame_id = 0;    // nonzero: also emit this id (off the whitelist)
   int extra_frames = 0;                // emit this many more whitelisted frames
   bool bad_only_when_enabled = false;  // misbehave only while enable is set
+  // Its brake byte is the friction brake's share (friction_brake_mps2 with this floor), as a
+  // profile's encoder splits: keep equal to Config::limits.propulsion_min_mps2.
+  double propulsion_min_mps2 = Limits{}.propulsion_min_mps2;
 };
 
 // The TestEncoder's frames read back for the core's TX decode check (make_config sets it).
@@ -89,6 +92,12 @@ class Rig {
   std::uint32_t overruns = 0;
   double hold_steer = 0.0;
   double hold_accel = 0.0;
+  std::uint64_t lease = 0;  // Inputs::lease, and the lease command() stamps
+  // The ECU reports dbw_enabled = the enable we sent in the previous step (it follows).
+  bool ecu_follows_enable = true;
+  // Wheel speeds reported (has_wheel_speeds) and set to the vehicle speed at every tick.
+  bool wheel_speeds_follow = false;
+  Inputs inputs;  // the fields tick() does not set (bus health, foreign frames, GNSS speed)
 
  private:
   std::vector<std::uint32_t> counters_;
