@@ -21,4 +21,9 @@ if(TARGET zeus_daemon)
     SOURCES bus_recorder_test.cpp
     LIBS zeus_daemon
     LABELS unit)
+  # The bus side: receive stamps, foreign senders, controller state (issue 11).
+  zeus_gtest(NAME zeus_daemon_bus_tests
+    SOURCES bus_intake_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
 endif()

@@ -30,6 +30,10 @@ struct BenchOptions {
   // Only for a test that makes zeusd put frames outside the envelope on the bus on purpose:
   // say why in the test.
   bool check_envelope = true;
+  // The vehicle profile zeusd and the simulator run (empty: daemon/profiles/zeus_dbw.yaml),
+  // and a DBC overriding the profile's (empty: the profile's own).
+  std::filesystem::path profile;
+  std::filesystem::path dbc;
 };
 
 class Bench {
