@@ -12,7 +12,7 @@ target_link_libraries(link_peer PRIVATE zeus_link zeus_client CLI11::CLI11)
 set_target_properties(link_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 zeus_gtest(NAME link_integration_tests
-  SOURCES roundtrip_test.cpp liveliness_test.cpp zeusctl_test.cpp process.cpp
+  SOURCES roundtrip_test.cpp liveliness_test.cpp zeusctl_test.cpp lease_test.cpp process.cpp
   LIBS zeus_link zeus_client zeus_test_common
   LABELS integration
   TIMEOUT 60)
@@ -45,4 +45,32 @@ if(TARGET zeus_itest_support)
       endif()
     endforeach()
   endif()
+endif()
+
+# Issue 11's stop path: hostile and crowding participants (link_forger; link_legacy_names writes
+# the old unbounded Request type) against a real zeusd, zeus-vehicle-sim and zeusctl.
+add_executable(link_forger forger.cpp)
+zeus_target_defaults(link_forger)
+target_link_libraries(link_forger PRIVATE zeus_interface CLI11::CLI11)
+set_target_properties(link_forger PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+idlc_generate(TARGET link_legacy_idl FILES idl/legacy_request.idl FEATURES case-sensitive
+  DEFAULT_EXTENSIBILITY final)
+add_executable(link_legacy_names legacy_names.cpp)
+target_compile_features(link_legacy_names PRIVATE cxx_std_20)  # generated C: not our warnings
+target_link_libraries(link_legacy_names PRIVATE link_legacy_idl zeus_interface)
+set_target_properties(link_legacy_names PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+if(TARGET zeus_itest_support)
+  zeus_gtest(NAME link_stop_path_tests
+    SOURCES stop_path_test.cpp
+    LIBS zeus_itest_support zeus_client zeus_interface
+    LABELS integration
+    TIMEOUT 120
+    PROCESSORS 2)
+  foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeusctl link_forger link_legacy_names)
+    if(TARGET ${exe})
+      add_dependencies(link_stop_path_tests ${exe})
+    endif()
+  endforeach()
 endif()

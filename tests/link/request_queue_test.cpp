@@ -1,0 +1,123 @@
+// RequestQueue (pure): per-sender bounds, stops first, per-sender reply caches (issue 11: a
+// flood of disarm requests delayed an e-stop by 19.6 s and evicted its cached reply).
+#include "zeus/link/request_queue.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace zeus::link {
+namespace {
+
+QueuedRequest req(const std::string& sender, std::uint64_t id, RequestType type,
+                  std::int64_t now = 0) {
+  return QueuedRequest{sender, "name", id, type, now};
+}
+
+TEST(RequestQueue, AFloodFromOneSenderIsBoundedAndNeverDelaysAnotherSendersEstop) {
+  RequestQueue q;
+  int accepted = 0;
+  for (std::uint64_t id = 1; id <= 10'000; ++id) {
+    accepted += q.offer(req("flooder", id, RequestType::kDisarm)) ? 1 : 0;
+  }
+  EXPECT_EQ(accepted, 4);  // pending_per_sender
+  EXPECT_EQ(q.dropped(), 10'000u - 4);
+  EXPECT_TRUE(q.offer(req("operator", 1, RequestType::kEstop)));
+  const auto batch = q.take(8);
+  ASSERT_FALSE(batch.empty());
+  EXPECT_EQ(batch.front().client_id, "operator");  // the estop first, not behind 4 disarms
+  EXPECT_EQ(batch.front().type, RequestType::kEstop);
+  EXPECT_EQ(batch.size(), 5u);
+  EXPECT_EQ(q.pending(), 0u);
+}
+
+TEST(RequestQueue, StopsComeBeforeOtherRequestsStrongestFirst) {
+  RequestQueue q;
+  ASSERT_TRUE(q.offer(req("a", 1, RequestType::kArm)));
+  ASSERT_TRUE(q.offer(req("b", 1, RequestType::kDisarm)));
+  ASSERT_TRUE(q.offer(req("c", 1, RequestType::kDisengage)));
+  ASSERT_TRUE(q.offer(req("d", 1, RequestType::kEngage)));
+  ASSERT_TRUE(q.offer(req("e", 1, RequestType::kEstop)));
+  EXPECT_TRUE(q.stop_pending());
+  const auto batch = q.take(8);
+  ASSERT_EQ(batch.size(), 5u);
+  EXPECT_EQ(batch[0].type, RequestType::kEstop);
+  EXPECT_EQ(batch[1].type, RequestType::kDisengage);
+  EXPECT_EQ(batch[2].type, RequestType::kDisarm);
+  EXPECT_FALSE(is_stop(batch[3].type));
+  EXPECT_FALSE(is_stop(batch[4].type));
+  EXPECT_FALSE(q.stop_pending());
+}
+
+TEST(RequestQueue, ASendersOwnStopOvertakesItsEarlierArm) {
+  RequestQueue q;
+  ASSERT_TRUE(q.offer(req("a", 1, RequestType::kArm)));
+  ASSERT_TRUE(q.offer(req("a", 2, RequestType::kEstop)));
+  const auto batch = q.take(8);
+  ASSERT_EQ(batch.size(), 2u);
+  EXPECT_EQ(batch[0].request_id, 2u);
+  EXPECT_EQ(batch[1].request_id, 1u);
+}
+
+TEST(RequestQueue, TakeIsBoundedAndRoundRobinOverSenders) {
+  RequestQueue q;
+  for (const char* s : {"a", "b", "c"}) {
+    for (std::uint64_t id = 1; id <= 4; ++id) ASSERT_TRUE(q.offer(req(s, id, RequestType::kArm)));
+  }
+  const auto first = q.take(3);
+  ASSERT_EQ(first.size(), 3u);
+  EXPECT_EQ(first[0].client_id, "a");
+  EXPECT_EQ(first[1].client_id, "b");
+  EXPECT_EQ(first[2].client_id, "c");
+  // The next take starts with the next sender; each sender's own order is kept.
+  const auto second = q.take(3);
+  ASSERT_EQ(second.size(), 3u);
+  EXPECT_EQ(second[0].client_id, "b");
+  EXPECT_EQ(second[0].request_id, 2u);
+  EXPECT_EQ(q.pending(), 6u);
+}
+
+TEST(RequestQueue, ResendsAreRecognisedWhilePendingAndAnsweredFromTheCache) {
+  RequestQueue q;
+  EXPECT_EQ(q.lookup("a", 7, 0).seen, RequestQueue::Seen::kNew);
+  ASSERT_TRUE(q.offer(req("a", 7, RequestType::kEstop)));
+  EXPECT_EQ(q.lookup("a", 7, 0).seen, RequestQueue::Seen::kPending);
+  q.take(8);
+  q.remember("a", 7, Answer{6, true, "", "SAFE_STOP"}, 0);
+  const auto again = q.lookup("a", 7, 0);
+  ASSERT_EQ(again.seen, RequestQueue::Seen::kAnswered);
+  ASSERT_TRUE(again.answer);
+  EXPECT_TRUE(again.answer->accepted);
+  EXPECT_EQ(again.answer->state, "SAFE_STOP");
+}
+
+TEST(RequestQueue, AFloodOfAnswersEvictsOnlyTheFloodersOwn) {
+  RequestQueue q;
+  q.remember("operator", 1, Answer{6, true, "", "SAFE_STOP"}, 0);
+  for (std::uint64_t id = 1; id <= 100'000; ++id) {
+    q.remember("flooder", id, Answer{2, false, "not allowed", "ENGAGED"}, 0);
+  }
+  EXPECT_EQ(q.lookup("operator", 1, 0).seen, RequestQueue::Seen::kAnswered);
+  EXPECT_EQ(q.lookup("flooder", 100'000, 0).seen, RequestQueue::Seen::kAnswered);
+  EXPECT_EQ(q.lookup("flooder", 1, 0).seen, RequestQueue::Seen::kNew);  // its own, evicted
+}
+
+TEST(RequestQueue, ManySendersEvictTheLongestSilentWithNothingWaiting) {
+  RequestQueue q(RequestQueue::Limits{4, 32, 3});
+  q.remember("old", 1, Answer{}, 10);
+  ASSERT_TRUE(q.offer(req("busy", 1, RequestType::kArm, 5)));  // waiting: never evicted
+  q.remember("recent", 1, Answer{}, 30);
+  q.remember("new", 1, Answer{}, 40);
+  EXPECT_EQ(q.senders(), 3u);
+  EXPECT_EQ(q.lookup("old", 1, 40).seen, RequestQueue::Seen::kNew);
+  EXPECT_EQ(q.lookup("busy", 1, 40).seen, RequestQueue::Seen::kPending);
+  EXPECT_EQ(q.lookup("recent", 1, 40).seen, RequestQueue::Seen::kAnswered);
+  // Every slot waiting: a further sender's request is dropped, not anyone's queue.
+  ASSERT_TRUE(q.offer(req("recent", 2, RequestType::kArm, 41)));
+  ASSERT_TRUE(q.offer(req("new", 2, RequestType::kArm, 41)));
+  EXPECT_FALSE(q.offer(req("stranger", 1, RequestType::kEstop, 42)));
+  EXPECT_EQ(q.pending(), 3u);
+}
+
+}  // namespace
+}  // namespace zeus::link
