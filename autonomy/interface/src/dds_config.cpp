@@ -27,7 +27,7 @@ constexpr int kTrimThreshold = 256 << 20;  // return memory to the kernel only b
 // net.core.rmem_max; Cyclone treats `max` as a wish (it continues with what it got) but `min`
 // as a requirement (dds_create_participant fails when the kernel grants less), so the size
 // goes in `max` and `min` stays Cyclone's soft default: it must start on any kernel.
-std::string common_tail(unsigned max_participants, std::string_view peers_xml,
+std::string common_tail(unsigned max_participant_index, std::string_view peers_xml,
                         std::string_view sizes_xml) {
   return fmt::format(
       "<AllowMulticast>false</AllowMulticast>{}</General>"
@@ -39,7 +39,7 @@ std::string common_tail(unsigned max_participants, std::string_view peers_xml,
       "<SocketSendBufferSize min=\"default\" max=\"{}\"/></Internal>"
       "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>"
       "</Domain></CycloneDDS>",
-      sizes_xml, max_participants, peers_xml, kReceiveBufferWish, kSendBufferWish);
+      sizes_xml, max_participant_index, peers_xml, kReceiveBufferWish, kSendBufferWish);
 }
 
 // Every multi-MB sample is a fresh allocation in Cyclone (reassembly, deserialisation,
@@ -55,15 +55,15 @@ void keep_heap_for_large_samples() {
 
 }  // namespace
 
-std::string loopback_config_xml(unsigned max_participants) {
+std::string loopback_config_xml(unsigned max_participant_index) {
   return "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
          "<Interfaces><NetworkInterface name=\"lo\"/></Interfaces>" +
-         common_tail(max_participants, "<Peer Address=\"127.0.0.1\"/>",
+         common_tail(max_participant_index, "<Peer Address=\"127.0.0.1\"/>",
                      "<MaxMessageSize>65500B</MaxMessageSize><FragmentSize>62000B</FragmentSize>");
 }
 
 std::string two_host_config_xml(std::string_view interface, const std::vector<std::string>& peers,
-                                unsigned max_participants) {
+                                unsigned max_participant_index) {
   std::string peers_xml;
   for (const auto& peer : peers) peers_xml += fmt::format("<Peer Address=\"{}\"/>", peer);
   // Real links have a 1500 B MTU: keep Cyclone's default message and fragment sizes there.
@@ -71,7 +71,7 @@ std::string two_host_config_xml(std::string_view interface, const std::vector<st
              "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
              "<Interfaces><NetworkInterface name=\"{}\"/></Interfaces>",
              interface) +
-         common_tail(max_participants, peers_xml, "");
+         common_tail(max_participant_index, peers_xml, "");
 }
 
 std::uint32_t domain_from_env(std::uint32_t fallback) {

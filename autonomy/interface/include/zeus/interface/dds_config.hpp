@@ -35,14 +35,23 @@ struct DdsConfig {
   std::string config_xml;
 };
 
-// The default: loopback only. max_participants bounds unicast discovery (Cyclone probes one
-// port per participant index on each peer).
-std::string loopback_config_xml(unsigned max_participants = 24);
+// Without multicast, discovery is unicast to each peer address at the ports of participant
+// indices 0..max: every process on a host takes the first free index of its domain (Cyclone
+// uses one index per process and domain, however many participants the process creates), and
+// one beyond max fails ("Failed to find a free participant index"). 119 is the most the
+// standard port mapping holds: the ports of index 120 would be the next domain's (250 ports
+// per domain, 2 per index, from offset 10), so with 119 a host runs 120 zeus processes per
+// domain and domains never cross. It costs one SPDP datagram per index and peer per
+// announcement, on loopback.
+inline constexpr unsigned kMaxParticipantIndex = 119;
+
+// The default: loopback only.
+std::string loopback_config_xml(unsigned max_participant_index = kMaxParticipantIndex);
 
 // Two hosts: bind to `interface` (e.g. "eth1", "veth-zeus0") and discover the given peer
 // addresses by unicast only (no multicast anywhere).
 std::string two_host_config_xml(std::string_view interface, const std::vector<std::string>& peers,
-                                unsigned max_participants = 24);
+                                unsigned max_participant_index = kMaxParticipantIndex);
 
 // The domain from ZEUS_DDS_DOMAIN, else `fallback`. Throws std::invalid_argument on garbage.
 std::uint32_t domain_from_env(std::uint32_t fallback = 0);
