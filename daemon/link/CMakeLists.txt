@@ -1,7 +1,7 @@
 # zeus_link: the daemon side of the autonomy link. The command authority and the wire ->
 # safety-core adapter are pure (zeus_link_authority, no DDS); daemon_link wires them to DDS.
 zeus_library(NAME zeus_link_authority
-  SOURCES src/command_authority.cpp src/command_adapter.cpp
+  SOURCES src/command_authority.cpp src/command_adapter.cpp src/request_queue.cpp
   PUBLIC_LIBS zeus_interface zeus_safety
   PRIVATE_LIBS fmt::fmt)
 

@@ -15,10 +15,11 @@ zeus_library(NAME zeus_daemon_core
     src/logging.cpp
     src/process_threads.cpp
     src/shutdown_sequencer.cpp
+    src/step_log.cpp
     src/step_scheduler.cpp
     src/systemd_notifier.cpp
-  PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads
-  PRIVATE_LIBS yaml-cpp fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
+  PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads fmt::fmt
+  PRIVATE_LIBS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
 set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link zeus_hal_gnss zeus_hal_lidar zeus_hal_camera)
 set(zeusd_missing "")

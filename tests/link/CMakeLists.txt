@@ -1,7 +1,7 @@
 # Autonomy link tests: pure rules (unit), real DDS participants in real processes on loopback
 # (integration), and two hosts in two network namespaces (integration, needs root + ip netns).
 zeus_gtest(NAME link_unit_tests
-  SOURCES authority_test.cpp adapter_test.cpp names_test.cpp
+  SOURCES authority_test.cpp adapter_test.cpp names_test.cpp request_queue_test.cpp
   LIBS zeus_link_authority zeus_interface
   LABELS unit)
 

@@ -1,6 +1,8 @@
 // Command authority rules, with a fake clock (pure: no DDS, no threads).
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "zeus/link/command_authority.hpp"
 
 namespace zeus::link {
@@ -96,12 +98,53 @@ TEST_F(AuthorityTest, SequenceMustIncrease) {
   EXPECT_EQ(authority.counters().replayed, 2u);
 }
 
-TEST_F(AuthorityTest, ReplayAfterReArmIsStillRejected) {
+// Issue 11: UINT64_MAX once locked the participant out for good (nothing is above it). The
+// history is the lease's: within it the numbers must rise, a new lease starts afresh.
+TEST_F(AuthorityTest, SequenceHistoryIsPerLease) {
   grant("a", 0);
-  ASSERT_TRUE(authority.on_command(at(1), "a", 7, wall(1)).accepted());
+  const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
+  ASSERT_TRUE(authority.on_command(at(1), "a", max, wall(1)).accepted());
+  EXPECT_EQ(authority.on_command(at(2), "a", 1, wall(2)).rejection, Rejection::kReplayed);
+  authority.finish_request(at(3), "a", "a-name", RequestType::kDisarm, true);
+  grant("a", 4);
+  EXPECT_TRUE(authority.on_command(at(5), "a", 1, wall(5)).accepted());
+  EXPECT_EQ(authority.on_command(at(6), "a", 1, wall(6)).rejection, Rejection::kReplayed);
+}
+
+// Every lease acquired gets the next generation; the commands accepted under it carry it.
+TEST_F(AuthorityTest, CommandsCarryTheGenerationOfTheirLease) {
+  EXPECT_EQ(authority.lease_in_force(), 0u);
+  grant("a", 0);
+  const std::uint64_t first = authority.lease_in_force();
+  EXPECT_GT(first, 0u);
+  EXPECT_EQ(authority.on_command(at(1), "a", 1, wall(1)).lease, first);
   authority.finish_request(at(2), "a", "a-name", RequestType::kDisarm, true);
-  grant("a", 3);
-  EXPECT_EQ(authority.on_command(at(4), "a", 7, wall(4)).rejection, Rejection::kReplayed);
+  EXPECT_EQ(authority.lease_in_force(), 0u);
+  // A reservation is already the new generation (the core judges the engage under it).
+  ASSERT_TRUE(authority.check_request(at(3), "b", "b-name", RequestType::kArm).allowed);
+  const std::uint64_t second = authority.lease_in_force();
+  EXPECT_GT(second, first);
+  authority.finish_request(at(3), "b", "b-name", RequestType::kArm, true);
+  EXPECT_EQ(authority.on_command(at(4), "b", 1, wall(4)).lease, second);
+  EXPECT_EQ(authority.on_command(at(5), "a", 2, wall(5)).lease, 0u);  // rejected: no lease
+  // Another client re-arming after a refusal is yet another generation.
+  authority.on_liveliness_lost("b");
+  grant("a", 6);
+  EXPECT_GT(authority.lease_in_force(), second);
+}
+
+// Issue 11: reset out of FAULT was accepted from anyone when nobody held the lease.
+TEST_F(AuthorityTest, ResetNeedsTheLease) {
+  const auto stranger = authority.check_request(at(0), "x", "x-name", RequestType::kReset);
+  EXPECT_FALSE(stranger.allowed);
+  EXPECT_NE(stranger.reason.find("reset needs the commander's lease"), std::string::npos)
+      << stranger.reason;
+  EXPECT_NE(stranger.reason.find("--local"), std::string::npos) << stranger.reason;
+  EXPECT_FALSE(authority.lease());  // and it reserved nothing
+  EXPECT_EQ(authority.counters().not_commander, 1u);
+  grant("a", 1);
+  EXPECT_TRUE(authority.check_request(at(2), "a", "a-name", RequestType::kReset).allowed);
+  EXPECT_FALSE(authority.check_request(at(3), "x", "x-name", RequestType::kReset).allowed);
 }
 
 TEST_F(AuthorityTest, StaleAndFutureStampsAreRejected) {
@@ -161,14 +204,14 @@ TEST_F(AuthorityTest, InvalidIsCounted) {
   EXPECT_NE(authority.last_rejection().find("steer_rad=nan"), std::string::npos);
 }
 
-TEST_F(AuthorityTest, ManySendersDoNotGrowWithoutBound) {
+TEST_F(AuthorityTest, OthersCommandsDoNotTouchTheHoldersSequence) {
   grant("holder", 0);
   ASSERT_TRUE(authority.on_command(at(1), "holder", 10, wall(1)).accepted());
-  // Sequence entries are only created for accepted commands (holder), so others cannot flood.
   for (int i = 0; i < 1000; ++i) {
-    authority.on_command(at(2), "x" + std::to_string(i), 1, wall(2));
+    authority.on_command(at(2), "x" + std::to_string(i), 100, wall(2));
   }
   EXPECT_EQ(authority.on_command(at(3), "holder", 10, wall(3)).rejection, Rejection::kReplayed);
+  EXPECT_TRUE(authority.on_command(at(4), "holder", 11, wall(4)).accepted());
 }
 
 }  // namespace

@@ -31,6 +31,21 @@ TEST(RequestQueue, AFloodFromOneSenderIsBoundedAndNeverDelaysAnotherSendersEstop
   EXPECT_EQ(q.pending(), 0u);
 }
 
+TEST(RequestQueue, NewRequestsAreRateLimitedPerSender) {
+  RequestQueue q;  // 50 per second, bursts of 16
+  int admitted = 0;
+  for (int i = 0; i < 1000; ++i) admitted += q.admit("flooder", 1'000'000'000 + i * 100'000);
+  // 0.1 s of a 10 k/s flood: the burst plus 50/s for 0.1 s.
+  EXPECT_GE(admitted, 16);
+  EXPECT_LE(admitted, 22);
+  EXPECT_TRUE(q.admit("operator", 1'000'000'000 + 100'000'000));  // its own budget
+  EXPECT_GE(q.dropped(), 1000u - 22);
+  // A second later the flooder has its budget back, not more.
+  int later = 0;
+  for (int i = 0; i < 100; ++i) later += q.admit("flooder", 3'000'000'000);
+  EXPECT_EQ(later, 16);
+}
+
 TEST(RequestQueue, StopsComeBeforeOtherRequestsStrongestFirst) {
   RequestQueue q;
   ASSERT_TRUE(q.offer(req("a", 1, RequestType::kArm)));

@@ -240,6 +240,8 @@ TEST_F(StopPath, HostileNamesForgeNoLogLineAndDoNotStallTheLoop) {
     longest = std::max(longest, line.size());
   }
   EXPECT_LT(longest, 4096u) << "a log line of " << longest << " bytes";
+  // The 10 MB names never reached zeusd's code: the bounded type drops them unread.
+  EXPECT_EQ(log.find("(10000000 bytes)"), std::string::npos) << "a 10 MB name was read";
   EXPECT_EQ(log.find(" to=SAFE_STOP "), std::string::npos) << "the commander was stopped";
   EXPECT_LE(last_overruns(log) - overruns_before, 2) << "deadline overruns while receiving";
   EXPECT_LT(rss_kb(bench_->zeusd().pid()) - rss_before, 64 * 1024) << "zeusd RSS grew";

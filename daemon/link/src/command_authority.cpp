@@ -5,7 +5,6 @@
 namespace zeus::link {
 
 namespace {
-constexpr std::size_t kMaxTrackedSenders = 256;
 
 // Full GUIDs: participants of one process share most of the prefix, so a shortened id could
 // name the wrong one (zeusctl finds its own rejections by "from <its GUID>").
@@ -94,27 +93,16 @@ CommandVerdict CommandAuthority::on_command(const Instant& now, std::string_view
                     sequence, short_id(sender), static_cast<double>(-age_ns) / 1e6,
                     static_cast<double>(config_.max_future_ns) / 1e6));
   }
-  const auto last = last_sequence_.find(sender);
-  if (last != last_sequence_.end() && sequence <= last->second) {
+  if (lease_->last_sequence && sequence <= *lease_->last_sequence) {
     return reject(Rejection::kReplayed,
                   fmt::format("command #{} from {}: sequence not above the last accepted #{}",
-                              sequence, short_id(sender), last->second));
+                              sequence, short_id(sender), *lease_->last_sequence));
   }
-  if (last == last_sequence_.end()) {
-    if (last_sequence_.size() >= kMaxTrackedSenders) {
-      // Evict someone who is not the holder (the holder is the one that matters).
-      auto victim = last_sequence_.begin();
-      if (victim->first == sender) ++victim;
-      if (victim != last_sequence_.end()) last_sequence_.erase(victim);
-    }
-    last_sequence_.emplace(std::string(sender), sequence);
-  } else {
-    last->second = sequence;
-  }
+  lease_->last_sequence = sequence;
   lease_->last_seen_mono_ns = now.mono_ns;
   lease_->last_command_mono_ns = now.mono_ns;
   ++counters_.accepted;
-  return {};
+  return CommandVerdict{Rejection::kNone, {}, lease_->generation};
 }
 
 void CommandAuthority::count_invalid(std::string_view sender, std::string_view detail) {
@@ -130,19 +118,29 @@ RequestVerdict CommandAuthority::check_request(const Instant& now, std::string_v
     return {true, false, {}};
   }
   if (stop_type) return {true, false, {}};
+  if (type == RequestType::kReset && !lease_) {
+    ++counters_.not_commander;
+    last_rejection_ = fmt::format("reset from {}: nobody holds the lease", short_id(sender));
+    return {false, false,
+            "reset needs the commander's lease (nobody holds it); on zeusd's host: "
+            "zeusctl reset --local"};
+  }
   if (lease_) {
     ++counters_.not_commander;
     last_rejection_ = fmt::format("request from {}: {} ({}) holds the lease", short_id(sender),
                                   lease_->holder_name, short_id(lease_->holder));
     return {false, false, fmt::format("{} holds the lease", lease_->holder_name)};
   }
-  // Free lease: arm/engage reserve it; reset is allowed (it only clears a latched fault).
-  const bool acquires = type == RequestType::kArm || type == RequestType::kEngage;
-  if (acquires) {
-    lease_ =
-        Lease{std::string(sender), std::string(sender_name), now.mono_ns, now.mono_ns, -1, true};
-  }
-  return {true, acquires, {}};
+  // Free lease: arm/engage reserve it, as a new generation.
+  lease_ = Lease{std::string(sender),
+                 std::string(sender_name),
+                 ++generations_,
+                 std::nullopt,
+                 now.mono_ns,
+                 now.mono_ns,
+                 -1,
+                 true};
+  return {true, true, {}};
 }
 
 std::optional<LeaseLoss> CommandAuthority::finish_request(const Instant& now,

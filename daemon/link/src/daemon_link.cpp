@@ -11,6 +11,7 @@
 
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
 
@@ -39,7 +40,6 @@ const char* to_string(LinkEvent::Kind kind) {
 namespace {
 
 constexpr std::size_t kMaxEvents = 1024;
-constexpr std::size_t kMaxRequests = 64;
 constexpr std::size_t kMaxKnownWriters = 4096;
 
 Instant system_instant() {
@@ -155,21 +155,11 @@ struct DaemonLink::Impl {
   mutable std::mutex mutex;
   CommandAuthority authority;
   std::optional<AuthorizedCommand> pending_command;
-  std::vector<IncomingRequest> pending_requests;
+  RequestQueue requests_waiting;  // per sender, bounded; answers kept per sender for resends
   std::deque<LinkEvent> events;
   std::function<void(DaemonLink::Input)> input_callback;
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
   std::string last_mode = safety::to_string(safety::Mode::kStandby);
-  // Clients resend a request until answered (discovery may not have matched the reply path
-  // yet); each (client, request id) is decided once and its reply repeated on resends.
-  struct CachedReply {
-    bool answered = false;
-    itf::RequestKind kind = itf::RequestKind::kEstop;
-    bool accepted = false;
-    std::string reason, state;
-  };
-  std::map<std::string, CachedReply> request_log;
-  std::deque<std::string> request_log_order;
   std::deque<std::string> recently_lost;  // participants whose liveliness loss was reported
   bool deadline_watch = false;            // a command arrived since the last deadline miss
   std::uint64_t liveliness_lost = 0;
@@ -253,6 +243,14 @@ struct DaemonLink::Impl {
 
   void push_event(LinkEvent::Kind kind, std::string participant_id, std::string detail,
                   std::int64_t mono_ns) {
+    // A sender repeating itself (a flood of the same rejected request) is one event, counted.
+    if (kind != LinkEvent::Kind::kLeaseLost && !events.empty() && events.back().kind == kind &&
+        events.back().participant == participant_id && events.back().detail == detail &&
+        !events.back().lease_end) {
+      ++events.back().repeats;
+      events.back().mono_ns = mono_ns;
+      return;
+    }
     if (events.size() >= kMaxEvents) {
       events.pop_front();
       ++dropped_events;
@@ -298,34 +296,21 @@ struct DaemonLink::Impl {
       }
       pending_command = AuthorizedCommand{std::get<safety::Command>(adapted), sender,
                                           itf::to_ns(wire.header.stamp)};
+      pending_command->command.lease = verdict.lease;
       deadline_watch = true;
       accepted = true;
     });
     if (queued) notify(accepted ? DaemonLink::Input::kCommand : DaemonLink::Input::kEvent);
   }
 
-  static std::string request_key(const std::string& client_id, std::uint64_t request_id) {
-    return client_id + "#" + std::to_string(request_id);
-  }
-
-  // Caller holds the mutex.
-  void log_request(const std::string& key, CachedReply entry) {
-    if (!request_log.contains(key)) {
-      request_log_order.push_back(key);
-      if (request_log_order.size() > 256) {
-        request_log.erase(request_log_order.front());
-        request_log_order.pop_front();
-      }
-    }
-    request_log[key] = std::move(entry);
-  }
-
   void answer(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
-              bool accepted, const std::string& reason, const std::string& state) {
+              bool accepted, const std::string& reason, const std::string& state,
+              std::int64_t mono_ns) {
     {
       std::lock_guard lock(mutex);
-      log_request(request_key(client_id, request_id),
-                  CachedReply{true, kind, accepted, reason, state});
+      requests_waiting.remember(client_id, request_id,
+                                Answer{static_cast<std::uint8_t>(kind), accepted, reason, state},
+                                mono_ns);
     }
     send_reply(client_id, request_id, kind, accepted, reason, state);
   }
@@ -344,27 +329,31 @@ struct DaemonLink::Impl {
     reply_writer->write(reply);
   }
 
+  // Every sample costs at most a lookup before it is known to be a resend or over its
+  // sender's budget (RequestQueue): a flood cannot make this thread slow for anyone else.
   void on_requests() {
     bool queued = false;
     bool for_core = false;
     request_reader->take([&](const itf::Request& wire, const dds_sample_info_t& info) {
       const Instant now = clock();
       const std::string sender = owner_of(request_reader->handle(), info.publication_handle);
-      const std::string name = wire.commander_name ? wire.commander_name : "";
+      const std::string name = itf::text_of(wire.commander_name);
       const auto kind = itf::request_kind_from_code(wire.kind);
       std::string reason;
       std::string mode;
-      const std::string key = request_key(sender, wire.request_id);
       {
         std::unique_lock lock(mutex);
-        if (const auto it = request_log.find(key); it != request_log.end()) {
-          const CachedReply cached = it->second;
+        const auto seen = requests_waiting.lookup(sender, wire.request_id, now.mono_ns);
+        if (seen.seen == RequestQueue::Seen::kAnswered) {
+          const Answer cached = *seen.answer;
           lock.unlock();
-          // A resend: repeat the answer if there is one, otherwise it is still being decided.
-          if (cached.answered) {
-            send_reply(sender, wire.request_id, cached.kind, cached.accepted, cached.reason,
-                       cached.state);
-          }
+          send_reply(sender, wire.request_id, static_cast<itf::RequestKind>(cached.kind),
+                     cached.accepted, cached.reason, cached.state);
+          return;
+        }
+        // A resend of one still waiting, or one over its sender's budget: nothing to do.
+        if (seen.seen == RequestQueue::Seen::kPending ||
+            !requests_waiting.admit(sender, now.mono_ns)) {
           return;
         }
         ++requests;
@@ -376,22 +365,21 @@ struct DaemonLink::Impl {
           const RequestType type = to_request_type(*kind);
           const RequestVerdict verdict = authority.check_request(now, sender, name, type);
           if (verdict.allowed) {
-            if (pending_requests.size() >= kMaxRequests) {
-              reason = "too many pending requests";
-            } else {
-              pending_requests.push_back(IncomingRequest{sender, name, wire.request_id,
-                                                         to_safety_request(type), now.mono_ns});
-              log_request(key, CachedReply{});
+            if (requests_waiting.offer(
+                    QueuedRequest{sender, name, wire.request_id, type, now.mono_ns})) {
               for_core = true;
               return;
             }
-          } else {
-            reason = verdict.reason;
+            // Its sender has enough waiting: undo a reservation, drop it (a resend comes).
+            authority.finish_request(now, sender, name, type, false);
+            return;
           }
+          reason = verdict.reason;
         }
         push_event(LinkEvent::Kind::kRequestRejected, sender, reason, now.mono_ns);
       }
-      answer(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason, mode);
+      answer(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason, mode,
+             now.mono_ns);
     });
     if (queued) notify(for_core ? DaemonLink::Input::kRequest : DaemonLink::Input::kEvent);
   }
@@ -459,9 +447,30 @@ std::optional<AuthorizedCommand> DaemonLink::take_command() {
   return std::exchange(impl_->pending_command, std::nullopt);
 }
 
-std::vector<IncomingRequest> DaemonLink::take_requests() {
+namespace {
+std::vector<IncomingRequest> to_incoming(std::vector<QueuedRequest> queued) {
+  std::vector<IncomingRequest> out;
+  out.reserve(queued.size());
+  for (auto& q : queued) {
+    out.push_back(IncomingRequest{std::move(q.client_id), std::move(q.client_name), q.request_id,
+                                  to_safety_request(q.type), q.received_mono_ns});
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<IncomingRequest> DaemonLink::take_requests(std::size_t max) {
   std::lock_guard lock(impl_->mutex);
-  return std::exchange(impl_->pending_requests, {});
+  return to_incoming(impl_->requests_waiting.take(max));
+}
+
+LinkInputs DaemonLink::take_inputs(std::size_t max_requests) {
+  std::lock_guard lock(impl_->mutex);
+  LinkInputs in;
+  in.command = std::exchange(impl_->pending_command, std::nullopt);
+  in.requests = to_incoming(impl_->requests_waiting.take(max_requests));
+  in.lease = impl_->authority.lease_in_force();
+  return in;
 }
 
 std::vector<LinkEvent> DaemonLink::take_events() {
@@ -489,7 +498,8 @@ void DaemonLink::reply(const IncomingRequest& request, const safety::RequestRepl
     }
   }
   impl_->answer(request.client_id, request.request_id, to_wire_kind(type), reply.accepted,
-                reply.accepted ? std::string() : safety::to_string(reply.reason), mode);
+                reply.accepted ? std::string() : safety::to_string(reply.reason), mode,
+                now.mono_ns);
 }
 
 void DaemonLink::refuse(const IncomingRequest& request, std::string_view reason,
@@ -501,7 +511,7 @@ void DaemonLink::refuse(const IncomingRequest& request, std::string_view reason,
     impl_->authority.finish_request(now, request.client_id, request.client_name, type, false);
   }
   impl_->answer(request.client_id, request.request_id, to_wire_kind(type), false,
-                std::string(reason), safety::to_string(mode));
+                std::string(reason), safety::to_string(mode), now.mono_ns);
 }
 
 void DaemonLink::tick() {
@@ -601,10 +611,16 @@ void DaemonLink::publish_imu(std::string_view imu, const itf::Imu& imu_sample) {
 
 LinkStats DaemonLink::stats() const {
   std::lock_guard lock(impl_->mutex);
-  return LinkStats{
-      impl_->authority.counters(), impl_->authority.lease(), impl_->authority.last_rejection(),
-      impl_->liveliness_lost,      impl_->deadline_missed,   impl_->requests,
-      impl_->dropped_events};
+  LinkStats stats;
+  stats.authority = impl_->authority.counters();
+  stats.lease = impl_->authority.lease();
+  stats.last_rejection = impl_->authority.last_rejection();
+  stats.liveliness_lost = impl_->liveliness_lost;
+  stats.deadline_missed = impl_->deadline_missed;
+  stats.requests = impl_->requests;
+  stats.requests_dropped = impl_->requests_waiting.dropped();
+  stats.dropped_events = impl_->dropped_events;
+  return stats;
 }
 
 std::string DaemonLink::participant_id() const {

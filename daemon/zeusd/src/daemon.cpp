@@ -11,12 +11,12 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "zeus/can/open_bus.hpp"
@@ -27,8 +27,10 @@
 #include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/status_report.hpp"
+#include "zeus/daemon/step_log.hpp"
 #include "zeus/daemon/step_scheduler.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/vehicle/decoder.hpp"
@@ -51,13 +53,16 @@ vehicle::Profile load_vehicle(const DaemonConfig& config) {
   return std::move(profile).value();
 }
 
-// A request waiting for the core: from a client (reply goes back over DDS) or injected by
-// zeusd itself (shutdown, lost commander), which is only logged.
+// A request for the core: from a client (reply goes back over DDS) or injected by zeusd
+// itself (shutdown, lost commander), which is only logged.
 struct PendingRequest {
   safety::Request request = safety::Request::kArm;
   std::optional<link::IncomingRequest> from_client;
   std::string why;  // for injected ones
 };
+
+// zeusd's own requests wait at most this many at a time (each kind once): they are stops.
+constexpr std::size_t kMaxInjected = 4;
 
 }  // namespace
 
@@ -96,7 +101,12 @@ struct Daemon::Impl {
 
   std::vector<safety::RxEvent> rx_events;
   bool report_changed = false;
-  std::deque<PendingRequest> pending_requests;
+  // zeusd's own stop requests for the next step; clients' wait in the link (per sender,
+  // bounded, stops first) until a step has room for them.
+  std::vector<PendingRequest> injected;
+  StepLog log;  // what a step (or any handler holding step_mutex) says, emitted after it
+  std::uint64_t requests_dropped_logged = 0;
+  std::int64_t next_drop_report_ns = 0;
   std::uint32_t overruns_to_report = 0;
   std::uint64_t tx_failures = 0;
   std::int64_t next_status_ns = 0;
@@ -120,6 +130,7 @@ struct Daemon::Impl {
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
     if (!record.empty()) start_recording(record);
+    StepLog::emit(log.take());  // nothing steps yet (running is false)
   }
 
   void build_safety_config() {
@@ -184,9 +195,9 @@ struct Daemon::Impl {
   void start_recording(const std::filesystem::path& path) {
     try {
       recorder.start(path);
-      spdlog::info("recording_started path={}", path.string());
+      log.info("recording_started path={}", path.string());
     } catch (const std::exception& e) {
-      spdlog::error("recording_failed {}", e.what());
+      log.error("recording_failed {}", e.what());
     }
   }
 
@@ -207,7 +218,7 @@ struct Daemon::Impl {
       if (*signo == SIGUSR1) {
         toggle_recording();
       } else if (*signo == SIGHUP) {
-        spdlog::info("sighup_ignored reason=\"restart zeusd to apply a new config\"");
+        log.info("sighup_ignored reason=\"restart zeusd to apply a new config\"");
       } else {
         begin_shutdown(*signo);
       }
@@ -216,8 +227,7 @@ struct Daemon::Impl {
 
   void toggle_recording() {
     if (recorder.active()) {
-      spdlog::info("recording_stopped path={} frames={}", recorder.path().string(),
-                   recorder.frames());
+      log.info("recording_stopped path={} frames={}", recorder.path().string(), recorder.frames());
       recorder.stop();
     } else {
       start_recording(BusRecorder::timestamped_path(config.recording.directory, realtime_now_ns()));
@@ -228,22 +238,35 @@ struct Daemon::Impl {
     const bool first = !shutdown.stopping();
     const auto request = shutdown.begin(state.mode, monotonic_now_ns());
     if (!first) {
-      spdlog::warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
-                   strsignal(signo), safety::to_string(state.mode));
+      log.warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
+               strsignal(signo), safety::to_string(state.mode));
       return;
     }
-    spdlog::info("shutdown_requested signal={} mode={}", strsignal(signo),
-                 safety::to_string(state.mode));
+    log.info("shutdown_requested signal={} mode={}", strsignal(signo),
+             safety::to_string(state.mode));
     notifier.stopping(fmt::format("stopping (mode {})", safety::to_string(state.mode)));
-    if (request) {
-      pending_requests.push_front({*request, std::nullopt, "shutdown"});
-    }
+    if (request) inject(*request, "shutdown");
   }
 
-  void collect_link(std::optional<safety::Command>& command) {
+  // zeusd's own stop request for the next step (each kind once: they are idempotent stops).
+  void inject(safety::Request request, std::string why) {
+    for (const auto& i : injected) {
+      if (i.request == request) return;
+    }
+    if (injected.size() < kMaxInjected) injected.push_back({request, std::nullopt, std::move(why)});
+  }
+
+  // Takes what the link holds for this step: the newest command, requests up to the room
+  // left in `taken` (stops first), the lease in force, and its events.
+  void collect_link(std::optional<safety::Command>& command, std::uint64_t& lease,
+                    std::vector<PendingRequest>& taken) {
     if (!link) return;
     link->tick();
-    if (auto authorized = link->take_command()) {
+    const std::size_t room =
+        safety::kMaxRequestsPerStep - std::min(taken.size(), safety::kMaxRequestsPerStep);
+    link::LinkInputs in = link->take_inputs(room);
+    lease = in.lease;
+    if (auto& authorized = in.command) {
       // Age a command from when the client made it if that is earlier than its arrival: time
       // spent in transit counts against it (the safer reading). Never before the previous
       // command's stamp (the core requires order) nor in the future.
@@ -256,23 +279,41 @@ struct Daemon::Impl {
       last_command_stamp_ns = authorized->command.stamp_ns;
       command = authorized->command;
     }
-    for (auto& request : link->take_requests()) {
+    for (auto& request : in.requests) {
       if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(request.request)) {
         link->refuse(request, "zeusd is shutting down", state.mode);
         continue;
       }
-      pending_requests.push_back({request.request, std::move(request), ""});
+      taken.push_back({request.request, std::move(request), ""});
     }
     for (const auto& event : link->take_events()) {
-      spdlog::info("link_event kind={} participant={} detail=\"{}\"", link::to_string(event.kind),
-                   event.participant, event.detail);
+      // The detail may quote a remote participant (its commander name): escaped, one line.
+      log.info("link_event kind={} participant={} detail=\"{}\"{}", link::to_string(event.kind),
+               interface::printable(event.participant), interface::printable(event.detail),
+               event.repeats > 1 ? fmt::format(" repeats={}", event.repeats) : std::string());
       // The commander vanished (process died, network down): don't wait for the command
-      // timeout to notice, start the safe stop now.
+      // timeout to notice, start the safe stop now (at the next step: this one is decided).
       if (event.kind == link::LinkEvent::Kind::kLeaseLost && state.mode == safety::Mode::kEngaged &&
           event.lease_end != link::LeaseEnd::kReleased) {
-        pending_requests.push_front({safety::Request::kDisengage, std::nullopt, "commander lost"});
+        inject(safety::Request::kDisengage, "commander lost");
       }
     }
+    report_dropped_requests();
+  }
+
+  // Requests dropped by the link (a sender over its rate or queue bound): once a second at
+  // most, so a flood costs one line, not one per request.
+  void report_dropped_requests() {
+    const std::int64_t now = monotonic_now_ns();
+    if (now < next_drop_report_ns) return;
+    const std::uint64_t dropped = link->stats().requests_dropped;
+    if (dropped == requests_dropped_logged) return;
+    log.warn(
+        "requests_dropped count={} total={} (a participant over its request rate or with "
+        "too many waiting)",
+        dropped - requests_dropped_logged, dropped);
+    requests_dropped_logged = dropped;
+    next_drop_report_ns = now + 1'000'000'000;
   }
 
   // ---- the control step ---------------------------------------------------------------------
@@ -285,10 +326,15 @@ struct Daemon::Impl {
   // scheduler allows it, so the command reaches the bus after the DDS hop instead of waiting
   // for the next period, and without waking the loop's thread first.
   void on_link_input() {
-    std::lock_guard lock(step_mutex);
-    if (!running) return;
-    const std::int64_t now = monotonic_now_ns();
-    if (scheduler->arrival(now)) step_or_wait(now);
+    StepLog::Batch said;
+    {
+      std::lock_guard lock(step_mutex);
+      if (!running) return;
+      const std::int64_t now = monotonic_now_ns();
+      if (scheduler->arrival(now)) step_or_wait(now);
+      said = log.take();
+    }
+    StepLog::emit(said);  // after the step, outside the mutex
   }
 
   void step_or_wait(std::int64_t now_ns) {
@@ -342,20 +388,18 @@ struct Daemon::Impl {
 
     drain_bus();
     std::optional<safety::Command> command;
-    collect_link(command);
-
+    std::uint64_t lease = 0;
+    // zeusd's own stops first, then the link's (stops first), at most what the core takes.
+    std::vector<PendingRequest> taken = std::exchange(injected, {});
+    collect_link(command, lease, taken);
     std::vector<safety::Request> requests;
-    std::vector<PendingRequest> taken;
-    while (!pending_requests.empty() && taken.size() < safety::kMaxRequestsPerStep) {
-      taken.push_back(std::move(pending_requests.front()));
-      pending_requests.pop_front();
-      requests.push_back(taken.back().request);
-    }
-    const std::vector<hal::DriverHealth> health = sensors.snapshot(started_ns);
+    for (const auto& t : taken) requests.push_back(t.request);
+    const std::vector<hal::DriverHealth> health = sensors.snapshot(started_ns, log);
 
     safety::Inputs inputs;
     inputs.command = command;
     inputs.requests = requests;
+    inputs.lease = lease;
     if (report_changed) inputs.report = decoder->report();
     inputs.rx_events = rx_events;
     inputs.health = health;
@@ -376,8 +420,8 @@ struct Daemon::Impl {
     recorder.flush();
     const std::int64_t finished_ns = monotonic_now_ns();
     if (watchdog_step) {
-      spdlog::info("watchdog_step command_age_ms={:.2f}",
-                   static_cast<double>(result.outputs.command_age_ns) / 1e6);
+      log.info("watchdog_step command_age_ms={:.2f}",
+               static_cast<double>(result.outputs.command_age_ns) / 1e6);
     } else if (monitor.record({deadline_ns, started_ns, finished_ns, expirations})) {
       // Reported to the core on the next step (this one is already decided).
       overruns_to_report += static_cast<std::uint32_t>(expirations > 1 ? expirations - 1 : 1);
@@ -386,11 +430,11 @@ struct Daemon::Impl {
 
     if (shutdown.may_exit(state.mode, finished_ns)) {
       if (shutdown.timed_out()) {
-        spdlog::critical("shutdown_timeout mode={} timeout_s={} reason=\"car not stopped in time\"",
-                         safety::to_string(state.mode), config.shutdown_timeout_s);
+        log.critical("shutdown_timeout mode={} timeout_s={} reason=\"car not stopped in time\"",
+                     safety::to_string(state.mode), config.shutdown_timeout_s);
         exit_code = 1;
       } else {
-        spdlog::info("shutdown_complete mode={}", safety::to_string(state.mode));
+        log.info("shutdown_complete mode={}", safety::to_string(state.mode));
       }
       exit_now = true;
     }
@@ -407,8 +451,8 @@ struct Daemon::Impl {
         recorder.write(stamped);
       } else {
         ++tx_failures;
-        spdlog::warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),
-                     bus->last_error());
+        log.warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),
+                 bus->last_error());
       }
     }
   }
@@ -417,14 +461,16 @@ struct Daemon::Impl {
     for (std::size_t i = 0; i < taken.size() && i < outputs.replies.size(); ++i) {
       const auto& reply = outputs.replies[i];
       const auto& pending = taken[i];
-      const std::string who = pending.from_client ? pending.from_client->client_name : pending.why;
+      // A client's name is what it chose to send: escaped, never a line of its own.
+      const std::string who = interface::printable(
+          pending.from_client ? pending.from_client->client_name : pending.why, 64);
       if (reply.accepted) {
-        spdlog::info("request_accepted request={} from=\"{}\" mode={}",
-                     safety::to_string(reply.request), who, safety::to_string(reply.mode_after));
+        log.info("request_accepted request={} from=\"{}\" mode={}",
+                 safety::to_string(reply.request), who, safety::to_string(reply.mode_after));
       } else {
-        spdlog::warn("request_refused request={} from=\"{}\" reason=\"{}\" mode={}",
-                     safety::to_string(reply.request), who, safety::to_string(reply.reason),
-                     safety::to_string(reply.mode_after));
+        log.warn("request_refused request={} from=\"{}\" reason=\"{}\" mode={}",
+                 safety::to_string(reply.request), who, safety::to_string(reply.reason),
+                 safety::to_string(reply.mode_after));
       }
       if (pending.from_client && link) link->reply(*pending.from_client, reply);
     }
@@ -435,38 +481,37 @@ struct Daemon::Impl {
       // The last command's sequence lets a reader match the transition to the client's own
       // send log (e.g. "how long after the last command did the safe stop start").
       const std::uint64_t last_sequence = state.last_command ? state.last_command->sequence : 0;
-      spdlog::info(
-          "transition from={} to={} event={} last_command_sequence={} command_age_ms={:.2f}",
-          safety::to_string(before), safety::to_string(state.mode),
-          static_cast<int>(outputs.transition->event), last_sequence,
-          static_cast<double>(outputs.command_age_ns) / 1e6);
+      log.info("transition from={} to={} event={} last_command_sequence={} command_age_ms={:.2f}",
+               safety::to_string(before), safety::to_string(state.mode),
+               static_cast<int>(outputs.transition->event), last_sequence,
+               static_cast<double>(outputs.command_age_ns) / 1e6);
     }
     status.observe(outputs, state);
     if (outputs.feedback_complete && !feedback_complete) {
       // Arm is refused until this line: scripts and tests wait for it instead of guessing.
-      spdlog::info("feedback_complete report_messages={}", safety_config.rx.size());
+      log.info("feedback_complete report_messages={}", safety_config.rx.size());
     }
     // Published at once when it changes: clients waiting to arm should not wait a status period.
     const bool feedback_changed = outputs.feedback_complete != feedback_complete;
     feedback_complete = outputs.feedback_complete;
-    if (outputs.faults.any()) spdlog::error("faults {}", status.fault_names(outputs.faults));
+    if (outputs.faults.any()) log.error("faults {}", status.fault_names(outputs.faults));
     if (outputs.rejected) {
-      spdlog::warn("command_rejected field={} value={} sequence={}",
-                   safety::to_string(outputs.rejected->field), outputs.rejected->value,
-                   outputs.rejected->sequence);
+      log.warn("command_rejected field={} value={} sequence={}",
+               safety::to_string(outputs.rejected->field), outputs.rejected->value,
+               outputs.rejected->sequence);
     }
     if (link) {
       link->publish_vehicle_state(status.vehicle_state(decoder->report(), outputs));
       if (now_ns >= next_supervisor_ns || outputs.transition || feedback_changed) {
         link->publish_status(status.supervisor(state, outputs, safety_config.limits,
-                                               sensors.snapshot(now_ns), now_ns));
+                                               sensors.snapshot(now_ns, log), now_ns));
         next_supervisor_ns = now_ns + 50'000'000;  // 20 Hz, plus every transition
       }
     }
     if (now_ns >= next_status_ns) {
       const std::string line = status.line(state, outputs, monitor.stats(), bus->counters(),
                                            tx_failures, recorder.active());
-      spdlog::info("status {}", line);
+      log.info("status {}", line);
       notifier.status(line);
       next_status_ns = now_ns + static_cast<std::int64_t>(config.status_period_s * 1e9);
     }
@@ -514,10 +559,16 @@ struct Daemon::Impl {
     const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
     scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
     step_timer.arm_at(scheduler->deadline_ns());
+    // Each handler runs under the step mutex; what it logged is written after releasing it.
     const auto locked = [this](void (Impl::*handler)()) {
       return [this, handler](std::uint32_t) {
-        std::lock_guard lock(step_mutex);
-        (this->*handler)();
+        StepLog::Batch said;
+        {
+          std::lock_guard lock(step_mutex);
+          (this->*handler)();
+          said = log.take();
+        }
+        StepLog::emit(said);
       };
     };
     loop.add(step_timer.fd(), EPOLLIN, locked(&Impl::on_step_timer));
@@ -527,21 +578,25 @@ struct Daemon::Impl {
     // are processed at the next tick, in order.
     loop.add(bus->fd(), EPOLLIN, locked(&Impl::drain_bus));
     spdlog::info(
-        "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} drivers={} "
-        "watchdog_s={}",
+        "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} participant={} "
+        "drivers={} watchdog_s={}",
         profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
         on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
-        sensors.size(), static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
+        link ? link->participant_id() : std::string("none"), sensors.size(),
+        static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
     notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
     {
       std::lock_guard lock(step_mutex);
       running = true;
     }
     while (!exit_now) loop.run_once(100);
+    StepLog::Batch said;
     {
       std::lock_guard lock(step_mutex);
       running = false;
+      said = log.take();
     }
+    StepLog::emit(said);
     sensors.stop();
     recorder.stop();
     return exit_code;

@@ -1,5 +1,6 @@
 #include "zeus/daemon/logging.hpp"
 
+#include <spdlog/async.h>
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
@@ -33,8 +34,13 @@ void setup_logging(const std::string& level, const std::string& format) {
     throw std::invalid_argument("unknown log level '" + level + "'");
   }
   // stderr, unbuffered lines: under systemd it goes to the journal, on a bench to the terminal.
-  auto logger =
-      std::make_shared<spdlog::logger>("zeusd", std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  // Written by spdlog's own thread from a bounded queue: a slow or blocked stderr (a full pipe,
+  // a stalled journal) costs the oldest queued lines (counted: log_overruns()), never a wait
+  // in the control loop.
+  if (!spdlog::thread_pool()) spdlog::init_thread_pool(kLogQueueLines, 1);
+  auto logger = std::make_shared<spdlog::async_logger>(
+      "zeusd", std::make_shared<spdlog::sinks::stderr_sink_mt>(), spdlog::thread_pool(),
+      spdlog::async_overflow_policy::overrun_oldest);
   // UTC stamps: logs from the car and the bench line up with candump's epoch stamps.
   auto formatter = std::make_unique<spdlog::pattern_formatter>(spdlog::pattern_time_type::utc);
   if (format == "json") {
@@ -49,6 +55,15 @@ void setup_logging(const std::string& level, const std::string& format) {
   logger->set_level(parsed);
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));
+}
+
+std::size_t log_overruns() {
+  const auto pool = spdlog::thread_pool();
+  return pool ? pool->overrun_counter() : 0;
+}
+
+void flush_logging() {
+  spdlog::shutdown();  // drains the queue, joins the writer thread
 }
 
 }  // namespace zeus::daemon

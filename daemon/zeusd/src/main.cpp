@@ -39,18 +39,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "zeusd: config error: %s\n", e.what());
     return 2;
   }
-  try {
-    zeus::daemon::Daemon daemon(config, {record_path});
-    if (check_only) {
-      spdlog::info("config_ok config={}", config_path);
-      return 0;
+  // The logger writes from its own thread: every exit path drains it first.
+  const int rc = [&] {
+    try {
+      zeus::daemon::Daemon daemon(config, {record_path});
+      if (check_only) {
+        spdlog::info("config_ok config={}", config_path);
+        return 0;
+      }
+      return daemon.run();
+    } catch (const zeus::daemon::StartupError& e) {
+      spdlog::critical("startup_failed {}", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      spdlog::critical("fatal_error {}", e.what());
+      return 1;
     }
-    return daemon.run();
-  } catch (const zeus::daemon::StartupError& e) {
-    spdlog::critical("startup_failed {}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("fatal_error {}", e.what());
-    return 1;
-  }
+  }();
+  zeus::daemon::flush_logging();
+  return rc;
 }

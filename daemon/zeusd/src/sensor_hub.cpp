@@ -7,6 +7,7 @@
 
 #include "zeus/daemon/daemon.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/interface/text.hpp"
 
 namespace zeus::daemon {
 
@@ -52,7 +53,7 @@ void SensorHub::start(const DaemonConfig& config, link::DaemonLink* link) {
   for (auto& worker : workers_) worker->start();
 }
 
-std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns) {
+std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns, StepLog& log) {
   std::vector<hal::DriverHealth> health;
   health.reserve(workers_.size());
   for (std::size_t i = 0; i < workers_.size(); ++i) {
@@ -66,13 +67,16 @@ std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns) {
         h.last_sample_ns == 0
             ? -1.0
             : static_cast<double>(std::max(now_ns, monotonic_now_ns()) - h.last_sample_ns) / 1e6;
-    const auto level =
-        h.status == hal::HealthStatus::kOk ? spdlog::level::info : spdlog::level::warn;
-    spdlog::log(level,
-                "driver_health name={} status={} previous={} age_ms={:.1f} expected_rate_hz={} "
-                "samples={} errors={} drops={} detail=\"{}\"",
-                h.name, hal::to_string(h.status), hal::to_string(reported_[i]), age_ms,
-                h.expected_rate_hz, h.samples, h.errors, h.drops, h.detail);
+    const auto text = fmt::format(
+        "driver_health name={} status={} previous={} age_ms={:.1f} expected_rate_hz={} "
+        "samples={} errors={} drops={} detail=\"{}\"",
+        h.name, hal::to_string(h.status), hal::to_string(reported_[i]), age_ms, h.expected_rate_hz,
+        h.samples, h.errors, h.drops, interface::printable(h.detail));
+    if (h.status == hal::HealthStatus::kOk) {
+      log.info("{}", text);
+    } else {
+      log.warn("{}", text);
+    }
     reported_[i] = h.status;
   }
   return health;

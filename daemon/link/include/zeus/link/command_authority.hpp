@@ -3,9 +3,15 @@
 // Pure and I/O-free (time is passed in), so every rule is unit-tested with a fake clock:
 //  - at most one commander (a DDS participant GUID) holds the lease; `arm`/`engage` acquire
 //    it when free; commands and arm/engage/reset from anyone else are rejected and counted;
+//  - each lease acquired gets the next generation number; the commands accepted under it
+//    carry it (safety::Command::lease), so the core never counts one lease's command for
+//    another (a client engaging on the previous commander's last command);
 //  - stop-type requests (disarm, disengage, estop) are allowed from anyone: they only ever take
 //    authority away from the car, and a safety operator must always be able to stop it;
-//  - sequence numbers must strictly increase per participant (equal or lower = replayed);
+//  - reset needs the lease: over DDS only the commander may clear a latched fault (with no
+//    lease, nobody may; the operator on zeusd's host uses the local socket instead);
+//  - sequence numbers must strictly increase within a lease (equal or lower = replayed); a new
+//    lease starts a new history, so a commander that sent UINT64_MAX is not locked out forever;
 //  - a command stamped more than max_command_age_ns ago (sender's wall clock against ours) is
 //    stale; one stamped more than max_future_ns ahead is rejected too (clock skew or forgery);
 //  - the lease is lost when the holder's DDS liveliness is lost, when it disarms, or when
@@ -13,7 +19,6 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -46,8 +51,10 @@ const char* to_string(Rejection rejection);
 enum class RequestType : std::uint8_t { kArm, kDisarm, kEngage, kDisengage, kReset, kEstop };
 
 struct Lease {
-  std::string holder;       // participant GUID
-  std::string holder_name;  // what the client calls itself (display only, not trusted)
+  std::string holder;            // participant GUID
+  std::string holder_name;       // what the client calls itself (display only, not trusted)
+  std::uint64_t generation = 0;  // 1, 2, ...: one more for every lease acquired
+  std::optional<std::uint64_t> last_sequence;  // highest accepted within this lease
   std::int64_t acquired_mono_ns = 0;
   std::int64_t last_seen_mono_ns = 0;
   std::int64_t last_command_mono_ns = -1;  // -1 = no command yet
@@ -70,7 +77,8 @@ struct AuthorityCounters {
 
 struct CommandVerdict {
   Rejection rejection = Rejection::kNone;
-  std::string detail;  // the sentence reported (status, logs), empty when accepted
+  std::string detail;       // the sentence reported (status, logs), empty when accepted
+  std::uint64_t lease = 0;  // generation of the lease it was accepted under (0 = rejected)
   bool accepted() const { return rejection == Rejection::kNone; }
 };
 
@@ -113,6 +121,8 @@ class CommandAuthority {
   std::optional<LeaseLoss> tick(const Instant& now);
 
   const std::optional<Lease>& lease() const { return lease_; }
+  // The generation of the lease in force (reserved or confirmed), 0 = none: Inputs::lease.
+  std::uint64_t lease_in_force() const { return lease_ ? lease_->generation : 0; }
   const AuthorityCounters& counters() const { return counters_; }
   const std::string& last_rejection() const { return last_rejection_; }
   const AuthorityConfig& config() const { return config_; }
@@ -123,9 +133,7 @@ class CommandAuthority {
 
   AuthorityConfig config_;
   std::optional<Lease> lease_;
-  // Highest accepted sequence per participant, kept across leases so old commands cannot be
-  // replayed after a re-arm. Bounded (kMaxTrackedSenders) so a flood of fake GUIDs cannot grow it.
-  std::map<std::string, std::uint64_t, std::less<>> last_sequence_;
+  std::uint64_t generations_ = 0;  // leases acquired so far
   AuthorityCounters counters_;
   std::string last_rejection_;
 };

@@ -21,6 +21,7 @@
 #include "zeus/interface/qos.hpp"
 #include "zeus/link/command_adapter.hpp"
 #include "zeus/link/command_authority.hpp"
+#include "zeus/link/request_queue.hpp"
 #include "zeus/safety/command.hpp"
 #include "zeus/safety/types.hpp"
 
@@ -43,7 +44,9 @@ struct IncomingRequest {
 };
 
 struct AuthorizedCommand {
-  safety::Command command;  // stamp_ns = when received, on the monotonic clock
+  // stamp_ns = when received, on the monotonic clock; lease = the generation it was accepted
+  // under (CommandAuthority)
+  safety::Command command;
   std::string commander_id;
   std::int64_t sender_stamp_wall_ns = 0;
 };
@@ -60,9 +63,10 @@ struct LinkEvent {
   };
   Kind kind;
   std::string participant;
-  std::string detail;
+  std::string detail;  // may quote what a remote participant sent: escape before printing
   std::int64_t mono_ns = 0;
   std::optional<LeaseEnd> lease_end;  // set for kLeaseLost only
+  std::uint32_t repeats = 1;          // identical events in a row are one, counted
 };
 const char* to_string(LinkEvent::Kind kind);
 
@@ -85,7 +89,16 @@ struct LinkStats {
   std::uint64_t liveliness_lost = 0;  // every client, not only the holder
   std::uint64_t deadline_missed = 0;
   std::uint64_t requests = 0;
+  std::uint64_t requests_dropped = 0;  // over a sender's rate or queue bound (RequestQueue)
   std::uint64_t dropped_events = 0;
+};
+
+// What one control step takes from the link, in one go (one lock): the lease in force is the
+// one the command and requests were decided under.
+struct LinkInputs {
+  std::optional<AuthorizedCommand> command;  // the newest accepted since the last take
+  std::vector<IncomingRequest> requests;     // stop requests first (RequestQueue::take)
+  std::uint64_t lease = 0;                   // safety::Inputs::lease (0 = nobody holds it)
 };
 
 class DaemonLink {
@@ -103,8 +116,9 @@ class DaemonLink {
   // Called from a DDS thread whenever something was queued; must be quick and thread-safe.
   void set_input_callback(std::function<void(Input)> callback);
 
+  LinkInputs take_inputs(std::size_t max_requests);
   std::optional<AuthorizedCommand> take_command();  // the newest accepted one since last call
-  std::vector<IncomingRequest> take_requests();
+  std::vector<IncomingRequest> take_requests(std::size_t max = 64);
   std::vector<LinkEvent> take_events();
   void reply(const IncomingRequest& request, const safety::RequestReply& reply);
   // Refuse without asking the core (e.g. zeusd is shutting down).

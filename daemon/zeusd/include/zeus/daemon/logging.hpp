@@ -2,11 +2,20 @@
 // Messages are written as `event key=value ...` so both formats stay grep- and parse-friendly.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace zeus::daemon {
 
-// Installs the default logger (stderr). Throws std::invalid_argument on an unknown level/format.
+// Lines the async logger holds before it drops the oldest.
+inline constexpr std::size_t kLogQueueLines = 8192;
+
+// Installs the default logger (stderr, written asynchronously from a bounded queue). Throws
+// std::invalid_argument on an unknown level/format.
 void setup_logging(const std::string& level, const std::string& format);
+// Lines dropped because stderr could not keep up.
+std::size_t log_overruns();
+// Writes everything queued and stops the writer thread: call before the process exits.
+void flush_logging();
 
 }  // namespace zeus::daemon

@@ -10,6 +10,7 @@
 
 #include "zeus/daemon/config.hpp"
 #include "zeus/daemon/driver_worker.hpp"
+#include "zeus/daemon/step_log.hpp"
 #include "zeus/hal/health.hpp"
 
 namespace zeus::link {
@@ -35,8 +36,9 @@ class SensorHub {
   // Builds and starts every configured driver; `link` may be null (link disabled). Throws
   // StartupError naming the config file and the driver's key.
   void start(const DaemonConfig& config, link::DaemonLink* link);
-  // Health of every driver now (control thread). Logs each change of status once.
-  std::vector<hal::DriverHealth> snapshot(std::int64_t now_ns);
+  // Health of every driver now (control thread). Each change of status is logged once, into
+  // `log` (the step's: written after the step).
+  std::vector<hal::DriverHealth> snapshot(std::int64_t now_ns, StepLog& log);
   void stop();
   std::size_t size() const { return workers_.size(); }
 
