@@ -40,6 +40,7 @@
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/qos.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace {
@@ -308,10 +309,10 @@ Link& link() {
 }
 
 itf::Command bench_command() {
-  static char name[] = "bench";
+  static const std::string name = "bench";
   itf::Command c{};
-  c.commander_name = name;
-  c.header.frame_id = name;
+  itf::set_text(c.commander_name, name);
+  itf::set_text(c.header.frame_id, name);
   c.steer_rad = 0.1;
   return c;
 }

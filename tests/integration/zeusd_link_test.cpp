@@ -10,6 +10,7 @@
 
 #include "support/bench.hpp"
 #include "zeus/client/client.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::itest {
@@ -173,10 +174,9 @@ TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
 
 interface::Command wire_command(const client::Client& car, std::uint64_t sequence,
                                 std::int64_t stamp_ns) {
-  static char name[] = "itest-replay";
   interface::Command c {};
   c.header.stamp = interface::to_time(stamp_ns);
-  c.commander_name = name;
+  interface::set_text(c.commander_name, std::string("itest-replay"));
   c.sequence_number = sequence;
   c.steer_rad = 0.2;
   c.accel_mps2 = 0.0;

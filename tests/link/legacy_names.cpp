@@ -2,6 +2,8 @@
 // the unbounded pre-issue-11 Request type (idl/legacy_request.idl), 100 ms apart, on the
 // test's DDS domain (ZEUS_DDS_DOMAIN). Prints READY, then DONE written=N; runs until SIGTERM.
 // Only Cyclone's C API and zeus's loopback configuration: it must not link zeus's own types.
+// With zeus's bounded types Cyclone does not even match it (matched=0 after 3 s): either way
+// nothing it writes reaches zeusd's code.
 #include <dds/dds.h>
 
 #include <atomic>
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
   }
   line("READY");
   dds_publication_matched_status_t matched{};
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   while (matched.current_count == 0 && std::chrono::steady_clock::now() < until) {
     dds_get_publication_matched_status(writer, &matched);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

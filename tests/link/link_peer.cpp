@@ -17,6 +17,7 @@
 
 #include "zeus/client/client.hpp"
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/transitions.hpp"
@@ -169,7 +170,8 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
     speed_mps = std::max(0.0, speed_mps + accel_mps2 * 0.01);
     if (step % 2 == 0) {
       itf::VehicleState s{};
-      s.header = {itf::to_time(itf::now_realtime_ns()), frame};
+      s.header.stamp = itf::to_time(itf::now_realtime_ns());
+      itf::set_text(s.header.frame_id, std::string(frame));
       s.speed_mps = speed_mps;
       s.steer_rad = steer_rad;
       s.gear = gear;
@@ -211,6 +213,7 @@ int run_drive(const std::string& name, double rate_hz, int commands, int lease_m
   config.dds = dds_config(iface, peer);
   config.reply_timeout = 3s;
   zeus::client::Client car(config);
+  car.on_lease_lost([](const std::string& why) { line("LEASE_LOST " + why); });
   line("CLIENT " + car.id());
   if (!car.wait_for_daemon(10s)) {
     line("NO_DAEMON");

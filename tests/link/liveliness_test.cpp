@@ -30,6 +30,13 @@ class HostedDaemon {
         }
         if (link_.take_command()) ++commands_;
         link_.tick();
+        // A supervisor publishes its status: clients bind to the participant that does.
+        if (++steps_ % 50 == 0) {
+          StatusInputs in;
+          in.mode = mode_;
+          in.feedback_complete = true;
+          link_.publish_status(in);
+        }
         std::this_thread::sleep_for(1ms);
       }
     });
@@ -69,6 +76,7 @@ class HostedDaemon {
   DaemonLink link_;
   safety::Mode mode_ = safety::Mode::kStandby;
   std::atomic<int> commands_{0};
+  std::uint64_t steps_ = 0;
   std::vector<LinkEvent> seen_;
   std::jthread thread_;
 };

@@ -10,6 +10,7 @@
 #include "process.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::link::test {
@@ -156,8 +157,7 @@ TEST_F(LinkRoundTrip, ReplayedStaleAndFutureCommandsAreRejected) {
   ASSERT_TRUE(car.arm());
   ASSERT_TRUE(car.engage());
   interface::Command w {};
-  char name[] = "replayer";
-  w.commander_name = name;
+  interface::set_text(w.commander_name, std::string("replayer"));
   w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_ANGLE;
   w.longitudinal_mode = zeus_msgs_msg_Command_Constants_LONGITUDINAL_ACCEL;
   w.gear = interface::kGearUnchanged;
@@ -276,9 +276,11 @@ TEST_F(LinkRoundTrip, RemoteEndpointsCarryRos2Names) {
                                                 "sensor_msgs::msg::dds_::NavSatFix_"};
   while (std::chrono::steady_clock::now() < deadline &&
          !(seen.contains(cloud) && seen.contains(state) && seen.contains(fix))) {
+    // Take (not read): with more than a batch of endpoints on the domain (participants of
+    // earlier tests linger until their lease ends) a read would return the same first ones.
     void* samples[32] = {};
     dds_sample_info_t infos[32];
-    const int n = dds_read(reader, samples, infos, 32, 32);
+    const int n = dds_take(reader, samples, infos, 32, 32);
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);

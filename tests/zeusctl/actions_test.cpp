@@ -73,6 +73,25 @@ TEST(Actions, ShellOnlyAndCommandLineOnlyWords) {
   EXPECT_EQ(parse("help", true).actions.front().verb, Verb::kHelp);
 }
 
+TEST(Actions, LocalStopsTakeTheirSocket) {
+  auto c = parse("estop --local arm disengage --local --socket /run/x.sock reset --local estop");
+  ASSERT_EQ(c.error, "");
+  ASSERT_EQ(c.actions.size(), 5u);
+  EXPECT_TRUE(c.actions[0].local);
+  EXPECT_EQ(c.actions[0].socket, "");
+  EXPECT_EQ(c.actions[0].text, "estop --local");
+  EXPECT_FALSE(c.actions[1].local);
+  EXPECT_EQ(c.actions[2].verb, Verb::kDisengage);
+  EXPECT_TRUE(c.actions[2].local);
+  EXPECT_EQ(c.actions[2].socket, "/run/x.sock");
+  EXPECT_EQ(c.actions[3].verb, Verb::kReset);
+  EXPECT_TRUE(c.actions[3].local);
+  EXPECT_FALSE(c.actions[4].local);
+  EXPECT_EQ(parse("estop --local --socket").error, "estop --local --socket: expected a path");
+  EXPECT_EQ(parse("estop --socket /x").error, "estop --socket: only with --local");
+  EXPECT_EQ(parse("arm --local").error, "unknown action '--local'");
+}
+
 TEST(Actions, SplitWordsAtAnyBlank) {
   EXPECT_EQ(split_words("  steer\t5  hold --for 1\r\n"),
             (std::vector<std::string>{"steer", "5", "hold", "--for", "1"}));

@@ -1,13 +1,19 @@
 #include "zeus/client/client.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <deque>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <thread>
+#include <unordered_map>
 
 #include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/local_stop.hpp"
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
 
@@ -18,13 +24,12 @@ namespace itf = zeus::interface;
 namespace {
 
 constexpr auto kRequestRetry = std::chrono::milliseconds(200);
+constexpr auto kSocketTimeout = std::chrono::milliseconds(300);
+constexpr std::size_t kMaxWarnings = 64;
+constexpr std::size_t kMaxForeign = 256;
+constexpr std::size_t kMaxKnownWriters = 4096;
 
-std::string str(const char* s) {
-  return s ? std::string(s) : std::string();
-}
-char* c_str(const std::string& s) {
-  return const_cast<char*>(s.c_str());
-}
+using itf::text_of;
 
 VehicleState from_wire(const itf::VehicleState& w) {
   VehicleState s;
@@ -45,11 +50,13 @@ VehicleState from_wire(const itf::VehicleState& w) {
 Status from_wire(const itf::SupervisorStatus& w) {
   Status s;
   s.stamp_ns = itf::to_ns(w.header.stamp);
-  s.state = str(w.state);
-  for (std::uint32_t i = 0; i < w.faults._length; ++i) s.faults.push_back(str(w.faults._buffer[i]));
+  s.state = text_of(w.state);
+  for (std::uint32_t i = 0; i < w.faults._length; ++i) {
+    s.faults.push_back(text_of(w.faults._buffer[i]));
+  }
   s.feedback_complete = w.feedback_complete;
-  s.commander_id = str(w.commander_id);
-  s.commander_name = str(w.commander_name);
+  s.commander_id = text_of(w.commander_id);
+  s.commander_name = text_of(w.commander_name);
   s.commands_accepted = w.commands_accepted;
   s.rejected_not_commander = w.rejected_not_commander;
   s.rejected_stale = w.rejected_stale;
@@ -58,13 +65,13 @@ Status from_wire(const itf::SupervisorStatus& w) {
   s.rejected_invalid = w.rejected_invalid;
   s.liveliness_lost = w.liveliness_lost;
   s.deadline_missed = w.deadline_missed;
-  s.last_rejection = str(w.last_rejection);
+  s.last_rejection = text_of(w.last_rejection);
   s.clamp_events = w.clamp_events;
   s.command_age_s = w.command_age_s;
   s.command_timeout_s = w.command_timeout_s;
   for (std::uint32_t i = 0; i < w.sensors._length; ++i) {
     const auto& x = w.sensors._buffer[i];
-    s.sensors.push_back(SensorStatus{str(x.name), str(x.status), x.expected_rate_hz,
+    s.sensors.push_back(SensorStatus{text_of(x.name), text_of(x.status), x.expected_rate_hz,
                                      x.measured_rate_hz, x.age_s, x.errors, x.drops});
   }
   return s;
@@ -88,6 +95,21 @@ struct Client::Impl {
   std::function<void(const VehicleState&)> state_callback;
   std::function<void(const Status&)> status_callback;
 
+  // The supervisor (see ClientConfig::supervisor_id) and everyone else.
+  std::string supervisor;         // GUID, "" until bound
+  std::string supervisor_source;  // how it was chosen
+  bool pinned = false;            // by supervisor_id or the local socket: never rebound
+  dds_instance_handle_t supervisor_status_writer = 0;
+  std::map<std::pair<std::string, std::string>, std::uint64_t> foreign;  // (GUID, topic) -> n
+  std::deque<std::string> warnings;
+  std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
+
+  // The lease, as zeusd reports it.
+  bool lease_held = false;
+  std::int64_t lease_since_ns = 0;  // zeusd's stamp of the reply that granted it
+  std::optional<std::string> lease_loss;
+  std::function<void(const std::string&)> lease_lost_callback;
+
   std::unique_ptr<itf::Writer<itf::Command>> command_writer;
   std::unique_ptr<itf::Writer<itf::Request>> request_writer;
   std::unique_ptr<itf::Writer<itf::Heartbeat>> heartbeat_writer;
@@ -101,6 +123,7 @@ struct Client::Impl {
     dds_guid_t guid{};
     dds_get_guid(participant.get(), &guid);
     self_id = itf::to_string(guid);
+    choose_pinned_supervisor();
     const dds_entity_t p = participant.get();
     const auto cmd_q = itf::command_writer_qos(config.timing);
     const auto hb_q = itf::heartbeat_writer_qos(config.timing);
@@ -128,6 +151,104 @@ struct Client::Impl {
     heartbeat_thread = std::jthread([this](const std::stop_token& stop) { heartbeat_loop(stop); });
   }
 
+  // Rules 1 and 2 of ClientConfig::supervisor_id (before any reader exists).
+  void choose_pinned_supervisor() {
+    if (!config.supervisor_id.empty()) {
+      supervisor = config.supervisor_id;
+      supervisor_source = "supervisor_id";
+      pinned = true;
+      return;
+    }
+    if (config.supervisor_socket.empty()) return;
+    const std::filesystem::path path = config.supervisor_socket == "auto"
+                                           ? itf::default_stop_socket(config.dds.domain_id)
+                                           : std::filesystem::path(config.supervisor_socket);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return;  // no zeusd on this machine (or elsewhere)
+    const auto reply = itf::local_request(path, itf::LocalVerb::kId, kSocketTimeout);
+    if (reply.answered && !reply.id.empty()) {
+      supervisor = reply.id;
+      supervisor_source = "local socket " + path.string();
+      pinned = true;
+    } else {
+      warn("zeusd's local socket " + path.string() + " did not name zeusd (" + reply.error +
+           "): taking the first supervisor status seen");
+    }
+  }
+
+  // Caller holds the mutex.
+  void warn(std::string text) {
+    if (warnings.size() >= kMaxWarnings) warnings.pop_front();
+    warnings.push_back(std::move(text));
+  }
+
+  // The participant behind a writer, from DDS discovery (never from the sample).
+  std::string owner_of(dds_entity_t reader, dds_instance_handle_t publication) {
+    {
+      std::lock_guard lock(mutex);
+      if (const auto it = writer_owner.find(publication); it != writer_owner.end()) {
+        return it->second;
+      }
+    }
+    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, publication);
+    if (e == nullptr) return {};
+    std::string id = itf::to_string(e->participant_key);
+    dds_builtintopic_free_endpoint(e);
+    std::lock_guard lock(mutex);
+    if (writer_owner.size() >= kMaxKnownWriters) writer_owner.clear();
+    writer_owner.emplace(publication, id);
+    return id;
+  }
+
+  // Caller holds the mutex. True if `owner` is the supervisor; else counts and reports it.
+  bool from_supervisor(const std::string& owner, const char* topic) {
+    if (!supervisor.empty() && owner == supervisor) return true;
+    if (supervisor.empty() || owner.empty()) return false;  // not bound yet: nothing to say
+    const auto key = std::make_pair(owner, std::string(topic));
+    auto it = foreign.find(key);
+    if (it == foreign.end()) {
+      if (foreign.size() >= kMaxForeign) return false;
+      it = foreign.emplace(key, 0).first;
+      warn("another participant " + owner + " writes " + topic + ": ignored (the supervisor is " +
+           supervisor + ", " + supervisor_source + ")");
+    }
+    ++it->second;
+    return false;
+  }
+
+  // Caller holds the mutex. A supervisor status from `owner` stamped with `frame_id`: binds
+  // (rule 3) or rebinds when the bound one's status writer is gone.
+  void consider_supervisor(const std::string& owner, const std::string& frame_id,
+                           dds_instance_handle_t writer) {
+    if (pinned || owner.empty() || owner != frame_id || owner == supervisor) return;
+    if (supervisor.empty()) {
+      supervisor = owner;
+      supervisor_source = "first status seen";
+      supervisor_status_writer = writer;
+      return;
+    }
+    dds_builtintopic_endpoint_t* e =
+        dds_get_matched_publication_data(status_reader->handle(), supervisor_status_writer);
+    if (e != nullptr) {
+      dds_builtintopic_free_endpoint(e);
+      return;  // the bound supervisor is still there
+    }
+    warn("the supervisor " + supervisor + " is gone; now bound to " + owner);
+    supervisor = owner;
+    supervisor_status_writer = writer;
+    foreign.erase(std::make_pair(owner, std::string(itf::topics::kSupervisorStatus)));
+  }
+
+  // Caller holds the mutex; returns what to call (outside it) if the lease was lost.
+  std::function<void()> lose_lease(std::string why) {
+    if (!lease_held) return {};
+    lease_held = false;
+    lease_loss = why;
+    warn("lease lost: " + why);
+    if (!lease_lost_callback) return {};
+    return [cb = lease_lost_callback, why] { cb(why); };
+  }
+
   // Each write asserts the participant's liveliness (MANUAL_BY_PARTICIPANT), so this one loop
   // keeps every writer of this client alive.
   void heartbeat_loop(const std::stop_token& stop) {
@@ -138,8 +259,8 @@ struct Client::Impl {
     while (!stop.stop_requested()) {
       itf::Heartbeat hb{};
       hb.header.stamp = itf::to_time(itf::now_realtime_ns());
-      hb.header.frame_id = c_str(self_id);
-      hb.commander_name = c_str(config.name);
+      itf::set_text(hb.header.frame_id, self_id);
+      itf::set_text(hb.commander_name, config.name);
       hb.sequence_number = ++n;
       heartbeat_writer->write(hb);
       cv.wait_for(lock, stop, config.heartbeat_period, [] { return false; });
@@ -148,21 +269,26 @@ struct Client::Impl {
 
   void on_replies() {
     bool any = false;
-    reply_reader->take([&](const itf::Reply& r, const dds_sample_info_t&) {
-      if (str(r.client_id) != self_id) return;  // someone else's
+    reply_reader->take([&](const itf::Reply& r, const dds_sample_info_t& info) {
+      if (text_of(r.client_id) != self_id) return;  // someone else's
+      const std::string owner = owner_of(reply_reader->handle(), info.publication_handle);
       std::lock_guard lock(mutex);
-      replies[r.request_id] = Reply{r.accepted, false, str(r.reason), str(r.state)};
+      if (!from_supervisor(owner, itf::topics::kReply)) return;
+      replies[r.request_id] =
+          Reply{r.accepted, false, text_of(r.reason), text_of(r.state), itf::to_ns(r.header.stamp)};
       any = true;
     });
     if (any) reply_arrived.notify_all();
   }
 
   void on_state() {
-    state_reader->take([&](const itf::VehicleState& w, const dds_sample_info_t&) {
+    state_reader->take([&](const itf::VehicleState& w, const dds_sample_info_t& info) {
+      const std::string owner = owner_of(state_reader->handle(), info.publication_handle);
       const VehicleState s = from_wire(w);
       std::function<void(const VehicleState&)> cb;
       {
         std::lock_guard lock(mutex);
+        if (!from_supervisor(owner, itf::topics::kVehicleState)) return;
         latest_state = s;
         cb = state_callback;
       }
@@ -171,17 +297,53 @@ struct Client::Impl {
   }
 
   void on_status() {
-    status_reader->take([&](const itf::SupervisorStatus& w, const dds_sample_info_t&) {
+    status_reader->take([&](const itf::SupervisorStatus& w, const dds_sample_info_t& info) {
+      const std::string owner = owner_of(status_reader->handle(), info.publication_handle);
       Status s = from_wire(w);
       std::function<void(const Status&)> cb;
+      std::function<void()> lost;
       {
         std::lock_guard lock(mutex);
+        consider_supervisor(owner, text_of(w.header.frame_id), info.publication_handle);
+        if (!from_supervisor(owner, itf::topics::kSupervisorStatus)) return;
         latest_status = s;
         cb = status_callback;
+        // A status made after zeusd granted the lease that names another commander, or none.
+        if (lease_held && s.stamp_ns > lease_since_ns && s.commander_id != self_id) {
+          lost = lose_lease(s.commander_id.empty()
+                                ? std::string("zeusd's status shows no commander")
+                                : "zeusd's status shows " + printable(s.commander_name, 64) + " (" +
+                                      s.commander_id + ") as the commander");
+        }
       }
       status_arrived.notify_all();
       if (cb) cb(s);
+      if (lost) lost();
     });
+  }
+
+  static std::string printable(const std::string& text, std::size_t max) {
+    return itf::printable(text, max);
+  }
+
+  // A request's answer, for the lease: arm/engage accepted = held; disarm accepted =
+  // released; refused because another or nobody holds it = lost.
+  void track_lease(RequestKind kind, const Reply& reply) {
+    std::function<void()> lost;
+    {
+      std::lock_guard lock(mutex);
+      if (reply.accepted && (kind == RequestKind::kArm || kind == RequestKind::kEngage)) {
+        lease_held = true;
+        lease_since_ns = reply.stamp_ns;
+        lease_loss.reset();
+      } else if (reply.accepted && kind == RequestKind::kDisarm) {
+        lease_held = false;
+      } else if (!reply.accepted && reply.reason.find("holds the lease") != std::string::npos) {
+        lost =
+            lose_lease("zeusd refused " + std::string(itf::to_string(kind)) + ": " + reply.reason);
+      }
+    }
+    if (lost) lost();
   }
 };
 
@@ -191,7 +353,12 @@ Client::~Client() = default;
 bool Client::wait_for_daemon(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    if (impl_->command_writer->matched_readers() > 0 &&
+    bool bound = false;
+    {
+      std::lock_guard lock(impl_->mutex);
+      bound = !impl_->supervisor.empty() && impl_->latest_status.has_value();
+    }
+    if (bound && impl_->command_writer->matched_readers() > 0 &&
         impl_->request_writer->matched_readers() > 0 &&
         impl_->reply_reader->matched_writers() > 0) {
       return true;
@@ -212,8 +379,8 @@ Reply Client::request(RequestKind kind) {
   const std::uint64_t id = ++impl_->request_id;
   itf::Request r{};
   r.header.stamp = itf::to_time(itf::now_realtime_ns());
-  r.header.frame_id = c_str(impl_->self_id);
-  r.commander_name = c_str(impl_->config.name);
+  itf::set_text(r.header.frame_id, impl_->self_id);
+  itf::set_text(r.commander_name, impl_->config.name);
   r.request_id = id;
   r.kind = static_cast<std::uint8_t>(kind);
   // Resent (same id) until answered: right after discovery the daemon may not have matched
@@ -224,30 +391,34 @@ Reply Client::request(RequestKind kind) {
     lock.unlock();
     const bool written = impl_->request_writer->write(r);
     lock.lock();
-    if (!written) return Reply{false, false, "request could not be sent", {}};
+    if (!written) return Reply{false, false, "request could not be sent", {}, 0};
     const auto retry_at = std::min(deadline, std::chrono::steady_clock::now() + kRequestRetry);
     if (impl_->reply_arrived.wait_until(lock, retry_at,
                                         [&] { return impl_->replies.contains(id); })) {
       break;
     }
     if (std::chrono::steady_clock::now() >= deadline) {
-      return Reply{false,
-                   true,
-                   "no reply from zeusd within " +
-                       std::to_string(impl_->config.reply_timeout.count()) + " ms",
-                   {}};
+      const std::string why = impl_->supervisor.empty()
+                                  ? "no zeusd status seen on DDS domain " +
+                                        std::to_string(impl_->config.dds.domain_id) +
+                                        " (no supervisor to take a reply from)"
+                                  : "no reply from zeusd within " +
+                                        std::to_string(impl_->config.reply_timeout.count()) + " ms";
+      return Reply{false, true, why, {}, 0};
     }
   }
   Reply reply = impl_->replies[id];
   impl_->replies.erase(id);
+  lock.unlock();
+  impl_->track_lease(kind, reply);
   return reply;
 }
 
 bool Client::send(const Command& c) {
   itf::Command w{};
   w.header.stamp = itf::to_time(itf::now_realtime_ns());
-  w.header.frame_id = c_str(impl_->self_id);
-  w.commander_name = c_str(impl_->config.name);
+  itf::set_text(w.header.frame_id, impl_->self_id);
+  itf::set_text(w.commander_name, impl_->config.name);
   w.sequence_number = ++impl_->sequence;
   if (c.curvature_1pm) {
     w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_CURVATURE;
@@ -310,6 +481,68 @@ ZEUS_CLIENT_STREAM(gnss_velocity, TwistWithCovarianceStamped, gnss_velocity)
 ZEUS_CLIENT_STREAM(gnss_heading, GnssHeading, gnss_heading)
 ZEUS_CLIENT_STREAM(imu, Imu, imu)
 #undef ZEUS_CLIENT_STREAM
+
+std::string Client::supervisor_id() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->supervisor;
+}
+
+std::string Client::supervisor_source() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->supervisor_source;
+}
+
+std::vector<ForeignWriter> Client::foreign_writers() const {
+  std::vector<ForeignWriter> out;
+  std::string supervisor;
+  {
+    std::lock_guard lock(impl_->mutex);
+    supervisor = impl_->supervisor;
+    for (const auto& [key, n] : impl_->foreign) out.push_back({key.first, key.second, n});
+  }
+  if (supervisor.empty()) return out;
+  // Matched but silent writers too: "another writer appeared", before it wrote anything.
+  const auto matched = [&](const itf::ReaderBase& reader) {
+    std::vector<dds_instance_handle_t> handles(64);
+    const dds_return_t n =
+        dds_get_matched_publications(reader.handle(), handles.data(), handles.size());
+    for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < handles.size(); ++i) {
+      const std::string owner =
+          impl_->owner_of(reader.handle(), handles[static_cast<std::size_t>(i)]);
+      if (owner.empty() || owner == supervisor) continue;
+      const bool known = std::any_of(out.begin(), out.end(), [&](const ForeignWriter& f) {
+        return f.participant == owner && f.topic == reader.topic_name();
+      });
+      if (!known) out.push_back({owner, reader.topic_name(), 0});
+    }
+  };
+  matched(*impl_->reply_reader);
+  matched(*impl_->status_reader);
+  matched(*impl_->state_reader);
+  return out;
+}
+
+std::vector<std::string> Client::take_warnings() {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<std::string> out(impl_->warnings.begin(), impl_->warnings.end());
+  impl_->warnings.clear();
+  return out;
+}
+
+bool Client::holds_lease() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->lease_held;
+}
+
+std::optional<std::string> Client::lease_lost() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->lease_loss;
+}
+
+void Client::on_lease_lost(std::function<void(const std::string& why)> callback) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->lease_lost_callback = std::move(callback);
+}
 
 const std::string& Client::id() const {
   return impl_->self_id;

@@ -68,6 +68,9 @@ class Parser {
       if (a.verb == Verb::kShell && (shell_ || w_.size() != 1)) {
         return "'shell' must be the only action";
       }
+      if (a.verb == Verb::kEstop || a.verb == Verb::kDisengage || a.verb == Verb::kReset) {
+        return local(a, verb);
+      }
       return {};
     }
     if (verb == "steer") return number(a, Verb::kSteer, verb, {-90.0, 90.0, "degrees"});
@@ -101,6 +104,22 @@ class Parser {
     }
     a.value = *x;
     ++i_;
+    return {};
+  }
+
+  // `--local [--socket PATH]` after estop, disengage or reset.
+  std::string local(Action& a, const std::string& verb) {
+    if (i_ < w_.size() && w_[i_] == "--local") {
+      a.local = true;
+      ++i_;
+      if (i_ < w_.size() && w_[i_] == "--socket") {
+        if (i_ + 1 >= w_.size()) return verb + " --local --socket: expected a path";
+        a.socket = w_[i_ + 1];
+        i_ += 2;
+      }
+    } else if (i_ < w_.size() && w_[i_] == "--socket") {
+      return verb + " --socket: only with --local";
+    }
     return {};
   }
 
@@ -158,6 +177,8 @@ const char* actions_help() {
          "  status                  supervisor status and vehicle state, once\n"
          "  watch [--rate HZ] [--count N]   live view until Ctrl-C (or N refreshes)\n"
          "  arm | disarm | engage | disengage | reset | estop   requests to zeusd\n"
+         "  estop|disengage|reset --local [--socket PATH]   the same through zeusd's local socket\n"
+         "                          (no DDS: works when the domain is unreachable or full)\n"
          "  steer DEG               road-wheel angle, degrees, left positive\n"
          "  accel MPS2              acceleration m/s^2 (> 0 releases the brake)\n"
          "  brake FRACTION          0..1 of full braking (> 0 lifts a positive accel)\n"

@@ -37,7 +37,10 @@ struct Action {
   interface::Gear gear = interface::Gear::kUnknown;
   double watch_hz = 10.0;
   int watch_count = 0;  // 0 = until Ctrl-C
-  std::string text;     // the words as typed, for messages
+  // estop/disengage/reset --local [--socket PATH]: through zeusd's local socket, not DDS.
+  bool local = false;
+  std::string socket;  // "" = the session's --socket or the default for the domain
+  std::string text;    // the words as typed, for messages
 };
 
 struct ParsedChain {

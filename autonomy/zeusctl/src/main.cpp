@@ -15,6 +15,8 @@
 #include "actions.hpp"
 #include "session.hpp"
 #include "zeus/interface/dds_config.hpp"
+#include "zeus/interface/local_stop.hpp"
+#include "zeus/interface/names.hpp"
 
 namespace {
 
@@ -40,21 +42,70 @@ struct Options {
   std::string iface, peer;
   int timeout_ms = 2000;
   int lease_ms = 100;
+  std::string socket;      // zeusd's local socket ("" = the default for the domain)
+  std::string supervisor;  // zeusd's participant GUID ("" = ask the socket, else first seen)
 };
+
+std::uint32_t domain_of(const Options& o) {
+  return o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : itf::domain_from_env();
+}
+
+std::string socket_of(const Options& o) {
+  return o.socket.empty() ? itf::default_stop_socket(domain_of(o)).string() : o.socket;
+}
 
 zeus::client::ClientConfig make_config(const Options& o) {
   zeus::client::ClientConfig c;
   c.name = o.name;
-  if (o.domain >= 0) c.dds.domain_id = static_cast<std::uint32_t>(o.domain);
+  c.dds.domain_id = domain_of(o);
   if (!o.iface.empty()) c.dds.config_xml = itf::two_host_config_xml(o.iface, {o.peer});
   c.reply_timeout = std::chrono::milliseconds(o.timeout_ms);
   c.timing.liveliness_lease_ns = static_cast<std::int64_t>(o.lease_ms) * 1'000'000;
   c.heartbeat_period = std::chrono::milliseconds(std::max(5, o.lease_ms / 5));
+  c.supervisor_id = o.supervisor;
+  c.supervisor_socket = socket_of(o);
   return c;
 }
 
+// estop/disengage/reset --local: zeusd's local socket, no DDS participant at all.
+int run_local(const Action& a, const Options& o) {
+  const std::string socket = a.socket.empty() ? socket_of(o) : a.socket;
+  const auto verb = itf::local_verb(a.verb == Verb::kEstop       ? "estop"
+                                    : a.verb == Verb::kDisengage ? "disengage"
+                                                                 : "reset");
+  const auto reply = itf::local_request(socket, *verb, std::chrono::milliseconds(o.timeout_ms));
+  const char* what = itf::to_string(*verb);
+  if (!reply.answered) {
+    std::cerr << "zeusctl: " << what << " --local: " << reply.error << "\n";
+    return kNoDaemon;
+  }
+  if (!reply.accepted) {
+    std::cout << what << ": refused: " << reply.reason << " (state " << reply.mode << ")\n";
+    return kRefused;
+  }
+  std::cout << what << ": accepted (state " << reply.mode << ")\n";
+  return kOk;
+}
+
+// The DDS session, made when the first action needs it: a chain of local stops never joins
+// the domain (it may be unreachable, or its participant indices taken).
+class LazySession {
+ public:
+  explicit LazySession(const Options& o) : options_(o) {}
+  Session& get() {
+    if (!session_) session_ = std::make_unique<Session>(make_config(options_));
+    return *session_;
+  }
+  int run(const Action& a) { return a.local ? run_local(a, options_) : get().run(a); }
+  int finish() { return session_ ? session_->finish() : kOk; }
+
+ private:
+  const Options& options_;
+  std::unique_ptr<Session> session_;
+};
+
 // Ctrl-C ends the session; ending a `watch` that way is its normal end.
-int run_chain(Session& session, const std::vector<Action>& actions) {
+int run_chain(LazySession& session, const std::vector<Action>& actions) {
   for (const Action& a : actions) {
     const int rc = session.run(a);
     if (g_interrupted) return a.verb == Verb::kWatch ? kOk : kInterrupted;
@@ -63,7 +114,7 @@ int run_chain(Session& session, const std::vector<Action>& actions) {
   return kOk;
 }
 
-int run_shell(Session& session) {
+int run_shell(LazySession& session) {
   const bool tty = isatty(STDIN_FILENO);
   std::string line;
   int last = kOk;
@@ -110,6 +161,13 @@ int main(int argc, char** argv) {
   app.add_option("--lease-ms", o.lease_ms,
                  "liveliness lease: zeusd drops our command lease this long after we vanish")
       ->check(CLI::Range(20, 1000));
+  app.add_option(
+      "--socket", o.socket,
+      "zeusd's local socket: for --local stops, and to learn zeusd's participant "
+      "(default: $XDG_RUNTIME_DIR/zeus/zeusd-DOMAIN.sock or /run/zeus/zeusd-DOMAIN.sock)");
+  app.add_option("--supervisor", o.supervisor,
+                 "zeusd's participant GUID: take replies and status only from it (default: as "
+                 "the socket names it, else the first zeusd status seen)");
   app.prefix_command();  // the first action word ends the options; the rest is the chain
   try {
     app.parse(argc, argv);
@@ -123,7 +181,7 @@ int main(int argc, char** argv) {
     return kUsage;
   }
   try {
-    Session session(make_config(o));
+    LazySession session(o);
     const int rc = chain.actions.front().verb == Verb::kShell ? run_shell(session)
                                                               : run_chain(session, chain.actions);
     const int left = session.finish();

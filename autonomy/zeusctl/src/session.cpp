@@ -45,7 +45,19 @@ const char* verb_name(Verb v) {
 }  // namespace
 
 Session::Session(const client::ClientConfig& config)
-    : client_(config), heartbeat_([this](const std::stop_token& stop) { heartbeat_loop(stop); }) {}
+    : client_(config), heartbeat_([this](const std::stop_token& stop) { heartbeat_loop(stop); }) {
+  // Said at once, whatever the session is doing (a shell waiting for the next line too).
+  client_.on_lease_lost([](const std::string& why) {
+    std::cout << "zeusctl: lease lost: " << why << " (zeusd takes no command of this session)\n";
+  });
+}
+
+void Session::print_warnings() {
+  for (const auto& w : client_.take_warnings()) {
+    if (w.starts_with("lease lost")) continue;  // said by the callback above
+    std::cerr << "zeusctl: warning: " << w << "\n";
+  }
+}
 
 Session::~Session() {
   heartbeat_.request_stop();
@@ -104,17 +116,20 @@ int Session::connect() {
   if (connected_) return kOk;
   const auto timeout = client_.config().reply_timeout;
   if (!client_.wait_for_daemon(timeout)) {
+    print_warnings();
     std::cerr << "zeusctl: zeusd not found on DDS domain " << client_.config().dds.domain_id
               << " within " << timeout.count() << " ms\n";
     return kNoDaemon;
   }
   connected_ = true;
+  print_warnings();
   return kOk;
 }
 
 int Session::request(itf::RequestKind kind) {
   if (int rc = connect(); rc != kOk) return rc;
   const auto reply = client_.request(kind);
+  print_warnings();
   if (reply.timed_out) {
     std::cerr << "zeusctl: " << itf::to_string(kind) << ": " << reply.reason << "\n";
     return kNoDaemon;
@@ -320,6 +335,7 @@ int Session::hold(double seconds) {
     was_streaming = streaming_;
   }
   const auto before = rejections();
+  const bool lost_before = client_.lease_lost().has_value();
   start_stream();
   std::cout << fmt::format("hold: sending the manual command at 50 Hz for {:.1f} s\n", seconds);
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -329,6 +345,12 @@ int Session::hold(double seconds) {
   while (Clock::now() < end) {
     if (g_interrupted) {
       rc = kInterrupted;
+      break;
+    }
+    if (const auto lost = client_.lease_lost(); lost && !lost_before) {
+      std::cout << "hold: stopped: lease lost (" << *lost << ")\n";
+      engaged_ = false;
+      rc = kRefused;
       break;
     }
     if (const auto r = my_rejection(before)) {
@@ -356,8 +378,9 @@ int Session::status() {
   while (Clock::now() < deadline && !(client_.status() && client_.vehicle_state())) {
     std::this_thread::sleep_for(10ms);
   }
+  print_warnings();
   std::cout << render_status(client_.status(), client_.vehicle_state(), itf::now_realtime_ns(),
-                             client_.id());
+                             client_.id(), supervisor());
   return client_.status() ? kOk : kNoDaemon;
 }
 
@@ -367,8 +390,9 @@ int Session::watch(const Action& a) {
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / a.watch_hz));
   auto next = Clock::now();
   for (int i = 0; !g_interrupted && (a.watch_count == 0 || i < a.watch_count); ++i) {
+    print_warnings();
     const std::string view = render_status(client_.status(), client_.vehicle_state(),
-                                           itf::now_realtime_ns(), client_.id());
+                                           itf::now_realtime_ns(), client_.id(), supervisor());
     // Home + clear-to-end keeps the picture in place without flicker.
     std::cout << (tty ? "\033[H\033[J" : "\n") << view << std::flush;
     next += period;
@@ -463,6 +487,11 @@ std::optional<std::string> Session::my_rejection(std::uint64_t before) const {
 std::uint64_t Session::rejections() const {
   const auto s = client_.status();
   return s ? total_rejections(*s) : 0;
+}
+
+std::string Session::supervisor() const {
+  const std::string id = client_.supervisor_id();
+  return id.empty() ? std::string() : id + " (" + client_.supervisor_source() + ")";
 }
 
 std::string Session::describe(const ManualCommand& m) const {

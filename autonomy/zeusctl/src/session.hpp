@@ -57,6 +57,9 @@ class Session {
   int status();
   int watch(const Action& action);
 
+  // Prints what the client library reported (another writer on zeusd's topics, a new
+  // supervisor) since the last call, to stderr.
+  void print_warnings();
   void start_stream();
   void stop_stream();
   void heartbeat_loop(const std::stop_token& stop);
@@ -69,6 +72,7 @@ class Session {
   std::optional<std::string> my_rejection(std::uint64_t before) const;
   std::uint64_t rejections() const;
   std::string describe(const ManualCommand& m) const;
+  std::string supervisor() const;  // "GUID (how it was chosen)", "" while unbound
   bool still_engaged(std::string& why) const;
 
   client::Client client_;

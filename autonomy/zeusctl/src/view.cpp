@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/text.hpp"
 
 namespace zeus::zeusctl {
 
@@ -16,22 +17,24 @@ std::string age(double s) {
 
 std::string render_status(const std::optional<client::Status>& status,
                           const std::optional<client::VehicleState>& state, std::int64_t now_ns,
-                          const std::string& self_id) {
+                          const std::string& self_id, const std::string& supervisor) {
+  using interface::printable;
   std::string out;
   if (!status) {
     out += "supervisor  (no status received: is zeusd running on this DDS domain?)\n";
   } else {
     const auto& s = *status;
     out += fmt::format(
-        "supervisor  {:<10} status age {}  {}\n", s.state,
+        "supervisor  {:<10} status age {}  {}\n", printable(s.state, 32),
         age(static_cast<double>(now_ns - s.stamp_ns) / 1e9),
         s.feedback_complete ? "car heard" : "waiting for every report message (arm refused)");
-    const std::string who =
-        s.commander_id.empty()
-            ? std::string("none")
-            : fmt::format("{} ({}){}", s.commander_name, s.commander_id.substr(0, 12),
-                          s.commander_id == self_id ? " = this zeusctl" : "");
+    const std::string who = s.commander_id.empty()
+                                ? std::string("none")
+                                : fmt::format("{} ({}){}", printable(s.commander_name, 64),
+                                              s.commander_id.substr(0, 12),
+                                              s.commander_id == self_id ? " = this zeusctl" : "");
     out += fmt::format("commander   {}\n", who);
+    if (!supervisor.empty()) out += fmt::format("zeusd       {}\n", supervisor);
     out += fmt::format("commands    {} accepted, last {} ago (timeout {:.0f} ms)\n",
                        s.commands_accepted, age(s.command_age_s), s.command_timeout_s * 1e3);
     out +=
@@ -40,17 +43,22 @@ std::string render_status(const std::optional<client::Status>& status,
                     s.rejected_future, s.rejected_invalid);
     out += fmt::format("link        liveliness lost {}  deadline missed {}  clamp events {}\n",
                        s.liveliness_lost, s.deadline_missed, s.clamp_events);
-    if (!s.last_rejection.empty()) out += fmt::format("last reject {}\n", s.last_rejection);
+    if (!s.last_rejection.empty()) {
+      out += fmt::format("last reject {}\n", printable(s.last_rejection));
+    }
     out += "faults      ";
     if (s.faults.empty()) out += "none";
-    for (std::size_t i = 0; i < s.faults.size(); ++i) out += (i ? ", " : "") + s.faults[i];
+    for (std::size_t i = 0; i < s.faults.size(); ++i) {
+      out += (i ? ", " : "") + printable(s.faults[i], 32);
+    }
     out += "\n";
     if (!s.sensors.empty()) {
       out += fmt::format("{:<16}{:<10}{:>10}{:>10}{:>10}{:>8}{:>8}\n", "sensor", "status",
                          "rate Hz", "expect", "age", "errors", "drops");
       for (const auto& x : s.sensors) {
-        out += fmt::format("{:<16}{:<10}{:>10.1f}{:>10.1f}{:>10}{:>8}{:>8}\n", x.name, x.status,
-                           x.measured_rate_hz, x.expected_rate_hz, age(x.age_s), x.errors, x.drops);
+        out += fmt::format("{:<16}{:<10}{:>10.1f}{:>10.1f}{:>10}{:>8}{:>8}\n",
+                           printable(x.name, 64), printable(x.status, 16), x.measured_rate_hz,
+                           x.expected_rate_hz, age(x.age_s), x.errors, x.drops);
       }
     }
   }

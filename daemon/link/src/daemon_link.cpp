@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <type_traits>
 #include <unordered_map>
 
 #include "zeus/interface/endpoint.hpp"
@@ -40,6 +41,9 @@ const char* to_string(LinkEvent::Kind kind) {
 namespace {
 
 constexpr std::size_t kMaxEvents = 1024;
+// The status's sequence bounds (zeus_msgs.idl).
+constexpr std::size_t kMaxStatusFaults = 32;
+constexpr std::size_t kMaxStatusSensors = 32;
 constexpr std::size_t kMaxKnownWriters = 4096;
 
 Instant system_instant() {
@@ -139,10 +143,6 @@ class WriterMap {
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<itf::Writer<T>>> writers_;
 };
-
-char* c_str(const std::string& s) {
-  return const_cast<char*>(s.c_str());
-}
 
 }  // namespace
 
@@ -319,13 +319,13 @@ struct DaemonLink::Impl {
                   bool accepted, const std::string& reason, const std::string& state) {
     itf::Reply reply{};
     reply.header.stamp = itf::to_time(itf::now_realtime_ns());
-    reply.header.frame_id = c_str(self_id);
-    reply.client_id = c_str(client_id);
+    itf::set_text(reply.header.frame_id, self_id);
+    itf::set_text(reply.client_id, client_id);
     reply.request_id = request_id;
     reply.kind = static_cast<std::uint8_t>(kind);
     reply.accepted = accepted;
-    reply.reason = c_str(reason);
-    reply.state = c_str(state);
+    itf::set_text(reply.reason, reason);
+    itf::set_text(reply.state, state);
     reply_writer->write(reply);
   }
 
@@ -549,29 +549,27 @@ void DaemonLink::publish_status(const StatusInputs& in) {
     last_rejection = impl_->authority.last_rejection();
   }
   s.header.stamp = itf::to_time(itf::now_realtime_ns());
-  s.header.frame_id = c_str(impl_->self_id);
-  s.state = c_str(mode);
+  itf::set_text(s.header.frame_id, impl_->self_id);
+  itf::set_text(s.state, mode);
   s.feedback_complete = in.feedback_complete;
-  s.commander_id = c_str(commander_id);
-  s.commander_name = c_str(commander_name);
-  s.last_rejection = c_str(last_rejection);
+  itf::set_text(s.commander_id, commander_id);
+  itf::set_text(s.commander_name, commander_name);
+  itf::set_text(s.last_rejection, last_rejection);
   s.clamp_events = in.clamp_events;
   s.command_age_s = in.command_age_s;
   s.command_timeout_s = in.command_timeout_s;
 
-  std::vector<char*> faults;
-  faults.reserve(in.faults.size());
-  for (const auto& f : in.faults) faults.push_back(c_str(f));
+  // The sequences are bounded too: a sample beyond a bound would not be written at all.
+  using FaultName = std::remove_pointer_t<decltype(s.faults._buffer)>;
+  std::vector<FaultName> faults(std::min(in.faults.size(), kMaxStatusFaults));
+  for (std::size_t i = 0; i < faults.size(); ++i) itf::set_text(faults[i], in.faults[i]);
   itf::borrow(s.faults, faults.data(), faults.size());
 
-  std::vector<std::string> status_names;
-  status_names.reserve(in.sensors.size());
-  std::vector<itf::SensorStatus> sensors(in.sensors.size());
-  for (std::size_t i = 0; i < in.sensors.size(); ++i) {
+  std::vector<itf::SensorStatus> sensors(std::min(in.sensors.size(), kMaxStatusSensors));
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
     const auto& h = in.sensors[i];
-    status_names.emplace_back(hal::to_string(h.status));
-    sensors[i].name = c_str(h.name);
-    sensors[i].status = c_str(status_names.back());
+    itf::set_text(sensors[i].name, h.name);
+    itf::set_text(sensors[i].status, std::string(hal::to_string(h.status)));
     sensors[i].expected_rate_hz = h.expected_rate_hz;
     sensors[i].measured_rate_hz = h.measured_rate_hz;
     sensors[i].age_s =

@@ -2,13 +2,14 @@
 
 #include <fmt/format.h>
 
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::daemon {
 
 namespace {
 // The frame_id every vehicle-state sample carries (REP 105 body frame).
-char kBaseLink[] = "base_link";
+const std::string kBaseLink = "base_link";
 }  // namespace
 
 void StatusReport::observe(const safety::Outputs& outputs, const safety::State&) {
@@ -30,7 +31,7 @@ interface::VehicleState StatusReport::vehicle_state(const safety::VehicleReport&
                                                     const safety::Outputs& outputs) const {
   interface::VehicleState state {};
   state.header.stamp = interface::to_time(interface::now_realtime_ns());
-  state.header.frame_id = kBaseLink;
+  interface::set_text(state.header.frame_id, kBaseLink);
   state.speed_mps = report.speed_mps;
   state.steer_rad = report.steer_angle_rad;
   state.steer_rate_radps = report.steer_rate_radps;

@@ -8,6 +8,13 @@
 //
 // A background thread writes the heartbeat that keeps the client's DDS liveliness (and so its
 // command lease) alive; if the process dies the daemon notices within the liveliness lease.
+//
+// Replies, supervisor status and vehicle state are taken from one participant only, the
+// supervisor (zeusd) the client bound to (ClientConfig::supervisor_id says how it is chosen);
+// any other participant writing those topics is ignored and reported (take_warnings()). The
+// client also follows its own command lease: when zeusd's status or a reply shows it lost it
+// (liveliness or lease timeout after a stall, another commander), lease_lost() says why and
+// on_lease_lost() is called, instead of commands being rejected silently.
 #pragma once
 
 #include <chrono>
@@ -37,6 +44,24 @@ struct ClientConfig {
   interface::LinkTiming timing {};
   std::chrono::milliseconds heartbeat_period{20};  // well inside timing.liveliness_lease_ns
   std::chrono::milliseconds reply_timeout{1000};
+  // Which participant is the supervisor (zeusd):
+  //  1. supervisor_id, its participant GUID (zeusd logs it as `started ... participant=`,
+  //     `zeusctl status` shows it), if set;
+  //  2. else whatever zeusd's local stop socket answers to "id" (supervisor_socket: a path,
+  //     "auto" = interface::default_stop_socket(dds.domain_id), "" = do not ask): only a
+  //     process allowed to open that socket (mode 0660) can answer, so on zeusd's machine this
+  //     names the right one even when a forger was there first;
+  //  3. else the first participant whose SupervisorStatus names itself (header.frame_id = its
+  //     own GUID, as zeusd writes it). If that one disappears, the next such one is taken.
+  std::string supervisor_id{};
+  std::string supervisor_socket = "auto";
+};
+
+// A participant other than the supervisor that writes reply, status or vehicle state.
+struct ForeignWriter {
+  std::string participant;    // GUID
+  std::string topic;          // e.g. rt/zeus/reply
+  std::uint64_t ignored = 0;  // samples dropped so far (0: matched, nothing written yet)
 };
 
 // One drive command. Steering by angle unless curvature is set; acceleration unless torque is.
@@ -51,9 +76,10 @@ struct Command {
 
 struct Reply {
   bool accepted = false;
-  bool timed_out = false;  // no reply within reply_timeout (daemon not running?)
-  std::string reason;      // why refused
-  std::string state;       // supervisor state after the request
+  bool timed_out = false;     // no reply within reply_timeout (daemon not running?)
+  std::string reason;         // why refused
+  std::string state;          // supervisor state after the request
+  std::int64_t stamp_ns = 0;  // when zeusd answered (its wall clock)
   explicit operator bool() const { return accepted; }
 };
 
@@ -152,6 +178,25 @@ class Client {
       std::string_view receiver, Stream<interface::GnssHeading>::Callback cb = {});
   std::unique_ptr<Stream<interface::Imu>> imu(std::string_view imu,
                                               Stream<interface::Imu>::Callback cb = {});
+
+  // The supervisor: its GUID ("" until bound) and how it was chosen ("supervisor_id",
+  // "local socket <path>", "first status seen").
+  std::string supervisor_id() const;
+  std::string supervisor_source() const;
+  // Other participants writing reply/status/state (ignored), now matched or seen writing.
+  std::vector<ForeignWriter> foreign_writers() const;
+  // Sentences for the user since the last call: another writer appeared, the supervisor
+  // changed, the lease was lost. (At most 64 are kept.)
+  std::vector<std::string> take_warnings();
+
+  // Whether this client holds the command lease, as far as zeusd told it: set by an accepted
+  // arm/engage, cleared by an accepted disarm (released) or a loss.
+  bool holds_lease() const;
+  // Why the lease was lost (zeusd's status shows another or no commander; a request refused
+  // because someone else or nobody holds it), if it was since it was last acquired.
+  std::optional<std::string> lease_lost() const;
+  // Called once per loss, on a DDS thread (keep it short).
+  void on_lease_lost(std::function<void(const std::string& why)> callback);
 
   const std::string& id() const;  // this client's participant GUID (what the daemon sees)
   dds_entity_t participant() const;
