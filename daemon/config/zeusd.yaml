@@ -83,6 +83,11 @@ link:
   domain_id: 0
   # Commands whose timestamp is older than this are rejected as stale.
   max_command_age_s: 0.05
+  # The local stop socket: estop, disengage and reset without DDS (`zeusctl estop --local`),
+  # for an operator on this machine even when the DDS domain is flooded, forged or full. Mode
+  # 0660 (zeusd's user and group). "auto" = $XDG_RUNTIME_DIR/zeus/zeusd-<domain_id>.sock if
+  # XDG_RUNTIME_DIR is set, else /run/zeusd/zeusd-<domain_id>.sock; "" = none (not advised).
+  stop_socket: auto
 
 recording:
   # Record the CAN bus from start-up to this candump -L log ("" = off).

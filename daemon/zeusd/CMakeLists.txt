@@ -36,6 +36,7 @@ else()
     SOURCES
       src/bus_recorder.cpp
       src/daemon.cpp
+      src/local_stop_server.cpp
       src/sensor_hub.cpp
       src/status_report.cpp
       src/drivers/camera_adapter.cpp

@@ -125,6 +125,7 @@ can:
   bus: vbus:$bus
 link:
   domain_id: $domain
+  stop_socket: $run_dir/zeusd.sock
 recording:
   directory: $run_dir
 drivers:
@@ -156,8 +157,9 @@ fi
 
 if [[ -x "$bin/zeusctl" && -t 1 ]]; then
   say "live view: zeusctl watch (Ctrl-C ends the bench; drive from another terminal with"
-  say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   then: arm, engage, steer 5, gear D, accel 0.5, estop)"
-  "$bin/zeusctl" watch &
+  say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   then: arm, engage, steer 5, gear D, accel 0.5, estop;"
+  say "  stop without DDS: $bin/zeusctl estop --local --socket $run_dir/zeusd.sock)"
+  "$bin/zeusctl" --socket "$run_dir/zeusd.sock" watch &
   view_pid=$!
 else
   if [[ -x "$bin/zeusctl" ]]; then
@@ -179,6 +181,7 @@ while true; do
         wait "${pids[$i]}"
         say "autonomy client finished (exit $?; its output: $run_dir/autonomy.log); drive by hand:"
         say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   (arm, engage, steer 5, gear D, accel 0.5, estop)"
+        say "  stop without DDS: $bin/zeusctl estop --local --socket $run_dir/zeusd.sock"
       else
         warn "${names[$i]} exited unexpectedly; see $run_dir/${names[$i]}.log"
       fi

@@ -10,7 +10,7 @@
 # a plain 100 Hz schedule (timer wake-up + vbus put, nothing else).
 # ZEUS_WATCHDOG_TRIALS (default 30), ZEUS_WATCHDOG_BUDGET_S (default 300: stops early, says so).
 # A FAULT between trials (the simulator starved by the machine's load: rx_lag) is reset with
-# `zeusctl reset` and counted; a trial not ended by the watchdog is reported, not measured.
+# `zeusctl reset --local` and counted; a trial not ended by the watchdog is reported, not measured.
 # Writes OUT/watchdog.md and OUT/watchdog/ (logs).
 set -euo pipefail
 build="$1"
@@ -88,6 +88,7 @@ can:
   bus: "$bus"
 link:
   domain_id: $ZEUS_DDS_DOMAIN
+  stop_socket: "$dir/zeusd.sock"
 control:
   status_period_s: 1.0
 EOF
@@ -106,7 +107,8 @@ reset_if_faulted() {
   [[ "$(grep -o ' to=[A-Z_]* ' "$dir/zeusd.log" | tail -n 1)" == " to=FAULT " ]] || return 0
   local n
   n=$(count "$dir/zeusd.log" " to=STANDBY ")
-  "$build/bin/zeusctl" reset >>"$dir/zeusctl.log" 2>&1 || true
+  # Reset needs the operator: the commander's lease, or zeusd's local socket (this harness).
+  "$build/bin/zeusctl" reset --local --socket "$dir/zeusd.sock" >>"$dir/zeusctl.log" 2>&1 || true
   resets=$((resets + 1))
   wait_count "$dir/zeusd.log" " to=STANDBY " $((n + 1)) 10
 }

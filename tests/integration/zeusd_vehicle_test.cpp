@@ -260,7 +260,8 @@ TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
   std::ofstream(config) << "vehicle: {profile: " << ZEUS_SOURCE_DIR
                         << "/daemon/profiles/zeus_dbw.yaml}\n"
                         << "can: {bus: 'vbus:" << unique_bus_name("realtime") << "'}\n"
-                        << "link: {domain_id: " << domain.id() << "}\n"
+                        << "link: {domain_id: " << domain.id() << ", stop_socket: '"
+                        << (dir / "zeusd.sock").string() << "'}\n"
                         << "control: {realtime_priority: 20}\n";
   {
     ChildProcess zeusd({binary("zeusd").string(), "--config", config.string()}, dir / "rt.log");

@@ -55,7 +55,7 @@ std::filesystem::path default_stop_socket(std::uint32_t domain) {
   const char* runtime = std::getenv("XDG_RUNTIME_DIR");
   const std::filesystem::path dir = runtime != nullptr && *runtime != '\0'
                                         ? std::filesystem::path(runtime) / "zeus"
-                                        : std::filesystem::path("/run/zeus");
+                                        : std::filesystem::path("/run/zeusd");
   return dir / fmt::format("zeusd-{}.sock", domain);
 }
 

@@ -333,7 +333,14 @@ DaemonConfig parse_config(std::string_view yaml_text, const std::filesystem::pat
     link.flag("enabled", config.link.enabled);
     link.count("domain_id", config.link.domain_id, 0, 232);  // DDS spec's usable domain range
     link.number("max_command_age_s", config.link.max_command_age_s, 0.001, 10.0);
+    link.text("stop_socket", config.link.stop_socket);
     link.finish();
+    if (!config.link.stop_socket.empty() && config.link.stop_socket != "auto") {
+      const std::filesystem::path socket(config.link.stop_socket);
+      if (socket.is_relative() && !source.empty()) {
+        config.link.stop_socket = (source.parent_path() / socket).string();
+      }
+    }
   }
   if (const YAML::Node node = top.child("recording"); node.IsDefined()) {
     MapReader recording(source, node, "recording");

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -23,6 +24,7 @@
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/deadline_monitor.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/daemon/local_stop_server.hpp"
 #include "zeus/daemon/process_threads.hpp"
 #include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/shutdown_sequencer.hpp"
@@ -58,8 +60,23 @@ vehicle::Profile load_vehicle(const DaemonConfig& config) {
 struct PendingRequest {
   safety::Request request = safety::Request::kArm;
   std::optional<link::IncomingRequest> from_client;
-  std::string why;  // for injected ones
+  std::optional<LocalStopRequest> from_local;  // the local stop socket: answered there
+  std::string why;                             // for injected ones
 };
+
+std::optional<safety::Request> to_request(interface::LocalVerb verb) {
+  switch (verb) {
+    case interface::LocalVerb::kEstop:
+      return safety::Request::kEstop;
+    case interface::LocalVerb::kDisengage:
+      return safety::Request::kDisengage;
+    case interface::LocalVerb::kReset:
+      return safety::Request::kReset;
+    case interface::LocalVerb::kId:
+      break;
+  }
+  return std::nullopt;
+}
 
 // zeusd's own requests wait at most this many at a time (each kind once): they are stops.
 constexpr std::size_t kMaxInjected = 4;
@@ -104,6 +121,8 @@ struct Daemon::Impl {
   // zeusd's own stop requests for the next step; clients' wait in the link (per sender,
   // bounded, stops first) until a step has room for them.
   std::vector<PendingRequest> injected;
+  std::optional<LocalStopServer> local_stop;
+  std::vector<PendingRequest> local_requests;  // at most LocalStopServer::kMaxConnections
   StepLog log;  // what a step (or any handler holding step_mutex) says, emitted after it
   std::uint64_t requests_dropped_logged = 0;
   std::int64_t next_drop_report_ns = 0;
@@ -127,6 +146,7 @@ struct Daemon::Impl {
     build_safety_config();
     open_bus();
     if (config.link.enabled) open_link();
+    open_local_stop();
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
     if (!record.empty()) start_recording(record);
@@ -192,6 +212,60 @@ struct Daemon::Impl {
 
   void start_drivers() { sensors.start(config, link.get()); }
 
+  // The operator's stop path without DDS (zeus/interface/local_stop.hpp).
+  void open_local_stop() {
+    if (config.link.stop_socket.empty()) {
+      log.warn(
+          "local_stop_socket none (link.stop_socket is \"\": an operator has no stop path "
+          "without DDS)");
+      return;
+    }
+    const std::filesystem::path path = config.link.stop_socket == "auto"
+                                           ? interface::default_stop_socket(config.link.domain_id)
+                                           : std::filesystem::path(config.link.stop_socket);
+    try {
+      local_stop.emplace(path, [this](int fd) { loop.remove(fd); });
+    } catch (const std::exception& e) {
+      throw StartupError(
+          fmt::format("{}: key 'link.stop_socket': value '{}': {} (a writable path, "
+                      "or \"\" for none)",
+                      config.source.string(), config.link.stop_socket, e.what()));
+    }
+  }
+
+  void on_local_accept() {
+    for (const int fd : local_stop->accept_connections()) {
+      loop.add(fd, EPOLLIN,
+               [this, fd](std::uint32_t) { locked_run([this, fd] { on_local_readable(fd); }); });
+    }
+  }
+
+  // A request on the local socket: "id" is answered at once; a stop (or reset) is a request
+  // for the core like a DDS one, first in the next step (pulled in at once where the profile
+  // steps on arrival), answered after it.
+  void on_local_readable(int fd) {
+    const auto request = local_stop->read(fd);
+    if (!request) return;
+    log.info("local_request request={} pid={} uid={} gid={} socket={}",
+             interface::to_string(request->verb), request->peer.pid, request->peer.uid,
+             request->peer.gid, local_stop->path().string());
+    const auto core_request = to_request(request->verb);
+    if (!core_request) {
+      local_stop->answer(request->connection,
+                         interface::local_id_line(link ? link->participant_id() : "none"));
+      return;
+    }
+    if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(*core_request)) {
+      local_stop->answer(request->connection,
+                         interface::local_reply_line(false, safety::to_string(state.mode),
+                                                     "zeusd is shutting down"));
+      return;
+    }
+    local_requests.push_back({*core_request, std::nullopt, request, "local operator"});
+    const std::int64_t now = monotonic_now_ns();
+    if (scheduler->arrival(now)) step_or_wait(now);
+  }
+
   void start_recording(const std::filesystem::path& path) {
     try {
       recorder.start(path);
@@ -253,7 +327,9 @@ struct Daemon::Impl {
     for (const auto& i : injected) {
       if (i.request == request) return;
     }
-    if (injected.size() < kMaxInjected) injected.push_back({request, std::nullopt, std::move(why)});
+    if (injected.size() < kMaxInjected) {
+      injected.push_back({request, std::nullopt, std::nullopt, std::move(why)});
+    }
   }
 
   // Takes what the link holds for this step: the newest command, requests up to the room
@@ -284,7 +360,7 @@ struct Daemon::Impl {
         link->refuse(request, "zeusd is shutting down", state.mode);
         continue;
       }
-      taken.push_back({request.request, std::move(request), ""});
+      taken.push_back({request.request, std::move(request), std::nullopt, ""});
     }
     for (const auto& event : link->take_events()) {
       // The detail may quote a remote participant (its commander name): escaped, one line.
@@ -314,6 +390,17 @@ struct Daemon::Impl {
         dropped - requests_dropped_logged, dropped);
     requests_dropped_logged = dropped;
     next_drop_report_ns = now + 1'000'000'000;
+  }
+
+  // Every loop handler runs under the step mutex; what it logged is written after releasing it.
+  void locked_run(const std::function<void()>& handler) {
+    StepLog::Batch said;
+    {
+      std::lock_guard lock(step_mutex);
+      handler();
+      said = log.take();
+    }
+    StepLog::emit(said);
   }
 
   // ---- the control step ---------------------------------------------------------------------
@@ -391,6 +478,10 @@ struct Daemon::Impl {
     std::uint64_t lease = 0;
     // zeusd's own stops first, then the link's (stops first), at most what the core takes.
     std::vector<PendingRequest> taken = std::exchange(injected, {});
+    while (!local_requests.empty() && taken.size() < safety::kMaxRequestsPerStep) {
+      taken.push_back(std::move(local_requests.front()));
+      local_requests.erase(local_requests.begin());
+    }
     collect_link(command, lease, taken);
     std::vector<safety::Request> requests;
     for (const auto& t : taken) requests.push_back(t.request);
@@ -464,6 +555,12 @@ struct Daemon::Impl {
       // A client's name is what it chose to send: escaped, never a line of its own.
       const std::string who = interface::printable(
           pending.from_client ? pending.from_client->client_name : pending.why, 64);
+      if (pending.from_local && local_stop) {
+        local_stop->answer(
+            pending.from_local->connection,
+            interface::local_reply_line(reply.accepted, safety::to_string(reply.mode_after),
+                                        safety::to_string(reply.reason)));
+      }
       if (reply.accepted) {
         log.info("request_accepted request={} from=\"{}\" mode={}",
                  safety::to_string(reply.request), who, safety::to_string(reply.mode_after));
@@ -559,17 +656,9 @@ struct Daemon::Impl {
     const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
     scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
     step_timer.arm_at(scheduler->deadline_ns());
-    // Each handler runs under the step mutex; what it logged is written after releasing it.
     const auto locked = [this](void (Impl::*handler)()) {
-      return [this, handler](std::uint32_t) {
-        StepLog::Batch said;
-        {
-          std::lock_guard lock(step_mutex);
-          (this->*handler)();
-          said = log.take();
-        }
-        StepLog::emit(said);
-      };
+      return
+          [this, handler](std::uint32_t) { locked_run([this, handler] { (this->*handler)(); }); };
     };
     loop.add(step_timer.fd(), EPOLLIN, locked(&Impl::on_step_timer));
     loop.add(watchdog_timer.fd(), EPOLLIN, locked(&Impl::on_watchdog));
@@ -577,12 +666,14 @@ struct Daemon::Impl {
     // Frames are drained as they arrive so the bus queue never backs up between ticks; they
     // are processed at the next tick, in order.
     loop.add(bus->fd(), EPOLLIN, locked(&Impl::drain_bus));
+    if (local_stop) loop.add(local_stop->fd(), EPOLLIN, locked(&Impl::on_local_accept));
     spdlog::info(
         "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} participant={} "
-        "drivers={} watchdog_s={}",
+        "stop_socket={} drivers={} watchdog_s={}",
         profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
         on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
-        link ? link->participant_id() : std::string("none"), sensors.size(),
+        link ? link->participant_id() : std::string("none"),
+        local_stop ? local_stop->path().string() : std::string("none"), sensors.size(),
         static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
     notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
     {

@@ -17,4 +17,9 @@ if(TARGET zeus_daemon)
     SOURCES sensor_messages_test.cpp
     LIBS zeus_daemon
     LABELS unit)
+  # The local stop socket (issue 11), over a real AF_UNIX socket.
+  zeus_gtest(NAME zeus_daemon_local_stop_tests
+    SOURCES local_stop_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
 endif()

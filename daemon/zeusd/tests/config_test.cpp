@@ -38,6 +38,7 @@ TEST(Config, ShippedDefaultsMatchBuiltInDefaults) {
   EXPECT_EQ(shipped.link.enabled, builtin.link.enabled);
   EXPECT_EQ(shipped.link.domain_id, builtin.link.domain_id);
   EXPECT_EQ(shipped.link.max_command_age_s, builtin.link.max_command_age_s);
+  EXPECT_EQ(shipped.link.stop_socket, builtin.link.stop_socket);
   EXPECT_EQ(shipped.recording.path, builtin.recording.path);
   EXPECT_EQ(shipped.recording.directory, builtin.recording.directory);
   EXPECT_EQ(shipped.log.level, builtin.log.level);
@@ -54,7 +55,7 @@ health: {driver_stall_timeout_s: 0.25}
 drivers:
   - {name: gnss, kind: gnss, uri: "tcp:127.0.0.1:3001", expected_rate_hz: 10, reaction: slow}
   - {name: lidar, kind: lidar, uri: "udp::2368", expected_rate_hz: 10, reaction: safe_stop}
-link: {enabled: false, domain_id: 7, max_command_age_s: 0.2}
+link: {enabled: false, domain_id: 7, max_command_age_s: 0.2, stop_socket: run/stop.sock}
 recording: {path: rec/bus.log, directory: /var/lib/zeusd}
 log: {level: debug, format: json}
 )",
@@ -78,8 +79,21 @@ log: {level: debug, format: json}
   EXPECT_FALSE(c.link.enabled);
   EXPECT_EQ(c.link.domain_id, 7u);
   EXPECT_EQ(c.link.max_command_age_s, 0.2);
+  EXPECT_EQ(c.link.stop_socket, "/etc/zeus/run/stop.sock");  // relative to the config file
   EXPECT_EQ(c.recording.path, "/etc/zeus/rec/bus.log");
   EXPECT_EQ(c.log.format, "json");
+}
+
+TEST(Config, StopSocketIsAutoAPathOrOff) {
+  EXPECT_EQ(parse_config("vehicle: {profile: a}", kSource).link.stop_socket, "auto");
+  EXPECT_EQ(
+      parse_config("vehicle: {profile: a}\nlink: {stop_socket: \"\"}", kSource).link.stop_socket,
+      "");
+  EXPECT_EQ(parse_config("vehicle: {profile: a}\nlink: {stop_socket: /run/z.sock}", kSource)
+                .link.stop_socket,
+            "/run/z.sock");
+  EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {stop_socket: [a]}").find("link.stop_socket"),
+            std::string::npos);
 }
 
 TEST(Config, ErrorsNameFileLineColumnKeyAndValue) {

@@ -60,6 +60,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   config << "vehicle:\n  profile: " << ZEUS_SOURCE_DIR << "/daemon/profiles/zeus_dbw.yaml\n"
          << "can:\n  bus: \"" << bus_uri_ << "\"\n"
          << "link:\n  domain_id: " << domain_ << "\n"
+         << "  stop_socket: \"" << (dir_ / "zeusd.sock").string() << "\"\n"
          << "control:\n  status_period_s: 0.5\n  shutdown_timeout_s: 15\n"
          << options.extra_yaml << "\n";
   config.close();

@@ -21,7 +21,8 @@ namespace zeus::interface {
 
 // Where zeusd listens by default for `domain` (zeusd's link.stop_socket: auto, and zeusctl's
 // default): $XDG_RUNTIME_DIR/zeus/zeusd-<domain>.sock when XDG_RUNTIME_DIR is set (a user's own
-// zeusd), else /run/zeus/zeusd-<domain>.sock (the system's, RuntimeDirectory=zeus).
+// zeusd), else /run/zeusd/zeusd-<domain>.sock (the system's: zeusd.service's
+// RuntimeDirectory=zeusd).
 std::filesystem::path default_stop_socket(std::uint32_t domain);
 
 // The verbs zeusd takes; nullopt for anything else.

@@ -72,6 +72,10 @@ struct LinkConfig {
   bool enabled = true;              // serve DDS topics and accept commands
   std::uint32_t domain_id = 0;      // Cyclone DDS domain
   double max_command_age_s = 0.05;  // commands stamped older than this are rejected
+  // The local stop socket (estop/disengage/reset without DDS, zeusctl ... --local): "auto" =
+  // interface::default_stop_socket(domain_id), "" = none, else a path (relative: to the config
+  // file). Served whether or not the DDS link is enabled.
+  std::string stop_socket = "auto";
 };
 
 struct RecordingConfig {
