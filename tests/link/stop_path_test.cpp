@@ -151,7 +151,10 @@ TEST_F(StopPath, ZeusctlBindsToTheSupervisorNamedByTheLocalSocket) {
   start("stop_pinned");
   auto forge = forger({"forge", "--state", "SAFE_STOP", "--hz", "500"}, "forge");
   ASSERT_TRUE(forge->wait_for_log("FORGING", 10s)) << forge->log();
-  auto ctl = zeusctl({"--socket", socket().string(), "status", "estop"}, "zeusctl");
+  // watch: a few refreshes, so the forger (there first) has been discovered when zeusctl warns.
+  auto ctl = zeusctl(
+      {"--socket", socket().string(), "status", "watch", "--rate", "4", "--count", "4", "estop"},
+      "zeusctl");
   EXPECT_EQ(ctl->exit_code(20s), 0) << ctl->log();
   const std::string out = ctl->log();
   EXPECT_NE(out.find("supervisor  STANDBY"), std::string::npos) << out;

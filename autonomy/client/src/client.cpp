@@ -200,19 +200,25 @@ struct Client::Impl {
     return id;
   }
 
-  // Caller holds the mutex. True if `owner` is the supervisor; else counts and reports it.
-  bool from_supervisor(const std::string& owner, const char* topic) {
-    if (!supervisor.empty() && owner == supervisor) return true;
-    if (supervisor.empty() || owner.empty()) return false;  // not bound yet: nothing to say
-    const auto key = std::make_pair(owner, std::string(topic));
+  // Caller holds the mutex. The entry of another participant writing `topic`, reported once
+  // when first seen (nullptr when too many are tracked).
+  std::uint64_t* note_foreign(const std::string& owner, const std::string& topic) {
+    const auto key = std::make_pair(owner, topic);
     auto it = foreign.find(key);
     if (it == foreign.end()) {
-      if (foreign.size() >= kMaxForeign) return false;
+      if (foreign.size() >= kMaxForeign) return nullptr;
       it = foreign.emplace(key, 0).first;
       warn("another participant " + owner + " writes " + topic + ": ignored (the supervisor is " +
            supervisor + ", " + supervisor_source + ")");
     }
-    ++it->second;
+    return &it->second;
+  }
+
+  // Caller holds the mutex. True if `owner` is the supervisor; else counts and reports it.
+  bool from_supervisor(const std::string& owner, const char* topic) {
+    if (!supervisor.empty() && owner == supervisor) return true;
+    if (supervisor.empty() || owner.empty()) return false;  // not bound yet: nothing to say
+    if (std::uint64_t* n = note_foreign(owner, topic)) ++*n;
     return false;
   }
 
@@ -523,6 +529,12 @@ std::vector<ForeignWriter> Client::foreign_writers() const {
 }
 
 std::vector<std::string> Client::take_warnings() {
+  // A matched writer of another participant is reported when it appears, before it writes.
+  for (const auto& f : foreign_writers()) {
+    if (f.ignored > 0) continue;
+    std::lock_guard lock(impl_->mutex);
+    impl_->note_foreign(f.participant, f.topic);
+  }
   std::lock_guard lock(impl_->mutex);
   std::vector<std::string> out(impl_->warnings.begin(), impl_->warnings.end());
   impl_->warnings.clear();

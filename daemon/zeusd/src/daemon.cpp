@@ -252,7 +252,8 @@ struct Daemon::Impl {
     const auto core_request = to_request(request->verb);
     if (!core_request) {
       local_stop->answer(request->connection,
-                         interface::local_id_line(link ? link->participant_id() : "none"));
+                         link ? interface::local_id_line(link->participant_id())
+                              : interface::local_error_line("zeusd's DDS link is disabled"));
       return;
     }
     if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(*core_request)) {
@@ -398,6 +399,7 @@ struct Daemon::Impl {
     {
       std::lock_guard lock(step_mutex);
       handler();
+      if (local_stop) local_stop->reap();  // this thread's job: the loop's fds
       said = log.take();
     }
     StepLog::emit(said);

@@ -94,7 +94,7 @@ std::vector<int> LocalStopServer::accept_connections() {
           oldest = c.id;
         }
       }
-      if (idle < 0) {
+      if (idle < 0) {  // everyone is waiting for a step's answer
         const std::string busy = interface::local_error_line("busy: too many connections");
         (void)::send(fd.get(), busy.data(), busy.size(), MSG_NOSIGNAL);
         continue;
@@ -120,6 +120,10 @@ std::optional<LocalStopRequest> LocalStopServer::read(int fd) {
   const auto it = connections_.find(fd);
   if (it == connections_.end()) return std::nullopt;
   Connection& c = it->second;
+  if (c.answered) {
+    close_connection(fd);
+    return std::nullopt;
+  }
   char buf[kMaxLine + 1];
   const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
   if (n < 0 && (errno == EAGAIN || errno == EINTR)) return std::nullopt;
@@ -139,6 +143,7 @@ std::optional<LocalStopRequest> LocalStopServer::read(int fd) {
   if (end == std::string::npos) {
     if (c.buffer.size() > kMaxLine) {
       answer(c.id, interface::local_error_line("request line too long"));
+      close_connection(fd);
     }
     return std::nullopt;
   }
@@ -157,12 +162,22 @@ std::optional<LocalStopRequest> LocalStopServer::read(int fd) {
 
 void LocalStopServer::answer(std::uint64_t connection, const std::string& line) {
   for (auto& [fd, c] : connections_) {
-    if (c.id != connection) continue;
+    if (c.id != connection || c.answered) continue;
     // A short line into an empty socket buffer: written at once or not at all (the client
     // left); never waited for.
     (void)::send(fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-    close_connection(fd);
+    ::shutdown(fd, SHUT_RDWR);
+    c.answered = true;
     return;
+  }
+}
+
+void LocalStopServer::reap() {
+  for (auto it = connections_.begin(); it != connections_.end();) {
+    const int fd = it->first;
+    const bool answered = it->second.answered;
+    ++it;  // close_connection erases fd's entry
+    if (answered) close_connection(fd);
   }
 }
 

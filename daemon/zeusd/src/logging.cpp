@@ -1,5 +1,7 @@
 #include "zeus/daemon/logging.hpp"
 
+#include <pthread.h>
+#include <signal.h>
 #include <spdlog/async.h>
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_sinks.h>
@@ -37,7 +39,17 @@ void setup_logging(const std::string& level, const std::string& format) {
   // Written by spdlog's own thread from a bounded queue: a slow or blocked stderr (a full pipe,
   // a stalled journal) costs the oldest queued lines (counted: log_overruns()), never a wait
   // in the control loop.
-  if (!spdlog::thread_pool()) spdlog::init_thread_pool(kLogQueueLines, 1);
+  if (!spdlog::thread_pool()) {
+    // The writer thread must never take a signal: zeusd handles SIGTERM/SIGINT on its signalfd
+    // (a safe stop first), and a process-directed signal goes to any thread that has it
+    // unblocked, whose default action would end zeusd at once. Threads inherit the creator's
+    // mask: create it with every signal blocked, then restore ours.
+    sigset_t all, previous;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &previous);
+    spdlog::init_thread_pool(kLogQueueLines, 1);
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  }
   auto logger = std::make_shared<spdlog::async_logger>(
       "zeusd", std::make_shared<spdlog::sinks::stderr_sink_mt>(), spdlog::thread_pool(),
       spdlog::async_overflow_policy::overrun_oldest);

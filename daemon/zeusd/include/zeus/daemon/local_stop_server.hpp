@@ -1,6 +1,9 @@
 // zeusd's side of the local stop socket (protocol: zeus/interface/local_stop.hpp). Passive:
 // zeusd's epoll loop watches fd() and every connection fd this hands out, and calls back in;
-// nothing here blocks (all sockets are non-blocking).
+// nothing here blocks (all sockets are non-blocking). Not thread-safe: every call under the
+// step mutex. Only the loop's thread may un-watch fds, so answer() (which a step on a DDS
+// thread may call) only sends and shuts the connection down; the loop closes it (reap(), or
+// read() on its EOF).
 #pragma once
 
 #include <sys/types.h>
@@ -53,8 +56,10 @@ class LocalStopServer {
   // A connection is readable: a complete request line gives a request; a bad or oversized one
   // is answered with an error and closed; EOF closes it.
   std::optional<LocalStopRequest> read(int fd);
-  // Sends `line` on the connection (if it is still open) and closes it.
+  // Sends `line` on the connection (if it is still open) and shuts it down.
   void answer(std::uint64_t connection, const std::string& line);
+  // Closes what was answered (the loop's thread).
+  void reap();
 
  private:
   struct Connection {
@@ -62,7 +67,8 @@ class LocalStopServer {
     std::uint64_t id = 0;
     LocalPeer peer;
     std::string buffer;
-    bool asked = false;  // a request was read: waits for answer()
+    bool asked = false;     // a request was read: waits for answer()
+    bool answered = false;  // shut down: reap() closes it
   };
   void close_connection(int fd);
 
