@@ -18,6 +18,7 @@
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
 #include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
@@ -69,6 +70,7 @@ class PropertyHarness {
   PropertyHarness()
       : profile_(testing::load_or_die(testing::zeus_dbw_yaml())),
         encoder_(make_encoder(profile_)),
+        command_decoder_(profile_),
         ecu_(profile_),
         reports_(profile_),
         feedback_(profile_) {
@@ -77,6 +79,7 @@ class PropertyHarness {
     config_.rx = profile_.rx_messages();
     config_.tx_whitelist = profile_.tx_whitelist();
     config_.encoder = &encoder_;
+    config_.decoder = &command_decoder_;
     if (const auto problem = safety::validate(config_)) throw std::runtime_error(*problem);
     report_counters_.assign(profile_.reports.size(), 0);
     last_counter_.assign(profile_.commands.size(), -1);
@@ -108,7 +111,13 @@ class PropertyHarness {
       rv[idx(ReportQuantity::kSpeed)] = speed;
       rv[idx(ReportQuantity::kSteerAngle)] = steer;
       rv[idx(ReportQuantity::kGear)] = 4.0;
-      rv[idx(ReportQuantity::kDbwEnabled)] = 1.0;
+      // The ECU follows our enable request, and its wheels agree with its speed (the core
+      // cross-checks both).
+      rv[idx(ReportQuantity::kDbwEnabled)] = state.last_sent.enable ? 1.0 : 0.0;
+      for (const auto w : {ReportQuantity::kWheelSpeedFL, ReportQuantity::kWheelSpeedFR,
+                           ReportQuantity::kWheelSpeedRL, ReportQuantity::kWheelSpeedRR}) {
+        rv[idx(w)] = speed;
+      }
       const bool override_now = k > 2 && unit(rng) < 0.01;
       rv[idx(ReportQuantity::kDriverTorque)] = override_now ? 5.0 : 0.0;
       events_.clear();
@@ -117,7 +126,6 @@ class PropertyHarness {
         report_counters_[i] = (report_counters_[i] + 1) % 16;
         if (auto e = feedback_.decode(frame, now)) events_.push_back(*e);
       }
-      encoder_.observe(feedback_.report());
 
       safety::Inputs inputs;
       inputs.report = feedback_.report();
@@ -133,9 +141,11 @@ class PropertyHarness {
       const auto result = safety::step(config_, state, inputs, now);
       state = result.state;
       ++steps_;
+      // The real profile's frames always say the actuation: no false positive of the check.
+      ASSERT_FALSE(result.outputs.faults.has(safety::Fault::kTxMismatch)) << "step " << k;
       if (state.mode == safety::Mode::kEngaged) ++engaged_steps_;
       if (state.mode == safety::Mode::kSafeStop) ++safe_stop_steps_;
-      check_frames(result.outputs, speed);
+      check_frames(result.outputs, speed, state.mode == safety::Mode::kSafeStop);
       // Plant update from what was actually sent.
       if (result.outputs.actuation.enable) {
         steer = result.outputs.actuation.steer_angle_rad;
@@ -186,7 +196,7 @@ class PropertyHarness {
     return c;
   }
 
-  void check_frames(const safety::Outputs& out, double speed) {
+  void check_frames(const safety::Outputs& out, double speed, bool safe_stop) {
     const auto& lim = profile_.limits;
     const auto whitelist = config_.tx_whitelist;
     bool steer_seen = false;
@@ -248,14 +258,20 @@ class PropertyHarness {
         }
         const double p = v[idx(CommandQuantity::kPropulsion)];
         ASSERT_LE(p, lim.accel_max_mps2 + kAccelEps);
-        ASSERT_GE(p, std::max(lim.accel_min_mps2, profile_.propulsion_min_mps2) - kAccelEps);
+        ASSERT_GE(p, std::max(lim.accel_min_mps2, lim.propulsion_min_mps2) - kAccelEps);
+        if (safe_stop) {
+          ASSERT_LE(p, kAccelEps) << "propulsion in a safe stop";
+        }
         if (last_propulsion_.valid) {
           const double jerk = (p - last_propulsion_.value) / kDt;
           ASSERT_LE(jerk, std::max(lim.jerk_up_max_mps3, lim.safe_stop_jerk_mps3) + kAccelEps / kDt)
               << "jerk up";
-          ASSERT_GE(jerk,
-                    -std::max(lim.jerk_down_max_mps3, lim.safe_stop_jerk_mps3) - kAccelEps / kDt)
-              << "jerk down";
+          // A safe stop removes propulsion at once (jerk limits bound its increase, not its
+          // removal); from there on it ramps at the stop's jerk.
+          const double from =
+              safe_stop ? std::min(last_propulsion_.value, 0.0) : last_propulsion_.value;
+          const double down = safe_stop ? lim.safe_stop_jerk_mps3 : lim.jerk_down_max_mps3;
+          ASSERT_GE((p - from) / kDt, -down - kAccelEps / kDt) << "jerk down";
         }
         last_propulsion_ = {true, p};
       } else if (name == "DBW_BrakeCmd") {
@@ -265,7 +281,7 @@ class PropertyHarness {
         }
         const double b = v[idx(CommandQuantity::kBrakeDecel)];
         ASSERT_GE(b, -kAccelEps);
-        const double from_accel = profile_.propulsion_min_mps2 - lim.accel_min_mps2;
+        const double from_accel = lim.propulsion_min_mps2 - lim.accel_min_mps2;
         ASSERT_LE(b, std::max(lim.brake_decel_max_mps2, from_accel) + kAccelEps);
         if (last_brake_.valid) {
           // 20 ms between brake frames; either demand may drive it.
@@ -281,6 +297,7 @@ class PropertyHarness {
 
   Profile profile_;
   ProfileEncoder encoder_;
+  ProfileCommandDecoder command_decoder_;
   CommandFrameDecoder ecu_;
   ReportFrameEncoder reports_;
   FeedbackDecoder feedback_;

@@ -38,6 +38,7 @@
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/encoder.hpp"
 #include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle/tx_decoder.hpp"
 
 namespace zeus::daemon {
 
@@ -91,6 +92,7 @@ struct Daemon::Impl {
   vehicle::Profile profile;
   std::optional<vehicle::ProfileEncoder> encoder;
   std::optional<vehicle::FeedbackDecoder> decoder;
+  std::optional<vehicle::ProfileCommandDecoder> command_decoder;  // the core's TX decode check
   safety::Config safety_config;
   safety::State state;
   std::unique_ptr<can::CanBus> bus;
@@ -162,6 +164,7 @@ struct Daemon::Impl {
     }
     encoder.emplace(std::move(created).value());
     decoder.emplace(profile);
+    command_decoder.emplace(profile);
     safety_config.limits = profile.limits;
     for (const auto& driver : config.drivers) {
       safety_config.limits.health_rules.push_back({driver.name, driver.reaction});
@@ -170,6 +173,7 @@ struct Daemon::Impl {
     safety_config.rx = profile.rx_messages();
     safety_config.tx_whitelist = profile.tx_whitelist();
     safety_config.encoder = &*encoder;
+    safety_config.decoder = &*command_decoder;
     if (auto problem = safety::validate(safety_config)) {
       throw StartupError(fmt::format("{}: profile '{}' is not usable by the safety core: {}",
                                      config.source.string(), profile.yaml_path.string(), *problem));
@@ -461,8 +465,10 @@ struct Daemon::Impl {
       if (watchdog_timer.armed()) watchdog_timer.cancel();
       return;
     }
+    // Never sooner than half a period after the previous step (the core's TX rate check).
     const std::int64_t expiry_ns =
-        state.last_command->stamp_ns + safety_config.limits.command_timeout_ns + 1;
+        std::max(state.last_command->stamp_ns + safety_config.limits.command_timeout_ns + 1,
+                 scheduler->earliest_ns());
     if (expiry_ns >= next_tick_ns) {  // the regular tick comes first and will see it
       if (watchdog_timer.armed()) watchdog_timer.cancel();
       return;
@@ -474,6 +480,7 @@ struct Daemon::Impl {
   // One pass of read, decide, send. Returns whether it consumed a fresh command.
   bool control_step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
     const std::int64_t started_ns = monotonic_now_ns();
+    scheduler->started(started_ns);  // the next step keeps half a period from the core's now
 
     drain_bus();
     std::optional<safety::Command> command;
@@ -497,7 +504,6 @@ struct Daemon::Impl {
     inputs.rx_events = rx_events;
     inputs.health = health;
     inputs.deadline_overruns = overruns_to_report;
-    encoder->observe(decoder->report());
 
     const safety::StepResult result = safety::step(safety_config, state, inputs, started_ns);
     const safety::Mode before = state.mode;

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "zeus/safety/actuation.hpp"
 #include "zeus/safety/types.hpp"
 
 namespace zeus::safety {
@@ -33,6 +34,24 @@ std::optional<HealthReaction> parse_health_reaction(std::string_view text);
 struct HealthRule {
   std::string sensor;  // zeus::hal::DriverHealth::name, e.g. "gnss"
   HealthReaction reaction = HealthReaction::kWarn;
+};
+
+// Torque-steered cars (GM): the EPS takes a torque, not an angle. The core turns the limited
+// steering angle into `torque = kp_per_rad * (angle - measured angle)` and limits it the way
+// panda limits GM torque: |torque| <= max_torque, reduced by the driver's opposing torque, and
+// changed by at most max_rate_up / max_rate_down per torque frame. Units are the actuator's raw
+// torque units (GM: LKASteeringCmd counts).
+struct SteerTorqueLimits {
+  double kp_per_rad = 0.0;            // torque units per rad of angle error
+  double max_torque = 0.0;            // |torque| bound
+  double max_rate_up = 0.0;           // per torque frame, growing |torque|
+  double max_rate_down = 0.0;         // per torque frame, shrinking |torque|
+  double driver_allowance = 0.0;      // driver torque (units) tolerated before limiting
+  double driver_factor = 1.0;         // torque units removed per unit of driver torque beyond it
+  double driver_torque_per_nm = 1.0;  // VehicleReport::driver_torque_nm -> torque units
+  // The torque message's cycle (a whole multiple of Config::period_ns): a new torque only on
+  // the steps that send a torque frame, so the rate limits hold between frames as panda checks.
+  TimeNs frame_period_ns = 0;
 };
 
 struct Limits {
@@ -79,6 +98,20 @@ struct Limits {
   // Health reactions, per sensor; sensors not listed are ignored.
   std::vector<HealthRule> health_rules;
   double slow_speed_mps = 5.0;  // speed cap while a `slow` reaction is active
+
+  // How command frames split the longitudinal demand: the powertrain serves accelerations down
+  // to this (regen), the friction brake the rest (propulsion_mps2() / friction_brake_mps2()
+  // below, which tx_expected() in frame_check.hpp and the safe stop use: one split). The
+  // profile's longitudinal.propulsion_min_mps2.
+  double propulsion_min_mps2 = -10.0;
+  std::optional<SteerTorqueLimits> steer_torque;  // set: the profile steers by torque
+
+  // Cross-checks of what the car says.
+  TimeNs ecu_enable_grace_ns = 100 * kMillisecond;  // ECU enable may differ from ours this long
+  double plausible_decel_mps2 = 12.0;    // no car slows faster: bounds how fast a speed may fall
+  double speed_mismatch_mps = 1.5;       // |vehicle speed - mean wheel speed| tolerated, or ...
+  double speed_mismatch_fraction = 0.1;  // ... this fraction of the speed, whichever is larger
+  TimeNs speed_mismatch_debounce_ns = 100 * kMillisecond;  // a mismatch this long faults
 };
 
 // Pure geometry helpers (also used by clients that think in curvature).
@@ -86,5 +119,13 @@ double curvature_from_steer(const Limits& limits, double steer_angle_rad);
 double steer_from_curvature(const Limits& limits, double curvature_1pm);
 // Max |steer rate| at this speed from the table.
 double max_steer_rate_radps(const Limits& limits, double speed_mps);
+
+// How a profile's encoder splits an Actuation between the actuators (one definition, used by
+// the encoder and by the core's safe-stop rule): the powertrain takes max(accel,
+// propulsion_min); the friction brake max(explicit brake, propulsion_min - accel, 0).
+double propulsion_mps2(const Limits& limits, const Actuation& actuation);
+double friction_brake_mps2(const Limits& limits, const Actuation& actuation);
+// The total deceleration those two command: friction brake - propulsion (> 0 slows the car).
+double total_decel_mps2(const Limits& limits, const Actuation& actuation);
 
 }  // namespace zeus::safety
