@@ -246,7 +246,7 @@ struct Client::Impl {
   }
 
   // Caller holds the mutex; returns what to call (outside it) if the lease was lost.
-  std::function<void()> lose_lease(std::string why) {
+  std::function<void()> lose_lease(const std::string& why) {
     if (!lease_held) return {};
     lease_held = false;
     lease_loss = why;

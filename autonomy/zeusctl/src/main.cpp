@@ -140,9 +140,7 @@ int run_shell(LazySession& session) {
   return g_interrupted ? kInterrupted : last;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   install_signal_handlers();
   std::cout << std::unitbuf;  // each line out at once, also into pipes (scripts, tmux logs)
   CLI::App app{"zeusctl: drive a zeus car by hand (all through zeusd's safety core)", "zeusctl"};
@@ -190,4 +188,17 @@ int main(int argc, char** argv) {
     std::cerr << "zeusctl: " << e.what() << "\n";
     return kNoDaemon;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a bad option definition or environment, not the car
+    std::cerr << "zeusctl: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "zeusctl: unexpected error\n";
+  }
+  return kNoDaemon;
 }

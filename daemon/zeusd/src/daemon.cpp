@@ -493,6 +493,7 @@ struct Daemon::Impl {
     }
     collect_link(command, lease, taken);
     std::vector<safety::Request> requests;
+    requests.reserve(taken.size());
     for (const auto& t : taken) requests.push_back(t.request);
     const std::vector<hal::DriverHealth> health = sensors.snapshot(started_ns, log);
 

@@ -9,7 +9,9 @@
 #include "zeus/daemon/daemon.hpp"
 #include "zeus/daemon/logging.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{
       "zeusd: owns the vehicle CAN bus and sensor drivers, accepts autonomy commands "
       "only through the safety core"};
@@ -58,4 +60,15 @@ int main(int argc, char** argv) {
   }();
   zeus::daemon::flush_logging();
   return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {  // nothing to stop yet, or already stopped: say so and leave
+    std::fputs("zeusd: unexpected error\n", stderr);
+    return 1;
+  }
 }

@@ -6,6 +6,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <future>
@@ -76,7 +77,7 @@ TEST(LocalStop, AStaleSocketIsReplacedALiveOneOrAFileIsAnError) {
     const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
     sockaddr_un addr{};
     addr.sun_family = AF_UNIX;
-    std::strcpy(addr.sun_path, path.c_str());
+    std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
     ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
     ::close(fd);
   }
@@ -100,7 +101,7 @@ TEST(LocalStop, UnknownRequestsAndLongLinesGetAnErrorLine) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
-  std::strcpy(addr.sun_path, server.path().c_str());
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", server.path().c_str());
   ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
   ASSERT_EQ(::write(fd, "launch\n", 7), 7);
   std::this_thread::sleep_for(20ms);
