@@ -11,12 +11,13 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <deque>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "zeus/can/open_bus.hpp"
@@ -24,12 +25,15 @@
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/deadline_monitor.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/daemon/local_stop_server.hpp"
 #include "zeus/daemon/process_threads.hpp"
 #include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/status_report.hpp"
+#include "zeus/daemon/step_log.hpp"
 #include "zeus/daemon/step_scheduler.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/vehicle/decoder.hpp"
@@ -53,13 +57,31 @@ vehicle::Profile load_vehicle(const DaemonConfig& config) {
   return std::move(profile).value();
 }
 
-// A request waiting for the core: from a client (reply goes back over DDS) or injected by
-// zeusd itself (shutdown, lost commander), which is only logged.
+// A request for the core: from a client (reply goes back over DDS) or injected by zeusd
+// itself (shutdown, lost commander), which is only logged.
 struct PendingRequest {
   safety::Request request = safety::Request::kArm;
   std::optional<link::IncomingRequest> from_client;
-  std::string why;  // for injected ones
+  std::optional<LocalStopRequest> from_local;  // the local stop socket: answered there
+  std::string why;                             // for injected ones
 };
+
+std::optional<safety::Request> to_request(interface::LocalVerb verb) {
+  switch (verb) {
+    case interface::LocalVerb::kEstop:
+      return safety::Request::kEstop;
+    case interface::LocalVerb::kDisengage:
+      return safety::Request::kDisengage;
+    case interface::LocalVerb::kReset:
+      return safety::Request::kReset;
+    case interface::LocalVerb::kId:
+      break;
+  }
+  return std::nullopt;
+}
+
+// zeusd's own requests wait at most this many at a time (each kind once): they are stops.
+constexpr std::size_t kMaxInjected = 4;
 
 }  // namespace
 
@@ -100,7 +122,14 @@ struct Daemon::Impl {
 
   std::vector<safety::RxEvent> rx_events;
   bool report_changed = false;
-  std::deque<PendingRequest> pending_requests;
+  // zeusd's own stop requests for the next step; clients' wait in the link (per sender,
+  // bounded, stops first) until a step has room for them.
+  std::vector<PendingRequest> injected;
+  std::optional<LocalStopServer> local_stop;
+  std::vector<PendingRequest> local_requests;  // at most LocalStopServer::kMaxConnections
+  StepLog log;  // what a step (or any handler holding step_mutex) says, emitted after it
+  std::uint64_t requests_dropped_logged = 0;
+  std::int64_t next_drop_report_ns = 0;
   std::uint32_t overruns_to_report = 0;
   std::uint64_t tx_failures = 0;
   std::int64_t next_status_ns = 0;
@@ -121,9 +150,11 @@ struct Daemon::Impl {
     build_safety_config();
     open_bus();
     if (config.link.enabled) open_link();
+    open_local_stop();
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
     if (!record.empty()) start_recording(record);
+    StepLog::emit(log.take());  // nothing steps yet (running is false)
   }
 
   void build_safety_config() {
@@ -194,12 +225,67 @@ struct Daemon::Impl {
 
   void start_drivers() { sensors.start(config, link.get()); }
 
+  // The operator's stop path without DDS (zeus/interface/local_stop.hpp).
+  void open_local_stop() {
+    if (config.link.stop_socket.empty()) {
+      log.warn(
+          "local_stop_socket none (link.stop_socket is \"\": an operator has no stop path "
+          "without DDS)");
+      return;
+    }
+    const std::filesystem::path path = config.link.stop_socket == "auto"
+                                           ? interface::default_stop_socket(config.link.domain_id)
+                                           : std::filesystem::path(config.link.stop_socket);
+    try {
+      local_stop.emplace(path, [this](int fd) { loop.remove(fd); });
+    } catch (const std::exception& e) {
+      throw StartupError(
+          fmt::format("{}: key 'link.stop_socket': value '{}': {} (a writable path, "
+                      "or \"\" for none)",
+                      config.source.string(), config.link.stop_socket, e.what()));
+    }
+  }
+
+  void on_local_accept() {
+    for (const int fd : local_stop->accept_connections()) {
+      loop.add(fd, EPOLLIN,
+               [this, fd](std::uint32_t) { locked_run([this, fd] { on_local_readable(fd); }); });
+    }
+  }
+
+  // A request on the local socket: "id" is answered at once; a stop (or reset) is a request
+  // for the core like a DDS one, first in the next step (pulled in at once where the profile
+  // steps on arrival), answered after it.
+  void on_local_readable(int fd) {
+    const auto request = local_stop->read(fd);
+    if (!request) return;
+    log.info("local_request request={} pid={} uid={} gid={} socket={}",
+             interface::to_string(request->verb), request->peer.pid, request->peer.uid,
+             request->peer.gid, local_stop->path().string());
+    const auto core_request = to_request(request->verb);
+    if (!core_request) {
+      local_stop->answer(request->connection,
+                         link ? interface::local_id_line(link->participant_id())
+                              : interface::local_error_line("zeusd's DDS link is disabled"));
+      return;
+    }
+    if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(*core_request)) {
+      local_stop->answer(request->connection,
+                         interface::local_reply_line(false, safety::to_string(state.mode),
+                                                     "zeusd is shutting down"));
+      return;
+    }
+    local_requests.push_back({*core_request, std::nullopt, request, "local operator"});
+    const std::int64_t now = monotonic_now_ns();
+    if (scheduler->arrival(now)) step_or_wait(now);
+  }
+
   void start_recording(const std::filesystem::path& path) {
     try {
       recorder.start(path);
-      spdlog::info("recording_started path={}", path.string());
+      log.info("recording_started path={}", path.string());
     } catch (const std::exception& e) {
-      spdlog::error("recording_failed {}", e.what());
+      log.error("recording_failed {}", e.what());
     }
   }
 
@@ -226,7 +312,7 @@ struct Daemon::Impl {
       if (*signo == SIGUSR1) {
         toggle_recording();
       } else if (*signo == SIGHUP) {
-        spdlog::info("sighup_ignored reason=\"restart zeusd to apply a new config\"");
+        log.info("sighup_ignored reason=\"restart zeusd to apply a new config\"");
       } else {
         begin_shutdown(*signo);
       }
@@ -235,8 +321,7 @@ struct Daemon::Impl {
 
   void toggle_recording() {
     if (recorder.active()) {
-      spdlog::info("recording_stopped path={} frames={}", recorder.path().string(),
-                   recorder.frames());
+      log.info("recording_stopped path={} frames={}", recorder.path().string(), recorder.frames());
       recorder.stop();
     } else {
       start_recording(BusRecorder::timestamped_path(config.recording.directory, realtime_now_ns()));
@@ -247,22 +332,37 @@ struct Daemon::Impl {
     const bool first = !shutdown.stopping();
     const auto request = shutdown.begin(state.mode, monotonic_now_ns());
     if (!first) {
-      spdlog::warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
-                   strsignal(signo), safety::to_string(state.mode));
+      log.warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
+               strsignal(signo), safety::to_string(state.mode));
       return;
     }
-    spdlog::info("shutdown_requested signal={} mode={}", strsignal(signo),
-                 safety::to_string(state.mode));
+    log.info("shutdown_requested signal={} mode={}", strsignal(signo),
+             safety::to_string(state.mode));
     notifier.stopping(fmt::format("stopping (mode {})", safety::to_string(state.mode)));
-    if (request) {
-      pending_requests.push_front({*request, std::nullopt, "shutdown"});
+    if (request) inject(*request, "shutdown");
+  }
+
+  // zeusd's own stop request for the next step (each kind once: they are idempotent stops).
+  void inject(safety::Request request, std::string why) {
+    for (const auto& i : injected) {
+      if (i.request == request) return;
+    }
+    if (injected.size() < kMaxInjected) {
+      injected.push_back({request, std::nullopt, std::nullopt, std::move(why)});
     }
   }
 
-  void collect_link(std::optional<safety::Command>& command) {
+  // Takes what the link holds for this step: the newest command, requests up to the room
+  // left in `taken` (stops first), the lease in force, and its events.
+  void collect_link(std::optional<safety::Command>& command, std::uint64_t& lease,
+                    std::vector<PendingRequest>& taken) {
     if (!link) return;
     link->tick();
-    if (auto authorized = link->take_command()) {
+    const std::size_t room =
+        safety::kMaxRequestsPerStep - std::min(taken.size(), safety::kMaxRequestsPerStep);
+    link::LinkInputs in = link->take_inputs(room);
+    lease = in.lease;
+    if (auto& authorized = in.command) {
       // Age a command from when the client made it if that is earlier than its arrival: time
       // spent in transit counts against it (the safer reading). Never before the previous
       // command's stamp (the core requires order) nor in the future.
@@ -275,23 +375,53 @@ struct Daemon::Impl {
       last_command_stamp_ns = authorized->command.stamp_ns;
       command = authorized->command;
     }
-    for (auto& request : link->take_requests()) {
+    for (auto& request : in.requests) {
       if (shutdown.stopping() && !ShutdownSequencer::allowed_while_stopping(request.request)) {
         link->refuse(request, "zeusd is shutting down", state.mode);
         continue;
       }
-      pending_requests.push_back({request.request, std::move(request), ""});
+      taken.push_back({request.request, std::move(request), std::nullopt, ""});
     }
     for (const auto& event : link->take_events()) {
-      spdlog::info("link_event kind={} participant={} detail=\"{}\"", link::to_string(event.kind),
-                   event.participant, event.detail);
+      // The detail may quote a remote participant (its commander name): escaped, one line.
+      log.info("link_event kind={} participant={} detail=\"{}\"{}", link::to_string(event.kind),
+               interface::printable(event.participant), interface::printable(event.detail),
+               event.repeats > 1 ? fmt::format(" repeats={}", event.repeats) : std::string());
       // The commander vanished (process died, network down): don't wait for the command
-      // timeout to notice, start the safe stop now.
+      // timeout to notice, start the safe stop now (at the next step: this one is decided).
       if (event.kind == link::LinkEvent::Kind::kLeaseLost && state.mode == safety::Mode::kEngaged &&
           event.lease_end != link::LeaseEnd::kReleased) {
-        pending_requests.push_front({safety::Request::kDisengage, std::nullopt, "commander lost"});
+        inject(safety::Request::kDisengage, "commander lost");
       }
     }
+    report_dropped_requests();
+  }
+
+  // Requests dropped by the link (a sender over its rate or queue bound): once a second at
+  // most, so a flood costs one line, not one per request.
+  void report_dropped_requests() {
+    const std::int64_t now = monotonic_now_ns();
+    if (now < next_drop_report_ns) return;
+    const std::uint64_t dropped = link->stats().requests_dropped;
+    if (dropped == requests_dropped_logged) return;
+    log.warn(
+        "requests_dropped count={} total={} (a participant over its request rate or with "
+        "too many waiting)",
+        dropped - requests_dropped_logged, dropped);
+    requests_dropped_logged = dropped;
+    next_drop_report_ns = now + 1'000'000'000;
+  }
+
+  // Every loop handler runs under the step mutex; what it logged is written after releasing it.
+  void locked_run(const std::function<void()>& handler) {
+    StepLog::Batch said;
+    {
+      std::lock_guard lock(step_mutex);
+      handler();
+      if (local_stop) local_stop->reap();  // this thread's job: the loop's fds
+      said = log.take();
+    }
+    StepLog::emit(said);
   }
 
   // ---- the control step ---------------------------------------------------------------------
@@ -304,10 +434,15 @@ struct Daemon::Impl {
   // scheduler allows it, so the command reaches the bus after the DDS hop instead of waiting
   // for the next period, and without waking the loop's thread first.
   void on_link_input() {
-    std::lock_guard lock(step_mutex);
-    if (!running) return;
-    const std::int64_t now = monotonic_now_ns();
-    if (scheduler->arrival(now)) step_or_wait(now);
+    StepLog::Batch said;
+    {
+      std::lock_guard lock(step_mutex);
+      if (!running) return;
+      const std::int64_t now = monotonic_now_ns();
+      if (scheduler->arrival(now)) step_or_wait(now);
+      said = log.take();
+    }
+    StepLog::emit(said);  // after the step, outside the mutex
   }
 
   void step_or_wait(std::int64_t now_ns) {
@@ -364,20 +499,23 @@ struct Daemon::Impl {
 
     drain_bus();
     std::optional<safety::Command> command;
-    collect_link(command);
-
-    std::vector<safety::Request> requests;
-    std::vector<PendingRequest> taken;
-    while (!pending_requests.empty() && taken.size() < safety::kMaxRequestsPerStep) {
-      taken.push_back(std::move(pending_requests.front()));
-      pending_requests.pop_front();
-      requests.push_back(taken.back().request);
+    std::uint64_t lease = 0;
+    // zeusd's own stops first, then the link's (stops first), at most what the core takes.
+    std::vector<PendingRequest> taken = std::exchange(injected, {});
+    while (!local_requests.empty() && taken.size() < safety::kMaxRequestsPerStep) {
+      taken.push_back(std::move(local_requests.front()));
+      local_requests.erase(local_requests.begin());
     }
-    const std::vector<hal::DriverHealth> health = sensors.snapshot(started_ns);
+    collect_link(command, lease, taken);
+    std::vector<safety::Request> requests;
+    requests.reserve(taken.size());
+    for (const auto& t : taken) requests.push_back(t.request);
+    const std::vector<hal::DriverHealth> health = sensors.snapshot(started_ns, log);
 
     safety::Inputs inputs;
     inputs.command = command;
     inputs.requests = requests;
+    inputs.lease = lease;
     if (report_changed) inputs.report = decoder->report();
     inputs.rx_events = rx_events;
     inputs.health = health;
@@ -401,8 +539,8 @@ struct Daemon::Impl {
     recorder.flush();
     const std::int64_t finished_ns = monotonic_now_ns();
     if (watchdog_step) {
-      spdlog::info("watchdog_step command_age_ms={:.2f}",
-                   static_cast<double>(result.outputs.command_age_ns) / 1e6);
+      log.info("watchdog_step command_age_ms={:.2f}",
+               static_cast<double>(result.outputs.command_age_ns) / 1e6);
     } else if (monitor.record({deadline_ns, started_ns, finished_ns, expirations})) {
       // Reported to the core on the next step (this one is already decided).
       overruns_to_report += static_cast<std::uint32_t>(expirations > 1 ? expirations - 1 : 1);
@@ -411,11 +549,11 @@ struct Daemon::Impl {
 
     if (shutdown.may_exit(state.mode, finished_ns)) {
       if (shutdown.timed_out()) {
-        spdlog::critical("shutdown_timeout mode={} timeout_s={} reason=\"car not stopped in time\"",
-                         safety::to_string(state.mode), config.shutdown_timeout_s);
+        log.critical("shutdown_timeout mode={} timeout_s={} reason=\"car not stopped in time\"",
+                     safety::to_string(state.mode), config.shutdown_timeout_s);
         exit_code = 1;
       } else {
-        spdlog::info("shutdown_complete mode={}", safety::to_string(state.mode));
+        log.info("shutdown_complete mode={}", safety::to_string(state.mode));
       }
       exit_now = true;
     }
@@ -432,8 +570,8 @@ struct Daemon::Impl {
         recorder.write(stamped, FrameOrigin::kSent);
       } else {
         ++tx_failures;
-        spdlog::warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),
-                     bus->last_error());
+        log.warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),
+                 bus->last_error());
       }
     }
   }
@@ -442,14 +580,22 @@ struct Daemon::Impl {
     for (std::size_t i = 0; i < taken.size() && i < outputs.replies.size(); ++i) {
       const auto& reply = outputs.replies[i];
       const auto& pending = taken[i];
-      const std::string who = pending.from_client ? pending.from_client->client_name : pending.why;
+      // A client's name is what it chose to send: escaped, never a line of its own.
+      const std::string who = interface::printable(
+          pending.from_client ? pending.from_client->client_name : pending.why, 64);
+      if (pending.from_local && local_stop) {
+        local_stop->answer(
+            pending.from_local->connection,
+            interface::local_reply_line(reply.accepted, safety::to_string(reply.mode_after),
+                                        safety::to_string(reply.reason)));
+      }
       if (reply.accepted) {
-        spdlog::info("request_accepted request={} from=\"{}\" mode={}",
-                     safety::to_string(reply.request), who, safety::to_string(reply.mode_after));
+        log.info("request_accepted request={} from=\"{}\" mode={}",
+                 safety::to_string(reply.request), who, safety::to_string(reply.mode_after));
       } else {
-        spdlog::warn("request_refused request={} from=\"{}\" reason=\"{}\" mode={}",
-                     safety::to_string(reply.request), who, safety::to_string(reply.reason),
-                     safety::to_string(reply.mode_after));
+        log.warn("request_refused request={} from=\"{}\" reason=\"{}\" mode={}",
+                 safety::to_string(reply.request), who, safety::to_string(reply.reason),
+                 safety::to_string(reply.mode_after));
       }
       if (pending.from_client && link) link->reply(*pending.from_client, reply);
     }
@@ -460,38 +606,37 @@ struct Daemon::Impl {
       // The last command's sequence lets a reader match the transition to the client's own
       // send log (e.g. "how long after the last command did the safe stop start").
       const std::uint64_t last_sequence = state.last_command ? state.last_command->sequence : 0;
-      spdlog::info(
-          "transition from={} to={} event={} last_command_sequence={} command_age_ms={:.2f}",
-          safety::to_string(before), safety::to_string(state.mode),
-          static_cast<int>(outputs.transition->event), last_sequence,
-          static_cast<double>(outputs.command_age_ns) / 1e6);
+      log.info("transition from={} to={} event={} last_command_sequence={} command_age_ms={:.2f}",
+               safety::to_string(before), safety::to_string(state.mode),
+               static_cast<int>(outputs.transition->event), last_sequence,
+               static_cast<double>(outputs.command_age_ns) / 1e6);
     }
     status.observe(outputs, state);
     if (outputs.feedback_complete && !feedback_complete) {
       // Arm is refused until this line: scripts and tests wait for it instead of guessing.
-      spdlog::info("feedback_complete report_messages={}", safety_config.rx.size());
+      log.info("feedback_complete report_messages={}", safety_config.rx.size());
     }
     // Published at once when it changes: clients waiting to arm should not wait a status period.
     const bool feedback_changed = outputs.feedback_complete != feedback_complete;
     feedback_complete = outputs.feedback_complete;
-    if (outputs.faults.any()) spdlog::error("faults {}", status.fault_names(outputs.faults));
+    if (outputs.faults.any()) log.error("faults {}", status.fault_names(outputs.faults));
     if (outputs.rejected) {
-      spdlog::warn("command_rejected field={} value={} sequence={}",
-                   safety::to_string(outputs.rejected->field), outputs.rejected->value,
-                   outputs.rejected->sequence);
+      log.warn("command_rejected field={} value={} sequence={}",
+               safety::to_string(outputs.rejected->field), outputs.rejected->value,
+               outputs.rejected->sequence);
     }
     if (link) {
       link->publish_vehicle_state(status.vehicle_state(decoder->report(), outputs));
       if (now_ns >= next_supervisor_ns || outputs.transition || feedback_changed) {
         link->publish_status(status.supervisor(state, outputs, safety_config.limits,
-                                               sensors.snapshot(now_ns), now_ns));
+                                               sensors.snapshot(now_ns, log), now_ns));
         next_supervisor_ns = now_ns + 50'000'000;  // 20 Hz, plus every transition
       }
     }
     if (now_ns >= next_status_ns) {
       const std::string line = status.line(state, outputs, monitor.stats(), bus->counters(),
                                            tx_failures, recorder.active());
-      spdlog::info("status {}", line);
+      log.info("status {}", line);
       notifier.status(line);
       next_status_ns = now_ns + static_cast<std::int64_t>(config.status_period_s * 1e9);
     }
@@ -540,10 +685,8 @@ struct Daemon::Impl {
     scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
     step_timer.arm_at(scheduler->deadline_ns());
     const auto locked = [this](void (Impl::*handler)()) {
-      return [this, handler](std::uint32_t) {
-        std::lock_guard lock(step_mutex);
-        (this->*handler)();
-      };
+      return
+          [this, handler](std::uint32_t) { locked_run([this, handler] { (this->*handler)(); }); };
     };
     loop.add(step_timer.fd(), EPOLLIN, locked(&Impl::on_step_timer));
     loop.add(watchdog_timer.fd(), EPOLLIN, locked(&Impl::on_watchdog));
@@ -551,22 +694,28 @@ struct Daemon::Impl {
     // Frames are drained as they arrive so the bus queue never backs up between ticks; they
     // are processed at the next tick, in order.
     loop.add(bus->fd(), EPOLLIN, locked(&Impl::drain_bus));
+    if (local_stop) loop.add(local_stop->fd(), EPOLLIN, locked(&Impl::on_local_accept));
     spdlog::info(
-        "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} drivers={} "
-        "watchdog_s={}",
+        "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} participant={} "
+        "stop_socket={} drivers={} watchdog_s={}",
         profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
         on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
-        sensors.size(), static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
+        link ? link->participant_id() : std::string("none"),
+        local_stop ? local_stop->path().string() : std::string("none"), sensors.size(),
+        static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
     notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
     {
       std::lock_guard lock(step_mutex);
       running = true;
     }
     while (!exit_now) loop.run_once(100);
+    StepLog::Batch said;
     {
       std::lock_guard lock(step_mutex);
       running = false;
+      said = log.take();
     }
+    StepLog::emit(said);
     sensors.stop();
     recorder.stop();
     return exit_code;

@@ -9,7 +9,9 @@
 #include "zeus/daemon/daemon.hpp"
 #include "zeus/daemon/logging.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{
       "zeusd: owns the vehicle CAN bus and sensor drivers, accepts autonomy commands "
       "only through the safety core"};
@@ -39,18 +41,34 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "zeusd: config error: %s\n", e.what());
     return 2;
   }
-  try {
-    zeus::daemon::Daemon daemon(config, {record_path});
-    if (check_only) {
-      spdlog::info("config_ok config={}", config_path);
-      return 0;
+  // The logger writes from its own thread: every exit path drains it first.
+  const int rc = [&] {
+    try {
+      zeus::daemon::Daemon daemon(config, {record_path});
+      if (check_only) {
+        spdlog::info("config_ok config={}", config_path);
+        return 0;
+      }
+      return daemon.run();
+    } catch (const zeus::daemon::StartupError& e) {
+      spdlog::critical("startup_failed {}", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      spdlog::critical("fatal_error {}", e.what());
+      return 1;
     }
-    return daemon.run();
-  } catch (const zeus::daemon::StartupError& e) {
-    spdlog::critical("startup_failed {}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("fatal_error {}", e.what());
+  }();
+  zeus::daemon::flush_logging();
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {  // nothing to stop yet, or already stopped: say so and leave
+    std::fputs("zeusd: unexpected error\n", stderr);
     return 1;
   }
 }
