@@ -80,9 +80,10 @@ void expect_command_rate_within_the_profile(const std::string& name, const std::
   ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
   const std::int64_t from_ns = last_sent(bench.command_log(name))->wall_ns;
   std::this_thread::sleep_for(3s);
-  // Bus stamps are when zeusd wrote each frame; the core times the steps that made them. Allow
-  // the write's jitter after the step began.
-  constexpr std::int64_t kJitterNs = 1'000'000;
+  // Bus stamps are when zeusd wrote each frame (CLOCK_REALTIME), zeusd keeps the gap on
+  // CLOCK_MONOTONIC from its previous sends: only the two clocks' drift over a few ms (NTP
+  // slews at most 500 ppm) separates them.
+  constexpr std::int64_t kJitterNs = 50'000;
   std::map<std::uint32_t, std::int64_t> last_ns;
   std::map<std::uint32_t, std::int64_t> closest_ns;
   const auto whitelist = bench.profile().tx_whitelist();

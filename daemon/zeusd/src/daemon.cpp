@@ -395,6 +395,10 @@ struct Daemon::Impl {
     overruns_to_report = 0;
 
     send_frames(result.outputs);
+    // The gap to the next step counts from when these frames went out, not only from the
+    // core's now: a step preempted before its sends would otherwise put its frames closer to
+    // the next step's on the wire than the core allowed (seen under load: 0.23 ms at 1 kHz).
+    scheduler->started(monotonic_now_ns());
     answer_requests(taken, result.outputs);
     report(before, result.outputs, started_ns);
 
