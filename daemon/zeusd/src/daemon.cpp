@@ -210,7 +210,7 @@ struct Daemon::Impl {
   void drain_bus() {
     intake->begin_drain({monotonic_now_ns(), realtime_now_ns()});
     while (auto frame = bus->receive(std::chrono::nanoseconds(0))) {
-      recorder.write(*frame);
+      recorder.write(*frame, FrameOrigin::kReceived);
       intake->on_bus_state(bus->state());
       const std::int64_t received_ns = intake->on_frame(*frame);
       if (auto event = decoder->decode(*frame, received_ns)) {
@@ -433,7 +433,7 @@ struct Daemon::Impl {
       if (sent == can::SendResult::kSent || sent == can::SendResult::kQueued) {
         dbc::CanFrame stamped = frame;
         stamped.stamp_ns = wall_ns;
-        recorder.write(stamped);
+        recorder.write(stamped, FrameOrigin::kSent);
       } else {
         ++tx_failures;
         spdlog::warn("tx_failed id=0x{:X} result={} error=\"{}\"", frame.id, can::to_string(sent),

@@ -1,5 +1,6 @@
 #include "bench.hpp"
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -8,6 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include "zeus/envelope/checker.hpp"
+#include "zeus/envelope/error.hpp"
 
 namespace zeus::itest {
 
@@ -29,6 +33,20 @@ vehicle::Profile load_bench_profile(const BenchOptions& options) {
 
 }  // namespace
 
+std::vector<std::string> envelope_violations(const std::filesystem::path& recording,
+                                             const std::filesystem::path& profile_yaml) {
+  std::vector<std::string> lines;
+  try {
+    const auto checker = envelope::make_checker(profile_yaml);
+    for (const auto& v : checker.check(envelope::read_recording(recording)).violations) {
+      lines.push_back(envelope::to_string(v));
+    }
+  } catch (const envelope::InputError& e) {
+    lines.push_back(std::string("envelope checker: bad input: ") + e.what());
+  }
+  return lines;
+}
+
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -49,14 +67,16 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
       bus_uri_("vbus:" + unique_bus_name(test_name)),
       domain_(domain_lease_.id()),
       config_(dir_ / "zeusd.yaml"),
-      profile_(load_bench_profile(options)) {
+      profile_path_(profile_path(options)),
+      profile_(load_bench_profile(options)),
+      check_envelope_(options.check_envelope) {
   std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(),
                                        "--bus",
                                        bus_uri_,
                                        "--control",
                                        (dir_ / "sim.sock").string(),
                                        "--profile",
-                                       profile_path(options).string()};
+                                       profile_path_.string()};
   if (!options.dbc.empty()) sim_argv.insert(sim_argv.end(), {"--dbc", options.dbc.string()});
   sim_argv.insert(sim_argv.end(), options.sim_args.begin(), options.sim_args.end());
   sim_ = std::make_unique<ChildProcess>(sim_argv, dir_ / "sim.log");
@@ -70,7 +90,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   }
 
   std::ofstream config(config_);
-  config << "vehicle:\n  profile: " << profile_path(options).string() << "\n"
+  config << "vehicle:\n  profile: " << profile_path_.string() << "\n"
          << (options.dbc.empty() ? "" : "  dbc: " + options.dbc.string() + "\n")
          << "can:\n  bus: \"" << bus_uri_ << "\"\n"
          << "link:\n  domain_id: " << domain_ << "\n"
@@ -79,7 +99,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   config.close();
   if (options.start_zeusd) {
     std::vector<std::string> argv = {binary("zeusd").string(), "--config", config_.string(),
-                                     "--record", (dir_ / "bus.log").string()};
+                                     "--record", recording().string()};
     argv.insert(argv.end(), options.zeusd_args.begin(), options.zeusd_args.end());
     zeusd_ = std::make_unique<ChildProcess>(argv, dir_ / "zeusd.log");
     zeusd_->set_nice(-10);
@@ -96,16 +116,32 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
 }
 
 Bench::~Bench() {
-  if (zeusd_) {
-    zeusd_->signal(SIGINT);
-    zeusd_->wait(std::chrono::seconds(20));
-  }
+  if (zeusd_) stop_zeusd_and_check_envelope();
   probe_.reset();
   control_.reset();
   if (sim_) {
     sim_->signal(SIGTERM);
     sim_->wait(std::chrono::seconds(5));
   }
+}
+
+void Bench::stop_zeusd_and_check_envelope() {
+  if (!zeusd_) return;
+  zeusd_->signal(SIGINT);
+  zeusd_->wait(std::chrono::seconds(20));
+  if (!check_envelope_) return;
+  check_envelope_ = false;  // once per bench
+  // The checker takes milliseconds; its full report stays beside the recording.
+  const auto violations = envelope_violations(recording(), profile_path_);
+  std::ofstream report(dir_ / "envelope.txt");
+  for (const auto& line : violations) report << line << '\n';
+  if (violations.empty()) return;
+  std::string text;
+  for (std::size_t i = 0; i < violations.size() && i < 20; ++i) text += violations[i] + '\n';
+  ADD_FAILURE() << "the envelope checker found " << violations.size() << " violation(s) in "
+                << recording().string() << " (all of them in " << (dir_ / "envelope.txt").string()
+                << "):\n"
+                << text;
 }
 
 bool Bench::wait_for_mode(const std::string& mode, std::chrono::milliseconds timeout) {
