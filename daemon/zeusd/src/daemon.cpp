@@ -354,8 +354,10 @@ struct Daemon::Impl {
 
   // Takes what the link holds for this step: the newest command, requests up to the room
   // left in `taken` (stops first), the lease in force, and its events.
+  // `step_ns` is the time the core is given: a command that arrived after it (while the bus was
+  // drained) is stamped no later, or the core would reject it as from the future.
   void collect_link(std::optional<safety::Command>& command, std::uint64_t& lease,
-                    std::vector<PendingRequest>& taken) {
+                    std::vector<PendingRequest>& taken, std::int64_t step_ns) {
     if (!link) return;
     link->tick();
     const std::size_t room =
@@ -371,7 +373,7 @@ struct Daemon::Impl {
           authorized->sender_stamp_wall_ns - (realtime_now_ns() - mono_now);
       std::int64_t stamp = std::min(authorized->command.stamp_ns, made_mono);
       stamp = std::max(stamp, last_command_stamp_ns);
-      authorized->command.stamp_ns = std::min(stamp, mono_now);
+      authorized->command.stamp_ns = std::min(stamp, step_ns);
       last_command_stamp_ns = authorized->command.stamp_ns;
       command = authorized->command;
     }
@@ -506,7 +508,7 @@ struct Daemon::Impl {
       taken.push_back(std::move(local_requests.front()));
       local_requests.erase(local_requests.begin());
     }
-    collect_link(command, lease, taken);
+    collect_link(command, lease, taken, started_ns);
     std::vector<safety::Request> requests;
     requests.reserve(taken.size());
     for (const auto& t : taken) requests.push_back(t.request);
