@@ -229,11 +229,15 @@ PropertySummary run_property_streams(long streams) {
   return summary;
 }
 
-long property_streams_from_env(long fallback) {
-  const char* env = std::getenv("ZEUS_SAFETY_PROPERTY_STREAMS");
+long count_from_env(const char* name, long fallback) {
+  const char* env = std::getenv(name);
   if (env == nullptr) return fallback;
   const long n = std::strtol(env, nullptr, 10);
   return n > 0 ? n : fallback;
+}
+
+long property_streams_from_env(long fallback) {
+  return count_from_env("ZEUS_SAFETY_PROPERTY_STREAMS", fallback);
 }
 
 }  // namespace zeus::safety::test

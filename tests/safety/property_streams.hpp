@@ -25,6 +25,8 @@ struct PropertySummary {
 PropertySummary run_property_streams(long streams);
 
 // ZEUS_SAFETY_PROPERTY_STREAMS when set (> 0), else `fallback`.
+// A positive count from environment variable `name`, or `fallback` when it is unset or not one.
+long count_from_env(const char* name, long fallback);
 long property_streams_from_env(long fallback);
 
 }  // namespace zeus::safety::test

@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "property_streams.hpp"
 #include "rig.hpp"
 
 namespace zeus::safety::test {
@@ -199,10 +200,7 @@ SafeStopSummary run_safe_stop_streams(long stops) {
 }
 
 long safe_stop_streams_from_env(long fallback) {
-  const char* env = std::getenv("ZEUS_SAFETY_SAFE_STOP_STREAMS");
-  if (env == nullptr) return fallback;
-  const long n = std::strtol(env, nullptr, 10);
-  return n > 0 ? n : fallback;
+  return count_from_env("ZEUS_SAFETY_SAFE_STOP_STREAMS", fallback);
 }
 
 }  // namespace zeus::safety::test
