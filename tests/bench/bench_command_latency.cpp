@@ -72,7 +72,7 @@ bool engage(zeus::client::Client& car, std::string& why) {
     car.send(steer(0.0));
     std::this_thread::sleep_for(20ms);
     car.send(steer(0.0));
-    if (const auto status = car.status(); status && status->state == "FAULT") {
+    if (const auto status = car.status(); status && status->mode == zeus::client::Mode::kFault) {
       const auto reply = car.reset();
       why = "reset: " + reply.reason;
       continue;
@@ -87,7 +87,7 @@ bool engage(zeus::client::Client& car, std::string& why) {
     const auto reply = car.engage();
     if (reply.accepted) return true;
     why = "engage: " + reply.reason;
-    armed = reply.state == "ARMED";
+    armed = reply.mode == zeus::client::Mode::kArmed;
   }
   return false;
 }
@@ -209,10 +209,12 @@ void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::s
       ++attempts;
       run = measure(car, bench, pattern, name);
       const auto status = car.status();
-      if (status && status->state == "ENGAGED") break;
+      if (status && status->mode == zeus::client::Mode::kEngaged) break;
       if (attempts == 3 || !engage(car, why)) {
         state.SkipWithError(("dropped out of ENGAGED in every run (machine too loaded?); last: " +
-                             (status ? status->state : std::string("no status")) + ", " + why)
+                             (status ? std::string(zeus::safety::to_string(status->mode))
+                                     : std::string("no status")) +
+                             ", " + why)
                                 .c_str());
         return;
       }

@@ -32,7 +32,7 @@ std::filesystem::path record_a_drive() {
   itest::Bench bench("envelope-planted", options);
   auto commander =
       bench.start_commander("planted", {"--cruise", "5.0", "--accel", "1.0", "--rate-hz", "50"});
-  EXPECT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s)) << bench.zeusd().log();
   EXPECT_TRUE(
       bench.wait_for_sim([](const auto& s) { return s.value("speed_mps", 0.0) > 4.0; }, 20s))
       << bench.control().state().dump();
@@ -40,7 +40,7 @@ std::filesystem::path record_a_drive() {
   commander->signal(SIGKILL);
   EXPECT_TRUE(bench.wait_for_sim([](const auto& s) { return s.value("gear", "") == "park"; }, 20s))
       << bench.control().state().dump();
-  EXPECT_TRUE(bench.wait_for_mode("STANDBY", 10s)) << bench.zeusd().log();
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kStandby, 10s)) << bench.zeusd().log();
   bench.stop_zeusd_and_check_envelope();
   return bench.recording();
 }

@@ -8,7 +8,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,9 +24,8 @@ void log_line(int fd, const std::string& line) {
   if (::write(fd, text.data(), text.size()) < 0) std::perror("write");
 }
 
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
+const char* mode_name(const zeus::client::Reply& reply) {
+  return reply.mode ? zeus::safety::to_string(*reply.mode) : "none";
 }
 
 }  // namespace
@@ -134,15 +132,15 @@ int main(int argc, char** argv) {
       if (!armed) {
         const auto reply = car.arm();
         log_line(fd, fmt::format("arm accepted={} reason=\"{}\" state={}", reply.accepted,
-                                 reply.reason, reply.state));
+                                 reply.reason, mode_name(reply)));
         armed = reply.accepted;
       }
       if (armed) {
         const auto reply = car.engage();
         log_line(fd, fmt::format("engage accepted={} reason=\"{}\" state={}", reply.accepted,
-                                 reply.reason, reply.state));
+                                 reply.reason, mode_name(reply)));
         engaged = reply.accepted;
-        armed = engaged || lower(reply.state) == "armed";
+        armed = engaged || reply.mode == zeus::client::Mode::kArmed;
       }
       next = std::chrono::steady_clock::now();
     }

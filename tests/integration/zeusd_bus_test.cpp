@@ -68,7 +68,7 @@ std::string first_faults_line(const std::string& log) {
 
 std::unique_ptr<ChildProcess> drive(Bench& bench, const std::string& name, double speed_mps) {
   auto commander = bench.start_commander(name);
-  EXPECT_TRUE(bench.wait_for_mode("ENGAGED", 15s))
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s))
       << bench.zeusd().log() << commander->log() << read_file(bench.command_log(name));
   EXPECT_TRUE(
       bench.wait_for_sim([&](const auto& s) { return s.value("speed_mps", 0.0) > speed_mps; }, 15s))
@@ -77,7 +77,7 @@ std::unique_ptr<ChildProcess> drive(Bench& bench, const std::string& name, doubl
 }
 
 void expect_foreign_sender_fault(Bench& bench) {
-  ASSERT_TRUE(bench.wait_for_mode("FAULT", 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 2s)) << bench.zeusd().log();
   EXPECT_TRUE(bench.zeusd().wait_for_log("foreign_sender", 1s)) << bench.zeusd().log();
 }
 
@@ -125,8 +125,8 @@ TEST(ZeusdBus, ReplayedRecordingFaults) {
   const auto old_recording = bench.dir() / "old_drive.log";
   std::filesystem::copy_file(bench.dir() / "bus.log", old_recording);  // zeusd's --record
   commander->signal(SIGKILL);
-  ASSERT_TRUE(bench.wait_for_mode("SAFE_STOP", 2s)) << bench.zeusd().log();
-  ASSERT_TRUE(bench.wait_for_mode("STANDBY", 15s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kSafeStop, 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kStandby, 15s)) << bench.zeusd().log();
   ASSERT_EQ(bench.zeusd().log().find(" to=FAULT "), std::string::npos) << bench.zeusd().log();
   ChildProcess replay(
       {binary("zeus-can").string(), "replay", bench.bus_uri(), old_recording.string()},
@@ -156,7 +156,7 @@ TEST(ZeusdBus, FeedbackGapDuringAStallIsSeenByReceiveStamps) {
     std::this_thread::sleep_for(1ms);
   }
   bench.sim().signal(SIGCONT);
-  ASSERT_TRUE(bench.wait_for_mode("FAULT", 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 2s)) << bench.zeusd().log();
   EXPECT_TRUE(bench.zeusd().wait_for_log("rx_lag", 1s)) << bench.zeusd().log();
 }
 
@@ -173,7 +173,7 @@ TEST(ZeusdBus, ErrorPassiveControllerFaultsWarningDoesNot) {
   ASSERT_TRUE(bench.control()
                   .request({{"cmd", "error_frames"}, {"count", 1}, {"state", "error_passive"}})
                   .value("ok", false));
-  ASSERT_TRUE(bench.wait_for_mode("FAULT", 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 2s)) << bench.zeusd().log();
   EXPECT_TRUE(bench.zeusd().wait_for_log("bus_error", 1s)) << bench.zeusd().log();
 }
 
@@ -185,7 +185,7 @@ TEST(ZeusdBus, BusOffWhileEngagedFaults) {
   ASSERT_TRUE(bench.control()
                   .request({{"cmd", "error_frames"}, {"count", 1}, {"state", "bus_off"}})
                   .value("ok", false));
-  ASSERT_TRUE(bench.wait_for_mode("FAULT", 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 2s)) << bench.zeusd().log();
   EXPECT_TRUE(bench.zeusd().wait_for_log("bus_error", 1s)) << bench.zeusd().log();
 }
 
@@ -199,7 +199,7 @@ TEST(ZeusdBus, EcuReleasesOnTheFirstEnableRequestZero) {
   ASSERT_TRUE(bench.control()
                   .request({{"cmd", "bad_checksum"}, {"message", "DBW_SpeedReport"}, {"frames", 1}})
                   .value("ok", false));
-  ASSERT_TRUE(bench.wait_for_mode("FAULT", 3s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 3s)) << bench.zeusd().log();
   std::this_thread::sleep_for(500ms);
   const auto requests = bench.probe().signal("DBW_EnableCmd", "EnableRequest");
   const auto last_on =

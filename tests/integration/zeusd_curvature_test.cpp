@@ -33,7 +33,7 @@ void expect_drives_the_commanded_curvature(const std::string& name, BenchOptions
   Bench bench(name, std::move(options));
   const auto commander = bench.start_commander(
       name, {"--cruise", "3.0", "--curvature", std::to_string(curvature_1pm)});
-  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s))
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s))
       << bench.zeusd().log() << commander->log() << read_file(bench.command_log(name));
   ASSERT_TRUE(
       bench.wait_for_sim([](const auto& s) { return s.value("speed_mps", 0.0) > 2.5; }, 20s))

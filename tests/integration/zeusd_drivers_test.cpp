@@ -327,7 +327,8 @@ std::unique_ptr<ChildProcess> drive(Bench& bench, const std::string& name, doubl
   auto commander = bench.start_commander(name, std::move(args));
   // A starved commander would trip the command watchdog and hide the reaction under test.
   commander->set_nice(-10);
-  EXPECT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log() << commander->log();
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s))
+      << bench.zeusd().log() << commander->log();
   EXPECT_TRUE(
       bench.wait_for_sim([&](const auto& s) { return s.value("speed_mps", 0.0) > speed_mps; }, 20s))
       << bench.control().state().dump();

@@ -41,7 +41,7 @@ TEST(ZeusdFramesOnBus, EveryGearChangeFrameHasTheBrakeHeld) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("gear_frames");
   const auto commander = bench.start_commander("gear", {"--pattern", "shift_pulses"});
-  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s)) << bench.zeusd().log();
   std::this_thread::sleep_for(12s);
   const dbc::Message* gear_cmd = bench.probe().message("DBW_GearCmd");
   const dbc::Message* brake_cmd = bench.probe().message("DBW_BrakeCmd");
@@ -77,7 +77,7 @@ TEST(ZeusdFramesOnBus, EveryGearChangeFrameHasTheBrakeHeld) {
 void expect_command_rate_within_the_profile(const std::string& name, const std::string& rate_hz) {
   Bench bench(name);
   const auto commander = bench.start_commander(name, {"--rate-hz", rate_hz});
-  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s)) << bench.zeusd().log();
   const std::int64_t from_ns = last_sent(bench.command_log(name))->wall_ns;
   std::this_thread::sleep_for(3s);
   // Bus stamps are when zeusd wrote each frame (CLOCK_REALTIME), zeusd keeps the gap on
@@ -141,7 +141,7 @@ TEST(ZeusdFramesOnBus, ForgedSpeedReportLetsNoSteeringFrameOutOfTheEnvelope) {
   Bench bench("forged_speed");
   const auto commander = bench.start_commander(
       "fast", {"--cruise", "7.6", "--accel", "1.5", "--steer-amplitude", "0.5"});
-  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s)) << bench.zeusd().log();
   ASSERT_TRUE(
       bench.wait_for_sim([](const auto& s) { return s.value("speed_mps", 0.0) > 7.2; }, 20s))
       << bench.control().state().dump();

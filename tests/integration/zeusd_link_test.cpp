@@ -92,9 +92,9 @@ bool wait_for_drive(const client::Client& car) {
   return false;
 }
 
-std::string state_of(const client::Client& car) {
+std::optional<safety::Mode> mode_of(const client::Client& car) {
   const auto s = car.status();
-  return s ? s->state : "";
+  return s ? std::optional(s->mode) : std::nullopt;
 }
 
 TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
@@ -103,7 +103,7 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
   client::Client car(config_for(bench, "itest-driver"));
   ASSERT_TRUE(car.wait_for_daemon(10s));
   ASSERT_TRUE(eventually([&] { return car.status().has_value(); }, 5s));
-  EXPECT_EQ(state_of(car), "STANDBY");
+  EXPECT_EQ(mode_of(car), safety::Mode::kStandby);
   {
     CommandLoop loop(car, shift_command());
     std::this_thread::sleep_for(200ms);
@@ -125,7 +125,7 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
     EXPECT_GT(state->steer_rad, 0.01);
     const auto status = car.status();
     ASSERT_TRUE(status.has_value());
-    EXPECT_EQ(status->state, "ENGAGED");
+    EXPECT_EQ(status->mode, safety::Mode::kEngaged);
     EXPECT_TRUE(status->feedback_complete);
     EXPECT_EQ(status->commander_name, "itest-driver");
     EXPECT_EQ(status->commander_id, car.id());
@@ -137,7 +137,8 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
     EXPECT_TRUE(disengaged.accepted) << disengaged.reason;
   }
   // Disengaging brings the car to a stop (SAFE_STOP) and hands back to manual (STANDBY).
-  EXPECT_TRUE(eventually([&] { return state_of(car) == "STANDBY"; }, 10s)) << bench.zeusd().log();
+  EXPECT_TRUE(eventually([&] { return mode_of(car) == safety::Mode::kStandby; }, 10s))
+      << bench.zeusd().log();
   EXPECT_LT(std::abs(bench.control().state().value("speed_mps", 1.0)), 0.05);
 }
 
@@ -145,7 +146,7 @@ TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("link_second");
   auto commander = bench.start_commander("holder", {"--pattern", "hold", "--accel", "0.3"});
-  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 15s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s)) << bench.zeusd().log();
   client::Client intruder(config_for(bench, "intruder"));
   ASSERT_TRUE(intruder.wait_for_daemon(10s));
   ASSERT_TRUE(eventually([&] { return intruder.status().has_value(); }, 5s));
@@ -161,7 +162,7 @@ TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
       eventually([&] { return intruder.status()->rejected_not_commander >= before + 20; }, 3s))
       << intruder.status()->rejected_not_commander;
   const auto status = intruder.status();
-  EXPECT_EQ(status->state, "ENGAGED");  // the holder still drives
+  EXPECT_EQ(status->mode, safety::Mode::kEngaged);  // the holder still drives
   EXPECT_EQ(status->commander_name, "holder");
   EXPECT_NE(status->last_rejection.find(intruder.id()), std::string::npos)
       << status->last_rejection;
@@ -197,7 +198,8 @@ TEST(ZeusdLink, ReplayedAndStaleCommandsAreRejected) {
   ASSERT_TRUE(car.engage().accepted) << bench.zeusd().log();
   ASSERT_TRUE(wait_for_drive(car)) << bench.control().state().dump();
   loop.set(make_command(0.0, 0.3));
-  ASSERT_TRUE(eventually([&] { return car.status() && car.status()->state == "ENGAGED"; }, 3s));
+  ASSERT_TRUE(
+      eventually([&] { return car.status() && car.status()->mode == safety::Mode::kEngaged; }, 3s));
   const auto before = *car.status();
 
   // A replay: a sequence number already used (1 was the loop's first command).
@@ -217,7 +219,7 @@ TEST(ZeusdLink, ReplayedAndStaleCommandsAreRejected) {
   for (const auto& s : bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd")) {
     ASSERT_LT(std::abs(s.value), 0.01);
   }
-  EXPECT_EQ(state_of(car), "ENGAGED");
+  EXPECT_EQ(mode_of(car), safety::Mode::kEngaged);
 }
 
 // A stack started together with zeusd: while one report message has not been heard zeusd

@@ -31,7 +31,7 @@ std::string gear_of(const nlohmann::json& state) {
 std::unique_ptr<ChildProcess> drive(Bench& bench, const std::string& name, double speed_mps,
                                     std::vector<std::string> args = {}) {
   auto commander = bench.start_commander(name, std::move(args));
-  EXPECT_TRUE(bench.wait_for_mode("ENGAGED", 15s))
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s))
       << bench.zeusd().log() << commander->log() << read_file(bench.command_log(name));
   EXPECT_TRUE(bench.wait_for_sim([&](const auto& s) { return speed_of(s) > speed_mps; }, 15s))
       << bench.control().state().dump();
@@ -51,10 +51,10 @@ std::optional<std::int64_t> first_safe_stop_frame(Bench& bench, const SentComman
 
 void expect_safe_stop_after_losing_the_commander(Bench& bench, const std::string& name) {
   std::this_thread::sleep_for(300ms);  // let the frames after the loss be recorded
-  ASSERT_TRUE(bench.wait_for_mode("SAFE_STOP", 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kSafeStop, 2s)) << bench.zeusd().log();
   // The last valid command is the newest one zeusd held, matched by sequence in the client's
   // log (written before each send, so a kill right after a send cannot hide it).
-  const auto sequence = last_command_before(bench.zeusd().log(), "SAFE_STOP");
+  const auto sequence = last_command_before(bench.zeusd().log(), safety::Mode::kSafeStop);
   ASSERT_TRUE(sequence.has_value()) << bench.zeusd().log();
   const auto last = sent_with_sequence(bench.command_log(name), *sequence);
   ASSERT_TRUE(last.has_value()) << "command #" << *sequence << " is not in the client's log\n"
@@ -71,7 +71,7 @@ void expect_safe_stop_after_losing_the_commander(Bench& bench, const std::string
       << bench.control().state().dump();
   EXPECT_TRUE(bench.wait_for_sim([](const auto& s) { return gear_of(s) == "park"; }, 10s))
       << bench.control().state().dump();
-  EXPECT_TRUE(bench.wait_for_mode("STANDBY", 10s)) << bench.zeusd().log();
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kStandby, 10s)) << bench.zeusd().log();
 }
 
 TEST(ZeusdVehicle, EngagesAndFollowsASteeringAndAccelProfile) {
@@ -126,7 +126,7 @@ TEST(ZeusdVehicle, DriverOverrideDropsToStandbyWithinOneCycle) {
   const auto reply =
       bench.control().request({{"cmd", "override"}, {"steer_torque_nm", 6.0}, {"duration_s", 2.0}});
   ASSERT_TRUE(reply.value("ok", false)) << reply.dump();
-  ASSERT_TRUE(bench.wait_for_mode("STANDBY", 2s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kStandby, 2s)) << bench.zeusd().log();
   std::this_thread::sleep_for(200ms);
   // The first report carrying the driver's torque, then: at most one more steering command
   // with the actuator active (the one possibly already sent in the same cycle).
@@ -154,7 +154,7 @@ void expect_fault(Bench& bench, const nlohmann::json& injection, const std::stri
   const auto commander = drive(bench, "fault", 0.5);
   const auto reply = bench.control().request(injection);
   ASSERT_TRUE(reply.value("ok", false)) << reply.dump();
-  ASSERT_TRUE(bench.wait_for_mode("FAULT", 3s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 3s)) << bench.zeusd().log();
   EXPECT_TRUE(bench.zeusd().wait_for_log(fault, 1s)) << bench.zeusd().log();
   // FAULT actuates nothing: every steering command after it is inactive.
   std::this_thread::sleep_for(300ms);
@@ -189,7 +189,7 @@ TEST(ZeusdVehicle, SigtermWhileEngagedSafeStopsThenExits) {
   const auto commander = drive(bench, "sigterm", 1.5);
   const std::int64_t term_ns = last_sent(bench.command_log("sigterm"))->wall_ns;
   bench.zeusd().signal(SIGTERM);
-  ASSERT_TRUE(bench.wait_for_mode("SAFE_STOP", 1s)) << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kSafeStop, 1s)) << bench.zeusd().log();
   EXPECT_TRUE(bench.zeusd().running()) << "zeusd must not exit while the car moves";
   const auto code = bench.zeusd().exit_code(20s);
   ASSERT_TRUE(code.has_value()) << bench.zeusd().log();

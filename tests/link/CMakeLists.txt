@@ -2,7 +2,8 @@
 # (integration), and two hosts in two network namespaces (integration, needs root + ip netns).
 zeus_gtest(NAME link_unit_tests
   SOURCES authority_test.cpp adapter_test.cpp names_test.cpp request_queue_test.cpp
-  LIBS zeus_link_authority zeus_interface
+          wire_codes_test.cpp
+  LIBS zeus_link_authority zeus_link_codes zeus_interface
   LABELS unit)
 
 # The process on the other end of the link in integration tests.
@@ -51,7 +52,7 @@ endif()
 # the old unbounded Request type) against a real zeusd, zeus-vehicle-sim and zeusctl.
 add_executable(link_forger forger.cpp)
 zeus_target_defaults(link_forger)
-target_link_libraries(link_forger PRIVATE zeus_interface CLI11::CLI11)
+target_link_libraries(link_forger PRIVATE zeus_interface zeus_link_codes CLI11::CLI11)
 set_target_properties(link_forger PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 idlc_generate(TARGET link_legacy_idl FILES idl/legacy_request.idl FEATURES case-sensitive

@@ -16,8 +16,8 @@ class AuthorityTest : public ::testing::Test {
   std::int64_t wall(std::int64_t ms) const { return kWallBase + ms * kMs; }
   // arm as `who` at time ms, with the safety core accepting.
   void grant(const std::string& who, std::int64_t ms) {
-    ASSERT_TRUE(authority.check_request(at(ms), who, who + "-name", RequestType::kArm).allowed);
-    authority.finish_request(at(ms), who, who + "-name", RequestType::kArm, true);
+    ASSERT_TRUE(authority.check_request(at(ms), who, who + "-name", safety::Request::kArm).allowed);
+    authority.finish_request(at(ms), who, who + "-name", safety::Request::kArm, true);
     ASSERT_TRUE(authority.lease());
     ASSERT_EQ(authority.lease()->holder, who);
   }
@@ -45,10 +45,10 @@ TEST_F(AuthorityTest, ArmGrantsLeaseAndCommandsAreAccepted) {
 
 TEST_F(AuthorityTest, SecondCommanderIsRejectedAndReported) {
   grant("a", 0);
-  const auto arm_b = authority.check_request(at(5), "b", "b-name", RequestType::kArm);
+  const auto arm_b = authority.check_request(at(5), "b", "b-name", safety::Request::kArm);
   EXPECT_FALSE(arm_b.allowed);
   EXPECT_NE(arm_b.reason.find("a-name"), std::string::npos) << arm_b.reason;
-  const auto engage_b = authority.check_request(at(5), "b", "b-name", RequestType::kEngage);
+  const auto engage_b = authority.check_request(at(5), "b", "b-name", safety::Request::kEngage);
   EXPECT_FALSE(engage_b.allowed);
   const auto cmd_b = authority.on_command(at(6), "b", 1, wall(6));
   EXPECT_EQ(cmd_b.rejection, Rejection::kNotCommander);
@@ -58,31 +58,33 @@ TEST_F(AuthorityTest, SecondCommanderIsRejectedAndReported) {
 
 TEST_F(AuthorityTest, AnyoneMayStopTheCar) {
   grant("a", 0);
-  for (auto type : {RequestType::kDisengage, RequestType::kEstop, RequestType::kDisarm}) {
+  for (auto type :
+       {safety::Request::kDisengage, safety::Request::kEstop, safety::Request::kDisarm}) {
     EXPECT_TRUE(authority.check_request(at(1), "operator", "zeusctl", type).allowed);
   }
   // ... but disarm by someone else does not hand them, or drop, the lease.
-  authority.finish_request(at(2), "operator", "zeusctl", RequestType::kDisarm, true);
+  authority.finish_request(at(2), "operator", "zeusctl", safety::Request::kDisarm, true);
   EXPECT_EQ(authority.lease()->holder, "a");
-  EXPECT_FALSE(authority.check_request(at(3), "operator", "zeusctl", RequestType::kReset).allowed);
+  EXPECT_FALSE(
+      authority.check_request(at(3), "operator", "zeusctl", safety::Request::kReset).allowed);
 }
 
 TEST_F(AuthorityTest, SafetyRefusalDropsTheReservation) {
-  const auto v = authority.check_request(at(0), "a", "a-name", RequestType::kArm);
+  const auto v = authority.check_request(at(0), "a", "a-name", safety::Request::kArm);
   ASSERT_TRUE(v.allowed);
   EXPECT_TRUE(v.acquires_lease);
   ASSERT_TRUE(authority.lease());
   EXPECT_TRUE(authority.lease()->provisional);
   // While reserved, a second client cannot sneak in.
-  EXPECT_FALSE(authority.check_request(at(1), "b", "b-name", RequestType::kArm).allowed);
-  EXPECT_FALSE(authority.finish_request(at(2), "a", "a-name", RequestType::kArm, false));
+  EXPECT_FALSE(authority.check_request(at(1), "b", "b-name", safety::Request::kArm).allowed);
+  EXPECT_FALSE(authority.finish_request(at(2), "a", "a-name", safety::Request::kArm, false));
   EXPECT_FALSE(authority.lease());
-  EXPECT_TRUE(authority.check_request(at(3), "b", "b-name", RequestType::kArm).allowed);
+  EXPECT_TRUE(authority.check_request(at(3), "b", "b-name", safety::Request::kArm).allowed);
 }
 
 TEST_F(AuthorityTest, DisarmByHolderReleasesLease) {
   grant("a", 0);
-  const auto loss = authority.finish_request(at(1), "a", "a-name", RequestType::kDisarm, true);
+  const auto loss = authority.finish_request(at(1), "a", "a-name", safety::Request::kDisarm, true);
   ASSERT_TRUE(loss);
   EXPECT_EQ(loss->why, LeaseEnd::kReleased);
   EXPECT_FALSE(authority.lease());
@@ -105,7 +107,7 @@ TEST_F(AuthorityTest, SequenceHistoryIsPerLease) {
   const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
   ASSERT_TRUE(authority.on_command(at(1), "a", max, wall(1)).accepted());
   EXPECT_EQ(authority.on_command(at(2), "a", 1, wall(2)).rejection, Rejection::kReplayed);
-  authority.finish_request(at(3), "a", "a-name", RequestType::kDisarm, true);
+  authority.finish_request(at(3), "a", "a-name", safety::Request::kDisarm, true);
   grant("a", 4);
   EXPECT_TRUE(authority.on_command(at(5), "a", 1, wall(5)).accepted());
   EXPECT_EQ(authority.on_command(at(6), "a", 1, wall(6)).rejection, Rejection::kReplayed);
@@ -118,13 +120,13 @@ TEST_F(AuthorityTest, CommandsCarryTheGenerationOfTheirLease) {
   const std::uint64_t first = authority.lease_in_force();
   EXPECT_GT(first, 0u);
   EXPECT_EQ(authority.on_command(at(1), "a", 1, wall(1)).lease, first);
-  authority.finish_request(at(2), "a", "a-name", RequestType::kDisarm, true);
+  authority.finish_request(at(2), "a", "a-name", safety::Request::kDisarm, true);
   EXPECT_EQ(authority.lease_in_force(), 0u);
   // A reservation is already the new generation (the core judges the engage under it).
-  ASSERT_TRUE(authority.check_request(at(3), "b", "b-name", RequestType::kArm).allowed);
+  ASSERT_TRUE(authority.check_request(at(3), "b", "b-name", safety::Request::kArm).allowed);
   const std::uint64_t second = authority.lease_in_force();
   EXPECT_GT(second, first);
-  authority.finish_request(at(3), "b", "b-name", RequestType::kArm, true);
+  authority.finish_request(at(3), "b", "b-name", safety::Request::kArm, true);
   EXPECT_EQ(authority.on_command(at(4), "b", 1, wall(4)).lease, second);
   EXPECT_EQ(authority.on_command(at(5), "a", 2, wall(5)).lease, 0u);  // rejected: no lease
   // Another client re-arming after a refusal is yet another generation.
@@ -135,7 +137,7 @@ TEST_F(AuthorityTest, CommandsCarryTheGenerationOfTheirLease) {
 
 // Issue 11: reset out of FAULT was accepted from anyone when nobody held the lease.
 TEST_F(AuthorityTest, ResetNeedsTheLease) {
-  const auto stranger = authority.check_request(at(0), "x", "x-name", RequestType::kReset);
+  const auto stranger = authority.check_request(at(0), "x", "x-name", safety::Request::kReset);
   EXPECT_FALSE(stranger.allowed);
   EXPECT_NE(stranger.reason.find("reset needs the commander's lease"), std::string::npos)
       << stranger.reason;
@@ -143,8 +145,8 @@ TEST_F(AuthorityTest, ResetNeedsTheLease) {
   EXPECT_FALSE(authority.lease());  // and it reserved nothing
   EXPECT_EQ(authority.counters().not_commander, 1u);
   grant("a", 1);
-  EXPECT_TRUE(authority.check_request(at(2), "a", "a-name", RequestType::kReset).allowed);
-  EXPECT_FALSE(authority.check_request(at(3), "x", "x-name", RequestType::kReset).allowed);
+  EXPECT_TRUE(authority.check_request(at(2), "a", "a-name", safety::Request::kReset).allowed);
+  EXPECT_FALSE(authority.check_request(at(3), "x", "x-name", safety::Request::kReset).allowed);
 }
 
 TEST_F(AuthorityTest, StaleAndFutureStampsAreRejected) {

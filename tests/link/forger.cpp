@@ -3,7 +3,7 @@
 //   idle                 one participant that only exists (fills a participant index)
 //   flood                raw Request writer: --kind K at --rate per second for --seconds, each
 //                        with a new request id (no lease needed for stop-type requests)
-//   forge                answers every request it sees "accepted, --state", pre-answers request
+//   forge                answers every request it sees "accepted, --mode", pre-answers request
 //                        ids 1..8 of every participant it discovers, and publishes a forged
 //                        SupervisorStatus and VehicleState at --hz, all stamped with its own GUID
 //   name                 --count requests of --kind with commander_name --text (or --bytes of
@@ -25,6 +25,7 @@
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
+#include "zeus/link/wire_codes.hpp"
 
 namespace {
 
@@ -49,11 +50,15 @@ std::string guid_of(dds_entity_t participant) {
 }
 
 std::uint8_t kind_code(const std::string& kind) {
-  for (std::uint8_t code = 1; code <= 6; ++code) {
-    const auto k = itf::request_kind_from_code(code);
-    if (k && kind == itf::to_string(*k)) return code;
-  }
-  throw std::invalid_argument("unknown request kind '" + kind + "'");
+  const auto request = zeus::safety::parse_request(kind);
+  if (!request) throw std::invalid_argument("unknown request kind '" + kind + "'");
+  return zeus::link::to_wire(*request);
+}
+
+std::uint8_t mode_code(const std::string& mode) {
+  const auto parsed = zeus::safety::parse_mode(mode);
+  if (!parsed) throw std::invalid_argument("unknown mode '" + mode + "'");
+  return zeus::link::to_wire(*parsed);
 }
 
 template <class W>
@@ -116,7 +121,7 @@ std::string participant_of(dds_entity_t reader, dds_instance_handle_t publicatio
   return id;
 }
 
-int run_forge(const itf::Entity& participant, const std::string& state, double hz) {
+int run_forge(const itf::Entity& participant, const std::string& mode, double hz) {
   const dds_entity_t p = participant.get();
   const std::string self = guid_of(p);
   const auto rr = itf::request_reply_qos();
@@ -125,7 +130,7 @@ int run_forge(const itf::Entity& participant, const std::string& state, double h
   itf::Writer<itf::SupervisorStatus> status(p, itf::topics::kSupervisorStatus, st.get());
   itf::Writer<itf::VehicleState> vehicle(p, itf::topics::kVehicleState, st.get());
   itf::Reader<itf::Request> requests(p, itf::topics::kRequest, rr.get());
-  const std::string accepted_state = state;
+  const std::uint8_t accepted_mode = mode_code(mode);
   const std::string empty;
   const auto answer = [&](const std::string& client, std::uint64_t id, std::uint8_t kind) {
     itf::Reply reply{};
@@ -136,7 +141,7 @@ int run_forge(const itf::Entity& participant, const std::string& state, double h
     reply.kind = kind;
     reply.accepted = true;
     itf::set_text(reply.reason, empty);
-    itf::set_text(reply.state, accepted_state);
+    reply.mode = accepted_mode;
     replies.write(reply);
   };
   line("READY " + self);
@@ -163,7 +168,7 @@ int run_forge(const itf::Entity& participant, const std::string& state, double h
     itf::SupervisorStatus s{};
     s.header.stamp = itf::to_time(itf::now_realtime_ns());
     itf::set_text(s.header.frame_id, self);
-    itf::set_text(s.state, accepted_state);
+    s.mode = accepted_mode;
     s.feedback_complete = true;
     itf::set_text(s.commander_id, self);
     itf::set_text(s.commander_name, commander);
@@ -216,7 +221,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   CLI::App app{"zeus link test forger: hostile or crowding DDS participants"};
   app.require_subcommand(1);
-  std::string kind = "disarm", state = "SAFE_STOP", text;
+  std::string kind = "disarm", mode = "SAFE_STOP", text;
   double rate = 10000, seconds = 3, hz = 500;
   std::size_t bytes = 0;
   int count = 5;
@@ -226,7 +231,7 @@ int main(int argc, char** argv) {
   flood->add_option("--rate", rate)->check(CLI::Range(1.0, 100000.0));
   flood->add_option("--seconds", seconds)->check(CLI::Range(0.1, 60.0));
   auto* forge = app.add_subcommand("forge", "forge replies, status and vehicle state");
-  forge->add_option("--state", state);
+  forge->add_option("--mode", mode, "the mode it claims (SAFE_STOP, ...)");
   forge->add_option("--hz", hz)->check(CLI::Range(1.0, 5000.0));
   auto* name = app.add_subcommand("name", "requests with a long or hostile commander_name");
   name->add_option("--kind", kind);
@@ -238,7 +243,7 @@ int main(int argc, char** argv) {
     itf::Entity participant(itf::create_participant({itf::domain_from_env(), {}}));
     if (*idle) return run_idle(participant);
     if (*flood) return run_flood(participant, kind, rate, seconds);
-    if (*forge) return run_forge(participant, state, hz);
+    if (*forge) return run_forge(participant, mode, hz);
     // A newline cannot be typed into argv by the tests portably: "\n" in --text means one.
     std::string decoded;
     for (std::size_t i = 0; i < text.size(); ++i) {

@@ -219,10 +219,10 @@ int run_drive(const std::string& name, double rate_hz, int commands, int lease_m
     line("NO_DAEMON");
     return 2;
   }
-  for (auto kind : {itf::RequestKind::kArm, itf::RequestKind::kEngage}) {
+  for (auto kind : {zeus::client::Request::kArm, zeus::client::Request::kEngage}) {
     const auto reply = car.request(kind);
     if (!reply) {
-      line(std::string("REFUSED ") + itf::to_string(kind) + " " + reply.reason);
+      line(std::string("REFUSED ") + zeus::safety::to_string(kind) + " " + reply.reason);
       return 3;
     }
   }

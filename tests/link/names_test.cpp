@@ -123,14 +123,11 @@ TEST(InterfaceConfig, DomainFromEnvironment) {
   EXPECT_EQ(domain_from_env(5), 5u);
 }
 
-TEST(InterfaceNames, GearAndRequestNames) {
+TEST(InterfaceNames, GearAndParticipantNames) {
   EXPECT_EQ(gear_from_string("D"), Gear::kDrive);
   EXPECT_EQ(gear_from_string("reverse"), Gear::kReverse);
   EXPECT_EQ(gear_from_string("x"), std::nullopt);
   EXPECT_STREQ(to_string(Gear::kPark), "P");
-  EXPECT_STREQ(to_string(RequestKind::kEstop), "estop");
-  EXPECT_EQ(request_kind_from_code(0), std::nullopt);
-  EXPECT_EQ(request_kind_from_code(7), std::nullopt);
   dds_guid_t guid{};
   guid.v[0] = 0xab;
   guid.v[15] = 0x01;

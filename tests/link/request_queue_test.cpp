@@ -9,7 +9,7 @@
 namespace zeus::link {
 namespace {
 
-QueuedRequest req(const std::string& sender, std::uint64_t id, RequestType type,
+QueuedRequest req(const std::string& sender, std::uint64_t id, safety::Request type,
                   std::int64_t now = 0) {
   return QueuedRequest{sender, "name", id, type, now};
 }
@@ -18,15 +18,15 @@ TEST(RequestQueue, AFloodFromOneSenderIsBoundedAndNeverDelaysAnotherSendersEstop
   RequestQueue q;
   int accepted = 0;
   for (std::uint64_t id = 1; id <= 10'000; ++id) {
-    accepted += q.offer(req("flooder", id, RequestType::kDisarm)) ? 1 : 0;
+    accepted += q.offer(req("flooder", id, safety::Request::kDisarm)) ? 1 : 0;
   }
   EXPECT_EQ(accepted, 4);  // pending_per_sender
   EXPECT_EQ(q.dropped(), 10'000u - 4);
-  EXPECT_TRUE(q.offer(req("operator", 1, RequestType::kEstop)));
+  EXPECT_TRUE(q.offer(req("operator", 1, safety::Request::kEstop)));
   const auto batch = q.take(8);
   ASSERT_FALSE(batch.empty());
   EXPECT_EQ(batch.front().client_id, "operator");  // the estop first, not behind 4 disarms
-  EXPECT_EQ(batch.front().type, RequestType::kEstop);
+  EXPECT_EQ(batch.front().type, safety::Request::kEstop);
   EXPECT_EQ(batch.size(), 5u);
   EXPECT_EQ(q.pending(), 0u);
 }
@@ -48,17 +48,17 @@ TEST(RequestQueue, NewRequestsAreRateLimitedPerSender) {
 
 TEST(RequestQueue, StopsComeBeforeOtherRequestsStrongestFirst) {
   RequestQueue q;
-  ASSERT_TRUE(q.offer(req("a", 1, RequestType::kArm)));
-  ASSERT_TRUE(q.offer(req("b", 1, RequestType::kDisarm)));
-  ASSERT_TRUE(q.offer(req("c", 1, RequestType::kDisengage)));
-  ASSERT_TRUE(q.offer(req("d", 1, RequestType::kEngage)));
-  ASSERT_TRUE(q.offer(req("e", 1, RequestType::kEstop)));
+  ASSERT_TRUE(q.offer(req("a", 1, safety::Request::kArm)));
+  ASSERT_TRUE(q.offer(req("b", 1, safety::Request::kDisarm)));
+  ASSERT_TRUE(q.offer(req("c", 1, safety::Request::kDisengage)));
+  ASSERT_TRUE(q.offer(req("d", 1, safety::Request::kEngage)));
+  ASSERT_TRUE(q.offer(req("e", 1, safety::Request::kEstop)));
   EXPECT_TRUE(q.stop_pending());
   const auto batch = q.take(8);
   ASSERT_EQ(batch.size(), 5u);
-  EXPECT_EQ(batch[0].type, RequestType::kEstop);
-  EXPECT_EQ(batch[1].type, RequestType::kDisengage);
-  EXPECT_EQ(batch[2].type, RequestType::kDisarm);
+  EXPECT_EQ(batch[0].type, safety::Request::kEstop);
+  EXPECT_EQ(batch[1].type, safety::Request::kDisengage);
+  EXPECT_EQ(batch[2].type, safety::Request::kDisarm);
   EXPECT_FALSE(is_stop(batch[3].type));
   EXPECT_FALSE(is_stop(batch[4].type));
   EXPECT_FALSE(q.stop_pending());
@@ -66,8 +66,8 @@ TEST(RequestQueue, StopsComeBeforeOtherRequestsStrongestFirst) {
 
 TEST(RequestQueue, ASendersOwnStopOvertakesItsEarlierArm) {
   RequestQueue q;
-  ASSERT_TRUE(q.offer(req("a", 1, RequestType::kArm)));
-  ASSERT_TRUE(q.offer(req("a", 2, RequestType::kEstop)));
+  ASSERT_TRUE(q.offer(req("a", 1, safety::Request::kArm)));
+  ASSERT_TRUE(q.offer(req("a", 2, safety::Request::kEstop)));
   const auto batch = q.take(8);
   ASSERT_EQ(batch.size(), 2u);
   EXPECT_EQ(batch[0].request_id, 2u);
@@ -77,7 +77,8 @@ TEST(RequestQueue, ASendersOwnStopOvertakesItsEarlierArm) {
 TEST(RequestQueue, TakeIsBoundedAndRoundRobinOverSenders) {
   RequestQueue q;
   for (const char* s : {"a", "b", "c"}) {
-    for (std::uint64_t id = 1; id <= 4; ++id) ASSERT_TRUE(q.offer(req(s, id, RequestType::kArm)));
+    for (std::uint64_t id = 1; id <= 4; ++id)
+      ASSERT_TRUE(q.offer(req(s, id, safety::Request::kArm)));
   }
   const auto first = q.take(3);
   ASSERT_EQ(first.size(), 3u);
@@ -95,22 +96,22 @@ TEST(RequestQueue, TakeIsBoundedAndRoundRobinOverSenders) {
 TEST(RequestQueue, ResendsAreRecognisedWhilePendingAndAnsweredFromTheCache) {
   RequestQueue q;
   EXPECT_EQ(q.lookup("a", 7, 0).seen, RequestQueue::Seen::kNew);
-  ASSERT_TRUE(q.offer(req("a", 7, RequestType::kEstop)));
+  ASSERT_TRUE(q.offer(req("a", 7, safety::Request::kEstop)));
   EXPECT_EQ(q.lookup("a", 7, 0).seen, RequestQueue::Seen::kPending);
   q.take(8);
-  q.remember("a", 7, Answer{6, true, "", "SAFE_STOP"}, 0);
+  q.remember("a", 7, Answer{6, true, "", safety::Mode::kSafeStop}, 0);
   const auto again = q.lookup("a", 7, 0);
   ASSERT_EQ(again.seen, RequestQueue::Seen::kAnswered);
   ASSERT_TRUE(again.answer);
   EXPECT_TRUE(again.answer->accepted);
-  EXPECT_EQ(again.answer->state, "SAFE_STOP");
+  EXPECT_EQ(again.answer->mode, safety::Mode::kSafeStop);
 }
 
 TEST(RequestQueue, AFloodOfAnswersEvictsOnlyTheFloodersOwn) {
   RequestQueue q;
-  q.remember("operator", 1, Answer{6, true, "", "SAFE_STOP"}, 0);
+  q.remember("operator", 1, Answer{6, true, "", safety::Mode::kSafeStop}, 0);
   for (std::uint64_t id = 1; id <= 100'000; ++id) {
-    q.remember("flooder", id, Answer{2, false, "not allowed", "ENGAGED"}, 0);
+    q.remember("flooder", id, Answer{2, false, "not allowed", safety::Mode::kEngaged}, 0);
   }
   EXPECT_EQ(q.lookup("operator", 1, 0).seen, RequestQueue::Seen::kAnswered);
   EXPECT_EQ(q.lookup("flooder", 100'000, 0).seen, RequestQueue::Seen::kAnswered);
@@ -120,7 +121,7 @@ TEST(RequestQueue, AFloodOfAnswersEvictsOnlyTheFloodersOwn) {
 TEST(RequestQueue, ManySendersEvictTheLongestSilentWithNothingWaiting) {
   RequestQueue q(RequestQueue::Limits{4, 32, 3});
   q.remember("old", 1, Answer{}, 10);
-  ASSERT_TRUE(q.offer(req("busy", 1, RequestType::kArm, 5)));  // waiting: never evicted
+  ASSERT_TRUE(q.offer(req("busy", 1, safety::Request::kArm, 5)));  // waiting: never evicted
   q.remember("recent", 1, Answer{}, 30);
   q.remember("new", 1, Answer{}, 40);
   EXPECT_EQ(q.senders(), 3u);
@@ -128,9 +129,9 @@ TEST(RequestQueue, ManySendersEvictTheLongestSilentWithNothingWaiting) {
   EXPECT_EQ(q.lookup("busy", 1, 40).seen, RequestQueue::Seen::kPending);
   EXPECT_EQ(q.lookup("recent", 1, 40).seen, RequestQueue::Seen::kAnswered);
   // Every slot waiting: a further sender's request is dropped, not anyone's queue.
-  ASSERT_TRUE(q.offer(req("recent", 2, RequestType::kArm, 41)));
-  ASSERT_TRUE(q.offer(req("new", 2, RequestType::kArm, 41)));
-  EXPECT_FALSE(q.offer(req("stranger", 1, RequestType::kEstop, 42)));
+  ASSERT_TRUE(q.offer(req("recent", 2, safety::Request::kArm, 41)));
+  ASSERT_TRUE(q.offer(req("new", 2, safety::Request::kArm, 41)));
+  EXPECT_FALSE(q.offer(req("stranger", 1, safety::Request::kEstop, 42)));
   EXPECT_EQ(q.pending(), 3u);
 }
 

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <set>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "process.hpp"
 #include "zeus/client/client.hpp"
@@ -70,10 +72,10 @@ TEST_F(LinkRoundTrip, ArmEngageCommandStateDisengage) {
   ASSERT_TRUE(car.wait_for_daemon(10s));
   const auto arm = car.arm();
   ASSERT_TRUE(arm) << arm.reason << (arm.timed_out ? " (timed out)" : "");
-  EXPECT_EQ(arm.state, "ARMED");
+  EXPECT_EQ(arm.mode, client::Mode::kArmed);
   const auto engage = car.engage();
   ASSERT_TRUE(engage) << engage.reason;
-  EXPECT_EQ(engage.state, "ENGAGED");
+  EXPECT_EQ(engage.mode, client::Mode::kEngaged);
 
   drive(car, 25, command(0.05, 1.0, client::Gear::kDrive));
   const auto line = daemon_->wait_for_line("COMMAND 25 ", 3s);
@@ -99,14 +101,14 @@ TEST_F(LinkRoundTrip, ArmEngageCommandStateDisengage) {
   ASSERT_TRUE(status);
   EXPECT_EQ(status->commander_id, car.id());
   EXPECT_EQ(status->commander_name, "planner");
-  EXPECT_EQ(status->state, "ENGAGED");
+  EXPECT_EQ(status->mode, client::Mode::kEngaged);
   ASSERT_EQ(status->sensors.size(), 1u);
   EXPECT_EQ(status->sensors[0].name, "lidar_top");
   EXPECT_NEAR(status->sensors[0].age_s, 0.03, 0.005);
 
   const auto disengage = car.disengage();
   ASSERT_TRUE(disengage) << disengage.reason;
-  EXPECT_EQ(disengage.state, "SAFE_STOP");
+  EXPECT_EQ(disengage.mode, client::Mode::kSafeStop);
 }
 
 TEST_F(LinkRoundTrip, RefusalSaysWhy) {
@@ -116,7 +118,7 @@ TEST_F(LinkRoundTrip, RefusalSaysWhy) {
   EXPECT_FALSE(engage);
   EXPECT_FALSE(engage.timed_out);
   EXPECT_EQ(engage.reason, "not allowed in the current mode");
-  EXPECT_EQ(engage.state, "STANDBY");
+  EXPECT_EQ(engage.mode, client::Mode::kStandby);
 }
 
 TEST_F(LinkRoundTrip, SecondClientIsRejectedAndCounted) {
@@ -126,7 +128,7 @@ TEST_F(LinkRoundTrip, SecondClientIsRejectedAndCounted) {
   ASSERT_TRUE(second.wait_for_daemon(10s));
   const auto armed = first.arm();
   ASSERT_TRUE(armed) << "reason=\"" << armed.reason << "\" timed_out=" << armed.timed_out
-                     << " state=" << armed.state << "\n"
+                     << " mode=" << (armed.mode ? safety::to_string(*armed.mode) : "none") << "\n"
                      << daemon_->history_text();
   const auto stolen = second.arm();
   EXPECT_FALSE(stolen);
@@ -199,6 +201,44 @@ TEST_F(LinkRoundTrip, ReplayedStaleAndFutureCommandsAreRejected) {
     EXPECT_EQ(l.find("COMMAND 102"), std::string::npos);
     EXPECT_EQ(l.find("COMMAND 103"), std::string::npos);
   }
+}
+
+// Every request kind and every supervisor mode crosses the wire as its code and arrives as the
+// same value: each request reaches the daemon side as itself (its log line names it), and each
+// mode comes back in the reply and in the status. The sequence visits every value, so a value
+// added to either enum without its code fails here.
+TEST_F(LinkRoundTrip, EveryRequestAndModeCrossesTheWire) {
+  Client car(config("vocabulary"));
+  ASSERT_TRUE(car.wait_for_daemon(10s));
+  const std::vector<std::pair<client::Request, client::Mode>> steps{
+      {client::Request::kArm, client::Mode::kArmed},
+      {client::Request::kEstop, client::Mode::kFault},
+      {client::Request::kReset, client::Mode::kStandby},  // the holder may reset
+      {client::Request::kArm, client::Mode::kArmed},
+      {client::Request::kDisarm, client::Mode::kStandby},
+      {client::Request::kArm, client::Mode::kArmed},
+      {client::Request::kEngage, client::Mode::kEngaged},
+      {client::Request::kDisengage, client::Mode::kSafeStop},
+  };
+  std::set<client::Request> requests;
+  std::set<client::Mode> modes;
+  for (const auto& [request, mode] : steps) {
+    const std::string name = safety::to_string(request);
+    const auto reply = car.request(request);
+    ASSERT_TRUE(reply) << name << ": " << reply.reason << daemon_->history_text();
+    EXPECT_EQ(reply.mode, mode) << name;
+    const std::string expected = "REQUEST " + name + " accepted " + safety::to_string(mode);
+    EXPECT_TRUE(daemon_->wait_for_line(expected, 3s)) << expected << "\n"
+                                                      << daemon_->history_text();
+    const auto status = wait_status(car, [&](const client::Status& s) { return s.mode == mode; });
+    ASSERT_TRUE(status) << name;
+    EXPECT_EQ(status->mode, mode) << name << ": status shows " << safety::to_string(status->mode);
+    requests.insert(request);
+    modes.insert(mode);
+  }
+  EXPECT_EQ(requests.size(), safety::kRequests.size());
+  EXPECT_EQ(modes.size(), safety::kModes.size());
+  EXPECT_TRUE(car.take_warnings().empty());
 }
 
 TEST_F(LinkRoundTrip, SensorStreamsArriveFieldForField) {

@@ -90,7 +90,7 @@ class StopPath : public ::testing::Test {
   }
   void engage_commander() {
     commander_ = bench_->start_commander("holder", {"--pattern", "hold", "--accel", "0.2"});
-    ASSERT_TRUE(bench_->wait_for_mode("ENGAGED", 15s)) << bench_->zeusd().log();
+    ASSERT_TRUE(bench_->wait_for_mode(safety::Mode::kEngaged, 15s)) << bench_->zeusd().log();
   }
   std::unique_ptr<Bench> bench_;
   std::unique_ptr<ChildProcess> commander_;
@@ -111,7 +111,7 @@ TEST_F(StopPath, EstopIsAnsweredThroughAFloodOfDisarmRequests) {
   const auto rc = ctl->exit_code(10s);
   EXPECT_EQ(rc, 0) << ctl->log();
   EXPECT_NE(ctl->log().find("estop: accepted (state SAFE_STOP)"), std::string::npos) << ctl->log();
-  EXPECT_TRUE(bench_->wait_for_mode("SAFE_STOP", 1s)) << bench_->zeusd().log();
+  EXPECT_TRUE(bench_->wait_for_mode(safety::Mode::kSafeStop, 1s)) << bench_->zeusd().log();
   ASSERT_TRUE(flood->wait_for_log("DONE", 10s)) << flood->log();
   const long rss_after = rss_kb(bench_->zeusd().pid());
   EXPECT_LT(rss_after - rss_before, 8 * 1024)
@@ -132,7 +132,7 @@ TEST_F(StopPath, ForgedRepliesAndStatusFromAnotherParticipantAreIgnored) {
       {"--name", "operator", "status", "watch", "--rate", "2", "--count", "12", "status", "estop"},
       "zeusctl");
   ASSERT_TRUE(ctl->wait_for_log("supervisor  STANDBY", 10s)) << ctl->log();
-  auto forge = forger({"forge", "--state", "SAFE_STOP", "--hz", "500"}, "forge");
+  auto forge = forger({"forge", "--mode", "SAFE_STOP", "--hz", "500"}, "forge");
   ASSERT_TRUE(forge->wait_for_log("FORGING", 10s)) << forge->log();
   EXPECT_EQ(ctl->exit_code(20s), 0) << ctl->log();
   const std::string out = ctl->log();
@@ -141,7 +141,7 @@ TEST_F(StopPath, ForgedRepliesAndStatusFromAnotherParticipantAreIgnored) {
   EXPECT_EQ(out.find("SAFE_STOP"), std::string::npos) << out;
   EXPECT_EQ(out.find("forger"), std::string::npos) << out;
   EXPECT_NE(out.find("warning: another participant"), std::string::npos) << out;
-  EXPECT_TRUE(bench_->wait_for_mode("FAULT", 2s)) << bench_->zeusd().log();
+  EXPECT_TRUE(bench_->wait_for_mode(safety::Mode::kFault, 2s)) << bench_->zeusd().log();
 }
 
 // Same forger, started first: a zeusctl that asks zeusd's local socket for its GUID binds to
@@ -149,7 +149,7 @@ TEST_F(StopPath, ForgedRepliesAndStatusFromAnotherParticipantAreIgnored) {
 TEST_F(StopPath, ZeusctlBindsToTheSupervisorNamedByTheLocalSocket) {
   ZEUS_SKIP_UNLESS_BUILT(missing());
   start("stop_pinned");
-  auto forge = forger({"forge", "--state", "SAFE_STOP", "--hz", "500"}, "forge");
+  auto forge = forger({"forge", "--mode", "SAFE_STOP", "--hz", "500"}, "forge");
   ASSERT_TRUE(forge->wait_for_log("FORGING", 10s)) << forge->log();
   // watch: a few refreshes, so the forger (there first) has been discovered when zeusctl warns.
   auto ctl = zeusctl(
@@ -191,7 +191,7 @@ TEST_F(StopPath, LocalEstopStopsTheCarWithoutDds) {
       zeusctl({"--domain", "230", "estop", "--local", "--socket", socket().string()}, "zeusctl");
   EXPECT_EQ(ctl->exit_code(10s), 0) << ctl->log();
   EXPECT_NE(ctl->log().find("estop: accepted (state SAFE_STOP)"), std::string::npos) << ctl->log();
-  EXPECT_TRUE(bench_->wait_for_mode("SAFE_STOP", 1s)) << bench_->zeusd().log();
+  EXPECT_TRUE(bench_->wait_for_mode(safety::Mode::kSafeStop, 1s)) << bench_->zeusd().log();
   const std::string log = bench_->zeusd().log();
   EXPECT_TRUE(std::regex_search(log, std::regex(R"(local_request request=estop pid=\d+ uid=\d+)")))
       << log;
@@ -204,7 +204,7 @@ TEST_F(StopPath, ResetNeedsTheCommandersLeaseOrTheLocalOperator) {
   start("stop_reset");
   auto estop = zeusctl({"estop"}, "estop");  // STANDBY -> FAULT (blocks arming)
   ASSERT_EQ(estop->exit_code(10s), 0) << estop->log();
-  ASSERT_TRUE(bench_->wait_for_mode("FAULT", 2s)) << bench_->zeusd().log();
+  ASSERT_TRUE(bench_->wait_for_mode(safety::Mode::kFault, 2s)) << bench_->zeusd().log();
   auto stranger = zeusctl({"--name", "stranger", "reset"}, "stranger");
   EXPECT_EQ(stranger->exit_code(10s), 1) << stranger->log();
   EXPECT_NE(stranger->log().find("reset: refused: reset needs the commander's lease"),

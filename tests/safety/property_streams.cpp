@@ -91,7 +91,7 @@ class Stream {
     if (k == 0) request[n_requests++] = Request::kArm;
     if (k == 1) request[n_requests++] = Request::kEngage;
     if (k > 1 && chance(0.03)) {
-      request[n_requests++] = static_cast<Request>(rng_() % kRequestCount);
+      request[n_requests++] = kRequests[rng_() % kRequests.size()];
     }
 
     Inputs in;

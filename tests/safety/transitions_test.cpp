@@ -277,10 +277,13 @@ TEST(Guards, EstopWhileNotActuatingLatchesAFault) {
 }
 
 TEST(Guards, UnknownRequestIsRefused) {
-  Rig rig;
-  rig.tick(std::nullopt, {static_cast<Request>(77)});
-  EXPECT_FALSE(rig.reply().accepted);
-  EXPECT_EQ(rig.reply().reason, Refusal::kNotAllowedInMode);
+  for (const int code : {0, 7, 77}) {  // 0: no request (a zeroed wire sample)
+    Rig rig;
+    rig.tick(std::nullopt, {static_cast<Request>(code)});
+    EXPECT_FALSE(rig.reply().accepted) << code;
+    EXPECT_EQ(rig.reply().reason, Refusal::kNotAllowedInMode) << code;
+    EXPECT_EQ(rig.mode(), Mode::kStandby) << code;
+  }
 }
 
 TEST(Guards, RequestsAreHandledInOrder) {

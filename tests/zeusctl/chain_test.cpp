@@ -64,7 +64,7 @@ TEST_F(ZeusctlChain, RepeatedStepsFollowEachOtherAndLeavingDisengages) {
 TEST_F(ZeusctlChain, CtrlCWhileEngagedDisengagesFirst) {
   auto ctl = zeusctl({"arm", "engage", "hold", "--for", "30"});
   ASSERT_TRUE(ctl->wait_for_log("hold: sending", 10s)) << ctl->log();
-  ASSERT_TRUE(bench_->wait_for_mode("ENGAGED", 5s)) << bench_->zeusd().log();
+  ASSERT_TRUE(bench_->wait_for_mode(safety::Mode::kEngaged, 5s)) << bench_->zeusd().log();
   ctl->signal(SIGINT);
   EXPECT_EQ(ctl->exit_code(10s), 130) << ctl->log();
   EXPECT_NE(ctl->log().find("disengage: accepted (state SAFE_STOP)"), std::string::npos)

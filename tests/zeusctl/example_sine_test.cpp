@@ -22,7 +22,8 @@ TEST(ClientExample, SineShiftsToDriveAtStandstillAndDrives) {
   itest::ChildProcess sine(
       {"/usr/bin/nice", "-n", "-10", itest::binary("zeus-example-sine").string()},
       bench.dir() / "sine.log", {bench.domain_env()});
-  ASSERT_TRUE(bench.wait_for_mode("ENGAGED", 10s)) << sine.log() << bench.zeusd().log();
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 10s))
+      << sine.log() << bench.zeusd().log();
   // The shift takes ~0.2 s (brake ramp to the hold level, one 50 ms gear frame, the report);
   // the bound leaves room for a loaded machine.
   EXPECT_TRUE(bench.wait_for_sim([](const json& s) { return s["gear"] == "drive"; }, 2s))
@@ -33,7 +34,7 @@ TEST(ClientExample, SineShiftsToDriveAtStandstillAndDrives) {
       << sine.log();
   EXPECT_TRUE(sine.running()) << sine.log();
   sine.signal(SIGTERM);  // zeusd's command watchdog then stops the car
-  EXPECT_TRUE(bench.wait_for_mode("SAFE_STOP", 5s)) << bench.zeusd().log();
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kSafeStop, 5s)) << bench.zeusd().log();
 }
 
 }  // namespace

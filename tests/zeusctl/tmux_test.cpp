@@ -20,7 +20,8 @@ using nlohmann::json;
 
 struct WatchedVehicle {
   double speed_mps = 0, steer_deg = 0;
-  std::string gear, mode;
+  std::string gear;
+  std::optional<safety::Mode> mode;
 };
 
 // The vehicle and supervisor lines of `zeusctl watch`.
@@ -32,7 +33,7 @@ std::optional<WatchedVehicle> parse_watch(const std::string& screen) {
   if (!std::regex_search(screen, v, vehicle) || !std::regex_search(screen, s, supervisor)) {
     return std::nullopt;
   }
-  return WatchedVehicle{std::stod(v[1]), std::stod(v[2]), v[3], s[1]};
+  return WatchedVehicle{std::stod(v[1]), std::stod(v[2]), v[3], safety::parse_mode(s[1].str())};
 }
 
 // At nice -10 like the bench's zeusd and simulator: on a machine shared with builds, a
@@ -86,8 +87,8 @@ TEST(ZeusctlByHand, TmuxShellDrivesTheSimulatedCarAndWatchShowsIt) {
       watch,
       [&](const std::string& screen) {
         seen = parse_watch(screen);
-        return seen && seen->mode == "ENGAGED" && std::fabs(seen->steer_deg - 5.0) < 0.2 &&
-               seen->gear == "D" && seen->speed_mps > 0.3;
+        return seen && seen->mode == safety::Mode::kEngaged &&
+               std::fabs(seen->steer_deg - 5.0) < 0.2 && seen->gear == "D" && seen->speed_mps > 0.3;
       },
       5s, false))
       << tmux.capture(watch, false);
@@ -104,7 +105,8 @@ TEST(ZeusctlByHand, TmuxShellDrivesTheSimulatedCarAndWatchShowsIt) {
         // FAULT too: on an overloaded machine zeusd may latch a feedback-lag fault once the
         // car stands; what this checks is that the view shows the car stopped.
         return seen &&
-               (seen->mode == "SAFE_STOP" || seen->mode == "STANDBY" || seen->mode == "FAULT") &&
+               (seen->mode == safety::Mode::kSafeStop || seen->mode == safety::Mode::kStandby ||
+                seen->mode == safety::Mode::kFault) &&
                seen->speed_mps == 0.0;
       },
       5s, false))

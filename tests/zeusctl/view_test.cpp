@@ -11,7 +11,7 @@ constexpr std::int64_t kNow = 10'000'000'000;
 client::Status status_of(bool feedback_complete) {
   client::Status s;
   s.stamp_ns = kNow - 20'000'000;
-  s.state = "STANDBY";
+  s.mode = client::Mode::kStandby;
   s.feedback_complete = feedback_complete;
   return s;
 }
@@ -25,6 +25,17 @@ TEST(View, SaysWhenZeusdHasNotHeardTheCarYet) {
   const auto heard = render_status(status_of(true), std::nullopt, kNow, "");
   EXPECT_NE(heard.find("status age 20 ms  car heard"), std::string::npos) << heard;
   EXPECT_EQ(heard.find("waiting"), std::string::npos) << heard;
+}
+
+TEST(View, ShowsEveryModeByItsName) {
+  for (const auto mode : safety::kModes) {
+    auto s = status_of(true);
+    s.mode = mode;
+    const auto view = render_status(s, std::nullopt, kNow, "");
+    EXPECT_NE(view.find(std::string("supervisor  ") + safety::to_string(mode) + " "),
+              std::string::npos)
+        << view;
+  }
 }
 
 TEST(View, WithoutStatusNamesTheLikelyCause) {

@@ -16,6 +16,7 @@
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
+#include "zeus/link/wire_codes.hpp"
 
 namespace zeus::client {
 
@@ -47,10 +48,10 @@ VehicleState from_wire(const itf::VehicleState& w) {
   return s;
 }
 
-Status from_wire(const itf::SupervisorStatus& w) {
+Status from_wire(const itf::SupervisorStatus& w, Mode mode) {
   Status s;
   s.stamp_ns = itf::to_ns(w.header.stamp);
-  s.state = text_of(w.state);
+  s.mode = mode;
   for (std::uint32_t i = 0; i < w.faults._length; ++i) {
     s.faults.push_back(text_of(w.faults._buffer[i]));
   }
@@ -102,6 +103,7 @@ struct Client::Impl {
   dds_instance_handle_t supervisor_status_writer = 0;
   std::map<std::pair<std::string, std::string>, std::uint64_t> foreign;  // (GUID, topic) -> n
   std::deque<std::string> warnings;
+  std::optional<std::uint8_t> unknown_mode;  // the last unknown mode code warned about
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
 
   // The lease, as zeusd reports it.
@@ -180,6 +182,20 @@ struct Client::Impl {
   void warn(std::string text) {
     if (warnings.size() >= kMaxWarnings) warnings.pop_front();
     warnings.push_back(std::move(text));
+  }
+
+  // Caller holds the mutex. The supervisor's mode code, if this client knows it; else warns
+  // (once per code in a row: a status comes many times a second).
+  std::optional<Mode> mode_of(std::uint8_t code, const char* topic) {
+    const auto mode = link::mode_from_wire(code);
+    if (mode) {
+      unknown_mode.reset();
+    } else if (unknown_mode != code) {
+      unknown_mode = code;
+      warn("zeusd's " + std::string(topic) + " carries mode code " + std::to_string(code) +
+           ", which this client does not know (is zeusd of another version?)");
+    }
+    return mode;
   }
 
   // The participant behind a writer, from DDS discovery (never from the sample).
@@ -281,7 +297,8 @@ struct Client::Impl {
       std::lock_guard lock(mutex);
       if (!from_supervisor(owner, itf::topics::kReply)) return;
       replies[r.request_id] =
-          Reply{r.accepted, false, text_of(r.reason), text_of(r.state), itf::to_ns(r.header.stamp)};
+          Reply{r.accepted, false, text_of(r.reason), mode_of(r.mode, itf::topics::kReply),
+                itf::to_ns(r.header.stamp)};
       any = true;
     });
     if (any) reply_arrived.notify_all();
@@ -305,13 +322,16 @@ struct Client::Impl {
   void on_status() {
     status_reader->take([&](const itf::SupervisorStatus& w, const dds_sample_info_t& info) {
       const std::string owner = owner_of(status_reader->handle(), info.publication_handle);
-      Status s = from_wire(w);
+      Status s;
       std::function<void(const Status&)> cb;
       std::function<void()> lost;
       {
         std::lock_guard lock(mutex);
         consider_supervisor(owner, text_of(w.header.frame_id), info.publication_handle);
         if (!from_supervisor(owner, itf::topics::kSupervisorStatus)) return;
+        const auto mode = mode_of(w.mode, itf::topics::kSupervisorStatus);
+        if (!mode) return;
+        s = from_wire(w, *mode);
         latest_status = s;
         cb = status_callback;
         // A status made after zeusd granted the lease that names another commander, or none.
@@ -334,19 +354,19 @@ struct Client::Impl {
 
   // A request's answer, for the lease: arm/engage accepted = held; disarm accepted =
   // released; refused because another or nobody holds it = lost.
-  void track_lease(RequestKind kind, const Reply& reply) {
+  void track_lease(Request kind, const Reply& reply) {
     std::function<void()> lost;
     {
       std::lock_guard lock(mutex);
-      if (reply.accepted && (kind == RequestKind::kArm || kind == RequestKind::kEngage)) {
+      if (reply.accepted && (kind == Request::kArm || kind == Request::kEngage)) {
         lease_held = true;
         lease_since_ns = reply.stamp_ns;
         lease_loss.reset();
-      } else if (reply.accepted && kind == RequestKind::kDisarm) {
+      } else if (reply.accepted && kind == Request::kDisarm) {
         lease_held = false;
       } else if (!reply.accepted && reply.reason.find("holds the lease") != std::string::npos) {
-        lost =
-            lose_lease("zeusd refused " + std::string(itf::to_string(kind)) + ": " + reply.reason);
+        lost = lose_lease("zeusd refused " + std::string(safety::to_string(kind)) + ": " +
+                          reply.reason);
       }
     }
     if (lost) lost();
@@ -381,14 +401,14 @@ bool Client::wait_for_vehicle(std::chrono::milliseconds timeout) {
   });
 }
 
-Reply Client::request(RequestKind kind) {
+Reply Client::request(Request kind) {
   const std::uint64_t id = ++impl_->request_id;
   itf::Request r{};
   r.header.stamp = itf::to_time(itf::now_realtime_ns());
   itf::set_text(r.header.frame_id, impl_->self_id);
   itf::set_text(r.commander_name, impl_->config.name);
   r.request_id = id;
-  r.kind = static_cast<std::uint8_t>(kind);
+  r.kind = link::to_wire(kind);
   // Resent (same id) until answered: right after discovery the daemon may not have matched
   // our reply reader yet; it decides each id once and repeats its answer.
   const auto deadline = std::chrono::steady_clock::now() + impl_->config.reply_timeout;

@@ -41,30 +41,4 @@ std::optional<Gear> gear_from_string(std::string_view text) {
   return std::nullopt;
 }
 
-const char* to_string(RequestKind kind) {
-  switch (kind) {
-    case RequestKind::kArm:
-      return "arm";
-    case RequestKind::kDisarm:
-      return "disarm";
-    case RequestKind::kEngage:
-      return "engage";
-    case RequestKind::kDisengage:
-      return "disengage";
-    case RequestKind::kReset:
-      return "reset";
-    case RequestKind::kEstop:
-      return "estop";
-  }
-  return "unknown";
-}
-
-std::optional<RequestKind> request_kind_from_code(std::uint8_t code) {
-  if (code >= static_cast<std::uint8_t>(RequestKind::kArm) &&
-      code <= static_cast<std::uint8_t>(RequestKind::kEstop)) {
-    return static_cast<RequestKind>(code);
-  }
-  return std::nullopt;
-}
-
 }  // namespace zeus::interface

@@ -75,13 +75,13 @@ int Session::run(const Action& a) {
     case Verb::kEngage:
       return engage();
     case Verb::kReset:
-      return request(itf::RequestKind::kReset);
+      return request(client::Request::kReset);
     case Verb::kDisarm:
-      return stop_request(itf::RequestKind::kDisarm);
+      return stop_request(client::Request::kDisarm);
     case Verb::kDisengage:
-      return stop_request(itf::RequestKind::kDisengage);
+      return stop_request(client::Request::kDisengage);
     case Verb::kEstop:
-      return stop_request(itf::RequestKind::kEstop);
+      return stop_request(client::Request::kEstop);
     case Verb::kSteer:
     case Verb::kAccel:
     case Verb::kBrake:
@@ -100,13 +100,13 @@ int Session::run(const Action& a) {
 int Session::finish() {
   std::string why;
   const auto s = client_.status();
-  const bool engaged_now = engaged_ && (!s || s->state == "ENGAGED");
+  const bool engaged_now = engaged_ && (!s || s->mode == client::Mode::kEngaged);
   int rc = kOk;
   if (engaged_now) {
     // Disengage rather than go silent: zeusd then safe-stops at once and logs who asked,
     // instead of after the 100 ms command timeout as a fault-like event.
     std::cout << "zeusctl: leaving while engaged: disengage (zeusd brings the car to a stop)\n";
-    rc = stop_request(itf::RequestKind::kDisengage);
+    rc = stop_request(client::Request::kDisengage);
   }
   stop_stream();
   return rc;
@@ -126,20 +126,21 @@ int Session::connect() {
   return kOk;
 }
 
-int Session::request(itf::RequestKind kind) {
+int Session::request(client::Request kind) {
   if (int rc = connect(); rc != kOk) return rc;
   const auto reply = client_.request(kind);
   print_warnings();
+  const char* name = safety::to_string(kind);
   if (reply.timed_out) {
-    std::cerr << "zeusctl: " << itf::to_string(kind) << ": " << reply.reason << "\n";
+    std::cerr << "zeusctl: " << name << ": " << reply.reason << "\n";
     return kNoDaemon;
   }
+  const char* mode = reply.mode ? safety::to_string(*reply.mode) : "?";
   if (!reply) {
-    std::cout << itf::to_string(kind) << ": refused: " << reply.reason << " (state " << reply.state
-              << ")\n";
+    std::cout << name << ": refused: " << reply.reason << " (state " << mode << ")\n";
     return kRefused;
   }
-  std::cout << itf::to_string(kind) << ": accepted (state " << reply.state << ")\n";
+  std::cout << name << ": accepted (state " << mode << ")\n";
   return kOk;
 }
 
@@ -148,12 +149,12 @@ int Session::arm() {
   // A car left ARMED by an earlier session that has exited has no commander, and arming an
   // armed car is not a transition: disarm (always allowed) and arm again to take the lease.
   const auto s = status_after(0, client_.config().reply_timeout);
-  if (s && s->state == "ARMED" && s->commander_id.empty()) {
+  if (s && s->mode == client::Mode::kArmed && s->commander_id.empty()) {
     std::cout << "arm: zeusd is ARMED with no commander (left so by an earlier session): "
                  "re-arming\n";
-    if (int rc = request(itf::RequestKind::kDisarm); rc != kOk) return rc;
+    if (int rc = request(client::Request::kDisarm); rc != kOk) return rc;
   }
-  const int rc = request(itf::RequestKind::kArm);
+  const int rc = request(client::Request::kArm);
   if (rc == kOk) start_stream();
   return rc;
 }
@@ -179,7 +180,7 @@ int Session::engage() {
     if (s && s->commands_accepted > accepted_before) break;
     std::this_thread::sleep_for(kPoll);
   }
-  const int rc = request(itf::RequestKind::kEngage);
+  const int rc = request(client::Request::kEngage);
   if (rc != kOk) {
     if (rejected) std::cout << "engage: the manual command was refused too: " << *rejected << "\n";
     if (!was_streaming) stop_stream();
@@ -190,7 +191,7 @@ int Session::engage() {
   return kOk;
 }
 
-int Session::stop_request(itf::RequestKind kind) {
+int Session::stop_request(client::Request kind) {
   const int rc = request(kind);
   if (rc == kOk) {
     engaged_ = false;
@@ -506,8 +507,10 @@ bool Session::still_engaged(std::string& why) const {
   if (!engaged_) return true;
   const auto s = client_.status();
   constexpr std::int64_t kInFlightNs = 200'000'000;
-  if (!s || s->stamp_ns < engaged_at_ns_ + kInFlightNs || s->state == "ENGAGED") return true;
-  why = "now " + s->state;
+  if (!s || s->stamp_ns < engaged_at_ns_ + kInFlightNs || s->mode == client::Mode::kEngaged) {
+    return true;
+  }
+  why = std::string("now ") + safety::to_string(s->mode);
   for (std::size_t i = 0; i < s->faults.size(); ++i) why += (i ? ", " : "; faults ") + s->faults[i];
   return false;
 }

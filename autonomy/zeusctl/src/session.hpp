@@ -42,10 +42,10 @@ class Session {
 
  private:
   int connect();
-  int request(interface::RequestKind kind);
+  int request(client::Request kind);
   int arm();
   int engage();
-  int stop_request(interface::RequestKind kind);
+  int stop_request(client::Request kind);
   int set(const Action& action);
   int send_once(const std::string& what);
   int confirm(const std::string& what);

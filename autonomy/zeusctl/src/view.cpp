@@ -25,7 +25,7 @@ std::string render_status(const std::optional<client::Status>& status,
   } else {
     const auto& s = *status;
     out += fmt::format(
-        "supervisor  {:<10} status age {}  {}\n", printable(s.state, 32),
+        "supervisor  {:<10} status age {}  {}\n", safety::to_string(s.mode),
         age(static_cast<double>(now_ns - s.stamp_ns) / 1e9),
         s.feedback_complete ? "car heard" : "waiting for every report message (arm refused)");
     const std::string who = s.commander_id.empty()

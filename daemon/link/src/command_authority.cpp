@@ -110,15 +110,15 @@ void CommandAuthority::count_invalid(std::string_view sender, std::string_view d
 }
 
 RequestVerdict CommandAuthority::check_request(const Instant& now, std::string_view sender,
-                                               std::string_view sender_name, RequestType type) {
-  const bool stop_type = type == RequestType::kDisarm || type == RequestType::kDisengage ||
-                         type == RequestType::kEstop;
+                                               std::string_view sender_name, safety::Request type) {
+  const bool stop_type = type == safety::Request::kDisarm || type == safety::Request::kDisengage ||
+                         type == safety::Request::kEstop;
   if (holds(sender)) {
     lease_->last_seen_mono_ns = now.mono_ns;
     return {true, false, {}};
   }
   if (stop_type) return {true, false, {}};
-  if (type == RequestType::kReset && !lease_) {
+  if (type == safety::Request::kReset && !lease_) {
     ++counters_.not_commander;
     last_rejection_ = fmt::format("reset from {}: nobody holds the lease", short_id(sender));
     return {false, false,
@@ -146,7 +146,8 @@ RequestVerdict CommandAuthority::check_request(const Instant& now, std::string_v
 std::optional<LeaseLoss> CommandAuthority::finish_request(const Instant& now,
                                                           std::string_view sender,
                                                           std::string_view sender_name,
-                                                          RequestType type, bool safety_accepted) {
+                                                          safety::Request type,
+                                                          bool safety_accepted) {
   if (!holds(sender)) return std::nullopt;
   lease_->last_seen_mono_ns = now.mono_ns;
   if (!sender_name.empty()) lease_->holder_name = std::string(sender_name);
@@ -159,7 +160,7 @@ std::optional<LeaseLoss> CommandAuthority::finish_request(const Instant& now,
     lease_->provisional = false;
     return std::nullopt;
   }
-  if (safety_accepted && type == RequestType::kDisarm) {
+  if (safety_accepted && type == safety::Request::kDisarm) {
     LeaseLoss loss{lease_->holder, LeaseEnd::kReleased};
     lease_.reset();
     return loss;

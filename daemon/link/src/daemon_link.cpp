@@ -15,6 +15,7 @@
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
+#include "zeus/link/wire_codes.hpp"
 
 namespace zeus::link {
 
@@ -52,78 +53,6 @@ Instant system_instant() {
                  itf::now_realtime_ns()};
 }
 
-RequestType to_request_type(itf::RequestKind kind) {
-  switch (kind) {
-    case itf::RequestKind::kArm:
-      return RequestType::kArm;
-    case itf::RequestKind::kDisarm:
-      return RequestType::kDisarm;
-    case itf::RequestKind::kEngage:
-      return RequestType::kEngage;
-    case itf::RequestKind::kDisengage:
-      return RequestType::kDisengage;
-    case itf::RequestKind::kReset:
-      return RequestType::kReset;
-    case itf::RequestKind::kEstop:
-      return RequestType::kEstop;
-  }
-  return RequestType::kEstop;
-}
-
-safety::Request to_safety_request(RequestType type) {
-  switch (type) {
-    case RequestType::kArm:
-      return safety::Request::kArm;
-    case RequestType::kDisarm:
-      return safety::Request::kDisarm;
-    case RequestType::kEngage:
-      return safety::Request::kEngage;
-    case RequestType::kDisengage:
-      return safety::Request::kDisengage;
-    case RequestType::kReset:
-      return safety::Request::kReset;
-    case RequestType::kEstop:
-      return safety::Request::kEstop;
-  }
-  return safety::Request::kEstop;
-}
-
-RequestType from_safety_request(safety::Request request) {
-  switch (request) {
-    case safety::Request::kArm:
-      return RequestType::kArm;
-    case safety::Request::kDisarm:
-      return RequestType::kDisarm;
-    case safety::Request::kEngage:
-      return RequestType::kEngage;
-    case safety::Request::kDisengage:
-      return RequestType::kDisengage;
-    case safety::Request::kReset:
-      return RequestType::kReset;
-    case safety::Request::kEstop:
-      return RequestType::kEstop;
-  }
-  return RequestType::kEstop;
-}
-
-itf::RequestKind to_wire_kind(RequestType type) {
-  switch (type) {
-    case RequestType::kArm:
-      return itf::RequestKind::kArm;
-    case RequestType::kDisarm:
-      return itf::RequestKind::kDisarm;
-    case RequestType::kEngage:
-      return itf::RequestKind::kEngage;
-    case RequestType::kDisengage:
-      return itf::RequestKind::kDisengage;
-    case RequestType::kReset:
-      return itf::RequestKind::kReset;
-    case RequestType::kEstop:
-      return itf::RequestKind::kEstop;
-  }
-  return itf::RequestKind::kEstop;
-}
-
 // Lazily created writers, one per device name.
 template <class T>
 class WriterMap {
@@ -159,7 +88,7 @@ struct DaemonLink::Impl {
   std::deque<LinkEvent> events;
   std::function<void(DaemonLink::Input)> input_callback;
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner;
-  std::string last_mode = safety::to_string(safety::Mode::kStandby);
+  safety::Mode last_mode = safety::Mode::kStandby;
   std::deque<std::string> recently_lost;  // participants whose liveliness loss was reported
   bool deadline_watch = false;            // a command arrived since the last deadline miss
   std::uint64_t liveliness_lost = 0;
@@ -303,29 +232,25 @@ struct DaemonLink::Impl {
     if (queued) notify(accepted ? DaemonLink::Input::kCommand : DaemonLink::Input::kEvent);
   }
 
-  void answer(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
-              bool accepted, const std::string& reason, const std::string& state,
+  void answer(const std::string& client_id, std::uint64_t request_id, const Answer& answer,
               std::int64_t mono_ns) {
     {
       std::lock_guard lock(mutex);
-      requests_waiting.remember(client_id, request_id,
-                                Answer{static_cast<std::uint8_t>(kind), accepted, reason, state},
-                                mono_ns);
+      requests_waiting.remember(client_id, request_id, answer, mono_ns);
     }
-    send_reply(client_id, request_id, kind, accepted, reason, state);
+    send_reply(client_id, request_id, answer);
   }
 
-  void send_reply(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
-                  bool accepted, const std::string& reason, const std::string& state) {
+  void send_reply(const std::string& client_id, std::uint64_t request_id, const Answer& answer) {
     itf::Reply reply{};
     reply.header.stamp = itf::to_time(itf::now_realtime_ns());
     itf::set_text(reply.header.frame_id, self_id);
     itf::set_text(reply.client_id, client_id);
     reply.request_id = request_id;
-    reply.kind = static_cast<std::uint8_t>(kind);
-    reply.accepted = accepted;
-    itf::set_text(reply.reason, reason);
-    itf::set_text(reply.state, state);
+    reply.kind = answer.kind;
+    reply.accepted = answer.accepted;
+    itf::set_text(reply.reason, answer.reason);
+    reply.mode = to_wire(answer.mode);
     reply_writer->write(reply);
   }
 
@@ -338,17 +263,16 @@ struct DaemonLink::Impl {
       const Instant now = clock();
       const std::string sender = owner_of(request_reader->handle(), info.publication_handle);
       const std::string name = itf::text_of(wire.commander_name);
-      const auto kind = itf::request_kind_from_code(wire.kind);
+      const auto request = request_from_wire(wire.kind);
       std::string reason;
-      std::string mode;
+      safety::Mode mode = safety::Mode::kStandby;
       {
         std::unique_lock lock(mutex);
         const auto seen = requests_waiting.lookup(sender, wire.request_id, now.mono_ns);
         if (seen.seen == RequestQueue::Seen::kAnswered) {
           const Answer cached = *seen.answer;
           lock.unlock();
-          send_reply(sender, wire.request_id, static_cast<itf::RequestKind>(cached.kind),
-                     cached.accepted, cached.reason, cached.state);
+          send_reply(sender, wire.request_id, cached);
           return;
         }
         // A resend of one still waiting, or one over its sender's budget: nothing to do.
@@ -359,27 +283,25 @@ struct DaemonLink::Impl {
         ++requests;
         queued = true;
         mode = last_mode;
-        if (!kind) {
+        if (!request) {
           reason = fmt::format("unknown request kind {}", wire.kind);
         } else {
-          const RequestType type = to_request_type(*kind);
-          const RequestVerdict verdict = authority.check_request(now, sender, name, type);
+          const RequestVerdict verdict = authority.check_request(now, sender, name, *request);
           if (verdict.allowed) {
             if (requests_waiting.offer(
-                    QueuedRequest{sender, name, wire.request_id, type, now.mono_ns})) {
+                    QueuedRequest{sender, name, wire.request_id, *request, now.mono_ns})) {
               for_core = true;
               return;
             }
             // Its sender has enough waiting: undo a reservation, drop it (a resend comes).
-            authority.finish_request(now, sender, name, type, false);
+            authority.finish_request(now, sender, name, *request, false);
             return;
           }
           reason = verdict.reason;
         }
         push_event(LinkEvent::Kind::kRequestRejected, sender, reason, now.mono_ns);
       }
-      answer(sender, wire.request_id, kind.value_or(itf::RequestKind::kEstop), false, reason, mode,
-             now.mono_ns);
+      answer(sender, wire.request_id, Answer{wire.kind, false, reason, mode}, now.mono_ns);
     });
     if (queued) notify(for_core ? DaemonLink::Input::kRequest : DaemonLink::Input::kEvent);
   }
@@ -453,7 +375,7 @@ std::vector<IncomingRequest> to_incoming(std::vector<QueuedRequest> queued) {
   out.reserve(queued.size());
   for (auto& q : queued) {
     out.push_back(IncomingRequest{std::move(q.client_id), std::move(q.client_name), q.request_id,
-                                  to_safety_request(q.type), q.received_mono_ns});
+                                  q.type, q.received_mono_ns});
   }
   return out;
 }
@@ -482,14 +404,12 @@ std::vector<LinkEvent> DaemonLink::take_events() {
 
 void DaemonLink::reply(const IncomingRequest& request, const safety::RequestReply& reply) {
   const Instant now = impl_->clock();
-  const RequestType type = from_safety_request(request.request);
-  const std::string mode = safety::to_string(reply.mode_after);
   {
     std::lock_guard lock(impl_->mutex);
-    impl_->last_mode = mode;
+    impl_->last_mode = reply.mode_after;
     const bool had_lease = impl_->authority.lease() && !impl_->authority.lease()->provisional;
     impl_->push_loss(impl_->authority.finish_request(now, request.client_id, request.client_name,
-                                                     type, reply.accepted),
+                                                     request.request, reply.accepted),
                      now.mono_ns);
     const auto& lease = impl_->authority.lease();
     if (!had_lease && lease && !lease->provisional && lease->holder == request.client_id) {
@@ -497,21 +417,23 @@ void DaemonLink::reply(const IncomingRequest& request, const safety::RequestRepl
                         now.mono_ns);
     }
   }
-  impl_->answer(request.client_id, request.request_id, to_wire_kind(type), reply.accepted,
-                reply.accepted ? std::string() : safety::to_string(reply.reason), mode,
-                now.mono_ns);
+  impl_->answer(
+      request.client_id, request.request_id,
+      Answer{to_wire(request.request), reply.accepted,
+             reply.accepted ? std::string() : safety::to_string(reply.reason), reply.mode_after},
+      now.mono_ns);
 }
 
 void DaemonLink::refuse(const IncomingRequest& request, std::string_view reason,
                         safety::Mode mode) {
   const Instant now = impl_->clock();
-  const RequestType type = from_safety_request(request.request);
   {
     std::lock_guard lock(impl_->mutex);
-    impl_->authority.finish_request(now, request.client_id, request.client_name, type, false);
+    impl_->authority.finish_request(now, request.client_id, request.client_name, request.request,
+                                    false);
   }
-  impl_->answer(request.client_id, request.request_id, to_wire_kind(type), false,
-                std::string(reason), safety::to_string(mode), now.mono_ns);
+  impl_->answer(request.client_id, request.request_id,
+                Answer{to_wire(request.request), false, std::string(reason), mode}, now.mono_ns);
 }
 
 void DaemonLink::tick() {
@@ -526,13 +448,12 @@ void DaemonLink::publish_vehicle_state(const itf::VehicleState& state) {
 
 void DaemonLink::publish_status(const StatusInputs& in) {
   itf::SupervisorStatus s{};
-  const std::string mode = safety::to_string(in.mode);
   std::string commander_id;
   std::string commander_name;
   std::string last_rejection;
   {
     std::lock_guard lock(impl_->mutex);
-    impl_->last_mode = mode;
+    impl_->last_mode = in.mode;
     const auto& c = impl_->authority.counters();
     s.commands_accepted = c.accepted;
     s.rejected_not_commander = c.not_commander;
@@ -550,7 +471,7 @@ void DaemonLink::publish_status(const StatusInputs& in) {
   }
   s.header.stamp = itf::to_time(itf::now_realtime_ns());
   itf::set_text(s.header.frame_id, impl_->self_id);
-  itf::set_text(s.state, mode);
+  s.mode = to_wire(in.mode);
   s.feedback_complete = in.feedback_complete;
   itf::set_text(s.commander_id, commander_id);
   itf::set_text(s.commander_name, commander_name);

@@ -4,22 +4,22 @@
 
 namespace zeus::link {
 
-bool is_stop(RequestType type) {
-  return type == RequestType::kEstop || type == RequestType::kDisengage ||
-         type == RequestType::kDisarm;
+bool is_stop(safety::Request type) {
+  return type == safety::Request::kEstop || type == safety::Request::kDisengage ||
+         type == safety::Request::kDisarm;
 }
 
 namespace {
 
 // The order take() serves requests in (class 0 first): the strongest stop first, then the rest.
 constexpr int kClasses = 4;
-int class_of(RequestType type) {
+int class_of(safety::Request type) {
   switch (type) {
-    case RequestType::kEstop:
+    case safety::Request::kEstop:
       return 0;
-    case RequestType::kDisengage:
+    case safety::Request::kDisengage:
       return 1;
-    case RequestType::kDisarm:
+    case safety::Request::kDisarm:
       return 2;
     default:
       return 3;

@@ -313,7 +313,7 @@ Refusal guard(const Step& s, Request request) {
 
 RequestReply handle_request(Step& s, Request request) {
   RequestReply reply{request, false, Refusal::kNotAllowedInMode, s.state.mode};
-  const bool known = static_cast<int>(request) < kRequestCount;
+  const bool known = std::find(kRequests.begin(), kRequests.end(), request) != kRequests.end();
   if (known && next_mode(s.state.mode, event_of(request))) {
     reply.reason = guard(s, request);
   }

@@ -7,6 +7,17 @@
 
 namespace zeus::safety {
 
+namespace {
+// The value whose to_string() is `name`: every parse below reads back the one name table.
+template <class E, std::size_t N>
+std::optional<E> by_name(const std::array<E, N>& values, std::string_view name) {
+  for (const E value : values) {
+    if (name == to_string(value)) return value;
+  }
+  return std::nullopt;
+}
+}  // namespace
+
 const char* to_string(Mode mode) {
   switch (mode) {
     case Mode::kStandby:
@@ -21,6 +32,10 @@ const char* to_string(Mode mode) {
       return "FAULT";
   }
   return "?";
+}
+
+std::optional<Mode> parse_mode(std::string_view name) {
+  return by_name(kModes, name);
 }
 
 const char* to_string(Gear gear) {
@@ -68,11 +83,9 @@ const char* to_string(HealthReaction reaction) {
 }
 
 std::optional<HealthReaction> parse_health_reaction(std::string_view text) {
-  for (const auto r : {HealthReaction::kIgnore, HealthReaction::kWarn, HealthReaction::kSlow,
-                       HealthReaction::kSafeStop}) {
-    if (text == to_string(r)) return r;
-  }
-  return std::nullopt;
+  return by_name(std::array{HealthReaction::kIgnore, HealthReaction::kWarn, HealthReaction::kSlow,
+                            HealthReaction::kSafeStop},
+                 text);
 }
 
 const char* to_string(Request request) {
@@ -91,6 +104,10 @@ const char* to_string(Request request) {
       return "estop";
   }
   return "?";
+}
+
+std::optional<Request> parse_request(std::string_view name) {
+  return by_name(kRequests, name);
 }
 
 const char* to_string(Refusal reason) {

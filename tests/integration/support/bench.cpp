@@ -145,8 +145,8 @@ void Bench::stop_zeusd_and_check_envelope() {
                 << text;
 }
 
-bool Bench::wait_for_mode(const std::string& mode, std::chrono::milliseconds timeout) {
-  return zeusd_->wait_for_log(" to=" + mode + " ", timeout);
+bool Bench::wait_for_mode(safety::Mode mode, std::chrono::milliseconds timeout) {
+  return zeusd_->wait_for_log(std::string(" to=") + safety::to_string(mode) + " ", timeout);
 }
 
 bool Bench::wait_for_sim(const std::function<bool(const nlohmann::json&)>& pred,
@@ -200,9 +200,8 @@ std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& comma
   return std::nullopt;
 }
 
-std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log,
-                                                 const std::string& mode) {
-  const std::regex line("transition from=\\S+ to=" + mode +
+std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log, safety::Mode mode) {
+  const std::regex line(std::string("transition from=\\S+ to=") + safety::to_string(mode) +
                         R"( event=\d+ last_command_sequence=(\d+))");
   std::optional<std::uint64_t> sequence;
   std::istringstream in(zeusd_log);

@@ -15,6 +15,7 @@
 #include "bus_probe.hpp"
 #include "child_process.hpp"
 #include "sim_control.hpp"
+#include "zeus/safety/types.hpp"
 #include "zeus/testing/dds_domain.hpp"
 #include "zeus/vehicle/profile.hpp"
 
@@ -56,8 +57,8 @@ class Bench {
   SimControl& control() { return *control_; }
   BusProbe& probe() { return *probe_; }
 
-  // Waits for zeusd to log a transition into `mode` ("ENGAGED", "SAFE_STOP", ...).
-  bool wait_for_mode(const std::string& mode, std::chrono::milliseconds timeout);
+  // Waits for zeusd to log a transition into `mode`.
+  bool wait_for_mode(safety::Mode mode, std::chrono::milliseconds timeout);
   // Waits until the simulator's ground truth satisfies pred.
   bool wait_for_sim(const std::function<bool(const nlohmann::json&)>& pred,
                     std::chrono::milliseconds timeout);
@@ -109,8 +110,7 @@ std::optional<SentCommand> last_sent(const std::filesystem::path& command_log);
 std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& command_log,
                                               std::uint64_t sequence);
 // The sequence of the newest command zeusd held when it entered `mode` (its transition log line).
-std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log,
-                                                 const std::string& mode);
+std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log, safety::Mode mode);
 std::string read_file(const std::filesystem::path& path);
 // The envelope checker over a zeusd recording: every violation as one line (the checker's
 // file:line: rule: value (bound): detail | frame); a line naming the problem if the recording

@@ -30,11 +30,16 @@
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/messages.hpp"
 #include "zeus/interface/qos.hpp"
+#include "zeus/safety/command.hpp"
+#include "zeus/safety/types.hpp"
 
 namespace zeus::client {
 
+// The safety supervisor's own vocabulary: its modes and the requests it takes (names:
+// safety::to_string / parse_mode / parse_request).
 using interface::Gear;
-using interface::RequestKind;
+using safety::Mode;
+using safety::Request;
 
 struct ClientConfig {
   std::string name = "client";  // shown in status as the commander's name
@@ -76,9 +81,11 @@ struct Command {
 
 struct Reply {
   bool accepted = false;
-  bool timed_out = false;     // no reply within reply_timeout (daemon not running?)
-  std::string reason;         // why refused
-  std::string state;          // supervisor state after the request
+  bool timed_out = false;  // no reply within reply_timeout (daemon not running?)
+  std::string reason;      // why refused
+  // The supervisor's mode after the request; nullopt when no reply came, or zeusd's reply
+  // carried a mode code this client does not know (reported by take_warnings()).
+  std::optional<Mode> mode;
   std::int64_t stamp_ns = 0;  // when zeusd answered (its wall clock)
   explicit operator bool() const { return accepted; }
 };
@@ -107,9 +114,11 @@ struct SensorStatus {
   std::uint64_t drops = 0;
 };
 
+// zeusd's supervisor status. A status whose mode code this client does not know is not taken
+// (reported by take_warnings()).
 struct Status {
   std::int64_t stamp_ns = 0;
-  std::string state;
+  Mode mode = Mode::kStandby;
   std::vector<std::string> faults;
   bool feedback_complete = false;  // zeusd has heard every report message; arm is refused before
   std::string commander_id;
@@ -142,13 +151,13 @@ class Client {
   // refuses to arm. A stack started together with zeusd waits here rather than retrying arm.
   bool wait_for_vehicle(std::chrono::milliseconds timeout);
 
-  Reply arm() { return request(RequestKind::kArm); }
-  Reply disarm() { return request(RequestKind::kDisarm); }
-  Reply engage() { return request(RequestKind::kEngage); }
-  Reply disengage() { return request(RequestKind::kDisengage); }
-  Reply reset() { return request(RequestKind::kReset); }
-  Reply estop() { return request(RequestKind::kEstop); }
-  Reply request(RequestKind kind);  // blocks until the reply or reply_timeout
+  Reply arm() { return request(Request::kArm); }
+  Reply disarm() { return request(Request::kDisarm); }
+  Reply engage() { return request(Request::kEngage); }
+  Reply disengage() { return request(Request::kDisengage); }
+  Reply reset() { return request(Request::kReset); }
+  Reply estop() { return request(Request::kEstop); }
+  Reply request(Request kind);  // blocks until the reply or reply_timeout
 
   // Stamps (now) and numbers (next sequence) the command, then sends it. False if not written.
   bool send(const Command& command);

@@ -34,7 +34,7 @@ using Reply = zeus_msgs_msg_dds__Reply_;
 using Heartbeat = zeus_msgs_msg_dds__Heartbeat_;
 using GnssHeading = zeus_msgs_msg_dds__GnssHeading_;
 
-// Gear and request codes as C++ enums (values are the IDL constants).
+// Gear codes as a C++ enum (values are the IDL constants).
 enum class Gear : std::uint8_t {
   kUnknown = zeus_msgs_msg_Gear_Constants_UNKNOWN,
   kPark = zeus_msgs_msg_Gear_Constants_PARK,
@@ -43,15 +43,6 @@ enum class Gear : std::uint8_t {
   kDrive = zeus_msgs_msg_Gear_Constants_DRIVE,
 };
 inline constexpr std::uint8_t kGearUnchanged = zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED;
-
-enum class RequestKind : std::uint8_t {
-  kArm = zeus_msgs_msg_Request_Constants_ARM,
-  kDisarm = zeus_msgs_msg_Request_Constants_DISARM,
-  kEngage = zeus_msgs_msg_Request_Constants_ENGAGE,
-  kDisengage = zeus_msgs_msg_Request_Constants_DISENGAGE,
-  kReset = zeus_msgs_msg_Request_Constants_RESET,
-  kEstop = zeus_msgs_msg_Request_Constants_ESTOP,
-};
 
 template <class T>
 struct TypeSupport;

@@ -19,7 +19,4 @@ const char* to_string(Gear gear);
 // Accepts P|R|N|D and park|reverse|neutral|drive (any case).
 std::optional<Gear> gear_from_string(std::string_view text);
 
-const char* to_string(RequestKind kind);
-std::optional<RequestKind> request_kind_from_code(std::uint8_t code);
-
 }  // namespace zeus::interface

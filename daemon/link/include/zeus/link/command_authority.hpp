@@ -23,6 +23,8 @@
 #include <string>
 #include <string_view>
 
+#include "zeus/safety/command.hpp"
+
 namespace zeus::link {
 
 // Both clocks, read once by the caller: monotonic for timeouts, wall for comparing stamps that
@@ -47,8 +49,6 @@ enum class Rejection : std::uint8_t {
   kInvalid,       // malformed (NaN, unknown mode/gear, ...), reported by the caller
 };
 const char* to_string(Rejection rejection);
-
-enum class RequestType : std::uint8_t { kArm, kDisarm, kEngage, kDisengage, kReset, kEstop };
 
 struct Lease {
   std::string holder;            // participant GUID
@@ -109,9 +109,9 @@ class CommandAuthority {
   // Step 1 of a request: may `sender` make it? Step 2, after the safety core decided:
   // finish_request() confirms or drops a reserved lease, or releases it on disarm.
   RequestVerdict check_request(const Instant& now, std::string_view sender,
-                               std::string_view sender_name, RequestType type);
+                               std::string_view sender_name, safety::Request type);
   std::optional<LeaseLoss> finish_request(const Instant& now, std::string_view sender,
-                                          std::string_view sender_name, RequestType type,
+                                          std::string_view sender_name, safety::Request type,
                                           bool safety_accepted);
 
   void on_heartbeat(const Instant& now, std::string_view sender);

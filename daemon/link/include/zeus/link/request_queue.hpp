@@ -35,7 +35,7 @@ struct QueuedRequest {
   std::string client_id;  // participant GUID
   std::string client_name;
   std::uint64_t request_id = 0;
-  RequestType type = RequestType::kEstop;
+  safety::Request type = safety::Request::kEstop;
   std::int64_t received_mono_ns = 0;
 };
 
@@ -44,11 +44,11 @@ struct Answer {
   std::uint8_t kind = 0;  // wire kind code (may be one the daemon does not know)
   bool accepted = false;
   std::string reason;
-  std::string state;
+  safety::Mode mode = safety::Mode::kStandby;  // the supervisor's mode after it
 };
 
 // estop, disengage, disarm: they only take authority away from the car.
-bool is_stop(RequestType type);
+bool is_stop(safety::Request type);
 
 class RequestQueue {
  public:

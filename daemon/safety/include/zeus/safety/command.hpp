@@ -1,8 +1,10 @@
 // What the active commander (autonomy over DDS, or zeusctl) sends, and operator requests.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 
 #include "zeus/safety/types.hpp"
 
@@ -26,15 +28,18 @@ struct Command {
 };
 
 // Operator requests (zeusctl / DDS request topic). Each gets a reply in the same step.
+// The values are the wire's (zeus_msgs.idl Request_Constants): 0 is none, so a zeroed sample
+// never asks for anything.
 enum class Request : std::uint8_t {
-  kArm,
+  kArm = 1,
   kDisarm,
   kEngage,
   kDisengage,  // ENGAGED -> SAFE_STOP: the car is brought to a stop, not dropped at speed
   kReset,      // FAULT -> STANDBY once the cause is gone
   kEstop,      // ENGAGED/SAFE_STOP -> SAFE_STOP; STANDBY/ARMED -> FAULT (blocks arming)
 };
-constexpr int kRequestCount = 6;
+inline constexpr std::array kRequests{Request::kArm,       Request::kDisarm, Request::kEngage,
+                                      Request::kDisengage, Request::kReset,  Request::kEstop};
 
 // Why a request was refused; to_string() gives the sentence the CLI prints.
 enum class Refusal : std::uint8_t {
@@ -72,7 +77,10 @@ struct CommandRejection {
   std::uint64_t sequence = 0;
 };
 
+// The one name of each request (arm, disarm, ...: zeusctl's verbs, logs); parse_request takes
+// exactly that name back.
 const char* to_string(Request request);
+std::optional<Request> parse_request(std::string_view name);
 const char* to_string(Refusal reason);
 const char* to_string(CommandField field);
 

@@ -1,7 +1,10 @@
 // Basic vocabulary of the safety core: time, modes, gears.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 namespace zeus::safety {
 
@@ -13,6 +16,7 @@ constexpr TimeNs kMillisecond = 1'000'000;
 constexpr TimeNs kSecond = 1'000'000'000;
 
 // The safety state machine (transition table in transitions.hpp, drawn in docs/safety.md).
+// The values are the wire's (zeus_msgs.idl Mode_Constants; zeus/link/wire_codes.hpp checks).
 enum class Mode : std::uint8_t {
   kStandby,   // manual driving: nothing actuated, enable bit off
   kArmed,     // checks pass and run; nothing actuated yet; waiting for `engage`
@@ -21,6 +25,8 @@ enum class Mode : std::uint8_t {
   kFault,     // nothing actuated; latched until an operator `reset`
 };
 constexpr int kModeCount = 5;
+inline constexpr std::array<Mode, kModeCount> kModes{Mode::kStandby, Mode::kArmed, Mode::kEngaged,
+                                                     Mode::kSafeStop, Mode::kFault};
 
 enum class Gear : std::uint8_t {
   kNone,  // no request / unknown
@@ -35,7 +41,10 @@ constexpr int kGearCount = 5;
 enum class BusHealth : std::uint8_t { kOk, kWarning, kPassive, kBusOff };
 constexpr int kBusHealthCount = 4;
 
+// The one name of each mode (logs, status, zeusctl, the local stop socket); parse_mode takes
+// exactly that name back.
 const char* to_string(Mode mode);
+std::optional<Mode> parse_mode(std::string_view name);
 const char* to_string(Gear gear);
 const char* to_string(BusHealth health);
 
