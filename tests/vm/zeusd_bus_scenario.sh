@@ -1,5 +1,5 @@
 #!/bin/sh
-# zeusd_bus_scenario.sh BUILD_DIR — runs INSIDE the guest (see run_in_vm.sh): issue 11's CAN
+# zeusd_bus_scenario.sh BUILD_DIR — runs INSIDE the guest (see run_in_vm.sh): the CAN-side stop-path checks
 # findings on the kernel's vcan0, zeusd + zeus-vehicle-sim in STANDBY (no client needed):
 #   1. zeusd stalls (SIGSTOP), the ECU falls silent, zeusd resumes and steps before the ECU
 #      does: the queued frames carry their kernel receive stamps -> FAULT rx_lag;
@@ -11,53 +11,9 @@
 # zeusd stays in FAULT from 1 on and keeps reporting what it detects each step ("faults ..."
 # lines), so each injection is judged by a new line naming its fault. Every wait is bounded;
 # the logs land in $ZEUS_VM_OUT/zeusd_bus.
-set -u
-build="$1"
-here="$(cd "$(dirname "$0")" && pwd)"
-src="$(cd "$here/../.." && pwd)"
-dbc="$src/dbc/zeus_dbw.dbc"
-work="$(mktemp -d /tmp/zeusd-bus-vm.XXXXXX)"  # tmpfs: the sim's UNIX socket cannot live on 9p
-pids=""
-
-say() { echo "[vm.zeusd_bus $(date -u +%T)] $*"; }
-start() { # start NAME NICE CMD...: background process, output in $work/NAME.log
-  name="$1" nice="$2"; shift 2
-  nice -n "$nice" "$@" >"$work/$name.log" 2>&1 &
-  eval "pid_$name=$!"
-  pids="$! $pids"
-}
-stop_all() {
-  for p in $pids; do kill -KILL "$p" 2>/dev/null; done
-  for p in $pids; do wait "$p" 2>/dev/null; done
-  pids=""
-  rm -rf "$ZEUS_VM_OUT/zeusd_bus" && mkdir -p "$ZEUS_VM_OUT/zeusd_bus"
-  for f in "$work"/*; do
-    [ -f "$f" ] && cp "$f" "$ZEUS_VM_OUT/zeusd_bus/"
-  done
-}
-fail() {
-  say "FAIL: $*"
-  for f in zeusd sim bus replay; do
-    [ -f "$work/$f.log" ] && { echo "--- $f.log (tail)"; tail -n 15 "$work/$f.log"; }
-  done
-  stop_all
-  exit 1
-}
-count() { grep -c -- "$2" "$1" 2>/dev/null; }
-# wait_count FILE PATTERN N SECONDS: until FILE has N lines matching PATTERN.
-wait_count() {
-  deadline=$(($(date +%s) + $4))
-  while [ "$(count "$1" "$2")" -lt "$3" ]; do
-    [ "$(date +%s)" -ge "$deadline" ] && return 1
-    sleep 0.05
-  done
-}
-
-[ -n "${ZEUS_VM_OUT:-}" ] || { echo "vm.zeusd_bus: runs inside run_in_vm.sh (needs ZEUS_VM_OUT)"; exit 1; }
-for exe in zeusd zeus-vehicle-sim zeus-dbc zeus-can; do
-  [ -x "$build/bin/$exe" ] || { echo "vm.zeusd_bus: $build/bin/$exe not built"; exit 1; }
-done
-command -v candump >/dev/null && command -v cansend >/dev/null || { echo "vm.zeusd_bus: can-utils missing"; exit 1; }
+tag=vm.zeusd_bus out=zeusd_bus logs="zeusd sim bus replay" poll=0.05
+needs="zeusd zeus-vehicle-sim zeus-dbc zeus-can"
+. "$(dirname "$0")/guest_lib.sh"
 
 cat >"$work/zeusd.yaml" <<EOF
 vehicle:
@@ -119,11 +75,6 @@ cansend vcan0 20000004#0020000000000000 || fail "cansend of an error frame refus
 wait_count "$work/zeusd.log" "faults .*bus_error" 1 5 || fail "no bus_error after an error-passive error frame"
 say "error-passive error frame: bus_error"
 
-kill -INT "$pid_zeusd"
-n=0
-while kill -0 "$pid_zeusd" 2>/dev/null && [ $n -lt 50 ]; do sleep 0.2; n=$((n + 1)); done
-kill -TERM "$pid_bus"
-sleep 0.3
-stop_all
+stop_zeusd
 say "scenario done after $(($(date +%s) - t0)) s in the guest"
 rm -rf "$work"

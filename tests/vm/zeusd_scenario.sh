@@ -11,55 +11,11 @@
 # Every wait is bounded (exit 1 with the logs' tails when one expires); the logs land in
 # $ZEUS_VM_OUT/zeusd, where zeusd_vm_test.sh decodes and judges them on the host (native speed:
 # the guest is an emulated CPU).
-set -u
-build="$1"
-here="$(cd "$(dirname "$0")" && pwd)"
-src="$(cd "$here/../.." && pwd)"
-dbc="$src/dbc/zeus_dbw.dbc"
-work="$(mktemp -d /tmp/zeusd-vm.XXXXXX)"  # tmpfs: the sim's UNIX socket cannot live on 9p
+tag=vm.zeusd out=zeusd logs="zeusd c1 c2 sim inject"
+needs="zeusd zeus-vehicle-sim zeus-itest-commander zeus-dbc zeus-vm-freeze-inject"
+. "$(dirname "$0")/guest_lib.sh"
 domain=42
-pids=""
-
-say() { echo "[vm.zeusd $(date -u +%T)] $*"; }
-now_ns() { date +%s%N; }
-start() { # start NAME NICE CMD...: background process, output in $work/NAME.log
-  name="$1" nice="$2"; shift 2
-  nice -n "$nice" "$@" >"$work/$name.log" 2>&1 &
-  eval "pid_$name=$!"
-  pids="$! $pids"
-}
-stop_all() {
-  for p in $pids; do kill -KILL "$p" 2>/dev/null; done
-  for p in $pids; do wait "$p" 2>/dev/null; done
-  pids=""
-  rm -rf "$ZEUS_VM_OUT/zeusd" && mkdir -p "$ZEUS_VM_OUT/zeusd"
-  for f in "$work"/*; do
-    [ -f "$f" ] && cp "$f" "$ZEUS_VM_OUT/zeusd/"  # not the sim's socket
-  done
-}
-fail() {
-  say "FAIL: $*"
-  for f in zeusd c1 c2 sim inject; do
-    [ -f "$work/$f.log" ] && { echo "--- $f.log (tail)"; tail -n 15 "$work/$f.log"; }
-  done
-  stop_all
-  exit 1
-}
-# wait_count FILE PATTERN N SECONDS: until FILE has N lines matching PATTERN.
-wait_count() {
-  deadline=$(($(date +%s) + $4))
-  while [ "$(grep -c -- "$2" "$1" 2>/dev/null)" -lt "$3" ]; do
-    [ "$(date +%s)" -ge "$deadline" ] && return 1
-    sleep 0.2
-  done
-}
 mark() { echo "$1=$(now_ns)" >>"$work/marks"; }
-
-[ -n "${ZEUS_VM_OUT:-}" ] || { echo "vm.zeusd: runs inside run_in_vm.sh (needs ZEUS_VM_OUT)"; exit 1; }
-for exe in zeusd zeus-vehicle-sim zeus-itest-commander zeus-dbc zeus-vm-freeze-inject; do
-  [ -x "$build/bin/$exe" ] || { echo "vm.zeusd: $build/bin/$exe not built"; exit 1; }
-done
-command -v candump >/dev/null && command -v cansend >/dev/null || { echo "vm.zeusd: can-utils missing"; exit 1; }
 
 cat >"$work/zeusd.yaml" <<EOF
 vehicle:
@@ -124,12 +80,7 @@ sleep 0.5
 say "override and silence done after $(($(date +%s) - t0)) s"
 
 kill -KILL "$pid_c2"
-kill -INT "$pid_zeusd"
-n=0
-while kill -0 "$pid_zeusd" 2>/dev/null && [ $n -lt 50 ]; do sleep 0.2; n=$((n + 1)); done
-kill -TERM "$pid_bus"
-sleep 0.3
-stop_all
+stop_zeusd
 
 say "scenario done after $(($(date +%s) - t0)) s in the guest"
 rm -rf "$work"
