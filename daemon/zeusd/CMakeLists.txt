@@ -51,7 +51,3 @@ else()
     SOURCES src/main.cpp
     LIBS zeus_daemon CLI11::CLI11 spdlog::spdlog)
 endif()
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
-  add_subdirectory(tests)
-endif()

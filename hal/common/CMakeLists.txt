@@ -3,8 +3,3 @@
 add_library(zeus_hal_common INTERFACE)
 target_include_directories(zeus_hal_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(zeus_hal_common INTERFACE cxx_std_20)
-
-zeus_gtest(NAME zeus_hal_common_tests
-  SOURCES tests/bounded_queue_test.cpp tests/abandonable_thread_test.cpp tests/health_test.cpp
-  LIBS zeus_hal_common Threads::Threads
-  LABELS unit)

@@ -1,2 +1,2 @@
-zeus_gtest(NAME zeus_calibration_tests SOURCES test_pose_refinement.cpp LIBS zeus_calibration
+zeus_gtest(NAME zeus_calibration_tests SOURCES pose_refinement_test.cpp LIBS zeus_calibration
   LABELS unit)

@@ -3,15 +3,15 @@
 get_target_property(zeus_can_dir zeus_hal_can SOURCE_DIR)
 set(zeus_can_src ${zeus_can_dir}/src)
 
-zeus_gtest(NAME test_can_unit SOURCES test_can_unit.cpp LIBS zeus_hal_can LABELS unit)
-target_include_directories(test_can_unit PRIVATE ${zeus_can_src})
+zeus_gtest(NAME zeus_can_unit_tests SOURCES can_unit_test.cpp LIBS zeus_hal_can LABELS unit)
+target_include_directories(zeus_can_unit_tests PRIVATE ${zeus_can_src})
 
 zeus_executable(NAME vbus_test_node SOURCES vbus_test_node.cpp LIBS zeus_hal_can CLI11::CLI11)
 set_target_properties(vbus_test_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
-zeus_gtest(NAME test_can_vbus SOURCES test_vbus.cpp LIBS zeus_hal_can Threads::Threads
+zeus_gtest(NAME zeus_can_vbus_tests SOURCES vbus_test.cpp LIBS zeus_hal_can Threads::Threads
   LABELS integration TIMEOUT 60)
-add_dependencies(test_can_vbus vbus_test_node)
+add_dependencies(zeus_can_vbus_tests vbus_test_node)
 
 # bench_can lives in tests/bench (./zeus perf runs it); declared here while tests/bench has no
 # CMakeLists of its own, and skipped if that folder already declares it.
@@ -20,6 +20,6 @@ if(NOT TARGET bench_can)
     LIBS zeus_hal_can Threads::Threads)
 endif()
 
-zeus_gtest(NAME test_can_log SOURCES test_bus_log.cpp LIBS zeus_hal_can_log Threads::Threads
+zeus_gtest(NAME zeus_can_log_tests SOURCES bus_log_test.cpp LIBS zeus_hal_can_log Threads::Threads
   LABELS integration TIMEOUT 60)
-add_dependencies(test_can_log zeus-can)
+add_dependencies(zeus_can_log_tests zeus-can)

@@ -4,11 +4,11 @@
 # Other folders reuse it: see docs/can.md ("VM harness").
 
 # Not a zeus_gtest: its tests need vcan, so ctest runs the binary inside the guest only.
-add_executable(test_socketcan_vm test_socketcan_vm.cpp)
-zeus_target_defaults(test_socketcan_vm)
-target_include_directories(test_socketcan_vm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hal_can)
-target_link_libraries(test_socketcan_vm PRIVATE zeus_hal_can GTest::gtest GTest::gtest_main)
-set_target_properties(test_socketcan_vm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_executable(zeus_socketcan_vm_tests socketcan_vm_test.cpp)
+zeus_target_defaults(zeus_socketcan_vm_tests)
+target_include_directories(zeus_socketcan_vm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hal_can)
+target_link_libraries(zeus_socketcan_vm_tests PRIVATE zeus_hal_can GTest::gtest GTest::gtest_main)
+set_target_properties(zeus_socketcan_vm_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 add_test(NAME vm.socketcan
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm --timeout 200

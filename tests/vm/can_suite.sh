@@ -42,7 +42,7 @@ frames="123#DEADBEEF 1F334455#0011223344556677 7FF##1AABBCCDDEEFF0011 321#R"
 printf '(0.0) vcan0 %s\n' $frames | sed 's/##1/##5/' >"$tmp/expected"  # candump adds FDF (4)
 sed 's/##5/##1/' "$tmp/expected" >"$tmp/expected_ours"
 
-"$build/tests/test_socketcan_vm" --gtest_color=no || failures=$((failures + 1))
+"$build/tests/zeus_socketcan_vm_tests" --gtest_color=no || failures=$((failures + 1))
 
 listen - candump -L vcan0
 "$zc" send socketcan:vcan0 $frames
