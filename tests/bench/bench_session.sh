@@ -14,9 +14,38 @@
 #   defaults 5017, 2368, 8308, 8090; for two benches on one machine),
 #   ZEUS_BENCH_RECORD (zeusd records the bus from start-up into this file; default: only on
 #   SIGUSR1, into the logs directory).
+# `bench_session.sh --check-args [ARGS...]` only validates ARGS (what would follow BUILD_DIR)
+# and exits: ./zeus bench calls it before installing or building anything.
 set -uo pipefail
 
-build="${1:?usage: bench_session.sh BUILD_DIR}"
+usage="usage: bench_session.sh BUILD_DIR (settings are ZEUS_BENCH_* environment variables, see the header)"
+# check_args ARGS...: whatever follows BUILD_DIR; the session takes nothing more.
+check_args() {
+  if (($# > 0)); then
+    echo "bench_session.sh: unknown argument '$1'; $usage" >&2
+    exit 2
+  fi
+  case "${ZEUS_BENCH_CLIENT:-sine}" in
+    sine | none) ;;
+    *)
+      echo "bench_session.sh: ZEUS_BENCH_CLIENT=${ZEUS_BENCH_CLIENT} is not known (sine or none)" >&2
+      exit 2
+      ;;
+  esac
+}
+if [[ "${1:-}" == --check-args ]]; then
+  shift
+  check_args "$@"
+  exit 0
+fi
+if (($# == 0)) || [[ "$1" == -* ]]; then
+  echo "bench_session.sh: ${1:+unknown argument '$1'; }$usage" >&2
+  exit 2
+fi
+build="$1"
+shift
+check_args "$@"
+[[ -d "$build" ]] || { echo "bench_session.sh: BUILD_DIR '$build' is not a directory" >&2; exit 2; }
 build="$(cd "$build" && pwd)"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 bin="$build/bin"
@@ -154,8 +183,6 @@ if [[ "$client" == sine && -x "$bin/zeus-example-sine" && -x "$bin/zeusd" ]]; th
   say "autonomy client: zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages"
 elif [[ "$client" == sine ]]; then
   warn "zeus-example-sine or zeusd is not built: no autonomy client"
-elif [[ "$client" != none ]]; then
-  warn "ZEUS_BENCH_CLIENT=$client is not known (sine or none): no autonomy client"
 fi
 
 if [[ -x "$bin/zeusctl" && -t 1 ]]; then
