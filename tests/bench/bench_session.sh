@@ -38,10 +38,11 @@ if [[ "${1:-}" == --check-args ]]; then
   check_args "$@"
   exit 0
 fi
-if (($# == 0)) || [[ "$1" == -* ]]; then
-  echo "bench_session.sh: ${1:+unknown argument '$1'; }$usage" >&2
+if (($# == 0)); then
+  echo "bench_session.sh: $usage" >&2
   exit 2
 fi
+[[ "$1" != -* ]] || check_args "$@"
 build="$1"
 shift
 check_args "$@"
