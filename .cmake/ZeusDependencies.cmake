@@ -11,10 +11,11 @@ if(NOT ZEUS_HAVE_SOCKETCAN_HEADERS)
   message(FATAL_ERROR "linux/can/raw.h not found: install linux-libc-dev")
 endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d features2d)
-# PCL's config is chatty and slow; ask only for what we use.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation)
+# Only the modules zeus includes: the camera driver, its simulator and the calibration.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+# PCL's config is chatty and slow; the LIDAR's PCL conversion needs only the point types.
+# (Eigen comes with PCL and Ceres, whose headers use it; no zeus code includes it.)
+find_package(PCL 1.13 REQUIRED COMPONENTS common)
 find_package(CycloneDDS REQUIRED)
 find_package(Ceres REQUIRED)
 
@@ -36,16 +37,8 @@ if(ZEUS_BENCHMARKS)
 endif()
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-
-# libosmium is header-only; it needs expat/zlib/bz2 only for the file formats we read.
-find_path(OSMIUM_INCLUDE_DIR osmium/osm.hpp REQUIRED)
+# expat: the LIDAR driver reads Velodyne db.xml calibrations with it.
 find_package(EXPAT REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(BZip2 REQUIRED)
-add_library(zeus_osmium INTERFACE)
-target_include_directories(zeus_osmium SYSTEM INTERFACE ${OSMIUM_INCLUDE_DIR})
-target_link_libraries(zeus_osmium INTERFACE EXPAT::EXPAT ZLIB::ZLIB BZip2::BZip2 Threads::Threads)
-add_library(zeus::osmium ALIAS zeus_osmium)
 
 # PCL exports plain variables; wrap them so targets can link one name.
 add_library(zeus_pcl INTERFACE)
