@@ -110,7 +110,6 @@ int cmd_decode(const std::string& file, const std::string& log, bool single_line
   CandumpReader reader(*in, log == "-" ? "<stdin>" : log);
   std::vector<DecodedSignal> values(256);
   std::size_t bad_lines = 0;
-  std::string line;
   while (true) {
     auto next = reader.next();
     if (!next) break;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bench_vehicle_property.sh BUILD OUT — the issue-4 frame-level property test at 10^6 random
+# bench_vehicle_property.sh BUILD OUT — the frame-level property test at 10^6 random
 # command streams (./zeus test runs 10^5). Writes OUT/vehicle_property.txt.
 set -euo pipefail
 build="$1"

@@ -112,7 +112,7 @@ std::vector<std::uint8_t> encode_named(const Message& m,
   return {frame->data.begin(), frame->data.begin() + frame->len};
 }
 
-TEST(DbcGolden, MotohawkFromTheIssue) {
+TEST(DbcGolden, MotohawkDecodesAndEncodesAsCantools) {
   ZEUS_REQUIRE_CORPUS(test::corpus_dir("cantools"));
   const Database db = load("cantools", "motohawk.dbc");
   const Message& m = *db.find_message(0x1F0, false);

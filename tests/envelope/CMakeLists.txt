@@ -1,5 +1,6 @@
-# The independent envelope checker (issue #11): its own DBC-text reader, bit extraction and CRC,
-# so it must never link zeus_dbc, zeus_vehicle or zeus_safety (tests/envelope/README.md).
+# The independent envelope checker: its own DBC-text reader, bit extraction and CRC, so that a
+# bug shared with the product cannot hide itself; it must never link zeus_dbc, zeus_vehicle or
+# zeus_safety (tests/envelope/README.md).
 add_library(zeus_envelope STATIC
   src/bits.cpp
   src/checker.cpp
@@ -43,7 +44,7 @@ zeus_gtest(NAME zeus_envelope_product_tests
   LIBS zeus_envelope zeus_safety zeus_dbc
   LABELS unit)
 
-# The must-show: a recording of the real stack on vbus passes, faults planted into copies of it
+# End to end: a recording of the real stack on vbus passes, faults planted into copies of it
 # are caught. Needs tests/integration's bench (configured after this directory; its target
 # exists whenever the pieces below do).
 set(envelope_itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc)

@@ -1,4 +1,4 @@
-// The must-show of issue #11: the independent checker passes a bus recording of the real stack
+// The independent checker passes a bus recording of the real stack
 // (zeus-vehicle-sim + zeusd + a commanding client on vbus, zeusd's own --record file), and
 // every fault planted into a copy of it is caught at its line with its rule. Faults that keep
 // a valid frame are re-sealed with the checker's own CRC, so only the envelope rule can see

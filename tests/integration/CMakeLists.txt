@@ -41,8 +41,9 @@ foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
   endif()
 endforeach()
 
-# Issue 11's bus-side must-shows (zeusd's view of its bus, the simulated ECU, curvature in
-# closed loop): their own binary, so the findings run and fail on their own.
+# What zeusd sees on its bus and what it puts there (foreign senders, receive stamps, the
+# simulated ECU, curvature in closed loop, every frame's rules): their own binary, so they run
+# and fail on their own.
 zeus_gtest(NAME zeus_bus_integration_tests
   SOURCES zeusd_bus_test.cpp zeusd_curvature_test.cpp zeusd_frames_on_bus_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface
@@ -55,8 +56,8 @@ foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-can)
   endif()
 endforeach()
 
-# Issue 6's live must-show: zeusd running the GNSS, LIDAR and camera drivers against their
-# simulators; its own binary because it alone needs the sensor simulators.
+# zeusd running the GNSS, LIDAR and camera drivers against their simulators, end to end; its
+# own binary because it alone needs the sensor simulators.
 zeus_gtest(NAME zeus_driver_integration_tests
   SOURCES zeusd_drivers_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface

@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     if (pattern == "shift_pulses") {
       // A client braking just long enough for a shift and letting go at once: the brake
       // reaches the hold threshold only at the end of a pulse, the gear request staying up
-      // (issue 11: gear frames left with the brake below the threshold).
+      // (the case where a gear frame can leave with the brake below the threshold).
       if (state && state->gear == shift_target) {
         shift_target = shift_target == zeus::client::Gear::kDrive ? zeus::client::Gear::kNeutral
                                                                   : zeus::client::Gear::kDrive;

@@ -1,4 +1,4 @@
-// Issue 11, zeusd's view of its bus, on vbus with real processes: another sender of zeusd's own
+// zeusd's view of its bus, on vbus with real processes: another sender of zeusd's own
 // command ids (injected, forged, replayed) faults at once; feedback that waited in the queue
 // while zeusd stalled is judged by its receive stamp; the CAN controller state reaches the
 // core; the simulated ECU releases on zeusd's EnableRequest=0. tests/vm repeats the CAN ones on
@@ -81,8 +81,8 @@ void expect_foreign_sender_fault(Bench& bench) {
   EXPECT_TRUE(bench.zeusd().wait_for_log("foreign_sender", 1s)) << bench.zeusd().log();
 }
 
-// The issue's first finding: in STANDBY, injected DBW_EnableCmd + DBW_SteeringCmd (valid
-// counter and CRC) enabled the ECU; zeusd reacted only when the ECU raised its fault bit.
+// In STANDBY, injected DBW_EnableCmd + DBW_SteeringCmd (valid counter and CRC) enable the ECU:
+// zeusd must fault on seeing them, not only once the ECU raises its fault bit.
 TEST(ZeusdBus, ForeignEnableAndSteeringFramesInStandbyFaultAtOnce) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("foreign_standby");
@@ -189,9 +189,9 @@ TEST(ZeusdBus, BusOffWhileEngagedFaults) {
   EXPECT_TRUE(bench.zeusd().wait_for_log("bus_error", 1s)) << bench.zeusd().log();
 }
 
-// Issue 11: the simulated ECU kept DbwEnabled=1 for 3.4 s while zeusd, in FAULT, sent
-// EnableRequest=0. The ECU must release on zeusd's first EnableRequest=0 frame: the next
-// DBW_Status (20 ms cycle) says so.
+// An ECU that keeps DbwEnabled=1 while zeusd, in FAULT, sends EnableRequest=0 keeps actuating
+// (a simulated ECU once did for 3.4 s). It must release on zeusd's first EnableRequest=0 frame: the
+// next DBW_Status (20 ms cycle) says so.
 TEST(ZeusdBus, EcuReleasesOnTheFirstEnableRequestZero) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("ecu_release");

@@ -1,8 +1,8 @@
-// Curvature commands in closed loop (issue 11): a client sends a path curvature, zeusd turns it
+// Curvature commands in closed loop: a client sends a path curvature, zeusd turns it
 // into the profile's commanded angle, the simulated car drives it, and the driven path's
 // curvature — heading change over distance, from the simulator's ground truth — matches.
-// Before the fix the adapter sent atan(L*k), a road-wheel angle, which the GM profile reads as
-// a steering-wheel angle: the car turned 16.8x too little.
+// atan(L*k) alone is a road-wheel angle, which the GM profile reads as a steering-wheel angle:
+// sent as it is, the car would turn 16.8x too little.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Issue 6's live must-show: zeusd runs the GNSS, LIDAR and camera drivers against the three
+// zeusd runs the GNSS, LIDAR and camera drivers against the three
 // sensor simulators (real wire formats on loopback), a zeus_client receives the streams, and
 // stopping a device raises the health fault within 2x its period (+ one control tick) with the
 // configured reaction; restarting the device clears it without restarting zeusd.

@@ -1,4 +1,4 @@
-// Issue 11, rules that must hold for every frame as it is on the bus (vbus, real processes, the
+// Rules that must hold for every frame as it is on the bus (vbus, real processes, the
 // probe's recording): a gear change is only ever requested with the brake held in the latest
 // brake frame; no command id leaves sooner than the profile's stated minimum interval; one
 // forged SpeedReport (speed 0 at ~7.4 m/s, valid counter) lets no steering frame out of the
@@ -34,7 +34,8 @@ bool is(const dbc::Message* m, const dbc::CanFrame& frame) {
 
 // Gear frames leave every 50 ms, brake frames every 20 ms: the rule (a change only with the
 // brake held) must hold for each gear frame against the brake frame the ECU saw last, not only
-// for the control step that changed the request. Seen in issue 11: P -> D with 1.24-1.39 m/s^2.
+// for the control step that changed the request (checking only that step let P -> D out with
+// 1.24-1.39 m/s^2 on the bus).
 // The client shifts Drive <-> Neutral at standstill with brake pulses that just reach the hold
 // threshold before letting go, the gear request staying up.
 TEST(ZeusdFramesOnBus, EveryGearChangeFrameHasTheBrakeHeld) {
@@ -132,10 +133,10 @@ double angle_bound(const safety::Limits& limits, double v) {
   return std::min(limits.steer_angle_max_rad, safety::steer_from_curvature(limits, curvature));
 }
 
-// Issue 11: one SpeedReport saying 0 at 7.4 m/s (valid counter) let one steering frame out:
-// 0.6 rad/s against 0.34 allowed, 3.13 m/s^2 lateral. A forged report is not one of zeusd's
-// own ids, so the speed cross-check must catch it; every steering frame is judged here at the
-// true speed (the simulator's own SpeedReports).
+// One SpeedReport saying 0 at 7.4 m/s (valid counter) opens the low-speed steering envelope for
+// a frame unless the speed is cross-checked: 0.6 rad/s against 0.34 allowed, 3.13 m/s^2 lateral. A
+// forged report is not one of zeusd's own ids, so the speed cross-check must catch it; every
+// steering frame is judged here at the true speed (the simulator's own SpeedReports).
 TEST(ZeusdFramesOnBus, ForgedSpeedReportLetsNoSteeringFrameOutOfTheEnvelope) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("forged_speed");

@@ -1,4 +1,4 @@
-// Issue 5's integration must-shows: zeusd (vbus + zeus-vehicle-sim) and real zeus_client
+// zeusd (vbus + zeus-vehicle-sim) and real zeus_client
 // participants on a per-test DDS domain: drive and disengage, a second client rejected,
 // replayed and stale commands rejected. (Killing the client: zeusd_vehicle_test's SIGKILL test.)
 #include <gtest/gtest.h>

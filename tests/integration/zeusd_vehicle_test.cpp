@@ -1,4 +1,4 @@
-// Issue 4's process-level must-shows on vbus: zeusd + zeus-vehicle-sim + a commanding client
+// The stack as processes on vbus: zeusd + zeus-vehicle-sim + a commanding client
 // process, every timing measured on the recorded bus (probe stamps, CLOCK_REALTIME) against
 // the client's own send stamps.
 #include <gtest/gtest.h>

@@ -47,7 +47,7 @@ if(TARGET zeus_itest_support)
   endif()
 endif()
 
-# Issue 11's stop path: hostile and crowding participants (link_forger; link_legacy_names writes
+# The stop path: hostile and crowding participants (link_forger; link_legacy_names writes
 # the old unbounded Request type) against a real zeusd, zeus-vehicle-sim and zeusctl.
 add_executable(link_forger forger.cpp)
 zeus_target_defaults(link_forger)

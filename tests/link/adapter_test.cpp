@@ -53,7 +53,7 @@ TEST(CommandAdapter, CurvatureNeedsWheelbaseAndSteerRatio) {
 
 // The angle a curvature becomes is the profile's commanded angle (what steer_rad means on the
 // wire): the steering-wheel angle on GM (steer_ratio 16.8), the road-wheel angle on zeus_dbw
-// (steer_ratio 1). Issue 11: atan(L*k) alone steered a GM car 16.8x too little.
+// (steer_ratio 1). atan(L*k) alone is the road-wheel angle: a GM car would steer 16.8x too little.
 TEST(CommandAdapter, CurvatureBecomesTheProfilesCommandedAngle) {
   auto w = wire_command();
   w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_CURVATURE;

@@ -98,8 +98,9 @@ TEST_F(AuthorityTest, SequenceMustIncrease) {
   EXPECT_EQ(authority.counters().replayed, 2u);
 }
 
-// Issue 11: UINT64_MAX once locked the participant out for good (nothing is above it). The
-// history is the lease's: within it the numbers must rise, a new lease starts afresh.
+// A history kept across leases would lock out for good a participant that once sent UINT64_MAX
+// (nothing is above it). The history is the lease's: within it the numbers must rise, a new lease
+// starts afresh.
 TEST_F(AuthorityTest, SequenceHistoryIsPerLease) {
   grant("a", 0);
   const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
@@ -133,7 +134,7 @@ TEST_F(AuthorityTest, CommandsCarryTheGenerationOfTheirLease) {
   EXPECT_GT(authority.lease_in_force(), second);
 }
 
-// Issue 11: reset out of FAULT was accepted from anyone when nobody held the lease.
+// With nobody holding the lease, a reset out of FAULT must still not be anyone's to make.
 TEST_F(AuthorityTest, ResetNeedsTheLease) {
   const auto stranger = authority.check_request(at(0), "x", "x-name", RequestType::kReset);
   EXPECT_FALSE(stranger.allowed);

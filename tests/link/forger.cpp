@@ -1,4 +1,4 @@
-// link_forger: hostile or crowding participants for the stop-path tests (issue 11), each a real
+// link_forger: hostile or crowding participants for the stop-path tests, each a real
 // process on the test's DDS domain (ZEUS_DDS_DOMAIN):
 //   idle                 one participant that only exists (fills a participant index)
 //   flood                raw Request writer: --kind K at --rate per second for --seconds, each

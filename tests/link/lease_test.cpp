@@ -1,4 +1,4 @@
-// The lease from the client's side (issue 11): sequence numbers count per lease, and a client
+// The lease from the client's side: sequence numbers count per lease, and a client
 // that lost its lease (stopped and continued) is told so by the library, and zeusctl says it.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -43,8 +43,9 @@ interface::Command wire(std::uint64_t sequence) {
   return c;
 }
 
-// UINT64_MAX used to lock the participant out for good (nothing is above it); the sequence
-// history is the lease's, so after a re-arm the client's own numbering is accepted again.
+// A history kept across leases would lock out for good a participant that once sent
+// UINT64_MAX (nothing is above it); the sequence history is the lease's, so after a re-arm the
+// client's own numbering is accepted again.
 TEST_F(LinkLease, SequenceNumbersArePerLease) {
   client::Client car(config("sequencer"));
   ASSERT_TRUE(car.wait_for_daemon(10s));

@@ -1,5 +1,5 @@
 // link_legacy_names: --count Request samples with a commander_name of --bytes 'x', written with
-// the unbounded pre-issue-11 Request type (idl/legacy_request.idl), 100 ms apart, on the
+// the unbounded Request type (idl/legacy_request.idl), 100 ms apart, on the
 // test's DDS domain (ZEUS_DDS_DOMAIN). Prints READY, then DONE written=N; runs until SIGTERM.
 // Only Cyclone's C API and zeus's loopback configuration: it must not link zeus's own types.
 // With zeus's bounded types Cyclone does not even match it (matched=0 after 3 s): either way

@@ -90,7 +90,7 @@ TEST(InterfaceConfig, LoopbackDefaultNeverUsesOtherInterfacesOrMulticast) {
   EXPECT_NE(xml.find("<Peer Address=\"127.0.0.1\"/>"), std::string::npos);
   EXPECT_NE(xml.find("SocketReceiveBufferSize"), std::string::npos);
   EXPECT_EQ(xml.find("eth"), std::string::npos);
-  // Room for every process of a host (issue 11: 22 idle ones kept zeusctl out at 24).
+  // Room for every process of a host (with 24, 22 idle participants kept zeusctl out).
   EXPECT_NE(xml.find("<MaxAutoParticipantIndex>119</MaxAutoParticipantIndex>"), std::string::npos);
 }
 

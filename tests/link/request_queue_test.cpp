@@ -1,5 +1,5 @@
-// RequestQueue (pure): per-sender bounds, stops first, per-sender reply caches (issue 11: a
-// flood of disarm requests delayed an e-stop by 19.6 s and evicted its cached reply).
+// RequestQueue (pure): per-sender bounds, stops first, per-sender reply caches (with one shared
+// queue, a flood of disarm requests delayed an e-stop by 19.6 s and evicted its cached reply).
 #include "zeus/link/request_queue.hpp"
 
 #include <gtest/gtest.h>

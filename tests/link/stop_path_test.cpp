@@ -1,4 +1,4 @@
-// Issue 11, "an e-stop cannot be delayed, lost or faked by another process": real zeusd and
+// An e-stop cannot be delayed, lost or faked by another process: real zeusd and
 // zeus-vehicle-sim on a per-test vbus and DDS domain (tests/integration's Bench), real zeusctl
 // processes, and hostile participants in their own processes (link_forger, link_legacy_names).
 #include <gtest/gtest.h>

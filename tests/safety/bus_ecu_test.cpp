@@ -66,7 +66,7 @@ TEST(BusHealth, PassiveOrBusOffFaultsAWarningIsOnlyReported) {
   }
 }
 
-// Issue #11: injected enable frames enabled the ECU while zeusd was in STANDBY.
+// Injected enable frames can enable the ECU while zeusd is in STANDBY: the core must notice.
 TEST(EcuEnable, EnabledWhileWeDoNotRequestItFaultsAfterTheGrace) {
   Rig rig;
   rig.ecu_follows_enable = false;

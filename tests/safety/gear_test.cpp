@@ -61,8 +61,8 @@ Rig parked_with_brake_held() {
   return rig;
 }
 
-// Issue #11: P -> D with the brake at 1.5, then the client releases the brake: the ECU saw
-// the gear request with the brake at 1.24-1.39 m/s^2.
+// P -> D with the brake at 1.5, then the client releases the brake: unless the brake is held
+// while the shift is pending, the ECU sees the gear request with the brake at 1.24-1.39 m/s^2.
 TEST(Gear, APendingShiftKeepsTheBrakeHeldInEveryFrame) {
   Rig rig = parked_with_brake_held();
   const double hold = rig.config.limits.brake_hold_decel_mps2;
@@ -86,9 +86,9 @@ TEST(Gear, APendingShiftKeepsTheBrakeHeldInEveryFrame) {
   EXPECT_DOUBLE_EQ(rig.out.actuation.brake_decel_mps2, 0.0);
 }
 
-// Issue #11 (found again by the independent envelope checker on zeus_dbw): a shift that starts
-// in a step without a brake frame went out while the ECU still held the previous, lower brake
-// frame (1.43-1.49 m/s^2 against 1.5). The newest brake frame on the bus must be at the hold.
+// A shift that starts in a step without a brake frame would go out while the ECU still holds
+// the previous, lower brake frame (1.43-1.49 m/s^2 against 1.5). The newest brake frame on the bus
+// must be at the hold.
 TEST(Gear, AShiftStartsOnlyWithTheBrakeOnTheBusHeld) {
   const SplitEncoder encoder;
   const SplitDecoder decoder;

@@ -7,8 +7,8 @@
 namespace zeus::safety::test {
 namespace {
 
-// Issue #11: client B armed and engaged 10 ms after client A disarmed, never sending a
-// command; zeusd actuated A's last command (steer 0.5, accel 2) under B's lease.
+// Client B arms and engages 10 ms after client A disarmed, never sending a command: A's last
+// command (steer 0.5, accel 2) must not be actuated under B's lease.
 TEST(Lease, EngagingNeedsACommandOfOnesOwn) {
   Rig rig;
   rig.lease = 1;  // A

@@ -2,7 +2,8 @@
 // bench_safety (10^6 streams, ./zeus perf): random walks, spikes, NaN/inf, stale gaps, driver
 // overrides, random requests and jittery step times against a simple car. Every emitted
 // setpoint and frame must stay inside the envelope and on the whitelist, and nothing may be
-// actuated in ENGAGED on a command older than the timeout (Apollo #13013).
+// actuated in ENGAGED on a command older than the timeout (a controller that dies must not
+// leave its last command in force).
 #pragma once
 
 #include <cstdint>

@@ -50,8 +50,8 @@ Rig settled(double speed, double accel, double brake) {
   return rig;
 }
 
-// Issue #11: braking at 4 m/s^2 at 12 m/s, then `estop`: the old ramp released the brake and
-// stopped in 29.9 m instead of 17.8 m.
+// Braking at 4 m/s^2 at 12 m/s, then `estop`: a ramp that starts from zero brake releases the
+// brake and stops in 29.9 m instead of 17.8 m.
 TEST(SafeStop, AnEstopWhileBrakingHardNeverBrakesLess) {
   Rig rig = settled(12.0, 0.0, 4.0);
   const Limits& l = rig.config.limits;
@@ -78,8 +78,8 @@ TEST(SafeStop, AnEstopWhileBrakingHardNeverBrakesLess) {
   EXPECT_TRUE(rig.out.actuation.brake_hold);
 }
 
-// Issue #11: brake 4 with accel +2, then the client dies: the old ramp released the brake with
-// propulsion still positive, and the car sped up during the safe stop (8.44 -> 8.88 m/s).
+// Brake 4 with accel +2, then the client dies: a ramp that releases the brake with propulsion
+// still positive speeds the car up during the safe stop (8.44 -> 8.88 m/s).
 TEST(SafeStop, ACommandTimeoutWithBrakeAndPropulsionNeverSpeedsUp) {
   Rig rig = settled(9.1, 2.0, 4.0);
   const Limits& l = rig.config.limits;

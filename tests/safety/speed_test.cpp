@@ -25,8 +25,8 @@ double lateral_accel(const Limits& l, double speed, double steer) {
   return speed * speed * std::fabs(curvature_from_steer(l, steer));
 }
 
-// Issue #11: one forged SpeedReport (speed 0 at 7.4 m/s, valid counter) let one steering frame
-// out of the envelope: 0.6 rad/s vs 0.34 allowed, lateral 3.13 m/s^2, ~12 m/s^3 lateral jerk.
+// One forged SpeedReport (speed 0 at 7.4 m/s, valid counter) taken at its word lets one steering
+// frame out of the envelope: 0.6 rad/s vs 0.34 allowed, lateral 3.13 m/s^2, ~12 m/s^3 lateral jerk.
 TEST(Speed, OneForgedLowSpeedDoesNotOpenTheSteeringEnvelope) {
   Rig rig;
   zeus_dbw_steering(rig.config.limits);

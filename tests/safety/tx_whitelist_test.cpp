@@ -99,9 +99,9 @@ TEST(TxRate, FramesAtTheAllowedIntervalLeave) {
   EXPECT_TRUE(rig.state.tx[1].sent);
 }
 
-// Issue #11: command frames reached 200 Hz against their 10 ms cycle. A step sooner than the
-// interval faults, and its re-encoded disabled frame of that id is dropped as well: nothing of
-// that id leaves sooner than allowed, not even the disabling frame.
+// Steps closer than a frame's cycle would send it faster (200 Hz against a 10 ms cycle). A step
+// sooner than the interval faults, and its re-encoded disabled frame of that id is dropped as well:
+// nothing of that id leaves sooner than allowed, not even the disabling frame.
 TEST(TxRate, AFrameSoonerThanTheIntervalIsDroppedAndFaults) {
   Rig rig = rate_rig(kPeriod);
   rig.to_engaged();

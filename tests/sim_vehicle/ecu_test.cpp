@@ -137,8 +137,8 @@ TEST_F(EcuTest, InjectedFaultBlocksEnabling) {
   EXPECT_TRUE(ecu.status().enabled);
 }
 
-// DBW_EnableCmd's comment: "0 releases every actuator to the driver". Seen in issue 11: the
-// simulated ECU kept DbwEnabled=1 for 3.4 s while zeusd (in FAULT) sent EnableRequest=0.
+// DBW_EnableCmd's comment: "0 releases every actuator to the driver": at once, not after the
+// enable times out (a simulated ECU that waited kept DbwEnabled=1 for 3.4 s of EnableRequest=0).
 TEST_F(EcuTest, EnableRequestZeroReleasesAtOnce) {
   for (int i = 0; i < 6; ++i) cycle(engaged(0.2, 1.0));
   ASSERT_TRUE(ecu.status().enabled);

@@ -1,4 +1,4 @@
-// Frame-level property test (issue 4): random command streams through the real safety core
+// Frame-level property test: random command streams through the real safety core
 // with the real zeus_dbw encoder; every frame that leaves step() is decoded again by the
 // ECU-side decoder and must be on the whitelist, carry a valid counter and checksum, and keep
 // angle, steering rate, lateral acceleration/jerk, acceleration and jerk inside the envelope.

@@ -8,7 +8,8 @@ add_executable(zeus_socketcan_vm_tests socketcan_vm_test.cpp)
 zeus_target_defaults(zeus_socketcan_vm_tests)
 target_include_directories(zeus_socketcan_vm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hal_can)
 target_link_libraries(zeus_socketcan_vm_tests PRIVATE zeus_hal_can GTest::gtest GTest::gtest_main)
-set_target_properties(zeus_socketcan_vm_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+set_target_properties(zeus_socketcan_vm_tests PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 add_test(NAME vm.socketcan
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm --timeout 200
@@ -28,7 +29,7 @@ set_tests_properties(vm.zeusd PROPERTIES
   REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-dbc;${CMAKE_BINARY_DIR}/bin/zeus-envelope-check"
   LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 320 RESOURCE_LOCK zeus_vm PROCESSORS 2)
 
-# Issue 11's CAN findings on vcan0 (zeusd_bus_scenario.sh): a stall's queued feedback judged by
+# zeusd's view of its bus on vcan0 (zeusd_bus_scenario.sh): a stall's queued feedback judged by
 # its kernel receive stamp, cansend / zeus-can replay of zeusd's own ids, a controller error
 # frame. STANDBY only, so no client: one boot, four injections, each a bounded wait.
 add_test(NAME vm.zeusd_bus

@@ -1,6 +1,6 @@
 #!/bin/sh
-# zeusd_bus_scenario.sh BUILD_DIR — runs INSIDE the guest (see run_in_vm.sh): issue 11's CAN
-# findings on the kernel's vcan0, zeusd + zeus-vehicle-sim in STANDBY (no client needed):
+# zeusd_bus_scenario.sh BUILD_DIR — runs INSIDE the guest (see run_in_vm.sh): zeusd's view of
+# its bus on the kernel's vcan0, zeusd + zeus-vehicle-sim in STANDBY (no client needed):
 #   1. zeusd stalls (SIGSTOP), the ECU falls silent, zeusd resumes and steps before the ECU
 #      does: the queued frames carry their kernel receive stamps -> FAULT rx_lag;
 #   2. `cansend` of a valid DBW_EnableCmd (counter and CRC from `zeus-dbc encode`): one of

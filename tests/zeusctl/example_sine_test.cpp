@@ -1,7 +1,7 @@
 // The client example against zeusd and zeus-vehicle-sim: it must shift the simulated car into
-// D and drive. It used to engage and steer while the car stayed in P, because its brake
-// (0.3 x 4 m/s^2) was under the profile's brake_hold_decel (1.5 m/s^2), so zeusd's gear rule
-// (standstill and brake held) never let the shift through, and nothing checked the gear.
+// D and drive, not engage and steer while the car stays in P: a brake under the profile's
+// brake_hold_decel (1.5 m/s^2; 0.3 x 4 m/s^2 is) never lets zeusd's gear rule (standstill and
+// brake held) pass the shift, and the example must check the gear it gets.
 #include <gtest/gtest.h>
 #include <signal.h>
 

@@ -21,12 +21,12 @@ if(TARGET zeus_daemon)
     SOURCES bus_recorder_test.cpp
     LIBS zeus_daemon
     LABELS unit)
-  # The bus side: receive stamps, foreign senders, controller state (issue 11).
+  # The bus side: receive stamps, foreign senders, controller state.
   zeus_gtest(NAME zeus_daemon_bus_tests
     SOURCES bus_intake_test.cpp
     LIBS zeus_daemon
     LABELS unit)
-  # The local stop socket (issue 11), over a real AF_UNIX socket.
+  # The local stop socket (the stop path that needs no DDS), over a real AF_UNIX socket.
   zeus_gtest(NAME zeus_daemon_local_stop_tests
     SOURCES local_stop_test.cpp
     LIBS zeus_daemon

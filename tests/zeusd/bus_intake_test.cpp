@@ -88,8 +88,8 @@ TEST(BusIntake, BusHealthIsTheWorstStateSinceTheLastStep) {
   EXPECT_EQ(worse(BusHealth::kPassive, BusHealth::kWarning), BusHealth::kPassive);
 }
 
-// Issue 11: zeusd stamped feedback with the time it drained the bus, so frames that waited in
-// the queue while zeusd stalled looked fresh and the stall hid a feedback gap. With receive
+// Stamped with the time zeusd drains the bus, frames that waited in the queue while zeusd
+// stalled would look fresh, and the stall would hide a feedback gap. With receive
 // stamps, the first step after the stall sees how old the newest feedback really is.
 TEST(BusIntake, FeedbackQueuedDuringAStallIsSeenAsOld) {
   safety::Config config;

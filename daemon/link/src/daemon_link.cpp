@@ -625,8 +625,4 @@ std::string DaemonLink::participant_id() const {
   return impl_->self_id;
 }
 
-std::uint32_t DaemonLink::matched_command_writers() const {
-  return impl_->command_reader->matched_writers();
-}
-
 }  // namespace zeus::link

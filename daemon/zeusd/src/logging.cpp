@@ -37,8 +37,7 @@ void setup_logging(const std::string& level, const std::string& format) {
   }
   // stderr, unbuffered lines: under systemd it goes to the journal, on a bench to the terminal.
   // Written by spdlog's own thread from a bounded queue: a slow or blocked stderr (a full pipe,
-  // a stalled journal) costs the oldest queued lines (counted: log_overruns()), never a wait
-  // in the control loop.
+  // a stalled journal) costs the oldest queued lines, never a wait in the control loop.
   if (!spdlog::thread_pool()) {
     // The writer thread must never take a signal: zeusd handles SIGTERM/SIGINT on its signalfd
     // (a safe stop first), and a process-directed signal goes to any thread that has it
@@ -67,11 +66,6 @@ void setup_logging(const std::string& level, const std::string& format) {
   logger->set_level(parsed);
   logger->flush_on(spdlog::level::trace);
   spdlog::set_default_logger(std::move(logger));
-}
-
-std::size_t log_overruns() {
-  const auto pool = spdlog::thread_pool();
-  return pool ? pool->overrun_counter() : 0;
 }
 
 void flush_logging() {

@@ -37,7 +37,6 @@ bool SystemdNotifier::pet_watchdog(std::int64_t now_ns) {
   if (last_pet_ns_ != 0 && now_ns - last_pet_ns_ < watchdog_interval_ns_ / 2) return false;
   send("WATCHDOG=1");
   last_pet_ns_ = now_ns;
-  ++pets_;
   return true;
 }
 

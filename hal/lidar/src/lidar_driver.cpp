@@ -26,7 +26,6 @@ struct LidarDriver::State {
   std::atomic<bool> finished{false};
   std::atomic<std::int64_t> heartbeat_ns{0};
   std::atomic<std::int64_t> started_ns{0};
-  std::atomic<std::uint64_t> reopens{0};
   hal::AbandonableThread thread;
 
   std::optional<hal::BoundedQueue<CloudPtr>> queue;  // sized from config in the constructor
@@ -105,7 +104,6 @@ struct LidarDriver::State {
           detail = e.what();
         }
         source.reset();
-        ++reopens;
         pause(config.reopen_backoff_ms);
         continue;
       }
@@ -120,7 +118,6 @@ struct LidarDriver::State {
           set_detail(source->describe() + ": silent for " +
                      std::to_string(config.reopen_after_silence_ms) + " ms, reopening");
           source.reset();
-          ++reopens;
         }
         continue;
       }
@@ -193,9 +190,6 @@ CloudPtr LidarDriver::pop(std::chrono::milliseconds timeout) {
 
 bool LidarDriver::finished() const {
   return state_->finished;
-}
-std::uint64_t LidarDriver::source_reopens() const {
-  return state_->reopens;
 }
 
 hal::DriverHealth LidarDriver::health() const {

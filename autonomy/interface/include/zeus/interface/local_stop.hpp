@@ -1,5 +1,5 @@
-// zeusd's local stop socket: the operator's stop path that needs no DDS (issue 11: a flood, a
-// forger or a full participant-index range could keep an e-stop off the domain). An AF_UNIX
+// zeusd's local stop socket: the operator's stop path that needs no DDS (a flood, a forger or a
+// full participant-index range can keep an e-stop off the domain). An AF_UNIX
 // stream socket, mode 0660 (owner and group: zeusd's user and its operators); one request line
 // per connection, one reply line back, then zeusd closes it:
 //   request  "estop\n" | "disengage\n" | "reset\n" | "id\n"

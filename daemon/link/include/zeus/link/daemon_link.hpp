@@ -139,7 +139,6 @@ class DaemonLink {
 
   LinkStats stats() const;
   std::string participant_id() const;  // this daemon's GUID
-  std::uint32_t matched_command_writers() const;
 
  private:
   struct Impl;

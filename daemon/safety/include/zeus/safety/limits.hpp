@@ -1,5 +1,5 @@
-// The vehicle envelope. Plain data: the YAML loader lives in daemon/vehicle and must call
-// validate_limits() (core.hpp validates the whole Config) before handing limits to step().
+// The vehicle envelope. Plain data: the YAML loader lives in daemon/vehicle and must pass the
+// Config holding these limits through validate() (core.hpp) before handing it to step().
 #pragma once
 
 #include <cstdint>

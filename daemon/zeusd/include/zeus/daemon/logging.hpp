@@ -13,8 +13,6 @@ inline constexpr std::size_t kLogQueueLines = 8192;
 // Installs the default logger (stderr, written asynchronously from a bounded queue). Throws
 // std::invalid_argument on an unknown level/format.
 void setup_logging(const std::string& level, const std::string& format);
-// Lines dropped because stderr could not keep up.
-std::size_t log_overruns();
 // Writes everything queued and stops the writer thread: call before the process exits.
 void flush_logging();
 

@@ -10,7 +10,6 @@ namespace zeus::daemon {
 class SystemdNotifier {
  public:
   SystemdNotifier();
-  bool under_systemd() const { return under_systemd_; }
   // WATCHDOG_USEC from the unit (0 when the watchdog is off); pet at half this interval.
   std::int64_t watchdog_interval_ns() const { return watchdog_interval_ns_; }
 
@@ -19,14 +18,12 @@ class SystemdNotifier {
   void stopping(const std::string& status);
   // Pets the watchdog if the interval since the last pet calls for it; returns true if sent.
   bool pet_watchdog(std::int64_t now_ns);
-  std::uint64_t watchdog_pets() const { return pets_; }
 
  private:
   void send(const std::string& message);
   bool under_systemd_ = false;
   std::int64_t watchdog_interval_ns_ = 0;
   std::int64_t last_pet_ns_ = 0;
-  std::uint64_t pets_ = 0;
 };
 
 }  // namespace zeus::daemon

@@ -21,7 +21,6 @@ class NmeaAssembler {
   // The epoch being assembled (what the newest sentences say), published or not.
   GnssFix current() const;
   GnssVelocity current_velocity() const;
-  std::string learnt_cycle_end() const { return cycle_end_; }
 
  private:
   void start_epoch(std::int64_t time_of_day_ns, const Sink& sink);

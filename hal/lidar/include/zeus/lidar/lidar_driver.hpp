@@ -55,7 +55,6 @@ class LidarDriver {
   hal::DriverHealth health() const;
   // A replay source reached its end (the last revolution has been emitted).
   bool finished() const;
-  std::uint64_t source_reopens() const;
 
   struct State;  // shared with the thread
 
