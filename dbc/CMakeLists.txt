@@ -5,9 +5,11 @@ zeus_library(NAME zeus_dbc
     src/candump.cpp
     src/codec.cpp
     src/encoding.cpp
+    src/text_file.cpp
     src/integrity.cpp
     src/model.cpp
     src/parser.cpp
+    src/overlap_check.cpp
     src/parser_finish.cpp
     src/writer.cpp)
 

@@ -271,7 +271,7 @@ class LineParser {
   }
 
   // `ID   [8]  80 4A ...`, `ID  [12]  ...` (FD), `ID   [0]  remote request`; text after the
-  // bytes (candump -a ASCII, ERRORFRAME details) is ignored.
+  // bytes (candump -a ASCII, ERRORFRAME details) is ignored, a data byte beyond [DLC] is not.
   std::optional<LineError> spaced_frame(CanFrame& f) {
     if (auto e = identifier(f, ' ')) return e;
     skip_space();
@@ -306,6 +306,17 @@ class LineParser {
       f.data[k] = static_cast<std::uint8_t>((hi << 4) | lo);
       i_ += 2;
       if (i_ < line_.size() && !is_space(line_[i_])) return error("a space between data bytes");
+    }
+    skip_space();
+    // What may follow the bytes: candump -a's quoted ASCII and the ERRORFRAME notes. A further
+    // hex byte means the [DLC] and the data disagree: an error, not bytes to drop.
+    const std::string_view rest = line_.substr(i_);
+    if (rest.size() >= 2 && hex_value(rest[0]) >= 0 && hex_value(rest[1]) >= 0 &&
+        (rest.size() == 2 || is_space(rest[2]))) {
+      const std::string what = "end of the " + std::to_string(static_cast<unsigned>(f.len)) +
+                               " data bytes of [" + std::to_string(static_cast<unsigned>(f.len)) +
+                               "]";
+      return error(what);
     }
     return std::nullopt;
   }
@@ -433,6 +444,7 @@ CandumpReader::CandumpReader(std::istream& in, std::string source_name)
 std::optional<Result<CandumpRecord>> CandumpReader::next() {
   while (std::getline(in_, line_)) {
     ++line_number_;
+    if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.erase(0, 3);  // UTF-8 BOM
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
     if (is_candump_skippable(line_)) continue;
     CandumpRecord record;

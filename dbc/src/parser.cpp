@@ -4,12 +4,11 @@
 
 #include <algorithm>
 #include <array>
-#include <fstream>
-#include <sstream>
 
 #include "encoding.hpp"
 #include "parser_state.hpp"
 #include "zeus/dbc/can_frame.hpp"
+#include "zeus/dbc/text_file.hpp"
 
 namespace zeus::dbc {
 namespace {
@@ -243,6 +242,11 @@ class Parser {
     ZEUS_TRY(uint32(dbc_id, "a message id"));
     m.extended = (dbc_id & 0x80000000U) != 0;
     m.id = dbc_id & 0x7FFFFFFFU;
+    if (!m.extended && m.id > CanFrame::kMaxExtendedId) {
+      // No frame can carry it: a typo or a corrupt file, not an id to load.
+      return SyntaxError{at, "message id " + std::to_string(dbc_id) +
+                                 " does not fit 29 bits and has no extended flag (bit 31)"};
+    }
     if (!m.extended && m.id > CanFrame::kMaxStandardId) {
       // opendbc writes 29-bit ids without the bit-31 flag; take them as extended.
       m.extended = true;
@@ -268,7 +272,7 @@ class Parser {
     }
     st_.by_dbc_id.emplace(dbc_id, st_.db.messages.size());
     st_.db.messages.push_back(std::move(m));
-    st_.sources.push_back({at, {}});
+    st_.sources.push_back({at, {}, {}});
     current_message_ = st_.db.messages.size() - 1;
     current_signal_context_ok_ = true;
     return std::nullopt;
@@ -284,6 +288,13 @@ class Parser {
       ZEUS_TRY(ident(mux, "a multiplexer indicator (M, mN or mNM) or ':'"));
       if (mux == "M") {
         s.is_multiplexor = true;
+      } else if (mux == "m" && !st_.options.strict) {
+        // A bare `m` selects nothing: kept as a plain signal, as cantools does.
+        st_.report(mux_at,
+                   "signal '" + s.name +
+                       "': multiplexer indicator 'm' without a value; "
+                       "taken as a plain signal",
+                   false);
       } else if (mux.size() >= 2 && mux[0] == 'm') {
         std::string_view digits = mux;
         digits.remove_prefix(1);
@@ -345,7 +356,7 @@ class Parser {
       return std::nullopt;
     }
     Message& m = st_.db.messages[*current_message_];
-    if (m.find_signal(s.name) != nullptr) {
+    if (!st_.sources[*current_message_].signal_names.insert(s.name).second) {
       st_.report(at, "duplicate signal '" + s.name + "' in message '" + m.name + "'", true);
       return std::nullopt;
     }
@@ -765,6 +776,7 @@ class Parser {
 }  // namespace
 
 std::string Diagnostic::to_string() const {
+  if (line == 0) return file + ": " + message;  // about the file as a whole
   return file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + message;
 }
 
@@ -782,6 +794,10 @@ ParseResult parse_string(std::string_view text, const ParseOptions& options) {
   state.options = options;
   ParseResult result;
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (options.strict && text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+    result.errors.push_back({options.file_name, 0, 0, "empty DBC file (no statements)"});
+    return result;
+  }
   std::string converted;
   const auto invalid = options.encoding == TextEncoding::kCp1252 ? std::optional<std::size_t>(0)
                                                                  : detail::find_invalid_utf8(text);
@@ -818,15 +834,16 @@ ParseResult parse_string(std::string_view text, const ParseOptions& options) {
 
 ParseResult parse_file(const std::filesystem::path& path, ParseOptions options) {
   options.file_name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  auto text = read_text_file(path);
+  if (!text) {
+    // The message starts with the path, which the diagnostic already names.
+    std::string reason = text.error_message();
+    if (reason.starts_with(options.file_name + ": ")) reason.erase(0, options.file_name.size() + 2);
     ParseResult r;
-    r.errors.push_back({options.file_name, 0, 0, "cannot open file"});
+    r.errors.push_back({options.file_name, 0, 0, std::move(reason)});
     return r;
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_string(buffer.str(), options);
+  return parse_string(*text, options);
 }
 
 }  // namespace zeus::dbc

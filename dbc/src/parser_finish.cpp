@@ -1,15 +1,14 @@
 // Post-pass of the parser: multiplexor resolution, attribute semantics, validation.
+#include <algorithm>
 #include <array>
-#include <bitset>
 #include <cmath>
 
+#include "overlap_check.hpp"
 #include "parser_state.hpp"
 #include "zeus/dbc/can_frame.hpp"
 
 namespace zeus::dbc::detail {
 namespace {
-
-using Bits = std::bitset<512>;
 
 std::optional<double> numeric(const AttributeValue& v) {
   if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
@@ -134,60 +133,27 @@ void resolve_simple_mux(ParseState& st, Message& m, const MessageSource& src) {
   }
 }
 
-// Bits a signal occupies, in little-endian linear numbering of the payload.
-std::optional<Bits> occupied(const Signal& s) {
+// Bits a signal occupies, in little-endian linear numbering of the payload; nullopt when some
+// bit falls outside `payload_bits`.
+std::optional<std::vector<std::uint16_t>> occupied(const Signal& s, std::size_t payload_bits) {
   if (s.length < 1 || s.length > 64) return std::nullopt;
-  Bits bits;
+  std::vector<std::uint16_t> bits;
+  bits.reserve(s.length);
   if (s.byte_order == ByteOrder::kLittleEndian) {
-    if (std::uint64_t{s.start_bit} + s.length > 512) return std::nullopt;
-    for (std::uint32_t k = 0; k < s.length; ++k) bits.set(s.start_bit + k);
+    if (std::uint64_t{s.start_bit} + s.length > payload_bits) return std::nullopt;
+    for (std::uint32_t k = 0; k < s.length; ++k) {
+      bits.push_back(static_cast<std::uint16_t>(s.start_bit + k));
+    }
     return bits;
   }
   // Big endian: walk from the MSB down through the sawtooth numbering.
   std::int64_t bit = s.start_bit;
   for (std::uint32_t k = 0; k < s.length; ++k) {
-    if (bit < 0 || bit >= 512) return std::nullopt;
-    bits.set(static_cast<std::size_t>(bit));
+    if (bit < 0 || bit >= static_cast<std::int64_t>(payload_bits)) return std::nullopt;
+    bits.push_back(static_cast<std::uint16_t>(bit));
     bit = (bit % 8 == 0) ? bit + 15 : bit - 1;
   }
   return bits;
-}
-
-bool ranges_intersect(const MuxSelector& a, const MuxSelector& b) {
-  for (const MuxRange& x : a.ranges) {
-    for (const MuxRange& y : b.ranges) {
-      if (x.low <= y.high && y.low <= x.high) return true;
-    }
-  }
-  return false;
-}
-
-// The selectors on a signal's path to the root: its own, its multiplexor's, and so on.
-std::vector<const MuxSelector*> selector_chain(const Message& m, const Signal& s) {
-  std::vector<const MuxSelector*> chain;
-  const Signal* cur = &s;
-  while (cur != nullptr && cur->mux && chain.size() <= m.signals.size()) {
-    chain.push_back(&*cur->mux);
-    cur = m.find_signal(cur->mux->multiplexor);
-  }
-  return chain;
-}
-
-// Two signals can be in the same frame unless, for some multiplexor on both their paths,
-// they need disjoint values of it (cascades included).
-bool can_coexist(const Message& m, const Signal& a, const Signal& b) {
-  if (!a.mux || !b.mux) {
-    // A multiplexor and a signal it selects are both present when selected.
-    return true;
-  }
-  const auto chain_a = selector_chain(m, a);
-  const auto chain_b = selector_chain(m, b);
-  for (const MuxSelector* x : chain_a) {
-    for (const MuxSelector* y : chain_b) {
-      if (x->multiplexor == y->multiplexor && !ranges_intersect(*x, *y)) return false;
-    }
-  }
-  return true;
 }
 
 void validate_message(ParseState& st, const Message& m, const MessageSource& src) {
@@ -199,7 +165,7 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
         "message '" + m.name + "' has length " + std::to_string(m.length) + ", more than 64 bytes",
         true);
   }
-  std::vector<std::optional<Bits>> bits(m.signals.size());
+  std::vector<std::vector<std::uint16_t>> bits(m.signals.size());
   for (std::size_t i = 0; i < m.signals.size(); ++i) {
     const Signal& s = m.signals[i];
     const Position at = src.signals[i].at;
@@ -221,18 +187,8 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
     if (s.factor == 0.0) {
       st.report(at, "signal '" + s.name + "' has factor 0; it cannot be encoded", false);
     }
-    bits[i] = occupied(s);
-    const std::size_t payload_bits = std::size_t{m.length} * 8;
-    bool fits = bits[i].has_value();
-    if (fits) {
-      for (std::size_t b = payload_bits; b < 512; ++b) {
-        if (bits[i]->test(b)) {
-          fits = false;
-          break;
-        }
-      }
-    }
-    if (!fits) {
+    auto placed = occupied(s, std::min<std::size_t>(std::size_t{m.length} * 8, 512));
+    if (!placed) {
       st.report(at,
                 "signal '" + s.name + "' (start bit " + std::to_string(s.start_bit) + ", length " +
                     std::to_string(s.length) + ", " +
@@ -240,21 +196,13 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
                     " endian) does not fit in message '" + m.name + "' of " +
                     std::to_string(m.length) + " bytes",
                 true);
-      bits[i].reset();
+      continue;
     }
+    bits[i] = std::move(*placed);
   }
-  for (std::size_t i = 0; i < m.signals.size(); ++i) {
-    if (!bits[i]) continue;
-    for (std::size_t j = i + 1; j < m.signals.size(); ++j) {
-      if (!bits[j] || !can_coexist(m, m.signals[i], m.signals[j])) continue;
-      if ((*bits[i] & *bits[j]).any()) {
-        st.report(src.signals[j].at,
-                  "signal '" + m.signals[j].name + "' overlaps signal '" + m.signals[i].name +
-                      "' in message '" + m.name + "'",
-                  true);
-      }
-    }
-  }
+  check_overlaps(m, bits, [&](std::size_t j, std::string text) {
+    st.report(src.signals[j].at, std::move(text), true);
+  });
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "scanner.hpp"
@@ -20,6 +21,7 @@ struct SignalSource {
 struct MessageSource {
   Position at;
   std::vector<SignalSource> signals;
+  std::unordered_set<std::string> signal_names;  // duplicate check without a scan per signal
 };
 
 struct ParseState {

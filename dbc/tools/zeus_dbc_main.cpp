@@ -100,9 +100,8 @@ int cmd_decode(const std::string& file, const std::string& log, bool single_line
   std::ifstream file_in;
   std::istream* in = &std::cin;
   if (log != "-") {
-    file_in.open(log);
-    if (!file_in) {
-      std::cerr << log << ": cannot open\n";
+    if (auto opened = open_text_file(log, file_in); !opened) {
+      std::cerr << opened.error_message() << "\n";
       return 1;
     }
     in = &file_in;
@@ -112,7 +111,13 @@ int cmd_decode(const std::string& file, const std::string& log, bool single_line
   std::size_t bad_lines = 0;
   std::string line;
   while (true) {
-    auto next = reader.next();
+    std::optional<Result<CandumpRecord>> next;
+    try {
+      next = reader.next();
+    } catch (const std::ios_base::failure& failure) {
+      std::cerr << describe_read_failure(log, failure) << "\n";
+      return 1;
+    }
     if (!next) break;
     if (!*next) {
       std::cerr << next->error_message() << "\n";

@@ -106,6 +106,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"  vcan0  1F0   [8]  80 4A",
                 "col 26: expected data byte 3 of 8, found end of line"},
         BadLine{"  vcan0  1F0   8  80", "col 16: expected '[' and the payload length, found '8'"},
+        BadLine{"  vcan0  1F0   [2]  80 4A 0F",
+                "col 27: expected end of the 2 data bytes of [2], found '0F'"},
+        BadLine{"  vcan0  1F0   [0]  80",
+                "col 21: expected end of the 0 data bytes of [0], found '80'"},
         BadLine{"(1.0) can0 1F0#00 junk", "col 19: expected end of line, found 'junk'"},
         BadLine{"(15798345944) can0 1F0#00",
                 "col 2: timestamp 15798345944 s is out of range (at most 9223372035 s)"},
@@ -181,6 +185,16 @@ TEST(Candump, ReaderReportsBadLinesAndKeepsGoing) {
   ASSERT_TRUE(c && c->ok());
   EXPECT_EQ(c->value().frame.id, 0x1F1U);
   EXPECT_FALSE(reader.next().has_value());
+}
+
+TEST(Candump, ReaderSkipsAUtf8ByteOrderMark) {
+  std::stringstream text("\xEF\xBB\xBF(1.0) can0 1F0#00\n\xEF\xBB\xBF(1.0) can0 1F0#00\n");
+  CandumpReader reader(text, "log.txt");
+  auto a = reader.next();
+  ASSERT_TRUE(a && a->ok()) << a->error_message();
+  EXPECT_EQ(a->value().frame.id, 0x1F0U);
+  auto b = reader.next();  // only at the start of the file
+  ASSERT_TRUE(b && !b->ok());
 }
 
 }  // namespace

@@ -128,4 +128,18 @@ TEST(ZeusDbcCli, BadFilesAndLinesAreReportedWithPlaces) {
       << line.out;
 }
 
+TEST(ZeusDbcCli, DirectoriesAndUnreadableLogsAreErrorsWithTheReason) {
+  const std::string dir = ::testing::TempDir();
+  const Process dbc = run(tool() + " dump " + dir + " 2>&1");
+  EXPECT_EQ(dbc.status, 1);
+  EXPECT_NE(dbc.out.find("Is a directory"), std::string::npos) << dbc.out;
+  const Process log = run(tool() + " decode " + dbw() + " " + dir + " 2>&1");
+  EXPECT_EQ(log.status, 1);
+  EXPECT_NE(log.out.find(dir + ": Is a directory"), std::string::npos) << log.out;
+  const Process mem = run(tool() + " decode " + dbw() + " /proc/self/mem 2>&1");
+  EXPECT_EQ(mem.status, 1);
+  EXPECT_NE(mem.out.find("/proc/self/mem: read error: Input/output error"), std::string::npos)
+      << mem.out;
+}
+
 }  // namespace

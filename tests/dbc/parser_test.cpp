@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "zeus/dbc/writer.hpp"
 
 namespace zeus::dbc {
@@ -287,6 +289,104 @@ TEST(DbcParser, TruncatedInputsNeverCrash) {
     const ParseResult r = parse_string(std::string_view(text).substr(0, n), options);
     EXPECT_TRUE(r.ok() || !r.errors.empty()) << "prefix of " << n << " bytes";
   }
+}
+
+std::string colliding_signals(std::size_t count) {
+  std::string text = "BO_ 1 M: 8 E\n";
+  for (std::size_t i = 0; i < count; ++i) {
+    text +=
+        " SG_ S" + std::to_string(i) + " : " + std::to_string(i % 4) + "|1@1+ (1,0) [0|1] \"\" E\n";
+  }
+  return text;
+}
+
+// Thousands of one-bit signals on the same bits: a few reports, not one per pair, and the work
+// stays linear (20000 signals used to take gigabytes of diagnostics).
+TEST(DbcParser, OverlapReportsAreCappedPerMessage) {
+  for (const std::size_t count : {4000U, 20000U}) {
+    const auto start = std::chrono::steady_clock::now();
+    const ParseResult strict = parse_string(colliding_signals(count));
+    ASSERT_FALSE(strict.ok());
+    EXPECT_LE(strict.errors.size(), 11U) << count;
+    EXPECT_NE(strict.errors.back().message.find("more overlapping signals"), std::string::npos)
+        << strict.errors.back().to_string();
+    ParseOptions lenient;
+    lenient.strict = false;
+    const ParseResult loose = parse_string(colliding_signals(count), lenient);
+    ASSERT_TRUE(loose.ok());
+    EXPECT_EQ(loose.value().messages[0].signals.size(), count);
+    EXPECT_LE(loose.warnings.size(), 11U) << count;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20)) << count;
+  }
+}
+
+TEST(DbcParser, MutuallyExclusiveMultiplexedSignalsOnTheSameBitsDoNotOverlap) {
+  std::string text = "BO_ 1 M: 8 E\n SG_ Mux M : 0|8@1+ (1,0) [0|0] \"\" E\n";
+  for (int v = 0; v < 256; ++v) {
+    text +=
+        " SG_ S" + std::to_string(v) + " m" + std::to_string(v) + " : 8|16@1+ (1,0) [0|0] \"\" E\n";
+  }
+  text += " SG_ Plain : 20|4@1+ (1,0) [0|0] \"\" E\n";  // under every Sn
+  const ParseResult r = parse_string(text);
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.errors.size(), 11U);
+  EXPECT_EQ(r.errors[0].message, "signal 'Plain' overlaps signal 'S0' in message 'M'");
+  text.erase(text.rfind(" SG_ Plain"));
+  EXPECT_TRUE(parse_string(text).ok());
+}
+
+TEST(DbcParser, DirectoriesAndUnreadableFilesAreErrorsWithTheReason) {
+  const ParseResult dir = parse_file(::testing::TempDir());
+  ASSERT_FALSE(dir.ok());
+  EXPECT_NE(dir.error_message().find("Is a directory"), std::string::npos) << dir.error_message();
+  EXPECT_EQ(dir.error_message().find(":0:0"), std::string::npos) << dir.error_message();
+  const ParseResult mem = parse_file("/proc/self/mem");
+  ASSERT_FALSE(mem.ok());
+  EXPECT_NE(mem.error_message().find("Input/output error"), std::string::npos)
+      << mem.error_message();
+  const ParseResult missing = parse_file("/nonexistent/zeus.dbc");
+  EXPECT_EQ(missing.error_message(),
+            "/nonexistent/zeus.dbc: cannot open: No such file or directory");
+}
+
+TEST(DbcParser, AnEmptyFileIsAnErrorInStrictMode) {
+  const ParseResult strict = parse_string(" \n\r\n\t");
+  ASSERT_FALSE(strict.ok());
+  EXPECT_EQ(strict.error_message(), "<string>: empty DBC file (no statements)");
+  EXPECT_FALSE(parse_string("\xEF\xBB\xBF\n").ok());
+  ParseOptions lenient;
+  lenient.strict = false;
+  EXPECT_TRUE(parse_string("", lenient).ok());
+}
+
+TEST(DbcParser, IdsBeyond29BitsWithoutTheExtendedFlagAreErrorsNamingTheLine) {
+  // 0x20000000 and up: no CAN frame carries it, with or without bit 31 read as a flag.
+  const ParseResult r = parse_string("VERSION \"\"\nBO_ 536870912 M: 8 E\n");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.errors[0].line, 2U);
+  EXPECT_NE(r.errors[0].message.find("536870912 does not fit 29 bits"), std::string::npos)
+      << r.error_message();
+  // The largest 29-bit id with and without bit 31, and CANdb++'s holder of loose signals.
+  EXPECT_TRUE(parse_string("BO_ 2684354559 M: 8 E\n").ok());
+  EXPECT_TRUE(parse_string("BO_ 536870911 M: 8 E\n").ok());
+  EXPECT_TRUE(parse_string("BO_ 3221225472 VECTOR__INDEPENDENT_SIG_MSG: 0 Vector__XXX\n").ok());
+}
+
+TEST(DbcParser, ABareMultiplexerIndicatorIsAPlainSignalWhenNotStrict) {
+  const char* text =
+      "BO_ 1 M: 8 E\n SG_ A m : 0|8@1+ (1,0) [0|0] \"\" E\n SG_ B : 8|8@1+ (1,0) [0|0] \"\" E\n";
+  EXPECT_FALSE(parse_string(text).ok());
+  ParseOptions lenient;
+  lenient.strict = false;
+  const ParseResult r = parse_string(text, lenient);
+  ASSERT_TRUE(r.ok()) << r.error_message();
+  const Message& m = r.value().messages[0];
+  ASSERT_EQ(m.signals.size(), 2U);
+  EXPECT_EQ(m.signals[0].name, "A");
+  EXPECT_FALSE(m.signals[0].mux.has_value());
+  EXPECT_FALSE(m.signals[0].is_multiplexor);
+  ASSERT_EQ(r.warnings.size(), 1U);
+  EXPECT_EQ(r.warnings[0].line, 2U);
 }
 
 }  // namespace

@@ -8,4 +8,5 @@
 #include "zeus/dbc/model.hpp"
 #include "zeus/dbc/parser.hpp"
 #include "zeus/dbc/result.hpp"
+#include "zeus/dbc/text_file.hpp"
 #include "zeus/dbc/writer.hpp"
