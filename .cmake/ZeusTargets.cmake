@@ -45,6 +45,8 @@ function(zeus_executable)
   zeus_target_defaults(${Z_NAME})
   target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS})
   set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  # What every tool's --version prints.
+  target_compile_definitions(${Z_NAME} PRIVATE ZEUS_VERSION="${PROJECT_VERSION}")
 endfunction()
 
 # zeus_gtest(NAME test_x SOURCES ... LIBS ... LABELS unit|integration|corpus|vm|slow [TIMEOUT s]

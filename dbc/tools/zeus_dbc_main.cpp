@@ -3,24 +3,35 @@
 #include <charconv>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "format.hpp"
+#include "progress.hpp"
 #include "zeus/dbc/dbc.hpp"
 
 namespace {
 
 using namespace zeus::dbc;
 
-std::optional<Database> load(const std::string& path, bool strict) {
+struct LoadOptions {
+  bool strict = true;
+  TextEncoding encoding = TextEncoding::kAuto;
+  bool prune = false;
+};
+
+std::optional<Database> load(const std::string& path, const LoadOptions& load_options) {
   ParseOptions options;
-  options.strict = strict;
+  options.strict = load_options.strict;
+  options.encoding = load_options.encoding;
   ParseResult result = parse_file(path, options);
   for (const Diagnostic& w : result.warnings) std::cerr << "warning: " << w.to_string() << "\n";
   if (!result) {
     std::cerr << result.error_message() << "\n";
     return std::nullopt;
   }
+  if (load_options.prune) cli::prune_choices(*result.database);
   return std::move(*result.database);
 }
 
@@ -35,7 +46,8 @@ void dump_mux_tree(const Message& m, const std::string& parent, int depth) {
     const bool is_child =
         parent.empty() ? !s.mux.has_value() : (s.mux && s.mux->multiplexor == parent);
     if (!is_child) continue;
-    std::cout << std::string(static_cast<std::size_t>(6 + depth * 4), ' ') << "+-- " << s.name;
+    std::cout << std::string(static_cast<std::size_t>(6 + depth * 4), ' ') << "+-- "
+              << cli::display_name(s);
     if (s.mux && !parent.empty()) {
       std::cout << " [";
       for (std::size_t i = 0; i < s.mux->ranges.size(); ++i) {
@@ -50,12 +62,12 @@ void dump_mux_tree(const Message& m, const std::string& parent, int depth) {
   }
 }
 
-int cmd_dump(const std::string& file, bool strict) {
-  auto db = load(file, strict);
+int cmd_dump(const std::string& file, const LoadOptions& load_options) {
+  auto db = load(file, load_options);
   if (!db) return 1;
   std::cout << "================================= Messages =================================\n";
   for (const Message& m : db->messages) {
-    std::cout << "\n  " << m.name << "\n    id:         " << hex_id(m)
+    std::cout << "\n  " << cli::display_name(m) << "\n    id:         " << hex_id(m)
               << (m.extended ? " (extended)" : "") << (m.fd ? " CAN FD" : "")
               << "\n    length:     " << m.length << " bytes"
               << "\n    sender:     " << m.sender << "\n    cycle time: "
@@ -68,9 +80,9 @@ int cmd_dump(const std::string& file, bool strict) {
     }
     std::cout << "    signals:\n";
     for (const Signal& s : m.signals) {
-      std::cout << "      " << s.name << ": start " << s.start_bit << ", length " << s.length
-                << ", " << (s.byte_order == ByteOrder::kBigEndian ? "big" : "little") << " endian, "
-                << (s.is_signed ? "signed" : "unsigned")
+      std::cout << "      " << cli::display_name(s) << ": start " << s.start_bit << ", length "
+                << s.length << ", " << (s.byte_order == ByteOrder::kBigEndian ? "big" : "little")
+                << " endian, " << (s.is_signed ? "signed" : "unsigned")
                 << (s.value_type == ValueType::kFloat32   ? ", float"
                     : s.value_type == ValueType::kFloat64 ? ", double"
                                                           : "")
@@ -83,7 +95,7 @@ int cmd_dump(const std::string& file, bool strict) {
       if (!s.unit.empty()) std::cout << ", unit " << s.unit;
       std::cout << "\n";
       for (const Choice& c : s.choices) {
-        std::cout << "          " << c.value << " " << c.label << "\n";
+        std::cout << "          " << c.value << " " << cli::quote_label(c.label) << "\n";
       }
     }
     if (m.plan().multiplexed) {
@@ -94,9 +106,53 @@ int cmd_dump(const std::string& file, bool strict) {
   return 0;
 }
 
-int cmd_decode(const std::string& file, const std::string& log, bool single_line, bool strict) {
-  auto db = load(file, strict);
+struct DecodeOptions {
+  std::string log = "-";
+  cli::DecodeStyle style;
+  std::optional<std::uint32_t> frame_id_mask;
+  bool verbatim = false;  // print each input line as read instead of re-formatted
+};
+
+// Frame lookup with cantools' --frame-id-mask: only the masked id bits are compared; of two
+// messages with equal masked ids the later one wins (cantools warns and overwrites too).
+class MessageLookup {
+ public:
+  MessageLookup(const Database& db, std::optional<std::uint32_t> mask) : db_(db), mask_(mask) {
+    if (!mask_) return;
+    for (const Message& m : db.messages) {
+      const auto [it, fresh] = masked_.insert_or_assign(key(m.id, m.extended), &m);
+      (void)it;
+      if (!fresh) {
+        std::cerr << "warning: messages share the masked frame id " << hex(m.id & *mask_) << "; '"
+                  << cli::display_name(m) << "' is used\n";
+      }
+    }
+  }
+  const Message* find(std::uint32_t id, bool extended) const {
+    if (!mask_) return db_.find_message(id, extended);
+    const auto it = masked_.find(key(id, extended));
+    return it == masked_.end() ? nullptr : it->second;
+  }
+
+ private:
+  std::uint64_t key(std::uint32_t id, bool extended) const {
+    return (std::uint64_t{id & *mask_} << 1) | (extended ? 1U : 0U);
+  }
+  static std::string hex(std::uint32_t v) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "0x%x", v);
+    return buf;
+  }
+  const Database& db_;
+  std::optional<std::uint32_t> mask_;
+  std::unordered_map<std::uint64_t, const Message*> masked_;
+};
+
+int cmd_decode(const std::string& file, const DecodeOptions& options,
+               const LoadOptions& load_options) {
+  auto db = load(file, load_options);
   if (!db) return 1;
+  const std::string& log = options.log;
   std::ifstream file_in;
   std::istream* in = &std::cin;
   if (log != "-") {
@@ -106,29 +162,36 @@ int cmd_decode(const std::string& file, const std::string& log, bool single_line
     }
     in = &file_in;
   }
+  const MessageLookup lookup(*db, options.frame_id_mask);
+  cli::Progress progress(log == "-" ? std::string() : log);
   CandumpReader reader(*in, log == "-" ? "<stdin>" : log);
   std::vector<DecodedSignal> values(256);
   std::size_t bad_lines = 0;
-  std::string line;
+  const bool single_line = options.style.single_line;
   while (true) {
     std::optional<Result<CandumpRecord>> next;
     try {
       next = reader.next();
     } catch (const std::ios_base::failure& failure) {
+      progress.clear();
       std::cerr << describe_read_failure(log, failure) << "\n";
       return 1;
     }
     if (!next) break;
+    progress.update(file_in);
     if (!*next) {
+      progress.clear();
       std::cerr << next->error_message() << "\n";
       ++bad_lines;
       continue;
     }
     const CandumpRecord& record = next->value();
     const CanFrame& f = record.frame;
-    const std::string text =
-        format_candump(record, record.has_stamp ? CandumpFormat::kLog : CandumpFormat::kPlain);
-    const Message* m = f.error || f.remote ? nullptr : db->find_message(f.id, f.extended);
+    const std::string text = options.verbatim
+                                 ? reader.line()
+                                 : format_candump(record, record.has_stamp ? CandumpFormat::kLog
+                                                                           : CandumpFormat::kPlain);
+    const Message* m = f.error || f.remote ? nullptr : lookup.find(f.id, f.extended);
     if (m == nullptr) {
       std::cout << text << "\n";
       continue;
@@ -136,8 +199,9 @@ int cmd_decode(const std::string& file, const std::string& log, bool single_line
     if (values.size() < m->signals.size()) values.resize(m->signals.size());
     decode(*m, f.payload(), values);
     std::cout << text << " ::" << (single_line ? " " : "\n")
-              << cli::format_message(*m, values.data(), single_line) << "\n";
+              << cli::format_message(*m, values.data(), options.style) << "\n";
   }
+  progress.clear();
   if (bad_lines != 0) {
     std::cerr << bad_lines << " line(s) could not be read\n";
     return 1;
@@ -171,10 +235,13 @@ std::optional<IntegritySpec> parse_integrity(const std::string& text) {
 
 int cmd_encode(const std::string& file, const std::string& message_name,
                const std::vector<std::string>& assignments_text, const EncodeOptions& options,
-               bool strict, const std::string& integrity) {
-  auto db = load(file, strict);
+               const LoadOptions& load_options, const std::string& integrity) {
+  auto db = load(file, load_options);
   if (!db) return 1;
   const Message* m = db->find_message(message_name);
+  for (const Message& candidate : db->messages) {
+    if (m == nullptr && cli::display_name(candidate) == message_name) m = &candidate;
+  }
   if (m == nullptr) {
     std::uint32_t id = 0;
     const char* b = message_name.data();
@@ -211,7 +278,10 @@ int cmd_encode(const std::string& file, const std::string& message_name,
       std::cerr << "expected Signal=value, found '" << text << "'\n";
       return 1;
     }
-    const std::string_view name(text.data(), eq);
+    std::string_view name(text.data(), eq);
+    for (const Signal& sig : m->signals) {
+      if (cli::display_name(sig) == name) name = sig.name;  // a long name given for it
+    }
     const std::string_view value(text.data() + eq + 1, text.size() - eq - 1);
     double number = 0;
     auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), number);
@@ -238,8 +308,8 @@ nlohmann::json attribute_json(const std::vector<Attribute>& attrs) {
   return j;
 }
 
-int cmd_convert(const std::string& file, bool json, bool strict) {
-  auto db = load(file, strict);
+int cmd_convert(const std::string& file, bool json, const LoadOptions& load_options) {
+  auto db = load(file, load_options);
   if (!db) return 1;
   if (!json) {
     std::cout << write_string(*db);
@@ -252,15 +322,17 @@ int cmd_convert(const std::string& file, bool json, bool strict) {
     out["nodes"].push_back({{"name", n.name}, {"comment", n.comment}});
   out["messages"] = nlohmann::json::array();
   for (const Message& m : db->messages) {
-    nlohmann::json jm = {{"name", m.name},         {"id", m.id},
-                         {"extended", m.extended}, {"fd", m.fd},
-                         {"length", m.length},     {"sender", m.sender},
-                         {"comment", m.comment},   {"attributes", attribute_json(m.attributes)}};
+    nlohmann::json jm = {
+        {"name", cli::display_name(m)}, {"id", m.id},
+        {"extended", m.extended},       {"fd", m.fd},
+        {"length", m.length},           {"sender", m.sender},
+        {"comment", m.comment},         {"attributes", attribute_json(m.attributes)}};
     if (m.cycle_time_ms) jm["cycle_time_ms"] = *m.cycle_time_ms;
+    if (cli::display_name(m) != m.name) jm["dbc_name"] = m.name;
     jm["signals"] = nlohmann::json::array();
     for (const Signal& s : m.signals) {
       nlohmann::json js = {
-          {"name", s.name},
+          {"name", cli::display_name(s)},
           {"start_bit", s.start_bit},
           {"length", s.length},
           {"byte_order", s.byte_order == ByteOrder::kBigEndian ? "big_endian" : "little_endian"},
@@ -277,6 +349,7 @@ int cmd_convert(const std::string& file, bool json, bool strict) {
           {"is_multiplexor", s.is_multiplexor},
           {"comment", s.comment},
           {"attributes", attribute_json(s.attributes)}};
+      if (cli::display_name(s) != s.name) js["dbc_name"] = s.name;
       if (s.mux) {
         nlohmann::json ranges = nlohmann::json::array();
         for (const MuxRange& r : s.mux->ranges) ranges.push_back({r.low, r.high});
@@ -297,24 +370,55 @@ int cmd_convert(const std::string& file, bool json, bool strict) {
 
 namespace {
 
+constexpr const char* kExamples = R"(Examples:
+  candump -L can0 | zeus-dbc decode car.dbc
+  zeus-dbc decode --single-line -c car.dbc drive.log
+  zeus-dbc encode car.dbc SteeringCmd Angle=0.1 Enable=1
+  zeus-dbc --no-strict dump car.dbc
+Exit status: 0 ok, 1 data errors (bad DBC, unreadable log lines), 2 usage errors.
+)";
+
 int run(int argc, char** argv) {
   CLI::App app{"zeus-dbc: DBC files and candump logs"};
+  app.footer(kExamples);
+  app.set_version_flag("--version", std::string("zeus-dbc ") + ZEUS_VERSION);
   app.require_subcommand(1);
+  LoadOptions load_options;
   bool no_strict = false;
-  app.add_flag("--no-strict", no_strict,
-               "load the DBC non-strictly (validation problems become warnings)");
+  std::string encoding = "auto";
+  const std::map<std::string, TextEncoding> encodings = {{"auto", TextEncoding::kAuto},
+                                                         {"utf-8", TextEncoding::kUtf8},
+                                                         {"utf8", TextEncoding::kUtf8},
+                                                         {"cp1252", TextEncoding::kCp1252},
+                                                         {"windows-1252", TextEncoding::kCp1252}};
+  // Loading options are taken before the subcommand and after it alike.
+  const auto add_load_options = [&](CLI::App* on) {
+    on->add_flag("--no-strict", no_strict,
+                 "load the DBC non-strictly (validation problems become warnings)");
+    on->add_option("-e,--encoding", encoding, "DBC text encoding: auto, utf-8 or cp1252")
+        ->check(CLI::IsMember(encodings));
+    on->add_flag("--prune", load_options.prune,
+                 "shorten choice labels by their common prefix (as cantools --prune)");
+  };
+  add_load_options(&app);
 
   std::string file;
   auto* dump = app.add_subcommand("dump", "list messages, signals, multiplexing, cycle times");
   dump->add_option("FILE", file, "DBC file")->required();
+  add_load_options(dump);
 
-  std::string log = "-";
-  bool single_line = false;
+  DecodeOptions decode_options;
   auto* dec = app.add_subcommand("decode", "decode a candump log (any candump format)");
   dec->add_option("FILE", file, "DBC file")->required();
-  dec->add_option("LOG", log, "candump log, '-' for stdin")->capture_default_str();
-  dec->add_flag("--single-line", single_line, "one line per frame");
-  dec->add_flag("--no-strict", no_strict, "load the DBC non-strictly");
+  dec->add_option("LOG", decode_options.log, "candump log, '-' for stdin")->capture_default_str();
+  dec->add_flag("-s,--single-line", decode_options.style.single_line, "one line per frame");
+  bool no_decode_choices = false;
+  dec->add_flag("-c,--no-decode-choices", no_decode_choices, "print values, not their VAL_ labels");
+  dec->add_option("-m,--frame-id-mask", decode_options.frame_id_mask,
+                  "compare only these frame id bits to find the message, e.g. 0x1FFFFF00");
+  dec->add_flag("--verbatim", decode_options.verbatim,
+                "print each input line as read (default: re-formatted, stamps normalised)");
+  add_load_options(dec);
 
   std::string message;
   std::vector<std::string> assignments;
@@ -333,25 +437,32 @@ int run(int argc, char** argv) {
   enc->add_option("--integrity", integrity,
                   "counter/checksum hooks, SCHEME:CHECKSUM_SIGNAL[:COUNTER_SIGNAL], e.g. "
                   "crc8_j1850:Checksum:Counter");
-  enc->add_flag("--no-strict", no_strict, "load the DBC non-strictly");
+  add_load_options(enc);
 
   bool json = false;
   auto* conv = app.add_subcommand("convert", "write the database as DBC (default) or JSON");
   conv->add_option("FILE", file, "DBC file")->required();
   conv->add_flag("--json", json, "JSON instead of DBC");
-  conv->add_flag("--no-strict", no_strict, "load the DBC non-strictly");
+  add_load_options(conv);
 
-  CLI11_PARSE(app, argc, argv);
-  const bool strict = !no_strict;
-  if (dump->parsed()) return cmd_dump(file, strict);
-  if (dec->parsed()) return cmd_decode(file, log, single_line, strict);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);  // prints help, the version or the usage error
+    return status == 0 ? 0 : 2;
+  }
+  load_options.strict = !no_strict;
+  load_options.encoding = encodings.at(encoding);
+  decode_options.style.decode_choices = !no_decode_choices;
+  if (dump->parsed()) return cmd_dump(file, load_options);
+  if (dec->parsed()) return cmd_decode(file, decode_options, load_options);
   if (enc->parsed()) {
     options.check_range = !no_range_check;
     options.strict = strict_encode;
-    return cmd_encode(file, message, assignments, options, strict, integrity);
+    return cmd_encode(file, message, assignments, options, load_options, integrity);
   }
-  if (conv->parsed()) return cmd_convert(file, json, strict);
-  return 1;
+  if (conv->parsed()) return cmd_convert(file, json, load_options);
+  return 2;
 }
 
 }  // namespace

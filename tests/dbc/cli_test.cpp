@@ -142,4 +142,86 @@ TEST(ZeusDbcCli, DirectoriesAndUnreadableLogsAreErrorsWithTheReason) {
       << mem.out;
 }
 
+// A DBC with a label holding quotes, prunable labels, an overlap (strict fails) and long names.
+std::string cantools_style_dbc() {
+  const std::string path = ::testing::TempDir() + "/zeus_dbc_cli_cantools.dbc";
+  std::ofstream(path)
+      << "VERSION \"\"\n"
+         "BO_ 291 Status: 2 E\n"
+         " SG_ Mode : 0|4@1+ (1,0) [0|15] \"\" E\n"
+         " SG_ Door : 4|4@1+ (1,0) [0|15] \"\" E\n"
+         " SG_ Clash : 3|2@1+ (1,0) [0|3] \"\" E\n"
+         " SG_ Gear_Short : 8|8@1+ (1,0) [0|255] \"\" E\n"
+         "BA_DEF_ SG_ \"SystemSignalLongSymbol\" STRING ;\n"
+         "BA_DEF_ BO_ \"SystemMessageLongSymbol\" STRING ;\n"
+         "BA_ \"SystemMessageLongSymbol\" BO_ 291 \"Status_With_A_Long_Name\";\n"
+         "BA_ \"SystemSignalLongSymbol\" SG_ 291 Gear_Short \"Gear_Long_Name\";\n"
+         "VAL_ 291 Mode 1 \"it's on\" 2 \"say \\\"hi\\\"\" 3 \"both ' and \\\"\" ;\n"
+         "VAL_ 291 Door 0 \"Door_State_Closed\" 1 \"Door_State_Open\" ;\n";
+  return path;
+}
+
+TEST(ZeusDbcCli, DecodeTakesCantoolsOptions) {
+  const std::string dbc = cantools_style_dbc();
+  const std::string frames =
+      "printf '(1.5) can0 123#1107\\n(1.5) can0 123#1207\\n(1.5) can0 123#1307\\n' | ";
+  // Strict loading fails on the overlap; --no-strict is taken before and after the subcommand.
+  EXPECT_EQ(run(frames + tool() + " decode " + dbc + " 2>/dev/null").status, 1);
+  const Process after = run(frames + tool() + " decode -s " + dbc + " --no-strict 2>/dev/null");
+  const Process before = run(frames + tool() + " --no-strict decode -s " + dbc + " 2>/dev/null");
+  EXPECT_EQ(after.status, 0);
+  EXPECT_EQ(after.out, before.out);
+  // Labels read back as Python string literals; long names replace the 32-character ones.
+  EXPECT_EQ(after.out,
+            "(0000000001.500000) can0 123#1107 :: Status_With_A_Long_Name(Mode: \"it's on\", "
+            "Door: 'Door_State_Open', Clash: 2, Gear_Long_Name: 7)\n"
+            "(0000000001.500000) can0 123#1207 :: Status_With_A_Long_Name(Mode: 'say \"hi\"', "
+            "Door: 'Door_State_Open', Clash: 2, Gear_Long_Name: 7)\n"
+            "(0000000001.500000) can0 123#1307 :: Status_With_A_Long_Name(Mode: 'both \\' and "
+            "\"', Door: 'Door_State_Open', Clash: 2, Gear_Long_Name: 7)\n");
+  const Process raw =
+      run(frames + tool() + " decode --no-strict -s -c --prune --verbatim " + dbc + " 2>/dev/null");
+  EXPECT_EQ(raw.status, 0);
+  EXPECT_NE(raw.out.find("(1.5) can0 123#1107 :: Status_With_A_Long_Name(Mode: 1, Door: 1,"),
+            std::string::npos)
+      << raw.out;
+  const Process pruned =
+      run(frames + tool() + " decode --no-strict --single-line --prune " + dbc + " 2>/dev/null");
+  EXPECT_NE(pruned.out.find("Door: 'Open'"), std::string::npos) << pruned.out;
+  // Frame id mask: 0x12F matches message 0x123 when only the high bits are compared.
+  const Process masked = run("echo '(1.0) can0 12F#1107' | " + tool() +
+                             " decode --no-strict -s -m 0x7F0 " + dbc + " 2>/dev/null");
+  EXPECT_NE(masked.out.find(":: Status_With_A_Long_Name("), std::string::npos) << masked.out;
+  const Process unmasked = run("echo '(1.0) can0 12F#1107' | " + tool() +
+                               " decode --no-strict -s " + dbc + " 2>/dev/null");
+  EXPECT_EQ(unmasked.out, "(0000000001.000000) can0 12F#1107\n");
+}
+
+TEST(ZeusDbcCli, EverySubcommandTakesNoStrictOnEitherSide) {
+  const std::string dbc = cantools_style_dbc();
+  for (const std::string sub : {"dump", "convert", "encode"}) {
+    const std::string args = sub == "encode" ? " Status Mode=1" : "";
+    EXPECT_EQ(run(tool() + " " + sub + " " + dbc + args + " >/dev/null 2>&1").status, 1) << sub;
+    EXPECT_EQ(run(tool() + " --no-strict " + sub + " " + dbc + args + " >/dev/null 2>&1").status, 0)
+        << sub;
+    EXPECT_EQ(run(tool() + " " + sub + " " + dbc + args + " --no-strict >/dev/null 2>&1").status, 0)
+        << sub;
+  }
+  const Process encoded =
+      run(tool() + " encode --no-strict " + dbc + " Status_With_A_Long_Name Gear_Long_Name=9");
+  EXPECT_EQ(encoded.out, "123#0009\n");
+}
+
+TEST(ZeusDbcCli, HelpVersionAndUsageErrors) {
+  const Process help = run(tool() + " --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("Examples:"), std::string::npos);
+  const Process version = run(tool() + " --version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_TRUE(version.out.starts_with("zeus-dbc ")) << version.out;
+  EXPECT_EQ(run(tool() + " decode --frobnicate " + dbw() + " </dev/null 2>/dev/null").status, 2);
+  EXPECT_EQ(run(tool() + " 2>/dev/null").status, 2);
+  EXPECT_EQ(run(tool() + " decode 2>/dev/null").status, 2);
+}
+
 }  // namespace

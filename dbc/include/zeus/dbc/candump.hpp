@@ -43,6 +43,8 @@ class CandumpReader {
   // nullopt at end of input.
   std::optional<Result<CandumpRecord>> next();
   std::size_t line_number() const { return line_number_; }
+  // The text of the line the last next() read (without its line end and a leading BOM).
+  const std::string& line() const { return line_; }
 
  private:
   std::istream& in_;
