@@ -7,3 +7,7 @@ zeus_library(NAME zeus_hal_gnss
           src/local_frame.cpp src/health_tracker.cpp src/gnss_driver.cpp
   PUBLIC_LIBS zeus_hal_io zeus_hal_common
   PRIVATE_LIBS zeus::geographiclib Threads::Threads)
+
+zeus_executable(NAME zeus-gnss
+  SOURCES tools/zeus_gnss_main.cpp tools/tpv.cpp
+  LIBS zeus_hal_gnss CLI11::CLI11 nlohmann_json::nlohmann_json)

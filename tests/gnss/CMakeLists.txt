@@ -6,6 +6,16 @@ zeus_gtest(NAME test_gnss_corpus
   SOURCES gpsd_corpus_test.cpp oem7_corpus_test.cpp pynmeagps_corpus_test.cpp
   LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
   LABELS corpus)
+zeus_gtest(NAME test_gnss_cli_corpus
+  SOURCES cli_corpus_test.cpp
+  LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
+  LABELS corpus)
+add_dependencies(test_gnss_cli_corpus zeus-gnss)
+zeus_gtest(NAME test_gnss_cli
+  SOURCES cli_test.cpp
+  LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
+  LABELS integration)
+add_dependencies(test_gnss_cli zeus-gnss)
 zeus_gtest(NAME test_gnss_live
   SOURCES live_test.cpp
   LIBS zeus_hal_gnss

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -313,6 +314,91 @@ TEST(GnssDecoder, ZdaYearBeyondInt64NanosecondsIsIgnoredNotOverflowed) {
   }
   EXPECT_EQ(times, 1);
   EXPECT_EQ(utc_ns, 1'797'249'600'000'000'000);  // 2026-12-14T12:00:00Z
+}
+
+std::vector<GnssSample> assemble(const std::vector<std::string>& sentences) {
+  std::string bytes;
+  for (const std::string& s : sentences) bytes += with_checksum(s) + "\r\n";
+  GnssDecoder decoder;
+  std::vector<GnssSample> out;
+  const auto sink = [&](const GnssSample& s) { out.push_back(s); };
+  decoder.feed({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, 1, sink);
+  decoder.finish(sink);
+  return out;
+}
+
+template <class T>
+std::vector<T> only(const std::vector<GnssSample>& samples) {
+  std::vector<T> out;
+  for (const GnssSample& s : samples) {
+    if (const auto* t = std::get_if<T>(&s)) out.push_back(*t);
+  }
+  return out;
+}
+
+TEST(NmeaAssembler, SlowerRmcAfterThePublishedGgaStillGivesSpeedAndCourse) {
+  // 10 Hz GGA, 1 Hz RMC: the epoch's end is learnt as GGA, the RMC comes after it.
+  std::vector<std::string> s;
+  for (int i = 0; i < 3; ++i) {
+    const std::string t = "1235" + std::to_string(10 + i) + ".00";
+    s.push_back("GPGGA," + t + ",4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,");
+    if (i == 2) s.push_back("GPRMC," + t + ",A,4807.038,N,01131.000,E,022.4,084.4,230394,,,A");
+  }
+  const auto samples = assemble(s);
+  EXPECT_EQ(only<GnssFix>(samples).size(), 3U);
+  const auto velocities = only<GnssVelocity>(samples);
+  ASSERT_EQ(velocities.size(), 1U);
+  EXPECT_NEAR(velocities[0].speed_mps, 22.4 * 1852.0 / 3600.0, 1e-9);
+  EXPECT_NEAR(velocities[0].course_rad, 84.4 * std::numbers::pi / 180.0, 1e-12);
+}
+
+TEST(NmeaAssembler, SimulatorModeIsNeverAFix) {
+  const auto samples = assemble({
+      "GPGGA,123519,4807.038,N,01131.000,E,8,08,0.9,545.4,M,46.9,M,,",
+      "GPRMC,123519,V,4807.038,N,01131.000,E,022.4,084.4,230394,,,S",
+      "GPGGA,123520,4807.038,N,01131.000,E,8,08,0.9,545.4,M,46.9,M,,",
+      "GPGLL,4807.038,N,01131.000,E,123520,V,S",
+      "GPGGA,123521,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",
+      "GPRMC,123521,A,4807.038,N,01131.000,E,022.4,084.4,230394,,,S",
+  });
+  const auto fixes = only<GnssFix>(samples);
+  ASSERT_EQ(fixes.size(), 3U);
+  for (const GnssFix& f : fixes) {
+    EXPECT_EQ(f.type, FixType::kNone);
+    EXPECT_LT(f.dimension, 2);
+  }
+}
+
+TEST(NmeaAssembler, GllAloneIsNoFixAndTheLastEpochIsPublished) {
+  const auto gll_only = assemble(
+      {"GPGLL,4807.038,N,01131.000,E,123519,A,A", "GPGLL,4807.038,N,01131.000,E,123520,A,A"});
+  EXPECT_TRUE(only<GnssFix>(gll_only).empty());
+  const auto last = assemble({"GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"});
+  const auto fixes = only<GnssFix>(last);
+  ASSERT_EQ(fixes.size(), 1U);
+  EXPECT_EQ(fixes[0].dimension, 3);
+  EXPECT_EQ(fixes[0].type, FixType::kAutonomous);
+}
+
+TEST(Nmea, ValidVariantsAreDecoded) {
+  const auto rmc =
+      nmea::decode(with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,181207,0,A"));
+  ASSERT_EQ(rmc.status, nmea::DecodeStatus::kDecoded) << rmc.error.message;
+  EXPECT_EQ(std::get<nmea::Rmc>(rmc.sentence.body).mode, 'A');
+  EXPECT_DOUBLE_EQ(std::get<nmea::Rmc>(rmc.sentence.body).magvar_deg, 0.0);
+  const auto zda = nmea::decode("$INZDA,194104,16,09,2006,-05,00*73");
+  ASSERT_EQ(zda.status, nmea::DecodeStatus::kDecoded) << zda.error.message;
+  EXPECT_EQ(std::get<nmea::Zda>(zda.sentence.body).zone_hours, -5);
+  const auto gsa = nmea::decode(with_checksum("GNGSA,A,3,04,05,,09,12,,,24,,,,,2.1,1.1,1.8,1.2"));
+  ASSERT_EQ(gsa.status, nmea::DecodeStatus::kDecoded) << gsa.error.message;
+  EXPECT_DOUBLE_EQ(std::get<nmea::Gsa>(gsa.sentence.body).vdop, 1.8);
+  EXPECT_EQ(std::get<nmea::Gsa>(gsa.sentence.body).system_id, -1);
+  // Still errors: a zone beyond 13 hours, an RMC whose last field is no mode.
+  EXPECT_EQ(nmea::decode(with_checksum("INZDA,194104,16,09,2006,-15,00")).status,
+            nmea::DecodeStatus::kError);
+  EXPECT_EQ(
+      nmea::decode(with_checksum("GPRMC,123519,A,4807.038,N,01131.000,E,1,2,181207,0,X")).status,
+      nmea::DecodeStatus::kError);
 }
 
 }  // namespace

@@ -337,5 +337,27 @@ TEST(Oem7Converter, InspvaxGivesFixVelocityAndAttitude) {
   EXPECT_NEAR(a.sigma_rad[2], 0.05 * std::numbers::pi / 180, 1e-8);
 }
 
+// A corrupt header claiming a 60000-byte body: the frames behind it come out at once (the
+// claim is beyond the longest real log) and, for a claim within it, at the end of the input.
+TEST(Oem7, ACorruptLengthFieldHoldsBackNoFrames) {
+  const auto good = oem7::encode_binary(message_with(sample_bodies()[0]));
+  for (const std::uint16_t claimed : {std::uint16_t{60000}, std::uint16_t{20000}}) {
+    auto corrupt = good;
+    corrupt[8] = static_cast<std::uint8_t>(claimed & 0xFF);
+    corrupt[9] = static_cast<std::uint8_t>(claimed >> 8);
+    std::vector<std::uint8_t> wire = corrupt;
+    for (int i = 0; i < 5; ++i) wire.insert(wire.end(), good.begin(), good.end());
+    Framer framer;
+    std::size_t frames = 0;
+    framer.feed(wire, [&](const Frame&) { ++frames; });
+    if (claimed == 60000) {
+      EXPECT_EQ(frames, 5U) << "before the end of input";
+    }
+    framer.finish([&](const Frame&) { ++frames; });
+    EXPECT_EQ(frames, 5U) << claimed;
+    EXPECT_EQ(framer.stats().error(FrameError::kOem7BinaryBadLength), 1U) << claimed;
+  }
+}
+
 }  // namespace
 }  // namespace zeus::gnss

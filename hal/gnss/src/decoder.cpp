@@ -23,11 +23,23 @@ void GnssDecoder::feed(std::span<const std::uint8_t> bytes, std::int64_t stamp_n
   sink_ = nullptr;
 }
 
+void GnssDecoder::finish(const Sink& sink) {
+  const Sink counting = [&](const GnssSample& s) {
+    ++stats_.samples;
+    if (sink) sink(s);
+  };
+  sink_ = &counting;
+  framer_.finish([this](const Frame& f) { on_frame(f); },
+                 [this](FrameError e, std::string_view context) {
+                   stats_.last_error = std::string(to_string(e)) + " at end of input: '" +
+                                       std::string(context) + "'";
+                 });
+  nmea_.flush(counting);
+  sink_ = nullptr;
+}
+
 void GnssDecoder::finish() {
-  framer_.finish([this](FrameError e, std::string_view context) {
-    stats_.last_error =
-        std::string(to_string(e)) + " at end of input: '" + std::string(context) + "'";
-  });
+  finish(Sink{});
 }
 
 const DecoderStats& GnssDecoder::stats() const {

@@ -111,21 +111,29 @@ void Framer::feed(std::span<const std::uint8_t> bytes, const FrameHandler& on_fr
   }
 }
 
-void Framer::finish(const ErrorHandler& on_error) {
-  if (buffered() > 0) {
+void Framer::finish(const FrameHandler& on_frame, const ErrorHandler& on_error) {
+  while (buffered() > 0) {
+    if (step(on_frame, on_error) == Step::kProgress) continue;
+    if (buffered() == 0) break;
+    // A frame still waiting for bytes that will never come.
     const std::uint8_t first = buffer_[begin_];
     if (first == '$' || first == '!') {
-      reject(FrameError::kNmeaTruncated, buffered(), buffered(), on_error);
+      reject(FrameError::kNmeaTruncated, buffered(), 1, on_error);
     } else if (first == '#' || first == '%') {
-      reject(FrameError::kOem7AsciiMalformed, buffered(), buffered(), on_error);
+      reject(FrameError::kOem7AsciiMalformed, buffered(), 1, on_error);
     } else if (first == kBinarySync0 && buffered() >= 3) {
-      reject(FrameError::kOem7BinaryBadLength, buffered(), buffered(), on_error);
+      reject(FrameError::kOem7BinaryBadLength, buffered(), 1, on_error);
     } else {
       stats_.skipped_bytes += buffered();
+      break;
     }
   }
   buffer_.clear();
   begin_ = 0;
+}
+
+void Framer::finish(const ErrorHandler& on_error) {
+  finish([](const Frame&) {}, on_error);
 }
 
 void Framer::reject(FrameError error, std::size_t context_bytes, std::size_t skip,

@@ -104,14 +104,28 @@ void NmeaAssembler::add(const nmea::Sentence& sentence, std::int64_t stamp_ns, c
     t.valid = true;
     if (sink) sink(t);
   }
-  if (!published_ && has_position_ && type == cycle_end_) publish(sink);
+  if (!published_ && has_position_ && type == cycle_end_) {
+    publish(sink);
+  } else if (published_ && !velocity_published_ && std::isfinite(velocity_.speed_mps)) {
+    // A slower sentence (1 Hz RMC on a 10 Hz GGA receiver) after the epoch was published:
+    // its speed and course still go out, as a velocity of the same epoch.
+    velocity_published_ = true;
+    if (sink) sink(current_velocity());
+  }
+}
+
+void NmeaAssembler::flush(const Sink& sink) {
+  if (!published_ && has_position_) publish(sink);
 }
 
 void NmeaAssembler::start_epoch(std::int64_t time_of_day_ns, const Sink& sink) {
   if (!published_ && has_position_) publish(sink);
   epoch_tod_ns_ = time_of_day_ns;
   published_ = false;
+  velocity_published_ = false;
   has_position_ = false;
+  gll_position_ = false;
+  simulated_ = false;
   fix_ = GnssFix{};
   velocity_ = GnssVelocity{};
   gsa_mode_ = 0;
@@ -146,6 +160,7 @@ void NmeaAssembler::merge(const nmea::Sentence& s) {
         using T = std::decay_t<decltype(m)>;
         if constexpr (std::is_same_v<T, nmea::Gga>) {
           gga_quality_ = m.quality;
+          if (m.quality == 8) simulated_ = true;
           // One GGA per constellation (GLGGA with 2 satellites) is no fix on its own.
           gga_too_few_ = m.satellites >= 0 && m.satellites < 3;
           if (m.quality > 0) set_position(m.lat_deg, m.lon_deg);
@@ -159,6 +174,7 @@ void NmeaAssembler::merge(const nmea::Sentence& s) {
           fix_.diff_age_s = m.diff_age_s;
         } else if constexpr (std::is_same_v<T, nmea::Gns>) {
           const bool any_fix = m.mode.find_first_not_of('N') != std::string::npos;
+          if (m.mode.find('S') != std::string::npos) simulated_ = true;
           if (any_fix) {
             set_position(m.lat_deg, m.lon_deg);
             fix_.alt_msl_m = m.alt_msl_m;
@@ -171,6 +187,7 @@ void NmeaAssembler::merge(const nmea::Sentence& s) {
           if (std::isfinite(m.hdop)) fix_.hdop = m.hdop;
         } else if constexpr (std::is_same_v<T, nmea::Rmc>) {
           status_active_ = m.active ? 1 : 0;
+          if (m.mode == 'S') simulated_ = true;
           if (m.active) {
             set_position(m.lat_deg, m.lon_deg);
             if (fix_.type == FixType::kNone) {
@@ -182,8 +199,19 @@ void NmeaAssembler::merge(const nmea::Sentence& s) {
           set_date(m.date, m.utc);
         } else if constexpr (std::is_same_v<T, nmea::Gll>) {
           if (status_active_ < 0) status_active_ = m.active ? 1 : 0;
-          if (m.active && !has_position_) set_position(m.lat_deg, m.lon_deg);
+          if (m.mode == 'S') simulated_ = true;
+          // The position where no richer sentence gave one. It shows in current() as gpsd shows
+          // it, but an epoch with nothing but GLL is never published as a fix.
+          if (m.active && !has_position_ && std::isfinite(m.lat_deg) && std::isfinite(m.lon_deg)) {
+            fix_.lat_deg = m.lat_deg;
+            fix_.lon_deg = m.lon_deg;
+            gll_position_ = true;
+            if (fix_.type == FixType::kNone) {
+              fix_.type = m.mode != 0 ? from_mode_letter(m.mode) : FixType::kAutonomous;
+            }
+          }
         } else if constexpr (std::is_same_v<T, nmea::Vtg>) {
+          if (m.mode == 'S') simulated_ = true;
           if (std::isfinite(m.speed_knots))
             velocity_.speed_mps = m.speed_knots * kKnotsToMps;
           else if (std::isfinite(m.speed_kmh))
@@ -221,9 +249,14 @@ GnssFix NmeaAssembler::current() const {
   // gpsd's "mode": GSA says it outright; otherwise a position with altitude is 3D.
   const bool no_fix =
       gga_quality_ == 0 || gga_too_few_ || (gga_quality_ < 0 && status_active_ == 0);
-  if (has_position_ && gsa_mode_ > 0) {
+  // A simulated solution, or one RMC/GLL calls invalid (status V), is never a fix.
+  const bool invalid = simulated_ || status_active_ == 0;
+  const bool positioned = has_position_ || gll_position_;
+  if (invalid) {
+    f.dimension = 1;
+  } else if (positioned && gsa_mode_ > 0) {
     f.dimension = static_cast<std::uint8_t>(gsa_mode_);
-  } else if (!has_position_ || no_fix) {
+  } else if (!positioned || no_fix) {
     f.dimension = 1;
   } else {
     f.dimension = std::isfinite(f.alt_msl_m) ? 3 : 2;

@@ -35,6 +35,14 @@ Rmc decode_rmc(const Fields& f) {
   m.course_deg = f.number(7, "course");
   m.date = f.date_ddmmyy(8);
   m.magvar_deg = f.number(9, "magnetic variation");
+  // Some receivers leave out the variation's E/W: "...,181207,0,A*75" ends with the mode.
+  const bool mode_in_variation_field =
+      f.size() == 11 && f.raw(10).size() == 1 &&
+      std::string_view("ADFMNPRS").find(f.raw(10)[0]) != std::string_view::npos;
+  if (mode_in_variation_field) {
+    m.mode = f.letter(10, "mode", "ADEFMNPRS");
+    return m;
+  }
   if (f.letter(10, "variation E/W", "EW") == 'W') m.magvar_deg = -m.magvar_deg;
   m.mode = f.letter(11, "mode", "ADEFMNPRS");
   return m;
@@ -81,7 +89,12 @@ Gsa decode_gsa(const Fields& f) {
   m.pdop = f.number(14, "PDOP");
   m.hdop = f.number(15, "HDOP");
   m.vdop = f.number(16, "VDOP");
-  m.system_id = f.integer(17, "system id", -1);
+  // NMEA 4.11 puts the system id here; some receivers a fourth DOP ("...,2.1,1.1,1.8,1.2").
+  if (f.raw(17).find('.') == std::string_view::npos) {
+    m.system_id = f.integer(17, "system id", -1);
+  } else {
+    (void)f.number(17, "fourth DOP");
+  }
   return m;
 }
 
@@ -122,8 +135,10 @@ Zda decode_zda(const Fields& f) {
     if (year < 1980 || year > 9999) f.fail(3, "year", "is not 1980..9999");
     m.date = Date{year, static_cast<unsigned>(month), static_cast<unsigned>(day)};
   }
-  m.zone_hours = f.integer(4, "zone hours", 0);
-  m.zone_minutes = f.integer(5, "zone minutes", 0);
+  m.zone_hours = f.signed_integer(4, "zone hours", 0);  // "-05": five hours west
+  m.zone_minutes = f.signed_integer(5, "zone minutes", 0);
+  if (m.zone_hours < -13 || m.zone_hours > 13) f.fail(4, "zone hours", "is not -13..13");
+  if (m.zone_minutes < -59 || m.zone_minutes > 59) f.fail(5, "zone minutes", "is not -59..59");
   return m;
 }
 

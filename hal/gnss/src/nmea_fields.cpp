@@ -39,6 +39,16 @@ int Fields::integer(std::size_t i, const char* what, int fallback) const {
   return v;
 }
 
+int Fields::signed_integer(std::size_t i, const char* what, int fallback) const {
+  if (empty(i)) return fallback;
+  std::string_view s = raw(i);
+  const bool negative = s[0] == '-';
+  if (s[0] == '-' || s[0] == '+') s.remove_prefix(1);
+  int v = 0;
+  if (!parse_unsigned(s, v)) fail(i, what, "is not an integer");
+  return negative ? -v : v;
+}
+
 char Fields::letter(std::size_t i, const char* what, std::string_view allowed) const {
   if (empty(i)) return 0;
   if (raw(i).size() != 1 || allowed.find(raw(i)[0]) == std::string_view::npos) {

@@ -30,6 +30,7 @@ class Fields {
 
   double number(std::size_t i, const char* what) const;  // NaN when empty
   int integer(std::size_t i, const char* what, int fallback) const;
+  int signed_integer(std::size_t i, const char* what, int fallback) const;       // "-05", "+03"
   char letter(std::size_t i, const char* what, std::string_view allowed) const;  // 0 if empty
   // ddmm.mmmm + N/S (or dddmm.mmmm + E/W); NaN when empty.
   double angle(std::size_t value, std::size_t hemisphere, bool latitude) const;

@@ -41,7 +41,9 @@ class GnssDecoder {
 
   // stamp_ns: host monotonic time these bytes arrived; samples completed by them carry it.
   void feed(std::span<const std::uint8_t> bytes, std::int64_t stamp_ns, const Sink& sink);
-  // End of a finite input (file): a pending partial frame counts as truncated.
+  // End of a finite input (file): a pending partial frame counts as truncated, frames behind
+  // it are still decoded, and the last NMEA epoch is published to `sink`.
+  void finish(const Sink& sink);
   void finish();
   const DecoderStats& stats() const;
 

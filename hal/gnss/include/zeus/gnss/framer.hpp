@@ -56,9 +56,12 @@ struct Frame {
 };
 
 struct FramerOptions {
-  std::size_t max_line_bytes = 1024;         // NMEA sentence limit (the standard says 82)
-  std::size_t max_ascii_bytes = 32 * 1024;   // OEM7 ASCII logs (RANGEA runs to kilobytes)
-  std::size_t max_binary_bytes = 64 * 1024;  // OEM7 binary frame limit
+  std::size_t max_line_bytes = 1024;        // NMEA sentence limit (the standard says 82)
+  std::size_t max_ascii_bytes = 32 * 1024;  // OEM7 ASCII logs (RANGEA runs to kilobytes)
+  // OEM7 binary frame limit: the longest real log (RANGE with 512 observations of 44 bytes,
+  // header and CRC, about 22.6 kB), so a corrupt length field holds back the frames behind it
+  // for at most that many bytes before the scan resynchronises.
+  std::size_t max_binary_bytes = 24 * 1024;
 };
 
 class Framer {
@@ -72,7 +75,9 @@ class Framer {
   // every rejected one (context: the first bytes of the damaged frame).
   void feed(std::span<const std::uint8_t> bytes, const FrameHandler& on_frame,
             const ErrorHandler& on_error = {});
-  // End of input: a pending partial frame is counted as truncated.
+  // End of input: a pending partial frame is counted as truncated and the bytes after its sync
+  // are scanned again, so frames behind a corrupt length field are still handed out.
+  void finish(const FrameHandler& on_frame, const ErrorHandler& on_error = {});
   void finish(const ErrorHandler& on_error = {});
   const FramerStats& stats() const { return stats_; }
   std::size_t buffered() const { return buffer_.size() - begin_; }

@@ -18,6 +18,8 @@ class NmeaAssembler {
   using Sink = std::function<void(const GnssSample&)>;
 
   void add(const nmea::Sentence& sentence, std::int64_t stamp_ns, const Sink& sink);
+  // End of input: publishes the epoch being assembled, which no next epoch will close.
+  void flush(const Sink& sink);
   // The epoch being assembled (what the newest sentences say), published or not.
   GnssFix current() const;
   GnssVelocity current_velocity() const;
@@ -32,7 +34,10 @@ class NmeaAssembler {
   // Epoch state.
   std::int64_t epoch_tod_ns_ = -1;
   bool published_ = false;
-  bool has_position_ = false;
+  bool velocity_published_ = false;
+  bool has_position_ = false;  // from GGA, GNS or RMC: what a published fix needs
+  bool gll_position_ = false;  // from GLL alone
+  bool simulated_ = false;     // GGA quality 8 or mode indicator S: never a fix
   GnssFix fix_;
   GnssVelocity velocity_;
   int gsa_mode_ = 0;
