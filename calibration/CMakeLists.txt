@@ -1,5 +1,18 @@
 # Camera intrinsics and camera-LIDAR extrinsics from a checkerboard (docs/calibration.md).
 zeus_library(NAME zeus_calibration
-  SOURCES src/board.cpp src/pose_refinement.cpp
+  SOURCES
+    src/yaml_util.cpp
+    src/board.cpp
+    src/camera_model.cpp
+    src/camera_io.cpp
+    src/cloud_io.cpp
+    src/corners.cpp
+    src/intrinsics.cpp
+    src/camera_board.cpp
+    src/lidar_board.cpp
+    src/extrinsics.cpp
+    src/result_io.cpp
+    src/overlay.cpp
+    src/dataset.cpp
   PUBLIC_LIBS zeus::opencv Eigen3::Eigen
-  PRIVATE_LIBS Ceres::ceres)
+  PRIVATE_LIBS zeus::pcl Ceres::ceres yaml-cpp fmt::fmt Threads::Threads)

@@ -1,2 +1,3 @@
-zeus_gtest(NAME zeus_calibration_tests SOURCES test_pose_refinement.cpp LIBS zeus_calibration
-  LABELS unit)
+# Calibration: formats and algorithms (unit), the synthetic rig, the ACFR corpus (corpus).
+zeus_gtest(NAME zeus_calibration_io_tests SOURCES io_test.cpp
+  LIBS zeus_calibration zeus::pcl LABELS unit)

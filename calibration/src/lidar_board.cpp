@@ -1,0 +1,344 @@
+#include "zeus/calibration/lidar_board.hpp"
+
+#include <fmt/format.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <opencv2/imgproc.hpp>
+
+namespace zeus::calibration {
+namespace {
+
+using Indices = std::vector<int>;
+
+double neighbour_angle(const Cloud& cloud, const BoardSearchOptions& options) {
+  if (options.neighbour_angle_rad > 0) return options.neighbour_angle_rad;
+  if (!cloud.has_ring()) return 0.06;
+  // Mean elevation of each ring, then the widest gap between consecutive rings.
+  std::map<int, std::pair<double, int>> sums;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const auto& p = cloud.points[i];
+    auto& s = sums[cloud.ring[i]];
+    s.first += std::atan2(p.z(), std::hypot(p.x(), p.y()));
+    ++s.second;
+  }
+  std::vector<double> elevations;
+  for (const auto& [ring, s] : sums) elevations.push_back(s.first / s.second);
+  std::sort(elevations.begin(), elevations.end());
+  double widest = 0;
+  for (std::size_t i = 1; i < elevations.size(); ++i) {
+    widest = std::max(widest, elevations[i] - elevations[i - 1]);
+  }
+  return widest > 0 ? std::clamp(1.5 * widest, 0.005, 0.15) : 0.06;
+}
+
+// Neighbouring returns on one surface are close in direction and in relative range whatever
+// the distance, so clusters are found in (azimuth, elevation, log range) space.
+pcl::PointCloud<pcl::PointXYZ>::Ptr angular_space(const Cloud& cloud, const Indices& idx,
+                                                  double angle, double range_ratio) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+  out->reserve(idx.size());
+  const double w = angle / range_ratio;
+  for (int i : idx) {
+    const auto& p = cloud.points[static_cast<std::size_t>(i)];
+    const double r = p.norm();
+    out->push_back(pcl::PointXYZ(static_cast<float>(std::atan2(p.y(), p.x())),
+                                 static_cast<float>(std::asin(std::clamp(p.z() / r, -1.0, 1.0))),
+                                 static_cast<float>(w * std::log(r))));
+  }
+  return out;
+}
+
+std::vector<Indices> clusters(const Cloud& cloud, const Indices& idx, double angle,
+                              double range_ratio, int min_points) {
+  std::vector<Indices> out;
+  if (static_cast<int>(idx.size()) < min_points) return out;
+  const auto space = angular_space(cloud, idx, angle, range_ratio);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(space);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(angle);
+  ec.setMinClusterSize(min_points);
+  ec.setMaxClusterSize(static_cast<int>(idx.size()));
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(space);
+  std::vector<pcl::PointIndices> found;
+  ec.extract(found);
+  for (const auto& c : found) {
+    Indices mapped;
+    mapped.reserve(c.indices.size());
+    for (int j : c.indices) mapped.push_back(idx[static_cast<std::size_t>(j)]);
+    out.push_back(std::move(mapped));
+  }
+  return out;
+}
+
+Indices ransac_plane(const Cloud& cloud, const Indices& idx, double threshold, int iterations) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
+  pts->reserve(idx.size());
+  for (int i : idx) {
+    const auto& p = cloud.points[static_cast<std::size_t>(i)];
+    pts->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                 static_cast<float>(p.z())));
+  }
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(threshold);
+  seg.setMaxIterations(iterations);
+  seg.setOptimizeCoefficients(false);
+  seg.setInputCloud(pts);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  seg.segment(inliers, coefficients);
+  Indices out;
+  out.reserve(inliers.indices.size());
+  for (int j : inliers.indices) out.push_back(idx[static_cast<std::size_t>(j)]);
+  return out;
+}
+
+Indices minus(const Indices& all, const Indices& removed) {
+  std::vector<char> gone(*std::max_element(all.begin(), all.end()) + 1, 0);
+  for (int i : removed) {
+    if (i < static_cast<int>(gone.size())) gone[static_cast<std::size_t>(i)] = 1;
+  }
+  Indices out;
+  for (int i : all) {
+    if (!gone[static_cast<std::size_t>(i)]) out.push_back(i);
+  }
+  return out;
+}
+
+// In-plane basis for 2D measurements of a segment.
+void plane_basis(const Eigen::Vector3d& n, Eigen::Vector3d& u, Eigen::Vector3d& v) {
+  u = n.unitOrthogonal();
+  v = n.cross(u);
+}
+
+double diameter_of(const std::vector<cv::Point2f>& hull) {
+  double best = 0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    for (std::size_t j = i + 1; j < hull.size(); ++j) {
+      best = std::max(best, static_cast<double>(cv::norm(hull[i] - hull[j])));
+    }
+  }
+  return best;
+}
+
+// Fits, measures and judges one planar segment; empty `how` with the reason in `why` if it is
+// not board-like.
+LidarBoard judge(const Cloud& cloud, const Indices& idx, const BoardSpec& board,
+                 const BoardSearchOptions& options, double min_coverage, std::string& why) {
+  LidarBoard b;
+  std::vector<Eigen::Vector3d> pts;
+  for (int i : idx) pts.push_back(cloud.points[static_cast<std::size_t>(i)]);
+  Indices kept = idx;
+  for (int round = 0; round < 2; ++round) {
+    b.rms_m = fit_plane(pts, b.normal, b.distance, b.centroid);
+    const double cut = std::max(3.0 * b.rms_m, 0.01);
+    std::vector<Eigen::Vector3d> inliers;
+    Indices inlier_idx;
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      if (std::abs(b.normal.dot(pts[j]) - b.distance) <= cut) {
+        inliers.push_back(pts[j]);
+        inlier_idx.push_back(kept[j]);
+      }
+    }
+    pts = std::move(inliers);
+    kept = std::move(inlier_idx);
+    if (static_cast<int>(pts.size()) < options.min_points) break;
+  }
+  if (static_cast<int>(pts.size()) < options.min_points) {
+    why = fmt::format("{} points after the plane fit", pts.size());
+    return {};
+  }
+  b.rms_m = fit_plane(pts, b.normal, b.distance, b.centroid);
+  Eigen::Vector3d u, v;
+  plane_basis(b.normal, u, v);
+  std::vector<cv::Point2f> flat;
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = p - b.centroid;
+    flat.emplace_back(static_cast<float>(q.dot(u)), static_cast<float>(q.dot(v)));
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(flat, hull);
+  const double area = cv::contourArea(hull);
+  const double diameter = diameter_of(hull);
+  b.coverage = area / board.area();
+  const double max_diameter =
+      board.diagonal() * (1.0 + options.size_tolerance) + 2.0 * options.plane_threshold_m;
+  if (b.rms_m > options.max_rms_m) {
+    why = fmt::format("not flat ({:.0f} mm RMS)", b.rms_m * 1e3);
+    return {};
+  }
+  if (diameter > max_diameter) {
+    why = fmt::format("larger than the board ({:.2f} m across, board diagonal {:.2f} m)", diameter,
+                      board.diagonal());
+    return {};
+  }
+  const cv::RotatedRect box = cv::minAreaRect(flat);
+  if (box.size.area() > board.area() * (1.0 + options.size_tolerance) * 1.3) {
+    why = fmt::format("wider than the board ({:.2f}x{:.2f} m)", box.size.width, box.size.height);
+    return {};
+  }
+  if (b.coverage < min_coverage) {
+    why = fmt::format("too small ({:.0f}% of the board's area)", b.coverage * 100);
+    return {};
+  }
+  b.points = pts;
+  // Edges: the outermost return of each scan line on each side; without rings, the hull.
+  if (cloud.has_ring()) {
+    std::map<int, std::vector<std::pair<double, Eigen::Vector3d>>> lines;
+    for (std::size_t j = 0; j < kept.size(); ++j) {
+      const auto& p = cloud.points[static_cast<std::size_t>(kept[j])];
+      lines[cloud.ring[static_cast<std::size_t>(kept[j])]].emplace_back(std::atan2(p.y(), p.x()),
+                                                                        p);
+    }
+    for (auto& [ring, line] : lines) {
+      if (line.size() < 3) continue;
+      std::sort(line.begin(), line.end(),
+                [](const auto& a, const auto& c) { return a.first < c.first; });
+      b.edges.push_back(line.front().second);
+      b.edges.push_back(line.back().second);
+    }
+  } else {
+    for (const auto& h : hull) {
+      b.edges.push_back(b.centroid + u * static_cast<double>(h.x) + v * static_cast<double>(h.y));
+    }
+  }
+  b.score = std::min(b.coverage, 1.0) - 2.0 * std::max(0.0, b.coverage - 1.0) -
+            0.2 * b.rms_m / options.max_rms_m;
+  return b;
+}
+
+}  // namespace
+
+double fit_plane(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d& normal,
+                 double& distance, Eigen::Vector3d& centroid) {
+  centroid.setZero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(std::max<std::size_t>(points.size(), 1));
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) scatter += (p - centroid) * (p - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  normal = eig.eigenvectors().col(0);
+  if (normal.dot(centroid) < 0) normal = -normal;
+  distance = normal.dot(centroid);
+  return std::sqrt(std::max(0.0, eig.eigenvalues()(0)) /
+                   static_cast<double>(std::max<std::size_t>(points.size(), 1)));
+}
+
+BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
+                                  const BoardSearchOptions& options) {
+  BoardSearch search;
+  if (cloud.points.size() < static_cast<std::size_t>(options.min_points)) return search;
+  const double angle = neighbour_angle(cloud, options);
+  Indices remaining(cloud.points.size());
+  for (std::size_t i = 0; i < remaining.size(); ++i) remaining[i] = static_cast<int>(i);
+
+  // Peel off the big surfaces (floor, walls, ceiling) so that a board on a stand is not joined
+  // to them through the stand. RANSAC finds them quickly because they hold most of the points.
+  const double large = 2.0 * board.diagonal();
+  for (int peel = 0; peel < 8 && static_cast<int>(remaining.size()) > options.min_points; ++peel) {
+    const Indices plane = ransac_plane(cloud, remaining, options.plane_threshold_m, 200);
+    if (static_cast<int>(plane.size()) < 10 * options.min_points) break;
+    Indices removed;
+    for (const auto& c :
+         clusters(cloud, plane, angle, options.neighbour_range_ratio, options.min_points)) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+      for (int i : c) {
+        lo = lo.cwiseMin(cloud.points[static_cast<std::size_t>(i)]);
+        hi = hi.cwiseMax(cloud.points[static_cast<std::size_t>(i)]);
+      }
+      if ((hi - lo).norm() > large) removed.insert(removed.end(), c.begin(), c.end());
+    }
+    if (removed.empty()) break;
+    remaining = minus(remaining, removed);
+  }
+
+  for (const auto& object :
+       clusters(cloud, remaining, angle, options.neighbour_range_ratio, options.min_points)) {
+    Indices left = object;
+    for (int plane_no = 0; plane_no < 3 && static_cast<int>(left.size()) >= options.min_points;
+         ++plane_no) {
+      const Indices plane = ransac_plane(cloud, left, options.plane_threshold_m, 100);
+      if (static_cast<int>(plane.size()) < options.min_points) break;
+      for (const auto& part :
+           clusters(cloud, plane, angle, options.neighbour_range_ratio, options.min_points)) {
+        ++search.segments;
+        std::string why;
+        LidarBoard b = judge(cloud, part, board, options, options.min_coverage, why);
+        if (b.points.empty()) {
+          const auto& c = cloud.points[static_cast<std::size_t>(part.front())];
+          search.rejected.push_back(
+              fmt::format("segment of {} points near ({:.1f}, {:.1f}, "
+                          "{:.1f}) m: {}",
+                          part.size(), c.x(), c.y(), c.z(), why));
+          continue;
+        }
+        b.how = "segmented";
+        search.candidates.push_back(std::move(b));
+      }
+      left = minus(left, plane);
+    }
+  }
+  std::sort(search.candidates.begin(), search.candidates.end(),
+            [](const LidarBoard& a, const LidarBoard& b) { return a.score > b.score; });
+  if (static_cast<int>(search.candidates.size()) > options.max_candidates) {
+    search.candidates.resize(static_cast<std::size_t>(options.max_candidates));
+  }
+  return search;
+}
+
+LidarBoard find_board_near(const Cloud& cloud, const BoardSpec& board,
+                           const std::array<Eigen::Vector3d, 4>& outline,
+                           const BoardSearchOptions& options, std::string& why) {
+  const Eigen::Vector3d centre = (outline[0] + outline[1] + outline[2] + outline[3]) / 4.0;
+  Eigen::Vector3d n = (outline[1] - outline[0]).cross(outline[3] - outline[0]).normalized();
+  if (n.dot(centre) < 0) n = -n;
+  const Eigen::Vector3d ex = (outline[1] - outline[0]).normalized();
+  const Eigen::Vector3d ey = n.cross(ex);
+  const double hx = (outline[1] - outline[0]).norm() / 2.0;
+  const double hy = (outline[3] - outline[0]).norm() / 2.0;
+  // The extrinsic guess is only approximately right: search a margin around the prediction.
+  const double margin = std::max(0.15, 0.05 * centre.norm());
+  Indices near;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3d q = cloud.points[i] - centre;
+    if (std::abs(q.dot(n)) <= margin && std::abs(q.dot(ex)) <= hx + margin &&
+        std::abs(q.dot(ey)) <= hy + margin) {
+      near.push_back(static_cast<int>(i));
+    }
+  }
+  if (static_cast<int>(near.size()) < options.min_points) {
+    why = fmt::format("only {} returns where the camera sees the board", near.size());
+    return {};
+  }
+  const Indices plane = ransac_plane(cloud, near, options.plane_threshold_m, 200);
+  const double angle = neighbour_angle(cloud, options);
+  auto parts = clusters(cloud, plane, angle, options.neighbour_range_ratio, options.min_points);
+  if (parts.empty()) {
+    why = "no planar patch where the camera sees the board";
+    return {};
+  }
+  std::sort(parts.begin(), parts.end(),
+            [](const Indices& a, const Indices& b) { return a.size() > b.size(); });
+  LidarBoard b = judge(cloud, parts.front(), board, options, options.min_coverage / 2, why);
+  if (b.points.empty()) return b;
+  if (std::acos(std::clamp(std::abs(b.normal.dot(n)), 0.0, 1.0)) > 0.2) {
+    why = fmt::format("the patch where the camera sees the board is tilted {:.0f} deg from it",
+                      std::acos(std::clamp(std::abs(b.normal.dot(n)), 0.0, 1.0)) * 57.3);
+    return {};
+  }
+  b.how = "guided";
+  return b;
+}
+
+}  // namespace zeus::calibration

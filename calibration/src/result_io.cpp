@@ -1,0 +1,194 @@
+#include "zeus/calibration/result_io.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <sstream>
+
+#include "yaml_util.hpp"
+#include "zeus/calibration/error.hpp"
+
+namespace zeus::calibration {
+namespace {
+
+std::string matrix_yaml(const Eigen::Matrix4d& m, const char* indent) {
+  std::string out;
+  for (int r = 0; r < 4; ++r) {
+    out += fmt::format("{}- [{:.9f}, {:.9f}, {:.9f}, {:.9f}]\n", indent, m(r, 0), m(r, 1), m(r, 2),
+                       m(r, 3));
+  }
+  return out;
+}
+
+std::string transform_block(const RigidTransform& cl) {
+  const RigidTransform lc = cl.inverse();
+  const Eigen::Quaterniond q_cl(cl.rotation), q_lc(lc.rotation);
+  const Eigen::Vector3d rpy_cl = rpy_of(cl.rotation), rpy_lc = rpy_of(lc.rotation);
+  std::string out;
+  out += "# p_camera = T_camera_lidar * p_lidar (metres); T_lidar_camera is its inverse.\n";
+  out += "T_camera_lidar:\n" + matrix_yaml(cl.matrix(), "  ");
+  out += "T_lidar_camera:\n" + matrix_yaml(lc.matrix(), "  ");
+  out += fmt::format("translation_camera_lidar_m: [{:.6f}, {:.6f}, {:.6f}]\n", cl.translation.x(),
+                     cl.translation.y(), cl.translation.z());
+  out += fmt::format("quaternion_camera_lidar_xyzw: [{:.9f}, {:.9f}, {:.9f}, {:.9f}]\n", q_cl.x(),
+                     q_cl.y(), q_cl.z(), q_cl.w());
+  out += "# roll, pitch, yaw in radians with R = Rz(yaw) * Ry(pitch) * Rx(roll)\n";
+  out += fmt::format("rpy_camera_lidar_rad: [{:.9f}, {:.9f}, {:.9f}]\n", rpy_cl.x(), rpy_cl.y(),
+                     rpy_cl.z());
+  out += fmt::format("translation_lidar_camera_m: [{:.6f}, {:.6f}, {:.6f}]\n", lc.translation.x(),
+                     lc.translation.y(), lc.translation.z());
+  out += fmt::format("quaternion_lidar_camera_xyzw: [{:.9f}, {:.9f}, {:.9f}, {:.9f}]\n", q_lc.x(),
+                     q_lc.y(), q_lc.z(), q_lc.w());
+  out += fmt::format("rpy_lidar_camera_rad: [{:.9f}, {:.9f}, {:.9f}]\n", rpy_lc.x(), rpy_lc.y(),
+                     rpy_lc.z());
+  return out;
+}
+
+std::vector<double> numbers_in(const std::string& line, const std::string& source, int line_no) {
+  std::vector<double> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stod(cell, &used));
+      if (cell.find_first_not_of(" \t\r", used) != std::string::npos)
+        throw std::invalid_argument(cell);
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("{}:{}: not a number ({})", source, line_no, cell));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::Vector3d rpy_of(const Eigen::Matrix3d& r) {
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(r(2, 1), r(2, 2));
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  return {roll, pitch, yaw};
+}
+
+Eigen::Matrix3d rotation_of_rpy(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+std::string acfr_csv(const RigidTransform& camera_lidar) {
+  const RigidTransform lc = camera_lidar.inverse();
+  const Eigen::Vector3d rpy = rpy_of(lc.rotation);
+  return fmt::format("roll,pitch,yaw,x,y,z\n{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", rpy.x(),
+                     rpy.y(), rpy.z(), lc.translation.x(), lc.translation.y(), lc.translation.z());
+}
+
+std::string transform_to_yaml(const RigidTransform& camera_lidar) {
+  return transform_block(camera_lidar);
+}
+
+std::string result_to_yaml(const ExtrinsicsResult& r, const std::string& tool_version) {
+  std::string out = fmt::format("# zeus-calib {} extrinsics\n", tool_version);
+  out += transform_block(r.camera_lidar);
+  const Eigen::Vector3d sr = r.sigma_rotation_deg(), st = r.sigma_translation_mm();
+  const Eigen::Vector3d st_lc =
+      r.covariance_lidar_camera.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt() * 1e3;
+  out += "# 1-sigma: rotation about the camera's x, y, z axes; translation of t_camera_lidar\n";
+  out += "# and of t_lidar_camera (the camera's origin in LIDAR coordinates).\n";
+  out += fmt::format(
+      "sigma:\n  rotation_deg: [{:.4f}, {:.4f}, {:.4f}]\n  translation_camera_lidar_mm: [{:.2f}, "
+      "{:.2f}, {:.2f}]\n  translation_lidar_camera_mm: [{:.2f}, {:.2f}, {:.2f}]\n",
+      sr.x(), sr.y(), sr.z(), st.x(), st.y(), st.z(), st_lc.x(), st_lc.y(), st_lc.z());
+  out += fmt::format("trustworthy: {}\n", r.trustworthy ? "true" : "false");
+  out += "warnings:\n";
+  if (r.warnings.empty()) out.pop_back(), out += " []\n";
+  for (const auto& w : r.warnings) out += fmt::format("  - \"{}\"\n", w);
+  out += fmt::format("poses_used: {}\nmean_corner_reprojection_px: {:.3f}\nposes:\n", r.used,
+                     r.mean_corner_rms_px);
+  for (const auto& p : r.poses) {
+    if (p.used) {
+      out += fmt::format(
+          "  - {{name: {}, used: true, board: {}, lidar_points: {}, edge_points: {}, "
+          "plane_rms_mm: {:.1f}, plane_mean_mm: {:.1f}, edge_rms_mm: {:.1f}, corner_rms_px: "
+          "{:.3f}, distance_m: {:.2f}}}\n",
+          p.name, p.how, p.lidar.points.size(), p.lidar.edges.size(), p.plane_rms_m * 1e3,
+          p.plane_mean_m * 1e3, p.edge_rms_m * 1e3, p.corner_rms_px, p.camera.distance);
+    } else {
+      out += fmt::format("  - {{name: {}, used: false, reason: \"{}\"}}\n", p.name, p.reason);
+    }
+  }
+  out += "# ACFR cam_lidar_calibration form (T_lidar_camera as roll,pitch,yaw,x,y,z):\n";
+  out += "acfr_csv: |\n";
+  std::stringstream csv(acfr_csv(r.camera_lidar));
+  std::string line;
+  while (std::getline(csv, line)) out += "  " + line + "\n";
+  return out;
+}
+
+RigidTransform parse_acfr_csv(const std::string& text, const std::string& source) {
+  std::stringstream in(text);
+  std::string line;
+  int line_no = 0;
+  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line_no == 1) {
+      if (line.rfind("roll,pitch,yaw,x,y,z", 0) != 0) {
+        throw InputError(fmt::format("{}:1: expected the header roll,pitch,yaw,x,y,z", source));
+      }
+      continue;
+    }
+    const auto v = numbers_in(line, source, line_no);
+    if (v.size() != 6) {
+      throw InputError(
+          fmt::format("{}:{}: expected 6 numbers, found {}", source, line_no, v.size()));
+    }
+    for (int i = 0; i < 6; ++i) sum(i) += v[static_cast<std::size_t>(i)];
+    ++rows;
+  }
+  if (rows == 0) throw InputError(fmt::format("{}: no rows after the header", source));
+  sum /= rows;
+  RigidTransform lc;
+  lc.rotation = rotation_of_rpy(sum(0), sum(1), sum(2));
+  lc.translation = sum.tail<3>();
+  return lc.inverse();
+}
+
+RigidTransform read_transform(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  const std::string src = path.string();
+  if (s.rfind("roll,pitch,yaw,x,y,z", 0) == 0) return parse_acfr_csv(s, src);
+  const YAML::Node doc = yaml::load_text(s, src);
+  yaml::require_keys_known(
+      src, doc,
+      {"T_camera_lidar", "T_lidar_camera", "translation_camera_lidar_m",
+       "quaternion_camera_lidar_xyzw", "rpy_camera_lidar_rad", "translation_lidar_camera_m",
+       "quaternion_lidar_camera_xyzw", "rpy_lidar_camera_rad", "sigma", "trustworthy", "warnings",
+       "poses_used", "mean_corner_reprojection_px", "poses", "acfr_csv"});
+  const YAML::Node m = yaml::require(src, doc, "T_camera_lidar");
+  if (!m.IsSequence() || m.size() != 4) yaml::fail(src, m, "T_camera_lidar", "expected 4 rows");
+  Eigen::Matrix4d t;
+  for (std::size_t r = 0; r < 4; ++r) {
+    const auto row = yaml::as_doubles(src, m[r], fmt::format("T_camera_lidar[{}]", r), 4);
+    for (std::size_t c = 0; c < 4; ++c)
+      t(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
+  }
+  RigidTransform out;
+  out.rotation = t.topLeftCorner<3, 3>();
+  out.translation = t.topRightCorner<3, 1>();
+  if ((out.rotation * out.rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-5 ||
+      out.rotation.determinant() < 0) {
+    yaml::fail(src, m, "T_camera_lidar", "the rotation part is not a rotation");
+  }
+  return out;
+}
+
+}  // namespace zeus::calibration
