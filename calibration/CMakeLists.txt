@@ -16,3 +16,5 @@ zeus_library(NAME zeus_calibration
     src/dataset.cpp
   PUBLIC_LIBS zeus::opencv Eigen3::Eigen
   PRIVATE_LIBS zeus::pcl Ceres::ceres yaml-cpp fmt::fmt Threads::Threads)
+
+zeus_executable(NAME zeus-calib SOURCES tool/main.cpp LIBS zeus_calibration CLI11::CLI11 fmt::fmt)

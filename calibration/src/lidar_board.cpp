@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
@@ -238,6 +239,8 @@ double fit_plane(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d& no
 BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
                                   const BoardSearchOptions& options) {
   BoardSearch search;
+  // RANSAC's degenerate-sample notes are expected on sparse clusters; reasons are reported here.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   if (cloud.points.size() < static_cast<std::size_t>(options.min_points)) return search;
   const double angle = neighbour_angle(cloud, options);
   Indices remaining(cloud.points.size());
