@@ -1,3 +1,8 @@
 # Calibration: formats and algorithms (unit), the synthetic rig, the ACFR corpus (corpus).
 zeus_gtest(NAME zeus_calibration_io_tests SOURCES io_test.cpp
   LIBS zeus_calibration zeus::pcl LABELS unit)
+zeus_gtest(NAME zeus_calibration_corpus_tests SOURCES acfr_corpus_test.cpp
+  LIBS zeus_calibration LABELS corpus TIMEOUT 300)
+zeus_gtest(NAME zeus_calibration_synthetic_tests SOURCES synthetic_rig_test.cpp
+  LIBS zeus_calibration zeus_hal_lidar LABELS slow TIMEOUT 1800)
+zeus_benchmark(NAME bench_calibration SOURCES ../bench/bench_calibration.cpp LIBS zeus_calibration)

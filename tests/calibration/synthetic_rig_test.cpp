@@ -1,0 +1,216 @@
+// A synthetic rig with known truth: a pinhole camera and a spinning LIDAR (VLP-16's beam
+// layout, or HDL-64E's from a real unit's calibration file through the hal/lidar reader) see a
+// board in 20 poses inside a room; range noise 2 cm along each beam, corner noise 0.5 px. The
+// whole pipeline runs on it: board search in the full cloud, matching, closed form, Ceres.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "zeus/calibration/extrinsics.hpp"
+#include "zeus/calibration/result_io.hpp"
+#include "zeus/lidar/calibration.hpp"
+
+namespace zc = zeus::calibration;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Beam {
+  double elevation;
+  double azimuth_offset;
+};
+
+std::vector<Beam> vlp16() {
+  std::vector<Beam> beams;
+  for (int i = 0; i < 16; ++i) beams.push_back({(-15.0 + 2.0 * i) * kDeg, 0.0});
+  return beams;
+}
+
+std::vector<Beam> hdl64e() {
+  const auto cal = zeus::lidar::load_calibration(std::filesystem::path(ZEUS_SHARED_DATA) /
+                                                 "velodyne/calibration/64e_utexas.yaml");
+  std::vector<Beam> beams;
+  for (const auto& l : cal.lasers) beams.push_back({l.vert_correction_rad, l.rot_correction_rad});
+  return beams;
+}
+
+zc::CameraModel camera() {
+  zc::CameraModel c;
+  c.width = 1600;
+  c.height = 1200;
+  c.fx = 1000;
+  c.fy = 1002;
+  c.cx = 805;
+  c.cy = 598;
+  c.distortion = {-0.05, 0.01, 0.0005, -0.0003, 0.0};
+  return c;
+}
+
+struct Rig {
+  zc::RigidTransform truth;  // T_camera_lidar
+  std::vector<zc::PoseInput> poses;
+};
+
+// Nearest hit of a ray from the LIDAR origin with the board or the room around it.
+double cast(const Eigen::Vector3d& dir, const std::array<Eigen::Vector3d, 4>& board) {
+  double best = 1e9;
+  auto plane = [&](const Eigen::Vector3d& n, double d) {
+    const double den = n.dot(dir);
+    if (std::abs(den) < 1e-9) return;
+    const double s = d / den;
+    if (s > 0.3 && s < best) best = s;
+  };
+  plane({0, 0, 1}, -1.6);  // floor
+  plane({0, 0, 1}, 3.0);   // ceiling
+  plane({1, 0, 0}, 12.0);
+  plane({1, 0, 0}, -12.0);
+  plane({0, 1, 0}, 9.0);
+  plane({0, 1, 0}, -9.0);
+  const Eigen::Vector3d ex = board[1] - board[0], ey = board[3] - board[0];
+  const Eigen::Vector3d n = ex.cross(ey).normalized();
+  const double den = n.dot(dir);
+  if (std::abs(den) > 1e-9) {
+    const double s = n.dot(board[0]) / den;
+    const Eigen::Vector3d q = s * dir - board[0];
+    const double u = q.dot(ex) / ex.squaredNorm(), v = q.dot(ey) / ey.squaredNorm();
+    if (s > 0.3 && s < best && u >= 0 && u <= 1 && v >= 0 && v <= 1) best = s;
+  }
+  return best;
+}
+
+Rig make_rig(unsigned seed, const std::vector<Beam>& beams, double azimuth_step,
+             const zc::BoardSpec& board, const zc::CameraModel& cam) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::normal_distribution<double> range_noise(0.0, 0.02), pixel_noise(0.0, 0.5);
+  Rig rig;
+  // LIDAR x forward, z up; camera z forward, y down; mounted 25 cm below and 12 cm aside.
+  Eigen::Matrix3d base;
+  base << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  rig.truth.rotation = base * zc::rotation_of_rpy(2.0 * kDeg * uni(rng), 2.0 * kDeg * uni(rng),
+                                                  3.0 * kDeg * uni(rng));
+  rig.truth.translation =
+      Eigen::Vector3d(0.12, -0.25, -0.08) + 0.05 * Eigen::Vector3d(uni(rng), uni(rng), uni(rng));
+  const zc::RigidTransform lidar_camera = rig.truth.inverse();
+  const auto object = zc::board_corners(board);
+  while (rig.poses.size() < 20) {
+    const double z = 2.0 + 3.0 * (uni(rng) + 1) / 2;
+    const Eigen::Vector3d t(0.3 * z * uni(rng), 0.2 * z * uni(rng), z);
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(35 * kDeg * uni(rng), Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(35 * kDeg * uni(rng), Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(30 * kDeg * uni(rng), Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+    const Eigen::Vector2d c = board.centre();
+    const Eigen::Vector3d origin = t - r * Eigen::Vector3d(c.x(), c.y(), 0);
+    std::vector<cv::Point2d> corners;
+    bool inside = true;
+    for (const auto& o : object) {
+      Eigen::Vector2d px;
+      const Eigen::Vector3d p = r * Eigen::Vector3d(o.x, o.y, o.z) + origin;
+      if (!cam.project(p, px) || px.x() < 20 || px.y() < 20 || px.x() > cam.width - 20 ||
+          px.y() > cam.height - 20) {
+        inside = false;
+        break;
+      }
+      corners.emplace_back(px.x() + pixel_noise(rng), px.y() + pixel_noise(rng));
+    }
+    if (!inside) continue;
+    zc::PoseInput pose;
+    pose.name = "pose" + std::to_string(rig.poses.size() + 1);
+    std::string why;
+    auto cb = zc::estimate_camera_board(cam, board, corners, why);
+    if (!cb) continue;
+    pose.camera = *cb;
+    pose.camera_ok = true;
+    std::array<Eigen::Vector3d, 4> outline;
+    const auto o = board.outline();
+    for (std::size_t k = 0; k < 4; ++k) outline[k] = lidar_camera * (r * o[k] + origin);
+    for (std::size_t b = 0; b < beams.size(); ++b) {
+      for (double az = -70 * kDeg; az <= 70 * kDeg; az += azimuth_step) {
+        const double a = az + beams[b].azimuth_offset;
+        const Eigen::Vector3d dir(std::cos(beams[b].elevation) * std::cos(a),
+                                  std::cos(beams[b].elevation) * std::sin(a),
+                                  std::sin(beams[b].elevation));
+        const double s = cast(dir, outline);
+        if (s > 100) continue;
+        pose.cloud.points.push_back((s + range_noise(rng)) * dir);
+        pose.cloud.ring.push_back(static_cast<std::uint16_t>(b));
+      }
+    }
+    rig.poses.push_back(std::move(pose));
+  }
+  return rig;
+}
+
+struct Outcome {
+  double rotation_deg, translation_mm;
+  int within_sigma, components;
+};
+
+Outcome run(unsigned seed, const std::vector<Beam>& beams, double azimuth_step) {
+  const zc::BoardSpec board{8, 6, 0.08, 0.9, 0.7, 0.01, 0.0};
+  const auto cam = camera();
+  Rig rig = make_rig(seed, beams, azimuth_step, board, cam);
+  zc::ExtrinsicsOptions options;
+  for (auto& p : rig.poses) p.search = zc::find_board_candidates(p.cloud, board, options.search);
+  const auto result = zc::calibrate_extrinsics(rig.poses, cam, board, options);
+  EXPECT_GE(result.used, 18) << "seed " << seed;
+  // Errors in the reported parameterisation: left rotation vector about the camera axes and
+  // t_camera_lidar, so each can be compared with its 1-sigma.
+  const Eigen::AngleAxisd err(result.camera_lidar.rotation * rig.truth.rotation.transpose());
+  const Eigen::Vector3d rot_err = err.angle() * err.axis();
+  const Eigen::Vector3d t_err = result.camera_lidar.translation - rig.truth.translation;
+  Outcome out{err.angle() / kDeg, t_err.norm() * 1e3, 0, 6};
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(rot_err(i)) <= std::sqrt(result.covariance(i, i))) ++out.within_sigma;
+    if (std::abs(t_err(i)) <= std::sqrt(result.covariance(3 + i, 3 + i))) ++out.within_sigma;
+  }
+  return out;
+}
+
+void check_seeds(const std::vector<Beam>& beams, double azimuth_step, int seeds) {
+  std::vector<double> rot, trans;
+  int within = 0, total = 0;
+  for (int s = 1; s <= seeds; ++s) {
+    const auto o = run(static_cast<unsigned>(s), beams, azimuth_step);
+    rot.push_back(o.rotation_deg);
+    trans.push_back(o.translation_mm);
+    within += o.within_sigma;
+    total += o.components;
+  }
+  std::sort(rot.begin(), rot.end());
+  std::sort(trans.begin(), trans.end());
+  const double share = static_cast<double>(within) / total;
+  std::cout << seeds << " seeds: median rotation error " << rot[rot.size() / 2]
+            << " deg, median translation error " << trans[trans.size() / 2]
+            << " mm; |error| <= 1 sigma in " << share * 100
+            << "% of the components (68% expected)\n";
+  EXPECT_LE(rot[rot.size() / 2], 0.1);
+  EXPECT_LE(trans[trans.size() / 2], 5.0);
+  EXPECT_GT(share, 0.35);
+  EXPECT_LT(share, 0.95);
+}
+
+}  // namespace
+
+TEST(SyntheticRig, Vlp16OneSeed) {
+  const auto o = run(7, vlp16(), 0.2 * kDeg);
+  EXPECT_LE(o.rotation_deg, 0.2);
+  EXPECT_LE(o.translation_mm, 10.0);
+}
+
+TEST(SyntheticRig, Vlp16TwentySeeds) {
+  check_seeds(vlp16(), 0.2 * kDeg, 20);
+}
+
+TEST(SyntheticRig, Hdl64eTwentySeeds) {
+  if (!std::filesystem::exists(std::filesystem::path(ZEUS_SHARED_DATA) /
+                               "velodyne/calibration/64e_utexas.yaml")) {
+    GTEST_SKIP() << "HDL-64E calibration file absent under " << ZEUS_SHARED_DATA;
+  }
+  check_seeds(hdl64e(), 0.17 * kDeg, 20);
+}
