@@ -13,9 +13,12 @@ endif()
 
 # Only the modules zeus includes: the camera driver, its simulator and the calibration.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
-# PCL's config is chatty and slow; the LIDAR's PCL conversion needs only the point types.
-# (Eigen comes with PCL and Ceres, whose headers use it; no zeus code includes it.)
-find_package(PCL 1.13 REQUIRED COMPONENTS common)
+# Eigen: the calibration's geometry (plane fits, SVD initialisation, transforms).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# PCL's config is chatty and slow; ask only for what we use: point types (the LIDAR's PCL
+# conversion), PCD reading, k-d search and plane/cluster segmentation (the calibration's board
+# search).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation)
 find_package(CycloneDDS REQUIRED)
 find_package(Ceres REQUIRED)
 

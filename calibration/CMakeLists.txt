@@ -1,5 +1,20 @@
 # Camera intrinsics and camera-LIDAR extrinsics from a checkerboard (docs/calibration.md).
 zeus_library(NAME zeus_calibration
-  SOURCES src/board.cpp src/pose_refinement.cpp
-  PUBLIC_LIBS zeus::opencv
-  PRIVATE_LIBS Ceres::ceres)
+  SOURCES
+    src/yaml_util.cpp
+    src/board.cpp
+    src/camera_model.cpp
+    src/camera_io.cpp
+    src/cloud_io.cpp
+    src/corners.cpp
+    src/intrinsics.cpp
+    src/camera_board.cpp
+    src/lidar_board.cpp
+    src/extrinsics.cpp
+    src/result_io.cpp
+    src/overlay.cpp
+    src/dataset.cpp
+  PUBLIC_LIBS zeus::opencv Eigen3::Eigen
+  PRIVATE_LIBS zeus::pcl Ceres::ceres yaml-cpp fmt::fmt Threads::Threads)
+
+zeus_executable(NAME zeus-calib SOURCES tool/main.cpp LIBS zeus_calibration CLI11::CLI11 fmt::fmt)
