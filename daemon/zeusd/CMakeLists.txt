@@ -1,19 +1,23 @@
 # zeusd: wires the CAN HAL, the vehicle profile, the pure safety core, the drivers and the DDS
 # link into one 100 Hz process.
 #  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, step
-#                    scheduler, deadline monitor, systemd notify, driver workers, shutdown
-#                    sequencing), unit-tested directly
-#  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link) and its
-#                    sensor adapters (zeus_hal_gnss, zeus_hal_lidar, zeus_hal_camera)
+#                    scheduler, deadline monitor, command stamps, real-time scheduling, systemd
+#                    notify, driver workers, shutdown sequencing), unit-tested directly
+#  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link): the
+#                    wiring (daemon.cpp), the control loop and its parts (bus port, link
+#                    intake, request inbox, step reporter), and the sensor adapters
+#                    (zeus_hal_gnss, zeus_hal_lidar, zeus_hal_camera)
 #  zeusd             the executable
 zeus_library(NAME zeus_daemon_core
   SOURCES
+    src/command_stamp.cpp
     src/config.cpp
     src/deadline_monitor.cpp
     src/driver_worker.cpp
     src/event_loop.cpp
     src/logging.cpp
     src/process_threads.cpp
+    src/realtime.cpp
     src/shutdown_sequencer.cpp
     src/step_log.cpp
     src/step_scheduler.cpp
@@ -35,11 +39,16 @@ else()
   zeus_library(NAME zeus_daemon
     SOURCES
       src/bus_intake.cpp
+      src/bus_port.cpp
       src/bus_recorder.cpp
+      src/control_loop.cpp
       src/daemon.cpp
+      src/link_intake.cpp
       src/local_stop_server.cpp
+      src/request_inbox.cpp
       src/sensor_hub.cpp
       src/status_report.cpp
+      src/step_reporter.cpp
       src/drivers/camera_adapter.cpp
       src/drivers/gnss_adapter.cpp
       src/drivers/lidar_adapter.cpp

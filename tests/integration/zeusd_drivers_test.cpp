@@ -34,7 +34,7 @@ constexpr double kTickMs = 10.0;
 constexpr double kFaultBudgetMs = 2 * kPeriodMs + kTickMs;
 // zeusd's log line for a transition caused by a safe_stop health rule.
 const std::string kHealthSafeStop =
-    " to=SAFE_STOP event=" + std::to_string(static_cast<int>(safety::Event::kHealthSafeStop)) + " ";
+    std::string(" to=SAFE_STOP event=") + safety::to_string(safety::Event::kHealthSafeStop) + " ";
 
 std::string missing() {
   std::string m = Bench::missing_binaries();

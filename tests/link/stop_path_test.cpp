@@ -230,7 +230,7 @@ TEST_F(StopPath, HostileNamesForgeNoLogLineAndDoNotStallTheLoop) {
   auto big = spawn({tests_binary("link_legacy_names").string(), "10000000", "5"}, "legacy_names");
   ASSERT_TRUE(big->wait_for_log("DONE", 30s)) << big->log();
   auto newline = forger({"name", "--kind", "disarm", "--count", "3", "--text",
-                         "x\\nFORGED transition from=ENGAGED to=STANDBY event=0"},
+                         "x\\nFORGED transition from=ENGAGED to=STANDBY event=driver_override"},
                         "newline");
   ASSERT_TRUE(newline->wait_for_log("DONE", 10s)) << newline->log();
   std::this_thread::sleep_for(1500ms);  // three status periods

@@ -14,8 +14,8 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-// Event 3 is an operator disengage (safety::Event::kDisengage); 8 would be the command timeout.
-constexpr const char* kDisengagedByRequest = "from=ENGAGED to=SAFE_STOP event=3";
+// An operator's disengage (a command timeout would be event=command_timeout).
+constexpr const char* kDisengagedByRequest = "from=ENGAGED to=SAFE_STOP event=disengage";
 
 class ZeusctlChain : public ::testing::Test {
  protected:

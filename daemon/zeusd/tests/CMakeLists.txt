@@ -1,11 +1,13 @@
 # Unit tests of the daemon's process plumbing (no other process, milliseconds each).
 zeus_gtest(NAME zeus_daemon_unit_tests
   SOURCES
+    command_stamp_test.cpp
     config_test.cpp
     deadline_monitor_test.cpp
     driver_worker_test.cpp
     event_loop_test.cpp
     process_threads_test.cpp
+    realtime_test.cpp
     shutdown_sequencer_test.cpp
     step_scheduler_test.cpp
   LIBS zeus_daemon_core

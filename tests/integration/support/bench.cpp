@@ -203,7 +203,7 @@ std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& comma
 std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log,
                                                  const std::string& mode) {
   const std::regex line("transition from=\\S+ to=" + mode +
-                        R"( event=\d+ last_command_sequence=(\d+))");
+                        R"( event=\S+ last_command_sequence=(\d+))");
   std::optional<std::uint64_t> sequence;
   std::istringstream in(zeusd_log);
   std::string text;

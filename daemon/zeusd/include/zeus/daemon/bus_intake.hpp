@@ -9,17 +9,12 @@
 #include <vector>
 
 #include "zeus/can/can_bus.hpp"
+#include "zeus/daemon/clock_pair.hpp"
 #include "zeus/dbc/can_frame.hpp"
 #include "zeus/safety/actuation.hpp"
 #include "zeus/safety/types.hpp"
 
 namespace zeus::daemon {
-
-// Both clocks read back to back (at the start of one drain of the bus).
-struct ClockPair {
-  std::int64_t mono_ns = 0;
-  std::int64_t real_ns = 0;
-};
 
 // A frame's receive stamp (CLOCK_REALTIME, as both CAN backends give it; 0 = unknown) on the
 // monotonic clock: shifted by the clocks' offset at `now`, then clamped into

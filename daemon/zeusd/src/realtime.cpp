@@ -1,0 +1,63 @@
+#include "zeus/daemon/realtime.hpp"
+
+#include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
+#include "zeus/daemon/daemon.hpp"
+#include "zeus/daemon/process_threads.hpp"
+
+namespace zeus::daemon {
+
+std::set<pid_t> threads_started_since(const std::set<pid_t>& before) {
+  std::set<pid_t> started;
+  for (const pid_t tid : process_thread_ids()) {
+    if (!before.contains(tid)) started.insert(tid);
+  }
+  return started;
+}
+
+bool is_dds_receive_thread(const std::string& name) {
+  return name == "recv" || name == "recvUC" || name == "recvMC";
+}
+
+void apply_realtime_priority(const DaemonConfig& config, const std::set<pid_t>& dds_threads) {
+  if (config.realtime_priority == 0) return;
+  sched_param param{};
+  param.sched_priority = static_cast<int>(config.realtime_priority);
+  const auto refuse = [&](const std::string& thread, int err) {
+    return StartupError(fmt::format(
+        "{}: key 'control.realtime_priority': value {}: cannot run the {} at SCHED_FIFO {}: {} "
+        "(needs CAP_SYS_NICE or RLIMIT_RTPRIO >= {}; 0 = normal scheduling)",
+        config.source.string(), config.realtime_priority, thread, config.realtime_priority,
+        std::strerror(err), config.realtime_priority));
+  };
+  if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); err != 0) {
+    throw refuse("control thread", err);
+  }
+  // Cyclone's threads name themselves once they run: one not yet scheduled still has the
+  // creator's name and would be missed (seen under load: recvUC left at normal scheduling).
+  const std::string creator = thread_name(::getpid());
+  if (!wait_until_named(dds_threads, creator, std::chrono::seconds(2))) {
+    spdlog::warn("realtime_priority dds_threads_unnamed_after_s=2 (left at normal scheduling)");
+  }
+  int receive_threads = 0;
+  for (const pid_t tid : dds_threads) {
+    const std::string name = thread_name(tid);
+    if (!is_dds_receive_thread(name)) continue;
+    if (::sched_setscheduler(tid, SCHED_FIFO, &param) != 0) {
+      throw refuse("DDS receive thread " + name, errno);
+    }
+    ++receive_threads;
+  }
+  spdlog::info("realtime_priority policy=SCHED_FIFO priority={} dds_receive_threads={}",
+               config.realtime_priority, receive_threads);
+}
+
+}  // namespace zeus::daemon
