@@ -7,6 +7,7 @@
 #include "link_endpoints.hpp"
 #include "link_inbox.hpp"
 #include "supervisor_status.hpp"
+#include "zeus/interface/names.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
