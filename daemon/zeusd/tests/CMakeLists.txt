@@ -28,6 +28,11 @@ if(TARGET zeus_daemon)
     SOURCES bus_intake_test.cpp
     LIBS zeus_daemon
     LABELS unit)
+  # The requests zeusd holds itself (its own stops, the local socket's) and their answers.
+  zeus_gtest(NAME zeus_daemon_request_tests
+    SOURCES request_inbox_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
   # The local stop socket (issue 11), over a real AF_UNIX socket.
   zeus_gtest(NAME zeus_daemon_local_stop_tests
     SOURCES local_stop_test.cpp
