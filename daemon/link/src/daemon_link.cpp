@@ -344,8 +344,4 @@ std::string DaemonLink::participant_id() const {
   return impl_->endpoints.self_id();
 }
 
-std::uint32_t DaemonLink::matched_command_writers() const {
-  return impl_->endpoints.matched_command_writers();
-}
-
 }  // namespace zeus::link

@@ -84,7 +84,6 @@ class LinkEndpoints {
   void take_heartbeats(Fn&& fn) {
     heartbeat_reader_->take(std::forward<Fn>(fn));
   }
-  std::uint32_t matched_command_writers() const { return command_reader_->matched_writers(); }
 
   void write_reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t kind,
                    bool accepted, const std::string& reason, const std::string& state);
