@@ -1,11 +1,13 @@
 # Unit tests of the daemon's process plumbing (no other process, milliseconds each).
 zeus_gtest(NAME zeus_daemon_unit_tests
   SOURCES
+    command_stamp_test.cpp
     config_test.cpp
     deadline_monitor_test.cpp
     driver_worker_test.cpp
     event_loop_test.cpp
     process_threads_test.cpp
+    realtime_test.cpp
     shutdown_sequencer_test.cpp
     step_scheduler_test.cpp
   LIBS zeus_daemon_core
@@ -24,6 +26,11 @@ if(TARGET zeus_daemon)
   # The bus side: receive stamps, foreign senders, controller state.
   zeus_gtest(NAME zeus_daemon_bus_tests
     SOURCES bus_intake_test.cpp
+    LIBS zeus_daemon
+    LABELS unit)
+  # The requests zeusd holds itself (its own stops, the local socket's) and their answers.
+  zeus_gtest(NAME zeus_daemon_request_tests
+    SOURCES request_inbox_test.cpp
     LIBS zeus_daemon
     LABELS unit)
   # The local stop socket (the stop path that needs no DDS), over a real AF_UNIX socket.
