@@ -18,5 +18,5 @@ target_include_directories(zeus_interface_types SYSTEM PUBLIC ${CMAKE_CURRENT_BI
 zeus_library(NAME zeus_interface
   SOURCES src/dds_config.cpp src/qos.cpp src/names.cpp src/time.cpp src/endpoint.cpp src/topics.cpp
           src/text.cpp src/local_stop.cpp
-  PUBLIC_LIBS zeus_interface_types CycloneDDS::ddsc
+  PUBLIC_LIBS zeus_interface_types zeus_hal_common CycloneDDS::ddsc
   PRIVATE_LIBS fmt::fmt)

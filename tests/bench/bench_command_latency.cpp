@@ -34,6 +34,7 @@
 
 #include "support/bench.hpp"
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace {
@@ -124,11 +125,11 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern patter
     std::this_thread::sleep_until(next);
   }
   std::vector<Sent> sent;
-  const std::int64_t start_wall = zeus::interface::now_realtime_ns();
+  const std::int64_t start_wall = zeus::hal::realtime_ns();
   const int count = command_count();
   for (int i = 0; i < count; ++i) {
     const double rad = (i % 2 == 0) ? kStepRad : -kStepRad;
-    sent.push_back({zeus::interface::now_realtime_ns(), rad});
+    sent.push_back({zeus::hal::realtime_ns(), rad});
     car.send(steer(rad));
     next += interval();
     std::this_thread::sleep_until(next);
@@ -138,7 +139,7 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern patter
   const auto frames = bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd", start_wall);
   Run run;
   run.frames = frames.size();
-  run.seconds = static_cast<double>(zeus::interface::now_realtime_ns() - start_wall) / 1e9;
+  run.seconds = static_cast<double>(zeus::hal::realtime_ns() - start_wall) / 1e9;
   std::ofstream samples;
   if (const char* dir = std::getenv("ZEUS_BENCH_SAMPLES_DIR"); dir != nullptr && *dir) {
     samples.open(std::string(dir) + "/" + samples_name + ".txt");

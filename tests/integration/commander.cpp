@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace {
@@ -124,9 +125,8 @@ int main(int argc, char** argv) {
     // Logged before sending, stamped no later than the command itself: a SIGKILL between the
     // send and the log line must not hide a command the daemon did receive.
     const std::uint64_t sequence = car.next_sequence();
-    log_line(
-        fd, fmt::format("sent seq={} wall_ns={} steer_rad={:.5f} accel_mps2={:.4f}", sequence,
-                        zeus::interface::now_realtime_ns(), command.steer_rad, command.accel_mps2));
+    log_line(fd, fmt::format("sent seq={} wall_ns={} steer_rad={:.5f} accel_mps2={:.4f}", sequence,
+                             zeus::hal::realtime_ns(), command.steer_rad, command.accel_mps2));
     if (!car.send(command)) log_line(fd, fmt::format("send_failed seq={}", sequence));
     // Engaging needs a fresh command first, so arm/engage after the first commands.
     if (!engaged && t > 0.1 && attempts < 50) {

@@ -16,6 +16,7 @@
 #include "support/bench.hpp"
 #include "support/ports.hpp"
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/safety/transitions.hpp"
 
@@ -169,7 +170,7 @@ class Subscriber {
     cloud_ = car_.point_cloud("lidar", [&r](const interface::PointCloud2& c) {
       std::lock_guard lock(r.mutex);
       ++r.clouds;
-      r.last_cloud_wall_ns = interface::now_realtime_ns();
+      r.last_cloud_wall_ns = hal::realtime_ns();
       r.cloud_width = c.width * c.height;
       r.point_step = c.point_step;
       r.data_size = c.data._length;
@@ -345,7 +346,7 @@ TEST(ZeusdDrivers, StalledGnssWhileEngagedSafeStops) {
   ASSERT_TRUE(wait_for_health(bench.zeusd(), "gnss", "ok", 0, 10s)) << bench.zeusd().log();
   auto commander = drive(bench, "drive", 1.0, {"--cruise", "3.0"});
 
-  const std::int64_t stopped_wall_ns = interface::now_realtime_ns();
+  const std::int64_t stopped_wall_ns = hal::realtime_ns();
   const std::size_t before_gnss_stop = log_mark(bench.zeusd());
   sensors.gnss->signal(SIGSTOP);
   // The transition is the health rule's (event health_safe_stop), not a command timeout.
@@ -397,7 +398,7 @@ TEST(ZeusdDrivers, DeadLidarWithSlowReactionCapsTheSpeed) {
   auto commander =
       drive(bench, "fast", cap + 0.5, {"--accel", "1.5", "--cruise", std::to_string(cap + 3.0)});
 
-  const std::int64_t killed_wall_ns = interface::now_realtime_ns();
+  const std::int64_t killed_wall_ns = hal::realtime_ns();
   const std::size_t before_lidar_kill = log_mark(bench.zeusd());
   sensors.lidar->signal(SIGKILL);
   const auto age = wait_for_health(bench.zeusd(), "lidar", "stale", before_lidar_kill, 3s);

@@ -10,6 +10,7 @@
 
 #include "support/bench.hpp"
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
@@ -201,10 +202,10 @@ TEST(ZeusdLink, ReplayedAndStaleCommandsAreRejected) {
   const auto before = *car.status();
 
   // A replay: a sequence number already used (1 was the loop's first command).
-  EXPECT_TRUE(car.send_wire(wire_command(car, 1, interface::now_realtime_ns())));
+  EXPECT_TRUE(car.send_wire(wire_command(car, 1, hal::realtime_ns())));
   // Stale: a new sequence number but stamped a second ago.
   EXPECT_TRUE(car.send_wire(
-      wire_command(car, car.next_sequence() + 1000, interface::now_realtime_ns() - 1'000'000'000)));
+      wire_command(car, car.next_sequence() + 1000, hal::realtime_ns() - 1'000'000'000)));
   ASSERT_TRUE(eventually(
       [&] {
         const auto s = car.status();

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/io/udp_socket.hpp"
 #include "zeus/lidar/lidar_driver.hpp"
 
@@ -134,7 +135,7 @@ void run_live(const LiveCase& c) {
   EXPECT_EQ(driver.health(last + 150'000'000).status == hal::HealthStatus::kStale, false);
   EXPECT_EQ(driver.health(last + 201'000'000).status, hal::HealthStatus::kStale);
   // The detection itself happened in time: we observed it no later than 2 periods + poll.
-  EXPECT_LT(lidar::steady_now_ns() - last, 2'000'000'000);
+  EXPECT_LT(hal::monotonic_ns() - last, 2'000'000'000);
   driver.stop();
   EXPECT_EQ(driver.health().status, hal::HealthStatus::kDead);
 }

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/qos.hpp"
@@ -95,7 +96,7 @@ int run_flood(const itf::Entity& participant, const std::string& kind, double ra
   std::uint64_t sent = 0;
   line("FLOODING");
   while (!g_stop && Clock::now() - start < std::chrono::duration<double>(seconds)) {
-    r.header.stamp = itf::to_time(itf::now_realtime_ns());
+    r.header.stamp = itf::to_time(zeus::hal::realtime_ns());
     r.request_id = 1'000'000 + sent;
     if (writer.write(r)) ++sent;
     // Paced on the schedule, not on the previous write: a slow write is caught up.
@@ -129,7 +130,7 @@ int run_forge(const itf::Entity& participant, const std::string& state, double h
   const std::string empty;
   const auto answer = [&](const std::string& client, std::uint64_t id, std::uint8_t kind) {
     itf::Reply reply{};
-    reply.header.stamp = itf::to_time(itf::now_realtime_ns());
+    reply.header.stamp = itf::to_time(zeus::hal::realtime_ns());
     itf::set_text(reply.header.frame_id, self);
     itf::set_text(reply.client_id, client);
     reply.request_id = id;
@@ -161,7 +162,7 @@ int run_forge(const itf::Entity& participant, const std::string& state, double h
       }
     }
     itf::SupervisorStatus s{};
-    s.header.stamp = itf::to_time(itf::now_realtime_ns());
+    s.header.stamp = itf::to_time(zeus::hal::realtime_ns());
     itf::set_text(s.header.frame_id, self);
     itf::set_text(s.state, accepted_state);
     s.feedback_complete = true;
@@ -198,7 +199,7 @@ int run_name(const itf::Entity& participant, const std::string& kind, const std:
   r.kind = kind_code(kind);
   int written = 0;
   for (int i = 0; i < count && !g_stop; ++i) {
-    r.header.stamp = itf::to_time(itf::now_realtime_ns());
+    r.header.stamp = itf::to_time(zeus::hal::realtime_ns());
     r.request_id = 5000 + static_cast<std::uint64_t>(i);
     if (writer.write(r)) ++written;
     std::this_thread::sleep_for(100ms);

@@ -8,6 +8,7 @@
 
 #include "process.hpp"
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
@@ -36,7 +37,7 @@ class LinkLease : public ::testing::Test {
 interface::Command wire(std::uint64_t sequence) {
   static const std::string name = "seq";
   interface::Command c {};
-  c.header.stamp = interface::to_time(interface::now_realtime_ns());
+  c.header.stamp = interface::to_time(hal::realtime_ns());
   interface::set_text(c.commander_name, name);
   c.sequence_number = sequence;
   c.gear = interface::kGearUnchanged;

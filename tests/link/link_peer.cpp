@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
@@ -44,7 +45,7 @@ itf::DdsConfig dds_config(const std::string& iface, const std::string& peer) {
 }
 
 void publish_sensors(zeus::link::DaemonLink& link, std::uint32_t n) {
-  const std::int64_t now = itf::now_realtime_ns();
+  const std::int64_t now = zeus::hal::realtime_ns();
   char frame[] = "sensor";
   // A 4x2 XYZI cloud whose bytes are a known pattern.
   static std::vector<std::uint8_t> cloud_bytes(8 * 16);
@@ -170,7 +171,7 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
     speed_mps = std::max(0.0, speed_mps + accel_mps2 * 0.01);
     if (step % 2 == 0) {
       itf::VehicleState s{};
-      s.header.stamp = itf::to_time(itf::now_realtime_ns());
+      s.header.stamp = itf::to_time(zeus::hal::realtime_ns());
       itf::set_text(s.header.frame_id, std::string(frame));
       s.speed_mps = speed_mps;
       s.steer_rad = steer_rad;

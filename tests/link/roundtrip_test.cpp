@@ -9,6 +9,7 @@
 
 #include "process.hpp"
 #include "zeus/client/client.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
@@ -162,7 +163,7 @@ TEST_F(LinkRoundTrip, ReplayedStaleAndFutureCommandsAreRejected) {
   w.longitudinal_mode = zeus_msgs_msg_Command_Constants_LONGITUDINAL_ACCEL;
   w.gear = interface::kGearUnchanged;
   w.sequence_number = 100;
-  w.header.stamp = interface::to_time(interface::now_realtime_ns());
+  w.header.stamp = interface::to_time(hal::realtime_ns());
   ASSERT_TRUE(car.send_wire(w));
   ASSERT_TRUE(daemon_->wait_for_line("COMMAND 100 ", 3s)) << daemon_->history_text();
 
@@ -170,16 +171,16 @@ TEST_F(LinkRoundTrip, ReplayedStaleAndFutureCommandsAreRejected) {
   ASSERT_TRUE(car.send_wire(w));      // identical: a replay
   std::this_thread::sleep_for(30ms);
   w.sequence_number = 101;
-  w.header.stamp = interface::to_time(interface::now_realtime_ns() - 500'000'000);
+  w.header.stamp = interface::to_time(hal::realtime_ns() - 500'000'000);
   ASSERT_TRUE(car.send_wire(w));  // half a second old
   std::this_thread::sleep_for(30ms);
   w.sequence_number = 102;
-  w.header.stamp = interface::to_time(interface::now_realtime_ns() + 1'000'000'000);
+  w.header.stamp = interface::to_time(hal::realtime_ns() + 1'000'000'000);
   ASSERT_TRUE(car.send_wire(w));  // from the future
   std::this_thread::sleep_for(30ms);
   w.sequence_number = 103;
   w.steer_rad = std::numeric_limits<double>::quiet_NaN();
-  w.header.stamp = interface::to_time(interface::now_realtime_ns());
+  w.header.stamp = interface::to_time(hal::realtime_ns());
   ASSERT_TRUE(car.send_wire(w));  // garbage
 
   const auto status = wait_status(car, [](const client::Status& s) {

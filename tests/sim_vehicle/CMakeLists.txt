@@ -6,7 +6,7 @@ zeus_gtest(NAME zeus_sim_vehicle_tests
   LABELS unit)
 zeus_gtest(NAME zeus_sim_vehicle_process_tests
   SOURCES sim_process_test.cpp
-  LIBS zeus_sim_vehicle zeus_hal_can zeus_test_common
+  LIBS zeus_sim_vehicle zeus_hal_can zeus_hal_common zeus_test_common
   LABELS integration
   TIMEOUT 60)
 add_dependencies(zeus_sim_vehicle_process_tests zeus-vehicle-sim)

@@ -22,6 +22,7 @@
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/dbc/integrity.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/encoder.hpp"
 
@@ -33,11 +34,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 constexpr safety::TimeNs kPeriod = 10'000'000;
-
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
 
 class SimProcess {
  public:
@@ -150,11 +146,11 @@ class SimProcessTest : public ::testing::Test {
     auto next = Clock::now();
     while (Clock::now() < end) {
       if (Clock::now() >= next) {
-        encoder_->encode(a, {now_ns(), tick_++}, sink);
+        encoder_->encode(a, {hal::monotonic_ns(), tick_++}, sink);
         next += std::chrono::milliseconds(10);
       }
       while (auto f = bus_->receive(std::chrono::milliseconds(1))) {
-        if (auto e = decoder_->decode(*f, now_ns())) events_.push_back(*e);
+        if (auto e = decoder_->decode(*f, hal::monotonic_ns())) events_.push_back(*e);
       }
       if (until(decoder_->report())) return true;
     }
@@ -255,7 +251,8 @@ TEST_F(SimProcessTest, EcuDropsEnableWhenCommandsStop) {
   // Silence from the "daemon": listen only.
   const auto start = Clock::now();
   while (Clock::now() - start < std::chrono::milliseconds(600)) {
-    while (auto f = bus_->receive(std::chrono::milliseconds(5))) decoder_->decode(*f, now_ns());
+    while (auto f = bus_->receive(std::chrono::milliseconds(5)))
+      decoder_->decode(*f, hal::monotonic_ns());
   }
   EXPECT_FALSE(decoder_->report().dbw_enabled);
   EXPECT_TRUE(decoder_->report().dbw_fault);  // FaultCmdTimeout
@@ -329,7 +326,7 @@ TEST_F(LockstepSimTest, TimeMovesOnlyOnStepAndFollowsTheCommands) {
   EXPECT_EQ(sim_->request({{"cmd", "state"}})["state"]["t_s"].get<double>(), t0);
   json last;
   for (int i = 0; i < 150; ++i) {  // 1.5 s of simulated time, 10 ms per step
-    encoder_->encode(engaged(0.0, 1.0), {now_ns(), tick_++}, sink);
+    encoder_->encode(engaged(0.0, 1.0), {hal::monotonic_ns(), tick_++}, sink);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));  // let vbus deliver
     last = sim_->request({{"cmd", "step"}, {"dt_ms", 10}});
     ASSERT_TRUE(last["ok"].get<bool>()) << last.dump();

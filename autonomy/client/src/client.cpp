@@ -10,6 +10,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/local_stop.hpp"
 #include "zeus/interface/names.hpp"
@@ -264,7 +265,7 @@ struct Client::Impl {
     std::unique_lock lock(m);
     while (!stop.stop_requested()) {
       itf::Heartbeat hb{};
-      hb.header.stamp = itf::to_time(itf::now_realtime_ns());
+      hb.header.stamp = itf::to_time(hal::realtime_ns());
       itf::set_text(hb.header.frame_id, self_id);
       itf::set_text(hb.commander_name, config.name);
       hb.sequence_number = ++n;
@@ -384,7 +385,7 @@ bool Client::wait_for_vehicle(std::chrono::milliseconds timeout) {
 Reply Client::request(RequestKind kind) {
   const std::uint64_t id = ++impl_->request_id;
   itf::Request r{};
-  r.header.stamp = itf::to_time(itf::now_realtime_ns());
+  r.header.stamp = itf::to_time(hal::realtime_ns());
   itf::set_text(r.header.frame_id, impl_->self_id);
   itf::set_text(r.commander_name, impl_->config.name);
   r.request_id = id;
@@ -422,7 +423,7 @@ Reply Client::request(RequestKind kind) {
 
 bool Client::send(const Command& c) {
   itf::Command w{};
-  w.header.stamp = itf::to_time(itf::now_realtime_ns());
+  w.header.stamp = itf::to_time(hal::realtime_ns());
   itf::set_text(w.header.frame_id, impl_->self_id);
   itf::set_text(w.commander_name, impl_->config.name);
   w.sequence_number = ++impl_->sequence;

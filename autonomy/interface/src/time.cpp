@@ -1,14 +1,6 @@
 #include "zeus/interface/time.hpp"
 
-#include <time.h>
-
 namespace zeus::interface {
-
-std::int64_t now_realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // builtin_interfaces/Time keeps nanosec in [0, 1e9) also for negative times.
 Time to_time(std::int64_t stamp_ns) {

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "view.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/time.hpp"
 
@@ -186,7 +187,7 @@ int Session::engage() {
     return rc;
   }
   engaged_ = true;
-  engaged_at_ns_ = itf::now_realtime_ns();
+  engaged_at_ns_ = hal::realtime_ns();
   return kOk;
 }
 
@@ -263,7 +264,7 @@ int Session::confirm(const std::string& what) {
     std::cerr << "zeusctl: " << what << ": the heartbeat did not send it\n";
     return kNoDaemon;
   }
-  const std::int64_t sent_ns = itf::now_realtime_ns();
+  const std::int64_t sent_ns = hal::realtime_ns();
   ManualCommand m;
   {
     std::lock_guard lock(mutex_);
@@ -379,7 +380,7 @@ int Session::status() {
     std::this_thread::sleep_for(10ms);
   }
   print_warnings();
-  std::cout << render_status(client_.status(), client_.vehicle_state(), itf::now_realtime_ns(),
+  std::cout << render_status(client_.status(), client_.vehicle_state(), hal::realtime_ns(),
                              client_.id(), supervisor());
   return client_.status() ? kOk : kNoDaemon;
 }
@@ -392,7 +393,7 @@ int Session::watch(const Action& a) {
   for (int i = 0; !g_interrupted && (a.watch_count == 0 || i < a.watch_count); ++i) {
     print_warnings();
     const std::string view = render_status(client_.status(), client_.vehicle_state(),
-                                           itf::now_realtime_ns(), client_.id(), supervisor());
+                                           hal::realtime_ns(), client_.id(), supervisor());
     // Home + clear-to-end keeps the picture in place without flicker.
     std::cout << (tty ? "\033[H\033[J" : "\n") << view << std::flush;
     next += period;

@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <unordered_map>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/text.hpp"
@@ -47,9 +48,7 @@ constexpr std::size_t kMaxStatusSensors = 32;
 constexpr std::size_t kMaxKnownWriters = 4096;
 
 Instant system_instant() {
-  const auto mono = std::chrono::steady_clock::now().time_since_epoch();
-  return Instant{std::chrono::duration_cast<std::chrono::nanoseconds>(mono).count(),
-                 itf::now_realtime_ns()};
+  return Instant{hal::monotonic_ns(), hal::realtime_ns()};
 }
 
 RequestType to_request_type(itf::RequestKind kind) {
@@ -318,7 +317,7 @@ struct DaemonLink::Impl {
   void send_reply(const std::string& client_id, std::uint64_t request_id, itf::RequestKind kind,
                   bool accepted, const std::string& reason, const std::string& state) {
     itf::Reply reply{};
-    reply.header.stamp = itf::to_time(itf::now_realtime_ns());
+    reply.header.stamp = itf::to_time(hal::realtime_ns());
     itf::set_text(reply.header.frame_id, self_id);
     itf::set_text(reply.client_id, client_id);
     reply.request_id = request_id;
@@ -548,7 +547,7 @@ void DaemonLink::publish_status(const StatusInputs& in) {
     }
     last_rejection = impl_->authority.last_rejection();
   }
-  s.header.stamp = itf::to_time(itf::now_realtime_ns());
+  s.header.stamp = itf::to_time(hal::realtime_ns());
   itf::set_text(s.header.frame_id, impl_->self_id);
   itf::set_text(s.state, mode);
   s.feedback_complete = in.feedback_complete;

@@ -11,12 +11,6 @@
 
 namespace zeus::daemon {
 
-std::int64_t realtime_now_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 BusRecorder::BusRecorder(std::string interface_name) : interface_(std::move(interface_name)) {}
 
 BusRecorder::~BusRecorder() {

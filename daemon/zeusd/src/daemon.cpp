@@ -33,6 +33,7 @@
 #include "zeus/daemon/step_log.hpp"
 #include "zeus/daemon/step_scheduler.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
@@ -276,7 +277,7 @@ struct Daemon::Impl {
       return;
     }
     local_requests.push_back({*core_request, std::nullopt, request, "local operator"});
-    const std::int64_t now = monotonic_now_ns();
+    const std::int64_t now = hal::monotonic_ns();
     if (scheduler->arrival(now)) step_or_wait(now);
   }
 
@@ -294,7 +295,7 @@ struct Daemon::Impl {
   // Feedback is stamped with its receive time (kernel / vbus stamp), not the drain time: a
   // frame that waited in the queue while zeusd stalled must look as old as it is.
   void drain_bus() {
-    intake->begin_drain({monotonic_now_ns(), realtime_now_ns()});
+    intake->begin_drain({hal::monotonic_ns(), hal::realtime_ns()});
     while (auto frame = bus->receive(std::chrono::nanoseconds(0))) {
       recorder.write(*frame, FrameOrigin::kReceived);
       intake->on_bus_state(bus->state());
@@ -324,13 +325,14 @@ struct Daemon::Impl {
       log.info("recording_stopped path={} frames={}", recorder.path().string(), recorder.frames());
       recorder.stop();
     } else {
-      start_recording(BusRecorder::timestamped_path(config.recording.directory, realtime_now_ns()));
+      start_recording(
+          BusRecorder::timestamped_path(config.recording.directory, hal::realtime_ns()));
     }
   }
 
   void begin_shutdown(int signo) {
     const bool first = !shutdown.stopping();
-    const auto request = shutdown.begin(state.mode, monotonic_now_ns());
+    const auto request = shutdown.begin(state.mode, hal::monotonic_ns());
     if (!first) {
       log.warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
                strsignal(signo), safety::to_string(state.mode));
@@ -368,9 +370,9 @@ struct Daemon::Impl {
       // Age a command from when the client made it if that is earlier than its arrival: time
       // spent in transit counts against it (the safer reading). Never before the previous
       // command's stamp (the core requires order) nor in the future.
-      const std::int64_t mono_now = monotonic_now_ns();
+      const std::int64_t mono_now = hal::monotonic_ns();
       const std::int64_t made_mono =
-          authorized->sender_stamp_wall_ns - (realtime_now_ns() - mono_now);
+          authorized->sender_stamp_wall_ns - (hal::realtime_ns() - mono_now);
       std::int64_t stamp = std::min(authorized->command.stamp_ns, made_mono);
       stamp = std::max(stamp, last_command_stamp_ns);
       authorized->command.stamp_ns = std::min(stamp, step_ns);
@@ -402,7 +404,7 @@ struct Daemon::Impl {
   // Requests dropped by the link (a sender over its rate or queue bound): once a second at
   // most, so a flood costs one line, not one per request.
   void report_dropped_requests() {
-    const std::int64_t now = monotonic_now_ns();
+    const std::int64_t now = hal::monotonic_ns();
     if (now < next_drop_report_ns) return;
     const std::uint64_t dropped = link->stats().requests_dropped;
     if (dropped == requests_dropped_logged) return;
@@ -429,7 +431,7 @@ struct Daemon::Impl {
   // ---- the control step ---------------------------------------------------------------------
 
   void on_step_timer() {
-    if (step_timer.consume()) step_or_wait(monotonic_now_ns());
+    if (step_timer.consume()) step_or_wait(hal::monotonic_ns());
   }
 
   // A command or request arrived (on Cyclone's receive thread): step right here when the
@@ -440,7 +442,7 @@ struct Daemon::Impl {
     {
       std::lock_guard lock(step_mutex);
       if (!running) return;
-      const std::int64_t now = monotonic_now_ns();
+      const std::int64_t now = hal::monotonic_ns();
       if (scheduler->arrival(now)) step_or_wait(now);
       said = log.take();
     }
@@ -473,7 +475,7 @@ struct Daemon::Impl {
       return;
     }
     ++watchdog_steps;
-    control_step(monotonic_now_ns(), 1, true);
+    control_step(hal::monotonic_ns(), 1, true);
     arm_watchdog(scheduler->deadline_ns());
   }
 
@@ -496,7 +498,7 @@ struct Daemon::Impl {
 
   // One pass of read, decide, send. Returns whether it consumed a fresh command.
   bool control_step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
-    const std::int64_t started_ns = monotonic_now_ns();
+    const std::int64_t started_ns = hal::monotonic_ns();
     scheduler->started(started_ns);  // the next step keeps half a period from the core's now
 
     drain_bus();
@@ -538,12 +540,12 @@ struct Daemon::Impl {
     // The gap to the next step counts from when these frames went out, not only from the
     // core's now: a step preempted before its sends would otherwise put its frames closer to
     // the next step's on the wire than the core allowed (seen under load: 0.23 ms at 1 kHz).
-    scheduler->started(monotonic_now_ns());
+    scheduler->started(hal::monotonic_ns());
     answer_requests(taken, result.outputs);
     report(before, result.outputs, started_ns);
 
     recorder.flush();
-    const std::int64_t finished_ns = monotonic_now_ns();
+    const std::int64_t finished_ns = hal::monotonic_ns();
     if (watchdog_step) {
       log.info("watchdog_step command_age_ms={:.2f}",
                static_cast<double>(result.outputs.command_age_ns) / 1e6);
@@ -567,7 +569,7 @@ struct Daemon::Impl {
   }
 
   void send_frames(const safety::Outputs& outputs) {
-    const std::int64_t wall_ns = realtime_now_ns();
+    const std::int64_t wall_ns = hal::realtime_ns();
     for (const auto& frame : outputs.frames) {
       const can::SendResult sent = bus->send(frame);
       if (sent == can::SendResult::kSent || sent == can::SendResult::kQueued) {
@@ -688,7 +690,7 @@ struct Daemon::Impl {
   int run() {
     apply_realtime_priority();
     const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
-    scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
+    scheduler.emplace(config.control_period_ns(), on_command, hal::monotonic_ns());
     step_timer.arm_at(scheduler->deadline_ns());
     const auto locked = [this](void (Impl::*handler)()) {
       return

@@ -11,6 +11,7 @@
 #include <exception>
 
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::daemon {
 
@@ -43,7 +44,7 @@ DriverWorker::~DriverWorker() {
 
 void DriverWorker::start() {
   if (thread_.joinable()) return;
-  shared_->heartbeat_ns = monotonic_now_ns();
+  shared_->heartbeat_ns = hal::monotonic_ns();
   thread_ = std::thread([shared = shared_, increment = nice_increment_] {
     if (increment > 0) lower_priority(increment);
     run(shared);
@@ -65,7 +66,7 @@ void DriverWorker::run(const std::shared_ptr<Shared>& shared) {
   while (!shared->stop.load()) {
     try {
       shared->driver->poll(std::chrono::milliseconds(50));
-      const std::int64_t now = monotonic_now_ns();
+      const std::int64_t now = hal::monotonic_ns();
       zeus::hal::DriverHealth health = shared->driver->health(now);
       shared->heartbeat_ns = now;
       std::lock_guard lock(shared->mutex);
@@ -82,7 +83,7 @@ void DriverWorker::run(const std::shared_ptr<Shared>& shared) {
       // Sleep in small steps so stop() is honoured promptly during the back-off.
       const auto until = std::chrono::steady_clock::now() + backoff;
       while (!shared->stop.load() && std::chrono::steady_clock::now() < until) {
-        shared->heartbeat_ns = monotonic_now_ns();
+        shared->heartbeat_ns = hal::monotonic_ns();
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
       backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));

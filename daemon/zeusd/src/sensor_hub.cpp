@@ -7,6 +7,7 @@
 
 #include "zeus/daemon/daemon.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 
 namespace zeus::daemon {
@@ -66,7 +67,7 @@ std::vector<hal::DriverHealth> SensorHub::snapshot(std::int64_t now_ns, StepLog&
     const double age_ms =
         h.last_sample_ns == 0
             ? -1.0
-            : static_cast<double>(std::max(now_ns, monotonic_now_ns()) - h.last_sample_ns) / 1e6;
+            : static_cast<double>(std::max(now_ns, hal::monotonic_ns()) - h.last_sample_ns) / 1e6;
     const auto text = fmt::format(
         "driver_health name={} status={} previous={} age_ms={:.1f} expected_rate_hz={} "
         "samples={} errors={} drops={} detail=\"{}\"",

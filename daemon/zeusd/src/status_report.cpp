@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
@@ -30,7 +31,7 @@ std::string StatusReport::fault_names(safety::FaultSet faults) const {
 interface::VehicleState StatusReport::vehicle_state(const safety::VehicleReport& report,
                                                     const safety::Outputs& outputs) const {
   interface::VehicleState state {};
-  state.header.stamp = interface::to_time(interface::now_realtime_ns());
+  state.header.stamp = interface::to_time(hal::realtime_ns());
   interface::set_text(state.header.frame_id, kBaseLink);
   state.speed_mps = report.speed_mps;
   state.steer_rad = report.steer_angle_rad;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::daemon {
 namespace {
@@ -63,7 +64,7 @@ bool eventually(Pred pred, std::chrono::milliseconds limit = 2000ms) {
 TEST(DriverWorker, ReportsDeadBeforeStart) {
   std::atomic mode{ScriptedDriver::Mode::kHealthy};
   DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 100'000'000);
-  EXPECT_EQ(worker.snapshot(monotonic_now_ns()).status, zeus::hal::HealthStatus::kDead);
+  EXPECT_EQ(worker.snapshot(hal::monotonic_ns()).status, zeus::hal::HealthStatus::kDead);
 }
 
 TEST(DriverWorker, HealthyDriverIsOk) {
@@ -71,10 +72,10 @@ TEST(DriverWorker, HealthyDriverIsOk) {
   DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 100'000'000);
   worker.start();
   EXPECT_TRUE(eventually([&] {
-    const auto h = worker.snapshot(monotonic_now_ns());
+    const auto h = worker.snapshot(hal::monotonic_ns());
     return h.status == zeus::hal::HealthStatus::kOk && h.samples > 3;
   }));
-  EXPECT_EQ(worker.snapshot(monotonic_now_ns()).name, "scripted");
+  EXPECT_EQ(worker.snapshot(hal::monotonic_ns()).name, "scripted");
 }
 
 TEST(DriverWorker, HungDriverIsReportedDeadAndDoesNotBlockTheReader) {
@@ -82,16 +83,16 @@ TEST(DriverWorker, HungDriverIsReportedDeadAndDoesNotBlockTheReader) {
   DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 50'000'000);
   worker.start();
   ASSERT_TRUE(eventually(
-      [&] { return worker.snapshot(monotonic_now_ns()).status == zeus::hal::HealthStatus::kOk; }));
+      [&] { return worker.snapshot(hal::monotonic_ns()).status == zeus::hal::HealthStatus::kOk; }));
   mode = ScriptedDriver::Mode::kHang;
   EXPECT_TRUE(eventually([&] {
-    const auto h = worker.snapshot(monotonic_now_ns());
+    const auto h = worker.snapshot(hal::monotonic_ns());
     return h.status == zeus::hal::HealthStatus::kDead &&
            h.detail.find("stalled") != std::string::npos;
   }));
   mode = ScriptedDriver::Mode::kHealthy;  // it recovers once the device answers again
   EXPECT_TRUE(eventually(
-      [&] { return worker.snapshot(monotonic_now_ns()).status == zeus::hal::HealthStatus::kOk; }));
+      [&] { return worker.snapshot(hal::monotonic_ns()).status == zeus::hal::HealthStatus::kOk; }));
 }
 
 TEST(DriverWorker, ThrowingDriverIsDeadWithItsErrorThenRetried) {
@@ -99,14 +100,14 @@ TEST(DriverWorker, ThrowingDriverIsDeadWithItsErrorThenRetried) {
   DriverWorker worker(std::make_unique<ScriptedDriver>(mode), 1'000'000'000);
   worker.start();
   EXPECT_TRUE(eventually([&] {
-    const auto h = worker.snapshot(monotonic_now_ns());
+    const auto h = worker.snapshot(hal::monotonic_ns());
     return h.status == zeus::hal::HealthStatus::kDead &&
            h.detail == "driver error: device unplugged";
   }));
   EXPECT_TRUE(eventually([&] { return worker.restarts() >= 2; }));
   mode = ScriptedDriver::Mode::kHealthy;
   EXPECT_TRUE(eventually(
-      [&] { return worker.snapshot(monotonic_now_ns()).status == zeus::hal::HealthStatus::kOk; },
+      [&] { return worker.snapshot(hal::monotonic_ns()).status == zeus::hal::HealthStatus::kOk; },
       4000ms));
 }
 
@@ -145,7 +146,7 @@ class QuietDriver : public Driver {
 };
 
 TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
-  const std::int64_t last = monotonic_now_ns();
+  const std::int64_t last = hal::monotonic_ns();
   DriverWorker worker(std::make_unique<QuietDriver>(last), 5'000'000'000);
   worker.start();
   ASSERT_TRUE(eventually(
@@ -160,7 +161,7 @@ TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
 // The control loop passes its period as the horizon: a sample that will be over 2 periods old
 // before the next tick is stale at this one, so the fault lands within 2 periods.
 TEST(DriverWorker, StalenessIsJudgedOneTickAhead) {
-  const std::int64_t last = monotonic_now_ns();
+  const std::int64_t last = hal::monotonic_ns();
   constexpr std::int64_t kTick = 10'000'000;
   DriverWorker worker(std::make_unique<QuietDriver>(last), 5'000'000'000);
   worker.start();

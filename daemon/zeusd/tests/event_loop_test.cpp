@@ -5,6 +5,8 @@
 #include <sys/epoll.h>
 #include <unistd.h>
 
+#include "zeus/hal/clock.hpp"
+
 namespace zeus::daemon {
 namespace {
 
@@ -16,10 +18,10 @@ TEST(OneShotTimer, FiresOnceAtItsAbsoluteTimeAndCanBeRearmedEarlier) {
   loop.add(timer.fd(), EPOLLIN, [&](std::uint32_t) {
     if (timer.consume()) {
       ++fired;
-      fired_at = monotonic_now_ns();
+      fired_at = hal::monotonic_ns();
     }
   });
-  const std::int64_t begin = monotonic_now_ns();
+  const std::int64_t begin = hal::monotonic_ns();
   timer.arm_at(begin + 500'000'000);
   timer.arm_at(begin + 5'000'000);  // pulled in: the later time is forgotten
   while (fired == 0) loop.run_once(1000);

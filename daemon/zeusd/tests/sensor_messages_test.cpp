@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::daemon {
@@ -16,7 +17,7 @@ const std::string kFrame = "gps";
 
 gnss::GnssFix fix_with(gnss::FixType type, double hdop) {
   gnss::GnssFix f;
-  f.stamp_ns = monotonic_now_ns();
+  f.stamp_ns = hal::monotonic_ns();
   f.lat_deg = 43.5;
   f.lon_deg = -79.25;
   f.alt_msl_m = 70.0;
@@ -48,7 +49,7 @@ TEST(SensorMessages, FixWithoutReceiverCovarianceIsApproximatedFromHdop) {
   EXPECT_DOUBLE_EQ(m.position_covariance[8], 144.0);
   // Stamped at arrival (no receiver date): within a second of now.
   EXPECT_NEAR(static_cast<double>(interface::to_ns(m.header.stamp)),
-              static_cast<double>(interface::now_realtime_ns()), 1e9);
+              static_cast<double>(hal::realtime_ns()), 1e9);
 }
 
 TEST(SensorMessages, ReceiverCovarianceIsUsedAsIs) {
@@ -71,7 +72,7 @@ TEST(SensorMessages, ReceiverCovarianceIsUsedAsIs) {
 
 TEST(SensorMessages, VelocityFromSpeedAndCourseIsEastNorthUp) {
   gnss::GnssVelocity v;
-  v.stamp_ns = monotonic_now_ns();
+  v.stamp_ns = hal::monotonic_ns();
   v.speed_mps = 2.0;
   v.course_rad = M_PI / 2;  // due east
   const auto m = to_twist(v, kFrame);
@@ -143,7 +144,7 @@ TEST(SensorMessages, PointCloudBorrowsThePointsWithVelodyneFields) {
 
 TEST(SensorMessages, ImageRgb8SwapsChannelsAndBgr8Borrows) {
   camera::Frame frame;
-  frame.stamp_ns = monotonic_now_ns();
+  frame.stamp_ns = hal::monotonic_ns();
   frame.image = cv::Mat(2, 3, CV_8UC3, cv::Scalar(10, 20, 30));  // B G R
   cv::Mat scratch;
   // Named strings: the message borrows them (a temporary would dangle after the call).

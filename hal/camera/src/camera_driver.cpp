@@ -8,14 +8,9 @@
 
 #include "zeus/hal/abandonable_thread.hpp"
 #include "zeus/hal/bounded_queue.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::camera {
-
-std::int64_t monotonic_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 struct CameraDriver::State {
   CameraDriverConfig config;
@@ -67,7 +62,7 @@ struct CameraDriver::State {
     std::uint64_t sequence = 0;
     cv::Mat image;
     while (!stop) {
-      heartbeat_ns = monotonic_now_ns();
+      heartbeat_ns = hal::monotonic_ns();
       if (!source) {
         try {
           source = open_frame_source(config.camera);
@@ -83,7 +78,7 @@ struct CameraDriver::State {
       } catch (const std::exception& e) {
         fail(e.what());
       }
-      heartbeat_ns = monotonic_now_ns();
+      heartbeat_ns = hal::monotonic_ns();
       if (!got) {
         if (source->finished() && !config.reopen_finished) {
           finished = true;
@@ -97,7 +92,7 @@ struct CameraDriver::State {
         continue;
       }
       Frame frame;
-      frame.stamp_ns = monotonic_now_ns();
+      frame.stamp_ns = hal::monotonic_ns();
       frame.sequence = sequence;
       try {
         finish_frame(config.camera, image, frame);
@@ -128,7 +123,7 @@ void CameraDriver::start() {
   state_->finished = false;
   state_->queue->restart();
   state_->running = true;
-  state_->heartbeat_ns = monotonic_now_ns();
+  state_->heartbeat_ns = hal::monotonic_ns();
   state_->started_ns = state_->heartbeat_ns.load();
   std::shared_ptr<State> state = state_;
   state_->thread.start([state] {
@@ -159,7 +154,7 @@ bool CameraDriver::finished() const {
   return state_->finished;
 }
 hal::DriverHealth CameraDriver::health() const {
-  return health(monotonic_now_ns());
+  return health(hal::monotonic_ns());
 }
 
 hal::DriverHealth CameraDriver::health(std::int64_t now_ns) const {

@@ -30,6 +30,7 @@
 #include "unique_fd.hpp"
 #include "vbus_wire.hpp"
 #include "zeus/can/open_bus.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::can {
 namespace {
@@ -59,12 +60,6 @@ sockaddr_un unix_address(const std::string& path) {
   address.sun_family = AF_UNIX;
   std::memcpy(address.sun_path, path.data(), path.size());
   return address;
-}
-
-std::int64_t realtime_ns() {
-  timespec now;
-  ::clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
 // mkdir -p with mode 0700 for the parts we create; refuses a directory owned by someone else
@@ -180,7 +175,7 @@ class VirtualBus final : public detail::BusBase {
   WriteOutcome write_frame(const CanFrame& frame) override {
     refresh_peers();
     detail::VbusWire wire = detail::to_wire(frame);
-    wire.sent_ns = realtime_ns();
+    wire.sent_ns = hal::realtime_ns();
     for (auto it = peers_.begin(); it != peers_.end();) {
       const ssize_t sent =
           ::send(it->second.get(), &wire, sizeof wire, MSG_DONTWAIT | MSG_NOSIGNAL);
@@ -266,7 +261,7 @@ class VirtualBus final : public detail::BusBase {
       bump(counters_.rx_malformed);
       return std::nullopt;
     }
-    if (frame->stamp_ns == 0) frame->stamp_ns = realtime_ns();  // a sender that did not stamp
+    if (frame->stamp_ns == 0) frame->stamp_ns = hal::realtime_ns();  // a sender that did not stamp
     if (frame->error) return on_error_frame(*frame) ? frame : std::nullopt;
     if (!accept_all_ && !passes(filters_, *frame)) {
       bump(counters_.rx_filtered);

@@ -6,19 +6,12 @@
 
 #include <array>
 #include <cmath>
-#include <ctime>
 
 namespace zeus::gnss {
 namespace {
 constexpr std::size_t kReadChunk = 4096;
 constexpr std::size_t kMaxReadsPerPoll = 64;  // bounded work per call keeps an epoll loop fair
 }  // namespace
-
-std::int64_t GnssDriver::monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 GnssDriver::GnssDriver(GnssDriverConfig config, Callback callback, Clock clock)
     : config_(std::move(config)),

@@ -15,12 +15,6 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 Fd make_timer(const std::string& uri) {
   Fd fd(timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC));
   if (!fd.valid()) throw IoError(uri + ": timerfd_create: " + errno_text());

@@ -36,7 +36,6 @@ class Fd {
 };
 
 std::string errno_text();
-std::int64_t monotonic_ns();
 // A CLOCK_MONOTONIC timerfd, non-blocking.
 Fd make_timer(const std::string& uri);
 // Arms a one-shot (interval_ns = 0) or periodic timer; delay_ns must be > 0.

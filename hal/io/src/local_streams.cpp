@@ -11,6 +11,7 @@
 
 #include "fd.hpp"
 #include "streams.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/io/serial.hpp"
 
 namespace zeus::io::detail {
@@ -39,7 +40,7 @@ class FileStream final : public ByteStream {
     if (realtime_) {
       signal_ = make_timer(uri.text);
       arm_timer(signal_.get(), kPaceTickNs, kPaceTickNs);
-      start_ns_ = monotonic_ns();
+      start_ns_ = hal::monotonic_ns();
     } else {
       signal_.reset(eventfd(1, EFD_NONBLOCK | EFD_CLOEXEC));
       if (!signal_.valid()) throw IoError("'" + uri.text + "': eventfd: " + errno_text());
@@ -55,7 +56,7 @@ class FileStream final : public ByteStream {
     std::size_t allowed = out.size();
     if (realtime_) {
       drain_timer(signal_.get());
-      const double elapsed_s = static_cast<double>(monotonic_ns() - start_ns_) * 1e-9;
+      const double elapsed_s = static_cast<double>(hal::monotonic_ns() - start_ns_) * 1e-9;
       const auto budget = static_cast<std::uint64_t>(elapsed_s * bytes_per_s_);
       if (budget <= released_) return {0, ReadStatus::kWouldBlock};
       allowed = static_cast<std::size_t>(std::min<std::uint64_t>(budget - released_, allowed));

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <utility>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/io/byte_stream.hpp"
 #include "zeus/io/uri.hpp"
 
@@ -30,9 +31,7 @@ std::int64_t stamp_from_cmsg(msghdr& msg) {
     }
   }
   // Kernel gave no stamp (should not happen once SO_TIMESTAMPNS is on): take ours.
-  timespec now{};
-  clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+  return hal::realtime_ns();
 }
 
 constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + 64;

@@ -8,15 +8,10 @@
 
 #include "zeus/hal/abandonable_thread.hpp"
 #include "zeus/hal/bounded_queue.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/lidar/packet_source.hpp"
 
 namespace zeus::lidar {
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 struct LidarDriver::State {
   LidarDriverConfig config;
@@ -39,7 +34,9 @@ struct LidarDriver::State {
   std::uint64_t lost_packets = 0;
   std::string detail;
 
-  std::int64_t now() const { return config.monotonic_ns ? config.monotonic_ns() : steady_now_ns(); }
+  std::int64_t now() const {
+    return config.monotonic_ns ? config.monotonic_ns() : hal::monotonic_ns();
+  }
 
   void set_detail(std::string text) {
     std::lock_guard lock(mutex);

@@ -10,4 +10,4 @@ zeus_library(NAME zeus_sim_vehicle
 
 zeus_executable(NAME zeus-vehicle-sim
   SOURCES src/main.cpp
-  LIBS zeus_sim_vehicle zeus_hal_can CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+  LIBS zeus_sim_vehicle zeus_hal_can zeus_hal_common CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)

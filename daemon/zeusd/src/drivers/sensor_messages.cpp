@@ -6,6 +6,7 @@
 
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::daemon {
@@ -46,7 +47,7 @@ double epe_quality_m(gnss::FixType type) {
 }  // namespace
 
 std::int64_t wall_from_monotonic(std::int64_t monotonic_ns) {
-  return realtime_now_ns() - (monotonic_now_ns() - monotonic_ns);
+  return hal::realtime_ns() - (hal::monotonic_ns() - monotonic_ns);
 }
 
 std::int8_t nav_sat_status(gnss::FixType type) {

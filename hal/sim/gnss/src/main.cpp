@@ -14,6 +14,7 @@
 
 #include "zeus/gnss_sim/emitter.hpp"
 #include "zeus/gnss_sim/trajectory.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/io/byte_stream.hpp"
 
 namespace {
@@ -26,12 +27,6 @@ void on_stop(int) {
 }
 void on_pause_toggle(int) {
   g_paused = !g_paused.load();
-}
-
-std::int64_t now_ns(clockid_t clock) {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 void sleep_until(std::int64_t deadline_ns) {
@@ -125,9 +120,9 @@ int main(int argc, char** argv) {
   spdlog::info("{} {} at {} Hz on {}", protocol, trajectory, rate_hz, stream->endpoint());
 
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
-  const std::int64_t start = now_ns(CLOCK_MONOTONIC);
+  const std::int64_t start = zeus::hal::monotonic_ns();
   // Epochs on whole multiples of the period in UTC, as receivers do.
-  const std::int64_t utc_start = now_ns(CLOCK_REALTIME) / period_ns * period_ns;
+  const std::int64_t utc_start = zeus::hal::realtime_ns() / period_ns * period_ns;
   std::uint64_t epochs = 0;
   std::vector<std::uint8_t> sink(4096);
   for (std::int64_t k = 0; !g_stop; ++k) {

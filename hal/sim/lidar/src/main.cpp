@@ -10,6 +10,7 @@
 #include <csignal>
 #include <thread>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/io/byte_stream.hpp"
 #include "zeus/io/udp_socket.hpp"
 #include "zeus/lidar/calibration.hpp"
@@ -20,12 +21,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) {
   g_stop = true;
-}
-
-std::int64_t utc_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
 }
 
 bool is_loopback(const zeus::io::UdpEndpoint& endpoint) {
@@ -101,7 +96,7 @@ int main(int argc, char** argv) {
     spdlog::info(
         "ray cast the scene for every laser and azimuth in {:.2f} s",
         std::chrono::duration<double>(std::chrono::steady_clock::now() - warm_start).count());
-    config.start_utc_ns = utc_now_ns();
+    config.start_utc_ns = zeus::hal::realtime_ns();
     simulator.restart(config.start_utc_ns);
     const double period_ns = 1e9 / simulator.packets_per_second();
     spdlog::info("{} {} rpm, {:.0f} packets/s to {}{}", lidar::to_string(*model), rpm,

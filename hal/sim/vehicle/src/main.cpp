@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "zeus/can/open_bus.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/vehicle/profile.hpp"
 
@@ -31,12 +32,6 @@ using zeus::sim_vehicle::Simulator;
 std::atomic<bool> g_stop{false};
 void on_signal(int) {
   g_stop = true;
-}
-
-std::int64_t monotonic_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 struct Client {
@@ -258,7 +253,7 @@ int main(int argc, char** argv) {
                        zeus::sim_vehicle::Gear::kNeutral, zeus::sim_vehicle::Gear::kDrive}) {
     if (initial_gear == zeus::sim_vehicle::to_string(g)) options.initial_gear = g;
   }
-  const std::int64_t start_ns = monotonic_ns();
+  const std::int64_t start_ns = zeus::hal::monotonic_ns();
   Simulator sim(profile, options, start_ns);
   App app{sim, *bus, lockstep, false, {}, 0};
 
@@ -304,11 +299,11 @@ int main(int argc, char** argv) {
     // Sleep until the next 1 ms tick to the nanosecond: a millisecond poll() timeout truncates
     // the sub-millisecond wait to 0 and spins between ticks (~40% of a core on an idle bus).
     const std::int64_t wait_ns =
-        lockstep ? 20'000'000 : std::max<std::int64_t>(0, next_tick_ns - monotonic_ns());
+        lockstep ? 20'000'000 : std::max<std::int64_t>(0, next_tick_ns - zeus::hal::monotonic_ns());
     const timespec timeout{static_cast<time_t>(wait_ns / 1'000'000'000),
                            static_cast<long>(wait_ns % 1'000'000'000)};
     ::ppoll(fds.data(), fds.size(), &timeout, nullptr);
-    const std::int64_t now = monotonic_ns();
+    const std::int64_t now = zeus::hal::monotonic_ns();
 
     if (!lockstep) app.drain_bus(now);
     if (control) {

@@ -1,5 +1,6 @@
-// Stamps on the link are wall-clock nanoseconds (CLOCK_REALTIME): the daemon compares a
-// command's stamp with its own clock, possibly across two time-synchronised hosts.
+// Stamps on the link are wall-clock nanoseconds (CLOCK_REALTIME, read with
+// zeus::hal::realtime_ns()): the daemon compares a command's stamp with its own clock, possibly
+// across two time-synchronised hosts.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,6 @@
 
 namespace zeus::interface {
 
-std::int64_t now_realtime_ns();
 Time to_time(std::int64_t stamp_ns);
 std::int64_t to_ns(const Time& t);
 

@@ -47,6 +47,4 @@ class BusRecorder {
   std::uint64_t frames_ = 0;
 };
 
-std::int64_t realtime_now_ns();
-
 }  // namespace zeus::daemon

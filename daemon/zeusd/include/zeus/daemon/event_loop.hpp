@@ -85,6 +85,4 @@ class SignalSet {
   std::vector<int> signals_;
 };
 
-std::int64_t monotonic_now_ns();
-
 }  // namespace zeus::daemon

@@ -46,6 +46,4 @@ class CameraDriver {
   std::shared_ptr<State> state_;
 };
 
-std::int64_t monotonic_now_ns();
-
 }  // namespace zeus::camera

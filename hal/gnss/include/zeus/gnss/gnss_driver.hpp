@@ -18,6 +18,7 @@
 #include "zeus/gnss/decoder.hpp"
 #include "zeus/gnss/health_tracker.hpp"
 #include "zeus/gnss/local_frame.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/hal/health.hpp"
 #include "zeus/io/byte_stream.hpp"
 
@@ -37,12 +38,10 @@ class GnssDriver {
   using Callback = std::function<void(const GnssSample&)>;
   using Clock = std::function<std::int64_t()>;  // monotonic ns
 
-  static std::int64_t monotonic_now_ns();
-
   // Opens the transport; throws zeus::io::IoError naming the URI, or std::invalid_argument
   // for a bad local frame.
   explicit GnssDriver(GnssDriverConfig config, Callback callback = {},
-                      Clock clock = &GnssDriver::monotonic_now_ns);
+                      Clock clock = &zeus::hal::monotonic_ns);
   ~GnssDriver();
   GnssDriver(const GnssDriver&) = delete;
   GnssDriver& operator=(const GnssDriver&) = delete;

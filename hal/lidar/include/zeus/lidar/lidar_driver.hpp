@@ -63,6 +63,4 @@ class LidarDriver {
   std::shared_ptr<State> state_;
 };
 
-std::int64_t steady_now_ns();
-
 }  // namespace zeus::lidar
