@@ -2,4 +2,5 @@
 # stamping, optional JPEG, the threaded driver with health.
 zeus_library(NAME zeus_hal_camera
   SOURCES src/capture.cpp src/mjpeg_http.cpp src/camera_driver.cpp
-  PUBLIC_LIBS zeus_hal_common zeus::opencv Threads::Threads)
+  PUBLIC_LIBS zeus_hal_common zeus_hal_uri zeus::opencv Threads::Threads
+  PRIVATE_LIBS fmt::fmt)

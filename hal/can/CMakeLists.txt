@@ -12,7 +12,7 @@ zeus_library(NAME zeus_hal_can
     src/socketcan_bus.cpp
     src/vbus_wire.cpp
     src/vbus_bus.cpp
-  PRIVATE_LIBS zeus_hal_common fmt::fmt)
+  PRIVATE_LIBS zeus_hal_common zeus_hal_uri fmt::fmt)
 target_include_directories(zeus_hal_can PUBLIC $<TARGET_PROPERTY:zeus_dbc,INTERFACE_INCLUDE_DIRECTORIES>)
 
 zeus_library(NAME zeus_hal_can_log SOURCES src/bus_log.cpp PUBLIC_LIBS zeus_hal_can zeus_dbc)

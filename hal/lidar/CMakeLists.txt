@@ -11,10 +11,11 @@ zeus_library(NAME zeus_hal_lidar
     src/model_detector.cpp
     src/time_join.cpp
     src/scanner.cpp
+    src/packet_source.cpp
     src/udp_source.cpp
     src/pcap_source.cpp
     src/lidar_driver.cpp
-  PUBLIC_LIBS zeus_hal_common Threads::Threads
+  PUBLIC_LIBS zeus_hal_common zeus_hal_uri Threads::Threads
   PRIVATE_LIBS zeus_hal_io yaml-cpp EXPAT::EXPAT PkgConfig::PCAP)
 
 # pcl::PointCloud conversion for PCL-based autonomy stacks; only they pay for PCL headers.

@@ -165,7 +165,9 @@ TEST(VbusWire, RoundTripsAndRejectsGarbage) {
 
 TEST(BusUri, ParsesBothSchemesAndExplainsBadOnes) {
   EXPECT_EQ(parse_bus_uri("socketcan:vcan0").target, "vcan0");
+  EXPECT_EQ(parse_bus_uri("socketcan:can0").scheme, "socketcan");
   EXPECT_EQ(parse_bus_uri("vbus:bench").scheme, "vbus");
+  EXPECT_EQ(parse_bus_uri("vbus:bench-rtt_2.x").target, "bench-rtt_2.x");
   const auto message = [](const char* uri) {
     try {
       (void)parse_bus_uri(uri);
@@ -175,10 +177,13 @@ TEST(BusUri, ParsesBothSchemesAndExplainsBadOnes) {
     return std::string("no error");
   };
   EXPECT_NE(message("vcan0").find("no scheme"), std::string::npos);
-  EXPECT_NE(message("can:vcan0").find("unknown scheme 'can'"), std::string::npos);
+  EXPECT_EQ(message("can:vcan0"),
+            "bus URI 'can:vcan0': unknown scheme 'can'; expected socketcan:<interface> or "
+            "vbus:<name>");
   EXPECT_NE(message("vbus:").find("empty bus name"), std::string::npos);
   EXPECT_NE(message("vbus:a/b").find("'/' at column 7"), std::string::npos);
   EXPECT_NE(message("vbus:..").find("not starting with '.'"), std::string::npos);
+  EXPECT_NE(message("vbus:bench?x=1").find("'?' at column 11"), std::string::npos);
   EXPECT_NE(message("socketcan:averyveryverylongname").find("longer than 15"), std::string::npos);
 }
 

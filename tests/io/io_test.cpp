@@ -41,13 +41,44 @@ std::filesystem::path temp_path(const std::string& name) {
          ("zeus_io_" + std::to_string(::getpid()) + "_" + name);
 }
 
-TEST(Uri, ParsesSchemeAddressAndOptions) {
-  const auto u = parse_uri("serial:/dev/ttyUSB0?baud=115200&x=y");
+TEST(TransportUri, ParsesSchemeAddressAndOptions) {
+  const auto u = parse_transport_uri("serial:/dev/ttyUSB0?baud=115200&x=y");
   EXPECT_EQ(u.scheme, "serial");
   EXPECT_EQ(u.rest, "/dev/ttyUSB0");
   EXPECT_EQ(u.integer("baud"), 115200);
   EXPECT_EQ(u.string("x"), "y");
   EXPECT_FALSE(u.integer("missing").has_value());
+}
+
+// Every form byte_stream.hpp and docs/gnss.md show.
+TEST(TransportUri, EveryDocumentedFormParses) {
+  struct Form {
+    const char* text;
+    const char* scheme;
+    const char* rest;
+    std::size_t options;
+  };
+  const Form forms[] = {
+      {"serial:/dev/ttyUSB0?baud=115200", "serial", "/dev/ttyUSB0", 1},
+      {"serial:/tmp/gnss0", "serial", "/tmp/gnss0", 0},
+      {"tcp:127.0.0.1:5017", "tcp", "127.0.0.1:5017", 0},
+      {"tcp:HOST:PORT?backoff_ms=100&max_backoff_ms=5000", "tcp", "HOST:PORT", 2},
+      {"tcp-listen:127.0.0.1:5017", "tcp-listen", "127.0.0.1:5017", 0},
+      {"udp::2368", "udp", ":2368", 0},
+      {"udp:127.0.0.1:2368", "udp", "127.0.0.1:2368", 0},
+      {"file:drive.csv", "file", "drive.csv", 0},
+      {"file:/x/capture.log?rate=realtime&baud=115200&loop=0", "file", "/x/capture.log", 3},
+      {"pty:", "pty", "", 0},
+      {"pty:/tmp/gnss0", "pty", "/tmp/gnss0", 0},
+  };
+  for (const Form& f : forms) {
+    const auto u = parse_transport_uri(f.text);
+    EXPECT_EQ(u.scheme, f.scheme) << f.text;
+    EXPECT_EQ(u.rest, f.rest) << f.text;
+    EXPECT_EQ(u.query.size(), f.options) << f.text;
+  }
+  EXPECT_EQ(parse_host_port(":2368", "x").port, 2368);
+  EXPECT_EQ(parse_host_port("127.0.0.1:5017", "x").host, "127.0.0.1");
 }
 
 TEST(Uri, ErrorsNameTheUri) {
@@ -59,8 +90,10 @@ TEST(Uri, ErrorsNameTheUri) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message_of("nonsense").find("'nonsense'"), std::string::npos);
-  EXPECT_NE(message_of("carrier-pigeon:x").find("unknown transport 'carrier-pigeon'"),
+  EXPECT_NE(message_of("nonsense").find("transport URI 'nonsense': no scheme"), std::string::npos);
+  EXPECT_NE(message_of("carrier-pigeon:x").find("unknown scheme 'carrier-pigeon'"),
+            std::string::npos);
+  EXPECT_NE(message_of("tcp:127.0.0.1:5000?fast").find("option 'fast' is not key=value"),
             std::string::npos);
   EXPECT_NE(message_of("serial:/dev/does-not-exist?baud=115200").find("/dev/does-not-exist"),
             std::string::npos);

@@ -1,6 +1,7 @@
+#include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
-#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -8,54 +9,29 @@
 
 #include "mjpeg_http.hpp"
 #include "zeus/camera/camera.hpp"
+#include "zeus/hal/uri.hpp"
 
 namespace zeus::camera {
 namespace {
 
-struct ParsedUri {
-  std::string scheme, rest;
-  std::map<std::string, std::string> query;
+constexpr hal::UriScheme kSchemes[] = {
+    {"v4l2", "v4l2:/dev/videoN", false},
+    {"gst", "gst:PIPELINE", false},
+    {"file", "file:PATH", true},
+    {"folder", "folder:DIR", true},
+    {"mjpeg", "mjpeg:http://HOST:PORT/PATH", false},
+    {"http", "http://...", false},
+    {"https", "https://...", false},
+    {"rtsp", "rtsp://...", false},
 };
 
-ParsedUri parse(const std::string& uri) {
-  ParsedUri out;
-  const auto colon = uri.find(':');
-  if (colon == std::string::npos || colon == 0)
-    throw CameraError("camera uri '" + uri +
-                      "': missing scheme (v4l2:, gst:, file:, folder:, http://)");
-  out.scheme = uri.substr(0, colon);
-  out.rest = uri.substr(colon + 1);
-  if (out.scheme == "file" || out.scheme == "folder") {
-    const auto q = out.rest.find('?');
-    if (q != std::string::npos) {
-      std::string query = out.rest.substr(q + 1);
-      out.rest.resize(q);
-      std::size_t start = 0;
-      while (start <= query.size()) {
-        const auto amp = query.find('&', start);
-        const std::string item = query.substr(start, amp == std::string::npos ? amp : amp - start);
-        const auto eq = item.find('=');
-        if (eq == std::string::npos || eq == 0)
-          throw CameraError("camera uri '" + uri + "': option '" + item + "' is not key=value");
-        out.query[item.substr(0, eq)] = item.substr(eq + 1);
-        if (amp == std::string::npos) break;
-        start = amp + 1;
-      }
-    }
+double number_option(const hal::Uri& uri, const char* key, double fallback, double min,
+                     double max) {
+  const double value = uri.number(key).value_or(fallback);
+  if (!(value >= min && value <= max)) {
+    uri.fail(fmt::format("option {}={} is not in [{}, {}]", key, uri.string(key).value_or(""), min,
+                         max));
   }
-  return out;
-}
-
-double number_option(const ParsedUri& p, const std::string& uri, const char* key, double fallback,
-                     double min, double max) {
-  const auto it = p.query.find(key);
-  if (it == p.query.end()) return fallback;
-  char* end = nullptr;
-  const double value = std::strtod(it->second.c_str(), &end);
-  if (end == it->second.c_str() || *end != '\0' || !(value >= min && value <= max))
-    throw CameraError("camera uri '" + uri + "': option " + key + "=" + it->second +
-                      " is not a number in [" + std::to_string(min) + ", " + std::to_string(max) +
-                      "]");
   return value;
 }
 
@@ -80,14 +56,13 @@ class Pacer {
 
 class FolderSource final : public FrameSource {
  public:
-  FolderSource(const std::string& uri, const std::filesystem::path& dir, double rate_hz, bool loop)
-      : uri_(uri), dir_(dir), pacer_(rate_hz), loop_(loop) {
-    if (!std::filesystem::is_directory(dir))
-      throw CameraError("camera uri '" + uri + "': " + dir.string() + " is not a directory");
+  FolderSource(const hal::Uri& uri, double rate_hz, bool loop)
+      : uri_(uri.name()), dir_(uri.rest), pacer_(rate_hz), loop_(loop) {
+    if (!std::filesystem::is_directory(dir_))
+      throw CameraError(uri.problem(dir_.string() + " is not a directory"));
     rescan();
     if (files_.empty() && !loop_)
-      throw CameraError("camera uri '" + uri + "': no .png/.jpg/.jpeg/.bmp/.ppm images in " +
-                        dir.string());
+      throw CameraError(uri.problem("no .png/.jpg/.jpeg/.bmp/.ppm images in " + dir_.string()));
   }
   bool read(cv::Mat& out) override {
     // A folder written live (a recorder, a simulator) grows: rescan when we run out.
@@ -103,8 +78,7 @@ class FolderSource final : public FrameSource {
     }
     pacer_.wait();
     out = cv::imread(files_[next_++].string(), cv::IMREAD_COLOR);
-    if (out.empty())
-      throw CameraError("camera uri '" + uri_ + "': cannot decode " + files_[next_ - 1].string());
+    if (out.empty()) throw CameraError(uri_ + ": cannot decode " + files_[next_ - 1].string());
     return true;
   }
   bool finished() const override { return done_; }
@@ -121,7 +95,7 @@ class FolderSource final : public FrameSource {
     std::sort(found.begin(), found.end());
     files_ = std::move(found);
   }
-  std::string uri_;
+  std::string uri_;  // the URI's name(), for errors while reading
   std::filesystem::path dir_;
   Pacer pacer_;
   bool loop_;
@@ -157,17 +131,14 @@ class OpenCvSource final : public FrameSource {
   bool done_ = false;
 };
 
-}  // namespace
-
-std::unique_ptr<FrameSource> open_frame_source(const CameraConfig& config) {
-  const std::string& uri = config.uri;
-  const ParsedUri p = parse(uri);
-  if (p.scheme == "mjpeg") return open_mjpeg_http(uri, p.rest);
-  if (p.scheme == "folder") {
+// The scheme is one of kSchemes (parse_camera_uri checked it).
+std::unique_ptr<FrameSource> open_parsed(const CameraConfig& config, const hal::Uri& uri) {
+  if (uri.scheme == "mjpeg") return open_mjpeg_http(uri);
+  if (uri.scheme == "folder") {
     const double rate =
-        number_option(p, uri, "rate", config.rate_hz > 0 ? config.rate_hz : 10.0, 0.01, 1000.0);
-    const bool loop = number_option(p, uri, "loop", 0, 0, 1) != 0;
-    return std::make_unique<FolderSource>(uri, p.rest, rate, loop);
+        number_option(uri, "rate", config.rate_hz > 0 ? config.rate_hz : 10.0, 0.01, 1000.0);
+    const bool loop = number_option(uri, "loop", 0, 0, 1) != 0;
+    return std::make_unique<FolderSource>(uri, rate, loop);
   }
   cv::VideoCapture capture;
   double pace_hz = 0;
@@ -179,7 +150,7 @@ std::unique_ptr<FrameSource> open_frame_source(const CameraConfig& config) {
   };
   if (config.width > 0) add_param(cv::CAP_PROP_FRAME_WIDTH, config.width);
   if (config.height > 0) add_param(cv::CAP_PROP_FRAME_HEIGHT, config.height);
-  if (p.scheme == "v4l2") {
+  if (uri.scheme == "v4l2") {
     if (!config.pixel_format.empty()) {
       if (config.pixel_format.size() != 4)
         throw CameraError("camera '" + config.name + "': pixel_format '" + config.pixel_format +
@@ -187,26 +158,42 @@ std::unique_ptr<FrameSource> open_frame_source(const CameraConfig& config) {
       const std::string& f = config.pixel_format;
       add_param(cv::CAP_PROP_FOURCC, cv::VideoWriter::fourcc(f[0], f[1], f[2], f[3]));
     }
-    capture.open(p.rest, cv::CAP_V4L2, params);
+    capture.open(uri.rest, cv::CAP_V4L2, params);
     if (capture.isOpened() && config.rate_hz > 0) capture.set(cv::CAP_PROP_FPS, config.rate_hz);
-  } else if (p.scheme == "gst") {
-    capture.open(p.rest, cv::CAP_GSTREAMER);
-  } else if (p.scheme == "file") {
-    if (!std::filesystem::exists(p.rest))
-      throw CameraError("camera uri '" + uri + "': no such file " + p.rest);
-    loop = number_option(p, uri, "loop", 0, 0, 1) != 0;
+  } else if (uri.scheme == "gst") {
+    capture.open(uri.rest, cv::CAP_GSTREAMER);
+  } else if (uri.scheme == "file") {
+    if (!std::filesystem::exists(uri.rest))
+      throw CameraError(uri.problem("no such file " + uri.rest));
+    loop = number_option(uri, "loop", 0, 0, 1) != 0;
     is_file = true;
-    capture.open(p.rest, cv::CAP_ANY);
+    capture.open(uri.rest, cv::CAP_ANY);
     // A file replays at its own frame rate (or the configured one), not as fast as decoded.
     pace_hz = config.rate_hz > 0 ? config.rate_hz : capture.get(cv::CAP_PROP_FPS);
-  } else if (p.scheme == "http" || p.scheme == "https" || p.scheme == "rtsp") {
-    capture.open(uri, cv::CAP_FFMPEG);
-  } else {
-    throw CameraError("camera uri '" + uri + "': unknown scheme '" + p.scheme +
-                      "' (v4l2, gst, file, folder, mjpeg, http, https, rtsp)");
+  } else {  // http, https, rtsp: the whole URI is FFmpeg's
+    capture.open(uri.text, cv::CAP_FFMPEG);
   }
-  if (!capture.isOpened()) throw CameraError("camera uri '" + uri + "': cannot open");
-  return std::make_unique<OpenCvSource>(uri, std::move(capture), pace_hz, loop, is_file);
+  if (!capture.isOpened()) throw CameraError(uri.problem("cannot open"));
+  return std::make_unique<OpenCvSource>(uri.text, std::move(capture), pace_hz, loop, is_file);
+}
+
+}  // namespace
+
+hal::Uri parse_camera_uri(std::string_view text) {
+  try {
+    return hal::parse_uri(text, {"camera", kSchemes});
+  } catch (const hal::UriError& e) {
+    throw CameraError(e.what());
+  }
+}
+
+std::unique_ptr<FrameSource> open_frame_source(const CameraConfig& config) {
+  const hal::Uri uri = parse_camera_uri(config.uri);
+  try {
+    return open_parsed(config, uri);
+  } catch (const hal::UriError& e) {  // an option of the wrong type or range
+    throw CameraError(e.what());
+  }
 }
 
 void finish_frame(const CameraConfig& config, cv::Mat image, Frame& out) {

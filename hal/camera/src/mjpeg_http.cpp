@@ -97,10 +97,9 @@ class MjpegHttpSource final : public FrameSource {
 
 }  // namespace
 
-std::unique_ptr<FrameSource> open_mjpeg_http(const std::string& uri, const std::string& url) {
-  // url: http://HOST[:PORT]/PATH
-  if (url.rfind("http://", 0) != 0)
-    throw CameraError("camera uri '" + uri + "': mjpeg: needs an http:// URL");
+std::unique_ptr<FrameSource> open_mjpeg_http(const hal::Uri& uri) {
+  const std::string& url = uri.rest;  // http://HOST[:PORT]/PATH
+  if (url.rfind("http://", 0) != 0) throw CameraError(uri.problem("mjpeg: needs an http:// URL"));
   const std::string rest = url.substr(7);
   const auto slash = rest.find('/');
   const std::string host_port = rest.substr(0, slash);
@@ -113,7 +112,7 @@ std::unique_ptr<FrameSource> open_mjpeg_http(const std::string& uri, const std::
   hints.ai_socktype = SOCK_STREAM;
   addrinfo* found = nullptr;
   if (::getaddrinfo(host.c_str(), port.c_str(), &hints, &found) != 0 || !found)
-    throw CameraError("camera uri '" + uri + "': cannot resolve " + host_port);
+    throw CameraError(uri.problem("cannot resolve " + host_port));
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   timeval timeout{1, 0};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
@@ -123,17 +122,16 @@ std::unique_ptr<FrameSource> open_mjpeg_http(const std::string& uri, const std::
   if (connected != 0) {
     const std::string why = std::strerror(errno);
     ::close(fd);
-    throw CameraError("camera uri '" + uri + "': connect: " + why);
+    throw CameraError(uri.problem("connect: " + why));
   }
   const std::string request = "GET " + path + " HTTP/1.0\r\nHost: " + host_port + "\r\n\r\n";
   if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) !=
       static_cast<ssize_t>(request.size())) {
     ::close(fd);
-    throw CameraError("camera uri '" + uri + "': cannot send the request");
+    throw CameraError(uri.problem("cannot send the request"));
   }
-  auto source = std::make_unique<MjpegHttpSource>(uri, fd);
-  if (!source->read_response_header())
-    throw CameraError("camera uri '" + uri + "': no HTTP response");
+  auto source = std::make_unique<MjpegHttpSource>(uri.text, fd);
+  if (!source->read_response_header()) throw CameraError(uri.problem("no HTTP response"));
   return source;
 }
 

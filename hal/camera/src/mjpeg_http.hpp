@@ -5,9 +5,11 @@
 #include <string>
 
 #include "zeus/camera/camera.hpp"
+#include "zeus/hal/uri.hpp"
 
 namespace zeus::camera {
 
-std::unique_ptr<FrameSource> open_mjpeg_http(const std::string& uri, const std::string& url);
+// `uri.rest` is the http://HOST[:PORT]/PATH URL; throws CameraError naming the URI.
+std::unique_ptr<FrameSource> open_mjpeg_http(const hal::Uri& uri);
 
 }  // namespace zeus::camera

@@ -2,47 +2,53 @@
 
 #include <fmt/format.h>
 
+#include "zeus/hal/uri.hpp"
+
 namespace zeus::can {
 namespace {
 
-constexpr const char* kForms = "expected 'socketcan:<interface>' or 'vbus:<name>'";
+constexpr hal::UriScheme kSchemes[] = {
+    {"socketcan", "socketcan:<interface>", false},
+    {"vbus", "vbus:<name>", false},
+};
 
 bool valid_name_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
          c == '-' || c == '.';
 }
 
-}  // namespace
-
-BusUri parse_bus_uri(std::string_view uri) {
-  const auto colon = uri.find(':');
-  if (colon == std::string_view::npos) {
-    throw BusError(fmt::format("bus URI '{}': no scheme; {}", uri, kForms));
+// The target becomes an interface name (at most IFNAMSIZ-1 = 15 bytes) or a directory name.
+void check_target(const hal::Uri& uri) {
+  const bool socketcan = uri.scheme == "socketcan";
+  if (uri.rest.empty()) {
+    uri.fail(
+        fmt::format("empty {} after '{}:'", socketcan ? "interface name" : "bus name", uri.scheme));
   }
-  BusUri out{std::string(uri.substr(0, colon)), std::string(uri.substr(colon + 1))};
-  if (out.scheme != "socketcan" && out.scheme != "vbus") {
-    throw BusError(fmt::format("bus URI '{}': unknown scheme '{}'; {}", uri, out.scheme, kForms));
+  const std::size_t max_len = socketcan ? 15 : 64;
+  if (uri.rest.size() > max_len) {
+    uri.fail(fmt::format("name '{}' is longer than {} characters", uri.rest, max_len));
   }
-  if (out.target.empty()) {
-    throw BusError(fmt::format("bus URI '{}': empty {} after '{}:'", uri,
-                               out.scheme == "vbus" ? "bus name" : "interface name", out.scheme));
-  }
-  // Interface names are at most 15 bytes (IFNAMSIZ-1); bus names become a directory name.
-  const std::size_t max_len = out.scheme == "socketcan" ? 15 : 64;
-  if (out.target.size() > max_len) {
-    throw BusError(fmt::format("bus URI '{}': name '{}' is longer than {} characters", uri,
-                               out.target, max_len));
-  }
-  for (std::size_t i = 0; i < out.target.size(); ++i) {
-    const char c = out.target[i];
+  for (std::size_t i = 0; i < uri.rest.size(); ++i) {
+    const char c = uri.rest[i];
     if (!valid_name_char(c) || (i == 0 && c == '.')) {
-      throw BusError(fmt::format(
-          "bus URI '{}': character '{}' at column {} not allowed in a name (use A-Z a-z 0-9 _ - ., "
-          "not starting with '.')",
-          uri, c, colon + 2 + i));
+      uri.fail(fmt::format(
+          "character '{}' at column {} not allowed in a name (use A-Z a-z 0-9 _ - ., not "
+          "starting with '.')",
+          c, uri.scheme.size() + 2 + i));
     }
   }
-  return out;
+}
+
+}  // namespace
+
+BusUri parse_bus_uri(std::string_view text) {
+  try {
+    const hal::Uri uri = hal::parse_uri(text, {"bus", kSchemes});
+    check_target(uri);
+    return BusUri{uri.scheme, uri.rest};
+  } catch (const hal::UriError& e) {
+    throw BusError(e.what());
+  }
 }
 
 std::unique_ptr<CanBus> open_bus(std::string_view uri, const BusOptions& options) {

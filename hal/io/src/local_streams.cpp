@@ -21,20 +21,19 @@ constexpr std::int64_t kPaceTickNs = 5'000'000;  // realtime replay releases byt
 
 class FileStream final : public ByteStream {
  public:
-  explicit FileStream(const Uri& uri) : ByteStream(uri.text), path_(uri.rest) {
-    if (path_.empty()) throw IoError("'" + uri.text + "': expected file:PATH");
+  explicit FileStream(const hal::Uri& uri) : ByteStream(uri.text), path_(uri.rest) {
+    if (path_.empty()) throw IoError(uri.problem("expected file:PATH"));
     file_.reset(::open(path_.c_str(), O_RDONLY | O_CLOEXEC));
-    if (!file_.valid()) throw IoError("'" + uri.text + "': open " + path_ + ": " + errno_text());
+    if (!file_.valid()) throw IoError(uri.problem("open " + path_ + ": " + errno_text()));
     const auto rate = uri.string("rate").value_or("fast");
     if (rate != "fast" && rate != "realtime") {
-      throw IoError("'" + uri.text + "': option rate=" + rate + " must be fast or realtime");
+      throw IoError(uri.problem("option rate=" + rate + " must be fast or realtime"));
     }
     realtime_ = rate == "realtime";
     loop_ = uri.integer("loop").value_or(0) != 0;
     const auto baud = uri.integer("baud").value_or(115200);
     if (baud < 300 || baud > 100'000'000) {
-      throw IoError("'" + uri.text + "': option baud=" + std::to_string(baud) +
-                    " must be 300..100000000");
+      throw IoError(uri.problem("option baud=" + std::to_string(baud) + " must be 300..100000000"));
     }
     bytes_per_s_ = static_cast<double>(baud) / 10.0;  // 8N1: ten bits on the wire per byte
     if (realtime_) {
@@ -43,7 +42,7 @@ class FileStream final : public ByteStream {
       start_ns_ = hal::monotonic_ns();
     } else {
       signal_.reset(eventfd(1, EFD_NONBLOCK | EFD_CLOEXEC));
-      if (!signal_.valid()) throw IoError("'" + uri.text + "': eventfd: " + errno_text());
+      if (!signal_.valid()) throw IoError(uri.problem("eventfd: " + errno_text()));
     }
   }
 
@@ -102,33 +101,33 @@ class FileStream final : public ByteStream {
 
 class PtyStream final : public ByteStream {
  public:
-  explicit PtyStream(const Uri& uri) : ByteStream(uri.text), link_(uri.rest) {
+  explicit PtyStream(const hal::Uri& uri) : ByteStream(uri.text), link_(uri.rest) {
     master_.reset(posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
-    if (!master_.valid()) throw IoError("'" + uri.text + "': posix_openpt: " + errno_text());
+    if (!master_.valid()) throw IoError(uri.problem("posix_openpt: " + errno_text()));
     if (grantpt(master_.get()) != 0 || unlockpt(master_.get()) != 0) {
-      throw IoError("'" + uri.text + "': grantpt/unlockpt: " + errno_text());
+      throw IoError(uri.problem("grantpt/unlockpt: " + errno_text()));
     }
     char name[128] = {};
     if (ptsname_r(master_.get(), name, sizeof name) != 0) {
-      throw IoError("'" + uri.text + "': ptsname: " + errno_text());
+      throw IoError(uri.problem("ptsname: " + errno_text()));
     }
     slave_path_ = name;
     // Holding the slave open keeps the line raw and the master writable while the reader
     // (re)opens it; without it the master reads EIO whenever no reader is attached.
     slave_.reset(::open(slave_path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
     if (!slave_.valid()) {
-      throw IoError("'" + uri.text + "': open " + slave_path_ + ": " + errno_text());
+      throw IoError(uri.problem("open " + slave_path_ + ": " + errno_text()));
     }
-    configure_raw(slave_.get(), baud_to_speed(uri.integer("baud").value_or(115200), uri.text),
+    configure_raw(slave_.get(), baud_to_speed(uri.integer("baud").value_or(115200), uri.name()),
                   uri.text);
     if (!link_.empty()) {
       struct stat st {};
       if (::lstat(link_.c_str(), &st) == 0 && !S_ISLNK(st.st_mode)) {
-        throw IoError("'" + uri.text + "': " + link_ + " exists and is not a symlink");
+        throw IoError(uri.problem(link_ + " exists and is not a symlink"));
       }
       ::unlink(link_.c_str());
       if (::symlink(slave_path_.c_str(), link_.c_str()) != 0) {
-        throw IoError("'" + uri.text + "': symlink " + link_ + ": " + errno_text());
+        throw IoError(uri.problem("symlink " + link_ + ": " + errno_text()));
       }
     }
   }
@@ -162,10 +161,10 @@ class PtyStream final : public ByteStream {
 
 }  // namespace
 
-std::unique_ptr<ByteStream> open_file(const Uri& uri) {
+std::unique_ptr<ByteStream> open_file(const hal::Uri& uri) {
   return std::make_unique<FileStream>(uri);
 }
-std::unique_ptr<ByteStream> open_pty(const Uri& uri) {
+std::unique_ptr<ByteStream> open_pty(const hal::Uri& uri) {
   return std::make_unique<PtyStream>(uri);
 }
 

@@ -18,7 +18,7 @@ namespace {
 
 class UdpStream final : public ByteStream {
  public:
-  explicit UdpStream(const Uri& uri)
+  explicit UdpStream(const hal::Uri& uri)
       : ByteStream(uri.text), socket_(UdpSocket::bind(uri.rest)), buffer_(65536) {}
 
   int fd() const override { return socket_.fd(); }
@@ -50,22 +50,23 @@ class UdpStream final : public ByteStream {
 
 class TcpListenStream final : public ByteStream {
  public:
-  explicit TcpListenStream(const Uri& uri) : ByteStream(uri.text), epoll_(make_epoll(uri.text)) {
-    const auto hp = parse_host_port(uri.rest, uri.text);
+  explicit TcpListenStream(const hal::Uri& uri)
+      : ByteStream(uri.text), epoll_(make_epoll(uri.text)) {
+    const auto hp = parse_host_port(uri.rest, uri.name());
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(hp.port);
     const std::string host = hp.host.empty() || hp.host == "localhost" ? "127.0.0.1" : hp.host;
     if (inet_pton(AF_INET, host.c_str(), &addr.sin_addr) != 1) {
-      throw IoError("'" + uri.text + "': host '" + host + "' is not an IPv4 address");
+      throw IoError(uri.problem("host '" + host + "' is not an IPv4 address"));
     }
     listener_.reset(::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
-    if (!listener_.valid()) throw IoError("'" + uri.text + "': socket: " + errno_text());
+    if (!listener_.valid()) throw IoError(uri.problem("socket: " + errno_text()));
     const int one = 1;
     setsockopt(listener_.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     if (::bind(listener_.get(), reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
         ::listen(listener_.get(), 8) != 0) {
-      throw IoError("'" + uri.text + "': bind/listen: " + errno_text());
+      throw IoError(uri.problem("bind/listen: " + errno_text()));
     }
     socklen_t len = sizeof addr;
     getsockname(listener_.get(), reinterpret_cast<sockaddr*>(&addr), &len);
@@ -132,10 +133,10 @@ class TcpListenStream final : public ByteStream {
 
 }  // namespace
 
-std::unique_ptr<ByteStream> open_udp(const Uri& uri) {
+std::unique_ptr<ByteStream> open_udp(const hal::Uri& uri) {
   return std::make_unique<UdpStream>(uri);
 }
-std::unique_ptr<ByteStream> open_tcp_listen(const Uri& uri) {
+std::unique_ptr<ByteStream> open_tcp_listen(const hal::Uri& uri) {
   return std::make_unique<TcpListenStream>(uri);
 }
 

@@ -10,15 +10,17 @@ bool ByteStream::wait_readable(int timeout_ms) const {
 }
 
 std::unique_ptr<ByteStream> open_stream(std::string_view text) {
-  const Uri uri = parse_uri(text);
-  if (uri.scheme == "serial") return detail::open_serial(uri);
-  if (uri.scheme == "tcp") return detail::open_tcp_client(uri);
-  if (uri.scheme == "tcp-listen") return detail::open_tcp_listen(uri);
-  if (uri.scheme == "udp") return detail::open_udp(uri);
-  if (uri.scheme == "file") return detail::open_file(uri);
-  if (uri.scheme == "pty") return detail::open_pty(uri);
-  throw IoError("'" + uri.text + "': unknown transport '" + uri.scheme +
-                "' (serial, tcp, tcp-listen, udp, file, pty)");
+  const hal::Uri uri = parse_transport_uri(text);  // the scheme is one of the six below
+  try {
+    if (uri.scheme == "serial") return detail::open_serial(uri);
+    if (uri.scheme == "tcp") return detail::open_tcp_client(uri);
+    if (uri.scheme == "tcp-listen") return detail::open_tcp_listen(uri);
+    if (uri.scheme == "udp") return detail::open_udp(uri);
+    if (uri.scheme == "file") return detail::open_file(uri);
+    return detail::open_pty(uri);
+  } catch (const hal::UriError& e) {  // an option of the wrong type
+    throw IoError(e.what());
+  }
 }
 
 }  // namespace zeus::io

@@ -20,7 +20,7 @@ namespace {
 
 class ReconnectingStream : public ByteStream {
  public:
-  ReconnectingStream(const Uri& uri, std::int64_t min_backoff_ms, std::int64_t max_backoff_ms)
+  ReconnectingStream(const hal::Uri& uri, std::int64_t min_backoff_ms, std::int64_t max_backoff_ms)
       : ByteStream(uri.text),
         epoll_(make_epoll(uri.text)),
         timer_(make_timer(uri.text)),
@@ -122,28 +122,28 @@ class ReconnectingStream : public ByteStream {
   std::string last_error_;
 };
 
-std::int64_t option_ms(const Uri& uri, std::string_view key, std::int64_t fallback) {
+std::int64_t option_ms(const hal::Uri& uri, std::string_view key, std::int64_t fallback) {
   const auto v = uri.integer(key).value_or(fallback);
   if (v <= 0 || v > 600'000) {
-    throw IoError("'" + uri.text + "': option " + std::string(key) + "=" + std::to_string(v) +
-                  " must be 1..600000 ms");
+    throw IoError(uri.problem("option " + std::string(key) + "=" + std::to_string(v) +
+                              " must be 1..600000 ms"));
   }
   return v;
 }
 
 class SerialStream final : public ReconnectingStream {
  public:
-  explicit SerialStream(const Uri& uri)
+  explicit SerialStream(const hal::Uri& uri)
       : ReconnectingStream(uri, option_ms(uri, "backoff_ms", 200),
                            option_ms(uri, "max_backoff_ms", 2000)),
         path_(uri.rest),
-        speed_(baud_to_speed(uri.integer("baud").value_or(115200), uri.text)) {
-    if (path_.empty()) throw IoError("'" + uri.text + "': expected serial:/dev/ttyXXX");
+        speed_(baud_to_speed(uri.integer("baud").value_or(115200), uri.name())) {
+    if (path_.empty()) throw IoError(uri.problem("expected serial:/dev/ttyXXX"));
     // The first open must succeed: a wrong path is a configuration error, not a dropout.
     std::string error;
     bool in_progress = false;
     Fd probe = open_link(error, in_progress);
-    if (!probe.valid()) throw IoError("'" + uri.text + "': " + error);
+    if (!probe.valid()) throw IoError(uri.problem(error));
     probe.reset();
     attempt();
   }
@@ -173,20 +173,19 @@ class SerialStream final : public ReconnectingStream {
 
 class TcpClientStream final : public ReconnectingStream {
  public:
-  explicit TcpClientStream(const Uri& uri)
+  explicit TcpClientStream(const hal::Uri& uri)
       : ReconnectingStream(uri, option_ms(uri, "backoff_ms", 100),
                            option_ms(uri, "max_backoff_ms", 5000)),
-        target_(parse_host_port(uri.rest, uri.text)) {
+        target_(parse_host_port(uri.rest, uri.name())) {
     if (target_.host.empty()) target_.host = "127.0.0.1";
-    if (target_.port == 0) throw IoError("'" + uri.text + "': tcp needs a port > 0");
+    if (target_.port == 0) throw IoError(uri.problem("tcp needs a port > 0"));
     addrinfo hints{};
     hints.ai_family = AF_INET;
     hints.ai_socktype = SOCK_STREAM;
     addrinfo* found = nullptr;
     const int rc = getaddrinfo(target_.host.c_str(), nullptr, &hints, &found);
     if (rc != 0 || found == nullptr) {
-      throw IoError("'" + uri.text + "': cannot resolve '" + target_.host +
-                    "': " + gai_strerror(rc));
+      throw IoError(uri.problem("cannot resolve '" + target_.host + "': " + gai_strerror(rc)));
     }
     address_ = *reinterpret_cast<sockaddr_in*>(found->ai_addr);
     address_.sin_port = htons(target_.port);
@@ -228,11 +227,11 @@ class TcpClientStream final : public ReconnectingStream {
 
 }  // namespace
 
-std::unique_ptr<ByteStream> open_serial(const Uri& uri) {
+std::unique_ptr<ByteStream> open_serial(const hal::Uri& uri) {
   return std::make_unique<SerialStream>(uri);
 }
 
-std::unique_ptr<ByteStream> open_tcp_client(const Uri& uri) {
+std::unique_ptr<ByteStream> open_tcp_client(const hal::Uri& uri) {
   return std::make_unique<TcpClientStream>(uri);
 }
 

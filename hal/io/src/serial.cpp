@@ -8,7 +8,7 @@
 
 namespace zeus::io {
 
-speed_t baud_to_speed(std::int64_t baud, std::string_view uri) {
+speed_t baud_to_speed(std::int64_t baud, std::string_view where) {
   switch (baud) {
     case 4800:
       return B4800;
@@ -35,7 +35,7 @@ speed_t baud_to_speed(std::int64_t baud, std::string_view uri) {
     case 4000000:
       return B4000000;
     default:
-      throw IoError("'" + std::string(uri) + "': baud=" + std::to_string(baud) +
+      throw IoError(std::string(where) + ": option baud=" + std::to_string(baud) +
                     " is not a supported rate (4800..4000000)");
   }
 }

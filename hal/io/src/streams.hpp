@@ -8,11 +8,11 @@
 
 namespace zeus::io::detail {
 
-std::unique_ptr<ByteStream> open_serial(const Uri& uri);
-std::unique_ptr<ByteStream> open_tcp_client(const Uri& uri);
-std::unique_ptr<ByteStream> open_tcp_listen(const Uri& uri);
-std::unique_ptr<ByteStream> open_udp(const Uri& uri);
-std::unique_ptr<ByteStream> open_file(const Uri& uri);
-std::unique_ptr<ByteStream> open_pty(const Uri& uri);
+std::unique_ptr<ByteStream> open_serial(const hal::Uri& uri);
+std::unique_ptr<ByteStream> open_tcp_client(const hal::Uri& uri);
+std::unique_ptr<ByteStream> open_tcp_listen(const hal::Uri& uri);
+std::unique_ptr<ByteStream> open_udp(const hal::Uri& uri);
+std::unique_ptr<ByteStream> open_file(const hal::Uri& uri);
+std::unique_ptr<ByteStream> open_pty(const hal::Uri& uri);
 
 }  // namespace zeus::io::detail

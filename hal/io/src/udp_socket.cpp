@@ -39,7 +39,7 @@ constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + 64;
 }  // namespace
 
 UdpEndpoint UdpEndpoint::parse(std::string_view host_port) {
-  const auto hp = parse_host_port(host_port, host_port);
+  const auto hp = parse_host_port(host_port, "'" + std::string(host_port) + "'");
   UdpEndpoint e;
   e.address.sin_family = AF_INET;
   e.address.sin_port = htons(hp.port);

@@ -7,8 +7,6 @@
 #include <thread>
 
 #include "source_factories.hpp"
-#include "zeus/io/byte_stream.hpp"
-#include "zeus/io/uri.hpp"
 
 namespace zeus::lidar {
 namespace {
@@ -154,42 +152,29 @@ class PcapPacketSource final : public PacketSource {
 
 }  // namespace
 
-std::unique_ptr<PacketSource> open_pcap_source(std::string_view text) {
-  try {
-    const io::Uri uri = io::parse_uri(text);
-    if (uri.rest.empty()) throw SourceError(std::string(text) + ": missing file path");
-    double rate = 0.0;
-    const std::string rate_text = uri.string("rate").value_or("fast");
-    if (rate_text == "realtime") {
-      rate = 1.0;
-    } else if (rate_text != "fast") {
-      char* end = nullptr;
-      rate = std::strtod(rate_text.c_str(), &end);
-      if (end == rate_text.c_str() || *end != '\0' || !(rate > 0.0) || rate > 1000.0)
-        throw SourceError(std::string(text) + ": option rate=" + rate_text +
-                          " is not realtime, fast or a factor in (0, 1000]");
-    }
-    const auto port = [&](const char* key, std::int64_t fallback) {
-      const std::int64_t value = uri.integer(key).value_or(fallback);
-      if (value <= 0 || value > 65535)
-        throw SourceError(std::string(text) + ": option " + key + "=" + std::to_string(value) +
-                          " is not a port");
-      return static_cast<std::uint16_t>(value);
-    };
-    const bool loop = uri.integer("loop").value_or(0) != 0;
-    return std::make_unique<PcapPacketSource>(std::string(text), uri.rest, rate,
-                                              port("data_port", 2368), port("position_port", 8308),
-                                              loop);
-  } catch (const io::IoError& e) {
-    throw SourceError(e.what());
+std::unique_ptr<PacketSource> open_pcap_source(const hal::Uri& uri) {
+  if (uri.rest.empty()) throw SourceError(uri.problem("missing file path"));
+  double rate = 0.0;
+  const std::string rate_text = uri.string("rate").value_or("fast");
+  if (rate_text == "realtime") {
+    rate = 1.0;
+  } else if (rate_text != "fast") {
+    char* end = nullptr;
+    rate = std::strtod(rate_text.c_str(), &end);
+    if (end == rate_text.c_str() || *end != '\0' || !(rate > 0.0) || rate > 1000.0)
+      throw SourceError(uri.problem("option rate=" + rate_text +
+                                    " is not realtime, fast or a factor in (0, 1000]"));
   }
-}
-
-std::unique_ptr<PacketSource> open_packet_source(std::string_view uri) {
-  if (uri.starts_with("udp:")) return open_udp_source(uri);
-  if (uri.starts_with("pcap:")) return open_pcap_source(uri);
-  throw SourceError(std::string(uri) +
-                    ": unknown LIDAR source (expected udp:HOST:PORT or pcap:FILE)");
+  const auto port = [&](const char* key, std::int64_t fallback) {
+    const std::int64_t value = uri.integer(key).value_or(fallback);
+    if (value <= 0 || value > 65535)
+      throw SourceError(uri.problem(std::string("option ") + key + "=" + std::to_string(value) +
+                                    " is not a port"));
+    return static_cast<std::uint16_t>(value);
+  };
+  const bool loop = uri.integer("loop").value_or(0) != 0;
+  return std::make_unique<PcapPacketSource>(uri.text, uri.rest, rate, port("data_port", 2368),
+                                            port("position_port", 8308), loop);
 }
 
 }  // namespace zeus::lidar

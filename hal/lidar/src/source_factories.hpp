@@ -11,7 +11,9 @@
 
 namespace zeus::lidar {
 
-std::unique_ptr<PacketSource> open_udp_source(std::string_view uri);
-std::unique_ptr<PacketSource> open_pcap_source(std::string_view uri);
+// Each may throw SourceError, io::IoError or hal::UriError; open_packet_source() makes them all
+// a SourceError.
+std::unique_ptr<PacketSource> open_udp_source(const hal::Uri& uri);
+std::unique_ptr<PacketSource> open_pcap_source(const hal::Uri& uri);
 
 }  // namespace zeus::lidar

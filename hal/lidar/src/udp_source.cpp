@@ -61,28 +61,21 @@ class UdpPacketSource final : public PacketSource {
 
 }  // namespace
 
-std::unique_ptr<PacketSource> open_udp_source(std::string_view text) {
-  try {
-    const io::Uri uri = io::parse_uri(text);
-    const io::HostPort data = io::parse_host_port(uri.rest.empty() ? ":2368" : uri.rest, text);
-    const std::string host = data.host.empty() ? "" : data.host;
-    io::UdpOptions options;
-    options.receive_buffer_bytes =
-        static_cast<int>(uri.integer("rcvbuf").value_or(4 * 1024 * 1024));
-    io::UdpSocket data_socket =
-        io::UdpSocket::bind(host + ":" + std::to_string(data.port), options);
-    const std::int64_t position_port = uri.integer("position").value_or(8308);
-    std::optional<io::UdpSocket> position_socket;
-    if (position_port < 0 || position_port > 65535)
-      throw SourceError(std::string(text) + ": option position=" + std::to_string(position_port) +
-                        " is not a port");
-    if (position_port > 0)
-      position_socket = io::UdpSocket::bind(host + ":" + std::to_string(position_port), options);
-    return std::make_unique<UdpPacketSource>(std::move(data_socket), std::move(position_socket),
-                                             std::string(text));
-  } catch (const io::IoError& e) {
-    throw SourceError(e.what());
-  }
+std::unique_ptr<PacketSource> open_udp_source(const hal::Uri& uri) {
+  const io::HostPort data = io::parse_host_port(uri.rest.empty() ? ":2368" : uri.rest, uri.name());
+  const std::string host = data.host.empty() ? "" : data.host;
+  io::UdpOptions options;
+  options.receive_buffer_bytes = static_cast<int>(uri.integer("rcvbuf").value_or(4 * 1024 * 1024));
+  io::UdpSocket data_socket = io::UdpSocket::bind(host + ":" + std::to_string(data.port), options);
+  const std::int64_t position_port = uri.integer("position").value_or(8308);
+  std::optional<io::UdpSocket> position_socket;
+  if (position_port < 0 || position_port > 65535)
+    throw SourceError(
+        uri.problem("option position=" + std::to_string(position_port) + " is not a port"));
+  if (position_port > 0)
+    position_socket = io::UdpSocket::bind(host + ":" + std::to_string(position_port), options);
+  return std::make_unique<UdpPacketSource>(std::move(data_socket), std::move(position_socket),
+                                           uri.text);
 }
 
 }  // namespace zeus::lidar

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "zeus/hal/uri.hpp"
+
 namespace zeus::camera {
 
 class CameraError : public std::runtime_error {
@@ -50,6 +52,9 @@ class FrameSource {
   virtual bool finished() const { return false; }  // a non-looping file/folder reached its end
 };
 
+// Checks the scheme and splits the options of file: and folder: (the other schemes' rest is
+// handed on whole); throws CameraError ("camera URI '<text>': ...").
+hal::Uri parse_camera_uri(std::string_view text);
 // Throws CameraError naming the URI (unknown scheme, bad option, device that will not open).
 std::unique_ptr<FrameSource> open_frame_source(const CameraConfig& config);
 

@@ -22,7 +22,8 @@ struct BusUri {
   std::string target;  // interface name or bus name
 };
 
-// Splits and checks a URI; throws BusError naming the URI and the accepted forms.
+// Splits and checks a URI (the common grammar of zeus/hal/uri.hpp, no options); throws BusError
+// naming the URI, the bad part and the accepted forms.
 BusUri parse_bus_uri(std::string_view uri);
 
 std::unique_ptr<CanBus> open_bus(std::string_view uri, const BusOptions& options = {});

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "zeus/hal/uri.hpp"
+
 namespace zeus::lidar {
 
 class SourceError : public std::runtime_error {
@@ -38,6 +40,9 @@ class PacketSource {
   virtual std::string describe() const = 0;
 };
 
+// Checks the scheme and splits the options; throws SourceError ("LIDAR source URI '<text>': ...").
+hal::Uri parse_source_uri(std::string_view text);
+// Throws SourceError naming the URI and the bad part.
 std::unique_ptr<PacketSource> open_packet_source(std::string_view uri);
 
 }  // namespace zeus::lidar
