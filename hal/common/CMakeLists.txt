@@ -1,6 +1,7 @@
 # Pieces shared by every hal driver: health reporting, the bounded hand-off queue, the
-# reading thread that can be abandoned when a device read hangs, and the clocks (header-only,
-# so the safety core can use the health vocabulary without linking anything).
+# reading thread that can be abandoned when a device read hangs, the reading loop of the
+# threaded drivers, and the clocks (header-only, so the safety core can use the health
+# vocabulary without linking anything).
 add_library(zeus_hal_common INTERFACE)
 target_include_directories(zeus_hal_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(zeus_hal_common INTERFACE cxx_std_20)
@@ -10,7 +11,7 @@ zeus_library(NAME zeus_hal_uri SOURCES src/uri.cpp)
 
 zeus_gtest(NAME zeus_hal_common_tests
   SOURCES tests/bounded_queue_test.cpp tests/abandonable_thread_test.cpp tests/health_test.cpp
-          tests/clock_test.cpp
+          tests/clock_test.cpp tests/reading_loop_test.cpp
   LIBS zeus_hal_common Threads::Threads
   LABELS unit)
 

@@ -1,185 +1,111 @@
 #include "zeus/camera/camera_driver.hpp"
 
-#include <atomic>
-#include <deque>
-#include <mutex>
-#include <optional>
-#include <thread>
+#include <utility>
 
-#include "zeus/hal/abandonable_thread.hpp"
-#include "zeus/hal/bounded_queue.hpp"
-#include "zeus/hal/clock.hpp"
+#include "zeus/hal/reading_loop.hpp"
 
 namespace zeus::camera {
+namespace {
+
+using Loop = hal::ReadingLoop<Frame>;
+
+// The camera's part of the reading loop: one frame per read, stamped when it was read.
+class CameraReader final : public Loop::Reader {
+ public:
+  explicit CameraReader(CameraDriverConfig config) : config_(std::move(config)) {}
+
+  void open(Loop::Context&) override { source_ = open_frame_source(config_.camera); }
+
+  hal::ReadStep read(Loop::Context& loop) override {
+    bool got = false;
+    try {
+      got = source_->read(image_);
+    } catch (const std::exception& e) {
+      loop.error(e.what());
+    }
+    if (!got) {
+      if (source_->finished() && !config_.reopen_finished) return hal::ReadStep::kFinished;
+      if (!source_->finished()) {
+        loop.error("camera URI '" + config_.camera.uri + "': read failed, reopening");
+      }
+      return hal::ReadStep::kRetry;
+    }
+    Frame frame;
+    frame.stamp_ns = loop.now();
+    frame.sequence = sequence_;
+    try {
+      finish_frame(config_.camera, image_, frame);
+    } catch (const std::exception& e) {
+      loop.error(e.what());
+      return hal::ReadStep::kContinue;
+    }
+    ++sequence_;
+    const std::int64_t stamp_ns = frame.stamp_ns;
+    loop.deliver(std::move(frame), stamp_ns);
+    return hal::ReadStep::kContinue;
+  }
+
+  void close() override { source_.reset(); }
+
+ private:
+  const CameraDriverConfig config_;
+  std::unique_ptr<FrameSource> source_;
+  cv::Mat image_;
+  std::uint64_t sequence_ = 0;  // frames delivered since start()
+};
+
+hal::ReadingLoopConfig loop_config(const CameraDriverConfig& config) {
+  hal::ReadingLoopConfig c;
+  c.name = config.camera.name;
+  c.expected_rate_hz = config.expected_rate_hz;
+  c.queue_depth = config.queue_depth;
+  c.reopen_backoff_ms = config.reopen_backoff_ms;
+  c.hung_after_ms = config.hung_after_ms;
+  c.thread = "capture thread";
+  c.sample = "frame";
+  return c;
+}
+
+}  // namespace
 
 struct CameraDriver::State {
-  CameraDriverConfig config;
-  FrameCallback on_frame;
-  std::atomic<bool> stop{false}, running{false}, finished{false};
-  std::atomic<std::int64_t> heartbeat_ns{0}, started_ns{0};
-  hal::AbandonableThread thread;
-
-  std::optional<hal::BoundedQueue<FramePtr>> queue;  // sized from config in the constructor
-
-  mutable std::mutex mutex;  // guards everything below
-  std::deque<std::int64_t> recent;
-  std::int64_t last_frame_ns = 0;
-  std::uint64_t frames = 0, errors = 0;
-  std::string detail;
-
-  void fail(const std::string& why) {
-    std::lock_guard lock(mutex);
-    ++errors;
-    detail = why;
-  }
-  void pause(int ms) {
-    for (int slept = 0; slept < ms && !stop; slept += 20)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-
-  void deliver(Frame&& frame) {
-    auto shared = std::make_shared<const Frame>(std::move(frame));
-    {
-      std::lock_guard lock(mutex);
-      last_frame_ns = shared->stamp_ns;
-      ++frames;
-      recent.push_back(shared->stamp_ns);
-      while (!recent.empty() && recent.front() < shared->stamp_ns - 1'000'000'000)
-        recent.pop_front();
-    }
-    queue->push(shared);
-    if (on_frame) {
-      try {
-        on_frame(shared);
-      } catch (const std::exception& e) {
-        fail(std::string("frame callback threw: ") + e.what());
-      }
-    }
-  }
-
-  void run() {
-    std::unique_ptr<FrameSource> source;
-    std::uint64_t sequence = 0;
-    cv::Mat image;
-    while (!stop) {
-      heartbeat_ns = hal::monotonic_ns();
-      if (!source) {
-        try {
-          source = open_frame_source(config.camera);
-        } catch (const std::exception& e) {
-          fail(e.what());
-          pause(config.reopen_backoff_ms);
-          continue;
-        }
-      }
-      bool got = false;
-      try {
-        got = source->read(image);
-      } catch (const std::exception& e) {
-        fail(e.what());
-      }
-      heartbeat_ns = hal::monotonic_ns();
-      if (!got) {
-        if (source->finished() && !config.reopen_finished) {
-          finished = true;
-          queue->finish();  // wakes a consumer waiting in pop()
-          break;
-        }
-        if (!source->finished())
-          fail("camera uri '" + config.camera.uri + "': read failed, reopening");
-        source.reset();
-        pause(config.reopen_backoff_ms);
-        continue;
-      }
-      Frame frame;
-      frame.stamp_ns = hal::monotonic_ns();
-      frame.sequence = sequence;
-      try {
-        finish_frame(config.camera, image, frame);
-      } catch (const std::exception& e) {
-        fail(e.what());
-        continue;
-      }
-      ++sequence;
-      deliver(std::move(frame));
-    }
-  }
+  State(const CameraDriverConfig& config, FrameCallback on_frame)
+      : loop(
+            loop_config(config),
+            [config](Loop::Context&) { return std::make_unique<CameraReader>(config); },
+            std::move(on_frame)) {}
+  Loop loop;
 };
 
 CameraDriver::CameraDriver(CameraDriverConfig config, FrameCallback on_frame)
-    : state_(std::make_shared<State>()) {
-  state_->config = std::move(config);
-  state_->on_frame = std::move(on_frame);
-  state_->queue.emplace(state_->config.queue_depth);
-}
+    : state_(std::make_unique<State>(config, std::move(on_frame))) {}
 
 CameraDriver::~CameraDriver() {
   stop();
 }
 
 void CameraDriver::start() {
-  if (state_->running) return;
-  state_->stop = false;
-  state_->finished = false;
-  state_->queue->restart();
-  state_->running = true;
-  state_->heartbeat_ns = hal::monotonic_ns();
-  state_->started_ns = state_->heartbeat_ns.load();
-  std::shared_ptr<State> state = state_;
-  state_->thread.start([state] {
-    try {
-      state->run();
-    } catch (const std::exception& e) {
-      state->fail(std::string("capture thread stopped: ") + e.what());
-    }
-    state->running = false;
-  });
+  state_->loop.start();
 }
 
 void CameraDriver::stop(std::chrono::milliseconds timeout) {
-  if (!state_->thread.joinable()) return;
-  state_->stop = true;
-  if (!state_->thread.finish(timeout)) {
-    std::lock_guard lock(state_->mutex);
-    state_->detail = "capture thread stuck in a read; detached";
-  }
-  state_->running = false;
+  state_->loop.stop(timeout);
 }
 
 FramePtr CameraDriver::pop(std::chrono::milliseconds timeout) {
-  return state_->queue->pop(timeout).value_or(nullptr);
+  return state_->loop.pop(timeout);
 }
 
 bool CameraDriver::finished() const {
-  return state_->finished;
+  return state_->loop.finished();
 }
+
 hal::DriverHealth CameraDriver::health() const {
-  return health(hal::monotonic_ns());
+  return state_->loop.health();
 }
 
 hal::DriverHealth CameraDriver::health(std::int64_t now_ns) const {
-  const State& s = *state_;
-  hal::DriverHealth h;
-  h.name = s.config.camera.name;
-  h.expected_rate_hz = s.config.expected_rate_hz;
-  std::size_t recent = 0;
-  {
-    std::lock_guard lock(s.mutex);
-    h.last_sample_ns = s.last_frame_ns;
-    h.samples = s.frames;
-    h.errors = s.errors;
-    h.drops = s.queue->drops();
-    h.detail = s.detail;
-    for (std::int64_t t : s.recent)
-      if (t >= now_ns - 1'000'000'000 && t <= now_ns) ++recent;
-  }
-  h.measured_rate_hz = static_cast<double>(recent);
-  hal::judge_reading_thread(h,
-                            {s.running, s.finished, s.started_ns, s.heartbeat_ns,
-                             std::int64_t{s.config.hung_after_ms} * 1'000'000,
-                             "capture thread unresponsive (read blocked)"},
-                            now_ns);
-  return h;
+  return state_->loop.health(now_ns);
 }
 
 }  // namespace zeus::camera

@@ -1,152 +1,100 @@
 #include "zeus/lidar/lidar_driver.hpp"
 
-#include <atomic>
-#include <deque>
-#include <mutex>
-#include <optional>
-#include <thread>
+#include <utility>
 
-#include "zeus/hal/abandonable_thread.hpp"
-#include "zeus/hal/bounded_queue.hpp"
-#include "zeus/hal/clock.hpp"
+#include "zeus/hal/reading_loop.hpp"
 #include "zeus/lidar/packet_source.hpp"
 
 namespace zeus::lidar {
+namespace {
 
-struct LidarDriver::State {
-  LidarDriverConfig config;
-  CloudCallback on_cloud;
-  std::atomic<bool> stop{false};
-  std::atomic<bool> running{false};
-  std::atomic<bool> finished{false};
-  std::atomic<std::int64_t> heartbeat_ns{0};
-  std::atomic<std::int64_t> started_ns{0};
-  std::atomic<std::uint64_t> reopens{0};
-  hal::AbandonableThread thread;
+using Loop = hal::ReadingLoop<PointCloud>;
 
-  std::optional<hal::BoundedQueue<CloudPtr>> queue;  // sized from config in the constructor
+// The LIDAR's part of the reading loop: packets from the source into the scanner, whose
+// revolutions the loop hands on. The scanner outlives reopens (a revolution may span one).
+class LidarReader final : public Loop::Reader {
+ public:
+  LidarReader(LidarDriverConfig config, Loop::Context& loop)
+      : config_(std::move(config)), scanner_(config_.scanner, [&loop](PointCloud&& cloud) {
+          const std::uint32_t lost = cloud.lost_packets;
+          loop.deliver(std::move(cloud), loop.now(), lost);
+        }) {}
 
-  mutable std::mutex mutex;                                   // guards everything below
-  std::deque<std::pair<std::int64_t, std::uint32_t>> recent;  // (monotonic ns, lost packets)
-  std::int64_t last_cloud_ns = 0;
-  std::uint64_t clouds = 0;
-  std::uint64_t scanner_errors = 0, source_errors = 0, callback_errors = 0;
-  std::uint64_t lost_packets = 0;
-  std::string detail;
-
-  std::int64_t now() const {
-    return config.monotonic_ns ? config.monotonic_ns() : hal::monotonic_ns();
+  void open(Loop::Context& loop) override {
+    source_ = open_packet_source(config_.source);
+    last_packet_ns_ = loop.now();
   }
 
-  void set_detail(std::string text) {
-    std::lock_guard lock(mutex);
-    detail = std::move(text);
-  }
-
-  void deliver(PointCloud&& cloud) {
-    auto shared = std::make_shared<const PointCloud>(std::move(cloud));
-    const std::int64_t t = now();
-    {
-      std::lock_guard lock(mutex);
-      last_cloud_ns = t;
-      ++clouds;
-      recent.emplace_back(t, shared->lost_packets);
-      while (!recent.empty() && recent.front().first < t - 1'000'000'000) recent.pop_front();
+  hal::ReadStep read(Loop::Context& loop) override {
+    if (!source_->next(packet_, 100)) {
+      if (source_->finished()) {
+        scanner_.flush();
+        return hal::ReadStep::kFinished;
+      }
+      if (loop.now() - last_packet_ns_ >
+          std::int64_t{config_.reopen_after_silence_ms} * 1'000'000) {
+        loop.note(source_->describe() + ": silent for " +
+                  std::to_string(config_.reopen_after_silence_ms) + " ms, reopening");
+        return hal::ReadStep::kReopen;
+      }
+      return hal::ReadStep::kContinue;
     }
-    queue->push(shared);
-    if (on_cloud) {
-      try {
-        on_cloud(shared);
-      } catch (const std::exception& e) {
-        std::lock_guard lock(mutex);
-        ++callback_errors;
-        detail = std::string("cloud callback threw: ") + e.what();
-      }
+    last_packet_ns_ = loop.now();
+    if (packet_.port == PacketPort::kData) {
+      scanner_.on_data_packet(packet_.payload, packet_.receive_utc_ns);
+    } else {
+      scanner_.on_position_packet(packet_.payload, packet_.receive_utc_ns);
     }
+    const ScannerStats& stats = scanner_.stats();
+    if (stats.rejected != seen_rejects_) {
+      seen_rejects_ = stats.rejected;
+      loop.note(stats.last_error);
+    }
+    loop.set_device_counts(stats.rejected, stats.lost_packets);
+    return hal::ReadStep::kContinue;
   }
 
-  // Sleeps up to ms, waking early on stop.
-  void pause(int ms) {
-    for (int slept = 0; slept < ms && !stop; slept += 20)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  void close() override { source_.reset(); }
 
-  void run(LidarScanner& scanner) {
-    std::unique_ptr<PacketSource> source;
-    SourcePacket packet;
-    std::int64_t last_packet_ns = now();
-    std::uint64_t seen_rejects = 0;
-    while (!stop) {
-      heartbeat_ns = now();
-      if (!source) {
-        try {
-          source = open_packet_source(config.source);
-          last_packet_ns = now();
-        } catch (const std::exception& e) {
-          {
-            std::lock_guard lock(mutex);
-            ++source_errors;
-            detail = e.what();
-          }
-          pause(config.reopen_backoff_ms);
-          continue;
-        }
-      }
-      bool got = false;
-      try {
-        got = source->next(packet, 100);
-      } catch (const std::exception& e) {
-        {
-          std::lock_guard lock(mutex);
-          ++source_errors;
-          detail = e.what();
-        }
-        source.reset();
-        ++reopens;
-        pause(config.reopen_backoff_ms);
-        continue;
-      }
-      if (!got) {
-        if (source->finished()) {
-          scanner.flush();
-          finished = true;
-          queue->finish();  // wakes a consumer waiting in pop()
-          break;
-        }
-        if (now() - last_packet_ns > std::int64_t{config.reopen_after_silence_ms} * 1'000'000) {
-          set_detail(source->describe() + ": silent for " +
-                     std::to_string(config.reopen_after_silence_ms) + " ms, reopening");
-          source.reset();
-          ++reopens;
-        }
-        continue;
-      }
-      last_packet_ns = now();
-      if (packet.port == PacketPort::kData) {
-        scanner.on_data_packet(packet.payload, packet.receive_utc_ns);
-      } else {
-        scanner.on_position_packet(packet.payload, packet.receive_utc_ns);
-      }
-      const ScannerStats& stats = scanner.stats();
-      if (stats.rejected != seen_rejects) {
-        seen_rejects = stats.rejected;
-        std::lock_guard lock(mutex);
-        scanner_errors = stats.rejected;
-        detail = stats.last_error;
-      }
-      std::lock_guard lock(mutex);
-      lost_packets = stats.lost_packets;
-    }
-  }
+ private:
+  const LidarDriverConfig config_;
+  LidarScanner scanner_;
+  std::unique_ptr<PacketSource> source_;
+  SourcePacket packet_;
+  std::int64_t last_packet_ns_ = 0;
+  std::uint64_t seen_rejects_ = 0;
 };
 
-LidarDriver::LidarDriver(LidarDriverConfig config, CloudCallback on_cloud)
-    : state_(std::make_shared<State>()) {
-  state_->config = std::move(config);
-  state_->on_cloud = std::move(on_cloud);
-  state_->queue.emplace(state_->config.queue_depth);
+hal::ReadingLoopConfig loop_config(const LidarDriverConfig& config) {
+  hal::ReadingLoopConfig c;
+  c.name = config.name;
+  c.expected_rate_hz = config.expected_rate_hz;
+  c.queue_depth = config.queue_depth;
+  c.reopen_backoff_ms = config.reopen_backoff_ms;
+  c.hung_after_ms = config.hung_after_ms;
+  c.thread = "driver thread";
+  c.sample = "cloud";
+  c.monotonic_ns = config.monotonic_ns;
+  return c;
+}
+
+}  // namespace
+
+struct LidarDriver::State {
+  State(const LidarDriverConfig& config, CloudCallback on_cloud)
+      : loop(
+            loop_config(config),
+            [config](Loop::Context& context) {
+              return std::make_unique<LidarReader>(config, context);
+            },
+            std::move(on_cloud)) {}
+  Loop loop;
+};
+
+LidarDriver::LidarDriver(LidarDriverConfig config, CloudCallback on_cloud) {
   // Fail at configuration time, not on the thread, if model and calibration disagree.
-  LidarScanner probe(state_->config.scanner, {});
+  LidarScanner probe(config.scanner, {});
+  state_ = std::make_unique<State>(config, std::move(on_cloud));
 }
 
 LidarDriver::~LidarDriver() {
@@ -154,78 +102,31 @@ LidarDriver::~LidarDriver() {
 }
 
 void LidarDriver::start() {
-  if (state_->running) return;
-  state_->stop = false;
-  state_->finished = false;
-  state_->queue->restart();
-  state_->running = true;
-  state_->heartbeat_ns = state_->now();
-  state_->started_ns = state_->heartbeat_ns.load();
-  std::shared_ptr<State> state = state_;
-  state_->thread.start([state] {
-    try {
-      LidarScanner scanner(state->config.scanner,
-                           [&](PointCloud&& cloud) { state->deliver(std::move(cloud)); });
-      state->run(scanner);
-    } catch (const std::exception& e) {
-      state->set_detail(std::string("driver thread stopped: ") + e.what());
-    }
-    state->running = false;
-  });
+  state_->loop.start();
 }
 
 void LidarDriver::stop(std::chrono::milliseconds timeout) {
-  if (!state_->thread.joinable()) return;
-  state_->stop = true;
-  if (!state_->thread.finish(timeout)) {
-    state_->set_detail("driver thread did not stop within " + std::to_string(timeout.count()) +
-                       " ms; detached");
-  }
-  state_->running = false;
+  state_->loop.stop(timeout);
 }
 
 CloudPtr LidarDriver::pop(std::chrono::milliseconds timeout) {
-  return state_->queue->pop(timeout).value_or(nullptr);
+  return state_->loop.pop(timeout);
 }
 
 bool LidarDriver::finished() const {
-  return state_->finished;
+  return state_->loop.finished();
 }
+
 std::uint64_t LidarDriver::source_reopens() const {
-  return state_->reopens;
+  return state_->loop.reopens();
 }
 
 hal::DriverHealth LidarDriver::health() const {
-  return health(state_->now());
+  return state_->loop.health();
 }
 
 hal::DriverHealth LidarDriver::health(std::int64_t now_ns) const {
-  const State& s = *state_;
-  hal::DriverHealth h;
-  h.name = s.config.name;
-  h.expected_rate_hz = s.config.expected_rate_hz;
-  std::uint32_t lost_recent = 0;
-  std::size_t clouds_recent = 0;
-  {
-    std::lock_guard lock(s.mutex);
-    h.last_sample_ns = s.last_cloud_ns;
-    h.samples = s.clouds;
-    h.errors = s.scanner_errors + s.source_errors + s.callback_errors;
-    h.drops = s.lost_packets + s.queue->drops();
-    h.detail = s.detail;
-    for (const auto& [t, lost] : s.recent)
-      if (t >= now_ns - 1'000'000'000 && t <= now_ns) {
-        ++clouds_recent;
-        lost_recent += lost;
-      }
-  }
-  h.measured_rate_hz = static_cast<double>(clouds_recent);
-  hal::judge_reading_thread(
-      h,
-      {s.running, s.finished, s.started_ns, s.heartbeat_ns,
-       std::int64_t{s.config.hung_after_ms} * 1'000'000, "driver thread unresponsive"},
-      now_ns, /*lossy=*/lost_recent > 0);
-  return h;
+  return state_->loop.health(now_ns);
 }
 
 }  // namespace zeus::lidar

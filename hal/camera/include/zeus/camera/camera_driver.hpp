@@ -1,8 +1,8 @@
-// The camera driver the daemon runs: a capture thread reads the source, stamps each frame with
-// the monotonic clock and hands it to a bounded queue (oldest dropped, counted) and an optional
-// callback. Sources that fail or end are reopened after a backoff (the watchdog); a read stuck
-// inside OpenCV shows as a stale heartbeat (health kDead) and stop() detaches such a thread
-// instead of hanging the daemon — its state is shared, so that is safe.
+// The camera driver the daemon runs: a capture thread (hal::ReadingLoop) reads the source,
+// stamps each frame with the monotonic clock and hands it to a bounded queue (oldest dropped,
+// counted) and an optional callback. Sources that fail or end are reopened after a backoff (the
+// watchdog); a read stuck inside OpenCV shows as a stale heartbeat (health kDead) and stop()
+// detaches such a thread instead of hanging the daemon — its state is shared, so that is safe.
 #pragma once
 
 #include <chrono>
@@ -40,10 +40,10 @@ class CameraDriver {
   hal::DriverHealth health() const;
   bool finished() const;
 
-  struct State;
+  struct State;  // the reading loop, whose state the thread shares
 
  private:
-  std::shared_ptr<State> state_;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace zeus::camera

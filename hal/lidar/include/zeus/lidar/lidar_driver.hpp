@@ -1,8 +1,8 @@
-// The LIDAR driver the daemon runs: one thread reads the packet source, the scanner turns
-// packets into revolutions, revolutions go to a bounded queue (oldest dropped, counted) and an
-// optional callback. The daemon's control loop only ever calls health() and pop(), which never
-// wait on the driver thread beyond a short mutex. A watchdog inside the thread reopens a
-// source that errors or goes silent; health() reports a stalled thread as dead.
+// The LIDAR driver the daemon runs: one thread (hal::ReadingLoop) reads the packet source, the
+// scanner turns packets into revolutions, revolutions go to a bounded queue (oldest dropped,
+// counted) and an optional callback. The daemon's control loop only ever calls health() and
+// pop(), which never wait on the driver thread beyond a short mutex. A watchdog inside the
+// thread reopens a source that errors or goes silent; health() reports a stalled thread as dead.
 #pragma once
 
 #include <chrono>
@@ -57,10 +57,10 @@ class LidarDriver {
   bool finished() const;
   std::uint64_t source_reopens() const;
 
-  struct State;  // shared with the thread
+  struct State;  // the reading loop, whose state the thread shares
 
  private:
-  std::shared_ptr<State> state_;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace zeus::lidar
