@@ -19,7 +19,7 @@ zeus_library(NAME zeus_daemon_core
     src/step_scheduler.cpp
     src/systemd_notifier.cpp
   PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads fmt::fmt
-  PRIVATE_LIBS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
+  PRIVATE_LIBS zeus_hal_config spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
 set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link zeus_hal_gnss zeus_hal_lidar zeus_hal_camera)
 set(zeusd_missing "")

@@ -9,6 +9,12 @@ target_compile_features(zeus_hal_common INTERFACE cxx_std_20)
 # The URI grammar every backend is picked by (CAN bus, byte-stream transport, LIDAR, camera).
 zeus_library(NAME zeus_hal_uri SOURCES src/uri.cpp)
 
+# The strict YAML reader every configuration loader uses; its errors are hal::ConfigError
+# (zeus/hal/config_error.hpp, header-only in zeus_hal_common for code that reads no YAML).
+zeus_library(NAME zeus_hal_config SOURCES src/yaml_reader.cpp
+  PUBLIC_LIBS zeus_hal_common yaml-cpp
+  PRIVATE_LIBS fmt::fmt)
+
 zeus_gtest(NAME zeus_hal_common_tests
   SOURCES tests/bounded_queue_test.cpp tests/abandonable_thread_test.cpp tests/health_test.cpp
           tests/clock_test.cpp tests/reading_loop_test.cpp
@@ -16,3 +22,5 @@ zeus_gtest(NAME zeus_hal_common_tests
   LABELS unit)
 
 zeus_gtest(NAME zeus_hal_uri_tests SOURCES tests/uri_test.cpp LIBS zeus_hal_uri LABELS unit)
+zeus_gtest(NAME zeus_hal_config_tests SOURCES tests/yaml_reader_test.cpp LIBS zeus_hal_config
+  LABELS unit)

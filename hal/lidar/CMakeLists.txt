@@ -16,7 +16,7 @@ zeus_library(NAME zeus_hal_lidar
     src/pcap_source.cpp
     src/lidar_driver.cpp
   PUBLIC_LIBS zeus_hal_common zeus_hal_uri Threads::Threads
-  PRIVATE_LIBS zeus_hal_io yaml-cpp EXPAT::EXPAT PkgConfig::PCAP)
+  PRIVATE_LIBS zeus_hal_io zeus_hal_config yaml-cpp EXPAT::EXPAT PkgConfig::PCAP)
 
 # pcl::PointCloud conversion for PCL-based autonomy stacks; only they pay for PCL headers.
 zeus_library(NAME zeus_hal_lidar_pcl

@@ -24,20 +24,24 @@ TEST(LidarCalibration, YamlErrorsNameFileLineAndField) {
       "- {laser_id: 0, vert_correction: 0.1}\n"
       "- {laser_id: 1, rot_correction: 0.0}\n";
   EXPECT_EQ(error_of([&] { parse_calibration_yaml(missing, "cal.yaml"); }),
-            "cal.yaml:3:3: missing field 'vert_correction'");
+            "cal.yaml:3:3: lasers[1].vert_correction: missing");
   const std::string not_number =
       "lasers:\n"
       "- {laser_id: 0, vert_correction: abc}\n";
   EXPECT_EQ(error_of([&] { parse_calibration_yaml(not_number, "cal.yaml"); }),
-            "cal.yaml:2:34: field 'vert_correction' is not a number (abc)");
+            "cal.yaml:2:34: lasers[0].vert_correction: expected a number (abc)");
   const std::string duplicate =
       "lasers:\n"
       "- {laser_id: 0, vert_correction: 0.1}\n"
       "- {laser_id: 0, vert_correction: 0.2}\n";
-  EXPECT_NE(error_of([&] { parse_calibration_yaml(duplicate, "c.yaml"); }).find("duplicate"),
+  EXPECT_NE(error_of([&] {
+              parse_calibration_yaml(duplicate, "c.yaml");
+            }).find("c.yaml:3:14: lasers[1].laser_id: used twice (0)"),
             std::string::npos);
   const std::string nan_value = "lasers:\n- {laser_id: 0, vert_correction: .nan}\n";
-  EXPECT_NE(error_of([&] { parse_calibration_yaml(nan_value, "c.yaml"); }).find("not finite"),
+  EXPECT_NE(error_of([&] {
+              parse_calibration_yaml(nan_value, "c.yaml");
+            }).find("lasers[0].vert_correction: not a finite number (.nan)"),
             std::string::npos);
   const std::string degrees = "lasers:\n- {laser_id: 0, vert_correction: 15.0}\n";
   EXPECT_NE(error_of([&] { parse_calibration_yaml(degrees, "c.yaml"); }).find("radians"),
@@ -47,7 +51,19 @@ TEST(LidarCalibration, YamlErrorsNameFileLineAndField) {
             std::string::npos);
   EXPECT_NE(error_of([&] { parse_calibration_yaml("lasers: [", "c.yaml"); }).find("c.yaml:1:"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { parse_calibration_yaml("foo: 1", "c.yaml"); }).find("'lasers'"),
+  EXPECT_EQ(error_of([&] { parse_calibration_yaml("foo: 1", "c.yaml"); }),
+            "c.yaml:1:1: lasers: missing (the list of per-laser corrections)");
+  const std::string unknown = "lasers:\n- {laser_id: 0, vert_correction: 0.1, vert_corection: 0}\n";
+  const std::string e = error_of([&] { parse_calibration_yaml(unknown, "c.yaml"); });
+  EXPECT_EQ(e.substr(0, 9), "c.yaml:2:") << e;
+  EXPECT_NE(e.find(": lasers[0].vert_corection: unknown key; allowed: "), std::string::npos) << e;
+  EXPECT_NE(e.find("vert_correction"), std::string::npos) << e;  // lists the allowed keys
+  EXPECT_NE(
+      error_of([&] { parse_calibration_yaml("lasers: []\n", "c.yaml"); }).find("lasers: empty"),
+      std::string::npos);
+  EXPECT_NE(error_of([&] {
+              parse_calibration_yaml("lasers: []\nextra: 1\n", "c.yaml");
+            }).find("lasers: empty"),
             std::string::npos);
 }
 

@@ -98,55 +98,57 @@ TEST(Config, StopSocketIsAutoAPathOrOff) {
 
 TEST(Config, ErrorsNameFileLineColumnKeyAndValue) {
   const std::string e = error_of("vehicle: {profile: a.yaml}\ncontrol:\n  rate_hz: fast\n");
-  EXPECT_EQ(e, "/etc/zeus/zeusd.yaml:3:12: key 'control.rate_hz': value 'fast' is not a number");
+  EXPECT_EQ(e, "/etc/zeus/zeusd.yaml:3:12: control.rate_hz: expected a number (fast)");
 }
 
 TEST(Config, RejectsOutOfRangeAndNonFinite) {
   EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {rate_hz: 5}")
-                .find("key 'control.rate_hz': value '5' is outside [10, 1000]"),
+                .find("control.rate_hz: outside [10, 1000] (5)"),
             std::string::npos);
-  EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {rate_hz: .nan}").find("'.nan' is outside"),
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {rate_hz: .nan}")
+                .find("control.rate_hz: not a finite number (.nan)"),
             std::string::npos);
   EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {domain_id: -1}").find("link.domain_id"),
             std::string::npos);
   EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {realtime_priority: 100}")
-                .find("key 'control.realtime_priority': value '100' is outside [0, 99]"),
+                .find("control.realtime_priority: outside [0, 99] (100)"),
             std::string::npos)
       << error_of("vehicle: {profile: a}\ncontrol: {realtime_priority: 100}");
 }
 
 TEST(Config, RejectsUnknownKeysWithTheirLocation) {
   const std::string e = error_of("vehicle: {profile: a}\ncontrol:\n  rate_hz: 100\n  ratehz: 10\n");
-  EXPECT_NE(e.find("zeusd.yaml:4:3: key 'control.ratehz': unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("zeusd.yaml:4:3: control.ratehz: unknown key"), std::string::npos) << e;
   EXPECT_NE(e.find("rate_hz"), std::string::npos) << e;  // lists what would be valid
 }
 
 TEST(Config, RequiresProfile) {
-  EXPECT_NE(error_of("can: {bus: 'vbus:x'}").find("key 'vehicle.profile': missing"),
-            std::string::npos);
+  EXPECT_NE(error_of("can: {bus: 'vbus:x'}").find("vehicle.profile: missing"), std::string::npos);
   EXPECT_NE(error_of("").find("empty config"), std::string::npos);
 }
 
 TEST(Config, RejectsBadEnumsAndBusUris) {
   EXPECT_NE(error_of("vehicle: {profile: a}\nlog: {level: loud}")
-                .find("key 'log.level': value 'loud' is not one of"),
+                .find("log.level: not one of trace|debug|info|warn|error|critical|off (loud)"),
             std::string::npos);
-  EXPECT_NE(error_of("vehicle: {profile: a}\ncan: {bus: vcan0}").find("is not a bus URI"),
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncan: {bus: vcan0}")
+                .find("can.bus: not a bus URI; expected vbus:NAME or socketcan:IFACE (vcan0)"),
             std::string::npos);
-  EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {enabled: maybe}").find("not true/false"),
+  EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {enabled: maybe}")
+                .find("link.enabled: expected true or false (maybe)"),
             std::string::npos);
 }
 
 TEST(Config, ValidatesDrivers) {
   const std::string head = "vehicle: {profile: a}\ndrivers:\n";
   EXPECT_NE(error_of(head + "  - {name: g, kind: radar, uri: x, expected_rate_hz: 1}")
-                .find("key 'drivers[0].kind': value 'radar' is not one of"),
+                .find("drivers[0].kind: not one of gnss|lidar|camera (radar)"),
             std::string::npos);
   EXPECT_NE(error_of(head + "  - {name: g, kind: gnss, uri: x}").find("expected_rate_hz"),
             std::string::npos);
   EXPECT_NE(error_of(head + "  - {name: g, kind: gnss, uri: x, expected_rate_hz: 1}\n" +
                      "  - {name: g, kind: lidar, uri: y, expected_rate_hz: 1}")
-                .find("key 'drivers[1].name': value 'g' is used twice"),
+                .find("drivers[1].name: used twice (g)"),
             std::string::npos);
   EXPECT_NE(error_of(head + "  - just-a-string").find("drivers[0]"), std::string::npos);
 }
@@ -185,33 +187,43 @@ drivers:
 TEST(Config, RejectsPerKindKeysOnTheWrongKindAndBadValues) {
   const std::string head =
       "vehicle: {profile: a}\ndrivers:\n  - {name: x, uri: u, expected_rate_hz: 1, ";
-  EXPECT_NE(
-      error_of(head + "kind: gnss, model: vlp16}").find("key 'drivers[0].model': unknown key"),
-      std::string::npos);
-  EXPECT_NE(error_of(head + "kind: lidar, model: hdl128}")
-                .find("key 'drivers[0].model': value 'hdl128' is not one of"),
+  EXPECT_NE(error_of(head + "kind: gnss, model: vlp16}").find("drivers[0].model: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "kind: lidar, model: hdl128}").find("drivers[0].model: not one of"),
             std::string::npos);
   EXPECT_NE(error_of(head + "kind: lidar, calibration: /nonexistent/db.xml}")
-                .find("value '/nonexistent/db.xml' is not a readable file"),
+                .find("drivers[0].calibration: not a readable file (/nonexistent/db.xml)"),
             std::string::npos);
   EXPECT_NE(error_of(head + "kind: gnss, origin: [91, 0, 0]}")
-                .find("key 'drivers[0].origin': value '91' is outside [-90, 90]"),
+                .find("drivers[0].origin[0]: outside [-90, 90] (91)"),
             std::string::npos);
   EXPECT_NE(error_of(head + "kind: gnss, bias_enu_m: [1, 1, 1]}").find("needs 'origin'"),
             std::string::npos);
   EXPECT_NE(error_of(head + "kind: camera, encoding: yuv}")
-                .find("key 'drivers[0].encoding': value 'yuv' is not one of"),
+                .find("drivers[0].encoding: not one of rgb8|bgr8 (yuv)"),
             std::string::npos);
   EXPECT_NE(error_of(head + "kind: camera, raw: false}").find("publishes nothing"),
             std::string::npos);
   EXPECT_NE(error_of(head + "kind: camera, reaction: stop}")
-                .find("key 'drivers[0].reaction': value 'stop' is not one of "
-                      "ignore|warn|slow|safe_stop"),
+                .find("drivers[0].reaction: not one of ignore|warn|slow|safe_stop (stop)"),
             std::string::npos);
   const std::string e = error_of(head + "kind: camera, width: wide}");
   EXPECT_NE(e.find("/etc/zeus/zeusd.yaml:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("key 'drivers[0].width': value 'wide' is not an integer"), std::string::npos)
-      << e;
+  EXPECT_NE(e.find("drivers[0].width: expected an integer (wide)"), std::string::npos) << e;
+}
+
+TEST(Config, RejectsKeysGivenTwiceAndBadTriples) {
+  EXPECT_NE(error_of("vehicle: {profile: a}\ncontrol: {rate_hz: 50, rate_hz: 60}")
+                .find("zeusd.yaml:2:24: control.rate_hz: given twice"),
+            std::string::npos)
+      << error_of("vehicle: {profile: a}\ncontrol: {rate_hz: 50, rate_hz: 60}");
+  const std::string head =
+      "vehicle: {profile: a}\ndrivers:\n  - {name: x, uri: u, expected_rate_hz: 1, kind: gnss, ";
+  EXPECT_NE(error_of(head + "origin: [1, 2]}").find("drivers[0].origin: expected a list of 3"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(head + "origin: [1, x, 3]}").find("drivers[0].origin[1]: expected a number (x)"),
+      std::string::npos);
 }
 
 TEST(Config, ReportsSyntaxErrorsWithLocation) {
@@ -225,7 +237,7 @@ TEST(Config, MissingFileIsNamed) {
     load_config("/nonexistent/zeusd.yaml");
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/zeusd.yaml: cannot open config file");
+    EXPECT_STREQ(e.what(), "/nonexistent/zeusd.yaml: cannot open file");
   }
 }
 

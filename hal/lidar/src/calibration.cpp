@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
-#include <sstream>
+
+#include "zeus/hal/yaml_reader.hpp"
 
 namespace zeus::lidar {
 
@@ -25,17 +25,20 @@ void Calibration::truncate(std::size_t count) {
 }
 
 Calibration load_calibration(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CalibrationError(path.string() + ": cannot open calibration file");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = hal::read_config_file(path);
+  } catch (const hal::ConfigError& e) {
+    throw CalibrationError(e);
+  }
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".xml") return parse_calibration_db_xml(text.str(), path.string());
-  if (ext == ".yaml" || ext == ".yml") return parse_calibration_yaml(text.str(), path.string());
-  throw CalibrationError(path.string() + ": unknown calibration extension '" + ext +
-                         "' (expected .yaml, .yml or .xml)");
+  if (ext == ".xml") return parse_calibration_db_xml(text, path.string());
+  if (ext == ".yaml" || ext == ".yml") return parse_calibration_yaml(text, path.string());
+  throw CalibrationError(
+      {path.string()}, "",
+      "unknown calibration extension '" + ext + "' (expected .yaml, .yml or .xml)");
 }
 
 Calibration builtin_calibration(Model model) {

@@ -9,19 +9,17 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/safety/limits.hpp"
 
 namespace zeus::daemon {
 
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// file:line:col: key: problem (value), from the common strict YAML reader.
+using ConfigError = hal::ConfigError;
 
 // What the safety core does when a driver is not healthy: the core's own type and names.
 using HealthReaction = safety::HealthReaction;

@@ -4,19 +4,23 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/lidar/model.hpp"
 
 namespace zeus::lidar {
 
-// Thrown on a malformed calibration; what() names "file:line:col: field: problem (value)".
-class CalibrationError : public std::runtime_error {
+// Thrown on a malformed calibration; what() names "file:line:col: key: problem (value)".
+class CalibrationError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
+  explicit CalibrationError(const hal::ConfigError& e) : hal::ConfigError(e) {}
+  // A problem with no place in a file (a model without builtin tables).
+  explicit CalibrationError(std::string problem) : hal::ConfigError({}, "", std::move(problem)) {}
 };
 
 struct LaserCorrection {
