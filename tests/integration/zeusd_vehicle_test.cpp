@@ -225,12 +225,13 @@ TEST(ZeusdVehicle, BadConfigIsAClearErrorAndNonZeroExit) {
   {
     const auto [code, log] = run("typo", "vehicle:\n  profile: x.yaml\ncontrol:\n  rate: 100\n");
     EXPECT_EQ(code, 2);
-    EXPECT_NE(log.find("typo.yaml:4:3: key 'control.rate': unknown key"), std::string::npos) << log;
+    EXPECT_NE(log.find("typo.yaml:4:3: control.rate: unknown key; allowed: "), std::string::npos)
+        << log;
   }
   {
     const auto [code, log] = run("value", "vehicle: {profile: x.yaml}\ncontrol: {rate_hz: -4}\n");
     EXPECT_EQ(code, 2);
-    EXPECT_NE(log.find("key 'control.rate_hz': value '-4' is outside"), std::string::npos) << log;
+    EXPECT_NE(log.find("control.rate_hz: outside [10, 1000] (-4)"), std::string::npos) << log;
   }
   {
     const auto [code, log] = run("profile", "vehicle: {profile: /nonexistent/p.yaml}\n");
