@@ -77,7 +77,7 @@ struct CameraDriver::State {
   Loop loop;
 };
 
-CameraDriver::CameraDriver(CameraDriverConfig config, FrameCallback on_frame)
+CameraDriver::CameraDriver(const CameraDriverConfig& config, FrameCallback on_frame)
     : state_(std::make_unique<State>(config, std::move(on_frame))) {}
 
 CameraDriver::~CameraDriver() {

@@ -106,9 +106,10 @@ class FolderSource final : public FrameSource {
 
 class OpenCvSource final : public FrameSource {
  public:
-  OpenCvSource(std::string uri, cv::VideoCapture capture, double pace_hz, bool loop, bool is_file)
+  OpenCvSource(std::string uri, const cv::VideoCapture& capture, double pace_hz, bool loop,
+               bool is_file)
       : uri_(std::move(uri)),
-        capture_(std::move(capture)),
+        capture_(capture),  // a shared handle: copying it is what moving would do
         pacer_(pace_hz),
         loop_(loop),
         is_file_(is_file) {}
@@ -174,7 +175,7 @@ std::unique_ptr<FrameSource> open_parsed(const CameraConfig& config, const hal::
     capture.open(uri.text, cv::CAP_FFMPEG);
   }
   if (!capture.isOpened()) throw CameraError(uri.problem("cannot open"));
-  return std::make_unique<OpenCvSource>(uri.text, std::move(capture), pace_hz, loop, is_file);
+  return std::make_unique<OpenCvSource>(uri.text, capture, pace_hz, loop, is_file);
 }
 
 }  // namespace

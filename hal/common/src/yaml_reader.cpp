@@ -90,8 +90,8 @@ std::string read_config_file(const std::filesystem::path& path) {
   return text.str();
 }
 
-YamlMap::YamlMap(std::string file, YAML::Node node, std::string key)
-    : file_(std::move(file)), node_(std::move(node)), key_(std::move(key)) {
+YamlMap::YamlMap(std::string file, const YAML::Node& node, std::string key)
+    : file_(std::move(file)), node_(node), key_(std::move(key)) {
   if (!node_.IsMap()) fail_at(file_, node_, key_, "expected a mapping");
 }
 
@@ -214,8 +214,8 @@ void YamlMap::finish() const {
   }
 }
 
-YamlList::YamlList(std::string file, YAML::Node node, std::string key)
-    : file_(std::move(file)), node_(std::move(node)), key_(std::move(key)) {
+YamlList::YamlList(std::string file, const YAML::Node& node, std::string key)
+    : file_(std::move(file)), node_(node), key_(std::move(key)) {
   if (!node_.IsSequence()) fail_at(file_, node_, key_, "expected a list");
 }
 

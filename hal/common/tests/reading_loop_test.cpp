@@ -24,11 +24,13 @@ struct Script {
   // One read step; `n` counts the reads since the thread started.
   std::function<ReadStep(Loop::Context&, int n)> read;
   std::atomic<int> reads{0};
+  std::atomic<bool> reader_gone{false};  // the reading thread has let go of its reader
 };
 
 class ScriptedReader final : public Loop::Reader {
  public:
   explicit ScriptedReader(std::shared_ptr<Script> script) : script_(std::move(script)) {}
+  ~ScriptedReader() override { script_->reader_gone = true; }
   void open(Loop::Context&) override {
     if (script_->failing_opens > 0) {
       --script_->failing_opens;
@@ -249,6 +251,7 @@ TEST(ReadingLoop, ABlockedReadIsDeadAndStopDetachesIt) {
   EXPECT_LT(std::chrono::steady_clock::now() - before, 1s);
   EXPECT_EQ(loop.health().detail, "test thread did not stop within 100 ms; detached");
   *release = true;  // the detached thread finishes on state it shares
+  EXPECT_TRUE(wait_until([&] { return script->reader_gone.load(); }));
 }
 
 TEST(ReadingLoop, AFailingReaderFactoryStopsTheThreadWithItsReason) {

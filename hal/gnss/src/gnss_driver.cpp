@@ -64,7 +64,7 @@ bool GnssDriver::poll_once() {
             p.up_m = enu.up_m;
             p.covariance_enu_m2 = fix->covariance_enu_m2;
             p.type = fix->type;
-            batch.push_back(p);
+            batch.emplace_back(p);
           }
         }
       });
@@ -98,12 +98,12 @@ void GnssDriver::dispatch(std::vector<GnssSample>& batch) {
     return;
   }
   std::lock_guard lock(mutex_);
-  for (auto& s : batch) {
+  for (const auto& s : batch) {
     if (queue_.size() >= config_.queue_capacity) {
       queue_.pop_front();  // newest data matters most to a car
       ++queue_drops_;
     }
-    queue_.push_back(std::move(s));
+    queue_.push_back(s);
   }
   health_.set_counters(clock_(), decoder_.stats().error_total() + transport_errors_, queue_drops_);
 }

@@ -91,7 +91,7 @@ struct LidarDriver::State {
   Loop loop;
 };
 
-LidarDriver::LidarDriver(LidarDriverConfig config, CloudCallback on_cloud) {
+LidarDriver::LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud) {
   // Fail at configuration time, not on the thread, if model and calibration disagree.
   LidarScanner probe(config.scanner, {});
   state_ = std::make_unique<State>(config, std::move(on_cloud));

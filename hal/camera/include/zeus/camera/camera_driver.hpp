@@ -28,7 +28,7 @@ using FramePtr = std::shared_ptr<const Frame>;
 class CameraDriver {
  public:
   using FrameCallback = std::function<void(const FramePtr&)>;  // runs on the capture thread
-  explicit CameraDriver(CameraDriverConfig config, FrameCallback on_frame = {});
+  explicit CameraDriver(const CameraDriverConfig& config, FrameCallback on_frame = {});
   ~CameraDriver();
   CameraDriver(const CameraDriver&) = delete;
   CameraDriver& operator=(const CameraDriver&) = delete;

@@ -138,9 +138,9 @@ class ReadingLoop {
   };
   using ReaderFactory = std::function<std::unique_ptr<Reader>(Context& loop)>;
 
-  ReadingLoop(ReadingLoopConfig config, ReaderFactory make_reader, Callback on_sample = {})
+  ReadingLoop(const ReadingLoopConfig& config, ReaderFactory make_reader, Callback on_sample = {})
       : state_(std::make_shared<Context>()), make_reader_(std::move(make_reader)) {
-    state_->config = std::move(config);
+    state_->config = config;
     state_->on_sample = std::move(on_sample);
     state_->queue.emplace(state_->config.queue_depth);
   }

@@ -37,7 +37,7 @@ class YamlMap {
  public:
   // `key` is the dotted path of this mapping ("" for the document's root). Throws unless
   // `node` is a mapping.
-  YamlMap(std::string file, YAML::Node node, std::string key);
+  YamlMap(std::string file, const YAML::Node& node, std::string key);
 
   const std::string& file() const { return file_; }
   const YAML::Node& node() const { return node_; }
@@ -93,7 +93,7 @@ class YamlMap {
 // A YAML sequence whose items are addressed `key[i]`.
 class YamlList {
  public:
-  YamlList(std::string file, YAML::Node node, std::string key);  // throws unless a sequence
+  YamlList(std::string file, const YAML::Node& node, std::string key);  // throws unless a list
 
   std::size_t size() const { return node_.size(); }
   const YAML::Node& node() const { return node_; }

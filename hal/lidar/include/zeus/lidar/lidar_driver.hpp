@@ -39,7 +39,7 @@ class LidarDriver {
   using CloudCallback = std::function<void(const CloudPtr&)>;
 
   // Throws CalibrationError / SourceError-free: the source opens on the thread, retried.
-  explicit LidarDriver(LidarDriverConfig config, CloudCallback on_cloud = {});
+  explicit LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud = {});
   ~LidarDriver();
   LidarDriver(const LidarDriver&) = delete;
   LidarDriver& operator=(const LidarDriver&) = delete;
