@@ -174,7 +174,7 @@ bool YamlMap::path(std::string_view key, std::filesystem::path& out) {
 
 std::optional<YamlMap> YamlMap::map(std::string_view key) {
   const YAML::Node value = child(key);
-  if (absent(value)) return std::nullopt;
+  if (!value.IsDefined()) return std::nullopt;  // `key:` with nothing is no mapping either
   return YamlMap(file_, value, key_path(key));
 }
 

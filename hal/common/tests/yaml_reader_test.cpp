@@ -115,6 +115,10 @@ TEST(YamlReader, TypeErrorsNameThePlaceTheKeyTheExpectedTypeAndTheValue) {
             "/etc/zeus/x.yaml:5:6: control.s: expected an integer ([a])");
   EXPECT_EQ(error_of([&] { root_of("control: 3").map("control"); }),
             "/etc/zeus/x.yaml:1:10: control: expected a mapping (3)");
+  EXPECT_NE(error_of([&] {
+              root_of("control:\nx: 1").map("control");
+            }).find("control: expected a mapping"),
+            std::string::npos);
   EXPECT_EQ(error_of([&] { root_of("l: {a: 1}").list("l"); }),
             "/etc/zeus/x.yaml:1:4: l: expected a list ({a: 1})");
   EXPECT_EQ(error_of([&] { root_of("- 1"); }), "/etc/zeus/x.yaml:1:1: expected a mapping ([1])");

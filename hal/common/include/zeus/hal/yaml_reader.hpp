@@ -69,7 +69,9 @@ class YamlMap {
   // A path, relative ones taken from the file's directory (a config travels with its files).
   bool path(std::string_view key, std::filesystem::path& out);
 
+  // A child mapping, nullopt when absent; `key:` with no value is an error, as a scalar is.
   std::optional<YamlMap> map(std::string_view key);
+  // A child list, nullopt when absent or null.
   std::optional<YamlList> list(std::string_view key);
 
   // A ConfigError for `key`: at its value (with the value when it is a scalar) when present,
