@@ -7,6 +7,7 @@
 #include "link_endpoints.hpp"
 #include "link_inbox.hpp"
 #include "supervisor_status.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
@@ -37,9 +38,7 @@ const char* to_string(LinkEvent::Kind kind) {
 namespace {
 
 Instant system_instant() {
-  const auto mono = std::chrono::steady_clock::now().time_since_epoch();
-  return Instant{std::chrono::duration_cast<std::chrono::nanoseconds>(mono).count(),
-                 itf::now_realtime_ns()};
+  return Instant{hal::monotonic_ns(), hal::realtime_ns()};
 }
 
 RequestType to_request_type(itf::RequestKind kind) {

@@ -1,5 +1,6 @@
 #include "link_endpoints.hpp"
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
@@ -91,7 +92,7 @@ void LinkEndpoints::write_reply(const std::string& client_id, std::uint64_t requ
                                 std::uint8_t kind, bool accepted, const std::string& reason,
                                 const std::string& state) {
   itf::Reply reply{};
-  reply.header.stamp = itf::to_time(itf::now_realtime_ns());
+  reply.header.stamp = itf::to_time(hal::realtime_ns());
   itf::set_text(reply.header.frame_id, self_id_);
   itf::set_text(reply.client_id, client_id);
   reply.request_id = request_id;

@@ -4,6 +4,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
@@ -29,7 +30,7 @@ void write_supervisor_status(const itf::Writer<itf::SupervisorStatus>& writer,
   s.rejected_invalid = link.counters.invalid;
   s.liveliness_lost = link.liveliness_lost;
   s.deadline_missed = link.deadline_missed;
-  s.header.stamp = itf::to_time(itf::now_realtime_ns());
+  s.header.stamp = itf::to_time(hal::realtime_ns());
   itf::set_text(s.header.frame_id, self_id);
   itf::set_text(s.state, mode);
   s.feedback_complete = in.feedback_complete;

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::daemon {
 
@@ -12,7 +13,7 @@ BusPort::BusPort(std::unique_ptr<can::CanBus> bus, std::span<const safety::TxMes
     : bus_(std::move(bus)), intake_(own_tx), decoder_(decoder), recorder_(recorder) {}
 
 void BusPort::drain() {
-  intake_.begin_drain({monotonic_now_ns(), realtime_now_ns()});
+  intake_.begin_drain({hal::monotonic_ns(), hal::realtime_ns()});
   while (auto frame = bus_->receive(std::chrono::nanoseconds(0))) {
     recorder_.write(*frame, FrameOrigin::kReceived);
     intake_.on_bus_state(bus_->state());
@@ -40,7 +41,7 @@ void BusPort::end_step() {
 }
 
 void BusPort::send(const safety::Outputs& outputs, StepLog& log) {
-  const std::int64_t wall_ns = realtime_now_ns();
+  const std::int64_t wall_ns = hal::realtime_ns();
   for (const auto& frame : outputs.frames) {
     const can::SendResult sent = bus_->send(frame);
     if (sent == can::SendResult::kSent || sent == can::SendResult::kQueued) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "zeus/hal/clock.hpp"
+
 namespace zeus::daemon {
 
 ControlLoop::ControlLoop(Parts parts)
@@ -21,7 +23,7 @@ void ControlLoop::start(bool step_on_command, std::int64_t now_ns) {
 }
 
 bool ControlLoop::step(std::int64_t deadline_ns, std::uint64_t expirations, bool watchdog_step) {
-  const std::int64_t started_ns = monotonic_now_ns();
+  const std::int64_t started_ns = hal::monotonic_ns();
   scheduler_->started(started_ns);  // the next step keeps half a period from the core's now
 
   // Inputs: the bus; zeusd's own stops first, then the local socket's and the link's requests
@@ -52,12 +54,12 @@ bool ControlLoop::step(std::int64_t deadline_ns, std::uint64_t expirations, bool
   // The gap to the next step counts from when these frames went out, not only from the
   // core's now: a step preempted before its sends would otherwise put its frames closer to
   // the next step's on the wire than the core allowed (seen under load: 0.23 ms at 1 kHz).
-  scheduler_->started(monotonic_now_ns());
+  scheduler_->started(hal::monotonic_ns());
   inbox_.answer(taken, result.outputs);
   reporter_.report(before, state_, result.outputs, started_ns);
   parts_.recorder.flush();
 
-  after_step({deadline_ns, started_ns, monotonic_now_ns(), expirations}, watchdog_step,
+  after_step({deadline_ns, started_ns, hal::monotonic_ns(), expirations}, watchdog_step,
              result.outputs);
   return from_link.command.has_value();
 }
@@ -93,14 +95,14 @@ void ControlLoop::after_step(const TickTiming& timing, bool watchdog_step,
 // ---- when to step ---------------------------------------------------------------------------
 
 void ControlLoop::on_step_timer() {
-  if (step_timer_.consume()) step_or_wait(monotonic_now_ns());
+  if (step_timer_.consume()) step_or_wait(hal::monotonic_ns());
 }
 
 // On a Cyclone receive thread for a command or a DDS request: stepping right there gets the
 // command to the bus after the DDS hop instead of at the next period, without waking the
 // loop's thread first.
 void ControlLoop::on_arrival() {
-  const std::int64_t now = monotonic_now_ns();
+  const std::int64_t now = hal::monotonic_ns();
   if (scheduler_->arrival(now)) step_or_wait(now);
 }
 
@@ -135,7 +137,7 @@ void ControlLoop::on_watchdog_timer() {
       state_.last_command->stamp_ns != watched_command_ns_) {
     return;
   }
-  step(monotonic_now_ns(), 1, true);
+  step(hal::monotonic_ns(), 1, true);
   arm_watchdog(scheduler_->deadline_ns());
 }
 

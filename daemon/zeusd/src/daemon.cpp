@@ -27,6 +27,7 @@
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/step_log.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/local_stop.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
@@ -287,14 +288,15 @@ struct Daemon::Impl {
       log.info("recording_stopped path={} frames={}", recorder.path().string(), recorder.frames());
       recorder.stop();
     } else {
-      start_recording(BusRecorder::timestamped_path(config.recording.directory, realtime_now_ns()));
+      start_recording(
+          BusRecorder::timestamped_path(config.recording.directory, hal::realtime_ns()));
     }
   }
 
   void begin_shutdown(int signo) {
     const safety::Mode mode = control->mode();
     const bool first = !shutdown.stopping();
-    const auto request = shutdown.begin(mode, monotonic_now_ns());
+    const auto request = shutdown.begin(mode, hal::monotonic_ns());
     if (!first) {
       log.warn("shutdown_pending signal={} mode={} reason=\"still bringing the car to a stop\"",
                strsignal(signo), safety::to_string(mode));
@@ -310,7 +312,7 @@ struct Daemon::Impl {
   int run() {
     apply_realtime_priority(config, dds_threads);  // every thread exists by now
     const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
-    control->start(on_command, monotonic_now_ns());
+    control->start(on_command, hal::monotonic_ns());
     const auto locked = [this](std::function<void()> handler) {
       return [this, handler = std::move(handler)](std::uint32_t) { locked_run(handler); };
     };

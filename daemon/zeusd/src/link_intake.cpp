@@ -9,6 +9,7 @@
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/command_stamp.hpp"
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/safety/core.hpp"
 
@@ -27,7 +28,7 @@ LinkIntake::Taken LinkIntake::take(std::int64_t step_ns, safety::Mode mode,
   Taken taken;
   taken.lease = in.lease;
   if (auto& authorized = in.command) {
-    const ClockPair now{monotonic_now_ns(), realtime_now_ns()};
+    const ClockPair now{hal::monotonic_ns(), hal::realtime_ns()};
     authorized->command.stamp_ns =
         command_stamp_mono({.received_mono_ns = authorized->command.stamp_ns,
                             .sender_stamp_wall_ns = authorized->sender_stamp_wall_ns,
@@ -67,7 +68,7 @@ void LinkIntake::take_events(safety::Mode mode) {
 // Requests dropped by the link (a sender over its rate or queue bound): once a second at most,
 // so a flood costs one line, not one per request.
 void LinkIntake::report_dropped_requests() {
-  const std::int64_t now = monotonic_now_ns();
+  const std::int64_t now = hal::monotonic_ns();
   if (now < next_drop_report_ns_) return;
   const std::uint64_t dropped = link_.stats().requests_dropped;
   if (dropped == requests_dropped_logged_) return;
