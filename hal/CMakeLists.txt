@@ -1,5 +1,5 @@
 # One interface per device kind, each with backends picked by a URI-like string.
-foreach(kind common io can gnss lidar camera sim)
+foreach(kind common io can gnss lidar camera vehicle sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/CMakeLists.txt)
     add_subdirectory(${kind})
   endif()
