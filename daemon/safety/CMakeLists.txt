@@ -1,6 +1,7 @@
-# zeus_safety: the pure safety core (no I/O, no clocks, no threads). It sees only two value
+# zeus_safety: the pure safety core (no I/O, no clocks, no threads). It sees only three value
 # types from elsewhere: dbc::CanFrame (header only: the DBC library's parsers and file I/O are
-# deliberately not linked) and hal::DriverHealth (header-only zeus_hal_common).
+# deliberately not linked), hal::DriverHealth (header-only zeus_hal_common) and vehicle::Gear
+# (header-only zeus_vehicle_gear: not the profile loader).
 zeus_library(NAME zeus_safety
   SOURCES
     src/core.cpp
@@ -12,5 +13,5 @@ zeus_library(NAME zeus_safety
     src/strings.cpp
     src/transitions.cpp
     src/validate.cpp
-  PUBLIC_LIBS zeus_hal_common)
+  PUBLIC_LIBS zeus_hal_common zeus_vehicle_gear)
 target_include_directories(zeus_safety PUBLIC ${PROJECT_SOURCE_DIR}/dbc/include)

@@ -3,7 +3,7 @@
 #  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, step
 #                    scheduler, deadline monitor, systemd notify, driver workers, shutdown
 #                    sequencing), unit-tested directly
-#  zeus_daemon       the daemon itself (needs zeus_vehicle, zeus_hal_can, zeus_link) and its
+#  zeus_daemon       the daemon itself (needs zeus_vehicle_adapter, zeus_hal_can, zeus_link) and its
 #                    sensor adapters (zeus_hal_gnss, zeus_hal_lidar, zeus_hal_camera)
 #  zeusd             the executable
 zeus_library(NAME zeus_daemon_core
@@ -21,7 +21,7 @@ zeus_library(NAME zeus_daemon_core
   PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads fmt::fmt
   PRIVATE_LIBS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
-set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link zeus_hal_gnss zeus_hal_lidar zeus_hal_camera)
+set(zeusd_pieces zeus_vehicle_adapter zeus_hal_can zeus_link zeus_hal_gnss zeus_hal_lidar zeus_hal_camera)
 set(zeusd_missing "")
 foreach(piece ${zeusd_pieces})
   if(NOT TARGET ${piece})
@@ -44,7 +44,7 @@ else()
       src/drivers/gnss_adapter.cpp
       src/drivers/lidar_adapter.cpp
       src/drivers/sensor_messages.cpp
-    PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle zeus_link
+    PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle_adapter zeus_link
                 zeus_hal_gnss zeus_hal_lidar zeus_hal_camera
     PRIVATE_LIBS fmt::fmt spdlog::spdlog)
   zeus_executable(NAME zeusd

@@ -1,16 +1,23 @@
-# zeus_vehicle: vehicle profiles (DBC + YAML mapping + limits + hooks), the profile's command
-# encoder for the safety core and its read-back for the TX decode check, the feedback decoder,
-# and the ECU-side codec the simulator uses.
+# zeus_vehicle: the car's hardware abstraction. A vehicle profile's DBC frame <-> physical
+# quantity mapping (profile YAML, field codec, quantities), the side that drives the car
+# (quantities -> command frames, report frames -> quantities) and the ECU-side codec the
+# simulator uses. It knows nothing of the safety core: the profile's limits and hooks are
+# loaded by daemon/vehicle (zeus_vehicle_adapter).
 zeus_library(NAME zeus_vehicle
   SOURCES
     src/quantity.cpp
     src/field.cpp
     src/profile.cpp
-    src/encoder.cpp
-    src/decoder.cpp
+    src/message_index.cpp
+    src/frames.cpp
     src/ecu.cpp
-    src/tx_decoder.cpp
-  PUBLIC_LIBS zeus_dbc zeus_safety
+  PUBLIC_LIBS zeus_dbc zeus_vehicle_gear
   PRIVATE_LIBS yaml-cpp fmt::fmt)
 target_compile_definitions(zeus_vehicle PRIVATE
   ZEUS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/daemon/profiles")
+
+# The gear vocabulary alone (gear.hpp), header only: the safety core uses it without linking
+# the profile loader or yaml-cpp.
+add_library(zeus_vehicle_gear INTERFACE)
+target_include_directories(zeus_vehicle_gear INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(zeus_vehicle_gear INTERFACE cxx_std_20)

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "zeus/dbc/codec.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
-#include "zeus/vehicle/encoder.hpp"
-#include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 namespace {
 
@@ -22,8 +22,8 @@ constexpr safety::TimeNs kPeriod = 10'000'000;
 constexpr std::uint64_t kCycles = 100;  // one second of traffic, replayed
 
 struct Fixture {
-  vehicle::Profile profile;
-  std::unique_ptr<vehicle::ProfileEncoder> encoder;
+  vehicle_adapter::SafetyProfile profile;
+  std::unique_ptr<vehicle_adapter::ProfileEncoder> encoder;
   std::vector<std::vector<dbc::CanFrame>> feedback;  // per cycle: the reports arriving
 };
 
@@ -35,22 +35,22 @@ std::unique_ptr<Fixture> make_fixture(const std::string& name) {
     if (!std::filesystem::exists(dbc)) return nullptr;
     options.dbc_override = dbc;
   }
-  auto loaded = vehicle::load_profile(
+  auto loaded = vehicle_adapter::load_profile(
       std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles" / (name + ".yaml"), options);
   if (!loaded) return nullptr;
   auto f = std::make_unique<Fixture>();
   f->profile = std::move(loaded).value();
-  f->encoder = std::make_unique<vehicle::ProfileEncoder>(
-      std::move(vehicle::ProfileEncoder::create(f->profile, kPeriod)).value());
-  vehicle::ReportFrameEncoder reports(f->profile);
+  f->encoder = std::make_unique<vehicle_adapter::ProfileEncoder>(
+      std::move(vehicle_adapter::ProfileEncoder::create(f->profile, kPeriod)).value());
+  vehicle::ReportFrameEncoder reports(f->profile.car);
   vehicle::ReportValues values{};
   values[static_cast<std::size_t>(vehicle::ReportQuantity::kSpeed)] = 12.3;
   values[static_cast<std::size_t>(vehicle::ReportQuantity::kSteerAngle)] = 0.05;
   values[static_cast<std::size_t>(vehicle::ReportQuantity::kGear)] = 4;
   f->feedback.resize(kCycles);
   for (std::uint64_t c = 0; c < kCycles; ++c) {
-    for (std::size_t i = 0; i < f->profile.reports.size(); ++i) {
-      const auto divider = static_cast<std::uint64_t>(f->profile.reports[i].cycle_ns / kPeriod);
+    for (std::size_t i = 0; i < f->profile.car.reports.size(); ++i) {
+      const auto divider = static_cast<std::uint64_t>(f->profile.car.reports[i].cycle_ns / kPeriod);
       if (divider == 0 || c % divider == 0) {
         f->feedback[c].push_back(reports.encode(i, values, 0, c % 4));
       }
@@ -101,7 +101,7 @@ void encode_cycle(benchmark::State& state, const std::string& name) {
 void decode_cycle(benchmark::State& state, const std::string& name) {
   auto* f = fixture(name);
   if (!f) return state.SkipWithError(("profile " + name + " not loadable").c_str());
-  vehicle::FeedbackDecoder decoder(f->profile);
+  vehicle_adapter::FeedbackDecoder decoder(f->profile.car);
   std::uint64_t c = 0, frames = 0;
   for (auto _ : state) {
     for (const auto& frame : f->feedback[c % kCycles]) {
@@ -120,7 +120,7 @@ void decode_cycle(benchmark::State& state, const std::string& name) {
 void control_cycle(benchmark::State& state, const std::string& name) {
   auto* f = fixture(name);
   if (!f) return state.SkipWithError(("profile " + name + " not loadable").c_str());
-  vehicle::FeedbackDecoder decoder(f->profile);
+  vehicle_adapter::FeedbackDecoder decoder(f->profile.car);
   CountingSink sink;
   std::uint64_t c = 0;
   for (auto _ : state) {
@@ -140,7 +140,7 @@ void control_cycle(benchmark::State& state, const std::string& name) {
 void baseline_named_encode_cycle(benchmark::State& state) {
   auto* f = fixture("zeus_dbw");
   if (!f) return state.SkipWithError("profile zeus_dbw not loadable");
-  const auto& db = *f->profile.dbc;
+  const auto& db = *f->profile.car.dbc;
   std::uint64_t c = 0, frames = 0;
   std::uint8_t checksum = 0;
   for (auto _ : state) {

@@ -1,5 +1,6 @@
 # The independent envelope checker (issue #11): its own DBC-text reader, bit extraction and CRC,
-# so it must never link zeus_dbc, zeus_vehicle or zeus_safety (tests/envelope/README.md).
+# so it must never link zeus_dbc, zeus_vehicle, zeus_vehicle_adapter or zeus_safety
+# (tests/envelope/README.md).
 add_library(zeus_envelope STATIC
   src/bits.cpp
   src/checker.cpp
@@ -46,7 +47,7 @@ zeus_gtest(NAME zeus_envelope_product_tests
 # The must-show: a recording of the real stack on vbus passes, faults planted into copies of it
 # are caught. Needs tests/integration's bench (configured after this directory; its target
 # exists whenever the pieces below do).
-set(envelope_itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc)
+set(envelope_itest_pieces zeus_client zeus_vehicle_adapter zeus_hal_can zeus_dbc)
 set(envelope_itest_ready TRUE)
 foreach(piece ${envelope_itest_pieces})
   if(NOT TARGET ${piece})

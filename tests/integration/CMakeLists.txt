@@ -1,6 +1,6 @@
 # Process-level integration tests (label integration): real zeusd, zeus-vehicle-sim and client
 # processes on a per-test vbus and DDS domain. tests/vm runs the same scenario on a real vcan.
-set(itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc zeus_envelope)
+set(itest_pieces zeus_client zeus_vehicle_adapter zeus_hal_can zeus_dbc zeus_envelope)
 foreach(piece ${itest_pieces})
   if(NOT TARGET ${piece})
     message(STATUS "tests/integration: waiting for ${piece}")
@@ -24,7 +24,7 @@ target_include_directories(zeus_itest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
 # zeus_envelope: the independent checker every bench runs over zeusd's recording at its end.
-target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle zeus_hal_can zeus_dbc
+target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle_adapter zeus_hal_can zeus_dbc
                                                 nlohmann_json::nlohmann_json zeus_test_common
                                                 zeus_envelope GTest::gtest)
 

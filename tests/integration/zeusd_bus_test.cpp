@@ -32,7 +32,7 @@ class Injector {
   // nothing wrong with it.
   dbc::CanFrame frame(const std::string& message,
                       const std::vector<dbc::SignalAssignment>& signals) const {
-    const dbc::Message* m = bench_.profile().dbc->find_message(message);
+    const dbc::Message* m = bench_.profile().car.dbc->find_message(message);
     EXPECT_NE(m, nullptr) << message;
     dbc::EncodeOptions options;
     options.counter = next_counter(*m);

@@ -102,7 +102,7 @@ void expect_command_rate_within_the_profile(const std::string& name, const std::
   }
   ASSERT_FALSE(closest_ns.empty()) << "no command frames recorded";
   for (const auto& message : whitelist) {
-    const auto* m = bench.profile().dbc->find_message(message.id, message.extended);
+    const auto* m = bench.profile().car.dbc->find_message(message.id, message.extended);
     const std::string what = m ? m->name : std::to_string(message.id);
     ASSERT_TRUE(closest_ns.contains(message.id)) << what << " never sent";
     const std::int64_t closest = closest_ns[message.id];

@@ -9,16 +9,19 @@
 #include "zeus/sim_vehicle/dbw_ecu.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/testing/frame_collector.hpp"
-#include "zeus/vehicle/decoder.hpp"
-#include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 namespace zeus::sim_vehicle {
 namespace {
 
 constexpr std::int64_t kPeriod = 10'000'000;
 
-vehicle::Profile load_zeus_dbw() {
-  auto p = vehicle::load_profile(std::string(ZEUS_SOURCE_DIR) + "/daemon/profiles/zeus_dbw.yaml");
+// As zeusd loads it: the simulator is given its car's side (`.car`), the encoder all of it.
+vehicle_adapter::SafetyProfile load_zeus_dbw() {
+  auto p = vehicle_adapter::load_profile(std::string(ZEUS_SOURCE_DIR) +
+                                         "/daemon/profiles/zeus_dbw.yaml");
   if (!p) throw std::runtime_error(p.error_message());
   return std::move(p).value();
 }
@@ -29,8 +32,8 @@ class EcuTest : public ::testing::Test {
  protected:
   EcuTest()
       : profile(load_zeus_dbw()),
-        encoder(std::move(vehicle::ProfileEncoder::create(profile, kPeriod)).value()),
-        ecu(profile, EcuParams{}) {}
+        encoder(std::move(vehicle_adapter::ProfileEncoder::create(profile, kPeriod)).value()),
+        ecu(profile.car, EcuParams{}) {}
 
   // One 10 ms control cycle from the "daemon" into the ECU.
   void cycle(const safety::Actuation& a, const DriverInput& driver = {}) {
@@ -49,8 +52,8 @@ class EcuTest : public ::testing::Test {
     return a;
   }
 
-  vehicle::Profile profile;
-  vehicle::ProfileEncoder encoder;
+  vehicle_adapter::SafetyProfile profile;
+  vehicle_adapter::ProfileEncoder encoder;
   DbwEcu ecu;
   std::int64_t now = 1'000'000'000;
   std::uint64_t tick = 0;
@@ -219,8 +222,8 @@ TEST_F(EcuTest, RejectedFrameValuesAreNeverUsed) {
 TEST_F(EcuTest, SimulatorReportsDecodeToTheGroundTruth) {
   SimOptions options;
   options.initial_gear = Gear::kDrive;
-  Simulator sim(profile, options, now);
-  vehicle::FeedbackDecoder decoder(profile);
+  Simulator sim(profile.car, options, now);
+  vehicle_adapter::FeedbackDecoder decoder(profile.car);
   std::vector<dbc::CanFrame> out;
   std::map<std::uint32_t, int> per_id;
   // 1 s of engaged driving with 1 m/s^2, the daemon's frames at 10 ms, the sim at 1 ms.
@@ -254,7 +257,7 @@ TEST_F(EcuTest, SimulatorReportsDecodeToTheGroundTruth) {
 }
 
 TEST_F(EcuTest, SimulatorFaultInjectionRequests) {
-  Simulator sim(profile, {}, now);
+  Simulator sim(profile.car, {}, now);
   std::vector<dbc::CanFrame> out;
   EXPECT_FALSE(sim.handle({{"cmd", "bogus"}}, now)["ok"].get<bool>());
   EXPECT_FALSE(sim.handle({{"cmd", "override"}, {"steer_torque_nm", "x"}}, now)["ok"].get<bool>());
@@ -271,7 +274,7 @@ TEST_F(EcuTest, SimulatorFaultInjectionRequests) {
                          now)["ok"]
                   .get<bool>());
   ASSERT_TRUE(sim.handle({{"cmd", "error_frames"}, {"count", 3}}, now)["ok"].get<bool>());
-  vehicle::FeedbackDecoder decoder(profile);
+  vehicle_adapter::FeedbackDecoder decoder(profile.car);
   int bad = 0, errors = 0;
   for (int ms = 151; ms < 200; ++ms) {
     sim.advance(now + ms * 1'000'000LL, out);

@@ -8,9 +8,10 @@
 
 #include "zeus/safety/core.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
-#include "zeus/vehicle/decoder.hpp"
-#include "zeus/vehicle/encoder.hpp"
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 namespace zeus::sim_vehicle {
 namespace {
@@ -21,14 +22,14 @@ TEST(GmSimulator, TorqueSteeringAndLongitudinalFollowTheCore) {
   if (!std::filesystem::exists(dbc)) GTEST_SKIP() << "opendbc GM DBC not found at " << dbc;
   vehicle::LoadOptions options;
   options.dbc_override = dbc;
-  auto loaded = vehicle::load_profile(
+  auto loaded = vehicle_adapter::load_profile(
       std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/gm_global_a.yaml", options);
   ASSERT_TRUE(loaded.ok()) << loaded.error_message();
   const auto profile = std::move(loaded).value();
   // The real chain: feedback decoder -> safety core (torque rule, TX decode check) -> encoder.
-  auto encoder = std::move(vehicle::ProfileEncoder::create(profile, 10'000'000)).value();
-  const vehicle::ProfileCommandDecoder command_decoder(profile);
-  vehicle::FeedbackDecoder decoder(profile);
+  auto encoder = std::move(vehicle_adapter::ProfileEncoder::create(profile, 10'000'000)).value();
+  const vehicle_adapter::ProfileCommandDecoder command_decoder(profile.car);
+  vehicle_adapter::FeedbackDecoder decoder(profile.car);
   safety::Config config;
   config.limits = profile.limits;
   config.rx = profile.rx_messages();
@@ -41,7 +42,7 @@ TEST(GmSimulator, TorqueSteeringAndLongitudinalFollowTheCore) {
   SimOptions sim_options;
   sim_options.initial_gear = Gear::kDrive;
   const std::int64_t t0 = 1'000'000'000;
-  Simulator sim(profile, sim_options, t0);
+  Simulator sim(profile.car, sim_options, t0);
 
   double steer_rad = 1.0;  // steering-wheel rad: ~0.06 rad at the road wheels
   double accel_mps2 = 1.0;

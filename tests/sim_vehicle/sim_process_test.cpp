@@ -22,8 +22,9 @@
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/dbc/integrity.hpp"
-#include "zeus/vehicle/decoder.hpp"
-#include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 extern char** environ;
 
@@ -116,14 +117,14 @@ class SimProcessTest : public ::testing::Test {
            ("zsim" + std::to_string(::getpid()) + "_" + std::to_string(n++));
     std::filesystem::create_directories(dir_);
     ::setenv("ZEUS_VBUS_DIR", (dir_ / "vbus").c_str(), 1);
-    auto loaded =
-        vehicle::load_profile(std::string(ZEUS_SOURCE_DIR) + "/daemon/profiles/zeus_dbw.yaml");
+    auto loaded = vehicle_adapter::load_profile(std::string(ZEUS_SOURCE_DIR) +
+                                                "/daemon/profiles/zeus_dbw.yaml");
     ASSERT_TRUE(loaded.ok()) << loaded.error_message();
-    profile_ = std::make_unique<vehicle::Profile>(std::move(loaded).value());
-    auto encoder = vehicle::ProfileEncoder::create(*profile_, kPeriod);
+    profile_ = std::make_unique<vehicle_adapter::SafetyProfile>(std::move(loaded).value());
+    auto encoder = vehicle_adapter::ProfileEncoder::create(*profile_, kPeriod);
     ASSERT_TRUE(encoder.ok());
-    encoder_ = std::make_unique<vehicle::ProfileEncoder>(std::move(encoder).value());
-    decoder_ = std::make_unique<vehicle::FeedbackDecoder>(*profile_);
+    encoder_ = std::make_unique<vehicle_adapter::ProfileEncoder>(std::move(encoder).value());
+    decoder_ = std::make_unique<vehicle_adapter::FeedbackDecoder>(profile_->car);
     bus_ = can::open_bus("vbus:sim");
     sim_ = std::make_unique<SimProcess>("vbus:sim", dir_, extra_args());
     ASSERT_TRUE(sim_->ready()) << "zeus-vehicle-sim did not start";
@@ -173,9 +174,9 @@ class SimProcessTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
-  std::unique_ptr<vehicle::Profile> profile_;
-  std::unique_ptr<vehicle::ProfileEncoder> encoder_;
-  std::unique_ptr<vehicle::FeedbackDecoder> decoder_;
+  std::unique_ptr<vehicle_adapter::SafetyProfile> profile_;
+  std::unique_ptr<vehicle_adapter::ProfileEncoder> encoder_;
+  std::unique_ptr<vehicle_adapter::FeedbackDecoder> decoder_;
   std::unique_ptr<can::CanBus> bus_;
   std::unique_ptr<SimProcess> sim_;
   std::vector<safety::RxEvent> events_;
@@ -189,9 +190,9 @@ TEST_F(SimProcessTest, ReportsArriveAtTheirCyclesWithValidCountersAndChecksums) 
     EXPECT_TRUE(e.checksum_ok);
     counters[e.message].push_back(e.counter);
   }
-  ASSERT_EQ(counters.size(), profile_->reports.size()) << "every report message must arrive";
+  ASSERT_EQ(counters.size(), profile_->car.reports.size()) << "every report message must arrive";
   for (const auto& [message, list] : counters) {
-    const auto& spec = profile_->reports[message];
+    const auto& spec = profile_->car.reports[message];
     const double expected = 600e6 / static_cast<double>(spec.cycle_ns);
     EXPECT_GT(static_cast<double>(list.size()), 0.5 * expected) << spec.name;
     EXPECT_LT(static_cast<double>(list.size()), 1.3 * expected) << spec.name;

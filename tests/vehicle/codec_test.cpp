@@ -8,13 +8,18 @@
 #include "test_util.hpp"
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/testing/frame_collector.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
-#include "zeus/vehicle/encoder.hpp"
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
+
+using vehicle_adapter::apply_report_values;
+using vehicle_adapter::FeedbackDecoder;
+using vehicle_adapter::ProfileCommandDecoder;
+using vehicle_adapter::ProfileEncoder;
 
 constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
 
@@ -22,7 +27,7 @@ using Collect = ::zeus::testing::FrameCollector;
 
 class ZeusDbwCodec : public ::testing::Test {
  protected:
-  Profile profile = testing::load_or_die(testing::zeus_dbw_yaml());
+  vehicle_adapter::SafetyProfile profile = testing::load_or_die(testing::zeus_dbw_yaml());
 };
 
 std::size_t idx(CommandQuantity q) {
@@ -57,7 +62,7 @@ TEST_F(ZeusDbwCodec, CyclesNotAMultipleOfThePeriodAreRefused) {
 TEST_F(ZeusDbwCodec, CommandsRoundTripThroughTheEcuDecoder) {
   auto encoder = ProfileEncoder::create(profile, kPeriod);
   ASSERT_TRUE(encoder.ok());
-  CommandFrameDecoder ecu(profile);
+  CommandFrameDecoder ecu(profile.car);
   safety::Actuation a;
   a.enable = true;
   a.steer_angle_rad = -0.1234;
@@ -102,7 +107,7 @@ TEST_F(ZeusDbwCodec, CountersRollPerMessageAndChecksumsMatchCrc8) {
 TEST_F(ZeusDbwCodec, OutOfRangeValuesSaturate) {
   auto encoder = ProfileEncoder::create(profile, kPeriod);
   ASSERT_TRUE(encoder.ok());
-  CommandFrameDecoder ecu(profile);
+  CommandFrameDecoder ecu(profile.car);
   CommandValues values{};
   values[idx(CommandQuantity::kSteerAngle)] = 7.0;  // DBC range is [-1, 1]
   const auto frame = encoder->encode_message(1, values, 3);
@@ -111,14 +116,14 @@ TEST_F(ZeusDbwCodec, OutOfRangeValuesSaturate) {
   // The core's TX decode check sees the frame differ from the actuation it was made from.
   safety::Actuation a;
   a.steer_angle_rad = 7.0;
-  const auto decoded = ProfileCommandDecoder(profile).decode(frame);
+  const auto decoded = ProfileCommandDecoder(profile.car).decode(frame);
   ASSERT_TRUE(decoded.has_value());
   EXPECT_FALSE(safety::matches(*decoded, a, profile.limits));
 }
 
 TEST_F(ZeusDbwCodec, ReportsRoundTripIntoTheVehicleReport) {
-  ReportFrameEncoder ecu(profile);
-  FeedbackDecoder decoder(profile);
+  ReportFrameEncoder ecu(profile.car);
+  FeedbackDecoder decoder(profile.car);
   ReportValues v{};
   v[idx(ReportQuantity::kSpeed)] = -3.21;
   v[idx(ReportQuantity::kSteerAngle)] = 0.25;
@@ -131,7 +136,7 @@ TEST_F(ZeusDbwCodec, ReportsRoundTripIntoTheVehicleReport) {
   v[idx(ReportQuantity::kDbwEnabled)] = 1.0;
   v[idx(ReportQuantity::kOverrideBrake)] = 1.0;
   const std::uint32_t faults = 1U << static_cast<unsigned>(FaultKind::kCmdTimeout);
-  for (std::size_t i = 0; i < profile.reports.size(); ++i) {
+  for (std::size_t i = 0; i < profile.car.reports.size(); ++i) {
     const auto frame = ecu.encode(i, v, faults, 5);
     const auto event = decoder.decode(frame, 1000 + static_cast<safety::TimeNs>(i));
     ASSERT_TRUE(event.has_value());
@@ -161,19 +166,19 @@ TEST(WheelSpeeds, AProfileMappingFewerThanFourHasNone) {
   testing::TempProfile file(
       testing::zeus_dbw_text_with("      WheelSpeedRR: wheel_speed_rr_mps\n", ""));
   const auto profile = testing::load_or_die(file.path());
-  FeedbackDecoder decoder(profile);
+  FeedbackDecoder decoder(profile.car);
   EXPECT_FALSE(decoder.report().has_wheel_speeds);
   safety::VehicleReport report;
-  apply_report_values(profile, ReportValues{}, report);
+  apply_report_values(profile.car, ReportValues{}, report);
   EXPECT_FALSE(report.has_wheel_speeds);
   const auto full = testing::load_or_die(testing::zeus_dbw_yaml());
-  apply_report_values(full, ReportValues{}, report);
+  apply_report_values(full.car, ReportValues{}, report);
   EXPECT_TRUE(report.has_wheel_speeds);
 }
 
 TEST_F(ZeusDbwCodec, CorruptedAndShortFramesAreFlaggedNotApplied) {
-  ReportFrameEncoder ecu(profile);
-  FeedbackDecoder decoder(profile);
+  ReportFrameEncoder ecu(profile.car);
+  FeedbackDecoder decoder(profile.car);
   ReportValues v{};
   v[idx(ReportQuantity::kSpeed)] = 4.0;
   const auto speed_index = 2U;  // DBW_SpeedReport

@@ -14,18 +14,23 @@
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/testing/frame_collector.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
-#include "zeus/vehicle/encoder.hpp"
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
 
+using vehicle_adapter::FeedbackDecoder;
+using vehicle_adapter::ProfileCommandDecoder;
+using vehicle_adapter::ProfileEncoder;
+using vehicle_adapter::SafetyProfile;
+
 constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
 using Collect = ::zeus::testing::FrameCollector;
 
-std::optional<Profile> gm_profile() {
+std::optional<SafetyProfile> gm_profile() {
   if (!std::filesystem::exists(testing::gm_dbc())) return std::nullopt;
   LoadOptions options;
   options.dbc_override = testing::gm_dbc();
@@ -47,7 +52,7 @@ double pick(std::mt19937_64& rng, double lo, double hi, double step) {
 }
 
 // Everything the core can ask for within the profile's limits.
-safety::Actuation random_actuation(const Profile& p, std::mt19937_64& rng) {
+safety::Actuation random_actuation(const SafetyProfile& p, std::mt19937_64& rng) {
   const auto& l = p.limits;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   safety::Actuation a;
@@ -66,10 +71,11 @@ safety::Actuation random_actuation(const Profile& p, std::mt19937_64& rng) {
 }
 
 // Encodes `a` on every message's cycle and decode-checks each frame; returns the frame count.
-std::uint64_t check_all_frames(const Profile& p, const safety::Actuation& a, std::uint64_t cycle) {
+std::uint64_t check_all_frames(const SafetyProfile& p, const safety::Actuation& a,
+                               std::uint64_t cycle) {
   const auto encoder = ProfileEncoder::create(p, kPeriod);
   EXPECT_TRUE(encoder.ok());
-  const ProfileCommandDecoder decoder(p);
+  const ProfileCommandDecoder decoder(p.car);
   Collect sink;
   encoder->encode(a, {0, cycle}, sink);
   for (const auto& f : sink.frames) {
@@ -78,14 +84,14 @@ std::uint64_t check_all_frames(const Profile& p, const safety::Actuation& a, std
     if (!decoded) continue;
     EXPECT_TRUE(decoded->intact) << std::hex << f.id;
     EXPECT_TRUE(safety::matches(*decoded, a, p.limits))
-        << p.name << " 0x" << std::hex << f.id << std::dec << " enable " << a.enable << " steer "
-        << a.steer_angle_rad << " accel " << a.accel_mps2 << " brake " << a.brake_decel_mps2
-        << " torque " << a.steer_torque;
+        << p.car.name << " 0x" << std::hex << f.id << std::dec << " enable " << a.enable
+        << " steer " << a.steer_angle_rad << " accel " << a.accel_mps2 << " brake "
+        << a.brake_decel_mps2 << " torque " << a.steer_torque;
   }
   return sink.frames.size();
 }
 
-void no_false_positives(const Profile& p) {
+void no_false_positives(const SafetyProfile& p) {
   std::mt19937_64 rng(20260311);
   std::uint64_t frames = 0;
   for (std::uint64_t i = 0; i < 20000 && !::testing::Test::HasFailure(); ++i) {
@@ -105,10 +111,10 @@ TEST(FrameCheck, GmFramesAlwaysSayTheActuation) {
 }
 
 // The check is not vacuous: what a signal cannot carry is a mismatch.
-void expect_mismatch(const Profile& p, const safety::Actuation& a, std::uint32_t id) {
+void expect_mismatch(const SafetyProfile& p, const safety::Actuation& a, std::uint32_t id) {
   const auto encoder = ProfileEncoder::create(p, kPeriod);
   ASSERT_TRUE(encoder.ok());
-  const ProfileCommandDecoder decoder(p);
+  const ProfileCommandDecoder decoder(p.car);
   Collect sink;
   encoder->encode(a, {0, 0}, sink);
   bool seen = false;
@@ -147,22 +153,22 @@ TEST(FrameCheck, SaturatedSignalsAndTableEndsAreMismatches) {
 
 TEST(FrameCheck, ToleranceIsHalfARawStep) {
   const auto dbw = testing::load_or_die(testing::zeus_dbw_yaml());
-  const ProfileCommandDecoder decoder(dbw);
-  const auto* steer = dbw.find_command("DBW_SteeringCmd");
-  const auto index = static_cast<std::size_t>(steer - dbw.commands.data());
+  const ProfileCommandDecoder decoder(dbw.car);
+  const auto* steer = dbw.car.find_command("DBW_SteeringCmd");
+  const auto index = static_cast<std::size_t>(steer - dbw.car.commands.data());
   EXPECT_NEAR(decoder.tolerance(index, 0), 0.5e-4, 1e-11);  // SteerAngleCmd: 0.0001 rad
   EXPECT_NEAR(decoder.tolerance(index, 2), 0.5, 1e-9);      // SteerCmdActive: one bit
-  const auto* gear = dbw.find_command("DBW_GearCmd");
-  EXPECT_EQ(decoder.tolerance(static_cast<std::size_t>(gear - dbw.commands.data()), 0), 0.0);
+  const auto* gear = dbw.car.find_command("DBW_GearCmd");
+  EXPECT_EQ(decoder.tolerance(static_cast<std::size_t>(gear - dbw.car.commands.data()), 0), 0.0);
 
   const auto gm = gm_profile();
   if (!gm) GTEST_SKIP() << "opendbc GM DBC not found at " << testing::gm_dbc();
-  const ProfileCommandDecoder gm_decoder(*gm);
-  const auto* brake = gm->find_command("EBCMFrictionBrakeCmd");
-  const auto b = static_cast<std::size_t>(brake - gm->commands.data());
+  const ProfileCommandDecoder gm_decoder(gm->car);
+  const auto* brake = gm->car.find_command("EBCMFrictionBrakeCmd");
+  const auto b = static_cast<std::size_t>(brake - gm->car.commands.data());
   EXPECT_NEAR(gm_decoder.tolerance(b, 1), 0.5 * 3.0 / 400.0, 1e-9);  // 400 counts for 3 m/s^2
-  const auto* gas = gm->find_command("ASCMGasRegenCmd");
-  const auto g = static_cast<std::size_t>(gas - gm->commands.data());
+  const auto* gas = gm->car.find_command("ASCMGasRegenCmd");
+  const auto g = static_cast<std::size_t>(gas - gm->car.commands.data());
   EXPECT_NEAR(gm_decoder.tolerance(g, 3), 0.5 * 2.0 / 1024.0, 1e-9);  // steepest: gas segment
 }
 
@@ -170,9 +176,9 @@ TEST(FrameCheck, AConstantThatDoesNotHoldOrABadChecksumIsNotIntact) {
   const auto dbw = testing::load_or_die(testing::zeus_dbw_yaml());
   const auto encoder = ProfileEncoder::create(dbw, kPeriod);
   ASSERT_TRUE(encoder.ok());
-  const ProfileCommandDecoder decoder(dbw);
-  const auto* accel = dbw.find_command("DBW_AccelCmd");
-  const auto index = static_cast<std::size_t>(accel - dbw.commands.data());
+  const ProfileCommandDecoder decoder(dbw.car);
+  const auto* accel = dbw.car.find_command("DBW_AccelCmd");
+  const auto index = static_cast<std::size_t>(accel - dbw.car.commands.data());
   const auto good = encoder->encode_message(index, CommandValues{}, 0);
   ASSERT_TRUE(decoder.decode(good)->intact);
   // LongMode 1 (follow TorqueCmd) where the profile says 0, with a valid checksum.
@@ -196,13 +202,13 @@ TEST(FrameCheck, AConstantThatDoesNotHoldOrABadChecksumIsNotIntact) {
 // real decoder.
 class Drive {
  public:
-  explicit Drive(const Profile& profile)
+  explicit Drive(const SafetyProfile& profile)
       : profile_(profile),
         encoder_(std::move(ProfileEncoder::create(profile, kPeriod)).value()),
-        command_decoder_(profile),
-        reports_(profile),
-        feedback_(profile),
-        counters_(profile.reports.size(), 0) {
+        command_decoder_(profile.car),
+        reports_(profile.car),
+        feedback_(profile.car),
+        counters_(profile.car.reports.size(), 0) {
     config_.limits = profile.limits;
     config_.period_ns = kPeriod;
     config_.rx = profile.rx_messages();
@@ -218,7 +224,7 @@ class Drive {
     v[static_cast<std::size_t>(ReportQuantity::kGear)] = 4.0;  // drive
     v[static_cast<std::size_t>(ReportQuantity::kDbwEnabled)] = enabled_ ? 1.0 : 0.0;
     std::vector<safety::RxEvent> events;
-    for (std::size_t i = 0; i < profile_.reports.size(); ++i) {
+    for (std::size_t i = 0; i < profile_.car.reports.size(); ++i) {
       const auto frame = reports_.encode(i, v, 0, counters_[i]++);
       if (auto e = feedback_.decode(frame, now_)) events.push_back(*e);
     }
@@ -241,7 +247,7 @@ class Drive {
   const safety::State& state() const { return state_; }
 
  private:
-  const Profile& profile_;
+  const SafetyProfile& profile_;
   ProfileEncoder encoder_;
   ProfileCommandDecoder command_decoder_;
   ReportFrameEncoder reports_;
@@ -255,7 +261,7 @@ class Drive {
 };
 
 // Steers toward 0.3 rad; returns the step on which the core faulted, or -1.
-int engage_and_steer(const Profile& profile) {
+int engage_and_steer(const SafetyProfile& profile) {
   Drive drive(profile);
   for (int k = 0; k < 6; ++k) drive.step(0.0);
   drive.step(0.0, {safety::Request::kArm});
@@ -267,7 +273,7 @@ int engage_and_steer(const Profile& profile) {
       EXPECT_TRUE(out.faults.has(safety::Fault::kTxMismatch));
       EXPECT_FALSE(out.actuation.enable);
       // Nothing of the wrong frames left: what was sent is the disabled re-encode.
-      CommandFrameDecoder ecu(profile);
+      CommandFrameDecoder ecu(profile.car);
       for (const auto& f : out.frames) {
         const auto rx = ecu.decode(f);
         EXPECT_TRUE(rx.has_value());

@@ -8,12 +8,16 @@
 #include "test_util.hpp"
 #include "zeus/dbc/codec.hpp"
 #include "zeus/testing/frame_collector.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
-#include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
+
+using vehicle_adapter::FeedbackDecoder;
+using vehicle_adapter::ProfileEncoder;
+using vehicle_adapter::SafetyProfile;
 
 constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
 
@@ -28,19 +32,19 @@ class GmProfile : public ::testing::Test {
     }
     LoadOptions options;
     options.dbc_override = testing::gm_dbc();
-    auto loaded = load_profile(testing::gm_yaml(), options);
+    auto loaded = vehicle_adapter::load_profile(testing::gm_yaml(), options);
     ASSERT_TRUE(loaded.ok()) << loaded.error_message();
-    profile = std::make_unique<Profile>(std::move(loaded).value());
+    profile = std::make_unique<SafetyProfile>(std::move(loaded).value());
   }
 
   std::uint64_t signal(const dbc::CanFrame& f, const char* name) const {
-    const auto& m = *profile->dbc->find_message(f.id);
+    const auto& m = *profile->car.dbc->find_message(f.id);
     const auto i = *m.signal_index(name);
     return dbc::extract_raw(m, i, f.payload()) &
            ((m.signals[i].length >= 64) ? ~0ULL : ((1ULL << m.signals[i].length) - 1));
   }
 
-  std::unique_ptr<Profile> profile;
+  std::unique_ptr<SafetyProfile> profile;
 };
 
 TEST_F(GmProfile, WhitelistIsTheThreeOpenpilotCommandMessages) {
@@ -52,8 +56,8 @@ TEST_F(GmProfile, WhitelistIsTheThreeOpenpilotCommandMessages) {
   EXPECT_EQ(tx[1].len, 8U);
   EXPECT_EQ(tx[2].id, 0x315U);
   EXPECT_EQ(tx[2].len, 5U);
-  EXPECT_NE(profile->find_report("ECMPRDNL2"), nullptr);
-  EXPECT_EQ(profile->tx_timing, TxTiming::kPeriodic);  // GM ECUs check the cycle time
+  EXPECT_NE(profile->car.find_report("ECMPRDNL2"), nullptr);
+  EXPECT_EQ(profile->car.tx_timing, TxTiming::kPeriodic);  // GM ECUs check the cycle time
 }
 
 TEST_F(GmProfile, ChecksumsFollowOpenpilotsFormulas) {
@@ -145,8 +149,8 @@ TEST_F(GmProfile, TheEncoderWritesTheCoresTorqueAsIs) {
 }
 
 TEST_F(GmProfile, ReportsDecodeInSiUnits) {
-  ReportFrameEncoder ecu(*profile);
-  FeedbackDecoder decoder(*profile);
+  ReportFrameEncoder ecu(profile->car);
+  FeedbackDecoder decoder(profile->car);
   ReportValues v{};
   v[static_cast<std::size_t>(ReportQuantity::kSpeed)] = 13.4112;  // 30 mph
   v[static_cast<std::size_t>(ReportQuantity::kSteerAngle)] = -1.0;
@@ -155,7 +159,7 @@ TEST_F(GmProfile, ReportsDecodeInSiUnits) {
   v[static_cast<std::size_t>(ReportQuantity::kGear)] = 4.0;
   v[static_cast<std::size_t>(ReportQuantity::kDbwEnabled)] = 1.0;
   v[static_cast<std::size_t>(ReportQuantity::kWheelSpeedRL)] = 13.0;
-  for (std::size_t i = 0; i < profile->reports.size(); ++i) {
+  for (std::size_t i = 0; i < profile->car.reports.size(); ++i) {
     ASSERT_TRUE(decoder.decode(ecu.encode(i, v, 0, i % 4), 7).has_value());
   }
   const auto& r = decoder.report();
@@ -169,8 +173,8 @@ TEST_F(GmProfile, ReportsDecodeInSiUnits) {
   EXPECT_TRUE(r.dbw_enabled);
 
   // PRNDL2 6 is "L": still a forward gear.
-  const auto* prndl = profile->find_report("ECMPRDNL2");
-  auto frame = ecu.encode(static_cast<std::size_t>(prndl - profile->reports.data()), v, 0, 0);
+  const auto* prndl = profile->car.find_report("ECMPRDNL2");
+  auto frame = ecu.encode(static_cast<std::size_t>(prndl - profile->car.reports.data()), v, 0, 0);
   const auto& m = *prndl->message;
   dbc::insert_raw(m, *m.signal_index("PRNDL2"), 6, frame.payload());
   ASSERT_TRUE(decoder.decode(frame, 8).has_value());

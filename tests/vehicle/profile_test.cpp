@@ -1,5 +1,6 @@
 // Profile loading and validation: the shipped profile loads; each kind of mistake is an error
-// naming file:line:col, the key and the value.
+// naming file:line:col, the key and the value. The daemon's loader (the car's side and the
+// safety core's sections) unless a test says otherwise.
 #include "zeus/vehicle/profile.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cstdio>
 
 #include "test_util.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 namespace zeus::vehicle {
 namespace {
@@ -17,7 +19,7 @@ using testing::zeus_dbw_text_with;
 
 std::string load_error(const std::string& text) {
   TempProfile file(text);
-  auto loaded = load_profile(file.path());
+  auto loaded = vehicle_adapter::load_profile(file.path());
   EXPECT_FALSE(loaded.ok()) << "expected an error for:\n" << text;
   if (loaded.ok()) return {};
   const auto& message = loaded.error_message();
@@ -27,9 +29,9 @@ std::string load_error(const std::string& text) {
 
 TEST(Profile, ZeusDbwLoadsWithItsWhitelistAndRxChecks) {
   const auto p = testing::load_or_die(testing::zeus_dbw_yaml());
-  EXPECT_EQ(p.name, "zeus_dbw");
-  ASSERT_EQ(p.commands.size(), 5U);
-  ASSERT_EQ(p.reports.size(), 6U);
+  EXPECT_EQ(p.car.name, "zeus_dbw");
+  ASSERT_EQ(p.car.commands.size(), 5U);
+  ASSERT_EQ(p.car.reports.size(), 6U);
   const auto tx = p.tx_whitelist();
   ASSERT_EQ(tx.size(), 5U);
   EXPECT_EQ(tx[0].id, 0x060U);
@@ -39,7 +41,7 @@ TEST(Profile, ZeusDbwLoadsWithItsWhitelistAndRxChecks) {
   EXPECT_EQ(rx[0].period_ns, 10'000'000);
   EXPECT_EQ(rx[0].counter_modulo, 16U);
   EXPECT_TRUE(rx[0].has_checksum);
-  EXPECT_EQ(p.find_command("DBW_GearCmd")->cycle_ns, 50'000'000);  // from GenMsgCycleTime
+  EXPECT_EQ(p.car.find_command("DBW_GearCmd")->cycle_ns, 50'000'000);  // from GenMsgCycleTime
   EXPECT_DOUBLE_EQ(p.limits.steer_ratio, 1.0);
   EXPECT_DOUBLE_EQ(p.limits.steer_angle_max_rad, 0.55);
   EXPECT_EQ(p.limits.steer_rate_table.size(), 4U);
@@ -47,12 +49,13 @@ TEST(Profile, ZeusDbwLoadsWithItsWhitelistAndRxChecks) {
 }
 
 TEST(Profile, TxTimingIsOnCommandForZeusDbwPeriodicByDefaultAndValidated) {
-  EXPECT_EQ(testing::load_or_die(testing::zeus_dbw_yaml()).tx_timing, TxTiming::kOnCommand);
+  EXPECT_EQ(testing::load_or_die(testing::zeus_dbw_yaml()).car.tx_timing, TxTiming::kOnCommand);
   const auto without = zeus_dbw_text_with("tx_timing: on_command", "");
   TempProfile file(without);
-  auto loaded = load_profile(file.path());
+  auto loaded = vehicle_adapter::load_profile(file.path());
   ASSERT_TRUE(loaded.ok()) << loaded.error_message();
-  EXPECT_EQ(loaded.value().tx_timing, TxTiming::kPeriodic);  // the safe reading for an unknown ECU
+  EXPECT_EQ(loaded.value().car.tx_timing,
+            TxTiming::kPeriodic);  // the safe reading for an unknown ECU
   const auto e = load_error(zeus_dbw_text_with("tx_timing: on_command", "tx_timing: asap"));
   EXPECT_NE(e.find("tx_timing"), std::string::npos) << e;
   EXPECT_NE(e.find("'asap'"), std::string::npos) << e;
@@ -62,17 +65,17 @@ TEST(Profile, TxTimingIsOnCommandForZeusDbwPeriodicByDefaultAndValidated) {
 TEST(Profile, CommandsStateTheirMinimumIntervalHalfTheCycleByDefault) {
   const auto p = testing::load_or_die(testing::zeus_dbw_yaml());
   const auto tx = p.tx_whitelist();
-  ASSERT_EQ(tx.size(), p.commands.size());
+  ASSERT_EQ(tx.size(), p.car.commands.size());
   for (std::size_t i = 0; i < tx.size(); ++i) {
-    EXPECT_EQ(tx[i].min_interval_ns, p.commands[i].cycle_ns / 2) << p.commands[i].name;
+    EXPECT_EQ(tx[i].min_interval_ns, p.car.commands[i].cycle_ns / 2) << p.car.commands[i].name;
   }
   // Without the key: half the cycle too; with it: that value.
   const auto text = zeus_dbw_text_with("    min_interval_ms: 25\n", "");
   TempProfile file(zeus_dbw_text_with("    min_interval_ms: 5\n", "    min_interval_ms: 7.5\n"));
   const auto explicit_one = testing::load_or_die(file.path());
-  EXPECT_EQ(explicit_one.find_command("DBW_SteeringCmd")->min_interval_ns, 7'500'000);
+  EXPECT_EQ(explicit_one.car.find_command("DBW_SteeringCmd")->min_interval_ns, 7'500'000);
   TempProfile without(text);
-  EXPECT_EQ(testing::load_or_die(without.path()).find_command("DBW_GearCmd")->min_interval_ns,
+  EXPECT_EQ(testing::load_or_die(without.path()).car.find_command("DBW_GearCmd")->min_interval_ns,
             25'000'000);
   for (const char* bad : {"0", "11", "-1"}) {
     const auto e = load_error(zeus_dbw_text_with(
@@ -189,7 +192,7 @@ TEST(Profile, YamlSyntaxErrorHasLineAndColumn) {
 }
 
 TEST(Profile, MissingFile) {
-  auto loaded = load_profile("/nonexistent/profile.yaml");
+  auto loaded = vehicle_adapter::load_profile("/nonexistent/profile.yaml");
   ASSERT_FALSE(loaded.ok());
   EXPECT_NE(loaded.error_message().find("/nonexistent/profile.yaml"), std::string::npos);
 }
@@ -237,6 +240,39 @@ TEST(Profile, TheTorqueHookNeedsExactlyOneTorqueMessage) {
   EXPECT_NE(e.find("commands.DBW_BrakeCmd: maps steer_torque, and so does DBW_AccelCmd"),
             std::string::npos)
       << e;
+}
+
+// The car's side alone, as the simulator loads it: the safety core's sections are the daemon's
+// loader's to check, but the few values the simulated ECU takes from them are read.
+TEST(CarProfile, LeavesTheSafetySectionsToTheDaemonsLoader) {
+  const auto text =
+      zeus_dbw_text_with("  wheelbase_m: 2.7\n", "  wheelbase_m: 2.7\n  not_a_limit: 1\n");
+  TempProfile file(text);
+  const auto car = load_profile(file.path());
+  EXPECT_TRUE(car.ok()) << car.error_message();
+  const auto e = load_error(text);
+  EXPECT_NE(e.find("limits.not_a_limit: unknown key"), std::string::npos) << e;
+}
+
+TEST(CarProfile, ReadsWhatTheSimulatedEcuNeeds) {
+  const auto dbw = testing::load_car_or_die(testing::zeus_dbw_yaml());
+  EXPECT_EQ(dbw.ecu.steer_ratio, 1.0);
+  EXPECT_EQ(dbw.ecu.override_steer_torque_nm, 3.0);
+  EXPECT_FALSE(dbw.ecu.steer_torque_max.has_value());
+  TempProfile torque(with_torque_hook("AccelCmd: propulsion_mps2", "AccelCmd: steer_torque"));
+  EXPECT_EQ(testing::load_car_or_die(torque.path()).ecu.steer_torque_max, 100.0);
+
+  TempProfile bad(zeus_dbw_text_with("steer_ratio: 1.0", "steer_ratio: one"));
+  const auto loaded = load_profile(bad.path());
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.error_message().find("limits.steer_ratio: expected a number, found 'one'"),
+            std::string::npos)
+      << loaded.error_message();
+}
+
+TEST(CarProfile, TheEcusDefaultsAreTheSafetyCoresDefaults) {
+  EXPECT_EQ(EcuSettings{}.steer_ratio, safety::Limits{}.steer_ratio);
+  EXPECT_EQ(EcuSettings{}.override_steer_torque_nm, safety::Limits{}.override_steer_torque_nm);
 }
 
 }  // namespace

@@ -15,13 +15,18 @@
 #include "test_util.hpp"
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/safety/core.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
-#include "zeus/vehicle/encoder.hpp"
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
+
+using vehicle_adapter::FeedbackDecoder;
+using vehicle_adapter::ProfileCommandDecoder;
+using vehicle_adapter::ProfileEncoder;
+using vehicle_adapter::SafetyProfile;
 
 constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
 constexpr double kDt = 0.01;
@@ -70,10 +75,10 @@ class PropertyHarness {
   PropertyHarness()
       : profile_(testing::load_or_die(testing::zeus_dbw_yaml())),
         encoder_(make_encoder(profile_)),
-        command_decoder_(profile_),
-        ecu_(profile_),
-        reports_(profile_),
-        feedback_(profile_) {
+        command_decoder_(profile_.car),
+        ecu_(profile_.car),
+        reports_(profile_.car),
+        feedback_(profile_.car) {
     config_.limits = profile_.limits;
     config_.period_ns = kPeriod;
     config_.rx = profile_.rx_messages();
@@ -81,11 +86,11 @@ class PropertyHarness {
     config_.encoder = &encoder_;
     config_.decoder = &command_decoder_;
     if (const auto problem = safety::validate(config_)) throw std::runtime_error(*problem);
-    report_counters_.assign(profile_.reports.size(), 0);
-    last_counter_.assign(profile_.commands.size(), -1);
+    report_counters_.assign(profile_.car.reports.size(), 0);
+    last_counter_.assign(profile_.car.commands.size(), -1);
   }
 
-  static ProfileEncoder make_encoder(const Profile& p) {
+  static ProfileEncoder make_encoder(const SafetyProfile& p) {
     auto e = ProfileEncoder::create(p, kPeriod);
     if (!e) throw std::runtime_error(e.error_message());
     return std::move(e).value();
@@ -121,7 +126,7 @@ class PropertyHarness {
       const bool override_now = k > 2 && unit(rng) < 0.01;
       rv[idx(ReportQuantity::kDriverTorque)] = override_now ? 5.0 : 0.0;
       events_.clear();
-      for (std::size_t i = 0; i < profile_.reports.size(); ++i) {
+      for (std::size_t i = 0; i < profile_.car.reports.size(); ++i) {
         const auto frame = reports_.encode(i, rv, 0, report_counters_[i]);
         report_counters_[i] = (report_counters_[i] + 1) % 16;
         if (auto e = feedback_.decode(frame, now)) events_.push_back(*e);
@@ -215,12 +220,12 @@ class PropertyHarness {
       ASSERT_TRUE(rx->counter.has_value());
       if (last_counter >= 0) {
         ASSERT_EQ(*rx->counter, static_cast<std::uint64_t>((last_counter + 1) % 16))
-            << profile_.commands[rx->message].name;
+            << profile_.car.commands[rx->message].name;
       }
       last_counter = static_cast<int>(*rx->counter);
 
       const auto& v = ecu_.message_values(rx->message);
-      const auto& name = profile_.commands[rx->message].name;
+      const auto& name = profile_.car.commands[rx->message].name;
       if (name == "DBW_SteeringCmd") {
         steer_seen = true;
         if (v[idx(CommandQuantity::kSteerActive)] < 0.5) {
@@ -295,7 +300,7 @@ class PropertyHarness {
     ASSERT_TRUE(steer_seen) << "the 10 ms steering message must go out every step";
   }
 
-  Profile profile_;
+  SafetyProfile profile_;
   ProfileEncoder encoder_;
   ProfileCommandDecoder command_decoder_;
   CommandFrameDecoder ecu_;

@@ -9,22 +9,26 @@
 #include "test_util.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/testing/counting_new.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
-#include "zeus/vehicle/encoder.hpp"
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 namespace zeus::vehicle {
 namespace {
 
+using vehicle_adapter::FeedbackDecoder;
+using vehicle_adapter::ProfileCommandDecoder;
+using vehicle_adapter::ProfileEncoder;
+
 constexpr safety::TimeNs kPeriod = 10 * safety::kMillisecond;
 
 // Arms, engages and steers a profile for `steps` steps; returns the allocations inside step().
-std::size_t allocations_in_step(const Profile& profile, int steps) {
+std::size_t allocations_in_step(const vehicle_adapter::SafetyProfile& profile, int steps) {
   auto encoder = std::move(ProfileEncoder::create(profile, kPeriod)).value();
-  const ProfileCommandDecoder command_decoder(profile);
-  ReportFrameEncoder reports(profile);
-  FeedbackDecoder feedback(profile);
+  const ProfileCommandDecoder command_decoder(profile.car);
+  ReportFrameEncoder reports(profile.car);
+  FeedbackDecoder feedback(profile.car);
   safety::Config config;
   config.limits = profile.limits;
   config.rx = profile.rx_messages();
@@ -33,9 +37,9 @@ std::size_t allocations_in_step(const Profile& profile, int steps) {
   config.decoder = &command_decoder;
   EXPECT_EQ(safety::validate(config), std::nullopt);
   safety::State state;
-  std::vector<std::uint64_t> counters(profile.reports.size(), 0);
+  std::vector<std::uint64_t> counters(profile.car.reports.size(), 0);
   std::vector<safety::RxEvent> events;
-  events.reserve(profile.reports.size());
+  events.reserve(profile.car.reports.size());
   std::vector<safety::Request> requests;
   requests.reserve(2);
   std::size_t counted = 0;
@@ -47,7 +51,7 @@ std::size_t allocations_in_step(const Profile& profile, int steps) {
     v[static_cast<std::size_t>(ReportQuantity::kSteerAngle)] = 0.01 * std::sin(k * 0.1);
     v[static_cast<std::size_t>(ReportQuantity::kDbwEnabled)] = k > 3 ? 1.0 : 0.0;
     events.clear();
-    for (std::size_t i = 0; i < profile.reports.size(); ++i) {
+    for (std::size_t i = 0; i < profile.car.reports.size(); ++i) {
       if (auto e = feedback.decode(reports.encode(i, v, 0, counters[i]++), now)) {
         events.push_back(*e);
       }

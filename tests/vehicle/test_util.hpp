@@ -8,6 +8,7 @@
 #include <string>
 
 #include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 namespace zeus::vehicle::testing {
 
@@ -24,7 +25,16 @@ inline std::filesystem::path gm_dbc() {
   return std::filesystem::path(ZEUS_SHARED_DATA) / "dbc/opendbc_gm/gm_global_a_powertrain.dbc";
 }
 
-inline Profile load_or_die(const std::filesystem::path& yaml, const LoadOptions& options = {}) {
+// The profile as the daemon loads it: the car's side and the safety core's limits.
+inline vehicle_adapter::SafetyProfile load_or_die(const std::filesystem::path& yaml,
+                                                  const LoadOptions& options = {}) {
+  auto loaded = vehicle_adapter::load_profile(yaml, options);
+  if (!loaded) throw std::runtime_error(loaded.error_message());
+  return std::move(loaded).value();
+}
+
+// The car's side alone, as the simulator loads it.
+inline Profile load_car_or_die(const std::filesystem::path& yaml, const LoadOptions& options = {}) {
   auto loaded = load_profile(yaml, options);
   if (!loaded) throw std::runtime_error(loaded.error_message());
   return std::move(loaded).value();

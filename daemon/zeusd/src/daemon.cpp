@@ -36,19 +36,20 @@
 #include "zeus/interface/text.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
-#include "zeus/vehicle/decoder.hpp"
-#include "zeus/vehicle/encoder.hpp"
 #include "zeus/vehicle/profile.hpp"
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 namespace zeus::daemon {
 
 namespace {
 
-vehicle::Profile load_vehicle(const DaemonConfig& config) {
+vehicle_adapter::SafetyProfile load_vehicle(const DaemonConfig& config) {
   vehicle::LoadOptions options;
   if (!config.dbc.empty()) options.dbc_override = config.dbc;
-  auto profile = vehicle::load_profile(config.profile, options);
+  auto profile = vehicle_adapter::load_profile(config.profile, options);
   if (!profile) {
     throw StartupError(fmt::format("{}: key 'vehicle.profile': cannot load '{}': {}",
                                    config.source.string(), config.profile.string(),
@@ -90,10 +91,10 @@ struct Daemon::Impl {
   RunOptions options;
   // Block the signals before any thread exists (Cyclone, drivers) so only signalfd sees them.
   SignalSet signals{{SIGTERM, SIGINT, SIGHUP, SIGUSR1}};
-  vehicle::Profile profile;
-  std::optional<vehicle::ProfileEncoder> encoder;
-  std::optional<vehicle::FeedbackDecoder> decoder;
-  std::optional<vehicle::ProfileCommandDecoder> command_decoder;  // the core's TX decode check
+  vehicle_adapter::SafetyProfile profile;
+  std::optional<vehicle_adapter::ProfileEncoder> encoder;
+  std::optional<vehicle_adapter::FeedbackDecoder> decoder;
+  std::optional<vehicle_adapter::ProfileCommandDecoder> command_decoder;  // the TX decode check
   safety::Config safety_config;
   safety::State state;
   std::unique_ptr<can::CanBus> bus;
@@ -158,15 +159,15 @@ struct Daemon::Impl {
   }
 
   void build_safety_config() {
-    auto created = vehicle::ProfileEncoder::create(profile, config.control_period_ns());
+    auto created = vehicle_adapter::ProfileEncoder::create(profile, config.control_period_ns());
     if (!created) {
       throw StartupError(fmt::format("{}: profile '{}' does not fit control.rate_hz {}: {}",
-                                     config.source.string(), profile.yaml_path.string(),
+                                     config.source.string(), profile.car.yaml_path.string(),
                                      config.control_rate_hz, created.error_message()));
     }
     encoder.emplace(std::move(created).value());
-    decoder.emplace(profile);
-    command_decoder.emplace(profile);
+    decoder.emplace(profile.car);
+    command_decoder.emplace(profile.car);
     safety_config.limits = profile.limits;
     for (const auto& driver : config.drivers) {
       safety_config.limits.health_rules.push_back({driver.name, driver.reaction});
@@ -178,7 +179,8 @@ struct Daemon::Impl {
     safety_config.decoder = &*command_decoder;
     if (auto problem = safety::validate(safety_config)) {
       throw StartupError(fmt::format("{}: profile '{}' is not usable by the safety core: {}",
-                                     config.source.string(), profile.yaml_path.string(), *problem));
+                                     config.source.string(), profile.car.yaml_path.string(),
+                                     *problem));
     }
   }
 
@@ -687,7 +689,7 @@ struct Daemon::Impl {
 
   int run() {
     apply_realtime_priority();
-    const bool on_command = profile.tx_timing == vehicle::TxTiming::kOnCommand && link;
+    const bool on_command = profile.car.tx_timing == vehicle::TxTiming::kOnCommand && link;
     scheduler.emplace(config.control_period_ns(), on_command, monotonic_now_ns());
     step_timer.arm_at(scheduler->deadline_ns());
     const auto locked = [this](void (Impl::*handler)()) {
@@ -704,12 +706,12 @@ struct Daemon::Impl {
     spdlog::info(
         "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} participant={} "
         "stop_socket={} drivers={} watchdog_s={}",
-        profile.name, profile.dbc_path.string(), config.bus_uri, config.control_rate_hz,
+        profile.car.name, profile.car.dbc_path.string(), config.bus_uri, config.control_rate_hz,
         on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
         link ? link->participant_id() : std::string("none"),
         local_stop ? local_stop->path().string() : std::string("none"), sensors.size(),
         static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
-    notifier.ready(fmt::format("running: profile {} on {}", profile.name, config.bus_uri));
+    notifier.ready(fmt::format("running: profile {} on {}", profile.car.name, config.bus_uri));
     {
       std::lock_guard lock(step_mutex);
       running = true;

@@ -10,7 +10,8 @@
 
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/dbc/parser.hpp"
-#include "zeus/safety/core.hpp"
+#include "zeus/vehicle/gear.hpp"
+#include "zeus/vehicle/profile_reader.hpp"
 
 #ifndef ZEUS_PROFILE_DIR
 #define ZEUS_PROFILE_DIR "daemon/profiles"
@@ -19,100 +20,27 @@
 namespace zeus::vehicle {
 namespace {
 
-// Thrown inside the loader only; load_profile turns it into a Result error.
-struct LoadError {
-  std::string message;
-};
-
-class Loader {
+class Loader : ProfileReader {
  public:
-  explicit Loader(std::filesystem::path path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
-                         const std::string& problem) const {
-    const auto mark = node.Mark();
-    if (mark.is_null()) throw LoadError{fmt::format("{}: {}: {}", path_.string(), key, problem)};
-    throw LoadError{fmt::format("{}:{}:{}: {}: {}", path_.string(), mark.line + 1, mark.column + 1,
-                                key, problem)};
-  }
-
-  static std::string text(const YAML::Node& node) {
-    if (node.IsScalar()) return node.Scalar();
-    YAML::Emitter out;
-    out << YAML::Flow << node;
-    return out.c_str();
-  }
-
-  double number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, fmt::format("expected a number, found {}", text(node)));
-    try {
-      const double v = node.as<double>();
-      if (!std::isfinite(v)) fail(node, key, fmt::format("not a finite number ({})", text(node)));
-      return v;
-    } catch (const YAML::Exception&) {
-      fail(node, key, fmt::format("expected a number, found '{}'", node.Scalar()));
-    }
-  }
-
-  std::int64_t integer(const YAML::Node& node, const std::string& key) const {
-    const double v = number(node, key);
-    if (v != std::floor(v) || std::abs(v) > 9.0e15) {
-      fail(node, key, fmt::format("expected an integer, found {}", text(node)));
-    }
-    return static_cast<std::int64_t>(v);
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& key) const {
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(node, key, fmt::format("expected true or false, found '{}'", text(node)));
-    }
-  }
-
-  std::string string(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar() || node.Scalar().empty()) {
-      fail(node, key, fmt::format("expected a non-empty string, found '{}'", text(node)));
-    }
-    return node.Scalar();
-  }
-
-  void require_map(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsMap()) fail(node, key, fmt::format("expected a mapping, found '{}'", text(node)));
-  }
-
-  // Unknown keys are errors: a typo must never fall back to a default on a car.
-  void only_keys(const YAML::Node& node, const std::string& key,
-                 std::initializer_list<std::string_view> allowed) const {
-    for (const auto& kv : node) {
-      const auto name = kv.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        std::string list;
-        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(kv.first, key.empty() ? name : key + "." + name,
-             fmt::format("unknown key (allowed: {})", list));
-      }
-    }
-  }
+  using ProfileReader::ProfileReader;
 
   Profile load(const LoadOptions& options);
 
  private:
-  void load_limits(const YAML::Node& node, safety::Limits& limits) const;
   MessageSpec load_message(const YAML::Node& key_node, const YAML::Node& node, bool command,
                            dbc::Database& db, const std::string& section) const;
   FieldSpec load_field(const YAML::Node& key_node, const YAML::Node& node, bool command,
                        const dbc::Message& message, const std::string& key) const;
-  void load_hooks(const YAML::Node& node, safety::Limits& limits) const;
-  void bind_torque_frame(const YAML::Node& root, Profile& profile) const;
-
-  std::filesystem::path path_;
+  void load_ecu_settings(const YAML::Node& root, EcuSettings& ecu) const;
 };
 
 int gear_value(std::string_view name) {
-  static constexpr std::string_view kNames[] = {"none", "park", "reverse", "neutral", "drive"};
-  for (int i = 0; i < 5; ++i) {
-    if (kNames[i] == name) return i;
+  static constexpr std::pair<std::string_view, Gear> kNames[] = {
+      {"none", Gear::kNone},       {"park", Gear::kPark},   {"reverse", Gear::kReverse},
+      {"neutral", Gear::kNeutral}, {"drive", Gear::kDrive},
+  };
+  for (const auto& [n, gear] : kNames) {
+    if (n == name) return static_cast<int>(gear);
   }
   return -1;
 }
@@ -318,11 +246,6 @@ MessageSpec Loader::load_message(const YAML::Node& key_node, const YAML::Node& n
   const auto fields = node["fields"];
   if (!fields) fail(node, key, "needs 'fields'");
   require_map(fields, key + ".fields");
-  if (command && fields.size() > safety::kMaxTxValues) {
-    fail(fields, key + ".fields",
-         fmt::format("at most {} fields (what the TX decode check reads back), found {}",
-                     safety::kMaxTxValues, fields.size()));
-  }
   for (const auto& kv : fields) {
     spec.fields.push_back(
         load_field(kv.first, kv.second, command, *message, key + ".fields." + kv.first.Scalar()));
@@ -334,177 +257,35 @@ MessageSpec Loader::load_message(const YAML::Node& key_node, const YAML::Node& n
   return spec;
 }
 
-void Loader::load_limits(const YAML::Node& node, safety::Limits& l) const {
-  require_map(node, "limits");
-  only_keys(node, "limits",
-            {"wheelbase_m",
-             "steer_ratio",
-             "steer_angle_max_rad",
-             "steer_rate_table",
-             "lat_accel_max_mps2",
-             "lat_jerk_max_mps3",
-             "accel_max_mps2",
-             "accel_min_mps2",
-             "jerk_up_max_mps3",
-             "jerk_down_max_mps3",
-             "speed_max_mps",
-             "overspeed_decel_mps2",
-             "brake_decel_max_mps2",
-             "brake_rate_max_mps3",
-             "standstill_speed_mps",
-             "brake_hold_decel_mps2",
-             "safe_stop_decel_mps2",
-             "safe_stop_jerk_mps3",
-             "park_after_standstill_s",
-             "command_timeout_ms",
-             "feedback_lag_periods",
-             "override_steer_torque_nm",
-             "override_brake_pedal",
-             "override_accel_pedal",
-             "slow_speed_mps",
-             "ecu_enable_grace_ms",
-             "plausible_decel_mps2",
-             "speed_mismatch_mps",
-             "speed_mismatch_fraction",
-             "speed_mismatch_debounce_ms"});
-  const auto get = [&](const char* name, double& out) {
-    if (node[name]) out = number(node[name], std::string("limits.") + name);
-  };
-  get("wheelbase_m", l.wheelbase_m);
-  get("steer_ratio", l.steer_ratio);
-  get("steer_angle_max_rad", l.steer_angle_max_rad);
-  get("lat_accel_max_mps2", l.lat_accel_max_mps2);
-  get("lat_jerk_max_mps3", l.lat_jerk_max_mps3);
-  get("accel_max_mps2", l.accel_max_mps2);
-  get("accel_min_mps2", l.accel_min_mps2);
-  get("jerk_up_max_mps3", l.jerk_up_max_mps3);
-  get("jerk_down_max_mps3", l.jerk_down_max_mps3);
-  get("speed_max_mps", l.speed_max_mps);
-  get("overspeed_decel_mps2", l.overspeed_decel_mps2);
-  get("brake_decel_max_mps2", l.brake_decel_max_mps2);
-  get("brake_rate_max_mps3", l.brake_rate_max_mps3);
-  get("standstill_speed_mps", l.standstill_speed_mps);
-  get("brake_hold_decel_mps2", l.brake_hold_decel_mps2);
-  get("safe_stop_decel_mps2", l.safe_stop_decel_mps2);
-  get("safe_stop_jerk_mps3", l.safe_stop_jerk_mps3);
-  get("override_steer_torque_nm", l.override_steer_torque_nm);
-  get("override_brake_pedal", l.override_brake_pedal);
-  get("override_accel_pedal", l.override_accel_pedal);
-  get("slow_speed_mps", l.slow_speed_mps);
-  get("plausible_decel_mps2", l.plausible_decel_mps2);
-  get("speed_mismatch_mps", l.speed_mismatch_mps);
-  get("speed_mismatch_fraction", l.speed_mismatch_fraction);
-  const auto milliseconds = [&](const char* name, safety::TimeNs& out) {
-    if (node[name]) out = integer(node[name], std::string("limits.") + name) * safety::kMillisecond;
-  };
-  milliseconds("ecu_enable_grace_ms", l.ecu_enable_grace_ns);
-  milliseconds("speed_mismatch_debounce_ms", l.speed_mismatch_debounce_ns);
-  if (node["park_after_standstill_s"]) {
-    l.park_after_standstill_ns = static_cast<safety::TimeNs>(std::llround(
-        number(node["park_after_standstill_s"], "limits.park_after_standstill_s") * 1e9));
-  }
-  if (node["command_timeout_ms"]) {
-    l.command_timeout_ns =
-        integer(node["command_timeout_ms"], "limits.command_timeout_ms") * safety::kMillisecond;
-  }
-  if (node["feedback_lag_periods"]) {
-    l.feedback_lag_periods =
-        static_cast<int>(integer(node["feedback_lag_periods"], "limits.feedback_lag_periods"));
-  }
-  if (const auto table = node["steer_rate_table"]) {
-    if (!table.IsSequence() || table.size() == 0) {
-      fail(table, "limits.steer_rate_table", "expected a list of [speed_mps, max_rate_radps]");
+// The few values the car's own side takes from the safety core's sections (EcuSettings): each
+// must be a number here; the daemon's loader checks those sections' keys and ranges.
+void Loader::load_ecu_settings(const YAML::Node& root, EcuSettings& ecu) const {
+  if (const auto limits = root["limits"]; limits && limits.IsMap()) {
+    if (limits["steer_ratio"]) {
+      ecu.steer_ratio = number(limits["steer_ratio"], "limits.steer_ratio");
     }
-    l.steer_rate_table.clear();
-    for (const auto& point : table) {
-      if (!point.IsSequence() || point.size() != 2) {
-        fail(point, "limits.steer_rate_table",
-             fmt::format("expected [speed_mps, max_rate_radps], found {}", text(point)));
-      }
-      l.steer_rate_table.push_back({number(point[0], "limits.steer_rate_table"),
-                                    number(point[1], "limits.steer_rate_table")});
+    if (limits["override_steer_torque_nm"]) {
+      ecu.override_steer_torque_nm =
+          number(limits["override_steer_torque_nm"], "limits.override_steer_torque_nm");
     }
   }
-}
-
-// The hook configures the safety core's torque rule (Limits::steer_torque); the torque frame's
-// period is filled once the command messages are known.
-void Loader::load_hooks(const YAML::Node& node, safety::Limits& limits) const {
-  require_map(node, "hooks");
-  only_keys(node, "hooks", {"steer_torque_from_angle"});
-  if (const auto h = node["steer_torque_from_angle"]) {
-    const std::string key = "hooks.steer_torque_from_angle";
-    require_map(h, key);
-    only_keys(h, key,
-              {"kp_per_rad", "max_torque", "max_rate_up", "max_rate_down", "driver_allowance",
-               "driver_factor", "driver_torque_per_nm"});
-    safety::SteerTorqueLimits hook;
-    const auto need = [&](const char* name, double& out, bool positive) {
-      if (!h[name]) fail(h, key, fmt::format("needs '{}'", name));
-      out = number(h[name], key + "." + name);
-      if (positive && !(out > 0.0)) {
-        fail(h[name], key + "." + name, fmt::format("must be > 0, found {}", out));
-      }
-    };
-    need("kp_per_rad", hook.kp_per_rad, true);
-    need("max_torque", hook.max_torque, true);
-    need("max_rate_up", hook.max_rate_up, true);
-    need("max_rate_down", hook.max_rate_down, true);
-    if (h["driver_allowance"]) need("driver_allowance", hook.driver_allowance, false);
-    if (h["driver_factor"]) need("driver_factor", hook.driver_factor, true);
-    if (h["driver_torque_per_nm"]) need("driver_torque_per_nm", hook.driver_torque_per_nm, true);
-    limits.steer_torque = hook;
-  }
-}
-
-// The one command message that carries the torque sets the torque rule's frame period (its
-// rate limits are per frame); a torque field without the hook has nothing to compute it.
-void Loader::bind_torque_frame(const YAML::Node& root, Profile& profile) const {
-  const MessageSpec* torque_message = nullptr;
-  for (const auto& spec : profile.commands) {
-    const auto uses_torque = std::any_of(spec.fields.begin(), spec.fields.end(), [](auto& f) {
-      return f.quantity == static_cast<int>(CommandQuantity::kSteerTorque);
-    });
-    if (!uses_torque) continue;
-    const auto where = root["commands"][spec.name];
-    if (!profile.limits.steer_torque) {
-      fail(where, "commands." + spec.name,
-           "maps steer_torque but hooks.steer_torque_from_angle is not configured");
+  if (const auto hooks = root["hooks"]; hooks && hooks.IsMap()) {
+    const auto hook = hooks["steer_torque_from_angle"];
+    if (hook && hook.IsMap() && hook["max_torque"]) {
+      ecu.steer_torque_max = number(hook["max_torque"], "hooks.steer_torque_from_angle.max_torque");
     }
-    if (torque_message) {
-      fail(where, "commands." + spec.name,
-           fmt::format("maps steer_torque, and so does {}: one torque message only (the "
-                       "torque rate limits are per frame)",
-                       torque_message->name));
-    }
-    torque_message = &spec;
-  }
-  if (profile.limits.steer_torque) {
-    if (!torque_message) {
-      fail(root["hooks"]["steer_torque_from_angle"], "hooks.steer_torque_from_angle",
-           "no command message maps steer_torque");
-    }
-    profile.limits.steer_torque->frame_period_ns = torque_message->cycle_ns;
   }
 }
 
 Profile Loader::load(const LoadOptions& options) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path_.string());
-  } catch (const YAML::BadFile&) {
-    throw LoadError{fmt::format("{}: cannot read the profile file", path_.string())};
-  } catch (const YAML::ParserException& e) {
-    throw LoadError{
-        fmt::format("{}:{}:{}: {}", path_.string(), e.mark.line + 1, e.mark.column + 1, e.msg)};
-  }
-  if (!root.IsMap()) throw LoadError{fmt::format("{}: expected a YAML mapping", path_.string())};
+  const YAML::Node root = load_root();
+  // limits, longitudinal and hooks are the safety core's: the daemon's loader reads them.
   only_keys(root, "",
             {"name", "description", "dbc", "dbc_strict", "tx_timing", "longitudinal", "limits",
              "commands", "reports", "hooks"});
 
   Profile profile;
-  profile.yaml_path = path_;
+  profile.yaml_path = path();
   if (!root["name"]) fail(root, "name", "missing");
   profile.name = string(root["name"], "name");
 
@@ -512,7 +293,7 @@ Profile Loader::load(const LoadOptions& options) {
     profile.dbc_path = *options.dbc_override;
   } else {
     if (!root["dbc"]) fail(root, "dbc", "missing (or give a DBC path on the command line)");
-    profile.dbc_path = path_.parent_path() / string(root["dbc"], "dbc");
+    profile.dbc_path = path().parent_path() / string(root["dbc"], "dbc");
   }
   bool strict = true;
   if (root["dbc_strict"]) strict = boolean(root["dbc_strict"], "dbc_strict");
@@ -534,20 +315,7 @@ Profile Loader::load(const LoadOptions& options) {
       fail(timing, "tx_timing", fmt::format("must be periodic or on_command, found '{}'", value));
     }
   }
-  if (const auto lon = root["longitudinal"]) {
-    require_map(lon, "longitudinal");
-    only_keys(lon, "longitudinal", {"propulsion_min_mps2"});
-    if (lon["propulsion_min_mps2"]) {
-      auto& floor = profile.limits.propulsion_min_mps2;
-      floor = number(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2");
-      if (floor > 0.0) {
-        fail(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2",
-             fmt::format("must be <= 0, found {}", floor));
-      }
-    }
-  }
-  if (root["limits"]) load_limits(root["limits"], profile.limits);
-  if (root["hooks"]) load_hooks(root["hooks"], profile.limits);
+  load_ecu_settings(root, profile.ecu);
 
   std::set<std::uint32_t> ids;
   for (const char* section : {"commands", "reports"}) {
@@ -564,22 +332,6 @@ Profile Loader::load(const LoadOptions& options) {
     }
   }
   if (profile.commands.empty()) fail(root["commands"], "commands", "needs at least one message");
-  const bool reports_enable =
-      std::any_of(profile.reports.begin(), profile.reports.end(), [](auto& m) {
-        return std::any_of(m.fields.begin(), m.fields.end(), [](auto& f) {
-          return f.quantity == static_cast<int>(ReportQuantity::kDbwEnabled);
-        });
-      });
-  if (!reports_enable) {
-    fail(root["reports"], "reports",
-         "no field maps dbw_enabled (the safety core cross-checks the ECU's enable with its own)");
-  }
-  if (profile.reports.size() > safety::kMaxRxMessages) {
-    fail(root["reports"], "reports",
-         fmt::format("at most {} messages, found {}", safety::kMaxRxMessages,
-                     profile.reports.size()));
-  }
-  bind_torque_frame(root, profile);
 
   // The counter/checksum bindings changed the messages: rebuild plans, then point at them.
   db->finalize();
@@ -591,15 +343,6 @@ Profile Loader::load(const LoadOptions& options) {
     }
   }
   profile.dbc = std::move(db);
-
-  safety::Config config;
-  config.period_ns = safety::kMillisecond;  // cycles are whole ms; zeusd checks its own period
-  config.limits = profile.limits;
-  config.rx = profile.rx_messages();
-  config.tx_whitelist = profile.tx_whitelist();
-  if (const auto problem = safety::validate(config)) {
-    fail(root["limits"] ? root["limits"] : root, "limits", *problem);
-  }
   return profile;
 }
 
@@ -622,24 +365,6 @@ std::optional<FaultKind> parse_fault_kind(std::string_view name) {
   return std::nullopt;
 }
 
-std::vector<safety::TxMessage> Profile::tx_whitelist() const {
-  std::vector<safety::TxMessage> out;
-  for (const auto& spec : commands) {
-    out.push_back({spec.message->id, spec.message->extended,
-                   static_cast<std::uint8_t>(spec.message->length), spec.min_interval_ns});
-  }
-  return out;
-}
-
-std::vector<safety::RxMessage> Profile::rx_messages() const {
-  std::vector<safety::RxMessage> out;
-  for (const auto& spec : reports) {
-    out.push_back({spec.name, spec.cycle_ns, static_cast<std::uint32_t>(spec.counter_modulus),
-                   !spec.checksum_scheme.empty()});
-  }
-  return out;
-}
-
 const MessageSpec* Profile::find_command(std::string_view message_name) const {
   for (const auto& spec : commands) {
     if (spec.name == message_name) return &spec;
@@ -656,14 +381,7 @@ const MessageSpec* Profile::find_report(std::string_view message_name) const {
 
 dbc::Result<Profile> load_profile(const std::filesystem::path& yaml_path,
                                   const LoadOptions& options) {
-  try {
-    return Loader(yaml_path).load(options);
-  } catch (const LoadError& e) {
-    return dbc::Error{e.message};
-  } catch (const YAML::Exception& e) {
-    return dbc::Error{
-        fmt::format("{}:{}:{}: {}", yaml_path.string(), e.mark.line + 1, e.mark.column + 1, e.msg)};
-  }
+  return load_or_error<Profile>(yaml_path, [&] { return Loader(yaml_path).load(options); });
 }
 
 std::filesystem::path shipped_profile_dir() {

@@ -23,10 +23,10 @@ std::filesystem::path profile_path(const BenchOptions& options) {
              : options.profile;
 }
 
-vehicle::Profile load_bench_profile(const BenchOptions& options) {
+vehicle_adapter::SafetyProfile load_bench_profile(const BenchOptions& options) {
   vehicle::LoadOptions load;
   if (!options.dbc.empty()) load.dbc_override = options.dbc;
-  auto profile = vehicle::load_profile(profile_path(options), load);
+  auto profile = vehicle_adapter::load_profile(profile_path(options), load);
   if (!profile) throw std::runtime_error(profile.error_message());
   return std::move(profile).value();
 }
@@ -82,7 +82,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
   sim_ = std::make_unique<ChildProcess>(sim_argv, dir_ / "sim.log");
   sim_->set_nice(-10);
   control_ = std::make_unique<SimControl>(dir_ / "sim.sock", std::chrono::seconds(10));
-  probe_ = std::make_unique<BusProbe>(bus_uri_, profile_.dbc);
+  probe_ = std::make_unique<BusProbe>(bus_uri_, profile_.car.dbc);
   for (const auto& request : options.sim_requests) {
     if (const auto reply = control_->request(request); !reply.value("ok", false)) {
       throw std::runtime_error("simulator refused " + request.dump() + ": " + reply.dump());

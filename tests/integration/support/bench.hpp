@@ -16,7 +16,7 @@
 #include "child_process.hpp"
 #include "sim_control.hpp"
 #include "zeus/testing/dds_domain.hpp"
-#include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 namespace zeus::itest {
 
@@ -49,7 +49,7 @@ class Bench {
   std::uint32_t domain() const { return domain_; }
   std::string domain_env() const { return "ZEUS_DDS_DOMAIN=" + std::to_string(domain_); }
   const std::filesystem::path& config_path() const { return config_; }
-  const vehicle::Profile& profile() const { return profile_; }
+  const vehicle_adapter::SafetyProfile& profile() const { return profile_; }
 
   ChildProcess& zeusd() { return *zeusd_; }
   ChildProcess& sim() { return *sim_; }
@@ -80,7 +80,7 @@ class Bench {
   std::uint32_t domain_;
   std::filesystem::path config_;
   std::filesystem::path profile_path_;
-  vehicle::Profile profile_;
+  vehicle_adapter::SafetyProfile profile_;
   bool check_envelope_ = true;
   std::unique_ptr<ChildProcess> sim_;
   std::unique_ptr<SimControl> control_;

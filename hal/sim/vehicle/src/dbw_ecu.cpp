@@ -182,8 +182,8 @@ void DbwEcu::update(std::int64_t now_ns, const DriverInput& driver) {
 ActuatorRequest DbwEcu::request() const {
   ActuatorRequest r;
   if (!status_.enabled) return r;
-  const auto& lim = profile_->limits;
-  const double ratio = lim.steer_ratio > 0.0 ? lim.steer_ratio : 1.0;
+  const auto& ecu = profile_->ecu;
+  const double ratio = ecu.steer_ratio > 0.0 ? ecu.steer_ratio : 1.0;
   for (std::size_t i = 0; i < profile_->commands.size(); ++i) {
     if (!fresh(i, now_ns_)) continue;  // each actuator releases on its own stale command
     const auto& v = accepted_[i];
@@ -196,11 +196,11 @@ ActuatorRequest DbwEcu::request() const {
         r.steer_rate_limit_radps = v[idx(CommandQuantity::kSteerRateLimit)] / ratio;
       }
     }
-    if (has(CommandQuantity::kSteerTorque) && lim.steer_torque) {
+    if (has(CommandQuantity::kSteerTorque) && ecu.steer_torque_max) {
       r.steer_torque_mode = true;
       r.steer_active =
           !has(CommandQuantity::kSteerActive) || v[idx(CommandQuantity::kSteerActive)] >= 0.5;
-      r.steer_torque_norm = v[idx(CommandQuantity::kSteerTorque)] / lim.steer_torque->max_torque;
+      r.steer_torque_norm = v[idx(CommandQuantity::kSteerTorque)] / *ecu.steer_torque_max;
     }
     if (has(CommandQuantity::kPropulsion) || has(CommandQuantity::kAccel)) {
       r.long_active =
@@ -232,7 +232,7 @@ vehicle::ReportValues DbwEcu::report_values(const VehicleState& s, const DriverI
                                             const VehicleParams& params) const {
   (void)params;
   vehicle::ReportValues v{};
-  const double ratio = profile_->limits.steer_ratio > 0.0 ? profile_->limits.steer_ratio : 1.0;
+  const double ratio = profile_->ecu.steer_ratio > 0.0 ? profile_->ecu.steer_ratio : 1.0;
   const auto req = request();
   v[idx(ReportQuantity::kSpeed)] = s.speed_mps;
   v[idx(ReportQuantity::kSteerAngle)] = s.steer_rad * ratio;

@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
 
   zeus::sim_vehicle::SimOptions options;
   options.ecu.command_timeout_ns = static_cast<std::int64_t>(ecu_timeout_ms * 1e6);
-  options.ecu.override_steer_torque_nm = profile.limits.override_steer_torque_nm;
+  options.ecu.override_steer_torque_nm = profile.ecu.override_steer_torque_nm;
   for (const auto g : {zeus::sim_vehicle::Gear::kPark, zeus::sim_vehicle::Gear::kReverse,
                        zeus::sim_vehicle::Gear::kNeutral, zeus::sim_vehicle::Gear::kDrive}) {
     if (initial_gear == zeus::sim_vehicle::to_string(g)) options.initial_gear = g;

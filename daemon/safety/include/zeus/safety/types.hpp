@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "zeus/vehicle/gear.hpp"
+
 namespace zeus::safety {
 
 // Monotonic time in nanoseconds, on the daemon's clock. Every stamp the core sees (commands,
@@ -22,14 +24,9 @@ enum class Mode : std::uint8_t {
 };
 constexpr int kModeCount = 5;
 
-enum class Gear : std::uint8_t {
-  kNone,  // no request / unknown
-  kPark,
-  kReverse,
-  kNeutral,
-  kDrive,
-};
-constexpr int kGearCount = 5;
+// The gear vocabulary is the car's (zeus/vehicle/gear.hpp): one numbering for frames and core.
+using Gear = vehicle::Gear;
+using vehicle::kGearCount;
 
 // The CAN controller's state as the bus reports it (error-passive or bus-off faults).
 enum class BusHealth : std::uint8_t { kOk, kWarning, kPassive, kBusOff };

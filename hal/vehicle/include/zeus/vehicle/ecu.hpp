@@ -1,6 +1,6 @@
 // The by-wire ECU's side of a profile (used by the simulator and by tests): command frames ->
-// command quantities, report quantities -> report frames. Same FieldSpecs as the daemon side,
-// so the wire format is defined once and round-trips.
+// command quantities, report quantities -> report frames. Same FieldSpecs as the side that
+// drives the car (frames.hpp), so the wire format is defined once and round-trips.
 #pragma once
 
 #include <cstdint>
@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
-#include "zeus/vehicle/decoder.hpp"
-#include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle/message_index.hpp"
 #include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle/quantity.hpp"
 
 namespace zeus::vehicle {
 

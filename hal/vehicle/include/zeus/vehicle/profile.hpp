@@ -1,7 +1,8 @@
-// A vehicle profile: a DBC plus a YAML file saying which messages carry the commands and the
-// reports, how each signal maps to a quantity, the counter/checksum schemes, the limits, and a
-// few named hooks (which configure the safety core's limits). Loaded once, validated with errors
-// naming file:line:col, key and value.
+// A vehicle profile, the car's side: a DBC plus a YAML file saying which messages carry the
+// commands and the reports, how each signal maps to a quantity, and the counter/checksum
+// schemes. Loaded once, validated with errors naming file:line:col, key and value. The same
+// file's `limits:`, `longitudinal:` and `hooks:` sections belong to the safety core: the
+// daemon's loader (zeus/vehicle_adapter/profile.hpp) reads and validates them.
 #pragma once
 
 #include <cstdint>
@@ -14,9 +15,6 @@
 
 #include "zeus/dbc/model.hpp"
 #include "zeus/dbc/result.hpp"
-#include "zeus/safety/actuation.hpp"
-#include "zeus/safety/feedback.hpp"
-#include "zeus/safety/limits.hpp"
 #include "zeus/vehicle/quantity.hpp"
 
 namespace zeus::vehicle {
@@ -74,20 +72,27 @@ struct MessageSpec {
 // bus after the DDS hop instead of up to a period later (the ECU takes cyclic-and-on-event).
 enum class TxTiming : std::uint8_t { kPeriodic, kOnCommand };
 
+// What the car's own side (the simulated ECU) needs beyond the frames. The profile writes these
+// among the safety limits; the daemon's loader validates them with the rest, this loader only
+// reads them (type-checked). Defaults: the safety core's (tests/vehicle checks they agree).
+struct EcuSettings {
+  double steer_ratio = 15.0;  // limits.steer_ratio: commanded steering angle / road-wheel angle
+  double override_steer_torque_nm = 3.0;  // limits.override_steer_torque_nm: a driver override
+  // hooks.steer_torque_from_angle.max_torque: the full torque of a torque-steered EPS (raw
+  // actuator units), unset without the hook.
+  std::optional<double> steer_torque_max;
+};
+
 struct Profile {
   std::string name;
   std::filesystem::path yaml_path;
   std::filesystem::path dbc_path;
   std::shared_ptr<const dbc::Database> dbc;  // integrity configured from the profile
-  // The safety core's limits, including what shapes frames: `longitudinal.propulsion_min_mps2`
-  // and the `steer_torque_from_angle` hook (torque-steered cars) configure Limits too.
-  safety::Limits limits;
   TxTiming tx_timing = TxTiming::kPeriodic;
-  std::vector<MessageSpec> commands;  // the TX whitelist, in YAML order
-  std::vector<MessageSpec> reports;   // the RX checks, in YAML order
+  std::vector<MessageSpec> commands;  // the daemon's TX whitelist, in YAML order
+  std::vector<MessageSpec> reports;   // the safety core's RX checks, in YAML order
+  EcuSettings ecu;
 
-  std::vector<safety::TxMessage> tx_whitelist() const;
-  std::vector<safety::RxMessage> rx_messages() const;
   const MessageSpec* find_command(std::string_view message_name) const;
   const MessageSpec* find_report(std::string_view message_name) const;
 };
@@ -97,7 +102,9 @@ struct LoadOptions {
   std::optional<std::filesystem::path> dbc_override;
 };
 
-// Loads and validates. Errors read "file:line:col: key: problem (value)".
+// Loads and validates the car's side. The safety core's sections are left to the daemon's
+// loader, which validates them strictly (only EcuSettings is read from them here). Errors read
+// "file:line:col: key: problem (value)".
 dbc::Result<Profile> load_profile(const std::filesystem::path& yaml_path,
                                   const LoadOptions& options = {});
 

@@ -2,19 +2,20 @@
 // what each report field means. Names are what profile YAML files write.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
 
 namespace zeus::vehicle {
 
-// Values the encoder derives from zeus::safety::Actuation for command signals.
+// What command signals carry. The daemon derives them from the safety core's actuation.
 enum class CommandQuantity : std::uint8_t {
   kEnable,          // actuation.enable (heartbeat/enable bit)
   kSteerActive,     // actuation.enable
   kLongActive,      // actuation.enable
   kBrakeActive,     // actuation.enable
-  kSteerAngle,      // steer_angle_rad (the angle the profile commands, see Limits::steer_ratio)
+  kSteerAngle,      // steer_angle_rad (the angle the profile commands, see limits.steer_ratio)
   kSteerTorque,     // output of the steer_torque_from_angle hook (raw actuator units)
   kAccel,           // accel_mps2, signed total longitudinal target
   kPropulsion,      // max(accel_mps2, longitudinal.propulsion_min_mps2): powertrain share
@@ -22,13 +23,15 @@ enum class CommandQuantity : std::uint8_t {
   kBrakeHold,       // actuation.brake_hold
   kStandstillHold,  // same as brake_hold, for "full stop" flags
   kBrakeState,      // 0 released, 1 braking, 2 holding at standstill (mapped by `map`)
-  kGear,            // actuation.gear (mapped by `map`)
-  kSteerRateLimit,  // the fastest rate of Limits::steer_rate_table (the ECU's own guard)
+  kGear,            // actuation.gear, numbered as Gear (mapped by `map`)
+  kSteerRateLimit,  // the fastest rate of limits.steer_rate_table (the ECU's own guard)
 };
 constexpr int kCommandQuantityCount = 14;
+// Every command quantity's value, indexed by CommandQuantity.
+using CommandValues = std::array<double, kCommandQuantityCount>;
 
-// What a report signal means. The decoder fills zeus::safety::VehicleReport from these; the
-// simulator fills them from its ground truth. Quantities the core does not use are kept for
+// What a report signal means. The daemon fills the safety core's vehicle report from these;
+// the simulator fills them from its ground truth. Quantities the core does not use are kept for
 // the simulator and tools (yaw rate, accelerations, ECU detail).
 enum class ReportQuantity : std::uint8_t {
   kSpeed,         // m/s, signed
@@ -41,7 +44,7 @@ enum class ReportQuantity : std::uint8_t {
   kWheelSpeedRR,
   kAccelPedal,     // 0..1
   kBrakePedal,     // 0..1
-  kGear,           // mapped by `map`
+  kGear,           // numbered as Gear, mapped by `map`
   kDbwEnabled,     // bool
   kOverrideSteer,  // bool, flagged by the ECU
   kOverrideAccel,
@@ -58,6 +61,8 @@ enum class ReportQuantity : std::uint8_t {
   kEcuState,          // 0 standby, 1 enabled, 2 override, 3 fault
 };
 constexpr int kReportQuantityCount = 25;
+// Every report quantity's value, indexed by ReportQuantity.
+using ReportValues = std::array<double, kReportQuantityCount>;
 
 std::string_view to_string(CommandQuantity q);
 std::string_view to_string(ReportQuantity q);

@@ -1,6 +1,7 @@
 // The independent envelope checker: every command frame of a bus recording against the
 // profile's envelope, decoded with this directory's own DBC reader, bit extraction and CRC
-// (no zeus_dbc, zeus_vehicle or zeus_safety). Rules and tolerances: tests/envelope/README.md.
+// (no zeus_dbc, zeus_vehicle(_adapter) or zeus_safety). Rules and tolerances:
+// tests/envelope/README.md.
 #pragma once
 
 #include <cstddef>

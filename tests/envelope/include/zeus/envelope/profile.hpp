@@ -1,6 +1,6 @@
 // What the checker reads from a vehicle profile YAML (format: docs/vehicle.md): the limits,
 // and for each command and report message its counter, checksum and which signal carries
-// which quantity. Read with yaml-cpp, independently of zeus_vehicle's loader. Keys the checker
+// which quantity. Read with yaml-cpp, independently of the product's loaders. Keys the checker
 // does not need are ignored (the product's loader validates the file); a key it needs with a
 // wrong type is an InputError naming file:line.
 #pragma once
@@ -89,7 +89,7 @@ struct EnvelopeProfile {
   std::filesystem::path yaml_path;
   std::filesystem::path dbc_path;  // resolved against the YAML's directory
   std::string name;
-  double propulsion_min_mps2 = -10.0;  // longitudinal.propulsion_min_mps2 (zeus_vehicle default)
+  double propulsion_min_mps2 = -10.0;  // longitudinal.propulsion_min_mps2 (the product's default)
   EnvelopeLimits limits;
   std::optional<TorqueLimits> torque;
   std::vector<MessageSpec> commands;

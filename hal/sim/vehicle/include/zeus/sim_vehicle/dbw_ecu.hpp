@@ -10,9 +10,9 @@
 
 #include "zeus/dbc/can_frame.hpp"
 #include "zeus/sim_vehicle/vehicle_model.hpp"
-#include "zeus/vehicle/decoder.hpp"
 #include "zeus/vehicle/ecu.hpp"
 #include "zeus/vehicle/profile.hpp"
+#include "zeus/vehicle/quantity.hpp"
 
 namespace zeus::sim_vehicle {
 

@@ -1,15 +1,12 @@
-#include "zeus/vehicle/encoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cmath>
+namespace zeus::vehicle_adapter {
 
-#include "zeus/dbc/codec.hpp"
-#include "zeus/dbc/integrity.hpp"
-#include "zeus/vehicle/field.hpp"
+using vehicle::CommandQuantity;
+using vehicle::CommandValues;
 
-namespace zeus::vehicle {
 safety::TxQuantity tx_quantity(CommandQuantity q) {
   using safety::TxQuantity;
   switch (q) {
@@ -42,25 +39,25 @@ safety::TxQuantity tx_quantity(CommandQuantity q) {
   return static_cast<TxQuantity>(safety::kTxQuantityCount);
 }
 
-CommandValues command_values(const Profile& profile, const safety::Actuation& a) {
+CommandValues command_values(const safety::Limits& limits, const safety::Actuation& a) {
   CommandValues v{};
   for (std::size_t i = 0; i < v.size(); ++i) {
-    v[i] = safety::tx_expected(tx_quantity(static_cast<CommandQuantity>(i)), a, profile.limits);
+    v[i] = safety::tx_expected(tx_quantity(static_cast<CommandQuantity>(i)), a, limits);
   }
   return v;
 }
 
-dbc::Result<ProfileEncoder> ProfileEncoder::create(const Profile& profile,
+dbc::Result<ProfileEncoder> ProfileEncoder::create(const SafetyProfile& profile,
                                                    safety::TimeNs control_period_ns) {
   if (control_period_ns <= 0) {
     return dbc::Error{fmt::format("control period must be > 0 ns, found {}", control_period_ns)};
   }
   std::vector<std::uint64_t> dividers;
-  for (const auto& spec : profile.commands) {
+  for (const auto& spec : profile.car.commands) {
     if (spec.cycle_ns % control_period_ns != 0) {
       return dbc::Error{fmt::format(
           "{}: command {} cycle {} ms is not a multiple of the control period {} ms",
-          profile.yaml_path.string(), spec.name, static_cast<double>(spec.cycle_ns) / 1e6,
+          profile.car.yaml_path.string(), spec.name, static_cast<double>(spec.cycle_ns) / 1e6,
           static_cast<double>(control_period_ns) / 1e6)};
     }
     dividers.push_back(static_cast<std::uint64_t>(spec.cycle_ns / control_period_ns));
@@ -68,42 +65,25 @@ dbc::Result<ProfileEncoder> ProfileEncoder::create(const Profile& profile,
   return ProfileEncoder(profile, std::move(dividers));
 }
 
-ProfileEncoder::ProfileEncoder(const Profile& profile, std::vector<std::uint64_t> dividers)
-    : profile_(&profile), dividers_(std::move(dividers)) {
-  for (const auto& spec : profile.commands) templates_.push_back(template_frame(*spec.message));
-}
-
-dbc::CanFrame ProfileEncoder::encode_message(std::size_t command_index, const CommandValues& values,
-                                             std::uint64_t counter) const {
-  const auto& spec = profile_->commands[command_index];
-  const auto& m = *spec.message;
-  dbc::CanFrame frame = templates_[command_index];
-  for (const auto& field : spec.fields) {
-    const double q = field.quantity >= 0 ? values[static_cast<std::size_t>(field.quantity)] : 0.0;
-    bool saturated = false;  // the core's TX decode check sees it: the frame differs
-    write_field(m, field, q, frame, saturated);
-  }
-  if (!spec.counter_signal.empty() || !spec.checksum_scheme.empty()) {
-    (void)dbc::apply_integrity(m, frame, counter);  // cannot fail: frame has the message length
-  }
-  return frame;
-}
+ProfileEncoder::ProfileEncoder(const SafetyProfile& profile, std::vector<std::uint64_t> dividers)
+    : profile_(&profile), dividers_(std::move(dividers)), frames_(profile.car) {}
 
 void ProfileEncoder::encode(const safety::Actuation& actuation, const safety::TxTick& tick,
                             safety::FrameSink& sink) const {
   bool have_values = false;
   CommandValues values{};
-  for (std::size_t i = 0; i < profile_->commands.size(); ++i) {
+  const auto& commands = profile_->car.commands;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
     const auto divider = dividers_[i];
     if (tick.cycle % divider != 0) continue;
     if (!have_values) {
-      values = command_values(*profile_, actuation);
+      values = command_values(profile_->limits, actuation);
       have_values = true;
     }
-    const auto& spec = profile_->commands[i];
-    const std::uint64_t modulus = spec.counter_modulus == 0 ? 1 : spec.counter_modulus;
-    sink.send(encode_message(i, values, (tick.cycle / divider) % modulus));
+    const std::uint64_t modulus =
+        commands[i].counter_modulus == 0 ? 1 : commands[i].counter_modulus;
+    sink.send(frames_.encode(i, values, (tick.cycle / divider) % modulus));
   }
 }
 
-}  // namespace zeus::vehicle
+}  // namespace zeus::vehicle_adapter

@@ -1,14 +1,15 @@
-#include "zeus/vehicle/decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "zeus/dbc/integrity.hpp"
-#include "zeus/vehicle/field.hpp"
-
-namespace zeus::vehicle {
+namespace zeus::vehicle_adapter {
 namespace {
+
+using vehicle::Profile;
+using vehicle::ReportQuantity;
+using vehicle::ReportValues;
 
 safety::Gear to_gear(double q) {
   const auto g = static_cast<int>(std::lround(q));
@@ -105,34 +106,7 @@ void apply_report_values(const Profile& profile, const ReportValues& values,
   report.has_wheel_speeds = maps_wheel_speeds(profile);
 }
 
-MessageIndex::MessageIndex(const std::vector<MessageSpec>& specs) {
-  standard_.fill(-1);
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    const auto& m = *specs[i].message;
-    if (m.extended) {
-      extended_.emplace_back(m.id, i);
-    } else {
-      standard_[m.id & 0x7FF] = static_cast<std::int8_t>(i);
-    }
-  }
-}
-
-std::optional<std::size_t> MessageIndex::find(const dbc::CanFrame& frame) const {
-  if (frame.error || frame.remote) return std::nullopt;
-  if (!frame.extended) {
-    if (frame.id > 0x7FF) return std::nullopt;
-    const auto i = standard_[frame.id];
-    if (i < 0) return std::nullopt;
-    return static_cast<std::size_t>(i);
-  }
-  for (const auto& [id, i] : extended_) {
-    if (id == frame.id) return i;
-  }
-  return std::nullopt;
-}
-
-FeedbackDecoder::FeedbackDecoder(const Profile& profile)
-    : profile_(&profile), index_(profile.reports) {
+FeedbackDecoder::FeedbackDecoder(const Profile& profile) : profile_(&profile), frames_(profile) {
   report_.has_wheel_speeds = maps_wheel_speeds(profile);
   int bit = 0;
   for (const auto& spec : profile.reports) {
@@ -145,32 +119,28 @@ FeedbackDecoder::FeedbackDecoder(const Profile& profile)
 
 std::optional<safety::RxEvent> FeedbackDecoder::decode(const dbc::CanFrame& frame,
                                                        safety::TimeNs stamp_ns) {
-  const auto found = index_.find(frame);
-  if (!found) return std::nullopt;
-  const auto& spec = profile_->reports[*found];
-  const auto& m = *spec.message;
-  if (frame.len < m.length) {
+  const auto rx = frames_.decode(frame);
+  if (!rx) return std::nullopt;
+  const auto& spec = profile_->reports[rx->message];
+  if (!rx->length_ok) {
     ++malformed_;
     last_error_ = fmt::format("{} (0x{:X}): {} bytes, the DBC says {}", spec.name, frame.id,
-                              frame.len, m.length);
+                              frame.len, spec.message->length);
     return std::nullopt;
   }
   safety::RxEvent event;
-  event.message = static_cast<std::uint32_t>(*found);
+  event.message = static_cast<std::uint32_t>(rx->message);
   event.stamp_ns = stamp_ns;
-  if (const auto counter = dbc::counter_value(m, frame)) {
-    event.counter = static_cast<std::uint32_t>(*counter);
-  }
-  event.checksum_ok = spec.checksum_scheme.empty() || dbc::verify_checksum(m, frame);
+  if (rx->counter) event.counter = static_cast<std::uint32_t>(*rx->counter);
+  event.checksum_ok = rx->checksum_ok;
   if (!event.checksum_ok) return event;  // the core faults on it; its values are not trusted
 
+  const auto values = frames_.field_values();
   for (std::size_t f = 0; f < spec.fields.size(); ++f) {
-    const auto& field = spec.fields[f];
-    const double value = read_field(m, field, frame);
-    const auto q = static_cast<ReportQuantity>(field.quantity);
-    values_[static_cast<std::size_t>(q)] = value;
+    const double value = values[f];
+    const auto q = static_cast<ReportQuantity>(spec.fields[f].quantity);
     if (q == ReportQuantity::kFault) {
-      const int bit = fault_bit_[*found][f];
+      const int bit = fault_bit_[rx->message][f];
       if (bit >= 0 && bit < 32) {
         const auto mask = 1U << bit;
         report_.dbw_fault_bits =
@@ -185,4 +155,4 @@ std::optional<safety::RxEvent> FeedbackDecoder::decode(const dbc::CanFrame& fram
   return event;
 }
 
-}  // namespace zeus::vehicle
+}  // namespace zeus::vehicle_adapter

@@ -9,14 +9,15 @@
 
 #include "zeus/dbc/can_frame.hpp"
 #include "zeus/safety/frame_check.hpp"
-#include "zeus/vehicle/decoder.hpp"
+#include "zeus/vehicle/message_index.hpp"
 #include "zeus/vehicle/profile.hpp"
 
-namespace zeus::vehicle {
+namespace zeus::vehicle_adapter {
 
 class ProfileCommandDecoder final : public safety::CommandDecoder {
  public:
-  explicit ProfileCommandDecoder(const Profile& profile);  // profile must outlive the decoder
+  // The profile must outlive the decoder.
+  explicit ProfileCommandDecoder(const vehicle::Profile& profile);
 
   // A frame of one of the profile's command messages with its full length: every mapped
   // quantity with its tolerance; `intact` is false when the checksum fails or a constant
@@ -33,9 +34,9 @@ class ProfileCommandDecoder final : public safety::CommandDecoder {
     std::optional<std::uint64_t> constant_raw;  // constant fields: the raw bits they must hold
   };
 
-  const Profile* profile_;
-  MessageIndex index_;
+  const vehicle::Profile* profile_;
+  vehicle::MessageIndex index_;
   std::vector<std::vector<Field>> fields_;  // per command message, per field spec
 };
 
-}  // namespace zeus::vehicle
+}  // namespace zeus::vehicle_adapter

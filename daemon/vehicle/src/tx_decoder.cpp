@@ -1,15 +1,19 @@
-#include "zeus/vehicle/tx_decoder.hpp"
+#include "zeus/vehicle_adapter/tx_decoder.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "zeus/dbc/codec.hpp"
 #include "zeus/dbc/integrity.hpp"
-#include "zeus/vehicle/encoder.hpp"
 #include "zeus/vehicle/field.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
 
-namespace zeus::vehicle {
+namespace zeus::vehicle_adapter {
 namespace {
+
+using vehicle::CommandQuantity;
+using vehicle::FieldSpec;
+using vehicle::Profile;
 
 std::uint64_t mask(const dbc::Signal& signal) {
   return signal.length >= 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << signal.length) - 1);
@@ -44,8 +48,8 @@ ProfileCommandDecoder::ProfileCommandDecoder(const Profile& profile)
       Field field;
       if (f.constant) {
         bool saturated = false;
-        field.constant_raw =
-            signal_value_to_raw(signal, f, quantity_to_signal(f, *f.constant), saturated);
+        field.constant_raw = vehicle::signal_value_to_raw(
+            signal, f, vehicle::quantity_to_signal(f, *f.constant), saturated);
       } else {
         field.quantity = tx_quantity(static_cast<CommandQuantity>(f.quantity));
         field.tolerance = half_step(signal, f);
@@ -79,9 +83,10 @@ std::optional<safety::DecodedCommand> ProfileCommandDecoder::decode(
       continue;
     }
     // The loader bounds a message's fields to kMaxTxValues, so this always fits.
-    decoded.values.push_back({field.quantity, read_field(m, spec_field, frame), field.tolerance});
+    decoded.values.push_back(
+        {field.quantity, vehicle::read_field(m, spec_field, frame), field.tolerance});
   }
   return decoded;
 }
 
-}  // namespace zeus::vehicle
+}  // namespace zeus::vehicle_adapter
