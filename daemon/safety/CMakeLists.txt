@@ -7,6 +7,7 @@ zeus_library(NAME zeus_safety
     src/core.cpp
     src/envelope.cpp
     src/frame_check.cpp
+    src/limit_table.cpp
     src/limits.cpp
     src/rx_checks.cpp
     src/steer_torque.cpp

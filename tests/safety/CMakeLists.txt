@@ -19,6 +19,8 @@ zeus_gtest(NAME zeus_safety_tests
     tx_decode_test.cpp
     steer_torque_test.cpp
     validate_test.cpp
+    limit_table_test.cpp
+    limit_docs_test.cpp
     strings_test.cpp
     property_test.cpp
     gear_test.cpp

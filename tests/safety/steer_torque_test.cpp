@@ -217,8 +217,10 @@ TEST(SteerTorqueConfig, EachBrokenFieldIsNamed) {
        [](Config& c) { c.limits.steer_torque->frame_period_ns = 0; }},
       {"limits.steer_torque.frame_period_ns: 1.5e+07 (must be a whole multiple of period_ns)",
        [](Config& c) { c.limits.steer_torque->frame_period_ns = 15 * kMillisecond; }},
-      {"limits.propulsion_min_mps2: 0.5", [](Config& c) { c.limits.propulsion_min_mps2 = 0.5; }},
-      {"limits.propulsion_min_mps2: nan", [](Config& c) { c.limits.propulsion_min_mps2 = NAN; }},
+      {"longitudinal.propulsion_min_mps2: 0.5 m/s^2 is outside [-20, 0] m/s^2",
+       [](Config& c) { c.limits.propulsion_min_mps2 = 0.5; }},
+      {"longitudinal.propulsion_min_mps2: nan m/s^2 is outside [-20, 0] m/s^2",
+       [](Config& c) { c.limits.propulsion_min_mps2 = NAN; }},
   };
   for (const Case& c : cases) {
     Config config = make_config(nullptr);

@@ -100,7 +100,9 @@ TEST(Profile, PropulsionFloorAndCrossCheckLimitsLoadIntoTheLimits) {
   EXPECT_EQ(testing::load_or_die(file.path()).limits.ecu_enable_grace_ns, 250'000'000);
   const auto e = load_error(
       zeus_dbw_text_with("speed_mismatch_debounce_ms: 100", "speed_mismatch_debounce_ms: 0"));
-  EXPECT_NE(e.find("speed_mismatch_debounce_ns: 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("limits.speed_mismatch_debounce_ms: 0 ms is outside (0, 10000] ms"),
+            std::string::npos)
+      << e;
   const auto floor =
       load_error(zeus_dbw_text_with("propulsion_min_mps2: -1.0", "propulsion_min_mps2: 0.5"));
   EXPECT_NE(floor.find("longitudinal.propulsion_min_mps2"), std::string::npos) << floor;
@@ -273,6 +275,90 @@ TEST(CarProfile, ReadsWhatTheSimulatedEcuNeeds) {
 TEST(CarProfile, TheEcusDefaultsAreTheSafetyCoresDefaults) {
   EXPECT_EQ(EcuSettings{}.steer_ratio, safety::Limits{}.steer_ratio);
   EXPECT_EQ(EcuSettings{}.override_steer_torque_nm, safety::Limits{}.override_steer_torque_nm);
+}
+
+// "line:col" of offset `at` in `text`.
+std::string position(const std::string& text, std::size_t at) {
+  const auto line_start = text.rfind('\n', at) + 1;
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  return std::to_string(line) + ":" + std::to_string(at - line_start + 1);
+}
+
+// Where `needle` (e.g. "command_timeout_ms: 20000") puts its value in `text`.
+std::string value_position(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  if (at == std::string::npos) throw std::runtime_error("not in the text: " + needle);
+  return position(text, at + needle.find(": ") + 2);
+}
+
+// A limit out of its range: the key as written, the value and range in its unit, at its line.
+std::string limit_error(const std::string& from, const std::string& to) {
+  const auto text = zeus_dbw_text_with(from, to);
+  TempProfile file(text);
+  auto loaded = vehicle_adapter::load_profile(file.path());
+  EXPECT_FALSE(loaded.ok()) << to;
+  if (loaded.ok()) return {};
+  const std::string prefix = file.path().string() + ":" + value_position(text, to) + ": ";
+  const auto& message = loaded.error_message();
+  EXPECT_EQ(message.rfind(prefix, 0), 0U) << message << "\nexpected it to start " << prefix;
+  return message.substr(std::min(prefix.size(), message.size()));
+}
+
+TEST(ProfileLimits, AnOutOfRangeLimitNamesItsKeyUnitAndRangeAtItsLine) {
+  EXPECT_EQ(limit_error("command_timeout_ms: 100", "command_timeout_ms: 20000"),
+            "limits.command_timeout_ms: 20000 ms is outside (0, 10000] ms");
+  EXPECT_EQ(limit_error("park_after_standstill_s: 2.0", "park_after_standstill_s: -1"),
+            "limits.park_after_standstill_s: -1 s is outside [0, 3600] s");
+  EXPECT_EQ(limit_error("feedback_lag_periods: 10", "feedback_lag_periods: 0"),
+            "limits.feedback_lag_periods: 0 periods is outside [1, 1000] periods");
+  EXPECT_EQ(limit_error("override_brake_pedal: 0.05", "override_brake_pedal: 5"),
+            "limits.override_brake_pedal: 5 is outside (0, 1]");
+  EXPECT_EQ(limit_error("propulsion_min_mps2: -1.0", "propulsion_min_mps2: 0.5"),
+            "longitudinal.propulsion_min_mps2: 0.5 m/s^2 is outside [-20, 0] m/s^2");
+}
+
+TEST(ProfileLimits, ARangeEndThatIsAnotherLimitShowsBothForms) {
+  EXPECT_EQ(limit_error("steer_angle_max_rad: 0.55", "steer_angle_max_rad: 2.0"),
+            "limits.steer_angle_max_rad: 2 rad is outside (0, 1.4 * steer_ratio] = (0, 1.4] rad");
+  EXPECT_EQ(limit_error("brake_hold_decel_mps2: 1.5", "brake_hold_decel_mps2: 4.5"),
+            "limits.brake_hold_decel_mps2: 4.5 m/s^2 is outside (0, brake_decel_max_mps2] = "
+            "(0, 4] m/s^2");
+}
+
+TEST(ProfileLimits, ADefaultAnotherKeyMovedOutOfRangeIsNamedAtTheSection) {
+  auto text = zeus_dbw_text_with("  safe_stop_decel_mps2: -2.4\n", "");
+  text.replace(text.find("accel_min_mps2: -3.5"), std::string("accel_min_mps2: -3.5").size(),
+               "accel_min_mps2: -2.0");
+  TempProfile file(text);
+  auto loaded = vehicle_adapter::load_profile(file.path());
+  ASSERT_FALSE(loaded.ok());
+  // The `limits:` mapping starts at its first key.
+  EXPECT_EQ(loaded.error_message(),
+            file.path().string() + ":" + position(text, text.find("wheelbase_m: 2.7")) +
+                ": limits.safe_stop_decel_mps2: -2.4 m/s^2 is outside [accel_min_mps2, 0) = "
+                "[-2, 0) m/s^2 (not in the file: the default)");
+}
+
+TEST(ProfileLimits, TypesAndKeysAreCheckedAtTheirLine) {
+  EXPECT_EQ(limit_error("command_timeout_ms: 100", "command_timeout_ms: 100.5"),
+            "limits.command_timeout_ms: expected an integer, found 100.5");
+  EXPECT_EQ(limit_error("speed_max_mps: 30.0", "speed_max_mps: fast"),
+            "limits.speed_max_mps: expected a number, found 'fast'");
+  const auto text =
+      zeus_dbw_text_with("  command_timeout_ms: 100\n", "  command_timeout_ns: 100\n");
+  TempProfile file(text);
+  auto loaded = vehicle_adapter::load_profile(file.path());
+  ASSERT_FALSE(loaded.ok());
+  const auto& e = loaded.error_message();
+  EXPECT_EQ(e.rfind(file.path().string() + ":" + position(text, text.find("command_timeout_ns")) +
+                        ": limits.command_timeout_ns: unknown key "
+                        "(allowed: wheelbase_m, ",
+                    0),
+            0U)
+      << e;
+  EXPECT_NE(e.find("command_timeout_ms"), std::string::npos) << e;
+  EXPECT_NE(e.find("steer_rate_table"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -4,10 +4,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "zeus/safety/core.hpp"
+#include "zeus/safety/limit_table.hpp"
 #include "zeus/vehicle/profile_reader.hpp"
 
 namespace zeus::vehicle_adapter {
@@ -26,116 +31,66 @@ class Loader : vehicle::ProfileReader {
   SafetyProfile load(vehicle::Profile car);
 
  private:
-  void load_longitudinal(const YAML::Node& node, safety::Limits& limits) const;
-  void load_limits(const YAML::Node& node, safety::Limits& limits) const;
+  void load_table_limits(const YAML::Node& root, safety::Limits& limits) const;
+  void load_steer_rate_table(const YAML::Node& table, safety::Limits& limits) const;
   void load_hooks(const YAML::Node& node, safety::Limits& limits) const;
   void bind_torque_frame(const YAML::Node& root, SafetyProfile& profile) const;
   void check_core_capacity(const YAML::Node& root, const vehicle::Profile& car) const;
 };
 
-void Loader::load_longitudinal(const YAML::Node& lon, safety::Limits& limits) const {
-  require_map(lon, "longitudinal");
-  only_keys(lon, "longitudinal", {"propulsion_min_mps2"});
-  if (lon["propulsion_min_mps2"]) {
-    auto& floor = limits.propulsion_min_mps2;
-    floor = number(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2");
-    if (floor > 0.0) {
-      fail(lon["propulsion_min_mps2"], "longitudinal.propulsion_min_mps2",
-           fmt::format("must be <= 0, found {}", floor));
+// The sections of the limit table (limits:, longitudinal:): their keys are the table's, each
+// value is read in the unit the table gives, and every limit is checked against its range at
+// its own key once all are read (some ranges depend on other limits).
+void Loader::load_table_limits(const YAML::Node& root, safety::Limits& limits) const {
+  for (const std::string_view section : {"limits", "longitudinal"}) {
+    const auto node = root[std::string(section)];
+    if (!node) continue;
+    require_map(node, std::string(section));
+    std::vector<std::string_view> allowed;
+    for (const auto& spec : safety::kLimitTable) {
+      if (spec.section == section) allowed.push_back(spec.key);
     }
+    if (section == "limits") allowed.push_back("steer_rate_table");  // a list, read below
+    only_keys(node, std::string(section), allowed);
   }
+
+  safety::LimitValues values = safety::limit_values(limits);  // the defaults
+  std::array<std::optional<YAML::Node>, safety::kLimitCount> written;
+  for (std::size_t i = 0; i < safety::kLimitCount; ++i) {
+    const auto& spec = safety::kLimitTable[i];
+    const auto section = root[std::string(spec.section)];
+    if (!section || !section[std::string(spec.key)]) continue;
+    const auto node = section[std::string(spec.key)];
+    const std::string key = fmt::format("{}.{}", spec.section, spec.key);
+    const double value = spec.whole ? static_cast<double>(integer(node, key)) : number(node, key);
+    values[i] = value * spec.to_member;
+    written[i].emplace(node);
+  }
+  for (std::size_t i = 0; i < safety::kLimitCount; ++i) {
+    const auto problem = safety::check_limit(i, values);
+    if (!problem) continue;
+    const auto& spec = safety::kLimitTable[i];
+    const std::string key = fmt::format("{}.{}", spec.section, spec.key);
+    if (written[i]) fail(*written[i], key, *problem);
+    // Not in the file: its default is out of the range another limit of the file set.
+    const auto section = root[std::string(spec.section)];
+    fail(section ? section : root, key, *problem + " (not in the file: the default)");
+  }
+  safety::set_limits(values, limits);
 }
 
-void Loader::load_limits(const YAML::Node& node, safety::Limits& l) const {
-  require_map(node, "limits");
-  only_keys(node, "limits",
-            {"wheelbase_m",
-             "steer_ratio",
-             "steer_angle_max_rad",
-             "steer_rate_table",
-             "lat_accel_max_mps2",
-             "lat_jerk_max_mps3",
-             "accel_max_mps2",
-             "accel_min_mps2",
-             "jerk_up_max_mps3",
-             "jerk_down_max_mps3",
-             "speed_max_mps",
-             "overspeed_decel_mps2",
-             "brake_decel_max_mps2",
-             "brake_rate_max_mps3",
-             "standstill_speed_mps",
-             "brake_hold_decel_mps2",
-             "safe_stop_decel_mps2",
-             "safe_stop_jerk_mps3",
-             "park_after_standstill_s",
-             "command_timeout_ms",
-             "feedback_lag_periods",
-             "override_steer_torque_nm",
-             "override_brake_pedal",
-             "override_accel_pedal",
-             "slow_speed_mps",
-             "ecu_enable_grace_ms",
-             "plausible_decel_mps2",
-             "speed_mismatch_mps",
-             "speed_mismatch_fraction",
-             "speed_mismatch_debounce_ms"});
-  const auto get = [&](const char* name, double& out) {
-    if (node[name]) out = number(node[name], std::string("limits.") + name);
-  };
-  get("wheelbase_m", l.wheelbase_m);
-  get("steer_ratio", l.steer_ratio);
-  get("steer_angle_max_rad", l.steer_angle_max_rad);
-  get("lat_accel_max_mps2", l.lat_accel_max_mps2);
-  get("lat_jerk_max_mps3", l.lat_jerk_max_mps3);
-  get("accel_max_mps2", l.accel_max_mps2);
-  get("accel_min_mps2", l.accel_min_mps2);
-  get("jerk_up_max_mps3", l.jerk_up_max_mps3);
-  get("jerk_down_max_mps3", l.jerk_down_max_mps3);
-  get("speed_max_mps", l.speed_max_mps);
-  get("overspeed_decel_mps2", l.overspeed_decel_mps2);
-  get("brake_decel_max_mps2", l.brake_decel_max_mps2);
-  get("brake_rate_max_mps3", l.brake_rate_max_mps3);
-  get("standstill_speed_mps", l.standstill_speed_mps);
-  get("brake_hold_decel_mps2", l.brake_hold_decel_mps2);
-  get("safe_stop_decel_mps2", l.safe_stop_decel_mps2);
-  get("safe_stop_jerk_mps3", l.safe_stop_jerk_mps3);
-  get("override_steer_torque_nm", l.override_steer_torque_nm);
-  get("override_brake_pedal", l.override_brake_pedal);
-  get("override_accel_pedal", l.override_accel_pedal);
-  get("slow_speed_mps", l.slow_speed_mps);
-  get("plausible_decel_mps2", l.plausible_decel_mps2);
-  get("speed_mismatch_mps", l.speed_mismatch_mps);
-  get("speed_mismatch_fraction", l.speed_mismatch_fraction);
-  const auto milliseconds = [&](const char* name, safety::TimeNs& out) {
-    if (node[name]) out = integer(node[name], std::string("limits.") + name) * safety::kMillisecond;
-  };
-  milliseconds("ecu_enable_grace_ms", l.ecu_enable_grace_ns);
-  milliseconds("speed_mismatch_debounce_ms", l.speed_mismatch_debounce_ns);
-  if (node["park_after_standstill_s"]) {
-    l.park_after_standstill_ns = static_cast<safety::TimeNs>(std::llround(
-        number(node["park_after_standstill_s"], "limits.park_after_standstill_s") * 1e9));
+void Loader::load_steer_rate_table(const YAML::Node& table, safety::Limits& l) const {
+  if (!table.IsSequence() || table.size() == 0) {
+    fail(table, "limits.steer_rate_table", "expected a list of [speed_mps, max_rate_radps]");
   }
-  if (node["command_timeout_ms"]) {
-    l.command_timeout_ns =
-        integer(node["command_timeout_ms"], "limits.command_timeout_ms") * safety::kMillisecond;
-  }
-  if (node["feedback_lag_periods"]) {
-    l.feedback_lag_periods =
-        static_cast<int>(integer(node["feedback_lag_periods"], "limits.feedback_lag_periods"));
-  }
-  if (const auto table = node["steer_rate_table"]) {
-    if (!table.IsSequence() || table.size() == 0) {
-      fail(table, "limits.steer_rate_table", "expected a list of [speed_mps, max_rate_radps]");
+  l.steer_rate_table.clear();
+  for (const auto& point : table) {
+    if (!point.IsSequence() || point.size() != 2) {
+      fail(point, "limits.steer_rate_table",
+           fmt::format("expected [speed_mps, max_rate_radps], found {}", text(point)));
     }
-    l.steer_rate_table.clear();
-    for (const auto& point : table) {
-      if (!point.IsSequence() || point.size() != 2) {
-        fail(point, "limits.steer_rate_table",
-             fmt::format("expected [speed_mps, max_rate_radps], found {}", text(point)));
-      }
-      l.steer_rate_table.push_back({number(point[0], "limits.steer_rate_table"),
-                                    number(point[1], "limits.steer_rate_table")});
-    }
+    l.steer_rate_table.push_back(
+        {number(point[0], "limits.steer_rate_table"), number(point[1], "limits.steer_rate_table")});
   }
 }
 
@@ -230,8 +185,10 @@ SafetyProfile Loader::load(vehicle::Profile car) {
   const YAML::Node root = load_root();
   SafetyProfile profile;
   profile.car = std::move(car);
-  if (const auto lon = root["longitudinal"]) load_longitudinal(lon, profile.limits);
-  if (root["limits"]) load_limits(root["limits"], profile.limits);
+  load_table_limits(root, profile.limits);
+  if (root["limits"] && root["limits"]["steer_rate_table"]) {
+    load_steer_rate_table(root["limits"]["steer_rate_table"], profile.limits);
+  }
   if (root["hooks"]) load_hooks(root["hooks"], profile.limits);
   check_core_capacity(root, profile.car);
   bind_torque_frame(root, profile);

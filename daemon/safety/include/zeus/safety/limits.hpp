@@ -1,5 +1,6 @@
-// The vehicle envelope. Plain data: the YAML loader lives in daemon/vehicle and must call
-// validate_limits() (core.hpp validates the whole Config) before handing limits to step().
+// The vehicle envelope. Plain data with its defaults: each scalar's profile key, unit and allowed
+// range are in limit_table.hpp; validate() (core.hpp) checks the whole Config before step()
+// may use it. The YAML loader lives in daemon/vehicle.
 #pragma once
 
 #include <cstdint>
