@@ -14,7 +14,7 @@
 #include "zeus/daemon/bus_recorder.hpp"
 #include "zeus/daemon/step_log.hpp"
 #include "zeus/safety/core.hpp"
-#include "zeus/vehicle/decoder.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
 
 namespace zeus::daemon {
 
@@ -23,7 +23,7 @@ class BusPort {
   // `own_tx`: zeusd's TX whitelist (a received frame with one of its ids has another sender).
   // `decoder` and `recorder` must outlive the port.
   BusPort(std::unique_ptr<can::CanBus> bus, std::span<const safety::TxMessage> own_tx,
-          vehicle::FeedbackDecoder& decoder, BusRecorder& recorder);
+          vehicle_adapter::FeedbackDecoder& decoder, BusRecorder& recorder);
 
   int fd() const { return bus_->fd(); }
 
@@ -46,7 +46,7 @@ class BusPort {
  private:
   std::unique_ptr<can::CanBus> bus_;
   BusIntake intake_;
-  vehicle::FeedbackDecoder& decoder_;
+  vehicle_adapter::FeedbackDecoder& decoder_;
   BusRecorder& recorder_;
   std::vector<safety::RxEvent> rx_events_;
   bool report_changed_ = false;
