@@ -6,6 +6,16 @@ zeus_gtest(NAME zeus_gnss_corpus_tests
   SOURCES gpsd_corpus_test.cpp oem7_corpus_test.cpp pynmeagps_corpus_test.cpp
   LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
   LABELS corpus)
+zeus_gtest(NAME zeus_gnss_cli_corpus_tests
+  SOURCES cli_corpus_test.cpp
+  LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
+  LABELS corpus)
+add_dependencies(zeus_gnss_cli_corpus_tests zeus-gnss)
+zeus_gtest(NAME zeus_gnss_cli_tests
+  SOURCES cli_test.cpp
+  LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
+  LABELS integration)
+add_dependencies(zeus_gnss_cli_tests zeus-gnss)
 zeus_gtest(NAME zeus_gnss_live_tests
   SOURCES live_test.cpp
   LIBS zeus_hal_gnss

@@ -22,8 +22,10 @@
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/dbc/integrity.hpp"
-#include "zeus/vehicle/decoder.hpp"
-#include "zeus/vehicle/encoder.hpp"
+#include "zeus/hal/clock.hpp"
+#include "zeus/vehicle_adapter/decoder.hpp"
+#include "zeus/vehicle_adapter/encoder.hpp"
+#include "zeus/vehicle_adapter/profile.hpp"
 
 extern char** environ;
 
@@ -33,11 +35,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 constexpr safety::TimeNs kPeriod = 10'000'000;
-
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
 
 class SimProcess {
  public:
@@ -116,14 +113,14 @@ class SimProcessTest : public ::testing::Test {
            ("zsim" + std::to_string(::getpid()) + "_" + std::to_string(n++));
     std::filesystem::create_directories(dir_);
     ::setenv("ZEUS_VBUS_DIR", (dir_ / "vbus").c_str(), 1);
-    auto loaded =
-        vehicle::load_profile(std::string(ZEUS_SOURCE_DIR) + "/daemon/profiles/zeus_dbw.yaml");
+    auto loaded = vehicle_adapter::load_profile(std::string(ZEUS_SOURCE_DIR) +
+                                                "/daemon/profiles/zeus_dbw.yaml");
     ASSERT_TRUE(loaded.ok()) << loaded.error_message();
-    profile_ = std::make_unique<vehicle::Profile>(std::move(loaded).value());
-    auto encoder = vehicle::ProfileEncoder::create(*profile_, kPeriod);
+    profile_ = std::make_unique<vehicle_adapter::SafetyProfile>(std::move(loaded).value());
+    auto encoder = vehicle_adapter::ProfileEncoder::create(*profile_, kPeriod);
     ASSERT_TRUE(encoder.ok());
-    encoder_ = std::make_unique<vehicle::ProfileEncoder>(std::move(encoder).value());
-    decoder_ = std::make_unique<vehicle::FeedbackDecoder>(*profile_);
+    encoder_ = std::make_unique<vehicle_adapter::ProfileEncoder>(std::move(encoder).value());
+    decoder_ = std::make_unique<vehicle_adapter::FeedbackDecoder>(profile_->car);
     bus_ = can::open_bus("vbus:sim");
     sim_ = std::make_unique<SimProcess>("vbus:sim", dir_, extra_args());
     ASSERT_TRUE(sim_->ready()) << "zeus-vehicle-sim did not start";
@@ -150,11 +147,11 @@ class SimProcessTest : public ::testing::Test {
     auto next = Clock::now();
     while (Clock::now() < end) {
       if (Clock::now() >= next) {
-        encoder_->encode(a, {now_ns(), tick_++}, sink);
+        encoder_->encode(a, {hal::monotonic_ns(), tick_++}, sink);
         next += std::chrono::milliseconds(10);
       }
       while (auto f = bus_->receive(std::chrono::milliseconds(1))) {
-        if (auto e = decoder_->decode(*f, now_ns())) events_.push_back(*e);
+        if (auto e = decoder_->decode(*f, hal::monotonic_ns())) events_.push_back(*e);
       }
       if (until(decoder_->report())) return true;
     }
@@ -173,9 +170,9 @@ class SimProcessTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
-  std::unique_ptr<vehicle::Profile> profile_;
-  std::unique_ptr<vehicle::ProfileEncoder> encoder_;
-  std::unique_ptr<vehicle::FeedbackDecoder> decoder_;
+  std::unique_ptr<vehicle_adapter::SafetyProfile> profile_;
+  std::unique_ptr<vehicle_adapter::ProfileEncoder> encoder_;
+  std::unique_ptr<vehicle_adapter::FeedbackDecoder> decoder_;
   std::unique_ptr<can::CanBus> bus_;
   std::unique_ptr<SimProcess> sim_;
   std::vector<safety::RxEvent> events_;
@@ -189,9 +186,9 @@ TEST_F(SimProcessTest, ReportsArriveAtTheirCyclesWithValidCountersAndChecksums) 
     EXPECT_TRUE(e.checksum_ok);
     counters[e.message].push_back(e.counter);
   }
-  ASSERT_EQ(counters.size(), profile_->reports.size()) << "every report message must arrive";
+  ASSERT_EQ(counters.size(), profile_->car.reports.size()) << "every report message must arrive";
   for (const auto& [message, list] : counters) {
-    const auto& spec = profile_->reports[message];
+    const auto& spec = profile_->car.reports[message];
     const double expected = 600e6 / static_cast<double>(spec.cycle_ns);
     EXPECT_GT(static_cast<double>(list.size()), 0.5 * expected) << spec.name;
     EXPECT_LT(static_cast<double>(list.size()), 1.3 * expected) << spec.name;
@@ -255,7 +252,8 @@ TEST_F(SimProcessTest, EcuDropsEnableWhenCommandsStop) {
   // Silence from the "daemon": listen only.
   const auto start = Clock::now();
   while (Clock::now() - start < std::chrono::milliseconds(600)) {
-    while (auto f = bus_->receive(std::chrono::milliseconds(5))) decoder_->decode(*f, now_ns());
+    while (auto f = bus_->receive(std::chrono::milliseconds(5)))
+      decoder_->decode(*f, hal::monotonic_ns());
   }
   EXPECT_FALSE(decoder_->report().dbw_enabled);
   EXPECT_TRUE(decoder_->report().dbw_fault);  // FaultCmdTimeout
@@ -329,7 +327,7 @@ TEST_F(LockstepSimTest, TimeMovesOnlyOnStepAndFollowsTheCommands) {
   EXPECT_EQ(sim_->request({{"cmd", "state"}})["state"]["t_s"].get<double>(), t0);
   json last;
   for (int i = 0; i < 150; ++i) {  // 1.5 s of simulated time, 10 ms per step
-    encoder_->encode(engaged(0.0, 1.0), {now_ns(), tick_++}, sink);
+    encoder_->encode(engaged(0.0, 1.0), {hal::monotonic_ns(), tick_++}, sink);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));  // let vbus deliver
     last = sim_->request({{"cmd", "step"}, {"dt_ms", 10}});
     ASSERT_TRUE(last["ok"].get<bool>()) << last.dump();
