@@ -21,6 +21,7 @@
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/link/daemon_link.hpp"
+#include "zeus/link/wire_codes.hpp"
 #include "zeus/safety/transitions.hpp"
 
 namespace {
@@ -125,7 +126,7 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
   line("READY " + link.participant_id());
   zeus::safety::Mode mode = zeus::safety::Mode::kStandby;
   double speed_mps = 0.0, steer_rad = 0.0, accel_mps2 = 0.0;
-  std::uint8_t gear = zeus_msgs_msg_Gear_Constants_PARK;
+  zeus::vehicle::Gear gear = zeus::vehicle::Gear::kPark;
   std::int64_t last_command_ns = 0;
   char frame[] = "base_link";
   for (std::uint32_t step = 0; !g_stop; ++step) {
@@ -147,13 +148,13 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
       std::snprintf(text, sizeof text, "COMMAND %llu steer=%.4f accel=%.3f brake=%.3f gear=%s",
                     static_cast<unsigned long long>(c->command.sequence),
                     c->command.steer_angle_rad, c->command.accel_mps2, c->command.brake_decel_mps2,
-                    zeus::safety::to_string(c->command.gear));
+                    zeus::vehicle::to_string(c->command.gear));
       line(text);
       if (mode == zeus::safety::Mode::kEngaged) {
         steer_rad = c->command.steer_angle_rad;
         accel_mps2 = c->command.accel_mps2;
         if (c->command.gear != zeus::safety::Gear::kNone) {
-          gear = static_cast<std::uint8_t>(c->command.gear);
+          gear = c->command.gear;
         }
       }
     }
@@ -175,7 +176,7 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
       itf::set_text(s.header.frame_id, std::string(frame));
       s.speed_mps = speed_mps;
       s.steer_rad = steer_rad;
-      s.gear = gear;
+      s.gear = zeus::link::to_wire(gear);
       for (double& w : s.wheel_speed_mps) w = speed_mps;
       s.bywire_enabled = mode == zeus::safety::Mode::kEngaged;
       link.publish_vehicle_state(s);
@@ -235,7 +236,7 @@ int run_drive(const std::string& name, double rate_hz, int commands, int lease_m
       zeus::client::Command command;
       command.steer_rad = 0.01 * sent;
       command.accel_mps2 = 0.5;
-      command.gear = itf::Gear::kDrive;
+      command.gear = zeus::client::Gear::kDrive;
       car.send(command);
       if (++sent == commands) line("COMMANDS_DONE");
     }

@@ -123,11 +123,7 @@ TEST(InterfaceConfig, DomainFromEnvironment) {
   EXPECT_EQ(domain_from_env(5), 5u);
 }
 
-TEST(InterfaceNames, GearAndParticipantNames) {
-  EXPECT_EQ(gear_from_string("D"), Gear::kDrive);
-  EXPECT_EQ(gear_from_string("reverse"), Gear::kReverse);
-  EXPECT_EQ(gear_from_string("x"), std::nullopt);
-  EXPECT_STREQ(to_string(Gear::kPark), "P");
+TEST(InterfaceNames, ParticipantNames) {
   dds_guid_t guid{};
   guid.v[0] = 0xab;
   guid.v[15] = 0x01;

@@ -242,6 +242,39 @@ TEST_F(LinkRoundTrip, EveryRequestAndModeCrossesTheWire) {
   EXPECT_TRUE(car.take_warnings().empty());
 }
 
+// Every gear crosses the wire both ways: asked for in a command (the daemon side reads it as
+// itself, its log line names it), reported back in the vehicle state; no gear is "none".
+TEST_F(LinkRoundTrip, EveryGearCrossesTheWireBothWays) {
+  Client car(config("shifter"));
+  ASSERT_TRUE(car.wait_for_daemon(10s));
+  ASSERT_TRUE(car.arm());
+  ASSERT_TRUE(car.engage());
+  std::set<client::Gear> seen;
+  std::uint64_t sequence = 0;
+  for (const auto& name : vehicle::kGearNames) {
+    const auto gear = name.gear;
+    const bool change = gear != client::Gear::kNone;  // none: keep the gear (GEAR_UNCHANGED)
+    ASSERT_TRUE(car.send(command(0.0, 0.0, change ? std::optional(gear) : std::nullopt)));
+    sequence = car.next_sequence() - 1;
+    const std::string expected =
+        "COMMAND " + std::to_string(sequence) + " steer=0.0000 accel=0.000 brake=0.000 gear=";
+    const auto line = daemon_->wait_for_line(expected, 3s);
+    ASSERT_TRUE(line) << expected << "\n" << daemon_->history_text();
+    EXPECT_EQ(line->substr(line->find("gear=") + 5), name.letter) << *line;
+    if (!change) continue;
+    std::optional<client::VehicleState> state;
+    for (int i = 0; i < 300 && !(state && state->gear == gear); ++i) {
+      state = car.vehicle_state();
+      std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(state);
+    EXPECT_EQ(state->gear, gear) << name.letter << ": the car reports "
+                                 << vehicle::to_string(state->gear);
+    seen.insert(state->gear);
+  }
+  EXPECT_EQ(seen.size(), vehicle::kGearNames.size() - 1);  // every gear there is
+}
+
 TEST_F(LinkRoundTrip, SensorStreamsArriveFieldForField) {
   Client car(config("perception"));
   std::atomic<int> clouds{0}, images{0}, jpegs{0}, fixes{0}, velocities{0}, headings{0}, imus{0};

@@ -1,5 +1,5 @@
-// The core's modes and requests as wire codes: every value goes name -> value -> code -> value
-// -> name unchanged, and no other code is taken for one.
+// The core's modes, requests and gears as wire codes: every value goes name -> value -> code ->
+// value -> name unchanged, and no other code is taken for one.
 #include "zeus/link/wire_codes.hpp"
 
 #include <gtest/gtest.h>
@@ -49,11 +49,32 @@ TEST(WireCodes, EveryRequestRoundTripsThroughItsNameAndItsCode) {
   }
 }
 
+TEST(WireCodes, EveryGearRoundTripsThroughItsNamesAndItsCode) {
+  std::set<int> codes;
+  for (const auto& name : vehicle::kGearNames) {
+    const auto back = gear_from_wire(to_wire(*vehicle::parse_gear(name.letter)));
+    ASSERT_TRUE(back) << name.letter;
+    EXPECT_EQ(*back, name.gear) << name.letter;
+    EXPECT_STREQ(vehicle::to_string(*back), name.letter);
+    EXPECT_STREQ(vehicle::gear_word(*gear_from_wire(to_wire(*vehicle::parse_gear(name.word)))),
+                 name.word);
+    codes.insert(to_wire(name.gear));
+  }
+  EXPECT_EQ(codes.size(), vehicle::kGearNames.size());
+  EXPECT_FALSE(codes.contains(zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED));
+  for (int code = 0; code < 256; ++code) {
+    EXPECT_EQ(gear_from_wire(static_cast<std::uint8_t>(code)).has_value(), codes.contains(code))
+        << code;
+  }
+}
+
 TEST(WireCodes, TheIdlConstantsAreTheCodes) {
   EXPECT_EQ(to_wire(safety::Mode::kSafeStop), zeus_msgs_msg_Mode_Constants_SAFE_STOP);
   EXPECT_EQ(to_wire(safety::Request::kEstop), zeus_msgs_msg_Request_Constants_ESTOP);
   EXPECT_EQ(mode_from_wire(zeus_msgs_msg_Mode_Constants_FAULT), safety::Mode::kFault);
   EXPECT_EQ(request_from_wire(zeus_msgs_msg_Request_Constants_ARM), safety::Request::kArm);
+  EXPECT_EQ(to_wire(vehicle::Gear::kDrive), zeus_msgs_msg_Gear_Constants_DRIVE);
+  EXPECT_EQ(gear_from_wire(zeus_msgs_msg_Gear_Constants_UNKNOWN), vehicle::Gear::kNone);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 # Vehicle profiles: loading/validation, the zeus_dbw wire format both ways, the frame-level
 # property test through the real safety core, and the GM profile on opendbc's DBC (corpus).
 zeus_gtest(NAME zeus_vehicle_tests
-  SOURCES profile_test.cpp codec_test.cpp
+  SOURCES profile_test.cpp codec_test.cpp gear_test.cpp
   LIBS zeus_vehicle_adapter zeus_test_common
   LABELS unit)
 zeus_gtest(NAME zeus_vehicle_property_tests

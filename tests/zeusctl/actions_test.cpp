@@ -26,7 +26,7 @@ TEST(Actions, ChainWithRepeatedStepsKeepsOrderAndValues) {
   EXPECT_EQ(c.actions[4].verb, Verb::kSteer);
   EXPECT_DOUBLE_EQ(c.actions[4].value, -2.5);
   EXPECT_DOUBLE_EQ(c.actions[5].value, 2.0);
-  EXPECT_EQ(c.actions[6].gear, interface::Gear::kDrive);
+  EXPECT_EQ(c.actions[6].gear, vehicle::Gear::kDrive);
   EXPECT_DOUBLE_EQ(c.actions[7].value, 0.5);
   EXPECT_EQ(c.actions[8].verb, Verb::kEstop);
 }
@@ -59,6 +59,8 @@ TEST(Actions, UsageErrorsNameTheWordAndDropTheWholeChain) {
   EXPECT_EQ(parse("steer nan").error, "steer: 'nan' is not a number (degrees)");
   EXPECT_EQ(parse("steer 5x").error, "steer: '5x' is not a number (degrees)");
   EXPECT_EQ(parse("gear X").error, "gear: expected P, R, N or D, got 'X'");
+  EXPECT_EQ(parse("gear none").error, "gear: expected P, R, N or D, got 'none'");  // no gear
+  EXPECT_EQ(parse("gear Reverse").actions.at(0).gear, vehicle::Gear::kReverse);
   EXPECT_EQ(parse("gear").error, "gear: expected P, R, N or D");
   EXPECT_EQ(parse("hold --for").error, "hold: expected a value in [0, 3600] seconds");
   EXPECT_EQ(parse("").error, "no action given");

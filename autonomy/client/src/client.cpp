@@ -39,7 +39,7 @@ VehicleState from_wire(const itf::VehicleState& w) {
   s.speed_mps = w.speed_mps;
   s.steer_rad = w.steer_rad;
   s.steer_rate_radps = w.steer_rate_radps;
-  s.gear = static_cast<Gear>(w.gear);
+  s.gear = link::gear_from_wire(w.gear).value_or(Gear::kNone);
   s.throttle_fraction = w.throttle_fraction;
   s.brake_fraction = w.brake_fraction;
   for (int i = 0; i < 4; ++i) s.wheel_speed_mps[i] = w.wheel_speed_mps[i];
@@ -462,7 +462,7 @@ bool Client::send(const Command& c) {
     w.accel_mps2 = c.accel_mps2;
   }
   w.brake_fraction = c.brake_fraction;
-  w.gear = c.gear ? static_cast<std::uint8_t>(*c.gear) : itf::kGearUnchanged;
+  w.gear = c.gear ? link::to_wire(*c.gear) : itf::kGearUnchanged;
   return send_wire(w);
 }
 

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <map>
 
-#include "zeus/interface/names.hpp"
-
 namespace zeus::zeusctl {
 
 namespace {
@@ -80,8 +78,10 @@ class Parser {
     if (verb == "gear") {
       a.verb = Verb::kGear;
       if (i_ >= w_.size()) return "gear: expected P, R, N or D";
-      const auto g = interface::gear_from_string(w_[i_]);
-      if (!g) return fmt::format("gear: expected P, R, N or D, got '{}'", w_[i_]);
+      const auto g = vehicle::parse_gear(w_[i_]);
+      if (!g || *g == vehicle::Gear::kNone) {
+        return fmt::format("gear: expected P, R, N or D, got '{}'", w_[i_]);
+      }
       a.gear = *g;
       ++i_;
       return {};

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "zeus/interface/messages.hpp"
+#include "zeus/vehicle/gear.hpp"
 
 namespace zeus::zeusctl {
 
@@ -34,7 +34,7 @@ enum class Verb {
 struct Action {
   Verb verb = Verb::kStatus;
   double value = 0.0;
-  interface::Gear gear = interface::Gear::kUnknown;
+  vehicle::Gear gear = vehicle::Gear::kNone;
   double watch_hz = 10.0;
   int watch_count = 0;  // 0 = until Ctrl-C
   // estop/disengage/reset --local [--socket PATH]: through zeusd's local socket, not DDS.

@@ -8,7 +8,6 @@
 
 #include "view.hpp"
 #include "zeus/hal/clock.hpp"
-#include "zeus/interface/names.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::zeusctl {
@@ -297,13 +296,13 @@ int Session::await_accepted(const std::string& what, const ManualCommand& m,
   return kNoDaemon;
 }
 
-int Session::wait_for_gear(itf::Gear gear) {
+int Session::wait_for_gear(vehicle::Gear gear) {
   const auto deadline = Clock::now() + kGearTimeout;
   std::string why;
   while (Clock::now() < deadline && !g_interrupted) {
     const auto v = client_.vehicle_state();
     if (v && v->gear == gear) {
-      std::cout << "gear: vehicle in " << itf::to_string(gear) << "\n";
+      std::cout << "gear: vehicle in " << vehicle::to_string(gear) << "\n";
       return kOk;
     }
     if (!still_engaged(why)) {
@@ -323,7 +322,7 @@ int Session::wait_for_gear(itf::Gear gear) {
   std::cout << fmt::format(
       "gear: refused: the vehicle is still in {} after {} s (zeusd shifts only at standstill "
       "with the brake held; speed {:.2f} m/s, brake {:.2f})\n",
-      v ? itf::to_string(v->gear) : "?",
+      v ? vehicle::to_string(v->gear) : "?",
       std::chrono::duration_cast<std::chrono::seconds>(kGearTimeout).count(),
       v ? v->speed_mps : 0.0, brake);
   return kRefused;
@@ -499,7 +498,7 @@ std::string Session::supervisor() const {
 std::string Session::describe(const ManualCommand& m) const {
   return fmt::format("steer {:.1f} deg, accel {:g} m/s^2, brake {:g}{}", m.steer_deg, m.accel_mps2,
                      m.brake_fraction,
-                     m.gear ? fmt::format(", gear {}", itf::to_string(*m.gear)) : "");
+                     m.gear ? fmt::format(", gear {}", vehicle::to_string(*m.gear)) : "");
 }
 
 // False once a status stamped well after our engage shows another mode (watchdog, override,

@@ -25,8 +25,8 @@ extern std::atomic<bool> g_interrupted;
 struct ManualCommand {
   double steer_deg = 0.0;
   double accel_mps2 = 0.0;
-  double brake_fraction = 0.5;          // held at first: engaging must not roll, shifting needs it
-  std::optional<interface::Gear> gear;  // asked for until the vehicle reports it
+  double brake_fraction = 0.5;        // held at first: engaging must not roll, shifting needs it
+  std::optional<vehicle::Gear> gear;  // asked for until the vehicle reports it
 };
 
 class Session {
@@ -52,7 +52,7 @@ class Session {
   int await_accepted(const std::string& what, const ManualCommand& m,
                      std::uint64_t rejections_before, std::uint64_t accepted_before,
                      std::int64_t after_ns);
-  int wait_for_gear(interface::Gear gear);
+  int wait_for_gear(vehicle::Gear gear);
   int hold(double seconds);
   int status();
   int watch(const Action& action);

@@ -4,7 +4,6 @@
 
 #include <cmath>
 
-#include "zeus/interface/names.hpp"
 #include "zeus/interface/text.hpp"
 
 namespace zeus::zeusctl {
@@ -66,10 +65,9 @@ std::string render_status(const std::optional<client::Status>& status,
     out += "vehicle     (no state received)\n";
   } else {
     const auto& v = *state;
-    out +=
-        fmt::format("vehicle     speed {:.2f} m/s  steering {:.2f} deg ({:.2f} deg/s)  gear {}\n",
-                    v.speed_mps, v.steer_rad * 180.0 / M_PI, v.steer_rate_radps * 180.0 / M_PI,
-                    interface::to_string(v.gear));
+    out += fmt::format(
+        "vehicle     speed {:.2f} m/s  steering {:.2f} deg ({:.2f} deg/s)  gear {}\n", v.speed_mps,
+        v.steer_rad * 180.0 / M_PI, v.steer_rate_radps * 180.0 / M_PI, vehicle::to_string(v.gear));
     out += fmt::format("            throttle {:.2f}  brake {:.2f}  by-wire {}{}{}\n",
                        v.throttle_fraction, v.brake_fraction, v.bywire_enabled ? "on" : "off",
                        v.bywire_fault ? "  ECU FAULT" : "",

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "zeus/link/wire_codes.hpp"
 #include "zeus/safety/limits.hpp"
 
 namespace zeus::link {
@@ -70,24 +71,12 @@ std::variant<safety::Command, AdapterError> to_safety_command(const interface::C
   }
   out.brake_decel_mps2 = wire.brake_fraction * config.full_brake_decel_mps2;
 
-  switch (wire.gear) {
-    case zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED:
-      out.gear = safety::Gear::kNone;
-      break;
-    case zeus_msgs_msg_Gear_Constants_PARK:
-      out.gear = safety::Gear::kPark;
-      break;
-    case zeus_msgs_msg_Gear_Constants_REVERSE:
-      out.gear = safety::Gear::kReverse;
-      break;
-    case zeus_msgs_msg_Gear_Constants_NEUTRAL:
-      out.gear = safety::Gear::kNeutral;
-      break;
-    case zeus_msgs_msg_Gear_Constants_DRIVE:
-      out.gear = safety::Gear::kDrive;
-      break;
-    default:
+  if (wire.gear != zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED) {
+    const auto gear = gear_from_wire(wire.gear);
+    if (!gear || *gear == safety::Gear::kNone) {
       return error("gear", wire.gear, "expected P, R, N, D or unchanged (255)");
+    }
+    out.gear = *gear;
   }
   return out;
 }

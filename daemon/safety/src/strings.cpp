@@ -38,22 +38,6 @@ std::optional<Mode> parse_mode(std::string_view name) {
   return by_name(kModes, name);
 }
 
-const char* to_string(Gear gear) {
-  switch (gear) {
-    case Gear::kNone:
-      return "none";
-    case Gear::kPark:
-      return "P";
-    case Gear::kReverse:
-      return "R";
-    case Gear::kNeutral:
-      return "N";
-    case Gear::kDrive:
-      return "D";
-  }
-  return "?";
-}
-
 const char* to_string(BusHealth health) {
   switch (health) {
     case BusHealth::kOk:

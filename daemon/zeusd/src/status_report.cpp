@@ -5,6 +5,7 @@
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
+#include "zeus/link/wire_codes.hpp"
 
 namespace zeus::daemon {
 
@@ -36,7 +37,7 @@ interface::VehicleState StatusReport::vehicle_state(const safety::VehicleReport&
   state.speed_mps = report.speed_mps;
   state.steer_rad = report.steer_angle_rad;
   state.steer_rate_radps = report.steer_rate_radps;
-  state.gear = static_cast<std::uint8_t>(report.gear);  // same numbering as Gear_Constants
+  state.gear = link::to_wire(report.gear);
   state.throttle_fraction = report.accel_pedal;
   state.brake_fraction = report.brake_pedal;
   for (std::size_t i = 0; i < 4; ++i) state.wheel_speed_mps[i] = report.wheel_speed_mps[i];
@@ -79,7 +80,7 @@ std::string StatusReport::line(const safety::State& state, const safety::Outputs
       "cmds={} rejected={} clamps={} timeouts={} overrides={} overruns={} max_work_us={} "
       "rx={} tx={} tx_failed={} recording={}",
       safety::to_string(state.mode), r ? r->speed_mps : 0.0, r ? r->steer_angle_rad : 0.0,
-      safety::to_string(r ? r->gear : safety::Gear::kNone), outputs.actuation.enable,
+      vehicle::to_string(r ? r->gear : safety::Gear::kNone), outputs.actuation.enable,
       outputs.command_age_ns < 0 ? -1 : outputs.command_age_ns / 1'000'000,
       fault_names(state.latched), c.commands_accepted, c.commands_rejected, clamp_events_,
       c.command_timeouts, c.overrides, loop.overruns, loop.max_work_ns / 1000, bus.rx_frames,

@@ -35,14 +35,8 @@ class Loader : ProfileReader {
 };
 
 int gear_value(std::string_view name) {
-  static constexpr std::pair<std::string_view, Gear> kNames[] = {
-      {"none", Gear::kNone},       {"park", Gear::kPark},   {"reverse", Gear::kReverse},
-      {"neutral", Gear::kNeutral}, {"drive", Gear::kDrive},
-  };
-  for (const auto& [n, gear] : kNames) {
-    if (n == name) return static_cast<int>(gear);
-  }
-  return -1;
+  const auto gear = parse_gear(name);
+  return gear ? static_cast<int>(*gear) : -1;
 }
 
 int brake_state_value(std::string_view name) {

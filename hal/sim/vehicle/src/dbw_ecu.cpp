@@ -222,7 +222,7 @@ ActuatorRequest DbwEcu::request() const {
     }
     if (has(CommandQuantity::kGear)) {
       const auto g = std::lround(v[idx(CommandQuantity::kGear)]);
-      if (g >= 0 && g <= 4) r.gear_request = static_cast<Gear>(g);
+      if (g >= 0 && g < vehicle::kGearCount) r.gear_request = static_cast<Gear>(g);
     }
   }
   return r;

@@ -217,7 +217,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10.0, 10000.0))
       ->capture_default_str();
   cli.add_option("--initial-gear", initial_gear, "park, reverse, neutral or drive")
-      ->check(CLI::IsMember({"park", "reverse", "neutral", "drive"}))
+      ->check([](const std::string& text) -> std::string {
+        const auto gear = zeus::vehicle::parse_gear(text);
+        if (gear && *gear != zeus::vehicle::Gear::kNone) return {};
+        return "expected park, reverse, neutral or drive, got '" + text + "'";
+      })
       ->capture_default_str();
   cli.add_option("--duration-s", duration_s, "exit after this long (0 = run until signalled)");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error")
@@ -249,10 +253,7 @@ int main(int argc, char** argv) {
   zeus::sim_vehicle::SimOptions options;
   options.ecu.command_timeout_ns = static_cast<std::int64_t>(ecu_timeout_ms * 1e6);
   options.ecu.override_steer_torque_nm = profile.ecu.override_steer_torque_nm;
-  for (const auto g : {zeus::sim_vehicle::Gear::kPark, zeus::sim_vehicle::Gear::kReverse,
-                       zeus::sim_vehicle::Gear::kNeutral, zeus::sim_vehicle::Gear::kDrive}) {
-    if (initial_gear == zeus::sim_vehicle::to_string(g)) options.initial_gear = g;
-  }
+  options.initial_gear = *zeus::vehicle::parse_gear(initial_gear);  // checked by the option
   const std::int64_t start_ns = zeus::hal::monotonic_ns();
   Simulator sim(profile, options, start_ns);
   App app{sim, *bus, lockstep, false, {}, 0};

@@ -12,13 +12,6 @@ namespace {
 
 using nlohmann::json;
 
-std::optional<Gear> parse_gear(const std::string& name) {
-  for (const auto g : {Gear::kNone, Gear::kPark, Gear::kReverse, Gear::kNeutral, Gear::kDrive}) {
-    if (name == to_string(g)) return g;
-  }
-  return std::nullopt;
-}
-
 std::optional<can::BusState> parse_bus_state(const std::string& name) {
   if (name == "error_warning") return can::BusState::kErrorWarning;
   if (name == "error_passive") return can::BusState::kErrorPassive;
@@ -234,7 +227,7 @@ json Simulator::handle(const json& request, std::int64_t now_ns) {
     const auto yaw = number(request, "yaw_rad", s.yaw_rad, problem);
     if (!speed || !x || !y || !yaw) return error(problem);
     if (request.contains("gear")) {
-      const auto gear = parse_gear(request.value("gear", std::string()));
+      const auto gear = vehicle::parse_gear(request.value("gear", std::string()));
       if (!gear || *gear == Gear::kNone) {
         return error("'gear' must be park, reverse, neutral or drive");
       }
@@ -269,7 +262,7 @@ json Simulator::state_json() const {
       {"steer_rate_radps", s.steer_rate_radps},
       {"brake_mps2", s.brake_mps2},
       {"propulsion_mps2", s.propulsion_mps2},
-      {"gear", to_string(s.gear)},
+      {"gear", vehicle::gear_word(s.gear)},
       {"standstill", model_.at_standstill()},
       {"distance_m", s.distance_m},
       {"ecu",
@@ -293,7 +286,7 @@ json Simulator::state_json() const {
         {"brake_active", req.brake_active},
         {"brake_decel_mps2", req.brake_decel_mps2},
         {"brake_hold", req.brake_hold},
-        {"gear", to_string(req.gear_request)}}},
+        {"gear", vehicle::gear_word(req.gear_request)}}},
       {"driver",
        {{"steer_torque_nm", injection_.driver.steer_torque_nm},
         {"accel_pedal_pct", injection_.driver.accel_pedal_pct},

@@ -36,22 +36,6 @@ double gear_direction(Gear gear) {
 
 }  // namespace
 
-const char* to_string(Gear gear) {
-  switch (gear) {
-    case Gear::kNone:
-      return "none";
-    case Gear::kPark:
-      return "park";
-    case Gear::kReverse:
-      return "reverse";
-    case Gear::kNeutral:
-      return "neutral";
-    case Gear::kDrive:
-      return "drive";
-  }
-  return "?";
-}
-
 VehicleModel::VehicleModel(VehicleParams params) : params_(params) {
   const auto delay_steps =
       static_cast<std::size_t>(std::lround(params_.propulsion_delay_s / kSubstepS));

@@ -32,14 +32,15 @@
 #include "zeus/interface/qos.hpp"
 #include "zeus/safety/command.hpp"
 #include "zeus/safety/types.hpp"
+#include "zeus/vehicle/gear.hpp"
 
 namespace zeus::client {
 
-// The safety supervisor's own vocabulary: its modes and the requests it takes (names:
-// safety::to_string / parse_mode / parse_request).
-using interface::Gear;
+// The supervisor's vocabulary: its modes and the requests it takes (names: safety::to_string,
+// parse_mode, parse_request), and the car's gears (vehicle::to_string, parse_gear).
 using safety::Mode;
 using safety::Request;
+using vehicle::Gear;
 
 struct ClientConfig {
   std::string name = "client";  // shown in status as the commander's name
@@ -95,7 +96,7 @@ struct VehicleState {
   double speed_mps = 0.0;
   double steer_rad = 0.0;
   double steer_rate_radps = 0.0;
-  Gear gear = Gear::kUnknown;
+  Gear gear = Gear::kNone;  // also for a code this client does not know
   double throttle_fraction = 0.0;
   double brake_fraction = 0.0;
   double wheel_speed_mps[4] = {};

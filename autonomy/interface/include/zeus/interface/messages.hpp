@@ -34,14 +34,7 @@ using Reply = zeus_msgs_msg_dds__Reply_;
 using Heartbeat = zeus_msgs_msg_dds__Heartbeat_;
 using GnssHeading = zeus_msgs_msg_dds__GnssHeading_;
 
-// Gear codes as a C++ enum (values are the IDL constants).
-enum class Gear : std::uint8_t {
-  kUnknown = zeus_msgs_msg_Gear_Constants_UNKNOWN,
-  kPark = zeus_msgs_msg_Gear_Constants_PARK,
-  kReverse = zeus_msgs_msg_Gear_Constants_REVERSE,
-  kNeutral = zeus_msgs_msg_Gear_Constants_NEUTRAL,
-  kDrive = zeus_msgs_msg_Gear_Constants_DRIVE,
-};
+// Command.gear: keep the current gear (the other codes are Gear_Constants).
 inline constexpr std::uint8_t kGearUnchanged = zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED;
 
 template <class T>

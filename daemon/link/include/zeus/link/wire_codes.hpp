@@ -1,8 +1,7 @@
-// The safety core's vocabulary on the wire. The IDL carries each of the core's enums as a uint8
-// whose named constants (zeus_msgs.idl) are the enum's own values, so converting is a cast,
-// checked here once at compile time for every value; a code read off the wire is a value only
-// if it is one of the enum's. Used by both ends of the link: zeusd (DaemonLink) and the client
-// library.
+// The safety core's vocabulary on the wire: modes, requests and gears. The IDL carries each enum
+// as a uint8 whose named constants (zeus_msgs.idl) are the enum's own values, so converting is a
+// cast, checked here once at compile time for every value; a code read off the wire is a value
+// only if it is one of the enum's. Used by both ends of the link: zeusd and the client library.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +10,7 @@
 #include "zeus/interface/messages.hpp"
 #include "zeus/safety/command.hpp"
 #include "zeus/safety/types.hpp"
+#include "zeus/vehicle/gear.hpp"
 
 namespace zeus::link {
 
@@ -37,11 +37,23 @@ static_assert(detail::is_code(safety::Request::kReset, zeus_msgs_msg_Request_Con
 static_assert(detail::is_code(safety::Request::kEstop, zeus_msgs_msg_Request_Constants_ESTOP));
 static_assert(safety::kRequests.size() == 6, "a new request needs its Request_Constants code");
 
+static_assert(detail::is_code(vehicle::Gear::kNone, zeus_msgs_msg_Gear_Constants_UNKNOWN));
+static_assert(detail::is_code(vehicle::Gear::kPark, zeus_msgs_msg_Gear_Constants_PARK));
+static_assert(detail::is_code(vehicle::Gear::kReverse, zeus_msgs_msg_Gear_Constants_REVERSE));
+static_assert(detail::is_code(vehicle::Gear::kNeutral, zeus_msgs_msg_Gear_Constants_NEUTRAL));
+static_assert(detail::is_code(vehicle::Gear::kDrive, zeus_msgs_msg_Gear_Constants_DRIVE));
+static_assert(vehicle::kGearNames.size() == 5, "a new gear needs its Gear_Constants code");
+// Command.gear's "keep the current gear" is no gear's code.
+static_assert(zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED >= vehicle::kGearCount);
+
 constexpr std::uint8_t to_wire(safety::Mode mode) {
   return static_cast<std::uint8_t>(mode);
 }
 constexpr std::uint8_t to_wire(safety::Request request) {
   return static_cast<std::uint8_t>(request);
+}
+constexpr std::uint8_t to_wire(vehicle::Gear gear) {
+  return static_cast<std::uint8_t>(gear);
 }
 
 constexpr std::optional<safety::Mode> mode_from_wire(std::uint8_t code) {
@@ -53,6 +65,13 @@ constexpr std::optional<safety::Mode> mode_from_wire(std::uint8_t code) {
 constexpr std::optional<safety::Request> request_from_wire(std::uint8_t code) {
   for (const auto request : safety::kRequests) {
     if (to_wire(request) == code) return request;
+  }
+  return std::nullopt;
+}
+// Gear_Constants only (UNKNOWN is kNone); Command.gear's GEAR_UNCHANGED is the caller's to read.
+constexpr std::optional<vehicle::Gear> gear_from_wire(std::uint8_t code) {
+  for (const auto& name : vehicle::kGearNames) {
+    if (to_wire(name.gear) == code) return name.gear;
   }
   return std::nullopt;
 }

@@ -30,7 +30,8 @@ constexpr int kModeCount = 5;
 inline constexpr std::array<Mode, kModeCount> kModes{Mode::kStandby, Mode::kArmed, Mode::kEngaged,
                                                      Mode::kSafeStop, Mode::kFault};
 
-// The gear vocabulary is the car's (zeus/vehicle/gear.hpp): one numbering for frames and core.
+// The gear vocabulary is the car's (zeus/vehicle/gear.hpp): one numbering for frames, core and
+// wire, and one name table (vehicle::to_string, found for safety::Gear by argument lookup).
 using Gear = vehicle::Gear;
 using vehicle::kGearCount;
 
@@ -42,7 +43,6 @@ constexpr int kBusHealthCount = 4;
 // exactly that name back.
 const char* to_string(Mode mode);
 std::optional<Mode> parse_mode(std::string_view name);
-const char* to_string(Gear gear);
 const char* to_string(BusHealth health);
 
 }  // namespace zeus::safety

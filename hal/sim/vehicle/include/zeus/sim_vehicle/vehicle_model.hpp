@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <deque>
 
+#include "zeus/vehicle/gear.hpp"
+
 namespace zeus::sim_vehicle {
 
-enum class Gear : std::uint8_t { kNone = 0, kPark = 1, kReverse = 2, kNeutral = 3, kDrive = 4 };
-const char* to_string(Gear gear);
+// The car's one gear enum (its names: vehicle::to_string, gear_word, parse_gear).
+using Gear = vehicle::Gear;
 
 struct VehicleParams {
   double wheelbase_m = 2.7;
