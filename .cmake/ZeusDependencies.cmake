@@ -39,6 +39,15 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # expat: the LIDAR driver reads Velodyne db.xml calibrations with it.
 find_package(EXPAT REQUIRED)
+# libosmium (header only): the world simulator reads OSM maps (XML, PBF, gzip/bzip2 compressed)
+# through osmium/io/any_input.hpp, which needs expat, zlib and bzip2 (protozero comes with it).
+find_path(OSMIUM_INCLUDE_DIR osmium/io/any_input.hpp REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+add_library(zeus_osmium INTERFACE)
+target_include_directories(zeus_osmium SYSTEM INTERFACE ${OSMIUM_INCLUDE_DIR})
+target_link_libraries(zeus_osmium INTERFACE EXPAT::EXPAT ZLIB::ZLIB BZip2::BZip2 Threads::Threads)
+add_library(zeus::osmium ALIAS zeus_osmium)
 
 # PCL exports plain variables; wrap them so targets can link one name.
 add_library(zeus_pcl INTERFACE)
