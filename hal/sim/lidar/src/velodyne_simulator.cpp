@@ -70,9 +70,7 @@ VelodyneSimulator::Encoded VelodyneSimulator::encode_return(int laser,
           add_scaled(origin, unit, hit->distance_m)};
 }
 
-void VelodyneSimulator::data_packet(std::int64_t utc_ns,
-                                    std::span<std::uint8_t, lidar::kDataPacketBytes> out,
-                                    std::vector<TruthReturn>* truth) {
+lidar::DataPacket VelodyneSimulator::packet_frame(std::int64_t utc_ns) const {
   const lidar::ModelTiming timing = lidar::timing(config_.model);
   const bool hdl64 = lidar::is_hdl64(config_.model);
   const bool dual = !hdl64 && config_.return_mode == lidar::ReturnMode::kDual;
@@ -110,6 +108,13 @@ void VelodyneSimulator::data_packet(std::int64_t utc_ns,
       block.flag = (hdl64 && k == 1) ? lidar::kLowerBlockFlag : lidar::kUpperBlockFlag;
     }
   }
+  return packet;
+}
+
+void VelodyneSimulator::data_packet(std::int64_t utc_ns,
+                                    std::span<std::uint8_t, lidar::kDataPacketBytes> out,
+                                    std::vector<TruthReturn>* truth) {
+  lidar::DataPacket packet = packet_frame(utc_ns);
   lidar::FiringAzimuths azimuths;
   geometry_.firing_azimuths(packet, azimuths);
   for (int b = 0; b < lidar::kBlocksPerPacket; ++b) {

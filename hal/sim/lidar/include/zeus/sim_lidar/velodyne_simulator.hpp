@@ -44,6 +44,9 @@ class VelodyneSimulator {
   // `truth` is given (slow path, no cache).
   void data_packet(std::int64_t utc_ns, std::span<std::uint8_t, lidar::kDataPacketBytes> out,
                    std::vector<TruthReturn>* truth = nullptr);
+  // The data packet at `utc_ns` without returns: timestamp, factory bytes, block flags and
+  // azimuths as the spinning sensor fills them (other renderers fill the returns).
+  lidar::DataPacket packet_frame(std::int64_t utc_ns) const;
   // Position packet at `utc_ns`: timestamp, PPS locked, a $GPRMC at the given place.
   void position_packet(std::int64_t utc_ns, double lat_deg, double lon_deg,
                        std::span<std::uint8_t, lidar::kPositionPacketBytes> out) const;
