@@ -5,3 +5,4 @@ zeus_gtest(NAME zeus_sim_world_unit_tests
 zeus_gtest(NAME zeus_sim_world_corpus_tests
   SOURCES lidar_corpus_test.cpp
   LIBS zeus_sim_world LABELS corpus)
+zeus_benchmark(NAME bench_sim_world SOURCES ../bench/bench_sim_world.cpp LIBS zeus_sim_world)
