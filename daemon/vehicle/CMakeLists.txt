@@ -9,4 +9,4 @@ zeus_library(NAME zeus_vehicle_adapter
     src/decoder.cpp
     src/tx_decoder.cpp
   PUBLIC_LIBS zeus_vehicle zeus_safety zeus_dbc
-  PRIVATE_LIBS yaml-cpp fmt::fmt)
+  PRIVATE_LIBS zeus_hal_config yaml-cpp fmt::fmt)

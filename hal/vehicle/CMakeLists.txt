@@ -8,10 +8,11 @@ zeus_library(NAME zeus_vehicle
     src/quantity.cpp
     src/field.cpp
     src/profile.cpp
+    src/profile_reader.cpp
     src/message_index.cpp
     src/frames.cpp
     src/ecu.cpp
-  PUBLIC_LIBS zeus_dbc zeus_vehicle_gear
+  PUBLIC_LIBS zeus_dbc zeus_vehicle_gear zeus_hal_config
   PRIVATE_LIBS yaml-cpp fmt::fmt)
 target_compile_definitions(zeus_vehicle PRIVATE
   ZEUS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/daemon/profiles")

@@ -9,8 +9,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "zeus/hal/yaml_reader.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/safety/limit_table.hpp"
 #include "zeus/vehicle/profile_reader.hpp"
@@ -18,110 +20,123 @@
 namespace zeus::vehicle_adapter {
 namespace {
 
+using hal::YamlList;
+using hal::YamlMap;
 using vehicle::CommandQuantity;
+using vehicle::fail_at;
 using vehicle::MessageSpec;
 using vehicle::ReportQuantity;
 
 // The safety core's sections of a profile file whose car's side is already loaded: the same
 // file, read again with the same strict reader.
-class Loader : vehicle::ProfileReader {
+class Loader {
  public:
-  using vehicle::ProfileReader::ProfileReader;
+  explicit Loader(const std::filesystem::path& path) : file_(path.string()), path_(path) {}
 
   SafetyProfile load(vehicle::Profile car);
 
  private:
-  void load_table_limits(const YAML::Node& root, safety::Limits& limits) const;
-  void load_steer_rate_table(const YAML::Node& table, safety::Limits& limits) const;
-  void load_hooks(const YAML::Node& node, safety::Limits& limits) const;
+  void load_table_limits(YamlMap& root, safety::Limits& limits) const;
+  void load_steer_rate_table(const YamlList& table, safety::Limits& limits) const;
+  static void load_hooks(YamlMap& hooks, safety::Limits& limits);
   void bind_torque_frame(const YAML::Node& root, SafetyProfile& profile) const;
   void check_core_capacity(const YAML::Node& root, const vehicle::Profile& car) const;
+
+  std::string file_;
+  std::filesystem::path path_;
 };
 
 // The sections of the limit table (limits:, longitudinal:): their keys are the table's, each
 // value is read in the unit the table gives, and every limit is checked against its range at
 // its own key once all are read (some ranges depend on other limits).
-void Loader::load_table_limits(const YAML::Node& root, safety::Limits& limits) const {
-  for (const std::string_view section : {"limits", "longitudinal"}) {
-    const auto node = root[std::string(section)];
-    if (!node) continue;
-    require_map(node, std::string(section));
-    std::vector<std::string_view> allowed;
+void Loader::load_table_limits(YamlMap& root, safety::Limits& limits) const {
+  std::vector<std::pair<std::string_view, YamlMap>> sections;
+  for (const std::string_view name : {"limits", "longitudinal"}) {
+    auto section = root.map(name);
+    if (!section) continue;
     for (const auto& spec : safety::kLimitTable) {
-      if (spec.section == section) allowed.push_back(spec.key);
+      if (spec.section == name) section->child(spec.key);
     }
-    if (section == "limits") allowed.push_back("steer_rate_table");  // a list, read below
-    only_keys(node, std::string(section), allowed);
+    if (name == "limits") {
+      if (const auto table = section->list("steer_rate_table")) {
+        load_steer_rate_table(*table, limits);
+      }
+    }
+    section->finish();
+    sections.emplace_back(name, std::move(*section));
   }
+  const auto section_of = [&](std::string_view name) -> YamlMap* {
+    for (auto& [n, map] : sections) {
+      if (n == name) return &map;
+    }
+    return nullptr;
+  };
 
   safety::LimitValues values = safety::limit_values(limits);  // the defaults
   std::array<std::optional<YAML::Node>, safety::kLimitCount> written;
   for (std::size_t i = 0; i < safety::kLimitCount; ++i) {
     const auto& spec = safety::kLimitTable[i];
-    const auto section = root[std::string(spec.section)];
-    if (!section || !section[std::string(spec.key)]) continue;
-    const auto node = section[std::string(spec.key)];
-    const std::string key = fmt::format("{}.{}", spec.section, spec.key);
-    const double value = spec.whole ? static_cast<double>(integer(node, key)) : number(node, key);
+    YamlMap* section = section_of(spec.section);
+    if (!section) continue;
+    double value = 0.0;
+    if (spec.whole) {
+      std::int64_t whole = 0;
+      if (!vehicle::whole_number(*section, spec.key, whole)) continue;
+      value = static_cast<double>(whole);
+    } else if (!section->number(spec.key, value)) {
+      continue;
+    }
     values[i] = value * spec.to_member;
-    written[i].emplace(node);
+    written[i].emplace(section->child(spec.key));
   }
   for (std::size_t i = 0; i < safety::kLimitCount; ++i) {
     const auto problem = safety::check_limit(i, values);
     if (!problem) continue;
+    // The problem states the value in the table's unit: it is not repeated.
     const auto& spec = safety::kLimitTable[i];
     const std::string key = fmt::format("{}.{}", spec.section, spec.key);
-    if (written[i]) fail(*written[i], key, *problem);
+    if (written[i]) fail_at(file_, *written[i], key, *problem);
     // Not in the file: its default is out of the range another limit of the file set.
-    const auto section = root[std::string(spec.section)];
-    fail(section ? section : root, key, *problem + " (not in the file: the default)");
+    const YamlMap* section = section_of(spec.section);
+    fail_at(file_, section ? section->node() : root.node(), key,
+            *problem + " (not in the file: the default)");
   }
   safety::set_limits(values, limits);
 }
 
-void Loader::load_steer_rate_table(const YAML::Node& table, safety::Limits& l) const {
-  if (!table.IsSequence() || table.size() == 0) {
-    fail(table, "limits.steer_rate_table", "expected a list of [speed_mps, max_rate_radps]");
-  }
+void Loader::load_steer_rate_table(const YamlList& table, safety::Limits& l) const {
+  if (table.size() == 0) table.fail("expected a list of [speed_mps, max_rate_radps]");
   l.steer_rate_table.clear();
-  for (const auto& point : table) {
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const YAML::Node point = table.node()[i];
     if (!point.IsSequence() || point.size() != 2) {
-      fail(point, "limits.steer_rate_table",
-           fmt::format("expected [speed_mps, max_rate_radps], found {}", text(point)));
+      table.fail(i, "expected [speed_mps, max_rate_radps]");
     }
-    l.steer_rate_table.push_back(
-        {number(point[0], "limits.steer_rate_table"), number(point[1], "limits.steer_rate_table")});
+    const YamlList pair(file_, point, table.key_path(i));
+    l.steer_rate_table.push_back({pair.number(0), pair.number(1)});
   }
 }
 
 // The hook configures the safety core's torque rule (Limits::steer_torque); the torque frame's
 // period is filled once the command messages are known.
-void Loader::load_hooks(const YAML::Node& node, safety::Limits& limits) const {
-  require_map(node, "hooks");
-  only_keys(node, "hooks", {"steer_torque_from_angle"});
-  if (const auto h = node["steer_torque_from_angle"]) {
-    const std::string key = "hooks.steer_torque_from_angle";
-    require_map(h, key);
-    only_keys(h, key,
-              {"kp_per_rad", "max_torque", "max_rate_up", "max_rate_down", "driver_allowance",
-               "driver_factor", "driver_torque_per_nm"});
+void Loader::load_hooks(YamlMap& hooks, safety::Limits& limits) {
+  if (auto h = hooks.map("steer_torque_from_angle")) {
     safety::SteerTorqueLimits hook;
-    const auto need = [&](const char* name, double& out, bool positive) {
-      if (!h[name]) fail(h, key, fmt::format("needs '{}'", name));
-      out = number(h[name], key + "." + name);
-      if (positive && !(out > 0.0)) {
-        fail(h[name], key + "." + name, fmt::format("must be > 0, found {}", out));
-      }
+    const auto read = [&](const char* name, double& out, bool required, bool positive) {
+      if (required) h->require(name);
+      if (h->number(name, out) && positive && !(out > 0.0)) h->fail(name, "must be > 0");
     };
-    need("kp_per_rad", hook.kp_per_rad, true);
-    need("max_torque", hook.max_torque, true);
-    need("max_rate_up", hook.max_rate_up, true);
-    need("max_rate_down", hook.max_rate_down, true);
-    if (h["driver_allowance"]) need("driver_allowance", hook.driver_allowance, false);
-    if (h["driver_factor"]) need("driver_factor", hook.driver_factor, true);
-    if (h["driver_torque_per_nm"]) need("driver_torque_per_nm", hook.driver_torque_per_nm, true);
+    read("kp_per_rad", hook.kp_per_rad, true, true);
+    read("max_torque", hook.max_torque, true, true);
+    read("max_rate_up", hook.max_rate_up, true, true);
+    read("max_rate_down", hook.max_rate_down, true, true);
+    read("driver_allowance", hook.driver_allowance, false, false);
+    read("driver_factor", hook.driver_factor, false, true);
+    read("driver_torque_per_nm", hook.driver_torque_per_nm, false, true);
+    h->finish();
     limits.steer_torque = hook;
   }
+  hooks.finish();
 }
 
 // The one command message that carries the torque sets the torque rule's frame period (its
@@ -135,21 +150,21 @@ void Loader::bind_torque_frame(const YAML::Node& root, SafetyProfile& profile) c
     if (!uses_torque) continue;
     const auto where = root["commands"][spec.name];
     if (!profile.limits.steer_torque) {
-      fail(where, "commands." + spec.name,
-           "maps steer_torque but hooks.steer_torque_from_angle is not configured");
+      fail_at(file_, where, "commands." + spec.name,
+              "maps steer_torque but hooks.steer_torque_from_angle is not configured");
     }
     if (torque_message) {
-      fail(where, "commands." + spec.name,
-           fmt::format("maps steer_torque, and so does {}: one torque message only (the "
-                       "torque rate limits are per frame)",
-                       torque_message->name));
+      fail_at(file_, where, "commands." + spec.name,
+              fmt::format("maps steer_torque, and so does {}: one torque message only (the "
+                          "torque rate limits are per frame)",
+                          torque_message->name));
     }
     torque_message = &spec;
   }
   if (profile.limits.steer_torque) {
     if (!torque_message) {
-      fail(root["hooks"]["steer_torque_from_angle"], "hooks.steer_torque_from_angle",
-           "no command message maps steer_torque");
+      fail_at(file_, root["hooks"]["steer_torque_from_angle"], "hooks.steer_torque_from_angle",
+              "no command message maps steer_torque");
     }
     profile.limits.steer_torque->frame_period_ns = torque_message->cycle_ns;
   }
@@ -161,9 +176,9 @@ void Loader::check_core_capacity(const YAML::Node& root, const vehicle::Profile&
   for (const auto& spec : car.commands) {
     if (spec.fields.size() > safety::kMaxTxValues) {
       const std::string key = "commands." + spec.name + ".fields";
-      fail(root["commands"][spec.name]["fields"], key,
-           fmt::format("at most {} fields (what the TX decode check reads back), found {}",
-                       safety::kMaxTxValues, spec.fields.size()));
+      fail_at(file_, root["commands"][spec.name]["fields"], key,
+              fmt::format("at most {} fields (what the TX decode check reads back), found {}",
+                          safety::kMaxTxValues, spec.fields.size()));
     }
   }
   const bool reports_enable = std::any_of(car.reports.begin(), car.reports.end(), [](auto& m) {
@@ -172,26 +187,25 @@ void Loader::check_core_capacity(const YAML::Node& root, const vehicle::Profile&
     });
   });
   if (!reports_enable) {
-    fail(root["reports"], "reports",
-         "no field maps dbw_enabled (the safety core cross-checks the ECU's enable with its own)");
+    fail_at(
+        file_, root["reports"], "reports",
+        "no field maps dbw_enabled (the safety core cross-checks the ECU's enable with its own)");
   }
   if (car.reports.size() > safety::kMaxRxMessages) {
-    fail(root["reports"], "reports",
-         fmt::format("at most {} messages, found {}", safety::kMaxRxMessages, car.reports.size()));
+    fail_at(
+        file_, root["reports"], "reports",
+        fmt::format("at most {} messages, found {}", safety::kMaxRxMessages, car.reports.size()));
   }
 }
 
 SafetyProfile Loader::load(vehicle::Profile car) {
-  const YAML::Node root = load_root();
+  YamlMap root = vehicle::read_profile_root(path_);
   SafetyProfile profile;
   profile.car = std::move(car);
   load_table_limits(root, profile.limits);
-  if (root["limits"] && root["limits"]["steer_rate_table"]) {
-    load_steer_rate_table(root["limits"]["steer_rate_table"], profile.limits);
-  }
-  if (root["hooks"]) load_hooks(root["hooks"], profile.limits);
-  check_core_capacity(root, profile.car);
-  bind_torque_frame(root, profile);
+  if (auto hooks = root.map("hooks")) load_hooks(*hooks, profile.limits);
+  check_core_capacity(root.node(), profile.car);
+  bind_torque_frame(root.node(), profile);
 
   safety::Config config;
   config.period_ns = safety::kMillisecond;  // cycles are whole ms; zeusd checks its own period
@@ -199,7 +213,8 @@ SafetyProfile Loader::load(vehicle::Profile car) {
   config.rx = profile.rx_messages();
   config.tx_whitelist = profile.tx_whitelist();
   if (const auto problem = safety::validate(config)) {
-    fail(root["limits"] ? root["limits"] : root, "limits", *problem);
+    const YAML::Node limits = root.node()["limits"];
+    fail_at(file_, limits ? limits : root.node(), "limits", *problem);
   }
   return profile;
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -20,18 +21,27 @@
 namespace zeus::vehicle {
 namespace {
 
-class Loader : ProfileReader {
+using hal::YamlList;
+using hal::YamlMap;
+
+class Loader {
  public:
-  using ProfileReader::ProfileReader;
+  explicit Loader(std::filesystem::path path) : path_(std::move(path)), file_(path_.string()) {}
 
   Profile load(const LoadOptions& options);
 
  private:
-  MessageSpec load_message(const YAML::Node& key_node, const YAML::Node& node, bool command,
-                           dbc::Database& db, const std::string& section) const;
-  FieldSpec load_field(const YAML::Node& key_node, const YAML::Node& node, bool command,
-                       const dbc::Message& message, const std::string& key) const;
-  void load_ecu_settings(const YAML::Node& root, EcuSettings& ecu) const;
+  MessageSpec load_message(YamlMap& section, const YAML::Node& key_node, bool command,
+                           dbc::Database& db) const;
+  FieldSpec load_field(YamlMap& fields, const YAML::Node& key_node, bool command,
+                       const dbc::Message& message) const;
+  void load_table(YamlMap& field, FieldSpec& spec) const;
+  void load_map(YamlMap& field, FieldSpec& spec, bool command, bool is_gear,
+                bool is_brake_state) const;
+  static void load_ecu_settings(YamlMap& root, EcuSettings& ecu);
+
+  std::filesystem::path path_;
+  std::string file_;
 };
 
 int gear_value(std::string_view name) {
@@ -53,285 +63,295 @@ int brake_state_value(std::string_view name) {
   return -1;
 }
 
-FieldSpec Loader::load_field(const YAML::Node& key_node, const YAML::Node& node, bool command,
-                             const dbc::Message& message, const std::string& key) const {
+FieldSpec Loader::load_field(YamlMap& fields, const YAML::Node& key_node, bool command,
+                             const dbc::Message& message) const {
   FieldSpec spec;
   spec.signal = key_node.Scalar();
+  const std::string key = fields.key_path(spec.signal);
   const auto index = message.signal_index(spec.signal);
   if (!index) {
-    fail(key_node, key, fmt::format("message {} has no signal '{}'", message.name, spec.signal));
+    fail_at(file_, key_node, key,
+            fmt::format("message {} has no signal '{}'", message.name, spec.signal));
   }
   spec.signal_index = *index;
 
-  // yaml-cpp's operator= assigns content, so rebind with reset(), and only to nodes that exist.
-  YAML::Node quantity_node;
+  // `Signal: quantity`, or a mapping saying more.
+  const YAML::Node node = fields.child(spec.signal);
+  std::optional<YamlMap> field;
+  std::string quantity;
   bool has_quantity = false;
   if (node.IsScalar()) {
-    quantity_node.reset(node);
+    quantity = node.Scalar();
     has_quantity = true;
   } else {
-    require_map(node, key);
-    only_keys(
-        node, key,
-        {"from", "to", "value", "scale", "table", "map", "threshold", "invert", "raw", "fault"});
-    if (node["value"]) {
-      if (!command) fail(node["value"], key + ".value", "constants are for command fields only");
-      spec.constant = number(node["value"], key + ".value");
+    field.emplace(file_, node, key);
+    double constant = 0.0;
+    if (field->number("value", constant)) {
+      if (!command) field->fail("value", "constants are for command fields only");
+      spec.constant = constant;
     }
-    if (const auto q = node[command ? "from" : "to"]) {
-      quantity_node.reset(q);
-      has_quantity = true;
-    }
-    if (command && node["to"]) fail(node["to"], key + ".to", "command fields use 'from'");
-    if (!command && node["from"]) fail(node["from"], key + ".from", "report fields use 'to'");
+    has_quantity = field->text(command ? "from" : "to", quantity);
+    if (command && field->has("to")) field->fail("to", "command fields use 'from'");
+    if (!command && field->has("from")) field->fail("from", "report fields use 'to'");
   }
+  const auto fail_quantity = [&](const std::string& problem) {
+    if (field) field->fail(command ? "from" : "to", problem);
+    fields.fail(spec.signal, problem);
+  };
   bool is_gear = false;
   bool is_brake_state = false;
   if (!spec.constant) {
-    if (!has_quantity) fail(node, key, command ? "needs 'from' or 'value'" : "needs 'to'");
-    const auto name = string(quantity_node, key);
+    if (!has_quantity)
+      fail_at(file_, node, key, command ? "needs 'from' or 'value'" : "needs 'to'");
     if (command) {
-      const auto q = parse_command_quantity(name);
-      if (!q) fail(quantity_node, key, fmt::format("unknown command quantity '{}'", name));
+      const auto q = parse_command_quantity(quantity);
+      if (!q) fail_quantity("unknown command quantity");
       spec.quantity = static_cast<int>(*q);
       is_gear = *q == CommandQuantity::kGear;
       is_brake_state = *q == CommandQuantity::kBrakeState;
     } else {
-      const auto q = parse_report_quantity(name);
-      if (!q) fail(quantity_node, key, fmt::format("unknown report quantity '{}'", name));
+      const auto q = parse_report_quantity(quantity);
+      if (!q) fail_quantity("unknown report quantity");
       spec.quantity = static_cast<int>(*q);
       is_gear = *q == ReportQuantity::kGear;
     }
   }
-  if (node.IsMap()) {
-    if (node["raw"]) spec.raw = boolean(node["raw"], key + ".raw");
-    if (node["invert"]) spec.invert = boolean(node["invert"], key + ".invert");
-    if (node["scale"]) {
-      spec.scale = number(node["scale"], key + ".scale");
-      if (spec.scale == 0.0) fail(node["scale"], key + ".scale", "must not be 0");
+  if (field) {
+    field->flag("raw", spec.raw);
+    field->flag("invert", spec.invert);
+    if (field->number("scale", spec.scale) && spec.scale == 0.0) {
+      field->fail("scale", "must not be 0");
     }
-    if (node["threshold"]) spec.threshold = number(node["threshold"], key + ".threshold");
-    if (node["fault"]) {
-      const auto name = string(node["fault"], key + ".fault");
-      const auto kind = parse_fault_kind(name);
-      if (!kind) fail(node["fault"], key + ".fault", fmt::format("unknown fault kind '{}'", name));
+    double threshold = 0.0;
+    if (field->number("threshold", threshold)) spec.threshold = threshold;
+    std::string fault;
+    if (field->text("fault", fault)) {
+      const auto kind = parse_fault_kind(fault);
+      if (!kind) field->fail("fault", "unknown fault kind");
       spec.fault = *kind;
     }
-    if (const auto table = node["table"]) {
-      if (!table.IsSequence() || table.size() < 2) {
-        fail(table, key + ".table", "expected a list of at least two [quantity, value] pairs");
-      }
-      for (const auto& point : table) {
-        if (!point.IsSequence() || point.size() != 2) {
-          fail(point, key + ".table",
-               fmt::format("expected [quantity, value], found {}", text(point)));
-        }
-        spec.table.emplace_back(number(point[0], key + ".table"), number(point[1], key + ".table"));
-      }
-      for (std::size_t i = 1; i < spec.table.size(); ++i) {
-        const bool q_up = spec.table[i].first > spec.table[i - 1].first;
-        const double dv = spec.table[i].second - spec.table[i - 1].second;
-        const double dv0 = spec.table[1].second - spec.table[0].second;
-        if (!q_up || dv == 0.0 || (dv > 0.0) != (dv0 > 0.0)) {
-          fail(table[i], key + ".table",
-               "quantities must increase and values be strictly monotonic (the table is "
-               "inverted when decoding)");
-        }
-      }
-      for (const auto& [q, v] : spec.table) spec.inverse_table.emplace_back(v, q);
-      std::sort(spec.inverse_table.begin(), spec.inverse_table.end());
-    }
-    if (const auto map = node["map"]) {
-      require_map(map, key + ".map");
-      for (const auto& kv : map) {
-        const auto name = kv.first.Scalar();
-        int q = 0;
-        if (is_gear) {
-          q = gear_value(name);
-          if (q < 0) fail(kv.first, key + ".map", fmt::format("unknown gear '{}'", name));
-        } else if (is_brake_state) {
-          q = brake_state_value(name);
-          if (q < 0) fail(kv.first, key + ".map", fmt::format("unknown brake state '{}'", name));
-        } else {
-          q = static_cast<int>(integer(kv.first, key + ".map"));
-        }
-        if (kv.second.IsSequence()) {
-          if (command) fail(kv.second, key + ".map", "a command maps to one value");
-          for (const auto& v : kv.second) spec.map.emplace_back(q, integer(v, key + ".map"));
-        } else {
-          spec.map.emplace_back(q, integer(kv.second, key + ".map." + name));
-        }
-      }
-      if (spec.map.empty()) fail(map, key + ".map", "must not be empty");
-      // A map always talks raw values: DBC enumerations are raw integers.
-      spec.raw = true;
-    }
+    load_table(*field, spec);
+    load_map(*field, spec, command, is_gear, is_brake_state);
+    field->finish();
   }
   if ((is_gear || is_brake_state) && spec.map.empty()) {
-    fail(node, key, "gear and brake_state need a 'map' from names to signal values");
+    fail_at(file_, node, key, "gear and brake_state need a 'map' from names to signal values");
   }
   return spec;
 }
 
-MessageSpec Loader::load_message(const YAML::Node& key_node, const YAML::Node& node, bool command,
-                                 dbc::Database& db, const std::string& section) const {
-  MessageSpec spec;
-  spec.name = key_node.Scalar();
-  const std::string key = section + "." + spec.name;
-  const auto* message = db.find_message(spec.name);
-  if (!message) fail(key_node, key, fmt::format("no message '{}' in the DBC", spec.name));
-  spec.message = message;
-  require_map(node, key);
-  only_keys(node, key, {"counter", "checksum", "cycle_ms", "min_interval_ms", "fields"});
-
-  dbc::IntegritySpec integrity;
-  if (const auto counter = node["counter"]) {
-    integrity.counter_signal = string(counter, key + ".counter");
-    if (!message->find_signal(integrity.counter_signal)) {
-      fail(counter, key + ".counter",
-           fmt::format("message {} has no signal '{}'", spec.name, integrity.counter_signal));
+void Loader::load_table(YamlMap& field, FieldSpec& spec) const {
+  const auto table = field.list("table");
+  if (!table) return;
+  if (table->size() < 2) {
+    field.fail("table", "expected a list of at least two [quantity, value] pairs");
+  }
+  for (std::size_t i = 0; i < table->size(); ++i) {
+    const YAML::Node point = table->node()[i];
+    if (!point.IsSequence() || point.size() != 2) table->fail(i, "expected [quantity, value]");
+    const YamlList pair(file_, point, table->key_path(i));
+    spec.table.emplace_back(pair.number(0), pair.number(1));
+  }
+  for (std::size_t i = 1; i < spec.table.size(); ++i) {
+    const bool q_up = spec.table[i].first > spec.table[i - 1].first;
+    const double dv = spec.table[i].second - spec.table[i - 1].second;
+    const double dv0 = spec.table[1].second - spec.table[0].second;
+    if (!q_up || dv == 0.0 || (dv > 0.0) != (dv0 > 0.0)) {
+      table->fail(i,
+                  "quantities must increase and values be strictly monotonic (the table is "
+                  "inverted when decoding)");
     }
   }
-  if (const auto checksum = node["checksum"]) {
-    require_map(checksum, key + ".checksum");
-    only_keys(checksum, key + ".checksum", {"signal", "scheme"});
-    if (!checksum["signal"] || !checksum["scheme"]) {
-      fail(checksum, key + ".checksum", "needs both 'signal' and 'scheme'");
+  for (const auto& [q, v] : spec.table) spec.inverse_table.emplace_back(v, q);
+  std::sort(spec.inverse_table.begin(), spec.inverse_table.end());
+}
+
+// Enumerations: quantity value (a gear or brake-state name, else a number) -> signal value(s).
+void Loader::load_map(YamlMap& field, FieldSpec& spec, bool command, bool is_gear,
+                      bool is_brake_state) const {
+  auto map = field.map("map");
+  if (!map) return;
+  for (const auto& entry : map->node()) {
+    const std::string name = entry.first.Scalar();
+    int q = 0;
+    if (is_gear) {
+      q = gear_value(name);
+      if (q < 0)
+        fail_at(file_, entry.first, field.key_path("map"), fmt::format("unknown gear '{}'", name));
+    } else if (is_brake_state) {
+      q = brake_state_value(name);
+      if (q < 0) {
+        fail_at(file_, entry.first, field.key_path("map"),
+                fmt::format("unknown brake state '{}'", name));
+      }
+    } else {
+      q = static_cast<int>(whole_number(file_, entry.first, map->key_path(name)));
     }
-    integrity.checksum_signal = string(checksum["signal"], key + ".checksum.signal");
-    integrity.checksum_scheme = string(checksum["scheme"], key + ".checksum.scheme");
+    const YAML::Node value = map->child(name);
+    if (value.IsSequence()) {
+      if (command) map->fail(name, "a command maps to one value");
+      const YamlList values(file_, value, map->key_path(name));
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        spec.map.emplace_back(q, whole_number(file_, value[i], values.key_path(i)));
+      }
+    } else {
+      spec.map.emplace_back(q, whole_number(file_, value, map->key_path(name)));
+    }
+  }
+  map->finish();  // a name given twice
+  if (spec.map.empty()) field.fail("map", "must not be empty");
+  // A map always talks raw values: DBC enumerations are raw integers.
+  spec.raw = true;
+}
+
+MessageSpec Loader::load_message(YamlMap& section, const YAML::Node& key_node, bool command,
+                                 dbc::Database& db) const {
+  MessageSpec spec;
+  spec.name = key_node.Scalar();
+  const std::string key = section.key_path(spec.name);
+  const auto* message = db.find_message(spec.name);
+  if (!message) fail_at(file_, key_node, key, fmt::format("no message '{}' in the DBC", spec.name));
+  spec.message = message;
+  YamlMap node(file_, section.child(spec.name), key);
+
+  dbc::IntegritySpec integrity;
+  if (node.text("counter", integrity.counter_signal) &&
+      !message->find_signal(integrity.counter_signal)) {
+    node.fail("counter", fmt::format("message {} has no such signal", spec.name));
+  }
+  if (auto checksum = node.map("checksum")) {
+    checksum->require("signal");
+    checksum->require("scheme");
+    checksum->text("signal", integrity.checksum_signal);
+    checksum->text("scheme", integrity.checksum_scheme);
     if (!dbc::ChecksumRegistry::instance().find(integrity.checksum_scheme)) {
       std::string known;
       for (const auto& n : dbc::ChecksumRegistry::instance().names()) {
         known += (known.empty() ? "" : ", ") + n;
       }
-      fail(checksum["scheme"], key + ".checksum.scheme",
-           fmt::format("unknown scheme '{}' (known: {})", integrity.checksum_scheme, known));
+      checksum->fail("scheme", "unknown scheme; known: " + known);
     }
+    checksum->finish();
   }
   if (!integrity.counter_signal.empty() || !integrity.checksum_signal.empty()) {
     const auto bound = db.configure_integrity(spec.name, integrity);
-    if (!bound) fail(node, key, bound.error_message());
+    if (!bound) fail_at(file_, node.node(), key, bound.error_message());
   }
   spec.counter_signal = integrity.counter_signal;
   spec.checksum_signal = integrity.checksum_signal;
   spec.checksum_scheme = integrity.checksum_scheme;
 
-  if (const auto cycle = node["cycle_ms"]) {
-    const auto ms = integer(cycle, key + ".cycle_ms");
-    if (ms <= 0 || ms > 10000) {
-      fail(cycle, key + ".cycle_ms", fmt::format("must be in 1..10000 ms, found {}", ms));
-    }
-    spec.cycle_ns = ms * 1'000'000;
+  std::int64_t cycle_ms = 0;
+  if (whole_number(node, "cycle_ms", cycle_ms)) {
+    if (cycle_ms <= 0 || cycle_ms > 10000) node.fail("cycle_ms", "must be in 1..10000 ms");
+    spec.cycle_ns = cycle_ms * 1'000'000;
   } else if (message->cycle_time_ms && *message->cycle_time_ms > 0) {
     spec.cycle_ns = static_cast<std::int64_t>(*message->cycle_time_ms) * 1'000'000;
   } else {
-    fail(node, key, "the DBC gives no GenMsgCycleTime for this message: set cycle_ms");
+    fail_at(file_, node.node(), key,
+            "the DBC gives no GenMsgCycleTime for this message: set cycle_ms");
   }
   // The allowed transmit rate the core enforces. Half the cycle by default: zeusd never steps
   // sooner than half a control period after the previous step, so a message sent every n-th
   // step leaves at least n half periods apart.
   spec.min_interval_ns = spec.cycle_ns / 2;
-  if (const auto interval = node["min_interval_ms"]) {
-    if (!command) fail(interval, key + ".min_interval_ms", "only command messages are sent");
-    const double ms = number(interval, key + ".min_interval_ms");
-    if (!(ms > 0.0) || ms * 1e6 > static_cast<double>(spec.cycle_ns)) {
-      fail(interval, key + ".min_interval_ms",
-           fmt::format("must be > 0 and at most the cycle ({} ms), found {}",
-                       static_cast<double>(spec.cycle_ns) / 1e6, ms));
+  double interval_ms = 0.0;
+  if (node.number("min_interval_ms", interval_ms)) {
+    if (!command) node.fail("min_interval_ms", "only command messages are sent");
+    if (!(interval_ms > 0.0) || interval_ms * 1e6 > static_cast<double>(spec.cycle_ns)) {
+      node.fail("min_interval_ms", fmt::format("must be > 0 and at most the cycle ({} ms)",
+                                               static_cast<double>(spec.cycle_ns) / 1e6));
     }
-    spec.min_interval_ns = std::llround(ms * 1e6);
+    spec.min_interval_ns = std::llround(interval_ms * 1e6);
   }
 
-  const auto fields = node["fields"];
-  if (!fields) fail(node, key, "needs 'fields'");
-  require_map(fields, key + ".fields");
-  for (const auto& kv : fields) {
-    spec.fields.push_back(
-        load_field(kv.first, kv.second, command, *message, key + ".fields." + kv.first.Scalar()));
+  node.require("fields");
+  auto fields = node.map("fields");
+  for (const auto& entry : fields->node()) {
+    spec.fields.push_back(load_field(*fields, entry.first, command, *message));
     const auto& name = spec.fields.back().signal;
     if (name == spec.counter_signal || name == spec.checksum_signal) {
-      fail(kv.first, key + ".fields." + name, "is the counter/checksum signal; do not map it");
+      fail_at(file_, entry.first, fields->key_path(name),
+              "is the counter/checksum signal; do not map it");
     }
   }
+  fields->finish();  // a signal given twice
+  node.finish();
   return spec;
 }
 
 // The few values the car's own side takes from the safety core's sections (EcuSettings): each
 // must be a number here; the daemon's loader checks those sections' keys and ranges.
-void Loader::load_ecu_settings(const YAML::Node& root, EcuSettings& ecu) const {
-  if (const auto limits = root["limits"]; limits && limits.IsMap()) {
-    if (limits["steer_ratio"]) {
-      ecu.steer_ratio = number(limits["steer_ratio"], "limits.steer_ratio");
-    }
-    if (limits["override_steer_torque_nm"]) {
-      ecu.override_steer_torque_nm =
-          number(limits["override_steer_torque_nm"], "limits.override_steer_torque_nm");
-    }
+void Loader::load_ecu_settings(YamlMap& root, EcuSettings& ecu) {
+  if (const YAML::Node node = root.child("limits"); node.IsMap()) {
+    YamlMap limits(root.file(), node, "limits");
+    limits.number("steer_ratio", ecu.steer_ratio);
+    limits.number("override_steer_torque_nm", ecu.override_steer_torque_nm);
   }
-  if (const auto hooks = root["hooks"]; hooks && hooks.IsMap()) {
-    const auto hook = hooks["steer_torque_from_angle"];
-    if (hook && hook.IsMap() && hook["max_torque"]) {
-      ecu.steer_torque_max = number(hook["max_torque"], "hooks.steer_torque_from_angle.max_torque");
+  if (const YAML::Node node = root.child("hooks"); node.IsMap()) {
+    YamlMap hooks(root.file(), node, "hooks");
+    if (const YAML::Node hook = hooks.child("steer_torque_from_angle"); hook.IsMap()) {
+      YamlMap torque(root.file(), hook, "hooks.steer_torque_from_angle");
+      double max_torque = 0.0;
+      if (torque.number("max_torque", max_torque)) ecu.steer_torque_max = max_torque;
     }
   }
 }
 
 Profile Loader::load(const LoadOptions& options) {
-  const YAML::Node root = load_root();
+  YamlMap root = read_profile_root(path_);
   // limits, longitudinal and hooks are the safety core's: the daemon's loader reads them.
-  only_keys(root, "",
-            {"name", "description", "dbc", "dbc_strict", "tx_timing", "longitudinal", "limits",
-             "commands", "reports", "hooks"});
+  for (const char* key : {"name", "description", "dbc", "dbc_strict", "tx_timing", "longitudinal",
+                          "limits", "commands", "reports", "hooks"}) {
+    root.child(key);
+  }
+  root.finish();
 
   Profile profile;
-  profile.yaml_path = path();
-  if (!root["name"]) fail(root, "name", "missing");
-  profile.name = string(root["name"], "name");
+  profile.yaml_path = path_;
+  root.require("name");
+  root.text("name", profile.name);
+  if (profile.name.empty()) root.fail("name", "must not be empty");
 
   if (options.dbc_override) {
     profile.dbc_path = *options.dbc_override;
   } else {
-    if (!root["dbc"]) fail(root, "dbc", "missing (or give a DBC path on the command line)");
-    profile.dbc_path = path().parent_path() / string(root["dbc"], "dbc");
+    root.require("dbc", "or give a DBC path on the command line");
+    std::string dbc;
+    root.text("dbc", dbc);
+    if (dbc.empty()) root.fail("dbc", "must not be empty");
+    profile.dbc_path = path_.parent_path() / dbc;
   }
-  bool strict = true;
-  if (root["dbc_strict"]) strict = boolean(root["dbc_strict"], "dbc_strict");
   dbc::ParseOptions parse_options;
-  parse_options.strict = strict;
+  root.flag("dbc_strict", parse_options.strict);
   auto parsed = dbc::parse_file(profile.dbc_path, parse_options);
   if (!parsed) {
-    const auto where = root["dbc"] ? root["dbc"] : root;
-    fail(where, "dbc",
-         fmt::format("cannot load {}: {}", profile.dbc_path.string(), parsed.error_message()));
+    root.fail("dbc",
+              fmt::format("cannot load {}: {}", profile.dbc_path.string(), parsed.error_message()));
   }
   auto db = std::make_shared<dbc::Database>(std::move(*parsed.database));
 
-  if (const auto timing = root["tx_timing"]) {
-    const std::string value = string(timing, "tx_timing");
-    if (value == "on_command") {
-      profile.tx_timing = TxTiming::kOnCommand;
-    } else if (value != "periodic") {
-      fail(timing, "tx_timing", fmt::format("must be periodic or on_command, found '{}'", value));
-    }
+  std::string timing;
+  if (root.text("tx_timing", timing, {"periodic", "on_command"}) && timing == "on_command") {
+    profile.tx_timing = TxTiming::kOnCommand;
   }
   load_ecu_settings(root, profile.ecu);
 
   std::set<std::uint32_t> ids;
-  for (const char* section : {"commands", "reports"}) {
-    const bool command = std::string_view(section) == "commands";
-    const auto node = root[section];
-    if (!node) fail(root, section, "missing");
-    require_map(node, section);
-    for (const auto& kv : node) {
-      auto spec = load_message(kv.first, kv.second, command, *db, section);
+  for (const char* section_key : {"commands", "reports"}) {
+    const bool command = std::string_view(section_key) == "commands";
+    root.require(section_key);
+    auto section = root.map(section_key);
+    for (const auto& entry : section->node()) {
+      auto spec = load_message(*section, entry.first, command, *db);
       if (!ids.insert(spec.message->dbc_id()).second) {
-        fail(kv.first, std::string(section) + "." + spec.name, "message listed twice");
+        fail_at(file_, entry.first, section->key_path(spec.name), "message listed twice");
       }
       (command ? profile.commands : profile.reports).push_back(std::move(spec));
     }
+    section->finish();  // a message given twice in one section
   }
-  if (profile.commands.empty()) fail(root["commands"], "commands", "needs at least one message");
+  if (profile.commands.empty()) root.fail("commands", "needs at least one message");
 
   // The counter/checksum bindings changed the messages: rebuild plans, then point at them.
   db->finalize();
