@@ -17,6 +17,8 @@ namespace {
 using testing::TempProfile;
 using testing::zeus_dbw_text_with;
 
+std::string position(const std::string& text, std::size_t at);
+
 std::string load_error(const std::string& text) {
   TempProfile file(text);
   auto loaded = vehicle_adapter::load_profile(file.path());
@@ -57,9 +59,7 @@ TEST(Profile, TxTimingIsOnCommandForZeusDbwPeriodicByDefaultAndValidated) {
   EXPECT_EQ(loaded.value().car.tx_timing,
             TxTiming::kPeriodic);  // the safe reading for an unknown ECU
   const auto e = load_error(zeus_dbw_text_with("tx_timing: on_command", "tx_timing: asap"));
-  EXPECT_NE(e.find("tx_timing"), std::string::npos) << e;
-  EXPECT_NE(e.find("'asap'"), std::string::npos) << e;
-  EXPECT_NE(e.find("periodic or on_command"), std::string::npos) << e;
+  EXPECT_NE(e.find("tx_timing: not one of periodic|on_command (asap)"), std::string::npos) << e;
 }
 
 TEST(Profile, CommandsStateTheirMinimumIntervalHalfTheCycleByDefault) {
@@ -131,10 +131,24 @@ TEST(Profile, UnknownTopLevelKeyNamesLineAndKey) {
   EXPECT_NE(e.find(needle), std::string::npos) << e;
 }
 
+TEST(Profile, AKeyGivenTwiceIsAnError) {
+  const auto limit =
+      zeus_dbw_text_with("  wheelbase_m: 2.7\n", "  wheelbase_m: 2.7\n  wheelbase_m: 2.9\n");
+  auto e = load_error(limit);
+  EXPECT_NE(e.find(":" + position(limit, limit.rfind("wheelbase_m")) +
+                   ": limits.wheelbase_m: given twice"),
+            std::string::npos)
+      << e;
+  // On the car's side too: a field mapped twice, a message listed twice in one section.
+  const auto field = zeus_dbw_text_with(
+      "AccelCmd: propulsion_mps2", "AccelCmd: propulsion_mps2\n      AccelCmd: propulsion_mps2");
+  e = load_error(field);
+  EXPECT_NE(e.find("commands.DBW_AccelCmd.fields.AccelCmd: given twice"), std::string::npos) << e;
+}
+
 TEST(Profile, BadLimitValueNamesKeyAndValue) {
   const auto e = load_error(zeus_dbw_text_with("accel_max_mps2: 2.0", "accel_max_mps2: fast"));
-  EXPECT_NE(e.find("limits.accel_max_mps2"), std::string::npos) << e;
-  EXPECT_NE(e.find("'fast'"), std::string::npos) << e;
+  EXPECT_NE(e.find("limits.accel_max_mps2: expected a number (fast)"), std::string::npos) << e;
 }
 
 TEST(Profile, LimitsTheCoreRejectsAreErrors) {
@@ -157,14 +171,20 @@ TEST(Profile, UnknownMessage) {
 TEST(Profile, UnknownQuantity) {
   const auto e =
       load_error(zeus_dbw_text_with("BrakeHold: brake_hold", "BrakeHold: hold_the_brake"));
-  EXPECT_NE(e.find("unknown command quantity 'hold_the_brake'"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find("commands.DBW_BrakeCmd.fields.BrakeHold: unknown command quantity (hold_the_brake)"),
+      std::string::npos)
+      << e;
 }
 
 TEST(Profile, UnknownChecksumSchemeListsTheKnownOnes) {
   const auto e = load_error(zeus_dbw_text_with("{signal: Checksum, scheme: crc8_j1850}",
                                                "{signal: Checksum, scheme: crc9}"));
-  EXPECT_NE(e.find("unknown scheme 'crc9'"), std::string::npos) << e;
+  EXPECT_NE(e.find("commands.DBW_EnableCmd.checksum.scheme: unknown scheme; known: "),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("crc8_j1850"), std::string::npos) << e;
+  EXPECT_NE(e.find("(crc9)"), std::string::npos) << e;
 }
 
 TEST(Profile, GearNeedsAMapAndKnownNames) {
@@ -267,7 +287,7 @@ TEST(CarProfile, ReadsWhatTheSimulatedEcuNeeds) {
   TempProfile bad(zeus_dbw_text_with("steer_ratio: 1.0", "steer_ratio: one"));
   const auto loaded = load_profile(bad.path());
   ASSERT_FALSE(loaded.ok());
-  EXPECT_NE(loaded.error_message().find("limits.steer_ratio: expected a number, found 'one'"),
+  EXPECT_NE(loaded.error_message().find("limits.steer_ratio: expected a number (one)"),
             std::string::npos)
       << loaded.error_message();
 }
@@ -342,9 +362,9 @@ TEST(ProfileLimits, ADefaultAnotherKeyMovedOutOfRangeIsNamedAtTheSection) {
 
 TEST(ProfileLimits, TypesAndKeysAreCheckedAtTheirLine) {
   EXPECT_EQ(limit_error("command_timeout_ms: 100", "command_timeout_ms: 100.5"),
-            "limits.command_timeout_ms: expected an integer, found 100.5");
+            "limits.command_timeout_ms: expected an integer (100.5)");
   EXPECT_EQ(limit_error("speed_max_mps: 30.0", "speed_max_mps: fast"),
-            "limits.speed_max_mps: expected a number, found 'fast'");
+            "limits.speed_max_mps: expected a number (fast)");
   const auto text =
       zeus_dbw_text_with("  command_timeout_ms: 100\n", "  command_timeout_ns: 100\n");
   TempProfile file(text);
@@ -352,8 +372,7 @@ TEST(ProfileLimits, TypesAndKeysAreCheckedAtTheirLine) {
   ASSERT_FALSE(loaded.ok());
   const auto& e = loaded.error_message();
   EXPECT_EQ(e.rfind(file.path().string() + ":" + position(text, text.find("command_timeout_ns")) +
-                        ": limits.command_timeout_ns: unknown key "
-                        "(allowed: wheelbase_m, ",
+                        ": limits.command_timeout_ns: unknown key; allowed: ",
                     0),
             0U)
       << e;
