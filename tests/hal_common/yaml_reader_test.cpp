@@ -68,7 +68,8 @@ TEST(YamlReader, ReadsEveryTypeAndLeavesAbsentOnesAlone) {
   EXPECT_EQ(p, "/etc/zeus/sub/file.yaml");  // relative to the file
   EXPECT_EQ(a, "/x/y");
   double untouched = 9;
-  EXPECT_FALSE(m.number("null_one", untouched));
+  EXPECT_EQ(error_of([&] { m.number("null_one", untouched); }),
+            "/etc/zeus/x.yaml:8:1: null_one: no value given (write one or remove the key)");
   EXPECT_FALSE(m.number("absent", untouched));
   EXPECT_EQ(untouched, 9);
   auto sub = m.map("m");
@@ -84,6 +85,24 @@ TEST(YamlReader, ReadsEveryTypeAndLeavesAbsentOnesAlone) {
   EXPECT_FALSE(m.map("absent").has_value());
   EXPECT_FALSE(m.list("absent").has_value());
   m.finish();
+}
+
+// `key:` with nothing after it is never the default: whichever type is read, it is an error at
+// the key's own line.
+TEST(YamlReader, AKeyWithNoValueIsAnErrorNotTheDefault) {
+  YamlMap m = root_of("a: 1\nempty:\n");
+  double d = 0;
+  int i = 0;
+  bool b = false;
+  std::string s;
+  const std::string expected =
+      "/etc/zeus/x.yaml:2:1: empty: no value given (write one or remove the key)";
+  EXPECT_EQ(error_of([&] { m.number("empty", d); }), expected);
+  EXPECT_EQ(error_of([&] { m.integer("empty", i); }), expected);
+  EXPECT_EQ(error_of([&] { m.flag("empty", b); }), expected);
+  EXPECT_EQ(error_of([&] { m.text("empty", s); }), expected);
+  EXPECT_EQ(error_of([&] { m.list("empty"); }), expected);
+  EXPECT_TRUE(m.has("empty"));
 }
 
 TEST(YamlReader, TypeErrorsNameThePlaceTheKeyTheExpectedTypeAndTheValue) {

@@ -29,7 +29,7 @@ using hal::YamlMap;
 bool read_triple(YamlMap& map, std::string_view key, std::optional<std::array<double, 3>>& out,
                  const std::array<double, 3>& min, const std::array<double, 3>& max) {
   const YAML::Node node = map.child(key);
-  if (!node.IsDefined() || node.IsNull()) return false;
+  if (!map.given(node, key)) return false;
   if (!node.IsSequence() || node.size() != 3) map.fail(key, "expected a list of 3 numbers");
   const YamlList list(map.file(), node, map.key_path(key));
   std::array<double, 3> parsed{};

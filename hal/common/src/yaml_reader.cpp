@@ -46,10 +46,6 @@ void set_flow_style(YAML::Node node) {
   }
 }
 
-bool absent(const YAML::Node& node) {
-  return !node.IsDefined() || node.IsNull();
-}
-
 }  // namespace
 
 ConfigPlace place_of(const std::string& file, const YAML::Node& node) {
@@ -105,12 +101,25 @@ YAML::Node YamlMap::child(std::string_view key) {
 }
 
 bool YamlMap::has(std::string_view key) {
-  return !absent(child(key));
+  return child(key).IsDefined();
+}
+
+// A key written with nothing after it is an error, not the default: on a car, a value a user
+// meant to give and did not must never silently become the built-in one.
+bool YamlMap::given(const YAML::Node& value, std::string_view key) const {
+  if (!value.IsDefined()) return false;
+  if (!value.IsNull()) return true;
+  // yaml-cpp marks an empty value where the next line starts: name the key's own place.
+  ConfigPlace at = place_of(file_, node_);
+  for (const auto& entry : node_) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) at = place_of(file_, entry.first);
+  }
+  throw ConfigError(at, key_path(key), "no value given (write one or remove the key)");
 }
 
 bool YamlMap::number(std::string_view key, double& out, double min, double max) {
   const YAML::Node value = child(key);
-  if (absent(value)) return false;
+  if (!given(value, key)) return false;
   out = read_number(file_, value, key_path(key), min, max);
   return true;
 }
@@ -118,7 +127,7 @@ bool YamlMap::number(std::string_view key, double& out, double min, double max) 
 bool YamlMap::integer64(std::string_view key, std::int64_t& out, std::int64_t min,
                         std::int64_t max) {
   const YAML::Node value = child(key);
-  if (absent(value)) return false;
+  if (!given(value, key)) return false;
   long long parsed = 0;
   if (!value.IsScalar()) fail_at(file_, value, key_path(key), "expected an integer");
   try {
@@ -135,7 +144,7 @@ bool YamlMap::integer64(std::string_view key, std::int64_t& out, std::int64_t mi
 
 bool YamlMap::flag(std::string_view key, bool& out) {
   const YAML::Node value = child(key);
-  if (absent(value)) return false;
+  if (!given(value, key)) return false;
   if (!value.IsScalar()) fail_at(file_, value, key_path(key), "expected true or false");
   try {
     out = value.as<bool>();
@@ -148,7 +157,7 @@ bool YamlMap::flag(std::string_view key, bool& out) {
 bool YamlMap::text(std::string_view key, std::string& out,
                    std::initializer_list<std::string_view> allowed) {
   const YAML::Node value = child(key);
-  if (absent(value)) return false;
+  if (!given(value, key)) return false;
   if (!value.IsScalar()) fail_at(file_, value, key_path(key), "expected a string");
   if (allowed.size() > 0) {
     bool found = false;
@@ -180,7 +189,7 @@ std::optional<YamlMap> YamlMap::map(std::string_view key) {
 
 std::optional<YamlList> YamlMap::list(std::string_view key) {
   const YAML::Node value = child(key);
-  if (absent(value)) return std::nullopt;
+  if (!given(value, key)) return std::nullopt;
   return YamlList(file_, value, key_path(key));
 }
 

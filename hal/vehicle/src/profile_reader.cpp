@@ -35,7 +35,7 @@ std::int64_t whole_number(const std::string& file, const YAML::Node& node, const
 
 bool whole_number(hal::YamlMap& map, std::string_view key, std::int64_t& out) {
   const YAML::Node node = map.child(key);
-  if (!node.IsDefined() || node.IsNull()) return false;
+  if (!map.given(node, key)) return false;
   out = whole_number(map.file(), node, map.key_path(key));
   return true;
 }

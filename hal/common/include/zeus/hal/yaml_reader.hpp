@@ -46,8 +46,11 @@ class YamlMap {
 
   // The child node (undefined when absent); the key counts as read either way.
   YAML::Node child(std::string_view key);
-  // Present and not null (and so read).
+  // Present (and so read). A present key with no value is an error when it is read.
   bool has(std::string_view key);
+  // Whether `value` (this map's child `key`) was given: false when absent; `key:` with nothing
+  // after it throws, so a value the user meant to write never silently becomes the default.
+  bool given(const YAML::Node& value, std::string_view key) const;
 
   bool number(std::string_view key, double& out,
               double min = -std::numeric_limits<double>::infinity(),
@@ -71,13 +74,13 @@ class YamlMap {
 
   // A child mapping, nullopt when absent; `key:` with no value is an error, as a scalar is.
   std::optional<YamlMap> map(std::string_view key);
-  // A child list, nullopt when absent or null.
+  // A child list, nullopt when absent; `key:` with no value is an error.
   std::optional<YamlList> list(std::string_view key);
 
   // A ConfigError for `key`: at its value (with the value when it is a scalar) when present,
   // else at this mapping.
   [[noreturn]] void fail(std::string_view key, std::string problem) const;
-  // "missing" (with why, when given) unless the key is present and not null.
+  // "missing" (with why, when given) unless the key is present.
   void require(std::string_view key, std::string_view why = {});
   // Rejects every key not read: "unknown key; allowed: ...". Keys given twice and keys that
   // are not strings are errors too.
