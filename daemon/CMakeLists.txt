@@ -1,6 +1,5 @@
 # safety/ is the pure core (no I/O, no clocks); zeusd/ wires it to the hal and DDS.
-foreach(part safety vehicle link zeusd)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(safety)
+add_subdirectory(vehicle)
+add_subdirectory(link)
+add_subdirectory(zeusd)

@@ -1,5 +1,12 @@
 # DBC toolkit: model, parser, writer, codec, counters/checksums, candump I/O (standard library
 # only) and the zeus-dbc CLI.
+
+# zeus_dbc_frame: the CanFrame value type alone (header only, its own include root), for code
+# that carries frames without parsing a DBC: the CAN HAL and the safety core.
+add_library(zeus_dbc_frame INTERFACE)
+target_include_directories(zeus_dbc_frame INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/frame/include)
+target_compile_features(zeus_dbc_frame INTERFACE cxx_std_20)
+
 zeus_library(NAME zeus_dbc
   SOURCES
     src/candump.cpp
@@ -9,7 +16,8 @@ zeus_library(NAME zeus_dbc
     src/model.cpp
     src/parser.cpp
     src/parser_finish.cpp
-    src/writer.cpp)
+    src/writer.cpp
+  PUBLIC_LIBS zeus_dbc_frame)
 
 zeus_executable(NAME zeus-dbc
   SOURCES tools/zeus_dbc_main.cpp tools/format.cpp

@@ -1,6 +1,11 @@
-# One interface per device kind, each with backends picked by a URI-like string.
-foreach(kind common io can gnss lidar camera sim)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/CMakeLists.txt)
-    add_subdirectory(${kind})
-  endif()
-endforeach()
+# One interface per device kind, each with backends picked by a URI-like string. In layer
+# order (docs/ARCHITECTURE.md, "Layers"): common, then the devices and the DDS wire contract
+# (interface: IDL, Cyclone configuration, QoS, topic names), then the simulated devices.
+add_subdirectory(common)
+add_subdirectory(io)
+add_subdirectory(can)
+add_subdirectory(gnss)
+add_subdirectory(lidar)
+add_subdirectory(camera)
+add_subdirectory(interface)
+add_subdirectory(sim)

@@ -1,8 +1,20 @@
-# Tests mirror the source tree; labels: unit, integration, corpus, vm, slow.
-file(GLOB zeus_test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT zeus_test_dirs)
-foreach(dir ${zeus_test_dirs})
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# Tests mirror the source tree; labels: unit, integration, corpus, vm, slow. All of tests/ is the
+# top layer. Shared support first (helpers, the independent envelope checker, the process bench),
+# then the layer check, then the tests of each layer, lowest first.
+add_subdirectory(common)
+add_subdirectory(envelope)
+add_subdirectory(integration)
+add_subdirectory(layers)
+add_subdirectory(dbc)
+add_subdirectory(io)
+add_subdirectory(hal_can)
+add_subdirectory(gnss)
+add_subdirectory(lidar)
+add_subdirectory(camera)
+add_subdirectory(sim_vehicle)
+add_subdirectory(safety)
+add_subdirectory(vehicle)
+add_subdirectory(link)
+add_subdirectory(zeusctl)
+add_subdirectory(calibration)
+add_subdirectory(vm)

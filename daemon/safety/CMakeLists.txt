@@ -1,6 +1,6 @@
 # zeus_safety: the pure safety core (no I/O, no clocks, no threads). It sees only two value
-# types from elsewhere: dbc::CanFrame (header only: the DBC library's parsers and file I/O are
-# deliberately not linked) and hal::DriverHealth (header-only zeus_hal_common).
+# types from elsewhere: dbc::CanFrame (header-only zeus_dbc_frame: the DBC library's parsers and
+# file I/O are deliberately not linked) and hal::DriverHealth (header-only zeus_hal_common).
 zeus_library(NAME zeus_safety
   SOURCES
     src/core.cpp
@@ -12,5 +12,4 @@ zeus_library(NAME zeus_safety
     src/strings.cpp
     src/transitions.cpp
     src/validate.cpp
-  PUBLIC_LIBS zeus_hal_common)
-target_include_directories(zeus_safety PUBLIC ${PROJECT_SOURCE_DIR}/dbc/include)
+  PUBLIC_LIBS zeus_dbc_frame zeus_hal_common)

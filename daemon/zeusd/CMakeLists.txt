@@ -21,37 +21,23 @@ zeus_library(NAME zeus_daemon_core
   PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads fmt::fmt
   PRIVATE_LIBS yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
-set(zeusd_pieces zeus_vehicle zeus_hal_can zeus_link zeus_hal_gnss zeus_hal_lidar zeus_hal_camera)
-set(zeusd_missing "")
-foreach(piece ${zeusd_pieces})
-  if(NOT TARGET ${piece})
-    list(APPEND zeusd_missing ${piece})
-  endif()
-endforeach()
+zeus_library(NAME zeus_daemon
+  SOURCES
+    src/bus_intake.cpp
+    src/bus_recorder.cpp
+    src/daemon.cpp
+    src/local_stop_server.cpp
+    src/sensor_hub.cpp
+    src/status_report.cpp
+    src/drivers/camera_adapter.cpp
+    src/drivers/gnss_adapter.cpp
+    src/drivers/lidar_adapter.cpp
+    src/drivers/sensor_messages.cpp
+  PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle zeus_link
+              zeus_hal_gnss zeus_hal_lidar zeus_hal_camera
+  PRIVATE_LIBS fmt::fmt spdlog::spdlog)
+zeus_executable(NAME zeusd
+  SOURCES src/main.cpp
+  LIBS zeus_daemon CLI11::CLI11 spdlog::spdlog)
 
-if(zeusd_missing)
-  message(STATUS "zeusd: not built yet, waiting for: ${zeusd_missing}")
-else()
-  zeus_library(NAME zeus_daemon
-    SOURCES
-      src/bus_intake.cpp
-      src/bus_recorder.cpp
-      src/daemon.cpp
-      src/local_stop_server.cpp
-      src/sensor_hub.cpp
-      src/status_report.cpp
-      src/drivers/camera_adapter.cpp
-      src/drivers/gnss_adapter.cpp
-      src/drivers/lidar_adapter.cpp
-      src/drivers/sensor_messages.cpp
-    PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle zeus_link
-                zeus_hal_gnss zeus_hal_lidar zeus_hal_camera
-    PRIVATE_LIBS fmt::fmt spdlog::spdlog)
-  zeus_executable(NAME zeusd
-    SOURCES src/main.cpp
-    LIBS zeus_daemon CLI11::CLI11 spdlog::spdlog)
-endif()
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
-  add_subdirectory(tests)
-endif()
+add_subdirectory(tests)

@@ -1,7 +1,7 @@
 # CAN HAL: the CanBus interface with its socketcan and vbus backends (zeus_hal_can), candump
 # record/replay (zeus_hal_can_log) and the zeus-can CLI.
-# The core needs only the CanFrame value type from dbc/ (a header), not the DBC toolkit itself,
-# so a bus can be opened by programs that never parse a DBC.
+# The bus needs only the CanFrame value type from dbc/ (header-only zeus_dbc_frame), not the
+# DBC toolkit itself, so a bus can be opened by programs that never parse a DBC.
 zeus_library(NAME zeus_hal_can
   SOURCES
     src/can_bus.cpp
@@ -12,8 +12,8 @@ zeus_library(NAME zeus_hal_can
     src/socketcan_bus.cpp
     src/vbus_wire.cpp
     src/vbus_bus.cpp
+  PUBLIC_LIBS zeus_dbc_frame
   PRIVATE_LIBS fmt::fmt)
-target_include_directories(zeus_hal_can PUBLIC $<TARGET_PROPERTY:zeus_dbc,INTERFACE_INCLUDE_DIRECTORIES>)
 
 zeus_library(NAME zeus_hal_can_log SOURCES src/bus_log.cpp PUBLIC_LIBS zeus_hal_can zeus_dbc)
 

@@ -1,7 +1,7 @@
 # Simulated devices speaking the real wire formats (CAN, NMEA/OEM7, Velodyne UDP, camera
-# streams). They sit at the top layer: they may use the daemon's vehicle profiles.
-foreach(device vehicle gnss lidar camera world)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${device}/CMakeLists.txt)
-    add_subdirectory(${device})
-  endif()
-endforeach()
+# streams). They use only the layers below them: the DBC toolkit, hal/common and the devices'
+# own codecs, so a simulator and the driver it talks to share one definition of the wire.
+add_subdirectory(vehicle)
+add_subdirectory(gnss)
+add_subdirectory(lidar)
+add_subdirectory(camera)

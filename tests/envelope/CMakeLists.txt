@@ -1,4 +1,4 @@
-# The independent envelope checker (issue #11): its own DBC-text reader, bit extraction and CRC,
+# The independent envelope checker: its own DBC-text reader, bit extraction and CRC,
 # so it must never link zeus_dbc, zeus_vehicle or zeus_safety (tests/envelope/README.md).
 add_library(zeus_envelope STATIC
   src/bits.cpp
@@ -44,26 +44,12 @@ zeus_gtest(NAME zeus_envelope_product_tests
   LABELS unit)
 
 # The must-show: a recording of the real stack on vbus passes, faults planted into copies of it
-# are caught. Needs tests/integration's bench (configured after this directory; its target
-# exists whenever the pieces below do).
-set(envelope_itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc)
-set(envelope_itest_ready TRUE)
-foreach(piece ${envelope_itest_pieces})
-  if(NOT TARGET ${piece})
-    set(envelope_itest_ready FALSE)
-  endif()
-endforeach()
-if(envelope_itest_ready)
-  zeus_gtest(NAME zeus_envelope_integration_tests
-    SOURCES planted_fault_test.cpp
-    LIBS zeus_envelope zeus_itest_support
-    LABELS integration
-    TIMEOUT 120
-    PROCESSORS 2)
-  foreach(exe zeusd zeus-vehicle-sim)
-    if(TARGET ${exe})
-      add_dependencies(zeus_envelope_integration_tests ${exe})
-    endif()
-  endforeach()
-  add_dependencies(zeus_envelope_integration_tests zeus-itest-commander)  # tests/integration's
-endif()
+# are caught. Uses tests/integration's bench, configured after this directory because the bench
+# itself links zeus_envelope (both are the top layer).
+zeus_gtest(NAME zeus_envelope_integration_tests
+  SOURCES planted_fault_test.cpp
+  LIBS zeus_envelope zeus_itest_support
+  LABELS integration
+  TIMEOUT 120
+  PROCESSORS 2)
+add_dependencies(zeus_envelope_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander)

@@ -13,12 +13,9 @@ zeus_gtest(NAME test_can_vbus SOURCES test_vbus.cpp LIBS zeus_hal_can Threads::T
   LABELS integration TIMEOUT 60)
 add_dependencies(test_can_vbus vbus_test_node)
 
-# bench_can lives in tests/bench (./zeus perf runs it); declared here while tests/bench has no
-# CMakeLists of its own, and skipped if that folder already declares it.
-if(NOT TARGET bench_can)
-  zeus_benchmark(NAME bench_can SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../bench/bench_can.cpp
-    LIBS zeus_hal_can Threads::Threads)
-endif()
+# bench_can lives in tests/bench (./zeus perf runs it); tests/bench has no CMakeLists of its own.
+zeus_benchmark(NAME bench_can SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../bench/bench_can.cpp
+  LIBS zeus_hal_can Threads::Threads)
 
 zeus_gtest(NAME test_can_log SOURCES test_bus_log.cpp LIBS zeus_hal_can_log Threads::Threads
   LABELS integration TIMEOUT 60)

@@ -1,13 +1,5 @@
 # Process-level integration tests (label integration): real zeusd, zeus-vehicle-sim and client
 # processes on a per-test vbus and DDS domain. tests/vm runs the same scenario on a real vcan.
-set(itest_pieces zeus_client zeus_vehicle zeus_hal_can zeus_dbc zeus_envelope)
-foreach(piece ${itest_pieces})
-  if(NOT TARGET ${piece})
-    message(STATUS "tests/integration: waiting for ${piece}")
-    return()
-  endif()
-endforeach()
-
 # The commanding client, a separate process so tests can SIGKILL/SIGSTOP it.
 zeus_executable(NAME zeus-itest-commander
   SOURCES commander.cpp
@@ -35,13 +27,9 @@ zeus_gtest(NAME zeus_integration_tests
   TIMEOUT 90
   PROCESSORS 2)
 # The processes under test are built with the tests.
-foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
-  if(TARGET ${exe})
-    add_dependencies(zeus_integration_tests ${exe})
-  endif()
-endforeach()
+add_dependencies(zeus_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander)
 
-# Issue 11's bus-side must-shows (zeusd's view of its bus, the simulated ECU, curvature in
+# The bus-side must-shows (zeusd's view of its bus, the simulated ECU, curvature in
 # closed loop): their own binary, so the findings run and fail on their own.
 zeus_gtest(NAME zeus_bus_integration_tests
   SOURCES zeusd_bus_test.cpp zeusd_curvature_test.cpp zeusd_frames_on_bus_test.cpp
@@ -49,13 +37,9 @@ zeus_gtest(NAME zeus_bus_integration_tests
   LABELS integration
   TIMEOUT 90
   PROCESSORS 2)
-foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-can)
-  if(TARGET ${exe})
-    add_dependencies(zeus_bus_integration_tests ${exe})
-  endif()
-endforeach()
+add_dependencies(zeus_bus_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander zeus-can)
 
-# Issue 6's live must-show: zeusd running the GNSS, LIDAR and camera drivers against their
+# The drivers' live must-show: zeusd running the GNSS, LIDAR and camera drivers against their
 # simulators; its own binary because it alone needs the sensor simulators.
 zeus_gtest(NAME zeus_driver_integration_tests
   SOURCES zeusd_drivers_test.cpp
@@ -63,12 +47,8 @@ zeus_gtest(NAME zeus_driver_integration_tests
   LABELS integration
   TIMEOUT 120
   PROCESSORS 2)
-foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeus-gnss-sim zeus-lidar-sim
-            zeus-camera-sim)
-  if(TARGET ${exe})
-    add_dependencies(zeus_driver_integration_tests ${exe})
-  endif()
-endforeach()
+add_dependencies(zeus_driver_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander
+                 zeus-gnss-sim zeus-lidar-sim zeus-camera-sim)
 # Each driver test runs six processes plus ~3 MB/s of DDS traffic: two at once on a 2-core
 # machine starve each other's control loops, so ctest -j runs them one after the other (other
 # tests still run beside them).

@@ -16,10 +16,7 @@ zeus_gtest(NAME link_integration_tests
   LIBS zeus_link zeus_client zeus_test_common
   LABELS integration
   TIMEOUT 60)
-add_dependencies(link_integration_tests link_peer)
-if(TARGET zeusctl)
-  add_dependencies(link_integration_tests zeusctl)
-endif()
+add_dependencies(link_integration_tests link_peer zeusctl)
 
 zeus_gtest(NAME link_netns_tests
   SOURCES netns_test.cpp process.cpp
@@ -34,20 +31,14 @@ zeus_benchmark(NAME bench_dds_link SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/ben
 
 # Command latency client send -> CAN frame on the bus, through a real zeusd on vbus (the
 # integration tests' bench support starts zeusd and the vehicle simulator).
-if(TARGET zeus_itest_support)
-  zeus_benchmark(NAME bench_command_latency
-    SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/bench_command_latency.cpp
-    LIBS zeus_itest_support zeus_client zeus_interface)
-  if(TARGET bench_command_latency)
-    foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander)
-      if(TARGET ${exe})
-        add_dependencies(bench_command_latency ${exe})
-      endif()
-    endforeach()
-  endif()
+zeus_benchmark(NAME bench_command_latency
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/bench_command_latency.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface)
+if(ZEUS_BENCHMARKS)
+  add_dependencies(bench_command_latency zeusd zeus-vehicle-sim zeus-itest-commander)
 endif()
 
-# Issue 11's stop path: hostile and crowding participants (link_forger; link_legacy_names writes
+# The stop path: hostile and crowding participants (link_forger; link_legacy_names writes
 # the old unbounded Request type) against a real zeusd, zeus-vehicle-sim and zeusctl.
 add_executable(link_forger forger.cpp)
 zeus_target_defaults(link_forger)
@@ -61,16 +52,11 @@ target_compile_features(link_legacy_names PRIVATE cxx_std_20)  # generated C: no
 target_link_libraries(link_legacy_names PRIVATE link_legacy_idl zeus_interface)
 set_target_properties(link_legacy_names PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
-if(TARGET zeus_itest_support)
-  zeus_gtest(NAME link_stop_path_tests
-    SOURCES stop_path_test.cpp
-    LIBS zeus_itest_support zeus_client zeus_interface
-    LABELS integration
-    TIMEOUT 120
-    PROCESSORS 2)
-  foreach(exe zeusd zeus-vehicle-sim zeus-itest-commander zeusctl link_forger link_legacy_names)
-    if(TARGET ${exe})
-      add_dependencies(link_stop_path_tests ${exe})
-    endif()
-  endforeach()
-endif()
+zeus_gtest(NAME link_stop_path_tests
+  SOURCES stop_path_test.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface
+  LABELS integration
+  TIMEOUT 120
+  PROCESSORS 2)
+add_dependencies(link_stop_path_tests zeusd zeus-vehicle-sim zeus-itest-commander zeusctl
+                 link_forger link_legacy_names)

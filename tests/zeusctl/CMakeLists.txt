@@ -6,10 +6,6 @@ zeus_gtest(NAME zeusctl_unit_tests
   LIBS zeusctl_core
   LABELS unit)
 
-if(NOT TARGET zeus_itest_support)
-  message(STATUS "tests/zeusctl: integration tests need tests/integration's support library")
-  return()
-endif()
 zeus_gtest(NAME zeusctl_integration_tests
   SOURCES bench.cpp support.cpp tmux_test.cpp chain_test.cpp example_sine_test.cpp
           bench_session_test.cpp
@@ -17,9 +13,5 @@ zeus_gtest(NAME zeusctl_integration_tests
   LABELS integration
   TIMEOUT 60
   PROCESSORS 2)
-foreach(exe zeusd zeus-vehicle-sim zeus-gnss-sim zeus-lidar-sim zeus-camera-sim zeusctl
-           zeus-example-sine)
-  if(TARGET ${exe})
-    add_dependencies(zeusctl_integration_tests ${exe})
-  endif()
-endforeach()
+add_dependencies(zeusctl_integration_tests zeusd zeus-vehicle-sim zeus-gnss-sim zeus-lidar-sim
+                 zeus-camera-sim zeusctl zeus-example-sine)

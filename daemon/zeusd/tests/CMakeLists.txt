@@ -12,23 +12,21 @@ zeus_gtest(NAME zeus_daemon_unit_tests
   LABELS unit)
 
 # The sensor adapters' message conversions (needs the daemon library and its hal drivers).
-if(TARGET zeus_daemon)
-  zeus_gtest(NAME zeus_daemon_sensor_tests
-    SOURCES sensor_messages_test.cpp
-    LIBS zeus_daemon
-    LABELS unit)
-  zeus_gtest(NAME zeus_daemon_recorder_tests
-    SOURCES bus_recorder_test.cpp
-    LIBS zeus_daemon
-    LABELS unit)
-  # The bus side: receive stamps, foreign senders, controller state (issue 11).
-  zeus_gtest(NAME zeus_daemon_bus_tests
-    SOURCES bus_intake_test.cpp
-    LIBS zeus_daemon
-    LABELS unit)
-  # The local stop socket (issue 11), over a real AF_UNIX socket.
-  zeus_gtest(NAME zeus_daemon_local_stop_tests
-    SOURCES local_stop_test.cpp
-    LIBS zeus_daemon
-    LABELS unit)
-endif()
+zeus_gtest(NAME zeus_daemon_sensor_tests
+  SOURCES sensor_messages_test.cpp
+  LIBS zeus_daemon
+  LABELS unit)
+zeus_gtest(NAME zeus_daemon_recorder_tests
+  SOURCES bus_recorder_test.cpp
+  LIBS zeus_daemon
+  LABELS unit)
+# The bus side: receive stamps, foreign senders, controller state.
+zeus_gtest(NAME zeus_daemon_bus_tests
+  SOURCES bus_intake_test.cpp
+  LIBS zeus_daemon
+  LABELS unit)
+# The local stop socket, over a real AF_UNIX socket.
+zeus_gtest(NAME zeus_daemon_local_stop_tests
+  SOURCES local_stop_test.cpp
+  LIBS zeus_daemon
+  LABELS unit)
