@@ -19,6 +19,7 @@ option(ZEUS_BENCHMARKS "Build Google Benchmark targets under tests/bench" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/.cmake)
 include(ZeusDependencies)
 include(ZeusTargets)
+include(ZeusLayers)
 
 # Where shared corpora live (../shared/data beside the checkout); tests skip when absent.
 set(ZEUS_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Public test corpora")
@@ -26,9 +27,13 @@ set(ZEUS_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Pu
 include(CTest)
 enable_testing()
 
+# Lowest layer first (.cmake/layers.txt), so every target a directory links is defined before it.
 add_subdirectory(dbc)
 add_subdirectory(hal)
 add_subdirectory(daemon)
 add_subdirectory(autonomy)
 add_subdirectory(calibration)
 add_subdirectory(tests)
+
+# Every target link, for the layer check (tests/layers).
+zeus_write_link_graph(${CMAKE_BINARY_DIR}/layer_links.txt)
