@@ -35,5 +35,5 @@ add_subdirectory(autonomy)
 add_subdirectory(calibration)
 add_subdirectory(tests)
 
-# Every target link, for the layer check (tests/layers).
-zeus_write_link_graph(${CMAKE_BINARY_DIR}/layer_links.txt)
+# Every target link and every target's sources, for the layer check (tests/layers).
+zeus_write_link_graph(${CMAKE_BINARY_DIR}/layer_links.txt ${CMAKE_BINARY_DIR}/layer_sources.txt)

@@ -81,13 +81,16 @@ function(zeus_component_of out path)
   set(${out} "${best}" PARENT_SCOPE)
 endfunction()
 
-# zeus_write_link_graph(FILE): one line per link from a zeus target to another zeus target,
-# "<directory of the target>\t<target>\t<directory of the linked target>\t<linked target>"
-# (directories relative to the source root, "." for the root), for the layer check to read.
-# Called at the end of the top-level CMakeLists, when every target exists.
-function(zeus_write_link_graph file)
+# zeus_write_link_graph(LINKS SOURCES), for the layer check to read; called at the end of the
+# top-level CMakeLists, when every target exists. Directories and files are relative to the
+# source root ("." for the root itself).
+#   LINKS    one line per link from a zeus target to another zeus target: "<directory of the
+#            target>\t<target>\t<directory of the linked target>\t<linked target>"
+#   SOURCES  one line per source file of a zeus target in the source tree: "<target>\t<file>"
+function(zeus_write_link_graph file sources_file)
   set(dirs "${PROJECT_SOURCE_DIR}")
   set(lines "")
+  set(source_lines "")
   while(dirs)
     list(POP_FRONT dirs dir)
     get_property(subdirs DIRECTORY "${dir}" PROPERTY SUBDIRECTORIES)
@@ -95,6 +98,18 @@ function(zeus_write_link_graph file)
     get_property(targets DIRECTORY "${dir}" PROPERTY BUILDSYSTEM_TARGETS)
     foreach(target IN LISTS targets)
       _zeus_target_dir(from "${target}")
+      get_target_property(sources "${target}" SOURCES)
+      foreach(source IN LISTS sources)
+        if(NOT sources OR source MATCHES "^\\$<")
+          continue()
+        endif()
+        get_filename_component(source "${source}" ABSOLUTE BASE_DIR "${dir}")
+        string(FIND "${source}" "${PROJECT_BINARY_DIR}/" generated)
+        file(RELATIVE_PATH source "${PROJECT_SOURCE_DIR}" "${source}")
+        if(NOT generated EQUAL 0 AND NOT source MATCHES "^\\.\\./")
+          list(APPEND source_lines "${target}\t${source}")
+        endif()
+      endforeach()
       set(linked "")
       foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
         get_target_property(items "${target}" ${property})
@@ -127,6 +142,8 @@ function(zeus_write_link_graph file)
   list(REMOVE_DUPLICATES lines)
   list(JOIN lines "\n" text)
   file(WRITE "${file}" "${text}\n")
+  list(JOIN source_lines "\n" text)
+  file(WRITE "${sources_file}" "${text}\n")
 endfunction()
 
 function(_zeus_target_dir out target)

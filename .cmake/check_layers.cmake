@@ -1,9 +1,12 @@
 # The layer check: every zeus source and header against the layer table (.cmake/layers.txt).
-#   cmake -DROOT=<source dir> [-DLINKS=<build>/layer_links.txt] [-DOVERLAY=<dir>]
-#         [-DTABLE=<table>] -P .cmake/check_layers.cmake
+#   cmake -DROOT=<source dir> [-DLINKS=<build>/layer_links.txt] [-DSOURCES=<build>/layer_sources.txt]
+#         [-DOVERLAY=<dir>] [-DTABLE=<table>] -P .cmake/check_layers.cmake
 # Fails, naming each place, when
 #   - a file includes a header of a higher layer, or of a prefix no component owns;
 #   - a target links a target of a higher layer (LINKS: the graph the configure step writes);
+#   - a target's source includes another component's header while the target links (directly
+#     or not) no target of that component, i.e. reaches it by a bare include path (SOURCES:
+#     the targets' sources the configure step writes; needs LINKS);
 #   - components of one layer include or link each other in a cycle;
 #   - a file lies in no component of the table, a public header lies outside the directory that
 #     owns its prefix, or a component of the table does not exist.
@@ -13,8 +16,8 @@
 cmake_minimum_required(VERSION 3.25)
 
 if(NOT ROOT)
-  message(FATAL_ERROR "usage: cmake -DROOT=<source dir> [-DLINKS=<file>] [-DOVERLAY=<dir>] "
-                      "[-DTABLE=<file>] -P check_layers.cmake")
+  message(FATAL_ERROR "usage: cmake -DROOT=<source dir> [-DLINKS=<file>] [-DSOURCES=<file>] "
+                      "[-DOVERLAY=<dir>] [-DTABLE=<file>] -P check_layers.cmake")
 endif()
 get_filename_component(ROOT "${ROOT}" ABSOLUTE)
 if(NOT TABLE)
@@ -139,6 +142,7 @@ foreach(file IN LISTS files)
     if(owner STREQUAL component)
       continue()
     endif()
+    list(APPEND uses_${file} "${line}\t${header}\t${owner}")
     set(owner_layer "${ZL_LAYER_${owner}}")
     if(owner_layer GREATER layer)
       problem("${file}:${line}: includes \"${header}\" (${owner}, layer ${owner_layer}) from layer ${layer}")
@@ -162,6 +166,9 @@ if(LINKS)
       set(from "${CMAKE_MATCH_2}")
       set(to_dir "${CMAKE_MATCH_3}")
       set(to "${CMAKE_MATCH_4}")
+      list(APPEND target_links_${from} "${to}")
+      set(target_dir_${from} "${from_dir}")
+      set(target_dir_${to} "${to_dir}")
       # Targets of the top-level directory wrap third-party packages.
       if(from_dir STREQUAL "." OR to_dir STREQUAL ".")
         continue()
@@ -187,6 +194,58 @@ if(LINKS)
       elseif(owner_layer EQUAL layer)
         same_layer_edge("${component}" "${owner}" "${from_dir}/CMakeLists.txt: ${from} links ${to}")
       endif()
+    endforeach()
+  endif()
+endif()
+
+# Bare include paths: each target's sources use only components the target links, directly or
+# through the targets it links.
+if(SOURCES)
+  if(NOT LINKS)
+    problem("SOURCES needs LINKS (both written by the configure step)")
+  elseif(NOT EXISTS "${SOURCES}")
+    problem("${SOURCES}: no such file (the configure step writes the targets' sources)")
+  else()
+    file(STRINGS "${SOURCES}" target_sources)
+    foreach(entry IN LISTS target_sources)
+      if(NOT entry MATCHES "^([^\t]+)\t([^\t]+)$")
+        continue()
+      endif()
+      set(target "${CMAKE_MATCH_1}")
+      set(file "${CMAKE_MATCH_2}")
+      if(NOT uses_${file})
+        continue()
+      endif()
+      if(NOT DEFINED reached_${target})
+        # The components of every target reachable from this one.
+        set(queue "${target}")
+        set(seen "${target}")
+        set(reached "")
+        while(queue)
+          list(POP_FRONT queue current)
+          if(DEFINED target_dir_${current})
+            zeus_component_of(current_component "${target_dir_${current}}")
+            list(APPEND reached "${current_component}")
+          endif()
+          foreach(next IN LISTS target_links_${current})
+            if(NOT next IN_LIST seen)
+              list(APPEND seen "${next}")
+              list(APPEND queue "${next}")
+            endif()
+          endforeach()
+        endwhile()
+        list(REMOVE_DUPLICATES reached)
+        set(reached_${target} "${reached}")
+      endif()
+      foreach(use IN LISTS uses_${file})
+        string(REPLACE "\t" ";" use "${use}")
+        list(GET use 0 line)
+        list(GET use 1 header)
+        list(GET use 2 owner)
+        if(NOT owner IN_LIST reached_${target})
+          problem("${file}:${line}: includes \"${header}\" (${owner}), but ${target} links no target of ${owner}")
+        endif()
+      endforeach()
     endforeach()
   endif()
 endif()

@@ -1,9 +1,10 @@
-# cmake -DFAULT=<name> -DROOT=<source dir> -DLINKS=<link graph> -DSCRATCH=<dir> -P planted_fault.cmake
+# cmake -DFAULT=<name> -DROOT=<source dir> -DLINKS=<link graph> -DSOURCES=<targets' sources>
+#       -DSCRATCH=<dir> -P planted_fault.cmake
 # Plants one layering fault beside the real tree (an overlay directory, a copy of the link
-# graph or of docs/ARCHITECTURE.md, all under SCRATCH), runs the check on it, and passes only
-# if the check fails with the message naming that fault.
+# graph, of the targets' sources or of docs/ARCHITECTURE.md, all under SCRATCH), runs the check
+# on it, and passes only if the check fails with the message naming that fault.
 cmake_minimum_required(VERSION 3.25)
-foreach(variable FAULT ROOT LINKS SCRATCH)
+foreach(variable FAULT ROOT LINKS SOURCES SCRATCH)
   if(NOT ${variable})
     message(FATAL_ERROR "planted_fault.cmake: -D${variable}=... is required")
   endif()
@@ -11,7 +12,7 @@ endforeach()
 file(REMOVE_RECURSE "${SCRATCH}")
 set(overlay "${SCRATCH}/overlay")
 set(check "${ROOT}/.cmake/check_layers.cmake")
-set(arguments -DROOT=${ROOT} -DOVERLAY=${overlay} -DLINKS=${LINKS})
+set(arguments -DROOT=${ROOT} -DOVERLAY=${overlay} -DLINKS=${LINKS} -DSOURCES=${SOURCES})
 set(expected "")
 
 if(FAULT STREQUAL "UpwardInclude")
@@ -37,8 +38,16 @@ elseif(FAULT STREQUAL "CycleInALayer")
 elseif(FAULT STREQUAL "UpwardLink")
   file(READ "${LINKS}" graph)
   file(WRITE "${SCRATCH}/layer_links.txt" "${graph}dbc\tzeus_dbc\tdaemon/safety\tzeus_safety\n")
-  set(arguments -DROOT=${ROOT} -DLINKS=${SCRATCH}/layer_links.txt)
+  set(arguments -DROOT=${ROOT} -DLINKS=${SCRATCH}/layer_links.txt -DSOURCES=${SOURCES})
   list(APPEND expected "dbc/CMakeLists.txt: zeus_dbc links zeus_safety (daemon/safety, layer 5) from layer 1")
+elseif(FAULT STREQUAL "BareIncludePath")
+  # A CAN HAL source using hal/common's header without zeus_hal_can linking zeus_hal_common.
+  file(WRITE "${overlay}/hal/can/src/planted_bare.cpp" "#include \"zeus/hal/health.hpp\"\n")
+  file(READ "${SOURCES}" sources)
+  file(WRITE "${SCRATCH}/layer_sources.txt" "${sources}zeus_hal_can\thal/can/src/planted_bare.cpp\n")
+  set(arguments -DROOT=${ROOT} -DOVERLAY=${overlay} -DLINKS=${LINKS}
+                -DSOURCES=${SCRATCH}/layer_sources.txt)
+  list(APPEND expected "hal/can/src/planted_bare.cpp:1: includes \"zeus/hal/health.hpp\" (hal/common), but zeus_hal_can links no target of hal/common")
 elseif(FAULT MATCHES "^Doc")
   file(READ "${ROOT}/docs/ARCHITECTURE.md" doc)
   if(FAULT STREQUAL "DocTableRow")
