@@ -39,5 +39,3 @@ zeus_library(NAME zeus_daemon
 zeus_executable(NAME zeusd
   SOURCES src/main.cpp
   LIBS zeus_daemon CLI11::CLI11 spdlog::spdlog)
-
-add_subdirectory(tests)

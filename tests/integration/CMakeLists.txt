@@ -29,8 +29,9 @@ zeus_gtest(NAME zeus_integration_tests
 # The processes under test are built with the tests.
 add_dependencies(zeus_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander)
 
-# The bus-side must-shows (zeusd's view of its bus, the simulated ECU, curvature in
-# closed loop): their own binary, so the findings run and fail on their own.
+# What zeusd sees on its bus and what it puts there (foreign senders, receive stamps, the
+# simulated ECU, curvature in closed loop, every frame's rules): their own binary, so they run
+# and fail on their own.
 zeus_gtest(NAME zeus_bus_integration_tests
   SOURCES zeusd_bus_test.cpp zeusd_curvature_test.cpp zeusd_frames_on_bus_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface
@@ -39,8 +40,8 @@ zeus_gtest(NAME zeus_bus_integration_tests
   PROCESSORS 2)
 add_dependencies(zeus_bus_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander zeus-can)
 
-# The drivers' live must-show: zeusd running the GNSS, LIDAR and camera drivers against their
-# simulators; its own binary because it alone needs the sensor simulators.
+# zeusd running the GNSS, LIDAR and camera drivers against their simulators, end to end; its
+# own binary because it alone needs the sensor simulators.
 zeus_gtest(NAME zeus_driver_integration_tests
   SOURCES zeusd_drivers_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface

@@ -25,7 +25,7 @@ zeus_gtest(NAME zeus_daemon_bus_tests
   SOURCES bus_intake_test.cpp
   LIBS zeus_daemon
   LABELS unit)
-# The local stop socket, over a real AF_UNIX socket.
+# The local stop socket (the stop path that needs no DDS), over a real AF_UNIX socket.
 zeus_gtest(NAME zeus_daemon_local_stop_tests
   SOURCES local_stop_test.cpp
   LIBS zeus_daemon
