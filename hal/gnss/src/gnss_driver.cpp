@@ -6,19 +6,12 @@
 
 #include <array>
 #include <cmath>
-#include <ctime>
 
 namespace zeus::gnss {
 namespace {
 constexpr std::size_t kReadChunk = 4096;
 constexpr std::size_t kMaxReadsPerPoll = 64;  // bounded work per call keeps an epoll loop fair
 }  // namespace
-
-std::int64_t GnssDriver::monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 GnssDriver::GnssDriver(GnssDriverConfig config, Callback callback, Clock clock)
     : config_(std::move(config)),
@@ -71,7 +64,7 @@ bool GnssDriver::poll_once() {
             p.up_m = enu.up_m;
             p.covariance_enu_m2 = fix->covariance_enu_m2;
             p.type = fix->type;
-            batch.push_back(p);
+            batch.emplace_back(p);
           }
         }
       });
@@ -105,12 +98,12 @@ void GnssDriver::dispatch(std::vector<GnssSample>& batch) {
     return;
   }
   std::lock_guard lock(mutex_);
-  for (auto& s : batch) {
+  for (const auto& s : batch) {
     if (queue_.size() >= config_.queue_capacity) {
       queue_.pop_front();  // newest data matters most to a car
       ++queue_drops_;
     }
-    queue_.push_back(std::move(s));
+    queue_.push_back(s);
   }
   health_.set_counters(clock_(), decoder_.stats().error_total() + transport_errors_, queue_drops_);
 }

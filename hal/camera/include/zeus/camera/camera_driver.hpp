@@ -1,8 +1,8 @@
-// The camera driver the daemon runs: a capture thread reads the source, stamps each frame with
-// the monotonic clock and hands it to a bounded queue (oldest dropped, counted) and an optional
-// callback. Sources that fail or end are reopened after a backoff (the watchdog); a read stuck
-// inside OpenCV shows as a stale heartbeat (health kDead) and stop() detaches such a thread
-// instead of hanging the daemon — its state is shared, so that is safe.
+// The camera driver the daemon runs: a capture thread (hal::ReadingLoop) reads the source,
+// stamps each frame with the monotonic clock and hands it to a bounded queue (oldest dropped,
+// counted) and an optional callback. Sources that fail or end are reopened after a backoff (the
+// watchdog); a read stuck inside OpenCV shows as a stale heartbeat (health kDead) and stop()
+// detaches such a thread instead of hanging the daemon — its state is shared, so that is safe.
 #pragma once
 
 #include <chrono>
@@ -28,7 +28,7 @@ using FramePtr = std::shared_ptr<const Frame>;
 class CameraDriver {
  public:
   using FrameCallback = std::function<void(const FramePtr&)>;  // runs on the capture thread
-  explicit CameraDriver(CameraDriverConfig config, FrameCallback on_frame = {});
+  explicit CameraDriver(const CameraDriverConfig& config, FrameCallback on_frame = {});
   ~CameraDriver();
   CameraDriver(const CameraDriver&) = delete;
   CameraDriver& operator=(const CameraDriver&) = delete;
@@ -40,12 +40,10 @@ class CameraDriver {
   hal::DriverHealth health() const;
   bool finished() const;
 
-  struct State;
+  struct State;  // the reading loop, whose state the thread shares
 
  private:
-  std::shared_ptr<State> state_;
+  std::unique_ptr<State> state_;
 };
-
-std::int64_t monotonic_now_ns();
 
 }  // namespace zeus::camera

@@ -1,8 +1,8 @@
-// The LIDAR driver the daemon runs: one thread reads the packet source, the scanner turns
-// packets into revolutions, revolutions go to a bounded queue (oldest dropped, counted) and an
-// optional callback. The daemon's control loop only ever calls health() and pop(), which never
-// wait on the driver thread beyond a short mutex. A watchdog inside the thread reopens a
-// source that errors or goes silent; health() reports a stalled thread as dead.
+// The LIDAR driver the daemon runs: one thread (hal::ReadingLoop) reads the packet source, the
+// scanner turns packets into revolutions, revolutions go to a bounded queue (oldest dropped,
+// counted) and an optional callback. The daemon's control loop only ever calls health() and
+// pop(), which never wait on the driver thread beyond a short mutex. A watchdog inside the
+// thread reopens a source that errors or goes silent; health() reports a stalled thread as dead.
 #pragma once
 
 #include <chrono>
@@ -39,7 +39,7 @@ class LidarDriver {
   using CloudCallback = std::function<void(const CloudPtr&)>;
 
   // Throws CalibrationError / SourceError-free: the source opens on the thread, retried.
-  explicit LidarDriver(LidarDriverConfig config, CloudCallback on_cloud = {});
+  explicit LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud = {});
   ~LidarDriver();
   LidarDriver(const LidarDriver&) = delete;
   LidarDriver& operator=(const LidarDriver&) = delete;
@@ -56,12 +56,10 @@ class LidarDriver {
   // A replay source reached its end (the last revolution has been emitted).
   bool finished() const;
 
-  struct State;  // shared with the thread
+  struct State;  // the reading loop, whose state the thread shares
 
  private:
-  std::shared_ptr<State> state_;
+  std::unique_ptr<State> state_;
 };
-
-std::int64_t steady_now_ns();
 
 }  // namespace zeus::lidar
