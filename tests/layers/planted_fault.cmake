@@ -41,13 +41,13 @@ elseif(FAULT STREQUAL "UpwardLink")
   set(arguments -DROOT=${ROOT} -DLINKS=${SCRATCH}/layer_links.txt -DSOURCES=${SOURCES})
   list(APPEND expected "dbc/CMakeLists.txt: zeus_dbc links zeus_safety (daemon/safety, layer 5) from layer 1")
 elseif(FAULT STREQUAL "BareIncludePath")
-  # A CAN HAL source using hal/common's header without zeus_hal_can linking zeus_hal_common.
-  file(WRITE "${overlay}/hal/can/src/planted_bare.cpp" "#include \"zeus/hal/health.hpp\"\n")
+  # The pure safety core using a GNSS header (a lower layer) without linking the GNSS library.
+  file(WRITE "${overlay}/daemon/safety/src/planted_bare.cpp" "#include \"zeus/gnss/fix.hpp\"\n")
   file(READ "${SOURCES}" sources)
-  file(WRITE "${SCRATCH}/layer_sources.txt" "${sources}zeus_hal_can\thal/can/src/planted_bare.cpp\n")
+  file(WRITE "${SCRATCH}/layer_sources.txt" "${sources}zeus_safety\tdaemon/safety/src/planted_bare.cpp\n")
   set(arguments -DROOT=${ROOT} -DOVERLAY=${overlay} -DLINKS=${LINKS}
                 -DSOURCES=${SCRATCH}/layer_sources.txt)
-  list(APPEND expected "hal/can/src/planted_bare.cpp:1: includes \"zeus/hal/health.hpp\" (hal/common), but zeus_hal_can links no target of hal/common")
+  list(APPEND expected "daemon/safety/src/planted_bare.cpp:1: includes \"zeus/gnss/fix.hpp\" (hal/gnss), but zeus_safety links no target of hal/gnss")
 elseif(FAULT MATCHES "^Doc")
   file(READ "${ROOT}/docs/ARCHITECTURE.md" doc)
   if(FAULT STREQUAL "DocTableRow")
