@@ -1,16 +1,12 @@
-# zeus_vehicle: vehicle profiles (DBC + YAML mapping + limits + hooks), the profile's command
-# encoder for the safety core and its read-back for the TX decode check, the feedback decoder,
-# and the ECU-side codec the simulator uses.
-zeus_library(NAME zeus_vehicle
+# zeus_vehicle_adapter: the safety-facing side of a vehicle profile. It loads the profile's
+# limits, longitudinal split and hooks into the safety core's Limits (SafetyProfile), and
+# implements the core's seams over the car's mapping (zeus_vehicle): the command encoder, its
+# read-back for the TX decode check, and the feedback decoder into VehicleReport / RxEvent.
+zeus_library(NAME zeus_vehicle_adapter
   SOURCES
-    src/quantity.cpp
-    src/field.cpp
     src/profile.cpp
     src/encoder.cpp
     src/decoder.cpp
-    src/ecu.cpp
     src/tx_decoder.cpp
-  PUBLIC_LIBS zeus_dbc zeus_safety
+  PUBLIC_LIBS zeus_vehicle zeus_safety zeus_dbc
   PRIVATE_LIBS yaml-cpp fmt::fmt)
-target_compile_definitions(zeus_vehicle PRIVATE
-  ZEUS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/daemon/profiles")

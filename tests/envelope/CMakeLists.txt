@@ -1,6 +1,6 @@
 # The independent envelope checker: its own DBC-text reader, bit extraction and CRC, so that a
-# bug shared with the product cannot hide itself; it must never link zeus_dbc, zeus_vehicle or
-# zeus_safety (tests/envelope/README.md).
+# bug shared with the product cannot hide itself; it must never link zeus_dbc, zeus_vehicle,
+# zeus_vehicle_adapter or zeus_safety (tests/envelope/README.md).
 add_library(zeus_envelope STATIC
   src/bits.cpp
   src/checker.cpp

@@ -9,7 +9,7 @@
 namespace zeus::daemon {
 
 BusPort::BusPort(std::unique_ptr<can::CanBus> bus, std::span<const safety::TxMessage> own_tx,
-                 vehicle::FeedbackDecoder& decoder, BusRecorder& recorder)
+                 vehicle_adapter::FeedbackDecoder& decoder, BusRecorder& recorder)
     : bus_(std::move(bus)), intake_(own_tx), decoder_(decoder), recorder_(recorder) {}
 
 void BusPort::drain() {
