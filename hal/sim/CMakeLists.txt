@@ -6,3 +6,6 @@ add_subdirectory(vehicle)
 add_subdirectory(gnss)
 add_subdirectory(lidar)
 add_subdirectory(camera)
+# The world the sensors see (map, actors, LIDAR and camera rendering), after the devices it
+# renders for.
+add_subdirectory(world)
