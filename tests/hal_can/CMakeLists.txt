@@ -13,12 +13,9 @@ zeus_gtest(NAME zeus_can_vbus_tests SOURCES vbus_test.cpp LIBS zeus_hal_can Thre
   LABELS integration TIMEOUT 60)
 add_dependencies(zeus_can_vbus_tests vbus_test_node)
 
-# bench_can lives in tests/bench (./zeus perf runs it); declared here while tests/bench has no
-# CMakeLists of its own, and skipped if that folder already declares it.
-if(NOT TARGET bench_can)
-  zeus_benchmark(NAME bench_can SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../bench/bench_can.cpp
-    LIBS zeus_hal_can Threads::Threads)
-endif()
+# bench_can lives in tests/bench (./zeus perf runs it); tests/bench has no CMakeLists of its own.
+zeus_benchmark(NAME bench_can SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../bench/bench_can.cpp
+  LIBS zeus_hal_can Threads::Threads)
 
 zeus_gtest(NAME zeus_can_log_tests SOURCES bus_log_test.cpp LIBS zeus_hal_can_log Threads::Threads
   LABELS integration TIMEOUT 60)
