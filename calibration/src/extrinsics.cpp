@@ -120,6 +120,16 @@ bool match_boards(const std::vector<PoseInput>& poses, const BoardSpec& board,
   return best_count >= 3;
 }
 
+// The board returns' range noise: RMS distance along each beam to the LIDAR's own plane fit.
+double range_rms(const LidarBoard& l) {
+  double sum = 0;
+  for (const auto& p : l.points) {
+    const double along = (l.normal.dot(p) - l.distance) / l.normal.dot(p.normalized());
+    sum += along * along;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(l.points.size(), 1)));
+}
+
 struct Refined {
   RigidTransform camera_lidar;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
@@ -148,10 +158,10 @@ Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const
           CornerResidual::create(camera, object[j], pose.camera.corners_px[j], sigma_px),
           new ceres::HuberLoss(3.0), bp.data(), bp.data() + 3);
     }
-    const double sigma_plane = std::max(pose.lidar.rms_m, 0.005);
+    const double sigma_range = std::max(range_rms(pose.lidar), 0.005);
     for (const auto& p : pose.lidar.points) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointOnPlane, 1, 4, 3, 3, 3>(
-                                   new PointOnPlane{p, 1.0 / sigma_plane}),
+                                   new PointOnPlane{p, 1.0 / sigma_range}),
                                new ceres::HuberLoss(2.0), q, t, bp.data(), bp.data() + 3);
     }
     if (options.use_edges) {

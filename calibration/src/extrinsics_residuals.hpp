@@ -41,14 +41,21 @@ void lidar_to_board(const T* q, const T* t, const T* rvec, const T* tvec, const 
   ceres::AngleAxisRotatePoint(inverse, pc, out);
 }
 
+// A LIDAR return against the board plane, measured along its beam. Range noise lies along the
+// beam, not along the plane's normal: the distance along the beam is the range error itself,
+// while the perpendicular distance mixes in the beam's slant and tilts a fitted plane towards
+// the beams (by a tenth of a degree with 2 cm noise at 30 deg incidence). The beam runs from
+// the LIDAR's origin through the return.
 struct PointOnPlane {
   Eigen::Vector3d point;
-  double inv_sigma;
+  double inv_sigma;  // 1 / range noise (m)
   template <typename T>
   bool operator()(const T* q, const T* t, const T* rvec, const T* tvec, T* residual) const {
-    T b[3];
+    T b[3], o[3];
     lidar_to_board(q, t, rvec, tvec, point, b);
-    residual[0] = b[2] * T(inv_sigma);
+    lidar_to_board(q, t, rvec, tvec, Eigen::Vector3d::Zero().eval(), o);
+    // From the return back along the beam to the plane z = 0: b.z / (b.z - o.z) of the range.
+    residual[0] = b[2] / (b[2] - o[2]) * T(point.norm() * inv_sigma);
     return true;
   }
 };
