@@ -9,6 +9,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -245,8 +246,22 @@ LidarBoard judge(const Cloud& cloud, const Indices& segment, const Indices& pool
       if (line.size() < 3) continue;
       std::sort(line.begin(), line.end(),
                 [](const auto& a, const auto& c) { return a.first < c.first; });
+      // The board's edge lies between the outermost return and the next beam of the scan
+      // line, which missed it: one azimuth step (the line's median spacing) further out.
+      std::vector<double> steps;
+      for (std::size_t k = 1; k < line.size(); ++k) {
+        steps.push_back(line[k].first - line[k - 1].first);
+      }
+      std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                       steps.end());
+      const double step = steps[steps.size() / 2];
+      auto beyond = [](const Eigen::Vector3d& p, double turn) {
+        return Eigen::Vector3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * p.normalized());
+      };
       b.edges.push_back(line.front().second);
+      b.edge_beyond.push_back(beyond(line.front().second, -step));
       b.edges.push_back(line.back().second);
+      b.edge_beyond.push_back(beyond(line.back().second, step));
     }
   } else {
     for (const auto& h : hull) {
