@@ -120,21 +120,76 @@ bool match_boards(const std::vector<PoseInput>& poses, const BoardSpec& board,
   return best_count >= 3;
 }
 
+// The board returns' range noise: RMS distance along each beam to the LIDAR's own plane fit.
+double range_rms(const LidarBoard& l) {
+  double sum = 0;
+  for (const auto& p : l.points) {
+    const double along = (l.normal.dot(p) - l.distance) / l.normal.dot(p.normalized());
+    sum += along * along;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(l.points.size(), 1)));
+}
+
 struct Refined {
   RigidTransform camera_lidar;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   bool covariance_ok = false;
 };
 
+// The interval an edge return's beam and the next one span on the LIDAR's board plane (0 for
+// hull vertices, which have no next beam).
+double edge_interval(const LidarBoard& l, std::size_t k) {
+  if (k >= l.edge_beyond.size()) return 0.0;
+  auto on_plane = [&](const Eigen::Vector3d& dir) {
+    return Eigen::Vector3d(dir * (l.distance / l.normal.dot(dir)));
+  };
+  return (on_plane(l.edges[k].normalized()) - on_plane(l.edge_beyond[k])).norm();
+}
+
+PointOnEdge edge_residual(const LidarBoard& l, std::size_t k, const BoardSpec& board,
+                          double inv_sigma) {
+  const Eigen::Vector2d centre = board.centre();
+  const Eigen::Vector3d beyond =
+      k < l.edge_beyond.size() ? l.edge_beyond[k] : Eigen::Vector3d::Zero();
+  return PointOnEdge{l.edges[k],          beyond,   centre.x(), centre.y(), board.width_x() / 2,
+                     board.width_y() / 2, inv_sigma};
+}
+
+// Signed distance (m) of an edge estimate from the board's outline under a solution.
+double edge_distance(const PoseOutcome& pose, std::size_t k, const BoardSpec& board,
+                     const RigidTransform& camera_lidar) {
+  const Eigen::Quaterniond qe(camera_lidar.rotation);
+  const double q[4] = {qe.w(), qe.x(), qe.y(), qe.z()};
+  double d = 0;
+  edge_residual(pose.lidar, k, board, 1.0)(q, camera_lidar.translation.data(),
+                                           pose.camera.rvec.data(), pose.camera.tvec.data(), &d);
+  return d;
+}
+
+// What blurs the scan lines' edges beyond their beam spacing, from the residuals of a fit:
+// the mean squared edge distance less the spacing's own share (length^2 / 12).
+double edge_extra_sigma(const std::vector<PoseOutcome*>& used, const BoardSpec& board,
+                        const RigidTransform& camera_lidar) {
+  double excess = 0;
+  std::size_t n = 0;
+  for (const auto* p : used) {
+    for (std::size_t k = 0; k < p->lidar.edge_beyond.size(); ++k) {
+      const double d = edge_distance(*p, k, board, camera_lidar);
+      excess += d * d - std::pow(edge_interval(p->lidar, k), 2) / 12.0;
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(std::max(0.0, excess / static_cast<double>(n))) : 0.0;
+}
+
 Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const BoardSpec& board,
-               const RigidTransform& start, const ExtrinsicsOptions& options) {
+               const RigidTransform& start, const ExtrinsicsOptions& options, double edge_extra_m) {
   const Eigen::Quaterniond q0(start.rotation);
   double q[4] = {q0.w(), q0.x(), q0.y(), q0.z()};
   double t[3] = {start.translation.x(), start.translation.y(), start.translation.z()};
   std::vector<std::array<double, 6>> board_poses(used.size());
   ceres::Problem problem;
   const auto object = board_corners(board);
-  const Eigen::Vector2d centre = board.centre();
   for (std::size_t i = 0; i < used.size(); ++i) {
     auto& pose = *used[i];
     auto& bp = board_poses[i];
@@ -148,18 +203,21 @@ Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const
           CornerResidual::create(camera, object[j], pose.camera.corners_px[j], sigma_px),
           new ceres::HuberLoss(3.0), bp.data(), bp.data() + 3);
     }
-    const double sigma_plane = std::max(pose.lidar.rms_m, 0.005);
+    const double sigma_range = std::max(range_rms(pose.lidar), 0.005);
     for (const auto& p : pose.lidar.points) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointOnPlane, 1, 4, 3, 3, 3>(
-                                   new PointOnPlane{p, 1.0 / sigma_plane}),
+                                   new PointOnPlane{p, 1.0 / sigma_range}),
                                new ceres::HuberLoss(2.0), q, t, bp.data(), bp.data() + 3);
     }
     if (options.use_edges) {
-      for (const auto& p : pose.lidar.edges) {
+      for (std::size_t k = 0; k < pose.lidar.edges.size(); ++k) {
+        const double sigma =
+            k < pose.lidar.edge_beyond.size()
+                ? std::hypot(edge_interval(pose.lidar, k) / std::sqrt(12.0), edge_extra_m)
+                : options.edge_sigma_m;
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<PointOnEdge, 1, 4, 3, 3, 3>(
-                new PointOnEdge{p, centre.x(), centre.y(), board.width_x() / 2, board.width_y() / 2,
-                                1.0 / options.edge_sigma_m}),
+                new PointOnEdge(edge_residual(pose.lidar, k, board, 1.0 / std::max(sigma, 1e-3)))),
             new ceres::HuberLoss(2.0), q, t, bp.data(), bp.data() + 3);
       }
     }
@@ -216,14 +274,9 @@ void fill_residuals(PoseOutcome& pose, const CameraModel& camera, const BoardSpe
   const double n = static_cast<double>(std::max<std::size_t>(pose.lidar.points.size(), 1));
   pose.plane_mean_m = sum / n;
   pose.plane_rms_m = std::sqrt(sum_sq / n);
-  const Eigen::Vector2d c = board.centre();
   double edge_sq = 0;
-  for (const auto& p : pose.lidar.edges) {
-    const Eigen::Vector3d b = rb.transpose() * (camera_lidar * p - pose.camera.tvec);
-    const double dx = std::abs(b.x() - c.x()) - board.width_x() / 2;
-    const double dy = std::abs(b.y() - c.y()) - board.width_y() / 2;
-    const double d = (dx > 0 && dy > 0) ? std::hypot(dx, dy) : std::max(dx, dy);
-    edge_sq += d * d;
+  for (std::size_t k = 0; k < pose.lidar.edges.size(); ++k) {
+    edge_sq += std::pow(edge_distance(pose, k, board, camera_lidar), 2);
   }
   pose.edge_rms_m = pose.lidar.edges.empty()
                         ? 0.0
@@ -397,7 +450,7 @@ ExtrinsicsResult calibrate_extrinsics(std::vector<PoseInput>& poses, const Camer
     throw InputError(fmt::format("extrinsics: {} usable poses, at least {} needed{}", used.size(),
                                  options.min_poses, reasons));
   }
-  Refined refined = refine(used, camera, board, guess, options);
+  Refined refined = refine(used, camera, board, guess, options, 0.0);
   // One round of dropping poses whose board does not fit the others (a wrong segment, a board
   // that moved between image and cloud).
   for (auto* p : used) fill_residuals(*p, camera, board, refined.camera_lidar);
@@ -419,8 +472,12 @@ ExtrinsicsResult calibrate_extrinsics(std::vector<PoseInput>& poses, const Camer
   }
   if (kept.size() != used.size() && static_cast<int>(kept.size()) >= options.min_poses) {
     used = kept;
-    refined = refine(used, camera, board, refined.camera_lidar, options);
   }
+  // Solve again without the outliers and with the edges' blur beyond their beam spacing, as
+  // the first solution's edge residuals show it.
+  const double edge_extra =
+      options.use_edges ? edge_extra_sigma(used, board, refined.camera_lidar) : 0.0;
+  refined = refine(used, camera, board, refined.camera_lidar, options, edge_extra);
   result.camera_lidar = refined.camera_lidar;
   result.covariance = refined.covariance;
   result.covariance_lidar_camera = invert_covariance(refined.camera_lidar, refined.covariance);

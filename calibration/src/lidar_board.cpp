@@ -9,6 +9,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -133,29 +134,68 @@ double diameter_of(const std::vector<cv::Point2f>& hull) {
   return best;
 }
 
-// Fits, measures and judges one planar segment; empty `how` with the reason in `why` if it is
-// not board-like.
-LidarBoard judge(const Cloud& cloud, const Indices& idx, const BoardSpec& board,
-                 const BoardSearchOptions& options, double min_coverage, std::string& why) {
-  LidarBoard b;
+std::vector<Eigen::Vector3d> points_of(const Cloud& cloud, const Indices& idx) {
   std::vector<Eigen::Vector3d> pts;
+  pts.reserve(idx.size());
   for (int i : idx) pts.push_back(cloud.points[static_cast<std::size_t>(i)]);
-  Indices kept = idx;
-  for (int round = 0; round < 2; ++round) {
-    b.rms_m = fit_plane(pts, b.normal, b.distance, b.centroid);
-    const double cut = std::max(3.0 * b.rms_m, 0.01);
-    std::vector<Eigen::Vector3d> inliers;
-    Indices inlier_idx;
-    for (std::size_t j = 0; j < pts.size(); ++j) {
-      if (std::abs(b.normal.dot(pts[j]) - b.distance) <= cut) {
-        inliers.push_back(pts[j]);
-        inlier_idx.push_back(kept[j]);
+  return pts;
+}
+
+// The segment's returns gathered again around its total-least-squares plane from `pool` (the
+// returns RANSAC chose from). RANSAC's inliers are cut at a fixed distance from a plane through
+// three noisy returns; a fit to that truncated set keeps about half of the hypothesis' tilt
+// and offset (a bias of a degree with 2 cm range noise), and that error is common to all the
+// segment's returns, so no per-point noise model can account for it. Cutting instead at 3x the
+// RMS of the returns kept, around the fit itself, converges to a cut near 3 sigma of the range
+// noise, where the truncation no longer biases the plane. Only the connected part holding
+// most of the segment is kept, so that other surfaces crossing the plane do not join it.
+Indices regather(const Cloud& cloud, const Indices& segment, const Indices& pool, double angle,
+                 const BoardSearchOptions& options) {
+  Indices kept = segment;
+  std::vector<char> in_segment(cloud.points.size(), 0);
+  for (int i : segment) in_segment[static_cast<std::size_t>(i)] = 1;
+  for (int round = 0; round < 10; ++round) {
+    Eigen::Vector3d normal, centroid;
+    double distance = 0;
+    const double rms = fit_plane(points_of(cloud, kept), normal, distance, centroid);
+    const double cut = std::max(3.0 * rms, 0.01);
+    Indices near;
+    for (int i : pool) {
+      if (std::abs(normal.dot(cloud.points[static_cast<std::size_t>(i)]) - distance) <= cut) {
+        near.push_back(i);
       }
     }
-    pts = std::move(inliers);
-    kept = std::move(inlier_idx);
-    if (static_cast<int>(pts.size()) < options.min_points) break;
+    Indices best;
+    std::size_t best_shared = 0;
+    for (auto& part :
+         clusters(cloud, near, angle, options.neighbour_range_ratio, options.min_points)) {
+      std::size_t shared = 0;
+      for (int i : part)
+        shared += static_cast<std::size_t>(in_segment[static_cast<std::size_t>(i)]);
+      if (shared > best_shared) {
+        best_shared = shared;
+        best = std::move(part);
+      }
+    }
+    if (best.empty()) return kept;
+    std::sort(best.begin(), best.end());
+    if (best == kept) break;
+    kept = std::move(best);
   }
+  return kept;
+}
+
+// Fits, measures and judges one planar segment; empty `how` with the reason in `why` if it is
+// not board-like.
+LidarBoard judge(const Cloud& cloud, const Indices& segment, const Indices& pool, double angle,
+                 const BoardSpec& board, const BoardSearchOptions& options, double min_coverage,
+                 std::string& why, Indices* taken = nullptr) {
+  LidarBoard b;
+  Indices kept = segment;
+  std::sort(kept.begin(), kept.end());
+  kept = regather(cloud, kept, pool, angle, options);
+  if (taken) *taken = kept;
+  const std::vector<Eigen::Vector3d> pts = points_of(cloud, kept);
   if (static_cast<int>(pts.size()) < options.min_points) {
     why = fmt::format("{} points after the plane fit", pts.size());
     return {};
@@ -206,8 +246,22 @@ LidarBoard judge(const Cloud& cloud, const Indices& idx, const BoardSpec& board,
       if (line.size() < 3) continue;
       std::sort(line.begin(), line.end(),
                 [](const auto& a, const auto& c) { return a.first < c.first; });
+      // The board's edge lies between the outermost return and the next beam of the scan
+      // line, which missed it: one azimuth step (the line's median spacing) further out.
+      std::vector<double> steps;
+      for (std::size_t k = 1; k < line.size(); ++k) {
+        steps.push_back(line[k].first - line[k - 1].first);
+      }
+      std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                       steps.end());
+      const double step = steps[steps.size() / 2];
+      auto beyond = [](const Eigen::Vector3d& p, double turn) {
+        return Eigen::Vector3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * p.normalized());
+      };
       b.edges.push_back(line.front().second);
+      b.edge_beyond.push_back(beyond(line.front().second, -step));
       b.edges.push_back(line.back().second);
+      b.edge_beyond.push_back(beyond(line.back().second, step));
     }
   } else {
     for (const auto& h : hull) {
@@ -273,11 +327,16 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
          ++plane_no) {
       const Indices plane = ransac_plane(cloud, left, options.plane_threshold_m, 100);
       if (static_cast<int>(plane.size()) < options.min_points) break;
+      // Returns a segment takes beyond RANSAC's inliers are not offered to the next plane.
+      Indices used = plane;
       for (const auto& part :
            clusters(cloud, plane, angle, options.neighbour_range_ratio, options.min_points)) {
         ++search.segments;
         std::string why;
-        LidarBoard b = judge(cloud, part, board, options, options.min_coverage, why);
+        Indices taken;
+        LidarBoard b =
+            judge(cloud, part, left, angle, board, options, options.min_coverage, why, &taken);
+        used.insert(used.end(), taken.begin(), taken.end());
         if (b.points.empty()) {
           const auto& c = cloud.points[static_cast<std::size_t>(part.front())];
           search.rejected.push_back(
@@ -289,7 +348,7 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
         b.how = "segmented";
         search.candidates.push_back(std::move(b));
       }
-      left = minus(left, plane);
+      left = minus(left, used);
     }
   }
   std::sort(search.candidates.begin(), search.candidates.end(),
@@ -333,7 +392,8 @@ LidarBoard find_board_near(const Cloud& cloud, const BoardSpec& board,
   }
   std::sort(parts.begin(), parts.end(),
             [](const Indices& a, const Indices& b) { return a.size() > b.size(); });
-  LidarBoard b = judge(cloud, parts.front(), board, options, options.min_coverage / 2, why);
+  LidarBoard b =
+      judge(cloud, parts.front(), near, angle, board, options, options.min_coverage / 2, why);
   if (b.points.empty()) return b;
   if (std::acos(std::clamp(std::abs(b.normal.dot(n)), 0.0, 1.0)) > 0.2) {
     why = fmt::format("the patch where the camera sees the board is tilted {:.0f} deg from it",

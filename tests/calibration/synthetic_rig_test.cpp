@@ -53,6 +53,7 @@ zc::CameraModel camera() {
 struct Rig {
   zc::RigidTransform truth;  // T_camera_lidar
   std::vector<zc::PoseInput> poses;
+  std::vector<zc::RigidTransform> camera_board;  // true board pose in the camera frame
 };
 
 // Nearest hit of a ray from the LIDAR origin with the board or the room around it.
@@ -82,11 +83,36 @@ double cast(const Eigen::Vector3d& dir, const std::array<Eigen::Vector3d, 4>& bo
   return best;
 }
 
-Rig make_rig(unsigned seed, const std::vector<Beam>& beams, double azimuth_step,
-             const zc::BoardSpec& board, const zc::CameraModel& cam) {
+struct Noise {
+  double range_m = 0.02;
+  double pixel = 0.5;
+};
+
+struct RigSetup {
+  std::vector<Beam> beams;
+  double azimuth_step = 0.0;
+  Noise noise;
+  std::size_t poses = 20;
+  bool use_edges = true;
+};
+
+RigSetup rig_setup(std::vector<Beam> beams, double azimuth_step) {
+  RigSetup s;
+  s.beams = std::move(beams);
+  s.azimuth_step = azimuth_step;
+  return s;
+}
+
+Rig make_rig(unsigned seed, const RigSetup& setup, const zc::BoardSpec& board,
+             const zc::CameraModel& cam) {
+  const auto& beams = setup.beams;
+  const double azimuth_step = setup.azimuth_step;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  std::normal_distribution<double> range_noise(0.0, 0.02), pixel_noise(0.0, 0.5);
+  // A zero sigma is valid for std::normal_distribution only as a limit: scale unit noise.
+  std::normal_distribution<double> unit(0.0, 1.0);
+  auto range_noise = [&](std::mt19937& g) { return setup.noise.range_m * unit(g); };
+  auto pixel_noise = [&](std::mt19937& g) { return setup.noise.pixel * unit(g); };
   Rig rig;
   // LIDAR x forward, z up; camera z forward, y down; mounted 25 cm below and 12 cm aside.
   Eigen::Matrix3d base;
@@ -97,7 +123,7 @@ Rig make_rig(unsigned seed, const std::vector<Beam>& beams, double azimuth_step,
       Eigen::Vector3d(0.12, -0.25, -0.08) + 0.05 * Eigen::Vector3d(uni(rng), uni(rng), uni(rng));
   const zc::RigidTransform lidar_camera = rig.truth.inverse();
   const auto object = zc::board_corners(board);
-  while (rig.poses.size() < 20) {
+  while (rig.poses.size() < setup.poses) {
     const double z = 2.0 + 3.0 * (uni(rng) + 1) / 2;
     const Eigen::Vector3d t(0.3 * z * uni(rng), 0.2 * z * uni(rng), z);
     const Eigen::Matrix3d r = (Eigen::AngleAxisd(35 * kDeg * uni(rng), Eigen::Vector3d::UnitX()) *
@@ -142,6 +168,7 @@ Rig make_rig(unsigned seed, const std::vector<Beam>& beams, double azimuth_step,
       }
     }
     rig.poses.push_back(std::move(pose));
+    rig.camera_board.push_back({r, origin});
   }
   return rig;
 }
@@ -151,14 +178,44 @@ struct Outcome {
   int within_sigma, components;
 };
 
-Outcome run(unsigned seed, const std::vector<Beam>& beams, double azimuth_step) {
+Outcome run(unsigned seed, const RigSetup& setup) {
   const zc::BoardSpec board{8, 6, 0.08, 0.9, 0.7, 0.01, 0.0};
   const auto cam = camera();
-  Rig rig = make_rig(seed, beams, azimuth_step, board, cam);
+  Rig rig = make_rig(seed, setup, board, cam);
   zc::ExtrinsicsOptions options;
+  options.use_edges = setup.use_edges;
   for (auto& p : rig.poses) p.search = zc::find_board_candidates(p.cloud, board, options.search);
   const auto result = zc::calibrate_extrinsics(rig.poses, cam, board, options);
-  EXPECT_GE(result.used, 18) << "seed " << seed;
+  if (std::getenv("ZC_VERBOSE")) {
+    for (std::size_t i = 0; i < rig.poses.size(); ++i) {
+      const auto& t = rig.camera_board[i];
+      const Eigen::Vector3d n = t.rotation.col(2);
+      const double d = n.dot(t.translation);
+      const auto& c = rig.poses[i].camera;
+      const double cd = c.normal.dot(n) > 0 ? c.distance - d : c.distance + d;
+      const double cn = std::acos(std::min(1.0, std::abs(c.normal.dot(n)))) / kDeg;
+      // LIDAR plane in the camera frame through the truth.
+      const auto& l = result.poses[i].lidar;
+      const Eigen::Vector3d ln = rig.truth.rotation * l.normal;
+      const double ldist = l.distance + ln.dot(rig.truth.translation);
+      const double ld = ln.dot(n) > 0 ? ldist - d : ldist + d;
+      const double lnerr = std::acos(std::min(1.0, std::abs(ln.dot(n)))) / kDeg;
+      double edge_sum = 0;
+      const Eigen::Vector2d ctr = board.centre();
+      for (const auto& e : l.edges) {
+        const Eigen::Vector3d b = t.rotation.transpose() * (rig.truth * e - t.translation);
+        const double dx = std::abs(b.x() - ctr.x()) - board.width_x() / 2;
+        const double dy = std::abs(b.y() - ctr.y()) - board.width_y() / 2;
+        edge_sum += (dx > 0 && dy > 0) ? std::hypot(dx, dy) : std::max(dx, dy);
+      }
+      std::cout << rig.poses[i].name << " d " << d << " cam: dist err " << cd * 1e3
+                << " mm normal err " << cn << " deg; lidar (" << l.points.size()
+                << " pts, rms " << l.rms_m * 1e3 << "): dist err " << ld * 1e3
+                << " mm normal err " << lnerr << " deg; mean edge " << edge_sum * 1e3 / static_cast<double>(
+                std::max<std::size_t>(1, l.edges.size())) << " mm of " << l.edges.size() << "\n";
+    }
+  }
+  EXPECT_GE(result.used, static_cast<int>(setup.poses) - 2) << "seed " << seed;
   // Errors in the reported parameterisation: left rotation vector about the camera axes and
   // t_camera_lidar, so each can be compared with its 1-sigma.
   const Eigen::AngleAxisd err(result.camera_lidar.rotation * rig.truth.rotation.transpose());
@@ -172,11 +229,11 @@ Outcome run(unsigned seed, const std::vector<Beam>& beams, double azimuth_step) 
   return out;
 }
 
-void check_seeds(const std::vector<Beam>& beams, double azimuth_step, int seeds) {
+void check_seeds(const RigSetup& setup, int seeds) {
   std::vector<double> rot, trans;
   int within = 0, total = 0;
   for (int s = 1; s <= seeds; ++s) {
-    const auto o = run(static_cast<unsigned>(s), beams, azimuth_step);
+    const auto o = run(static_cast<unsigned>(s), setup);
     rot.push_back(o.rotation_deg);
     trans.push_back(o.translation_mm);
     within += o.within_sigma;
@@ -198,7 +255,7 @@ void check_seeds(const std::vector<Beam>& beams, double azimuth_step, int seeds)
 }  // namespace
 
 TEST(SyntheticRig, Vlp16OneSeed) {
-  const auto o = run(7, vlp16(), 0.2 * kDeg);
+  const auto o = run(7, rig_setup(vlp16(), 0.2 * kDeg));
   EXPECT_LE(o.rotation_deg, 0.2);
   EXPECT_LE(o.translation_mm, 10.0);
 }
@@ -207,7 +264,7 @@ TEST(SyntheticRig, Vlp16OneSeed) {
 // reported 1-sigma covering 38% / 24% of the components, i.e. a bias the covariance does not
 // explain. Run with --gtest_also_run_disabled_tests.
 TEST(SyntheticRig, DISABLED_Vlp16TwentySeeds) {
-  check_seeds(vlp16(), 0.2 * kDeg, 20);
+  check_seeds(rig_setup(vlp16(), 0.2 * kDeg), 20);
 }
 
 TEST(SyntheticRig, DISABLED_Hdl64eTwentySeeds) {
@@ -215,5 +272,24 @@ TEST(SyntheticRig, DISABLED_Hdl64eTwentySeeds) {
                                "velodyne/calibration/64e_utexas.yaml")) {
     GTEST_SKIP() << "HDL-64E calibration file absent under " << ZEUS_SHARED_DATA;
   }
-  check_seeds(hdl64e(), 0.17 * kDeg, 20);
+  check_seeds(rig_setup(hdl64e(), 0.17 * kDeg), 20);
+}
+
+TEST(SyntheticRig, Debug) {
+  auto env = [](const char* k, double d) {
+    const char* v = std::getenv(k);
+    return v ? std::atof(v) : d;
+  };
+  if (!std::getenv("ZC_DEBUG")) GTEST_SKIP();
+  RigSetup s = rig_setup(env("ZC_HDL", 0) > 0 ? hdl64e() : vlp16(), (env("ZC_HDL", 0) > 0 ? 0.17 : 0.2) * kDeg);
+  s.noise.range_m = env("ZC_RANGE", 0.02);
+  s.noise.pixel = env("ZC_PIX", 0.5);
+  s.poses = static_cast<std::size_t>(env("ZC_POSES", 20));
+  s.use_edges = env("ZC_EDGES", 1) > 0;
+  const int seeds = static_cast<int>(env("ZC_SEEDS", 1));
+  for (int k = 1; k <= seeds; ++k) {
+    const auto o = run(static_cast<unsigned>(k), s);
+    std::cout << "seed " << k << ": " << o.rotation_deg << " deg " << o.translation_mm
+              << " mm within " << o.within_sigma << "/6\n";
+  }
 }

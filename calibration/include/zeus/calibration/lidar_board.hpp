@@ -30,6 +30,9 @@ struct BoardSearchOptions {
 struct LidarBoard {
   std::vector<Eigen::Vector3d> points;  // plane inliers
   std::vector<Eigen::Vector3d> edges;   // outermost returns of each scan line (or hull vertices)
+  // With scan lines: for each edge return, the direction of the next beam on its line, which
+  // missed the board (the edge lies between the two). Empty for hull vertices.
+  std::vector<Eigen::Vector3d> edge_beyond;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  // unit, pointing away from the LIDAR
   double distance = 0.0;                              // origin to plane
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
