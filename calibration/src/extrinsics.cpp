@@ -120,14 +120,19 @@ bool match_boards(const std::vector<PoseInput>& poses, const BoardSpec& board,
   return best_count >= 3;
 }
 
-// The board returns' range noise: RMS distance along each beam to the LIDAR's own plane fit.
-double range_rms(const LidarBoard& l) {
-  double sum = 0;
+// The board returns' range noise: the spread of their distances along each beam to the
+// LIDAR's own plane fit, from the median absolute distance, so that mixed returns at the
+// board's outline and behind it (a one-sided tail in real clouds) neither inflate it nor,
+// through a loss scaled by it, pull the plane towards them.
+double range_sigma(const LidarBoard& l) {
+  std::vector<double> along;
+  along.reserve(l.points.size());
   for (const auto& p : l.points) {
-    const double along = (l.normal.dot(p) - l.distance) / l.normal.dot(p.normalized());
-    sum += along * along;
+    along.push_back(std::abs((l.normal.dot(p) - l.distance) / l.normal.dot(p.normalized())));
   }
-  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(l.points.size(), 1)));
+  if (along.empty()) return 0.0;
+  std::nth_element(along.begin(), along.begin() + static_cast<long>(along.size() / 2), along.end());
+  return 1.4826 * along[along.size() / 2];
 }
 
 struct Refined {
@@ -203,7 +208,7 @@ Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const
           CornerResidual::create(camera, object[j], pose.camera.corners_px[j], sigma_px),
           new ceres::HuberLoss(3.0), bp.data(), bp.data() + 3);
     }
-    const double sigma_range = std::max(range_rms(pose.lidar), 0.005);
+    const double sigma_range = std::max(range_sigma(pose.lidar), 0.005);
     for (const auto& p : pose.lidar.points) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointOnPlane, 1, 4, 3, 3, 3>(
                                    new PointOnPlane{p, 1.0 / sigma_range}),

@@ -144,11 +144,12 @@ std::vector<Eigen::Vector3d> points_of(const Cloud& cloud, const Indices& idx) {
 // The segment's returns gathered again around its total-least-squares plane from `pool` (the
 // returns RANSAC chose from). RANSAC's inliers are cut at a fixed distance from a plane through
 // three noisy returns; a fit to that truncated set keeps about half of the hypothesis' tilt
-// and offset (a bias of a degree with 2 cm range noise), and that error is common to all the
-// segment's returns, so no per-point noise model can account for it. Cutting instead at 3x the
-// RMS of the returns kept, around the fit itself, converges to a cut near 3 sigma of the range
-// noise, where the truncation no longer biases the plane. Only the connected part holding
-// most of the segment is kept, so that other surfaces crossing the plane do not join it.
+// and offset (a degree with 2 cm range noise and a 3 cm threshold), and that error is common
+// to all the segment's returns, so no per-point noise model can account for it. Cutting
+// instead at 3 sigma around the fit itself (sigma from the median distance of the returns
+// kept, which a truncation barely shrinks) converges in a few rounds to a cut where the
+// truncation no longer biases the plane. Only the connected part holding most of the segment
+// is kept, so that other surfaces crossing the plane do not join it.
 Indices regather(const Cloud& cloud, const Indices& segment, const Indices& pool, double angle,
                  const BoardSearchOptions& options) {
   Indices kept = segment;
@@ -157,8 +158,14 @@ Indices regather(const Cloud& cloud, const Indices& segment, const Indices& pool
   for (int round = 0; round < 10; ++round) {
     Eigen::Vector3d normal, centroid;
     double distance = 0;
-    const double rms = fit_plane(points_of(cloud, kept), normal, distance, centroid);
-    const double cut = std::max(3.0 * rms, 0.01);
+    const auto pts = points_of(cloud, kept);
+    fit_plane(pts, normal, distance, centroid);
+    std::vector<double> off;
+    off.reserve(pts.size());
+    for (const auto& p : pts) off.push_back(std::abs(normal.dot(p) - distance));
+    std::nth_element(off.begin(), off.begin() + static_cast<long>(off.size() / 2), off.end());
+    const double sigma = 1.4826 * off[off.size() / 2];
+    const double cut = std::max(3.0 * sigma, 0.01);
     Indices near;
     for (int i : pool) {
       if (std::abs(normal.dot(cloud.points[static_cast<std::size_t>(i)]) - distance) <= cut) {

@@ -53,7 +53,6 @@ zc::CameraModel camera() {
 struct Rig {
   zc::RigidTransform truth;  // T_camera_lidar
   std::vector<zc::PoseInput> poses;
-  std::vector<zc::RigidTransform> camera_board;  // true board pose in the camera frame
 };
 
 // Nearest hit of a ray from the LIDAR origin with the board or the room around it.
@@ -155,6 +154,20 @@ Rig make_rig(unsigned seed, const RigSetup& setup, const zc::BoardSpec& board,
     std::array<Eigen::Vector3d, 4> outline;
     const auto o = board.outline();
     for (std::size_t k = 0; k < 4; ++k) outline[k] = lidar_camera * (r * o[k] + origin);
+    // Like the camera, the LIDAR must see the whole board: HDL-64E's beams span +2 to -25 deg,
+    // so a board above the sensor would be cut to a sliver.
+    const auto [low, high] =
+        std::minmax_element(beams.begin(), beams.end(),
+                            [](const Beam& a, const Beam& b) { return a.elevation < b.elevation; });
+    bool seen = true;
+    for (const auto& corner : outline) {
+      const double elevation = std::atan2(corner.z(), corner.head<2>().norm());
+      if (elevation < low->elevation || elevation > high->elevation ||
+          std::abs(std::atan2(corner.y(), corner.x())) > 65 * kDeg) {
+        seen = false;
+      }
+    }
+    if (!seen) continue;
     for (std::size_t b = 0; b < beams.size(); ++b) {
       for (double az = -70 * kDeg; az <= 70 * kDeg; az += azimuth_step) {
         const double a = az + beams[b].azimuth_offset;
@@ -168,7 +181,6 @@ Rig make_rig(unsigned seed, const RigSetup& setup, const zc::BoardSpec& board,
       }
     }
     rig.poses.push_back(std::move(pose));
-    rig.camera_board.push_back({r, origin});
   }
   return rig;
 }
@@ -186,36 +198,11 @@ Outcome run(unsigned seed, const RigSetup& setup) {
   options.use_edges = setup.use_edges;
   for (auto& p : rig.poses) p.search = zc::find_board_candidates(p.cloud, board, options.search);
   const auto result = zc::calibrate_extrinsics(rig.poses, cam, board, options);
-  if (std::getenv("ZC_VERBOSE")) {
-    for (std::size_t i = 0; i < rig.poses.size(); ++i) {
-      const auto& t = rig.camera_board[i];
-      const Eigen::Vector3d n = t.rotation.col(2);
-      const double d = n.dot(t.translation);
-      const auto& c = rig.poses[i].camera;
-      const double cd = c.normal.dot(n) > 0 ? c.distance - d : c.distance + d;
-      const double cn = std::acos(std::min(1.0, std::abs(c.normal.dot(n)))) / kDeg;
-      // LIDAR plane in the camera frame through the truth.
-      const auto& l = result.poses[i].lidar;
-      const Eigen::Vector3d ln = rig.truth.rotation * l.normal;
-      const double ldist = l.distance + ln.dot(rig.truth.translation);
-      const double ld = ln.dot(n) > 0 ? ldist - d : ldist + d;
-      const double lnerr = std::acos(std::min(1.0, std::abs(ln.dot(n)))) / kDeg;
-      double edge_sum = 0;
-      const Eigen::Vector2d ctr = board.centre();
-      for (const auto& e : l.edges) {
-        const Eigen::Vector3d b = t.rotation.transpose() * (rig.truth * e - t.translation);
-        const double dx = std::abs(b.x() - ctr.x()) - board.width_x() / 2;
-        const double dy = std::abs(b.y() - ctr.y()) - board.width_y() / 2;
-        edge_sum += (dx > 0 && dy > 0) ? std::hypot(dx, dy) : std::max(dx, dy);
-      }
-      std::cout << rig.poses[i].name << " d " << d << " cam: dist err " << cd * 1e3
-                << " mm normal err " << cn << " deg; lidar (" << l.points.size()
-                << " pts, rms " << l.rms_m * 1e3 << "): dist err " << ld * 1e3
-                << " mm normal err " << lnerr << " deg; mean edge " << edge_sum * 1e3 / static_cast<double>(
-                std::max<std::size_t>(1, l.edges.size())) << " mm of " << l.edges.size() << "\n";
-    }
+  std::string unused;
+  for (const auto& p : result.poses) {
+    if (!p.used) unused += "\n  " + p.name + ": " + p.reason;
   }
-  EXPECT_GE(result.used, static_cast<int>(setup.poses) - 2) << "seed " << seed;
+  EXPECT_GE(result.used, static_cast<int>(setup.poses) - 2) << "seed " << seed << unused;
   // Errors in the reported parameterisation: left rotation vector about the camera axes and
   // t_camera_lidar, so each can be compared with its 1-sigma.
   const Eigen::AngleAxisd err(result.camera_lidar.rotation * rig.truth.rotation.transpose());
@@ -254,42 +241,38 @@ void check_seeds(const RigSetup& setup, int seeds) {
 
 }  // namespace
 
-TEST(SyntheticRig, Vlp16OneSeed) {
-  const auto o = run(7, rig_setup(vlp16(), 0.2 * kDeg));
-  EXPECT_LE(o.rotation_deg, 0.2);
-  EXPECT_LE(o.translation_mm, 10.0);
+// Without noise the generator and the model must agree exactly: planes and corners alone give
+// the truth to rounding. The edges add the scan lines' quantisation (the edge is somewhere
+// between two beams), which is noise of its own and must stay far below the targets.
+TEST(SyntheticRig, NoiseFreeIsExact) {
+  RigSetup setup = rig_setup(vlp16(), 0.2 * kDeg);
+  setup.noise = {0.0, 0.0};
+  setup.poses = 8;
+  setup.use_edges = false;
+  const auto planes_only = run(1, setup);
+  EXPECT_LT(planes_only.rotation_deg, 1e-6);
+  EXPECT_LT(planes_only.translation_mm, 1e-6);
+  setup.use_edges = true;
+  const auto with_edges = run(1, setup);
+  EXPECT_LT(with_edges.rotation_deg, 0.05);
+  EXPECT_LT(with_edges.translation_mm, 2.5);
 }
 
-// Not yet met: median 0.28 deg / 7.5 mm (VLP-16) and 0.19 deg / 10.7 mm (HDL-64E) with the
-// reported 1-sigma covering 38% / 24% of the components, i.e. a bias the covariance does not
-// explain. Run with --gtest_also_run_disabled_tests.
-TEST(SyntheticRig, DISABLED_Vlp16TwentySeeds) {
+TEST(SyntheticRig, Vlp16OneSeed) {
+  const auto o = run(7, rig_setup(vlp16(), 0.2 * kDeg));
+  EXPECT_LE(o.rotation_deg, 0.1);
+  EXPECT_LE(o.translation_mm, 5.0);
+}
+
+// Median over 20 seeds (see docs/calibration.md for the figures and what was wrong before).
+TEST(SyntheticRig, Vlp16TwentySeeds) {
   check_seeds(rig_setup(vlp16(), 0.2 * kDeg), 20);
 }
 
-TEST(SyntheticRig, DISABLED_Hdl64eTwentySeeds) {
+TEST(SyntheticRig, Hdl64eTwentySeeds) {
   if (!std::filesystem::exists(std::filesystem::path(ZEUS_SHARED_DATA) /
                                "velodyne/calibration/64e_utexas.yaml")) {
     GTEST_SKIP() << "HDL-64E calibration file absent under " << ZEUS_SHARED_DATA;
   }
   check_seeds(rig_setup(hdl64e(), 0.17 * kDeg), 20);
-}
-
-TEST(SyntheticRig, Debug) {
-  auto env = [](const char* k, double d) {
-    const char* v = std::getenv(k);
-    return v ? std::atof(v) : d;
-  };
-  if (!std::getenv("ZC_DEBUG")) GTEST_SKIP();
-  RigSetup s = rig_setup(env("ZC_HDL", 0) > 0 ? hdl64e() : vlp16(), (env("ZC_HDL", 0) > 0 ? 0.17 : 0.2) * kDeg);
-  s.noise.range_m = env("ZC_RANGE", 0.02);
-  s.noise.pixel = env("ZC_PIX", 0.5);
-  s.poses = static_cast<std::size_t>(env("ZC_POSES", 20));
-  s.use_edges = env("ZC_EDGES", 1) > 0;
-  const int seeds = static_cast<int>(env("ZC_SEEDS", 1));
-  for (int k = 1; k <= seeds; ++k) {
-    const auto o = run(static_cast<unsigned>(k), s);
-    std::cout << "seed " << k << ": " << o.rotation_deg << " deg " << o.translation_mm
-              << " mm within " << o.within_sigma << "/6\n";
-  }
 }
