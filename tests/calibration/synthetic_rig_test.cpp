@@ -2,6 +2,16 @@
 // layout, or HDL-64E's from a real unit's calibration file through the hal/lidar reader) see a
 // board in 20 poses inside a room; range noise 2 cm along each beam, corner noise 0.5 px. The
 // whole pipeline runs on it: board search in the full cloud, matching, closed form, Ceres.
+//
+// Median over 20 seeds: VLP-16 0.032 deg / 1.4 mm, HDL-64E 0.010 deg / 0.7 mm; |error| <= the
+// reported 1-sigma in 85% / 80% of the components (68% for a Gaussian: the sigma is
+// conservative, being scaled up by the reduced chi-square and the edges' extra blur). Before,
+// 0.28 deg / 7.5 mm and 0.19 deg / 10.7 mm with 24-38% coverage, because (measured one at a
+// time, noise-free first, which was exact): the LIDAR plane was fitted to RANSAC's inliers,
+// truncated at 1.5 sigma around a three-point hypothesis, and kept about half of its tilt
+// (0.4-1.7 deg per board, common to all its returns, so the covariance could not show it);
+// the point residuals were perpendicular to the plane while range noise lies along the beam;
+// and scan-line edges were taken at the last return, inside the edge by half a beam step.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
