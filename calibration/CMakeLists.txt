@@ -10,6 +10,7 @@ zeus_library(NAME zeus_calibration
     src/intrinsics.cpp
     src/camera_board.cpp
     src/lidar_board.cpp
+    src/range_walk.cpp
     src/extrinsics.cpp
     src/result_io.cpp
     src/overlay.cpp

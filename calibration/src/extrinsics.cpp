@@ -12,6 +12,7 @@
 
 #include "corner_residual.hpp"
 #include "extrinsics_residuals.hpp"
+#include "range_walk.hpp"
 #include "zeus/calibration/error.hpp"
 
 namespace zeus::calibration {
@@ -455,6 +456,9 @@ ExtrinsicsResult calibrate_extrinsics(std::vector<PoseInput>& poses, const Camer
     throw InputError(fmt::format("extrinsics: {} usable poses, at least {} needed{}", used.size(),
                                  options.min_poses, reasons));
   }
+  std::vector<LidarBoard*> boards;
+  for (auto* p : used) boards.push_back(&p->lidar);
+  result.range_walk = correct_range_walk(boards);
   Refined refined = refine(used, camera, board, guess, options, 0.0);
   // One round of dropping poses whose board does not fit the others (a wrong segment, a board
   // that moved between image and cloud).

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 namespace zeus::calibration {
 namespace {
@@ -192,17 +193,161 @@ Indices regather(const Cloud& cloud, const Indices& segment, const Indices& pool
   return kept;
 }
 
+// Each ring's returns sorted by azimuth: a board's scan line can be followed past its end into
+// what the next beams saw.
+struct ScanLines {
+  std::map<int, std::vector<std::pair<double, int>>> rings;  // azimuth, index into the cloud
+  explicit ScanLines(const Cloud& cloud) {
+    for (std::size_t i = 0; i < cloud.ring.size(); ++i) {
+      const auto& p = cloud.points[i];
+      rings[cloud.ring[i]].emplace_back(std::atan2(p.y(), p.x()), static_cast<int>(i));
+    }
+    for (auto& [ring, line] : rings) std::sort(line.begin(), line.end());
+  }
+};
+
+double wrap(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
+
+// Distance of a return from a plane along its beam, positive behind the plane.
+double along_beam(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, double distance) {
+  return (normal.dot(p) - distance) / normal.dot(p.normalized());
+}
+
+// A segment's returns split into the board proper and the mixed returns at its outline, with
+// the outline's estimate per scan line.
+//
+// A beam whose footprint straddles the board's edge returns a weak echo that reads long: it lies
+// behind the board (centimetres to decimetres in real clouds, growing as less of the footprint
+// is on the board) until the next beams reach the background. Taken as board returns they pull
+// the plane back and carry the scan line's end out past the edge. So, from each end of a scan
+// line, returns behind the plane by more than 2 sigma are mixed, and so are the returns beyond
+// the end that lie behind it within a neighbour's range jump; the edge lies between the last
+// clean return and the first beam past the mixed ones (the interval the edge residual models).
+// A line that is mixed almost throughout grazes the board's top or bottom edge and is dropped.
+// Without rings the same test peels mixed returns off the hull.
+struct Outline {
+  Indices clean;
+  std::vector<Eigen::Vector3d> edges, beyond;
+};
+
+Outline split_mixed(const Cloud& cloud, const ScanLines* lines, const Indices& kept,
+                    const BoardSearchOptions& options) {
+  Outline out;
+  const auto pts = points_of(cloud, kept);
+  Eigen::Vector3d normal, centroid;
+  double distance = 0;
+  fit_plane(pts, normal, distance, centroid);
+  std::vector<double> off;
+  off.reserve(pts.size());
+  for (const auto& p : pts) off.push_back(std::abs(along_beam(p, normal, distance)));
+  std::nth_element(off.begin(), off.begin() + static_cast<long>(off.size() / 2), off.end());
+  const double behind = std::max(2.0 * 1.4826 * off[off.size() / 2], 1e-4);
+  auto mixed = [&](int i) {
+    return along_beam(cloud.points[static_cast<std::size_t>(i)], normal, distance) > behind;
+  };
+  if (!lines) {
+    std::vector<char> gone(kept.size(), 0);
+    Eigen::Vector3d u, v;
+    plane_basis(normal, u, v);
+    for (int round = 0; round < 5; ++round) {
+      std::vector<cv::Point2f> flat;
+      std::vector<std::size_t> which;
+      for (std::size_t j = 0; j < kept.size(); ++j) {
+        if (gone[j]) continue;
+        const Eigen::Vector3d q = pts[j] - centroid;
+        flat.emplace_back(static_cast<float>(q.dot(u)), static_cast<float>(q.dot(v)));
+        which.push_back(j);
+      }
+      std::vector<int> hull;
+      cv::convexHull(flat, hull, false, false);
+      bool peeled = false;
+      for (int h : hull) {
+        const std::size_t j = which[static_cast<std::size_t>(h)];
+        if (mixed(kept[j])) gone[j] = peeled = true;
+      }
+      if (!peeled) break;
+    }
+    for (std::size_t j = 0; j < kept.size(); ++j) {
+      if (!gone[j]) out.clean.push_back(kept[j]);
+    }
+    return out;
+  }
+  const double centre_azimuth = std::atan2(centroid.y(), centroid.x());
+  std::map<int, std::vector<std::pair<double, int>>> by_ring;
+  for (int i : kept) {
+    const auto& p = cloud.points[static_cast<std::size_t>(i)];
+    by_ring[cloud.ring[static_cast<std::size_t>(i)]].emplace_back(
+        wrap(std::atan2(p.y(), p.x()) - centre_azimuth), i);
+  }
+  for (auto& [ring, line] : by_ring) {
+    std::sort(line.begin(), line.end());
+    const std::size_t n = line.size();
+    std::size_t lo = 0, hi = n;
+    while (lo < hi && mixed(line[lo].second)) ++lo;
+    while (hi > lo && mixed(line[hi - 1].second)) --hi;
+    if (hi - lo < std::max<std::size_t>(3, n / 2)) {
+      if (hi - lo >= n / 2) {
+        for (std::size_t k = lo; k < hi; ++k) out.clean.push_back(line[k].second);
+      }
+      continue;
+    }
+    for (std::size_t k = lo; k < hi; ++k) out.clean.push_back(line[k].second);
+    std::vector<double> steps;
+    for (std::size_t k = lo + 1; k < hi; ++k) steps.push_back(line[k].first - line[k - 1].first);
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                     steps.end());
+    const double step = steps[steps.size() / 2];
+    // Past the line's outermost return, the next beams of the same ring while they are mixed.
+    const auto& ring_line = lines->rings.at(ring);
+    auto far_end = [&](int outermost, int direction) {
+      const auto& p0 = cloud.points[static_cast<std::size_t>(outermost)];
+      double azimuth = std::atan2(p0.y(), p0.x());
+      auto at =
+          std::lower_bound(ring_line.begin(), ring_line.end(), std::make_pair(azimuth, outermost));
+      auto k = static_cast<std::ptrdiff_t>(at - ring_line.begin());
+      const auto size = static_cast<std::ptrdiff_t>(ring_line.size());
+      for (std::ptrdiff_t walked = 1; walked < size; ++walked) {
+        const auto& [next_azimuth, next] =
+            ring_line[static_cast<std::size_t>(((k + direction * walked) % size + size) % size)];
+        if (std::abs(wrap(next_azimuth - azimuth)) > 1.5 * step) break;
+        const Eigen::Vector3d& p = cloud.points[static_cast<std::size_t>(next)];
+        const double a = along_beam(p, normal, distance);
+        if (a <= behind || a > options.neighbour_range_ratio * p.norm()) break;
+        azimuth = next_azimuth;
+      }
+      return Eigen::Vector3d(
+          Eigen::AngleAxisd(azimuth + direction * step - std::atan2(p0.y(), p0.x()),
+                            Eigen::Vector3d::UnitZ()) *
+          p0.normalized());
+    };
+    out.edges.push_back(cloud.points[static_cast<std::size_t>(line[lo].second)]);
+    out.beyond.push_back(far_end(line.front().second, -1));
+    out.edges.push_back(cloud.points[static_cast<std::size_t>(line[hi - 1].second)]);
+    out.beyond.push_back(far_end(line.back().second, 1));
+  }
+  std::sort(out.clean.begin(), out.clean.end());
+  return out;
+}
+
 // Fits, measures and judges one planar segment; empty `how` with the reason in `why` if it is
 // not board-like.
-LidarBoard judge(const Cloud& cloud, const Indices& segment, const Indices& pool, double angle,
-                 const BoardSpec& board, const BoardSearchOptions& options, double min_coverage,
-                 std::string& why, Indices* taken = nullptr) {
+LidarBoard judge(const Cloud& cloud, const ScanLines* lines, const Indices& segment,
+                 const Indices& pool, double angle, const BoardSpec& board,
+                 const BoardSearchOptions& options, double min_coverage, std::string& why,
+                 Indices* taken = nullptr) {
   LidarBoard b;
   Indices kept = segment;
   std::sort(kept.begin(), kept.end());
   kept = regather(cloud, kept, pool, angle, options);
   if (taken) *taken = kept;
-  const std::vector<Eigen::Vector3d> pts = points_of(cloud, kept);
+  if (static_cast<int>(kept.size()) < options.min_points) {
+    why = fmt::format("{} points after the plane fit", kept.size());
+    return {};
+  }
+  Outline outline = split_mixed(cloud, lines, kept, options);
+  const std::vector<Eigen::Vector3d> pts = points_of(cloud, outline.clean);
   if (static_cast<int>(pts.size()) < options.min_points) {
     why = fmt::format("{} points after the plane fit", pts.size());
     return {};
@@ -241,35 +386,12 @@ LidarBoard judge(const Cloud& cloud, const Indices& segment, const Indices& pool
     return {};
   }
   b.points = pts;
-  // Edges: the outermost return of each scan line on each side; without rings, the hull.
-  if (cloud.has_ring()) {
-    std::map<int, std::vector<std::pair<double, Eigen::Vector3d>>> lines;
-    for (std::size_t j = 0; j < kept.size(); ++j) {
-      const auto& p = cloud.points[static_cast<std::size_t>(kept[j])];
-      lines[cloud.ring[static_cast<std::size_t>(kept[j])]].emplace_back(std::atan2(p.y(), p.x()),
-                                                                        p);
-    }
-    for (auto& [ring, line] : lines) {
-      if (line.size() < 3) continue;
-      std::sort(line.begin(), line.end(),
-                [](const auto& a, const auto& c) { return a.first < c.first; });
-      // The board's edge lies between the outermost return and the next beam of the scan
-      // line, which missed it: one azimuth step (the line's median spacing) further out.
-      std::vector<double> steps;
-      for (std::size_t k = 1; k < line.size(); ++k) {
-        steps.push_back(line[k].first - line[k - 1].first);
-      }
-      std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
-                       steps.end());
-      const double step = steps[steps.size() / 2];
-      auto beyond = [](const Eigen::Vector3d& p, double turn) {
-        return Eigen::Vector3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * p.normalized());
-      };
-      b.edges.push_back(line.front().second);
-      b.edge_beyond.push_back(beyond(line.front().second, -step));
-      b.edges.push_back(line.back().second);
-      b.edge_beyond.push_back(beyond(line.back().second, step));
-    }
+  if (!cloud.intensity.empty()) {
+    for (int i : outline.clean) b.intensity.push_back(cloud.intensity[static_cast<std::size_t>(i)]);
+  }
+  if (lines) {
+    b.edges = std::move(outline.edges);
+    b.edge_beyond = std::move(outline.beyond);
   } else {
     for (const auto& h : hull) {
       b.edges.push_back(b.centroid + u * static_cast<double>(h.x) + v * static_cast<double>(h.y));
@@ -304,6 +426,8 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   if (cloud.points.size() < static_cast<std::size_t>(options.min_points)) return search;
   const double angle = neighbour_angle(cloud, options);
+  const std::optional<ScanLines> lines =
+      cloud.has_ring() ? std::optional<ScanLines>(ScanLines(cloud)) : std::nullopt;
   Indices remaining(cloud.points.size());
   for (std::size_t i = 0; i < remaining.size(); ++i) remaining[i] = static_cast<int>(i);
 
@@ -341,8 +465,8 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
         ++search.segments;
         std::string why;
         Indices taken;
-        LidarBoard b =
-            judge(cloud, part, left, angle, board, options, options.min_coverage, why, &taken);
+        LidarBoard b = judge(cloud, lines ? &*lines : nullptr, part, left, angle, board, options,
+                             options.min_coverage, why, &taken);
         used.insert(used.end(), taken.begin(), taken.end());
         if (b.points.empty()) {
           const auto& c = cloud.points[static_cast<std::size_t>(part.front())];
@@ -399,8 +523,10 @@ LidarBoard find_board_near(const Cloud& cloud, const BoardSpec& board,
   }
   std::sort(parts.begin(), parts.end(),
             [](const Indices& a, const Indices& b) { return a.size() > b.size(); });
-  LidarBoard b =
-      judge(cloud, parts.front(), near, angle, board, options, options.min_coverage / 2, why);
+  const std::optional<ScanLines> lines =
+      cloud.has_ring() ? std::optional<ScanLines>(ScanLines(cloud)) : std::nullopt;
+  LidarBoard b = judge(cloud, lines ? &*lines : nullptr, parts.front(), near, angle, board, options,
+                       options.min_coverage / 2, why);
   if (b.points.empty()) return b;
   if (std::acos(std::clamp(std::abs(b.normal.dot(n)), 0.0, 1.0)) > 0.2) {
     why = fmt::format("the patch where the camera sees the board is tilted {:.0f} deg from it",

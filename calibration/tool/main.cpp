@@ -132,6 +132,36 @@ void progress_bar(std::size_t done, std::size_t total) {
             << (done == total ? "\n" : "") << std::flush;
 }
 
+// CLI11 checks required arguments before unexpected ones, so `zeus-calib --bogus` would only
+// say that a subcommand is required and `zeus-calib extrinsics --bogus` that DIR is: the flag
+// the user mistyped must be named first. Walks the arguments as CLI11 will (the subcommand
+// named first, option values skipped) and returns the first option neither the program nor its
+// subcommand knows ("" when there is none) and the command it was given to.
+std::pair<std::string, std::string> first_unknown_option(const CLI::App& app, int argc,
+                                                         char** argv) {
+  const CLI::App* scope = &app;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') {
+      if (scope == &app) {
+        for (const CLI::App* sub : app.get_subcommands({})) {
+          if (sub->check_name(arg)) scope = sub;
+        }
+      }
+      continue;
+    }
+    const auto equals = arg.find('=');
+    const bool inline_value = equals != std::string::npos;
+    if (inline_value) arg.resize(equals);
+    const CLI::Option* opt = scope->get_option_no_throw(arg);
+    if (!opt && scope != &app) opt = app.get_option_no_throw(arg);
+    if (!opt) return {arg, scope == &app ? "zeus-calib" : "zeus-calib " + scope->get_name()};
+    if (!inline_value && opt->get_type_size_max() > 0) ++i;  // its value
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -207,6 +237,11 @@ int main(int argc, char** argv) {
   conv->add_option("--out", conv_out, "file to write (default: standard output)");
   conv->add_flag("--invert", conv_invert, "swap the transform's direction (camera<->LIDAR)");
 
+  if (const auto [unknown, command] = first_unknown_option(app, argc, argv); !unknown.empty()) {
+    std::cerr << fmt::format("{}: unknown option {} ({} --help lists the options)\n", command,
+                             unknown, command);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -310,6 +345,7 @@ int main(int argc, char** argv) {
           "{:.2f} deg, {:.1f}/{:.1f}/{:.1f} mm\n",
           lc.translation.x(), lc.translation.y(), lc.translation.z(), sr.x(), sr.y(), sr.z(),
           st.x(), st.y(), st.z());
+      if (!result.range_walk.empty()) std::cout << result.range_walk << "\n";
       for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
       std::cout << "wrote " << extr_out << "\n";
       if (!extr_overlays.empty()) {

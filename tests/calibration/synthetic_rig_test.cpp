@@ -1,17 +1,13 @@
 // A synthetic rig with known truth: a pinhole camera and a spinning LIDAR (VLP-16's beam
 // layout, or HDL-64E's from a real unit's calibration file through the hal/lidar reader) see a
-// board in 20 poses inside a room; range noise 2 cm along each beam, corner noise 0.5 px. The
-// whole pipeline runs on it: board search in the full cloud, matching, closed form, Ceres.
+// board in 20 poses inside a room; range noise 2 cm along each beam, corner noise 0.5 px, and
+// beams with a footprint, so that at the board's outline they give the mixed returns real
+// clouds show there (weak echoes reading up to 15 cm long). The whole pipeline runs on it:
+// board search in the full cloud, matching, closed form, Ceres.
 //
-// Median over 20 seeds: VLP-16 0.032 deg / 1.4 mm, HDL-64E 0.010 deg / 0.7 mm; |error| <= the
-// reported 1-sigma in 85% / 80% of the components (68% for a Gaussian: the sigma is
-// conservative, being scaled up by the reduced chi-square and the edges' extra blur). Before,
-// 0.28 deg / 7.5 mm and 0.19 deg / 10.7 mm with 24-38% coverage, because (measured one at a
-// time, noise-free first, which was exact): the LIDAR plane was fitted to RANSAC's inliers,
-// truncated at 1.5 sigma around a three-point hypothesis, and kept about half of its tilt
-// (0.4-1.7 deg per board, common to all its returns, so the covariance could not show it);
-// the point residuals were perpendicular to the plane while range noise lies along the beam;
-// and scan-line edges were taken at the last return, inside the edge by half a beam step.
+// Median over 20 seeds: VLP-16 0.033 deg / 1.7 mm, HDL-64E 0.021 deg / 0.9 mm; |error| <= the
+// reported 1-sigma in 87.5% of the components for both (68% for a Gaussian: the sigma is
+// conservative, being scaled up by the reduced chi-square and the edges' extra blur).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -65,8 +61,8 @@ struct Rig {
   std::vector<zc::PoseInput> poses;
 };
 
-// Nearest hit of a ray from the LIDAR origin with the board or the room around it.
-double cast(const Eigen::Vector3d& dir, const std::array<Eigen::Vector3d, 4>& board) {
+// Nearest hit of a ray from the LIDAR origin with the room around the board.
+double cast_room(const Eigen::Vector3d& dir) {
   double best = 1e9;
   auto plane = [&](const Eigen::Vector3d& n, double d) {
     const double den = n.dot(dir);
@@ -80,22 +76,78 @@ double cast(const Eigen::Vector3d& dir, const std::array<Eigen::Vector3d, 4>& bo
   plane({1, 0, 0}, -12.0);
   plane({0, 1, 0}, 9.0);
   plane({0, 1, 0}, -9.0);
+  return best;
+}
+
+// Where a ray crosses the board's plane: its range (1e9 if it does not), and whether the
+// crossing lies on the board.
+struct BoardHit {
+  double range = 1e9;
+  bool on_board = false;
+  double from_outline = 1e9;  // distance from the outline in the plane (m), outside positive
+};
+
+BoardHit cast_board(const Eigen::Vector3d& dir, const std::array<Eigen::Vector3d, 4>& board) {
   const Eigen::Vector3d ex = board[1] - board[0], ey = board[3] - board[0];
   const Eigen::Vector3d n = ex.cross(ey).normalized();
   const double den = n.dot(dir);
-  if (std::abs(den) > 1e-9) {
-    const double s = n.dot(board[0]) / den;
-    const Eigen::Vector3d q = s * dir - board[0];
-    const double u = q.dot(ex) / ex.squaredNorm(), v = q.dot(ey) / ey.squaredNorm();
-    if (s > 0.3 && s < best && u >= 0 && u <= 1 && v >= 0 && v <= 1) best = s;
-  }
-  return best;
+  BoardHit hit;
+  if (std::abs(den) < 1e-9) return hit;
+  const double s = n.dot(board[0]) / den;
+  if (s <= 0.3) return hit;
+  const Eigen::Vector3d q = s * dir - board[0];
+  const double u = q.dot(ex) / ex.squaredNorm(), v = q.dot(ey) / ey.squaredNorm();
+  hit.range = s;
+  hit.on_board = u >= 0 && u <= 1 && v >= 0 && v <= 1;
+  const double lx = ex.norm(), ly = ey.norm();
+  hit.from_outline = std::max({-u * lx, (u - 1) * lx, -v * ly, (v - 1) * ly});
+  return hit;
 }
 
 struct Noise {
   double range_m = 0.02;
   double pixel = 0.5;
+  // The beam's footprint (full angular width across and along the scan line). A footprint
+  // straddling the board's edge gives a mixed return: a weak echo that reads long, behind the
+  // board by up to 15 cm as less of the footprint is on it, as real clouds show at a board's
+  // outline (a quarter of the footprint or less on the board returns the background). 0 for
+  // ideal thin beams.
+  double footprint_azimuth = 0.0;
+  double footprint_elevation = 0.0;
 };
+
+// The range a beam returns: the nearest surface, or, where its footprint straddles the
+// board's outline, the mixed return described above.
+double beam_range(double azimuth, double elevation, const std::array<Eigen::Vector3d, 4>& board,
+                  const Noise& noise) {
+  auto direction = [](double a, double e) {
+    return Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+  };
+  const Eigen::Vector3d dir = direction(azimuth, elevation);
+  const double room = cast_room(dir);
+  const BoardHit centre = cast_board(dir, board);
+  // Only beams near the outline can straddle it (the margin allows for a slanted board).
+  const double reach =
+      3.0 * centre.range * std::max(noise.footprint_azimuth, noise.footprint_elevation);
+  if (noise.footprint_azimuth <= 0 || centre.range > room ||
+      std::abs(centre.from_outline) > reach) {
+    return centre.on_board && centre.range < room ? centre.range : room;
+  }
+  int on = 0, total = 0;
+  for (int i = -3; i <= 3; ++i) {
+    for (int j = -3; j <= 3; ++j) {
+      if (i * i + j * j > 9) continue;
+      ++total;
+      const Eigen::Vector3d sub = direction(azimuth + i / 6.0 * noise.footprint_azimuth,
+                                            elevation + j / 6.0 * noise.footprint_elevation);
+      const BoardHit h = cast_board(sub, board);
+      if (h.on_board && h.range < cast_room(sub)) ++on;
+    }
+  }
+  const double share = static_cast<double>(on) / total;
+  if (share <= 0.25) return room;
+  return centre.range + 0.15 * std::pow((1.0 - share) / 0.75, 2);
+}
 
 struct RigSetup {
   std::vector<Beam> beams;
@@ -105,10 +157,15 @@ struct RigSetup {
   bool use_edges = true;
 };
 
-RigSetup rig_setup(std::vector<Beam> beams, double azimuth_step) {
+// Footprints: the beam's divergence plus its exit aperture at a few metres, about 1.5 azimuth
+// steps across the scan line, so that one or two returns at each end of a line are mixed.
+RigSetup rig_setup(std::vector<Beam> beams, double azimuth_step, double footprint_azimuth,
+                   double footprint_elevation) {
   RigSetup s;
   s.beams = std::move(beams);
   s.azimuth_step = azimuth_step;
+  s.noise.footprint_azimuth = footprint_azimuth;
+  s.noise.footprint_elevation = footprint_elevation;
   return s;
 }
 
@@ -181,11 +238,11 @@ Rig make_rig(unsigned seed, const RigSetup& setup, const zc::BoardSpec& board,
     for (std::size_t b = 0; b < beams.size(); ++b) {
       for (double az = -70 * kDeg; az <= 70 * kDeg; az += azimuth_step) {
         const double a = az + beams[b].azimuth_offset;
+        const double s = beam_range(a, beams[b].elevation, outline, setup.noise);
+        if (s > 100) continue;
         const Eigen::Vector3d dir(std::cos(beams[b].elevation) * std::cos(a),
                                   std::cos(beams[b].elevation) * std::sin(a),
                                   std::sin(beams[b].elevation));
-        const double s = cast(dir, outline);
-        if (s > 100) continue;
         pose.cloud.points.push_back((s + range_noise(rng)) * dir);
         pose.cloud.ring.push_back(static_cast<std::uint16_t>(b));
       }
@@ -245,7 +302,8 @@ void check_seeds(const RigSetup& setup, int seeds) {
             << "% of the components (68% expected)\n";
   EXPECT_LE(rot[rot.size() / 2], 0.1);
   EXPECT_LE(trans[trans.size() / 2], 5.0);
-  EXPECT_GT(share, 0.35);
+  // An honest 1-sigma covers about 68%; far below, it is optimistic, near 100% useless.
+  EXPECT_GT(share, 0.5);
   EXPECT_LT(share, 0.95);
 }
 
@@ -255,8 +313,8 @@ void check_seeds(const RigSetup& setup, int seeds) {
 // the truth to rounding. The edges add the scan lines' quantisation (the edge is somewhere
 // between two beams), which is noise of its own and must stay far below the targets.
 TEST(SyntheticRig, NoiseFreeIsExact) {
-  RigSetup setup = rig_setup(vlp16(), 0.2 * kDeg);
-  setup.noise = {0.0, 0.0};
+  RigSetup setup = rig_setup(vlp16(), 0.2 * kDeg, 0.3 * kDeg, 0.15 * kDeg);
+  setup.noise = {0.0, 0.0, 0.0, 0.0};
   setup.poses = 8;
   setup.use_edges = false;
   const auto planes_only = run(1, setup);
@@ -269,14 +327,14 @@ TEST(SyntheticRig, NoiseFreeIsExact) {
 }
 
 TEST(SyntheticRig, Vlp16OneSeed) {
-  const auto o = run(7, rig_setup(vlp16(), 0.2 * kDeg));
+  const auto o = run(7, rig_setup(vlp16(), 0.2 * kDeg, 0.3 * kDeg, 0.15 * kDeg));
   EXPECT_LE(o.rotation_deg, 0.1);
   EXPECT_LE(o.translation_mm, 5.0);
 }
 
 // Median over 20 seeds (see docs/calibration.md for the figures and what was wrong before).
 TEST(SyntheticRig, Vlp16TwentySeeds) {
-  check_seeds(rig_setup(vlp16(), 0.2 * kDeg), 20);
+  check_seeds(rig_setup(vlp16(), 0.2 * kDeg, 0.3 * kDeg, 0.15 * kDeg), 20);
 }
 
 TEST(SyntheticRig, Hdl64eTwentySeeds) {
@@ -284,5 +342,5 @@ TEST(SyntheticRig, Hdl64eTwentySeeds) {
                                "velodyne/calibration/64e_utexas.yaml")) {
     GTEST_SKIP() << "HDL-64E calibration file absent under " << ZEUS_SHARED_DATA;
   }
-  check_seeds(rig_setup(hdl64e(), 0.17 * kDeg), 20);
+  check_seeds(rig_setup(hdl64e(), 0.17 * kDeg, 0.25 * kDeg, 0.12 * kDeg), 20);
 }

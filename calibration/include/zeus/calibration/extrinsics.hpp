@@ -78,6 +78,7 @@ struct ExtrinsicsResult {
   int used = 0;
   int segmented = 0;  // boards found by segmentation alone
   double mean_corner_rms_px = 0;
+  std::string range_walk;  // the intensity-dependent range error taken out, if any
   bool trustworthy = false;
   Eigen::Vector3d sigma_rotation_deg() const;
   Eigen::Vector3d sigma_translation_mm() const;

@@ -29,6 +29,7 @@ struct BoardSearchOptions {
 
 struct LidarBoard {
   std::vector<Eigen::Vector3d> points;  // plane inliers
+  std::vector<float> intensity;         // of each point; empty when the cloud has none
   std::vector<Eigen::Vector3d> edges;   // outermost returns of each scan line (or hull vertices)
   // With scan lines: for each edge return, the direction of the next beam on its line, which
   // missed the board (the edge lies between the two). Empty for hull vertices.
