@@ -1,7 +1,6 @@
 # Camera intrinsics and camera-LIDAR extrinsics from a checkerboard (docs/calibration.md).
 zeus_library(NAME zeus_calibration
   SOURCES
-    src/yaml_util.cpp
     src/board.cpp
     src/camera_model.cpp
     src/camera_io.cpp
@@ -15,7 +14,7 @@ zeus_library(NAME zeus_calibration
     src/result_io.cpp
     src/overlay.cpp
     src/dataset.cpp
-  PUBLIC_LIBS zeus::opencv Eigen3::Eigen
+  PUBLIC_LIBS zeus_hal_config zeus::opencv Eigen3::Eigen
   PRIVATE_LIBS zeus::pcl Ceres::ceres yaml-cpp fmt::fmt Threads::Threads)
 
 zeus_executable(NAME zeus-calib SOURCES tool/main.cpp LIBS zeus_calibration CLI11::CLI11 fmt::fmt)

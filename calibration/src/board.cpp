@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "yaml_util.hpp"
+#include "yaml_lists.hpp"
 #include "zeus/calibration/error.hpp"
 
 namespace zeus::calibration {
@@ -103,28 +103,27 @@ std::pair<double, double> parse_size_pair(const std::string& text, const std::st
 
 BoardSpec load_board_yaml(const std::filesystem::path& path) {
   const std::string src = path.string();
-  const YAML::Node doc = yaml::load_file(path);
-  yaml::require_keys_known(src, doc,
-                           {"inner_corners", "square_size_m", "board_size_m", "pattern_offset_m"});
+  hal::YamlMap doc = yaml_document(hal::read_config_file(path), src);
   BoardSpec board;
-  const auto inner =
-      yaml::as_doubles(src, yaml::require(src, doc, "inner_corners"), "inner_corners", 2);
-  if (inner[0] != std::floor(inner[0]) || inner[1] != std::floor(inner[1])) {
-    yaml::fail(src, doc["inner_corners"], "inner_corners", "expected two integers");
+  doc.require("inner_corners");
+  const auto corners = doc.list("inner_corners");
+  const auto inner = yaml_numbers(*corners, 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (inner[i] != std::floor(inner[i])) corners->fail(i, "expected an integer");
   }
   board.cols = static_cast<int>(inner[0]);
   board.rows = static_cast<int>(inner[1]);
-  board.square_m = yaml::as_double(src, yaml::require(src, doc, "square_size_m"), "square_size_m");
-  if (doc["board_size_m"]) {
-    const auto size = yaml::as_doubles(src, doc["board_size_m"], "board_size_m", 2);
-    board.size_x_m = size[0];
-    board.size_y_m = size[1];
+  doc.require("square_size_m");
+  doc.number("square_size_m", board.square_m);
+  if (const auto size = yaml_numbers(doc, "board_size_m", 2)) {
+    board.size_x_m = (*size)[0];
+    board.size_y_m = (*size)[1];
   }
-  if (doc["pattern_offset_m"]) {
-    const auto offset = yaml::as_doubles(src, doc["pattern_offset_m"], "pattern_offset_m", 2);
-    board.offset_x_m = offset[0];
-    board.offset_y_m = offset[1];
+  if (const auto offset = yaml_numbers(doc, "pattern_offset_m", 2)) {
+    board.offset_x_m = (*offset)[0];
+    board.offset_y_m = (*offset)[1];
   }
+  doc.finish();
   try {
     board.validate();
   } catch (const InputError& e) {

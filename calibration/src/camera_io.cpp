@@ -7,7 +7,7 @@
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
 
-#include "yaml_util.hpp"
+#include "yaml_lists.hpp"
 #include "zeus/calibration/error.hpp"
 
 namespace zeus::calibration {
@@ -25,10 +25,9 @@ std::vector<double> k_row_major(const CameraModel& c) {
   return {c.fx, c.skew, c.cx, 0, c.fy, c.cy, 0, 0, 1};
 }
 
-void set_k(CameraModel& c, const std::vector<double>& k, const std::string& src,
-           const YAML::Node& node, const char* key) {
+void set_k(CameraModel& c, const std::vector<double>& k, hal::YamlMap& map, std::string_view key) {
   if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1) {
-    yaml::fail(src, node, key, "not a camera matrix (expected 0 0 1 in the last row)");
+    map.fail(key, "not a camera matrix (expected 0 0 1 in the last row)");
   }
   c.fx = k[0];
   c.skew = k[1];
@@ -38,129 +37,116 @@ void set_k(CameraModel& c, const std::vector<double>& k, const std::string& src,
 }
 
 // plumb_bob files often carry 4 coefficients (k3 = 0) and rational ones sometimes 5.
-void set_distortion(CameraModel& c, std::vector<double> d, const std::string& src,
-                    const YAML::Node& node, const char* key) {
+void set_distortion(CameraModel& c, std::vector<double> d, hal::YamlMap& map,
+                    std::string_view key) {
   const std::size_t need = coefficient_count(c.model);
   if (c.model == DistortionModel::plumb_bob && d.size() == 4) d.push_back(0.0);
   if (d.size() != need) {
-    yaml::fail(
-        src, node, key,
-        fmt::format("{} needs {} coefficients, found {}", to_string(c.model), need, d.size()));
+    map.fail(key,
+             fmt::format("{} needs {} coefficients, found {}", to_string(c.model), need, d.size()));
   }
   c.distortion = std::move(d);
 }
 
-std::vector<double> matrix_data(const std::string& src, const YAML::Node& node, const char* key,
-                                int rows, int cols) {
-  yaml::require_keys_known(src, node, {"rows", "cols", "data"});
-  const int r = yaml::as_int(src, yaml::require(src, node, "rows"), std::string(key) + ".rows");
-  const int c = yaml::as_int(src, yaml::require(src, node, "cols"), std::string(key) + ".cols");
-  if ((rows > 0 && r != rows) || (cols > 0 && c != cols)) {
-    yaml::fail(src, node, key, fmt::format("expected {}x{}, found {}x{}", rows, cols, r, c));
-  }
-  return yaml::as_doubles(src, yaml::require(src, node, "data"), std::string(key) + ".data",
-                          static_cast<std::size_t>(r * c));
-}
-
-CameraModel parse_ros(const YAML::Node& doc, const std::string& src) {
-  yaml::require_keys_known(
-      src, doc,
-      {"image_width", "image_height", "camera_name", "camera_matrix", "distortion_model",
-       "distortion_coefficients", "rectification_matrix", "projection_matrix"});
-  CameraModel c;
-  c.width = yaml::as_int(src, yaml::require(src, doc, "image_width"), "image_width");
-  c.height = yaml::as_int(src, yaml::require(src, doc, "image_height"), "image_height");
-  if (doc["camera_name"]) c.name = yaml::as_string(src, doc["camera_name"], "camera_name");
-  try {
-    c.model = parse_distortion_model(
-        yaml::as_string(src, yaml::require(src, doc, "distortion_model"), "distortion_model"));
-  } catch (const InputError& e) {
-    yaml::fail(src, doc["distortion_model"], "distortion_model", e.what());
-  }
-  set_k(c, matrix_data(src, yaml::require(src, doc, "camera_matrix"), "camera_matrix", 3, 3), src,
-        doc["camera_matrix"], "camera_matrix");
-  set_distortion(c,
-                 matrix_data(src, yaml::require(src, doc, "distortion_coefficients"),
-                             "distortion_coefficients", 1, 0),
-                 src, doc["distortion_coefficients"], "distortion_coefficients");
-  if (doc["rectification_matrix"]) {
-    matrix_data(src, doc["rectification_matrix"], "rectification_matrix", 3, 3);
-  }
-  if (doc["projection_matrix"])
-    matrix_data(src, doc["projection_matrix"], "projection_matrix", 3, 4);
-  return c;
-}
-
-CameraModel parse_camera_info(const YAML::Node& doc, const std::string& src) {
-  yaml::require_keys_known(src, doc,
-                           {"header", "height", "width", "distortion_model", "D", "K", "R", "P",
-                            "binning_x", "binning_y", "roi"});
-  CameraModel c;
-  c.width = yaml::as_int(src, yaml::require(src, doc, "width"), "width");
-  c.height = yaml::as_int(src, yaml::require(src, doc, "height"), "height");
-  try {
-    c.model = parse_distortion_model(
-        yaml::as_string(src, yaml::require(src, doc, "distortion_model"), "distortion_model"));
-  } catch (const InputError& e) {
-    yaml::fail(src, doc["distortion_model"], "distortion_model", e.what());
-  }
-  set_k(c, yaml::as_doubles(src, yaml::require(src, doc, "K"), "K", 9), src, doc["K"], "K");
-  set_distortion(c, yaml::as_doubles(src, yaml::require(src, doc, "D"), "D"), src, doc["D"], "D");
-  return c;
-}
-
-CameraModel parse_kalibr(const YAML::Node& doc, const std::string& src, const std::string& entry) {
-  if (!doc.IsMap() || doc.size() == 0) yaml::fail(src, doc, "(document)", "expected cam0: ...");
-  YAML::Node cam;
+DistortionModel distortion_model(hal::YamlMap& map, std::string_view key) {
+  map.require(key);
   std::string name;
-  if (!entry.empty()) {
-    cam = doc[entry];
-    if (!cam) yaml::fail(src, doc, entry, "no such camera in the camchain");
-    name = entry;
-  } else {
-    if (doc.size() != 1) {
-      yaml::fail(src, doc, "(document)",
-                 fmt::format("{} cameras in the camchain; name the one to use", doc.size()));
+  map.text(key, name);
+  try {
+    return parse_distortion_model(name);
+  } catch (const InputError& e) {
+    map.fail(key, e.what());
+  }
+}
+
+// A `{rows, cols, data}` matrix; rows or cols <= 0 take any count.
+std::vector<double> matrix_data(hal::YamlMap& parent, std::string_view key, int rows, int cols) {
+  parent.require(key);
+  auto m = *parent.map(key);
+  int r = 0, c = 0;
+  m.require("rows");
+  m.require("cols");
+  m.integer("rows", r, 1, 64);
+  m.integer("cols", c, 1, 64);
+  if ((rows > 0 && r != rows) || (cols > 0 && c != cols)) {
+    parent.fail(key, fmt::format("expected {}x{}, found {}x{}", rows, cols, r, c));
+  }
+  auto data = yaml_required_numbers(m, "data", static_cast<std::size_t>(r * c));
+  m.finish();
+  return data;
+}
+
+CameraModel parse_ros(hal::YamlMap& doc) {
+  CameraModel c;
+  doc.require("image_width");
+  doc.require("image_height");
+  doc.integer("image_width", c.width, 1, 100000);
+  doc.integer("image_height", c.height, 1, 100000);
+  doc.text("camera_name", c.name);
+  c.model = distortion_model(doc, "distortion_model");
+  set_k(c, matrix_data(doc, "camera_matrix", 3, 3), doc, "camera_matrix");
+  set_distortion(c, matrix_data(doc, "distortion_coefficients", 1, 0), doc,
+                 "distortion_coefficients");
+  if (doc.has("rectification_matrix")) matrix_data(doc, "rectification_matrix", 3, 3);
+  if (doc.has("projection_matrix")) matrix_data(doc, "projection_matrix", 3, 4);
+  doc.finish();
+  return c;
+}
+
+CameraModel parse_camera_info(hal::YamlMap& doc) {
+  CameraModel c;
+  doc.require("width");
+  doc.require("height");
+  doc.integer("width", c.width, 1, 100000);
+  doc.integer("height", c.height, 1, 100000);
+  c.model = distortion_model(doc, "distortion_model");
+  set_k(c, yaml_required_numbers(doc, "K", 9), doc, "K");
+  set_distortion(c, yaml_required_numbers(doc, "D"), doc, "D");
+  // The rest of a CameraInfo message says nothing about the intrinsics.
+  for (const char* other : {"header", "R", "P", "binning_x", "binning_y", "roi"}) {
+    doc.child(other);
+  }
+  doc.finish();
+  return c;
+}
+
+// A camchain holds any number of cameras (cam0, cam1, ...): the one asked for, or the only one.
+CameraModel parse_kalibr(hal::YamlMap& doc, const std::string& entry) {
+  const YAML::Node& root = doc.node();
+  std::string name = entry;
+  if (name.empty()) {
+    if (root.size() != 1) {
+      doc.fail("", fmt::format("{} cameras in the camchain; name the one to use", root.size()));
     }
-    name = doc.begin()->first.as<std::string>();
-    cam = doc.begin()->second;
+    name = root.begin()->first.as<std::string>();
+  } else if (!doc.has(name)) {
+    doc.fail(name, "no such camera in the camchain");
   }
-  const std::string where = src;
-  yaml::require_keys_known(
-      where, cam,
-      {"camera_model", "intrinsics", "distortion_model", "distortion_coeffs", "resolution",
-       "rostopic", "T_cam_imu", "T_cn_cnm1", "cam_overlaps", "timeshift_cam_imu"});
-  const std::string projection =
-      yaml::as_string(where, yaml::require(where, cam, "camera_model"), name + ".camera_model");
-  if (projection != "pinhole") {
-    yaml::fail(where, cam["camera_model"], name + ".camera_model",
-               fmt::format("only pinhole is supported ({})", projection));
-  }
+  auto cam = *doc.map(name);
+  std::string projection;
+  cam.require("camera_model");
+  cam.text("camera_model", projection, {"pinhole"});
   CameraModel c;
   c.name = name;
-  const auto in =
-      yaml::as_doubles(where, yaml::require(where, cam, "intrinsics"), name + ".intrinsics", 4);
+  const auto in = yaml_required_numbers(cam, "intrinsics", 4);
   c.fx = in[0];
   c.fy = in[1];
   c.cx = in[2];
   c.cy = in[3];
-  const auto res =
-      yaml::as_doubles(where, yaml::require(where, cam, "resolution"), name + ".resolution", 2);
+  const auto res = yaml_required_numbers(cam, "resolution", 2);
   c.width = static_cast<int>(res[0]);
   c.height = static_cast<int>(res[1]);
-  const std::string model = yaml::as_string(where, yaml::require(where, cam, "distortion_model"),
-                                            name + ".distortion_model");
-  if (model == "radtan") {
-    c.model = DistortionModel::plumb_bob;
-  } else if (model == "equidistant") {
-    c.model = DistortionModel::equidistant;
-  } else {
-    yaml::fail(where, cam["distortion_model"], name + ".distortion_model",
-               fmt::format("expected radtan or equidistant ({})", model));
+  std::string model;
+  cam.require("distortion_model");
+  cam.text("distortion_model", model, {"radtan", "equidistant"});
+  c.model = model == "radtan" ? DistortionModel::plumb_bob : DistortionModel::equidistant;
+  set_distortion(c, yaml_required_numbers(cam, "distortion_coeffs", 4), cam, "distortion_coeffs");
+  // A camchain entry's extrinsics and topic say nothing about the intrinsics.
+  for (const char* other :
+       {"rostopic", "T_cam_imu", "T_cn_cnm1", "cam_overlaps", "timeshift_cam_imu"}) {
+    cam.child(other);
   }
-  auto d = yaml::as_doubles(where, yaml::require(where, cam, "distortion_coeffs"),
-                            name + ".distortion_coeffs", 4);
-  set_distortion(c, d, where, cam["distortion_coeffs"], "distortion_coeffs");
+  cam.finish();
   return c;
 }
 
@@ -249,7 +235,7 @@ CameraFormat detect_camera_format(const std::string& text, const std::string& so
   if (text.rfind("%YAML", 0) == 0 || text.find("!!opencv-matrix") != std::string::npos) {
     return CameraFormat::opencv;
   }
-  const YAML::Node doc = yaml::load_text(text, source);
+  const YAML::Node doc = hal::parse_yaml(text, source);
   if (!doc.IsMap()) throw InputError(fmt::format("{}: not a camera calibration file", source));
   if (doc["camera_matrix"]) return CameraFormat::ros;
   if (doc["K"]) return CameraFormat::camera_info;
@@ -267,21 +253,17 @@ CameraModel parse_camera(const std::string& text, const std::string& source,
   if (format == CameraFormat::opencv) {
     camera = parse_opencv(text, source);
   } else {
-    const YAML::Node doc = yaml::load_text(text, source);
-    if (format == CameraFormat::ros) camera = parse_ros(doc, source);
-    if (format == CameraFormat::camera_info) camera = parse_camera_info(doc, source);
-    if (format == CameraFormat::kalibr) camera = parse_kalibr(doc, source, entry);
+    hal::YamlMap doc = yaml_document(text, source);
+    if (format == CameraFormat::ros) camera = parse_ros(doc);
+    if (format == CameraFormat::camera_info) camera = parse_camera_info(doc);
+    if (format == CameraFormat::kalibr) camera = parse_kalibr(doc, entry);
   }
   camera.validate(source);
   return camera;
 }
 
 CameraModel read_camera(const std::filesystem::path& path, const std::string& entry) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_camera(text.str(), path.string(), entry);
+  return parse_camera(hal::read_config_file(path), path.string(), entry);
 }
 
 std::string write_camera(const CameraModel& c, CameraFormat format) {

@@ -508,7 +508,36 @@ ExtrinsicsResult calibrate_extrinsics(std::vector<PoseInput>& poses, const Camer
         fmt::format("uncertain: 1-sigma {:.2f} deg / {:.1f} mm exceeds {:.2f} deg / {:.1f} mm",
                     sr.maxCoeff(), st.maxCoeff(), options.max_sigma_deg, options.max_sigma_mm));
   }
+  if (result.mean_corner_rms_px > options.max_corner_px) {
+    result.warnings.push_back(fmt::format(
+        "the board corners reproject with {:.2f} px on average, more than {:.2f} px: check the "
+        "intrinsics",
+        result.mean_corner_rms_px, options.max_corner_px));
+  }
+  double worst_offset_mm = 0;
+  for (const auto& p : result.poses) {
+    if (!p.used) continue;
+    const double offset_mm = std::abs(p.plane_mean_m) * 1e3;
+    worst_offset_mm = std::max(worst_offset_mm, offset_mm);
+    if (offset_mm > options.max_plane_offset_mm) {
+      result.warnings.push_back(fmt::format(
+          "{}: the LIDAR's board lies {:.0f} mm off the camera's board plane (bound {:.0f} mm): "
+          "did the board move between image and cloud?",
+          p.name, offset_mm, options.max_plane_offset_mm));
+    }
+  }
   result.trustworthy = result.warnings.empty();
+  result.trust =
+      result.trustworthy
+          ? fmt::format(
+                "trustworthy: {} poses, 1-sigma {:.2f} deg / {:.1f} mm (bounds {:.2f} deg / "
+                "{:.1f} mm), corners {:.2f} px (bound {:.2f}), boards at most {:.1f} mm off the "
+                "camera's planes (bound {:.0f}), no observability warning",
+                result.used, sr.maxCoeff(), st.maxCoeff(), options.max_sigma_deg,
+                options.max_sigma_mm, result.mean_corner_rms_px, options.max_corner_px,
+                worst_offset_mm, options.max_plane_offset_mm)
+          : fmt::format("NOT TRUSTWORTHY: {} warning{} above", result.warnings.size(),
+                        result.warnings.size() == 1 ? "" : "s");
   return result;
 }
 

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "yaml_util.hpp"
+#include "yaml_lists.hpp"
 #include "zeus/calibration/error.hpp"
 
 namespace zeus::calibration {
@@ -102,6 +102,8 @@ std::string result_to_yaml(const ExtrinsicsResult& r, const std::string& tool_ve
       "{:.2f}, {:.2f}]\n  translation_lidar_camera_mm: [{:.2f}, {:.2f}, {:.2f}]\n",
       sr.x(), sr.y(), sr.z(), st.x(), st.y(), st.z(), st_lc.x(), st_lc.y(), st_lc.z());
   out += fmt::format("trustworthy: {}\n", r.trustworthy ? "true" : "false");
+  out += fmt::format("trust: \"{}\"\n", r.trust);
+  if (!r.range_walk.empty()) out += fmt::format("range_walk: \"{}\"\n", r.range_walk);
   out += "warnings:\n";
   if (r.warnings.empty()) out.pop_back(), out += " []\n";
   for (const auto& w : r.warnings) out += fmt::format("  - \"{}\"\n", w);
@@ -159,34 +161,34 @@ RigidTransform parse_acfr_csv(const std::string& text, const std::string& source
 }
 
 RigidTransform read_transform(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
+  const std::string s = hal::read_config_file(path);
   const std::string src = path.string();
   if (s.rfind("roll,pitch,yaw,x,y,z", 0) == 0) return parse_acfr_csv(s, src);
-  const YAML::Node doc = yaml::load_text(s, src);
-  yaml::require_keys_known(
-      src, doc,
-      {"T_camera_lidar", "T_lidar_camera", "translation_camera_lidar_m",
-       "quaternion_camera_lidar_xyzw", "rpy_camera_lidar_rad", "translation_lidar_camera_m",
-       "quaternion_lidar_camera_xyzw", "rpy_lidar_camera_rad", "sigma", "trustworthy", "warnings",
-       "poses_used", "mean_corner_reprojection_px", "poses", "acfr_csv"});
-  const YAML::Node m = yaml::require(src, doc, "T_camera_lidar");
-  if (!m.IsSequence() || m.size() != 4) yaml::fail(src, m, "T_camera_lidar", "expected 4 rows");
+  hal::YamlMap doc = yaml_document(s, src);
+  doc.require("T_camera_lidar");
+  const auto rows = *doc.list("T_camera_lidar");
+  if (rows.size() != 4) rows.fail("expected 4 rows");
   Eigen::Matrix4d t;
   for (std::size_t r = 0; r < 4; ++r) {
-    const auto row = yaml::as_doubles(src, m[r], fmt::format("T_camera_lidar[{}]", r), 4);
+    const auto row = yaml_numbers(hal::YamlList(src, rows.node()[r], rows.key_path(r)), 4);
     for (std::size_t c = 0; c < 4; ++c)
       t(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
   }
+  // The rest of a result file is derived from T_camera_lidar or reports the fit.
+  for (const char* other :
+       {"T_lidar_camera", "translation_camera_lidar_m", "quaternion_camera_lidar_xyzw",
+        "rpy_camera_lidar_rad", "translation_lidar_camera_m", "quaternion_lidar_camera_xyzw",
+        "rpy_lidar_camera_rad", "sigma", "trustworthy", "trust", "warnings", "range_walk",
+        "poses_used", "mean_corner_reprojection_px", "poses", "acfr_csv"}) {
+    doc.child(other);
+  }
+  doc.finish();
   RigidTransform out;
   out.rotation = t.topLeftCorner<3, 3>();
   out.translation = t.topRightCorner<3, 1>();
   if ((out.rotation * out.rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-5 ||
       out.rotation.determinant() < 0) {
-    yaml::fail(src, m, "T_camera_lidar", "the rotation part is not a rotation");
+    doc.fail("T_camera_lidar", "the rotation part is not a rotation");
   }
   return out;
 }

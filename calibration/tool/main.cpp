@@ -100,7 +100,7 @@ struct ExtrinsicFlags {
   std::string camera_file, camera_entry, cloud_suffix;
   int threads = 2;
   double plane_threshold = 0.03;
-  double max_sigma_deg = 0.5, max_sigma_mm = 20.0;
+  double max_sigma_deg = 0.5, max_sigma_mm = 20.0, max_corner_px = 1.0, max_plane_offset_mm = 20.0;
   bool no_edges = false;
   void add(CLI::App* app) {
     app->add_option("--camera", camera_file, "intrinsics (ROS, camera_info, OpenCV or Kalibr YAML)")
@@ -119,6 +119,8 @@ struct ExtrinsicFlags {
     o.search.max_rms_m = std::max(plane_threshold, o.search.max_rms_m);
     o.max_sigma_deg = max_sigma_deg;
     o.max_sigma_mm = max_sigma_mm;
+    o.max_corner_px = max_corner_px;
+    o.max_plane_offset_mm = max_plane_offset_mm;
     o.use_edges = !no_edges;
     return o;
   }
@@ -207,6 +209,10 @@ int main(int argc, char** argv) {
                    "trust bound on the rotation 1-sigma");
   extr->add_option("--max-sigma-mm", extr_flags.max_sigma_mm,
                    "trust bound on the translation 1-sigma");
+  extr->add_option("--max-corner-px", extr_flags.max_corner_px,
+                   "trust bound on the mean corner reprojection error");
+  extr->add_option("--max-plane-offset-mm", extr_flags.max_plane_offset_mm,
+                   "trust bound on each board's LIDAR offset from the camera's plane");
   extr->add_flag("--no-edges", extr_flags.no_edges, "fit the board planes only, not its edges");
   extr_board.add(extr);
   extr_flags.add(extr);
@@ -352,11 +358,8 @@ int main(int argc, char** argv) {
         write_overlays(extr_overlays, pairs, inputs, result.poses, camera, result.camera_lidar);
         std::cout << "overlays: " << extr_overlays << "\n";
       }
-      if (!result.trustworthy) {
-        std::cout << "NOT TRUSTWORTHY: see the warnings above\n";
-        return 1;
-      }
-      return 0;
+      std::cout << "trust: " << result.trust << "\n";
+      return result.trustworthy ? 0 : 1;
     }
 
     if (conv->parsed()) {

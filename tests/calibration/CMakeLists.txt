@@ -6,3 +6,5 @@ zeus_gtest(NAME zeus_calibration_corpus_tests SOURCES acfr_corpus_test.cpp
 zeus_gtest(NAME zeus_calibration_synthetic_tests SOURCES synthetic_rig_test.cpp
   LIBS zeus_calibration zeus_hal_lidar LABELS slow TIMEOUT 1800)
 zeus_benchmark(NAME bench_calibration SOURCES ../bench/bench_calibration.cpp LIBS zeus_calibration)
+zeus_gtest(NAME zeus_calibration_cli_tests SOURCES cli_test.cpp LABELS unit)
+add_dependencies(zeus_calibration_cli_tests zeus-calib)

@@ -65,7 +65,7 @@ void expect_same(const zc::CameraModel& a, const zc::CameraModel& b) {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const zc::InputError& e) {
+  } catch (const zeus::hal::ConfigError& e) {  // zc::InputError and the YAML reader's errors
     return e.what();
   }
   return "(no error)";
@@ -173,7 +173,10 @@ TEST(CameraIo, BadFilesNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of([] { zc::parse_camera("a: [1, 2\n", "c.yaml"); }).find("c.yaml:"),
             std::string::npos);
-  EXPECT_THROW(zc::read_camera("/nonexistent/camera.yaml"), zc::InputError);
+  EXPECT_NE(error_of([] {
+              zc::read_camera("/nonexistent/camera.yaml");
+            }).find("/nonexistent/camera.yaml: cannot open"),
+            std::string::npos);
 }
 
 TEST(CloudIo, ReadsAllThreePcdEncodingsWithRingAndIntensity) {

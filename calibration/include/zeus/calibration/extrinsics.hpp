@@ -62,8 +62,12 @@ struct ExtrinsicsOptions {
   double edge_sigma_m = 0.02;
   bool use_edges = true;
   double max_baseline_m = 2.0;  // camera-LIDAR distance bound used only to match boards
-  double max_sigma_deg = 0.5;   // trustworthy only below these 1-sigma bounds
+  // Trustworthy only within these bounds: the 1-sigma, the mean corner reprojection error, and
+  // every pose's LIDAR board offset from the camera's plane.
+  double max_sigma_deg = 0.5;
   double max_sigma_mm = 20.0;
+  double max_corner_px = 1.0;
+  double max_plane_offset_mm = 20.0;
 };
 
 struct ExtrinsicsResult {
@@ -79,7 +83,11 @@ struct ExtrinsicsResult {
   int segmented = 0;  // boards found by segmentation alone
   double mean_corner_rms_px = 0;
   std::string range_walk;  // the intensity-dependent range error taken out, if any
+  // Trustworthy: at least min_poses poses, the covariance computed, no observability warning,
+  // and the 1-sigma, corner error and board offsets within the options' bounds. `trust` is the
+  // one line that says so, or which of these failed.
   bool trustworthy = false;
+  std::string trust;
   Eigen::Vector3d sigma_rotation_deg() const;
   Eigen::Vector3d sigma_translation_mm() const;
 };

@@ -1,0 +1,74 @@
+// zeus-calib as a real process: an unknown option is named as the error (exit 2) for the
+// program and every subcommand, before any missing argument and before anything runs; bad
+// input files are data errors (exit 1) naming the place.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Process {
+  int status = -1;
+  std::string out;  // standard output and error
+};
+
+Process run(const std::string& arguments) {
+  Process r;
+  const std::string command =
+      std::string(ZEUS_BINARY_DIR) + "/bin/zeus-calib " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(ZeusCalibCli, AnUnknownOptionIsNamedForTheProgramAndEverySubcommand) {
+  for (const std::string prefix :
+       {"", "intrinsics", "extrinsics", "check", "convert", "convert x.yaml --to yaml",
+        "extrinsics /nonexistent --camera c.yaml --inner 7x5 --square 0.1"}) {
+    const Process p = run(prefix + " --bogus");
+    EXPECT_EQ(p.status, 2) << prefix << ": " << p.out;
+    EXPECT_NE(p.out.find("unknown option --bogus"), std::string::npos) << prefix << ": " << p.out;
+    EXPECT_EQ(p.out.find("Example"), std::string::npos) << "the help text, not an error: " << p.out;
+  }
+  // A value that looks like an option is the option's value, not an unknown option.
+  const Process offset =
+      run("extrinsics /nonexistent --camera /nonexistent/c.yaml --inner 7x5 --square 0.1 "
+          "--pattern-offset -0.01x0");
+  EXPECT_EQ(offset.out.find("unknown option"), std::string::npos) << offset.out;
+  EXPECT_EQ(run("intrinsics --bogus=3").status, 2);
+}
+
+TEST(ZeusCalibCli, HelpAndVersionStillWork) {
+  EXPECT_EQ(run("--help").status, 0);
+  EXPECT_EQ(run("extrinsics --help").status, 0);
+  const Process version = run("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_NE(version.out.find("zeus-calib "), std::string::npos) << version.out;
+  EXPECT_EQ(run("").status, 2);
+}
+
+TEST(ZeusCalibCli, BadInputIsADataErrorNamingThePlace) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "zeus_calib_cli";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "board.yaml") << "inner_corners: [7, 5]\nsquare_size_m: fast\n";
+  const Process p = run("convert " + (dir / "board.yaml").string() + " --to kalibr");
+  EXPECT_EQ(p.status, 1) << p.out;
+  std::ofstream(dir / "camera.yaml") << "width: 10\nheight: 10\ndistortion_model: plumb_bob\n"
+                                        "D: [0, 0, 0, 0, 0]\nK: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+                                        "focal: 3\n";
+  const Process camera = run("convert " + (dir / "camera.yaml").string() + " --to kalibr");
+  EXPECT_EQ(camera.status, 1) << camera.out;
+  EXPECT_NE(camera.out.find("camera.yaml:6:1: focal: unknown key"), std::string::npos)
+      << camera.out;
+}
+
+}  // namespace
