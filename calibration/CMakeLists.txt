@@ -14,7 +14,9 @@ zeus_library(NAME zeus_calibration
     src/result_io.cpp
     src/overlay.cpp
     src/dataset.cpp
+    src/capture.cpp
   PUBLIC_LIBS zeus_hal_config zeus::opencv Eigen3::Eigen
   PRIVATE_LIBS zeus::pcl Ceres::ceres yaml-cpp fmt::fmt Threads::Threads)
 
-zeus_executable(NAME zeus-calib SOURCES tool/main.cpp LIBS zeus_calibration CLI11::CLI11 fmt::fmt)
+zeus_executable(NAME zeus-calib SOURCES tool/main.cpp tool/capture.cpp
+  LIBS zeus_calibration zeus_client zeus_interface CLI11::CLI11 fmt::fmt)

@@ -58,13 +58,6 @@ double read_field(const std::uint8_t* p, std::uint8_t datatype) {
   }
 }
 
-const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& blob, const char* name) {
-  for (const auto& f : blob.fields) {
-    if (f.name == name) return &f;
-  }
-  return nullptr;
-}
-
 Cloud load_pcd(const std::filesystem::path& path) {
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
@@ -89,18 +82,39 @@ Cloud load_pcd(const std::filesystem::path& path) {
   if (reader.read(path.string(), blob) < 0) {
     throw InputError(fmt::format("{}: not a readable PCD file", path.string()));
   }
-  const auto* fx = find_field(blob, "x");
-  const auto* fy = find_field(blob, "y");
-  const auto* fz = find_field(blob, "z");
-  if (!fx || !fy || !fz)
-    throw InputError(fmt::format("{}: PCD has no x y z fields", path.string()));
-  const auto* fi = find_field(blob, "intensity");
-  const auto* fr = find_field(blob, "ring");
+  std::vector<CloudField> fields;
+  for (const auto& f : blob.fields) fields.push_back({f.name, f.offset, f.datatype});
+  return cloud_from_fields(blob.data.data(), static_cast<std::size_t>(blob.width) * blob.height,
+                           blob.point_step, fields, path.string());
+}
+
+}  // namespace
+
+Cloud cloud_from_fields(const std::uint8_t* data, std::size_t count, std::size_t point_step,
+                        const std::vector<CloudField>& fields, const std::string& source) {
+  auto find = [&](const char* name) -> const CloudField* {
+    for (const auto& f : fields) {
+      if (f.name == name) return &f;
+    }
+    return nullptr;
+  };
+  const auto* fx = find("x");
+  const auto* fy = find("y");
+  const auto* fz = find("z");
+  if (!fx || !fy || !fz) throw InputError(fmt::format("{}: the cloud has no x y z fields", source));
+  for (const auto* f : {fx, fy, fz, find("intensity"), find("ring")}) {
+    if (f && (f->datatype < pcl::PCLPointField::INT8 || f->datatype > pcl::PCLPointField::FLOAT64 ||
+              f->offset >= point_step)) {
+      throw InputError(fmt::format("{}: field {} has datatype {} at offset {} (point step {})",
+                                   source, f->name, f->datatype, f->offset, point_step));
+    }
+  }
+  const auto* fi = find("intensity");
+  const auto* fr = find("ring");
   Cloud cloud;
-  const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
-  cloud.points.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint8_t* base = blob.data.data() + i * blob.point_step;
+  cloud.points.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* base = data + i * point_step;
     const Eigen::Vector3d p(read_field(base + fx->offset, fx->datatype),
                             read_field(base + fy->offset, fy->datatype),
                             read_field(base + fz->offset, fz->datatype));
@@ -115,7 +129,45 @@ Cloud load_pcd(const std::filesystem::path& path) {
   return cloud;
 }
 
-}  // namespace
+void save_pcd(const Cloud& cloud, const std::filesystem::path& path) {
+  pcl::PCLPointCloud2 blob;
+  std::uint32_t offset = 0;
+  auto add = [&](const char* name, std::uint8_t datatype, std::uint32_t size) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = offset;
+    f.datatype = datatype;
+    f.count = 1;
+    blob.fields.push_back(f);
+    offset += size;
+  };
+  add("x", pcl::PCLPointField::FLOAT32, 4);
+  add("y", pcl::PCLPointField::FLOAT32, 4);
+  add("z", pcl::PCLPointField::FLOAT32, 4);
+  const bool intensity = cloud.intensity.size() == cloud.points.size();
+  const bool ring = cloud.ring.size() == cloud.points.size();
+  if (intensity) add("intensity", pcl::PCLPointField::FLOAT32, 4);
+  if (ring) add("ring", pcl::PCLPointField::UINT16, 2);
+  blob.point_step = offset;
+  blob.width = static_cast<std::uint32_t>(cloud.points.size());
+  blob.height = 1;
+  blob.row_step = blob.point_step * blob.width;
+  blob.is_dense = true;
+  blob.data.resize(static_cast<std::size_t>(blob.row_step));
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    std::uint8_t* base = blob.data.data() + i * blob.point_step;
+    const float xyz[3] = {static_cast<float>(cloud.points[i].x()),
+                          static_cast<float>(cloud.points[i].y()),
+                          static_cast<float>(cloud.points[i].z())};
+    std::memcpy(base, xyz, sizeof xyz);
+    if (intensity) std::memcpy(base + 12, &cloud.intensity[i], 4);
+    if (ring) std::memcpy(base + (intensity ? 16 : 12), &cloud.ring[i], 2);
+  }
+  pcl::PCDWriter writer;
+  if (writer.writeBinaryCompressed(path.string(), blob) != 0) {
+    throw InputError(fmt::format("{}: cannot write", path.string()));
+  }
+}
 
 Cloud parse_text_cloud(const std::string& text, const std::string& source) {
   Cloud cloud;

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "capture.hpp"
 #include "zeus/calibration/board.hpp"
 #include "zeus/calibration/camera_io.hpp"
 #include "zeus/calibration/dataset.hpp"
@@ -175,7 +176,8 @@ int main(int argc, char** argv) {
       "  zeus-calib extrinsics captures/ --camera camera.yaml --inner 7x5 --square 0.095 "
       "--board-size 0.85x0.61 --out extrinsics.yaml --overlays overlays/\n"
       "  zeus-calib check extrinsics.yaml new_captures/ --camera camera.yaml --board board.yaml\n"
-      "  zeus-calib convert extrinsics.yaml --to acfr --out calibration.csv\n\n"
+      "  zeus-calib convert extrinsics.yaml --to acfr --out calibration.csv\n"
+      "  zeus-calib capture --out captures/ --inner 7x5 --square 0.095 --camera camera.yaml\n\n"
       "Exit status: 0 ok (and trustworthy), 1 bad data or untrustworthy result, 2 usage error.\n"
       "Conventions: docs/calibration.md."};
   app.set_version_flag("--version", std::string("zeus-calib ") + kVersion);
@@ -230,6 +232,26 @@ int main(int argc, char** argv) {
                     "largest mean board offset from the camera's plane still accepted");
   check_board.add(check);
   check_flags.add(check);
+
+  // capture
+  auto* capt = app.add_subcommand("capture", "save image+cloud pairs from zeusd's live streams");
+  zc::CaptureSettings capture;
+  std::string capture_out, capture_intrinsics;
+  BoardFlags capture_board;
+  capt->add_option("--out", capture_out, "folder for NAME.png + NAME.pcd pairs")->required();
+  capt->add_option("--camera-name", capture.camera, "zeusd's camera (rt/zeus/camera/NAME/...)");
+  capt->add_option("--lidar-name", capture.lidar, "zeusd's LIDAR (rt/zeus/lidar/NAME/points)");
+  capt->add_option("--camera", capture_intrinsics,
+                   "intrinsics, for the hints on missing poses (copied into --out)");
+  capt->add_option("--count", capture.count, "pairs to save, then stop")
+      ->check(CLI::Range(1, 1000));
+  capt->add_option("--timeout", capture.timeout_s, "seconds, 0 = until interrupted")
+      ->check(CLI::Range(0.0, 1e6));
+  capt->add_option("--steady-px", capture.steady_px,
+                   "corners of two consecutive images agree within this");
+  capt->add_option("--steady-m", capture.steady_m,
+                   "two consecutive clouds agree within this (per cell's mean range)");
+  capture_board.add(capt);
 
   // convert
   auto* conv = app.add_subcommand("convert", "between intrinsics formats or transform forms");
@@ -360,6 +382,16 @@ int main(int argc, char** argv) {
       }
       std::cout << "trust: " << result.trust << "\n";
       return result.trustworthy ? 0 : 1;
+    }
+
+    if (capt->parsed()) {
+      capture.out = capture_out;
+      capture.board = capture_board.spec();
+      if (!capture_intrinsics.empty()) {
+        capture.intrinsics = zc::read_camera(capture_intrinsics);
+        capture.intrinsics_file = capture_intrinsics;
+      }
+      return zc::run_capture(capture);
     }
 
     if (conv->parsed()) {

@@ -8,3 +8,9 @@ zeus_gtest(NAME zeus_calibration_synthetic_tests SOURCES synthetic_rig_test.cpp
 zeus_benchmark(NAME bench_calibration SOURCES ../bench/bench_calibration.cpp LIBS zeus_calibration)
 zeus_gtest(NAME zeus_calibration_cli_tests SOURCES cli_test.cpp LABELS unit)
 add_dependencies(zeus_calibration_cli_tests zeus-calib)
+zeus_gtest(NAME zeus_calibration_capture_tests SOURCES capture_test.cpp
+  LIBS zeus_calibration zeus_sim_world zeus_interface zeus_itest_support zeus_test_common
+  LABELS integration TIMEOUT 240)
+add_dependencies(zeus_calibration_capture_tests zeus-calib)
+zeus_gtest(NAME zeus_calibration_capture_logic_tests SOURCES capture_logic_test.cpp
+  LIBS zeus_calibration LABELS unit)
