@@ -45,7 +45,6 @@ for bin in "$build"/bench/*; do
 done
 for harness in "$here"/harness_*.sh "$here"/bench_*.sh; do
   name="$(basename "$harness" .sh)"
-  [[ "$name" == bench_session ]] && continue
   names+=("$name")
   [[ -n "$filter" && "$name" != *"$filter"* ]] && continue
   harnesses+=("$harness")

@@ -10,7 +10,7 @@ scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$scratch/.ci" "$scratch/tests/bench" "$scratch/build/bench"
 cp "$src/zeus" "$scratch/zeus"
-cp "$src/tests/bench/bench_session.sh" "$src/tests/bench/run_benchmarks.sh" "$scratch/tests/bench/"
+cp "$src/tests/bench/run_benchmarks.sh" "$scratch/tests/bench/"
 missing_package="zeus-no-such-package"
 echo "$missing_package" >"$scratch/.ci/debian-packages.txt"
 export ZEUS_NO_INSTALL=1 ZEUS_BUILD_DIR="$scratch/build"
@@ -58,14 +58,30 @@ expect nonzero "with CI=true runs the whole suite and takes no arguments (got: -
 expect nonzero "run_benchmarks.sh: unknown flag '--bogus'" ./zeus perf --bogus
 expect nonzero "run_benchmarks.sh: one FILTER at most, got 2 arguments (dbc can)" ./zeus perf dbc can
 expect nonzero "$past_arguments" ./zeus perf dbc
-expect nonzero "bench_session.sh: unknown argument '--bogus'" ./zeus bench --bogus
-expect nonzero "bench_session.sh: ZEUS_BENCH_CLIENT=sin is not known" env ZEUS_BENCH_CLIENT=sin ./zeus bench
-expect nonzero "$past_arguments" ./zeus bench
+expect nonzero "./zeus bench: unknown argument '--bogus'" ./zeus bench --bogus
+expect nonzero "./zeus bench: unknown argument '--seconds'" ./zeus bench --headless --seconds 5
+expect nonzero "./zeus bench: '--duration' needs a value" ./zeus bench --duration
+expect nonzero "./zeus bench: --duration: 'soon' is not a number of seconds" ./zeus bench --duration soon
+expect nonzero "./zeus bench: --scenario: 'nowhere.yaml' is not a file" ./zeus bench --scenario nowhere.yaml
+expect nonzero "./zeus bench: --client: 'sin' is not known" ./zeus bench --client=sin
+expect nonzero "./zeus bench: '--headless' takes no value" ./zeus bench --headless=1
+expect nonzero "./zeus bench: ZEUS_BENCH_CLIENT=sin is not known" env ZEUS_BENCH_CLIENT=sin ./zeus bench
+expect 0 "" ./zeus bench --check-args --headless --duration 60 --can vcan0
+expect nonzero "$past_arguments" ./zeus bench --headless --duration 60
+# zeus-bench's own flag table and the script's lists agree (when zeus-bench is built).
+if [[ -x "${ZEUS_BENCH_BINARY:-}" ]]; then
+  checks=$((checks + 1))
+  script_flags="$(sed -n 's/^BENCH_\(VALUE\|FLAG\)_ARGS=(\(.*\))$/\2/p' "$src/zeus" | tr ' ' '\n' | sort)"
+  binary_flags="$("$ZEUS_BENCH_BINARY" --list-flags | cut -d' ' -f1 | sort)"
+  if [[ "$script_flags" == "$binary_flags" && -n "$script_flags" ]]; then
+    echo "ok: the zeus script and zeus-bench --list-flags name the same flags"
+  else
+    failures=$((failures + 1))
+    echo "FAILED: the zeus script's bench flags differ from zeus-bench --list-flags:"
+    diff <(echo "$script_flags") <(echo "$binary_flags") | sed 's/^/  | /'
+  fi
+fi
 # The scripts called directly.
-expect nonzero "bench_session.sh: unknown argument '--seconds'" \
-  tests/bench/bench_session.sh build --seconds 5
-expect nonzero "bench_session.sh: unknown argument '--help'" tests/bench/bench_session.sh --help
-expect nonzero "bench_session.sh: BUILD_DIR 'nowhere' is not a directory" tests/bench/bench_session.sh nowhere
 expect nonzero "run_benchmarks.sh: unknown flag '-x'" tests/bench/run_benchmarks.sh build out -x
 expect nonzero "run_benchmarks.sh: usage" tests/bench/run_benchmarks.sh build
 expect nonzero "no benchmark or harness name contains 'nothing_has_this'" \
