@@ -52,7 +52,8 @@ void Console::line(std::string_view text) {
 void Console::say(std::string_view text) {
   std::lock_guard lock(mutex_);
   erase_block();
-  write_out(terminal_ ? fmt::format("\033[1m[bench]\033[0m {}\n", text) : fmt::format("[bench] {}\n", text));
+  write_out(terminal_ ? fmt::format("\033[1m[bench]\033[0m {}\n", text)
+                      : fmt::format("[bench] {}\n", text));
   const auto out = fmt::format("[bench] {}\n", text);
   if (log_.is_open()) {
     log_ << out;
@@ -65,7 +66,8 @@ void Console::say(std::string_view text) {
 void Console::warn(std::string_view text) {
   std::lock_guard lock(mutex_);
   erase_block();
-  write_out(terminal_ ? fmt::format("\033[1;33m[bench]\033[0m {}\n", text) : fmt::format("[bench] {}\n", text));
+  write_out(terminal_ ? fmt::format("\033[1;33m[bench]\033[0m {}\n", text)
+                      : fmt::format("[bench] {}\n", text));
   const auto out = fmt::format("[bench] {}\n", text);
   if (log_.is_open()) {
     log_ << out;

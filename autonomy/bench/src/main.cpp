@@ -23,7 +23,9 @@ using namespace std::chrono_literals;
 using namespace zeus::bench;
 namespace fs = std::filesystem;
 
-fs::path own_bin_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+fs::path own_bin_dir() {
+  return fs::read_symlink("/proc/self/exe").parent_path();
+}
 
 std::string utc_stamp() {
   const std::time_t now = std::time(nullptr);
@@ -59,14 +61,18 @@ int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
     return 1;
   }
   if (options.port_base) {
-    const std::pair<Proto, const char*> uses[] = {
-        {Proto::kTcp, "GNSS"}, {Proto::kUdp, "LIDAR data"}, {Proto::kUdp, "LIDAR position"}, {Proto::kTcp, "camera"}};
+    const std::pair<Proto, const char*> uses[] = {{Proto::kTcp, "GNSS"},
+                                                  {Proto::kUdp, "LIDAR data"},
+                                                  {Proto::kUdp, "LIDAR position"},
+                                                  {Proto::kTcp, "camera"}};
     for (int i = 0; i < 4; ++i) {
       const auto port = static_cast<std::uint16_t>(*options.port_base + i);
       if (port_taken(uses[i].first, port)) {
-        console.warnf("port {} for the {} simulator (--port-base {}) is taken on this host; choose another base "
-                      "or leave --port-base/ZEUS_BENCH_PORT_BASE unset to use free ports",
-                      port, uses[i].second, *options.port_base);
+        console.warnf(
+            "port {} for the {} simulator (--port-base {}) is taken on this host; choose another "
+            "base "
+            "or leave --port-base/ZEUS_BENCH_PORT_BASE unset to use free ports",
+            port, uses[i].second, *options.port_base);
         return 1;
       }
     }
@@ -102,10 +108,10 @@ int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
         facts.route_complete = last_line(e.log).rfind("route complete", 0) == 0;
       }
       if (e.expected) {
-        console.sayf("autonomy client finished ({}; its output: {}): {}", e.describe, e.log.string(),
-                     last_line(e.log));
-        console.sayf("the car is free: drive by hand with  ZEUS_DDS_DOMAIN={} {}/zeusctl shell", domain->id(),
-                     paths.bin.string());
+        console.sayf("autonomy client finished ({}; its output: {}): {}", e.describe,
+                     e.log.string(), last_line(e.log));
+        console.sayf("the car is free: drive by hand with  ZEUS_DDS_DOMAIN={} {}/zeusctl shell",
+                     domain->id(), paths.bin.string());
         return;
       }
       facts.child_failures.push_back(e.name + " " + e.describe);
@@ -127,17 +133,21 @@ int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
         supervisor.start(plan.client);
         console.sayf("autonomy client: {}", plan.client_words);
       }
-      console.sayf("stop it by hand without DDS: {}/zeusctl estop --local --socket {}", paths.bin.string(),
-                   plan.stop_socket.string());
-      if (!options.headless && console.terminal()) console.say("live view below; Ctrl-C ends the bench");
+      console.sayf("stop it by hand without DDS: {}/zeusctl estop --local --socket {}",
+                   paths.bin.string(), plan.stop_socket.string());
+      if (!options.headless && console.terminal())
+        console.say("live view below; Ctrl-C ends the bench");
       hooks.stop_when = [&] { return options.headless && options.duration_s == 0 && client_done; };
       std::optional<std::chrono::duration<double>> duration;
-      if (options.duration_s > 0) duration = std::chrono::duration<double>(options.duration_s - 1.5);
+      if (options.duration_s > 0)
+        duration = std::chrono::duration<double>(options.duration_s - 1.5);
       cause = supervisor.run(duration, hooks);
     }
-    const char* words[] = {"signal", "closed stdout", "duration", "a child died", "client finished", "client finished"};
-    facts.stop_cause = fmt::format("{}: {}", words[static_cast<int>(cause)],
-                                   cause == StopCause::kAsked ? "headless run, the client is done" : supervisor.stop_detail());
+    const char* words[] = {"signal",       "closed stdout",   "duration",
+                           "a child died", "client finished", "client finished"};
+    facts.stop_cause = fmt::format(
+        "{}: {}", words[static_cast<int>(cause)],
+        cause == StopCause::kAsked ? "headless run, the client is done" : supervisor.stop_detail());
     console.sayf("stopping the bench ({})", facts.stop_cause);
     if (cause == StopCause::kChildDied) status = 1;
   } catch (const std::exception& e) {
@@ -146,9 +156,11 @@ int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
   }
   supervisor.stop_all();
   observer.poll();
-  facts.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  facts.duration_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   console.say("summary:");
-  for (const auto& l : summarize(observer, facts, paths.run_dir / "summary.json")) console.line("  " + l);
+  for (const auto& l : summarize(observer, facts, paths.run_dir / "summary.json"))
+    console.line("  " + l);
   std::string problem;
   const auto png = paths.run_dir / "path.png";
   if (plot_run(observer, route.map(), png, problem)) console.sayf("driven path: {}", png.string());
@@ -172,10 +184,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (options.list_flags) {
-    for (const auto& f : flag_table()) std::cout << f.name << (f.takes_value ? " value\n" : " flag\n");
+    for (const auto& f : flag_table())
+      std::cout << f.name << (f.takes_value ? " value\n" : " flag\n");
     return 0;
   }
-  if (options.scenario.empty()) options.scenario = fs::path(ZEUS_SOURCE_DIR) / "autonomy/bench/data/default_route.yaml";
+  if (options.scenario.empty())
+    options.scenario = fs::path(ZEUS_SOURCE_DIR) / "autonomy/bench/data/default_route.yaml";
   std::optional<zeus::client::Route> route;
   try {
     route = zeus::client::load_route(options.scenario);

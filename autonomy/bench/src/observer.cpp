@@ -24,8 +24,8 @@ void Observer::connect(const std::filesystem::path& stop_socket) {
       }
     }
     if (!mode_ || *mode_ != s.mode) {
-      events_.push_back({truth_now_s(), safety::to_string(s.mode),
-                         s.faults.empty() ? "" : s.faults.front()});
+      events_.push_back(
+          {truth_now_s(), safety::to_string(s.mode), s.faults.empty() ? "" : s.faults.front()});
       mode_ = s.mode;
     }
   });
@@ -69,16 +69,18 @@ void Observer::read_truth() {
   const double c = std::cos(route_.start_heading_rad()), s = std::sin(route_.start_heading_rad());
   bool engaged = false;
   if (const auto st = status()) engaged = st->mode == client::Mode::kEngaged;
-  for (auto nl = truth_partial_.find('\n'); nl != std::string::npos; nl = truth_partial_.find('\n')) {
+  for (auto nl = truth_partial_.find('\n'); nl != std::string::npos;
+       nl = truth_partial_.find('\n')) {
     const std::string line = truth_partial_.substr(0, nl);
     truth_partial_.erase(0, nl + 1);
     const auto j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.contains("x_m")) continue;
     // The simulated car starts at its origin facing +x: that is the route's start pose.
     const double lx = j.value("x_m", 0.0), ly = j.value("y_m", 0.0);
-    TruthSample sample{j.value("t_s", 0.0), start.x + c * lx - s * ly, start.y + s * lx + c * ly,
-                       j.value("yaw_rad", 0.0) + route_.start_heading_rad(), j.value("speed_mps", 0.0),
-                       engaged};
+    TruthSample sample{
+        j.value("t_s", 0.0),       start.x + c * lx - s * ly,
+        start.y + s * lx + c * ly, j.value("yaw_rad", 0.0) + route_.start_heading_rad(),
+        j.value("speed_mps", 0.0), engaged};
     if (!trail_.empty())
       distance_m_ += std::hypot(sample.x - trail_.back().x, sample.y - trail_.back().y);
     max_speed_ = std::max(max_speed_, std::abs(sample.speed_mps));
@@ -125,14 +127,17 @@ std::string Observer::view_block() const {
   text += fmt::format(" zeusd   {:<9}  commander {}  faults: {}\n",
                       st ? safety::to_string(st->mode) : "(no status yet)",
                       st && !st->commander_name.empty() ? st->commander_name : "-", faults);
-  text += v ? fmt::format(" car     speed {:5.2f} m/s  steer {:+.3f} rad  gear {}  throttle {:.2f}  brake {:.2f}\n",
-                          v->speed_mps, v->steer_rad, vehicle::to_string(v->gear), v->throttle_fraction,
-                          v->brake_fraction)
-             : std::string(" car     (no vehicle state yet)\n");
+  text += v ? fmt::format(
+                  " car     speed {:5.2f} m/s  steer {:+.3f} rad  gear {}  throttle {:.2f}  brake "
+                  "{:.2f}\n",
+                  v->speed_mps, v->steer_rad, vehicle::to_string(v->gear), v->throttle_fraction,
+                  v->brake_fraction)
+            : std::string(" car     (no vehicle state yet)\n");
   text += fmt::format(" sensors {}\n", st ? sensors_text(*st) : "-");
-  text += fmt::format(" route   {:6.1f} / {:.1f} m ({:3.0f} %)  driven {:.1f} m  engaged {:.0f} of {:.0f} s\n",
-                      progress_m_, length, length > 0 ? 100.0 * progress_m_ / length : 0.0, distance_m_,
-                      engaged_s_, observed_s_);
+  text += fmt::format(
+      " route   {:6.1f} / {:.1f} m ({:3.0f} %)  driven {:.1f} m  engaged {:.0f} of {:.0f} s\n",
+      progress_m_, length, length > 0 ? 100.0 * progress_m_ / length : 0.0, distance_m_, engaged_s_,
+      observed_s_);
   text += " judge   (none: the separate device simulators have no judge)\n";
   return text;
 }
@@ -142,12 +147,13 @@ std::string Observer::status_line() const {
   const auto v = vehicle();
   std::string sensors;
   if (st) {
-    for (const auto& s : st->sensors) sensors += fmt::format(" {}={:.1f}Hz", s.name, s.measured_rate_hz);
+    for (const auto& s : st->sensors)
+      sensors += fmt::format(" {}={:.1f}Hz", s.name, s.measured_rate_hz);
   }
-  return fmt::format("t={:.0f}s mode={} speed={:.2f} steer={:+.3f}{} route={:.0f}/{:.0f}m faults={}",
-                     observed_s_, st ? safety::to_string(st->mode) : "-", v ? v->speed_mps : 0.0,
-                     v ? v->steer_rad : 0.0, sensors, progress_m_, route_.length_m(),
-                     st ? st->faults.size() : 0);
+  return fmt::format(
+      "t={:.0f}s mode={} speed={:.2f} steer={:+.3f}{} route={:.0f}/{:.0f}m faults={}", observed_s_,
+      st ? safety::to_string(st->mode) : "-", v ? v->speed_mps : 0.0, v ? v->steer_rad : 0.0,
+      sensors, progress_m_, route_.length_m(), st ? st->faults.size() : 0);
 }
 
 }  // namespace zeus::bench

@@ -11,7 +11,7 @@ namespace zeus::bench {
 
 namespace {
 
-const char* kEnvNames[] = {"ZEUS_BENCH_SCENARIO", "ZEUS_BENCH_SECONDS", "ZEUS_BENCH_BUS",
+const char* kEnvNames[] = {"ZEUS_BENCH_SCENARIO", "ZEUS_BENCH_SECONDS",   "ZEUS_BENCH_BUS",
                            "ZEUS_DDS_DOMAIN",     "ZEUS_BENCH_PORT_BASE", "ZEUS_BENCH_PROFILE",
                            "ZEUS_BENCH_CLIENT",   "ZEUS_BENCH_RECORD",    "ZEUS_BENCH_CAN",
                            "ZEUS_BENCH_HEADLESS"};
@@ -30,7 +30,8 @@ std::uint64_t parse_uint(const std::string& where, const std::string& text, std:
   std::uint64_t v = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc{} || ptr != text.data() + text.size() || v < min || v > max)
-    throw UsageError(fmt::format("{}: '{}' is not a whole number in {}..{}", where, text, min, max));
+    throw UsageError(
+        fmt::format("{}: '{}' is not a whole number in {}..{}", where, text, min, max));
   return v;
 }
 
@@ -60,7 +61,8 @@ void apply(BenchOptions& o, const std::string& name, const std::string& where,
     o.duration_s = parse_seconds(where, value);
   } else if (name == "--can") {
     if (value.empty() || value.size() > 15 || value.find_first_of("/ :") != std::string::npos)
-      throw UsageError(fmt::format("{}: '{}' is not a network interface name (e.g. vcan0)", where, value));
+      throw UsageError(
+          fmt::format("{}: '{}' is not a network interface name (e.g. vcan0)", where, value));
     o.can = value;
   } else if (name == "--bus") {
     if (value.empty() || value.find_first_of("/ ") != std::string::npos)
@@ -72,7 +74,8 @@ void apply(BenchOptions& o, const std::string& name, const std::string& where,
     o.port_base = static_cast<std::uint16_t>(parse_uint(where, value, 1024, 65532));
   } else if (name == "--profile") {
     if (value.empty() || value.find('/') != std::string::npos)
-      throw UsageError(fmt::format("{}: '{}' is not a profile name (daemon/profiles/NAME.yaml)", where, value));
+      throw UsageError(
+          fmt::format("{}: '{}' is not a profile name (daemon/profiles/NAME.yaml)", where, value));
     o.profile = value;
   } else if (name == "--client") {
     o.client = parse_client(where, value);
@@ -90,12 +93,15 @@ const std::vector<FlagSpec>& flag_table() {
   static const std::vector<FlagSpec> table = {
       {"--scenario", true, "ZEUS_BENCH_SCENARIO",
        "route file (route: [{lat, lon}...], map:); default autonomy/bench/data/default_route.yaml"},
-      {"--headless", false, "ZEUS_BENCH_HEADLESS", "a status line per second instead of the live view"},
-      {"--duration", true, "ZEUS_BENCH_SECONDS", "stop by itself after S seconds (0 = on a signal)"},
+      {"--headless", false, "ZEUS_BENCH_HEADLESS",
+       "a status line per second instead of the live view"},
+      {"--duration", true, "ZEUS_BENCH_SECONDS",
+       "stop by itself after S seconds (0 = on a signal)"},
       {"--can", true, "ZEUS_BENCH_CAN", "a kernel CAN interface (vcan0) instead of a fresh vbus"},
       {"--bus", true, "ZEUS_BENCH_BUS", "vbus name (default bench-<pid>)"},
       {"--domain", true, "ZEUS_DDS_DOMAIN", "DDS domain 0..232 (default: a free one, 0 first)"},
-      {"--port-base", true, "ZEUS_BENCH_PORT_BASE", "sensor ports base..base+3 (default: free ones)"},
+      {"--port-base", true, "ZEUS_BENCH_PORT_BASE",
+       "sensor ports base..base+3 (default: free ones)"},
       {"--profile", true, "ZEUS_BENCH_PROFILE", "vehicle profile in daemon/profiles (zeus_dbw)"},
       {"--client", true, "ZEUS_BENCH_CLIENT", "route (the default), sine or none"},
       {"--record", true, "ZEUS_BENCH_RECORD", "zeusd records the bus into this file from start-up"},
@@ -147,13 +153,18 @@ BenchOptions parse_options(const std::vector<std::string>& args,
       if (f.name == arg) spec = &f;
     }
     if (spec == nullptr)
-      throw UsageError(fmt::format("unknown argument '{}' (zeus-bench --help lists the flags)", args[i]));
+      throw UsageError(
+          fmt::format("unknown argument '{}' (zeus-bench --help lists the flags)", args[i]));
     if (!spec->takes_value) {
       if (inline_value) throw UsageError(fmt::format("{} takes no value", arg));
-      if (arg == "--check-args") o.check_args = true;
-      else if (arg == "--list-flags") o.list_flags = true;
-      else if (arg == "--help") o.help = true;
-      else apply(o, arg, arg, "1");
+      if (arg == "--check-args")
+        o.check_args = true;
+      else if (arg == "--list-flags")
+        o.list_flags = true;
+      else if (arg == "--help")
+        o.help = true;
+      else
+        apply(o, arg, arg, "1");
       continue;
     }
     std::string value;
@@ -170,9 +181,12 @@ BenchOptions parse_options(const std::vector<std::string>& args,
 
 const char* to_string(ClientKind kind) {
   switch (kind) {
-    case ClientKind::kRoute: return "route";
-    case ClientKind::kSine: return "sine";
-    case ClientKind::kNone: return "none";
+    case ClientKind::kRoute:
+      return "route";
+    case ClientKind::kSine:
+      return "sine";
+    case ClientKind::kNone:
+      return "none";
   }
   return "?";
 }

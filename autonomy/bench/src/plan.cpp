@@ -22,19 +22,25 @@ std::string can_interface_problem(const std::string& interface) {
   if (!std::filesystem::exists("/sys/class/net/" + interface, ec)) {
     const bool kernel_can = std::filesystem::exists("/proc/net/can", ec);
     return fmt::format(
-        "no network interface {} ({}; make one with `ip link add dev {} type vcan && ip link set {} up`, "
+        "no network interface {} ({}; make one with `ip link add dev {} type vcan && ip link set "
+        "{} up`, "
         "or leave --can out to use a vbus)",
-        interface, kernel_can ? "the kernel has CAN" : "this kernel has no CAN support loaded (/proc/net/can is missing; try `modprobe vcan`)",
+        interface,
+        kernel_can ? "the kernel has CAN"
+                   : "this kernel has no CAN support loaded (/proc/net/can is missing; try "
+                     "`modprobe vcan`)",
         interface, interface);
   }
   std::ifstream type("/sys/class/net/" + interface + "/type");
   int arphrd = 0;
   type >> arphrd;
-  if (arphrd != 280) return fmt::format("{} is not a CAN interface (ARPHRD type {})", interface, arphrd);
+  if (arphrd != 280)
+    return fmt::format("{} is not a CAN interface (ARPHRD type {})", interface, arphrd);
   std::ifstream flags("/sys/class/net/" + interface + "/flags");
   unsigned value = 0;
   flags >> std::hex >> value;
-  if ((value & 0x1) == 0) return fmt::format("{} is down (`ip link set {} up`)", interface, interface);
+  if ((value & 0x1) == 0)
+    return fmt::format("{} is down (`ip link set {} up`)", interface, interface);
   return "";
 }
 
@@ -71,11 +77,13 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
     plan.missing.push_back("zeus-vehicle-sim is not built: no simulated car on the bus");
   }
   if (built(paths, "zeus-gnss-sim")) {
-    plan.devices.push_back({"gnss-sim",
-                            {exe("zeus-gnss-sim"), "--output", fmt::format("tcp-listen:127.0.0.1:{}", gnss_port)},
-                            Role::kDevice});
+    plan.devices.push_back(
+        {"gnss-sim",
+         {exe("zeus-gnss-sim"), "--output", fmt::format("tcp-listen:127.0.0.1:{}", gnss_port)},
+         Role::kDevice});
     drivers += fmt::format(
-        "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: slow}}\n",
+        "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: "
+        "slow}}\n",
         gnss_port);
   } else {
     plan.missing.push_back("zeus-gnss-sim is not built: no simulated GNSS, no GNSS driver");
@@ -87,7 +95,8 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
                              fmt::format("127.0.0.1:{}", position_port)},
                             Role::kDevice});
     drivers += fmt::format(
-        "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: 10, "
+        "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: "
+        "10, "
         "model: vlp16, reaction: safe_stop}}\n",
         lidar_port, position_port);
   } else {
@@ -98,7 +107,8 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
                             {exe("zeus-camera-sim"), "--port", std::to_string(camera_port)},
                             Role::kDevice});
     drivers += fmt::format(
-        "  - {{name: front, kind: camera, uri: \"mjpeg:http://127.0.0.1:{}/stream.mjpg\", expected_rate_hz: 20, "
+        "  - {{name: front, kind: camera, uri: \"mjpeg:http://127.0.0.1:{}/stream.mjpg\", "
+        "expected_rate_hz: 20, "
         "jpeg: true, reaction: warn}}\n",
         camera_port);
   } else {
@@ -123,21 +133,26 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
     plan.missing.push_back("zeusd is not built: nothing owns the bus");
   }
 
-  if (o.client == ClientKind::kRoute && built(paths, "zeus-example-route-follower") && built(paths, "zeusd")) {
+  if (o.client == ClientKind::kRoute && built(paths, "zeus-example-route-follower") &&
+      built(paths, "zeusd")) {
     // The separate GNSS simulator drives its own circle, whatever the car does, so the route
     // follower dead-reckons from wheel speed and steering (zeus-sim's GNSS follows the car).
     plan.client = {"autonomy",
-                   {exe("zeus-example-route-follower"), "--route", o.scenario.string(), "--localization",
-                    "odometry", "--supervisor-socket", plan.stop_socket.string()},
+                   {exe("zeus-example-route-follower"), "--route", o.scenario.string(),
+                    "--localization", "odometry", "--supervisor-socket", plan.stop_socket.string()},
                    Role::kClient,
                    true};
-    plan.client_words = fmt::format("zeus-example-route-follower drives {} (pure pursuit, speed PI)",
-                                    o.scenario.filename().string());
-  } else if (o.client == ClientKind::kSine && built(paths, "zeus-example-sine") && built(paths, "zeusd")) {
+    plan.client_words =
+        fmt::format("zeus-example-route-follower drives {} (pure pursuit, speed PI)",
+                    o.scenario.filename().string());
+  } else if (o.client == ClientKind::kSine && built(paths, "zeus-example-sine") &&
+             built(paths, "zeusd")) {
     plan.client = {"autonomy", {exe("zeus-example-sine")}, Role::kClient, true};
-    plan.client_words = "zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages";
+    plan.client_words =
+        "zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages";
   } else if (o.client != ClientKind::kNone) {
-    plan.missing.push_back(fmt::format("the {} client or zeusd is not built: no autonomy client", to_string(o.client)));
+    plan.missing.push_back(fmt::format("the {} client or zeusd is not built: no autonomy client",
+                                       to_string(o.client)));
   }
   return plan;
 }

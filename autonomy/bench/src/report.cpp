@@ -50,23 +50,27 @@ std::vector<std::string> summarize(const Observer& o, const RunFacts& facts,
     if (e.kind != "fault" && e.kind != "exit") ++mode_changes;
   }
   lines.push_back(fmt::format("{:<24} {:.1f} s ({})", "run", facts.duration_s, facts.stop_cause));
-  lines.push_back(fmt::format("{:<24} {:.1f} / {:.1f} m ({:.0f} %){}", "route progress", o.progress_m(),
-                              length, length > 0 ? 100 * o.progress_m() / length : 0.0,
-                              facts.route_complete ? ", complete" : ""));
+  lines.push_back(fmt::format(
+      "{:<24} {:.1f} / {:.1f} m ({:.0f} %){}", "route progress", o.progress_m(), length,
+      length > 0 ? 100 * o.progress_m() / length : 0.0, facts.route_complete ? ", complete" : ""));
   lines.push_back(fmt::format("{:<24} {:.1f} m, top speed {:.2f} m/s", "driven", o.distance_m(),
                               o.max_speed_mps()));
-  lines.push_back(fmt::format("{:<24} {:.0f} of {:.0f} s ({:.0f} %)", "zeusd ENGAGED", o.engaged_s(),
-                              o.observed_s(), o.observed_s() > 0 ? 100 * o.engaged_s() / o.observed_s() : 0.0));
+  lines.push_back(fmt::format("{:<24} {:.0f} of {:.0f} s ({:.0f} %)", "zeusd ENGAGED",
+                              o.engaged_s(), o.observed_s(),
+                              o.observed_s() > 0 ? 100 * o.engaged_s() / o.observed_s() : 0.0));
   lines.push_back(fmt::format("{:<24} {}", "mode changes", mode_changes));
-  lines.push_back(fmt::format("{:<24} {}", "faults seen", fault_text.empty() ? "none" : fault_text));
+  lines.push_back(
+      fmt::format("{:<24} {}", "faults seen", fault_text.empty() ? "none" : fault_text));
   if (status) {
-    lines.push_back(fmt::format("{:<24} {} accepted, {} clamp events, {} deadlines missed", "commands",
-                                status->commands_accepted, status->clamp_events, status->deadline_missed));
+    lines.push_back(fmt::format("{:<24} {} accepted, {} clamp events, {} deadlines missed",
+                                "commands", status->commands_accepted, status->clamp_events,
+                                status->deadline_missed));
   }
   lines.push_back(fmt::format("{:<24} {}", "autonomy client", facts.client_result));
   for (const auto& f : facts.child_failures) lines.push_back(fmt::format("{:<24} {}", "died", f));
-  lines.push_back(fmt::format("{:<24} {}", "judge",
-                              "none (the separate device simulators have no judge; zeus-sim's runs here)"));
+  lines.push_back(
+      fmt::format("{:<24} {}", "judge",
+                  "none (the separate device simulators have no judge; zeus-sim's runs here)"));
 
   nlohmann::json j{{"duration_s", facts.duration_s},
                    {"stop_cause", facts.stop_cause},
@@ -115,13 +119,15 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
   for (const auto& s : o.trail()) grow(s.x, s.y);
   min_x -= 30, max_x += 30, min_y -= 30, max_y += 30;
   const double scale = std::min(6.0, 1600.0 / std::max(max_x - min_x, max_y - min_y));
-  const int width = static_cast<int>((max_x - min_x) * scale), height = static_cast<int>((max_y - min_y) * scale) + 60;
+  const int width = static_cast<int>((max_x - min_x) * scale),
+            height = static_cast<int>((max_y - min_y) * scale) + 60;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(235, 240, 235));
   const auto px = [&](double x, double y) {
     return cv::Point(static_cast<int>(std::lround((x - min_x) * scale)),
                      static_cast<int>(std::lround((max_y - y) * scale)) + 60);
   };
-  const auto polyline = [&](const std::vector<sim_world::Vec2>& pts, cv::Scalar colour, int thickness) {
+  const auto polyline = [&](const std::vector<sim_world::Vec2>& pts, cv::Scalar colour,
+                            int thickness) {
     std::vector<cv::Point> line;
     for (const auto& p : pts) line.push_back(px(p.x + shift_x, p.y + shift_y));
     if (line.size() > 1) cv::polylines(image, line, false, colour, thickness, cv::LINE_AA);
@@ -135,17 +141,22 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
     for (const auto& c : map->crosswalks) {
       const sim_world::Vec2 across{-c.along.y, c.along.x};
       for (double d = -c.length_m / 2; d <= c.length_m / 2; d += 1.0) {
-        polyline({{c.centre.x + across.x * d - c.along.x * c.width_m / 2, c.centre.y + across.y * d - c.along.y * c.width_m / 2},
-                  {c.centre.x + across.x * d + c.along.x * c.width_m / 2, c.centre.y + across.y * d + c.along.y * c.width_m / 2}},
+        polyline({{c.centre.x + across.x * d - c.along.x * c.width_m / 2,
+                   c.centre.y + across.y * d - c.along.y * c.width_m / 2},
+                  {c.centre.x + across.x * d + c.along.x * c.width_m / 2,
+                   c.centre.y + across.y * d + c.along.y * c.width_m / 2}},
                  {255, 255, 255}, 2);
       }
     }
     for (const auto& s : map->stop_lines) polyline({s.a, s.b}, {255, 255, 255}, 3);
     for (const auto& s : map->stop_signs)
-      cv::circle(image, px(s.position.x + shift_x, s.position.y + shift_y), 5, {0, 0, 200}, cv::FILLED, cv::LINE_AA);
+      cv::circle(image, px(s.position.x + shift_x, s.position.y + shift_y), 5, {0, 0, 200},
+                 cv::FILLED, cv::LINE_AA);
     for (const auto& l : map->lights) {
-      cv::circle(image, px(l.position.x + shift_x, l.position.y + shift_y), 5, {30, 30, 30}, cv::FILLED, cv::LINE_AA);
-      cv::circle(image, px(l.position.x + shift_x, l.position.y + shift_y), 2, {0, 200, 255}, cv::FILLED, cv::LINE_AA);
+      cv::circle(image, px(l.position.x + shift_x, l.position.y + shift_y), 5, {30, 30, 30},
+                 cv::FILLED, cv::LINE_AA);
+      cv::circle(image, px(l.position.x + shift_x, l.position.y + shift_y), 2, {0, 200, 255},
+                 cv::FILLED, cv::LINE_AA);
     }
   }
   std::vector<cv::Point> route_px;
@@ -168,28 +179,41 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
                                      [](const TruthSample& s, double t) { return s.t_s < t; });
     const auto& s = it == trail.end() ? trail.back() : *it;
     const cv::Point at = px(s.x, s.y);
-    const auto colour = e.kind == "fault" || e.kind == "exit" ? cv::Scalar(0, 0, 220) : mode_colour(e.kind);
-    cv::drawMarker(image, at, colour, e.kind == "fault" ? cv::MARKER_TILTED_CROSS : cv::MARKER_DIAMOND, 14, 2);
-    const std::string label = fmt::format("{:.0f}s {}{}", e.t_s, e.kind, e.text.empty() ? "" : ": " + e.text);
-    cv::putText(image, label, at + cv::Point(8, -8 + 14 * (label_row++ % 3)), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                colour, 1, cv::LINE_AA);
+    const auto colour =
+        e.kind == "fault" || e.kind == "exit" ? cv::Scalar(0, 0, 220) : mode_colour(e.kind);
+    cv::drawMarker(image, at, colour,
+                   e.kind == "fault" ? cv::MARKER_TILTED_CROSS : cv::MARKER_DIAMOND, 14, 2);
+    const std::string label =
+        fmt::format("{:.0f}s {}{}", e.t_s, e.kind, e.text.empty() ? "" : ": " + e.text);
+    cv::putText(image, label, at + cv::Point(8, -8 + 14 * (label_row++ % 3)),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv::LINE_AA);
   }
   cv::rectangle(image, {0, 0}, {width, 56}, {255, 255, 255}, cv::FILLED);
-  cv::putText(image,
-              fmt::format("zeus bench: {} ({:.0f} m), driven {:.0f} m, progress {:.0f} %, engaged {:.0f} %",
-                          route.source().empty() ? "route" : std::filesystem::path(route.source()).filename().string(),
-                          route.length_m(), o.distance_m(), route.length_m() > 0 ? 100 * o.progress_m() / route.length_m() : 0.0,
-                          o.observed_s() > 0 ? 100 * o.engaged_s() / o.observed_s() : 0.0),
-              {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(
+      image,
+      fmt::format("zeus bench: {} ({:.0f} m), driven {:.0f} m, progress {:.0f} %, engaged {:.0f} %",
+                  route.source().empty()
+                      ? "route"
+                      : std::filesystem::path(route.source()).filename().string(),
+                  route.length_m(), o.distance_m(),
+                  route.length_m() > 0 ? 100 * o.progress_m() / route.length_m() : 0.0,
+                  o.observed_s() > 0 ? 100 * o.engaged_s() / o.observed_s() : 0.0),
+      {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
   int x = 8;
-  for (const auto& [name, colour] : std::vector<std::pair<std::string, cv::Scalar>>{
-           {"route", {200, 90, 20}}, {"ENGAGED", mode_colour("ENGAGED")}, {"ARMED", mode_colour("ARMED")},
-           {"STANDBY", mode_colour("STANDBY")}, {"SAFE_STOP", mode_colour("SAFE_STOP")}, {"FAULT", mode_colour("FAULT")}}) {
+  for (const auto& [name, colour] :
+       std::vector<std::pair<std::string, cv::Scalar>>{{"route", {200, 90, 20}},
+                                                       {"ENGAGED", mode_colour("ENGAGED")},
+                                                       {"ARMED", mode_colour("ARMED")},
+                                                       {"STANDBY", mode_colour("STANDBY")},
+                                                       {"SAFE_STOP", mode_colour("SAFE_STOP")},
+                                                       {"FAULT", mode_colour("FAULT")}}) {
     cv::line(image, {x, 42}, {x + 20, 42}, colour, 3);
-    cv::putText(image, name, {x + 24, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(image, name, {x + 24, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1,
+                cv::LINE_AA);
     x += 30 + 9 * static_cast<int>(name.size());
   }
-  cv::putText(image, fmt::format("{:.0f} m", 20.0), {width - 60, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1);
+  cv::putText(image, fmt::format("{:.0f} m", 20.0), {width - 60, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              {0, 0, 0}, 1);
   cv::line(image, {width - 70 - static_cast<int>(20 * scale), 42}, {width - 70, 42}, {0, 0, 0}, 2);
   try {
     if (!cv::imwrite(png.string(), image)) {

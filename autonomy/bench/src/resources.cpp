@@ -19,7 +19,8 @@ namespace {
 constexpr unsigned kMaxParticipantIndex = 119;  // zeus's loopback configuration
 
 int open_socket(Proto proto) {
-  const int fd = ::socket(AF_INET, (proto == Proto::kTcp ? SOCK_STREAM : SOCK_DGRAM) | SOCK_CLOEXEC, 0);
+  const int fd =
+      ::socket(AF_INET, (proto == Proto::kTcp ? SOCK_STREAM : SOCK_DGRAM) | SOCK_CLOEXEC, 0);
   if (fd < 0) throw ResourceError(fmt::format("socket: {}", std::strerror(errno)));
   return fd;
 }
@@ -61,7 +62,8 @@ std::optional<std::string> domain_in_use(std::uint32_t domain) {
   for (unsigned index = 0; index <= kMaxParticipantIndex; ++index) {
     const auto port = static_cast<std::uint16_t>(7410 + 250 * domain + 2 * index);
     if (port_taken(Proto::kUdp, port))
-      return fmt::format("UDP port {} (its discovery port for participant index {}) is bound", port, index);
+      return fmt::format("UDP port {} (its discovery port for participant index {}) is bound", port,
+                         index);
   }
   return std::nullopt;
 }
@@ -72,7 +74,8 @@ DomainLease::DomainLease(std::optional<std::uint32_t> wanted) {
     if (!try_take(*wanted, why))
       throw ResourceError(fmt::format(
           "DDS domain {} is in use on this host: {}; a client there could command another "
-          "bench's zeusd. Stop that one, or leave --domain/ZEUS_DDS_DOMAIN unset to pick a free one",
+          "bench's zeusd. Stop that one, or leave --domain/ZEUS_DDS_DOMAIN unset to pick a free "
+          "one",
           *wanted, why));
     return;
   }

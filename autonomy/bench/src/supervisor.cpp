@@ -132,7 +132,7 @@ Supervisor::Supervisor(Console& console, std::filesystem::path run_dir)
   signal_fd_ = ::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
   if (signal_fd_ < 0) throw std::runtime_error(fmt::format("signalfd: {}", std::strerror(errno)));
   ::signal(SIGPIPE, SIG_IGN);
-  struct sigaction crash{};
+  struct sigaction crash {};
   crash.sa_handler = on_crash;
   crash.sa_flags = SA_RESETHAND;
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::sigaction(s, &crash, nullptr);
@@ -171,7 +171,8 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   for (const auto& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const int log_fd = ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (log_fd < 0) throw std::runtime_error(fmt::format("{}: {}", child.log.string(), std::strerror(errno)));
+  if (log_fd < 0)
+    throw std::runtime_error(fmt::format("{}: {}", child.log.string(), std::strerror(errno)));
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   int report[2];  // the exec's errno comes back through this pipe; EOF = exec succeeded
   if (::pipe2(report, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
@@ -187,7 +188,8 @@ pid_t Supervisor::start(const ChildSpec& spec) {
     ::dup2(null_fd, STDIN_FILENO);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
-    for (int s : {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGCHLD, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
+    for (int s :
+         {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGCHLD, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
       ::signal(s, SIG_DFL);
     ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
     ::execv(argv[0], argv.data());
@@ -266,7 +268,8 @@ void Supervisor::reap(const Hooks* hooks) {
   }
 }
 
-StopCause Supervisor::run(std::optional<std::chrono::duration<double>> duration, const Hooks& hooks) {
+StopCause Supervisor::run(std::optional<std::chrono::duration<double>> duration,
+                          const Hooks& hooks) {
   const auto start = std::chrono::steady_clock::now();
   auto next_tick = start + 1s;
   for (;;) {
@@ -285,7 +288,8 @@ StopCause Supervisor::run(std::optional<std::chrono::duration<double>> duration,
       if (hooks.stop_when && hooks.stop_when()) return StopCause::kAsked;
     }
     pollfd pfd{signal_fd_, POLLIN, 0};
-    const auto wait_ms = std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - now).count();
+    const auto wait_ms =
+        std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - now).count();
     ::poll(&pfd, 1, static_cast<int>(std::max<long long>(1, std::min<long long>(wait_ms, 1000))));
     signalfd_siginfo info{};
     while (::read(signal_fd_, &info, sizeof info) == sizeof info) {
@@ -343,13 +347,15 @@ void Supervisor::stop_one(Child& c, std::chrono::seconds grace) {
       }
       if (!said && c.spec.role == Role::kSupervisor &&
           std::chrono::steady_clock::now() > until - grace + 2s) {
-        console_.sayf("waiting for {} to bring the car to a stop (up to {} s)", c.spec.name, grace.count());
+        console_.sayf("waiting for {} to bring the car to a stop (up to {} s)", c.spec.name,
+                      grace.count());
         said = true;
       }
       std::this_thread::sleep_for(20ms);
     }
     if (c.alive) {
-      console_.warnf("{} did not stop within {} s of SIGTERM; killing it", c.spec.name, grace.count());
+      console_.warnf("{} did not stop within {} s of SIGTERM; killing it", c.spec.name,
+                     grace.count());
       ::kill(-c.pid, SIGKILL);
       ::waitpid(c.pid, &status, 0);
       c.alive = false;

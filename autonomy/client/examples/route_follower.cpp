@@ -49,7 +49,9 @@ struct Pose {
   double x = 0, y = 0, yaw = 0;
 };
 
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+double wrap(double a) {
+  return std::atan2(std::sin(a), std::cos(a));
+}
 
 // The pose estimate: dead reckoning from wheel speed and road-wheel angle, with GNSS fixes
 // (when used) replacing the position and their track correcting the heading.
@@ -102,7 +104,8 @@ double speed_limit_at(const Route& route, const Settings& s, double along) {
   double v = s.speed_mps;
   for (double d = 0; d < 25.0; d += 2.5) {
     const auto a = route.at(along + d), b = route.at(along + d + 2.5), c = route.at(along + d + 5);
-    const double turn = std::abs(wrap(std::atan2(c.y - b.y, c.x - b.x) - std::atan2(b.y - a.y, b.x - a.x)));
+    const double turn =
+        std::abs(wrap(std::atan2(c.y - b.y, c.x - b.x) - std::atan2(b.y - a.y, b.x - a.x)));
     const double curvature = turn / 2.5;
     if (curvature > 1e-3) v = std::min(v, std::sqrt(s.lat_accel_mps2 / curvature));
   }
@@ -137,7 +140,9 @@ int drive(const Settings& s, const Route& route) {
   auto reply = car.arm();
   for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
   if (reply) reply = car.engage();
-  if (!reply) return fail(car, "zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") + ": " + reply.reason);
+  if (!reply)
+    return fail(car, "zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") +
+                         ": " + reply.reason);
   std::printf("engaged; following %s (%.0f m, %zu waypoints) at up to %.1f m/s, localization %s\n",
               route.source().c_str(), route.length_m(), route.points().size(), s.speed_mps,
               s.localization.c_str());
@@ -155,15 +160,17 @@ int drive(const Settings& s, const Route& route) {
     if (auto lost = car.lease_lost()) return fail(car, "lost the command lease: " + *lost);
     const auto status = car.status();
     if (status && status->mode != zeus::safety::Mode::kEngaged)
-      return fail(car, "zeusd left ENGAGED (now " + std::string(zeus::safety::to_string(status->mode)) +
-                           (status->faults.empty() ? "" : ", faults: " + status->faults.front()) + ")");
+      return fail(car,
+                  "zeusd left ENGAGED (now " + std::string(zeus::safety::to_string(status->mode)) +
+                      (status->faults.empty() ? "" : ", faults: " + status->faults.front()) + ")");
     const auto state = car.vehicle_state().value_or(VehicleState{});
     localizer.predict(state.speed_mps, state.steer_rad, dt);
     const bool drive = state.gear == Gear::kDrive;
     if (!drive && t > 3.0)
       return fail(car, "the car did not report gear D within 3 s (it reports " +
                            std::string(zeus::vehicle::to_string(state.gear)) + ")");
-    if (s.timeout_s > 0 && t > s.timeout_s) return fail(car, "the route took longer than --timeout");
+    if (s.timeout_s > 0 && t > s.timeout_s)
+      return fail(car, "the route took longer than --timeout");
     if (gnss && t > 3.0 && localizer.fixes() == 0)
       return fail(car, "no GNSS fix on '" + s.gnss + "' within 3 s of engaging");
 
@@ -186,18 +193,22 @@ int drive(const Settings& s, const Route& route) {
     const double v_ref = done ? 0.0 : speed_limit_at(route, s, along);
     const double error = v_ref - state.speed_mps;
     integral = std::clamp(integral + error * dt, -2.0, 2.0);
-    const double wanted = std::clamp(0.6 * error + 0.1 * integral, -s.max_decel_mps2, s.max_accel_mps2);
+    const double wanted =
+        std::clamp(0.6 * error + 0.1 * integral, -s.max_decel_mps2, s.max_accel_mps2);
     accel_cmd += std::clamp(wanted - accel_cmd, -2.0 * dt, 2.0 * dt);
     command.accel_mps2 = drive && accel_cmd > 0 ? accel_cmd : 0.0;
-    command.brake_fraction = !drive ? 0.5 : accel_cmd < -0.2 ? std::min(1.0, -accel_cmd / 4.0) : 0.0;
+    command.brake_fraction = !drive             ? 0.5
+                             : accel_cmd < -0.2 ? std::min(1.0, -accel_cmd / 4.0)
+                                                : 0.0;
     if (done) command.brake_fraction = std::max(command.brake_fraction, 0.3);
     car.send(command);
 
     if (now - last_print >= 1s) {
       last_print = now;
-      std::printf("t=%5.1f s  along %6.1f/%.1f m  offset %+5.2f m  speed %4.1f m/s (ref %4.1f)  steer %+5.3f rad\n",
-                  t, along, route.length_m(), place.offset_m, state.speed_mps, v_ref,
-                  command.steer_rad);
+      std::printf(
+          "t=%5.1f s  along %6.1f/%.1f m  offset %+5.2f m  speed %4.1f m/s (ref %4.1f)  steer "
+          "%+5.3f rad\n",
+          t, along, route.length_m(), place.offset_m, state.speed_mps, v_ref, command.steer_rad);
       std::fflush(stdout);
     }
     if (done && std::abs(state.speed_mps) < 0.05) {
@@ -215,19 +226,25 @@ int drive(const Settings& s, const Route& route) {
 int main(int argc, char** argv) {
   Settings s;
   CLI::App app{"Drives a route of lat/lon waypoints: pure pursuit steering, PI speed control"};
-  app.add_option("--route", s.route_path, "route YAML (route: [{lat, lon}, ...]; see zeus/client/route.hpp)")
+  app.add_option("--route", s.route_path,
+                 "route YAML (route: [{lat, lon}, ...]; see zeus/client/route.hpp)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--localization", s.localization, "gnss | odometry")
       ->check(CLI::IsMember({"gnss", "odometry"}))
       ->capture_default_str();
-  app.add_option("--gnss", s.gnss, "the GNSS receiver's name in zeusd's drivers")->capture_default_str();
-  app.add_option("--supervisor-socket", s.supervisor_socket,
-                 "zeusd's local stop socket, which names the supervisor to follow ('auto': the domain's default)")
+  app.add_option("--gnss", s.gnss, "the GNSS receiver's name in zeusd's drivers")
       ->capture_default_str();
-  auto* speed = app.add_option("--speed", s.speed_mps, "cruise speed, m/s (default: the route's, else 6)")
-                    ->check(CLI::Range(0.5, 20.0));
-  app.add_option("--wheelbase", s.wheelbase_m, "m")->check(CLI::Range(1.0, 6.0))->capture_default_str();
+  app.add_option("--supervisor-socket", s.supervisor_socket,
+                 "zeusd's local stop socket, which names the supervisor to follow ('auto': the "
+                 "domain's default)")
+      ->capture_default_str();
+  auto* speed =
+      app.add_option("--speed", s.speed_mps, "cruise speed, m/s (default: the route's, else 6)")
+          ->check(CLI::Range(0.5, 20.0));
+  app.add_option("--wheelbase", s.wheelbase_m, "m")
+      ->check(CLI::Range(1.0, 6.0))
+      ->capture_default_str();
   app.add_option("--timeout", s.timeout_s, "give up after this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 86400.0));
   CLI11_PARSE(app, argc, argv);

@@ -92,9 +92,9 @@ RoutePlace Route::locate(EnuPoint p, double from_m) const {
 EnuPoint Route::at(double along_m) const {
   along_m = std::clamp(along_m, 0.0, length_m());
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), along_m);
-  const std::size_t i =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - cumulative_.begin() - 1, 0)),
-                            points_.size() - 2);
+  const std::size_t i = std::min<std::size_t>(
+      static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - cumulative_.begin() - 1, 0)),
+      points_.size() - 2);
   const double len = cumulative_[i + 1] - cumulative_[i];
   const double t = len > 0 ? (along_m - cumulative_[i]) / len : 0.0;
   return {points_[i].x + t * (points_[i + 1].x - points_[i].x),

@@ -12,21 +12,20 @@
 #include <set>
 #include <string>
 #include <vector>
-
 #include <zeus/client/client.hpp>
 #include <zeus/client/route.hpp>
 
 namespace zeus::bench {
 
 struct TruthSample {
-  double t_s = 0;  // since the simulated car started
+  double t_s = 0;                // since the simulated car started
   double x = 0, y = 0, yaw = 0;  // route ENU
   double speed_mps = 0;
   bool engaged = false;  // zeusd's mode when the sample was read
 };
 
 struct Event {
-  double t_s = 0;  // on the truth clock
+  double t_s = 0;    // on the truth clock
   std::string kind;  // "ENGAGED", "SAFE_STOP", "FAULT", "STANDBY", "ARMED", "exit"
   std::string text;
 };
@@ -42,8 +41,8 @@ class Observer {
   void poll();
   void note(const std::string& kind, const std::string& text);  // an event now
 
-  std::string view_block() const;  // the live view (several lines)
-  std::string status_line() const; // one line (headless)
+  std::string view_block() const;   // the live view (several lines)
+  std::string status_line() const;  // one line (headless)
 
   const std::vector<TruthSample>& trail() const { return trail_; }
   std::vector<Event> events() const;

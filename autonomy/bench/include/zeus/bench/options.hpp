@@ -22,25 +22,25 @@ class UsageError : public std::runtime_error {
 enum class ClientKind { kRoute, kSine, kNone };
 
 struct BenchOptions {
-  std::filesystem::path scenario;  // the route file (and its map); default: the shipped route
-  bool headless = false;           // a line per second instead of the live view
-  double duration_s = 0;           // stop by itself after this long; 0 = until a signal
-  std::string can;                 // "" = a fresh vbus; else a SocketCAN interface (vcan0)
-  std::string bus;                 // vbus name; "" = bench-<pid>
-  std::optional<std::uint32_t> domain;       // DDS domain; nullopt = pick a free one
-  std::optional<std::uint16_t> port_base;    // sensor ports base..base+3; nullopt = free ones
+  std::filesystem::path scenario;       // the route file (and its map); default: the shipped route
+  bool headless = false;                // a line per second instead of the live view
+  double duration_s = 0;                // stop by itself after this long; 0 = until a signal
+  std::string can;                      // "" = a fresh vbus; else a SocketCAN interface (vcan0)
+  std::string bus;                      // vbus name; "" = bench-<pid>
+  std::optional<std::uint32_t> domain;  // DDS domain; nullopt = pick a free one
+  std::optional<std::uint16_t> port_base;  // sensor ports base..base+3; nullopt = free ones
   std::string profile = "zeus_dbw";
   ClientKind client = ClientKind::kRoute;
-  std::filesystem::path record;    // zeusd records the bus into this file from start-up
-  bool check_args = false;         // only validate, then exit 0
-  bool list_flags = false;         // print flag_table() and exit
+  std::filesystem::path record;  // zeusd records the bus into this file from start-up
+  bool check_args = false;       // only validate, then exit 0
+  bool list_flags = false;       // print flag_table() and exit
   bool help = false;
 };
 
 struct FlagSpec {
   std::string name;  // "--duration"
   bool takes_value;
-  std::string env;   // the ZEUS_BENCH_* (or other) variable it overrides, "" = none
+  std::string env;  // the ZEUS_BENCH_* (or other) variable it overrides, "" = none
   std::string help;
 };
 const std::vector<FlagSpec>& flag_table();

@@ -20,16 +20,16 @@ struct Paths {
 };
 
 struct Plan {
-  std::string bus_uri;                 // vbus:NAME or socketcan:IF
+  std::string bus_uri;  // vbus:NAME or socketcan:IF
   std::uint32_t domain = 0;
-  std::vector<ChildSpec> devices;      // started first
-  ChildSpec zeusd;                     // empty argv when zeusd is not built
-  std::string zeusd_config;            // its YAML
-  ChildSpec client;                    // empty argv when none
-  std::filesystem::path truth;         // the simulated car's ground truth (JSON lines)
-  std::filesystem::path stop_socket;   // zeusd's local stop socket
-  std::vector<std::string> missing;    // what is not built, in words
-  std::string client_words;            // what the client does, for the user
+  std::vector<ChildSpec> devices;     // started first
+  ChildSpec zeusd;                    // empty argv when zeusd is not built
+  std::string zeusd_config;           // its YAML
+  ChildSpec client;                   // empty argv when none
+  std::filesystem::path truth;        // the simulated car's ground truth (JSON lines)
+  std::filesystem::path stop_socket;  // zeusd's local stop socket
+  std::vector<std::string> missing;   // what is not built, in words
+  std::string client_words;           // what the client does, for the user
 };
 
 Plan make_plan(const BenchOptions& options, const Paths& paths, std::uint32_t domain,

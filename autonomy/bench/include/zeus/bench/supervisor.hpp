@@ -35,11 +35,11 @@ struct ChildSpec {
 
 struct ExitInfo {
   std::string name;
-  int status = 0;          // waitpid status
-  std::string describe;    // "exit 1", "killed by SIGSEGV"
-  std::string log_tail;    // its last lines
+  int status = 0;        // waitpid status
+  std::string describe;  // "exit 1", "killed by SIGSEGV"
+  std::string log_tail;  // its last lines
   std::filesystem::path log;
-  bool expected = false;   // a client that may finish, with exit 0
+  bool expected = false;  // a client that may finish, with exit 0
 };
 
 // Why the run ended.

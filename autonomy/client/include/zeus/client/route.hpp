@@ -14,7 +14,6 @@
 #pragma once
 
 #include <GeographicLib/LocalCartesian.hpp>
-
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -31,9 +30,9 @@ struct EnuPoint {
 };
 
 struct RoutePlace {
-  double along_m = 0;     // arc length of the nearest point on the route
-  double offset_m = 0;    // signed distance from the route, positive = left of it
-  double heading_rad = 0; // direction of the route there (0 = east, counter-clockwise)
+  double along_m = 0;      // arc length of the nearest point on the route
+  double offset_m = 0;     // signed distance from the route, positive = left of it
+  double heading_rad = 0;  // direction of the route there (0 = east, counter-clockwise)
 };
 
 class Route {

@@ -1,0 +1,25 @@
+# zeus-bench: its flags and resources (unit), and whole benches as a user runs them
+# (integration): stopped through a closed pipe, by Ctrl-C, by SIGKILL of the supervisor, a child
+# that dies, a taken port or domain, two benches side by side, and the full route drive.
+zeus_gtest(NAME zeus_bench_unit_tests
+  SOURCES options_test.cpp route_test.cpp
+  LIBS zeus_bench_core zeus_client_route zeus_hal_config
+  LABELS unit)
+
+zeus_gtest(NAME zeus_bench_integration_tests
+  SOURCES bench_run.cpp hygiene_test.cpp resources_test.cpp
+  LIBS zeus_bench_core zeus_itest_support zeus_interface
+  LABELS integration
+  TIMEOUT 240
+  PROCESSORS 2)
+add_dependencies(zeus_bench_integration_tests zeus-bench zeusd zeus-vehicle-sim zeus-gnss-sim
+                 zeus-lidar-sim zeus-camera-sim zeus-example-route-follower)
+
+zeus_gtest(NAME zeus_bench_session_tests
+  SOURCES bench_run.cpp bench_session_test.cpp
+  LIBS zeus_itest_support zeus_test_common nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 180
+  PROCESSORS 2)
+add_dependencies(zeus_bench_session_tests zeus-bench zeusd zeus-vehicle-sim zeus-gnss-sim
+                 zeus-lidar-sim zeus-camera-sim zeus-example-route-follower)

@@ -1,0 +1,79 @@
+// Routes: read from YAML with errors at file:line:col, placed in ENU with GeographicLib, and
+// the geometry a follower uses along them.
+#include "zeus/client/route.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "zeus/hal/config_error.hpp"
+
+namespace zeus::client {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_route(text, "r.yaml");
+  } catch (const hal::ConfigError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Route, PlacesWaypointsInEnuAroundTheOrigin) {
+  // 0.001 degrees of latitude is 111.1 m at 43.66 N; of longitude 80.5 m.
+  const auto r = parse_route(
+      "origin: {lat: 43.6629, lon: -79.3957, alt: 76}\n"
+      "route:\n  - {lat: 43.6629, lon: -79.3957}\n  - {lat: 43.6639, lon: -79.3957}\n"
+      "  - {lat: 43.6639, lon: -79.3947}\n",
+      "r.yaml");
+  ASSERT_EQ(r.points().size(), 3u);
+  EXPECT_NEAR(r.points()[0].x, 0.0, 1e-6);
+  EXPECT_NEAR(r.points()[1].y, 111.1, 0.2);
+  EXPECT_NEAR(r.points()[2].x, 80.5, 0.3);
+  EXPECT_NEAR(r.length_m(), 111.1 + 80.5, 0.5);
+  EXPECT_NEAR(r.start_heading_rad(), M_PI / 2, 1e-3);
+  const auto back = r.to_geo(r.points()[2]);
+  EXPECT_NEAR(back.lat_deg, 43.6639, 1e-9);
+  EXPECT_NEAR(back.lon_deg, -79.3947, 1e-9);
+}
+
+TEST(Route, LocatesPointsAlongItAndSaysWhichSide) {
+  const auto r = parse_route(
+      "route:\n  - {lat: 43.6629, lon: -79.3957}\n  - {lat: 43.6639, lon: -79.3957}\n", "r.yaml");
+  const auto place = r.locate({-2.0, 50.0});  // 2 m west of a northbound route: its left
+  EXPECT_NEAR(place.along_m, 50.0, 0.01);
+  EXPECT_NEAR(place.offset_m, 2.0, 0.01);
+  EXPECT_NEAR(r.at(50.0).y, 50.0, 0.01);
+  EXPECT_NEAR(r.at(1e6).y, r.points().back().y, 1e-9);  // clamped to the end
+}
+
+TEST(Route, TheShippedDefaultRouteLoads) {
+  const auto r =
+      load_route(std::string(ZEUS_SOURCE_DIR) + "/autonomy/bench/data/default_route.yaml");
+  EXPECT_GT(r.length_m(), 150.0);
+  EXPECT_LT(r.length_m(), 250.0);
+  ASSERT_TRUE(r.map().has_value());
+  EXPECT_TRUE(std::filesystem::is_regular_file(*r.map())) << r.map()->string();
+  // Its origin is the town's (node 6): the first waypoint is 98.25 m west, 60 m south of it.
+  EXPECT_NEAR(r.points()[0].x, -98.25, 0.05);
+  EXPECT_NEAR(r.points()[0].y, -60.0, 0.05);
+}
+
+TEST(Route, BadFilesAreNamedAtTheirPlace) {
+  EXPECT_EQ(error_of("route:\n  - {lat: 43.6629, lon: -79.3957}\n"),
+            "r.yaml:1:1: route: needs at least two waypoints");
+  EXPECT_NE(error_of("route:\n  - {lat: 43.6629, lon: -79.3957}\n  - {lat: 95, lon: 1}\n")
+                .find("r.yaml:3:"),
+            std::string::npos);
+  EXPECT_NE(error_of("route:\n  - {lat: 1, lon: 1}\n  - {lat: 2, lon: 1}\nspeed: 3\n")
+                .find("unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("route:\n  - {lat: 1, lon: 1}\n  - {lat: 1, lon: 1}\n").find("the same place"),
+            std::string::npos);
+  EXPECT_NE(error_of("route:\n  - {lat: 1}\n  - {lat: 2, lon: 1}\n").find("lon"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace zeus::client
