@@ -3,9 +3,12 @@
 #include "zeus/client/route.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 
+#include "zeus/bench/scenario.hpp"
 #include "zeus/hal/config_error.hpp"
 
 namespace zeus::client {
@@ -77,3 +80,54 @@ TEST(Route, BadFilesAreNamedAtTheirPlace) {
 
 }  // namespace
 }  // namespace zeus::client
+
+namespace zeus::bench {
+namespace {
+
+// A world-simulator scenario's route is in its map's ENU frame: read through the map's origin
+// it lands on the same metres, and the route file written for the client reads back the same.
+TEST(BenchScenario, AWorldScenarioRouteIsPlacedInItsMapsFrame) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("zeus_bench_scenario_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "s.yaml")
+      << "map: " << ZEUS_SOURCE_DIR << "/hal/sim/world/data/town.osm\n"
+      << "seed: 1\nactors: []\nroute:\n  - [-60, -1.75]\n  - [60, -1.75]\n";
+  const auto s = load_scenario(dir / "s.yaml");
+  EXPECT_TRUE(s.world_scenario);
+  ASSERT_TRUE(s.map.has_value());
+  ASSERT_EQ(s.route.points().size(), 2u);
+  EXPECT_NEAR(s.route.points()[0].x, -60.0, 1e-6);
+  EXPECT_NEAR(s.route.points()[0].y, -1.75, 1e-6);
+  EXPECT_NEAR(s.route.length_m(), 120.0, 1e-6);
+  write_route_file(s.route, dir / "route.yaml");
+  const auto back = client::load_route(dir / "route.yaml");
+  EXPECT_NEAR(back.points()[1].x, 60.0, 1e-4);
+  EXPECT_NEAR(back.points()[1].y, -1.75, 1e-4);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BenchScenario, ARouteFileIsTakenAsIs) {
+  const auto s =
+      load_scenario(std::string(ZEUS_SOURCE_DIR) + "/autonomy/bench/data/default_route.yaml");
+  EXPECT_FALSE(s.world_scenario);
+  EXPECT_EQ(s.route_file.filename(), "default_route.yaml");
+}
+
+TEST(BenchScenario, AScenarioPointThatIsNotXYIsNamed) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("zeus_bench_bad_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << "map: " << ZEUS_SOURCE_DIR << "/hal/sim/world/data/town.osm\n"
+                      << "route:\n  - [-60, -1.75]\n  - [60]\n";
+  try {
+    load_scenario(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const hal::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(":4:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("route[1]"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace zeus::bench

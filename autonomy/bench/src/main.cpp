@@ -14,6 +14,7 @@
 #include "zeus/bench/plan.hpp"
 #include "zeus/bench/report.hpp"
 #include "zeus/bench/resources.hpp"
+#include "zeus/bench/scenario.hpp"
 #include "zeus/bench/supervisor.hpp"
 #include "zeus/hal/config_error.hpp"
 
@@ -45,7 +46,8 @@ std::string last_line(const fs::path& path) {
   return last;
 }
 
-int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
+int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
+  const auto& route = scenario.route;
   Console console;
   const Paths paths{own_bin_dir(), ZEUS_SOURCE_DIR,
                     own_bin_dir().parent_path() / "bench-session" /
@@ -78,7 +80,12 @@ int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
     }
   }
   const std::string bus = options.bus.empty() ? fmt::format("bench-{}", ::getpid()) : options.bus;
-  const Plan plan = make_plan(options, paths, domain->id(), bus);
+  auto route_file = scenario.route_file;
+  if (scenario.world_scenario) {  // the client reads a route file: written from the scenario
+    route_file = paths.run_dir / "route.yaml";
+    write_route_file(route, route_file);
+  }
+  const Plan plan = make_plan(options, paths, domain->id(), bus, route_file);
   ::setenv("ZEUS_DDS_DOMAIN", std::to_string(domain->id()).c_str(), 1);
 
   Supervisor supervisor(console, paths.run_dir);
@@ -163,7 +170,7 @@ int run_bench(const BenchOptions& options, const zeus::client::Route& route) {
     console.line("  " + l);
   std::string problem;
   const auto png = paths.run_dir / "path.png";
-  if (plot_run(observer, route.map(), png, problem)) console.sayf("driven path: {}", png.string());
+  if (plot_run(observer, scenario.map, png, problem)) console.sayf("driven path: {}", png.string());
   if (!problem.empty()) console.warn(problem);
   console.sayf("logs kept in {}", paths.run_dir.string());
   return status;
@@ -190,10 +197,10 @@ int main(int argc, char** argv) {
   }
   if (options.scenario.empty())
     options.scenario = fs::path(ZEUS_SOURCE_DIR) / "autonomy/bench/data/default_route.yaml";
-  std::optional<zeus::client::Route> route;
+  std::optional<BenchScenario> scenario;
   try {
-    route = zeus::client::load_route(options.scenario);
-  } catch (const zeus::hal::ConfigError& e) {
+    scenario = load_scenario(options.scenario);
+  } catch (const std::exception& e) {  // hal::ConfigError, sim_world::MapError: file and place
     std::cerr << "zeus-bench: --scenario: " << e.what() << "\n";
     return 2;
   }
@@ -209,5 +216,5 @@ int main(int argc, char** argv) {
     }
   }
   if (options.check_args) return 0;
-  return run_bench(options, *route);
+  return run_bench(options, *scenario);
 }

@@ -45,7 +45,7 @@ std::string can_interface_problem(const std::string& interface) {
 }
 
 Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
-               const std::string& bus_name) {
+               const std::string& bus_name, const std::filesystem::path& route_file) {
   Plan plan;
   plan.domain = domain;
   plan.bus_uri = o.can.empty() ? "vbus:" + bus_name : "socketcan:" + o.can;
@@ -138,7 +138,7 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
     // The separate GNSS simulator drives its own circle, whatever the car does, so the route
     // follower dead-reckons from wheel speed and steering (zeus-sim's GNSS follows the car).
     plan.client = {"autonomy",
-                   {exe("zeus-example-route-follower"), "--route", o.scenario.string(),
+                   {exe("zeus-example-route-follower"), "--route", route_file.string(),
                     "--localization", "odometry", "--supervisor-socket", plan.stop_socket.string()},
                    Role::kClient,
                    true};

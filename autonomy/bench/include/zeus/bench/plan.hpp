@@ -32,8 +32,9 @@ struct Plan {
   std::string client_words;           // what the client does, for the user
 };
 
+// `route_file`: what the route-following client drives.
 Plan make_plan(const BenchOptions& options, const Paths& paths, std::uint32_t domain,
-               const std::string& bus_name);
+               const std::string& bus_name, const std::filesystem::path& route_file);
 
 // The SocketCAN interface's state ("" when usable), e.g. "no such interface vcan0 (...)".
 std::string can_interface_problem(const std::string& interface);
