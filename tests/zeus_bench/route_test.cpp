@@ -65,7 +65,7 @@ TEST(Route, TheShippedDefaultRouteLoads) {
 
 TEST(Route, BadFilesAreNamedAtTheirPlace) {
   EXPECT_EQ(error_of("route:\n  - {lat: 43.6629, lon: -79.3957}\n"),
-            "r.yaml:1:1: route: needs at least two waypoints");
+            "r.yaml:2:3: route: needs at least two waypoints");
   EXPECT_NE(error_of("route:\n  - {lat: 43.6629, lon: -79.3957}\n  - {lat: 95, lon: 1}\n")
                 .find("r.yaml:3:"),
             std::string::npos);

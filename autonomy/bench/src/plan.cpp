@@ -10,6 +10,9 @@ namespace zeus::bench {
 
 namespace {
 
+// zeusd, the simulated car and the commanding client: what the safety core times.
+constexpr int kTimedNice = -10;
+
 bool built(const Paths& paths, const std::string& exe) {
   std::error_code ec;
   return std::filesystem::is_regular_file(paths.bin / exe, ec);
@@ -72,7 +75,9 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
     plan.devices.push_back({"vehicle-sim",
                             {exe("zeus-vehicle-sim"), "--bus", plan.bus_uri, "--profile", o.profile,
                              "--state-out", plan.truth.string(), "--state-rate-hz", "20"},
-                            Role::kDevice});
+                            Role::kDevice,
+                            false,
+                            kTimedNice});
   } else {
     plan.missing.push_back("zeus-vehicle-sim is not built: no simulated car on the bus");
   }
@@ -128,7 +133,8 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
         plan.stop_socket.string(), paths.run_dir.string(),
         o.record.empty() ? "" : fmt::format("  path: {}\n", o.record.string()),
         drivers.empty() ? "  []\n" : drivers);
-    plan.zeusd = {"zeusd", {exe("zeusd"), "--config", config.string()}, Role::kSupervisor};
+    plan.zeusd = {
+        "zeusd", {exe("zeusd"), "--config", config.string()}, Role::kSupervisor, false, kTimedNice};
   } else {
     plan.missing.push_back("zeusd is not built: nothing owns the bus");
   }
@@ -141,13 +147,14 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
                    {exe("zeus-example-route-follower"), "--route", route_file.string(),
                     "--localization", "odometry", "--supervisor-socket", plan.stop_socket.string()},
                    Role::kClient,
-                   true};
+                   true,
+                   kTimedNice};
     plan.client_words =
         fmt::format("zeus-example-route-follower drives {} (pure pursuit, speed PI)",
                     o.scenario.filename().string());
   } else if (o.client == ClientKind::kSine && built(paths, "zeus-example-sine") &&
              built(paths, "zeusd")) {
-    plan.client = {"autonomy", {exe("zeus-example-sine")}, Role::kClient, true};
+    plan.client = {"autonomy", {exe("zeus-example-sine")}, Role::kClient, true, kTimedNice};
     plan.client_words =
         "zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages";
   } else if (o.client != ClientKind::kNone) {

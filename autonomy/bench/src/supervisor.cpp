@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -179,6 +180,7 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   const pid_t parent = ::getpid();
   sigset_t none;
   sigemptyset(&none);
+  const int nice = spec.nice;
 
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -192,6 +194,7 @@ pid_t Supervisor::start(const ChildSpec& spec) {
          {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGCHLD, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
       ::signal(s, SIG_DFL);
     ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
+    if (nice != 0) ::setpriority(PRIO_PROCESS, 0, nice);  // before exec: every thread inherits it
     ::execv(argv[0], argv.data());
     const int e = errno;
     [[maybe_unused]] auto n = ::write(report[1], &e, sizeof e);
@@ -226,6 +229,15 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   std::string command;
   for (const auto& a : spec.argv) command += (command.empty() ? "" : " ") + a;
   console_.sayf("started {} (pid {}): {}", spec.name, pid, command);
+  if (spec.nice != 0) {
+    errno = 0;
+    const int actual = ::getpriority(PRIO_PROCESS, static_cast<id_t>(pid));
+    if (errno == 0 && actual != spec.nice)
+      console_.warnf(
+          "{} runs at nice {}, not {}: raising priority is not permitted here, so load beside "
+          "the bench can stall it",
+          spec.name, got, spec.nice);
+  }
   return pid;
 }
 

@@ -109,7 +109,7 @@ double speed_limit_at(const Route& route, const Settings& s, double along) {
     const double curvature = turn / 2.5;
     if (curvature > 1e-3) v = std::min(v, std::sqrt(s.lat_accel_mps2 / curvature));
   }
-  const double remaining = std::max(0.0, route.length_m() - along - 1.0);
+  const double remaining = std::max(0.0, route.length_m() - along - 2.0);  // margin: the lag
   return std::min(v, std::sqrt(2.0 * 0.6 * s.max_decel_mps2 * remaining));
 }
 
@@ -213,8 +213,9 @@ int drive(const Settings& s, const Route& route) {
     }
     if (done && std::abs(state.speed_mps) < 0.05) {
       for (int i = 0; i < 10; ++i) car.send(command), std::this_thread::sleep_for(20ms);
-      std::printf("route complete: %.1f m in %.1f s, stopped %.2f m from the route\n", along, t,
-                  std::abs(place.offset_m));
+      const auto end = route.points().back();
+      std::printf("route complete: %.1f m in %.1f s, stopped %.2f m from its end\n", along, t,
+                  std::hypot(pose.x - end.x, pose.y - end.y));
       return car.disengage() ? 0 : 1;
     }
   }

@@ -52,8 +52,10 @@ double Route::start_heading_rad() const {
 }
 
 EnuPoint Route::to_enu(const GeoPoint& p) const {
+  // A route is flat: every point is taken at the origin's height, so a waypoint without an
+  // altitude (or a fix's altitude error) never bends the horizontal position.
   double x = 0, y = 0, z = 0;
-  enu_.Forward(p.lat_deg, p.lon_deg, p.alt_m, x, y, z);
+  enu_.Forward(p.lat_deg, p.lon_deg, enu_.HeightOrigin(), x, y, z);
   return {x, y};
 }
 

@@ -31,6 +31,10 @@ struct ChildSpec {
   Role role = Role::kDevice;
   // A client may finish by itself: exit 0 is then reported, not an error.
   bool may_finish = false;
+  // Nice value for the processes whose timing the safety core judges (zeusd, the simulated car,
+  // the commanding client), so a build beside the bench does not stall them into a safe stop;
+  // where raising priority is not permitted the child runs at 0 and the bench says so.
+  int nice = 0;
 };
 
 struct ExitInfo {

@@ -51,7 +51,7 @@ class Route {
   // Heading of the first segment: where a car starting the route points.
   double start_heading_rad() const;
 
-  EnuPoint to_enu(const GeoPoint& p) const;
+  EnuPoint to_enu(const GeoPoint& p) const;  // horizontal only (at the origin's height)
   GeoPoint to_geo(EnuPoint p) const;
   // The nearest point of the route to p, searched from `from_m` on (a follower's progress only
   // goes forward, so a route crossing itself is followed in order); from_m = 0 searches all.
