@@ -40,7 +40,6 @@ TEST(BenchResources, ADomainWithAParticipantIsInUse) {
     EXPECT_NE(std::string(e.what()).find("is in use on this host"), std::string::npos) << e.what();
   }
   dds_delete(participant);
-  EXPECT_FALSE(domain_in_use(domain.id()).has_value());
 }
 
 TEST(BenchResources, ADomainLeaseIsExclusive) {

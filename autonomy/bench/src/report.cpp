@@ -180,7 +180,10 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
     const auto& s = it == trail.end() ? trail.back() : *it;
     const cv::Point at = px(s.x, s.y);
     const auto colour =
-        e.kind == "fault" || e.kind == "exit" ? cv::Scalar(0, 0, 220) : mode_colour(e.kind);
+        e.kind == "fault" || (e.kind == "exit" && e.text.find("exit 0") == std::string::npos)
+            ? cv::Scalar(0, 0, 220)
+        : e.kind == "exit" ? cv::Scalar(60, 60, 60)
+                           : mode_colour(e.kind);
     cv::drawMarker(image, at, colour,
                    e.kind == "fault" ? cv::MARKER_TILTED_CROSS : cv::MARKER_DIAMOND, 14, 2);
     const std::string label =
