@@ -92,6 +92,11 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
   console.sayf("bus {}, DDS domain {} (held for this bench), profile {}, logs in {}", plan.bus_uri,
                domain->id(), options.profile, paths.run_dir.string());
   for (const auto& m : plan.missing) console.warn(m);
+  if (!plan.zeusd.argv.empty() && !plan.realtime)
+    console.warn(
+        "zeusd runs at normal scheduling: SCHED_FIFO is not permitted here, so load beside the "
+        "bench "
+        "can stall it into a safe stop");
 
   RunFacts facts;
   bool client_done = false;

@@ -4,8 +4,10 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <netinet/in.h>
+#include <sched.h>
 #include <sys/file.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -66,6 +68,18 @@ std::optional<std::string> domain_in_use(std::uint32_t domain) {
                          index);
   }
   return std::nullopt;
+}
+
+bool realtime_permitted() {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    sched_param param{};
+    param.sched_priority = 1;
+    ::_exit(::sched_setscheduler(0, SCHED_FIFO, &param) == 0 ? 0 : 1);
+  }
+  int status = 0;
+  return pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status) &&
+         WEXITSTATUS(status) == 0;
 }
 
 DomainLease::DomainLease(std::optional<std::uint32_t> wanted) {

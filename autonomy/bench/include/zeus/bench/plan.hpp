@@ -30,6 +30,7 @@ struct Plan {
   std::filesystem::path stop_socket;  // zeusd's local stop socket
   std::vector<std::string> missing;   // what is not built, in words
   std::string client_words;           // what the client does, for the user
+  bool realtime = false;              // zeusd's control and DDS receive threads at SCHED_FIFO
 };
 
 // `route_file`: what the route-following client drives.

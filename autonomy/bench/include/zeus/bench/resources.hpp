@@ -27,6 +27,9 @@ bool port_taken(Proto proto, std::uint16_t port);
 // or nullopt.
 std::optional<std::string> domain_in_use(std::uint32_t domain);
 
+// Whether this process may run threads at SCHED_FIFO (tried in a short-lived child).
+bool realtime_permitted();
+
 // A DDS domain this bench holds: a flock on /tmp/zeus-bench-dds-domain-N.lock for as long as
 // the object lives (the kernel drops it when the process dies, even by SIGKILL), taken only
 // where no other participant is on the domain either.
