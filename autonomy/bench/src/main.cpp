@@ -157,9 +157,11 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
     }
     const char* words[] = {"signal",       "closed stdout",   "duration",
                            "a child died", "client finished", "client finished"};
-    facts.stop_cause = fmt::format(
-        "{}: {}", words[static_cast<int>(cause)],
-        cause == StopCause::kAsked ? "headless run, the client is done" : supervisor.stop_detail());
+    std::string detail = supervisor.stop_detail();
+    if (cause == StopCause::kAsked) detail = "headless run, the client is done";
+    if (cause == StopCause::kDuration)
+      detail = fmt::format("--duration {:g} s elapsed", options.duration_s);
+    facts.stop_cause = fmt::format("{}: {}", words[static_cast<int>(cause)], detail);
     console.sayf("stopping the bench ({})", facts.stop_cause);
     if (cause == StopCause::kChildDied) status = 1;
   } catch (const std::exception& e) {
