@@ -131,6 +131,24 @@ TEST(BenchHygiene, SigkillOfTheSupervisorLeavesNoProcess) {
   EXPECT_TRUE(left.empty()) << left.front();
 }
 
+TEST(BenchHygiene, ACrashOfTheSupervisorStopsItsChildrenFirst) {
+  SKIP_UNLESS_BUILT();
+  const testing::DdsDomainLease domain;
+  BenchRun bench(light(domain), itest::test_dir("bench_crash"));
+  expect_up(bench);
+  const auto kids = bench.children();
+  bench.signal(SIGSEGV);  // as a crash would raise it
+  const auto status = bench.wait(60s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_TRUE(WIFSIGNALED(*status) && WTERMSIG(*status) == SIGSEGV) << *status;
+  EXPECT_NE(bench.stderr_text().find("the bench supervisor crashed; stopping its children"),
+            std::string::npos)
+      << bench.stderr_text();
+  // The handler has stopped and reaped them before the crash went on: nothing is left at once.
+  const auto left = survivors(kids, 1s);
+  EXPECT_TRUE(left.empty()) << left.front();
+}
+
 TEST(BenchHygiene, AChildThatDiesIsReportedByNameAndTheBenchStops) {
   SKIP_UNLESS_BUILT();
   const testing::DdsDomainLease domain;
