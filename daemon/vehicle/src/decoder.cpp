@@ -119,10 +119,21 @@ FeedbackDecoder::FeedbackDecoder(const Profile& profile) : profile_(&profile), f
 
 std::optional<safety::RxEvent> FeedbackDecoder::decode(const dbc::CanFrame& frame,
                                                        safety::TimeNs stamp_ns) {
-  const auto rx = frames_.decode(frame);
+  // One pass over the fields: each quantity goes straight into the core's report.
+  const auto rx = frames_.decode(frame, [this](std::size_t message, std::size_t f,
+                                               const vehicle::FieldSpec& field, double value) {
+    const auto q = static_cast<ReportQuantity>(field.quantity);
+    if (q != ReportQuantity::kFault) return assign(q, value, report_);
+    const int bit = fault_bit_[message][f];
+    if (bit >= 0 && bit < 32) {
+      const auto mask = 1U << bit;
+      report_.dbw_fault_bits =
+          value >= 0.5 ? (report_.dbw_fault_bits | mask) : (report_.dbw_fault_bits & ~mask);
+    }
+  });
   if (!rx) return std::nullopt;
-  const auto& spec = profile_->reports[rx->message];
   if (!rx->length_ok) {
+    const auto& spec = profile_->reports[rx->message];
     ++malformed_;
     last_error_ = fmt::format("{} (0x{:X}): {} bytes, the DBC says {}", spec.name, frame.id,
                               frame.len, spec.message->length);
@@ -134,22 +145,6 @@ std::optional<safety::RxEvent> FeedbackDecoder::decode(const dbc::CanFrame& fram
   if (rx->counter) event.counter = static_cast<std::uint32_t>(*rx->counter);
   event.checksum_ok = rx->checksum_ok;
   if (!event.checksum_ok) return event;  // the core faults on it; its values are not trusted
-
-  const auto values = frames_.field_values();
-  for (std::size_t f = 0; f < spec.fields.size(); ++f) {
-    const double value = values[f];
-    const auto q = static_cast<ReportQuantity>(spec.fields[f].quantity);
-    if (q == ReportQuantity::kFault) {
-      const int bit = fault_bit_[rx->message][f];
-      if (bit >= 0 && bit < 32) {
-        const auto mask = 1U << bit;
-        report_.dbw_fault_bits =
-            value >= 0.5 ? (report_.dbw_fault_bits | mask) : (report_.dbw_fault_bits & ~mask);
-      }
-    } else {
-      assign(q, value, report_);
-    }
-  }
   report_.dbw_fault = report_.dbw_fault_bits != 0;
   report_.stamp_ns = stamp_ns;
   return event;

@@ -1,7 +1,5 @@
 #include "zeus/vehicle/frames.hpp"
 
-#include <algorithm>
-
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/vehicle/field.hpp"
 
@@ -28,36 +26,6 @@ dbc::CanFrame CommandFrameEncoder::encode(std::size_t command_index, const Comma
 }
 
 ReportFrameDecoder::ReportFrameDecoder(const Profile& profile)
-    : profile_(&profile), index_(profile.reports) {
-  std::size_t most = 0;
-  for (const auto& spec : profile.reports) most = std::max(most, spec.fields.size());
-  fields_.resize(most);
-}
-
-std::optional<ReportRx> ReportFrameDecoder::decode(const dbc::CanFrame& frame) {
-  const auto found = index_.find(frame);
-  if (!found) return std::nullopt;
-  const auto& spec = profile_->reports[*found];
-  const auto& m = *spec.message;
-  ReportRx rx;
-  rx.message = *found;
-  field_count_ = 0;
-  if (frame.len < m.length) {
-    rx.length_ok = false;
-    rx.checksum_ok = false;
-    return rx;
-  }
-  rx.counter = dbc::counter_value(m, frame);
-  rx.checksum_ok = spec.checksum_scheme.empty() || dbc::verify_checksum(m, frame);
-  if (!rx.checksum_ok) return rx;  // a corrupted frame's values are never used
-  for (std::size_t f = 0; f < spec.fields.size(); ++f) {
-    const auto& field = spec.fields[f];
-    const double value = read_field(m, field, frame);
-    fields_[f] = value;
-    values_[static_cast<std::size_t>(field.quantity)] = value;
-  }
-  field_count_ = spec.fields.size();
-  return rx;
-}
+    : profile_(&profile), index_(profile.reports) {}
 
 }  // namespace zeus::vehicle

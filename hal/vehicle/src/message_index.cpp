@@ -14,18 +14,4 @@ MessageIndex::MessageIndex(const std::vector<MessageSpec>& specs) {
   }
 }
 
-std::optional<std::size_t> MessageIndex::find(const dbc::CanFrame& frame) const {
-  if (frame.error || frame.remote) return std::nullopt;
-  if (!frame.extended) {
-    if (frame.id > 0x7FF) return std::nullopt;
-    const auto i = standard_[frame.id];
-    if (i < 0) return std::nullopt;
-    return static_cast<std::size_t>(i);
-  }
-  for (const auto& [id, i] : extended_) {
-    if (id == frame.id) return i;
-  }
-  return std::nullopt;
-}
-
 }  // namespace zeus::vehicle

@@ -5,10 +5,11 @@
 
 #include <cstdint>
 #include <optional>
-#include <span>
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
+#include "zeus/dbc/integrity.hpp"
+#include "zeus/vehicle/field.hpp"
 #include "zeus/vehicle/message_index.hpp"
 #include "zeus/vehicle/profile.hpp"
 #include "zeus/vehicle/quantity.hpp"
@@ -41,19 +42,48 @@ class ReportFrameDecoder {
   explicit ReportFrameDecoder(const Profile& profile);  // profile must outlive the decoder
 
   // A report frame: its counter and checksum; when both length and checksum are right, each
-  // field's quantity goes into values() and field_values(). Other frames -> nullopt.
-  std::optional<ReportRx> decode(const dbc::CanFrame& frame);
+  // field's quantity goes into values() and to on_field(report index, field index in
+  // MessageSpec::fields, FieldSpec, quantity), in field order (several fault fields share one
+  // quantity: on_field sees each). Other frames -> nullopt. Inline and visitor-driven so that a
+  // caller mapping quantities onward (the daemon's feedback decoder) reads each field once, with no
+  // copy.
+  template <class OnField>
+  std::optional<ReportRx> decode(const dbc::CanFrame& frame, OnField&& on_field) {
+    auto rx = check(frame);
+    if (!rx || !rx->checksum_ok) return rx;  // a corrupted frame's values are never used
+    const auto& spec = profile_->reports[rx->message];
+    for (std::size_t f = 0; f < spec.fields.size(); ++f) {
+      const auto& field = spec.fields[f];
+      const double value = read_field(*spec.message, field, frame);
+      values_[static_cast<std::size_t>(field.quantity)] = value;
+      on_field(rx->message, f, field, value);
+    }
+    return rx;
+  }
   const ReportValues& values() const { return values_; }
-  // The quantities of the last frame read, one per field of its message (in MessageSpec::fields
-  // order: several fault fields share one quantity, each keeps its own value here).
-  std::span<const double> field_values() const { return {fields_.data(), field_count_}; }
 
  private:
+  // Which report, its length, counter and checksum (checksum_ok false when length is short).
+  std::optional<ReportRx> check(const dbc::CanFrame& frame) const {
+    const auto found = index_.find(frame);
+    if (!found) return std::nullopt;
+    const auto& spec = profile_->reports[*found];
+    const auto& m = *spec.message;
+    ReportRx rx;
+    rx.message = *found;
+    if (frame.len < m.length) {
+      rx.length_ok = false;
+      rx.checksum_ok = false;
+      return rx;
+    }
+    rx.counter = dbc::counter_value(m, frame);
+    rx.checksum_ok = spec.checksum_scheme.empty() || dbc::verify_checksum(m, frame);
+    return rx;
+  }
+
   const Profile* profile_;
   MessageIndex index_;
   ReportValues values_{};
-  std::vector<double> fields_;  // sized for the report message with the most fields
-  std::size_t field_count_ = 0;
 };
 
 }  // namespace zeus::vehicle

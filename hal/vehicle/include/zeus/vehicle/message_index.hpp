@@ -16,7 +16,20 @@ class MessageIndex {
  public:
   explicit MessageIndex(const std::vector<MessageSpec>& specs);
   // The index into `specs` of the frame's message; nullopt for other ids, remote and error frames.
-  std::optional<std::size_t> find(const dbc::CanFrame& frame) const;
+  // Inline: it runs for every frame on the bus.
+  std::optional<std::size_t> find(const dbc::CanFrame& frame) const {
+    if (frame.error || frame.remote) return std::nullopt;
+    if (!frame.extended) {
+      if (frame.id > 0x7FF) return std::nullopt;
+      const auto i = standard_[frame.id];
+      if (i < 0) return std::nullopt;
+      return static_cast<std::size_t>(i);
+    }
+    for (const auto& [id, i] : extended_) {
+      if (id == frame.id) return i;
+    }
+    return std::nullopt;
+  }
 
  private:
   std::array<std::int8_t, 2048> standard_{};  // -1 none, else index
