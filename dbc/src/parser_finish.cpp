@@ -133,28 +133,28 @@ void resolve_simple_mux(ParseState& st, Message& m, const MessageSource& src) {
   }
 }
 
-// Bits a signal occupies, in little-endian linear numbering of the payload; nullopt when some
-// bit falls outside `payload_bits`.
-std::optional<std::vector<std::uint16_t>> occupied(const Signal& s, std::size_t payload_bits) {
-  if (s.length < 1 || s.length > 64) return std::nullopt;
-  std::vector<std::uint16_t> bits;
-  bits.reserve(s.length);
+// Calls on_bit(bit) for each bit a signal occupies, in little-endian linear numbering of the
+// payload, from its start bit on; false when some bit falls outside `payload_bits`.
+template <class OnBit>
+bool for_each_bit(const Signal& s, std::size_t payload_bits, OnBit&& on_bit) {
+  if (s.length < 1 || s.length > 64) return false;
   if (s.byte_order == ByteOrder::kLittleEndian) {
-    if (std::uint64_t{s.start_bit} + s.length > payload_bits) return std::nullopt;
-    for (std::uint32_t k = 0; k < s.length; ++k) {
-      bits.push_back(static_cast<std::uint16_t>(s.start_bit + k));
-    }
-    return bits;
+    if (std::uint64_t{s.start_bit} + s.length > payload_bits) return false;
+    for (std::uint32_t k = 0; k < s.length; ++k) on_bit(std::uint64_t{s.start_bit} + k);
+    return true;
   }
   // Big endian: walk from the MSB down through the sawtooth numbering.
   std::int64_t bit = s.start_bit;
   for (std::uint32_t k = 0; k < s.length; ++k) {
-    if (bit < 0 || bit >= static_cast<std::int64_t>(payload_bits)) return std::nullopt;
-    bits.push_back(static_cast<std::uint16_t>(bit));
+    if (bit < 0 || bit >= static_cast<std::int64_t>(payload_bits)) return false;
+    on_bit(static_cast<std::uint64_t>(bit));
     bit = (bit % 8 == 0) ? bit + 15 : bit - 1;
   }
-  return bits;
+  return true;
 }
+
+// One bit per payload bit of the largest (64-byte) frame: signals sharing none cannot overlap.
+using PayloadMask = std::array<std::uint64_t, CanFrame::kMaxFdLen / 8>;
 
 void validate_message(ParseState& st, const Message& m, const MessageSource& src) {
   // CANdb++'s holder of signals attached to no message: not a frame, nothing to check.
@@ -165,7 +165,9 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
         "message '" + m.name + "' has length " + std::to_string(m.length) + ", more than 64 bytes",
         true);
   }
-  std::vector<std::vector<std::uint16_t>> bits(m.signals.size());
+  const std::size_t payload_bits = std::min<std::size_t>(std::size_t{m.length} * 8, 512);
+  PayloadMask used{};
+  bool shared = false;  // some bit is in two signals: the exact check below decides
   for (std::size_t i = 0; i < m.signals.size(); ++i) {
     const Signal& s = m.signals[i];
     const Position at = src.signals[i].at;
@@ -187,8 +189,11 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
     if (s.factor == 0.0) {
       st.report(at, "signal '" + s.name + "' has factor 0; it cannot be encoded", false);
     }
-    auto placed = occupied(s, std::min<std::size_t>(std::size_t{m.length} * 8, 512));
-    if (!placed) {
+    PayloadMask mine{};
+    const auto mark = [&mine](std::uint64_t bit) {
+      mine[bit / 64] |= std::uint64_t{1} << (bit % 64);
+    };
+    if (!for_each_bit(s, payload_bits, mark)) {
       st.report(at,
                 "signal '" + s.name + "' (start bit " + std::to_string(s.start_bit) + ", length " +
                     std::to_string(s.length) + ", " +
@@ -198,7 +203,20 @@ void validate_message(ParseState& st, const Message& m, const MessageSource& src
                 true);
       continue;
     }
-    bits[i] = std::move(*placed);
+    for (std::size_t w = 0; w < used.size(); ++w) {
+      shared = shared || (used[w] & mine[w]) != 0;
+      used[w] |= mine[w];
+    }
+  }
+  // Most messages share no bit at all; only those that do pay for the multiplexing-aware check.
+  if (!shared) return;
+  std::vector<std::vector<std::uint16_t>> bits(m.signals.size());
+  for (std::size_t i = 0; i < m.signals.size(); ++i) {
+    auto& placed = bits[i];
+    const auto add = [&placed](std::uint64_t bit) {
+      placed.push_back(static_cast<std::uint16_t>(bit));
+    };
+    if (!for_each_bit(m.signals[i], payload_bits, add)) placed.clear();  // reported above
   }
   check_overlaps(m, bits, [&](std::size_t j, std::string text) {
     st.report(src.signals[j].at, std::move(text), true);
