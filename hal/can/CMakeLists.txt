@@ -12,8 +12,8 @@ zeus_library(NAME zeus_hal_can
     src/socketcan_bus.cpp
     src/vbus_wire.cpp
     src/vbus_bus.cpp
-  PUBLIC_LIBS zeus_dbc_frame
-  PRIVATE_LIBS zeus_hal_common zeus_hal_uri fmt::fmt)
+  PUBLIC_LIBS zeus_dbc_frame zeus_hal_common
+  PRIVATE_LIBS zeus_hal_uri fmt::fmt)
 
 zeus_library(NAME zeus_hal_can_log SOURCES src/bus_log.cpp PUBLIC_LIBS zeus_hal_can zeus_dbc)
 

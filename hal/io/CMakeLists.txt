@@ -3,5 +3,4 @@
 zeus_library(NAME zeus_hal_io
   SOURCES src/uri.cpp src/fd.cpp src/serial.cpp src/open_stream.cpp src/reconnecting_stream.cpp
           src/local_streams.cpp src/net_streams.cpp src/udp_socket.cpp
-  PUBLIC_LIBS zeus_hal_uri
-  PRIVATE_LIBS zeus_hal_common)
+  PUBLIC_LIBS zeus_hal_uri zeus_hal_common)

@@ -12,7 +12,7 @@
 namespace zeus::interface {
 
 DdsError::DdsError(std::string_view what, dds_return_t code)
-    : std::runtime_error(fmt::format("{}: {}", what, dds_strretcode(code))), code_(code) {}
+    : hal::ConfigError(fmt::format("{}: {}", what, dds_strretcode(code))), code_(code) {}
 
 namespace {
 

@@ -11,13 +11,14 @@
 #include <stdexcept>
 
 #include "zeus/daemon/config.hpp"
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::daemon {
 
 // Start-up failed (bad profile, DBC, bus URI, ...). what() is the user-facing sentence.
-class StartupError : public std::runtime_error {
+class StartupError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 struct RunOptions {

@@ -16,13 +16,14 @@
 #include <string>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/hal/uri.hpp"
 
 namespace zeus::camera {
 
-class CameraError : public std::runtime_error {
+class CameraError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 struct CameraConfig {

@@ -7,14 +7,15 @@
 #include <string_view>
 
 #include "zeus/can/can_bus.hpp"
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::can {
 
 // Opening failed: bad URI, missing interface, no kernel CAN, unusable vbus directory. The
 // message names the URI and what to do.
-class BusError : public std::runtime_error {
+class BusError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 struct BusUri {

@@ -4,8 +4,10 @@
 //   /etc/zeus/zeusd.yaml:3:12: control.rate_hz: expected a number (fast)
 //   cal.yaml:3:3: lasers[1].vert_correction: missing
 //   /etc/zeus/zeusd.yaml: cannot open file
-// Loaders with an error type of their own derive it from this one, so callers can catch every
-// configuration error as one type and still read its parts.
+// It is the one base of configuration and start-up errors: loaders and the start-up/I/O errors
+// of the drivers and daemons (io::IoError, can::BusError, daemon::StartupError...) derive from
+// it, so callers can catch every such error as one type and still read its parts; an error with
+// no file or key is just its problem text.
 #pragma once
 
 #include <optional>
@@ -31,6 +33,8 @@ class ConfigError : public std::runtime_error {
         key_(std::move(key)),
         problem_(std::move(problem)),
         value_(std::move(value)) {}
+  // A start-up or I/O failure with no file place or key: what() is `problem` as given.
+  explicit ConfigError(const std::string& problem) : ConfigError(ConfigPlace{}, "", problem) {}
 
   const ConfigPlace& place() const { return place_; }
   const std::string& key() const { return key_; }

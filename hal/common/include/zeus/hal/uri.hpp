@@ -14,13 +14,15 @@
 #include <string>
 #include <string_view>
 
+#include "zeus/hal/config_error.hpp"
+
 namespace zeus::hal {
 
 // A URI that does not follow the grammar or a consumer's options. Consumers rethrow it as their
 // own error type at their entry point, so callers catch one type per device.
-class UriError : public std::runtime_error {
+class UriError : public ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using ConfigError::ConfigError;
 };
 
 struct UriScheme {

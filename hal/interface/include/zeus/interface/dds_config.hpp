@@ -15,9 +15,11 @@
 #include <string_view>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
+
 namespace zeus::interface {
 
-class DdsError : public std::runtime_error {
+class DdsError : public hal::ConfigError {
  public:
   DdsError(std::string_view what, dds_return_t code);
   dds_return_t code() const { return code_; }

@@ -17,11 +17,13 @@
 #include <string_view>
 #include <utility>
 
+#include "zeus/hal/config_error.hpp"
+
 namespace zeus::io {
 
-class IoError : public std::runtime_error {
+class IoError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 enum class ReadStatus : std::uint8_t {

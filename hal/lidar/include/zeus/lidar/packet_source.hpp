@@ -12,13 +12,14 @@
 #include <string_view>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/hal/uri.hpp"
 
 namespace zeus::lidar {
 
-class SourceError : public std::runtime_error {
+class SourceError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 enum class PacketPort : std::uint8_t { kData, kPosition };

@@ -11,14 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/sim_world/geometry.hpp"
 
 namespace zeus::sim_world {
 
 // what(): "<file>: <node|way> <id>: tag <key>: <problem> ('<value>')".
-class MapError : public std::runtime_error {
+class MapError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 struct Lane {
