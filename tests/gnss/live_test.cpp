@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "zeus/gnss/decoder.hpp"
 #include "zeus/gnss/gnss_driver.hpp"
 
 extern char** environ;
@@ -236,6 +237,42 @@ TEST(GnssLive, EpollStyleDriverWithQueueReadsAFileReplay) {
   for (const auto& s : samples) fixes += std::holds_alternative<GnssFix>(s);
   EXPECT_EQ(fixes, 2);
   EXPECT_EQ(driver.health().status, HealthStatus::kDead);  // the file ended
+  std::filesystem::remove(path);
+}
+
+TEST(GnssLive, TheLastEpochOfAFileReplayIsPublished) {
+  // An NMEA epoch is complete only when the next begins or the input ends: the driver must hand
+  // out at end of file what the decoder publishes then, as a whole-file decode does.
+  const std::string text =
+      "$GNGGA,171926.00,4404.14063,N,12118.85478,W,1,12,0.91,1147.2,M,-21.3,M,,*44\r\n"
+      "$GNRMC,171926.00,A,4404.14063,N,12118.85478,W,0.02,,230394,,,A,V*38\r\n"
+      "$GNGGA,171927.00,4404.14058,N,12118.85475,W,1,12,0.91,1147.2,M,-21.3,M,,*40\r\n"
+      "$GNRMC,171927.00,A,4404.14058,N,12118.85475,W,0.02,,230394,,,A,V*3C\r\n";
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("zeus_gnss_last_epoch_" + std::to_string(::getpid()) + ".nmea");
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+  int expected = 0;
+  const auto count = [&expected](const GnssSample& s) {
+    expected += std::holds_alternative<GnssFix>(s);
+  };
+  GnssDecoder whole;
+  whole.feed({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}, 0, count);
+  whole.finish(count);
+  ASSERT_EQ(expected, 2);
+
+  GnssDriverConfig config;
+  config.uri = "file:" + path.string();
+  GnssDriver driver(config);
+  while (driver.poll_once()) {
+  }
+  int fixes = 0;
+  for (const auto& s : driver.drain()) fixes += std::holds_alternative<GnssFix>(s);
+  EXPECT_EQ(fixes, expected);
   std::filesystem::remove(path);
 }
 

@@ -32,6 +32,31 @@ bool GnssDriver::poll_once() {
   std::array<std::uint8_t, kReadChunk> buffer{};
   std::vector<GnssSample> batch;
   bool more = true;
+  // Every decoded sample, from a read or from the end of the stream, goes through here (under
+  // mutex_): into the batch, the health, and the local frame.
+  const auto take = [&](std::int64_t now) {
+    return [&, now](const GnssSample& s) {
+      batch.push_back(s);
+      if (const auto* fix = std::get_if<GnssFix>(&s)) {
+        if (fix->dimension >= 2) health_.on_sample(now);
+        if (local_frame_ && fix->dimension >= 2 && std::isfinite(fix->lat_deg)) {
+          const double alt = std::isfinite(fix->alt_hae_m)
+                                 ? fix->alt_hae_m
+                                 : local_frame_->config().origin_alt_hae_m;
+          const Enu enu = local_frame_->to_enu(fix->lat_deg, fix->lon_deg, alt);
+          GnssLocalPosition p;
+          p.stamp_ns = fix->stamp_ns;
+          p.utc_ns = fix->utc_ns;
+          p.east_m = enu.east_m;
+          p.north_m = enu.north_m;
+          p.up_m = enu.up_m;
+          p.covariance_enu_m2 = fix->covariance_enu_m2;
+          p.type = fix->type;
+          batch.emplace_back(p);
+        }
+      }
+    };
+  };
   for (std::size_t i = 0; i < kMaxReadsPerPoll; ++i) {
     zeus::io::ReadResult r;
     try {
@@ -47,27 +72,7 @@ bool GnssDriver::poll_once() {
     if (r.status == zeus::io::ReadStatus::kData) {
       const std::int64_t now = clock_();
       std::lock_guard lock(mutex_);
-      decoder_.feed({buffer.data(), r.bytes}, now, [&](const GnssSample& s) {
-        batch.push_back(s);
-        if (const auto* fix = std::get_if<GnssFix>(&s)) {
-          if (fix->dimension >= 2) health_.on_sample(now);
-          if (local_frame_ && fix->dimension >= 2 && std::isfinite(fix->lat_deg)) {
-            const double alt = std::isfinite(fix->alt_hae_m)
-                                   ? fix->alt_hae_m
-                                   : local_frame_->config().origin_alt_hae_m;
-            const Enu enu = local_frame_->to_enu(fix->lat_deg, fix->lon_deg, alt);
-            GnssLocalPosition p;
-            p.stamp_ns = fix->stamp_ns;
-            p.utc_ns = fix->utc_ns;
-            p.east_m = enu.east_m;
-            p.north_m = enu.north_m;
-            p.up_m = enu.up_m;
-            p.covariance_enu_m2 = fix->covariance_enu_m2;
-            p.type = fix->type;
-            batch.emplace_back(p);
-          }
-        }
-      });
+      decoder_.feed({buffer.data(), r.bytes}, now, take(now));
       const auto& stats = decoder_.stats();
       health_.set_counters(now, stats.error_total() + transport_errors_, queue_drops_);
       if (!stats.last_error.empty()) health_.set_detail(stats.last_error);
@@ -76,7 +81,7 @@ bool GnssDriver::poll_once() {
     if (r.status == zeus::io::ReadStatus::kEndOfStream) {
       std::lock_guard lock(mutex_);
       if (!ended_) {
-        decoder_.finish();
+        decoder_.finish(take(clock_()));  // the last epoch is published too
         health_.set_detail("end of stream on " + config_.uri);
       }
       ended_ = true;
