@@ -19,8 +19,8 @@ class CalibrationError : public hal::ConfigError {
  public:
   using hal::ConfigError::ConfigError;
   explicit CalibrationError(const hal::ConfigError& e) : hal::ConfigError(e) {}
-  // A problem with no place in a file (a model without builtin tables).
-  explicit CalibrationError(std::string problem) : hal::ConfigError({}, "", std::move(problem)) {}
+  // (A problem with no place in a file, a model without builtin tables, takes the inherited
+  // constructor from the problem text alone.)
 };
 
 struct LaserCorrection {
