@@ -1,8 +1,9 @@
 # DBC toolkit: model, parser, writer, codec, counters/checksums, candump I/O (standard library
 # only) and the zeus-dbc CLI.
 
-# zeus_dbc_frame: the CanFrame value type alone (header only, its own include root), for code
-# that carries frames without parsing a DBC: the CAN HAL and the safety core.
+# zeus_dbc_frame: the CanFrame value type and Result<T>, zeus's one result type (header only,
+# their own include root), for code that carries frames or returns results without parsing a
+# DBC: the CAN HAL and the safety core.
 add_library(zeus_dbc_frame INTERFACE)
 target_include_directories(zeus_dbc_frame INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/frame/include)
 target_compile_features(zeus_dbc_frame INTERFACE cxx_std_20)

@@ -64,18 +64,23 @@ TEST(LimitTable, RangesReadAsTheDocsWriteThem) {
   EXPECT_EQ(limit_name(kLimitTable[*find_limit("limits", "wheelbase_m")]), "limits.wheelbase_m");
 }
 
+// The error text, or "ok": a check that passes where it should not fails the comparison.
+std::string problem_of(const zeus::dbc::Result<void>& r) {
+  return r ? std::string("ok") : r.error_message();
+}
+
 TEST(LimitTable, EndsAreInclusiveOrExclusiveAsWritten) {
   auto values = limit_values(Limits{});
   const auto accel_min = *find_limit("limits", "accel_min_mps2");
   values[accel_min] = -20.0;  // [-20, ...
-  EXPECT_EQ(check_limit(accel_min, values), std::nullopt);
+  EXPECT_TRUE(check_limit(accel_min, values).ok());
   values[accel_min] = 0.0;  // ..., 0)
-  EXPECT_EQ(check_limit(accel_min, values), "0 m/s^2 is outside [-20, 0) m/s^2");
+  EXPECT_EQ(problem_of(check_limit(accel_min, values)), "0 m/s^2 is outside [-20, 0) m/s^2");
   const auto timeout = *find_limit("limits", "command_timeout_ms");
   values[timeout] = 10000.0 * kLimitTable[timeout].to_member;  // ..., 10000]
-  EXPECT_EQ(check_limit(timeout, values), std::nullopt);
+  EXPECT_TRUE(check_limit(timeout, values).ok());
   values[timeout] += 1.0;  // one nanosecond more
-  EXPECT_EQ(check_limit(timeout, values), "10000.000001 ms is outside (0, 10000] ms");
+  EXPECT_EQ(problem_of(check_limit(timeout, values)), "10000.000001 ms is outside (0, 10000] ms");
 }
 
 // Units in names: what a key ends with is the unit the table reads it in.

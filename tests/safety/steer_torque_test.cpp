@@ -31,7 +31,7 @@ class SteerTorque : public ::testing::Test {
  protected:
   void SetUp() override {
     rig.config.limits.steer_torque = gm_torque();
-    ASSERT_EQ(validate(rig.config), std::nullopt);
+    ASSERT_TRUE(validate(rig.config).ok());
     rig.to_engaged();
     ASSERT_EQ(rig.mode(), Mode::kEngaged);
     ASSERT_EQ(rig.out.actuation.steer_torque, 0.0);
@@ -225,16 +225,16 @@ TEST(SteerTorqueConfig, EachBrokenFieldIsNamed) {
   for (const Case& c : cases) {
     Config config = make_config(nullptr);
     config.limits.steer_torque = gm_torque();
-    ASSERT_EQ(validate(config), std::nullopt);
+    ASSERT_TRUE(validate(config).ok());
     c.breakit(config);
     const auto problem = validate(config);
-    ASSERT_TRUE(problem.has_value()) << c.expect;
-    EXPECT_NE(problem->find(c.expect), std::string::npos) << *problem;
+    ASSERT_FALSE(problem.ok()) << c.expect;
+    EXPECT_NE(problem.error_message().find(c.expect), std::string::npos) << problem.error_message();
   }
   Config no_allowance = make_config(nullptr);
   no_allowance.limits.steer_torque = gm_torque();
   no_allowance.limits.steer_torque->driver_allowance = 0;
-  EXPECT_EQ(validate(no_allowance), std::nullopt);
+  EXPECT_TRUE(validate(no_allowance).ok());
 }
 
 TEST(SteerTorqueOff, ProfilesWithoutItSendNone) {

@@ -150,7 +150,9 @@ TEST(TxDecode, ABrokenChecksumOrConstantIsAMismatch) {
 TEST(TxDecode, WithoutADecoderNothingLeaves) {
   Rig rig;
   rig.config.decoder = nullptr;
-  EXPECT_NE(validate(rig.config)->find("decoder: missing"), std::string::npos);
+  const auto problem = validate(rig.config);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_NE(problem.error_message().find("decoder: missing"), std::string::npos);
   rig.tick();
   EXPECT_TRUE(rig.out.faults.has(Fault::kTxMismatch));
   EXPECT_TRUE(rig.out.frames.empty());

@@ -36,7 +36,7 @@ TEST(GmSimulator, TorqueSteeringAndLongitudinalFollowTheCore) {
   config.tx_whitelist = profile.tx_whitelist();
   config.encoder = &encoder;
   config.decoder = &command_decoder;
-  ASSERT_EQ(safety::validate(config), std::nullopt);
+  ASSERT_TRUE(safety::validate(config).ok());
   safety::State state;
   std::vector<safety::RxEvent> events;
   SimOptions sim_options;

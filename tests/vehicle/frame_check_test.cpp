@@ -215,7 +215,9 @@ class Drive {
     config_.tx_whitelist = profile.tx_whitelist();
     config_.encoder = &encoder_;
     config_.decoder = &command_decoder_;
-    if (const auto problem = safety::validate(config_)) throw std::runtime_error(*problem);
+    if (const auto valid = safety::validate(config_); !valid) {
+      throw std::runtime_error(valid.error_message());
+    }
   }
 
   const safety::Outputs& step(double steer_rad, std::vector<safety::Request> requests = {}) {

@@ -85,7 +85,9 @@ class PropertyHarness {
     config_.tx_whitelist = profile_.tx_whitelist();
     config_.encoder = &encoder_;
     config_.decoder = &command_decoder_;
-    if (const auto problem = safety::validate(config_)) throw std::runtime_error(*problem);
+    if (const auto valid = safety::validate(config_); !valid) {
+      throw std::runtime_error(valid.error_message());
+    }
     report_counters_.assign(profile_.car.reports.size(), 0);
     last_counter_.assign(profile_.car.commands.size(), -1);
   }

@@ -35,7 +35,7 @@ std::size_t allocations_in_step(const vehicle_adapter::SafetyProfile& profile, i
   config.tx_whitelist = profile.tx_whitelist();
   config.encoder = &encoder;
   config.decoder = &command_decoder;
-  EXPECT_EQ(safety::validate(config), std::nullopt);
+  EXPECT_TRUE(safety::validate(config).ok());
   safety::State state;
   std::vector<std::uint64_t> counters(profile.car.reports.size(), 0);
   std::vector<safety::RxEvent> events;

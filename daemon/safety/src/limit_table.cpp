@@ -89,7 +89,7 @@ std::string range_text(const LimitSpec& spec) {
          (spec.hi.open ? ")" : "]");
 }
 
-std::optional<std::string> check_limit(std::size_t index, const LimitValues& values) {
+dbc::Result<void> check_limit(std::size_t index, const LimitValues& values) {
   const LimitSpec& spec = kLimitTable[index];
   const double value = values[index];
   const double lo = end_value(spec, spec.lo, values);
@@ -99,14 +99,14 @@ std::optional<std::string> check_limit(std::size_t index, const LimitValues& val
   const double hi_member = hi * spec.to_member;
   const bool lo_ok = spec.lo.open ? value > lo_member : value >= lo_member;
   const bool hi_ok = spec.hi.open ? value < hi_member : value <= hi_member;
-  if (std::isfinite(value) && lo_ok && hi_ok) return std::nullopt;
+  if (std::isfinite(value) && lo_ok && hi_ok) return {};
   std::string range = range_text(spec);
   if (!spec.lo.times.empty() || !spec.hi.times.empty()) {
     range += " = " + std::string(spec.lo.open ? "(" : "[") + number(lo) + ", " + number(hi) +
              (spec.hi.open ? ")" : "]");
   }
-  return with_unit(number(value / spec.to_member), spec.unit) + " is outside " +
-         with_unit(range, spec.unit);
+  return dbc::Error{with_unit(number(value / spec.to_member), spec.unit) + " is outside " +
+                    with_unit(range, spec.unit)};
 }
 
 std::string limit_name(const LimitSpec& spec) {

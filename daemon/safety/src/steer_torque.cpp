@@ -9,10 +9,10 @@
 namespace zeus::safety::detail {
 namespace {
 
-std::string problem(const std::string& field, double value, const char* rule) {
+dbc::Error problem(const std::string& field, double value, const char* rule) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, value);
-  return field + ": " + std::string(buf, res.ptr) + " (" + rule + ")";
+  return {field + ": " + std::string(buf, res.ptr) + " (" + rule + ")"};
 }
 
 }  // namespace
@@ -37,12 +37,12 @@ double limit_steer_torque(const SteerTorqueLimits& l, double target_rad,
   return std::round(std::clamp(desired, down, up));
 }
 
-std::optional<std::string> validate_frame_rules(const Config& config) {
+dbc::Result<void> validate_frame_rules(const Config& config) {
   const Limits& l = config.limits;  // propulsion_min_mps2: validate()'s table
   if (config.encoder != nullptr && config.decoder == nullptr) {
-    return std::string("decoder: missing (every frame the encoder emits is decoded and checked)");
+    return dbc::Error{"decoder: missing (every frame the encoder emits is decoded and checked)"};
   }
-  if (!l.steer_torque) return std::nullopt;
+  if (!l.steer_torque) return {};
   const SteerTorqueLimits& t = *l.steer_torque;
   const struct {
     const char* field;
@@ -67,7 +67,7 @@ std::optional<std::string> validate_frame_rules(const Config& config) {
     return problem("limits.steer_torque.frame_period_ns", static_cast<double>(t.frame_period_ns),
                    "must be a whole multiple of period_ns");
   }
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace zeus::safety::detail

@@ -14,7 +14,7 @@ namespace zeus::safety::detail {
 double limit_steer_torque(const SteerTorqueLimits& limits, double target_rad,
                           const VehicleReport& measured, double last_torque);
 
-// First problem with Limits::steer_torque / propulsion_min_mps2 / Config::decoder, or nullopt.
-std::optional<std::string> validate_frame_rules(const Config& config);
+// First problem with Limits::steer_torque / propulsion_min_mps2 / Config::decoder, or ok.
+dbc::Result<void> validate_frame_rules(const Config& config);
 
 }  // namespace zeus::safety::detail

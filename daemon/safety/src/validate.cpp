@@ -16,18 +16,20 @@ std::string number(double value) {
   return std::string(buf, res.ptr);
 }
 
-std::string problem(const std::string& field, double value, const char* rule) {
-  return field + ": " + number(value) + " (" + rule + ")";
+dbc::Error problem(const std::string& field, double value, const char* rule) {
+  return {field + ": " + number(value) + " (" + rule + ")"};
 }
 
 }  // namespace
 
-std::optional<std::string> validate(const Config& config) {
+dbc::Result<void> validate(const Config& config) {
   const Limits& l = config.limits;
   // The scalar limits: their one table, in the profile's terms.
   const LimitValues values = limit_values(l);
   for (std::size_t i = 0; i < kLimitCount; ++i) {
-    if (auto err = check_limit(i, values)) return limit_name(kLimitTable[i]) + ": " + *err;
+    if (const auto r = check_limit(i, values); !r) {
+      return dbc::Error{limit_name(kLimitTable[i]) + ": " + r.error_message()};
+    }
   }
   if (l.health_rules.size() > kMaxHealthRules) {
     return problem("limits.health_rules (count)", static_cast<double>(l.health_rules.size()),
@@ -50,7 +52,7 @@ std::optional<std::string> validate(const Config& config) {
   }
   for (std::size_t i = 0; i < l.health_rules.size(); ++i) {
     if (l.health_rules[i].sensor.empty()) {
-      return "limits.health_rules[" + std::to_string(i) + "].sensor: empty name";
+      return dbc::Error{"limits.health_rules[" + std::to_string(i) + "].sensor: empty name"};
     }
   }
   if (config.period_ns <= 0) {

@@ -90,16 +90,17 @@ void Loader::load_table_limits(YamlMap& root, safety::Limits& limits) const {
     written[i].emplace(section->child(spec.key));
   }
   for (std::size_t i = 0; i < safety::kLimitCount; ++i) {
-    const auto problem = safety::check_limit(i, values);
-    if (!problem) continue;
+    const auto valid = safety::check_limit(i, values);
+    if (valid) continue;
+    const std::string& problem = valid.error_message();
     // The problem states the value in the table's unit: it is not repeated.
     const auto& spec = safety::kLimitTable[i];
     const std::string key = fmt::format("{}.{}", spec.section, spec.key);
-    if (written[i]) fail_at(file_, *written[i], key, *problem);
+    if (written[i]) fail_at(file_, *written[i], key, problem);
     // Not in the file: its default is out of the range another limit of the file set.
     const YamlMap* section = section_of(spec.section);
     fail_at(file_, section ? section->node() : root.node(), key,
-            *problem + " (not in the file: the default)");
+            problem + " (not in the file: the default)");
   }
   safety::set_limits(values, limits);
 }
@@ -212,9 +213,9 @@ SafetyProfile Loader::load(vehicle::Profile car) {
   config.limits = profile.limits;
   config.rx = profile.rx_messages();
   config.tx_whitelist = profile.tx_whitelist();
-  if (const auto problem = safety::validate(config)) {
+  if (const auto valid = safety::validate(config); !valid) {
     const YAML::Node limits = root.node()["limits"];
-    fail_at(file_, limits ? limits : root.node(), "limits", *problem);
+    fail_at(file_, limits ? limits : root.node(), "limits", valid.error_message());
   }
   return profile;
 }

@@ -137,10 +137,10 @@ struct Daemon::Impl {
     safety_config.tx_whitelist = profile.tx_whitelist();
     safety_config.encoder = &*encoder;
     safety_config.decoder = &*command_decoder;
-    if (auto problem = safety::validate(safety_config)) {
+    if (const auto valid = safety::validate(safety_config); !valid) {
       throw StartupError(fmt::format("{}: profile '{}' is not usable by the safety core: {}",
                                      config.source.string(), profile.car.yaml_path.string(),
-                                     *problem));
+                                     valid.error_message()));
     }
   }
 

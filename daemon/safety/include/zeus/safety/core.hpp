@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
+#include "zeus/dbc/result.hpp"
 #include "zeus/hal/health.hpp"
 #include "zeus/safety/actuation.hpp"
 #include "zeus/safety/command.hpp"
@@ -39,8 +40,8 @@ struct Config {
 };
 
 // First problem in a config, naming the field and value ("limits.accel_max_mps2: -1 ..."), or
-// nullopt when usable. Loaders turn this into their file:line error.
-std::optional<std::string> validate(const Config& config);
+// ok when usable. Loaders turn the error into their file:line error.
+dbc::Result<void> validate(const Config& config);
 
 // Everything that arrived since the previous step. Spans are read during step() only.
 struct Inputs {

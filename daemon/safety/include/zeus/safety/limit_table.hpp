@@ -14,6 +14,7 @@
 #include <string_view>
 #include <variant>
 
+#include "zeus/dbc/result.hpp"
 #include "zeus/safety/limits.hpp"
 #include "zeus/safety/types.hpp"
 
@@ -147,9 +148,9 @@ void set_limits(const LimitValues& values, Limits& limits);
 std::optional<std::size_t> find_limit(std::string_view section, std::string_view key);
 
 // Whether limit `index` of `values` is finite and in its range (ends that depend on another
-// limit read it from `values`); if not, what is wrong in the profile's terms, e.g.
+// limit read it from `values`); if not, the error says what is wrong in the profile's terms, e.g.
 // "20000 ms is outside (0, 10000] ms" or "30 rad is outside (0, 1.4 * steer_ratio] = (0, 1.4] rad".
-std::optional<std::string> check_limit(std::size_t index, const LimitValues& values);
+dbc::Result<void> check_limit(std::size_t index, const LimitValues& values);
 
 // A limit's range as the docs write it: "(0, 10000]", "[0, -accel_min_mps2]".
 std::string range_text(const LimitSpec& spec);

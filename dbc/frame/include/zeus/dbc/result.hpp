@@ -1,5 +1,6 @@
 // A value or an error message, for APIs whose failures callers must look at (no exceptions on
-// bad input: every message names the place, the field and the value).
+// bad input: every message names the place, the field and the value). The one result type of
+// zeus: header-only in zeus_dbc_frame, so every layer can return it without linking the parser.
 #pragma once
 
 #include <optional>
