@@ -6,6 +6,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "zeus/safety/limit_table.hpp"
+
 namespace zeus::safety::detail {
 namespace {
 
@@ -44,23 +46,11 @@ dbc::Result<void> validate_frame_rules(const Config& config) {
   }
   if (!l.steer_torque) return {};
   const SteerTorqueLimits& t = *l.steer_torque;
-  const struct {
-    const char* field;
-    double value;
-    bool zero_ok;
-  } positive[] = {
-      {"kp_per_rad", t.kp_per_rad, false},
-      {"max_torque", t.max_torque, false},
-      {"max_rate_up", t.max_rate_up, false},
-      {"max_rate_down", t.max_rate_down, false},
-      {"driver_allowance", t.driver_allowance, true},
-      {"driver_factor", t.driver_factor, false},
-      {"driver_torque_per_nm", t.driver_torque_per_nm, false},
-  };
-  for (const auto& p : positive) {
-    if (!std::isfinite(p.value) || p.value < 0.0 || (!p.zero_ok && p.value == 0.0)) {
-      return problem(std::string("limits.steer_torque.") + p.field, p.value,
-                     p.zero_ok ? "must be >= 0" : "must be > 0");
+  for (const auto& field : kSteerTorqueFields) {
+    const double value = t.*field.member;
+    if (!std::isfinite(value) || value < 0.0 || (!field.zero_ok && value == 0.0)) {
+      return problem(std::string("limits.steer_torque.") + field.key, value,
+                     field.zero_ok ? "must be >= 0" : "must be > 0");
     }
   }
   if (t.frame_period_ns <= 0 || t.frame_period_ns % config.period_ns != 0) {

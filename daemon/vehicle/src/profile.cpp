@@ -127,13 +127,9 @@ void Loader::load_hooks(YamlMap& hooks, safety::Limits& limits) {
       if (required) h->require(name);
       if (h->number(name, out) && positive && !(out > 0.0)) h->fail(name, "must be > 0");
     };
-    read("kp_per_rad", hook.kp_per_rad, true, true);
-    read("max_torque", hook.max_torque, true, true);
-    read("max_rate_up", hook.max_rate_up, true, true);
-    read("max_rate_down", hook.max_rate_down, true, true);
-    read("driver_allowance", hook.driver_allowance, false, false);
-    read("driver_factor", hook.driver_factor, false, true);
-    read("driver_torque_per_nm", hook.driver_torque_per_nm, false, true);
+    for (const auto& field : safety::kSteerTorqueFields) {
+      read(field.key, hook.*field.member, field.required, !field.zero_ok);
+    }
     h->finish();
     limits.steer_torque = hook;
   }

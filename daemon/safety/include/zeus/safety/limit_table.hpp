@@ -159,4 +159,23 @@ std::string range_text(const LimitSpec& spec);
 // where that differs ("limits.command_timeout_ms (Limits::command_timeout_ns)").
 std::string limit_name(const LimitSpec& spec);
 
+// The fields of the `steer_torque_from_angle` hook (Limits::steer_torque), in one place for the
+// profile loader (which key, required or not, at the key's line) and validate(): each must be
+// finite and > 0, or >= 0 where zero_ok.
+struct SteerTorqueField {
+  const char* key;
+  double SteerTorqueLimits::*member;
+  bool required;
+  bool zero_ok;
+};
+inline constexpr SteerTorqueField kSteerTorqueFields[] = {
+    {"kp_per_rad", &SteerTorqueLimits::kp_per_rad, true, false},
+    {"max_torque", &SteerTorqueLimits::max_torque, true, false},
+    {"max_rate_up", &SteerTorqueLimits::max_rate_up, true, false},
+    {"max_rate_down", &SteerTorqueLimits::max_rate_down, true, false},
+    {"driver_allowance", &SteerTorqueLimits::driver_allowance, false, true},
+    {"driver_factor", &SteerTorqueLimits::driver_factor, false, false},
+    {"driver_torque_per_nm", &SteerTorqueLimits::driver_torque_per_nm, false, false},
+};
+
 }  // namespace zeus::safety
