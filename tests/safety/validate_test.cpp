@@ -11,8 +11,8 @@ namespace zeus::safety::test {
 namespace {
 
 TEST(Validate, DefaultsAreValid) {
-  EXPECT_EQ(validate(make_config(nullptr)), std::nullopt);
-  EXPECT_EQ(validate(Config{}), std::nullopt);
+  EXPECT_TRUE(validate(make_config(nullptr)).ok());
+  EXPECT_TRUE(validate(Config{}).ok());
 }
 
 TEST(Validate, EachBrokenFieldIsNamed) {
@@ -140,24 +140,25 @@ TEST(Validate, EachBrokenFieldIsNamed) {
   for (const Case& c : cases) {
     Config config = make_config(nullptr);
     c.breakit(config);
-    const auto problem = validate(config);
-    ASSERT_TRUE(problem.has_value()) << c.expect;
-    EXPECT_NE(problem->find(c.expect), std::string::npos) << *problem;
+    const auto valid = validate(config);
+    ASSERT_FALSE(valid.ok()) << c.expect;
+    const std::string& problem = valid.error_message();
+    EXPECT_NE(problem.find(c.expect), std::string::npos) << problem;
     if (std::string_view(c.expect).find(" is outside ") != std::string_view::npos) {
-      EXPECT_EQ(*problem, c.expect);  // a table limit: the whole message
+      EXPECT_EQ(problem, c.expect);  // a table limit: the whole message
     }
   }
   Config with_rules = make_config(nullptr);
   with_rules.limits.health_rules = {{"gnss", HealthReaction::kSlow}};
-  EXPECT_EQ(validate(with_rules), std::nullopt);
+  EXPECT_TRUE(validate(with_rules).ok());
   Config edges = make_config(nullptr);
   edges.limits.propulsion_min_mps2 = 0.0;  // a car whose powertrain does not brake
   edges.limits.speed_mismatch_fraction = 0.0;
   edges.tx_whitelist[0].min_interval_ns = 10 * kSecond;
-  EXPECT_EQ(validate(edges), std::nullopt);
+  EXPECT_TRUE(validate(edges).ok());
   Config extended = make_config(nullptr);
   extended.tx_whitelist[0] = {0x1FFFFFFF, true, 64};
-  EXPECT_EQ(validate(extended), std::nullopt);
+  EXPECT_TRUE(validate(extended).ok());
 }
 
 }  // namespace
