@@ -241,13 +241,13 @@ TEST(GnssLive, EpollStyleDriverWithQueueReadsAFileReplay) {
 }
 
 TEST(GnssLive, TheLastEpochOfAFileReplayIsPublished) {
-  // An NMEA epoch is complete only when the next begins or the input ends: the driver must hand
-  // out at end of file what the decoder publishes then, as a whole-file decode does.
+  // The first epoch teaches the decoder that RMC ends a cycle; the file ends before the second
+  // epoch's RMC, so that epoch is complete only at the end of the input. The driver must hand
+  // out what the decoder publishes then, as a whole-file decode does.
   const std::string text =
       "$GNGGA,171926.00,4404.14063,N,12118.85478,W,1,12,0.91,1147.2,M,-21.3,M,,*44\r\n"
       "$GNRMC,171926.00,A,4404.14063,N,12118.85478,W,0.02,,230394,,,A,V*38\r\n"
-      "$GNGGA,171927.00,4404.14058,N,12118.85475,W,1,12,0.91,1147.2,M,-21.3,M,,*40\r\n"
-      "$GNRMC,171927.00,A,4404.14058,N,12118.85475,W,0.02,,230394,,,A,V*3C\r\n";
+      "$GNGGA,171927.00,4404.14058,N,12118.85475,W,1,12,0.91,1147.2,M,-21.3,M,,*40\r\n";
   const auto path = std::filesystem::temp_directory_path() /
                     ("zeus_gnss_last_epoch_" + std::to_string(::getpid()) + ".nmea");
   {
