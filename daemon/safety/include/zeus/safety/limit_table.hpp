@@ -14,6 +14,7 @@
 #include <string_view>
 #include <variant>
 
+#include "zeus/dbc/result.hpp"
 #include "zeus/safety/limits.hpp"
 #include "zeus/safety/types.hpp"
 
@@ -147,9 +148,9 @@ void set_limits(const LimitValues& values, Limits& limits);
 std::optional<std::size_t> find_limit(std::string_view section, std::string_view key);
 
 // Whether limit `index` of `values` is finite and in its range (ends that depend on another
-// limit read it from `values`); if not, what is wrong in the profile's terms, e.g.
+// limit read it from `values`); if not, the error says what is wrong in the profile's terms, e.g.
 // "20000 ms is outside (0, 10000] ms" or "30 rad is outside (0, 1.4 * steer_ratio] = (0, 1.4] rad".
-std::optional<std::string> check_limit(std::size_t index, const LimitValues& values);
+dbc::Result<void> check_limit(std::size_t index, const LimitValues& values);
 
 // A limit's range as the docs write it: "(0, 10000]", "[0, -accel_min_mps2]".
 std::string range_text(const LimitSpec& spec);
@@ -157,5 +158,24 @@ std::string range_text(const LimitSpec& spec);
 // How validate() names a limit of a Limits built in code: its profile key, and the member
 // where that differs ("limits.command_timeout_ms (Limits::command_timeout_ns)").
 std::string limit_name(const LimitSpec& spec);
+
+// The fields of the `steer_torque_from_angle` hook (Limits::steer_torque), in one place for the
+// profile loader (which key, required or not, at the key's line) and validate(): each must be
+// finite and > 0, or >= 0 where zero_ok.
+struct SteerTorqueField {
+  const char* key;
+  double SteerTorqueLimits::*member;
+  bool required;
+  bool zero_ok;
+};
+inline constexpr SteerTorqueField kSteerTorqueFields[] = {
+    {"kp_per_rad", &SteerTorqueLimits::kp_per_rad, true, false},
+    {"max_torque", &SteerTorqueLimits::max_torque, true, false},
+    {"max_rate_up", &SteerTorqueLimits::max_rate_up, true, false},
+    {"max_rate_down", &SteerTorqueLimits::max_rate_down, true, false},
+    {"driver_allowance", &SteerTorqueLimits::driver_allowance, false, true},
+    {"driver_factor", &SteerTorqueLimits::driver_factor, false, false},
+    {"driver_torque_per_nm", &SteerTorqueLimits::driver_torque_per_nm, false, false},
+};
 
 }  // namespace zeus::safety
