@@ -22,3 +22,7 @@ zeus_library(NAME zeus_hal_lidar
 zeus_library(NAME zeus_hal_lidar_pcl
   SOURCES src/pcl_conversion.cpp
   PUBLIC_LIBS zeus_hal_lidar zeus::pcl)
+
+zeus_executable(NAME zeus-lidar
+  SOURCES tools/zeus_lidar_main.cpp tools/capture_reader.cpp tools/cloud_writers.cpp
+  LIBS zeus_hal_lidar_pcl CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -165,5 +165,53 @@ TEST(LidarDecoder, TooSmallCalibrationIsRefused) {
                CalibrationError);
 }
 
+// The manual's interpolation in double precision: a firing's azimuth is its block's plus the
+// block's azimuth step times the firing's time in the block over the block period, rounded once
+// to the 0.01 degree the tables hold.
+TEST(LidarDecoder, FiringAzimuthsAreTheManualsInterpolationRoundedOnce) {
+  for (const Model model : {Model::kVlp16, Model::kHdl32e}) {
+    VelodyneDecoder decoder(model, builtin_calibration(model));
+    const ModelTiming t = timing(model);
+    for (const std::uint16_t step : {19, 20, 21, 33, 39, 40, 41, 79}) {
+      SCOPED_TRACE(std::string(to_string(model)) + " step " + std::to_string(step));
+      DataPacket p = vlp16_packet(35950, step, ReturnMode::kStrongest);
+      if (model == Model::kHdl32e) p.factory_product = 0x21;
+      FiringAzimuths azimuths;
+      decoder.firing_azimuths(p, azimuths);
+      int mismatches = 0;
+      for (int b = 0; b < kBlocksPerPacket; ++b)
+        for (int r = 0; r < kReturnsPerBlock; ++r) {
+          const double in_block_us = decoder.firing_offset_us(p, b, r) - b * t.block_period_us;
+          const double exact = p.blocks[b].azimuth + step * in_block_us / t.block_period_us;
+          const double frac = exact - std::floor(exact);
+          if (std::fabs(frac - 0.5) < 1e-4) continue;  // a tie: either neighbour is right
+          const auto expected = static_cast<std::uint16_t>(std::lround(exact) % 36000);
+          if (azimuths[b][r] != expected) {
+            if (++mismatches <= 3)
+              ADD_FAILURE() << "block " << b << " return " << r << ": " << azimuths[b][r]
+                            << ", manual " << exact;
+          }
+        }
+      EXPECT_EQ(mismatches, 0);
+    }
+  }
+}
+
+TEST(LidarDecoder, BuiltinVlp16CarriesTheManualsVerticalOffsets) {
+  const Calibration c = builtin_calibration(Model::kVlp16);
+  ASSERT_EQ(c.lasers.size(), 16u);
+  // The VLP-16 manual's table: the lowest beam sits 11.2 mm above the origin, the highest
+  // 11.2 mm below, each laser's offset opposite to its elevation.
+  const double mm[16] = {11.2, -0.7, 9.7, -2.2, 8.1, -3.7, 6.6, -5.1,
+                         5.1,  -6.6, 3.7, -8.1, 2.2, -9.7, 0.7, -11.2};
+  for (int id = 0; id < 16; ++id) EXPECT_NEAR(c.lasers[id].vert_offset_m, mm[id] * 1e-3, 1e-9);
+  VelodyneDecoder decoder(Model::kVlp16, c);
+  DataPacket p = vlp16_packet(0, 0, ReturnMode::kStrongest);
+  p.blocks[0].returns[0] = {5000, 1};  // laser 0: -15 deg, 10 m
+  std::vector<LidarPoint> points;
+  ASSERT_EQ(decoder.decode(p, 0.0f, points), 1u);
+  EXPECT_NEAR(points[0].z, -10 * std::sin(15 * kDeg) + 0.0112 * std::cos(15 * kDeg), 1e-4);
+}
+
 }  // namespace
 }  // namespace zeus::lidar

@@ -9,8 +9,11 @@ namespace {
 constexpr double kTwoPtNearX_m = 2.4, kTwoPtNearY_m = 1.93, kTwoPtFar_m = 25.04;
 
 // Non-negative, so truncating x + 0.5 rounds to nearest.
-int interpolated_offset(std::uint16_t step, int k, float laser_over_block) {
-  const float offset = static_cast<float>(step) * (static_cast<float>(k) * laser_over_block);
+// The firing's azimuth advance from its block's azimuth: the column's place in the block plus
+// the laser's, rounded once.
+int interpolated_offset(std::uint16_t step, float column_fraction, int k, float laser_over_block) {
+  const float offset =
+      static_cast<float>(step) * (column_fraction + static_cast<float>(k) * laser_over_block);
   return static_cast<int>(offset + 0.5f);  // NOLINT(bugprone-incorrect-roundings)
 }
 
@@ -91,7 +94,8 @@ std::size_t ScalarDecoder::decode(const DataPacket& packet, float time_base_s,
         if (distance < min_range_m_ || distance > max_range_m_) continue;
         const int k = (r - c.first_return) / group;
         const float dt = static_cast<float>(k) * laser_period;
-        int azimuth = c.azimuth + interpolated_offset(c.azimuth_step, k, laser_over_block);
+        int azimuth = c.block_azimuth +
+                      interpolated_offset(c.azimuth_step, c.step_fraction, k, laser_over_block);
         if (azimuth >= kAzimuthCount) azimuth -= kAzimuthCount;
         const float ca = cos_table[azimuth], sa = sin_table[azimuth];
         const float cos_a = ca * L.cos_rot + sa * L.sin_rot;

@@ -155,5 +155,54 @@ TEST(LidarScanner, DualReturnRevolutionsCarryBothEchoes) {
   EXPECT_NEAR(clouds[0].packets, 151, 3);  // dual mode doubles the packet rate
 }
 
+// An HDL-32E or HDL-64E calibration on a VLP-16's packets would displace points by metres
+// (lasers 0..15 of another sensor have other elevations): the packets' product id and the
+// calibration's laser count refuse it, packet by packet, with both named.
+TEST(LidarScanner, CalibrationOfAnotherModelIsRefusedAgainstThePackets) {
+  Feed feed;
+  Calibration hdl64;
+  hdl64.source = "64e.yaml";
+  for (int i = 0; i < 64; ++i)
+    hdl64.lasers.push_back({.laser_id = i, .vert_correction_rad = (-24.0 + i * 0.42) * M_PI / 180});
+  for (const Calibration& wrong : {builtin_calibration(Model::kHdl32e), hdl64}) {
+    SCOPED_TRACE(wrong.source);
+    ScannerConfig config;
+    config.calibration = wrong;
+    std::vector<PointCloud> clouds;
+    LidarScanner scanner(config, [&](PointCloud&& c) { clouds.push_back(std::move(c)); });
+    const int packets = static_cast<int>(feed.sim.packets_per_second() * 0.25);
+    for (int n = 0; n < packets; ++n) scanner.on_data_packet(feed.packet(n), feed.time(n));
+    EXPECT_TRUE(clouds.empty());
+    EXPECT_EQ(scanner.stats().rejected, static_cast<std::uint64_t>(packets));
+    const std::string& why = scanner.stats().last_error;
+    EXPECT_NE(why.find("factory byte 1205 = 0x22 (VLP-16)"), std::string::npos) << why;
+    EXPECT_NE(why.find(wrong.source), std::string::npos) << why;
+    EXPECT_NE(why.find("a VLP-16 has 16 lasers"), std::string::npos) << why;
+
+    config.model = Model::kVlp16;  // configured: refused before any packet
+    EXPECT_THROW(LidarScanner(config, {}), CalibrationError);
+  }
+}
+
+TEST(LidarScanner, PacketsOfAnotherModelThanConfiguredAreRefused) {
+  Feed feed(Model::kVlp32c);
+  ScannerConfig config;
+  config.model = Model::kVlp16;
+  LidarScanner scanner(config, {});
+  scanner.on_data_packet(feed.packet(0), feed.time(0));
+  EXPECT_EQ(scanner.stats().rejected, 1u);
+  EXPECT_NE(scanner.stats().last_error.find("0x28 (VLP-32C) does not match the configured VLP-16"),
+            std::string::npos)
+      << scanner.stats().last_error;
+}
+
+TEST(LidarScanner, DbXmlPaddingBeyondAnHdl32eFits) {
+  Calibration padded = builtin_calibration(Model::kHdl32e);
+  for (int i = 32; i < 64; ++i) padded.lasers.push_back({.laser_id = i});
+  EXPECT_EQ(calibration_misfit(padded, Model::kHdl32e), std::nullopt);
+  padded.lasers[40].vert_correction_rad = 0.1;
+  EXPECT_NE(calibration_misfit(padded, Model::kHdl32e), std::nullopt);
+}
+
 }  // namespace
 }  // namespace zeus::lidar

@@ -70,10 +70,8 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
       calibration_(std::move(calibration)),
       options_(options) {
   const auto needed = static_cast<std::size_t>(timing_.lasers);
-  if (calibration_.lasers.size() < needed)
-    throw CalibrationError(calibration_.source + ": " + std::string(to_string(model)) + " needs " +
-                           std::to_string(needed) + " lasers, calibration has " +
-                           std::to_string(calibration_.lasers.size()));
+  if (const std::optional<std::string> misfit = calibration_misfit(calibration_, model))
+    throw CalibrationError(*misfit);
   calibration_.truncate(needed);
   laser_count_ = timing_.lasers;
   const std::vector<std::uint16_t> ring = calibration_.rings();
@@ -187,7 +185,10 @@ int VelodyneDecoder::columns(const DataPacket& packet, Columns& out) const {
       c.block_count = static_cast<std::uint8_t>(blocks_per_column);
       c.first_return = static_cast<std::uint8_t>(s * returns_per_sequence);
       c.return_count = static_cast<std::uint8_t>(returns_per_sequence);
-      c.azimuth = wrap_azimuth(azimuth + (step * s) / sequences);
+      c.block_azimuth = static_cast<std::uint16_t>(azimuth);
+      c.step_fraction = static_cast<float>(s) / static_cast<float>(sequences);
+      c.azimuth =
+          wrap_azimuth(azimuth + interpolated_offset(static_cast<float>(step), c.step_fraction));
       c.azimuth_step = static_cast<std::uint16_t>(step);
       c.offset_us = static_cast<float>(bc * timing_.block_period_us +
                                        s * timing_.block_period_us / sequences);
@@ -219,8 +220,8 @@ void VelodyneDecoder::firing_azimuths(const DataPacket& packet, FiringAzimuths& 
     const auto step = static_cast<float>(c.azimuth_step);
     for (int b = c.first_block; b < c.first_block + c.block_count; ++b)
       for (int lane = 0; lane < c.return_count; ++lane)
-        out[b][c.first_return + lane] =
-            wrap_azimuth(c.azimuth + interpolated_offset(step, lane_fraction_[lane]));
+        out[b][c.first_return + lane] = wrap_azimuth(
+            c.block_azimuth + interpolated_offset(step, c.step_fraction + lane_fraction_[lane]));
   }
 }
 
@@ -253,7 +254,8 @@ void VelodyneDecoder::fill_firings(const Column& c, float time_base_s, LaneFirin
   const auto step = static_cast<float>(c.azimuth_step);
   std::array<std::int32_t, kReturnsPerBlock> index;
   for (int i = 0; i < count; ++i) {
-    const int azimuth = c.azimuth + interpolated_offset(step, lane_fraction_[i]);
+    const int azimuth =
+        c.block_azimuth + interpolated_offset(step, c.step_fraction + lane_fraction_[i]);
     index[i] = azimuth >= kAzimuthCount ? azimuth - kAzimuthCount : azimuth;
   }
   for (int i = 0; i < count; ++i)

@@ -21,14 +21,22 @@ class LidarReader final : public Loop::Reader {
         }) {}
 
   void open(Loop::Context& loop) override {
-    source_ = open_packet_source(config_.source);
+    try {
+      source_ = open_packet_source(config_.source);
+    } catch (const ReplayError& e) {
+      // A capture that cannot be read is read no better the next time: report it and end.
+      loop.error(e.what());
+      unreadable_ = true;
+    }
     last_packet_ns_ = loop.now();
   }
 
   hal::ReadStep read(Loop::Context& loop) override {
+    if (unreadable_) return hal::ReadStep::kFinished;
     if (!source_->next(packet_, 100)) {
       if (source_->finished()) {
         scanner_.flush();
+        if (const std::string damage = source_->damage(); !damage.empty()) loop.error(damage);
         return hal::ReadStep::kFinished;
       }
       if (loop.now() - last_packet_ns_ >
@@ -60,6 +68,7 @@ class LidarReader final : public Loop::Reader {
   const LidarDriverConfig config_;
   LidarScanner scanner_;
   std::unique_ptr<PacketSource> source_;
+  bool unreadable_ = false;  // a replay that could not be opened: the loop ends
   SourcePacket packet_;
   std::int64_t last_packet_ns_ = 0;
   std::uint64_t seen_rejects_ = 0;

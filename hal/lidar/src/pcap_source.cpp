@@ -1,9 +1,12 @@
-// Replay of a capture (libpcap offline reader): Ethernet / Linux cooked / raw IPv4 frames,
-// UDP to the data or position port; anything else in the file is skipped. Pacing follows the
-// capture timestamps (real time or scaled) or runs as fast as the reader consumes.
+// Replay of a capture (libpcap offline reader): Ethernet, Linux cooked (SLL and SLL2, what
+// `tcpdump -i any` writes), BSD loopback and raw IPv4 frames, UDP to the data or position port;
+// anything else in the file is skipped. Pacing follows the capture timestamps (real time or
+// scaled) or runs as fast as the reader consumes. A file is read once: damage (a truncated
+// last record, a corrupt record header) ends the replay there and is reported, never retried.
 #include <pcap/pcap.h>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "source_factories.hpp"
@@ -11,8 +14,47 @@
 namespace zeus::lidar {
 namespace {
 
-constexpr int kLinkEthernet = DLT_EN10MB, kLinkLinuxSll = DLT_LINUX_SLL, kLinkRaw = DLT_RAW,
+constexpr int kLinkEthernet = DLT_EN10MB, kLinkLinuxSll = DLT_LINUX_SLL,
+              kLinkLinuxSll2 = DLT_LINUX_SLL2, kLinkRaw = DLT_RAW, kLinkIpv4 = DLT_IPV4,
               kLinkNull = DLT_NULL;
+constexpr std::uint16_t kEtherTypeIpv4 = 0x0800, kEtherTypeVlan = 0x8100;
+
+std::uint16_t be16(const std::uint8_t* p) {
+  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
+}
+
+// Offset of the IPv4 header inside a frame of link type `link`, or nullopt when the frame
+// carries something else (ARP, IPv6, a runt).
+std::optional<std::size_t> ipv4_offset(int link, const std::uint8_t* frame, std::size_t length) {
+  switch (link) {
+    case kLinkEthernet: {
+      if (length < 14) return std::nullopt;
+      std::uint16_t ethertype = be16(frame + 12);
+      std::size_t offset = 14;
+      if (ethertype == kEtherTypeVlan && length >= 18) {  // one VLAN tag
+        ethertype = be16(frame + 16);
+        offset = 18;
+      }
+      if (ethertype != kEtherTypeIpv4) return std::nullopt;
+      return offset;
+    }
+    case kLinkLinuxSll:  // 16-byte header, protocol in its last two bytes
+      if (length < 16 || be16(frame + 14) != kEtherTypeIpv4) return std::nullopt;
+      return 16;
+    case kLinkLinuxSll2:  // 20-byte header, protocol in its first two bytes
+      if (length < 20 || be16(frame) != kEtherTypeIpv4) return std::nullopt;
+      return 20;
+    case kLinkNull:  // 4-byte address family in the capturing host's byte order
+      return 4;
+    default:  // raw IP
+      return 0;
+  }
+}
+
+bool supported_link(int link) {
+  return link == kLinkEthernet || link == kLinkLinuxSll || link == kLinkLinuxSll2 ||
+         link == kLinkRaw || link == kLinkIpv4 || link == kLinkNull;
+}
 
 class PcapPacketSource final : public PacketSource {
  public:
@@ -55,17 +97,23 @@ class PcapPacketSource final : public PacketSource {
   }
 
   bool finished() const override { return finished_; }
+  std::string damage() const override { return damage_; }
   std::string describe() const override { return uri_; }
 
  private:
   void open() {
     char error[PCAP_ERRBUF_SIZE] = {0};
     pcap_ = pcap_open_offline(path_.c_str(), error);
-    if (!pcap_) throw SourceError(uri_ + ": " + error);
+    if (!pcap_) throw ReplayError(uri_ + ": " + error);
     link_ = pcap_datalink(pcap_);
-    if (link_ != kLinkEthernet && link_ != kLinkLinuxSll && link_ != kLinkRaw && link_ != kLinkNull)
-      throw SourceError(uri_ + ": unsupported link type " + std::to_string(link_) + " (" +
-                        pcap_datalink_val_to_name(link_) + ")");
+    if (!supported_link(link_)) {
+      const char* name = pcap_datalink_val_to_name(link_);
+      pcap_close(pcap_);
+      pcap_ = nullptr;
+      throw ReplayError(uri_ + ": unsupported link type " + std::to_string(link_) + " (" +
+                        (name ? name : "unknown") +
+                        "; expected Ethernet, Linux cooked SLL/SLL2, loopback or raw IPv4)");
+    }
   }
 
   // Reads one frame; true if it was a Velodyne UDP packet (now pending).
@@ -74,18 +122,27 @@ class PcapPacketSource final : public PacketSource {
     const std::uint8_t* frame = nullptr;
     const int status = pcap_next_ex(pcap_, &header, &frame);
     if (status == PCAP_ERROR_BREAK) {  // end of file
-      if (loop_ && frames_ > 0) {
+      if (loop_ && records_ > 0) {
         pcap_close(pcap_);
         pcap_ = nullptr;
         open();
         loop_offset_ns_ = last_stamp_ns_ - first_stamp_ns_ + 100'000'000;
         first_file_stamp_ns_.reset();
+        records_ = 0;
         return false;
       }
       finished_ = true;
       return false;
     }
-    if (status != 1) throw SourceError(uri_ + ": " + pcap_geterr(pcap_));
+    if (status != 1) {
+      // A truncated last record or a corrupt record header: the rest of the file cannot be
+      // framed. What came before was delivered; the replay ends here, once.
+      damage_ = uri_ + ": record " + std::to_string(records_ + 1) + " (after " +
+                std::to_string(records_) + " readable records): " + pcap_geterr(pcap_);
+      finished_ = true;
+      return false;
+    }
+    ++records_;
     ++frames_;
     const std::int64_t file_stamp_ns =
         static_cast<std::int64_t>(header->ts.tv_sec) * 1'000'000'000 +
@@ -97,23 +154,10 @@ class PcapPacketSource final : public PacketSource {
       start_wall_ = std::chrono::steady_clock::now();
     }
     last_stamp_ns_ = stamp_ns;
-    std::size_t offset = 0;
     const std::size_t length = header->caplen;
-    if (link_ == kLinkEthernet) {
-      if (length < 14) return false;
-      std::uint16_t ethertype = static_cast<std::uint16_t>((frame[12] << 8) | frame[13]);
-      offset = 14;
-      if (ethertype == 0x8100 && length >= 18) {  // one VLAN tag
-        ethertype = static_cast<std::uint16_t>((frame[16] << 8) | frame[17]);
-        offset = 18;
-      }
-      if (ethertype != 0x0800) return false;
-    } else if (link_ == kLinkLinuxSll) {
-      if (length < 16 || ((frame[14] << 8) | frame[15]) != 0x0800) return false;
-      offset = 16;
-    } else if (link_ == kLinkNull) {
-      offset = 4;
-    }
+    const std::optional<std::size_t> ip = ipv4_offset(link_, frame, length);
+    if (!ip) return false;
+    const std::size_t offset = *ip;
     if (length < offset + 20 || (frame[offset] >> 4) != 4) return false;
     const std::size_t ip_header = static_cast<std::size_t>(frame[offset] & 0x0F) * 4;
     const bool fragment = ((frame[offset + 6] & 0x3F) | frame[offset + 7]) != 0;
@@ -141,6 +185,8 @@ class PcapPacketSource final : public PacketSource {
   pcap_t* pcap_ = nullptr;
   int link_ = 0;
   bool finished_ = false;
+  std::string damage_;
+  std::uint64_t records_ = 0;  // of the current pass through the file
   bool pending_ = false;
   SourcePacket pending_packet_;
   std::int64_t pending_stamp_ns_ = 0, first_stamp_ns_ = 0, last_stamp_ns_ = 0;

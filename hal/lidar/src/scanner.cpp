@@ -1,6 +1,7 @@
 #include "zeus/lidar/scanner.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace zeus::lidar {
 namespace {
@@ -17,6 +18,45 @@ bool crosses(int from, int to, int cut) {
   const int step = forward_cdeg(from, to);
   const int to_cut = forward_cdeg(from, cut);
   return step > 0 && step < kAzimuthCount / 2 && to_cut > 0 && to_cut <= step;
+}
+
+// What a data packet's factory byte says the sensor is, for messages: "factory byte 1205 =
+// 0x22 (VLP-16)"; HDL-64E packets carry lower-block flags instead.
+std::string packet_identity(const DataPacket& packet) {
+  for (const RawBlock& block : packet.blocks)
+    if (block.flag == kLowerBlockFlag) return "lower-block flags (HDL-64E)";
+  char text[64];
+  const char* model = "unknown";
+  switch (static_cast<ProductId>(packet.factory_product)) {
+    case ProductId::kHdl32e:
+      model = "HDL-32E or early VLP-16";
+      break;
+    case ProductId::kVlp16:
+    case ProductId::kPuckLite:
+    case ProductId::kPuckHiRes:
+      model = "VLP-16";
+      break;
+    case ProductId::kVlp32c:
+      model = "VLP-32C";
+      break;
+  }
+  std::snprintf(text, sizeof text, "factory byte 1205 = 0x%02X (%s)", packet.factory_product,
+                model);
+  return text;
+}
+
+// The model a packet's product id names for sure (0x21 is an HDL-32E or an old VLP-16).
+std::optional<Model> product_model(const DataPacket& packet) {
+  switch (static_cast<ProductId>(packet.factory_product)) {
+    case ProductId::kVlp16:
+    case ProductId::kPuckLite:
+    case ProductId::kPuckHiRes:
+      return Model::kVlp16;
+    case ProductId::kVlp32c:
+      return Model::kVlp32c;
+    default:
+      return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -48,8 +88,9 @@ bool LidarScanner::ensure_decoder(const DataPacket& packet) {
   if (decoder_) {
     // A configured HDL-64E must see lower blocks and the others none: catches a wrong model.
     const bool has_lower = packet.blocks[1].flag == kLowerBlockFlag;
-    if (has_lower != is_hdl64(decoder_->model())) {
-      reject(std::string("packet layout does not match the configured ") +
+    const std::optional<Model> named = has_lower ? std::nullopt : product_model(packet);
+    if (has_lower != is_hdl64(decoder_->model()) || (named && *named != decoder_->model())) {
+      reject("packet's " + packet_identity(packet) + " does not match the configured " +
              std::string(to_string(decoder_->model())));
       return false;
     }
@@ -65,7 +106,9 @@ bool LidarScanner::ensure_decoder(const DataPacket& packet) {
         config_.calibration ? *config_.calibration : builtin_calibration(*model);
     decoder_ = std::make_unique<VelodyneDecoder>(*model, std::move(calibration), config_.decoder);
   } catch (const CalibrationError& e) {
-    reject(std::string("detected ") + std::string(to_string(*model)) + ": " + e.what());
+    // The calibration is refused against what the packets say the sensor is.
+    reject("packets say " + std::string(to_string(*model)) + " (" + packet_identity(packet) +
+           "): " + e.what());
     detector_ = ModelDetector{};
     return false;
   }

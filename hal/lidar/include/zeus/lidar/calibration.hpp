@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -51,6 +52,11 @@ struct Calibration {
   // Keeps the first `count` lasers (db.xml files always list 64; an HDL-32E uses 32).
   void truncate(std::size_t count);
 };
+
+// Why `calibration` cannot be this model's (fewer lasers, or more lasers in use than the model
+// has: an HDL-32E or HDL-64E file on a VLP-16), or nullopt if it fits. Unused trailing entries
+// (a db.xml's zeroed lasers 32..63 for an HDL-32E) fit.
+std::optional<std::string> calibration_misfit(const Calibration& calibration, Model model);
 
 // Picks the parser by extension: .yaml/.yml (ROS velodyne_pointcloud) or .xml (db.xml).
 Calibration load_calibration(const std::filesystem::path& path);

@@ -33,7 +33,7 @@ using FiringAzimuths = std::array<std::array<std::uint16_t, kReturnsPerBlock>, k
 
 class VelodyneDecoder {
  public:
-  // Throws CalibrationError when the calibration has fewer lasers than the model.
+  // Throws CalibrationError when the calibration is not this model's (calibration_misfit).
   VelodyneDecoder(Model model, Calibration calibration, DecoderOptions options = {});
 
   Model model() const { return model_; }
@@ -48,8 +48,13 @@ class VelodyneDecoder {
   // HDL-64E column spans an upper and a lower block; a dual-return column spans the last and
   // the strongest block). Revolutions are cut between columns.
   struct Column {
-    std::uint16_t azimuth = 0;       // 0.01 deg, of the column's first firing
-    std::uint16_t azimuth_step = 0;  // 0.01 deg advance to the next column
+    std::uint16_t azimuth = 0;       // 0.01 deg, of the column's first firing (rounded)
+    std::uint16_t azimuth_step = 0;  // 0.01 deg advance of the block to the next block
+    // The block's own azimuth and where in the block's step the column fires (a VLP-16's
+    // second sequence: 0.5): each firing's azimuth is interpolated from these and rounded
+    // once, never from the already rounded column azimuth.
+    std::uint16_t block_azimuth = 0;
+    float step_fraction = 0;
     std::uint8_t first_block = 0;
     std::uint8_t block_count = 1;
     std::uint8_t first_return = 0;  // first return index used in each block

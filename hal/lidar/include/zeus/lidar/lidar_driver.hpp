@@ -2,7 +2,9 @@
 // scanner turns packets into revolutions, revolutions go to a bounded queue (oldest dropped,
 // counted) and an optional callback. The daemon's control loop only ever calls health() and
 // pop(), which never wait on the driver thread beyond a short mutex. A watchdog inside the
-// thread reopens a source that errors or goes silent; health() reports a stalled thread as dead.
+// thread reopens a live source that errors or goes silent; a replay is read once (a damaged or
+// unreadable capture is reported as an error and the driver finishes). health() reports a
+// stalled thread as dead.
 #pragma once
 
 #include <chrono>
@@ -38,7 +40,8 @@ class LidarDriver {
   // are caught and counted as errors.
   using CloudCallback = std::function<void(const CloudPtr&)>;
 
-  // Throws CalibrationError / SourceError-free: the source opens on the thread, retried.
+  // Throws CalibrationError; never SourceError: the source opens on the thread (a live one is
+  // retried, a replay that cannot be read ends the driver).
   explicit LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud = {});
   ~LidarDriver();
   LidarDriver(const LidarDriver&) = delete;

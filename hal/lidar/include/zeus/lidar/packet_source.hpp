@@ -21,6 +21,13 @@ class SourceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A replay that can never be read (missing, empty, not a capture, unsupported link type):
+// opening it again would fail the same way, so a driver ends instead of retrying.
+class ReplayError : public SourceError {
+ public:
+  using SourceError::SourceError;
+};
+
 enum class PacketPort : std::uint8_t { kData, kPosition };
 
 struct SourcePacket {
@@ -32,17 +39,22 @@ struct SourcePacket {
 class PacketSource {
  public:
   virtual ~PacketSource() = default;
-  // Waits up to timeout_ms; true if `out` holds a packet. Throws SourceError on failures
-  // (socket error, unreadable file) — the driver reopens the source.
+  // Waits up to timeout_ms; true if `out` holds a packet. Throws SourceError on failures of a
+  // live source (socket error) — the driver reopens it. A damaged replay is not a failure: it
+  // ends there, and damage() says why.
   virtual bool next(SourcePacket& out, int timeout_ms) = 0;
-  // A replay that reached its end (never true for live sources).
+  // A replay that reached its end, or the damage that ended it (never true for live sources).
   virtual bool finished() const { return false; }
+  // Why a replay ended before its end ("pcap:x.pcap: record 812: truncated dump file ..."),
+  // empty if it was read whole.
+  virtual std::string damage() const { return {}; }
   virtual std::string describe() const = 0;
 };
 
 // Checks the scheme and splits the options; throws SourceError ("LIDAR source URI '<text>': ...").
 hal::Uri parse_source_uri(std::string_view text);
-// Throws SourceError naming the URI and the bad part.
+// Throws SourceError naming the URI and the bad part; ReplayError for a capture that cannot be
+// read at all.
 std::unique_ptr<PacketSource> open_packet_source(std::string_view uri);
 
 }  // namespace zeus::lidar
