@@ -8,7 +8,8 @@
 # (see docs/vehicle.md); nothing here is GM-specific code.
 name: gm_global_a
 description: Chevrolet Bolt EV/EUV (GM Global-A), torque steering, gas/regen + friction brake
-dbc: ../../../shared/data/dbc/opendbc_gm/gm_global_a_powertrain.dbc   # overridden by --dbc
+# Not shipped here: zeusd and zeus-vehicle-sim refuse to start without it (--dbc, vehicle.dbc).
+dbc_supplied_by_user: opendbc's gm_global_a_powertrain.dbc
 # opendbc's file has a VAL_ for a signal it does not define; load it leniently (warnings).
 dbc_strict: false
 # GM's ECUs check the command messages' cycle time: frames go out on the control tick only.

@@ -91,7 +91,11 @@ int main(int argc, char** argv) {
     const auto state = car.vehicle_state();
     const double speed = state ? state->speed_mps : 0.0;
     zeus::client::Command command;
-    command.gear = zeus::client::Gear::kDrive;
+    // A car whose gear is not by wire (gm_global_a) is put in Drive by hand (the simulator's
+    // --initial-gear): asking it for a gear would be refused.
+    const auto status = car.status();
+    const bool shifts = status && status->capabilities.gear_by_wire;
+    if (shifts) command.gear = zeus::client::Gear::kDrive;
     const bool in_drive = state && state->gear == zeus::client::Gear::kDrive;
     if (pattern == "shift_pulses") {
       // A client braking just long enough for a shift and letting go at once: the brake
@@ -106,7 +110,7 @@ int main(int argc, char** argv) {
         pulse_s += 0.01;
         pulse_start_s = t;
       }
-      command.gear = shift_target;
+      if (shifts) command.gear = shift_target;
       command.brake_fraction = t - pulse_start_s < pulse_s ? 1.0 : 0.0;
       command.accel_mps2 = 0.0;
     } else if (!in_drive) {

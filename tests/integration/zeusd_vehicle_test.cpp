@@ -246,6 +246,18 @@ TEST(ZeusdVehicle, BadConfigIsAClearErrorAndNonZeroExit) {
     EXPECT_NE(log.find("key 'can.bus'"), std::string::npos) << log;
     EXPECT_NE(log.find("carrier:pigeon"), std::string::npos) << log;
   }
+  {  // gm_global_a's DBC is the user's to give: without it zeusd says how, by flag and key
+    const auto [code, log] = run("gm", std::string("vehicle: {profile: ") + ZEUS_SOURCE_DIR +
+                                           "/daemon/profiles/gm_global_a.yaml}\n");
+    EXPECT_EQ(code, 2);
+    EXPECT_NE(log.find("dbc_supplied_by_user: this profile's DBC is supplied by the user"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(log.find("give it with zeusd --dbc FILE or the key 'vehicle.dbc' in " +
+                       (dir / "gm.yaml").string()),
+              std::string::npos)
+        << log;
+  }
 }
 
 // control.realtime_priority: the control thread (the process's main thread, tid = pid) and

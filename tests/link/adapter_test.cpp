@@ -101,5 +101,33 @@ TEST(CommandAdapter, GarbageIsNamed) {
   }
 }
 
+// A profile without a gear command (gm_global_a) cannot shift: a command asking for a gear is
+// refused, naming the profile, and a command keeping the gear passes.
+TEST(CommandAdapter, GearOnAProfileWithoutAGearCommandIsRefused) {
+  AdapterConfig config;
+  config.vehicle_profile = "gm_global_a";
+  config.gear_by_wire = false;
+  const auto refused = to_safety_command(wire_command(), 0, config);
+  ASSERT_TRUE(std::holds_alternative<AdapterError>(refused));
+  EXPECT_EQ(std::get<AdapterError>(refused).field, "gear");
+  EXPECT_NE(std::get<AdapterError>(refused).message.find("gm_global_a has no gear command"),
+            std::string::npos)
+      << std::get<AdapterError>(refused).message;
+  auto keep = wire_command();
+  keep.gear = interface::kGearUnchanged;
+  EXPECT_TRUE(std::holds_alternative<safety::Command>(to_safety_command(keep, 0, config)));
+}
+
+TEST(CommandAdapter, CapabilitiesFollowTheProfile) {
+  AdapterConfig gm{8.0, 2.6, 16.8};
+  gm.gear_by_wire = false;
+  const Capabilities can = capabilities(gm);
+  EXPECT_FALSE(can.gear_by_wire);
+  EXPECT_TRUE(can.curvature_steering);
+  EXPECT_FALSE(can.torque_longitudinal);
+  EXPECT_TRUE(capabilities(AdapterConfig{}).gear_by_wire);
+  EXPECT_FALSE(capabilities(AdapterConfig{}).curvature_steering);
+}
+
 }  // namespace
 }  // namespace zeus::link

@@ -2,7 +2,7 @@
 # property test through the real safety core, and the GM profile on opendbc's DBC (corpus).
 zeus_gtest(NAME zeus_vehicle_tests
   SOURCES profile_test.cpp codec_test.cpp gear_test.cpp
-  LIBS zeus_vehicle_adapter zeus_test_common
+  LIBS zeus_vehicle_adapter zeus_test_common yaml-cpp
   LABELS unit)
 zeus_gtest(NAME zeus_vehicle_property_tests
   SOURCES property_test.cpp

@@ -4,6 +4,7 @@
 #include "zeus/vehicle/profile.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -206,6 +207,51 @@ TEST(Profile, MappingTheCounterIsAnError) {
 TEST(Profile, MissingDbcFileNamesThePath) {
   const auto e = load_error(zeus_dbw_text_with("dbc: /", "dbc: /nonexistent/"));
   EXPECT_NE(e.find("/nonexistent/"), std::string::npos) << e;
+}
+
+// A shipped profile never reaches outside the tree it is installed with: its DBC is beside it,
+// or the user supplies it.
+TEST(Profile, ShippedProfilesNameNoDbcOutsideTheirTree) {
+  const auto root = std::filesystem::weakly_canonical(testing::source_dir());
+  for (const auto& entry : std::filesystem::directory_iterator(root / "daemon/profiles")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const YAML::Node yaml = YAML::LoadFile(entry.path().string());
+    if (!yaml["dbc"]) {
+      EXPECT_TRUE(yaml["dbc_supplied_by_user"]) << entry.path() << ": names no DBC";
+      continue;
+    }
+    const auto dbc = std::filesystem::weakly_canonical(entry.path().parent_path() /
+                                                       yaml["dbc"].as<std::string>());
+    const auto inside = std::mismatch(root.begin(), root.end(), dbc.begin(), dbc.end());
+    EXPECT_EQ(inside.first, root.end())
+        << entry.path() << ": dbc " << dbc << " is outside " << root;
+  }
+}
+
+// gm_global_a's DBC is opendbc's, which the user gives: without it the error names the key,
+// what to give and how (the caller's flag and config key), never a path it guessed.
+TEST(Profile, AUserSuppliedDbcThatIsNotGivenIsNamedWithTheFlagAndKey) {
+  LoadOptions options;
+  options.dbc_how = "give it with zeusd --dbc FILE or the key 'vehicle.dbc' in zeusd.yaml";
+  auto loaded = vehicle_adapter::load_profile(testing::gm_yaml(), options);
+  ASSERT_FALSE(loaded.ok());
+  const std::string& e = loaded.error_message();
+  EXPECT_EQ(e.rfind(testing::gm_yaml().string() + ":", 0), 0U) << e;
+  EXPECT_NE(e.find("dbc_supplied_by_user: this profile's DBC is supplied by the user (opendbc's "
+                   "gm_global_a_powertrain.dbc) and none was given: give it with zeusd --dbc "
+                   "FILE or the key 'vehicle.dbc' in zeusd.yaml"),
+            std::string::npos)
+      << e;
+  auto car = load_profile(testing::gm_yaml());  // the simulator's loader, its default advice
+  ASSERT_FALSE(car.ok());
+  EXPECT_NE(car.error_message().find("give it with --dbc FILE"), std::string::npos)
+      << car.error_message();
+}
+
+TEST(Profile, DbcAndUserSuppliedDbcExcludeEachOther) {
+  const auto e =
+      load_error(zeus_dbw_text_with("dbc: /", "dbc_supplied_by_user: theirs.dbc\ndbc: /"));
+  EXPECT_NE(e.find("dbc: not with dbc_supplied_by_user"), std::string::npos) << e;
 }
 
 TEST(Profile, YamlSyntaxErrorHasLineAndColumn) {

@@ -15,7 +15,7 @@ namespace zeus::zeusctl::test {
 
 class SimBench : public itest::Bench {
  public:
-  explicit SimBench(const std::string& test_name);
+  explicit SimBench(const std::string& test_name, itest::BenchOptions options = {});
 
   nlohmann::json sim_state() { return control().state(); }
 

@@ -94,5 +94,36 @@ TEST_F(ZeusctlChain, EngageWithoutArmIsRefusedWithZeusdsReason) {
   EXPECT_NE(ctl->log().find("(state STANDBY)"), std::string::npos) << ctl->log();
 }
 
+// gm_global_a has no gear command: zeusctl learns it from zeusd's status and says so at once,
+// instead of asking and waiting for a shift that cannot come.
+TEST(ZeusctlCapabilities, GearOnACarThatDoesNotShiftByWireIsRefusedAtOnce) {
+  for (const char* exe : {"zeusd", "zeus-vehicle-sim", "zeusctl"}) {
+    if (itest::binary(exe).empty()) GTEST_SKIP() << exe << " is not built";
+  }
+  const auto dbc =
+      std::filesystem::path(ZEUS_SHARED_DATA) / "dbc/opendbc_gm/gm_global_a_powertrain.dbc";
+  if (!std::filesystem::exists(dbc)) GTEST_SKIP() << "opendbc GM DBC not found at " << dbc;
+  itest::BenchOptions options;
+  options.profile = std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/gm_global_a.yaml";
+  options.dbc = dbc;
+  SimBench bench("GearOnACarThatDoesNotShiftByWireIsRefusedAtOnce", std::move(options));
+  for (const std::vector<std::string> chain :
+       {std::vector<std::string>{"gear", "D"},
+        std::vector<std::string>{"arm", "engage", "gear", "D", "hold", "--for", "1"}}) {
+    std::vector<std::string> args = {itest::binary("zeusctl").string(), "--lease-ms", "500"};
+    args.insert(args.end(), chain.begin(), chain.end());
+    itest::ChildProcess ctl(args,
+                            bench.dir() / ("zeusctl_" + std::to_string(chain.size()) + ".log"),
+                            std::vector<std::string>{bench.domain_env()});
+    EXPECT_EQ(ctl.exit_code(15s), 1) << ctl.log();
+    const auto out = ctl.log();
+    EXPECT_NE(out.find("gear: refused: the vehicle profile gm_global_a has no gear command: the "
+                       "gear is not by wire"),
+              std::string::npos)
+        << out;
+    EXPECT_EQ(out.find("still in"), std::string::npos) << out;  // not the 3 s wait for a shift
+  }
+}
+
 }  // namespace
 }  // namespace zeus::zeusctl::test

@@ -71,6 +71,10 @@ Status from_wire(const itf::SupervisorStatus& w, Mode mode) {
   s.clamp_events = w.clamp_events;
   s.command_age_s = w.command_age_s;
   s.command_timeout_s = w.command_timeout_s;
+  s.capabilities.vehicle_profile = text_of(w.vehicle_profile);
+  s.capabilities.gear_by_wire = w.gear_by_wire;
+  s.capabilities.curvature_steering = w.curvature_steering;
+  s.capabilities.torque_longitudinal = w.torque_longitudinal;
   for (std::uint32_t i = 0; i < w.sensors._length; ++i) {
     const auto& x = w.sensors._buffer[i];
     s.sensors.push_back(SensorStatus{text_of(x.name), text_of(x.status), x.expected_rate_hz,
@@ -441,7 +445,28 @@ Reply Client::request(Request kind) {
   return reply;
 }
 
+std::optional<std::string> unsupported(const Command& c, const Capabilities& car) {
+  const std::string profile = car.vehicle_profile.empty() ? "of this vehicle" : car.vehicle_profile;
+  if (c.gear && !car.gear_by_wire)
+    return "gear: the vehicle profile " + profile +
+           " has no gear command: the gear is not by wire (shift by hand)";
+  if (c.torque_nm && !car.torque_longitudinal)
+    return "torque: the vehicle profile " + profile +
+           " takes no torque command (command an acceleration)";
+  if (c.curvature_1pm && !car.curvature_steering)
+    return "curvature: the vehicle profile " + profile +
+           " states no wheelbase and steer ratio (command a steering angle)";
+  return std::nullopt;
+}
+
+std::optional<std::string> Client::why_unsupported(const Command& c) const {
+  std::lock_guard lock(impl_->mutex);
+  if (!impl_->latest_status) return std::nullopt;
+  return unsupported(c, impl_->latest_status->capabilities);
+}
+
 bool Client::send(const Command& c) {
+  if (why_unsupported(c)) return false;
   itf::Command w{};
   w.header.stamp = itf::to_time(hal::realtime_ns());
   itf::set_text(w.header.frame_id, impl_->self_id);

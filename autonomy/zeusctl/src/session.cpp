@@ -85,8 +85,9 @@ int Session::run(const Action& a) {
     case Verb::kSteer:
     case Verb::kAccel:
     case Verb::kBrake:
-    case Verb::kGear:
       return set(a);
+    case Verb::kGear:
+      return gear(a);
     case Verb::kHold:
       return hold(a.value);
     case Verb::kShell:
@@ -198,6 +199,24 @@ int Session::stop_request(client::Request kind) {
     stop_stream();
   }
   return rc;
+}
+
+// A car whose profile has no gear command cannot shift by wire: said at once, from zeusd's
+// status, instead of asking and waiting for a gear that never comes.
+int Session::gear(const Action& a) {
+  if (int rc = connect(); rc != kOk) return rc;
+  const auto s = status_after(0, client_.config().reply_timeout);
+  if (!s) {
+    std::cerr << "zeusctl: gear: no status from zeusd\n";
+    return kNoDaemon;
+  }
+  client::Command asked;
+  asked.gear = a.gear;
+  if (const auto why = client::unsupported(asked, s->capabilities)) {
+    std::cout << "gear: refused: " << why->substr(std::string_view("gear: ").size()) << "\n";
+    return kRefused;
+  }
+  return set(a);
 }
 
 int Session::set(const Action& a) {

@@ -47,6 +47,7 @@ class Session {
   int engage();
   int stop_request(client::Request kind);
   int set(const Action& action);
+  int gear(const Action& action);  // refused at once on a car that does not shift by wire
   int send_once(const std::string& what);
   int confirm(const std::string& what);
   int await_accepted(const std::string& what, const ManualCommand& m,

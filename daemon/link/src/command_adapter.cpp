@@ -24,6 +24,13 @@ safety::Limits geometry(const AdapterConfig& config) {
 }
 }  // namespace
 
+Capabilities capabilities(const AdapterConfig& config) {
+  Capabilities c;
+  c.gear_by_wire = config.gear_by_wire;
+  c.curvature_steering = config.wheelbase_m > 0.0 && config.steer_ratio > 0.0;
+  return c;
+}
+
 std::variant<safety::Command, AdapterError> to_safety_command(const interface::Command& wire,
                                                               std::int64_t received_mono_ns,
                                                               const AdapterConfig& config) {
@@ -75,6 +82,12 @@ std::variant<safety::Command, AdapterError> to_safety_command(const interface::C
     const auto gear = gear_from_wire(wire.gear);
     if (!gear || *gear == safety::Gear::kNone) {
       return error("gear", wire.gear, "expected P, R, N, D or unchanged (255)");
+    }
+    if (!config.gear_by_wire) {
+      return error("gear", wire.gear,
+                   fmt::format("the vehicle profile {} has no gear command: the gear is not by "
+                               "wire (shift by hand; send gear unchanged, 255)",
+                               config.vehicle_profile));
     }
     out.gear = *gear;
   }

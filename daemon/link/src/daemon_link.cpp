@@ -229,7 +229,7 @@ void DaemonLink::publish_vehicle_state(const itf::VehicleState& state) {
 void DaemonLink::publish_status(const StatusInputs& in) {
   const LinkStatusView view = impl_->inbox.status_view(in.mode);
   write_supervisor_status(impl_->endpoints.status_writer(), impl_->endpoints.self_id(), in.mode, in,
-                          view);
+                          view, impl_->config.adapter);
 }
 
 void DaemonLink::publish_point_cloud(std::string_view lidar, const itf::PointCloud2& cloud) {

@@ -21,7 +21,7 @@ constexpr std::size_t kMaxStatusSensors = 32;
 
 void write_supervisor_status(const itf::Writer<itf::SupervisorStatus>& writer,
                              const std::string& self_id, safety::Mode mode, const StatusInputs& in,
-                             const LinkStatusView& link) {
+                             const LinkStatusView& link, const AdapterConfig& vehicle) {
   itf::SupervisorStatus s{};
   s.commands_accepted = link.counters.accepted;
   s.rejected_not_commander = link.counters.not_commander;
@@ -41,6 +41,11 @@ void write_supervisor_status(const itf::Writer<itf::SupervisorStatus>& writer,
   s.clamp_events = in.clamp_events;
   s.command_age_s = in.command_age_s;
   s.command_timeout_s = in.command_timeout_s;
+  itf::set_text(s.vehicle_profile, vehicle.vehicle_profile);
+  const Capabilities can = capabilities(vehicle);
+  s.gear_by_wire = can.gear_by_wire;
+  s.curvature_steering = can.curvature_steering;
+  s.torque_longitudinal = can.torque_longitudinal;
 
   // The sequences are bounded too: a sample beyond a bound would not be written at all.
   using FaultName = std::remove_pointer_t<decltype(s.faults._buffer)>;

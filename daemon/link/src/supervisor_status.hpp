@@ -14,6 +14,6 @@ namespace zeus::link {
 // Builds the sample (stamped now, frame_id = `self_id`) and writes it.
 void write_supervisor_status(const interface::Writer<interface::SupervisorStatus>& writer,
                              const std::string& self_id, safety::Mode mode, const StatusInputs& in,
-                             const LinkStatusView& link);
+                             const LinkStatusView& link, const AdapterConfig& vehicle);
 
 }  // namespace zeus::link

@@ -44,6 +44,8 @@ namespace {
 vehicle_adapter::SafetyProfile load_vehicle(const DaemonConfig& config) {
   vehicle::LoadOptions options;
   if (!config.dbc.empty()) options.dbc_override = config.dbc;
+  options.dbc_how = fmt::format("give it with zeusd --dbc FILE or the key 'vehicle.dbc' in {}",
+                                config.source.string());
   auto profile = vehicle_adapter::load_profile(config.profile, options);
   if (!profile) {
     throw StartupError(fmt::format("{}: key 'vehicle.profile': cannot load '{}': {}",
@@ -167,6 +169,9 @@ struct Daemon::Impl {
     link_config.adapter.wheelbase_m = profile.limits.wheelbase_m;
     link_config.adapter.steer_ratio = profile.limits.steer_ratio;
     link_config.adapter.full_brake_decel_mps2 = profile.limits.brake_decel_max_mps2;
+    link_config.adapter.vehicle_profile = profile.car.name;
+    link_config.adapter.gear_by_wire =
+        profile.car.commands_quantity(vehicle::CommandQuantity::kGear);
     const auto threads_before = process_thread_ids();
     try {
       link = std::make_unique<link::DaemonLink>(link_config);

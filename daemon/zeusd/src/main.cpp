@@ -18,12 +18,14 @@ int run(int argc, char** argv) {
   std::string config_path;
   std::string bus_override;
   std::string record_path;
+  std::string dbc_override;
   std::string log_level;
   long long domain_override = -1;
   bool check_only = false;
   app.add_option("-c,--config", config_path, "zeusd.yaml (see daemon/config/zeusd.yaml)")
       ->required();
   app.add_option("--bus", bus_override, "override can.bus (vbus:NAME | socketcan:IFACE)");
+  app.add_option("--dbc", dbc_override, "override vehicle.dbc (the vehicle profile's DBC file)");
   app.add_option("--domain", domain_override, "override link.domain_id")->check(CLI::Range(0, 232));
   app.add_option("--record", record_path, "record the bus to this candump -L log from start-up");
   app.add_option("--log-level", log_level, "override log.level");
@@ -34,6 +36,7 @@ int run(int argc, char** argv) {
   try {
     config = zeus::daemon::load_config(config_path);
     if (!bus_override.empty()) config.bus_uri = bus_override;
+    if (!dbc_override.empty()) config.dbc = dbc_override;
     if (domain_override >= 0) config.link.domain_id = static_cast<std::uint32_t>(domain_override);
     if (!log_level.empty()) config.log.level = log_level;
     zeus::daemon::setup_logging(config.log.level, config.log.format);

@@ -295,8 +295,8 @@ void Loader::load_ecu_settings(YamlMap& root, EcuSettings& ecu) {
 Profile Loader::load(const LoadOptions& options) {
   YamlMap root = read_profile_root(path_);
   // limits, longitudinal and hooks are the safety core's: the daemon's loader reads them.
-  for (const char* key : {"name", "description", "dbc", "dbc_strict", "tx_timing", "longitudinal",
-                          "limits", "commands", "reports", "hooks"}) {
+  for (const char* key : {"name", "description", "dbc", "dbc_supplied_by_user", "dbc_strict",
+                          "tx_timing", "longitudinal", "limits", "commands", "reports", "hooks"}) {
     root.child(key);
   }
   root.finish();
@@ -307,8 +307,19 @@ Profile Loader::load(const LoadOptions& options) {
   root.text("name", profile.name);
   if (profile.name.empty()) root.fail("name", "must not be empty");
 
+  // A profile names its DBC (relative to itself, inside the tree it ships in) or says that the
+  // user supplies it: a file of another project, never a path outside the installation.
+  std::string supplied;
+  if (root.text("dbc_supplied_by_user", supplied)) {
+    if (supplied.empty()) root.fail("dbc_supplied_by_user", "must say which DBC the user gives");
+    if (root.has("dbc")) root.fail("dbc", "not with dbc_supplied_by_user (the user gives the DBC)");
+  }
   if (options.dbc_override) {
     profile.dbc_path = *options.dbc_override;
+  } else if (!supplied.empty()) {
+    root.fail("dbc_supplied_by_user",
+              fmt::format("this profile's DBC is supplied by the user ({}) and none was given: {}",
+                          supplied, options.dbc_how));
   } else {
     root.require("dbc", "or give a DBC path on the command line");
     std::string dbc;
@@ -384,6 +395,13 @@ const MessageSpec* Profile::find_command(std::string_view message_name) const {
     if (spec.name == message_name) return &spec;
   }
   return nullptr;
+}
+
+bool Profile::commands_quantity(CommandQuantity quantity) const {
+  for (const auto& spec : commands)
+    for (const auto& field : spec.fields)
+      if (field.quantity == static_cast<int>(quantity)) return true;
+  return false;
 }
 
 const MessageSpec* Profile::find_report(std::string_view message_name) const {

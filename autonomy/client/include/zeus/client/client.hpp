@@ -115,6 +115,18 @@ struct SensorStatus {
   std::uint64_t drops = 0;
 };
 
+// What the car's vehicle profile can be commanded to do, as zeusd's status says.
+struct Capabilities {
+  std::string vehicle_profile;       // the profile's name, e.g. "gm_global_a"
+  bool gear_by_wire = false;         // Command::gear is carried out
+  bool curvature_steering = false;   // Command::curvature_1pm is
+  bool torque_longitudinal = false;  // Command::torque_nm is
+};
+
+// Why the car cannot carry out `command` ("gear: the vehicle profile gm_global_a has no gear
+// command ..."), or nullopt if it can.
+std::optional<std::string> unsupported(const Command& command, const Capabilities& car);
+
 // zeusd's supervisor status. A status whose mode code this client does not know is not taken
 // (reported by take_warnings()).
 struct Status {
@@ -137,6 +149,7 @@ struct Status {
   double command_age_s = -1.0;
   double command_timeout_s = 0.0;
   std::vector<SensorStatus> sensors;
+  Capabilities capabilities;
 };
 
 class Client {
@@ -160,8 +173,14 @@ class Client {
   Reply estop() { return request(Request::kEstop); }
   Reply request(Request kind);  // blocks until the reply or reply_timeout
 
-  // Stamps (now) and numbers (next sequence) the command, then sends it. False if not written.
+  // Stamps (now) and numbers (next sequence) the command, then sends it. False if not written,
+  // and without sending when zeusd's status says the car cannot carry it out (a gear on a car
+  // that does not shift by wire, torque, curvature without the geometry): why_unsupported()
+  // says why, at once, instead of zeusd refusing it a round trip later.
   bool send(const Command& command);
+  // Why the car cannot carry out `command`, from the newest status; nullopt if it can or no
+  // status has come yet.
+  std::optional<std::string> why_unsupported(const Command& command) const;
   // Sends a wire command exactly as given (tools and tests: replays, stale stamps).
   bool send_wire(const interface::Command& command);
   std::uint64_t next_sequence() const;

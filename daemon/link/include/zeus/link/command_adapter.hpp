@@ -20,7 +20,19 @@ struct AdapterConfig {
   // steer_rad means on the wire: the steering wheel's on GM, the road wheel's on zeus_dbw.
   double wheelbase_m = 0.0;
   double steer_ratio = 0.0;  // the profile's Limits::steer_ratio
+  // The vehicle profile's name and whether it has a gear command: without one a command asking
+  // for a gear is refused (the car cannot shift by wire), and the status says so to clients.
+  std::string vehicle_profile;
+  bool gear_by_wire = true;
 };
+
+// What the status tells clients the car can be commanded to do.
+struct Capabilities {
+  bool gear_by_wire = false;
+  bool curvature_steering = false;
+  bool torque_longitudinal = false;  // the safety core has no torque control
+};
+Capabilities capabilities(const AdapterConfig& config);
 
 struct AdapterError {
   std::string field;

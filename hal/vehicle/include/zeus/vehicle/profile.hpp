@@ -95,11 +95,17 @@ struct Profile {
 
   const MessageSpec* find_command(std::string_view message_name) const;
   const MessageSpec* find_report(std::string_view message_name) const;
+  // Whether some command message carries `quantity` (a profile without a gear field cannot
+  // shift by wire).
+  bool commands_quantity(CommandQuantity quantity) const;
 };
 
 struct LoadOptions {
   // Use this DBC instead of the profile's `dbc:` (relative paths: to the working directory).
   std::optional<std::filesystem::path> dbc_override;
+  // How the caller takes a DBC, for the error when a profile's DBC is supplied by the user
+  // (`dbc_supplied_by_user:`) and none was given: the flag and the config key.
+  std::string dbc_how = "give it with --dbc FILE";
 };
 
 // Loads and validates the car's side. The safety core's sections are left to the daemon's
