@@ -35,5 +35,8 @@ add_subdirectory(autonomy)
 add_subdirectory(calibration)
 add_subdirectory(tests)
 
+# What `cmake --install` and CPack install (libraries, headers, CMake package, programs, data).
+include(ZeusInstall)
+
 # Every target link and every target's sources, for the layer check (tests/layers).
 zeus_write_link_graph(${CMAKE_BINARY_DIR}/layer_links.txt ${CMAKE_BINARY_DIR}/layer_sources.txt)

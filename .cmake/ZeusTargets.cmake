@@ -1,4 +1,5 @@
 # Helpers that give every zeus target the same flags and every test the same shape.
+include(GNUInstallDirs)
 
 # Warnings as errors for our code only (third-party headers are included as SYSTEM).
 function(zeus_target_defaults target)
@@ -34,8 +35,22 @@ function(zeus_library)
   cmake_parse_arguments(Z "" "NAME" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   add_library(${Z_NAME} ${Z_SOURCES})
   zeus_target_defaults(${Z_NAME})
-  target_include_directories(${Z_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  zeus_public_headers(${Z_NAME} ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${Z_NAME} PUBLIC ${Z_PUBLIC_LIBS} PRIVATE ${Z_PRIVATE_LIBS})
+endfunction()
+
+# zeus_public_headers(target dir): `dir` (holding zeus/<component>/) is the target's include
+# root in the build tree and is installed as <prefix>/include when the target is
+# (.cmake/ZeusInstall.cmake).
+function(zeus_public_headers target dir)
+  get_target_property(type ${target} TYPE)
+  set(scope PUBLIC)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${dir}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_property(TARGET ${target} APPEND PROPERTY ZEUS_HEADER_DIRS ${dir})
 endfunction()
 
 # zeus_executable(NAME zeus-x SOURCES ... LIBS ...)
@@ -45,6 +60,7 @@ function(zeus_executable)
   zeus_target_defaults(${Z_NAME})
   target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS})
   set_target_properties(${Z_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  set_property(GLOBAL APPEND PROPERTY ZEUS_EXECUTABLES ${Z_NAME})
   # What every tool's --version prints.
   target_compile_definitions(${Z_NAME} PRIVATE ZEUS_VERSION="${PROJECT_VERSION}")
 endfunction()

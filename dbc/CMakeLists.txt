@@ -4,7 +4,7 @@
 # zeus_dbc_frame: the CanFrame value type alone (header only, its own include root), for code
 # that carries frames without parsing a DBC: the CAN HAL and the safety core.
 add_library(zeus_dbc_frame INTERFACE)
-target_include_directories(zeus_dbc_frame INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/frame/include)
+zeus_public_headers(zeus_dbc_frame ${CMAKE_CURRENT_SOURCE_DIR}/frame/include)
 target_compile_features(zeus_dbc_frame INTERFACE cxx_std_20)
 
 zeus_library(NAME zeus_dbc

@@ -6,7 +6,7 @@
 # zeus_link_codes (header only): the safety core's enums <-> their wire codes, for both ends of
 # the link (zeusd here, and the client library).
 add_library(zeus_link_codes INTERFACE)
-target_include_directories(zeus_link_codes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+zeus_public_headers(zeus_link_codes ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(zeus_link_codes INTERFACE zeus_interface zeus_safety)
 
 zeus_library(NAME zeus_link_authority

@@ -3,7 +3,7 @@
 # threaded drivers, and the clocks (header-only, so the safety core can use the health
 # vocabulary without linking anything).
 add_library(zeus_hal_common INTERFACE)
-target_include_directories(zeus_hal_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+zeus_public_headers(zeus_hal_common ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(zeus_hal_common INTERFACE cxx_std_20)
 
 # The URI grammar every backend is picked by (CAN bus, byte-stream transport, LIDAR, camera).

@@ -11,9 +11,20 @@ idlc_generate(TARGET zeus_interface_idl
 
 # idlc_generate gives an INTERFACE target whose .c files would be compiled into every consumer
 # (duplicate symbols); compile them exactly once here, without our warning flags (generated).
+# Its sources are taken from the generator's target rather than linking it, so the installed
+# library does not name a build-tree target.
 add_library(zeus_interface_types STATIC)
-target_link_libraries(zeus_interface_types PRIVATE zeus_interface_idl PUBLIC CycloneDDS::ddsc)
-target_include_directories(zeus_interface_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+get_target_property(zeus_idl_sources zeus_interface_idl INTERFACE_SOURCES)
+target_sources(zeus_interface_types PRIVATE ${zeus_idl_sources})
+add_dependencies(zeus_interface_types zeus_interface_idl)
+target_link_libraries(zeus_interface_types PUBLIC CycloneDDS::ddsc)
+target_include_directories(zeus_interface_types SYSTEM PUBLIC
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/zeus/idl>)
+# The generated C headers (ros2_common.h, sensor_msgs.h, zeus_msgs.h), installed with it.
+set_property(TARGET zeus_interface_types PROPERTY ZEUS_GENERATED_HEADERS
+             ${CMAKE_CURRENT_BINARY_DIR}/ros2_common.h ${CMAKE_CURRENT_BINARY_DIR}/sensor_msgs.h
+             ${CMAKE_CURRENT_BINARY_DIR}/zeus_msgs.h)
 
 zeus_library(NAME zeus_interface
   SOURCES src/dds_config.cpp src/qos.cpp src/names.cpp src/time.cpp src/endpoint.cpp src/topics.cpp

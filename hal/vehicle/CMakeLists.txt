@@ -20,5 +20,5 @@ target_compile_definitions(zeus_vehicle PRIVATE
 # The gear vocabulary alone (gear.hpp), header only: the safety core uses it without linking
 # the profile loader or yaml-cpp.
 add_library(zeus_vehicle_gear INTERFACE)
-target_include_directories(zeus_vehicle_gear INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+zeus_public_headers(zeus_vehicle_gear ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(zeus_vehicle_gear INTERFACE cxx_std_20)

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "zeus/daemon/config.hpp"
 #include "zeus/daemon/daemon.hpp"
@@ -22,6 +23,7 @@ int run(int argc, char** argv) {
   std::string log_level;
   long long domain_override = -1;
   bool check_only = false;
+  app.set_version_flag("--version", std::string("zeusd ") + ZEUS_VERSION);
   app.add_option("-c,--config", config_path, "zeusd.yaml (see daemon/config/zeusd.yaml)")
       ->required();
   app.add_option("--bus", bus_override, "override can.bus (vbus:NAME | socketcan:IFACE)");

@@ -417,6 +417,14 @@ dbc::Result<Profile> load_profile(const std::filesystem::path& yaml_path,
 }
 
 std::filesystem::path shipped_profile_dir() {
+  // Installed: beside the executable's prefix (bin/../share/zeus/daemon/profiles), so a
+  // package never reads the tree it was built from; in the build tree: the source's profiles.
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share/zeus/daemon/profiles";
+    if (std::filesystem::is_directory(installed, ec)) return installed;
+  }
   return ZEUS_PROFILE_DIR;
 }
 
