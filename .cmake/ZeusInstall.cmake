@@ -14,11 +14,12 @@ include(CMakePackageConfigHelpers)
 set(ZEUS_PUBLIC_LIBRARIES
     zeus_dbc zeus_dbc_frame zeus_hal_common zeus_hal_uri zeus_hal_config zeus_hal_io
     zeus_hal_can zeus_hal_can_log zeus_hal_gnss zeus_hal_lidar zeus_vehicle zeus_interface
-    zeus_safety zeus_client)
+    zeus_safety zeus_client zeus_hal_mcap)
 
 # The third-party packages those may need, by the imported target names they link.
 set(ZEUS_DEPENDENCY_Threads::Threads "find_dependency(Threads)")
 set(ZEUS_DEPENDENCY_fmt::fmt "find_dependency(fmt)")
+set(ZEUS_DEPENDENCY_ZLIB::ZLIB "find_dependency(ZLIB)")
 set(ZEUS_DEPENDENCY_yaml-cpp "find_dependency(yaml-cpp)")
 set(ZEUS_DEPENDENCY_CycloneDDS::ddsc "find_dependency(CycloneDDS)")
 set(ZEUS_DEPENDENCY_EXPAT::EXPAT "find_dependency(EXPAT)")

@@ -43,7 +43,7 @@ zeus_library(NAME zeus_daemon
     src/drivers/lidar_adapter.cpp
     src/drivers/sensor_messages.cpp
   PUBLIC_LIBS zeus_daemon_core zeus_dbc zeus_hal_can zeus_safety zeus_vehicle_adapter zeus_link
-              zeus_hal_gnss zeus_hal_lidar zeus_hal_camera
+              zeus_hal_gnss zeus_hal_lidar zeus_hal_camera zeus_interface_record
   PRIVATE_LIBS fmt::fmt spdlog::spdlog)
 zeus_executable(NAME zeusd
   SOURCES src/main.cpp

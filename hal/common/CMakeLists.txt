@@ -15,3 +15,6 @@ zeus_library(NAME zeus_hal_config SOURCES src/yaml_reader.cpp
   PUBLIC_LIBS zeus_hal_common yaml-cpp
   PRIVATE_LIBS fmt::fmt)
 
+
+# MCAP recording files (Foxglove, ROS 2 bags): the format writer alone; CRCs from zlib.
+zeus_library(NAME zeus_hal_mcap SOURCES src/mcap_writer.cpp PRIVATE_LIBS ZLIB::ZLIB)

@@ -31,3 +31,12 @@ zeus_library(NAME zeus_interface
           src/text.cpp src/local_stop.cpp
   PUBLIC_LIBS zeus_interface_types zeus_hal_common CycloneDDS::ddsc
   PRIVATE_LIBS fmt::fmt)
+
+# The MCAP recorder of the domain's rt/ topics (ROS 2 schemas, CDR as sent) and CAN frames,
+# and zeus-record, the standalone recorder.
+zeus_library(NAME zeus_interface_record
+  SOURCES src/ros2_schemas.cpp src/recorder.cpp
+  PUBLIC_LIBS zeus_interface zeus_hal_mcap zeus_dbc_frame
+  PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json)
+zeus_executable(NAME zeus-record SOURCES tools/zeus_record_main.cpp
+  LIBS zeus_interface_record CLI11::CLI11)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "zeus/dbc/candump.hpp"
+#include "zeus/interface/recorder.hpp"
 
 namespace zeus::daemon {
 
@@ -39,6 +40,7 @@ void BusRecorder::stop() {
 }
 
 void BusRecorder::write(const dbc::CanFrame& frame, FrameOrigin origin) {
+  if (mcap_) mcap_->record_can_frame(interface_, frame, origin == FrameOrigin::kSent);
   if (!out_.is_open()) return;
   out_ << dbc::format_candump({frame, interface_, true}, dbc::CandumpFormat::kLog)
        << (origin == FrameOrigin::kSent ? " T\n" : " R\n");

@@ -18,6 +18,7 @@
 #include "zeus/can/open_bus.hpp"
 #include "zeus/daemon/bus_port.hpp"
 #include "zeus/daemon/bus_recorder.hpp"
+#include "zeus/interface/recorder.hpp"
 #include "zeus/daemon/control_loop.hpp"
 #include "zeus/daemon/event_loop.hpp"
 #include "zeus/daemon/local_stop_server.hpp"
@@ -100,6 +101,8 @@ struct Daemon::Impl {
   std::optional<LocalStopServer> local_stop;
   StepLog log;  // what a step (or any handler holding step_mutex) says, emitted after it
   std::optional<ControlLoop> control;
+  // The MCAP recording (--record-mcap): its own participant on zeusd's domain, and the bus.
+  std::unique_ptr<interface::Recorder> mcap;
 
   Impl(DaemonConfig cfg, RunOptions opts)
       : config(std::move(cfg)),
@@ -114,6 +117,7 @@ struct Daemon::Impl {
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
     if (!record.empty()) start_recording(record);
+    if (!options.record_mcap_dir.empty()) start_mcap();
     control.emplace(ControlLoop::Parts{config, safety_config, *bus, recorder, sensors, link.get(),
                                        local_stop ? &*local_stop : nullptr, shutdown, notifier,
                                        log});
@@ -290,6 +294,20 @@ struct Daemon::Impl {
     }
   }
 
+  void start_mcap() {
+    interface::RecorderConfig rc;
+    rc.dir = options.record_mcap_dir;
+    rc.prefix = "zeusd";
+    rc.dds.domain_id = config.link.domain_id;
+    try {
+      mcap = std::make_unique<interface::Recorder>(rc);
+    } catch (const std::exception& e) {
+      throw StartupError(fmt::format("--record-mcap {}: {}", rc.dir.string(), e.what()));
+    }
+    recorder.set_mcap(mcap.get());
+    log.info("mcap_recording dir={}", rc.dir.string());
+  }
+
   void toggle_recording() {
     if (recorder.active()) {
       log.info("recording_stopped path={} frames={}", recorder.path().string(), recorder.frames());
@@ -354,6 +372,13 @@ struct Daemon::Impl {
     StepLog::emit(said);
     sensors.stop();
     recorder.stop();
+    if (mcap) {
+      recorder.set_mcap(nullptr);
+      mcap->stop();
+      const auto stats = mcap->stats();
+      spdlog::info("mcap_recording_stopped messages={} files={}", stats.messages,
+                   stats.files.size());
+    }
     return control->exit_code();
   }
 };

@@ -20,6 +20,7 @@ int run(int argc, char** argv) {
   std::string bus_override;
   std::string record_path;
   std::string dbc_override;
+  std::string record_mcap_dir;
   std::string log_level;
   long long domain_override = -1;
   bool check_only = false;
@@ -30,6 +31,8 @@ int run(int argc, char** argv) {
   app.add_option("--dbc", dbc_override, "override vehicle.dbc (the vehicle profile's DBC file)");
   app.add_option("--domain", domain_override, "override link.domain_id")->check(CLI::Range(0, 232));
   app.add_option("--record", record_path, "record the bus to this candump -L log from start-up");
+  app.add_option("--record-mcap", record_mcap_dir,
+                 "also record the rt/ topics and the bus into MCAP files in this directory");
   app.add_option("--log-level", log_level, "override log.level");
   app.add_flag("--check", check_only, "validate config, profile and DBC, then exit");
   CLI11_PARSE(app, argc, argv);
@@ -49,7 +52,7 @@ int run(int argc, char** argv) {
   // The logger writes from its own thread: every exit path drains it first.
   const int rc = [&] {
     try {
-      zeus::daemon::Daemon daemon(config, {record_path});
+      zeus::daemon::Daemon daemon(config, {record_path, record_mcap_dir});
       if (check_only) {
         spdlog::info("config_ok config={}", config_path);
         return 0;

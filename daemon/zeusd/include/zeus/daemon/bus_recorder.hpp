@@ -13,6 +13,10 @@
 
 #include "zeus/dbc/can_frame.hpp"
 
+namespace zeus::interface {
+class Recorder;
+}
+
 namespace zeus::daemon {
 
 enum class FrameOrigin : std::uint8_t { kReceived, kSent };
@@ -32,8 +36,10 @@ class BusRecorder {
   const std::filesystem::path& path() const { return path_; }
   std::uint64_t frames() const { return frames_; }
 
-  // stamp_ns of the frame must be CLOCK_REALTIME (what candump writes).
+  // stamp_ns of the frame must be CLOCK_REALTIME (what candump writes). Frames also go to the
+  // MCAP recording when one is set (set_mcap), whether or not a candump log is open.
   void write(const dbc::CanFrame& frame, FrameOrigin origin);
+  void set_mcap(interface::Recorder* mcap) { mcap_ = mcap; }
   void flush();
 
   // "zeusd-20261213T221400Z.log" inside `directory`.
@@ -45,6 +51,7 @@ class BusRecorder {
   std::filesystem::path path_;
   std::ofstream out_;
   std::uint64_t frames_ = 0;
+  interface::Recorder* mcap_ = nullptr;
 };
 
 }  // namespace zeus::daemon

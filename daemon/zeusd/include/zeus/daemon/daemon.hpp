@@ -22,6 +22,8 @@ class StartupError : public std::runtime_error {
 
 struct RunOptions {
   std::filesystem::path record_path;  // overrides config.recording.path when non-empty
+  // Also records the domain's rt/ topics and the bus into MCAP files in this directory.
+  std::filesystem::path record_mcap_dir;
 };
 
 class Daemon {
