@@ -9,7 +9,10 @@
 #include <atomic>
 #include <cinttypes>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
 
@@ -498,6 +501,81 @@ TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
   ::testing::Test::RecordProperty("hdl64_overruns_streaming", std::to_string(streaming));
   // Allowance: 2% of the ticks for the streaming phase's extra CPU on a 2-core machine.
   EXPECT_LE(static_cast<double>(streaming), static_cast<double>(quiet) + 0.02 * kTicks);
+}
+
+// The ecosystem's MCAP reader and ROS 2 CDR decoder (npm, under the build tree; node from
+// Debian), installed once. Empty with the reason in `why` when node or the registry is missing.
+std::filesystem::path mcap_node_modules(std::string& why) {
+  const std::filesystem::path root = std::filesystem::path(ZEUS_BINARY_DIR) / "node_mcap";
+  const auto modules = root / "node_modules";
+  if (std::filesystem::exists(modules / "@foxglove/rosmsg2-serialization/package.json"))
+    return modules;
+  if (std::system("command -v node >/dev/null && command -v npm >/dev/null") != 0) {
+    why = "node and npm are not installed";
+    return {};
+  }
+  std::filesystem::create_directories(root);
+  const std::string command =
+      "npm install --prefix '" + root.string() +
+      "' --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 "
+      "@foxglove/rosmsg2-serialization@3.1.0 > '" +
+      (root / "npm.log").string() + "' 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    why = "npm install failed: see " + (root / "npm.log").string();
+    return {};
+  }
+  return modules;
+}
+
+// zeusd --record-mcap on the bench with every sensor: the recording (a bounded few seconds)
+// opens in @mcap/core with every CRC and index checked, and every message decodes against its
+// ROS 2 schema (CDR) or its JSON schema (CAN frames).
+TEST(ZeusdDrivers, McapRecordingOpensAndEveryMessageDecodes) {
+  ZEUS_SKIP_UNLESS_BUILT(missing());
+  std::string why;
+  const auto modules = mcap_node_modules(why);
+  if (modules.empty()) GTEST_SKIP() << why;
+  Sensors sensors;
+  const auto dir = test_dir("drivers-mcap") / "mcap";
+  std::filesystem::remove_all(dir);
+  BenchOptions options;
+  options.extra_yaml = sensors.yaml("warn", "warn");
+  options.zeusd_args = {"--record-mcap", dir.string()};
+  Bench bench("drivers-mcap", options);
+  sensors.dir = bench.dir();
+  sensors.start_all();
+  ASSERT_TRUE(wait_for_health(bench.zeusd(), "lidar", "ok", 0, 20s)) << bench.zeusd().log();
+  ASSERT_TRUE(wait_for_health(bench.zeusd(), "gnss", "ok", 0, 20s)) << bench.zeusd().log();
+  std::this_thread::sleep_for(3s);  // a bounded recording: a few seconds of every stream
+  bench.zeusd().signal(SIGTERM);
+  ASSERT_EQ(bench.zeusd().exit_code(20s).value_or(-1), 0) << bench.zeusd().log();
+  ASSERT_NE(bench.zeusd().log().find("mcap_recording_stopped"), std::string::npos)
+      << bench.zeusd().log();
+
+  std::string files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".mcap") files += " '" + entry.path().string() + "'";
+  ASSERT_FALSE(files.empty()) << "no .mcap in " << dir;
+  const auto out = dir / "check.json";
+  const std::string command = "node '" + std::string(ZEUS_SOURCE_DIR) +
+                              "/tests/mcap/check_mcap.mjs' '" + modules.string() + "'" + files +
+                              " > '" + out.string() + "' 2>&1";
+  const int rc = std::system(command.c_str());
+  std::ifstream in(out);
+  const std::string report((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(rc, 0) << report;
+  const auto summary = nlohmann::json::parse(report);
+  std::printf("mcap: %s\n", summary["topics"].dump().c_str());
+  for (const char* topic :
+       {"rt/zeus/vehicle/state", "rt/zeus/supervisor/status", "rt/zeus/lidar/lidar/points",
+        "rt/zeus/gnss/gnss/fix", "rt/zeus/camera/front/image_raw/compressed"})
+    EXPECT_GT(summary["topics"].value(topic, 0), 0) << topic << "\n" << report;
+  bool can = false;
+  for (const auto& [topic, count] : summary["topics"].items())
+    can |= topic.rfind("can/", 0) == 0 && count.get<int>() > 0;
+  EXPECT_TRUE(can) << report;
+  EXPECT_EQ(summary["first"]["rt/zeus/supervisor/status"].value("vehicle_profile", ""), "zeus_dbw")
+      << report;
 }
 
 }  // namespace

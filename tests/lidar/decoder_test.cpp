@@ -172,7 +172,8 @@ TEST(LidarDecoder, FiringAzimuthsAreTheManualsInterpolationRoundedOnce) {
   for (const Model model : {Model::kVlp16, Model::kHdl32e}) {
     VelodyneDecoder decoder(model, builtin_calibration(model));
     const ModelTiming t = timing(model);
-    for (const std::uint16_t step : {19, 20, 21, 33, 39, 40, 41, 79}) {
+    for (const int step_cdeg : {19, 20, 21, 33, 39, 40, 41, 79}) {
+      const auto step = static_cast<std::uint16_t>(step_cdeg);
       SCOPED_TRACE(std::string(to_string(model)) + " step " + std::to_string(step));
       DataPacket p = vlp16_packet(35950, step, ReturnMode::kStrongest);
       if (model == Model::kHdl32e) p.factory_product = 0x21;

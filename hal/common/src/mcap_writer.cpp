@@ -51,8 +51,7 @@ void put_record(Bytes& out, Opcode opcode, const Bytes& content) {
 }
 
 std::uint32_t crc_of(const Bytes& bytes, std::uint32_t crc = 0) {
-  return static_cast<std::uint32_t>(
-      crc32(crc, bytes.data(), static_cast<uInt>(bytes.size())));
+  return static_cast<std::uint32_t>(crc32(crc, bytes.data(), static_cast<uInt>(bytes.size())));
 }
 
 struct SchemaRecord {
@@ -110,8 +109,13 @@ struct McapWriter::State {
     content.insert(content.end(), chunk.begin(), chunk.end());
     Bytes record;
     put_record(record, kChunk, content);
-    ChunkIndex index{has_messages ? chunk_start_ns : 0, has_messages ? chunk_end_ns : 0, offset,
-                     record.size(), {}, 0, chunk.size()};
+    ChunkIndex index{has_messages ? chunk_start_ns : 0,
+                     has_messages ? chunk_end_ns : 0,
+                     offset,
+                     record.size(),
+                     {},
+                     0,
+                     chunk.size()};
     emit(record, true);
     const std::uint64_t indexes_start = offset;
     for (const auto& [channel, entries] : chunk_index) {
@@ -272,9 +276,8 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, std::string_view 
   return id;
 }
 
-void McapWriter::write(std::uint16_t channel_id, std::uint32_t sequence,
-                       std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
-                       std::span<const std::uint8_t> data) {
+void McapWriter::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
+                       std::uint64_t publish_time_ns, std::span<const std::uint8_t> data) {
   State& s = *state_;
   if (s.closed) throw McapError(s.path.string() + ": write after close");
   if (channel_id >= s.next_channel)

@@ -3,10 +3,9 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
@@ -40,8 +39,7 @@ struct Recorder::State {
   std::vector<std::uint8_t> buffer;
 
   void open_file() {
-    const auto path =
-        config.dir / fmt::format("{}_{:03}.mcap", config.prefix, file_index++);
+    const auto path = config.dir / fmt::format("{}_{:03}.mcap", config.prefix, file_index++);
     writer = std::make_unique<hal::McapWriter>(path);
     stats.files.push_back(path);
     // Every known topic again in the new file, so each file stands alone.
@@ -70,8 +68,8 @@ struct Recorder::State {
   "required": ["stamp_ns", "id", "extended", "data", "direction"]
 })";
   void add_channel(Topic& topic) {
-    const std::uint16_t schema = writer->add_schema(topic.type->ros2_name, "ros2msg",
-                                                    topic.type->definition);
+    const std::uint16_t schema =
+        writer->add_schema(topic.type->ros2_name, "ros2msg", topic.type->definition);
     topic.channel = writer->add_channel(schema, topic.name, "cdr");
   }
 
@@ -151,13 +149,12 @@ Recorder::Recorder(RecorderConfig config) : state_(std::make_unique<State>()) {
   std::error_code ec;
   std::filesystem::create_directories(s.config.dir, ec);
   if (ec)
-    throw hal::McapError(s.config.dir.string() + ": cannot create the directory: " +
-                         ec.message());
+    throw hal::McapError(s.config.dir.string() + ": cannot create the directory: " + ec.message());
   s.open_file();
   s.participant = create_participant(s.config.dds);
-  s.publications = check_dds(dds_create_reader(s.participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
-                                               nullptr, nullptr),
-                             "dds_create_reader DCPSPublication");
+  s.publications = check_dds(
+      dds_create_reader(s.participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+      "dds_create_reader DCPSPublication");
   s.waitset = check_dds(dds_create_waitset(s.participant), "dds_create_waitset");
   dds_set_status_mask(s.publications, DDS_DATA_AVAILABLE_STATUS);
   dds_waitset_attach(s.waitset, s.publications, s.publications);

@@ -18,11 +18,12 @@ namespace {
 
 constexpr std::string_view kPointCloud2 =
     "std_msgs/Header header\nuint32 height\nuint32 width\nPointField[] fields\n"
-    "bool is_bigendian\nuint32 point_step\nuint32 row_step\nuint8[] data\nbool is_dense\n"
-    ZEUS_HEADER ZEUS_DEP("sensor_msgs/PointField",
-                         "uint8 INT8=1\nuint8 UINT8=2\nuint8 INT16=3\nuint8 UINT16=4\n"
-                         "uint8 INT32=5\nuint8 UINT32=6\nuint8 FLOAT32=7\nuint8 FLOAT64=8\n"
-                         "string name\nuint32 offset\nuint8 datatype\nuint32 count\n");
+    "bool is_bigendian\nuint32 point_step\nuint32 row_step\nuint8[] data\nbool "
+    "is_dense\n" ZEUS_HEADER ZEUS_DEP(
+        "sensor_msgs/PointField",
+        "uint8 INT8=1\nuint8 UINT8=2\nuint8 INT16=3\nuint8 UINT16=4\n"
+        "uint8 INT32=5\nuint8 UINT32=6\nuint8 FLOAT32=7\nuint8 FLOAT64=8\n"
+        "string name\nuint32 offset\nuint8 datatype\nuint32 count\n");
 
 constexpr std::string_view kImage =
     "std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\n"
@@ -35,25 +36,23 @@ constexpr std::string_view kNavSatFix =
     "uint8 COVARIANCE_TYPE_UNKNOWN=0\nuint8 COVARIANCE_TYPE_APPROXIMATED=1\n"
     "uint8 COVARIANCE_TYPE_DIAGONAL_KNOWN=2\nuint8 COVARIANCE_TYPE_KNOWN=3\n"
     "std_msgs/Header header\nNavSatStatus status\nfloat64 latitude\nfloat64 longitude\n"
-    "float64 altitude\nfloat64[9] position_covariance\nuint8 position_covariance_type\n"
-    ZEUS_HEADER ZEUS_DEP("sensor_msgs/NavSatStatus",
-                         "int8 STATUS_NO_FIX=-1\nint8 STATUS_FIX=0\nint8 STATUS_SBAS_FIX=1\n"
-                         "int8 STATUS_GBAS_FIX=2\nuint16 SERVICE_GPS=1\n"
-                         "uint16 SERVICE_GLONASS=2\nuint16 SERVICE_COMPASS=4\n"
-                         "uint16 SERVICE_GALILEO=8\nint8 status\nuint16 service\n");
+    "float64 altitude\nfloat64[9] position_covariance\nuint8 position_covariance_type\n" ZEUS_HEADER
+        ZEUS_DEP("sensor_msgs/NavSatStatus",
+                 "int8 STATUS_NO_FIX=-1\nint8 STATUS_FIX=0\nint8 STATUS_SBAS_FIX=1\n"
+                 "int8 STATUS_GBAS_FIX=2\nuint16 SERVICE_GPS=1\n"
+                 "uint16 SERVICE_GLONASS=2\nuint16 SERVICE_COMPASS=4\n"
+                 "uint16 SERVICE_GALILEO=8\nint8 status\nuint16 service\n");
 
 constexpr std::string_view kImu =
     "std_msgs/Header header\ngeometry_msgs/Quaternion orientation\n"
     "float64[9] orientation_covariance\ngeometry_msgs/Vector3 angular_velocity\n"
     "float64[9] angular_velocity_covariance\ngeometry_msgs/Vector3 linear_acceleration\n"
-    "float64[9] linear_acceleration_covariance\n" ZEUS_HEADER
-        ZEUS_DEP("geometry_msgs/Quaternion", "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n")
-            ZEUS_VECTOR3;
+    "float64[9] linear_acceleration_covariance\n" ZEUS_HEADER ZEUS_DEP(
+        "geometry_msgs/Quaternion", "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n") ZEUS_VECTOR3;
 
 constexpr std::string_view kTwistWithCovarianceStamped =
     "std_msgs/Header header\ngeometry_msgs/TwistWithCovariance twist\n" ZEUS_HEADER ZEUS_DEP(
-        "geometry_msgs/TwistWithCovariance",
-        "geometry_msgs/Twist twist\nfloat64[36] covariance\n")
+        "geometry_msgs/TwistWithCovariance", "geometry_msgs/Twist twist\nfloat64[36] covariance\n")
         ZEUS_DEP("geometry_msgs/Twist",
                  "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n") ZEUS_VECTOR3;
 
@@ -75,13 +74,15 @@ constexpr std::string_view kSupervisorStatus =
     "uint64 deadline_missed\nstring<=256 last_rejection\nuint64 clamp_events\n"
     "float64 command_age_s\nfloat64 command_timeout_s\nSensorStatus[<=32] sensors\n"
     "string<=64 vehicle_profile\nbool gear_by_wire\nbool curvature_steering\n"
-    "bool torque_longitudinal\n" ZEUS_OWN_HEADER
-        ZEUS_DEP("zeus_msgs/SensorStatus",
-                 "string<=64 name\nstring<=16 status\nfloat64 expected_rate_hz\n"
-                 "float64 measured_rate_hz\nfloat64 age_s\nuint64 errors\nuint64 drops\n");
+    "bool torque_longitudinal\n" ZEUS_OWN_HEADER ZEUS_DEP(
+        "zeus_msgs/SensorStatus",
+        "string<=64 name\nstring<=16 status\nfloat64 expected_rate_hz\n"
+        "float64 measured_rate_hz\nfloat64 age_s\nuint64 errors\nuint64 drops\n");
 
-#define ZEUS_ROS2_TYPE(CPP, ROS2, TEXT) \
-  Ros2Type { TypeSupport<CPP>::type_name(), ROS2, TEXT, TypeSupport<CPP>::descriptor() }
+#define ZEUS_ROS2_TYPE(CPP, ROS2, TEXT)                                       \
+  Ros2Type {                                                                  \
+    TypeSupport<CPP>::type_name(), ROS2, TEXT, TypeSupport<CPP>::descriptor() \
+  }
 
 const Ros2Type kTypes[] = {
     ZEUS_ROS2_TYPE(PointCloud2, "sensor_msgs/msg/PointCloud2", kPointCloud2),

@@ -50,8 +50,8 @@ int run(int argc, char** argv) {
   }
   config.dir = dir;
   config.rotate_bytes = static_cast<std::uint64_t>(rotate_mb * 1024 * 1024);
-  config.dds.domain_id = domain >= 0 ? static_cast<std::uint32_t>(domain)
-                                     : zeus::interface::domain_from_env(0);
+  config.dds.domain_id =
+      domain >= 0 ? static_cast<std::uint32_t>(domain) : zeus::interface::domain_from_env(0);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   zeus::interface::Recorder recorder(config);

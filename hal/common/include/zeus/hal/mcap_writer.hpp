@@ -36,8 +36,7 @@ class McapWriter {
   McapWriter& operator=(const McapWriter&) = delete;
 
   // A schema (e.g. "sensor_msgs/msg/PointCloud2", "ros2msg", its definition): returns its id.
-  std::uint16_t add_schema(std::string_view name, std::string_view encoding,
-                           std::string_view data);
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view data);
   // A channel on `topic` carrying `message_encoding` ("cdr") messages of schema `schema_id`.
   std::uint16_t add_channel(std::uint16_t schema_id, std::string_view topic,
                             std::string_view message_encoding,
