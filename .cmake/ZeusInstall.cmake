@@ -14,7 +14,7 @@ include(CMakePackageConfigHelpers)
 set(ZEUS_PUBLIC_LIBRARIES
     zeus_dbc zeus_dbc_frame zeus_hal_common zeus_hal_uri zeus_hal_config zeus_hal_io
     zeus_hal_can zeus_hal_can_log zeus_hal_gnss zeus_hal_lidar zeus_vehicle zeus_interface
-    zeus_safety zeus_client zeus_hal_mcap)
+    zeus_safety zeus_client zeus_hal_mcap zeus_interface_record)
 
 # The third-party packages those may need, by the imported target names they link.
 set(ZEUS_DEPENDENCY_Threads::Threads "find_dependency(Threads)")
@@ -166,7 +166,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libzeus-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "libcyclonedds-dev, libyaml-cpp-dev, libfmt-dev, libexpat1-dev, libpcap-dev, pkg-config, libgeographic-dev")
+    "cyclonedds-dev, libyaml-cpp-dev, libfmt-dev, libexpat1-dev, libpcap-dev, pkg-config, libgeographiclib-dev, zlib1g-dev")
 set(CPACK_DEBIAN_DAEMON_PACKAGE_NAME zeus-daemon)
 set(CPACK_DEBIAN_DAEMON_PACKAGE_SECTION misc)
 file(WRITE ${CMAKE_BINARY_DIR}/cpack/daemon/conffiles "/etc/zeus/zeusd.yaml\n")

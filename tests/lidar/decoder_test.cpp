@@ -57,16 +57,18 @@ TEST(LidarDecoder, Vlp16PointGeometryFollowsTheManual) {
   p.blocks[3].returns[1] = {2500, 12};  // laser 1: +1 deg, 5 m
   std::vector<LidarPoint> points;
   ASSERT_EQ(decoder.decode(p, 0.0f, points), 2u);
-  EXPECT_NEAR(points[0].x, 10 * std::cos(15 * kDeg), 1e-4);
+  // Each laser sits off the optical centre by its vertical correction (laser 0: +11.2 mm,
+  // laser 1: -0.7 mm), perpendicular to its beam.
+  EXPECT_NEAR(points[0].x, 10 * std::cos(15 * kDeg) + 0.0112 * std::sin(15 * kDeg), 1e-4);
   EXPECT_NEAR(points[0].y, 0.0, 1e-4);
-  EXPECT_NEAR(points[0].z, -10 * std::sin(15 * kDeg), 1e-4);
+  EXPECT_NEAR(points[0].z, -10 * std::sin(15 * kDeg) + 0.0112 * std::cos(15 * kDeg), 1e-4);
   EXPECT_EQ(points[0].intensity, 77);
   EXPECT_EQ(points[0].ring, 0);
   EXPECT_EQ(points[0].laser_id, 0);
   // Velodyne azimuth turns clockwise seen from above: 90 deg is -y (right) in x-forward frame.
   EXPECT_NEAR(points[1].x, 0.0, 2e-3);
   EXPECT_NEAR(points[1].y, -5 * std::cos(1 * kDeg), 1e-3);
-  EXPECT_NEAR(points[1].z, 5 * std::sin(1 * kDeg), 1e-4);
+  EXPECT_NEAR(points[1].z, 5 * std::sin(1 * kDeg) - 0.0007 * std::cos(1 * kDeg), 1e-4);
   EXPECT_EQ(points[1].ring, 8);
 }
 

@@ -185,11 +185,17 @@ TEST(LidarScanner, CalibrationOfAnotherModelIsRefusedAgainstThePackets) {
 }
 
 TEST(LidarScanner, PacketsOfAnotherModelThanConfiguredAreRefused) {
-  Feed feed(Model::kVlp32c);
+  sim_lidar::SimulatorConfig vlp32c;
+  vlp32c.model = Model::kVlp32c;
+  vlp32c.calibration = builtin_calibration(Model::kHdl32e);  // any 32 lasers: geometry unused
+  vlp32c.start_utc_ns = kStart;
+  sim_lidar::VelodyneSimulator sim(vlp32c);
+  std::array<std::uint8_t, kDataPacketBytes> bytes{};
+  sim.data_packet(kStart, bytes);
   ScannerConfig config;
   config.model = Model::kVlp16;
   LidarScanner scanner(config, {});
-  scanner.on_data_packet(feed.packet(0), feed.time(0));
+  scanner.on_data_packet(bytes, kStart);
   EXPECT_EQ(scanner.stats().rejected, 1u);
   EXPECT_NE(scanner.stats().last_error.find("0x28 (VLP-32C) does not match the configured VLP-16"),
             std::string::npos)

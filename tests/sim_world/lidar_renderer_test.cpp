@@ -59,7 +59,11 @@ TEST(SimWorldLidar, GroundRangesMatchTheBeamElevationsWithinTheNoise) {
   for (const WorldPoint& p : points) {
     const double elevation = lasers[p.sensor.laser_id].vert_correction_rad;
     ASSERT_LT(elevation, 0) << "a rising beam cannot hit the ground";
-    errors.push_back(range(p.sensor) - kHeight / std::sin(-elevation));
+    // The beam starts off the optical centre by the laser's vertical offset (VLP-16 manual),
+    // perpendicular to the beam: it travels `along` to the ground.
+    const double offset = lasers[p.sensor.laser_id].vert_offset_m;
+    const double along = (kHeight + offset * std::cos(elevation)) / std::sin(-elevation);
+    errors.push_back(range(p.sensor) - std::hypot(along, offset));
   }
   // 8 downward lasers x ~900 firings each per revolution.
   EXPECT_GT(points.size(), 8u * 850u);

@@ -107,7 +107,7 @@ TEST(ZeusctlCapabilities, GearOnACarThatDoesNotShiftByWireIsRefusedAtOnce) {
   options.profile = std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/gm_global_a.yaml";
   options.dbc = dbc;
   SimBench bench("GearOnACarThatDoesNotShiftByWireIsRefusedAtOnce", std::move(options));
-  for (const std::vector<std::string> chain :
+  for (const std::vector<std::string>& chain :
        {std::vector<std::string>{"gear", "D"},
         std::vector<std::string>{"arm", "engage", "gear", "D", "hold", "--for", "1"}}) {
     std::vector<std::string> args = {itest::binary("zeusctl").string(), "--lease-ms", "500"};

@@ -117,7 +117,7 @@ struct SensorStatus {
 
 // What the car's vehicle profile can be commanded to do, as zeusd's status says.
 struct Capabilities {
-  std::string vehicle_profile;       // the profile's name, e.g. "gm_global_a"
+  std::string vehicle_profile{};     // the profile's name, e.g. "gm_global_a"
   bool gear_by_wire = false;         // Command::gear is carried out
   bool curvature_steering = false;   // Command::curvature_1pm is
   bool torque_longitudinal = false;  // Command::torque_nm is

@@ -22,7 +22,7 @@ struct AdapterConfig {
   double steer_ratio = 0.0;  // the profile's Limits::steer_ratio
   // The vehicle profile's name and whether it has a gear command: without one a command asking
   // for a gear is refused (the car cannot shift by wire), and the status says so to clients.
-  std::string vehicle_profile;
+  std::string vehicle_profile{};
   bool gear_by_wire = true;
 };
 
