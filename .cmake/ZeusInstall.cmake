@@ -155,10 +155,9 @@ set(CPACK_PACKAGE_VENDOR "zeus")
 set(CPACK_PACKAGE_CONTACT "zeus maintainers <zeus@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+# The DEB generator stages with DESTDIR and this prefix, so the daemon's /etc/zeus/zeusd.yaml
+# lands in /etc and names the profile by its installed path.
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
-# Staged with DESTDIR and the real prefix, so the daemon's /etc/zeus/zeusd.yaml lands in /etc
-# and names the profile by its installed path.
-set(CPACK_SET_DESTDIR ON)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL dev daemon tools)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)

@@ -106,6 +106,7 @@ TEST(ZeusctlCapabilities, GearOnACarThatDoesNotShiftByWireIsRefusedAtOnce) {
   itest::BenchOptions options;
   options.profile = std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/profiles/gm_global_a.yaml";
   options.dbc = dbc;
+  options.sim_args = {"--initial-gear", "drive"};  // put in Drive by hand, as on the car
   SimBench bench("GearOnACarThatDoesNotShiftByWireIsRefusedAtOnce", std::move(options));
   for (const std::vector<std::string>& chain :
        {std::vector<std::string>{"gear", "D"},
