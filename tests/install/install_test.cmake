@@ -78,8 +78,10 @@ elseif(MODE STREQUAL "deb")
   if(NOT names STREQUAL "libzeus-dev;zeus-daemon;zeus-tools")
     message(FATAL_ERROR "cpack: expected libzeus-dev, zeus-daemon and zeus-tools, got '${names}'")
   endif()
-  run("dpkg-deb --info zeus-daemon" dpkg-deb --info ${debs}/zeus-daemon_${VERSION}_amd64.deb)
-  expect_in("${last_output}" "/etc/zeus/zeusd.yaml" "zeus-daemon's conffiles")
+  run("dpkg-deb -e zeus-daemon" dpkg-deb -e ${debs}/zeus-daemon_${VERSION}_amd64.deb
+      ${WORK_DIR}/daemon-control)
+  file(READ ${WORK_DIR}/daemon-control/conffiles conffiles)
+  expect_in("${conffiles}" "/etc/zeus/zeusd.yaml" "zeus-daemon's conffiles")
   foreach(file usr/bin/zeusd usr/lib/systemd/system/zeusd.service etc/zeus/zeusd.yaml
                usr/share/zeus/daemon/profiles/zeus_dbw.yaml usr/bin/zeus-dbc usr/bin/zeusctl
                usr/lib/cmake/zeus/zeusConfig.cmake usr/include/zeus/client/client.hpp)

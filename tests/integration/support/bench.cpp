@@ -34,10 +34,11 @@ vehicle_adapter::SafetyProfile load_bench_profile(const BenchOptions& options) {
 }  // namespace
 
 std::vector<std::string> envelope_violations(const std::filesystem::path& recording,
-                                             const std::filesystem::path& profile_yaml) {
+                                             const std::filesystem::path& profile_yaml,
+                                             const std::filesystem::path& dbc) {
   std::vector<std::string> lines;
   try {
-    const auto checker = envelope::make_checker(profile_yaml);
+    const auto checker = envelope::make_checker(profile_yaml, dbc);
     for (const auto& v : checker.check(envelope::read_recording(recording)).violations) {
       lines.push_back(envelope::to_string(v));
     }
@@ -68,6 +69,7 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
       domain_(domain_lease_.id()),
       config_(dir_ / "zeusd.yaml"),
       profile_path_(profile_path(options)),
+      dbc_path_(options.dbc),
       profile_(load_bench_profile(options)),
       check_envelope_(options.check_envelope) {
   std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(),
@@ -133,7 +135,7 @@ void Bench::stop_zeusd_and_check_envelope() {
   if (!check_envelope_) return;
   check_envelope_ = false;  // once per bench
   // The checker takes milliseconds; its full report stays beside the recording.
-  const auto violations = envelope_violations(recording(), profile_path_);
+  const auto violations = envelope_violations(recording(), profile_path_, dbc_path_);
   std::ofstream report(dir_ / "envelope.txt");
   for (const auto& line : violations) report << line << '\n';
   if (violations.empty()) return;

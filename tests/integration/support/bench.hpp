@@ -81,6 +81,7 @@ class Bench {
   std::uint32_t domain_;
   std::filesystem::path config_;
   std::filesystem::path profile_path_;
+  std::filesystem::path dbc_path_;  // the DBC given instead of the profile's ("" = its own)
   vehicle_adapter::SafetyProfile profile_;
   bool check_envelope_ = true;
   std::unique_ptr<ChildProcess> sim_;
@@ -114,8 +115,9 @@ std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log, s
 std::string read_file(const std::filesystem::path& path);
 // The envelope checker over a zeusd recording: every violation as one line (the checker's
 // file:line: rule: value (bound): detail | frame); a line naming the problem if the recording
-// or the profile cannot be read.
+// or the profile cannot be read. `dbc`: the DBC given instead of the profile's ("" = its own).
 std::vector<std::string> envelope_violations(const std::filesystem::path& recording,
-                                             const std::filesystem::path& profile_yaml);
+                                             const std::filesystem::path& profile_yaml,
+                                             const std::filesystem::path& dbc = {});
 
 }  // namespace zeus::itest
