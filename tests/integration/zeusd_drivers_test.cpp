@@ -16,6 +16,7 @@
 #include <regex>
 #include <thread>
 
+#include "../mcap/node_mcap.hpp"
 #include "support/bench.hpp"
 #include "support/ports.hpp"
 #include "zeus/client/client.hpp"
@@ -503,37 +504,13 @@ TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
   EXPECT_LE(static_cast<double>(streaming), static_cast<double>(quiet) + 0.02 * kTicks);
 }
 
-// The ecosystem's MCAP reader and ROS 2 CDR decoder (npm, under the build tree; node from
-// Debian), installed once. Empty with the reason in `why` when node or the registry is missing.
-std::filesystem::path mcap_node_modules(std::string& why) {
-  const std::filesystem::path root = std::filesystem::path(ZEUS_BINARY_DIR) / "node_mcap";
-  const auto modules = root / "node_modules";
-  if (std::filesystem::exists(modules / "@foxglove/rosmsg2-serialization/package.json"))
-    return modules;
-  if (std::system("command -v node >/dev/null && command -v npm >/dev/null") != 0) {
-    why = "node and npm are not installed";
-    return {};
-  }
-  std::filesystem::create_directories(root);
-  const std::string command =
-      "npm install --prefix '" + root.string() +
-      "' --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 "
-      "@foxglove/rosmsg2-serialization@3.1.0 > '" +
-      (root / "npm.log").string() + "' 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    why = "npm install failed: see " + (root / "npm.log").string();
-    return {};
-  }
-  return modules;
-}
-
 // zeusd --record-mcap on the bench with every sensor: the recording (a bounded few seconds)
 // opens in @mcap/core with every CRC and index checked, and every message decodes against its
 // ROS 2 schema (CDR) or its JSON schema (CAN frames).
 TEST(ZeusdDrivers, McapRecordingOpensAndEveryMessageDecodes) {
   ZEUS_SKIP_UNLESS_BUILT(missing());
   std::string why;
-  const auto modules = mcap_node_modules(why);
+  const auto modules = zeus::testing::mcap_node_modules(why);
   if (modules.empty()) GTEST_SKIP() << why;
   Sensors sensors;
   const auto dir = test_dir("drivers-mcap") / "mcap";
@@ -552,17 +529,12 @@ TEST(ZeusdDrivers, McapRecordingOpensAndEveryMessageDecodes) {
   ASSERT_NE(bench.zeusd().log().find("mcap_recording_stopped"), std::string::npos)
       << bench.zeusd().log();
 
-  std::string files;
+  std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.path().extension() == ".mcap") files += " '" + entry.path().string() + "'";
+    if (entry.path().extension() == ".mcap") files.push_back(entry.path());
   ASSERT_FALSE(files.empty()) << "no .mcap in " << dir;
-  const auto out = dir / "check.json";
-  const std::string command = "node '" + std::string(ZEUS_SOURCE_DIR) +
-                              "/tests/mcap/check_mcap.mjs' '" + modules.string() + "'" + files +
-                              " > '" + out.string() + "' 2>&1";
-  const int rc = std::system(command.c_str());
-  std::ifstream in(out);
-  const std::string report((std::istreambuf_iterator<char>(in)), {});
+  std::string report;
+  const int rc = zeus::testing::check_mcap(modules, files, dir / "check.json", report);
   ASSERT_EQ(rc, 0) << report;
   const auto summary = nlohmann::json::parse(report);
   std::printf("mcap: %s\n", summary["topics"].dump().c_str());
