@@ -6,13 +6,15 @@
 #include <charconv>
 #include <cmath>
 
+#include "zeus/safety/limit_table.hpp"
+
 namespace zeus::safety::detail {
 namespace {
 
-std::string problem(const std::string& field, double value, const char* rule) {
+dbc::Error problem(const std::string& field, double value, const char* rule) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, value);
-  return field + ": " + std::string(buf, res.ptr) + " (" + rule + ")";
+  return {field + ": " + std::string(buf, res.ptr) + " (" + rule + ")"};
 }
 
 }  // namespace
@@ -37,37 +39,25 @@ double limit_steer_torque(const SteerTorqueLimits& l, double target_rad,
   return std::round(std::clamp(desired, down, up));
 }
 
-std::optional<std::string> validate_frame_rules(const Config& config) {
+dbc::Result<void> validate_frame_rules(const Config& config) {
   const Limits& l = config.limits;  // propulsion_min_mps2: validate()'s table
   if (config.encoder != nullptr && config.decoder == nullptr) {
-    return std::string("decoder: missing (every frame the encoder emits is decoded and checked)");
+    return dbc::Error{"decoder: missing (every frame the encoder emits is decoded and checked)"};
   }
-  if (!l.steer_torque) return std::nullopt;
+  if (!l.steer_torque) return {};
   const SteerTorqueLimits& t = *l.steer_torque;
-  const struct {
-    const char* field;
-    double value;
-    bool zero_ok;
-  } positive[] = {
-      {"kp_per_rad", t.kp_per_rad, false},
-      {"max_torque", t.max_torque, false},
-      {"max_rate_up", t.max_rate_up, false},
-      {"max_rate_down", t.max_rate_down, false},
-      {"driver_allowance", t.driver_allowance, true},
-      {"driver_factor", t.driver_factor, false},
-      {"driver_torque_per_nm", t.driver_torque_per_nm, false},
-  };
-  for (const auto& p : positive) {
-    if (!std::isfinite(p.value) || p.value < 0.0 || (!p.zero_ok && p.value == 0.0)) {
-      return problem(std::string("limits.steer_torque.") + p.field, p.value,
-                     p.zero_ok ? "must be >= 0" : "must be > 0");
+  for (const auto& field : kSteerTorqueFields) {
+    const double value = t.*field.member;
+    if (!std::isfinite(value) || value < 0.0 || (!field.zero_ok && value == 0.0)) {
+      return problem(std::string("limits.steer_torque.") + field.key, value,
+                     field.zero_ok ? "must be >= 0" : "must be > 0");
     }
   }
   if (t.frame_period_ns <= 0 || t.frame_period_ns % config.period_ns != 0) {
     return problem("limits.steer_torque.frame_period_ns", static_cast<double>(t.frame_period_ns),
                    "must be a whole multiple of period_ns");
   }
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace zeus::safety::detail
