@@ -39,6 +39,8 @@ if(ZEUS_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+# Ipopt (coinor-libipopt-dev): the reference NLP solver the autonomy's MPC is checked against.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # expat: the LIDAR driver reads Velodyne db.xml calibrations with it.
 find_package(EXPAT REQUIRED)

@@ -2,3 +2,5 @@
 # zeusctl/ is the manual CLI, a client like any other.
 add_subdirectory(client)
 add_subdirectory(zeusctl)
+# reference/ is the reference autonomy's pipeline: pure libraries, one per stage.
+add_subdirectory(reference)

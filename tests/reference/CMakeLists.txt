@@ -1,0 +1,19 @@
+# The reference autonomy's stages. The controller is checked against Ipopt solving the same
+# problem written independently (ipopt_nmpc.cpp), which the benchmark runs beside it too.
+add_library(zeus_test_ipopt_nmpc STATIC ipopt_nmpc.cpp)
+zeus_target_defaults(zeus_test_ipopt_nmpc)
+target_link_libraries(zeus_test_ipopt_nmpc PUBLIC zeus_reference_control
+                                           PRIVATE PkgConfig::IPOPT Ceres::ceres)
+target_include_directories(zeus_test_ipopt_nmpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+zeus_gtest(NAME zeus_reference_control_tests
+  SOURCES dense_qp_test.cpp nmpc_ipopt_test.cpp
+  LIBS zeus_reference_control zeus_test_ipopt_nmpc LABELS unit)
+zeus_benchmark(NAME bench_nmpc SOURCES ../bench/bench_nmpc.cpp
+  LIBS zeus_reference_control zeus_test_ipopt_nmpc)
+zeus_gtest(NAME zeus_reference_planning_tests
+  SOURCES velocity_planner_test.cpp
+  LIBS zeus_reference_planning zeus_reference_control LABELS unit)
+zeus_gtest(NAME zeus_reference_tracking_tests
+  SOURCES tracker_test.cpp
+  LIBS zeus_reference_tracking LABELS unit)
