@@ -17,8 +17,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # PCL's config is chatty and slow; ask only for what we use: point types (the LIDAR's PCL
 # conversion), PCD reading, k-d search and plane/cluster segmentation (the calibration's board
-# search).
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation)
+# search; the reference autonomy's plain-PCL baseline: crop box, RANSAC plane, clusters).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation filters sample_consensus)
 find_package(CycloneDDS REQUIRED)
 find_package(Ceres REQUIRED)
 

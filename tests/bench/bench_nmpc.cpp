@@ -11,7 +11,8 @@ namespace {
 
 void BM_NmpcCold(benchmark::State& state) {
   const NmpcConfig config;
-  const NmpcProblem problem = nmpc_problems(config)[static_cast<std::size_t>(state.range(0))].problem;
+  const NmpcProblem problem =
+      nmpc_problems(config)[static_cast<std::size_t>(state.range(0))].problem;
   Nmpc nmpc(config);
   for (auto _ : state) {
     nmpc.reset();
@@ -33,7 +34,8 @@ void BM_NmpcWarm(benchmark::State& state) {
 
 void BM_Ipopt(benchmark::State& state) {
   const NmpcConfig config;
-  const NmpcProblem problem = nmpc_problems(config)[static_cast<std::size_t>(state.range(0))].problem;
+  const NmpcProblem problem =
+      nmpc_problems(config)[static_cast<std::size_t>(state.range(0))].problem;
   for (auto _ : state) benchmark::DoNotOptimize(solve_with_ipopt(config, problem, 1e-8));
 }
 

@@ -1,12 +1,12 @@
 // The dense QP solver against problems whose solutions are known in closed form, and against
 // its own KKT conditions on random problems.
+#include "zeus/reference/control/dense_qp.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <limits>
 #include <random>
-
-#include "zeus/reference/control/dense_qp.hpp"
 
 namespace zeus::reference {
 namespace {

@@ -1,10 +1,10 @@
 #include "ipopt_nmpc.hpp"
 
+#include <ceres/jet.h>
+
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-#include <ceres/jet.h>
-
 #include <array>
 #include <cmath>
 
@@ -28,7 +28,8 @@ class BicycleNlp final : public Ipopt::TNLP {
     n = 6 * n_;
     m = 7 * n_;
     nnz_jac = 0;
-    for (int k = 0; k < n_; ++k) nnz_jac += 4 * (1 + 2 + (k > 0 ? 4 : 0)) + 2 * (k > 0 ? 2 : 1) + (k > 0 ? 2 : 1);
+    for (int k = 0; k < n_; ++k)
+      nnz_jac += 4 * (1 + 2 + (k > 0 ? 4 : 0)) + 2 * (k > 0 ? 2 : 1) + (k > 0 ? 2 : 1);
     nnz_h = 0;
     style = C_STYLE;
     return true;
@@ -205,6 +206,8 @@ IpoptNmpcResult solve_with_ipopt(const NmpcConfig& config, const NmpcProblem& pr
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("limited_memory_max_history", 50);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.status = "initialisation failed";
     return out;

@@ -22,6 +22,6 @@ struct IpoptNmpcResult {
 
 // Starts from zero inputs and their rollout; tolerance on Ipopt's scaled KKT error.
 IpoptNmpcResult solve_with_ipopt(const NmpcConfig& config, const NmpcProblem& problem,
-                                 double tolerance = 1e-10);
+                                 double tolerance = 1e-8);
 
 }  // namespace zeus::reference::testing

@@ -46,12 +46,11 @@ TEST_P(NmpcAgainstIpopt, SameObjectiveAndInputs) {
   RecordProperty("ipopt_iterations", ipopt.iterations);
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, NmpcAgainstIpopt, ::testing::Range(0, 5),
-                         [](const ::testing::TestParamInfo<int>& param_info) {
-                           return nmpc_problems(NmpcConfig{})[static_cast<std::size_t>(
-                                                                  param_info.param)]
-                               .name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Problems, NmpcAgainstIpopt, ::testing::Range(0, 5),
+    [](const ::testing::TestParamInfo<int>& param_info) {
+      return nmpc_problems(NmpcConfig{})[static_cast<std::size_t>(param_info.param)].name;
+    });
 
 // The problems are built so that their constraints bind: otherwise agreement would prove less.
 TEST(NmpcAgainstIpoptProblems, ConstraintsBindWhereIntended) {

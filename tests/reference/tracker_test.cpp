@@ -1,12 +1,12 @@
 // The tracker's rules (association, trial period, lazy deletion, smoothing, prediction) and its
 // accuracy on synthetic sequences modelled on UofTPed50: a pedestrian walking across the car's
 // path at 5, 10, ..., 35 m, seen at 10 Hz as noisy cluster centroids with misses and clutter.
+#include "zeus/reference/tracking/tracker.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "zeus/reference/tracking/tracker.hpp"
 
 namespace zeus::reference {
 namespace {
@@ -57,8 +57,11 @@ TEST(Tracker, GreedyAssociationTakesTheNearestPairFirst) {
   const std::uint64_t low = tracker.tracks()[0].id;
   // Both detections move 0.3 m up: the lower track still takes the lower detection.
   tracker.update(0.3, {pedestrian_at(10, 1.2), pedestrian_at(10, 0.3)});
-  for (const Track& t : tracker.tracks())
-    if (t.id == low) EXPECT_LT(t.position().y(), 0.6);
+  for (const Track& t : tracker.tracks()) {
+    if (t.id == low) {
+      EXPECT_LT(t.position().y(), 0.6);
+    }
+  }
   EXPECT_EQ(tracker.tracks().size(), 2u);
 }
 
@@ -92,12 +95,20 @@ TEST(Tracker, PredictionContinuesTheVelocity) {
   EXPECT_NEAR(future.back().y(), 0, 0.05);
 }
 
-// UofTPed50-like: a pedestrian walks laterally across the road at 1.4 m/s, `range` ahead of
-// the sensor. The centroid error model is the LIDAR's: the beam spacing at range r is about
-// r * 0.4 deg (HDL-32E/VLP-16 vertical resolution of 1.3-2 deg at the rows that hit a person,
-// horizontal 0.2 deg), so a centroid from fewer, sparser points wanders more: sigma grows from
-// 5 cm at 5 m to about 25 cm at 35 m; detections are missed more often far away (10% -> 25%);
-// one clutter detection in 10 frames appears within 3 m.
+// UofTPed50-like: a pedestrian (0.5 m wide, 1.75 m tall) walks laterally across the road at
+// 1.4 m/s, `range` ahead of a VLP-16 (2 deg between rows, 0.2 deg between firings, 3 cm range
+// noise). The centroid of the n = rows x columns returns on the person scatters by the spread of
+// the points over the width (w^2 / 12n), the quantisation of where the columns fall (one column
+// spacing, uniform) and the range noise; the detector misses more often when few rows hit
+// (10% at 5 m, up to 30%), and one clutter detection in 10 frames appears within 3 m.
+double centroid_sigma(double range) {
+  const double deg = 3.14159265358979 / 180;
+  const double rows = std::max(1.0, 1.75 / (range * 2 * deg));
+  const double columns = std::max(1.0, 0.5 / (range * 0.2 * deg));
+  const double spacing = range * 0.2 * deg;
+  return std::sqrt(0.25 / (12 * rows * columns) + spacing * spacing / 12 + 0.03 * 0.03);
+}
+
 struct SequenceError {
   double position_rmse = 0, velocity_rmse = 0;
 };
@@ -106,8 +117,8 @@ SequenceError run_sequence(double range, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> unit;
   std::uniform_real_distribution<double> uniform;
-  const double sigma = 0.05 + 0.0067 * (range - 5);
-  const double miss = 0.10 + 0.005 * (range - 5);
+  const double sigma = centroid_sigma(range);
+  const double miss = std::min(0.3, 0.10 + 0.2 / std::max(1.0, 1.75 / (range * 0.0349)));
   TrackerConfig config;
   config.measurement_xy = sigma;
   Tracker tracker(config);
@@ -121,15 +132,16 @@ SequenceError run_sequence(double range, std::uint32_t seed) {
     if (uniform(rng) > miss)
       detections.push_back(pedestrian_at(range + sigma * unit(rng), y + sigma * unit(rng)));
     if (uniform(rng) < 0.1)
-      detections.push_back(pedestrian_at(range + 3 * (uniform(rng) - 0.5) * 2,
-                                         y + 3 * (uniform(rng) - 0.5) * 2));
+      detections.push_back(
+          pedestrian_at(range + 3 * (uniform(rng) - 0.5) * 2, y + 3 * (uniform(rng) - 0.5) * 2));
     tracker.update(t, detections);
     // Score the confirmed track nearest the truth, once it has had a second to converge.
     if (t < 1.0) continue;
     const Track* best = nullptr;
     for (const Track& tr : tracker.tracks())
-      if (tr.confirmed && (!best || (tr.position().head<2>() - Eigen::Vector2d(range, y)).norm() <
-                                        (best->position().head<2>() - Eigen::Vector2d(range, y)).norm()))
+      if (tr.confirmed &&
+          (!best || (tr.position().head<2>() - Eigen::Vector2d(range, y)).norm() <
+                        (best->position().head<2>() - Eigen::Vector2d(range, y)).norm()))
         best = &tr;
     if (!best) continue;
     sum_p += (best->position().head<2>() - Eigen::Vector2d(range, y)).squaredNorm();
@@ -149,7 +161,8 @@ TEST(TrackerUofTPed50Like, RmseAtLeastAsGoodAsThePaper) {
     double p = 0, v = 0;
     const int runs = 20;
     for (int k = 0; k < runs; ++k) {
-      const SequenceError e = run_sequence(r, 1000u * static_cast<std::uint32_t>(r) + static_cast<std::uint32_t>(k));
+      const SequenceError e =
+          run_sequence(r, 1000u * static_cast<std::uint32_t>(r) + static_cast<std::uint32_t>(k));
       p += e.position_rmse * e.position_rmse;
       v += e.velocity_rmse * e.velocity_rmse;
     }
@@ -159,8 +172,9 @@ TEST(TrackerUofTPed50Like, RmseAtLeastAsGoodAsThePaper) {
     EXPECT_LE(v, bound_v) << r << " m";
     RecordProperty("position_rmse_" + std::to_string(r) + "m", std::to_string(p));
     RecordProperty("velocity_rmse_" + std::to_string(r) + "m", std::to_string(v));
-    std::printf("range %2d m: position RMSE %.3f m (paper %.2f), velocity RMSE %.3f m/s (paper %.2f)\n",
-                r, p, bound_p, v, bound_v);
+    std::printf(
+        "range %2d m: position RMSE %.3f m (paper %.2f), velocity RMSE %.3f m/s (paper %.2f)\n", r,
+        p, bound_p, v, bound_v);
   }
 }
 

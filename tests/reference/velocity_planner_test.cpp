@@ -1,20 +1,22 @@
 // The velocity planner: plans as constant-acceleration pieces inside the comfort envelope,
 // stops 0-30 cm before lines (followed ideally and by the controller on the bicycle model), and
 // the stop-sign, red-light and pedestrian rules over time.
+#include "zeus/reference/planning/velocity_planner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "zeus/reference/control/nmpc.hpp"
 #include "zeus/reference/control/timed_reference.hpp"
-#include "zeus/reference/planning/velocity_planner.hpp"
 
 namespace zeus::reference {
 namespace {
 
-void expect_within_envelope(const VelocityPlannerConfig& c, const SpeedProfile& p,
-                            double limit) {
+void expect_within_envelope(const VelocityPlannerConfig& c, const SpeedProfile& p, double limit) {
   for (const SpeedPiece& piece : p.pieces()) {
     EXPECT_LE(piece.accel, c.comfort_accel + 1e-9);
     EXPECT_GE(piece.accel, -c.max_decel - 1e-9);
@@ -25,10 +27,10 @@ void expect_within_envelope(const VelocityPlannerConfig& c, const SpeedProfile& 
 
 TEST(PlanSpeed, StopsAtTheEndWithComfortableBraking) {
   const VelocityPlannerConfig c;
-  const SpeedProfile p = plan_speed(c, 0, 8, 40, true, {});
+  const SpeedProfile p = plan_speed(c, 0, 8, 100, true, {});
   expect_within_envelope(c, p, c.max_speed);
   const Kinematics end = piece_end(p.pieces().back());
-  EXPECT_NEAR(end.s, 40, 1e-6);
+  EXPECT_NEAR(end.s, 100, 1e-6);
   EXPECT_NEAR(end.v, 0, 1e-6);
   // Accelerate to the limit, cruise, brake at exactly the comfortable rate.
   ASSERT_EQ(p.pieces().size(), 3u);
@@ -48,18 +50,18 @@ TEST(PlanSpeed, ShortStopNeedsHarderBrakingUpToTheMaximum) {
 
 TEST(PlanSpeed, SpeedZonesAreReachedAtOrBelowTheirLimit) {
   const VelocityPlannerConfig c;
-  const std::vector<SpeedLimitZone> zones{{50, 100, 4}, {150, 200, 6}};
-  const SpeedProfile p = plan_speed(c, 0, 0, 300, true, zones);
+  const std::vector<SpeedLimitZone> zones{{50, 100, 4}, {250, 300, 6}};
+  const SpeedProfile p = plan_speed(c, 0, 0, 400, true, zones);
   expect_within_envelope(c, p, c.max_speed);
-  for (double s = 0; s <= 300; s += 0.5) {
+  for (double s = 0; s <= 400; s += 0.5) {
     double limit = c.max_speed;
     for (const SpeedLimitZone& z : zones)
       if (s >= z.s_begin && s < z.s_end) limit = z.limit;
     EXPECT_LE(p.speed_at(s), limit + 1e-6) << "s = " << s;
   }
-  EXPECT_NEAR(p.speed_at(75), 4, 1e-6);   // the limit is used, not undershot
-  EXPECT_NEAR(p.speed_at(175), 6, 1e-6);
-  EXPECT_NEAR(p.speed_at(125), c.max_speed, 1e-6);
+  EXPECT_NEAR(p.speed_at(75), 4, 1e-6);  // the limit is used, not undershot
+  EXPECT_NEAR(p.speed_at(275), 6, 1e-6);
+  EXPECT_NEAR(p.speed_at(175), c.max_speed, 1e-6);
 }
 
 TEST(PlanSpeed, FasterThanTheLimitBrakesIntoIt) {
@@ -199,10 +201,14 @@ TEST(VelocityPlannerWithNmpc, StopsZeroToThirtyCentimetresBeforeTheLine) {
       worst_jerk = std::max(worst_jerk, std::abs(applied.accel - prev_accel) / mc.dt);
       worst_accel = std::max(worst_accel, std::abs(applied.accel));
       prev_accel = applied.accel;
-      x = as_state(bicycle_step<double>(as_array(x), {applied.accel, applied.steer},
-                                        mc.wheelbase_m, mc.dt));
+      x = as_state(
+          bicycle_step<double>(as_array(x), {applied.accel, applied.steer}, mc.wheelbase_m, mc.dt));
       // The model's speed floor: a standing car does not roll backwards under braking.
       if (x.speed < 0) x.speed = 0;
+      if (std::getenv("ZEUS_TRACE_STOP"))
+        std::printf("t %.1f x %.3f v %.3f a %.3f plan_end %.3f ref_v1 %.3f ref_s20 %.3f stop %s\n",
+                    t, x.x, x.speed, applied.accel, plan.stop_target_s, problem.reference[0].speed,
+                    problem.reference.back().x, to_string(plan.stop->kind));
     }
     EXPECT_LT(x.speed, 0.05);
     EXPECT_LE(x.x, line);

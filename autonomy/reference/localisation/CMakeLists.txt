@@ -1,1 +1,1 @@
-# placeholder
+# Localisation comes with the process that fuses GNSS and odometry.

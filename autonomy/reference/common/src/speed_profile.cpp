@@ -23,8 +23,7 @@ SpeedProfile::SpeedProfile(std::vector<SpeedPiece> pieces) : pieces_(std::move(p
       const SpeedPiece& q = pieces_[i + 1];
       if (std::abs(q.s0 - end.s) > 1e-6 || std::abs(q.v0 - end.v) > 1e-6)
         throw std::invalid_argument("speed profile: piece " + std::to_string(i + 1) +
-                                    " does not start where piece " + std::to_string(i) +
-                                    " ends");
+                                    " does not start where piece " + std::to_string(i) + " ends");
     }
   }
 }
@@ -44,8 +43,7 @@ Kinematics SpeedProfile::at_time(double t) const {
   t = std::max(t, 0.0);
   for (const SpeedPiece& p : pieces_) {
     if (t <= p.duration) {
-      return {p.s0 + p.v0 * t + 0.5 * p.accel * t * t, std::max(0.0, p.v0 + p.accel * t),
-              p.accel};
+      return {p.s0 + p.v0 * t + 0.5 * p.accel * t * t, std::max(0.0, p.v0 + p.accel * t), p.accel};
     }
     t -= p.duration;
   }

@@ -43,8 +43,7 @@ double max_step(const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
 
 bool consistent(const QpProblem& qp) {
   const Eigen::Index n = qp.H.rows();
-  if (qp.H.cols() != n || qp.g.size() != n || qp.lb.size() != n || qp.ub.size() != n)
-    return false;
+  if (qp.H.cols() != n || qp.g.size() != n || qp.lb.size() != n || qp.ub.size() != n) return false;
   const Eigen::Index m = qp.A.rows();
   if (m > 0 && qp.A.cols() != n) return false;
   if (qp.lA.size() != m || qp.uA.size() != m) return false;
@@ -78,7 +77,8 @@ QpResult solve_qp(const QpProblem& qp, const QpSettings& settings, const Eigen::
   auto value = [&](const Side& side, const Eigen::VectorXd& xv, const Eigen::VectorXd& axv) {
     return side.sign * (side.row ? axv[side.index] : xv[side.index]);
   };
-  for (Eigen::Index i = 0; i < m; ++i) s[i] = std::max(sides[i].limit - value(sides[i], x, ax), 1.0);
+  for (Eigen::Index i = 0; i < m; ++i)
+    s[i] = std::max(sides[i].limit - value(sides[i], x, ax), 1.0);
 
   // C'v for a per-side vector v, split into its bound and row parts.
   auto scatter = [&](const Eigen::VectorXd& v) {

@@ -37,8 +37,8 @@ Eigen::Matrix4d stage_weight(const NmpcWeights& w, const VehicleState& ref, doub
   const double c = std::cos(ref.heading), s = std::sin(ref.heading);
   Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
   const Eigen::Vector2d along(c, s), left(-s, c);
-  q.topLeftCorner<2, 2>() = w.longitudinal * along * along.transpose() +
-                            w.lateral * left * left.transpose();
+  q.topLeftCorner<2, 2>() =
+      w.longitudinal * along * along.transpose() + w.lateral * left * left.transpose();
   q(2, 2) = w.heading;
   q(3, 3) = w.speed;
   return factor * q;
@@ -311,8 +311,8 @@ NmpcSolution Nmpc::solve(const NmpcProblem& raw,
     for (int halving = 0; halving < 12; ++halving, alpha *= 0.5) {
       trial = to_inputs(ubar + alpha * step.x);
       trial_x = rollout(config_, p.x0, trial);
-      trial_merit =
-          objective_of(config_, p, trial, trial_x) + rho * violations(config_, p, trial, trial_x).first;
+      trial_merit = objective_of(config_, p, trial, trial_x) +
+                    rho * violations(config_, p, trial, trial_x).first;
       if (trial_merit <= merit + 1e-12 * (1 + std::abs(merit))) break;
     }
     u = std::move(trial);

@@ -42,7 +42,11 @@ SpeedProfile plan_speed(const VelocityPlannerConfig& c, double s0, double v0, do
                         bool stop_at_end, const std::vector<SpeedLimitZone>& zones) {
   v0 = std::max(v0, 0.0);
   end_s = std::max(end_s, s0);
-  if (end_s - s0 < 1e-6) return SpeedProfile({{s0, v0, 0, 0}});
+  if (end_s - s0 < 1e-6) {
+    // At (or past) the stop point: brake as hard as planned braking goes.
+    if (stop_at_end && v0 > 0) return SpeedProfile({{s0, v0, -c.max_decel, v0 / c.max_decel}});
+    return SpeedProfile({{s0, v0, 0, 0}});
+  }
   const double acc2 = 2 * c.comfort_accel;
 
   // The limit as flat intervals between the zones' edges.
@@ -64,7 +68,7 @@ SpeedProfile plan_speed(const VelocityPlannerConfig& c, double s0, double v0, do
     const double b = edges[i], e = edges[i + 1];
     const double l2 = std::pow(limit_at(c, zones, 0.5 * (b + e)), 2);
     lines.push_back({b, e, b, l2, 0});
-    if (b > s0) lines.push_back({s0, b, b, l2, -dec2});  // brake into the interval
+    if (b > s0) lines.push_back({s0, b, b, l2, -dec2});       // brake into the interval
     if (e < end_s) lines.push_back({e, end_s, e, l2, acc2});  // speed up after it
   }
   if (stop_at_end) lines.push_back({s0, end_s, end_s, 0, -2 * stop_decel});
@@ -89,8 +93,9 @@ SpeedProfile plan_speed(const VelocityPlannerConfig& c, double s0, double v0, do
       prev = s;
     }
     for (Line& l : lines) l.lo = std::max(l.lo, meet);
-    lines.erase(std::remove_if(lines.begin(), lines.end(), [](const Line& l) { return l.lo > l.hi; }),
-                lines.end());
+    lines.erase(
+        std::remove_if(lines.begin(), lines.end(), [](const Line& l) { return l.lo > l.hi; }),
+        lines.end());
     lines.push_back({s0, meet, s0, v0 * v0, brake.slope});
   }
 

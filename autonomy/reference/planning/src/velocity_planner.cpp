@@ -98,10 +98,9 @@ VelocityPlan VelocityPlanner::plan(const VelocityPlanInput& in) {
     active.push_back({stop, std::max(target, std::min(in.s, p.s))});
   }
 
-  const auto nearest = std::min_element(active.begin(), active.end(),
-                                        [](const Candidate& a, const Candidate& b) {
-                                          return a.target < b.target;
-                                        });
+  const auto nearest =
+      std::min_element(active.begin(), active.end(),
+                       [](const Candidate& a, const Candidate& b) { return a.target < b.target; });
   out.stop = nearest->stop;
   out.stop_target_s = std::max(nearest->target, in.s);
   out.profile = plan_speed(c, in.s, in.speed, out.stop_target_s, true, in.limits);

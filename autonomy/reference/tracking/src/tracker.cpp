@@ -1,6 +1,7 @@
 #include "zeus/reference/tracking/tracker.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <tuple>
 
@@ -48,7 +49,8 @@ void Tracker::correct(Track& t, const Detection& d) const {
   Eigen::Matrix<double, 3, 5> h = Eigen::Matrix<double, 3, 5>::Zero();
   h.leftCols<3>().setIdentity();
   const Eigen::Vector3d r(config_.measurement_xy, config_.measurement_xy, config_.measurement_z);
-  const Eigen::Matrix3d s = h * t.covariance * h.transpose() + Eigen::Matrix3d(r.cwiseAbs2().asDiagonal());
+  const Eigen::Matrix3d s =
+      h * t.covariance * h.transpose() + Eigen::Matrix3d(r.cwiseAbs2().asDiagonal());
   const Eigen::Matrix<double, 5, 3> k = t.covariance * h.transpose() * s.inverse();
   t.state += k * (d.position - h * t.state);
   // Joseph form: stays symmetric positive definite.

@@ -40,7 +40,8 @@ std::array<T, 4> bicycle_step(const std::array<T, 4>& x, const std::array<T, 2>&
   const auto k3 = bicycle_derivative(add(x, k2, dt / 2), u, wheelbase_m);
   const auto k4 = bicycle_derivative(add(x, k3, dt), u, wheelbase_m);
   std::array<T, 4> next;
-  for (int i = 0; i < 4; ++i) next[i] = x[i] + (dt / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  for (int i = 0; i < 4; ++i)
+    next[i] = x[i] + (dt / 6) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   return next;
 }
 

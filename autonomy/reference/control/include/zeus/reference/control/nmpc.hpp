@@ -22,12 +22,12 @@
 namespace zeus::reference {
 
 struct NmpcLimits {
-  double speed_min = 0, speed_max = 20;         // m/s
-  double accel_min = -3.0, accel_max = 2.0;     // m/s^2
-  double jerk_max = 3.0;                        // m/s^3
-  double steer_max = 0.5;                       // rad
-  double steer_rate_max = 0.5;                  // rad/s
-  double lat_accel_max = 3.0;                   // m/s^2
+  double speed_min = 0, speed_max = 20;      // m/s
+  double accel_min = -3.0, accel_max = 2.0;  // m/s^2
+  double jerk_max = 3.0;                     // m/s^3
+  double steer_max = 0.5;                    // rad
+  double steer_rate_max = 0.5;               // rad/s
+  double lat_accel_max = 3.0;                // m/s^2
 };
 
 struct NmpcWeights {
@@ -50,8 +50,8 @@ struct NmpcConfig {
 struct NmpcProblem {
   double time = 0;  // of x0, s (any epoch): the warm start is shifted by the time elapsed
   VehicleState x0;
-  ControlInput previous;                 // the input applied last (u_-1)
-  std::vector<VehicleState> reference;   // N states at time + dt, ..., time + N dt
+  ControlInput previous;                // the input applied last (u_-1)
+  std::vector<VehicleState> reference;  // N states at time + dt, ..., time + N dt
 };
 
 enum class NmpcStatus { kSolved, kIterationLimit, kQpFailed, kBadInput };
@@ -59,11 +59,11 @@ const char* to_string(NmpcStatus status);
 
 struct NmpcSolution {
   NmpcStatus status = NmpcStatus::kBadInput;
-  std::vector<ControlInput> inputs;      // N
-  std::vector<VehicleState> predicted;   // N + 1, predicted[0] = x0
+  std::vector<ControlInput> inputs;     // N
+  std::vector<VehicleState> predicted;  // N + 1, predicted[0] = x0
   double objective = 0;
   int sqp_iterations = 0;
-  int qp_iterations = 0;  // summed over the SQP iterations
+  int qp_iterations = 0;     // summed over the SQP iterations
   double max_violation = 0;  // of the constraints, at the returned inputs
 };
 

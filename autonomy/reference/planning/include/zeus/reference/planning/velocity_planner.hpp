@@ -28,10 +28,10 @@ struct VelocityPlannerConfig {
   double comfort_jerk = 2.0;    // m/s^3: the controller's limit; plans end their braking gently
   double stop_offset = 0.15;    // m before a line the car aims to stop (inside 0..0.30 m)
   double stop_sign_wait = 3.0;  // s standing at a stop sign
-  double pedestrian_clearance = 4.0;   // m between the stop point and a pedestrian
-  double pedestrian_timeout = 5.0;     // s standing for a pedestrian who does not move
-  double standstill_speed = 0.1;       // m/s: below this the car stands
-  double at_stop_distance = 1.0;       // m: standing this close to a stop point is at it
+  double pedestrian_clearance = 4.0;  // m between the stop point and a pedestrian
+  double pedestrian_timeout = 5.0;    // s standing for a pedestrian who does not move
+  double standstill_speed = 0.1;      // m/s: below this the car stands
+  double at_stop_distance = 1.0;      // m: standing this close to a stop point is at it
 };
 
 struct SpeedLimitZone {
@@ -65,10 +65,10 @@ struct VelocityPlanInput {
 };
 
 struct VelocityPlan {
-  SpeedProfile profile;           // starts at the car's s and speed
-  std::optional<StopPoint> stop;  // the stop the plan ends at (kPathEnd included)
-  double stop_target_s = 0;       // where the car should come to rest
-  std::vector<StopPoint> skipped; // red lights too close to stop for
+  SpeedProfile profile;            // starts at the car's s and speed
+  std::optional<StopPoint> stop;   // the stop the plan ends at (kPathEnd included)
+  double stop_target_s = 0;        // where the car should come to rest
+  std::vector<StopPoint> skipped;  // red lights too close to stop for
 };
 
 class VelocityPlanner {
@@ -83,8 +83,8 @@ class VelocityPlanner {
   VelocityPlannerConfig config_;
   std::map<std::int64_t, double> stop_sign_arrival_;  // id -> time the car first stood at it
   std::map<std::int64_t, bool> stop_sign_done_;
-  std::map<std::int64_t, double> pedestrian_wait_;    // track -> time the car stood for it
-  std::map<std::int64_t, bool> pedestrian_passed_;    // released after the timeout
+  std::map<std::int64_t, double> pedestrian_wait_;  // track -> time the car stood for it
+  std::map<std::int64_t, bool> pedestrian_passed_;  // released after the timeout
 };
 
 // The profile from (s0, v0) to rest at `stop_s` (none: to `end_s` at the limit) under the

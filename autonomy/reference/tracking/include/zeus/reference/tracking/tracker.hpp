@@ -31,7 +31,7 @@ struct TrackerConfig {
   double gate_pedestrian = 0.5;  // m, between prediction and detection (at 10 Hz)
   double gate_vehicle = 2.0;
   double gate_other = 1.0;
-  double accel_noise = 1.0;     // m/s^2, white acceleration driving the velocity
+  double accel_noise = 0.5;     // m/s^2, white acceleration driving the velocity
   double z_noise = 0.1;         // m/sqrt(s), the height's random walk
   double measurement_xy = 0.1;  // m, detection position sigma
   double measurement_z = 0.2;
@@ -48,7 +48,7 @@ struct Track {
   ObjectClass object_class = ObjectClass::kUnknown;
   Eigen::Matrix<double, 5, 1> state = Eigen::Matrix<double, 5, 1>::Zero();  // x y z vx vy
   Eigen::Matrix<double, 5, 5> covariance = Eigen::Matrix<double, 5, 5>::Identity();
-  double time = 0;         // of the state
+  double time = 0;  // of the state
   double first_seen = 0, last_seen = 0;
   int hits = 0;
   bool confirmed = false;
