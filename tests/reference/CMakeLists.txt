@@ -17,3 +17,11 @@ zeus_gtest(NAME zeus_reference_planning_tests
 zeus_gtest(NAME zeus_reference_tracking_tests
   SOURCES tracker_test.cpp
   LIBS zeus_reference_tracking LABELS unit)
+zeus_gtest(NAME zeus_reference_perception_tests
+  SOURCES perception_test.cpp
+  LIBS zeus_reference_perception zeus_sim_world zeus_hal_lidar LABELS unit TIMEOUT 120)
+zeus_benchmark(NAME bench_perception SOURCES ../bench/bench_perception.cpp
+  LIBS zeus_reference_perception zeus_sim_world zeus_hal_lidar)
+if(TARGET bench_perception)
+  target_include_directories(bench_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

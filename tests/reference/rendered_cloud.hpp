@@ -1,0 +1,57 @@
+// One LIDAR revolution of a scene as the car would receive it: the world simulator's renderer
+// writes the Velodyne packets, hal/lidar's scanner decodes them into a revolution, in the
+// sensor frame (mounted level at `height` above the ground).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "zeus/lidar/scanner.hpp"
+#include "zeus/sim_world/lidar_renderer.hpp"
+
+namespace zeus::reference::testing {
+
+inline std::vector<Eigen::Vector3f> render_revolution(const sim_world::Scene& scene,
+                                                      sim_world::LidarRig rig, double height,
+                                                      std::int64_t start_ns = 0) {
+  rig.vehicle_from_lidar = sim_world::Pose::from_xyz_rpy({0, 0, height}, 0, 0, 0);
+  const sim_world::LidarRenderer renderer(rig, start_ns);
+  const sim_world::GridCaster caster(scene);
+  const sim_world::PoseAtTime still = [](std::int64_t) { return sim_world::Pose{}; };
+  std::optional<lidar::PointCloud> first;
+  lidar::ScannerConfig config;
+  config.model = rig.model;
+  config.calibration = rig.calibration;
+  lidar::LidarScanner scanner(config, [&](lidar::PointCloud&& cloud) {
+    if (!first) first = std::move(cloud);
+  });
+  const double period_ns = 1e9 / renderer.packets_per_second();
+  const int packets = static_cast<int>(2.2 * renderer.packets_per_second() * 60 / rig.rpm);
+  std::array<std::uint8_t, lidar::kDataPacketBytes> packet{};
+  for (int i = 0; i < packets && !first; ++i) {
+    const auto t = start_ns + static_cast<std::int64_t>(i * period_ns);
+    renderer.data_packet(t, caster, still, packet);
+    scanner.on_data_packet(packet, t);
+  }
+  std::vector<Eigen::Vector3f> out;
+  if (!first) return out;
+  out.reserve(first->points.size());
+  for (const lidar::LidarPoint& p : first->points) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+// A street: a parked car, two pedestrians and a pole on flat ground.
+inline sim_world::Scene street_scene() {
+  using namespace sim_world;
+  Scene s;
+  s.boxes.push_back(
+      {Pose::from_xyz_rpy({12, 4, 0.75}, 0, 0, 0.3), {2.25, 0.9, 0.75}, materials::kCarPaint});
+  s.cylinders.push_back({{8, -2}, 0.25, 0, 1.75, materials::kClothing});
+  s.cylinders.push_back({{22, -9}, 0.25, 0, 1.75, materials::kClothing});
+  s.cylinders.push_back({{16, 7}, 0.1, 0, 3.0, materials::kMetal});
+  return s;
+}
+
+}  // namespace zeus::reference::testing
