@@ -49,7 +49,7 @@ inline sim_world::Scene street_scene() {
   s.boxes.push_back(
       {Pose::from_xyz_rpy({12, 4, 0.75}, 0, 0, 0.3), {2.25, 0.9, 0.75}, materials::kCarPaint});
   s.cylinders.push_back({{8, -2}, 0.25, 0, 1.75, materials::kClothing});
-  s.cylinders.push_back({{22, -9}, 0.25, 0, 1.75, materials::kClothing});
+  s.cylinders.push_back({{15, -7}, 0.25, 0, 1.75, materials::kClothing});
   s.cylinders.push_back({{16, 7}, 0.1, 0, 3.0, materials::kMetal});
   return s;
 }

@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "zeus/reference/control/nmpc.hpp"
 #include "zeus/reference/control/timed_reference.hpp"
@@ -205,10 +203,6 @@ TEST(VelocityPlannerWithNmpc, StopsZeroToThirtyCentimetresBeforeTheLine) {
           bicycle_step<double>(as_array(x), {applied.accel, applied.steer}, mc.wheelbase_m, mc.dt));
       // The model's speed floor: a standing car does not roll backwards under braking.
       if (x.speed < 0) x.speed = 0;
-      if (std::getenv("ZEUS_TRACE_STOP"))
-        std::printf("t %.1f x %.3f v %.3f a %.3f plan_end %.3f ref_v1 %.3f ref_s20 %.3f stop %s\n",
-                    t, x.x, x.speed, applied.accel, plan.stop_target_s, problem.reference[0].speed,
-                    problem.reference.back().x, to_string(plan.stop->kind));
     }
     EXPECT_LT(x.speed, 0.05);
     EXPECT_LE(x.x, line);
