@@ -23,9 +23,9 @@ sim_world::LidarRig hdl32() {
 
 struct Object {
   Eigen::Vector2d centre;
-  double radius;  // a visible side's centroid lies within this of the centre
+  double radius;  // a visible side's centroid lies within this of the centre (the car: its rear)
 };
-const std::vector<Object> kObjects{{{12, 4}, 2.0}, {{8, -2}, 0.5}, {{15, -7}, 0.5}, {{16, 7}, 0.5}};
+const std::vector<Object> kObjects{{{12, 4}, 2.5}, {{8, -2}, 0.5}, {{15, -7}, 0.5}, {{16, 7}, 0.5}};
 
 // Exactly one cluster near each object, and no other clusters.
 void expect_one_cluster_per_object(const PerceptionResult& r, const char* who) {
