@@ -17,8 +17,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # PCL's config is chatty and slow; ask only for what we use: point types (the LIDAR's PCL
 # conversion), PCD reading, k-d search and plane/cluster segmentation (the calibration's board
-# search).
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation)
+# search; the reference autonomy's plain-PCL baseline: crop box, RANSAC plane, clusters).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation filters sample_consensus)
 find_package(CycloneDDS REQUIRED)
 find_package(Ceres REQUIRED)
 
@@ -39,6 +39,8 @@ if(ZEUS_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+# Ipopt (coinor-libipopt-dev): the reference NLP solver the autonomy's MPC is checked against.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # expat: the LIDAR driver reads Velodyne db.xml calibrations with it.
 find_package(EXPAT REQUIRED)

@@ -3,3 +3,5 @@
 add_subdirectory(client)
 add_subdirectory(zeusctl)
 add_subdirectory(bench)
+# reference/ is the reference autonomy's pipeline: pure libraries, one per stage.
+add_subdirectory(reference)

@@ -1,0 +1,1 @@
+# Localisation comes with the process that fuses GNSS and odometry.
