@@ -5,6 +5,7 @@ zeus_library(NAME zeus_sim_vehicle
     src/vehicle_model.cpp
     src/dbw_ecu.cpp
     src/simulator.cpp
+    src/control_server.cpp
   PUBLIC_LIBS zeus_vehicle zeus_hal_can nlohmann_json::nlohmann_json
   PRIVATE_LIBS fmt::fmt)
 

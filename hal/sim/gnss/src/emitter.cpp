@@ -37,7 +37,62 @@ double course_deg(const TrajectoryPoint& p) {
   return c < 0 ? c + 360.0 : c;
 }
 
+int gga_quality(FixKind kind) {
+  switch (kind) {
+    case FixKind::kNone: return 0;
+    case FixKind::kSingle: return 1;
+    case FixKind::kFloat: return 5;
+    case FixKind::kRtkFixed: return 4;
+  }
+  return 0;
+}
+
+// NMEA 2.3 mode indicator: N none, A autonomous, F float RTK, R fixed RTK.
+char nmea_mode(FixKind kind) {
+  switch (kind) {
+    case FixKind::kNone: return 'N';
+    case FixKind::kSingle: return 'A';
+    case FixKind::kFloat: return 'F';
+    case FixKind::kRtkFixed: return 'R';
+  }
+  return 'N';
+}
+
+constexpr std::uint32_t kSolInsufficientObs = 1;  // OEM7 solution status INSUFFICIENT_OBS
+
+// INSPVAX position types: NONE 0, INS_PSRSP 53, INS_RTKFLOAT 55, INS_RTKFIXED 56.
+std::uint32_t ins_pos_type(FixKind kind) {
+  switch (kind) {
+    case FixKind::kNone: return 0;
+    case FixKind::kSingle: return 53;
+    case FixKind::kFloat: return 55;
+    case FixKind::kRtkFixed: return 56;
+  }
+  return 0;
+}
+
+// OEM7 position/velocity types: NONE 0, SINGLE 16, NARROW_FLOAT 34, NARROW_INT 50.
+std::uint32_t oem7_pos_type(FixKind kind) {
+  switch (kind) {
+    case FixKind::kNone: return 0;
+    case FixKind::kSingle: return 16;
+    case FixKind::kFloat: return 34;
+    case FixKind::kRtkFixed: return 50;
+  }
+  return 0;
+}
+
 }  // namespace
+
+const char* to_string(FixKind kind) {
+  switch (kind) {
+    case FixKind::kNone: return "none";
+    case FixKind::kSingle: return "single";
+    case FixKind::kFloat: return "float";
+    case FixKind::kRtkFixed: return "rtk_fixed";
+  }
+  return "?";
+}
 
 WireProtocol parse_protocol(const std::string& text) {
   if (text == "nmea") return WireProtocol::kNmea;
@@ -47,10 +102,18 @@ WireProtocol parse_protocol(const std::string& text) {
 }
 
 std::vector<std::uint8_t> Emitter::epoch(const TrajectoryPoint& p, std::int64_t utc_ns) {
-  return options_.protocol == WireProtocol::kNmea ? nmea(p, utc_ns) : oem7(p, utc_ns);
+  return epoch(p, utc_ns,
+               {FixKind::kRtkFixed, options_.sigma_m, options_.satellites, options_.hdop});
 }
 
-std::vector<std::uint8_t> Emitter::nmea(const TrajectoryPoint& p, std::int64_t utc_ns) const {
+std::vector<std::uint8_t> Emitter::epoch(const TrajectoryPoint& p, std::int64_t utc_ns,
+                                         const Solution& solution) {
+  return options_.protocol == WireProtocol::kNmea ? nmea(p, utc_ns, solution)
+                                                  : oem7(p, utc_ns, solution);
+}
+
+std::vector<std::uint8_t> Emitter::nmea(const TrajectoryPoint& p, std::int64_t utc_ns,
+                                        const Solution& s) const {
   namespace n = gnss::nmea;
   const n::Utc utc{utc_ns % kDayNs};
   const n::Date date = civil_from_days(utc_ns / kDayNs);
@@ -58,51 +121,62 @@ std::vector<std::uint8_t> Emitter::nmea(const TrajectoryPoint& p, std::int64_t u
   std::vector<std::uint8_t> out;
   auto put = [&](n::Body body) { append(out, n::encode({options_.talker, std::move(body)})); };
 
+  const bool fix = s.kind != FixKind::kNone;
   n::Gga gga;
   gga.utc = utc;
-  gga.lat_deg = p.lat_deg;
-  gga.lon_deg = p.lon_deg;
-  gga.quality = 4;
-  gga.satellites = options_.satellites;
-  gga.hdop = options_.hdop;
-  gga.alt_msl_m = p.alt_hae_m - kGeoidSepM;
-  gga.geoid_sep_m = kGeoidSepM;
+  if (fix) {
+    gga.lat_deg = p.lat_deg;
+    gga.lon_deg = p.lon_deg;
+    gga.alt_msl_m = p.alt_hae_m - kGeoidSepM;
+    gga.geoid_sep_m = kGeoidSepM;
+    gga.hdop = s.hdop;
+  }
+  gga.quality = gga_quality(s.kind);
+  gga.satellites = fix ? s.satellites : 0;
   put(gga);
   n::Gsa gsa;
   gsa.selection = 'A';
-  gsa.fix_mode = 3;
-  for (int prn = 1; prn <= std::min(options_.satellites, 12); ++prn) gsa.prns.push_back(prn);
-  gsa.pdop = options_.hdop * 1.5;
-  gsa.hdop = options_.hdop;
-  gsa.vdop = options_.hdop * 1.1;
+  gsa.fix_mode = fix ? 3 : 1;
+  if (fix) {
+    for (int prn = 1; prn <= std::min(s.satellites, 12); ++prn) gsa.prns.push_back(prn);
+    gsa.pdop = s.hdop * 1.5;
+    gsa.hdop = s.hdop;
+    gsa.vdop = s.hdop * 1.1;
+  }
   put(gsa);
-  n::Gst gst;
-  gst.utc = utc;
-  gst.rms_m = options_.sigma_m;
-  gst.major_m = options_.sigma_m;
-  gst.minor_m = options_.sigma_m;
-  gst.orientation_deg = 0;
-  gst.lat_sigma_m = options_.sigma_m;
-  gst.lon_sigma_m = options_.sigma_m;
-  gst.alt_sigma_m = 2 * options_.sigma_m;
-  put(gst);
+  if (fix) {
+    n::Gst gst;
+    gst.utc = utc;
+    gst.rms_m = s.sigma_m;
+    gst.major_m = s.sigma_m;
+    gst.minor_m = s.sigma_m;
+    gst.orientation_deg = 0;
+    gst.lat_sigma_m = s.sigma_m;
+    gst.lon_sigma_m = s.sigma_m;
+    gst.alt_sigma_m = 2 * s.sigma_m;
+    put(gst);
+  }
   n::Rmc rmc;
   rmc.utc = utc;
-  rmc.active = true;
-  rmc.lat_deg = p.lat_deg;
-  rmc.lon_deg = p.lon_deg;
-  rmc.speed_knots = speed * kMpsToKnots;
-  rmc.course_deg = course_deg(p);
+  rmc.active = fix;
+  if (fix) {
+    rmc.lat_deg = p.lat_deg;
+    rmc.lon_deg = p.lon_deg;
+    rmc.speed_knots = speed * kMpsToKnots;
+    rmc.course_deg = course_deg(p);
+  }
   rmc.date = date;
-  rmc.mode = 'R';
+  rmc.mode = nmea_mode(s.kind);
   put(rmc);
-  n::Vtg vtg;
-  vtg.course_true_deg = course_deg(p);
-  vtg.speed_knots = speed * kMpsToKnots;
-  vtg.speed_kmh = speed * 3.6;
-  vtg.mode = 'R';
-  put(vtg);
-  put(n::Hdt{p.heading_rad * kRadToDeg});
+  if (fix) {
+    n::Vtg vtg;
+    vtg.course_true_deg = course_deg(p);
+    vtg.speed_knots = speed * kMpsToKnots;
+    vtg.speed_kmh = speed * 3.6;
+    vtg.mode = nmea_mode(s.kind);
+    put(vtg);
+    put(n::Hdt{p.heading_rad * kRadToDeg});
+  }
   n::Zda zda;
   zda.utc = utc;
   zda.date = date;
@@ -110,7 +184,8 @@ std::vector<std::uint8_t> Emitter::nmea(const TrajectoryPoint& p, std::int64_t u
   return out;
 }
 
-std::vector<std::uint8_t> Emitter::oem7(const TrajectoryPoint& p, std::int64_t utc_ns) {
+std::vector<std::uint8_t> Emitter::oem7(const TrajectoryPoint& p, std::int64_t utc_ns,
+                                        const Solution& s) {
   namespace o = gnss::oem7;
   // GPS time of this epoch.
   constexpr std::int64_t kGpsEpochNs = 3657LL * kDayNs;
@@ -133,12 +208,14 @@ std::vector<std::uint8_t> Emitter::oem7(const TrajectoryPoint& p, std::int64_t u
       append(out, short_header ? o::encode_short_binary(m) : o::encode_binary(m));
     }
   };
-  const auto sigma = static_cast<float>(options_.sigma_m);
+  const auto sigma = static_cast<float>(s.sigma_m);
+  const bool fix = s.kind != FixKind::kNone;
   const double speed = std::hypot(p.east_mps, p.north_mps);
   const double alt_msl = p.alt_hae_m - kGeoidSepM;
 
   o::BestPos pos;
-  pos.pos_type = 50;  // NARROW_INT
+  if (!fix) pos.sol_status = kSolInsufficientObs;
+  pos.pos_type = oem7_pos_type(s.kind);
   pos.lat_deg = p.lat_deg;
   pos.lon_deg = p.lon_deg;
   pos.height_msl_m = alt_msl;
@@ -147,23 +224,24 @@ std::vector<std::uint8_t> Emitter::oem7(const TrajectoryPoint& p, std::int64_t u
   pos.lon_sigma_m = sigma;
   pos.height_sigma_m = 2 * sigma;
   pos.station = {'0', 0, 0, 0};
-  pos.svs = static_cast<std::uint8_t>(options_.satellites);
-  pos.soln_svs = static_cast<std::uint8_t>(options_.satellites);
+  pos.svs = static_cast<std::uint8_t>(s.satellites);
+  pos.soln_svs = static_cast<std::uint8_t>(fix ? s.satellites : 0);
   pos.soln_l1_svs = pos.soln_svs;
   pos.soln_multi_svs = pos.soln_svs;
   put(pos);
   o::BestVel vel;
-  vel.vel_type = 50;
+  if (!fix) vel.sol_status = kSolInsufficientObs;
+  vel.vel_type = oem7_pos_type(s.kind);
   vel.latency_s = 0.02F;
   vel.horizontal_speed_mps = speed;
   vel.track_ground_deg = course_deg(p);
   vel.vertical_speed_mps = p.up_mps;
   put(vel);
   o::Psrdop2 dop;
-  dop.gdop = static_cast<float>(options_.hdop * 1.8);
-  dop.pdop = static_cast<float>(options_.hdop * 1.5);
-  dop.hdop = static_cast<float>(options_.hdop);
-  dop.vdop = static_cast<float>(options_.hdop * 1.1);
+  dop.gdop = static_cast<float>(s.hdop * 1.8);
+  dop.pdop = static_cast<float>(s.hdop * 1.5);
+  dop.hdop = static_cast<float>(s.hdop);
+  dop.vdop = static_cast<float>(s.hdop * 1.1);
   dop.systems = {{0, 0.6F}, {1, 0.7F}};
   put(dop);
   o::Heading2 hdg;
@@ -175,6 +253,7 @@ std::vector<std::uint8_t> Emitter::oem7(const TrajectoryPoint& p, std::int64_t u
   hdg.soln_svs = pos.svs;
   put(hdg);
   o::Inspvax ins;
+  ins.pos_type = ins_pos_type(s.kind);
   ins.lat_deg = p.lat_deg;
   ins.lon_deg = p.lon_deg;
   ins.height_msl_m = alt_msl;

@@ -21,82 +21,20 @@
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/sim_vehicle/control_server.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/vehicle/profile.hpp"
 
 namespace {
 
 using nlohmann::json;
+using zeus::sim_vehicle::ControlServer;
+using zeus::sim_vehicle::read_available;
 using zeus::sim_vehicle::Simulator;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) {
   g_stop = true;
-}
-
-struct Client {
-  int fd = -1;
-  std::string buffer;
-};
-
-// A listening UNIX stream socket; each client sends JSON lines and gets one line per request.
-class ControlServer {
- public:
-  explicit ControlServer(const std::string& path) : path_(path) {
-    if (path.size() >= sizeof(sockaddr_un::sun_path)) {
-      throw std::runtime_error("--control path too long (max 107 bytes): " + path);
-    }
-    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw std::runtime_error("socket(AF_UNIX): " + std::string(strerror(errno)));
-    ::unlink(path.c_str());
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 ||
-        ::listen(fd_, 8) != 0) {
-      const std::string why = strerror(errno);
-      ::close(fd_);
-      throw std::runtime_error("cannot listen on " + path + ": " + why);
-    }
-  }
-  ~ControlServer() {
-    for (auto& c : clients_) ::close(c.fd);
-    if (fd_ >= 0) ::close(fd_);
-    ::unlink(path_.c_str());
-  }
-  ControlServer(const ControlServer&) = delete;
-  ControlServer& operator=(const ControlServer&) = delete;
-
-  int fd() const { return fd_; }
-  std::vector<Client>& clients() { return clients_; }
-
-  void accept_clients() {
-    for (;;) {
-      const int c = ::accept4(fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-      if (c < 0) return;
-      clients_.push_back({c, {}});
-    }
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-  std::vector<Client> clients_;
-};
-
-void write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const auto n = ::write(fd, text.data() + done, text.size() - done);
-    if (n > 0) {
-      done += static_cast<std::size_t>(n);
-    } else if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
-      pollfd p{fd, POLLOUT, 0};
-      ::poll(&p, 1, 100);
-    } else {
-      return;  // client went away: nothing to tell it
-    }
-  }
 }
 
 struct App {
@@ -156,32 +94,13 @@ struct App {
     return sim.handle(request, now_ns).dump();
   }
 
-  // Splits buffered input into lines; answers each on reply_fd.
+  // Answers each complete line in buffer on reply_fd.
   void consume(std::string& buffer, int reply_fd, std::int64_t now_ns) {
-    std::size_t pos;
-    while ((pos = buffer.find('\n')) != std::string::npos) {
-      const auto line = buffer.substr(0, pos);
-      buffer.erase(0, pos + 1);
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      write_all(reply_fd, handle_line(line, lockstep ? sim.now_ns() : now_ns) + "\n");
-    }
-    if (buffer.size() > 65536) buffer.clear();  // a line that long is garbage
+    zeus::sim_vehicle::answer_lines(buffer, reply_fd, [&](const std::string& line) {
+      return handle_line(line, lockstep ? sim.now_ns() : now_ns);
+    });
   }
 };
-
-// Reads what is available; false on EOF/error.
-bool read_some(int fd, std::string& buffer) {
-  char chunk[4096];
-  for (;;) {
-    const auto n = ::read(fd, chunk, sizeof(chunk));
-    if (n > 0) {
-      buffer.append(chunk, static_cast<std::size_t>(n));
-      continue;
-    }
-    if (n == 0) return false;
-    return errno == EAGAIN || errno == EINTR;
-  }
-}
 
 }  // namespace
 
@@ -311,7 +230,7 @@ int main(int argc, char** argv) {
       control->accept_clients();
       auto& clients = control->clients();
       for (std::size_t i = 0; i < clients.size();) {
-        const bool alive = read_some(clients[i].fd, clients[i].buffer);
+        const bool alive = read_available(clients[i].fd, clients[i].buffer);
         app.consume(clients[i].buffer, clients[i].fd, now);
         if (!alive) {
           ::close(clients[i].fd);
@@ -322,7 +241,7 @@ int main(int argc, char** argv) {
       }
     }
     if (stdin_control) {
-      if (!read_some(0, stdin_buffer)) stdin_control = false;
+      if (!read_available(0, stdin_buffer)) stdin_control = false;
       app.consume(stdin_buffer, 1, now);
     }
     if (!lockstep && now >= next_tick_ns) {

@@ -126,14 +126,14 @@ Actor Actor::pedestrian(std::string name, std::vector<Vec2> path, double speed_m
           ActorShape::kCylinder,
           {0.5, 0.5, 1.75},
           materials::kClothing,
-          {std::move(path), speed_mps, 0, 0, false}};
+          {std::move(path), speed_mps, 0, 0, false, 0}};
 }
 Actor Actor::car(std::string name, std::vector<Vec2> path, double speed_mps) {
   return {std::move(name),
           ActorShape::kBox,
           {4.5, 1.8, 1.5},
           materials::kCarPaint,
-          {std::move(path), speed_mps, 0, 0, false}};
+          {std::move(path), speed_mps, 0, 0, false, 0}};
 }
 Actor Actor::deer(std::string name, std::vector<Vec2> path, double speed_mps,
                   double trigger_distance_m) {
@@ -141,7 +141,7 @@ Actor Actor::deer(std::string name, std::vector<Vec2> path, double speed_mps,
           ActorShape::kBox,
           {1.6, 0.4, 1.3},
           materials::kFur,
-          {std::move(path), speed_mps, 0, trigger_distance_m, false}};
+          {std::move(path), speed_mps, 0, trigger_distance_m, false, 0}};
 }
 
 World::World(Map map) : map_(std::move(map)) {
@@ -175,6 +175,7 @@ ActorState World::actor_state(std::size_t index, double t_s) const {
   ActorState state;
   if (m.path.empty()) return state;
   state.position = m.path.front();
+  state.yaw = m.standing_yaw_rad;
   if (m.path.size() >= 2) {
     const Vec2 d = m.path[1] - m.path[0];
     state.yaw = std::atan2(d.y, d.x);

@@ -33,6 +33,9 @@ using Request = zeus_msgs_msg_dds__Request_;
 using Reply = zeus_msgs_msg_dds__Reply_;
 using Heartbeat = zeus_msgs_msg_dds__Heartbeat_;
 using GnssHeading = zeus_msgs_msg_dds__GnssHeading_;
+using GroundTruth = zeus_msgs_msg_dds__GroundTruth_;
+using GroundTruthActor = zeus_msgs_msg_dds__GroundTruthActor_;
+using GroundTruthLight = zeus_msgs_msg_dds__GroundTruthLight_;
 
 // Command.gear: keep the current gear (the other codes are Gear_Constants).
 inline constexpr std::uint8_t kGearUnchanged = zeus_msgs_msg_Command_Constants_GEAR_UNCHANGED;
@@ -60,6 +63,7 @@ ZEUS_INTERFACE_TYPE(Request, zeus_msgs_msg_dds__Request_);
 ZEUS_INTERFACE_TYPE(Reply, zeus_msgs_msg_dds__Reply_);
 ZEUS_INTERFACE_TYPE(Heartbeat, zeus_msgs_msg_dds__Heartbeat_);
 ZEUS_INTERFACE_TYPE(GnssHeading, zeus_msgs_msg_dds__GnssHeading_);
+ZEUS_INTERFACE_TYPE(GroundTruth, zeus_msgs_msg_dds__GroundTruth_);
 
 #undef ZEUS_INTERFACE_TYPE
 

@@ -13,6 +13,8 @@ inline constexpr const char* kCommand = "rt/zeus/command";
 inline constexpr const char* kRequest = "rt/zeus/request";
 inline constexpr const char* kReply = "rt/zeus/reply";
 inline constexpr const char* kHeartbeat = "rt/zeus/heartbeat";
+// The world simulator's ground truth, for evaluation only: never an input for driving.
+inline constexpr const char* kEvalGroundTruth = "rt/zeus/eval/ground_truth";
 
 // Device names follow ROS name rules ([a-z][a-z0-9_]*); anything else throws
 // std::invalid_argument naming the value.

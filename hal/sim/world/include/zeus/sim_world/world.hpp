@@ -30,6 +30,7 @@ struct PathMotion {
   double start_s = 0;
   double trigger_distance_m = 0;
   bool loop = false;
+  double standing_yaw_rad = 0;  // heading when the path is one point
 };
 
 struct Actor {

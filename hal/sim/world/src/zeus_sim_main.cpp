@@ -1,0 +1,423 @@
+// zeus-sim: one world behind every simulated device. The world moves the ego car (the by-wire
+// ECU and vehicle model of zeus-vehicle-sim, on a CAN bus), and the LIDAR, camera and GNSS
+// report that world at the car's true pose on their real wire formats and ports, so zeusd's
+// drivers run unchanged. Command line and clocks: docs/sim.md ("zeus-sim command line and
+// scenario file").
+#include <poll.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "ground_truth.hpp"
+#include "zeus/can/open_bus.hpp"
+#include "zeus/hal/clock.hpp"
+#include "zeus/hal/config_error.hpp"
+#include "zeus/io/byte_stream.hpp"
+#include "zeus/io/udp_socket.hpp"
+#include "zeus/lidar/calibration.hpp"
+#include "zeus/sim_camera/mjpeg_server.hpp"
+#include "zeus/sim_vehicle/control_server.hpp"
+#include "zeus/sim_world/sensor_suite.hpp"
+#include "zeus/sim_world/session.hpp"
+#include "zeus/vehicle/profile.hpp"
+
+namespace {
+
+using namespace zeus;
+using nlohmann::json;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
+
+// 2026-01-01T00:00:00Z: the UTC of t = 0 in lockstep, so stamps do not depend on the host.
+constexpr std::int64_t kLockstepUtcNs = 1'767'225'600'000'000'000;
+
+bool is_loopback(const io::UdpEndpoint& endpoint) {
+  return (ntohl(endpoint.address.sin_addr.s_addr) >> 24) == 127;
+}
+
+struct Options {
+  std::string scenario, bus, profile = "zeus_dbw", dbc, rig, gnss = "tcp-listen:127.0.0.1:5017";
+  std::string gnss_protocol = "nmea", lidar_data = "127.0.0.1:2368",
+              lidar_position = "127.0.0.1:8308", camera_port = "8090", control, clock = "realtime";
+  std::string judge_json, log_level = "info";
+  double gnss_rate_hz = 10, step_ms = 10, duration_s = 0, ecu_timeout_ms = 200;
+  std::optional<std::uint64_t> seed;
+  bool ground_truth = false;
+};
+
+// The devices' outputs: where each stream's bytes go.
+struct Outputs {
+  std::unique_ptr<io::ByteStream> gnss;
+  std::optional<io::UdpSocket> udp;
+  std::optional<io::UdpEndpoint> lidar_data, lidar_position;
+  std::unique_ptr<sim_camera::MjpegServer> camera;
+};
+
+class Runner {
+ public:
+  Runner(const Options& options, sim_world::Session& session, const sim_world::SensorRig& rig,
+         can::CanBus& bus, Outputs& outputs, std::int64_t utc_base_ns)
+      : options_(options),
+        session_(session),
+        bus_(bus),
+        out_(outputs),
+        lidar_(rig.lidar, utc_base_ns),
+        camera_(rig.camera),
+        gnss_(session.map(), rig, session.scenario().noise.gnss,
+              options.seed.value_or(session.scenario().seed), gnss_options(options), utc_base_ns) {}
+
+  static sim_world::GnssStreamOptions gnss_options(const Options& o) {
+    sim_world::GnssStreamOptions g;
+    g.emitter.protocol = gnss_sim::parse_protocol(o.gnss_protocol);
+    g.rate_hz = o.gnss_rate_hz;
+    return g;
+  }
+
+  // The car and the bus up to t_ns: frames received act now, reports due are sent.
+  void vehicle_until(std::int64_t t_ns) {
+    while (auto frame = bus_.receive(std::chrono::nanoseconds(0))) session_.on_frame(*frame);
+    frames_.clear();
+    session_.advance(t_ns, frames_);
+    for (const auto& frame : frames_) {
+      const auto r = bus_.send(frame);
+      if (r != can::SendResult::kSent && r != can::SendResult::kQueued && send_failures_++ == 0)
+        spdlog::warn("CAN send failed ({}): {}", can::to_string(r), bus_.last_error());
+    }
+  }
+
+  void lidar_until(std::int64_t t_ns) {
+    if (!out_.lidar_data) return;
+    const bool stopped = session_.faults_at(t_ns).lidar_stopped;
+    lidar_.run_until(
+        session_, t_ns, stopped,
+        [&](std::span<const std::uint8_t> b) { out_.udp->send_to(b, *out_.lidar_data); },
+        out_.lidar_position ? sim_world::ByteSink([&](std::span<const std::uint8_t> b) {
+          out_.udp->send_to(b, *out_.lidar_position);
+        })
+                            : sim_world::ByteSink());
+  }
+
+  void camera_until(std::int64_t t_ns) {
+    if (!out_.camera) return;
+    out_.camera->accept_viewers(0);
+    camera_.run_until(session_, t_ns, session_.faults_at(t_ns).camera_stopped,
+                      [&](std::span<const std::uint8_t> jpeg) { out_.camera->send_frame(jpeg); });
+  }
+
+  void gnss_until(std::int64_t t_ns) {
+    if (!out_.gnss) return;
+    std::vector<std::uint8_t> sink(4096);
+    while (out_.gnss->read(sink).bytes > 0) {  // accept clients, discard what they send
+    }
+    gnss_.run_until(session_, t_ns, [&](std::span<const std::uint8_t> b) { out_.gnss->write(b); });
+  }
+
+  // Everything up to t_ns, in one thread (lockstep).
+  void all_until(std::int64_t t_ns) {
+    vehicle_until(t_ns);
+    gnss_until(t_ns);
+    lidar_until(t_ns);
+    camera_until(t_ns);
+  }
+
+  std::string handle_line(const std::string& line, bool lockstep, bool& quit) {
+    json request;
+    try {
+      request = json::parse(line);
+    } catch (const json::parse_error& e) {
+      return json{{"ok", false}, {"error", std::string("not JSON: ") + e.what()}}.dump();
+    }
+    const std::string cmd = request.is_object() ? request.value("cmd", "") : "";
+    if (cmd == "quit") {
+      quit = true;
+      return json{{"ok", true}}.dump();
+    }
+    if (cmd == "judge") {
+      return json{{"ok", true}, {"judge", json::parse(sim_world::to_json(session_.judge_result()))}}
+          .dump();
+    }
+    if (cmd == "step") {
+      if (!lockstep) return json{{"ok", false}, {"error", "'step' needs --clock lockstep"}}.dump();
+      const double dt_ms = request.value("dt_ms", options_.step_ms);
+      if (!(dt_ms > 0.0 && dt_ms <= 60'000.0))
+        return json{{"ok", false}, {"error", "'dt_ms' must be in (0, 60000]"}}.dump();
+      const std::int64_t end = session_.now_ns() + static_cast<std::int64_t>(dt_ms * 1e6);
+      const auto step_ns = static_cast<std::int64_t>(options_.step_ms * 1e6);
+      while (session_.now_ns() < end) all_until(std::min(end, session_.now_ns() + step_ns));
+      return json{{"ok", true}, {"state", session_.state_json()}}.dump();
+    }
+    if (cmd == "state") return json{{"ok", true}, {"state", session_.state_json()}}.dump();
+    return session_.handle(request).dump();
+  }
+
+  std::uint64_t lidar_packets() const { return lidar_.packets(); }
+  std::uint64_t camera_frames() const { return camera_.frames(); }
+  std::uint64_t gnss_epochs() const { return gnss_.epochs(); }
+
+ private:
+  const Options& options_;
+  sim_world::Session& session_;
+  can::CanBus& bus_;
+  Outputs& out_;
+  sim_world::LidarStream lidar_;
+  sim_world::CameraStream camera_;
+  sim_world::GnssStream gnss_;
+  std::vector<dbc::CanFrame> frames_;
+  std::uint64_t send_failures_ = 0;
+};
+
+int run(const Options& options) {
+  // Inputs first: every problem with them is reported before anything is opened.
+  const sim_world::Scenario scenario = sim_world::load_scenario(options.scenario);
+  sim_world::Map map = sim_world::scenario_map(scenario);
+  sim_world::SensorRig rig = !options.rig.empty() ? sim_world::load_rig(options.rig)
+                             : scenario.rig_path  ? sim_world::load_rig(*scenario.rig_path)
+                                                  : sim_world::default_rig();
+  const std::uint64_t seed = options.seed.value_or(scenario.seed);
+  rig.lidar.seed = seed;
+  rig.lidar.noise = {scenario.noise.lidar_range_sigma_m, scenario.noise.lidar_dropout};
+  rig.camera.rig.seed = seed;
+  rig.camera.rig.noise_sigma = scenario.noise.camera_sigma;
+
+  std::filesystem::path profile_path = options.profile;
+  if (options.profile.find('/') == std::string::npos && profile_path.extension() != ".yaml")
+    profile_path = vehicle::shipped_profile(options.profile);
+  vehicle::LoadOptions load_options;
+  if (!options.dbc.empty()) load_options.dbc_override = options.dbc;
+  auto loaded = vehicle::load_profile(profile_path, load_options);
+  if (!loaded) throw std::invalid_argument(loaded.error_message());
+  const vehicle::Profile profile = std::move(loaded).value();
+
+  sim_vehicle::SimOptions sim_options;
+  sim_options.ecu.command_timeout_ns = static_cast<std::int64_t>(options.ecu_timeout_ms * 1e6);
+  sim_options.ecu.override_steer_torque_nm = profile.ecu.override_steer_torque_nm;
+  sim_world::Session session(scenario, map, profile, sim_options);
+
+  const bool lockstep = options.clock == "lockstep";
+  auto bus = can::open_bus(options.bus);
+  Outputs outputs;
+  if (options.gnss != "none") {
+    if (!options.gnss.starts_with("tcp-listen:") && !options.gnss.starts_with("pty:"))
+      throw std::invalid_argument("--gnss '" + options.gnss +
+                                  "' must be tcp-listen:HOST:PORT, pty:[LINK] or none");
+    outputs.gnss = io::open_stream(options.gnss);
+  }
+  if (options.lidar_data != "none") {
+    outputs.lidar_data = io::UdpEndpoint::parse(options.lidar_data);
+    if (options.lidar_position != "none")
+      outputs.lidar_position = io::UdpEndpoint::parse(options.lidar_position);
+    if (!is_loopback(*outputs.lidar_data) ||
+        (outputs.lidar_position && !is_loopback(*outputs.lidar_position)))
+      throw std::invalid_argument("the LIDAR only sends to 127.0.0.0/8 (bench safety)");
+    outputs.udp = io::UdpSocket::bind("127.0.0.1:0");
+  }
+  if (options.camera_port != "none") {
+    int port = 0;
+    try {
+      port = std::stoi(options.camera_port);
+    } catch (const std::exception&) {
+      port = -1;
+    }
+    if (port < 0 || port > 65535)
+      throw std::invalid_argument("--camera-port '" + options.camera_port +
+                                  "' is not a port (0-65535) or none");
+    outputs.camera = std::make_unique<sim_camera::MjpegServer>(static_cast<std::uint16_t>(port));
+  }
+  std::unique_ptr<sim_vehicle::ControlServer> control;
+  if (!options.control.empty())
+    control = std::make_unique<sim_vehicle::ControlServer>(options.control);
+  std::unique_ptr<sim_world::GroundTruthPublisher> truth;
+  if (options.ground_truth) truth = std::make_unique<sim_world::GroundTruthPublisher>(map);
+
+  const std::int64_t utc_base = lockstep ? kLockstepUtcNs : hal::realtime_ns();
+  Runner runner(options, session, rig, *bus, outputs, utc_base);
+
+  // The endpoint lines let a supervisor use kernel-chosen ports.
+  if (outputs.gnss) std::printf("endpoint gnss %s\n", outputs.gnss->endpoint().c_str());
+  if (outputs.lidar_data)
+    std::printf("endpoint lidar %s %s\n", outputs.lidar_data->to_string().c_str(),
+                outputs.lidar_position ? outputs.lidar_position->to_string().c_str() : "none");
+  if (outputs.camera) std::printf("endpoint camera %s\n", outputs.camera->url().c_str());
+  if (control) std::printf("endpoint control %s\n", options.control.c_str());
+  std::printf("ready\n");
+  std::fflush(stdout);
+  spdlog::info("zeus-sim: scenario {}, map {}, profile {}, bus {}, {} clock, LIDAR {}, camera "
+               "{}x{} at {} Hz",
+               scenario.file.string(), scenario.map_path.string(), profile.name, bus->uri(),
+               options.clock, lidar::to_string(rig.lidar.model), rig.camera.rig.intrinsics.width,
+               rig.camera.rig.intrinsics.height, rig.camera.rate_hz);
+
+  const auto duration_ns = static_cast<std::int64_t>(options.duration_s * 1e9);
+  const auto wall_start = std::chrono::steady_clock::now();
+  bool quit = false;
+  auto serve_control = [&] {
+    if (!control) return;
+    control->serve([&](const std::string& line) { return runner.handle_line(line, lockstep, quit); });
+  };
+  auto publish_truth = [&] {
+    if (truth) truth->publish(session.truth());
+  };
+
+  if (lockstep) {
+    const auto step_ns = static_cast<std::int64_t>(options.step_ms * 1e6);
+    std::int64_t next_truth_ns = 0;
+    while (!g_stop && !quit && (duration_ns == 0 || session.now_ns() < duration_ns)) {
+      if (control) {
+        std::vector<pollfd> fds{{control->fd(), POLLIN, 0}};
+        for (const auto& c : control->clients()) fds.push_back({c.fd, POLLIN, 0});
+        ::poll(fds.data(), fds.size(), 20);
+        serve_control();
+      } else {
+        runner.all_until(session.now_ns() + step_ns);
+      }
+      if (truth && session.now_ns() >= next_truth_ns) {
+        publish_truth();
+        next_truth_ns = session.now_ns() + 100'000'000;
+      }
+    }
+  } else {
+    // Real time: the car and the bus on this thread at 1 kHz; the LIDAR and the camera render
+    // on their own threads so a slow frame never delays a CAN report.
+    const std::int64_t start = hal::monotonic_ns();
+    auto elapsed = [&] { return hal::monotonic_ns() - start; };
+    std::atomic<bool> done{false};
+    std::thread lidar_thread([&] {
+      while (!done) {
+        runner.lidar_until(elapsed());
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+    std::thread camera_thread([&] {
+      while (!done) {
+        runner.camera_until(elapsed());
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+    std::int64_t next_tick = 0, next_truth_ns = 0;
+    while (!g_stop && !quit && (duration_ns == 0 || elapsed() < duration_ns)) {
+      std::vector<pollfd> fds{{bus->fd(), POLLIN, 0}};
+      if (control) {
+        fds.push_back({control->fd(), POLLIN, 0});
+        for (const auto& c : control->clients()) fds.push_back({c.fd, POLLIN, 0});
+      }
+      const std::int64_t wait_ns = std::max<std::int64_t>(0, next_tick - elapsed());
+      const timespec timeout{static_cast<time_t>(wait_ns / 1'000'000'000),
+                             static_cast<long>(wait_ns % 1'000'000'000)};
+      ::ppoll(fds.data(), fds.size(), &timeout, nullptr);
+      serve_control();
+      const std::int64_t now = elapsed();
+      if (now >= next_tick) {
+        runner.vehicle_until(now);
+        runner.gnss_until(now);
+        next_tick += 1'000'000;
+        if (next_tick <= now) next_tick = now + 1'000'000;
+      }
+      if (truth && now >= next_truth_ns) {
+        publish_truth();
+        next_truth_ns = now + 100'000'000;
+      }
+    }
+    done = true;
+    lidar_thread.join();
+    camera_thread.join();
+  }
+
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double sim_s = static_cast<double>(session.now_ns()) * 1e-9;
+  const sim_world::JudgeResult result = session.judge_result();
+  std::fprintf(stderr, "%s", sim_world::summary_table(result).c_str());
+  std::fprintf(stderr,
+               "zeus-sim: %.2f s simulated in %.2f s (real-time factor %.2f); %llu LIDAR "
+               "packets, %llu camera frames, %llu GNSS epochs\n",
+               sim_s, wall_s, wall_s > 0 ? sim_s / wall_s : 0.0,
+               static_cast<unsigned long long>(runner.lidar_packets()),
+               static_cast<unsigned long long>(runner.camera_frames()),
+               static_cast<unsigned long long>(runner.gnss_epochs()));
+  if (!options.judge_json.empty()) {
+    std::ofstream out(options.judge_json, std::ios::trunc);
+    out << sim_world::to_json(result);
+    if (!out) throw std::runtime_error("cannot write --judge-json " + options.judge_json);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"zeus-sim: one simulated world behind the car, its LIDAR, camera and GNSS"};
+  Options o;
+  cli.add_option("--scenario", o.scenario, "scenario YAML (docs/sim.md)")->required();
+  cli.add_option("--bus", o.bus, "CAN bus URI (vbus:NAME, socketcan:IFACE)")->required();
+  cli.add_option("--profile", o.profile, "shipped profile name or a profile YAML path")
+      ->capture_default_str();
+  cli.add_option("--dbc", o.dbc, "DBC file to use instead of the profile's");
+  cli.add_option("--rig", o.rig, "sensor rig YAML (default: the scenario's, else built in)");
+  cli.add_option("--gnss", o.gnss, "tcp-listen:HOST:PORT (port 0 = any), pty:[LINK] or none")
+      ->capture_default_str();
+  cli.add_option("--gnss-protocol", o.gnss_protocol, "nmea | oem7-binary | oem7-ascii")
+      ->check(CLI::IsMember({"nmea", "oem7-binary", "oem7-ascii"}))
+      ->capture_default_str();
+  cli.add_option("--gnss-rate-hz", o.gnss_rate_hz, "GNSS epochs per second")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
+  cli.add_option("--lidar-data", o.lidar_data, "HOST:PORT on 127.0.0.0/8, or none")
+      ->capture_default_str();
+  cli.add_option("--lidar-position", o.lidar_position, "HOST:PORT on 127.0.0.0/8, or none")
+      ->capture_default_str();
+  cli.add_option("--camera-port", o.camera_port, "MJPEG over HTTP on 127.0.0.1 (0 = any), or none")
+      ->capture_default_str();
+  cli.add_option("--control", o.control, "UNIX socket for JSON-line control requests");
+  cli.add_option("--clock", o.clock, "realtime or lockstep")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->capture_default_str();
+  cli.add_option("--step-ms", o.step_ms, "lockstep step")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  cli.add_option("--seed", o.seed, "noise seed (default: the scenario's)");
+  cli.add_option("--duration", o.duration_s, "simulated seconds to run (0 = until signalled)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--ecu-timeout-ms", o.ecu_timeout_ms,
+                 "the ECU drops enable after this long without a valid command")
+      ->check(CLI::Range(10.0, 10000.0))
+      ->capture_default_str();
+  cli.add_option("--judge-json", o.judge_json, "write the judge's result here at the end");
+  cli.add_flag("--ground-truth", o.ground_truth,
+               "publish ground truth over DDS (evaluation only; domain ZEUS_DDS_DOMAIN)");
+  cli.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")
+      ->capture_default_str();
+  CLI11_PARSE(cli, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("zeus-sim"));
+  spdlog::set_level(spdlog::level::from_str(o.log_level));
+
+  struct sigaction stop {};
+  stop.sa_handler = on_signal;
+  sigaction(SIGINT, &stop, nullptr);
+  sigaction(SIGTERM, &stop, nullptr);
+  sigaction(SIGHUP, &stop, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+  try {
+    return run(o);
+  } catch (const hal::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const sim_world::MapError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}
