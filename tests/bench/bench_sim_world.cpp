@@ -6,7 +6,10 @@
 
 #include "zeus/sim_world/camera_renderer.hpp"
 #include "zeus/sim_world/lidar_renderer.hpp"
+#include "zeus/sim_world/sensor_suite.hpp"
+#include "zeus/sim_world/session.hpp"
 #include "zeus/sim_world/world.hpp"
+#include "zeus/vehicle/profile.hpp"
 
 namespace zeus::sim_world {
 namespace {
@@ -74,6 +77,52 @@ void BM_CameraFrame1280x720(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CameraFrame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// zeus-sim's work for one simulated second, in lockstep steps of 10 ms: the car (ECU, model,
+// CAN reports), the world and the judge, an HDL-64E at 10 Hz, a 1280x720 camera at 15 Hz
+// (rendered and JPEG-encoded) and 10 Hz NMEA, on one thread. real_time_factor = simulated
+// seconds per wall second (>= 1: the machine keeps up; with zeusd and a client beside it
+// they share the cores).
+void BM_RealTimeFactorHdl64Camera(benchmark::State& state) {
+  if (!std::filesystem::exists(kSztaki)) {
+    state.SkipWithError("shared corpus not present");
+    return;
+  }
+  const std::filesystem::path data = std::filesystem::path(ZEUS_SOURCE_DIR) / "hal/sim/world/data";
+  const Scenario scenario = load_scenario(data / "scenarios/default.yaml");
+  auto loaded = vehicle::load_profile(vehicle::shipped_profile("zeus_dbw"));
+  if (!loaded) {
+    state.SkipWithError(loaded.error_message().c_str());
+    return;
+  }
+  const vehicle::Profile car = std::move(loaded).value();
+  Session session(scenario, scenario_map(scenario), car, {});
+  session.handle({{"cmd", "override"}, {"accel_pedal_pct", 20}, {"duration_s", 0}});
+  const SensorRig rig = load_rig(data / "rigs/hdl64e_s2.yaml");
+  LidarStream lidar(rig.lidar, 0);
+  CameraStream camera(rig.camera);
+  GnssStream gnss(session.map(), rig, scenario.noise.gnss, 1, {}, 0);
+  std::uint64_t bytes = 0;
+  const ByteSink count = [&](std::span<const std::uint8_t> b) { bytes += b.size(); };
+  std::vector<dbc::CanFrame> frames;
+  for (auto _ : state) {
+    for (int step = 0; step < 100; ++step) {
+      const std::int64_t t = session.now_ns() + 10'000'000;
+      frames.clear();
+      session.advance(t, frames);
+      gnss.run_until(session, t, count);
+      lidar.run_until(session, t, false, count, count);
+      camera.run_until(session, t, false, count);
+    }
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(lidar.rays_cast()), benchmark::Counter::kIsRate);
+  state.counters["camera_frames"] = static_cast<double>(camera.frames());
+  state.counters["wire_MB"] = static_cast<double>(bytes) / 1e6;
+}
+BENCHMARK(BM_RealTimeFactorHdl64Camera)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace zeus::sim_world

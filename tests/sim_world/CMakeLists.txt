@@ -7,3 +7,8 @@ zeus_gtest(NAME zeus_sim_world_corpus_tests
   SOURCES lidar_corpus_test.cpp
   LIBS zeus_sim_world LABELS corpus)
 zeus_benchmark(NAME bench_sim_world SOURCES ../bench/bench_sim_world.cpp LIBS zeus_sim_world)
+# zeus-sim as a process: lockstep determinism, errors at their place.
+zeus_gtest(NAME zeus_sim_process_tests
+  SOURCES zeus_sim_process_test.cpp
+  LIBS zeus_itest_support LABELS integration TIMEOUT 300)
+add_dependencies(zeus_sim_process_tests zeus-sim)

@@ -107,8 +107,9 @@ TEST(SimWorldScenario, AMisCalibratedRigMovesTheCamera) {
                                   kData / "rigs/x.yaml");
   EXPECT_NEAR(bad.camera.rig.vehicle_from_camera.t.y, 0.1, 1e-9);  // x_cam = -y_vehicle
   try {
-    parse_rig("camera:\n  T_camera_lidar: [[1, 0, 0, 0], [0, 2, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n",
-              kData / "rigs/x.yaml");
+    parse_rig(
+        "camera:\n  T_camera_lidar: [[1, 0, 0, 0], [0, 2, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n",
+        kData / "rigs/x.yaml");
     ADD_FAILURE() << "a non-orthonormal rotation was accepted";
   } catch (const hal::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("camera.T_camera_lidar"), std::string::npos) << e.what();

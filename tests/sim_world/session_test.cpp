@@ -25,13 +25,14 @@ vehicle::Profile profile() {
 }
 
 Scenario pedal_drive(const std::string& extra = "") {
-  return parse_scenario("map: ../town.osm\nstart: {x: -80, y: -1.75, gear: drive}\n"
-                        "route: [[-80, -1.75], [-20, -1.75]]\n"
-                        "actors:\n  - {kind: box, name: kerb, position: [-68, -5.5]}\n"
-                        "faults:\n"
-                        "  - {t_s: 0, kind: driver_override, accel_pedal_pct: 40, duration_s: 2}\n" +
-                            extra,
-                        kData / "scenarios/pedal.yaml");
+  return parse_scenario(
+      "map: ../town.osm\nstart: {x: -80, y: -1.75, gear: drive}\n"
+      "route: [[-80, -1.75], [-20, -1.75]]\n"
+      "actors:\n  - {kind: box, name: kerb, position: [-68, -5.5]}\n"
+      "faults:\n"
+      "  - {t_s: 0, kind: driver_override, accel_pedal_pct: 40, duration_s: 2}\n" +
+          extra,
+      kData / "scenarios/pedal.yaml");
 }
 
 void run_to(Session& session, double t_s) {
@@ -101,7 +102,8 @@ TEST(SimWorldSession, ABoxMovesThroughTheCloudsAsTheOdometrySays) {
   // the sensor-frame cloud moved back by exactly what the car drove.
   for (const FacePoints* f : {&first, &second}) {
     std::vector<double> near;
-    const double front = *std::min_element(f->x_world_by_odometry.begin(), f->x_world_by_odometry.end());
+    const double front =
+        *std::min_element(f->x_world_by_odometry.begin(), f->x_world_by_odometry.end());
     for (double x : f->x_world_by_odometry)
       if (x < front + 0.2) near.push_back(x);
     EXPECT_NEAR(median(near), -68.5, 0.03);
@@ -132,10 +134,9 @@ TEST(SimWorldSession, GnssHasRtkInTheOpenNoFixInAnOutageThenSingleFloatFixed) {
   std::vector<dbc::CanFrame> frames;
   for (int k = 0; k < 120; ++k) {
     session.advance((k + 1) * 100'000'000LL, frames);
-    gnss.run_until(session, session.now_ns(),
-                   [&](std::span<const std::uint8_t> b) {
-                     quality.push_back(quality_of(gga_of({b.begin(), b.end()})));
-                   });
+    gnss.run_until(session, session.now_ns(), [&](std::span<const std::uint8_t> b) {
+      quality.push_back(quality_of(gga_of({b.begin(), b.end()})));
+    });
   }
   ASSERT_GE(quality.size(), 110u);
   EXPECT_EQ(quality[5], 4);    // RTK fixed at 0.5 s
@@ -155,8 +156,9 @@ TEST(SimWorldSession, NoGnssFixInTheTunnel) {
   std::vector<dbc::CanFrame> frames;
   session.advance(300'000'000, frames);
   std::string gga;
-  gnss.run_until(session, session.now_ns(),
-                 [&](std::span<const std::uint8_t> b) { gga = gga_of({b.begin(), b.end()}); });
+  gnss.run_until(session, session.now_ns(), [&](std::span<const std::uint8_t> b) {
+    gga = gga_of({b.begin(), b.end()});
+  });
   EXPECT_EQ(quality_of(gga), 0) << gga;
   EXPECT_EQ(gnss.last().solution.kind, gnss_sim::FixKind::kNone);
 }

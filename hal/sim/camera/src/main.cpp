@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
-#include <memory>
 #include <csignal>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 #include <vector>

@@ -80,8 +80,9 @@ int MjpegServer::accept_viewers(int timeout_ms) {
 }
 
 void MjpegServer::send_frame(std::span<const std::uint8_t> jpeg) {
-  const std::string part = "--zeusframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                           std::to_string(jpeg.size()) + "\r\n\r\n";
+  const std::string part =
+      "--zeusframe\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(jpeg.size()) +
+      "\r\n\r\n";
   for (auto it = clients_.begin(); it != clients_.end();) {
     if (send_all(*it, part.data(), part.size()) && send_all(*it, jpeg.data(), jpeg.size()) &&
         send_all(*it, "\r\n", 2)) {

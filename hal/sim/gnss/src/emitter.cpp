@@ -39,10 +39,14 @@ double course_deg(const TrajectoryPoint& p) {
 
 int gga_quality(FixKind kind) {
   switch (kind) {
-    case FixKind::kNone: return 0;
-    case FixKind::kSingle: return 1;
-    case FixKind::kFloat: return 5;
-    case FixKind::kRtkFixed: return 4;
+    case FixKind::kNone:
+      return 0;
+    case FixKind::kSingle:
+      return 1;
+    case FixKind::kFloat:
+      return 5;
+    case FixKind::kRtkFixed:
+      return 4;
   }
   return 0;
 }
@@ -50,10 +54,14 @@ int gga_quality(FixKind kind) {
 // NMEA 2.3 mode indicator: N none, A autonomous, F float RTK, R fixed RTK.
 char nmea_mode(FixKind kind) {
   switch (kind) {
-    case FixKind::kNone: return 'N';
-    case FixKind::kSingle: return 'A';
-    case FixKind::kFloat: return 'F';
-    case FixKind::kRtkFixed: return 'R';
+    case FixKind::kNone:
+      return 'N';
+    case FixKind::kSingle:
+      return 'A';
+    case FixKind::kFloat:
+      return 'F';
+    case FixKind::kRtkFixed:
+      return 'R';
   }
   return 'N';
 }
@@ -63,10 +71,14 @@ constexpr std::uint32_t kSolInsufficientObs = 1;  // OEM7 solution status INSUFF
 // INSPVAX position types: NONE 0, INS_PSRSP 53, INS_RTKFLOAT 55, INS_RTKFIXED 56.
 std::uint32_t ins_pos_type(FixKind kind) {
   switch (kind) {
-    case FixKind::kNone: return 0;
-    case FixKind::kSingle: return 53;
-    case FixKind::kFloat: return 55;
-    case FixKind::kRtkFixed: return 56;
+    case FixKind::kNone:
+      return 0;
+    case FixKind::kSingle:
+      return 53;
+    case FixKind::kFloat:
+      return 55;
+    case FixKind::kRtkFixed:
+      return 56;
   }
   return 0;
 }
@@ -74,10 +86,14 @@ std::uint32_t ins_pos_type(FixKind kind) {
 // OEM7 position/velocity types: NONE 0, SINGLE 16, NARROW_FLOAT 34, NARROW_INT 50.
 std::uint32_t oem7_pos_type(FixKind kind) {
   switch (kind) {
-    case FixKind::kNone: return 0;
-    case FixKind::kSingle: return 16;
-    case FixKind::kFloat: return 34;
-    case FixKind::kRtkFixed: return 50;
+    case FixKind::kNone:
+      return 0;
+    case FixKind::kSingle:
+      return 16;
+    case FixKind::kFloat:
+      return 34;
+    case FixKind::kRtkFixed:
+      return 50;
   }
   return 0;
 }
@@ -86,10 +102,14 @@ std::uint32_t oem7_pos_type(FixKind kind) {
 
 const char* to_string(FixKind kind) {
   switch (kind) {
-    case FixKind::kNone: return "none";
-    case FixKind::kSingle: return "single";
-    case FixKind::kFloat: return "float";
-    case FixKind::kRtkFixed: return "rtk_fixed";
+    case FixKind::kNone:
+      return "none";
+    case FixKind::kSingle:
+      return "single";
+    case FixKind::kFloat:
+      return "float";
+    case FixKind::kRtkFixed:
+      return "rtk_fixed";
   }
   return "?";
 }

@@ -21,8 +21,7 @@ ControlServer::ControlServer(const std::string& path) : path_(path) {
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   std::strncpy(addr.sun_path, path.c_str(), sizeof(addr.sun_path) - 1);
-  if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 ||
-      ::listen(fd_, 8) != 0) {
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 || ::listen(fd_, 8) != 0) {
     const std::string why = strerror(errno);
     ::close(fd_);
     throw std::runtime_error("cannot listen on " + path + ": " + why);

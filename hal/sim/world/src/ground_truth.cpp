@@ -14,10 +14,14 @@ namespace {
 
 const char* kind_name(JudgedKind kind) {
   switch (kind) {
-    case JudgedKind::kPedestrian: return "pedestrian";
-    case JudgedKind::kAnimal: return "animal";
-    case JudgedKind::kVehicle: return "vehicle";
-    case JudgedKind::kObstacle: return "obstacle";
+    case JudgedKind::kPedestrian:
+      return "pedestrian";
+    case JudgedKind::kAnimal:
+      return "animal";
+    case JudgedKind::kVehicle:
+      return "vehicle";
+    case JudgedKind::kObstacle:
+      return "obstacle";
   }
   return "obstacle";
 }
@@ -32,8 +36,7 @@ void copy_bounded(char (&out)[N], const std::string& text) {
 }  // namespace
 
 GroundTruthPublisher::GroundTruthPublisher(const Map& map)
-    : map_(map),
-      participant_(interface::create_participant({interface::domain_from_env(0), {}})) {
+    : map_(map), participant_(interface::create_participant({interface::domain_from_env(0), {}})) {
   const auto qos = interface::state_qos();
   writer_ = std::make_unique<interface::Writer<interface::GroundTruth>>(
       participant_.get(), interface::topics::kEvalGroundTruth, qos.get());
@@ -62,8 +65,9 @@ void GroundTruthPublisher::publish(const JudgeSample& truth) {
     lights[i].y_m = map_.lights[i].position.y;
     lights[i].colour = static_cast<std::uint8_t>(truth.lights[i]);  // same codes as the IDL's
   }
-  interface::GroundTruth sample{};
-  sample.header.stamp = interface::to_time(static_cast<std::int64_t>(std::llround(truth.t_s * 1e9)));
+  interface::GroundTruth sample {};
+  sample.header.stamp =
+      interface::to_time(static_cast<std::int64_t>(std::llround(truth.t_s * 1e9)));
   copy_bounded(sample.header.frame_id, "map");
   sample.x_m = truth.position.x;
   sample.y_m = truth.position.y;

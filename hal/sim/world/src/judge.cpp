@@ -9,7 +9,7 @@
 namespace zeus::sim_world {
 namespace {
 
-constexpr double kWindowS = 0.1;        // acceleration is the speed's change over this window
+constexpr double kWindowS = 0.1;         // acceleration is the speed's change over this window
 constexpr double kJunctionRadiusM = 12;  // lanes are not judged this near where roads meet
 constexpr double kMovingMps = 0.5;
 
@@ -31,8 +31,10 @@ bool rectangles_overlap(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>&
       const Vec2 e = (*poly)[(i + 1) % 4] - (*poly)[i];
       const Vec2 axis{-e.y, e.x};
       double amin = 1e18, amax = -1e18, bmin = 1e18, bmax = -1e18;
-      for (const Vec2& p : a) amin = std::min(amin, dot(p, axis)), amax = std::max(amax, dot(p, axis));
-      for (const Vec2& p : b) bmin = std::min(bmin, dot(p, axis)), bmax = std::max(bmax, dot(p, axis));
+      for (const Vec2& p : a)
+        amin = std::min(amin, dot(p, axis)), amax = std::max(amax, dot(p, axis));
+      for (const Vec2& p : b)
+        bmin = std::min(bmin, dot(p, axis)), bmax = std::max(bmax, dot(p, axis));
       if (amax < bmin || bmax < amin) return false;
     }
   }
@@ -49,17 +51,24 @@ bool circle_overlaps(const std::array<Vec2, 4>& rect, Vec2 centre, Vec2 u, Vec2 
   return norm(d - (u * along + n * across)) <= radius;
 }
 
+// To 1/per (per = 1000: mm, ms): dividing the rounded integer gives the double nearest the
+// decimal, which prints as that decimal.
 double round_to(double v, double step) {
-  const double r = std::round(v / step) * step;
+  const double per = std::round(1.0 / step);
+  const double r = std::round(v * per) / per;
   return r == 0 ? 0.0 : r;  // no "-0"
 }
 
 const char* colour_name(LightColour c) {
   switch (c) {
-    case LightColour::kDark: return "dark";
-    case LightColour::kRed: return "red";
-    case LightColour::kYellow: return "yellow";
-    case LightColour::kGreen: return "green";
+    case LightColour::kDark:
+      return "dark";
+    case LightColour::kRed:
+      return "red";
+    case LightColour::kYellow:
+      return "yellow";
+    case LightColour::kGreen:
+      return "green";
   }
   return "?";
 }
@@ -78,7 +87,8 @@ Judge::Judge(Map map, const Scenario& scenario)
       for (const Vec2& a : map_.roads[i].centre)
         for (const Vec2& b : map_.roads[j].centre)
           if (norm(a - b) < 0.5) junctions_.push_back(a);
-  for (std::size_t i = 0; i + 1 < route_.size(); ++i) route_length_m_ += norm(route_[i + 1] - route_[i]);
+  for (std::size_t i = 0; i + 1 < route_.size(); ++i)
+    route_length_m_ += norm(route_[i + 1] - route_[i]);
 }
 
 void Judge::event(const JudgeSample& s, std::string kind, std::string detail, double value) {
@@ -113,7 +123,8 @@ void Judge::observe(const JudgeSample& s) {
   if (route_.size() >= 2) {
     const PolylineProjection p = project_onto(route_, s.position);
     if (p.distance_m < 5.0) route_along_m_ = std::max(route_along_m_, p.along_m);
-    result_.route_progress = route_length_m_ > 0 ? std::min(1.0, route_along_m_ / route_length_m_) : 0;
+    result_.route_progress =
+        route_length_m_ > 0 ? std::min(1.0, route_along_m_ / route_length_m_) : 0;
     if (!result_.route_completed && norm(s.position - route_.back()) < 3.0) {
       result_.route_completed = true;
       result_.route_progress = 1.0;
@@ -175,13 +186,14 @@ void Judge::judge_stops(const JudgeSample& s, Vec2 front, Vec2 heading) {
                         w.stopped ? w.stop_distance_m : 0.0, w.stopped ? w.stop_t_s : s.t_s};
       if (sign || w.stopped) result_.stops.push_back(record);
       if (sign && w.stopped)
-        event(s, "stop", fmt::format("stop sign at node {}: stopped {:.2f} m before the line",
-                                     line.node_id, w.stop_distance_m),
+        event(s, "stop",
+              fmt::format("stop sign at node {}: stopped {:.2f} m before the line", line.node_id,
+                          w.stop_distance_m),
               w.stop_distance_m);
       if (sign && !w.stopped) {
         ++result_.stop_signs_run;
-        event(s, "stop_sign_run", fmt::format("stop sign at node {} run at {:.1f} m/s",
-                                              line.node_id, s.speed_mps),
+        event(s, "stop_sign_run",
+              fmt::format("stop sign at node {} run at {:.1f} m/s", line.node_id, s.speed_mps),
               s.speed_mps);
       }
       if (!sign) {
@@ -189,8 +201,9 @@ void Judge::judge_stops(const JudgeSample& s, Vec2 front, Vec2 heading) {
           if (map_.lights[k].node_id != line.node_id) continue;
           if (s.lights[k] == LightColour::kRed) {
             ++result_.red_lights_run;
-            event(s, "red_light_run", fmt::format("light at node {} crossed on red at {:.1f} m/s",
-                                                  line.node_id, s.speed_mps),
+            event(s, "red_light_run",
+                  fmt::format("light at node {} crossed on red at {:.1f} m/s", line.node_id,
+                              s.speed_mps),
                   s.speed_mps);
           } else {
             event(s, "light_passed",
@@ -220,8 +233,7 @@ void Judge::judge_actors(const JudgeSample& s, Vec2 heading) {
                 : rectangles_overlap(car, corners(a.position, unit_of(a.yaw), a.half_size));
     if (hit && !colliding_[i]) {
       ++result_.collisions;
-      event(s, "collision", fmt::format("with {} at {:.1f} m/s", a.name, s.speed_mps),
-            s.speed_mps);
+      event(s, "collision", fmt::format("with {} at {:.1f} m/s", a.name, s.speed_mps), s.speed_mps);
     }
     colliding_[i] = hit;
     if (a.kind != JudgedKind::kPedestrian) continue;
@@ -357,10 +369,10 @@ std::string summary_table(const JudgeResult& r) {
   };
   row("duration", fmt::format("{:.1f} s", r.duration_s));
   row("distance", fmt::format("{:.1f} m", r.distance_m));
-  row("route progress", fmt::format("{:.0f} %{}", r.route_progress * 100,
-                                    r.route_completed ? " (completed)" : ""));
-  row("lane-boundary crossings", fmt::format("{} ({:.1f} s out of lane)", r.lane_crossings,
-                                             r.out_of_lane_s));
+  row("route progress",
+      fmt::format("{:.0f} %{}", r.route_progress * 100, r.route_completed ? " (completed)" : ""));
+  row("lane-boundary crossings",
+      fmt::format("{} ({:.1f} s out of lane)", r.lane_crossings, r.out_of_lane_s));
   for (const StopRecord& s : r.stops)
     row(fmt::format("stop at node {} ({})", s.node, s.control),
         s.stopped ? fmt::format("{:.2f} m before the line", s.distance_m) : "not stopped");
@@ -370,14 +382,14 @@ std::string summary_table(const JudgeResult& r) {
   row("collisions", std::to_string(r.collisions));
   row("speeding", fmt::format("{} episode(s), {:.1f} s, max {:.2f} m/s over", r.speeding_episodes,
                               r.speeding_s, r.max_over_limit_mps));
-  row("acceleration over envelope", fmt::format("{} (max {:.2f} m/s^2)", r.accel_violations,
-                                                r.max_accel_mps2));
-  row("deceleration over envelope", fmt::format("{} (max {:.2f} m/s^2)", r.decel_violations,
-                                                r.max_decel_mps2));
-  row("jerk over envelope", fmt::format("{} (max {:.2f} m/s^3)", r.jerk_violations,
-                                        r.max_jerk_mps3));
-  row("lateral accel over envelope", fmt::format("{} (max {:.2f} m/s^2)", r.lateral_violations,
-                                                 r.max_lateral_mps2));
+  row("acceleration over envelope",
+      fmt::format("{} (max {:.2f} m/s^2)", r.accel_violations, r.max_accel_mps2));
+  row("deceleration over envelope",
+      fmt::format("{} (max {:.2f} m/s^2)", r.decel_violations, r.max_decel_mps2));
+  row("jerk over envelope",
+      fmt::format("{} (max {:.2f} m/s^3)", r.jerk_violations, r.max_jerk_mps3));
+  row("lateral accel over envelope",
+      fmt::format("{} (max {:.2f} m/s^2)", r.lateral_violations, r.max_lateral_mps2));
   return out;
 }
 

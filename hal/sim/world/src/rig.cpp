@@ -85,9 +85,9 @@ void read_camera(YamlMap m, CameraSetup& camera, const Pose& vehicle_from_lidar)
              : model == "rational_polynomial" ? DistortionModel::kRational
                                               : DistortionModel::kFisheye;
   if (auto d = m.list("distortion")) {
-    const std::size_t max = in.model == DistortionModel::kRational ? 8
+    const std::size_t max = in.model == DistortionModel::kRational  ? 8
                             : in.model == DistortionModel::kFisheye ? 4
-                                                                     : 5;
+                                                                    : 5;
     if (d->size() > max) d->fail("at most " + std::to_string(max) + " coefficients for " + model);
     in.distortion.clear();
     for (std::size_t i = 0; i < d->size(); ++i) in.distortion.push_back(d->number(i));

@@ -202,11 +202,16 @@ FaultSpec read_fault(YamlMap m) {
 
 const char* to_string(FaultKind kind) {
   switch (kind) {
-    case FaultKind::kSensorStop: return "sensor_stop";
-    case FaultKind::kGnssOutage: return "gnss_outage";
-    case FaultKind::kGnssJump: return "gnss_jump";
-    case FaultKind::kCanFeedbackStop: return "can_feedback_stop";
-    case FaultKind::kDriverOverride: return "driver_override";
+    case FaultKind::kSensorStop:
+      return "sensor_stop";
+    case FaultKind::kGnssOutage:
+      return "gnss_outage";
+    case FaultKind::kGnssJump:
+      return "gnss_jump";
+    case FaultKind::kCanFeedbackStop:
+      return "can_feedback_stop";
+    case FaultKind::kDriverOverride:
+      return "driver_override";
   }
   return "?";
 }
@@ -240,8 +245,7 @@ Scenario parse_scenario(const std::string& yaml, const std::filesystem::path& fi
   if (auto list = root.list("lights"))
     for (std::size_t i = 0; i < list->size(); ++i) s.lights.push_back(read_light(list->map(i)));
   if (auto list = root.list("speed_zones"))
-    for (std::size_t i = 0; i < list->size(); ++i)
-      s.speed_zones.push_back(read_zone(list->map(i)));
+    for (std::size_t i = 0; i < list->size(); ++i) s.speed_zones.push_back(read_zone(list->map(i)));
   if (auto m = root.map("noise")) s.noise = read_noise(*m);
   if (auto m = root.map("judge")) s.judge = read_judge(*m);
   if (auto list = root.list("faults"))

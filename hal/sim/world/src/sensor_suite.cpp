@@ -95,8 +95,7 @@ void GnssStream::run_until(const Session& session, std::int64_t t_ns, const Byte
     const bool sky = !faults.gnss_outage && !session.map().in_tunnel({antenna.x, antenna.y});
     last_ = model_.epoch(static_cast<double>(epoch_ns) * 1e-9, sky);
     if (faults.gnss_stopped) continue;
-    const Vec2 reported =
-        Vec2{antenna.x, antenna.y} + last_.error_m + faults.gnss_offset_m;
+    const Vec2 reported = Vec2{antenna.x, antenna.y} + last_.error_m + faults.gnss_offset_m;
     const auto geo = frame_.to_geodetic({reported.x, reported.y, antenna.z});
     gnss_sim::TrajectoryPoint point;
     point.lat_deg = geo[0];
@@ -105,8 +104,8 @@ void GnssStream::run_until(const Session& session, std::int64_t t_ns, const Byte
     point.east_mps = p.speed_mps * std::cos(p.yaw);
     point.north_mps = p.speed_mps * std::sin(p.yaw);
     // Heading clockwise from north, of the car's x axis.
-    point.heading_rad = std::fmod(std::numbers::pi / 2 - p.yaw + 4 * std::numbers::pi,
-                                  2 * std::numbers::pi);
+    point.heading_rad =
+        std::fmod(std::numbers::pi / 2 - p.yaw + 4 * std::numbers::pi, 2 * std::numbers::pi);
     point.yaw_rate_radps = p.yaw_rate_radps;
     const auto out = emitter_.epoch(point, utc_base_ns_ + epoch_ns, last_.solution);
     bytes(out);

@@ -22,11 +22,15 @@ double wrap(double a) {
 
 JudgedKind judged_kind(ActorKind kind) {
   switch (kind) {
-    case ActorKind::kPedestrian: return JudgedKind::kPedestrian;
-    case ActorKind::kDeer: return JudgedKind::kAnimal;
+    case ActorKind::kPedestrian:
+      return JudgedKind::kPedestrian;
+    case ActorKind::kDeer:
+      return JudgedKind::kAnimal;
     case ActorKind::kCar:
-    case ActorKind::kParkedCar: return JudgedKind::kVehicle;
-    case ActorKind::kBox: return JudgedKind::kObstacle;
+    case ActorKind::kParkedCar:
+      return JudgedKind::kVehicle;
+    case ActorKind::kBox:
+      return JudgedKind::kObstacle;
   }
   return JudgedKind::kObstacle;
 }
@@ -156,9 +160,14 @@ SensorFaults Session::faults_at(std::int64_t t_ns) const {
          : f.sensor == "camera" ? out.camera_stopped
                                 : out.gnss_stopped) = true;
         break;
-      case FaultKind::kGnssOutage: out.gnss_outage = true; break;
-      case FaultKind::kGnssJump: out.gnss_offset_m = out.gnss_offset_m + f.offset_m; break;
-      default: break;
+      case FaultKind::kGnssOutage:
+        out.gnss_outage = true;
+        break;
+      case FaultKind::kGnssJump:
+        out.gnss_offset_m = out.gnss_offset_m + f.offset_m;
+        break;
+      default:
+        break;
     }
   }
   return out;
@@ -178,8 +187,8 @@ JudgeSample Session::sample_at(std::int64_t t_ns) const {
     const ActorState state = world_.actor_state(i, t);
     JudgedActor a;
     a.name = actors[i].name;
-    a.kind = i < scenario_.actors.size() ? judged_kind(scenario_.actors[i].kind)
-                                         : JudgedKind::kObstacle;
+    a.kind =
+        i < scenario_.actors.size() ? judged_kind(scenario_.actors[i].kind) : JudgedKind::kObstacle;
     a.position = state.position;
     a.yaw = state.yaw;
     a.velocity = state.velocity;
@@ -188,7 +197,8 @@ JudgeSample Session::sample_at(std::int64_t t_ns) const {
                           : Vec2{actors[i].size.x / 2, actors[i].size.y / 2};
     s.actors.push_back(std::move(a));
   }
-  for (const TrafficLightSpec& light : world_.map().lights) s.lights.push_back(light_colour(light, t));
+  for (const TrafficLightSpec& light : world_.map().lights)
+    s.lights.push_back(light_colour(light, t));
   return s;
 }
 

@@ -253,18 +253,20 @@ int run(const Options& options) {
   if (control) std::printf("endpoint control %s\n", options.control.c_str());
   std::printf("ready\n");
   std::fflush(stdout);
-  spdlog::info("zeus-sim: scenario {}, map {}, profile {}, bus {}, {} clock, LIDAR {}, camera "
-               "{}x{} at {} Hz",
-               scenario.file.string(), scenario.map_path.string(), profile.name, bus->uri(),
-               options.clock, lidar::to_string(rig.lidar.model), rig.camera.rig.intrinsics.width,
-               rig.camera.rig.intrinsics.height, rig.camera.rate_hz);
+  spdlog::info(
+      "zeus-sim: scenario {}, map {}, profile {}, bus {}, {} clock, LIDAR {}, camera "
+      "{}x{} at {} Hz",
+      scenario.file.string(), scenario.map_path.string(), profile.name, bus->uri(), options.clock,
+      lidar::to_string(rig.lidar.model), rig.camera.rig.intrinsics.width,
+      rig.camera.rig.intrinsics.height, rig.camera.rate_hz);
 
   const auto duration_ns = static_cast<std::int64_t>(options.duration_s * 1e9);
   const auto wall_start = std::chrono::steady_clock::now();
   bool quit = false;
   auto serve_control = [&] {
     if (!control) return;
-    control->serve([&](const std::string& line) { return runner.handle_line(line, lockstep, quit); });
+    control->serve(
+        [&](const std::string& line) { return runner.handle_line(line, lockstep, quit); });
   };
   auto publish_truth = [&] {
     if (truth) truth->publish(session.truth());

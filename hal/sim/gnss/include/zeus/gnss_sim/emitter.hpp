@@ -48,8 +48,7 @@ class Emitter {
  private:
   std::vector<std::uint8_t> nmea(const TrajectoryPoint& p, std::int64_t utc_ns,
                                  const Solution& s) const;
-  std::vector<std::uint8_t> oem7(const TrajectoryPoint& p, std::int64_t utc_ns,
-                                 const Solution& s);
+  std::vector<std::uint8_t> oem7(const TrajectoryPoint& p, std::int64_t utc_ns, const Solution& s);
   EmitterOptions options_;
   std::uint16_t sequence_ = 0;
 };

@@ -51,8 +51,8 @@ struct SpeedZone {
 
 struct GnssNoise {
   double rtk_sigma_m = 0.02, float_sigma_m = 0.3, single_sigma_m = 1.5;
-  Vec2 bias_m{0.7, 0.9};    // the drifting bias's scale outside RTK (per axis)
-  double bias_tau_s = 300;  // its correlation time
+  Vec2 bias_m{0.7, 0.9};             // the drifting bias's scale outside RTK (per axis)
+  double bias_tau_s = 300;           // its correlation time
   double float_after_outage_s = 5;   // float this long after a fix returns ...
   double single_after_outage_s = 3;  // ... after single point this long
 };
@@ -66,18 +66,18 @@ struct SensorNoise {
 
 // What the judge scores against.
 struct JudgeEnvelope {
-  double lane_half_width_m = 1.75;   // lane half-width when the map gives none
-  double car_half_width_m = 0.9;     // a wheel crosses the line when |offset| + this > half
-  double stop_speed_mps = 0.1;       // below this the car has stopped
-  double stop_zone_m = 15;           // a stop counts for a line this far ahead
+  double lane_half_width_m = 1.75;  // lane half-width when the map gives none
+  double car_half_width_m = 0.9;    // a wheel crosses the line when |offset| + this > half
+  double stop_speed_mps = 0.1;      // below this the car has stopped
+  double stop_zone_m = 15;          // a stop counts for a line this far ahead
   double max_accel_mps2 = 3.0;
   double max_decel_mps2 = 5.0;
   double max_jerk_mps3 = 5.0;
   double max_lateral_accel_mps2 = 3.0;
   double speed_tolerance_mps = 0.0;  // over the limit by more than this is a violation
   double yield_distance_m = 10;      // a pedestrian in the car's path closer than this
-  double car_front_m = 3.7;  // rear axle to front bumper
-  double car_rear_m = 1.0;   // rear axle to rear bumper
+  double car_front_m = 3.7;          // rear axle to front bumper
+  double car_rear_m = 1.0;           // rear axle to rear bumper
 };
 
 enum class FaultKind : std::uint8_t {
