@@ -42,7 +42,7 @@ void LidarStream::run_until(const Session& session, std::int64_t t_ns, bool stop
         frame_ = std::make_unique<gnss::LocalFrame>(
             gnss::LocalFrameConfig{o.lat_deg, o.lon_deg, o.alt_hae_m, {0, 0, 0}});
       }
-      const TimedPose p = session.ego();
+      const TimedPose p = session.pose_at(offset);
       const auto geo = frame_->to_geodetic({p.x, p.y, 0});
       renderer_.position_packet(utc, geo[0], geo[1], pps);
       position(pps);

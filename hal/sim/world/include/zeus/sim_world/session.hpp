@@ -75,6 +75,7 @@ class Session {
   SensorFaults faults_at(std::int64_t t_ns) const;
   const Scenario& scenario() const { return scenario_; }
   const Map& map() const { return world_.map(); }
+  // The car now; from the thread that advances the session (others use pose_at).
   TimedPose ego() const;
   const sim_vehicle::Simulator& vehicle() const { return vehicle_; }
 
