@@ -10,5 +10,5 @@ zeus_benchmark(NAME bench_sim_world SOURCES ../bench/bench_sim_world.cpp LIBS ze
 # zeus-sim as a process: lockstep determinism, errors at their place.
 zeus_gtest(NAME zeus_sim_process_tests
   SOURCES zeus_sim_process_test.cpp
-  LIBS zeus_itest_support LABELS integration TIMEOUT 300)
+  LIBS zeus_itest_support zeus_interface LABELS integration TIMEOUT 300)
 add_dependencies(zeus_sim_process_tests zeus-sim)

@@ -8,8 +8,16 @@
 #include <chrono>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "support/child_process.hpp"
+#include "support/sim_control.hpp"
+#include "zeus/interface/dds_config.hpp"
+#include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/qos.hpp"
+#include "zeus/interface/time.hpp"
+#include "zeus/interface/topics.hpp"
+#include "zeus/testing/dds_domain.hpp"
 
 namespace zeus::itest {
 namespace {
@@ -115,6 +123,56 @@ TEST(ZeusSimProcess, ATakenCameraPortIsAnErrorNamingIt) {
             2);
   EXPECT_NE(log.find("127.0.0.1:" + port + ": Address already in use"), std::string::npos) << log;
   ::close(holder);
+}
+
+TEST(ZeusSimProcess, StepsOnRequestAndPublishesGroundTruthForEvaluation) {
+  if (binary("zeus-sim").empty()) GTEST_SKIP() << "zeus-sim is not built";
+  const auto dir = test_dir("zeus-sim-ground-truth");
+  const auto scenario = write_scenario(dir, kPedalDrive);
+  zeus::testing::DdsDomainLease domain;
+  const std::string domain_env = "ZEUS_DDS_DOMAIN=" + std::to_string(domain.id());
+  ChildProcess sim(
+      {binary("zeus-sim").string(), "--bus", "vbus:" + unique_bus_name("truth"), "--scenario",
+       scenario.string(), "--clock", "lockstep", "--control", (dir / "sim.sock").string(),
+       "--ground-truth", "--gnss", "none", "--lidar-data", "none", "--camera-port", "none"},
+      dir / "sim.log", {domain_env});
+  SimControl control(dir / "sim.sock", 10s);
+  interface::Entity participant(interface::create_participant({domain.id(), {}}));
+  const auto qos = interface::state_qos();
+  interface::Reader<interface::GroundTruth> truth(participant.get(),
+                                                  interface::topics::kEvalGroundTruth, qos.get());
+  // Nothing moves until asked: the time stays at 0 however long the test waits.
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(control.state().value("t_s", -1.0), 0.0) << sim.log();
+  for (int i = 0; i < 50; ++i) {
+    const auto reply = control.request({{"cmd", "step"}, {"dt_ms", 100}});
+    ASSERT_TRUE(reply.value("ok", false)) << reply.dump();
+  }
+  const auto state = control.state();
+  EXPECT_NEAR(state.value("t_s", 0.0), 5.0, 1e-9);
+  // The last sample: the car where the simulator says, both actors, every signal.
+  double x = 0, stamp_s = 0;
+  std::size_t actors = 0, lights = 0;
+  std::string first_actor;
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < until && stamp_s < 4.9) {
+    truth.take([&](const interface::GroundTruth& g, const dds_sample_info_t&) {
+      x = g.x_m;
+      stamp_s = static_cast<double>(interface::to_ns(g.header.stamp)) * 1e-9;
+      actors = g.actors._length;
+      lights = g.lights._length;
+      if (g.actors._length > 0) first_actor = g.actors._buffer[0].name;
+    });
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_NEAR(stamp_s, 5.0, 0.11) << sim.log();
+  EXPECT_NEAR(x, state.value("x_m", 0.0), 0.5);
+  EXPECT_GT(x, -60 + 2);
+  EXPECT_EQ(actors, 2u);
+  EXPECT_EQ(first_actor, "walker");
+  EXPECT_GE(lights, 8u);
+  EXPECT_TRUE(control.request({{"cmd", "quit"}}).value("ok", false));
+  EXPECT_EQ(sim.exit_code(10s), 0) << sim.log();
 }
 
 }  // namespace
