@@ -1,7 +1,7 @@
 # World simulator: map, geometry, actors and sensors against analytic values.
 zeus_gtest(NAME zeus_sim_world_unit_tests
   SOURCES map_test.cpp world_test.cpp lidar_renderer_test.cpp camera_renderer_test.cpp
-          scenario_test.cpp judge_test.cpp session_test.cpp
+          scenario_test.cpp judge_test.cpp session_test.cpp gnss_solution_test.cpp
   LIBS zeus_sim_world zeus_hal_gnss LABELS unit)
 zeus_gtest(NAME zeus_sim_world_corpus_tests
   SOURCES lidar_corpus_test.cpp
