@@ -51,7 +51,8 @@ struct Options {
   std::string scenario, bus, profile = "zeus_dbw", dbc, rig, gnss = "tcp-listen:127.0.0.1:5017";
   std::string gnss_protocol = "nmea", lidar_data = "127.0.0.1:2368",
               lidar_position = "127.0.0.1:8308", camera_port = "8090", control, clock = "realtime";
-  std::string judge_json, log_level = "info";
+  std::string judge_json, state_out, log_level = "info";
+  double state_rate_hz = 50;
   double gnss_rate_hz = 10, step_ms = 10, duration_s = 0, ecu_timeout_ms = 200;
   std::optional<std::uint64_t> seed;
   bool ground_truth = false;
@@ -271,6 +272,20 @@ int run(const Options& options) {
   auto publish_truth = [&] {
     if (truth) truth->publish(session.truth());
   };
+  // zeus-vehicle-sim's --state-out: the car's ground truth as JSON lines (with the sim time).
+  std::ofstream state_file;
+  if (!options.state_out.empty()) {
+    state_file.open(options.state_out, std::ios::app);
+    if (!state_file) throw std::runtime_error("cannot open --state-out " + options.state_out);
+  }
+  const auto state_period_ns = static_cast<std::int64_t>(1e9 / options.state_rate_hz);
+  std::int64_t next_state_ns = 0;
+  auto write_state = [&] {
+    if (!state_file.is_open() || session.now_ns() < next_state_ns) return;
+    state_file << session.state_json().dump() << '\n';
+    state_file.flush();
+    next_state_ns = session.now_ns() + state_period_ns;
+  };
 
   if (lockstep) {
     const auto step_ns = static_cast<std::int64_t>(options.step_ms * 1e6);
@@ -288,6 +303,7 @@ int run(const Options& options) {
         publish_truth();
         next_truth_ns = session.now_ns() + 100'000'000;
       }
+      write_state();
     }
   } else {
     // Real time: the car and the bus on this thread at 1 kHz; the LIDAR and the camera render
@@ -330,6 +346,7 @@ int run(const Options& options) {
         publish_truth();
         next_truth_ns = now + 100'000'000;
       }
+      write_state();
     }
     done = true;
     lidar_thread.join();
@@ -396,6 +413,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10.0, 10000.0))
       ->capture_default_str();
   cli.add_option("--judge-json", o.judge_json, "write the judge's result here at the end");
+  cli.add_option("--state-out", o.state_out,
+                 "append the car's ground-truth state as JSON lines here (as zeus-vehicle-sim)");
+  cli.add_option("--state-rate-hz", o.state_rate_hz, "state lines per simulated second")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
   cli.add_flag("--ground-truth", o.ground_truth,
                "publish ground truth over DDS (evaluation only; domain ZEUS_DDS_DOMAIN)");
   cli.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")
