@@ -29,6 +29,7 @@
 #include "zeus/daemon/systemd_notifier.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/local_stop.hpp"
+#include "zeus/interface/recorder.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/vehicle/profile.hpp"
@@ -44,6 +45,8 @@ namespace {
 vehicle_adapter::SafetyProfile load_vehicle(const DaemonConfig& config) {
   vehicle::LoadOptions options;
   if (!config.dbc.empty()) options.dbc_override = config.dbc;
+  options.dbc_how = fmt::format("give it with zeusd --dbc FILE or the key 'vehicle.dbc' in {}",
+                                config.source.string());
   auto profile = vehicle_adapter::load_profile(config.profile, options);
   if (!profile) {
     throw StartupError(fmt::format("{}: key 'vehicle.profile': cannot load '{}': {}",
@@ -98,6 +101,8 @@ struct Daemon::Impl {
   std::optional<LocalStopServer> local_stop;
   StepLog log;  // what a step (or any handler holding step_mutex) says, emitted after it
   std::optional<ControlLoop> control;
+  // The MCAP recording (--record-mcap): its own participant on zeusd's domain, and the bus.
+  std::unique_ptr<interface::Recorder> mcap;
 
   Impl(DaemonConfig cfg, RunOptions opts)
       : config(std::move(cfg)),
@@ -112,6 +117,7 @@ struct Daemon::Impl {
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
     if (!record.empty()) start_recording(record);
+    if (!options.record_mcap_dir.empty()) start_mcap();
     control.emplace(ControlLoop::Parts{config, safety_config, *bus, recorder, sensors, link.get(),
                                        local_stop ? &*local_stop : nullptr, shutdown, notifier,
                                        log});
@@ -137,10 +143,10 @@ struct Daemon::Impl {
     safety_config.tx_whitelist = profile.tx_whitelist();
     safety_config.encoder = &*encoder;
     safety_config.decoder = &*command_decoder;
-    if (auto problem = safety::validate(safety_config)) {
+    if (const auto valid = safety::validate(safety_config); !valid) {
       throw StartupError(fmt::format("{}: profile '{}' is not usable by the safety core: {}",
                                      config.source.string(), profile.car.yaml_path.string(),
-                                     *problem));
+                                     valid.error_message()));
     }
   }
 
@@ -167,6 +173,9 @@ struct Daemon::Impl {
     link_config.adapter.wheelbase_m = profile.limits.wheelbase_m;
     link_config.adapter.steer_ratio = profile.limits.steer_ratio;
     link_config.adapter.full_brake_decel_mps2 = profile.limits.brake_decel_max_mps2;
+    link_config.adapter.vehicle_profile = profile.car.name;
+    link_config.adapter.gear_by_wire =
+        profile.car.commands_quantity(vehicle::CommandQuantity::kGear);
     const auto threads_before = process_thread_ids();
     try {
       link = std::make_unique<link::DaemonLink>(link_config);
@@ -285,6 +294,20 @@ struct Daemon::Impl {
     }
   }
 
+  void start_mcap() {
+    interface::RecorderConfig rc;
+    rc.dir = options.record_mcap_dir;
+    rc.prefix = "zeusd";
+    rc.dds.domain_id = config.link.domain_id;
+    try {
+      mcap = std::make_unique<interface::Recorder>(rc);
+    } catch (const std::exception& e) {
+      throw StartupError(fmt::format("--record-mcap {}: {}", rc.dir.string(), e.what()));
+    }
+    recorder.set_mcap(mcap.get());
+    log.info("mcap_recording dir={}", rc.dir.string());
+  }
+
   void toggle_recording() {
     if (recorder.active()) {
       log.info("recording_stopped path={} frames={}", recorder.path().string(), recorder.frames());
@@ -349,6 +372,13 @@ struct Daemon::Impl {
     StepLog::emit(said);
     sensors.stop();
     recorder.stop();
+    if (mcap) {
+      recorder.set_mcap(nullptr);
+      mcap->stop();
+      const auto stats = mcap->stats();
+      spdlog::info("mcap_recording_stopped messages={} files={}", stats.messages,
+                   stats.files.size());
+    }
     return control->exit_code();
   }
 };

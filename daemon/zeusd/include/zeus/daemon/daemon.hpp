@@ -11,17 +11,20 @@
 #include <stdexcept>
 
 #include "zeus/daemon/config.hpp"
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::daemon {
 
 // Start-up failed (bad profile, DBC, bus URI, ...). what() is the user-facing sentence.
-class StartupError : public std::runtime_error {
+class StartupError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 struct RunOptions {
   std::filesystem::path record_path;  // overrides config.recording.path when non-empty
+  // Also records the domain's rt/ topics and the bus into MCAP files in this directory.
+  std::filesystem::path record_mcap_dir;
 };
 
 class Daemon {
