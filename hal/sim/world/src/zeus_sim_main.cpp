@@ -437,9 +437,6 @@ int main(int argc, char** argv) {
   } catch (const hal::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;
-  } catch (const sim_world::MapError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
