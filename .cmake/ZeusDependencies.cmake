@@ -20,6 +20,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # search).
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search segmentation)
 find_package(CycloneDDS REQUIRED)
+# DDS Security: Debian's libddsc0debian ships the three plugins in a private directory that
+# Cyclone's loader does not search, so zeus hands Cyclone their full paths. libcrypto makes the
+# certificates and signs the governance and permissions documents (zeusctl keys).
+find_path(ZEUS_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian REQUIRED NO_DEFAULT_PATH)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(Ceres REQUIRED)
 
 find_package(CLI11 REQUIRED)

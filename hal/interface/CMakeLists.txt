@@ -17,6 +17,9 @@ target_include_directories(zeus_interface_types SYSTEM PUBLIC ${CMAKE_CURRENT_BI
 
 zeus_library(NAME zeus_interface
   SOURCES src/dds_config.cpp src/qos.cpp src/names.cpp src/time.cpp src/endpoint.cpp src/topics.cpp
-          src/text.cpp src/local_stop.cpp
+          src/text.cpp src/local_stop.cpp src/security.cpp src/security_log.cpp src/keys.cpp
+          src/keys_documents.cpp src/openssl_util.cpp
   PUBLIC_LIBS zeus_interface_types zeus_hal_common CycloneDDS::ddsc
-  PRIVATE_LIBS fmt::fmt)
+  PRIVATE_LIBS fmt::fmt OpenSSL::Crypto)
+target_compile_definitions(zeus_interface PRIVATE
+  ZEUS_DDS_SECURITY_PLUGIN_DIR="${ZEUS_DDS_SECURITY_PLUGIN_DIR}")

@@ -52,7 +52,7 @@ constexpr std::uint32_t kCloudPoints = 133'000;  // one HDL-64E revolution at 10
 constexpr std::uint32_t kImageWidth = 1920, kImageHeight = 1200;
 
 itf::DdsConfig dds() {
-  return itf::DdsConfig{itf::domain_from_env(77), {}};
+  return itf::DdsConfig{itf::domain_from_env(77), {}, {}};
 }
 
 enum class Qos { kCommand, kBareReliable, kDeadlineOnly, kLivelinessOnly, kSensor };

@@ -5,6 +5,8 @@
 //     --sensors, one sample of every sensor stream per 100 ms. Prints what it sees on stdout.
 //   link_peer drive [--name N] [--rate HZ] [--commands N] [--iface IF --peer ADDR]: a client that
 //     arms, engages, then commands at HZ (N commands, then only heartbeats; 0 = forever).
+//   Both take --identity DIR (DDS Security); each peer Cyclone refused is printed as
+//   "SECURITY <sentence>" (daemon, as it happens) or after NO_DAEMON (drive).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -18,6 +20,7 @@
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/security.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/link/daemon_link.hpp"
@@ -39,8 +42,10 @@ void line(const std::string& text) {
   std::fflush(stdout);
 }
 
+std::string g_identity;
+
 itf::DdsConfig dds_config(const std::string& iface, const std::string& peer) {
-  itf::DdsConfig dds{itf::domain_from_env(), {}};
+  itf::DdsConfig dds{itf::domain_from_env(), {}, g_identity};
   if (!iface.empty()) dds.config_xml = itf::two_host_config_xml(iface, {peer});
   return dds;
 }
@@ -129,7 +134,12 @@ int run_daemon(bool sensors, const std::string& iface, const std::string& peer) 
   zeus::vehicle::Gear gear = zeus::vehicle::Gear::kPark;
   std::int64_t last_command_ns = 0;
   char frame[] = "base_link";
+  std::size_t refusals_printed = 0;
   for (std::uint32_t step = 0; !g_stop; ++step) {
+    const auto refusals = itf::security_refusals();
+    for (; refusals_printed < refusals.size(); ++refusals_printed) {
+      line("SECURITY " + refusals[refusals_printed]);
+    }
     for (const auto& r : link.take_requests()) {
       const auto next = zeus::safety::next_mode(mode, zeus::safety::event_of(r.request));
       zeus::safety::RequestReply reply{
@@ -217,8 +227,12 @@ int run_drive(const std::string& name, double rate_hz, int commands, int lease_m
   zeus::client::Client car(config);
   car.on_lease_lost([](const std::string& why) { line("LEASE_LOST " + why); });
   line("CLIENT " + car.id());
+  if (!car.can_command()) {
+    line("CANNOT_COMMAND " + car.command_refusal());
+    return 4;
+  }
   if (!car.wait_for_daemon(10s)) {
-    line("NO_DAEMON");
+    line("NO_DAEMON " + car.security_diagnosis());
     return 2;
   }
   for (auto kind : {zeus::client::Request::kArm, zeus::client::Request::kEngage}) {
@@ -265,6 +279,7 @@ int main(int argc, char** argv) {
   drive->add_option("--commands", commands, "0 = forever");
   drive->add_option("--lease-ms", lease_ms, "liveliness lease")->check(CLI::Range(20, 1000));
   for (auto* sub : {daemon, drive}) {
+    sub->add_option("--identity", g_identity, "DDS Security identity directory");
     sub->add_option("--iface", iface, "two-host config on this interface");
     sub->add_option("--peer", peer, "peer address for --iface");
   }

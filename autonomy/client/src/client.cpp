@@ -12,8 +12,10 @@
 
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/keys.hpp"
 #include "zeus/interface/local_stop.hpp"
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/security.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
@@ -59,6 +61,7 @@ Status from_wire(const itf::SupervisorStatus& w, Mode mode) {
   s.feedback_complete = w.feedback_complete;
   s.commander_id = text_of(w.commander_id);
   s.commander_name = text_of(w.commander_name);
+  s.commander_subject = text_of(w.commander_subject);
   s.commands_accepted = w.commands_accepted;
   s.rejected_not_commander = w.rejected_not_commander;
   s.rejected_stale = w.rejected_stale;
@@ -79,12 +82,23 @@ Status from_wire(const itf::SupervisorStatus& w, Mode mode) {
   return s;
 }
 
+// Secured: a client's inbound writers go in the one partition its permissions allow
+// (zeus.id.<its identity name>), from which zeusd reads who it is.
+itf::QosPtr in_partition(itf::QosPtr qos, const std::string& identity_name) {
+  if (!identity_name.empty()) {
+    dds_qset_partition1(qos.get(), itf::keys::partition_of(identity_name).c_str());
+  }
+  return qos;
+}
+
 }  // namespace
 
 struct Client::Impl {
   ClientConfig config;
+  std::string identity_name;  // "" = unsecured
   itf::Entity participant;
   std::string self_id;
+  std::string write_refusal;  // why this identity has no command writers ("" = it has them)
   std::atomic<std::uint64_t> sequence{0};
   std::atomic<std::uint64_t> request_id{0};
 
@@ -122,22 +136,18 @@ struct Client::Impl {
   std::jthread heartbeat_thread;  // last: stopped and joined first
 
   explicit Impl(ClientConfig c)
-      : config(std::move(c)), participant(itf::create_participant(config.dds)) {
+      : config(std::move(c)),
+        identity_name(config.dds.identity.empty() ? std::string()
+                                                  : itf::check_identity(config.dds.identity).name),
+        participant(itf::create_participant(config.dds)) {
     dds_guid_t guid{};
     dds_get_guid(participant.get(), &guid);
     self_id = itf::to_string(guid);
     choose_pinned_supervisor();
     const dds_entity_t p = participant.get();
-    const auto cmd_q = itf::command_writer_qos(config.timing);
-    const auto hb_q = itf::heartbeat_writer_qos(config.timing);
     const auto rr_q = itf::request_reply_qos();
     const auto state_q = itf::state_qos();
-    command_writer =
-        std::make_unique<itf::Writer<itf::Command>>(p, itf::topics::kCommand, cmd_q.get());
-    request_writer =
-        std::make_unique<itf::Writer<itf::Request>>(p, itf::topics::kRequest, rr_q.get());
-    heartbeat_writer =
-        std::make_unique<itf::Writer<itf::Heartbeat>>(p, itf::topics::kHeartbeat, hb_q.get());
+    make_writers(p);
     reply_reader = std::make_unique<itf::Reader<itf::Reply>>(
         p, itf::topics::kReply, rr_q.get(), itf::ReaderEvents{[this] { on_replies(); }, {}, {}});
     state_reader = std::make_unique<itf::Reader<itf::VehicleState>>(
@@ -151,7 +161,34 @@ struct Client::Impl {
                                static_cast<itf::ReaderBase*>(status_reader.get())}) {
       r->start();
     }
-    heartbeat_thread = std::jthread([this](const std::stop_token& stop) { heartbeat_loop(stop); });
+    if (heartbeat_writer) {
+      heartbeat_thread =
+          std::jthread([this](const std::stop_token& stop) { heartbeat_loop(stop); });
+    }
+  }
+
+  // An identity whose permissions grant no command writer (an observer) still reads: the
+  // writers stay absent and every command or request says why.
+  void make_writers(dds_entity_t p) {
+    const auto cmd_q = in_partition(itf::command_writer_qos(config.timing), identity_name);
+    const auto hb_q = in_partition(itf::heartbeat_writer_qos(config.timing), identity_name);
+    const auto rq_q = in_partition(itf::request_reply_qos(), identity_name);
+    try {
+      command_writer =
+          std::make_unique<itf::Writer<itf::Command>>(p, itf::topics::kCommand, cmd_q.get());
+      request_writer =
+          std::make_unique<itf::Writer<itf::Request>>(p, itf::topics::kRequest, rq_q.get());
+      heartbeat_writer =
+          std::make_unique<itf::Writer<itf::Heartbeat>>(p, itf::topics::kHeartbeat, hb_q.get());
+    } catch (const itf::DdsError& e) {
+      if (e.code() != DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) throw;
+      command_writer.reset();
+      request_writer.reset();
+      heartbeat_writer.reset();
+      write_refusal = "identity '" + identity_name +
+                      "' may not command: its permissions grant no writer on " +
+                      itf::topics::kCommand + " (an observer identity only reads)";
+    }
   }
 
   // Rules 1 and 2 of ClientConfig::supervisor_id (before any reader exists).
@@ -385,6 +422,7 @@ bool Client::wait_for_daemon(std::chrono::milliseconds timeout) {
       std::lock_guard lock(impl_->mutex);
       bound = !impl_->supervisor.empty() && impl_->latest_status.has_value();
     }
+    if (bound && !impl_->command_writer) return true;  // an observer only reads
     if (bound && impl_->command_writer->matched_readers() > 0 &&
         impl_->request_writer->matched_readers() > 0 &&
         impl_->reply_reader->matched_writers() > 0) {
@@ -403,6 +441,7 @@ bool Client::wait_for_vehicle(std::chrono::milliseconds timeout) {
 }
 
 Reply Client::request(Request kind) {
+  if (!impl_->request_writer) return Reply{false, false, impl_->write_refusal, {}, 0};
   const std::uint64_t id = ++impl_->request_id;
   itf::Request r{};
   r.header.stamp = itf::to_time(hal::realtime_ns());
@@ -467,7 +506,22 @@ bool Client::send(const Command& c) {
 }
 
 bool Client::send_wire(const itf::Command& command) {
-  return impl_->command_writer->write(command);
+  return impl_->command_writer && impl_->command_writer->write(command);
+}
+
+const std::string& Client::identity_name() const {
+  return impl_->identity_name;
+}
+bool Client::can_command() const {
+  return impl_->command_writer != nullptr;
+}
+const std::string& Client::command_refusal() const {
+  return impl_->write_refusal;
+}
+std::string Client::security_diagnosis() const {
+  std::string out;
+  for (const auto& refusal : itf::security_refusals()) out += (out.empty() ? "" : "; ") + refusal;
+  return out;
 }
 
 std::uint64_t Client::next_sequence() const {

@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "actions.hpp"
+#include "keys_command.hpp"
 #include "session.hpp"
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/local_stop.hpp"
@@ -44,6 +45,7 @@ struct Options {
   int lease_ms = 100;
   std::string socket;      // zeusd's local socket ("" = the default for the domain)
   std::string supervisor;  // zeusd's participant GUID ("" = ask the socket, else first seen)
+  std::string identity;    // DDS Security identity directory ("" = unsecured)
 };
 
 std::uint32_t domain_of(const Options& o) {
@@ -64,6 +66,7 @@ zeus::client::ClientConfig make_config(const Options& o) {
   c.heartbeat_period = std::chrono::milliseconds(std::max(5, o.lease_ms / 5));
   c.supervisor_id = o.supervisor;
   c.supervisor_socket = socket_of(o);
+  c.dds.identity = o.identity;
   return c;
 }
 
@@ -166,6 +169,9 @@ int run(int argc, char** argv) {
   app.add_option("--supervisor", o.supervisor,
                  "zeusd's participant GUID: take replies and status only from it (default: as "
                  "the socket names it, else the first zeusd status seen)");
+  app.add_option("--identity", o.identity,
+                 "DDS Security identity directory (`zeusctl keys issue`); needed on a secured "
+                 "car, whose zeusd neither sees nor hears an unsecured zeusctl");
   app.prefix_command();  // the first action word ends the options; the rest is the chain
   try {
     app.parse(argc, argv);
@@ -194,6 +200,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
+    if (argc > 1 && std::string_view(argv[1]) == "keys") return run_keys(argc - 1, argv + 1);
     return run(argc, argv);
   } catch (const std::exception& e) {  // a bad option definition or environment, not the car
     std::cerr << "zeusctl: " << e.what() << "\n";

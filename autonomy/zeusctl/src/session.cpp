@@ -119,6 +119,8 @@ int Session::connect() {
     print_warnings();
     std::cerr << "zeusctl: zeusd not found on DDS domain " << client_.config().dds.domain_id
               << " within " << timeout.count() << " ms\n";
+    const std::string refused = client_.security_diagnosis();
+    if (!refused.empty()) std::cerr << "zeusctl: DDS Security refused: " << refused << "\n";
     return kNoDaemon;
   }
   connected_ = true;

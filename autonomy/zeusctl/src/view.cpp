@@ -29,7 +29,11 @@ std::string render_status(const std::optional<client::Status>& status,
         s.feedback_complete ? "car heard" : "waiting for every report message (arm refused)");
     const std::string who = s.commander_id.empty()
                                 ? std::string("none")
-                                : fmt::format("{} ({}){}", printable(s.commander_name, 64),
+                                : fmt::format("{}{} ({}){}", printable(s.commander_name, 64),
+                                              s.commander_subject.empty()
+                                                  ? std::string()
+                                                  : fmt::format(", identity '{}'",
+                                                                printable(s.commander_subject, 64)),
                                               s.commander_id.substr(0, 12),
                                               s.commander_id == self_id ? " = this zeusctl" : "");
     out += fmt::format("commander   {}\n", who);

@@ -45,6 +45,12 @@ const char* to_string(LeaseEnd end) {
 
 CommandAuthority::CommandAuthority(AuthorityConfig config) : config_(config) {}
 
+std::string CommandAuthority::holder_label() const {
+  if (!lease_) return {};
+  if (lease_->holder_subject.empty()) return lease_->holder_name;
+  return fmt::format("identity '{}'", lease_->holder_subject);
+}
+
 CommandVerdict CommandAuthority::reject(Rejection why, std::string detail) {
   switch (why) {
     case Rejection::kNotCommander:
@@ -75,7 +81,7 @@ CommandVerdict CommandAuthority::on_command(const Instant& now, std::string_view
     return reject(Rejection::kNotCommander,
                   lease_
                       ? fmt::format("command #{} from {}: {} ({}) holds the lease", sequence,
-                                    short_id(sender), lease_->holder_name, short_id(lease_->holder))
+                                    short_id(sender), holder_label(), short_id(lease_->holder))
                       : fmt::format("command #{} from {}: nobody holds the lease (arm first)",
                                     sequence, short_id(sender)));
   }
@@ -110,7 +116,8 @@ void CommandAuthority::count_invalid(std::string_view sender, std::string_view d
 }
 
 RequestVerdict CommandAuthority::check_request(const Instant& now, std::string_view sender,
-                                               std::string_view sender_name, safety::Request type) {
+                                               std::string_view sender_name, safety::Request type,
+                                               std::string_view subject) {
   const bool stop_type = type == safety::Request::kDisarm || type == safety::Request::kDisengage ||
                          type == safety::Request::kEstop;
   if (holds(sender)) {
@@ -128,12 +135,13 @@ RequestVerdict CommandAuthority::check_request(const Instant& now, std::string_v
   if (lease_) {
     ++counters_.not_commander;
     last_rejection_ = fmt::format("request from {}: {} ({}) holds the lease", short_id(sender),
-                                  lease_->holder_name, short_id(lease_->holder));
-    return {false, false, fmt::format("{} holds the lease", lease_->holder_name)};
+                                  holder_label(), short_id(lease_->holder));
+    return {false, false, fmt::format("{} holds the lease", holder_label())};
   }
   // Free lease: arm/engage reserve it, as a new generation.
   lease_ = Lease{std::string(sender),
                  std::string(sender_name),
+                 std::string(subject),
                  ++generations_,
                  std::nullopt,
                  now.mono_ns,

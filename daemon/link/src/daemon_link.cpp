@@ -121,7 +121,8 @@ struct DaemonLink::Impl {
           endpoints.sender_of(LinkEndpoints::Inbound::kRequest, info.publication_handle);
       const std::string name = itf::text_of(wire.commander_name);
       const LinkInbox::RequestOutcome outcome =
-          inbox.on_request(now, sender, name, wire.request_id, wire.kind);
+          inbox.on_request(now, sender, name, wire.request_id, wire.kind,
+                           endpoints.subject_of(sender));
       switch (outcome.what) {
         case What::kRepeat:
           endpoints.write_reply(sender, wire.request_id, *outcome.answer);

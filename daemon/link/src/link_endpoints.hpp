@@ -72,6 +72,11 @@ class LinkEndpoints {
   // The participant behind the writer of a sample taken on `reader`: the identity authority
   // decisions are made on ("" when discovery does not know it).
   std::string sender_of(Inbound reader, dds_instance_handle_t publication);
+  // On a secured link: the authenticated name of a participant sender_of() returned ("" on an
+  // unsecured link). Its writers' partition is the one its permissions allow, which the
+  // access-control plugin checked against the permissions signed for its certificate.
+  std::string subject_of(const std::string& participant);
+  bool secured() const { return secured_; }
 
   template <class Fn>
   void take_commands(Fn&& fn) {
@@ -122,8 +127,10 @@ class LinkEndpoints {
 
   interface::Entity participant_;
   std::string self_id_;
+  bool secured_ = false;
   std::mutex owners_mutex_;
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner_;
+  std::unordered_map<std::string, std::string> participant_subject_;
   std::unique_ptr<interface::Writer<interface::VehicleState>> state_writer_;
   std::unique_ptr<interface::Writer<interface::SupervisorStatus>> status_writer_;
   std::unique_ptr<interface::Writer<interface::Reply>> reply_writer_;

@@ -38,7 +38,8 @@ bool LinkInbox::on_command(const Instant& now, const std::string& sender,
 // budget (RequestQueue): a flood cannot make the listener thread slow for anyone else.
 LinkInbox::RequestOutcome LinkInbox::on_request(const Instant& now, const std::string& sender,
                                                 const std::string& sender_name,
-                                                std::uint64_t request_id, std::uint8_t kind_code) {
+                                                std::uint64_t request_id, std::uint8_t kind_code,
+                                                const std::string& subject) {
   using What = RequestOutcome::What;
   std::lock_guard lock(mutex_);
   const auto seen = requests_waiting_.lookup(sender, request_id, now.mono_ns);
@@ -52,7 +53,7 @@ LinkInbox::RequestOutcome LinkInbox::on_request(const Instant& now, const std::s
   if (!type) {
     refused.reason = fmt::format("unknown request kind {}", kind_code);
   } else {
-    const RequestVerdict verdict = authority_.check_request(now, sender, sender_name, *type);
+    const RequestVerdict verdict = authority_.check_request(now, sender, sender_name, *type, subject);
     if (verdict.allowed) {
       if (requests_waiting_.offer(
               QueuedRequest{sender, sender_name, request_id, *type, now.mono_ns})) {
@@ -84,7 +85,11 @@ void LinkInbox::on_decided(const Instant& now, const IncomingRequest& request, b
                     now.mono_ns);
   const auto& lease = authority_.lease();
   if (!had_lease && lease && !lease->provisional && lease->holder == request.client_id) {
-    events_.push(LinkEvent::Kind::kLeaseAcquired, request.client_id, request.client_name,
+    events_.push(LinkEvent::Kind::kLeaseAcquired, request.client_id,
+                 lease->holder_subject.empty()
+                     ? request.client_name
+                     : fmt::format("identity '{}' (calls itself '{}')", lease->holder_subject,
+                                   request.client_name),
                  now.mono_ns);
   }
 }
@@ -164,6 +169,7 @@ LinkStatusView LinkInbox::status_view(safety::Mode mode) {
   if (const auto& lease = authority_.lease(); lease && !lease->provisional) {
     view.commander_id = lease->holder;
     view.commander_name = lease->holder_name;
+    view.commander_subject = lease->holder_subject;
   }
   view.last_rejection = authority_.last_rejection();
   return view;

@@ -29,6 +29,7 @@ struct LinkStatusView {
   std::uint64_t deadline_missed = 0;
   std::string commander_id;  // the confirmed lease holder ("" = none)
   std::string commander_name;
+  std::string commander_subject;  // authenticated name on a secured link
   std::string last_rejection;
 };
 
@@ -56,9 +57,10 @@ class LinkInbox {
     safety::Mode mode = safety::Mode::kStandby;  // the mode zeusd last reported
   };
   // A request from `sender` of the wire kind `kind_code` (refused if it is no request).
+  // `subject`: the sender's authenticated name on a secured link ("" otherwise).
   RequestOutcome on_request(const Instant& now, const std::string& sender,
                             const std::string& sender_name, std::uint64_t request_id,
-                            std::uint8_t kind_code);
+                            std::uint8_t kind_code, const std::string& subject = {});
   // The answer given to (sender, id), repeated on its resends.
   void remember(const std::string& sender, std::uint64_t request_id, Answer answer,
                 std::int64_t now_mono_ns);

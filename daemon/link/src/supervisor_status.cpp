@@ -37,6 +37,7 @@ void write_supervisor_status(const itf::Writer<itf::SupervisorStatus>& writer,
   s.feedback_complete = in.feedback_complete;
   itf::set_text(s.commander_id, link.commander_id);
   itf::set_text(s.commander_name, link.commander_name);
+  itf::set_text(s.commander_subject, link.commander_subject);
   itf::set_text(s.last_rejection, link.last_rejection);
   s.clamp_events = in.clamp_events;
   s.command_age_s = in.command_age_s;

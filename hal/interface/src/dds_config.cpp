@@ -9,6 +9,9 @@
 #include <mutex>
 #include <set>
 
+#include "zeus/interface/qos.hpp"
+#include "zeus/interface/security.hpp"
+
 namespace zeus::interface {
 
 DdsError::DdsError(std::string_view what, dds_return_t code)
@@ -115,9 +118,26 @@ dds_entity_t create_participant(const DdsConfig& config) {
       created.insert(config.domain_id);
     }
   }
-  const dds_entity_t participant = dds_create_participant(config.domain_id, nullptr, nullptr);
+  if (config.identity.empty()) {
+    const dds_entity_t participant = dds_create_participant(config.domain_id, nullptr, nullptr);
+    if (participant < 0) {
+      throw DdsError(fmt::format("dds_create_participant on domain {}", config.domain_id),
+                     participant);
+    }
+    return participant;
+  }
+  const IdentityInfo info = check_identity(config.identity);
+  install_security_log();
+  const std::size_t refusals_before = security_refusals().size();
+  QosPtr qos(dds_create_qos());
+  add_security_properties(qos.get(), config.identity);
+  const dds_entity_t participant = dds_create_participant(config.domain_id, qos.get(), nullptr);
   if (participant < 0) {
-    throw DdsError(fmt::format("dds_create_participant on domain {}", config.domain_id),
+    const auto refusals = security_refusals();
+    std::string why;
+    for (std::size_t i = refusals_before; i < refusals.size(); ++i) why += "; " + refusals[i];
+    throw DdsError(fmt::format("secured participant '{}' ({}) on domain {}{}", info.name,
+                               config.identity, config.domain_id, why),
                    participant);
   }
   return participant;

@@ -45,7 +45,7 @@ using vehicle::Gear;
 struct ClientConfig {
   std::string name = "client";  // shown in status as the commander's name
   interface::DdsConfig dds {
-    interface::domain_from_env(), {}
+    interface::domain_from_env(), {}, {}
   };
   interface::LinkTiming timing {};
   std::chrono::milliseconds heartbeat_period{20};  // well inside timing.liveliness_lease_ns
@@ -124,6 +124,7 @@ struct Status {
   bool feedback_complete = false;  // zeusd has heard every report message; arm is refused before
   std::string commander_id;
   std::string commander_name;
+  std::string commander_subject;  // the commander's authenticated identity (secured link)
   std::uint64_t commands_accepted = 0;
   std::uint64_t rejected_not_commander = 0;
   std::uint64_t rejected_stale = 0;
@@ -207,6 +208,16 @@ class Client {
   std::optional<std::string> lease_lost() const;
   // Called once per loss, on a DDS thread (keep it short).
   void on_lease_lost(std::function<void(const std::string& why)> callback);
+
+  // DDS Security (ClientConfig::dds.identity): this client's identity name ("" = unsecured),
+  // whether its permissions let it command, and why not.
+  const std::string& identity_name() const;
+  bool can_command() const;
+  const std::string& command_refusal() const;
+  // Why discovery may have failed on a secured link: each peer Cyclone refused in this process
+  // and the cause, one sentence each ("" when nothing was refused). Call it when
+  // wait_for_daemon() times out.
+  std::string security_diagnosis() const;
 
   const std::string& id() const;  // this client's participant GUID (what the daemon sees)
   dds_entity_t participant() const;

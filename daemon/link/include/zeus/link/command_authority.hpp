@@ -1,7 +1,8 @@
 // Command authority: who may drive, and which of their commands are fresh.
 //
 // Pure and I/O-free (time is passed in), so every rule is unit-tested with a fake clock:
-//  - at most one commander (a DDS participant GUID) holds the lease; `arm`/`engage` acquire
+//  - at most one commander (a DDS participant GUID) holds the lease, recorded with its
+//    authenticated name on a secured link (from its certificate, checked by DDS Security); `arm`/`engage` acquire
 //    it when free; commands and arm/engage/reset from anyone else are rejected and counted;
 //  - each lease acquired gets the next generation number; the commands accepted under it
 //    carry it (safety::Command::lease), so the core never counts one lease's command for
@@ -53,6 +54,7 @@ const char* to_string(Rejection rejection);
 struct Lease {
   std::string holder;            // participant GUID
   std::string holder_name;       // what the client calls itself (display only, not trusted)
+  std::string holder_subject;    // its authenticated identity name ("" = unsecured link)
   std::uint64_t generation = 0;  // 1, 2, ...: one more for every lease acquired
   std::optional<std::uint64_t> last_sequence;  // highest accepted within this lease
   std::int64_t acquired_mono_ns = 0;
@@ -108,8 +110,10 @@ class CommandAuthority {
 
   // Step 1 of a request: may `sender` make it? Step 2, after the safety core decided:
   // finish_request() confirms or drops a reserved lease, or releases it on disarm.
+  // `subject`: the sender's authenticated name on a secured link, recorded with a new lease.
   RequestVerdict check_request(const Instant& now, std::string_view sender,
-                               std::string_view sender_name, safety::Request type);
+                               std::string_view sender_name, safety::Request type,
+                               std::string_view subject = {});
   std::optional<LeaseLoss> finish_request(const Instant& now, std::string_view sender,
                                           std::string_view sender_name, safety::Request type,
                                           bool safety_accepted);
@@ -129,6 +133,8 @@ class CommandAuthority {
 
  private:
   CommandVerdict reject(Rejection why, std::string detail);
+  // The holder as messages name it: its authenticated identity if any, else its own name.
+  std::string holder_label() const;
   bool holds(std::string_view sender) const { return lease_ && lease_->holder == sender; }
 
   AuthorityConfig config_;

@@ -33,6 +33,9 @@ struct DdsConfig {
   // Full Cyclone XML. Empty = loopback_config_xml(), unless CYCLONEDDS_URI is set, in which
   // case Cyclone reads that and this is ignored.
   std::string config_xml;
+  // DDS Security: an identity directory (zeus/interface/security.hpp; `zeusctl keys issue`).
+  // Empty = an unsecured participant, which a secured domain neither sees nor lets in.
+  std::string identity;
 };
 
 // Without multicast, discovery is unicast to each peer address at the ports of participant
@@ -61,7 +64,9 @@ std::uint32_t domain_from_env(std::uint32_t fallback = 0);
 // share it. The first call in a process also keeps glibc's heap for multi-MB samples
 // (mallopt M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 256 MiB) unless GLIBC_TUNABLES sets
 // glibc.malloc.* itself: without it every cloud or image page-faults its buffers in afresh.
-// Throws DdsError.
+// With config.identity the identity is checked first (SecurityError naming the cause) and
+// the participant carries the DDS Security properties; when Cyclone still refuses it, the
+// DdsError says what Cyclone logged. Throws DdsError.
 dds_entity_t create_participant(const DdsConfig& config);
 
 // Whether CYCLONEDDS_URI is set (so zeus's default configuration is not applied).
