@@ -88,6 +88,13 @@ link:
   # 0660 (zeusd's user and group). "auto" = $XDG_RUNTIME_DIR/zeus/zeusd-<domain_id>.sock if
   # XDG_RUNTIME_DIR is set, else /run/zeusd/zeusd-<domain_id>.sock; "" = none (not advised).
   stop_socket: auto
+  # DDS Security (docs/security.md): this zeusd's identity directory, made with
+  # `zeusctl keys issue zeusd --role zeusd --ca KEYS` and copied here. Only participants holding
+  # identities of the same CAs and governance see the car; only commander identities command.
+  identity: /etc/zeus/identity
+  # Without an identity zeusd refuses to start unless this is true: then ANY process that
+  # reaches the DDS domain can arm and drive the car (the bench, on loopback, sets it).
+  unsecured_anyone_may_command: false
 
 recording:
   # Record the CAN bus from start-up to this candump -L log ("" = off).

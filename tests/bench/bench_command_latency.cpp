@@ -27,6 +27,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <unistd.h>
+
+#include <filesystem>
 #include <random>
 #include <string>
 #include <thread>
@@ -35,6 +38,7 @@
 #include "support/bench.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/interface/keys.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace {
@@ -180,16 +184,40 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern patter
   return run;
 }
 
-void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::string& name) {
+// Secured: zeusd and the client hold identities made for the run (commands encrypted and
+// access-controlled, sensors signed: the shipped default).
+struct Identities {
+  std::filesystem::path zeusd, client;
+};
+Identities make_identities(const std::filesystem::path& dir) {
+  namespace keys = zeus::interface::keys;
+  std::filesystem::remove_all(dir);
+  keys::init(dir);
+  keys::IssueOptions zeusd_role, commander_role;
+  zeusd_role.role = keys::Role::kZeusd;
+  commander_role.role = keys::Role::kCommander;
+  return {keys::issue(dir, "car", zeusd_role), keys::issue(dir, "bench", commander_role)};
+}
+
+void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::string& name,
+                          bool secured = false) {
   const std::string missing = zeus::itest::Bench::missing_binaries();
   if (!missing.empty()) {
     state.SkipWithError(("not built: " + missing).c_str());
     return;
   }
-  zeus::itest::Bench bench("bench_command_latency");
+  zeus::itest::BenchOptions options;
+  Identities identities;
+  if (secured) {
+    identities = make_identities(std::filesystem::temp_directory_path() /
+                                 ("zeus-bench-keys-" + std::to_string(::getpid())));
+    options.identity = identities.zeusd;
+  }
+  zeus::itest::Bench bench("bench_command_latency", options);
   zeus::client::ClientConfig config;
   config.name = "bench-latency";
   config.dds.domain_id = bench.domain();
+  config.dds.identity = identities.client.string();
   zeus::client::Client car(config);
   if (!car.wait_for_daemon(10s)) {
     state.SkipWithError("zeusd not matched on DDS");
@@ -245,12 +273,20 @@ void BM_CommandToCanFrameSteady(benchmark::State& state) {
 void BM_CommandToCanFrameIrregular(benchmark::State& state) {
   command_to_can_frame(state, Pattern::kIrregular, "command_e2e_irregular");
 }
+// The same steady client on a secured link (docs/security.md).
+void BM_CommandToCanFrameSteadySecured(benchmark::State& state) {
+  command_to_can_frame(state, Pattern::kSteady, "command_e2e_steady_secured", true);
+}
 
 BENCHMARK(BM_CommandToCanFrameSteady)
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CommandToCanFrameIrregular)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CommandToCanFrameSteadySecured)
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);

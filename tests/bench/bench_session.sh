@@ -14,17 +14,27 @@
 #   defaults 5017, 2368, 8308, 8090; for two benches on one machine),
 #   ZEUS_BENCH_RECORD (zeusd records the bus from start-up into this file; default: only on
 #   SIGUSR1, into the logs directory).
+# `--secure` (after BUILD_DIR; `./zeus bench --secure`) runs the bench with DDS Security
+# (docs/security.md): keys made for the session in its run directory, zeusd with a zeusd
+# identity, the autonomy client and your zeusctl with commander identities (ZEUS_IDENTITY),
+# the live view with an observer identity. Without it the bench is unsecured on loopback.
 # `bench_session.sh --check-args [ARGS...]` only validates ARGS (what would follow BUILD_DIR)
 # and exits: ./zeus bench calls it before installing or building anything.
 set -uo pipefail
 
-usage="usage: bench_session.sh BUILD_DIR (settings are ZEUS_BENCH_* environment variables, see the header)"
-# check_args ARGS...: whatever follows BUILD_DIR; the session takes nothing more.
+usage="usage: bench_session.sh BUILD_DIR [--secure] (settings are ZEUS_BENCH_* environment variables, see the header)"
+secure=0
+# check_args ARGS...: whatever follows BUILD_DIR: --secure at most once, nothing else.
 check_args() {
-  if (($# > 0)); then
+  while (($# > 0)); do
+    if [[ "$1" == --secure && $secure == 0 ]]; then
+      secure=1
+      shift
+      continue
+    fi
     echo "bench_session.sh: unknown argument '$1'; $usage" >&2
     exit 2
-  fi
+  done
   case "${ZEUS_BENCH_CLIENT:-sine}" in
     sine | none) ;;
     *)
@@ -147,6 +157,25 @@ else
   warn "zeus-camera-sim is not built: no simulated camera, no camera driver"
 fi
 
+link_security="  unsecured_anyone_may_command: true"
+view_identity=()
+if ((secure)); then
+  keys="$run_dir/keys"
+  if ! "$bin/zeusctl" keys init "$keys" >/dev/null ||
+    ! "$bin/zeusctl" keys issue car --ca "$keys" --role zeusd >/dev/null ||
+    ! "$bin/zeusctl" keys issue autonomy --ca "$keys" --role commander >/dev/null ||
+    ! "$bin/zeusctl" keys issue operator --ca "$keys" --role commander >/dev/null ||
+    ! "$bin/zeusctl" keys issue view --ca "$keys" --role observer >/dev/null; then
+    warn "zeusctl keys failed: cannot run --secure"
+    exit 1
+  fi
+  link_security="  identity: $keys/identities/car"
+  view_identity=(--identity "$keys/identities/view")
+  say "secured: DDS Security identities in $keys/identities (car, autonomy, operator, view)"
+fi
+# What a user types to drive by hand.
+shell_hint="ZEUS_DDS_DOMAIN=$domain $bin/zeusctl${keys:+ --identity $keys/identities/operator} shell"
+
 if [[ -x "$bin/zeusd" ]]; then
   config="$run_dir/zeusd.yaml"
   cat >"$config" <<EOF
@@ -158,6 +187,7 @@ can:
 link:
   domain_id: $domain
   stop_socket: $run_dir/zeusd.sock
+$link_security
 recording:
   directory: $run_dir
 ${ZEUS_BENCH_RECORD:+  path: $ZEUS_BENCH_RECORD}
@@ -180,7 +210,7 @@ done
 
 client="${ZEUS_BENCH_CLIENT:-sine}"
 if [[ "$client" == sine && -x "$bin/zeus-example-sine" && -x "$bin/zeusd" ]]; then
-  start autonomy "$bin/zeus-example-sine"
+  start autonomy env ${keys:+ZEUS_IDENTITY=$keys/identities/autonomy} "$bin/zeus-example-sine"
   say "autonomy client: zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages"
 elif [[ "$client" == sine ]]; then
   warn "zeus-example-sine or zeusd is not built: no autonomy client"
@@ -188,9 +218,9 @@ fi
 
 if [[ -x "$bin/zeusctl" && -t 1 ]]; then
   say "live view: zeusctl watch (Ctrl-C ends the bench; drive from another terminal with"
-  say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   then: arm, engage, steer 5, gear D, accel 0.5, estop;"
+  say "  $shell_hint   then: arm, engage, steer 5, gear D, accel 0.5, estop;"
   say "  stop without DDS: $bin/zeusctl estop --local --socket $run_dir/zeusd.sock)"
-  "$bin/zeusctl" --socket "$run_dir/zeusd.sock" watch &
+  "$bin/zeusctl" "${view_identity[@]}" --socket "$run_dir/zeusd.sock" watch &
   view_pid=$!
 else
   if [[ -x "$bin/zeusctl" ]]; then
@@ -211,7 +241,7 @@ while true; do
       if [[ "${names[$i]}" == autonomy ]]; then
         wait "${pids[$i]}"
         say "autonomy client finished (exit $?; its output: $run_dir/autonomy.log); drive by hand:"
-        say "  ZEUS_DDS_DOMAIN=$domain $bin/zeusctl shell   (arm, engage, steer 5, gear D, accel 0.5, estop)"
+        say "  $shell_hint   (arm, engage, steer 5, gear D, accel 0.5, estop)"
         say "  stop without DDS: $bin/zeusctl estop --local --socket $run_dir/zeusd.sock"
       else
         warn "${names[$i]} exited unexpectedly; see $run_dir/${names[$i]}.log"

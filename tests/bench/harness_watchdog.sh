@@ -89,6 +89,7 @@ can:
 link:
   domain_id: $ZEUS_DDS_DOMAIN
   stop_socket: "$dir/zeusd.sock"
+  unsecured_anyone_may_command: true
 control:
   status_period_s: 1.0
 EOF

@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   bool engage = true;
   double curvature_1pm = std::nan("");
   app.add_option("--name", name, "commander name");
+  std::string identity;
+  app.add_option("--identity", identity, "DDS Security identity directory");
   app.add_option("--log", log_path, "command log (one line per command)")->required();
   app.add_option("--pattern", pattern,
                  "sine: steer sine + accelerate to cruise; hold: constant; shift_pulses: at "
@@ -65,6 +67,7 @@ int main(int argc, char** argv) {
   }
   zeus::client::ClientConfig config;
   config.name = name;
+  config.dds.identity = identity;
   zeus::client::Client car(config);
   if (!car.wait_for_daemon(std::chrono::seconds(10))) {
     log_line(fd, "error daemon not found");

@@ -2,15 +2,18 @@
 // participants on a per-test DDS domain: drive and disengage, a second client rejected,
 // replayed and stale commands rejected. (Killing the client: zeusd_vehicle_test's SIGKILL test.)
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "support/bench.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/interface/keys.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
@@ -141,6 +144,62 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
   EXPECT_TRUE(eventually([&] { return mode_of(car) == safety::Mode::kStandby; }, 10s))
       << bench.zeusd().log();
   EXPECT_LT(std::abs(bench.control().state().value("speed_mps", 1.0)), 0.05);
+}
+
+// The same drive on a secured link: zeusd and the client hold identities made now, zeusd's
+// status names the commander by its certificate, and an unsecured client beside it sees no car.
+TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
+  const std::filesystem::path keys_dir = std::filesystem::temp_directory_path() /
+                                         ("zeus-secured-drive-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(keys_dir);
+  interface::keys::init(keys_dir);
+  interface::keys::IssueOptions zeusd_role;
+  zeusd_role.role = interface::keys::Role::kZeusd;
+  interface::keys::IssueOptions commander_role;
+  commander_role.role = interface::keys::Role::kCommander;
+  BenchOptions options;
+  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
+  const auto identity = interface::keys::issue(keys_dir, "alice", commander_role);
+  {
+    Bench bench("link_secured_drive", options);
+    EXPECT_NE(bench.zeusd().log().find("security=identity:"), std::string::npos)
+        << bench.zeusd().log();
+    auto config = config_for(bench, "itest-driver");
+    config.dds.identity = identity.string();
+    client::Client car(config);
+    ASSERT_TRUE(car.wait_for_daemon(15s)) << car.security_diagnosis() << bench.zeusd().log();
+    auto unsecured_config = config_for(bench, "no-identity");
+    unsecured_config.supervisor_socket = "";
+    client::Client unsecured(unsecured_config);
+    {
+      CommandLoop loop(car, shift_command());
+      std::this_thread::sleep_for(200ms);
+      ASSERT_TRUE(car.arm().accepted) << bench.zeusd().log();
+      std::this_thread::sleep_for(100ms);
+      ASSERT_TRUE(car.engage().accepted) << bench.zeusd().log();
+      ASSERT_TRUE(wait_for_drive(car)) << bench.control().state().dump();
+      loop.set(make_command(0.05, 0.6));
+      EXPECT_TRUE(eventually(
+          [&] { return car.vehicle_state() && car.vehicle_state()->speed_mps > 1.0; }, 10s))
+          << bench.control().state().dump();
+      const auto status = car.status();
+      ASSERT_TRUE(status.has_value());
+      EXPECT_EQ(status->mode, safety::Mode::kEngaged);
+      EXPECT_EQ(status->commander_subject, "alice");
+      EXPECT_EQ(status->commander_id, car.id());
+      EXPECT_GT(status->commands_accepted, 20u);
+      EXPECT_NE(bench.zeusd().log().find("identity 'alice' (calls itself 'itest-driver')"),
+                std::string::npos)
+          << bench.zeusd().log();
+      EXPECT_FALSE(unsecured.status().has_value());
+      EXPECT_FALSE(unsecured.vehicle_state().has_value());
+      EXPECT_TRUE(car.disengage().accepted);
+    }
+    EXPECT_TRUE(eventually([&] { return mode_of(car) == safety::Mode::kStandby; }, 10s))
+        << bench.zeusd().log();
+  }
+  std::filesystem::remove_all(keys_dir);
 }
 
 TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {

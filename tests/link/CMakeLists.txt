@@ -2,7 +2,7 @@
 # (integration), and two hosts in two network namespaces (integration, needs root + ip netns).
 zeus_gtest(NAME link_unit_tests
   SOURCES authority_test.cpp adapter_test.cpp names_test.cpp request_queue_test.cpp
-          wire_codes_test.cpp
+          wire_codes_test.cpp security_log_test.cpp
   LIBS zeus_link_authority zeus_link_codes zeus_interface
   LABELS unit)
 
@@ -18,6 +18,15 @@ zeus_gtest(NAME link_integration_tests
   LABELS integration
   TIMEOUT 60)
 add_dependencies(link_integration_tests link_peer zeusctl)
+
+# DDS Security: real certificates made at test time, real participants; the capture needs
+# CAP_NET_RAW (skipped with a message without it).
+zeus_gtest(NAME link_security_tests
+  SOURCES security_test.cpp process.cpp
+  LIBS zeus_client zeus_interface zeus_test_common PkgConfig::PCAP
+  LABELS integration
+  TIMEOUT 120)
+add_dependencies(link_security_tests link_peer)
 
 zeus_gtest(NAME link_netns_tests
   SOURCES netns_test.cpp process.cpp

@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
   name->add_option("--count", count)->check(CLI::Range(1, 1000));
   CLI11_PARSE(app, argc, argv);
   try {
-    itf::Entity participant(itf::create_participant({itf::domain_from_env(), {}}));
+    itf::Entity participant(itf::create_participant({itf::domain_from_env(), {}, {}}));
     if (*idle) return run_idle(participant);
     if (*flood) return run_flood(participant, kind, rate, seconds);
     if (*forge) return run_forge(participant, mode, hz);

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   const std::size_t bytes = std::strtoull(argv[1], nullptr, 10);
   const int count = std::atoi(argv[2]);
   const dds_entity_t p =
-      zeus::interface::create_participant({zeus::interface::domain_from_env(), {}});
+      zeus::interface::create_participant({zeus::interface::domain_from_env(), {}, {}});
   const dds_entity_t topic =
       dds_create_topic(p, &zeus_msgs_msg_dds__Request__desc, "rt/zeus/request", nullptr, nullptr);
   dds_qos_t* qos = dds_create_qos();

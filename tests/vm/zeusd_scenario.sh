@@ -24,6 +24,7 @@ can:
   bus: "socketcan:vcan0"
 link:
   domain_id: $domain
+  unsecured_anyone_may_command: true
 control:
   status_period_s: 0.5
 EOF

@@ -84,6 +84,23 @@ log: {level: debug, format: json}
   EXPECT_EQ(c.log.format, "json");
 }
 
+TEST(Config, IdentityIsAPathAndExcludesTheUnsecuredFlag) {
+  const DaemonConfig c = parse_config("vehicle: {profile: a}\nlink: {identity: id}", kSource);
+  EXPECT_EQ(c.link.identity, "/etc/zeus/id");
+  EXPECT_FALSE(c.link.unsecured_anyone_may_command);
+  EXPECT_TRUE(parse_config("vehicle: {profile: a}\nlink: {unsecured_anyone_may_command: true}",
+                           kSource)
+                  .link.unsecured_anyone_may_command);
+  EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {identity: id, "
+                     "unsecured_anyone_may_command: true}")
+                .find("link.unsecured_anyone_may_command: true together with link.identity"),
+            std::string::npos);
+  const DaemonConfig shipped =
+      load_config(std::filesystem::path(ZEUS_SOURCE_DIR) / "daemon/config/zeusd.yaml");
+  EXPECT_EQ(shipped.link.identity, "/etc/zeus/identity");  // the shipped car config is secured
+  EXPECT_FALSE(shipped.link.unsecured_anyone_may_command);
+}
+
 TEST(Config, StopSocketIsAutoAPathOrOff) {
   EXPECT_EQ(parse_config("vehicle: {profile: a}", kSource).link.stop_socket, "auto");
   EXPECT_EQ(

@@ -66,7 +66,7 @@ zeus::client::ClientConfig make_config(const Options& o) {
   c.heartbeat_period = std::chrono::milliseconds(std::max(5, o.lease_ms / 5));
   c.supervisor_id = o.supervisor;
   c.supervisor_socket = socket_of(o);
-  c.dds.identity = o.identity;
+  if (!o.identity.empty()) c.dds.identity = o.identity;  // else ZEUS_IDENTITY, if set
   return c;
 }
 
@@ -170,8 +170,9 @@ int run(int argc, char** argv) {
                  "zeusd's participant GUID: take replies and status only from it (default: as "
                  "the socket names it, else the first zeusd status seen)");
   app.add_option("--identity", o.identity,
-                 "DDS Security identity directory (`zeusctl keys issue`); needed on a secured "
-                 "car, whose zeusd neither sees nor hears an unsecured zeusctl");
+                 "DDS Security identity directory (`zeusctl keys issue`; default: ZEUS_IDENTITY); "
+                 "needed on a secured car, whose zeusd neither sees nor hears an unsecured "
+                 "zeusctl");
   app.prefix_command();  // the first action word ends the options; the rest is the chain
   try {
     app.parse(argc, argv);

@@ -9,6 +9,7 @@
 #include "supervisor_status.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/names.hpp"
+#include "zeus/interface/security.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
@@ -32,6 +33,8 @@ const char* to_string(LinkEvent::Kind kind) {
       return "liveliness lost";
     case LinkEvent::Kind::kDeadlineMissed:
       return "deadline missed";
+    case LinkEvent::Kind::kSecurityRefused:
+      return "security refused";
   }
   return "?";
 }
@@ -63,6 +66,7 @@ struct DaemonLink::Impl {
   LinkInbox inbox;
   std::mutex callback_mutex;
   std::function<void(DaemonLink::Input)> input_callback;
+  std::size_t refusals_reported = 0;  // of itf::security_refusals()
   LinkEndpoints endpoints;  // last: its readers (listeners) are destroyed first
 
   Impl(LinkConfig c, Clock clk)
@@ -198,7 +202,17 @@ LinkInputs DaemonLink::take_inputs(std::size_t max_requests) {
 }
 
 std::vector<LinkEvent> DaemonLink::take_events() {
-  return impl_->inbox.take_events();
+  std::vector<LinkEvent> events = impl_->inbox.take_events();
+  if (!impl_->endpoints.secured()) return events;
+  const auto refusals = itf::security_refusals();
+  // The list keeps the newest 32: when it was cut, report what is new at its end.
+  if (impl_->refusals_reported > refusals.size()) impl_->refusals_reported = 0;
+  for (; impl_->refusals_reported < refusals.size(); ++impl_->refusals_reported) {
+    events.push_back(LinkEvent{LinkEvent::Kind::kSecurityRefused, {},
+                               refusals[impl_->refusals_reported], impl_->clock().mono_ns,
+                               std::nullopt, 1});
+  }
+  return events;
 }
 
 void DaemonLink::reply(const IncomingRequest& request, const safety::RequestReply& reply) {

@@ -166,6 +166,8 @@ DaemonConfig parse_config(std::string_view yaml_text, const std::filesystem::pat
     link->integer("domain_id", config.link.domain_id, 0, 232);  // DDS spec's usable domain range
     link->number("max_command_age_s", config.link.max_command_age_s, 0.001, 10.0);
     link->text("stop_socket", config.link.stop_socket);
+    link->path("identity", config.link.identity);
+    link->flag("unsecured_anyone_may_command", config.link.unsecured_anyone_may_command);
     link->finish();
     if (!config.link.stop_socket.empty() && config.link.stop_socket != "auto") {
       const std::filesystem::path socket(config.link.stop_socket);
@@ -186,6 +188,10 @@ DaemonConfig parse_config(std::string_view yaml_text, const std::filesystem::pat
     log->finish();
   }
   top.finish();
+  if (!config.link.identity.empty() && config.link.unsecured_anyone_may_command) {
+    throw ConfigError({source.string()}, "link.unsecured_anyone_may_command",
+                      "true together with link.identity: choose one");
+  }
   if (config.profile.empty()) {
     throw ConfigError({source.string()}, "vehicle.profile",
                       "missing (path to the vehicle profile YAML)");

@@ -160,8 +160,17 @@ struct Daemon::Impl {
   }
 
   void open_link() {
+    if (config.link.identity.empty() && !config.link.unsecured_anyone_may_command) {
+      throw StartupError(fmt::format(
+          "{}: key 'link.identity': missing: without a DDS Security identity any process that "
+          "reaches DDS domain {} can arm and drive the car; issue one (zeusctl keys issue NAME "
+          "--role zeusd --ca KEYS) or accept that risk with link.unsecured_anyone_may_command: "
+          "true",
+          config.source.string(), config.link.domain_id));
+    }
     link::LinkConfig link_config;
     link_config.dds.domain_id = config.link.domain_id;
+    link_config.dds.identity = config.link.identity.string();
     link_config.authority.max_command_age_ns =
         static_cast<std::int64_t>(config.link.max_command_age_s * 1e9);
     link_config.adapter.wheelbase_m = profile.limits.wheelbase_m;
@@ -328,10 +337,13 @@ struct Daemon::Impl {
     if (local_stop) loop.add(local_stop->fd(), EPOLLIN, locked([this] { on_local_accept(); }));
     spdlog::info(
         "started profile={} dbc={} bus={} rate_hz={} tx_timing={} link={} domain={} participant={} "
-        "stop_socket={} drivers={} watchdog_s={}",
+        "security={} stop_socket={} drivers={} watchdog_s={}",
         profile.car.name, profile.car.dbc_path.string(), config.bus_uri, config.control_rate_hz,
         on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
         link ? link->participant_id() : std::string("none"),
+        !config.link.enabled             ? std::string("none")
+        : config.link.identity.empty() ? std::string("OFF(unsecured_anyone_may_command)")
+                                       : "identity:" + config.link.identity.string(),
         local_stop ? local_stop->path().string() : std::string("none"), sensors.size(),
         static_cast<double>(notifier.watchdog_interval_ns()) / 1e9);
     notifier.ready(fmt::format("running: profile {} on {}", profile.car.name, config.bus_uri));

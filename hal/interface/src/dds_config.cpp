@@ -90,6 +90,11 @@ std::uint32_t domain_from_env(std::uint32_t fallback) {
   return static_cast<std::uint32_t>(value);
 }
 
+std::string identity_from_env() {
+  const char* dir = std::getenv("ZEUS_IDENTITY");
+  return dir != nullptr ? std::string(dir) : std::string();
+}
+
 bool user_config_present() {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   return uri != nullptr && *uri != '\0';

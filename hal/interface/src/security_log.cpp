@@ -23,11 +23,9 @@ RefusalLog& refusal_log() {
   return log;
 }
 
+// Cyclone still writes the line to its trace output (stderr); this only keeps the sentence.
 void on_cyclone_log(void*, const dds_log_data_t* data) {
-  std::fwrite(data->message, 1, data->size, stderr);
-  const std::size_t skip = std::min(data->hdrsize, data->size);
-  std::string sentence =
-      translate_security_log(std::string_view(data->message + skip, data->size - skip));
+  std::string sentence = translate_security_log(std::string_view(data->message, data->size));
   if (sentence.empty()) return;
   RefusalLog& log = refusal_log();
   std::lock_guard lock(log.mutex);
@@ -36,10 +34,70 @@ void on_cyclone_log(void*, const dds_log_data_t* data) {
   log.refusals.push_back(std::move(sentence));
 }
 
+bool contains(std::string_view line, std::string_view what) {
+  return line.find(what) != std::string_view::npos;
+}
+
+// The peer a line is about: the certificate subject if Cyclone printed one, else its GUID.
+std::string peer_of(std::string_view line) {
+  if (const std::size_t at = line.find("subject: "); at != std::string_view::npos) {
+    std::string_view rest = line.substr(at + 9);
+    rest = rest.substr(0, rest.find_first_of("( \n"));
+    std::string subject(rest);
+    if (const std::size_t cn = subject.find("CN="); cn != std::string::npos) {
+      return "'" + subject.substr(cn + 3, subject.find('/', cn) - cn - 3) + "'";
+    }
+    return subject;
+  }
+  for (std::string_view key : {"remote participant ", "Remote secure participant ",
+                               "match remote_participant "}) {
+    if (const std::size_t at = line.find(key); at != std::string_view::npos) {
+      std::string_view rest = line.substr(at + key.size());
+      return "participant " + std::string(rest.substr(0, rest.find(' ')));
+    }
+  }
+  return "a participant";
+}
+
 }  // namespace
 
 std::string translate_security_log(std::string_view line) {
-  return std::string(line);
+  const std::string peer = peer_of(line);
+  if (contains(line, "Certificate expired") || contains(line, "certificate has expired")) {
+    return fmt::format("DDS Security refused {}: its certificate has expired", peer);
+  }
+  if (contains(line, "certificate is not yet valid")) {
+    return fmt::format("DDS Security refused {}: its certificate is not valid yet", peer);
+  }
+  if (contains(line, "certificate revoked")) {
+    return fmt::format("DDS Security refused {}: its certificate is revoked (crl.pem)", peer);
+  }
+  if (contains(line, "Certificate not valid") || contains(line, "Certificate verify failed")) {
+    return fmt::format(
+        "DDS Security refused {}: its certificate is not signed by this participant's identity "
+        "CA (a certificate of another CA)",
+        peer);
+  }
+  if (contains(line, "permissions from plugin") || contains(line, "permissions document")) {
+    if (contains(line, "Verify error") || contains(line, "PKCS7")) {
+      return fmt::format(
+          "DDS Security refused {}: its permissions are not signed by this participant's "
+          "permissions CA (permissions signed by another CA)",
+          peer);
+    }
+    return fmt::format("DDS Security refused {}: its permissions are not valid ({})", peer,
+                       line.substr(0, std::min<std::size_t>(line.find('\n'), 160)));
+  }
+  if (contains(line, "security_attributes mismatch")) {
+    return fmt::format(
+        "DDS Security refused {}: its governance differs from this participant's (every "
+        "participant of a car needs the same governance.p7s)",
+        peer);
+  }
+  if (contains(line, "subject") && contains(line, "grant")) {
+    return fmt::format("DDS Security refused {}: its subject is not in its permissions", peer);
+  }
+  return {};
 }
 
 void install_security_log() {

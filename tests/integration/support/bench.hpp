@@ -35,6 +35,8 @@ struct BenchOptions {
   // and a DBC overriding the profile's (empty: the profile's own).
   std::filesystem::path profile;
   std::filesystem::path dbc;
+  // zeusd's DDS Security identity directory (empty: unsecured, as the bench on loopback runs).
+  std::filesystem::path identity;
 };
 
 class Bench {

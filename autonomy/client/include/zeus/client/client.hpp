@@ -45,7 +45,7 @@ using vehicle::Gear;
 struct ClientConfig {
   std::string name = "client";  // shown in status as the commander's name
   interface::DdsConfig dds {
-    interface::domain_from_env(), {}, {}
+    interface::domain_from_env(), {}, interface::identity_from_env()
   };
   interface::LinkTiming timing {};
   std::chrono::milliseconds heartbeat_period{20};  // well inside timing.liveliness_lease_ns

@@ -74,6 +74,13 @@ struct LinkConfig {
   // interface::default_stop_socket(domain_id), "" = none, else a path (relative: to the config
   // file). Served whether or not the DDS link is enabled.
   std::string stop_socket = "auto";
+  // DDS Security identity directory (`zeusctl keys issue NAME --role zeusd`; relative: to the
+  // config file). With it, only participants of the same CAs and governance see zeusd, and
+  // commands come only from identities whose permissions allow them.
+  std::filesystem::path identity;
+  // Without an identity zeusd refuses to start unless this says the risk is accepted: on an
+  // unsecured link any process that reaches the DDS domain can arm and drive the car.
+  bool unsecured_anyone_may_command = false;
 };
 
 struct RecordingConfig {

@@ -59,6 +59,9 @@ std::string two_host_config_xml(std::string_view interface, const std::vector<st
 // The domain from ZEUS_DDS_DOMAIN, else `fallback`. Throws std::invalid_argument on garbage.
 std::uint32_t domain_from_env(std::uint32_t fallback = 0);
 
+// The identity directory from ZEUS_IDENTITY ("" when unset): a client's default.
+std::string identity_from_env();
+
 // Creates a participant on config.domain_id with the configuration chosen as above. The first
 // participant of a domain in a process fixes its configuration (a Cyclone rule); later ones
 // share it. The first call in a process also keeps glibc's heap for multi-MB samples
