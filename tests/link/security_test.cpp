@@ -258,14 +258,18 @@ TEST_F(Security, ObserverReadsButCannotCreateACommandWriter) {
   const auto reply = car.arm();
   EXPECT_FALSE(reply.accepted);
   EXPECT_EQ(reply.reason, car.command_refusal());
-  // The raw DDS writer itself is refused by the access-control plugin.
+  // Raw DDS refuses it too: the access-control plugin grants an observer no command topic,
+  // so neither the topic nor a writer on it can be made.
   const auto* descriptor = interface::TypeSupport<interface::Command>::descriptor();
-  const dds_entity_t topic =
-      interface::create_topic(car.participant(), descriptor, interface::topics::kCommand);
-  interface::QosPtr qos(dds_create_qos());
-  dds_qset_partition1(qos.get(), keys::partition_of("olive").c_str());
-  EXPECT_EQ(dds_create_writer(car.participant(), topic, qos.get(), nullptr),
-            DDS_RETCODE_NOT_ALLOWED_BY_SECURITY);
+  const dds_entity_t topic = dds_create_topic(car.participant(), descriptor,
+                                              interface::topics::kCommand, nullptr, nullptr);
+  EXPECT_EQ(topic, DDS_RETCODE_NOT_ALLOWED_BY_SECURITY);
+  if (topic > 0) {
+    interface::QosPtr qos(dds_create_qos());
+    dds_qset_partition1(qos.get(), keys::partition_of("olive").c_str());
+    EXPECT_EQ(dds_create_writer(car.participant(), topic, qos.get(), nullptr),
+              DDS_RETCODE_NOT_ALLOWED_BY_SECURITY);
+  }
   EXPECT_FALSE(daemon->wait_for_line("REQUEST", 300ms));
 }
 
@@ -297,10 +301,17 @@ std::string capture_loopback(const std::function<void()>& session, std::string& 
     return {};
   }
   pcap_freecode(&filter);
+  // Non-blocking: on Linux a blocking read's timeout only runs once a packet came.
+  if (pcap_setnonblock(pcap, 1, errbuf) != 0) {
+    error = errbuf;
+    pcap_close(pcap);
+    return {};
+  }
   std::string bytes;
   std::atomic<bool> done{false};
   std::thread reader([&] {
     while (!done) {
+      std::this_thread::sleep_for(2ms);
       pcap_dispatch(
           pcap, -1,
           [](u_char* user, const pcap_pkthdr* header, const u_char* data) {
@@ -312,7 +323,7 @@ std::string capture_loopback(const std::function<void()>& session, std::string& 
   });
   session();
   std::this_thread::sleep_for(200ms);
-  done = true;
+  done = true;  // the reader drains what the kernel holds on its last round
   reader.join();
   pcap_close(pcap);
   return bytes;
