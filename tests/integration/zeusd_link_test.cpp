@@ -169,9 +169,11 @@ TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
     config.dds.identity = identity.string();
     client::Client car(config);
     ASSERT_TRUE(car.wait_for_daemon(15s)) << car.security_diagnosis() << bench.zeusd().log();
-    auto unsecured_config = config_for(bench, "no-identity");
-    unsecured_config.supervisor_socket = "";
-    client::Client unsecured(unsecured_config);
+    // Beside it, an unsecured zeusctl (its own process: Cyclone secures a domain per process,
+    // all participants alike) finds no zeusd.
+    ChildProcess unsecured({binary("zeusctl").string(), "--domain", std::to_string(bench.domain()),
+                            "--timeout-ms", "2000", "status"},
+                           bench.dir() / "unsecured-zeusctl.log");
     {
       CommandLoop loop(car, shift_command());
       std::this_thread::sleep_for(200ms);
@@ -192,8 +194,8 @@ TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
       EXPECT_NE(bench.zeusd().log().find("identity 'alice' (calls itself 'itest-driver')"),
                 std::string::npos)
           << bench.zeusd().log();
-      EXPECT_FALSE(unsecured.status().has_value());
-      EXPECT_FALSE(unsecured.vehicle_state().has_value());
+      EXPECT_EQ(unsecured.exit_code(5s), 2) << unsecured.log();
+      EXPECT_NE(unsecured.log().find("zeusd not found"), std::string::npos) << unsecured.log();
       EXPECT_TRUE(car.disengage().accepted);
     }
     EXPECT_TRUE(eventually([&] { return mode_of(car) == safety::Mode::kStandby; }, 10s))
