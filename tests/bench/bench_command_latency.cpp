@@ -21,15 +21,14 @@
 // With ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/command_e2e_<client>.txt
 // ("send_s latency_us 0").
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <unistd.h>
-
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <thread>

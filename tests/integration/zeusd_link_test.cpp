@@ -150,8 +150,8 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
 // status names the commander by its certificate, and an unsecured client beside it sees no car.
 TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
-  const std::filesystem::path keys_dir = std::filesystem::temp_directory_path() /
-                                         ("zeus-secured-drive-" + std::to_string(::getpid()));
+  const std::filesystem::path keys_dir =
+      std::filesystem::temp_directory_path() / ("zeus-secured-drive-" + std::to_string(::getpid()));
   std::filesystem::remove_all(keys_dir);
   interface::keys::init(keys_dir);
   interface::keys::IssueOptions zeusd_role;

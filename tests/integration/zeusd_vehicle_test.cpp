@@ -262,7 +262,8 @@ TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
                         << "/daemon/profiles/zeus_dbw.yaml}\n"
                         << "can: {bus: 'vbus:" << unique_bus_name("realtime") << "'}\n"
                         << "link: {domain_id: " << domain.id() << ", stop_socket: '"
-                        << (dir / "zeusd.sock").string() << "', unsecured_anyone_may_command: true}\n"
+                        << (dir / "zeusd.sock").string()
+                        << "', unsecured_anyone_may_command: true}\n"
                         << "control: {realtime_priority: 20}\n";
   {
     ChildProcess zeusd({binary("zeusd").string(), "--config", config.string()}, dir / "rt.log");

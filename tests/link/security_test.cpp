@@ -1,6 +1,8 @@
 // DDS Security on the link, with real certificates made at test time (zeus/interface/keys.hpp)
 // and real participants on loopback: the daemon side is a link_peer process, the clients are
 // link_peer processes or a Client in this process.
+#include "zeus/interface/security.hpp"
+
 #include <gtest/gtest.h>
 #include <pcap/pcap.h>
 
@@ -15,7 +17,6 @@
 #include "zeus/client/client.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/keys.hpp"
-#include "zeus/interface/security.hpp"
 #include "zeus/interface/topics.hpp"
 
 namespace zeus::link::test {
@@ -70,7 +71,7 @@ class Security : public ::testing::Test {
   RunResult drive(const fs::path& identity, const std::string& name = "drive",
                   std::chrono::milliseconds run_for = 15s) {
     std::vector<std::string> argv = {tests_bin("link_peer"), "drive", "--name", name,
-                                     "--commands", "20"};
+                                     "--commands",           "20"};
     if (!identity.empty()) argv.insert(argv.end(), {"--identity", identity.string()});
     return run(argv, {domain_env()}, run_for);
   }
@@ -112,9 +113,9 @@ std::string refusal_of(const fs::path& identity) {
 }
 
 TEST_F(Security, EachRoleGetsItsPermissionsAndAChecksOutIdentity) {
-  for (const auto& [name, role] : {std::pair{"zd", keys::Role::kZeusd},
-                                   std::pair{"alice", keys::Role::kCommander},
-                                   std::pair{"watcher", keys::Role::kObserver}}) {
+  for (const auto& [name, role] :
+       {std::pair{"zd", keys::Role::kZeusd}, std::pair{"alice", keys::Role::kCommander},
+        std::pair{"watcher", keys::Role::kObserver}}) {
     const fs::path dir = issue(car_keys(), name, role);
     const auto info = interface::check_identity(dir);
     EXPECT_EQ(info.name, name);
@@ -169,10 +170,10 @@ TEST_F(Security, SubjectMissingFromThePermissionsIsRefused) {
 TEST_F(Security, PermissionsSignedByAnotherCaAreRefused) {
   // Locally: the identity's own permissions CA does not verify them.
   const fs::path local = issue(car_keys(), "erin", keys::Role::kCommander);
-  write_text(local / files::kPermissions,
-             keys::sign_smime(read_text(local / "permissions.xml"),
-                              other_keys() / "permissions_ca.pem",
-                              other_keys() / "permissions_ca_key.pem"));
+  write_text(
+      local / files::kPermissions,
+      keys::sign_smime(read_text(local / "permissions.xml"), other_keys() / "permissions_ca.pem",
+                       other_keys() / "permissions_ca_key.pem"));
   EXPECT_NE(refusal_of(local).find("the permissions is not signed by the permissions CA"),
             std::string::npos)
       << refusal_of(local);
@@ -183,10 +184,10 @@ TEST_F(Security, PermissionsSignedByAnotherCaAreRefused) {
                 fs::copy_options::overwrite_existing);
   fs::copy_file(other_keys() / "governance-sign.p7s", remote / files::kGovernance,
                 fs::copy_options::overwrite_existing);
-  write_text(remote / files::kPermissions,
-             keys::sign_smime(read_text(remote / "permissions.xml"),
-                              other_keys() / "permissions_ca.pem",
-                              other_keys() / "permissions_ca_key.pem"));
+  write_text(
+      remote / files::kPermissions,
+      keys::sign_smime(read_text(remote / "permissions.xml"), other_keys() / "permissions_ca.pem",
+                       other_keys() / "permissions_ca_key.pem"));
   ASSERT_EQ(refusal_of(remote), "");
   expect_refused(remote, "its permissions are not signed by this participant's permissions CA");
 }
@@ -316,7 +317,7 @@ std::string capture_loopback(const std::function<void()>& session, std::string& 
           pcap, -1,
           [](u_char* user, const pcap_pkthdr* header, const u_char* data) {
             reinterpret_cast<std::string*>(user)->append(reinterpret_cast<const char*>(data),
-                                                          header->caplen);
+                                                         header->caplen);
           },
           reinterpret_cast<u_char*>(&bytes));
     }

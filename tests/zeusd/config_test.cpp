@@ -88,9 +88,9 @@ TEST(Config, IdentityIsAPathAndExcludesTheUnsecuredFlag) {
   const DaemonConfig c = parse_config("vehicle: {profile: a}\nlink: {identity: id}", kSource);
   EXPECT_EQ(c.link.identity, "/etc/zeus/id");
   EXPECT_FALSE(c.link.unsecured_anyone_may_command);
-  EXPECT_TRUE(parse_config("vehicle: {profile: a}\nlink: {unsecured_anyone_may_command: true}",
-                           kSource)
-                  .link.unsecured_anyone_may_command);
+  EXPECT_TRUE(
+      parse_config("vehicle: {profile: a}\nlink: {unsecured_anyone_may_command: true}", kSource)
+          .link.unsecured_anyone_may_command);
   EXPECT_NE(error_of("vehicle: {profile: a}\nlink: {identity: id, "
                      "unsecured_anyone_may_command: true}")
                 .find("link.unsecured_anyone_may_command: true together with link.identity"),

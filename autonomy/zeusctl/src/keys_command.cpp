@@ -20,8 +20,9 @@ int run_keys(int argc, char** argv) {
   int days = 365;
   int ca_days = 3650;
 
-  auto* init = app.add_subcommand("init", "create the identity CA, the permissions CA and the "
-                                          "signed governance (one per sensor protection)");
+  auto* init = app.add_subcommand("init",
+                                  "create the identity CA, the permissions CA and the "
+                                  "signed governance (one per sensor protection)");
   init->add_option("DIR", dir, "keys directory (created; must hold no CA yet)")->required();
   init->add_option("--days", ca_days, "validity of the two CAs")->check(CLI::Range(1, 36500));
 
@@ -34,14 +35,16 @@ int run_keys(int argc, char** argv) {
       ->check(CLI::IsMember({"zeusd", "commander", "observer"}));
   issue->add_option("--days", days, "validity of the certificate and permissions")
       ->check(CLI::Range(1, 36500));
-  issue->add_option("--sensors", sensors_text,
-                    "sensor topic protection in the governance: none | sign | encrypt (every "
-                    "participant of a car must get the same)")
+  issue
+      ->add_option("--sensors", sensors_text,
+                   "sensor topic protection in the governance: none | sign | encrypt (every "
+                   "participant of a car must get the same)")
       ->check(CLI::IsMember({"none", "sign", "encrypt"}));
 
   auto* revoke = app.add_subcommand(
-      "revoke", "stop trusting an identity: its certificate joins the CRL (copy crl.pem to "
-                "every participant, zeusd first, and restart them)");
+      "revoke",
+      "stop trusting an identity: its certificate joins the CRL (copy crl.pem to "
+      "every participant, zeusd first, and restart them)");
   revoke->add_option("NAME", name, "identity name")->required();
   revoke->add_option("--ca", dir, "keys directory")->required();
 
@@ -54,9 +57,10 @@ int run_keys(int argc, char** argv) {
   try {
     if (*init) {
       keys::init(dir, ca_days);
-      std::cout << fmt::format("keys directory {}: identity CA, permissions CA, governance "
-                               "(none, sign, encrypt) and an empty CRL\n",
-                               dir);
+      std::cout << fmt::format(
+          "keys directory {}: identity CA, permissions CA, governance "
+          "(none, sign, encrypt) and an empty CRL\n",
+          dir);
     } else if (*issue) {
       keys::IssueOptions options;
       options.role = *keys::parse_role(role_text);

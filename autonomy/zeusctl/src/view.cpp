@@ -27,15 +27,15 @@ std::string render_status(const std::optional<client::Status>& status,
         "supervisor  {:<10} status age {}  {}\n", safety::to_string(s.mode),
         age(static_cast<double>(now_ns - s.stamp_ns) / 1e9),
         s.feedback_complete ? "car heard" : "waiting for every report message (arm refused)");
-    const std::string who = s.commander_id.empty()
-                                ? std::string("none")
-                                : fmt::format("{}{} ({}){}", printable(s.commander_name, 64),
-                                              s.commander_subject.empty()
-                                                  ? std::string()
-                                                  : fmt::format(", identity '{}'",
-                                                                printable(s.commander_subject, 64)),
-                                              s.commander_id.substr(0, 12),
-                                              s.commander_id == self_id ? " = this zeusctl" : "");
+    const std::string who =
+        s.commander_id.empty()
+            ? std::string("none")
+            : fmt::format("{}{} ({}){}", printable(s.commander_name, 64),
+                          s.commander_subject.empty()
+                              ? std::string()
+                              : fmt::format(", identity '{}'", printable(s.commander_subject, 64)),
+                          s.commander_id.substr(0, 12),
+                          s.commander_id == self_id ? " = this zeusctl" : "");
     out += fmt::format("commander   {}\n", who);
     if (!supervisor.empty()) out += fmt::format("zeusd       {}\n", supervisor);
     out += fmt::format("commands    {} accepted, last {} ago (timeout {:.0f} ms)\n",

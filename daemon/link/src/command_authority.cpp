@@ -79,11 +79,10 @@ CommandVerdict CommandAuthority::on_command(const Instant& now, std::string_view
                                             std::uint64_t sequence, std::int64_t stamp_wall_ns) {
   if (!holds(sender)) {
     return reject(Rejection::kNotCommander,
-                  lease_
-                      ? fmt::format("command #{} from {}: {} ({}) holds the lease", sequence,
-                                    short_id(sender), holder_label(), short_id(lease_->holder))
-                      : fmt::format("command #{} from {}: nobody holds the lease (arm first)",
-                                    sequence, short_id(sender)));
+                  lease_ ? fmt::format("command #{} from {}: {} ({}) holds the lease", sequence,
+                                       short_id(sender), holder_label(), short_id(lease_->holder))
+                         : fmt::format("command #{} from {}: nobody holds the lease (arm first)",
+                                       sequence, short_id(sender)));
   }
   const std::int64_t age_ns = now.wall_ns - stamp_wall_ns;
   if (age_ns > config_.max_command_age_ns) {

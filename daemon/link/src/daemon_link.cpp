@@ -67,7 +67,7 @@ struct DaemonLink::Impl {
   std::mutex callback_mutex;
   std::function<void(DaemonLink::Input)> input_callback;
   std::size_t refusals_reported = 0;  // of itf::security_refusals()
-  LinkEndpoints endpoints;  // last: its readers (listeners) are destroyed first
+  LinkEndpoints endpoints;            // last: its readers (listeners) are destroyed first
 
   Impl(LinkConfig c, Clock clk)
       : config(std::move(c)),
@@ -124,9 +124,8 @@ struct DaemonLink::Impl {
       const std::string sender =
           endpoints.sender_of(LinkEndpoints::Inbound::kRequest, info.publication_handle);
       const std::string name = itf::text_of(wire.commander_name);
-      const LinkInbox::RequestOutcome outcome =
-          inbox.on_request(now, sender, name, wire.request_id, wire.kind,
-                           endpoints.subject_of(sender));
+      const LinkInbox::RequestOutcome outcome = inbox.on_request(
+          now, sender, name, wire.request_id, wire.kind, endpoints.subject_of(sender));
       switch (outcome.what) {
         case What::kRepeat:
           endpoints.write_reply(sender, wire.request_id, *outcome.answer);
@@ -208,9 +207,12 @@ std::vector<LinkEvent> DaemonLink::take_events() {
   // The list keeps the newest 32: when it was cut, report what is new at its end.
   if (impl_->refusals_reported > refusals.size()) impl_->refusals_reported = 0;
   for (; impl_->refusals_reported < refusals.size(); ++impl_->refusals_reported) {
-    events.push_back(LinkEvent{LinkEvent::Kind::kSecurityRefused, {},
-                               refusals[impl_->refusals_reported], impl_->clock().mono_ns,
-                               std::nullopt, 1});
+    events.push_back(LinkEvent{LinkEvent::Kind::kSecurityRefused,
+                               {},
+                               refusals[impl_->refusals_reported],
+                               impl_->clock().mono_ns,
+                               std::nullopt,
+                               1});
   }
   return events;
 }

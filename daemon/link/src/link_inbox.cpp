@@ -53,7 +53,8 @@ LinkInbox::RequestOutcome LinkInbox::on_request(const Instant& now, const std::s
   if (!type) {
     refused.reason = fmt::format("unknown request kind {}", kind_code);
   } else {
-    const RequestVerdict verdict = authority_.check_request(now, sender, sender_name, *type, subject);
+    const RequestVerdict verdict =
+        authority_.check_request(now, sender, sender_name, *type, subject);
     if (verdict.allowed) {
       if (requests_waiting_.offer(
               QueuedRequest{sender, sender_name, request_id, *type, now.mono_ns})) {

@@ -341,7 +341,7 @@ struct Daemon::Impl {
         profile.car.name, profile.car.dbc_path.string(), config.bus_uri, config.control_rate_hz,
         on_command ? "on_command" : "periodic", config.link.enabled, config.link.domain_id,
         link ? link->participant_id() : std::string("none"),
-        !config.link.enabled             ? std::string("none")
+        !config.link.enabled           ? std::string("none")
         : config.link.identity.empty() ? std::string("OFF(unsecured_anyone_may_command)")
                                        : "identity:" + config.link.identity.string(),
         local_stop ? local_stop->path().string() : std::string("none"), sensors.size(),

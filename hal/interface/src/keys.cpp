@@ -173,10 +173,10 @@ void write_crl(const fs::path& dir, X509_CRL* previous, ASN1_INTEGER* newly_revo
     fail("X509_CRL_new");
   }
   const Validity now = validity_for_days(3650);
-  std::unique_ptr<ASN1_TIME, decltype(&ASN1_TIME_free)> last(ASN1_TIME_set(nullptr, now.not_before_s + 60),
-                                                            ASN1_TIME_free);
-  std::unique_ptr<ASN1_TIME, decltype(&ASN1_TIME_free)> next(ASN1_TIME_set(nullptr, now.not_after_s),
-                                                            ASN1_TIME_free);
+  std::unique_ptr<ASN1_TIME, decltype(&ASN1_TIME_free)> last(
+      ASN1_TIME_set(nullptr, now.not_before_s + 60), ASN1_TIME_free);
+  std::unique_ptr<ASN1_TIME, decltype(&ASN1_TIME_free)> next(
+      ASN1_TIME_set(nullptr, now.not_after_s), ASN1_TIME_free);
   X509_CRL_set1_lastUpdate(crl.get(), last.get());
   X509_CRL_set1_nextUpdate(crl.get(), next.get());
   if (previous != nullptr) {
@@ -210,9 +210,10 @@ void require_name(std::string_view name) {
 void require_keys_dir(const fs::path& dir) {
   for (const char* f : {kIdentityCa, kIdentityCaKey, kPermissionsCa, kPermissionsCaKey, kCrl}) {
     if (!fs::exists(dir / f)) {
-      throw KeyError(fmt::format("{}: not a keys directory ({} missing; create one with "
-                                 "`zeusctl keys init {}`)",
-                                 dir.string(), f, dir.string()));
+      throw KeyError(
+          fmt::format("{}: not a keys directory ({} missing; create one with "
+                      "`zeusctl keys init {}`)",
+                      dir.string(), f, dir.string()));
     }
   }
 }
@@ -275,8 +276,8 @@ fs::path issue(const fs::path& dir, std::string_view name, const IssueOptions& o
   const X509Ptr ca = ssl::read_certificate(dir / kIdentityCa);
   const KeyPtr ca_key = ssl::read_private_key(dir / kIdentityCaKey);
   const KeyPtr key = new_key();
-  const X509Ptr cert =
-      make_certificate(std::string(name), key.get(), options.validity, false, ca.get(), ca_key.get());
+  const X509Ptr cert = make_certificate(std::string(name), key.get(), options.validity, false,
+                                        ca.get(), ca_key.get());
   write_file(out / identity_files::kPrivateKey, pem_of(key.get()), /*secret=*/true);
   write_file(out / identity_files::kCertificate, pem_of(cert.get()));
   const std::string permissions = permissions_xml(name, options.role, options.validity);

@@ -52,7 +52,8 @@ std::string topics_xml(std::initializer_list<const char*> topics) {
   return out + "</topics>";
 }
 
-constexpr const char* kDomains = "<domains><id_range><min>0</min><max>230</max></id_range></domains>";
+constexpr const char* kDomains =
+    "<domains><id_range><min>0</min><max>230</max></id_range></domains>";
 
 }  // namespace
 

@@ -55,13 +55,12 @@ StorePtr store_of(const fs::path& ca_pem) {
 }
 
 // Verifies an S/MIME signed document against `ca_pem`; returns the signed text.
-std::string verified_document(const fs::path& p7s, const fs::path& ca_pem,
-                              std::string_view what) {
+std::string verified_document(const fs::path& p7s, const fs::path& ca_pem, std::string_view what) {
   ssl::BioPtr in(BIO_new_file(p7s.c_str(), "r"));
   if (!in) throw SecurityError(fmt::format("{}: cannot read the {}", p7s.string(), what));
   BIO* content = nullptr;
   std::unique_ptr<PKCS7, decltype(&PKCS7_free)> p7(SMIME_read_PKCS7(in.get(), &content),
-                                                  PKCS7_free);
+                                                   PKCS7_free);
   ssl::BioPtr content_owner(content);
   if (!p7) {
     ssl::last_error();
@@ -128,7 +127,7 @@ void verify_certificate(X509* cert, const fs::path& dir, const std::string& name
     X509_STORE_set_flags(store.get(), X509_V_FLAG_CRL_CHECK);
   }
   std::unique_ptr<X509_STORE_CTX, decltype(&X509_STORE_CTX_free)> ctx(X509_STORE_CTX_new(),
-                                                                       X509_STORE_CTX_free);
+                                                                      X509_STORE_CTX_free);
   if (!ctx || X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr) != 1) {
     ssl::fail("X509_STORE_CTX");
   }
@@ -139,8 +138,7 @@ void verify_certificate(X509* cert, const fs::path& dir, const std::string& name
   switch (error) {
     case X509_V_ERR_CERT_HAS_EXPIRED:
       throw SecurityError(fmt::format("{}: the certificate of '{}' expired on {}",
-                                      cert_path.string(), name,
-                                      date_of(X509_get0_notAfter(cert))));
+                                      cert_path.string(), name, date_of(X509_get0_notAfter(cert))));
     case X509_V_ERR_CERT_NOT_YET_VALID:
       throw SecurityError(fmt::format("{}: the certificate of '{}' is not valid before {}",
                                       cert_path.string(), name,
@@ -149,10 +147,10 @@ void verify_certificate(X509* cert, const fs::path& dir, const std::string& name
       throw SecurityError(fmt::format("{}: the certificate of '{}' is revoked ({})",
                                       cert_path.string(), name, crl_path.string()));
     default:
-      throw SecurityError(fmt::format(
-          "{}: the certificate of '{}' is not signed by the identity CA {} ({})",
-          cert_path.string(), name, (dir / files::kIdentityCa).string(),
-          X509_verify_cert_error_string(error)));
+      throw SecurityError(
+          fmt::format("{}: the certificate of '{}' is not signed by the identity CA {} ({})",
+                      cert_path.string(), name, (dir / files::kIdentityCa).string(),
+                      X509_verify_cert_error_string(error)));
   }
 }
 
@@ -195,15 +193,14 @@ IdentityInfo check_identity(const fs::path& dir) {
     const std::string permissions =
         verified_document(dir / files::kPermissions, dir / files::kPermissionsCa, "permissions");
     const auto subjects = granted_subjects(permissions);
-    const bool granted = std::any_of(subjects.begin(), subjects.end(), [&](const auto& s) {
-      return rdns(s) == rdns(info.subject);
-    });
+    const bool granted = std::any_of(subjects.begin(), subjects.end(),
+                                     [&](const auto& s) { return rdns(s) == rdns(info.subject); });
     if (!granted) {
       std::string names;
       for (const auto& s : subjects) names += (names.empty() ? "" : "; ") + s;
-      throw SecurityError(fmt::format("{}: the subject {} is not in the permissions (they grant: {})",
-                                      (dir / files::kPermissions).string(), info.subject,
-                                      names.empty() ? "nobody" : names));
+      throw SecurityError(fmt::format(
+          "{}: the subject {} is not in the permissions (they grant: {})",
+          (dir / files::kPermissions).string(), info.subject, names.empty() ? "nobody" : names));
     }
     return info;
   } catch (const keys::KeyError& e) {

@@ -49,8 +49,8 @@ std::string peer_of(std::string_view line) {
     }
     return subject;
   }
-  for (std::string_view key : {"remote participant ", "Remote secure participant ",
-                               "match remote_participant "}) {
+  for (std::string_view key :
+       {"remote participant ", "Remote secure participant ", "match remote_participant "}) {
     if (const std::size_t at = line.find(key); at != std::string_view::npos) {
       std::string_view rest = line.substr(at + key.size());
       return "participant " + std::string(rest.substr(0, rest.find(' ')));

@@ -95,9 +95,8 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
          << "can:\n  bus: \"" << bus_uri_ << "\"\n"
          << "link:\n  domain_id: " << domain_ << "\n"
          << "  stop_socket: \"" << (dir_ / "zeusd.sock").string() << "\"\n"
-         << (options.identity.empty()
-                 ? std::string("  unsecured_anyone_may_command: true\n")
-                 : "  identity: \"" + options.identity.string() + "\"\n")
+         << (options.identity.empty() ? std::string("  unsecured_anyone_may_command: true\n")
+                                      : "  identity: \"" + options.identity.string() + "\"\n")
          << "control:\n  status_period_s: 0.5\n  shutdown_timeout_s: 15\n"
          << options.extra_yaml << "\n";
   config.close();

@@ -2,8 +2,9 @@
 //
 // Pure and I/O-free (time is passed in), so every rule is unit-tested with a fake clock:
 //  - at most one commander (a DDS participant GUID) holds the lease, recorded with its
-//    authenticated name on a secured link (from its certificate, checked by DDS Security); `arm`/`engage` acquire
-//    it when free; commands and arm/engage/reset from anyone else are rejected and counted;
+//    authenticated name on a secured link (from its certificate, checked by DDS Security);
+//    `arm`/`engage` acquire it when free; commands and arm/engage/reset from anyone else are
+//    rejected and counted;
 //  - each lease acquired gets the next generation number; the commands accepted under it
 //    carry it (safety::Command::lease), so the core never counts one lease's command for
 //    another (a client engaging on the previous commander's last command);

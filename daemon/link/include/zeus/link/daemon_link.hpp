@@ -57,9 +57,9 @@ struct LinkEvent {
     kCommandRejected,
     kRequestRejected,
     kLeaseAcquired,
-    kLeaseLost,       // lease_end says why (detail: its text)
-    kLivelinessLost,  // any client's liveliness (lease holder or not)
-    kDeadlineMissed,  // the commander's command stream paused longer than the deadline
+    kLeaseLost,        // lease_end says why (detail: its text)
+    kLivelinessLost,   // any client's liveliness (lease holder or not)
+    kDeadlineMissed,   // the commander's command stream paused longer than the deadline
     kSecurityRefused,  // DDS Security refused a peer (detail: the cause, one sentence)
   };
   Kind kind;
