@@ -5,6 +5,7 @@
 #include <deque>
 #include <mutex>
 
+#include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/security.hpp"
 
 namespace zeus::interface {
@@ -23,8 +24,10 @@ RefusalLog& refusal_log() {
   return log;
 }
 
-// Cyclone still writes the line to its trace output (stderr); this only keeps the sentence.
+// With zeus's configuration Cyclone's trace (verbosity warning, to stderr) still prints the
+// line; a user's CYCLONEDDS_URI may trace elsewhere or not at all, so then it is printed here.
 void on_cyclone_log(void*, const dds_log_data_t* data) {
+  if (user_config_present()) std::fwrite(data->message, 1, data->size, stderr);
   std::string sentence = translate_security_log(std::string_view(data->message, data->size));
   if (sentence.empty()) return;
   RefusalLog& log = refusal_log();
