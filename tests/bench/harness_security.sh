@@ -6,7 +6,8 @@
 #     unsecured and with the same plugins and governance zeusd uses (governance-sign: every
 #     non-sensor topic encrypted, discovery and liveliness encrypted), when ddsperf is installed
 #     (cyclonedds-tools). ddsperf's topics are not zeus's, so its two identities get
-#     permissions granting every topic, signed like zeus's (openssl smime -sign -text).
+#     permissions granting every topic in every partition (ddsperf uses partitions), signed
+#     like zeus's (openssl smime -sign -text).
 # SECONDS (default 10) is each ddsperf run; ZEUS_BENCH_COUNT_SCALE (0..1] shortens the zeusd
 # runs. Writes OUT/security.md with the raw lines; the figures are for a quiet machine.
 set -euo pipefail
@@ -52,6 +53,8 @@ for who in ping pong; do
         <domains><id_range><min>0</min><max>230</max></id_range></domains>
         <publish><topics><topic>*</topic></topics></publish>
         <subscribe><topics><topic>*</topic></topics></subscribe>
+        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>
+        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>
