@@ -20,6 +20,7 @@ set(ZEUS_PUBLIC_LIBRARIES
 set(ZEUS_DEPENDENCY_Threads::Threads "find_dependency(Threads)")
 set(ZEUS_DEPENDENCY_fmt::fmt "find_dependency(fmt)")
 set(ZEUS_DEPENDENCY_ZLIB::ZLIB "find_dependency(ZLIB)")
+set(ZEUS_DEPENDENCY_OpenSSL::Crypto "find_dependency(OpenSSL 3 COMPONENTS Crypto)")
 set(ZEUS_DEPENDENCY_yaml-cpp "find_dependency(yaml-cpp)")
 set(ZEUS_DEPENDENCY_CycloneDDS::ddsc "find_dependency(CycloneDDS)")
 set(ZEUS_DEPENDENCY_EXPAT::EXPAT "find_dependency(EXPAT)")
