@@ -28,9 +28,12 @@ set_property(TARGET zeus_interface_types PROPERTY ZEUS_GENERATED_HEADERS
 
 zeus_library(NAME zeus_interface
   SOURCES src/dds_config.cpp src/qos.cpp src/names.cpp src/time.cpp src/endpoint.cpp src/topics.cpp
-          src/text.cpp src/local_stop.cpp
+          src/text.cpp src/local_stop.cpp src/security.cpp src/security_log.cpp src/keys.cpp
+          src/keys_documents.cpp src/openssl_util.cpp
   PUBLIC_LIBS zeus_interface_types zeus_hal_common CycloneDDS::ddsc
-  PRIVATE_LIBS fmt::fmt)
+  PRIVATE_LIBS fmt::fmt OpenSSL::Crypto)
+target_compile_definitions(zeus_interface PRIVATE
+  ZEUS_DDS_SECURITY_PLUGIN_DIR="${ZEUS_DDS_SECURITY_PLUGIN_DIR}")
 
 # The MCAP recorder of the domain's rt/ topics (ROS 2 schemas, CDR as sent) and CAN frames,
 # and zeus-record, the standalone recorder.

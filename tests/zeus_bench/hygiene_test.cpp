@@ -208,7 +208,7 @@ TEST(BenchHygiene, ATakenPortIsReportedBeforeAnythingStarts) {
 TEST(BenchHygiene, ADomainWithAnotherParticipantIsRefusedByName) {
   SKIP_UNLESS_BUILT();
   const testing::DdsDomainLease domain;
-  const auto participant = interface::create_participant({domain.id(), {}});
+  const auto participant = interface::create_participant({domain.id(), {}, {}});
   BenchRun bench(light(domain), itest::test_dir("bench_taken_domain"));
   const auto status = bench.wait(30s);
   dds_delete(participant);

@@ -29,7 +29,7 @@ TEST(BenchResources, AFreePortIsFreeAndATakenOneIsSeen) {
 TEST(BenchResources, ADomainWithAParticipantIsInUse) {
   const testing::DdsDomainLease domain;
   EXPECT_FALSE(domain_in_use(domain.id()).has_value());
-  const auto participant = interface::create_participant({domain.id(), {}});
+  const auto participant = interface::create_participant({domain.id(), {}, {}});
   const auto busy = domain_in_use(domain.id());
   ASSERT_TRUE(busy.has_value());
   EXPECT_NE(busy->find("is bound"), std::string::npos) << *busy;

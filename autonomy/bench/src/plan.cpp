@@ -133,6 +133,8 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
         "can:\n  bus: {}\n"
         "control:\n  realtime_priority: {}\n"
         "link:\n  domain_id: {}\n  stop_socket: {}\n"
+        // The bench is unsecured on loopback (docs/security.md).
+        "  unsecured_anyone_may_command: true\n"
         "recording:\n  directory: {}\n{}"
         "drivers:\n{}",
         (paths.source / "daemon/profiles" / (o.profile + ".yaml")).string(), plan.bus_uri,

@@ -35,6 +35,9 @@ struct DdsConfig {
   // Full Cyclone XML. Empty = loopback_config_xml(), unless CYCLONEDDS_URI is set, in which
   // case Cyclone reads that and this is ignored.
   std::string config_xml;
+  // DDS Security: an identity directory (zeus/interface/security.hpp; `zeusctl keys issue`).
+  // Empty = an unsecured participant, which a secured domain neither sees nor lets in.
+  std::string identity;
 };
 
 // Without multicast, discovery is unicast to each peer address at the ports of participant
@@ -58,12 +61,17 @@ std::string two_host_config_xml(std::string_view interface, const std::vector<st
 // The domain from ZEUS_DDS_DOMAIN, else `fallback`. Throws std::invalid_argument on garbage.
 std::uint32_t domain_from_env(std::uint32_t fallback = 0);
 
+// The identity directory from ZEUS_IDENTITY ("" when unset): a client's default.
+std::string identity_from_env();
+
 // Creates a participant on config.domain_id with the configuration chosen as above. The first
 // participant of a domain in a process fixes its configuration (a Cyclone rule); later ones
 // share it. The first call in a process also keeps glibc's heap for multi-MB samples
 // (mallopt M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 256 MiB) unless GLIBC_TUNABLES sets
 // glibc.malloc.* itself: without it every cloud or image page-faults its buffers in afresh.
-// Throws DdsError.
+// With config.identity the identity is checked first (SecurityError naming the cause) and
+// the participant carries the DDS Security properties; when Cyclone still refuses it, the
+// DdsError says what Cyclone logged. Throws DdsError.
 dds_entity_t create_participant(const DdsConfig& config);
 
 // Whether CYCLONEDDS_URI is set (so zeus's default configuration is not applied).
