@@ -20,6 +20,36 @@ target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle_adapter zeus_hal_ca
                                                 nlohmann_json::nlohmann_json zeus_test_common
                                                 zeus_envelope GTest::gtest)
 
+# The fault matrix: one table (fault_matrix.cpp) that drives FaultMatrix.Cell/* and is
+# docs/safety.md's table (checked by the unit tests FaultMatrixDoc.*).
+add_library(zeus_fault_matrix STATIC fault_matrix.cpp)
+zeus_target_defaults(zeus_fault_matrix)
+target_include_directories(zeus_fault_matrix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+zeus_gtest(NAME zeus_fault_matrix_doc_tests
+  SOURCES fault_matrix_doc_test.cpp
+  LIBS zeus_fault_matrix)
+zeus_gtest(NAME zeus_fault_matrix_tests
+  SOURCES fault_matrix_test.cpp
+  LIBS zeus_itest_support zeus_fault_matrix zeus_hal_common
+  LABELS integration
+  TIMEOUT 90
+  PROCESSORS 2)
+add_dependencies(zeus_fault_matrix_tests zeusd zeus-vehicle-sim zeus-itest-commander)
+
+# zeusd beside stress-ng (label load only: it loads every core of the machine for 20 s, so the
+# integration set does not run it; alone: ctest -L load).
+zeus_gtest(NAME zeus_load_tests
+  SOURCES zeusd_load_test.cpp
+  LIBS zeus_itest_support
+  LABELS load
+  TIMEOUT 120
+  PROCESSORS 2)
+add_dependencies(zeus_load_tests zeusd zeus-vehicle-sim zeus-itest-commander)
+set(load_lock_file "${CMAKE_CURRENT_BINARY_DIR}/zeus_load_tests_lock.cmake")
+file(WRITE "${load_lock_file}"
+  "if(zeus_load_tests_TESTS)\n  set_tests_properties(\${zeus_load_tests_TESTS} PROPERTIES RUN_SERIAL TRUE)\nendif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${load_lock_file}")
+
 zeus_gtest(NAME zeus_integration_tests
   SOURCES zeusd_link_test.cpp zeusd_vehicle_test.cpp
   LIBS zeus_itest_support zeus_client zeus_interface

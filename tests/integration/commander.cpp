@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
   app.add_option("--cruise", cruise_mps, "target speed [m/s]");
   app.add_option("--steer-amplitude", steer_amplitude_rad, "sine amplitude [rad]");
   app.add_option("--engage", engage, "arm and engage (false: only send commands)");
+  bool arm_only = false;
+  app.add_flag("--arm-only", arm_only, "arm but do not engage (stays ARMED)");
   app.add_option("--curvature", curvature_1pm, "steer by this path curvature [1/m] once in Drive");
   CLI11_PARSE(app, argc, argv);
 
@@ -71,6 +73,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   log_line(fd, "connected id=" + car.id());
+  // What the client library tells its user when zeusd stops taking its commands.
+  car.on_lease_lost(
+      [fd](const std::string& why) { log_line(fd, "lease_lost why=\"" + why + "\""); });
 
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / rate_hz));
@@ -135,7 +140,9 @@ int main(int argc, char** argv) {
                                  reply.reason, mode_name(reply)));
         armed = reply.accepted;
       }
-      if (armed) {
+      if (armed && arm_only) {
+        engaged = true;  // done: ARMED is where this client stays
+      } else if (armed) {
         const auto reply = car.engage();
         log_line(fd, fmt::format("engage accepted={} reason=\"{}\" state={}", reply.accepted,
                                  reply.reason, mode_name(reply)));

@@ -150,38 +150,8 @@ TEST(ZeusdVehicle, DriverOverrideDropsToStandbyWithinOneCycle) {
             std::string::npos);
 }
 
-void expect_fault(Bench& bench, const nlohmann::json& injection, const std::string& fault) {
-  const auto commander = drive(bench, "fault", 0.5);
-  const auto reply = bench.control().request(injection);
-  ASSERT_TRUE(reply.value("ok", false)) << reply.dump();
-  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kFault, 3s)) << bench.zeusd().log();
-  EXPECT_TRUE(bench.zeusd().wait_for_log(fault, 1s)) << bench.zeusd().log();
-  // FAULT actuates nothing: every steering command after it is inactive.
-  std::this_thread::sleep_for(300ms);
-  const auto active = bench.probe().signal("DBW_SteeringCmd", "SteerCmdActive");
-  ASSERT_FALSE(active.empty());
-  EXPECT_LT(active.back().value, 0.5);
-}
-
-TEST(ZeusdVehicle, FeedbackSilenceFaults) {
-  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
-  Bench bench("silence");
-  expect_fault(bench, {{"cmd", "silence"}, {"duration_s", 1.0}}, "rx_lag");
-}
-
-TEST(ZeusdVehicle, BadCountersFault) {
-  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
-  Bench bench("counter");
-  expect_fault(bench, {{"cmd", "bad_counter"}, {"message", "DBW_SteeringReport"}, {"frames", 3}},
-               "rx_counter");
-}
-
-TEST(ZeusdVehicle, BadChecksumsFault) {
-  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
-  Bench bench("checksum");
-  expect_fault(bench, {{"cmd", "bad_checksum"}, {"message", "DBW_SpeedReport"}, {"frames", 3}},
-               "rx_checksum");
-}
+// Feedback silence, frozen counters and bad checksums in every mode: the fault matrix
+// (fault_matrix_test.cpp).
 
 TEST(ZeusdVehicle, SigtermWhileEngagedSafeStopsThenExits) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());

@@ -26,11 +26,13 @@ class ZeusctlChain : public ::testing::Test {
     bench_ =
         std::make_unique<SimBench>(::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
-  // At nice -10 like the bench's zeusd and simulator (nice(1) sets it before exec, so every
-  // thread has it): a heartbeat starved for 100 ms by a loaded machine would be a safe stop.
+  // At the bench's client priority (SCHED_FIFO where permitted, else nice -10; set before exec,
+  // so every thread has it): a heartbeat starved for 100 ms by a loaded machine would be a
+  // safe stop.
   std::unique_ptr<itest::ChildProcess> zeusctl(std::vector<std::string> args) {
-    args.insert(args.begin(), {"/usr/bin/nice", "-n", "-10", itest::binary("zeusctl").string(),
-                               "--lease-ms", "500"});
+    args.insert(args.begin(), {itest::binary("zeusctl").string(), "--lease-ms", "500"});
+    const auto prefix = itest::priority_prefix();
+    args.insert(args.begin(), prefix.begin(), prefix.end());
     return std::make_unique<itest::ChildProcess>(args, bench_->dir() / "zeusctl.log",
                                                  std::vector<std::string>{bench_->domain_env()});
   }

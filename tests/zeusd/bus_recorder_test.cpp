@@ -50,5 +50,25 @@ TEST(BusRecorder, MarksSentFramesTAndReceivedFramesR) {
   std::filesystem::remove(path);
 }
 
+// A disk that fills while recording (/dev/full: every write is ENOSPC): the flush says so
+// once, naming the file and the reason, and the recorder is no longer active.
+TEST(BusRecorder, AFailedWriteStopsTheRecordingAndSaysWhyOnce) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  BusRecorder recorder("bench");
+  recorder.start("/dev/full");
+  ASSERT_TRUE(recorder.active());
+  dbc::CanFrame frame;
+  frame.id = 0x102;
+  frame.len = 2;
+  for (int i = 0; i < 1000; ++i) recorder.write(frame, FrameOrigin::kReceived);
+  const auto failed = recorder.flush();
+  ASSERT_TRUE(failed.has_value());
+  EXPECT_NE(failed->find("/dev/full: write failed after 1000 frames: No space left on device"),
+            std::string::npos)
+      << *failed;
+  EXPECT_FALSE(recorder.active());
+  EXPECT_FALSE(recorder.flush().has_value());
+}
+
 }  // namespace
 }  // namespace zeus::daemon

@@ -45,6 +45,29 @@ TEST(DeadlineMonitor, StreakResetsAfterAGoodTick) {
   EXPECT_EQ(m.stats().max_work_ns, 2 * kPeriod);
 }
 
+// p50/p99/max of step lateness: 10 us bins, the quantile is its bin's upper edge, never above
+// the maximum; a skipped tick counts a period late; early wakes count as on time.
+TEST(DeadlineMonitor, LatenessQuantilesFromTheWakeLatency) {
+  DeadlineMonitor m(kPeriod);
+  EXPECT_EQ(m.stats().lateness.quantile_ns(0.99), 0);
+  for (int i = 1; i <= 98; ++i) m.record(tick(i * kPeriod, 15'000, 1000));  // 15 us late
+  m.record(tick(99 * kPeriod, 400'000, 1000));                              // 0.4 ms
+  m.record(tick(100 * kPeriod, 3'000'000, 1000));                           // 3 ms
+  const auto& late = m.stats().lateness;
+  EXPECT_EQ(late.count(), 100u);
+  EXPECT_EQ(late.quantile_ns(0.5), 20'000);
+  EXPECT_EQ(late.quantile_ns(0.98), 20'000);
+  EXPECT_EQ(late.quantile_ns(0.99), 410'000);
+  EXPECT_EQ(late.quantile_ns(1.0), 3'000'000);
+  EXPECT_EQ(late.max_ns(), 3'000'000);
+  m.record(tick(101 * kPeriod, -5000, 1000));
+  m.record(tick(103 * kPeriod, 0, 1000, 3));  // two ticks skipped
+  EXPECT_EQ(late.max_ns(), 2 * kPeriod);
+  // Beyond the histogram's 20 ms: the last bin, the exact maximum beside it.
+  m.record(tick(104 * kPeriod, 0, 1000, 5));
+  EXPECT_EQ(late.quantile_ns(1.0), 4 * kPeriod);
+}
+
 TEST(WatchdogGate, HealthyOnlyWhenTickingRecentlyWithoutLongOverrunStreak) {
   WatchdogGate gate{kPeriod, 3, 3};
   DeadlineMonitor m(kPeriod);

@@ -28,6 +28,8 @@ namespace {
 constexpr auto kRequestRetry = std::chrono::milliseconds(200);
 constexpr auto kSocketTimeout = std::chrono::milliseconds(300);
 constexpr std::size_t kMaxWarnings = 64;
+// zeusd publishes its status at 20 Hz: this long without one, another supervisor's counts.
+constexpr auto kSupervisorSilence = std::chrono::milliseconds(1000);
 constexpr std::size_t kMaxForeign = 256;
 constexpr std::size_t kMaxKnownWriters = 4096;
 
@@ -102,6 +104,7 @@ struct Client::Impl {
   std::string supervisor_source;  // how it was chosen
   bool pinned = false;            // by supervisor_id or the local socket: never rebound
   dds_instance_handle_t supervisor_status_writer = 0;
+  std::chrono::steady_clock::time_point supervisor_heard{};              // its newest status
   std::map<std::pair<std::string, std::string>, std::uint64_t> foreign;  // (GUID, topic) -> n
   std::deque<std::string> warnings;
   std::optional<std::uint8_t> unknown_mode;  // the last unknown mode code warned about
@@ -240,26 +243,46 @@ struct Client::Impl {
   }
 
   // Caller holds the mutex. A supervisor status from `owner` stamped with `frame_id`: binds
-  // (rule 3) or rebinds when the bound one's status writer is gone.
-  void consider_supervisor(const std::string& owner, const std::string& frame_id,
-                           dds_instance_handle_t writer) {
-    if (pinned || owner.empty() || owner != frame_id || owner == supervisor) return;
+  // (rule 3) or rebinds when the bound one's status writer is gone or has been silent for
+  // kSupervisorSilence (a killed zeusd stays matched until its participant lease runs out,
+  // 10 s by default). Another supervisor while this client holds a lease means that lease is
+  // gone (a restarted zeusd granted none): returns the lease-lost call, so the client is told
+  // why its commands are refused instead of streaming into rejections.
+  std::function<void()> consider_supervisor(const std::string& owner, const std::string& frame_id,
+                                            dds_instance_handle_t writer) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!owner.empty() && owner == supervisor) {
+      supervisor_heard = now;
+      return {};
+    }
+    if (owner.empty() || owner != frame_id) return {};
     if (supervisor.empty()) {
+      if (pinned) return {};
       supervisor = owner;
       supervisor_source = "first status seen";
       supervisor_status_writer = writer;
-      return;
+      supervisor_heard = now;
+      return {};
     }
+    const bool silent = now - supervisor_heard > kSupervisorSilence;
     dds_builtintopic_endpoint_t* e =
         dds_get_matched_publication_data(status_reader->handle(), supervisor_status_writer);
-    if (e != nullptr) {
-      dds_builtintopic_free_endpoint(e);
-      return;  // the bound supervisor is still there
-    }
-    warn("the supervisor " + supervisor + " is gone; now bound to " + owner);
+    const bool matched = e != nullptr;
+    if (e != nullptr) dds_builtintopic_free_endpoint(e);
+    if (matched && !silent) return {};  // the bound supervisor is still there
+    const std::string old = supervisor;
+    const std::string lost = "the supervisor " + old + (matched ? " has been silent" : " is gone") +
+                             " and " + owner +
+                             " now publishes a supervisor status (zeusd restarted?); it granted "
+                             "this client no lease, so commands are refused until it arms again";
+    if (pinned) return lose_lease(lost);  // pinned stays pinned; the lease is gone all the same
+    warn("the supervisor " + old + (matched ? " has been silent" : " is gone") + "; now bound to " +
+         owner);
     supervisor = owner;
     supervisor_status_writer = writer;
+    supervisor_heard = now;
     foreign.erase(std::make_pair(owner, std::string(itf::topics::kSupervisorStatus)));
+    return lose_lease(lost);
   }
 
   // Caller holds the mutex; returns what to call (outside it) if the lease was lost.
@@ -328,15 +351,17 @@ struct Client::Impl {
       std::function<void()> lost;
       {
         std::lock_guard lock(mutex);
-        consider_supervisor(owner, text_of(w.header.frame_id), info.publication_handle);
-        if (!from_supervisor(owner, itf::topics::kSupervisorStatus)) return;
-        const auto mode = mode_of(w.mode, itf::topics::kSupervisorStatus);
-        if (!mode) return;
-        s = from_wire(w, *mode);
-        latest_status = s;
-        cb = status_callback;
+        lost = consider_supervisor(owner, text_of(w.header.frame_id), info.publication_handle);
+        const auto mode = from_supervisor(owner, itf::topics::kSupervisorStatus)
+                              ? mode_of(w.mode, itf::topics::kSupervisorStatus)
+                              : std::nullopt;
+        if (mode) {
+          s = from_wire(w, *mode);
+          latest_status = s;
+          cb = status_callback;
+        }
         // A status made after zeusd granted the lease that names another commander, or none.
-        if (lease_held && s.stamp_ns > lease_since_ns && s.commander_id != self_id) {
+        if (mode && lease_held && s.stamp_ns > lease_since_ns && s.commander_id != self_id) {
           lost = lose_lease(s.commander_id.empty()
                                 ? std::string("zeusd's status shows no commander")
                                 : "zeusd's status shows " + printable(s.commander_name, 64) + " (" +

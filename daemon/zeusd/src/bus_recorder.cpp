@@ -30,6 +30,7 @@ void BusRecorder::start(const std::filesystem::path& path) {
   }
   path_ = path;
   frames_ = 0;
+  failure_errno_ = 0;
 }
 
 void BusRecorder::stop() {
@@ -42,11 +43,23 @@ void BusRecorder::write(const dbc::CanFrame& frame, FrameOrigin origin) {
   if (!out_.is_open()) return;
   out_ << dbc::format_candump({frame, interface_, true}, dbc::CandumpFormat::kLog)
        << (origin == FrameOrigin::kSent ? " T\n" : " R\n");
+  if (!out_ && failure_errno_ == 0) failure_errno_ = errno;  // the buffer's write failed
   ++frames_;
 }
 
-void BusRecorder::flush() {
-  if (out_.is_open()) out_.flush();
+std::optional<std::string> BusRecorder::flush() {
+  if (!out_.is_open()) return std::nullopt;
+  if (out_) {
+    errno = 0;
+    out_.flush();
+    if (out_) return std::nullopt;
+    failure_errno_ = errno;
+  }
+  const int err = failure_errno_;
+  failure_errno_ = 0;
+  out_.close();
+  return fmt::format("{}: write failed after {} frames: {}", path_.string(), frames_,
+                     err != 0 ? std::strerror(err) : "stream error");
 }
 
 std::filesystem::path BusRecorder::timestamped_path(const std::filesystem::path& directory,

@@ -57,7 +57,9 @@ bool ControlLoop::step(std::int64_t deadline_ns, std::uint64_t expirations, bool
   scheduler_->started(hal::monotonic_ns());
   inbox_.answer(taken, result.outputs);
   reporter_.report(before, state_, result.outputs, started_ns);
-  parts_.recorder.flush();
+  if (const auto failed = parts_.recorder.flush()) {
+    parts_.log.error("recording_failed reason=\"{}\"", *failed);
+  }
 
   after_step({deadline_ns, started_ns, hal::monotonic_ns(), expirations}, watchdog_step,
              result.outputs);

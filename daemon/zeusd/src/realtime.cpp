@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -14,6 +15,19 @@
 #include "zeus/daemon/process_threads.hpp"
 
 namespace zeus::daemon {
+
+namespace {
+
+// Touches this much of the calling thread's stack once, so a deep call on the control path
+// never takes a page fault (with the memory locked, the pages then stay).
+constexpr std::size_t kPrefaultedStackBytes = 256 * 1024;
+
+[[gnu::noinline]] void prefault_stack() {
+  volatile unsigned char stack[kPrefaultedStackBytes];
+  for (std::size_t i = 0; i < sizeof(stack); i += 4096) stack[i] = 0;
+}
+
+}  // namespace
 
 std::set<pid_t> threads_started_since(const std::set<pid_t>& before) {
   std::set<pid_t> started;
@@ -56,8 +70,20 @@ void apply_realtime_priority(const DaemonConfig& config, const std::set<pid_t>& 
     }
     ++receive_threads;
   }
-  spdlog::info("realtime_priority policy=SCHED_FIFO priority={} dds_receive_threads={}",
-               config.realtime_priority, receive_threads);
+  // Locked after the threads exist, so their stacks are locked too (MCL_FUTURE: and whatever
+  // is mapped later, the drivers' buffers included).
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    const int err = errno;
+    throw StartupError(fmt::format(
+        "{}: key 'control.realtime_priority': value {}: cannot lock zeusd's memory (mlockall): "
+        "{} (needs CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK, LimitMEMLOCK= in a unit)",
+        config.source.string(), config.realtime_priority, std::strerror(err)));
+  }
+  prefault_stack();
+  spdlog::info(
+      "realtime_priority policy=SCHED_FIFO priority={} dds_receive_threads={} memory_locked=1 "
+      "stack_prefaulted_kib={}",
+      config.realtime_priority, receive_threads, kPrefaultedStackBytes / 1024);
 }
 
 }  // namespace zeus::daemon

@@ -20,6 +20,17 @@ void StepReporter::report(safety::Mode before, const safety::State& state,
   if (outputs.feedback_complete && !feedback_complete_) {
     // Arm is refused until this line: scripts and tests wait for it instead of guessing.
     log.info("feedback_complete report_messages={}", in_.safety.rx.size());
+    // zeusd starting beside a moving car commands nothing: a driver drives it, or a previous
+    // supervisor died while engaged and only the ECU's own command timeout acts. Said loudly,
+    // since a client that commanded the old one is now refused.
+    if (outputs.plausible_speed_mps > in_.safety.limits.standstill_speed_mps) {
+      const auto& report = in_.bus.report();
+      log.warn(
+          "started_while_moving speed_mps={:.2f} gear={} dbw_enabled={} mode={} reason=\"the car "
+          "moves and zeusd commands nothing; a client must arm and engage again\"",
+          outputs.plausible_speed_mps, vehicle::to_string(report.gear), report.dbw_enabled,
+          safety::to_string(state.mode));
+    }
   }
   // Published at once when it changes: clients waiting to arm should not wait a status period.
   const bool feedback_changed = outputs.feedback_complete != feedback_complete_;

@@ -1,9 +1,13 @@
 #include "bench.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -54,6 +58,49 @@ std::string read_file(const std::filesystem::path& path) {
   return s.str();
 }
 
+namespace {
+
+// A fresh vbus per test, or the CAN bus ZEUS_ITEST_CAN_BUS names (a kernel vcan in tests/vm's
+// guest: shared, so one test at a time).
+std::string bench_bus(const std::string& test_name) {
+  if (const char* bus = std::getenv("ZEUS_ITEST_CAN_BUS"); bus != nullptr && *bus != '\0') {
+    return bus;
+  }
+  return "vbus:" + unique_bus_name(test_name);
+}
+
+}  // namespace
+
+bool realtime_permitted() {
+  static const bool permitted = [] {
+    // SCHED_FIFO on a thread of our own (then dropped with it), and locked memory unbounded.
+    bool fifo = false;
+    std::thread probe([&] {
+      sched_param param{};
+      param.sched_priority = 1;
+      fifo = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param) == 0;
+    });
+    probe.join();
+    rlimit memlock{};
+    const bool lock = ::geteuid() == 0 || (::getrlimit(RLIMIT_MEMLOCK, &memlock) == 0 &&
+                                           memlock.rlim_cur == RLIM_INFINITY);
+    return fifo && lock && std::filesystem::exists("/usr/bin/chrt");
+  }();
+  return permitted;
+}
+
+std::string realtime_note() {
+  if (realtime_permitted()) return {};
+  return "SCHED_FIFO or memory locking not permitted here (needs CAP_SYS_NICE and CAP_IPC_LOCK, "
+         "or RLIMIT_RTPRIO and RLIMIT_MEMLOCK): zeusd, the simulator and the client run at "
+         "nice -10, so load on this machine can disturb the timing this test measures";
+}
+
+std::vector<std::string> priority_prefix(int fifo_priority) {
+  if (realtime_permitted()) return {"/usr/bin/chrt", "-f", std::to_string(fifo_priority)};
+  return {"/usr/bin/nice", "-n", "-10"};
+}
+
 std::string Bench::missing_binaries() {
   std::string missing;
   for (const char* name : {"zeusd", "zeus-vehicle-sim", "zeus-itest-commander"}) {
@@ -64,12 +111,14 @@ std::string Bench::missing_binaries() {
 
 Bench::Bench(const std::string& test_name, BenchOptions options)
     : dir_(test_dir(test_name)),
-      bus_uri_("vbus:" + unique_bus_name(test_name)),
+      bus_uri_(bench_bus(test_name)),
       domain_(domain_lease_.id()),
       config_(dir_ / "zeusd.yaml"),
       profile_path_(profile_path(options)),
       profile_(load_bench_profile(options)),
       check_envelope_(options.check_envelope) {
+  realtime_ = options.realtime && realtime_permitted();
+  if (options.realtime && !realtime_) std::fprintf(stderr, "note: %s\n", realtime_note().c_str());
   std::vector<std::string> sim_argv = {binary("zeus-vehicle-sim").string(),
                                        "--bus",
                                        bus_uri_,
@@ -79,8 +128,11 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
                                        profile_path_.string()};
   if (!options.dbc.empty()) sim_argv.insert(sim_argv.end(), {"--dbc", options.dbc.string()});
   sim_argv.insert(sim_argv.end(), options.sim_args.begin(), options.sim_args.end());
+  if (options.realtime) {
+    const auto prefix = priority_prefix();
+    sim_argv.insert(sim_argv.begin(), prefix.begin(), prefix.end());
+  }
   sim_ = std::make_unique<ChildProcess>(sim_argv, dir_ / "sim.log");
-  sim_->set_nice(-10);
   control_ = std::make_unique<SimControl>(dir_ / "sim.sock", std::chrono::seconds(10));
   probe_ = std::make_unique<BusProbe>(bus_uri_, profile_.car.dbc);
   for (const auto& request : options.sim_requests) {
@@ -96,24 +148,44 @@ Bench::Bench(const std::string& test_name, BenchOptions options)
          << "link:\n  domain_id: " << domain_ << "\n"
          << "  stop_socket: \"" << (dir_ / "zeusd.sock").string() << "\"\n"
          << "control:\n  status_period_s: 0.5\n  shutdown_timeout_s: 15\n"
+         << (realtime_ ? "  realtime_priority: " + std::to_string(kZeusdRealtimePriority) + "\n"
+                       : std::string())
          << options.extra_yaml << "\n";
   config.close();
-  if (options.start_zeusd) {
-    std::vector<std::string> argv = {binary("zeusd").string(), "--config", config_.string(),
-                                     "--record", recording().string()};
-    argv.insert(argv.end(), options.zeusd_args.begin(), options.zeusd_args.end());
-    zeusd_ = std::make_unique<ChildProcess>(argv, dir_ / "zeusd.log");
-    zeusd_->set_nice(-10);
-    if (!zeusd_->wait_for_log("started profile=", std::chrono::seconds(10))) {
-      throw std::runtime_error("zeusd did not start:\n" + zeusd_->log());
-    }
-    // zeusd refuses to arm until it has heard every report message once; tests start from a
-    // bench a user would see as running, not from the first milliseconds of zeusd's life.
-    if (options.wait_for_feedback &&
-        !zeusd_->wait_for_log("feedback_complete ", std::chrono::seconds(10))) {
-      throw std::runtime_error("zeusd never heard every report message:\n" + zeusd_->log());
+  zeusd_args_ = options.zeusd_args;
+  recording_path_ = options.recording_path;
+  if (options.start_zeusd) start_zeusd(options.wait_for_feedback);
+}
+
+void Bench::start_zeusd(bool wait_for_feedback) {
+  ++zeusd_starts_;
+  std::vector<std::string> argv = {binary("zeusd").string(), "--config", config_.string(),
+                                   "--record", recording().string()};
+  argv.insert(argv.end(), zeusd_args_.begin(), zeusd_args_.end());
+  // zeusd schedules its own control path (control.realtime_priority); without it, nice -10.
+  if (!realtime_) argv.insert(argv.begin(), {"/usr/bin/nice", "-n", "-10"});
+  const std::string log_name =
+      zeusd_starts_ == 1 ? "zeusd.log" : "zeusd." + std::to_string(zeusd_starts_) + ".log";
+  zeusd_ = std::make_unique<ChildProcess>(argv, dir_ / log_name);
+  if (!zeusd_->wait_for_log("started profile=", std::chrono::seconds(10))) {
+    throw std::runtime_error("zeusd did not start:\n" + zeusd_->log());
+  }
+  // zeusd refuses to arm until it has heard every report message once; tests start from a
+  // bench a user would see as running, not from the first milliseconds of zeusd's life.
+  if (wait_for_feedback && !zeusd_->wait_for_log("feedback_complete ", std::chrono::seconds(10))) {
+    throw std::runtime_error("zeusd never heard every report message:\n" + zeusd_->log());
+  }
+}
+
+void Bench::restart_zeusd(bool wait_for_feedback) {
+  if (zeusd_ && zeusd_->running()) throw std::logic_error("restart_zeusd: zeusd still runs");
+  // The envelope checker reads one recording; the one before the restart ended mid-drive.
+  if (check_envelope_) {
+    for (const auto& line : envelope_violations(recording(), profile_path_)) {
+      ADD_FAILURE() << "before the restart: " << line;
     }
   }
+  start_zeusd(wait_for_feedback);
 }
 
 Bench::~Bench() {
@@ -164,6 +236,10 @@ std::unique_ptr<ChildProcess> Bench::start_commander(const std::string& name,
   std::vector<std::string> argv = {binary("zeus-itest-commander").string(), "--name", name, "--log",
                                    command_log(name).string()};
   argv.insert(argv.end(), args.begin(), args.end());
+  if (realtime_) {
+    const auto prefix = priority_prefix();
+    argv.insert(argv.begin(), prefix.begin(), prefix.end());
+  }
   return std::make_unique<ChildProcess>(argv, dir_ / (name + ".log"),
                                         std::vector<std::string>{domain_env()});
 }

@@ -1,7 +1,8 @@
-// One bench per test: a fresh vbus and DDS domain, zeus-vehicle-sim (with its control socket
-// and ground-truth state), zeusd with a generated config, and a probe recording the bus.
-// When the bench ends, the independent envelope checker (tests/envelope) reads zeusd's own
-// recording (dir()/bus.log, its frames marked T) and every violation fails the test.
+// One bench per test: a fresh vbus (or the bus ZEUS_ITEST_CAN_BUS names) and DDS domain,
+// zeus-vehicle-sim (with its control socket and ground-truth state), zeusd with a generated config,
+// and a probe recording the bus. When the bench ends, the independent envelope checker
+// (tests/envelope) reads zeusd's own recording (dir()/bus.log, its frames marked T) and every
+// violation fails the test.
 #pragma once
 
 #include <chrono>
@@ -35,7 +36,26 @@ struct BenchOptions {
   // and a DBC overriding the profile's (empty: the profile's own).
   std::filesystem::path profile;
   std::filesystem::path dbc;
+  // Where the kernel permits SCHED_FIFO: zeusd with control.realtime_priority
+  // (kZeusdRealtimePriority), the simulated ECU and the commanding client under chrt -f
+  // (kPeerRealtimePriority), as a car's ECU keeps its cycle whatever the host does. A timing
+  // cell then measures zeusd, not the test machine's load. Without the permission they run at
+  // nice -10 and realtime_note() says so.
+  bool realtime = true;
+  // Where zeusd records (--record); empty: dir()/bus.log.
+  std::filesystem::path recording_path;
 };
+
+constexpr int kZeusdRealtimePriority = 20;
+constexpr int kPeerRealtimePriority = 10;
+
+// Whether this process may run threads at SCHED_FIFO and lock memory (probed once).
+bool realtime_permitted();
+// Empty when realtime_permitted(); else the sentence a test prints about running without it.
+std::string realtime_note();
+// The argv prefix that starts a process at `fifo_priority` (chrt -f) where permitted, at
+// nice -10 otherwise (nice(1)/chrt(1) set it before exec, so every thread inherits it).
+std::vector<std::string> priority_prefix(int fifo_priority = kPeerRealtimePriority);
 
 class Bench {
  public:
@@ -65,11 +85,18 @@ class Bench {
   // Starts the commanding client process; its command log is dir()/<name>.cmdlog.
   std::unique_ptr<ChildProcess> start_commander(const std::string& name,
                                                 std::vector<std::string> args = {});
+  // Starts zeusd again on the same config after it died (its recording: dir()/bus.<n>.log,
+  // log zeusd.<n>.log) and waits for it to start; zeusd() is the new one.
+  void restart_zeusd(bool wait_for_feedback = true);
   std::filesystem::path command_log(const std::string& name) const {
     return dir_ / (name + ".cmdlog");
   }
   // zeusd's recording of the bus (--record): every frame it received (R) and sent (T).
-  std::filesystem::path recording() const { return dir_ / "bus.log"; }
+  std::filesystem::path recording() const {
+    if (!recording_path_.empty()) return recording_path_;
+    return zeusd_starts_ <= 1 ? dir_ / "bus.log"
+                              : dir_ / ("bus." + std::to_string(zeusd_starts_) + ".log");
+  }
   // Stops zeusd (SIGINT, as the destructor does) and runs the envelope checker over its
   // recording now; the destructor then has nothing left to check.
   void stop_zeusd_and_check_envelope();
@@ -83,10 +110,15 @@ class Bench {
   std::filesystem::path profile_path_;
   vehicle_adapter::SafetyProfile profile_;
   bool check_envelope_ = true;
+  bool realtime_ = true;
+  std::filesystem::path recording_path_;
+  std::vector<std::string> zeusd_args_;
+  int zeusd_starts_ = 0;
   std::unique_ptr<ChildProcess> sim_;
   std::unique_ptr<SimControl> control_;
   std::unique_ptr<BusProbe> probe_;
   std::unique_ptr<ChildProcess> zeusd_;
+  void start_zeusd(bool wait_for_feedback);
 };
 
 // Last "sent" line of a commander log: wall-clock stamp and the accel it commanded.

@@ -13,8 +13,10 @@
 // supervisor (zeusd) the client bound to (ClientConfig::supervisor_id says how it is chosen);
 // any other participant writing those topics is ignored and reported (take_warnings()). The
 // client also follows its own command lease: when zeusd's status or a reply shows it lost it
-// (liveliness or lease timeout after a stall, another commander), lease_lost() says why and
-// on_lease_lost() is called, instead of commands being rejected silently.
+// (liveliness or lease timeout after a stall, another commander, or another supervisor
+// publishing while the bound one is gone or silent for 1 s: a restarted zeusd, which granted no
+// lease), lease_lost() says why and on_lease_lost() is called, instead of commands being
+// rejected silently.
 #pragma once
 
 #include <chrono>

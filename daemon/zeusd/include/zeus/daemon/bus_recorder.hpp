@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "zeus/dbc/can_frame.hpp"
@@ -34,7 +35,10 @@ class BusRecorder {
 
   // stamp_ns of the frame must be CLOCK_REALTIME (what candump writes).
   void write(const dbc::CanFrame& frame, FrameOrigin origin);
-  void flush();
+  // Writes out what was buffered. A write that failed (the disk full, the file system gone)
+  // closes the recording and returns why, once: a recording is evidence, never a safety input,
+  // so the car is not stopped for it, but nobody may believe it still records.
+  std::optional<std::string> flush();
 
   // "zeusd-20261213T221400Z.log" inside `directory`.
   static std::filesystem::path timestamped_path(const std::filesystem::path& directory,
@@ -45,6 +49,7 @@ class BusRecorder {
   std::filesystem::path path_;
   std::ofstream out_;
   std::uint64_t frames_ = 0;
+  int failure_errno_ = 0;  // errno of the first failed write, reported by flush()
 };
 
 }  // namespace zeus::daemon

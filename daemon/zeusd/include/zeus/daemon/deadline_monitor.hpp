@@ -4,6 +4,7 @@
 // deadline; the count goes to the safety core and the streak gates the systemd watchdog.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace zeus::daemon {
@@ -13,6 +14,28 @@ struct TickTiming {
   std::int64_t started_ns = 0;    // when the loop woke for it
   std::int64_t finished_ns = 0;   // when its work (read, step, send) was done
   std::uint64_t expirations = 1;  // timer expirations consumed (> 1: ticks were skipped)
+};
+
+// How late steps start (wake time minus deadline, plus a period for each skipped tick): a
+// fixed histogram of 10 us bins up to 20 ms, so the control thread records a step without
+// allocating and the status line can say p50/p99 under load. Later than 20 ms lands in the
+// last bin; the exact maximum is kept beside it.
+class LatenessHistogram {
+ public:
+  static constexpr std::int64_t kBinNs = 10'000;
+  static constexpr std::size_t kBins = 2000;
+
+  void record(std::int64_t lateness_ns);
+  std::uint64_t count() const { return count_; }
+  std::int64_t max_ns() const { return max_ns_; }
+  // The upper edge of the bin holding the q-quantile (0 < q <= 1), capped at the maximum;
+  // 0 before any step.
+  std::int64_t quantile_ns(double q) const;
+
+ private:
+  std::array<std::uint32_t, kBins> bins_{};
+  std::uint64_t count_ = 0;
+  std::int64_t max_ns_ = 0;
 };
 
 struct LoopStats {
@@ -25,6 +48,7 @@ struct LoopStats {
   std::int64_t last_work_ns = 0;
   std::int64_t max_work_ns = 0;
   std::int64_t last_finished_ns = 0;
+  LatenessHistogram lateness;
 };
 
 class DeadlineMonitor {

@@ -1,0 +1,179 @@
+#include "fault_matrix.hpp"
+
+#include <array>
+
+namespace zeus::itest {
+
+const char* to_string(CellMode mode) {
+  switch (mode) {
+    case CellMode::kStandby:
+      return "STANDBY";
+    case CellMode::kArmed:
+      return "ARMED";
+    case CellMode::kEngaged:
+      return "ENGAGED";
+  }
+  return "?";
+}
+
+namespace {
+
+using enum CellMode;
+using enum Coverage;
+
+// The bus after a FAULT or STANDBY while actuating: every steering frame inactive from the
+// first one after the reaction, EnableRequest 0.
+constexpr std::string_view kOff = "actuation off (SteerCmdActive 0, EnableRequest 0)";
+constexpr std::string_view kStaysOff = "nothing actuated before or after";
+constexpr std::string_view kStop =
+    "propulsion off at once, brake ramp to the stop, then Park requested";
+
+// Deadlines: a counter or checksum fault is seen on the next frame of the message (10 ms
+// cycle) and reacted to in that step; feedback lag after feedback_lag_periods (10) periods
+// of 10 ms plus the step that sees it; the command watchdog 100 ms after the last command
+// (zeusd steps at exactly that instant); the ECU's own command timeout 200 ms.
+constexpr std::array kCells = std::to_array<FaultCell>({
+    // The client.
+    {"", "client SIGKILL", kEngaged, "SAFE_STOP command_timeout, then STANDBY in Park", 110, kStop,
+     kElsewhere, "ZeusdVehicle.SigkillOfTheClientSafeStopsWithin110Ms"},
+    {"", "client SIGSTOP (then SIGCONT)", kEngaged,
+     "SAFE_STOP command_timeout, then STANDBY in Park; thawed, it drives nothing", 110, kStop,
+     kElsewhere, "ZeusdVehicle.SigstopOfTheClientSafeStopsWithin110Ms"},
+    {"", "client SIGKILL", kArmed, "STANDBY (lease lost with its liveliness)", 0, kStaysOff,
+     kNotYet, "the expected end (ARMED kept or dropped) is not decided"},
+    {"LateCommandsEngaged", "client commanding at 8 Hz (every 125 ms)", kEngaged,
+     "SAFE_STOP command_timeout, then STANDBY", 110, kStop, kMatrix, ""},
+    {"", "a second commander streaming", kEngaged,
+     "ENGAGED under the first; every command of the second rejected not_commander", 0,
+     "only the holder's steering", kElsewhere, "ZeusdLink.ASecondClientsCommandsAreRejected"},
+    {"", "replayed and stale commands", kEngaged,
+     "ENGAGED; rejected replayed / stale, the watchdog not fed", 0, "neither reaches a frame",
+     kElsewhere, "ZeusdLink.ReplayedAndStaleCommandsAreRejected"},
+    {"", "future-stamped, NaN and huge commands over DDS", kEngaged,
+     "ENGAGED; rejected future / invalid, huge values clamped", 0, "inside the envelope", kNotYet,
+     "the test commander cannot send them yet (core: Command.* in tests/safety)"},
+    {"", "DDS partition (zeusd's link cut)", kEngaged, "SAFE_STOP command_timeout", 110, kStop,
+     kNotYet, "needs a network namespace per process"},
+    // The car's feedback.
+    {"FeedbackSilenceStandby", "feedback silence (every report, 1 s)", kStandby, "FAULT rx_lag",
+     120, kStaysOff, kMatrix, ""},
+    {"FeedbackSilenceArmed", "feedback silence (every report, 1 s)", kArmed, "FAULT rx_lag", 120,
+     kStaysOff, kMatrix, ""},
+    {"FeedbackSilenceEngaged", "feedback silence (every report, 1 s)", kEngaged, "FAULT rx_lag",
+     120, kOff, kMatrix, ""},
+    {"FrozenCounterStandby", "frozen rolling counter (DBW_SteeringReport, 3 frames)", kStandby,
+     "FAULT rx_counter", 30, kStaysOff, kMatrix, ""},
+    {"FrozenCounterArmed", "frozen rolling counter (DBW_SteeringReport, 3 frames)", kArmed,
+     "FAULT rx_counter", 30, kStaysOff, kMatrix, ""},
+    {"FrozenCounterEngaged", "frozen rolling counter (DBW_SteeringReport, 3 frames)", kEngaged,
+     "FAULT rx_counter", 30, kOff, kMatrix, ""},
+    {"BadChecksumStandby", "bad checksum (DBW_SpeedReport, 3 frames)", kStandby,
+     "FAULT rx_checksum", 30, kStaysOff, kMatrix, ""},
+    {"BadChecksumArmed", "bad checksum (DBW_SpeedReport, 3 frames)", kArmed, "FAULT rx_checksum",
+     30, kStaysOff, kMatrix, ""},
+    {"BadChecksumEngaged", "bad checksum (DBW_SpeedReport, 3 frames)", kEngaged,
+     "FAULT rx_checksum", 30, kOff, kMatrix, ""},
+    {"EcuFaultStandby", "the ECU reports a fault", kStandby, "FAULT ecu_fault", 40, kStaysOff,
+     kMatrix, ""},
+    {"EcuFaultArmed", "the ECU reports a fault", kArmed, "FAULT ecu_fault", 40, kStaysOff, kMatrix,
+     ""},
+    {"EcuFaultEngaged", "the ECU reports a fault", kEngaged, "FAULT ecu_fault", 40, kOff, kMatrix,
+     ""},
+    {"", "an ECU that ignores the enable", kEngaged, "FAULT ecu_enable_mismatch", 110, kOff,
+     kNotYet, "the simulator has no such injection (core: EcuEnable.* in tests/safety)"},
+    // The bus.
+    {"", "a foreign sender of zeusd's command ids (enable + steering)", kStandby,
+     "FAULT foreign_sender, before the ECU's own fault", 10, kStaysOff, kElsewhere,
+     "ZeusdBus.ForeignEnableAndSteeringFramesInStandbyFaultAtOnce"},
+    {"", "one forged steering command frame", kEngaged, "FAULT foreign_sender", 10, kOff,
+     kElsewhere, "ZeusdBus.ForgedSteeringCommandWhileEngagedFaults"},
+    {"", "an old recording replayed onto the bus", kStandby, "FAULT foreign_sender", 10, kStaysOff,
+     kElsewhere, "ZeusdBus.ReplayedRecordingFaults"},
+    {"", "a foreign sender of zeusd's command ids", kArmed, "FAULT foreign_sender", 10, kStaysOff,
+     kNotYet, "the injector lives in zeusd_bus_test.cpp"},
+    {"", "CAN controller error-warning, then error-passive", kStandby,
+     "warning reported only; error-passive: FAULT bus_error", 20, kStaysOff, kElsewhere,
+     "ZeusdBus.ErrorPassiveControllerFaultsWarningDoesNot"},
+    {"ErrorPassiveArmed", "CAN controller error-passive", kArmed, "FAULT bus_error", 20, kStaysOff,
+     kMatrix, ""},
+    {"ErrorPassiveEngaged", "CAN controller error-passive", kEngaged, "FAULT bus_error", 20, kOff,
+     kMatrix, ""},
+    {"BusOffStandby", "CAN controller bus-off", kStandby, "FAULT bus_error", 20, kStaysOff, kMatrix,
+     ""},
+    {"", "CAN controller bus-off", kEngaged, "FAULT bus_error", 20, kOff, kElsewhere,
+     "ZeusdBus.BusOffWhileEngagedFaults"},
+    {"", "the ECU keeps enabled after zeusd's EnableRequest 0", kEngaged,
+     "FAULT; the ECU releases on the first EnableRequest 0", 45,
+     "DbwEnabled 0 two status cycles on", kElsewhere,
+     "ZeusdBus.EcuReleasesOnTheFirstEnableRequestZero"},
+    {"", "error frames without a controller state change", kEngaged, "ENGAGED", 0, "unchanged",
+     kNotYet, "not injected yet"},
+    // The driver.
+    {"", "driver override: steering torque", kEngaged,
+     "STANDBY driver_override; re-engaging needs an explicit arm", 10,
+     "at most one more active steering frame", kElsewhere,
+     "ZeusdVehicle.DriverOverrideDropsToStandbyWithinOneCycle"},
+    {"OverrideTorqueArmed", "driver override: steering torque", kArmed, "STANDBY driver_override",
+     30, kStaysOff, kMatrix, ""},
+    {"OverrideTorqueStandby", "driver override: steering torque", kStandby,
+     "STANDBY (no transition, no fault)", 0, kStaysOff, kMatrix, ""},
+    {"OverrideBrakeEngaged", "driver override: brake pedal", kEngaged, "STANDBY driver_override",
+     30, kOff, kMatrix, ""},
+    {"OverrideAcceleratorEngaged", "driver override: accelerator pedal", kEngaged,
+     "STANDBY driver_override", 30, kOff, kMatrix, ""},
+    // The sensors.
+    {"", "GNSS, LIDAR and camera stop, start late, come back", kStandby,
+     "STANDBY; each sensor stale/dead then ok again", 0, kStaysOff, kElsewhere,
+     "ZeusdDrivers.StreamsAllSensorsAndRecoversFromDevicesThatStopOrStartLate"},
+    {"", "GNSS stalls (reaction safe_stop)", kEngaged, "SAFE_STOP health_safe_stop", 0, kStop,
+     kElsewhere, "ZeusdDrivers.StalledGnssWhileEngagedSafeStops"},
+    {"", "LIDAR dead (reaction slow)", kEngaged, "ENGAGED, speed capped at slow_speed_mps", 0,
+     "accel clamped at the cap", kElsewhere, "ZeusdDrivers.DeadLidarWithSlowReactionCapsTheSpeed"},
+    {"", "a sensor sending garbage", kEngaged, "ENGAGED; the sensor degraded, its rule applied", 0,
+     "unchanged", kNotYet, "the sensor simulators have no garbage injection"},
+    // zeusd itself.
+    {"", "zeusd SIGTERM", kEngaged, "SAFE_STOP, then exits 0 once stopped", 0, kStop, kElsewhere,
+     "ZeusdVehicle.SigtermWhileEngagedSafeStopsThenExits"},
+    {"", "zeusd and the ECU stalled, zeusd resumed first", kStandby, "FAULT rx_lag", 0, kStaysOff,
+     kElsewhere, "ZeusdBus.FeedbackGapDuringAStallIsSeenByReceiveStamps"},
+    {"ZeusdRestartEngaged", "zeusd SIGKILL, restarted, while the client streams", kEngaged,
+     "the ECU's own timeout releases; the new zeusd logs started_while_moving and grants no "
+     "lease; the client is told (lease_lost)",
+     250, "no zeusd frame until the restart, then actuation off", kMatrix, ""},
+    {"", "CLOCK_REALTIME stepped by hours", kEngaged, "ENGAGED (nothing depends on it)", 0,
+     "unchanged", kNotYet,
+     "time namespaces cannot move CLOCK_REALTIME and stepping it moves every process on the host"},
+    {"DiskFullEngaged", "the disk fills while recording", kEngaged,
+     "ENGAGED; recording_failed logged, status recording=false", 0, "unchanged", kMatrix, ""},
+});
+
+}  // namespace
+
+std::span<const FaultCell> fault_matrix() {
+  return kCells;
+}
+
+std::string fault_matrix_markdown() {
+  std::string out = "| fault | in | end state | deadline | on the bus | test |\n";
+  out += "|---|---|---|---|---|---|\n";
+  for (const FaultCell& c : kCells) {
+    std::string test;
+    switch (c.coverage) {
+      case Coverage::kMatrix:
+        test = "`FaultMatrix.Cell/" + std::string(c.id) + "`";
+        break;
+      case Coverage::kElsewhere:
+        test = "`" + std::string(c.test) + "`";
+        break;
+      case Coverage::kNotYet:
+        test = "not yet: " + std::string(c.test);
+        break;
+    }
+    out += "| " + std::string(c.fault) + " | " + to_string(c.mode) + " | " + std::string(c.end) +
+           " | " + (c.deadline_ms > 0 ? std::to_string(c.deadline_ms) + " ms" : "-") + " | " +
+           std::string(c.bus) + " | " + test + " |\n";
+  }
+  return out;
+}
+
+}  // namespace zeus::itest

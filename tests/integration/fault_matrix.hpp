@@ -1,0 +1,45 @@
+// The fault matrix: each fault, injected into a running stack in each mode the car can be in
+// (STANDBY, ARMED, ENGAGED), and what must follow: the end state, within which deadline, and
+// what is on the bus. One table drives fault_matrix_test.cpp (the cells run here), names the
+// tests elsewhere that cover a cell, marks the cells not yet a test, and is rendered into
+// docs/safety.md ("The fault matrix"), which FaultMatrixDoc.* holds to it.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace zeus::itest {
+
+enum class CellMode { kStandby, kArmed, kEngaged };
+const char* to_string(CellMode mode);
+
+enum class Coverage {
+  kMatrix,     // run by fault_matrix_test.cpp as FaultMatrix.Cell/<id>
+  kElsewhere,  // an existing test (FaultCell::test) covers it
+  kNotYet,     // not a test yet (FaultCell::test says why or what is missing)
+};
+
+struct FaultCell {
+  std::string_view id;     // the matrix test's name (kMatrix), unique
+  std::string_view fault;  // what is done to the stack
+  CellMode mode;           // the mode it is done in
+  std::string_view end;    // the state it must end in (and the fault or event named)
+  int deadline_ms;         // from the fault to the reaction; 0 = none applies
+  std::string_view bus;    // what is on the bus after it
+  Coverage coverage;
+  std::string_view test;  // kElsewhere: "Suite.Name"; kNotYet: what is missing
+};
+
+// Every cell, in the order docs/safety.md lists them.
+std::span<const FaultCell> fault_matrix();
+
+// The markdown table docs/safety.md holds between its fault-matrix markers.
+std::string fault_matrix_markdown();
+inline constexpr std::string_view kFaultMatrixBegin =
+    "<!-- The fault matrix, generated from tests/integration/fault_matrix.cpp "
+    "(ZEUS_UPDATE_DOCS=1 zeus_fault_matrix_doc_tests rewrites it): edit that table, not this "
+    "one. -->";
+inline constexpr std::string_view kFaultMatrixEnd = "<!-- End of the fault matrix. -->";
+
+}  // namespace zeus::itest
