@@ -94,9 +94,8 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
   for (const auto& m : plan.missing) console.warn(m);
   if (!plan.zeusd.argv.empty() && !plan.realtime)
     console.warn(
-        "zeusd runs at normal scheduling: SCHED_FIFO is not permitted here, so load beside the "
-        "bench "
-        "can stall it into a safe stop");
+        "zeusd runs at normal scheduling: SCHED_FIFO or memory locking is not permitted here, "
+        "so load beside the bench can stall it into a safe stop");
 
   RunFacts facts;
   bool client_done = false;

@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <sched.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -75,7 +76,9 @@ bool realtime_permitted() {
   if (pid == 0) {
     sched_param param{};
     param.sched_priority = 1;
-    ::_exit(::sched_setscheduler(0, SCHED_FIFO, &param) == 0 ? 0 : 1);
+    // zeusd at realtime_priority also locks its memory: both must be allowed.
+    const bool fifo = ::sched_setscheduler(0, SCHED_FIFO, &param) == 0;
+    ::_exit(fifo && ::mlockall(MCL_CURRENT | MCL_FUTURE) == 0 ? 0 : 1);
   }
   int status = 0;
   return pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status) &&

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "zeus/vehicle/gear.hpp"
+
 namespace zeus::daemon {
 
 void StepReporter::report(safety::Mode before, const safety::State& state,

@@ -27,7 +27,8 @@ bool port_taken(Proto proto, std::uint16_t port);
 // or nullopt.
 std::optional<std::string> domain_in_use(std::uint32_t domain);
 
-// Whether this process may run threads at SCHED_FIFO (tried in a short-lived child).
+// Whether this process may run threads at SCHED_FIFO and lock its memory (tried in a
+// short-lived child), as zeusd's control.realtime_priority does.
 bool realtime_permitted();
 
 // A DDS domain this bench holds: a flock on /tmp/zeus-bench-dds-domain-N.lock for as long as
