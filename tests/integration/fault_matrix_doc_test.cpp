@@ -3,6 +3,7 @@
 // failing (then review the diff).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -5,8 +5,12 @@
 // p99 <= 1 ms. Label `load` (not run by the integration set: it loads the whole machine); its
 // figures describe the machine it ran on, not a record.
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <cstdio>
+#include <optional>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "support/bench.hpp"
