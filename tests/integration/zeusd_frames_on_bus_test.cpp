@@ -156,6 +156,9 @@ TEST(ZeusdFramesOnBus, ForgedSpeedReportLetsNoSteeringFrameOutOfTheEnvelope) {
   // the ECU's SpeedReports, so zeusd steps on the forged one before the ECU's next (which then
   // repeats its counter: rx_counter, the step after).
   auto injector = can::open_bus(bench.bus_uri());
+  // The forged frame must follow an ECU SpeedReport within its 10 ms cycle: this thread polls
+  // the bus at the bench's client priority, so load on the machine cannot make it miss that.
+  const RealtimeThreadScope realtime;
   std::optional<dbc::CanFrame> forged;
   double steer_angle = 0.0;
   const auto until = std::chrono::steady_clock::now() + 10s;

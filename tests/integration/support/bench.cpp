@@ -102,6 +102,23 @@ std::vector<std::string> priority_prefix(int fifo_priority) {
   return {"/usr/bin/nice", "-n", "-10"};
 }
 
+RealtimeThreadScope::RealtimeThreadScope() {
+  if (!realtime_permitted()) return;
+  sched_param old{};
+  if (::pthread_getschedparam(::pthread_self(), &policy_, &old) != 0) return;
+  priority_ = old.sched_priority;
+  sched_param param{};
+  param.sched_priority = kPeerRealtimePriority;
+  changed_ = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param) == 0;
+}
+
+RealtimeThreadScope::~RealtimeThreadScope() {
+  if (!changed_) return;
+  sched_param old{};
+  old.sched_priority = priority_;
+  ::pthread_setschedparam(::pthread_self(), policy_, &old);
+}
+
 std::string Bench::missing_binaries() {
   std::string missing;
   for (const char* name : {"zeusd", "zeus-vehicle-sim", "zeus-itest-commander"}) {

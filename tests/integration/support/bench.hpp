@@ -57,6 +57,22 @@ std::string realtime_note();
 // nice -10 otherwise (nice(1)/chrt(1) set it before exec, so every thread inherits it).
 std::vector<std::string> priority_prefix(int fifo_priority = kPeerRealtimePriority);
 
+// The calling thread of the test itself at SCHED_FIFO kPeerRealtimePriority while it lives,
+// where permitted (its old policy back at the end): for a test thread that must act within a
+// frame cycle of something it saw on the bus.
+class RealtimeThreadScope {
+ public:
+  RealtimeThreadScope();
+  ~RealtimeThreadScope();
+  RealtimeThreadScope(const RealtimeThreadScope&) = delete;
+  RealtimeThreadScope& operator=(const RealtimeThreadScope&) = delete;
+
+ private:
+  bool changed_ = false;
+  int policy_ = 0;
+  int priority_ = 0;
+};
+
 class Bench {
  public:
   Bench(const std::string& test_name, BenchOptions options = {});
