@@ -16,6 +16,8 @@
 
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/interface/messages.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace {
@@ -57,6 +59,11 @@ int main(int argc, char** argv) {
   app.add_option("--engage", engage, "arm and engage (false: only send commands)");
   bool arm_only = false;
   app.add_flag("--arm-only", arm_only, "arm but do not engage (stays ARMED)");
+  std::string poison;
+  app.add_option("--poison", poison,
+                 "once engaged, every 0.5 s one bad command between the good ones: nan (NaN "
+                 "steering), huge (1e9 rad and 1e9 m/s^2) or future (stamped 10 s ahead)")
+      ->check(CLI::IsMember({"nan", "huge", "future"}));
   app.add_option("--curvature", curvature_1pm, "steer by this path curvature [1/m] once in Drive");
   CLI11_PARSE(app, argc, argv);
 
@@ -89,6 +96,7 @@ int main(int argc, char** argv) {
   double pulse_start_s = 0.0;
   bool armed = false;
   int attempts = 0;
+  double poisoned_at_s = 0.0;
   while (duration_s <= 0.0 ||
          std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration_s)) {
     const double t =
@@ -125,6 +133,30 @@ int main(int argc, char** argv) {
       command.accel_mps2 = accel_mps2;
     }
     if (in_drive && std::isfinite(curvature_1pm)) command.curvature_1pm = curvature_1pm;
+    if (!poison.empty() && engaged && in_drive && t - poisoned_at_s >= 0.5) {
+      poisoned_at_s = t;
+      const std::uint64_t sequence = car.next_sequence();
+      log_line(fd, fmt::format("poisoned kind={} seq={}", poison, sequence));
+      if (poison == "future") {
+        // Not numbered by the client: the good command after it reuses the sequence, which
+        // zeusd has not accepted (a rejected command leaves the sequence history alone).
+        zeus::interface::Command w {};
+        w.header.stamp = zeus::interface::to_time(zeus::hal::realtime_ns() + 10'000'000'000);
+        zeus::interface::set_text(w.header.frame_id, car.id());
+        zeus::interface::set_text(w.commander_name, name);
+        w.sequence_number = sequence;
+        w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_ANGLE;
+        w.steer_rad = 0.3;
+        w.longitudinal_mode = zeus_msgs_msg_Command_Constants_LONGITUDINAL_ACCEL;
+        w.gear = zeus::interface::kGearUnchanged;
+        car.send_wire(w);
+      } else {
+        zeus::client::Command bad = command;
+        bad.steer_rad = poison == "nan" ? std::nan("") : 1e9;
+        if (poison == "huge") bad.accel_mps2 = 1e9;
+        car.send(bad);
+      }
+    }
     // Logged before sending, stamped no later than the command itself: a SIGKILL between the
     // send and the log line must not hide a command the daemon did receive.
     const std::uint64_t sequence = car.next_sequence();
