@@ -215,6 +215,39 @@ void disk_full(const FaultCell& cell) {
   EXPECT_GT(speed_of(bench.control().state()), 0.5);
 }
 
+// A client streaming good commands with a bad one every 0.5 s (the commander's --poison): the
+// car stays engaged and every frame inside the envelope (the bench's checker judges each).
+void poisoned_commands(const FaultCell& cell, const std::string& kind) {
+  Bench bench(std::string(cell.id));
+  auto client = enter(bench, CellMode::kEngaged, 0.5, {"--poison", kind});
+  if (::testing::Test::HasFatalFailure()) return;
+  const auto poisoned = [&] {
+    const std::string text = read_file(bench.command_log("client"));
+    std::size_t n = 0;
+    for (auto at = text.find("poisoned kind="); at != std::string::npos;
+         at = text.find("poisoned kind=", at + 1)) {
+      ++n;
+    }
+    return n;
+  };
+  for (int i = 0; i < 60 && poisoned() < 4; ++i) std::this_thread::sleep_for(100ms);
+  ASSERT_GE(poisoned(), 4u) << read_file(bench.command_log("client"));
+  std::this_thread::sleep_for(300ms);
+  const std::string log = bench.zeusd().log();
+  EXPECT_EQ(log.find("to=", log.find("to=ENGAGED") + 1), std::string::npos) << log;
+  const auto& limits = bench.profile().limits;
+  for (const auto& s : bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd")) {
+    ASSERT_LE(std::abs(s.value), limits.steer_angle_max_rad + 1e-3);
+    if (kind == "future") ASSERT_LT(std::abs(s.value), 0.25) << "the future command steered";
+  }
+  for (const auto& s : bench.probe().signal("DBW_AccelCmd", "AccelCmd")) {
+    ASSERT_LE(s.value, limits.accel_max_mps2 + 1e-3);
+  }
+  if (kind != "huge") {
+    EXPECT_NE(log.find("command_rejected"), std::string::npos) << log;
+  }
+}
+
 const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers() {
   using safety::Mode;
   const auto sim = [](json request, Mode end, std::string name) {
@@ -250,6 +283,9 @@ const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers
       {"OverrideBrakeEngaged", sim(brake, Mode::kStandby, "event=driver_override")},
       {"OverrideAcceleratorEngaged", sim(accel, Mode::kStandby, "event=driver_override")},
       {"LateCommandsEngaged", late_commands},
+      {"NanCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "nan"); }},
+      {"HugeCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "huge"); }},
+      {"FutureCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "future"); }},
       {"ZeusdRestartEngaged", zeusd_restart},
       {"DiskFullEngaged", disk_full},
   };
