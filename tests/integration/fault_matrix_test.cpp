@@ -243,8 +243,12 @@ void poisoned_commands(const FaultCell& cell, const std::string& kind) {
   for (const auto& s : bench.probe().signal("DBW_AccelCmd", "AccelCmd")) {
     ASSERT_LE(s.value, limits.accel_max_mps2 + 1e-3);
   }
+  // Rejected by the core (command_rejected field=...) or by the link (link_event kind=command
+  // rejected): either is logged.
   if (kind != "huge") {
-    EXPECT_NE(log.find("command_rejected"), std::string::npos) << log;
+    EXPECT_TRUE(log.find("command_rejected") != std::string::npos ||
+                log.find("kind=command rejected") != std::string::npos)
+        << log;
   }
 }
 
