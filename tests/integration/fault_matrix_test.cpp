@@ -238,7 +238,9 @@ void poisoned_commands(const FaultCell& cell, const std::string& kind) {
   const auto& limits = bench.profile().limits;
   for (const auto& s : bench.probe().signal("DBW_SteeringCmd", "SteerAngleCmd")) {
     ASSERT_LE(std::abs(s.value), limits.steer_angle_max_rad + 1e-3);
-    if (kind == "future") ASSERT_LT(std::abs(s.value), 0.25) << "the future command steered";
+    if (kind == "future") {
+      ASSERT_LT(std::abs(s.value), 0.25) << "the future command steered";
+    }
   }
   for (const auto& s : bench.probe().signal("DBW_AccelCmd", "AccelCmd")) {
     ASSERT_LE(s.value, limits.accel_max_mps2 + 1e-3);
@@ -319,7 +321,9 @@ TEST_P(FaultMatrix, Cell) {
 }
 
 INSTANTIATE_TEST_SUITE_P(, FaultMatrix, ::testing::ValuesIn(matrix_cells()),
-                         [](const auto& info) { return std::string(info.param.id); });
+                         [](const ::testing::TestParamInfo<FaultCell>& cell) {
+                           return std::string(cell.param.id);
+                         });
 
 // Every runner belongs to a cell of the table (a cell removed from it leaves no dead runner).
 TEST(FaultMatrixTable, EveryRunnerHasItsCell) {
