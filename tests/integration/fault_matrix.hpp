@@ -5,6 +5,7 @@
 // docs/safety.md ("The fault matrix"), which FaultMatrixDoc.* holds to it.
 #pragma once
 
+#include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -30,6 +31,9 @@ struct FaultCell {
   Coverage coverage;
   std::string_view test;  // kElsewhere: "Suite.Name"; kNotYet: what is missing
 };
+
+// gtest prints a cell by its id instead of dumping its bytes.
+void PrintTo(const FaultCell& cell, std::ostream* out);
 
 // Every cell, in the order docs/safety.md lists them.
 std::span<const FaultCell> fault_matrix();

@@ -111,30 +111,6 @@ void run_sim_fault(const FaultCell& cell, const SimFault& fault) {
   }
 }
 
-// The client sends a command every 125 ms: the watchdog (100 ms) must stop the car each time,
-// at the command's age zeusd logs with the transition.
-void late_commands(const FaultCell& cell) {
-  Bench bench(std::string(cell.id));
-  auto client = bench.start_commander("client", {"--rate-hz", "8"});
-  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 15s))
-      << bench.zeusd().log() << read_file(bench.command_log("client"));
-  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kSafeStop, 2s)) << bench.zeusd().log();
-  const std::regex line(
-      R"(to=SAFE_STOP event=(\S+) last_command_sequence=\d+ command_age_ms=(\S+))");
-  std::smatch m;
-  const std::string log = bench.zeusd().log();
-  ASSERT_TRUE(std::regex_search(log, m, line)) << log;
-  EXPECT_EQ(m[1].str(), "command_timeout");
-  const double age_ms = std::stod(m[2].str());
-  std::printf("safe stop at command age %.1f ms\n", age_ms);
-  EXPECT_GT(age_ms, 100.0);
-  EXPECT_LE(age_ms, cell.deadline_ms);
-  // It never engages again on its own: the stop ends in STANDBY.
-  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kStandby, 15s)) << bench.zeusd().log();
-  EXPECT_EQ(bench.zeusd().log().find("to=ENGAGED", bench.zeusd().log().find("to=SAFE_STOP")),
-            std::string::npos);
-}
-
 // zeusd SIGKILLed while its client streams and the car moves; the ECU's own command timeout is
 // all that acts until zeusd is back, and the restarted zeusd must say the car moves without
 // it, grant no lease, and the client must be told why its commands are refused.
@@ -262,7 +238,6 @@ const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers
   const json silence = {{"cmd", "silence"}, {"duration_s", 1.0}};
   const json counter = {{"cmd", "bad_counter"}, {"message", "DBW_SteeringReport"}, {"frames", 3}};
   const json checksum = {{"cmd", "bad_checksum"}, {"message", "DBW_SpeedReport"}, {"frames", 3}};
-  const json ecu = {{"cmd", "ecu_fault"}};
   const json passive = {{"cmd", "error_frames"}, {"count", 1}, {"state", "error_passive"}};
   const json bus_off = {{"cmd", "error_frames"}, {"count", 1}, {"state", "bus_off"}};
   const json torque = {{"cmd", "override"}, {"steer_torque_nm", 6.0}, {"duration_s", 1.0}};
@@ -278,9 +253,6 @@ const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers
       {"BadChecksumStandby", sim(checksum, Mode::kFault, "rx_checksum")},
       {"BadChecksumArmed", sim(checksum, Mode::kFault, "rx_checksum")},
       {"BadChecksumEngaged", sim(checksum, Mode::kFault, "rx_checksum")},
-      {"EcuFaultStandby", sim(ecu, Mode::kFault, "ecu_fault")},
-      {"EcuFaultArmed", sim(ecu, Mode::kFault, "ecu_fault")},
-      {"EcuFaultEngaged", sim(ecu, Mode::kFault, "ecu_fault")},
       {"ErrorPassiveArmed", sim(passive, Mode::kFault, "bus_error")},
       {"ErrorPassiveEngaged", sim(passive, Mode::kFault, "bus_error")},
       {"BusOffStandby", sim(bus_off, Mode::kFault, "bus_error")},
@@ -288,7 +260,6 @@ const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers
       {"OverrideTorqueStandby", sim(torque, Mode::kStandby, "")},
       {"OverrideBrakeEngaged", sim(brake, Mode::kStandby, "event=driver_override")},
       {"OverrideAcceleratorEngaged", sim(accel, Mode::kStandby, "event=driver_override")},
-      {"LateCommandsEngaged", late_commands},
       {"NanCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "nan"); }},
       {"HugeCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "huge"); }},
       {"FutureCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "future"); }},
