@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "zeus/dbc/can_frame.hpp"
@@ -40,7 +41,10 @@ class BusRecorder {
   // MCAP recording when one is set (set_mcap), whether or not a candump log is open.
   void write(const dbc::CanFrame& frame, FrameOrigin origin);
   void set_mcap(interface::Recorder* mcap) { mcap_ = mcap; }
-  void flush();
+  // Writes out what was buffered. A write that failed (the disk full, the file system gone)
+  // closes the recording and returns why, once: a recording is evidence, never a safety input,
+  // so the car is not stopped for it, but nobody may believe it still records.
+  std::optional<std::string> flush();
 
   // "zeusd-20261213T221400Z.log" inside `directory`.
   static std::filesystem::path timestamped_path(const std::filesystem::path& directory,
@@ -52,6 +56,7 @@ class BusRecorder {
   std::ofstream out_;
   std::uint64_t frames_ = 0;
   interface::Recorder* mcap_ = nullptr;
+  int failure_errno_ = 0;  // errno of the first failed write, reported by flush()
 };
 
 }  // namespace zeus::daemon
