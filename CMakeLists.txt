@@ -30,6 +30,7 @@ enable_testing()
 # Lowest layer first (.cmake/layers.txt), so every target a directory links is defined before it.
 add_subdirectory(dbc)
 add_subdirectory(hal)
+add_subdirectory(dbc/tools)  # layer 3, after the hal/common it uses
 add_subdirectory(daemon)
 add_subdirectory(autonomy)
 add_subdirectory(calibration)

@@ -103,8 +103,8 @@ if(NOT written STREQUAL generated)
 endif()
 
 # The numbered list of the "## Layers" section: one item per layer, lowest first, each opening
-# with its directories in bold (written with a slash: `dbc/`, `hal/io`, or a parent such as
-# `hal/sim/` for all below it). Every directory of the table is named, in its own layer's item.
+# with its directories in bold (written with a slash: `dbc/`, `hal/io`, or a parent that is no
+# component, such as `hal/sim/`, for all below it). Every directory of the table is named, in its own layer's item.
 function(check_item item line text)
   if(NOT text MATCHES "^[0-9]+\\. \\*\\*([^*]+)\\*\\*")
     set(problems ${problems} "${doc_name}:${line}: layer ${item}'s item does not open with its directories in bold" PARENT_SCOPE)
@@ -120,9 +120,15 @@ function(check_item item line text)
     if(NOT name MATCHES "^[a-z0-9_/]+$")
       continue()  # a pattern such as hal/<device>
     endif()
+    # A component names itself only (`dbc/`, not dbc/tools below it); a directory that is no
+    # component stands for every component under it (`hal/sim/`).
     set(matched FALSE)
+    set(parent TRUE)
+    if(name IN_LIST ZL_COMPONENTS)
+      set(parent FALSE)
+    endif()
     foreach(dir IN LISTS ZL_COMPONENTS)
-      if(dir STREQUAL name OR dir MATCHES "^${name}/")
+      if(dir STREQUAL name OR (parent AND dir MATCHES "^${name}/"))
         set(matched TRUE)
         list(APPEND named "${dir}")
         if(NOT ZL_LAYER_${dir} EQUAL item)

@@ -1,5 +1,5 @@
 # DBC toolkit: model, parser, writer, codec, counters/checksums, candump I/O (standard library
-# only) and the zeus-dbc CLI.
+# only). Its CLI, zeus-dbc, is the component dbc/tools, a layer above (it uses hal/common).
 
 # zeus_dbc_frame: the CanFrame value type and Result<T>, zeus's one result type (header only,
 # their own include root), for code that carries frames or returns results without parsing a
@@ -21,7 +21,3 @@ zeus_library(NAME zeus_dbc
     src/parser_finish.cpp
     src/writer.cpp
   PUBLIC_LIBS zeus_dbc_frame)
-
-zeus_executable(NAME zeus-dbc
-  SOURCES tools/zeus_dbc_main.cpp tools/format.cpp
-  LIBS zeus_dbc CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,8 +8,8 @@
 #include <unordered_map>
 
 #include "format.hpp"
-#include "progress.hpp"
 #include "zeus/dbc/dbc.hpp"
+#include "zeus/hal/progress.hpp"
 
 namespace {
 
@@ -163,7 +163,7 @@ int cmd_decode(const std::string& file, const DecodeOptions& options,
     in = &file_in;
   }
   const MessageLookup lookup(*db, options.frame_id_mask);
-  cli::Progress progress(log == "-" ? std::string() : log);
+  zeus::hal::Progress progress(log == "-" ? std::string() : log, 4096);
   CandumpReader reader(*in, log == "-" ? "<stdin>" : log);
   std::vector<DecodedSignal> values(256);
   std::size_t bad_lines = 0;

@@ -6,14 +6,17 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <istream>
 #include <string>
 
 namespace zeus::hal {
 
 class Progress {
  public:
-  // An empty path (stdin) or a file of unknown size shows nothing.
-  explicit Progress(std::string path) : path_(std::move(path)) {
+  // An empty path (stdin) or a file of unknown size shows nothing. `every`: the position is
+  // looked at on one update call in that many (a line-by-line reader calls it per line).
+  explicit Progress(std::string path, std::size_t every = 64)
+      : path_(std::move(path)), every_(every) {
     if (path_.empty() || ::isatty(STDERR_FILENO) != 1) return;
     std::error_code ec;
     const auto size = std::filesystem::file_size(path_, ec);
@@ -25,13 +28,13 @@ class Progress {
 
   // `at`: bytes of the file consumed so far.
   void update(std::uintmax_t at) {
-    if (total_ == 0 || ++calls_ % kEvery != 0) return;
-    const int percent =
-        static_cast<int>(100.0 * static_cast<double>(at) / static_cast<double>(total_));
-    if (percent == shown_) return;
-    shown_ = percent;
-    std::fprintf(stderr, "\r%s: %d%%", path_.c_str(), percent);
-    std::fflush(stderr);
+    if (due()) show(at);
+  }
+  // The read position of `in`, asked only on the calls that may show it.
+  void update(std::istream& in) {
+    if (!due()) return;
+    const auto at = in.tellg();
+    if (at >= 0) show(static_cast<std::uintmax_t>(at));
   }
   // Erases the line before an error message or at the end.
   void clear() {
@@ -42,9 +45,19 @@ class Progress {
   }
 
  private:
+  bool due() { return total_ != 0 && ++calls_ % every_ == 0; }
+  void show(std::uintmax_t at) {
+    const int percent =
+        static_cast<int>(100.0 * static_cast<double>(at) / static_cast<double>(total_));
+    if (percent == shown_) return;
+    shown_ = percent;
+    std::fprintf(stderr, "\r%s: %d%%", path_.c_str(), percent);
+    std::fflush(stderr);
+  }
+
   static constexpr std::uintmax_t kMinBytes = 16U << 20;
-  static constexpr std::size_t kEvery = 64;
   std::string path_;
+  std::size_t every_;
   std::uintmax_t total_ = 0;
   std::size_t calls_ = 0;
   int shown_ = -1;
