@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "zeus/dbc/candump.hpp"
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::daemon {
 
@@ -25,8 +26,8 @@ void BusRecorder::start(const std::filesystem::path& path) {
   }
   out_.open(path, std::ios::out | std::ios::trunc);
   if (!out_) {
-    throw std::runtime_error(fmt::format("{}: cannot open recording for writing: {}", path.string(),
-                                         std::strerror(errno)));
+    throw hal::ConfigError(fmt::format("{}: cannot open recording for writing: {}", path.string(),
+                                       std::strerror(errno)));
   }
   path_ = path;
   frames_ = 0;

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/interface/text.hpp"
 
 namespace zeus::daemon {
@@ -22,7 +23,7 @@ sockaddr_un address_of(const std::filesystem::path& path) {
   addr.sun_family = AF_UNIX;
   const std::string text = path.string();
   if (text.empty() || text.size() >= sizeof addr.sun_path) {
-    throw std::runtime_error(
+    throw hal::ConfigError(
         fmt::format("'{}': a socket path must have 1 to {} bytes", text, sizeof addr.sun_path - 1));
   }
   std::memcpy(addr.sun_path, text.c_str(), text.size() + 1);
@@ -45,31 +46,31 @@ LocalStopServer::LocalStopServer(std::filesystem::path path, std::function<void(
   std::error_code ec;
   if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
   if (ec) {
-    throw std::runtime_error(fmt::format("cannot create the directory '{}': {}",
-                                         path_.parent_path().string(), ec.message()));
+    throw hal::ConfigError(fmt::format("cannot create the directory '{}': {}",
+                                       path_.parent_path().string(), ec.message()));
   }
   const auto status = std::filesystem::symlink_status(path_, ec);
   if (!ec && std::filesystem::exists(status)) {
     if (status.type() != std::filesystem::file_type::socket) {
-      throw std::runtime_error(fmt::format("'{}' exists and is not a socket", path_.string()));
+      throw hal::ConfigError(fmt::format("'{}' exists and is not a socket", path_.string()));
     }
     if (someone_listens(addr)) {
-      throw std::runtime_error(fmt::format(
+      throw hal::ConfigError(fmt::format(
           "'{}': another process listens on it (another zeusd on this domain?)", path_.string()));
     }
     std::filesystem::remove(path_, ec);  // stale: left by a zeusd that died
   }
   listen_ = UniqueFd(::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0));
-  if (!listen_) throw std::runtime_error(fmt::format("socket: {}", std::strerror(errno)));
+  if (!listen_) throw hal::ConfigError(fmt::format("socket: {}", std::strerror(errno)));
   if (::bind(listen_.get(), reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-    throw std::runtime_error(
+    throw hal::ConfigError(
         fmt::format("cannot bind '{}': {}", path_.string(), std::strerror(errno)));
   }
   // Owner and group (zeusd's user and its operators) may connect, nobody else.
   if (::chmod(path_.c_str(), 0660) != 0 || ::listen(listen_.get(), 8) != 0) {
     const std::string why = std::strerror(errno);
     std::filesystem::remove(path_, ec);
-    throw std::runtime_error(fmt::format("cannot listen on '{}': {}", path_.string(), why));
+    throw hal::ConfigError(fmt::format("cannot listen on '{}': {}", path_.string(), why));
   }
 }
 

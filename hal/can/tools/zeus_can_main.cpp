@@ -18,6 +18,7 @@
 #include "zeus/can/bus_log.hpp"
 #include "zeus/can/open_bus.hpp"
 #include "zeus/dbc/candump.hpp"
+#include "zeus/hal/config_error.hpp"
 
 namespace {
 
@@ -141,7 +142,7 @@ int cmd_record(const std::string& uri, const std::string& file,
                double duration_s) {
   auto bus = open_for_receive(uri, filters, errors);
   std::ofstream out(file, std::ios::out | std::ios::trunc);
-  if (!out) throw std::runtime_error(fmt::format("cannot write {}", file));
+  if (!out) throw zeus::hal::ConfigError(fmt::format("cannot write {}", file));
   RecordOptions options;
   if (count > 0) options.max_frames = count;
   if (duration_s > 0) {
@@ -149,7 +150,7 @@ int cmd_record(const std::string& uri, const std::string& file,
         std::chrono::duration<double>(duration_s));
   }
   const RecordStats stats = record(*bus, out, options, [] { return g_stop.load(); });
-  if (!out) throw std::runtime_error(fmt::format("writing {} failed", file));
+  if (!out) throw zeus::hal::ConfigError(fmt::format("writing {} failed", file));
   std::cerr << fmt::format("zeus-can: recorded {} frames ({} error frames) from {} to {}\n",
                            stats.frames, stats.error_frames, uri, file);
   return 0;
@@ -157,7 +158,7 @@ int cmd_record(const std::string& uri, const std::string& file,
 
 int cmd_replay(const std::string& uri, const std::string& file, double speed) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(fmt::format("cannot read {}", file));
+  if (!in) throw zeus::hal::ConfigError(fmt::format("cannot read {}", file));
   auto bus = open_bus(uri);
   ReplayOptions options;
   options.speed = speed;

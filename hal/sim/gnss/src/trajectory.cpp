@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "zeus/hal/config_error.hpp"
+
 namespace zeus::gnss_sim {
 namespace {
 
@@ -107,7 +109,7 @@ std::unique_ptr<Trajectory> make_circle(const Origin& origin, double radius_m, d
 
 std::unique_ptr<Trajectory> make_from_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open trajectory file");
+  if (!in) throw hal::ConfigError(path + ": cannot open trajectory file");
   std::vector<Row> rows;
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
@@ -123,21 +125,21 @@ std::unique_ptr<Trajectory> make_from_file(const std::string& path) {
       if (field.empty() || ec != std::errc{} || ptr != field.data() + field.size() ||
           !std::isfinite(v[k])) {
         static const char* kNames[] = {"t_s", "lat_deg", "lon_deg", "alt_hae_m"};
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                 std::to_string(pos + 1) + ": " + kNames[k] + " '" + field +
-                                 "' is not a number");
+        throw hal::ConfigError(path + ":" + std::to_string(line_no) + ":" +
+                               std::to_string(pos + 1) + ": " + kNames[k] + " '" + field +
+                               "' is not a number");
       }
       pos = comma == std::string::npos ? line.size() : comma + 1;
     }
     if (!rows.empty() && v[0] <= rows.back().t_s) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ":1: t_s must increase");
+      throw hal::ConfigError(path + ":" + std::to_string(line_no) + ":1: t_s must increase");
     }
     if (std::fabs(v[1]) > 90 || std::fabs(v[2]) > 180) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": lat/lon out of range");
+      throw hal::ConfigError(path + ":" + std::to_string(line_no) + ": lat/lon out of range");
     }
     rows.push_back({v[0], v[1], v[2], v[3]});
   }
-  if (rows.empty()) throw std::runtime_error(path + ": no trajectory rows");
+  if (rows.empty()) throw hal::ConfigError(path + ": no trajectory rows");
   return std::make_unique<FileTrajectory>(std::move(rows));
 }
 

@@ -21,6 +21,7 @@
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/hal/config_error.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/vehicle/profile.hpp"
 
@@ -44,10 +45,10 @@ class ControlServer {
  public:
   explicit ControlServer(const std::string& path) : path_(path) {
     if (path.size() >= sizeof(sockaddr_un::sun_path)) {
-      throw std::runtime_error("--control path too long (max 107 bytes): " + path);
+      throw zeus::hal::ConfigError("--control path too long (max 107 bytes): " + path);
     }
     fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw std::runtime_error("socket(AF_UNIX): " + std::string(strerror(errno)));
+    if (fd_ < 0) throw zeus::hal::ConfigError("socket(AF_UNIX): " + std::string(strerror(errno)));
     ::unlink(path.c_str());
     sockaddr_un addr{};
     addr.sun_family = AF_UNIX;
@@ -56,7 +57,7 @@ class ControlServer {
         ::listen(fd_, 8) != 0) {
       const std::string why = strerror(errno);
       ::close(fd_);
-      throw std::runtime_error("cannot listen on " + path + ": " + why);
+      throw zeus::hal::ConfigError("cannot listen on " + path + ": " + why);
     }
   }
   ~ControlServer() {

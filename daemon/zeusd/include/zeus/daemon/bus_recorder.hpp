@@ -24,7 +24,7 @@ class BusRecorder {
   BusRecorder(const BusRecorder&) = delete;
   BusRecorder& operator=(const BusRecorder&) = delete;
 
-  // Starts a new recording (closing any open one); throws std::runtime_error naming the path.
+  // Starts a new recording (closing any open one); throws hal::ConfigError naming the path.
   void start(const std::filesystem::path& path);
   void set_interface(std::string name) { interface_ = std::move(name); }
   void stop();

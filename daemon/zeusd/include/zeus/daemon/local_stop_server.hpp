@@ -42,7 +42,7 @@ class LocalStopServer {
   // Binds `path` (mode 0660; its directory is created if missing). A stale socket file (nobody
   // accepts on it) is replaced; a live one, or anything that is not a socket, is an error.
   // `unwatch(fd)` is called before a connection fd is closed (remove it from the loop).
-  // Throws std::runtime_error with the sentence to show.
+  // Throws hal::ConfigError with the sentence to show.
   LocalStopServer(std::filesystem::path path, std::function<void(int)> unwatch);
   ~LocalStopServer();  // closes everything, removes the socket file
   LocalStopServer(const LocalStopServer&) = delete;

@@ -35,7 +35,7 @@ struct Origin {
 
 std::unique_ptr<Trajectory> make_static(const Origin& origin);
 std::unique_ptr<Trajectory> make_circle(const Origin& origin, double radius_m, double speed_mps);
-// Throws std::runtime_error naming file:line and field on malformed rows.
+// Throws hal::ConfigError naming file:line and field on malformed rows.
 std::unique_ptr<Trajectory> make_from_file(const std::string& path);
 
 }  // namespace zeus::gnss_sim
