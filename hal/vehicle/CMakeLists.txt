@@ -12,13 +12,15 @@ zeus_library(NAME zeus_vehicle
     src/message_index.cpp
     src/frames.cpp
     src/ecu.cpp
-  PUBLIC_LIBS zeus_dbc zeus_vehicle_gear zeus_hal_config
+  PUBLIC_LIBS zeus_dbc zeus_vehicle_vocabulary zeus_hal_config
   PRIVATE_LIBS yaml-cpp fmt::fmt)
 target_compile_definitions(zeus_vehicle PRIVATE
   ZEUS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/daemon/profiles")
 
-# The gear vocabulary alone (gear.hpp), header only: the safety core uses it without linking
-# the profile loader or yaml-cpp.
-add_library(zeus_vehicle_gear INTERFACE)
-target_include_directories(zeus_vehicle_gear INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(zeus_vehicle_gear INTERFACE cxx_std_20)
+# The vocabulary the safety core shares with the car, header only and in its own include root
+# (vocabulary/include: gear.hpp, the gear; ecu_defaults.hpp, two limits' defaults), so the
+# core uses it without linking, or seeing the headers of, the profile loader and yaml-cpp.
+add_library(zeus_vehicle_vocabulary INTERFACE)
+target_include_directories(zeus_vehicle_vocabulary INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/vocabulary/include)
+target_compile_features(zeus_vehicle_vocabulary INTERFACE cxx_std_20)

@@ -11,6 +11,7 @@
 
 #include "zeus/safety/actuation.hpp"
 #include "zeus/safety/types.hpp"
+#include "zeus/vehicle/ecu_defaults.hpp"
 
 namespace zeus::safety {
 
@@ -61,7 +62,7 @@ struct Limits {
   // steer_angle_* is whatever angle the profile commands (steering wheel or road wheel); set
   // steer_ratio = 1 when the profile commands the road-wheel angle.
   double wheelbase_m = 2.7;
-  double steer_ratio = 15.0;
+  double steer_ratio = vehicle::kDefaultSteerRatio;
 
   // Steering.
   double steer_angle_max_rad = 7.85;  // |angle| bound (~450 deg at the wheel)
@@ -92,7 +93,7 @@ struct Limits {
   int feedback_lag_periods = 10;  // an RX message older than this many periods -> FAULT
 
   // Driver override thresholds (any one -> STANDBY at once).
-  double override_steer_torque_nm = 3.0;
+  double override_steer_torque_nm = vehicle::kDefaultOverrideSteerTorqueNm;
   double override_brake_pedal = 0.05;  // pedal position 0..1
   double override_accel_pedal = 0.05;  // pedal position 0..1
 

@@ -15,6 +15,7 @@
 
 #include "zeus/dbc/model.hpp"
 #include "zeus/dbc/result.hpp"
+#include "zeus/vehicle/ecu_defaults.hpp"
 #include "zeus/vehicle/quantity.hpp"
 
 namespace zeus::vehicle {
@@ -74,10 +75,11 @@ enum class TxTiming : std::uint8_t { kPeriodic, kOnCommand };
 
 // What the car's own side (the simulated ECU) needs beyond the frames. The profile writes these
 // among the safety limits; the daemon's loader validates them with the rest, this loader only
-// reads them (type-checked). Defaults: the safety core's (tests/vehicle checks they agree).
+// reads them (type-checked). Defaults: ecu_defaults.hpp, the safety core's too.
 struct EcuSettings {
-  double steer_ratio = 15.0;  // limits.steer_ratio: commanded steering angle / road-wheel angle
-  double override_steer_torque_nm = 3.0;  // limits.override_steer_torque_nm: a driver override
+  // limits.steer_ratio and limits.override_steer_torque_nm.
+  double steer_ratio = kDefaultSteerRatio;
+  double override_steer_torque_nm = kDefaultOverrideSteerTorqueNm;
   // hooks.steer_torque_from_angle.max_torque: the full torque of a torque-steered EPS (raw
   // actuator units), unset without the hook.
   std::optional<double> steer_torque_max;
