@@ -96,5 +96,29 @@ TEST(Uri, AConsumersOwnProblemHasTheSameShape) {
   EXPECT_THROW(u.fail("x"), UriError);
 }
 
+TEST(Uri, AnAuthorityIsSplitAtTheLastColon) {
+  const Authority full = split_authority("127.0.0.1:5017");
+  EXPECT_EQ(full.host, "127.0.0.1");
+  EXPECT_EQ(full.port, "5017");
+  const Authority any = split_authority(":2368");
+  EXPECT_EQ(any.host, "");
+  EXPECT_EQ(any.port, "2368");
+  const Authority bare = split_authority("camera.local");
+  EXPECT_EQ(bare.host, "camera.local");
+  EXPECT_FALSE(bare.port.has_value());
+  EXPECT_EQ(split_authority("a:b:80").host, "a:b");
+  EXPECT_EQ(split_authority("h:").port, "");
+}
+
+TEST(Uri, APortIsADecimalNumberUpTo65535) {
+  EXPECT_EQ(parse_port("0"), 0);
+  EXPECT_EQ(parse_port("65535"), 65535);
+  EXPECT_FALSE(parse_port("65536").has_value());
+  EXPECT_FALSE(parse_port("").has_value());
+  EXPECT_FALSE(parse_port("80x").has_value());
+  EXPECT_FALSE(parse_port("-1").has_value());
+  EXPECT_FALSE(parse_port("http").has_value());
+}
+
 }  // namespace
 }  // namespace zeus::hal

@@ -104,9 +104,9 @@ std::unique_ptr<FrameSource> open_mjpeg_http(const hal::Uri& uri) {
   const auto slash = rest.find('/');
   const std::string host_port = rest.substr(0, slash);
   const std::string path = slash == std::string::npos ? "/" : rest.substr(slash);
-  const auto colon = host_port.rfind(':');
-  const std::string host = host_port.substr(0, colon);
-  const std::string port = colon == std::string::npos ? "80" : host_port.substr(colon + 1);
+  const hal::Authority authority = hal::split_authority(host_port);
+  const std::string& host = authority.host;
+  const std::string port = authority.port.value_or("80");
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_STREAM;

@@ -1,6 +1,6 @@
 #include "zeus/io/uri.hpp"
 
-#include <charconv>
+#include <utility>
 
 #include "zeus/io/byte_stream.hpp"
 
@@ -28,22 +28,15 @@ hal::Uri parse_transport_uri(std::string_view text) {
 }
 
 HostPort parse_host_port(std::string_view text, std::string_view where) {
-  const auto colon = text.rfind(':');
-  if (colon == std::string_view::npos) {
+  hal::Authority authority = hal::split_authority(text);
+  if (!authority.port) {
     throw IoError(std::string(where) + ": expected HOST:PORT, got '" + std::string(text) + "'");
   }
-  HostPort hp;
-  hp.host = std::string(text.substr(0, colon));
-  const auto port_text = text.substr(colon + 1);
-  unsigned value = 0;
-  const auto [ptr, ec] =
-      std::from_chars(port_text.data(), port_text.data() + port_text.size(), value);
-  if (port_text.empty() || ec != std::errc{} || ptr != port_text.data() + port_text.size() ||
-      value > 65535) {
-    throw IoError(std::string(where) + ": port '" + std::string(port_text) + "' is not 0..65535");
+  const auto port = hal::parse_port(*authority.port);
+  if (!port) {
+    throw IoError(std::string(where) + ": port '" + *authority.port + "' is not 0..65535");
   }
-  hp.port = static_cast<std::uint16_t>(value);
-  return hp;
+  return {std::move(authority.host), *port};
 }
 
 }  // namespace zeus::io

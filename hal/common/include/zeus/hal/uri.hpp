@@ -63,4 +63,13 @@ struct Uri {
 // that is not key=value (an empty one included: `x?`, `x?a=1&&b=2`) and on one given twice.
 Uri parse_uri(std::string_view text, const UriGrammar& grammar);
 
+// The network address a rest or an http:// URL carries, `HOST[:PORT]`, split at the last ':'.
+struct Authority {
+  std::string host;                 // empty = any address (":2368")
+  std::optional<std::string> port;  // the text after the last ':'; none without a ':'
+};
+Authority split_authority(std::string_view text);
+// A port number 0..65535 written in decimal, or none when `text` is not one.
+std::optional<std::uint16_t> parse_port(std::string_view text);
+
 }  // namespace zeus::hal
