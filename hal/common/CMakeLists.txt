@@ -1,6 +1,6 @@
 # Pieces shared by every hal driver: health reporting, the bounded hand-off queue, the
 # reading thread that can be abandoned when a device read hangs, the reading loop of the
-# threaded drivers, and the clocks (header-only, so the safety core can use the health
+# threaded drivers, the retry back-off, and the clocks (header-only, so the safety core can use the health
 # vocabulary without linking anything).
 add_library(zeus_hal_common INTERFACE)
 target_include_directories(zeus_hal_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

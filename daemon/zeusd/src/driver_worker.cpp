@@ -11,6 +11,7 @@
 #include <exception>
 
 #include "zeus/daemon/event_loop.hpp"
+#include "zeus/hal/backoff.hpp"
 #include "zeus/hal/clock.hpp"
 
 namespace zeus::daemon {
@@ -62,7 +63,7 @@ void DriverWorker::lower_priority(int increment) {
 }
 
 void DriverWorker::run(const std::shared_ptr<Shared>& shared) {
-  auto backoff = std::chrono::milliseconds(100);
+  hal::Backoff backoff(100'000'000, 2'000'000'000);
   while (!shared->stop.load()) {
     try {
       shared->driver->poll(std::chrono::milliseconds(50));
@@ -71,7 +72,7 @@ void DriverWorker::run(const std::shared_ptr<Shared>& shared) {
       shared->heartbeat_ns = now;
       std::lock_guard lock(shared->mutex);
       shared->health = std::move(health);
-      backoff = std::chrono::milliseconds(100);
+      backoff.reset();
     } catch (const std::exception& e) {
       {
         std::lock_guard lock(shared->mutex);
@@ -81,12 +82,12 @@ void DriverWorker::run(const std::shared_ptr<Shared>& shared) {
       }
       ++shared->restarts;
       // Sleep in small steps so stop() is honoured promptly during the back-off.
-      const auto until = std::chrono::steady_clock::now() + backoff;
+      const auto until =
+          std::chrono::steady_clock::now() + std::chrono::nanoseconds(backoff.next_ns());
       while (!shared->stop.load() && std::chrono::steady_clock::now() < until) {
         shared->heartbeat_ns = hal::monotonic_ns();
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
-      backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
     }
   }
   std::lock_guard lock(shared->mutex);

@@ -13,6 +13,7 @@
 
 #include "fd.hpp"
 #include "streams.hpp"
+#include "zeus/hal/backoff.hpp"
 #include "zeus/io/serial.hpp"
 
 namespace zeus::io::detail {
@@ -24,9 +25,7 @@ class ReconnectingStream : public ByteStream {
       : ByteStream(uri.text),
         epoll_(make_epoll(uri.text)),
         timer_(make_timer(uri.text)),
-        min_backoff_ns_(min_backoff_ms * 1'000'000),
-        max_backoff_ns_(max_backoff_ms * 1'000'000),
-        backoff_ns_(min_backoff_ns_) {
+        backoff_(min_backoff_ms * 1'000'000, max_backoff_ms * 1'000'000) {
     epoll_set(epoll_.get(), timer_.get(), EPOLLIN, this->uri());
   }
 
@@ -77,7 +76,7 @@ class ReconnectingStream : public ByteStream {
     live_ = std::move(fd);
     connecting_ = in_progress;
     epoll_set(epoll_.get(), live_.get(), connecting_ ? EPOLLOUT : EPOLLIN, uri());
-    if (!connecting_) backoff_ns_ = min_backoff_ns_;
+    if (!connecting_) backoff_.reset();
   }
   int live_fd() const { return live_.get(); }
 
@@ -96,7 +95,7 @@ class ReconnectingStream : public ByteStream {
     pollfd p{live_.get(), POLLOUT, 0};
     if (::poll(&p, 1, 0) <= 0) return false;
     connecting_ = false;
-    backoff_ns_ = min_backoff_ns_;
+    backoff_.reset();
     epoll_set(epoll_.get(), live_.get(), EPOLLIN, uri());
     return true;
   }
@@ -107,18 +106,13 @@ class ReconnectingStream : public ByteStream {
     connecting_ = false;
     schedule_retry();
   }
-  void schedule_retry() {
-    arm_timer(timer_.get(), backoff_ns_, 0);
-    backoff_ns_ = std::min(backoff_ns_ * 2, max_backoff_ns_);
-  }
+  void schedule_retry() { arm_timer(timer_.get(), backoff_.next_ns(), 0); }
 
   Fd epoll_;
   Fd timer_;
   Fd live_;
   bool connecting_ = false;
-  std::int64_t min_backoff_ns_;
-  std::int64_t max_backoff_ns_;
-  std::int64_t backoff_ns_;
+  hal::Backoff backoff_;
   std::string last_error_;
 };
 
