@@ -10,6 +10,7 @@
 
 #include "zeus/camera/camera_driver.hpp"
 #include "zeus/sim_camera/synthetic_scene.hpp"
+#include "zeus/testing/error_of.hpp"
 
 namespace zeus::camera {
 namespace {
@@ -26,12 +27,7 @@ struct TempDir {
 };
 
 std::string error_of(const CameraConfig& config) {
-  try {
-    open_frame_source(config);
-  } catch (const CameraError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::error_of<CameraError>([&] { open_frame_source(config); }, "");
 }
 
 TEST(Camera, SyntheticCounterSurvivesJpeg) {

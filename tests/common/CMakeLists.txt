@@ -1,4 +1,5 @@
-# Helpers every test folder may use: the DDS domain allocator, frame collector (header-only).
+# Helpers every test folder may use (header-only): the DDS domain allocator, the frame
+# collector, running a command-line tool, and the message of a thrown error.
 add_library(zeus_test_common INTERFACE)
 target_include_directories(zeus_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

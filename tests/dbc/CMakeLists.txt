@@ -11,7 +11,7 @@ zeus_gtest(NAME zeus_dbc_corpus_tests SOURCES corpus_test.cpp LIBS zeus_dbc LABE
 
 zeus_gtest(NAME zeus_dbc_cli_tests
   SOURCES cli_test.cpp
-  LIBS nlohmann_json::nlohmann_json
+  LIBS zeus_test_common nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(zeus_dbc_cli_tests zeus-dbc)
 

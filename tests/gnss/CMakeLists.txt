@@ -8,12 +8,12 @@ zeus_gtest(NAME zeus_gnss_corpus_tests
   LABELS corpus)
 zeus_gtest(NAME zeus_gnss_cli_corpus_tests
   SOURCES cli_corpus_test.cpp
-  LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
+  LIBS zeus_hal_gnss zeus_test_common nlohmann_json::nlohmann_json
   LABELS corpus)
 add_dependencies(zeus_gnss_cli_corpus_tests zeus-gnss)
 zeus_gtest(NAME zeus_gnss_cli_tests
   SOURCES cli_test.cpp
-  LIBS zeus_hal_gnss nlohmann_json::nlohmann_json
+  LIBS zeus_hal_gnss zeus_test_common nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(zeus_gnss_cli_tests zeus-gnss)
 zeus_gtest(NAME zeus_gnss_live_tests

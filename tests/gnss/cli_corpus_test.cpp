@@ -1,11 +1,11 @@
 // zeus-gnss decode --json as a real process on gpsd's regression logs: for every time gpsd
 // reported, our TPV of that epoch agrees with gpsd's last TPV of it, field by field (mode, lat,
 // lon within 1e-7 deg, altHAE/altMSL within 1 mm, speed within 1 mm/s, track within 0.001 deg;
-// the exceptions, where gpsd reports its own estimate instead of the receiver's, are noted below).
+// the exceptions, where gpsd reports its own estimate instead of the receiver's, are noted in
+// tpv_compare.hpp).
 // An epoch gpsd reports without a fix (mode 1) matches an epoch we print no TPV for.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -14,22 +14,12 @@
 #include <string>
 
 #include "corpus_util.hpp"
+#include "tpv_compare.hpp"
 #include "zeus/gnss/types.hpp"
+#include "zeus/testing/command.hpp"
 
 namespace zeus::gnss {
 namespace {
-
-std::string run(const std::string& command, int* status) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buf;
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int rc = ::pclose(pipe);
-  *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
-}
 
 // "2034-11-01T17:19:26.000Z" -> ms since 1970, modulo gpsd's 1024-week rollover correction.
 long long time_key(const std::string& s) {
@@ -42,31 +32,26 @@ long long time_key(const std::string& s) {
   return ((ms % kRolloverMs) + kRolloverMs) % kRolloverMs;
 }
 
-std::string differences(const nlohmann::json& gpsd, const nlohmann::json* ours) {
-  const int gpsd_mode = gpsd.value("mode", 0);
-  if (ours == nullptr) return gpsd_mode >= 2 ? " no TPV" : "";
-  std::string why;
-  if (ours->value("mode", 0) != gpsd_mode) why += " mode " + std::to_string(ours->value("mode", 0));
-  const auto close = [&](const char* key, double tolerance) {
-    if (!gpsd.contains(key)) return;
-    if (!ours->contains(key) ||
-        !(std::fabs((*ours)[key].get<double>() - gpsd[key].get<double>()) <= tolerance)) {
-      why += std::string(" ") + key + " " + (ours->contains(key) ? (*ours)[key].dump() : "-");
-    }
+// A TPV line of zeus-gnss --json in the comparator's terms.
+test::OurTpv tpv_of(const nlohmann::json& j) {
+  test::OurTpv tpv;
+  tpv.mode = j.value("mode", 0);
+  const auto number = [&](const char* key) {
+    return j.contains(key) ? std::optional<double>(j[key].get<double>()) : std::nullopt;
   };
-  close("lat", 1e-7);
-  close("lon", 1e-7);
-  if (gpsd_mode >= 3) {
-    close("altMSL", 1e-3);
-    // Without the receiver's geoid separation gpsd takes one from its own geoid model.
-    if (ours->contains("geoidSep")) close("altHAE", 1e-3);
-  }
-  // A speed without a track while the receiver sent a course is gpsd's own estimate from
-  // consecutive positions, not what the receiver said.
-  if (gpsd.contains("track") || !ours->contains("track")) close("speed", 1e-3);
-  close("track", 1e-3);
-  return why;
+  tpv.lat = number("lat");
+  tpv.lon = number("lon");
+  tpv.alt_msl = number("altMSL");
+  tpv.alt_hae = number("altHAE");
+  tpv.speed = number("speed");
+  tpv.track = number("track");
+  tpv.has_geoid_sep = j.contains("geoidSep");
+  return tpv;
 }
+
+// The epochs are matched by time; gpsd's epochs without a fix need no TPV of ours; the
+// altitudes in 3D, speed and track are compared too.
+constexpr test::TpvRules kRules{.hae_speed_track = true};
 
 class GpsdCorpusCli : public ::testing::TestWithParam<const char*> {};
 
@@ -74,18 +59,19 @@ TEST_P(GpsdCorpusCli, TpvJsonMatchesGpsdFieldByField) {
   const auto dir = test::shared_gnss_dir("nmea");
   ZEUS_REQUIRE_CORPUS(dir);
   const auto log = dir / GetParam();
-  int status = -1;
-  const std::string out = run(std::string(ZEUS_BINARY_DIR) + "/bin/zeus-gnss decode " +
-                                  log.string() + " --json 2>/dev/null",
-                              &status);
-  EXPECT_TRUE(status == 0 || status == 1) << status;  // 1: the log holds damaged sentences
-  std::map<long long, nlohmann::json> ours;
+  const zeus::testing::CommandResult run =
+      zeus::testing::run_command(std::string(ZEUS_BINARY_DIR) + "/bin/zeus-gnss decode " +
+                                 log.string() + " --json 2>/dev/null");
+  const std::string& out = run.out;
+  EXPECT_TRUE(run.status == 0 || run.status == 1)
+      << run.status;  // 1: the log holds damaged sentences
+  std::map<long long, test::OurTpv> ours;
   std::istringstream lines(out);
   for (std::string line; std::getline(lines, line);) {
     const auto j = nlohmann::json::parse(line, nullptr, false);
     ASSERT_FALSE(j.is_discarded()) << line;
     ASSERT_EQ(j.value("class", ""), "TPV") << line;
-    if (j.contains("time")) ours[time_key(j["time"].get<std::string>())] = j;
+    if (j.contains("time")) ours[time_key(j["time"].get<std::string>())] = tpv_of(j);
   }
   ASSERT_FALSE(ours.empty()) << out;
   std::map<long long, nlohmann::json> gpsd;  // the last TPV gpsd printed for each time
@@ -100,7 +86,8 @@ TEST_P(GpsdCorpusCli, TpvJsonMatchesGpsdFieldByField) {
   std::vector<std::string> mismatches;
   for (const auto& [key, record] : gpsd) {
     const auto it = ours.find(key);
-    const std::string why = differences(record, it == ours.end() ? nullptr : &it->second);
+    const test::OurTpv* said = it == ours.end() ? nullptr : &it->second;
+    const std::string why = test::tpv_differences(record, said, kRules);
     if (why.empty()) {
       ++matched;
     } else {

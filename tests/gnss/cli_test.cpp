@@ -2,7 +2,6 @@
 // (the slower RMC's speed included) and OEM7 -> NMEA.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,26 +11,13 @@
 #include "zeus/gnss/framer.hpp"
 #include "zeus/gnss/nmea.hpp"
 #include "zeus/gnss/oem7.hpp"
+#include "zeus/testing/command.hpp"
 
 namespace zeus::gnss {
 namespace {
 
-struct Process {
-  int status = -1;
-  std::string out;
-};
-
-Process run(const std::string& command) {
-  Process r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Process = zeus::testing::CommandResult;
+using zeus::testing::run_command;
 
 std::string tool() {
   return std::string(ZEUS_BINARY_DIR) + "/bin/zeus-gnss";
@@ -44,25 +30,25 @@ std::string sentence(const std::string& body) {
 }
 
 TEST(ZeusGnssCli, HelpVersionAndUsageErrors) {
-  const Process help = run(tool() + " decode --help");
+  const Process help = run_command(tool() + " decode --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("Examples:"), std::string::npos) << help.out;
-  const Process version = run(tool() + " --version");
+  const Process version = run_command(tool() + " --version");
   EXPECT_EQ(version.status, 0);
   EXPECT_TRUE(version.out.starts_with("zeus-gnss ")) << version.out;
-  EXPECT_EQ(run(tool() + " decode x.log --frobnicate 2>/dev/null").status, 2);
-  EXPECT_EQ(run(tool() + " decode x.log --json --nmea 2>/dev/null").status, 2);
-  EXPECT_EQ(run(tool() + " 2>/dev/null").status, 2);
+  EXPECT_EQ(run_command(tool() + " decode x.log --frobnicate 2>/dev/null").status, 2);
+  EXPECT_EQ(run_command(tool() + " decode x.log --json --nmea 2>/dev/null").status, 2);
+  EXPECT_EQ(run_command(tool() + " 2>/dev/null").status, 2);
 }
 
 TEST(ZeusGnssCli, UnreadableInputsAreDataErrorsWithTheReason) {
-  const Process dir = run(tool() + " decode " + ::testing::TempDir() + " 2>&1");
+  const Process dir = run_command(tool() + " decode " + ::testing::TempDir() + " 2>&1");
   EXPECT_EQ(dir.status, 1);
   EXPECT_NE(dir.out.find("Is a directory"), std::string::npos) << dir.out;
-  const Process missing = run(tool() + " decode /nonexistent/x.log 2>&1");
+  const Process missing = run_command(tool() + " decode /nonexistent/x.log 2>&1");
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.out.find("No such file or directory"), std::string::npos) << missing.out;
-  const Process mem = run(tool() + " decode /proc/self/mem 2>&1");
+  const Process mem = run_command(tool() + " decode /proc/self/mem 2>&1");
   EXPECT_EQ(mem.status, 1);
   EXPECT_NE(mem.out.find("Input/output error"), std::string::npos) << mem.out;
 }
@@ -79,7 +65,7 @@ TEST(ZeusGnssCli, OneTpvPerEpochWithTheSlowerRmcsSpeed) {
         out << sentence("GPRMC," + t + ",A,4807.038,N,01131.000,E,010.0,090.0,230394,,,A");
     }
   }
-  const Process r = run(tool() + " decode " + path + " --json");
+  const Process r = run_command(tool() + " decode " + path + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   std::istringstream lines(r.out);
   std::vector<nlohmann::json> tpv;
@@ -99,7 +85,7 @@ TEST(ZeusGnssCli, Oem7BecomesNmea) {
   const auto log =
       std::filesystem::path(ZEUS_SHARED_DATA) / "gnss/oem7/novatel_oem7_driver_bestpos.gps";
   if (!std::filesystem::exists(log)) GTEST_SKIP() << log << " is absent";
-  const Process r = run(tool() + " decode --nmea " + log.string());
+  const Process r = run_command(tool() + " decode --nmea " + log.string());
   EXPECT_EQ(r.status, 0) << r.out;
   std::istringstream lines(r.out);
   int gga = 0;

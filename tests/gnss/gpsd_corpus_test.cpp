@@ -2,13 +2,14 @@
 // gpsd printed after that same sentence (mode, time, lat/lon within 1e-7 deg, altitude).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "corpus_util.hpp"
+#include "tpv_compare.hpp"
 #include "zeus/gnss/framer.hpp"
 #include "zeus/gnss/nmea.hpp"
 #include "zeus/gnss/nmea_assembler.hpp"
@@ -35,21 +36,25 @@ std::vector<Step> run_log(const std::filesystem::path& log) {
   return steps;
 }
 
-// "2034-11-01T17:19:26.000Z" -> ns since 1970.
-std::int64_t parse_iso_ns(const std::string& s) {
-  int y = 0, mo = 0, d = 0, h = 0, mi = 0;
-  double sec = 0;
-  if (std::sscanf(s.c_str(), "%d-%d-%dT%d:%d:%lfZ", &y, &mo, &d, &h, &mi, &sec) != 6) return -1;
-  return days_from_civil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d)) *
-             86'400'000'000'000 +
-         (static_cast<std::int64_t>(h) * 3600 + mi * 60) * 1'000'000'000 + std::llround(sec * 1e9);
+// The assembled fix in TPV terms: it always has a position and an altitude, a time once the
+// date is known.
+test::OurTpv tpv_of(const GnssFix& fix) {
+  test::OurTpv tpv;
+  tpv.mode = fix.dimension;
+  if (fix.utc_has_date) tpv.time_ns = fix.utc_ns;
+  tpv.lat = fix.lat_deg;
+  tpv.lon = fix.lon_deg;
+  tpv.alt_msl = fix.alt_msl_m;
+  return tpv;
 }
 
-// gpsd moves receiver dates earlier than its build date forward by 1024-week GPS rollovers.
-bool same_time_modulo_rollover(std::int64_t ours, std::int64_t gpsd) {
-  constexpr std::int64_t kRolloverNs = 1024LL * 7 * 86'400'000'000'000;
-  return (gpsd - ours) % kRolloverNs == 0;
-}
+// gpsd's record after a sentence against the fix after it: mode, time, position and altitude
+// (older logs write it "alt"), in 2D too.
+constexpr test::TpvRules kRules{.unsaid = "no sentence before it",
+                                .unsaid_without_fix_matches = false,
+                                .time = true,
+                                .altitude_in_2d = true,
+                                .legacy_alt_key = true};
 
 struct Score {
   int records = 0;
@@ -78,31 +83,9 @@ Score compare(const std::filesystem::path& log) {
     const auto tpv = nlohmann::json::parse(line, nullptr, false);
     if (tpv.is_discarded() || tpv.value("class", "") != "TPV") continue;
     ++score.records;
-    std::string why;
-    if (fix == nullptr) {
-      why = "no sentence before it";
-    } else {
-      if (tpv.value("mode", 0) != fix->dimension) {
-        why += " mode " + std::to_string(fix->dimension);
-      }
-      if (tpv.contains("time")) {
-        if (!fix->utc_has_date ||
-            !same_time_modulo_rollover(fix->utc_ns, parse_iso_ns(tpv["time"].get<std::string>()))) {
-          why += " time " + std::to_string(fix->utc_ns);
-        }
-      }
-      if (tpv.contains("lat") && !(std::fabs(tpv["lat"].get<double>() - fix->lat_deg) <= 1e-7 &&
-                                   std::fabs(tpv["lon"].get<double>() - fix->lon_deg) <= 1e-7)) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, " lat/lon %.9f %.9f", fix->lat_deg, fix->lon_deg);
-        why += buf;
-      }
-      const char* alt_key = tpv.contains("altMSL") ? "altMSL" : "alt";
-      if (tpv.contains(alt_key) &&
-          !(std::fabs(tpv[alt_key].get<double>() - fix->alt_msl_m) <= 1e-3)) {
-        why += " alt " + std::to_string(fix->alt_msl_m);
-      }
-    }
+    std::optional<test::OurTpv> ours;
+    if (fix != nullptr) ours = tpv_of(*fix);
+    const std::string why = test::tpv_differences(tpv, ours ? &*ours : nullptr, kRules);
     if (why.empty()) {
       ++score.matched;
     } else {

@@ -1,11 +1,13 @@
 // candump -L record/replay over vbus, in-process and through the zeus-can CLI.
+#include "zeus/can/bus_log.hpp"
+
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "child_process.hpp"
+#include "test_frames.hpp"
 #include "vbus_fixture.hpp"
-#include "zeus/can/bus_log.hpp"
 #include "zeus/can/open_bus.hpp"
 #include "zeus/dbc/candump.hpp"
 
@@ -14,16 +16,10 @@ namespace {
 
 using namespace std::chrono_literals;
 using test::ChildProcess;
+using test::frame;
 using BusLog = test::VbusTest;
 
 const std::string kZeusCan = std::string(ZEUS_BINARY_DIR) + "/bin/zeus-can";
-
-CanFrame frame(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
-  CanFrame f;
-  f.id = id;
-  for (auto b : bytes) f.data[f.len++] = b;
-  return f;
-}
 
 std::vector<dbc::CandumpRecord> parse_log(const std::string& text) {
   std::istringstream in(text);

@@ -11,6 +11,7 @@
 #include "vbus_fixture.hpp"
 #include "zeus/can/error_frame.hpp"
 #include "zeus/can/open_bus.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::can {
 namespace {
@@ -107,15 +108,10 @@ TEST_F(VbusNodes, FdFramesCarrySixtyFourBytesAndFlags) {
 TEST_F(VbusNodes, ReceiveStampsWithRealtimeAndHonoursTimeout) {
   auto tx = open_bus("vbus:ts");
   auto rx = open_bus("vbus:ts");
-  const auto wall_ns = [] {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-  };
-  const auto before = wall_ns();
+  const auto before = hal::realtime_ns();
   ASSERT_EQ(tx->send(frame_with(0x1, 1)), SendResult::kSent);
   const auto got = rx->receive(1s);
-  const auto after = wall_ns();
+  const auto after = hal::realtime_ns();
   ASSERT_TRUE(got.has_value());
   EXPECT_GE(got->stamp_ns, before);
   EXPECT_LE(got->stamp_ns, after);

@@ -5,6 +5,7 @@ zeus_gtest(NAME zeus_hal_common_tests
           reading_loop_test.cpp backoff_test.cpp
   LIBS zeus_hal_common Threads::Threads
   LABELS unit)
-zeus_gtest(NAME zeus_hal_uri_tests SOURCES uri_test.cpp LIBS zeus_hal_uri LABELS unit)
-zeus_gtest(NAME zeus_hal_config_tests SOURCES yaml_reader_test.cpp LIBS zeus_hal_config
+zeus_gtest(NAME zeus_hal_uri_tests SOURCES uri_test.cpp LIBS zeus_hal_uri zeus_test_common
   LABELS unit)
+zeus_gtest(NAME zeus_hal_config_tests SOURCES yaml_reader_test.cpp
+  LIBS zeus_hal_config zeus_test_common LABELS unit)

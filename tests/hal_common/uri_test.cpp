@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "zeus/testing/error_of.hpp"
+
 namespace zeus::hal {
 namespace {
 
@@ -15,12 +17,7 @@ constexpr UriScheme kSchemes[] = {
 constexpr UriGrammar kGrammar{"test", kSchemes};
 
 std::string error_of(std::string_view text) {
-  try {
-    (void)parse_uri(text, kGrammar);
-  } catch (const UriError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::error_of<UriError>([&] { (void)parse_uri(text, kGrammar); });
 }
 
 TEST(Uri, SplitsSchemeRestAndOptions) {

@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "zeus/testing/error_of.hpp"
+
 namespace zeus::hal {
 namespace {
 
@@ -16,12 +18,7 @@ YamlMap root_of(const std::string& yaml) {
 }
 
 std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::error_of<ConfigError>(f);
 }
 
 TEST(ConfigError, FormatsThePartsThatAreKnown) {

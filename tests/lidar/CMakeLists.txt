@@ -3,7 +3,7 @@
 zeus_gtest(NAME zeus_lidar_unit_tests
   SOURCES packet_test.cpp calibration_unit_test.cpp decoder_test.cpp decoder_reference_test.cpp
           reference_decoder.cpp time_test.cpp scanner_test.cpp source_uri_test.cpp
-  LIBS zeus_hal_lidar zeus_sim_lidar LABELS unit)
+  LIBS zeus_hal_lidar zeus_sim_lidar zeus_test_common LABELS unit)
 zeus_gtest(NAME zeus_lidar_corpus_tests
   SOURCES corpus_test.cpp calibration_test.cpp sim_roundtrip_test.cpp
   LIBS zeus_hal_lidar zeus_sim_lidar LABELS corpus)

@@ -5,17 +5,13 @@
 #include <functional>
 
 #include "zeus/lidar/calibration.hpp"
+#include "zeus/testing/error_of.hpp"
 
 namespace zeus::lidar {
 namespace {
 
 std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const CalibrationError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::error_of<CalibrationError>(f, "");
 }
 
 TEST(LidarCalibration, YamlErrorsNameFileLineAndField) {

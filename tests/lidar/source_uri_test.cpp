@@ -4,17 +4,13 @@
 #include <string>
 
 #include "zeus/lidar/packet_source.hpp"
+#include "zeus/testing/error_of.hpp"
 
 namespace zeus::lidar {
 namespace {
 
 std::string error_of(const std::string& uri) {
-  try {
-    (void)open_packet_source(uri);
-  } catch (const SourceError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::error_of<SourceError>([&] { (void)open_packet_source(uri); });
 }
 
 // Every form packet_source.hpp, docs/lidar.md and zeusd.yaml show.

@@ -11,14 +11,18 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "test_frames.hpp"
 #include "zeus/can/error_frame.hpp"
 #include "zeus/can/open_bus.hpp"
+#include "zeus/hal/clock.hpp"
 
 namespace zeus::can {
 namespace {
 
 using namespace std::chrono_literals;
+using hal::realtime_ns;
 using test::ChildProcess;
+using test::frame;
 
 class SocketCan : public ::testing::Test {
  protected:
@@ -29,20 +33,6 @@ class SocketCan : public ::testing::Test {
   }
 };
 
-std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-CanFrame frame(std::uint32_t id, std::initializer_list<std::uint8_t> bytes, bool extended = false) {
-  CanFrame f;
-  f.id = id;
-  f.extended = extended;
-  for (auto b : bytes) f.data[f.len++] = b;
-  return f;
-}
-
 void shell(const std::string& command) {
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
 }
@@ -51,12 +41,12 @@ TEST_F(SocketCan, SendReceiveWithKernelTimestampsNotOwnFrames) {
   auto a = open_bus("socketcan:vcan0");
   auto b = open_bus("socketcan:vcan0");
   EXPECT_EQ(a->name(), "vcan0");
-  const auto before = wall_ns();
+  const auto before = realtime_ns();
   ASSERT_EQ(a->send(frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF})), SendResult::kSent);
   ASSERT_EQ(a->send(frame(0x1ABCDEF0, {1, 2, 3}, true)), SendResult::kSent);
   const auto first = b->receive(1s);
   const auto second = b->receive(1s);
-  const auto after = wall_ns();
+  const auto after = realtime_ns();
   ASSERT_TRUE(first && second);
   EXPECT_EQ(*first, frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF}));
   EXPECT_EQ(*second, frame(0x1ABCDEF0, {1, 2, 3}, true));
