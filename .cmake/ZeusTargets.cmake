@@ -28,13 +28,17 @@ if(ZEUS_COVERAGE)
   add_link_options(--coverage)
 endif()
 
-# zeus_library(NAME zeus_x SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ...)
-# Public headers live in <dir>/include/zeus/<component>/.
+# zeus_library(NAME zeus_x SOURCES ... PUBLIC_LIBS ... PRIVATE_LIBS ... [INCLUDE dir])
+# Public headers live in <dir>/include/zeus/<component>/, or in <dir>/<INCLUDE>/zeus/<component>/
+# for a library that shares its directory with others and exposes only its own headers.
 function(zeus_library)
-  cmake_parse_arguments(Z "" "NAME" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  cmake_parse_arguments(Z "" "NAME;INCLUDE" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  if(NOT Z_INCLUDE)
+    set(Z_INCLUDE include)
+  endif()
   add_library(${Z_NAME} ${Z_SOURCES})
   zeus_target_defaults(${Z_NAME})
-  target_include_directories(${Z_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(${Z_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${Z_INCLUDE})
   target_link_libraries(${Z_NAME} PUBLIC ${Z_PUBLIC_LIBS} PRIVATE ${Z_PRIVATE_LIBS})
 endfunction()
 
