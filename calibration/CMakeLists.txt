@@ -1,7 +1,6 @@
 # Camera intrinsics and camera-LIDAR extrinsics from a checkerboard (docs/calibration.md).
 zeus_library(NAME zeus_calibration
   SOURCES
-    src/yaml_util.cpp
     src/board.cpp
     src/camera_model.cpp
     src/camera_io.cpp
@@ -10,11 +9,14 @@ zeus_library(NAME zeus_calibration
     src/intrinsics.cpp
     src/camera_board.cpp
     src/lidar_board.cpp
+    src/range_walk.cpp
     src/extrinsics.cpp
     src/result_io.cpp
     src/overlay.cpp
     src/dataset.cpp
-  PUBLIC_LIBS zeus::opencv Eigen3::Eigen
+    src/capture.cpp
+  PUBLIC_LIBS zeus_hal_config zeus::opencv Eigen3::Eigen
   PRIVATE_LIBS zeus::pcl Ceres::ceres yaml-cpp fmt::fmt Threads::Threads)
 
-zeus_executable(NAME zeus-calib SOURCES tool/main.cpp LIBS zeus_calibration CLI11::CLI11 fmt::fmt)
+zeus_executable(NAME zeus-calib SOURCES tool/main.cpp tool/capture.cpp
+  LIBS zeus_calibration zeus_client zeus_interface CLI11::CLI11 fmt::fmt)

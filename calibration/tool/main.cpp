@@ -9,6 +9,7 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "capture.hpp"
 #include "zeus/calibration/board.hpp"
 #include "zeus/calibration/camera_io.hpp"
 #include "zeus/calibration/dataset.hpp"
@@ -100,7 +101,7 @@ struct ExtrinsicFlags {
   std::string camera_file, camera_entry, cloud_suffix;
   int threads = 2;
   double plane_threshold = 0.03;
-  double max_sigma_deg = 0.5, max_sigma_mm = 20.0;
+  double max_sigma_deg = 0.5, max_sigma_mm = 20.0, max_corner_px = 1.0, max_plane_offset_mm = 20.0;
   bool no_edges = false;
   void add(CLI::App* app) {
     app->add_option("--camera", camera_file, "intrinsics (ROS, camera_info, OpenCV or Kalibr YAML)")
@@ -119,6 +120,8 @@ struct ExtrinsicFlags {
     o.search.max_rms_m = std::max(plane_threshold, o.search.max_rms_m);
     o.max_sigma_deg = max_sigma_deg;
     o.max_sigma_mm = max_sigma_mm;
+    o.max_corner_px = max_corner_px;
+    o.max_plane_offset_mm = max_plane_offset_mm;
     o.use_edges = !no_edges;
     return o;
   }
@@ -132,6 +135,36 @@ void progress_bar(std::size_t done, std::size_t total) {
             << (done == total ? "\n" : "") << std::flush;
 }
 
+// CLI11 checks required arguments before unexpected ones, so `zeus-calib --bogus` would only
+// say that a subcommand is required and `zeus-calib extrinsics --bogus` that DIR is: the flag
+// the user mistyped must be named first. Walks the arguments as CLI11 will (the subcommand
+// named first, option values skipped) and returns the first option neither the program nor its
+// subcommand knows ("" when there is none) and the command it was given to.
+std::pair<std::string, std::string> first_unknown_option(const CLI::App& app, int argc,
+                                                         char** argv) {
+  const CLI::App* scope = &app;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') {
+      if (scope == &app) {
+        for (const CLI::App* sub : app.get_subcommands({})) {
+          if (sub->check_name(arg)) scope = sub;
+        }
+      }
+      continue;
+    }
+    const auto equals = arg.find('=');
+    const bool inline_value = equals != std::string::npos;
+    if (inline_value) arg.resize(equals);
+    const CLI::Option* opt = scope->get_option_no_throw(arg);
+    if (!opt && scope != &app) opt = app.get_option_no_throw(arg);
+    if (!opt) return {arg, scope == &app ? "zeus-calib" : "zeus-calib " + scope->get_name()};
+    if (!inline_value && opt->get_type_size_max() > 0) ++i;  // its value
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,7 +176,8 @@ int main(int argc, char** argv) {
       "  zeus-calib extrinsics captures/ --camera camera.yaml --inner 7x5 --square 0.095 "
       "--board-size 0.85x0.61 --out extrinsics.yaml --overlays overlays/\n"
       "  zeus-calib check extrinsics.yaml new_captures/ --camera camera.yaml --board board.yaml\n"
-      "  zeus-calib convert extrinsics.yaml --to acfr --out calibration.csv\n\n"
+      "  zeus-calib convert extrinsics.yaml --to acfr --out calibration.csv\n"
+      "  zeus-calib capture --out captures/ --inner 7x5 --square 0.095 --camera camera.yaml\n\n"
       "Exit status: 0 ok (and trustworthy), 1 bad data or untrustworthy result, 2 usage error.\n"
       "Conventions: docs/calibration.md."};
   app.set_version_flag("--version", std::string("zeus-calib ") + kVersion);
@@ -177,6 +211,10 @@ int main(int argc, char** argv) {
                    "trust bound on the rotation 1-sigma");
   extr->add_option("--max-sigma-mm", extr_flags.max_sigma_mm,
                    "trust bound on the translation 1-sigma");
+  extr->add_option("--max-corner-px", extr_flags.max_corner_px,
+                   "trust bound on the mean corner reprojection error");
+  extr->add_option("--max-plane-offset-mm", extr_flags.max_plane_offset_mm,
+                   "trust bound on each board's LIDAR offset from the camera's plane");
   extr->add_flag("--no-edges", extr_flags.no_edges, "fit the board planes only, not its edges");
   extr_board.add(extr);
   extr_flags.add(extr);
@@ -195,6 +233,26 @@ int main(int argc, char** argv) {
   check_board.add(check);
   check_flags.add(check);
 
+  // capture
+  auto* capt = app.add_subcommand("capture", "save image+cloud pairs from zeusd's live streams");
+  zc::CaptureSettings capture;
+  std::string capture_out, capture_intrinsics;
+  BoardFlags capture_board;
+  capt->add_option("--out", capture_out, "folder for NAME.png + NAME.pcd pairs")->required();
+  capt->add_option("--camera-name", capture.camera, "zeusd's camera (rt/zeus/camera/NAME/...)");
+  capt->add_option("--lidar-name", capture.lidar, "zeusd's LIDAR (rt/zeus/lidar/NAME/points)");
+  capt->add_option("--camera", capture_intrinsics,
+                   "intrinsics, for the hints on missing poses (copied into --out)");
+  capt->add_option("--count", capture.count, "pairs to save, then stop")
+      ->check(CLI::Range(1, 1000));
+  capt->add_option("--timeout", capture.timeout_s, "seconds, 0 = until interrupted")
+      ->check(CLI::Range(0.0, 1e6));
+  capt->add_option("--steady-px", capture.steady_px,
+                   "corners of two consecutive images agree within this");
+  capt->add_option("--steady-m", capture.steady_m,
+                   "two consecutive clouds agree within this (per cell's mean range)");
+  capture_board.add(capt);
+
   // convert
   auto* conv = app.add_subcommand("convert", "between intrinsics formats or transform forms");
   std::string conv_in, conv_out, conv_to;
@@ -207,6 +265,11 @@ int main(int argc, char** argv) {
   conv->add_option("--out", conv_out, "file to write (default: standard output)");
   conv->add_flag("--invert", conv_invert, "swap the transform's direction (camera<->LIDAR)");
 
+  if (const auto [unknown, command] = first_unknown_option(app, argc, argv); !unknown.empty()) {
+    std::cerr << fmt::format("{}: unknown option {} ({} --help lists the options)\n", command,
+                             unknown, command);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -310,17 +373,25 @@ int main(int argc, char** argv) {
           "{:.2f} deg, {:.1f}/{:.1f}/{:.1f} mm\n",
           lc.translation.x(), lc.translation.y(), lc.translation.z(), sr.x(), sr.y(), sr.z(),
           st.x(), st.y(), st.z());
+      if (!result.range_walk.empty()) std::cout << result.range_walk << "\n";
       for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
       std::cout << "wrote " << extr_out << "\n";
       if (!extr_overlays.empty()) {
         write_overlays(extr_overlays, pairs, inputs, result.poses, camera, result.camera_lidar);
         std::cout << "overlays: " << extr_overlays << "\n";
       }
-      if (!result.trustworthy) {
-        std::cout << "NOT TRUSTWORTHY: see the warnings above\n";
-        return 1;
+      std::cout << "trust: " << result.trust << "\n";
+      return result.trustworthy ? 0 : 1;
+    }
+
+    if (capt->parsed()) {
+      capture.out = capture_out;
+      capture.board = capture_board.spec();
+      if (!capture_intrinsics.empty()) {
+        capture.intrinsics = zc::read_camera(capture_intrinsics);
+        capture.intrinsics_file = capture_intrinsics;
       }
-      return 0;
+      return zc::run_capture(capture);
     }
 
     if (conv->parsed()) {

@@ -4,7 +4,7 @@
 # so the safety core can use the health vocabulary without linking anything). Each library
 # here has its own include root, so a target sees the headers of what it links and no more.
 add_library(zeus_hal_common INTERFACE)
-target_include_directories(zeus_hal_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+zeus_public_headers(zeus_hal_common ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(zeus_hal_common INTERFACE cxx_std_20)
 
 # The URI grammar every backend is picked by (CAN bus, byte-stream transport, LIDAR, camera):
@@ -18,3 +18,7 @@ zeus_library(NAME zeus_hal_uri SOURCES src/uri.cpp INCLUDE uri/include
 zeus_library(NAME zeus_hal_config SOURCES src/yaml_reader.cpp INCLUDE config/include
   PUBLIC_LIBS zeus_hal_common yaml-cpp
   PRIVATE_LIBS fmt::fmt)
+
+
+# MCAP recording files (Foxglove, ROS 2 bags): the format writer alone; CRCs from zlib.
+zeus_library(NAME zeus_hal_mcap SOURCES src/mcap_writer.cpp PRIVATE_LIBS ZLIB::ZLIB)

@@ -21,6 +21,5 @@ target_compile_definitions(zeus_vehicle PRIVATE
 # (vocabulary/include: gear.hpp, the gear; ecu_defaults.hpp, two limits' defaults), so the
 # core uses it without linking, or seeing the headers of, the profile loader and yaml-cpp.
 add_library(zeus_vehicle_vocabulary INTERFACE)
-target_include_directories(zeus_vehicle_vocabulary INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/vocabulary/include)
+zeus_public_headers(zeus_vehicle_vocabulary ${CMAKE_CURRENT_SOURCE_DIR}/vocabulary/include)
 target_compile_features(zeus_vehicle_vocabulary INTERFACE cxx_std_20)

@@ -9,10 +9,14 @@
 #include <atomic>
 #include <cinttypes>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
 
+#include "../mcap/node_mcap.hpp"
 #include "support/bench.hpp"
 #include "support/ports.hpp"
 #include "zeus/client/client.hpp"
@@ -498,6 +502,52 @@ TEST(ZeusdDrivers, Hdl64CloudsReachTheClientWithoutDelayingTheControlTick) {
   ::testing::Test::RecordProperty("hdl64_overruns_streaming", std::to_string(streaming));
   // Allowance: 2% of the ticks for the streaming phase's extra CPU on a 2-core machine.
   EXPECT_LE(static_cast<double>(streaming), static_cast<double>(quiet) + 0.02 * kTicks);
+}
+
+// zeusd --record-mcap on the bench with every sensor: the recording (a bounded few seconds)
+// opens in @mcap/core with every CRC and index checked, and every message decodes against its
+// ROS 2 schema (CDR) or its JSON schema (CAN frames).
+TEST(ZeusdDrivers, McapRecordingOpensAndEveryMessageDecodes) {
+  ZEUS_SKIP_UNLESS_BUILT(missing());
+  std::string why;
+  const auto modules = zeus::testing::mcap_node_modules(why);
+  if (modules.empty()) GTEST_SKIP() << why;
+  Sensors sensors;
+  const auto dir = test_dir("drivers-mcap") / "mcap";
+  std::filesystem::remove_all(dir);
+  BenchOptions options;
+  options.extra_yaml = sensors.yaml("warn", "warn");
+  options.zeusd_args = {"--record-mcap", dir.string()};
+  Bench bench("drivers-mcap", options);
+  sensors.dir = bench.dir();
+  sensors.start_all();
+  ASSERT_TRUE(wait_for_health(bench.zeusd(), "lidar", "ok", 0, 20s)) << bench.zeusd().log();
+  ASSERT_TRUE(wait_for_health(bench.zeusd(), "gnss", "ok", 0, 20s)) << bench.zeusd().log();
+  std::this_thread::sleep_for(3s);  // a bounded recording: a few seconds of every stream
+  bench.zeusd().signal(SIGTERM);
+  ASSERT_EQ(bench.zeusd().exit_code(20s).value_or(-1), 0) << bench.zeusd().log();
+  ASSERT_NE(bench.zeusd().log().find("mcap_recording_stopped"), std::string::npos)
+      << bench.zeusd().log();
+
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".mcap") files.push_back(entry.path());
+  ASSERT_FALSE(files.empty()) << "no .mcap in " << dir;
+  std::string report;
+  const int rc = zeus::testing::check_mcap(modules, files, dir / "check.json", report);
+  ASSERT_EQ(rc, 0) << report;
+  const auto summary = nlohmann::json::parse(report);
+  std::printf("mcap: %s\n", summary["topics"].dump().c_str());
+  for (const char* topic :
+       {"rt/zeus/vehicle/state", "rt/zeus/supervisor/status", "rt/zeus/lidar/lidar/points",
+        "rt/zeus/gnss/gnss/fix", "rt/zeus/camera/front/image_raw/compressed"})
+    EXPECT_GT(summary["topics"].value(topic, 0), 0) << topic << "\n" << report;
+  bool can = false;
+  for (const auto& [topic, count] : summary["topics"].items())
+    can |= topic.rfind("can/", 0) == 0 && count.get<int>() > 0;
+  EXPECT_TRUE(can) << report;
+  EXPECT_EQ(summary["first"]["rt/zeus/supervisor/status"].value("vehicle_profile", ""), "zeus_dbw")
+      << report;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "zeus/dbc/candump.hpp"
 #include "zeus/hal/config_error.hpp"
+#include "zeus/interface/recorder.hpp"
 
 namespace zeus::daemon {
 
@@ -40,6 +41,7 @@ void BusRecorder::stop() {
 }
 
 void BusRecorder::write(const dbc::CanFrame& frame, FrameOrigin origin) {
+  if (mcap_) mcap_->record_can_frame(interface_, frame, origin == FrameOrigin::kSent);
   if (!out_.is_open()) return;
   out_ << dbc::format_candump({frame, interface_, true}, dbc::CandumpFormat::kLog)
        << (origin == FrameOrigin::kSent ? " T\n" : " R\n");
