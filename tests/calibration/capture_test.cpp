@@ -112,7 +112,7 @@ TEST(ZeusCalibCapture, SavesAPairEachTimeTheBoardStandsStill) {
                                     dir / "capture.log",
                                     {"ZEUS_DDS_DOMAIN=" + std::to_string(domain.id())});
 
-  const dds_entity_t participant = zi::create_participant({domain.id(), {}});
+  const dds_entity_t participant = zi::create_participant({domain.id(), {}, {}});
   const auto qos = zi::sensor_writer_qos();
   const zi::Writer<zi::Image> images(participant, zi::topics::image_raw("front"), qos.get());
   const zi::Writer<zi::PointCloud2> clouds(participant, zi::topics::point_cloud("lidar"),

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "zeus/testing/error_of.hpp"
+
 namespace zeus::hal {
 namespace {
 
@@ -15,12 +17,7 @@ constexpr UriScheme kSchemes[] = {
 constexpr UriGrammar kGrammar{"test", kSchemes};
 
 std::string error_of(std::string_view text) {
-  try {
-    (void)parse_uri(text, kGrammar);
-  } catch (const UriError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::error_of<UriError>([&] { (void)parse_uri(text, kGrammar); });
 }
 
 TEST(Uri, SplitsSchemeRestAndOptions) {
@@ -94,6 +91,30 @@ TEST(Uri, AConsumersOwnProblemHasTheSameShape) {
   EXPECT_EQ(u.problem("port '99999' is not 0..65535"),
             "test URI 'tcp:h:99999': port '99999' is not 0..65535");
   EXPECT_THROW(u.fail("x"), UriError);
+}
+
+TEST(Uri, AnAuthorityIsSplitAtTheLastColon) {
+  const Authority full = split_authority("127.0.0.1:5017");
+  EXPECT_EQ(full.host, "127.0.0.1");
+  EXPECT_EQ(full.port, "5017");
+  const Authority any = split_authority(":2368");
+  EXPECT_EQ(any.host, "");
+  EXPECT_EQ(any.port, "2368");
+  const Authority bare = split_authority("camera.local");
+  EXPECT_EQ(bare.host, "camera.local");
+  EXPECT_FALSE(bare.port.has_value());
+  EXPECT_EQ(split_authority("a:b:80").host, "a:b");
+  EXPECT_EQ(split_authority("h:").port, "");
+}
+
+TEST(Uri, APortIsADecimalNumberUpTo65535) {
+  EXPECT_EQ(parse_port("0"), 0);
+  EXPECT_EQ(parse_port("65535"), 65535);
+  EXPECT_FALSE(parse_port("65536").has_value());
+  EXPECT_FALSE(parse_port("").has_value());
+  EXPECT_FALSE(parse_port("80x").has_value());
+  EXPECT_FALSE(parse_port("-1").has_value());
+  EXPECT_FALSE(parse_port("http").has_value());
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ TEST(ZeusSimProcess, StepsOnRequestAndPublishesGroundTruthForEvaluation) {
        "--ground-truth", "--gnss", "none", "--lidar-data", "none", "--camera-port", "none"},
       dir / "sim.log", {domain_env});
   SimControl control(dir / "sim.sock", 10s);
-  interface::Entity participant(interface::create_participant({domain.id(), {}}));
+  interface::Entity participant(interface::create_participant({domain.id(), {}, {}}));
   const auto qos = interface::state_qos();
   interface::Reader<interface::GroundTruth> truth(participant.get(),
                                                   interface::topics::kEvalGroundTruth, qos.get());

@@ -7,7 +7,7 @@ zeus_library(NAME zeus_sim_vehicle
     src/simulator.cpp
     src/control_server.cpp
   PUBLIC_LIBS zeus_vehicle zeus_hal_can nlohmann_json::nlohmann_json
-  PRIVATE_LIBS fmt::fmt)
+  PRIVATE_LIBS zeus_hal_common fmt::fmt)
 
 zeus_executable(NAME zeus-vehicle-sim
   SOURCES src/main.cpp

@@ -9,14 +9,16 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "zeus/hal/config_error.hpp"
+
 namespace zeus::sim_vehicle {
 
 ControlServer::ControlServer(const std::string& path) : path_(path) {
   if (path.size() >= sizeof(sockaddr_un::sun_path)) {
-    throw std::runtime_error("--control path too long (max 107 bytes): " + path);
+    throw zeus::hal::ConfigError("--control path too long (max 107 bytes): " + path);
   }
   fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw std::runtime_error("socket(AF_UNIX): " + std::string(strerror(errno)));
+  if (fd_ < 0) throw zeus::hal::ConfigError("socket(AF_UNIX): " + std::string(strerror(errno)));
   ::unlink(path.c_str());
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
@@ -24,7 +26,7 @@ ControlServer::ControlServer(const std::string& path) : path_(path) {
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 || ::listen(fd_, 8) != 0) {
     const std::string why = strerror(errno);
     ::close(fd_);
-    throw std::runtime_error("cannot listen on " + path + ": " + why);
+    throw zeus::hal::ConfigError("cannot listen on " + path + ": " + why);
   }
 }
 

@@ -36,7 +36,7 @@ void copy_bounded(char (&out)[N], const std::string& text) {
 }  // namespace
 
 GroundTruthPublisher::GroundTruthPublisher(const Map& map)
-    : map_(map), participant_(interface::create_participant({interface::domain_from_env(0), {}})) {
+    : map_(map), participant_(interface::create_participant({interface::domain_from_env(0), {}, {}})) {
   const auto qos = interface::state_qos();
   writer_ = std::make_unique<interface::Writer<interface::GroundTruth>>(
       participant_.get(), interface::topics::kEvalGroundTruth, qos.get());
