@@ -68,7 +68,8 @@ constexpr std::string_view kVehicleState =
 
 constexpr std::string_view kSupervisorStatus =
     "zeus_msgs/Header header\nuint8 mode\nstring<=32[<=32] faults\nbool feedback_complete\n"
-    "string<=32 commander_id\nstring<=64 commander_name\nuint64 commands_accepted\n"
+    "string<=32 commander_id\nstring<=64 commander_name\nstring<=64 commander_subject\n"
+    "uint64 commands_accepted\n"
     "uint64 rejected_not_commander\nuint64 rejected_stale\nuint64 rejected_replayed\n"
     "uint64 rejected_future\nuint64 rejected_invalid\nuint64 liveliness_lost\n"
     "uint64 deadline_missed\nstring<=256 last_rejection\nuint64 clamp_events\n"
