@@ -35,46 +35,38 @@ void Console::erase_block() {
   block_lines_ = 0;
 }
 
+void Console::to_log(const std::string& text) {
+  if (log_.is_open()) {
+    log_ << text;
+    log_.flush();
+  } else {
+    early_ += text;
+  }
+}
+
 void Console::line(std::string_view text) {
   std::lock_guard lock(mutex_);
   erase_block();
   std::string out(text);
   out += '\n';
   write_out(out);
-  if (log_.is_open()) {
-    log_ << out;
-    log_.flush();
-  } else {
-    early_ += out;
-  }
+  to_log(out);
+}
+
+void Console::tagged(std::string_view colour, std::string_view text) {
+  std::lock_guard lock(mutex_);
+  erase_block();
+  const auto out = fmt::format("[bench] {}\n", text);
+  write_out(terminal_ ? fmt::format("\033[{}m[bench]\033[0m {}\n", colour, text) : out);
+  to_log(out);
 }
 
 void Console::say(std::string_view text) {
-  std::lock_guard lock(mutex_);
-  erase_block();
-  write_out(terminal_ ? fmt::format("\033[1m[bench]\033[0m {}\n", text)
-                      : fmt::format("[bench] {}\n", text));
-  const auto out = fmt::format("[bench] {}\n", text);
-  if (log_.is_open()) {
-    log_ << out;
-    log_.flush();
-  } else {
-    early_ += out;
-  }
+  tagged("1", text);
 }
 
 void Console::warn(std::string_view text) {
-  std::lock_guard lock(mutex_);
-  erase_block();
-  write_out(terminal_ ? fmt::format("\033[1;33m[bench]\033[0m {}\n", text)
-                      : fmt::format("[bench] {}\n", text));
-  const auto out = fmt::format("[bench] {}\n", text);
-  if (log_.is_open()) {
-    log_ << out;
-    log_.flush();
-  } else {
-    early_ += out;
-  }
+  tagged("1;33", text);
 }
 
 void Console::draw_block(const std::string& block) {

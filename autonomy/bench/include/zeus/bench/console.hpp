@@ -40,6 +40,10 @@ class Console {
  private:
   void write_out(std::string_view text);
   void erase_block();
+  // Appends to the log file, or holds the text until the log is opened.
+  void to_log(const std::string& text);
+  // Prints one [bench] message (colour on a terminal) and logs it plain.
+  void tagged(std::string_view colour, std::string_view text);
   std::mutex mutex_;
   bool terminal_ = false;
   bool lost_ = false;
