@@ -2,6 +2,7 @@
 
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/vehicle/field.hpp"
+#include "zeus/vehicle/frame_check.hpp"
 
 namespace zeus::vehicle {
 
@@ -20,15 +21,7 @@ std::optional<CommandRx> CommandFrameDecoder::decode(const dbc::CanFrame& frame)
   if (!found) return std::nullopt;
   const auto& spec = profile_->commands[*found];
   const auto& m = *spec.message;
-  CommandRx rx;
-  rx.message = *found;
-  if (frame.len < m.length) {
-    rx.length_ok = false;
-    rx.checksum_ok = false;
-    return rx;
-  }
-  rx.counter = dbc::counter_value(m, frame);
-  rx.checksum_ok = spec.checksum_scheme.empty() || dbc::verify_checksum(m, frame);
+  const auto rx = check_frame<CommandRx>(*found, spec, frame);
   if (!rx.checksum_ok) return rx;  // a corrupted frame's values are never used
   auto& mine = per_message_[*found];
   for (const auto& field : spec.fields) {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
-#include "zeus/dbc/integrity.hpp"
 #include "zeus/vehicle/field.hpp"
+#include "zeus/vehicle/frame_check.hpp"
 #include "zeus/vehicle/message_index.hpp"
 #include "zeus/vehicle/profile.hpp"
 #include "zeus/vehicle/quantity.hpp"
@@ -67,18 +67,7 @@ class ReportFrameDecoder {
   std::optional<ReportRx> check(const dbc::CanFrame& frame) const {
     const auto found = index_.find(frame);
     if (!found) return std::nullopt;
-    const auto& spec = profile_->reports[*found];
-    const auto& m = *spec.message;
-    ReportRx rx;
-    rx.message = *found;
-    if (frame.len < m.length) {
-      rx.length_ok = false;
-      rx.checksum_ok = false;
-      return rx;
-    }
-    rx.counter = dbc::counter_value(m, frame);
-    rx.checksum_ok = spec.checksum_scheme.empty() || dbc::verify_checksum(m, frame);
-    return rx;
+    return check_frame<ReportRx>(*found, profile_->reports[*found], frame);
   }
 
   const Profile* profile_;
