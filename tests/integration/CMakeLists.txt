@@ -8,6 +8,7 @@ zeus_executable(NAME zeus-itest-commander
 add_library(zeus_itest_support STATIC
   support/bench.cpp
   support/bus_probe.cpp
+  support/jitter_probe.cpp
   support/child_process.cpp
   support/ports.cpp
   support/sim_control.cpp)
@@ -18,7 +19,7 @@ target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT
 # zeus_envelope: the independent checker every bench runs over zeusd's recording at its end.
 target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle_adapter zeus_hal_can zeus_dbc
                                                 nlohmann_json::nlohmann_json zeus_test_common
-                                                zeus_envelope GTest::gtest)
+                                                zeus_envelope GTest::gtest fmt::fmt)
 
 # The fault matrix: one table (fault_matrix.cpp) that drives FaultMatrix.Cell/* and is
 # docs/safety.md's table (checked by the unit tests FaultMatrixDoc.*).
