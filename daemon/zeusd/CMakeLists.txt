@@ -30,6 +30,7 @@ zeus_library(NAME zeus_daemon
     src/bus_intake.cpp
     src/bus_port.cpp
     src/bus_recorder.cpp
+    src/file_writer_thread.cpp
     src/control_loop.cpp
     src/daemon.cpp
     src/link_intake.cpp

@@ -5,7 +5,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <stdexcept>
 
 #include "zeus/dbc/candump.hpp"
 #include "zeus/hal/config_error.hpp"
@@ -25,44 +24,36 @@ void BusRecorder::start(const std::filesystem::path& path) {
     std::error_code ec;
     std::filesystem::create_directories(path.parent_path(), ec);
   }
-  out_.open(path, std::ios::out | std::ios::trunc);
-  if (!out_) {
-    throw hal::ConfigError(fmt::format("{}: cannot open recording for writing: {}", path.string(),
-                                       std::strerror(errno)));
-  }
+  writer_ = std::make_unique<FileWriterThread>(path);  // throws hal::ConfigError naming path
   path_ = path;
   frames_ = 0;
-  failure_errno_ = 0;
+  failed_ = false;
+  pending_.clear();
 }
 
 void BusRecorder::stop() {
-  if (!out_.is_open()) return;
-  out_.flush();
-  out_.close();
+  if (!writer_) return;
+  if (!failed_) writer_->submit(pending_);
+  pending_.clear();
+  writer_->drain();
+  writer_.reset();  // writes what is queued, closes the file
 }
 
 void BusRecorder::write(const dbc::CanFrame& frame, FrameOrigin origin) {
   if (mcap_) mcap_->record_can_frame(interface_, frame, origin == FrameOrigin::kSent);
-  if (!out_.is_open()) return;
-  out_ << dbc::format_candump({frame, interface_, true}, dbc::CandumpFormat::kLog)
-       << (origin == FrameOrigin::kSent ? " T\n" : " R\n");
-  if (!out_ && failure_errno_ == 0) failure_errno_ = errno;  // the buffer's write failed
+  if (!active()) return;
+  pending_ += dbc::format_candump({frame, interface_, true}, dbc::CandumpFormat::kLog);
+  pending_ += origin == FrameOrigin::kSent ? " T\n" : " R\n";
   ++frames_;
 }
 
 std::optional<std::string> BusRecorder::flush() {
-  if (!out_.is_open()) return std::nullopt;
-  if (out_) {
-    errno = 0;
-    out_.flush();
-    if (out_) return std::nullopt;
-    failure_errno_ = errno;
-  }
-  const int err = failure_errno_;
-  failure_errno_ = 0;
-  out_.close();
+  if (!active()) return std::nullopt;
+  if (writer_->submit(pending_)) return std::nullopt;
+  failed_ = true;
+  pending_.clear();
   return fmt::format("{}: write failed after {} frames: {}", path_.string(), frames_,
-                     err != 0 ? std::strerror(err) : "stream error");
+                     writer_->error().value_or("stream error"));
 }
 
 std::filesystem::path BusRecorder::timestamped_path(const std::filesystem::path& directory,

@@ -3,15 +3,18 @@
 // drive can be replayed with `zeus-can replay` or can-utils' canplayer. Each line ends with
 // candump -x's direction mark, T for zeusd's own frames and R for received ones, so a reader
 // can tell what zeusd put on the bus from another sender using the same id (the envelope
-// checker relies on it). Lines are flushed per control tick, so a crash loses at most one tick.
+// checker relies on it). Each control tick's lines are handed to a writer thread at the tick's
+// end (FileWriterThread: the control thread never waits for the disk), so a crash loses what
+// the writer had not yet written, normally not even that tick.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "zeus/daemon/file_writer_thread.hpp"
 #include "zeus/dbc/can_frame.hpp"
 
 namespace zeus::interface {
@@ -33,7 +36,7 @@ class BusRecorder {
   void start(const std::filesystem::path& path);
   void set_interface(std::string name) { interface_ = std::move(name); }
   void stop();
-  bool active() const { return out_.is_open(); }
+  bool active() const { return writer_ != nullptr && !failed_; }
   const std::filesystem::path& path() const { return path_; }
   std::uint64_t frames() const { return frames_; }
 
@@ -41,9 +44,10 @@ class BusRecorder {
   // MCAP recording when one is set (set_mcap), whether or not a candump log is open.
   void write(const dbc::CanFrame& frame, FrameOrigin origin);
   void set_mcap(interface::Recorder* mcap) { mcap_ = mcap; }
-  // Writes out what was buffered. A write that failed (the disk full, the file system gone)
-  // closes the recording and returns why, once: a recording is evidence, never a safety input,
-  // so the car is not stopped for it, but nobody may believe it still records.
+  // Hands what was buffered to the writer thread. A write that failed (the disk full, the file
+  // system gone, the disk too far behind) ends the recording and returns why, once — on the
+  // first flush after the writer found out: a recording is evidence, never a safety input, so
+  // the car is not stopped for it, but nobody may believe it still records.
   std::optional<std::string> flush();
 
   // "zeusd-20261213T221400Z.log" inside `directory`.
@@ -53,10 +57,13 @@ class BusRecorder {
  private:
   std::string interface_;
   std::filesystem::path path_;
-  std::ofstream out_;
+  std::string pending_;  // this tick's lines, not yet handed to the writer
   std::uint64_t frames_ = 0;
   interface::Recorder* mcap_ = nullptr;
-  int failure_errno_ = 0;  // errno of the first failed write, reported by flush()
+  // Kept after a failure until stop() or start(): joining a writer stuck in write(2) would
+  // block the control thread that found the failure.
+  std::unique_ptr<FileWriterThread> writer_;
+  bool failed_ = false;
 };
 
 }  // namespace zeus::daemon
