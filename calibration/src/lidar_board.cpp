@@ -194,15 +194,44 @@ Indices regather(const Cloud& cloud, const Indices& segment, const Indices& pool
 }
 
 // Each ring's returns sorted by azimuth: a board's scan line can be followed past its end into
-// what the next beams saw.
+// what the next beams saw. Rings are also ordered by their mean elevation (ring numbers need
+// not follow it: an HDL-64E's lasers are interleaved), so that the scan line above or below a
+// board's outermost one can be found.
 struct ScanLines {
   std::map<int, std::vector<std::pair<double, int>>> rings;  // azimuth, index into the cloud
+  std::map<int, double> elevation;                           // mean elevation of each ring
+  std::vector<int> by_elevation;                             // rings, lowest first
   explicit ScanLines(const Cloud& cloud) {
     for (std::size_t i = 0; i < cloud.ring.size(); ++i) {
       const auto& p = cloud.points[i];
       rings[cloud.ring[i]].emplace_back(std::atan2(p.y(), p.x()), static_cast<int>(i));
+      elevation[cloud.ring[i]] += std::atan2(p.z(), p.head<2>().norm());
     }
-    for (auto& [ring, line] : rings) std::sort(line.begin(), line.end());
+    for (auto& [ring, line] : rings) {
+      std::sort(line.begin(), line.end());
+      elevation[ring] /= static_cast<double>(line.size());
+      by_elevation.push_back(ring);
+    }
+    std::sort(by_elevation.begin(), by_elevation.end(),
+              [&](int a, int b) { return elevation.at(a) < elevation.at(b); });
+  }
+  // The ring next above (step +1) or below (-1) `ring` in elevation; -1 if there is none.
+  int neighbour(int ring, int step) const {
+    const auto at = std::find(by_elevation.begin(), by_elevation.end(), ring);
+    const auto k = (at - by_elevation.begin()) + step;
+    if (k < 0 || k >= static_cast<std::ptrdiff_t>(by_elevation.size())) return -1;
+    return by_elevation[static_cast<std::size_t>(k)];
+  }
+  // The return of `ring` nearest in azimuth to `azimuth`.
+  int nearest(int ring, double azimuth) const {
+    const auto& line = rings.at(ring);
+    auto at = std::lower_bound(line.begin(), line.end(), std::make_pair(azimuth, -1));
+    if (at == line.end()) at = line.begin();
+    const auto before = at == line.begin() ? line.end() - 1 : at - 1;
+    return std::abs(std::remainder(at->first - azimuth, 2 * M_PI)) <=
+                   std::abs(std::remainder(before->first - azimuth, 2 * M_PI))
+               ? at->second
+               : before->second;
   }
 };
 
@@ -231,6 +260,56 @@ struct Outline {
   Indices clean;
   std::vector<Eigen::Vector3d> edges, beyond;
 };
+
+// The board's outline across the scan lines: between the highest line that crosses the board
+// and the line above it, which does not, lies the board's top edge (or corner); likewise at the
+// bottom. The scan lines' own ends say where the sides are but, on a board whose top and bottom
+// run along the scan lines, nothing about its height: only these intervals do, one ring
+// spacing long (7 cm at 2 m for a VLP-16). Each is sampled at a few returns along the chord,
+// paired with the neighbouring ring's beam at the same azimuth (that ring's own direction, so a
+// ring's real elevation is used); the edge residual expects the outline at the interval's
+// midpoint with the variance of a uniform position over it. A neighbouring ring with clean
+// board returns of its own (a chord too short to be an edge line) leaves the interval
+// ambiguous and gives no bound.
+void add_ring_bounds(const Cloud& cloud, const ScanLines& lines,
+                     const std::map<int, std::vector<std::pair<double, int>>>& by_ring,
+                     const std::map<int, std::pair<std::size_t, std::size_t>>& chords,
+                     Outline& out) {
+  if (chords.empty()) return;
+  std::vector<int> crossing;
+  for (const auto& [ring, chord] : chords) crossing.push_back(ring);
+  std::sort(crossing.begin(), crossing.end(),
+            [&](int a, int b) { return lines.elevation.at(a) < lines.elevation.at(b); });
+  const auto is_clean = [&](int index) {
+    return std::binary_search(out.clean.begin(), out.clean.end(), index);
+  };
+  for (const auto& [ring, step] :
+       {std::pair{crossing.back(), 1}, std::pair{crossing.front(), -1}}) {
+    const int next = lines.neighbour(ring, step);
+    if (next < 0) continue;
+    const auto& line = by_ring.at(ring);
+    const auto [lo, hi] = chords.at(ring);
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> bounds;
+    bool ambiguous = false;
+    for (const double share : {0.25, 0.5, 0.75}) {
+      const auto k = lo + static_cast<std::size_t>(share * static_cast<double>(hi - 1 - lo) + 0.5);
+      const Eigen::Vector3d& p = cloud.points[static_cast<std::size_t>(line[k].second)];
+      const double azimuth = std::atan2(p.y(), p.x());
+      const int other = lines.nearest(next, azimuth);
+      if (is_clean(other)) ambiguous = true;
+      const Eigen::Vector3d& q = cloud.points[static_cast<std::size_t>(other)];
+      const Eigen::Vector3d beam =
+          Eigen::AngleAxisd(azimuth - std::atan2(q.y(), q.x()), Eigen::Vector3d::UnitZ()) *
+          q.normalized();
+      bounds.emplace_back(p, beam);
+    }
+    if (ambiguous) continue;
+    for (const auto& [p, beam] : bounds) {
+      out.edges.push_back(p);
+      out.beyond.push_back(beam);
+    }
+  }
+}
 
 Outline split_mixed(const Cloud& cloud, const ScanLines* lines, const Indices& kept,
                     const BoardSearchOptions& options) {
@@ -276,6 +355,7 @@ Outline split_mixed(const Cloud& cloud, const ScanLines* lines, const Indices& k
   }
   const double centre_azimuth = std::atan2(centroid.y(), centroid.x());
   std::map<int, std::vector<std::pair<double, int>>> by_ring;
+  std::map<int, std::pair<std::size_t, std::size_t>> chords;  // clean part of each edge line
   for (int i : kept) {
     const auto& p = cloud.points[static_cast<std::size_t>(i)];
     by_ring[cloud.ring[static_cast<std::size_t>(i)]].emplace_back(
@@ -326,8 +406,10 @@ Outline split_mixed(const Cloud& cloud, const ScanLines* lines, const Indices& k
     out.beyond.push_back(far_end(line.front().second, -1));
     out.edges.push_back(cloud.points[static_cast<std::size_t>(line[hi - 1].second)]);
     out.beyond.push_back(far_end(line.back().second, 1));
+    chords[ring] = {lo, hi};
   }
   std::sort(out.clean.begin(), out.clean.end());
+  add_ring_bounds(cloud, *lines, by_ring, chords, out);
   return out;
 }
 
@@ -474,6 +556,10 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
               fmt::format("segment of {} points near ({:.1f}, {:.1f}, "
                           "{:.1f}) m: {}",
                           part.size(), c.x(), c.y(), c.z(), why));
+          Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+          for (int i : part) centroid += cloud.points[static_cast<std::size_t>(i)];
+          search.rejected_segments.push_back(
+              {centroid / static_cast<double>(part.size()), part.size(), why});
           continue;
         }
         b.how = "segmented";

@@ -92,7 +92,8 @@ void write_overlays(const fs::path& dir, const std::vector<zc::PairFiles>& pairs
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const cv::Mat image = cv::imread(pairs[i].image.string(), cv::IMREAD_COLOR);
     if (image.empty()) continue;
-    const cv::Mat out = zc::draw_overlay(image, inputs[i].cloud, camera, t, poses[i]);
+    const cv::Mat out =
+        zc::draw_overlay(image, inputs[i].cloud, camera, t, poses[i], &inputs[i].search);
     cv::imwrite((dir / (pairs[i].name + "_overlay.png")).string(), out);
   }
 }

@@ -43,9 +43,18 @@ struct LidarBoard {
   std::string how;  // "segmented" or "guided"
 };
 
+// A planar segment that was not taken for the board, where it was and why (for the debug
+// picture of a pose whose board was not found).
+struct RejectedSegment {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // LIDAR frame
+  std::size_t points = 0;
+  std::string why;  // short: "too small (12% of the board's area)"
+};
+
 struct BoardSearch {
-  std::vector<LidarBoard> candidates;  // best first
-  std::vector<std::string> rejected;   // why each other segment was not taken
+  std::vector<LidarBoard> candidates;              // best first
+  std::vector<std::string> rejected;               // why each other segment was not taken
+  std::vector<RejectedSegment> rejected_segments;  // the same, with their positions
   int segments = 0;
 };
 
