@@ -6,13 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "zeus/calibration/camera_io.hpp"
 #include "zeus/calibration/dataset.hpp"
 #include "zeus/calibration/extrinsics.hpp"
+#include "zeus/calibration/overlay.hpp"
 #include "zeus/calibration/result_io.hpp"
 
 namespace zc = zeus::calibration;
@@ -83,4 +87,67 @@ TEST(AcfrCorpus, BoardFoundAutomaticallyAndResultAgreesWithAcfr) {
   EXPECT_LT(dr, 1.0);
   EXPECT_LT(result.mean_corner_rms_px, 1.0);
   EXPECT_TRUE(result.trustworthy);
+}
+
+// A pose whose board is missing from its cloud (ACFR's own crop of the board, pose3_target.pcd,
+// taken out of pose3_full.pcd) is skipped with the reason, the others still calibrate, and its
+// debug picture shows what was looked for: the board where the camera sees it (yellow) and the
+// segments the search set aside (orange).
+TEST(AcfrCorpus, MissedBoardIsSkippedAndItsPictureShowsWhatWasTried) {
+  const fs::path dir = fs::path(ZEUS_SHARED_DATA) / "calib" / "acfr_vlp16";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "corpus folder absent: " << dir;
+  zc::BoardSpec board{7, 5, 0.095, 0.85, 0.61, 0.0, 0.0};
+  const auto camera = zc::read_camera(dir / "camera_info.yaml");
+  const auto pairs = zc::find_pairs(dir, "_full", true);
+  const zc::ExtrinsicsOptions options;
+  auto poses = zc::load_poses(pairs, camera, board, options, {}, 2);
+  std::size_t missed = poses.size();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (poses[i].name == "pose3") missed = i;
+  }
+  ASSERT_LT(missed, poses.size());
+  const auto target = zc::load_cloud(dir / "pcd" / "pose3_target.pcd");
+  std::set<std::tuple<float, float, float>> board_returns;
+  for (const auto& p : target.points) {
+    board_returns.emplace(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                          static_cast<float>(p.z()));
+  }
+  zc::Cloud without;
+  const auto& full = poses[missed].cloud;
+  for (std::size_t i = 0; i < full.points.size(); ++i) {
+    const auto& p = full.points[i];
+    if (board_returns.count(
+            {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())})) {
+      continue;
+    }
+    without.points.push_back(p);
+    if (!full.intensity.empty()) without.intensity.push_back(full.intensity[i]);
+    if (full.has_ring()) without.ring.push_back(full.ring[i]);
+  }
+  ASSERT_GT(full.points.size() - without.points.size(), 500u) << "the board's returns taken out";
+  poses[missed].cloud = without;
+  poses[missed].search = zc::find_board_candidates(without, board, options.search);
+  const auto result = zc::calibrate_extrinsics(poses, camera, board, options);
+  const auto& pose = result.poses[missed];
+  EXPECT_FALSE(pose.used);
+  EXPECT_NE(pose.reason.find("board not found"), std::string::npos) << pose.reason;
+  EXPECT_EQ(result.used, 19);
+
+  const cv::Mat image = cv::imread(pairs[missed].image.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  const cv::Mat picture =
+      zc::draw_overlay(image, without, camera, result.camera_lidar, pose, &poses[missed].search);
+  auto count = [&](const cv::Vec3b& colour) {
+    int n = 0;
+    for (int r = 0; r < picture.rows; ++r) {
+      for (int c = 0; c < picture.cols; ++c) n += picture.at<cv::Vec3b>(r, c) == colour;
+    }
+    return n;
+  };
+  const int yellow = count({0, 255, 255}), orange = count({0, 140, 255});
+  std::cout << "debug picture: " << yellow << " yellow and " << orange << " orange pixels; "
+            << poses[missed].search.rejected_segments.size() << " segments set aside\n";
+  EXPECT_GT(yellow, 2000) << "the camera's board outline";
+  EXPECT_GT(orange, 500) << "the segments set aside";
+  EXPECT_EQ(poses[missed].search.rejected_segments.size(), poses[missed].search.rejected.size());
 }

@@ -5,8 +5,8 @@
 // clouds show there (weak echoes reading up to 15 cm long). The whole pipeline runs on it:
 // board search in the full cloud, matching, closed form, Ceres.
 //
-// Median over 20 seeds: VLP-16 0.033 deg / 1.7 mm, HDL-64E 0.021 deg / 0.9 mm; |error| <= the
-// reported 1-sigma in 87.5% of the components for both (68% for a Gaussian: the sigma is
+// Median over 20 seeds: VLP-16 0.036 deg / 1.8 mm, HDL-64E 0.017 deg / 0.9 mm; |error| <= the
+// reported 1-sigma in 85.8% and 90.8% of the components (68% for a Gaussian: the sigma is
 // conservative, being scaled up by the reduced chi-square and the edges' extra blur).
 #include <gtest/gtest.h>
 
