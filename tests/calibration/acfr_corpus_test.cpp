@@ -73,9 +73,10 @@ TEST(AcfrCorpus, BoardFoundAutomaticallyAndResultAgreesWithAcfr) {
             << result.mean_corner_rms_px << " px; 1-sigma "
             << result.sigma_rotation_deg().transpose() << " deg, "
             << result.sigma_translation_mm().transpose() << " mm\n";
-  // The height (z) is where zeus (board planes) and ACFR (the board's top and bottom edges,
-  // sampled every 2 degrees by a VLP-16) differ: see docs/calibration.md. Each axis must lie
-  // within the spread of ACFR's own runs, and x and y within 2 cm as well.
+  // The camera's height (z) is where zeus and ACFR's mean differ by about 2 cm, and the clouds
+  // side with zeus: through ACFR's mean the LIDAR boards lie up to 13 mm off the camera's
+  // planes and the outline 11 mm below the scan lines' ends on average (docs/calibration.md).
+  // Each axis must lie within the spread of ACFR's own runs, and x and y within 2 cm as well.
   const Eigen::Vector3d spread = acfr_translation_spread(dir / "calibration_quickstart.csv");
   const Eigen::Vector3d axis_error =
       (ours.inverse().translation - acfr.inverse().translation).cwiseAbs();
