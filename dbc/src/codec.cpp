@@ -122,17 +122,7 @@ std::uint64_t extract_raw(const Message& message, std::size_t signal_index,
 
 double raw_to_physical(const Signal& signal, std::uint64_t raw_bits) noexcept {
   SignalPlan p;
-  switch (signal.value_type) {
-    case ValueType::kFloat32:
-      p.kind = PlanKind::kFloat32;
-      break;
-    case ValueType::kFloat64:
-      p.kind = PlanKind::kFloat64;
-      break;
-    case ValueType::kInteger:
-      p.kind = signal.is_signed ? PlanKind::kSigned : PlanKind::kUnsigned;
-      break;
-  }
+  p.kind = signal.plan_kind();
   return to_double(p, raw_bits) * signal.factor + signal.offset;
 }
 

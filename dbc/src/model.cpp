@@ -6,6 +6,19 @@
 #include "integrity_plan.hpp"
 
 namespace zeus::dbc {
+
+PlanKind Signal::plan_kind() const noexcept {
+  switch (value_type) {
+    case ValueType::kFloat32:
+      return PlanKind::kFloat32;
+    case ValueType::kFloat64:
+      return PlanKind::kFloat64;
+    case ValueType::kInteger:
+      break;
+  }
+  return is_signed ? PlanKind::kSigned : PlanKind::kUnsigned;
+}
+
 namespace {
 
 constexpr std::uint16_t kNeverFits = 0xFFFF;
@@ -17,17 +30,7 @@ SignalPlan plan_signal(const Signal& s) {
   p.factor = s.factor;
   p.offset = s.offset;
   p.big_endian = s.byte_order == ByteOrder::kBigEndian;
-  switch (s.value_type) {
-    case ValueType::kFloat32:
-      p.kind = PlanKind::kFloat32;
-      break;
-    case ValueType::kFloat64:
-      p.kind = PlanKind::kFloat64;
-      break;
-    case ValueType::kInteger:
-      p.kind = s.is_signed ? PlanKind::kSigned : PlanKind::kUnsigned;
-      break;
-  }
+  p.kind = s.plan_kind();
   if (p.kind == PlanKind::kSigned) p.sign_bit = std::uint64_t{1} << (p.length - 1);
   p.plain_integer = p.kind == PlanKind::kSigned || (p.kind == PlanKind::kUnsigned && p.length < 64);
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "corpus_util.hpp"
+#include "gpsd_logs.hpp"
 #include "tpv_compare.hpp"
 #include "zeus/gnss/types.hpp"
 #include "zeus/testing/command.hpp"
@@ -94,26 +95,11 @@ TEST_P(GpsdCorpusCli, TpvJsonMatchesGpsdFieldByField) {
       mismatches.push_back(record.dump() + "  <- ours:" + why);
     }
   }
-  const double percent = 100.0 * matched / static_cast<double>(gpsd.size());
-  std::printf("[ gpsd cli ] %s: %d/%zu epochs match (%.2f%%)\n", GetParam(), matched, gpsd.size(),
-              percent);
-  for (std::size_t i = 0; i < mismatches.size() && i < 10; ++i) {
-    std::printf("  mismatch: %s\n", mismatches[i].c_str());
-  }
-  EXPECT_GE(percent, 99.0);
+  test::expect_gpsd_agreement("gpsd cli", GetParam(), matched, static_cast<int>(gpsd.size()),
+                              mismatches);
 }
 
-INSTANTIATE_TEST_SUITE_P(Logs, GpsdCorpusCli,
-                         ::testing::Values("gpsd_hemi.log", "gpsd_neo-m8n.log",
-                                           "gpsd_sirfstarv-nmea.log", "gpsd_telit-he910.log",
-                                           "gpsd_ublox-zed-f9p-nmea.log"),
-                         [](const auto& param_info) {
-                           std::string name = param_info.param;
-                           for (auto& c : name) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Logs, GpsdCorpusCli, test::kGpsdLogs, test::gpsd_log_test_name);
 
 }  // namespace
 }  // namespace zeus::gnss

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "corpus_util.hpp"
+#include "gpsd_logs.hpp"
 #include "tpv_compare.hpp"
 #include "zeus/gnss/framer.hpp"
 #include "zeus/gnss/nmea.hpp"
@@ -101,27 +102,10 @@ TEST_P(GpsdCorpus, FixesMatchGpsdTpvRecords) {
   const auto dir = test::shared_gnss_dir("nmea");
   ZEUS_REQUIRE_CORPUS(dir);
   const auto score = compare(dir / GetParam());
-  ASSERT_GT(score.records, 0);
-  const double percent = 100.0 * score.matched / score.records;
-  std::printf("[ gpsd     ] %s: %d/%d TPV records match (%.2f%%)\n", GetParam(), score.matched,
-              score.records, percent);
-  for (std::size_t i = 0; i < score.mismatches.size() && i < 10; ++i) {
-    std::printf("  mismatch: %s\n", score.mismatches[i].c_str());
-  }
-  EXPECT_GE(percent, 99.0);
+  test::expect_gpsd_agreement("gpsd", GetParam(), score.matched, score.records, score.mismatches);
 }
 
-INSTANTIATE_TEST_SUITE_P(Logs, GpsdCorpus,
-                         ::testing::Values("gpsd_hemi.log", "gpsd_neo-m8n.log",
-                                           "gpsd_sirfstarv-nmea.log", "gpsd_telit-he910.log",
-                                           "gpsd_ublox-zed-f9p-nmea.log"),
-                         [](const auto& param_info) {
-                           std::string name = param_info.param;
-                           for (auto& c : name) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Logs, GpsdCorpus, test::kGpsdLogs, test::gpsd_log_test_name);
 
 }  // namespace
 }  // namespace zeus::gnss

@@ -126,6 +126,8 @@ struct Signal {
   // Raw value of a choice label.
   std::optional<std::int64_t> choice_value(std::string_view label) const;
   const Attribute* find_attribute(std::string_view name) const;
+  // How the codec reads its raw bits: unsigned, signed, IEEE float or double.
+  PlanKind plan_kind() const noexcept;
 
   friend bool operator==(const Signal&, const Signal&) = default;
 };
