@@ -11,6 +11,7 @@
 #include "zeus/camera/camera_driver.hpp"
 #include "zeus/sim_camera/synthetic_scene.hpp"
 #include "zeus/testing/error_of.hpp"
+#include "zeus/testing/uri_forms.hpp"
 
 namespace zeus::camera {
 namespace {
@@ -60,32 +61,23 @@ TEST(Camera, BadUrisNameTheProblem) {
 // Every form camera.hpp and docs/camera.md show: file: and folder: take options, the others'
 // rest is handed to the backend whole (a pipeline or URL may hold '?' of its own).
 TEST(Camera, EveryDocumentedUriFormParses) {
-  struct Form {
-    const char* text;
-    const char* scheme;
-    const char* rest;
-    std::size_t options;
-  };
-  const Form forms[] = {
-      {"v4l2:/dev/video0", "v4l2", "/dev/video0", 0},
-      {"gst:videotestsrc ! videoconvert ! appsink", "gst", "videotestsrc ! videoconvert ! appsink",
-       0},
-      {"file:/path/video.mp4", "file", "/path/video.mp4", 0},
-      {"file:/path/video.mp4?loop=1", "file", "/path/video.mp4", 1},
-      {"folder:/path/images?rate=10", "folder", "/path/images", 1},
-      {"folder:/path/images?rate=10&loop=1", "folder", "/path/images", 2},
-      {"mjpeg:http://127.0.0.1:8090/stream.mjpg", "mjpeg", "http://127.0.0.1:8090/stream.mjpg", 0},
-      {"mjpeg:http://cam/video.cgi?res=hd", "mjpeg", "http://cam/video.cgi?res=hd", 0},
-      {"http://cam/stream?x=1", "http", "//cam/stream?x=1", 0},
-      {"https://cam/stream", "https", "//cam/stream", 0},
-      {"rtsp://cam:554/live", "rtsp", "//cam:554/live", 0},
-  };
-  for (const Form& f : forms) {
-    const auto u = parse_camera_uri(f.text);
-    EXPECT_EQ(u.scheme, f.scheme) << f.text;
-    EXPECT_EQ(u.rest, f.rest) << f.text;
-    EXPECT_EQ(u.query.size(), f.options) << f.text;
-  }
+  zeus::testing::expect_uri_forms(
+      {
+          {"v4l2:/dev/video0", "v4l2", "/dev/video0", 0},
+          {"gst:videotestsrc ! videoconvert ! appsink", "gst",
+           "videotestsrc ! videoconvert ! appsink", 0},
+          {"file:/path/video.mp4", "file", "/path/video.mp4", 0},
+          {"file:/path/video.mp4?loop=1", "file", "/path/video.mp4", 1},
+          {"folder:/path/images?rate=10", "folder", "/path/images", 1},
+          {"folder:/path/images?rate=10&loop=1", "folder", "/path/images", 2},
+          {"mjpeg:http://127.0.0.1:8090/stream.mjpg", "mjpeg", "http://127.0.0.1:8090/stream.mjpg",
+           0},
+          {"mjpeg:http://cam/video.cgi?res=hd", "mjpeg", "http://cam/video.cgi?res=hd", 0},
+          {"http://cam/stream?x=1", "http", "//cam/stream?x=1", 0},
+          {"https://cam/stream", "https", "//cam/stream", 0},
+          {"rtsp://cam:554/live", "rtsp", "//cam:554/live", 0},
+      },
+      [](const char* text) { return parse_camera_uri(text); });
 }
 
 TEST(Camera, FolderReplaysInOrderAtItsRateResizedAndJpegEncoded) {

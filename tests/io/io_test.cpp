@@ -12,6 +12,7 @@
 #include "zeus/io/byte_stream.hpp"
 #include "zeus/io/udp_socket.hpp"
 #include "zeus/io/uri.hpp"
+#include "zeus/testing/uri_forms.hpp"
 
 namespace zeus::io {
 namespace {
@@ -52,31 +53,21 @@ TEST(TransportUri, ParsesSchemeAddressAndOptions) {
 
 // Every form byte_stream.hpp and docs/gnss.md show.
 TEST(TransportUri, EveryDocumentedFormParses) {
-  struct Form {
-    const char* text;
-    const char* scheme;
-    const char* rest;
-    std::size_t options;
-  };
-  const Form forms[] = {
-      {"serial:/dev/ttyUSB0?baud=115200", "serial", "/dev/ttyUSB0", 1},
-      {"serial:/tmp/gnss0", "serial", "/tmp/gnss0", 0},
-      {"tcp:127.0.0.1:5017", "tcp", "127.0.0.1:5017", 0},
-      {"tcp:HOST:PORT?backoff_ms=100&max_backoff_ms=5000", "tcp", "HOST:PORT", 2},
-      {"tcp-listen:127.0.0.1:5017", "tcp-listen", "127.0.0.1:5017", 0},
-      {"udp::2368", "udp", ":2368", 0},
-      {"udp:127.0.0.1:2368", "udp", "127.0.0.1:2368", 0},
-      {"file:drive.csv", "file", "drive.csv", 0},
-      {"file:/x/capture.log?rate=realtime&baud=115200&loop=0", "file", "/x/capture.log", 3},
-      {"pty:", "pty", "", 0},
-      {"pty:/tmp/gnss0", "pty", "/tmp/gnss0", 0},
-  };
-  for (const Form& f : forms) {
-    const auto u = parse_transport_uri(f.text);
-    EXPECT_EQ(u.scheme, f.scheme) << f.text;
-    EXPECT_EQ(u.rest, f.rest) << f.text;
-    EXPECT_EQ(u.query.size(), f.options) << f.text;
-  }
+  zeus::testing::expect_uri_forms(
+      {
+          {"serial:/dev/ttyUSB0?baud=115200", "serial", "/dev/ttyUSB0", 1},
+          {"serial:/tmp/gnss0", "serial", "/tmp/gnss0", 0},
+          {"tcp:127.0.0.1:5017", "tcp", "127.0.0.1:5017", 0},
+          {"tcp:HOST:PORT?backoff_ms=100&max_backoff_ms=5000", "tcp", "HOST:PORT", 2},
+          {"tcp-listen:127.0.0.1:5017", "tcp-listen", "127.0.0.1:5017", 0},
+          {"udp::2368", "udp", ":2368", 0},
+          {"udp:127.0.0.1:2368", "udp", "127.0.0.1:2368", 0},
+          {"file:drive.csv", "file", "drive.csv", 0},
+          {"file:/x/capture.log?rate=realtime&baud=115200&loop=0", "file", "/x/capture.log", 3},
+          {"pty:", "pty", "", 0},
+          {"pty:/tmp/gnss0", "pty", "/tmp/gnss0", 0},
+      },
+      [](const char* text) { return parse_transport_uri(text); });
   EXPECT_EQ(parse_host_port(":2368", "x").port, 2368);
   EXPECT_EQ(parse_host_port("127.0.0.1:5017", "x").host, "127.0.0.1");
 }

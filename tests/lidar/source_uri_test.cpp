@@ -5,6 +5,7 @@
 
 #include "zeus/lidar/packet_source.hpp"
 #include "zeus/testing/error_of.hpp"
+#include "zeus/testing/uri_forms.hpp"
 
 namespace zeus::lidar {
 namespace {
@@ -15,26 +16,17 @@ std::string error_of(const std::string& uri) {
 
 // Every form packet_source.hpp, docs/lidar.md and zeusd.yaml show.
 TEST(LidarSourceUri, EveryDocumentedFormParses) {
-  struct Form {
-    const char* text;
-    const char* scheme;
-    const char* rest;
-    std::size_t options;
-  };
-  const Form forms[] = {
-      {"udp::2368", "udp", ":2368", 0},
-      {"udp:", "udp", "", 0},
-      {"udp:127.0.0.1:2368?position=8308", "udp", "127.0.0.1:2368", 1},
-      {"udp:HOST:PORT?position=PORT&rcvbuf=BYTES", "udp", "HOST:PORT", 2},
-      {"pcap:run.pcap?rate=realtime", "pcap", "run.pcap", 1},
-      {"pcap:/d/x.pcap?rate=2.5&data_port=2368&position_port=8308&loop=1", "pcap", "/d/x.pcap", 4},
-  };
-  for (const Form& f : forms) {
-    const hal::Uri u = parse_source_uri(f.text);
-    EXPECT_EQ(u.scheme, f.scheme) << f.text;
-    EXPECT_EQ(u.rest, f.rest) << f.text;
-    EXPECT_EQ(u.query.size(), f.options) << f.text;
-  }
+  zeus::testing::expect_uri_forms(
+      {
+          {"udp::2368", "udp", ":2368", 0},
+          {"udp:", "udp", "", 0},
+          {"udp:127.0.0.1:2368?position=8308", "udp", "127.0.0.1:2368", 1},
+          {"udp:HOST:PORT?position=PORT&rcvbuf=BYTES", "udp", "HOST:PORT", 2},
+          {"pcap:run.pcap?rate=realtime", "pcap", "run.pcap", 1},
+          {"pcap:/d/x.pcap?rate=2.5&data_port=2368&position_port=8308&loop=1", "pcap", "/d/x.pcap",
+           4},
+      },
+      [](const char* text) { return parse_source_uri(text); });
 }
 
 TEST(LidarSourceUri, BadOnesNameTheUriAndThePart) {
