@@ -2,8 +2,6 @@
 
 #include <utility>
 
-#include "zeus/hal/reading_loop.hpp"
-
 namespace zeus::camera {
 namespace {
 
@@ -68,44 +66,10 @@ hal::ReadingLoopConfig loop_config(const CameraDriverConfig& config) {
 
 }  // namespace
 
-struct CameraDriver::State {
-  State(const CameraDriverConfig& config, FrameCallback on_frame)
-      : loop(
-            loop_config(config),
-            [config](Loop::Context&) { return std::make_unique<CameraReader>(config); },
-            std::move(on_frame)) {}
-  Loop loop;
-};
-
 CameraDriver::CameraDriver(const CameraDriverConfig& config, FrameCallback on_frame)
-    : state_(std::make_unique<State>(config, std::move(on_frame))) {}
-
-CameraDriver::~CameraDriver() {
-  stop();
-}
-
-void CameraDriver::start() {
-  state_->loop.start();
-}
-
-void CameraDriver::stop(std::chrono::milliseconds timeout) {
-  state_->loop.stop(timeout);
-}
-
-FramePtr CameraDriver::pop(std::chrono::milliseconds timeout) {
-  return state_->loop.pop(timeout);
-}
-
-bool CameraDriver::finished() const {
-  return state_->loop.finished();
-}
-
-hal::DriverHealth CameraDriver::health() const {
-  return state_->loop.health();
-}
-
-hal::DriverHealth CameraDriver::health(std::int64_t now_ns) const {
-  return state_->loop.health(now_ns);
-}
+    : Loop(
+          loop_config(config),
+          [config](Loop::Context&) { return std::make_unique<CameraReader>(config); },
+          std::move(on_frame)) {}
 
 }  // namespace zeus::camera

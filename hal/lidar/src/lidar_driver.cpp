@@ -2,7 +2,6 @@
 
 #include <utility>
 
-#include "zeus/hal/reading_loop.hpp"
 #include "zeus/lidar/packet_source.hpp"
 
 namespace zeus::lidar {
@@ -87,51 +86,20 @@ hal::ReadingLoopConfig loop_config(const LidarDriverConfig& config) {
   return c;
 }
 
+// Fails at configuration time, not on the thread, if model and calibration disagree.
+hal::ReadingLoopConfig checked_loop_config(const LidarDriverConfig& config) {
+  LidarScanner probe(config.scanner, {});
+  return loop_config(config);
+}
+
 }  // namespace
 
-struct LidarDriver::State {
-  State(const LidarDriverConfig& config, CloudCallback on_cloud)
-      : loop(
-            loop_config(config),
-            [config](Loop::Context& context) {
-              return std::make_unique<LidarReader>(config, context);
-            },
-            std::move(on_cloud)) {}
-  Loop loop;
-};
-
-LidarDriver::LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud) {
-  // Fail at configuration time, not on the thread, if model and calibration disagree.
-  LidarScanner probe(config.scanner, {});
-  state_ = std::make_unique<State>(config, std::move(on_cloud));
-}
-
-LidarDriver::~LidarDriver() {
-  stop();
-}
-
-void LidarDriver::start() {
-  state_->loop.start();
-}
-
-void LidarDriver::stop(std::chrono::milliseconds timeout) {
-  state_->loop.stop(timeout);
-}
-
-CloudPtr LidarDriver::pop(std::chrono::milliseconds timeout) {
-  return state_->loop.pop(timeout);
-}
-
-bool LidarDriver::finished() const {
-  return state_->loop.finished();
-}
-
-hal::DriverHealth LidarDriver::health() const {
-  return state_->loop.health();
-}
-
-hal::DriverHealth LidarDriver::health(std::int64_t now_ns) const {
-  return state_->loop.health(now_ns);
-}
+LidarDriver::LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud)
+    : Loop(
+          checked_loop_config(config),
+          [config](Loop::Context& context) {
+            return std::make_unique<LidarReader>(config, context);
+          },
+          std::move(on_cloud)) {}
 
 }  // namespace zeus::lidar

@@ -11,6 +11,7 @@
 
 #include "zeus/camera/camera.hpp"
 #include "zeus/hal/health.hpp"
+#include "zeus/hal/reading_loop.hpp"
 
 namespace zeus::camera {
 
@@ -25,25 +26,11 @@ struct CameraDriverConfig {
 
 using FramePtr = std::shared_ptr<const Frame>;
 
-class CameraDriver {
+// The reading loop's start, stop, pop, health and finished, with the camera's Reader.
+class CameraDriver : public hal::ReadingLoop<Frame> {
  public:
-  using FrameCallback = std::function<void(const FramePtr&)>;  // runs on the capture thread
+  using FrameCallback = Callback;  // runs on the capture thread
   explicit CameraDriver(const CameraDriverConfig& config, FrameCallback on_frame = {});
-  ~CameraDriver();
-  CameraDriver(const CameraDriver&) = delete;
-  CameraDriver& operator=(const CameraDriver&) = delete;
-
-  void start();
-  void stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
-  FramePtr pop(std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
-  hal::DriverHealth health(std::int64_t now_monotonic_ns) const;
-  hal::DriverHealth health() const;
-  bool finished() const;
-
-  struct State;  // the reading loop, whose state the thread shares
-
- private:
-  std::unique_ptr<State> state_;
 };
 
 }  // namespace zeus::camera

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "zeus/hal/health.hpp"
+#include "zeus/hal/reading_loop.hpp"
 #include "zeus/lidar/point_cloud.hpp"
 #include "zeus/lidar/scanner.hpp"
 
@@ -34,35 +35,18 @@ struct LidarDriverConfig {
 
 using CloudPtr = std::shared_ptr<const PointCloud>;
 
-class LidarDriver {
+// The reading loop's start, stop, pop, health and finished, with the LIDAR's Reader. stop()
+// waits up to its timeout; a thread that does not finish (stuck in a callback) is detached —
+// it owns its state, so this stays safe — and reported dead.
+class LidarDriver : public hal::ReadingLoop<PointCloud> {
  public:
   // Runs on the driver thread: keep it short (hand the cloud to another queue). Exceptions
   // are caught and counted as errors.
-  using CloudCallback = std::function<void(const CloudPtr&)>;
+  using CloudCallback = Callback;
 
   // Throws CalibrationError; never SourceError: the source opens on the thread (a live one is
   // retried, a replay that cannot be read ends the driver).
   explicit LidarDriver(const LidarDriverConfig& config, CloudCallback on_cloud = {});
-  ~LidarDriver();
-  LidarDriver(const LidarDriver&) = delete;
-  LidarDriver& operator=(const LidarDriver&) = delete;
-
-  void start();
-  // Asks the thread to finish and waits up to `timeout`; a thread that does not (stuck in a
-  // callback) is detached — it owns its state, so this stays safe — and reported dead.
-  void stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
-
-  // Oldest queued revolution, waiting up to `timeout`; nullptr if none.
-  CloudPtr pop(std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
-  hal::DriverHealth health(std::int64_t now_monotonic_ns) const;
-  hal::DriverHealth health() const;
-  // A replay source reached its end (the last revolution has been emitted).
-  bool finished() const;
-
-  struct State;  // the reading loop, whose state the thread shares
-
- private:
-  std::unique_ptr<State> state_;
 };
 
 }  // namespace zeus::lidar
