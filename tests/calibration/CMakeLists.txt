@@ -6,7 +6,7 @@ zeus_gtest(NAME zeus_calibration_corpus_tests SOURCES acfr_corpus_test.cpp
 zeus_gtest(NAME zeus_calibration_synthetic_tests SOURCES synthetic_rig_test.cpp
   LIBS zeus_calibration zeus_hal_lidar LABELS slow TIMEOUT 1800)
 zeus_benchmark(NAME bench_calibration SOURCES ../bench/bench_calibration.cpp LIBS zeus_calibration)
-zeus_gtest(NAME zeus_calibration_cli_tests SOURCES cli_test.cpp LABELS unit)
+zeus_gtest(NAME zeus_calibration_cli_tests SOURCES cli_test.cpp LIBS zeus_test_common LABELS unit)
 add_dependencies(zeus_calibration_cli_tests zeus-calib)
 zeus_gtest(NAME zeus_calibration_capture_tests SOURCES capture_test.cpp
   LIBS zeus_calibration zeus_sim_world zeus_interface zeus_itest_support zeus_test_common

@@ -3,31 +3,19 @@
 // input files are data errors (exit 1) naming the place.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "zeus/testing/command.hpp"
+
 namespace {
 
-struct Process {
-  int status = -1;
-  std::string out;  // standard output and error
-};
+using Process = zeus::testing::CommandResult;
 
 Process run(const std::string& arguments) {
-  Process r;
-  const std::string command =
-      std::string(ZEUS_BINARY_DIR) + "/bin/zeus-calib " + arguments + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return zeus::testing::run_command(std::string(ZEUS_BINARY_DIR) + "/bin/zeus-calib " + arguments +
+                                    " 2>&1");
 }
 
 TEST(ZeusCalibCli, AnUnknownOptionIsNamedForTheProgramAndEverySubcommand) {
