@@ -30,10 +30,7 @@ TEST(GmSimulator, TorqueSteeringAndLongitudinalFollowTheCore) {
   auto encoder = std::move(vehicle_adapter::ProfileEncoder::create(profile, 10'000'000)).value();
   const vehicle_adapter::ProfileCommandDecoder command_decoder(profile.car);
   vehicle_adapter::FeedbackDecoder decoder(profile.car);
-  safety::Config config;
-  config.limits = profile.limits;
-  config.rx = profile.rx_messages();
-  config.tx_whitelist = profile.tx_whitelist();
+  safety::Config config = profile.core_config(10 * safety::kMillisecond);
   config.encoder = &encoder;
   config.decoder = &command_decoder;
   ASSERT_TRUE(safety::validate(config).ok());

@@ -209,10 +209,7 @@ class Drive {
         reports_(profile.car),
         feedback_(profile.car),
         counters_(profile.car.reports.size(), 0) {
-    config_.limits = profile.limits;
-    config_.period_ns = kPeriod;
-    config_.rx = profile.rx_messages();
-    config_.tx_whitelist = profile.tx_whitelist();
+    config_ = profile.core_config(kPeriod);
     config_.encoder = &encoder_;
     config_.decoder = &command_decoder_;
     if (const auto valid = safety::validate(config_); !valid) {

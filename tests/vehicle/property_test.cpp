@@ -79,10 +79,7 @@ class PropertyHarness {
         ecu_(profile_.car),
         reports_(profile_.car),
         feedback_(profile_.car) {
-    config_.limits = profile_.limits;
-    config_.period_ns = kPeriod;
-    config_.rx = profile_.rx_messages();
-    config_.tx_whitelist = profile_.tx_whitelist();
+    config_ = profile_.core_config(kPeriod);
     config_.encoder = &encoder_;
     config_.decoder = &command_decoder_;
     if (const auto valid = safety::validate(config_); !valid) {

@@ -29,10 +29,7 @@ std::size_t allocations_in_step(const vehicle_adapter::SafetyProfile& profile, i
   const ProfileCommandDecoder command_decoder(profile.car);
   ReportFrameEncoder reports(profile.car);
   FeedbackDecoder feedback(profile.car);
-  safety::Config config;
-  config.limits = profile.limits;
-  config.rx = profile.rx_messages();
-  config.tx_whitelist = profile.tx_whitelist();
+  safety::Config config = profile.core_config(10 * safety::kMillisecond);
   config.encoder = &encoder;
   config.decoder = &command_decoder;
   EXPECT_TRUE(safety::validate(config).ok());

@@ -204,11 +204,8 @@ SafetyProfile Loader::load(vehicle::Profile car) {
   check_core_capacity(root.node(), profile.car);
   bind_torque_frame(root.node(), profile);
 
-  safety::Config config;
-  config.period_ns = safety::kMillisecond;  // cycles are whole ms; zeusd checks its own period
-  config.limits = profile.limits;
-  config.rx = profile.rx_messages();
-  config.tx_whitelist = profile.tx_whitelist();
+  // Cycles are whole ms; zeusd checks its own period.
+  const safety::Config config = profile.core_config(safety::kMillisecond);
   if (const auto valid = safety::validate(config); !valid) {
     const YAML::Node limits = root.node()["limits"];
     fail_at(file_, limits ? limits : root.node(), "limits", valid.error_message());
@@ -217,6 +214,15 @@ SafetyProfile Loader::load(vehicle::Profile car) {
 }
 
 }  // namespace
+
+safety::Config SafetyProfile::core_config(safety::TimeNs period_ns) const {
+  safety::Config config;
+  config.period_ns = period_ns;
+  config.limits = limits;
+  config.rx = rx_messages();
+  config.tx_whitelist = tx_whitelist();
+  return config;
+}
 
 std::vector<safety::TxMessage> SafetyProfile::tx_whitelist() const {
   std::vector<safety::TxMessage> out;

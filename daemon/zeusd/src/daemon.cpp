@@ -134,13 +134,10 @@ struct Daemon::Impl {
     encoder.emplace(std::move(created).value());
     decoder.emplace(profile.car);
     command_decoder.emplace(profile.car);
-    safety_config.limits = profile.limits;
+    safety_config = profile.core_config(config.control_period_ns());
     for (const auto& driver : config.drivers) {
       safety_config.limits.health_rules.push_back({driver.name, driver.reaction});
     }
-    safety_config.period_ns = config.control_period_ns();
-    safety_config.rx = profile.rx_messages();
-    safety_config.tx_whitelist = profile.tx_whitelist();
     safety_config.encoder = &*encoder;
     safety_config.decoder = &*command_decoder;
     if (const auto valid = safety::validate(safety_config); !valid) {

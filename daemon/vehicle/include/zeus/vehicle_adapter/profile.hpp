@@ -10,6 +10,7 @@
 
 #include "zeus/dbc/result.hpp"
 #include "zeus/safety/actuation.hpp"
+#include "zeus/safety/core.hpp"
 #include "zeus/safety/feedback.hpp"
 #include "zeus/safety/limits.hpp"
 #include "zeus/vehicle/profile.hpp"
@@ -26,6 +27,9 @@ struct SafetyProfile {
   std::vector<safety::TxMessage> tx_whitelist() const;
   // The car's report messages as the core's RX checks (period, counter, checksum).
   std::vector<safety::RxMessage> rx_messages() const;
+  // The core's configuration for this car at `period_ns`: limits, RX checks, TX whitelist.
+  // The caller adds the frame encoder and command decoder it owns (and any health rules).
+  safety::Config core_config(safety::TimeNs period_ns) const;
 };
 
 // Loads the car's side (vehicle::load_profile), then the core's sections, and validates the
