@@ -231,9 +231,9 @@ TEST(ZeusdVehicle, BadConfigIsAClearErrorAndNonZeroExit) {
 }
 
 // control.realtime_priority: the control thread (the process's main thread, tid = pid) and
-// Cyclone's receive threads run SCHED_FIFO, every other thread (Cyclone's timers and delivery
-// queues, the drivers') keeps normal scheduling; without the privilege zeusd refuses to start
-// and says why.
+// Cyclone's receive threads run SCHED_FIFO, the log writer at SCHED_FIFO 1, every other thread
+// (Cyclone's timers and delivery queues, the drivers') keeps normal scheduling; without the
+// privilege zeusd refuses to start and says why.
 TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   if (::geteuid() != 0) GTEST_SKIP() << "needs root (CAP_SYS_NICE) to grant SCHED_FIFO";
@@ -253,7 +253,7 @@ TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
     EXPECT_NE(zeusd.log().find("realtime_priority policy=SCHED_FIFO priority=20"),
               std::string::npos);
     EXPECT_EQ(::sched_getscheduler(zeusd.pid()), SCHED_FIFO);
-    int others = 0, fifo_others = 0, fifo_receive = 0;
+    int others = 0, fifo_others = 0, fifo_receive = 0, log_writers = 0;
     for (const auto& task : std::filesystem::directory_iterator(
              std::filesystem::path("/proc") / std::to_string(zeusd.pid()) / "task")) {
       const pid_t tid = std::stoi(task.path().filename().string());
@@ -264,6 +264,12 @@ TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
       if (name == "recv" || name == "recvUC" || name == "recvMC") {
         fifo_receive += fifo ? 1 : 0;
         EXPECT_TRUE(fifo) << name;
+      } else if (name == "zeusd-log") {
+        // Just above normal scheduling: it holds the log queue the control thread appends to.
+        ++log_writers;
+        sched_param param{};
+        ::sched_getparam(tid, &param);
+        EXPECT_TRUE(fifo && param.sched_priority == 1) << name;
       } else {
         ++others;
         fifo_others += fifo ? 1 : 0;
@@ -272,6 +278,7 @@ TEST(ZeusdVehicle, RealtimePriorityIsTheControlThreadsOnlyOrAStartupError) {
     EXPECT_GE(fifo_receive, 1);  // recvUC delivers the commands zeusd steps on arrival
     EXPECT_GT(others, 3);        // tev, gc, dq.* at least
     EXPECT_EQ(fifo_others, 0);
+    EXPECT_EQ(log_writers, 1);
     zeusd.signal(SIGINT);
     EXPECT_EQ(zeusd.exit_code(10s).value_or(-1), 0);
   }

@@ -8,6 +8,7 @@
 #include "link_inbox.hpp"
 #include "supervisor_status.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/names.hpp"
 #include "zeus/interface/security.hpp"
 #include "zeus/interface/text.hpp"
@@ -64,7 +65,7 @@ struct DaemonLink::Impl {
   LinkConfig config;
   Clock clock;
   LinkInbox inbox;
-  std::mutex callback_mutex;
+  hal::PriorityMutex callback_mutex;
   std::function<void(DaemonLink::Input)> input_callback;
   std::size_t refusals_reported = 0;  // of itf::security_refusals()
   LinkEndpoints endpoints;            // last: its readers (listeners) are destroyed first

@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/messages.hpp"
@@ -42,7 +43,7 @@ class WriterMap {
     return *it->second;
   }
 
-  private : std::mutex mutex_;
+  private : hal::PriorityMutex mutex_;
   std::map<std::string, std::unique_ptr<interface::Writer<T>>> writers_;
 };
 
@@ -128,7 +129,7 @@ class LinkEndpoints {
   interface::Entity participant_;
   std::string self_id_;
   bool secured_ = false;
-  std::mutex owners_mutex_;
+  hal::PriorityMutex owners_mutex_;
   std::unordered_map<dds_instance_handle_t, std::string> writer_owner_;
   std::unordered_map<std::string, std::string> participant_subject_;
   std::unique_ptr<interface::Writer<interface::VehicleState>> state_writer_;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "link_event_queue.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/link/command_adapter.hpp"
 #include "zeus/link/command_authority.hpp"
 #include "zeus/link/daemon_link.hpp"
@@ -95,7 +96,7 @@ class LinkInbox {
 
  private:
   const std::int64_t command_deadline_ns_;
-  mutable std::mutex mutex_;
+  mutable hal::PriorityMutex mutex_;
   CommandAuthority authority_;
   std::optional<AuthorizedCommand> pending_command_;
   RequestQueue requests_waiting_;  // per sender, bounded; answers kept per sender for resends

@@ -28,6 +28,7 @@
 #include "zeus/daemon/step_log.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/local_stop.hpp"
 #include "zeus/interface/recorder.hpp"
 #include "zeus/link/daemon_link.hpp"
@@ -90,7 +91,7 @@ struct Daemon::Impl {
   // One step at a time: the loop's handlers and a command arriving on Cyclone's thread (which
   // steps right there, saving a thread wake-up) take it. Declared before `link`, whose
   // destructor waits for a running callback.
-  std::mutex step_mutex;
+  hal::PriorityMutex step_mutex;
   bool running = false;  // under step_mutex: arrivals are ignored before run() and after it
   std::unique_ptr<link::DaemonLink> link;
   std::set<pid_t> dds_threads;  // started by Cyclone while the link was opened

@@ -13,6 +13,7 @@
 #include "zeus/daemon/event_loop.hpp"
 #include "zeus/hal/backoff.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 
 namespace zeus::daemon {
 
@@ -22,8 +23,8 @@ struct DriverWorker::Shared {
   std::atomic<bool> stop{false};
   std::atomic<std::int64_t> heartbeat_ns{0};
   std::atomic<std::uint64_t> restarts{0};
-  mutable std::mutex mutex;
-  std::condition_variable finished_cv;
+  mutable hal::PriorityMutex mutex;
+  std::condition_variable_any finished_cv;
   bool finished = false;
   zeus::hal::DriverHealth health;  // guarded by mutex
 };

@@ -6,13 +6,18 @@
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace zeus::daemon {
 
 namespace {
+
+std::atomic<pid_t> log_writer_tid{0};
 
 // %J: the message as a JSON string literal (quotes and escapes included).
 class JsonMessageFlag : public spdlog::custom_flag_formatter {
@@ -30,6 +35,10 @@ class JsonMessageFlag : public spdlog::custom_flag_formatter {
 
 }  // namespace
 
+pid_t log_writer_thread_id() {
+  return log_writer_tid.load();
+}
+
 void setup_logging(const std::string& level, const std::string& format) {
   const auto parsed = spdlog::level::from_str(level);
   if (parsed == spdlog::level::off && level != "off") {
@@ -46,7 +55,10 @@ void setup_logging(const std::string& level, const std::string& format) {
     sigset_t all, previous;
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, &previous);
-    spdlog::init_thread_pool(kLogQueueLines, 1);
+    spdlog::init_thread_pool(kLogQueueLines, 1, [] {
+      ::pthread_setname_np(::pthread_self(), "zeusd-log");
+      log_writer_tid = static_cast<pid_t>(::syscall(SYS_gettid));
+    });
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   }
   auto logger = std::make_shared<spdlog::async_logger>(

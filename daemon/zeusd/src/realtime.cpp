@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "zeus/daemon/daemon.hpp"
+#include "zeus/daemon/logging.hpp"
 #include "zeus/daemon/process_threads.hpp"
 
 namespace zeus::daemon {
@@ -45,12 +46,15 @@ void apply_realtime_priority(const DaemonConfig& config, const std::set<pid_t>& 
   if (config.realtime_priority == 0) return;
   sched_param param{};
   param.sched_priority = static_cast<int>(config.realtime_priority);
-  const auto refuse = [&](const std::string& thread, int err) {
+  const auto refuse_at = [&](const std::string& thread, int err, int priority) {
     return StartupError(fmt::format(
         "{}: key 'control.realtime_priority': value {}: cannot run the {} at SCHED_FIFO {}: {} "
         "(needs CAP_SYS_NICE or RLIMIT_RTPRIO >= {}; 0 = normal scheduling)",
-        config.source.string(), config.realtime_priority, thread, config.realtime_priority,
-        std::strerror(err), config.realtime_priority));
+        config.source.string(), config.realtime_priority, thread, priority, std::strerror(err),
+        config.realtime_priority));
+  };
+  const auto refuse = [&](const std::string& thread, int err) {
+    return refuse_at(thread, err, param.sched_priority);
   };
   if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); err != 0) {
     throw refuse("control thread", err);
@@ -69,6 +73,16 @@ void apply_realtime_priority(const DaemonConfig& config, const std::set<pid_t>& 
       throw refuse("DDS receive thread " + name, errno);
     }
     ++receive_threads;
+  }
+  // The logger's writer thread holds the queue the control thread appends to: just above
+  // normal scheduling, so no ordinary process preempts it while it holds that lock (it is
+  // idle or blocked in write(2) the rest of the time, and below every thread that times).
+  if (const pid_t writer = log_writer_thread_id(); writer != 0) {
+    sched_param lowest{};
+    lowest.sched_priority = 1;
+    if (::sched_setscheduler(writer, SCHED_FIFO, &lowest) != 0) {
+      throw refuse_at("log writer thread", errno, lowest.sched_priority);
+    }
   }
   // Locked after the threads exist, so their stacks are locked too (MCL_FUTURE: and whatever
   // is mapped later, the drivers' buffers included).

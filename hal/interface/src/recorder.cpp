@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "zeus/hal/clock.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/ros2_schemas.hpp"
 
@@ -20,7 +21,7 @@ struct Recorder::State {
   dds_entity_t waitset = 0;
   std::atomic<bool> stop{false};
 
-  mutable std::mutex mutex;  // guards everything below (the thread writes, stats() reads)
+  mutable hal::PriorityMutex mutex;  // guards everything below (the thread writes, stats() reads)
   std::unique_ptr<hal::McapWriter> writer;
   int file_index = 0;
   struct Topic {

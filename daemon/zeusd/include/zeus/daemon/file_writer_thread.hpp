@@ -15,6 +15,8 @@
 #include <string>
 #include <thread>
 
+#include "zeus/hal/priority_mutex.hpp"
+
 namespace zeus::daemon {
 
 class FileWriterThread {
@@ -40,9 +42,9 @@ class FileWriterThread {
   void run();
   std::filesystem::path path_;
   int fd_ = -1;
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;
-  std::condition_variable drained_;
+  mutable hal::PriorityMutex mutex_;
+  std::condition_variable_any wake_;
+  std::condition_variable_any drained_;
   std::deque<std::string> queue_;
   std::size_t queued_bytes_ = 0;
   bool writing_ = false;  // the writer holds a buffer it took off the queue

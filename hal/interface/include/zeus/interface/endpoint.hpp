@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/messages.hpp"
 
@@ -119,12 +120,12 @@ class SampleSlots {
   SampleSlots(const SampleSlots&) = delete;
   SampleSlots& operator=(const SampleSlots&) = delete;
   void** get() { return slots_; }
-  std::mutex& mutex() { return mutex_; }
+  hal::PriorityMutex& mutex() { return mutex_; }
 
  private:
   const dds_topic_descriptor_t* descriptor_;
   void* slots_[kCount] = {};
-  std::mutex mutex_;
+  hal::PriorityMutex mutex_;
 };
 
 // take(fn) hands every pending valid sample to fn(const T&, const dds_sample_info_t&); the
