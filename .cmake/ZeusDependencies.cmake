@@ -48,6 +48,9 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 # Ipopt (coinor-libipopt-dev): the reference NLP solver the autonomy's MPC is checked against.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+# zstd and lz4: the MCAP writer's chunk compression (the two the MCAP specification names).
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 # expat: the LIDAR driver reads Velodyne db.xml calibrations with it.
 find_package(EXPAT REQUIRED)
 # libosmium (header only): the world simulator reads OSM maps (XML, PBF, gzip/bzip2 compressed)

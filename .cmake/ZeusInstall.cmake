@@ -1,7 +1,7 @@
 # What `cmake --install` puts under the prefix and what CPack packs into .deb files:
-#   dev     libraries (static), their public headers and the CMake package (zeusConfig.cmake,
+#   dev     libraries (static), their public headers, the CMake package (zeusConfig.cmake,
 #           its version file and the exported targets zeus::dbc, zeus::client, zeus::hal_can, ...)
-#           -> libzeus-dev
+#           and a pkg-config file per library (zeus-dbc.pc, zeus-client.pc, ...) -> libzeus-dev
 #   daemon  zeusd, its systemd unit, the default configuration, the vehicle profiles and the
 #           DBC they ship with -> zeus-daemon
 #   tools   the command-line tools and simulators -> zeus-tools
@@ -28,6 +28,10 @@ set(ZEUS_DEPENDENCY_spdlog::spdlog "find_dependency(spdlog)")
 set(ZEUS_DEPENDENCY_nlohmann_json::nlohmann_json "find_dependency(nlohmann_json 3)")
 set(ZEUS_DEPENDENCY_PkgConfig::PCAP
     "find_dependency(PkgConfig)\npkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)")
+set(ZEUS_DEPENDENCY_PkgConfig::ZSTD
+    "find_dependency(PkgConfig)\npkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)")
+set(ZEUS_DEPENDENCY_PkgConfig::LZ4
+    "find_dependency(PkgConfig)\npkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)")
 
 # zeus_collect_links(out_targets out_imported target...): the zeus targets reachable through
 # link interfaces, and the imported (third-party) targets they name.
@@ -106,6 +110,92 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/zeusConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/zeusConfig.cmake ${CMAKE_BINARY_DIR}/zeusConfigVersion.cmake
         DESTINATION ${ZEUS_CMAKE_DIR} COMPONENT dev)
 
+# pkg-config: one zeus-<name>.pc per installed library (zeus_hal_can -> zeus-hal-can), beside
+# zeusConfig.cmake in the dev package, for builds that do not use CMake:
+#   c++ -std=c++20 app.cpp $(pkg-config --cflags --libs zeus-client)
+# The libraries are static, so everything each one links is in Requires/Libs (not .private):
+# the zeus libraries by their .pc, the third-party ones by Debian's .pc names below. Each file
+# finds the prefix from its own place (${pcfiledir}), so an unpacked or moved tree works too.
+set(ZEUS_PKGCONFIG_Threads::Threads "-pthread")
+set(ZEUS_PKGCONFIG_fmt::fmt "fmt")
+set(ZEUS_PKGCONFIG_ZLIB::ZLIB "zlib")
+set(ZEUS_PKGCONFIG_OpenSSL::Crypto "libcrypto")
+set(ZEUS_PKGCONFIG_yaml-cpp "yaml-cpp")
+set(ZEUS_PKGCONFIG_CycloneDDS::ddsc "CycloneDDS")
+set(ZEUS_PKGCONFIG_EXPAT::EXPAT "expat")
+set(ZEUS_PKGCONFIG_spdlog::spdlog "spdlog")
+set(ZEUS_PKGCONFIG_nlohmann_json::nlohmann_json "nlohmann_json")
+set(ZEUS_PKGCONFIG_PkgConfig::PCAP "libpcap")
+set(ZEUS_PKGCONFIG_PkgConfig::ZSTD "libzstd")
+set(ZEUS_PKGCONFIG_PkgConfig::LZ4 "liblz4")
+
+function(zeus_pkgconfig_name target out)
+  get_target_property(export_name ${target} EXPORT_NAME)
+  string(REPLACE "_" "-" name "zeus-${export_name}")
+  set(${out} ${name} PARENT_SCOPE)
+endfunction()
+
+file(RELATIVE_PATH zeus_pc_to_prefix ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig
+     ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" zeus_pc_to_prefix "${zeus_pc_to_prefix}")
+foreach(target IN LISTS zeus_exported)
+  zeus_pkgconfig_name(${target} pc_name)
+  get_target_property(export_name ${target} EXPORT_NAME)
+  get_target_property(type ${target} TYPE)
+  get_target_property(links ${target} INTERFACE_LINK_LIBRARIES)
+  if(NOT links)
+    set(links "")
+  endif()
+  set(requires "")
+  set(libs "")
+  if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    set(libs "-L\${libdir} -l${target}")
+  endif()
+  foreach(link IN LISTS links)
+    string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" link "${link}")
+    if(TARGET ${link})
+      get_target_property(link_aliased ${link} ALIASED_TARGET)
+      if(link_aliased)
+        set(link ${link_aliased})
+      endif()
+      if(link IN_LIST zeus_exported)
+        zeus_pkgconfig_name(${link} link_pc)
+        list(APPEND requires ${link_pc})
+      elseif(NOT DEFINED ZEUS_PKGCONFIG_${link})
+        message(FATAL_ERROR "ZeusInstall: ${target} links ${link}; add its pkg-config name "
+                            "(ZEUS_PKGCONFIG_${link})")
+      elseif(ZEUS_PKGCONFIG_${link} MATCHES "^-")
+        string(APPEND libs " ${ZEUS_PKGCONFIG_${link}}")
+      else()
+        list(APPEND requires ${ZEUS_PKGCONFIG_${link}})
+      endif()
+    elseif(link MATCHES "/lib([^/]+)\\.(so|a)$")
+      string(APPEND libs " -l${CMAKE_MATCH_1}")  # a library found by path (GeographicLib)
+    else()
+      message(FATAL_ERROR "ZeusInstall: ${target} links '${link}', which pkg-config cannot say")
+    endif()
+  endforeach()
+  set(cflags "-I\${includedir}")
+  get_target_property(generated ${target} ZEUS_GENERATED_HEADERS)
+  if(generated)
+    string(APPEND cflags " -I\${includedir}/zeus/idl")
+  endif()
+  list(REMOVE_DUPLICATES requires)
+  list(JOIN requires " " requires)
+  file(WRITE ${CMAKE_BINARY_DIR}/pkgconfig/${pc_name}.pc
+       "prefix=\${pcfiledir}/${zeus_pc_to_prefix}\n"
+       "includedir=\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}\n"
+       "libdir=\${prefix}/${CMAKE_INSTALL_LIBDIR}\n\n"
+       "Name: ${pc_name}\n"
+       "Description: zeus ${target} (find_package(zeus): zeus::${export_name})\n"
+       "Version: ${PROJECT_VERSION}\n"
+       "Requires: ${requires}\n"
+       "Cflags: ${cflags}\n"
+       "Libs: ${libs}\n")
+  install(FILES ${CMAKE_BINARY_DIR}/pkgconfig/${pc_name}.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT dev)
+endforeach()
+
 # Programs: zeusd in the daemon package, the rest (tools, simulators) in the tools package.
 # The README example and test programs are not installed.
 get_property(zeus_programs GLOBAL PROPERTY ZEUS_EXECUTABLES)
@@ -166,7 +256,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libzeus-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "cyclonedds-dev, libyaml-cpp-dev, libfmt-dev, libexpat1-dev, libpcap-dev, pkg-config, libgeographiclib-dev, zlib1g-dev")
+    "cyclonedds-dev, libyaml-cpp-dev, libfmt-dev, libexpat1-dev, libpcap-dev, pkg-config, libgeographiclib-dev, zlib1g-dev, libzstd-dev, liblz4-dev, libssl-dev, nlohmann-json3-dev")
 set(CPACK_DEBIAN_DAEMON_PACKAGE_NAME zeus-daemon)
 set(CPACK_DEBIAN_DAEMON_PACKAGE_SECTION misc)
 file(WRITE ${CMAKE_BINARY_DIR}/cpack/daemon/conffiles "/etc/zeus/zeusd.yaml\n")

@@ -11,7 +11,7 @@ target_link_libraries(zeus_link_codes INTERFACE zeus_interface zeus_safety)
 
 zeus_library(NAME zeus_link_authority
   SOURCES src/command_authority.cpp src/command_adapter.cpp src/request_queue.cpp
-  PUBLIC_LIBS zeus_link_codes zeus_interface zeus_safety
+  PUBLIC_LIBS zeus_link_codes zeus_interface zeus_safety zeus_dbc_frame
   PRIVATE_LIBS fmt::fmt)
 
 zeus_library(NAME zeus_link

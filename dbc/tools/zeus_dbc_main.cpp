@@ -9,6 +9,7 @@
 
 #include "format.hpp"
 #include "zeus/dbc/dbc.hpp"
+#include "zeus/hal/cli_tool.hpp"
 #include "zeus/hal/progress.hpp"
 
 namespace {
@@ -380,8 +381,7 @@ Exit status: 0 ok, 1 data errors (bad DBC, unreadable log lines), 2 usage errors
 
 int run(int argc, char** argv) {
   CLI::App app{"zeus-dbc: DBC files and candump logs"};
-  app.footer(kExamples);
-  app.set_version_flag("--version", std::string("zeus-dbc ") + ZEUS_VERSION);
+  zeus::hal::cli::describe(app, "zeus-dbc", ZEUS_VERSION, kExamples);
   app.require_subcommand(1);
   LoadOptions load_options;
   bool no_strict = false;
@@ -445,12 +445,7 @@ int run(int argc, char** argv) {
   conv->add_flag("--json", json, "JSON instead of DBC");
   add_load_options(conv);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);  // prints help, the version or the usage error
-    return status == 0 ? 0 : 2;
-  }
+  if (const auto status = zeus::hal::cli::parse(app, argc, argv)) return *status;
   load_options.strict = !no_strict;
   load_options.encoding = encodings.at(encoding);
   decode_options.style.decode_choices = !no_decode_choices;
@@ -468,10 +463,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {  // e.g. std::bad_alloc, I/O stream failures
-    std::cerr << "zeus-dbc: " << e.what() << "\n";
-    return 1;
-  }
+  return zeus::hal::cli::main_of("zeus-dbc", [&] { return run(argc, argv); });
 }

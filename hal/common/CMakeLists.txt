@@ -19,6 +19,11 @@ zeus_library(NAME zeus_hal_config SOURCES src/yaml_reader.cpp INCLUDE config/inc
   PUBLIC_LIBS zeus_hal_common yaml-cpp
   PRIVATE_LIBS fmt::fmt)
 
+# The shape every command-line tool shares (cli/include/zeus/hal/cli_tool.hpp): help with
+# examples, --version, exit statuses 0/1/2, stop on Ctrl-C.
+zeus_library(NAME zeus_hal_cli SOURCES src/cli_tool.cpp INCLUDE cli/include
+  PUBLIC_LIBS zeus_hal_common CLI11::CLI11)
 
 # MCAP recording files (Foxglove, ROS 2 bags): the format writer alone; CRCs from zlib.
-zeus_library(NAME zeus_hal_mcap SOURCES src/mcap_writer.cpp PRIVATE_LIBS ZLIB::ZLIB)
+zeus_library(NAME zeus_hal_mcap SOURCES src/mcap_writer.cpp
+  PRIVATE_LIBS ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)

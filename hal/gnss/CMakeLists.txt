@@ -10,4 +10,4 @@ zeus_library(NAME zeus_hal_gnss
 
 zeus_executable(NAME zeus-gnss
   SOURCES tools/zeus_gnss_main.cpp tools/tpv.cpp
-  LIBS zeus_hal_gnss CLI11::CLI11 nlohmann_json::nlohmann_json)
+  LIBS zeus_hal_gnss zeus_hal_cli nlohmann_json::nlohmann_json)

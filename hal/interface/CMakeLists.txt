@@ -36,10 +36,10 @@ target_compile_definitions(zeus_interface PRIVATE
   ZEUS_DDS_SECURITY_PLUGIN_DIR="${ZEUS_DDS_SECURITY_PLUGIN_DIR}")
 
 # The MCAP recorder of the domain's rt/ topics (ROS 2 schemas, CDR as sent) and CAN frames,
-# and zeus-record, the standalone recorder.
+# and zeus-record, the standalone recorder (a listener on the CAN buses it is given).
 zeus_library(NAME zeus_interface_record
   SOURCES src/ros2_schemas.cpp src/recorder.cpp
   PUBLIC_LIBS zeus_interface zeus_hal_mcap zeus_dbc_frame
   PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json)
 zeus_executable(NAME zeus-record SOURCES tools/zeus_record_main.cpp
-  LIBS zeus_interface_record CLI11::CLI11)
+  LIBS zeus_interface_record zeus_hal_can zeus_hal_cli)

@@ -25,4 +25,4 @@ zeus_library(NAME zeus_hal_lidar_pcl
 
 zeus_executable(NAME zeus-lidar
   SOURCES tools/zeus_lidar_main.cpp tools/capture_reader.cpp tools/cloud_writers.cpp
-  LIBS zeus_hal_lidar_pcl CLI11::CLI11 nlohmann_json::nlohmann_json)
+  LIBS zeus_hal_lidar_pcl zeus_hal_cli nlohmann_json::nlohmann_json)

@@ -1,9 +1,11 @@
 # The installed zeus as an outside team gets it, run by ctest (labels install, slow):
 #   -DMODE=prefix  `cmake --install` into a scratch prefix, then an out-of-tree project
-#                  (consumer/) finds it with find_package(zeus), builds and runs against it.
+#                  (consumer/) finds it with find_package(zeus), builds and runs against it, and
+#                  its check is built again with `pkg-config --cflags --libs` alone.
 #   -DMODE=deb     CPack builds the .deb packages; each is unpacked with `dpkg-deb -x` into a
 #                  scratch root (never installed into this machine's dpkg database), zeusd and
-#                  the tools run from there, and the same consumer builds against that root.
+#                  the tools run from there, and the same consumer builds against that root
+#                  (with CMake and with pkg-config).
 # Both fail naming the step and its output.
 foreach(var MODE BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${var})
@@ -42,6 +44,24 @@ function(build_consumer prefix share)
   message(STATUS "consumer against ${prefix}:\n${last_output}")
 endfunction()
 
+# The consumer's check compiled by hand with what the installed pkg-config files say (the
+# system's .pc files for the third-party libraries they require).
+function(build_with_pkgconfig prefix share)
+  find_program(cxx NAMES c++ g++ REQUIRED)
+  set(ENV{PKG_CONFIG_PATH} ${prefix}/lib/pkgconfig)
+  set(modules zeus-vehicle zeus-dbc zeus-client zeus-hal-can)
+  run("pkg-config --cflags --libs ${modules}" pkg-config --cflags --libs ${modules})
+  string(STRIP "${last_output}" flags)
+  expect_in("${flags}" "-I${prefix}/lib/pkgconfig/../../include" "pkg-config --cflags")
+  expect_in("${flags}" "-lzeus_client" "pkg-config --libs")
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  run("building the check with pkg-config's flags" ${cxx} -std=c++20
+      ${SOURCE_DIR}/tests/install/consumer/check.cpp ${flags} -o ${WORK_DIR}/check-pkgconfig)
+  run("running the pkg-config build of the check" ${WORK_DIR}/check-pkgconfig ${share})
+  expect_in("${last_output}" "zeus consumer: ok" "the pkg-config build of the check")
+  message(STATUS "pkg-config build against ${prefix}:\n${last_output}")
+endfunction()
+
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
@@ -53,7 +73,8 @@ if(MODE STREQUAL "prefix")
                include/zeus/client/client.hpp include/zeus/idl/zeus_msgs.h lib/libzeus_dbc.a
                bin/zeusd bin/zeus-dbc bin/zeus-lidar bin/zeusctl etc/zeus/zeusd.yaml
                share/zeus/daemon/profiles/gm_global_a.yaml share/zeus/dbc/zeus_dbw.dbc
-               lib/systemd/system/zeusd.service)
+               lib/systemd/system/zeusd.service lib/pkgconfig/zeus-client.pc
+               lib/pkgconfig/zeus-interface-record.pc)
     if(NOT EXISTS ${prefix}/${file})
       message(FATAL_ERROR "cmake --install: ${prefix}/${file} is missing")
     endif()
@@ -62,6 +83,7 @@ if(MODE STREQUAL "prefix")
   expect_in("${config}" "profile: ${prefix}/share/zeus/daemon/profiles/zeus_dbw.yaml"
             "the installed configuration")
   build_consumer(${prefix} ${prefix}/share/zeus)
+  build_with_pkgconfig(${prefix} ${prefix}/share/zeus)
 elseif(MODE STREQUAL "deb")
   set(debs ${WORK_DIR}/debs)
   run("cpack" cpack -G DEB --config ${BUILD_DIR}/CPackConfig.cmake -B ${debs})
@@ -84,7 +106,8 @@ elseif(MODE STREQUAL "deb")
   expect_in("${conffiles}" "/etc/zeus/zeusd.yaml" "zeus-daemon's conffiles")
   foreach(file usr/bin/zeusd usr/lib/systemd/system/zeusd.service etc/zeus/zeusd.yaml
                usr/share/zeus/daemon/profiles/zeus_dbw.yaml usr/bin/zeus-dbc usr/bin/zeusctl
-               usr/lib/cmake/zeus/zeusConfig.cmake usr/include/zeus/client/client.hpp)
+               usr/lib/cmake/zeus/zeusConfig.cmake usr/include/zeus/client/client.hpp
+               usr/lib/pkgconfig/zeus-dbc.pc)
     if(NOT EXISTS ${root}/${file})
       message(FATAL_ERROR "the packages hold no ${file}")
     endif()
@@ -98,6 +121,7 @@ elseif(MODE STREQUAL "deb")
     run("${tool} --help from the unpacked root" ${root}/usr/bin/${tool} --help)
   endforeach()
   build_consumer(${root}/usr ${root}/usr/share/zeus)
+  build_with_pkgconfig(${root}/usr ${root}/usr/share/zeus)
 else()
   message(FATAL_ERROR "install_test.cmake: MODE must be prefix or deb, not '${MODE}'")
 endif()

@@ -24,8 +24,8 @@ interface::Command wire_command() {
 
 TEST(CommandAdapter, AngleAccelBrakeGear) {
   const auto out = to_safety_command(wire_command(), 1234, AdapterConfig{8.0, 0.0});
-  ASSERT_TRUE(std::holds_alternative<safety::Command>(out));
-  const auto& c = std::get<safety::Command>(out);
+  ASSERT_TRUE(out) << out.error_message();
+  const auto& c = out.value();
   EXPECT_EQ(c.stamp_ns, 1234);
   EXPECT_EQ(c.sequence, 42u);
   EXPECT_DOUBLE_EQ(c.steer_angle_rad, 0.1);
@@ -37,7 +37,7 @@ TEST(CommandAdapter, AngleAccelBrakeGear) {
 TEST(CommandAdapter, GearUnchangedMapsToNone) {
   auto w = wire_command();
   w.gear = interface::kGearUnchanged;
-  EXPECT_EQ(std::get<safety::Command>(to_safety_command(w, 0, {})).gear, safety::Gear::kNone);
+  EXPECT_EQ(to_safety_command(w, 0, {}).value().gear, safety::Gear::kNone);
 }
 
 TEST(CommandAdapter, CurvatureNeedsWheelbaseAndSteerRatio) {
@@ -46,8 +46,8 @@ TEST(CommandAdapter, CurvatureNeedsWheelbaseAndSteerRatio) {
   w.curvature_1pm = 0.1;
   for (const auto& missing : {AdapterConfig{8.0, 0.0, 16.8}, AdapterConfig{8.0, 2.7, 0.0}}) {
     const auto refused = to_safety_command(w, 0, missing);
-    ASSERT_TRUE(std::holds_alternative<AdapterError>(refused));
-    EXPECT_EQ(std::get<AdapterError>(refused).field, "steer_mode");
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error_message().rfind("steer_mode=1: ", 0), 0u) << refused.error_message();
   }
 }
 
@@ -59,17 +59,16 @@ TEST(CommandAdapter, CurvatureBecomesTheProfilesCommandedAngle) {
   w.steer_mode = zeus_msgs_msg_Command_Constants_STEER_CURVATURE;
   w.curvature_1pm = 0.1;
   const auto gm = to_safety_command(w, 0, AdapterConfig{8.0, 2.6, 16.8});
-  ASSERT_TRUE(std::holds_alternative<safety::Command>(gm));
-  EXPECT_NEAR(std::get<safety::Command>(gm).steer_angle_rad, 16.8 * std::atan(0.26), 1e-12);
+  ASSERT_TRUE(gm) << gm.error_message();
+  EXPECT_NEAR(gm.value().steer_angle_rad, 16.8 * std::atan(0.26), 1e-12);
   const auto road = to_safety_command(w, 0, AdapterConfig{8.0, 2.7, 1.0});
-  ASSERT_TRUE(std::holds_alternative<safety::Command>(road));
-  EXPECT_NEAR(std::get<safety::Command>(road).steer_angle_rad, std::atan(0.27), 1e-12);
+  ASSERT_TRUE(road) << road.error_message();
+  EXPECT_NEAR(road.value().steer_angle_rad, std::atan(0.27), 1e-12);
   // ... and the core's own geometry maps that angle back to the commanded curvature.
   safety::Limits limits;
   limits.wheelbase_m = 2.6;
   limits.steer_ratio = 16.8;
-  EXPECT_NEAR(safety::curvature_from_steer(limits, std::get<safety::Command>(gm).steer_angle_rad),
-              0.1, 1e-12);
+  EXPECT_NEAR(safety::curvature_from_steer(limits, gm.value().steer_angle_rad), 0.1, 1e-12);
 }
 
 TEST(CommandAdapter, GarbageIsNamed) {
@@ -94,10 +93,10 @@ TEST(CommandAdapter, GarbageIsNamed) {
     auto w = wire_command();
     tc.mutate(w);
     const auto out = to_safety_command(w, 0, {});
-    ASSERT_TRUE(std::holds_alternative<AdapterError>(out)) << tc.field;
-    const auto& err = std::get<AdapterError>(out);
-    EXPECT_EQ(err.field, tc.field);
-    EXPECT_EQ(err.message.rfind(std::string(tc.field) + "=", 0), 0u) << err.message;
+    ASSERT_FALSE(out) << tc.field;
+    // "<field>=<value>: why": the field first, then what it held.
+    EXPECT_EQ(out.error_message().rfind(std::string(tc.field) + "=", 0), 0u) << out.error_message();
+    EXPECT_NE(out.error_message().find(": "), std::string::npos) << out.error_message();
   }
 }
 
@@ -108,14 +107,13 @@ TEST(CommandAdapter, GearOnAProfileWithoutAGearCommandIsRefused) {
   config.vehicle_profile = "gm_global_a";
   config.gear_by_wire = false;
   const auto refused = to_safety_command(wire_command(), 0, config);
-  ASSERT_TRUE(std::holds_alternative<AdapterError>(refused));
-  EXPECT_EQ(std::get<AdapterError>(refused).field, "gear");
-  EXPECT_NE(std::get<AdapterError>(refused).message.find("gm_global_a has no gear command"),
-            std::string::npos)
-      << std::get<AdapterError>(refused).message;
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error_message().rfind("gear=4: ", 0), 0u) << refused.error_message();
+  EXPECT_NE(refused.error_message().find("gm_global_a has no gear command"), std::string::npos)
+      << refused.error_message();
   auto keep = wire_command();
   keep.gear = interface::kGearUnchanged;
-  EXPECT_TRUE(std::holds_alternative<safety::Command>(to_safety_command(keep, 0, config)));
+  EXPECT_TRUE(to_safety_command(keep, 0, config));
 }
 
 TEST(CommandAdapter, CapabilitiesFollowTheProfile) {

@@ -1,9 +1,13 @@
 // Reads MCAP files with the ecosystem's own reader (@mcap/core) and decodes every message:
 // ros2msg schemas with @foxglove/rosmsg and CDR payloads with @foxglove/rosmsg2-serialization,
-// json ones with JSON.parse. Each file is read twice: streamed record by record with every CRC
+// json ones with JSON.parse (each message's keys against its JSON schema's properties). Chunks
+// compressed with zstd or lz4 are inflated by Foxglove's own decompressors (@foxglove/wasm-zstd,
+// @foxglove/wasm-lz4). Each file is read twice: streamed record by record with every CRC
 // validated (chunks, data section, summary), and through its summary and indexes, which must
-// agree with the stream and the statistics. Prints one JSON object: messages per topic and the
-// first decoded message of each. Exit status 1 on any failure, naming the file and the message.
+// agree with the stream and the statistics. Prints one JSON object: messages per topic, the
+// seconds from its first to its last message (span_s), messages per CAN id on each CAN channel,
+// the first decoded message of each topic and the chunks per compression. Exit status 1 on any failure,
+// naming the file and the message.
 //   node check_mcap.mjs NODE_MODULES_DIR FILE.mcap...
 import { createRequire } from "node:module";
 import { open, readFile } from "node:fs/promises";
@@ -13,6 +17,14 @@ const require = createRequire(modules + "/");
 const { McapStreamReader, McapIndexedReader } = require("@mcap/core");
 const { parse } = require("@foxglove/rosmsg");
 const { MessageReader } = require("@foxglove/rosmsg2-serialization");
+const zstd = require("@foxglove/wasm-zstd");
+const lz4 = require("@foxglove/wasm-lz4");
+await zstd.isLoaded;
+await lz4.isLoaded;
+const decompressHandlers = {
+  zstd: (data, size) => zstd.decompress(data, Number(size)),
+  lz4: (data, size) => lz4(data, Number(size)),
+};
 
 function fail(message) {
   console.error(message);
@@ -27,8 +39,17 @@ function decoderFor(file, schema, channel) {
     return (bytes) => reader.readMessage(bytes);
   }
   if (channel.messageEncoding === "json" && schema.encoding === "jsonschema") {
-    JSON.parse(text.decode(schema.data));
-    return (bytes) => JSON.parse(text.decode(bytes));
+    const jsonSchema = JSON.parse(text.decode(schema.data));
+    const properties = new Set(Object.keys(jsonSchema.properties ?? {}));
+    const required = jsonSchema.required ?? [];
+    return (bytes) => {
+      const message = JSON.parse(text.decode(bytes));
+      for (const key of Object.keys(message))
+        if (!properties.has(key)) throw new Error(`key ${key} is not in schema ${schema.name}`);
+      for (const key of required)
+        if (!(key in message)) throw new Error(`required key ${key} of ${schema.name} is missing`);
+      return message;
+    };
   }
   fail(`${file}: channel ${channel.topic}: no decoder for ${channel.messageEncoding}/${schema.encoding}`);
 }
@@ -45,10 +66,12 @@ function checkMessage(file, topic, schemaName, message) {
     fail(`${file}: ${topic}: no header stamp`);
 }
 
-const summary = { files: 0, messages: 0, topics: {}, first: {} };
+const summary = { files: 0, messages: 0, topics: {}, span_s: {}, can_ids: {}, first: {},
+                  compression: {} };
+const spans = {};  // topic -> [first, last] log time (s), over every file
 for (const file of files) {
   const bytes = await readFile(file);
-  const stream = new McapStreamReader({ validateCrcs: true });
+  const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   stream.append(bytes);
   const schemas = new Map(), channels = new Map();
   let streamed = 0, footer = false;
@@ -70,6 +93,14 @@ for (const file of files) {
     }
     checkMessage(file, channel.topic, schema.name, message);
     summary.topics[channel.topic] = (summary.topics[channel.topic] ?? 0) + 1;
+    const t = Number(record.logTime) / 1e9;
+    const span = (spans[channel.topic] ??= [t, t]);
+    span[0] = Math.min(span[0], t);
+    span[1] = Math.max(span[1], t);
+    if (schema.name === "zeus_msgs/CanFrame") {
+      const ids = (summary.can_ids[channel.topic] ??= {});
+      ids[message.id] = (ids[message.id] ?? 0) + 1;
+    }
     if (!(channel.topic in summary.first))
       summary.first[channel.topic] = JSON.parse(JSON.stringify(message, (k, v) =>
         typeof v === "bigint" ? Number(v) : (ArrayBuffer.isView(v) ? `${v.length} bytes` : v)));
@@ -86,7 +117,11 @@ for (const file of files) {
       return buffer;
     },
   };
-  const indexed = await McapIndexedReader.Initialize({ readable });
+  const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+  for (const chunk of indexed.chunkIndexes) {
+    const name = chunk.compression === "" ? "none" : chunk.compression;
+    summary.compression[name] = (summary.compression[name] ?? 0) + 1;
+  }
   let viaIndex = 0;
   for await (const message of indexed.readMessages()) {
     if (!indexed.channelsById.has(message.channelId)) fail(`${file}: indexed message on no channel`);
@@ -99,4 +134,5 @@ for (const file of files) {
   summary.files += 1;
   summary.messages += streamed;
 }
+for (const [topic, [first, last]] of Object.entries(spans)) summary.span_s[topic] = last - first;
 console.log(JSON.stringify(summary));

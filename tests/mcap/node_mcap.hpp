@@ -11,12 +11,13 @@
 
 namespace zeus::testing {
 
-// node_modules holding @mcap/core, @foxglove/rosmsg and @foxglove/rosmsg2-serialization; empty
-// with the reason in `why` when node or the registry is missing.
+// node_modules holding @mcap/core, @foxglove/rosmsg, @foxglove/rosmsg2-serialization and the
+// zstd and lz4 decompressors; empty with the reason in `why` when node or the registry is missing.
 inline std::filesystem::path mcap_node_modules(std::string& why) {
   const std::filesystem::path root = std::filesystem::path(ZEUS_BINARY_DIR) / "node_mcap";
   const auto modules = root / "node_modules";
-  if (std::filesystem::exists(modules / "@foxglove/rosmsg2-serialization/package.json"))
+  if (std::filesystem::exists(modules / "@foxglove/rosmsg2-serialization/package.json") &&
+      std::filesystem::exists(modules / "@foxglove/wasm-lz4/package.json"))
     return modules;
   if (std::system("command -v node >/dev/null && command -v npm >/dev/null") != 0) {
     why = "node and npm are not installed";
@@ -26,7 +27,8 @@ inline std::filesystem::path mcap_node_modules(std::string& why) {
   const std::string command =
       "npm install --prefix '" + root.string() +
       "' --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 "
-      "@foxglove/rosmsg2-serialization@3.1.0 > '" +
+      "@foxglove/rosmsg2-serialization@3.1.0 @foxglove/wasm-zstd@1.0.1 @foxglove/wasm-lz4@1.0.2 "
+      "> '" +
       (root / "npm.log").string() + "' 2>&1";
   if (std::system(command.c_str()) != 0) {
     why = "npm install failed: see " + (root / "npm.log").string();

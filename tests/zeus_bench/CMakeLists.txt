@@ -23,3 +23,14 @@ zeus_gtest(NAME zeus_bench_session_tests
   PROCESSORS 2)
 add_dependencies(zeus_bench_session_tests zeus-bench zeusd zeus-vehicle-sim zeus-gnss-sim
                  zeus-lidar-sim zeus-camera-sim zeus-example-route-follower)
+
+# The whole bench recorded by zeus-record beside it and read back by @mcap/core (slow: a bench
+# of 20 s, ZEUS_TEST_RECORDING_SECONDS for longer).
+zeus_gtest(NAME zeus_bench_recording_tests
+  SOURCES bench_run.cpp bench_recording_test.cpp
+  LIBS zeus_itest_support zeus_test_common zeus_dbc nlohmann_json::nlohmann_json
+  LABELS "integration;slow"
+  TIMEOUT 300
+  PROCESSORS 2)
+add_dependencies(zeus_bench_recording_tests zeus-bench zeusd zeus-vehicle-sim zeus-gnss-sim
+                 zeus-lidar-sim zeus-camera-sim zeus-example-route-follower zeus-record)

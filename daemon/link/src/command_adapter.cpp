@@ -10,8 +10,8 @@
 namespace zeus::link {
 
 namespace {
-AdapterError error(const char* field, double value, std::string_view why) {
-  return AdapterError{field, value, fmt::format("{}={}: {}", field, value, why)};
+dbc::Error error(const char* field, double value, std::string_view why) {
+  return dbc::Error{fmt::format("{}={}: {}", field, value, why)};
 }
 
 // The core's geometry, so a curvature becomes the angle the core's lateral limits read back
@@ -31,9 +31,9 @@ Capabilities capabilities(const AdapterConfig& config) {
   return c;
 }
 
-std::variant<safety::Command, AdapterError> to_safety_command(const interface::Command& wire,
-                                                              std::int64_t received_mono_ns,
-                                                              const AdapterConfig& config) {
+dbc::Result<safety::Command> to_safety_command(const interface::Command& wire,
+                                               std::int64_t received_mono_ns,
+                                               const AdapterConfig& config) {
   safety::Command out;
   out.stamp_ns = received_mono_ns;
   out.sequence = wire.sequence_number;

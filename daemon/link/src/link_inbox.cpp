@@ -13,11 +13,11 @@ LinkInbox::LinkInbox(AuthorityConfig authority, std::int64_t command_deadline_ns
     : command_deadline_ns_(command_deadline_ns), authority_(authority) {}
 
 bool LinkInbox::on_command(const Instant& now, const std::string& sender,
-                           const std::variant<safety::Command, AdapterError>& adapted,
-                           std::uint64_t sequence, std::int64_t sender_stamp_wall_ns) {
+                           const dbc::Result<safety::Command>& adapted, std::uint64_t sequence,
+                           std::int64_t sender_stamp_wall_ns) {
   std::lock_guard lock(mutex_);
-  if (const auto* err = std::get_if<AdapterError>(&adapted)) {
-    authority_.count_invalid(sender, err->message);
+  if (!adapted) {
+    authority_.count_invalid(sender, adapted.error_message());
     events_.push(LinkEvent::Kind::kCommandRejected, sender, authority_.last_rejection(),
                  now.mono_ns);
     return false;
@@ -27,8 +27,7 @@ bool LinkInbox::on_command(const Instant& now, const std::string& sender,
     events_.push(LinkEvent::Kind::kCommandRejected, sender, verdict.detail, now.mono_ns);
     return false;
   }
-  pending_command_ =
-      AuthorizedCommand{std::get<safety::Command>(adapted), sender, sender_stamp_wall_ns};
+  pending_command_ = AuthorizedCommand{adapted.value(), sender, sender_stamp_wall_ns};
   pending_command_->command.lease = verdict.lease;
   deadline_watch_ = true;
   return true;

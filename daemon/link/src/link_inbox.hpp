@@ -40,8 +40,8 @@ class LinkInbox {
   // A command from `sender`, converted for the core (or why it could not be). True when
   // accepted: it is the newest waiting now.
   bool on_command(const Instant& now, const std::string& sender,
-                  const std::variant<safety::Command, AdapterError>& adapted,
-                  std::uint64_t sequence, std::int64_t sender_stamp_wall_ns);
+                  const dbc::Result<safety::Command>& adapted, std::uint64_t sequence,
+                  std::int64_t sender_stamp_wall_ns);
 
   struct RequestOutcome {
     enum class What : std::uint8_t {

@@ -1,6 +1,8 @@
 #include "zeus/hal/mcap_writer.hpp"
 
+#include <lz4frame.h>
 #include <zlib.h>
+#include <zstd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -54,18 +56,52 @@ std::uint32_t crc_of(const Bytes& bytes, std::uint32_t crc = 0) {
   return static_cast<std::uint32_t>(crc32(crc, bytes.data(), static_cast<uInt>(bytes.size())));
 }
 
-struct SchemaRecord {
-  std::uint16_t id;
-  Bytes record;  // the whole Schema record, repeated in the summary
-};
+// zstd's level 1 and lz4's default keep up with every sensor stream on one core's fraction.
+Bytes compressed(McapCompression compression, const Bytes& in, const std::filesystem::path& path) {
+  Bytes out;
+  if (compression == McapCompression::kZstd) {
+    out.resize(ZSTD_compressBound(in.size()));
+    const std::size_t n = ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 1);
+    if (ZSTD_isError(n)) throw McapError(path.string() + ": zstd: " + ZSTD_getErrorName(n));
+    out.resize(n);
+  } else if (compression == McapCompression::kLz4) {
+    LZ4F_preferences_t preferences{};
+    preferences.frameInfo.contentSize = in.size();
+    out.resize(LZ4F_compressFrameBound(in.size(), &preferences));
+    const std::size_t n =
+        LZ4F_compressFrame(out.data(), out.size(), in.data(), in.size(), &preferences);
+    if (LZ4F_isError(n)) throw McapError(path.string() + ": lz4: " + LZ4F_getErrorName(n));
+    out.resize(n);
+  }
+  return out;
+}
 
 struct ChunkIndex {
   std::uint64_t start_ns, end_ns, offset, length;
   std::map<std::uint16_t, std::uint64_t> index_offsets;
-  std::uint64_t index_length, records_size;
+  std::uint64_t index_length, compressed_size, uncompressed_size;
 };
 
 }  // namespace
+
+std::string_view to_string(McapCompression compression) {
+  switch (compression) {
+    case McapCompression::kZstd:
+      return "zstd";
+    case McapCompression::kLz4:
+      return "lz4";
+    case McapCompression::kNone:
+      break;
+  }
+  return "";
+}
+
+McapCompression parse_mcap_compression(std::string_view name) {
+  if (name == "none") return McapCompression::kNone;
+  if (name == "zstd") return McapCompression::kZstd;
+  if (name == "lz4") return McapCompression::kLz4;
+  throw McapError("compression '" + std::string(name) + "' is not known (none, zstd or lz4)");
+}
 
 struct McapWriter::State {
   std::filesystem::path path;
@@ -102,11 +138,13 @@ struct McapWriter::State {
     const bool has_messages = !chunk_index.empty();
     put<std::uint64_t>(content, has_messages ? chunk_start_ns : 0);
     put<std::uint64_t>(content, has_messages ? chunk_end_ns : 0);
-    put<std::uint64_t>(content, chunk.size());  // uncompressed size
-    put<std::uint32_t>(content, crc_of(chunk));
-    put_string(content, "");  // no compression
-    put<std::uint64_t>(content, chunk.size());
-    content.insert(content.end(), chunk.begin(), chunk.end());
+    put<std::uint64_t>(content, chunk.size());   // uncompressed size
+    put<std::uint32_t>(content, crc_of(chunk));  // of the uncompressed records
+    put_string(content, to_string(options.compression));
+    const Bytes packed = compressed(options.compression, chunk, path);
+    const Bytes& records = options.compression == McapCompression::kNone ? chunk : packed;
+    put<std::uint64_t>(content, records.size());
+    content.insert(content.end(), records.begin(), records.end());
     Bytes record;
     put_record(record, kChunk, content);
     ChunkIndex index{has_messages ? chunk_start_ns : 0,
@@ -115,6 +153,7 @@ struct McapWriter::State {
                      record.size(),
                      {},
                      0,
+                     records.size(),
                      chunk.size()};
     emit(record, true);
     const std::uint64_t indexes_start = offset;
@@ -181,9 +220,9 @@ struct McapWriter::State {
         put<std::uint64_t>(content, at);
       }
       put<std::uint64_t>(content, c.index_length);
-      put_string(content, "");
-      put<std::uint64_t>(content, c.records_size);  // compressed size: stored as is
-      put<std::uint64_t>(content, c.records_size);
+      put_string(content, to_string(options.compression));
+      put<std::uint64_t>(content, c.compressed_size);
+      put<std::uint64_t>(content, c.uncompressed_size);
       Bytes record;
       put_record(record, kChunkIndex, content);
       indexes.push_back(std::move(record));

@@ -3,10 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
-#include <atomic>
 #include <cerrno>
-#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -15,18 +12,14 @@
 
 #include "tpv.hpp"
 #include "zeus/gnss/decoder.hpp"
+#include "zeus/hal/cli_tool.hpp"
 #include "zeus/hal/progress.hpp"
 #include "zeus/io/byte_stream.hpp"
 
 namespace {
 
 using namespace zeus::gnss;
-
-std::atomic<bool> g_stop{false};
-
-void on_signal(int) {
-  g_stop = true;
-}
+using zeus::hal::cli::stop_requested;
 
 constexpr const char* kExamples = R"(Examples:
   zeus-gnss decode drive.nmea --json > drive.tpv.jsonl
@@ -74,7 +67,7 @@ int decode_file(const std::string& path, GnssDecoder& decoder, const GnssDecoder
   std::vector<std::uint8_t> buf(1 << 16);
   std::uintmax_t consumed = 0;
   int status = 0;
-  while (!g_stop) {
+  while (!stop_requested()) {
     const ssize_t n = ::read(fd, buf.data(), buf.size());
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
@@ -101,7 +94,7 @@ int decode_stream(const std::string& uri, GnssDecoder& decoder, const GnssDecode
     return 1;
   }
   std::vector<std::uint8_t> buf(1 << 16);
-  while (!g_stop) {
+  while (!stop_requested()) {
     zeus::io::ReadResult r;
     try {
       r = stream->read(buf);
@@ -144,8 +137,7 @@ int cmd_decode(const std::string& input, Output output) {
 
 int run(int argc, char** argv) {
   CLI::App app{"zeus-gnss: decode NMEA 0183 and NovAtel OEM7 receiver data"};
-  app.footer(kExamples);
-  app.set_version_flag("--version", std::string("zeus-gnss ") + ZEUS_VERSION);
+  zeus::hal::cli::describe(app, "zeus-gnss", ZEUS_VERSION, kExamples);
   app.require_subcommand(1);
   std::string input;
   bool json = false;
@@ -155,25 +147,13 @@ int run(int argc, char** argv) {
   auto* json_flag = dec->add_flag("--json", json, "TPV JSON lines (the default)");
   dec->add_flag("--nmea", output.nmea, "GGA and RMC sentences instead (e.g. OEM7 -> NMEA)")
       ->excludes(json_flag);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);
-    return status == 0 ? 0 : 2;
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
+  if (const auto status = zeus::hal::cli::parse(app, argc, argv)) return *status;
+  zeus::hal::cli::stop_on_signals();
   return cmd_decode(input, output);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "zeus-gnss: " << e.what() << "\n";
-    return 1;
-  }
+  return zeus::hal::cli::main_of("zeus-gnss", [&] { return run(argc, argv); });
 }

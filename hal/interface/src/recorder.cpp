@@ -40,7 +40,9 @@ struct Recorder::State {
 
   void open_file() {
     const auto path = config.dir / fmt::format("{}_{:03}.mcap", config.prefix, file_index++);
-    writer = std::make_unique<hal::McapWriter>(path);
+    hal::McapOptions options;
+    options.compression = config.compression;
+    writer = std::make_unique<hal::McapWriter>(path, options);
     stats.files.push_back(path);
     // Every known topic again in the new file, so each file stands alone.
     for (auto& [name, topic] : topics) add_channel(topic);

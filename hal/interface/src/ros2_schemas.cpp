@@ -80,6 +80,39 @@ constexpr std::string_view kSupervisorStatus =
         "string<=64 name\nstring<=16 status\nfloat64 expected_rate_hz\n"
         "float64 measured_rate_hz\nfloat64 age_s\nuint64 errors\nuint64 drops\n");
 
+// What clients send and zeusd answers: a recording shows what was commanded beside the frames
+// zeusd sent for it.
+constexpr std::string_view kCommand =
+    "uint8 STEER_ANGLE=0\nuint8 STEER_CURVATURE=1\nuint8 LONGITUDINAL_ACCEL=0\n"
+    "uint8 LONGITUDINAL_TORQUE=1\nuint8 GEAR_UNCHANGED=255\n"
+    "zeus_msgs/Header header\nstring<=64 commander_name\nuint64 sequence_number\n"
+    "uint8 steer_mode\nfloat64 steer_rad\nfloat64 curvature_1pm\nuint8 longitudinal_mode\n"
+    "float64 accel_mps2\nfloat64 torque_nm\nfloat64 brake_fraction\nuint8 gear\n" ZEUS_OWN_HEADER;
+
+constexpr std::string_view kRequest =
+    "zeus_msgs/Header header\nstring<=64 commander_name\nuint64 request_id\nuint8 "
+    "kind\n" ZEUS_OWN_HEADER;
+
+constexpr std::string_view kReply =
+    "zeus_msgs/Header header\nstring<=32 client_id\nuint64 request_id\nuint8 kind\n"
+    "bool accepted\nstring<=256 reason\nuint8 mode\n" ZEUS_OWN_HEADER;
+
+constexpr std::string_view kHeartbeat =
+    "zeus_msgs/Header header\nstring<=64 commander_name\nuint64 sequence_number\n" ZEUS_OWN_HEADER;
+
+// The world simulator's ground truth (evaluation only).
+constexpr std::string_view kGroundTruth =
+    "zeus_msgs/Header header\nfloat64 x_m\nfloat64 y_m\nfloat64 yaw_rad\nfloat64 speed_mps\n"
+    "float64 yaw_rate_radps\nGroundTruthActor[<=256] actors\nGroundTruthLight[<=128] "
+    "lights\n" ZEUS_OWN_HEADER ZEUS_DEP(
+        "zeus_msgs/GroundTruthActor",
+        "string<=64 name\nstring<=16 kind\nfloat64 x_m\nfloat64 y_m\n"
+        "float64 yaw_rad\nfloat64 vx_mps\nfloat64 vy_mps\n"
+        "float64 length_m\nfloat64 width_m\n")
+        ZEUS_DEP("zeus_msgs/GroundTruthLight",
+                 "uint8 DARK=0\nuint8 RED=1\nuint8 YELLOW=2\nuint8 GREEN=3\n"
+                 "int64 node_id\nfloat64 x_m\nfloat64 y_m\nuint8 colour\n");
+
 #define ZEUS_ROS2_TYPE(CPP, ROS2, TEXT)                                       \
   Ros2Type {                                                                  \
     TypeSupport<CPP>::type_name(), ROS2, TEXT, TypeSupport<CPP>::descriptor() \
@@ -96,6 +129,11 @@ const Ros2Type kTypes[] = {
     ZEUS_ROS2_TYPE(GnssHeading, "zeus_msgs/msg/GnssHeading", kGnssHeading),
     ZEUS_ROS2_TYPE(VehicleState, "zeus_msgs/msg/VehicleState", kVehicleState),
     ZEUS_ROS2_TYPE(SupervisorStatus, "zeus_msgs/msg/SupervisorStatus", kSupervisorStatus),
+    ZEUS_ROS2_TYPE(Command, "zeus_msgs/msg/Command", kCommand),
+    ZEUS_ROS2_TYPE(Request, "zeus_msgs/msg/Request", kRequest),
+    ZEUS_ROS2_TYPE(Reply, "zeus_msgs/msg/Reply", kReply),
+    ZEUS_ROS2_TYPE(Heartbeat, "zeus_msgs/msg/Heartbeat", kHeartbeat),
+    ZEUS_ROS2_TYPE(GroundTruth, "zeus_msgs/msg/GroundTruth", kGroundTruth),
 };
 
 }  // namespace

@@ -1,9 +1,6 @@
 // zeus-lidar: decodes Velodyne data from a pcap capture or a live sensor with the driver's own
 // scanner: full revolutions to PCD/PLY/CSV files or JSON summary lines, or an `info` report on
 // the stream (model, return mode, rpm, packets, losses, time source, damage).
-#include <CLI/CLI.hpp>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +10,7 @@
 
 #include "capture_reader.hpp"
 #include "cloud_writers.hpp"
+#include "zeus/hal/cli_tool.hpp"
 #include "zeus/lidar/calibration.hpp"
 #include "zeus/lidar/packet_source.hpp"
 
@@ -20,12 +18,8 @@ namespace {
 
 using namespace zeus::lidar;
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_stop{false};
-
-void on_signal(int) {
-  g_stop = true;
-}
+using zeus::hal::cli::stop_flag;
+using zeus::hal::cli::stop_requested;
 
 constexpr const char* kExamples = R"(Examples:
   zeus-lidar info drive.pcap
@@ -78,7 +72,7 @@ bool report_problems(const std::string& input, const tool::StreamSummary& s) {
               << " packet(s) rejected; last: " << s.stats.last_error << "\n";
     bad = true;
   }
-  if (s.stats.data_packets == 0 && s.stats.rejected == 0 && !g_stop) {
+  if (s.stats.data_packets == 0 && s.stats.rejected == 0 && !stop_requested()) {
     std::cerr << input << ": no Velodyne data packet found\n";
     bad = true;
   }
@@ -90,8 +84,8 @@ int cmd_decode(const Options& o, tool::CloudFormat format, const fs::path& outpu
   std::string stem = "lidar";
   if (uri.rfind("pcap:", 0) == 0) stem = fs::path(parse_source_uri(uri).rest).stem().string();
   if (format != tool::CloudFormat::kJson) fs::create_directories(output_dir);
-  const tool::StreamSummary s =
-      tool::read_stream(uri, scanner_config(o), {o.revolutions, &g_stop}, [&](const PointCloud& c) {
+  const tool::StreamSummary s = tool::read_stream(
+      uri, scanner_config(o), {o.revolutions, &stop_flag()}, [&](const PointCloud& c) {
         if (format == tool::CloudFormat::kJson) {
           std::cout << tool::cloud_summary(c).dump() << "\n";
           std::cout.flush();
@@ -106,7 +100,7 @@ int cmd_decode(const Options& o, tool::CloudFormat format, const fs::path& outpu
 
 int cmd_info(const Options& o, bool json) {
   const tool::StreamSummary s =
-      tool::read_stream(source_uri(o.input), scanner_config(o), {o.revolutions, &g_stop}, {});
+      tool::read_stream(source_uri(o.input), scanner_config(o), {o.revolutions, &stop_flag()}, {});
   const std::string model = s.model ? std::string(to_string(*s.model)) : "unknown";
   const std::string mode = s.return_mode ? std::string(to_string(*s.return_mode)) : "unknown";
   if (json) {
@@ -168,8 +162,7 @@ void add_common(CLI::App* sub, Options& o) {
 
 int run(int argc, char** argv) {
   CLI::App app{"zeus-lidar: decode Velodyne captures and live sensors"};
-  app.footer(kExamples);
-  app.set_version_flag("--version", std::string("zeus-lidar ") + ZEUS_VERSION);
+  zeus::hal::cli::describe(app, "zeus-lidar", ZEUS_VERSION, kExamples);
   app.require_subcommand(1);
   Options options;
   auto* dec = app.add_subcommand("decode", "each full revolution to a file or a JSON line");
@@ -190,15 +183,8 @@ int run(int argc, char** argv) {
   add_common(info, options);
   bool json = false;
   info->add_flag("--json", json, "one JSON object instead of text");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);
-    return status == 0 ? 0 : 2;
-  }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
+  if (const auto status = zeus::hal::cli::parse(app, argc, argv)) return *status;
+  zeus::hal::cli::stop_on_signals();
   try {
     if (dec->parsed()) return cmd_decode(options, format, output_dir);
     return cmd_info(options, json);
@@ -214,10 +200,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "zeus-lidar: " << e.what() << "\n";
-    return 1;
-  }
+  return zeus::hal::cli::main_of("zeus-lidar", [&] { return run(argc, argv); });
 }

@@ -1,12 +1,12 @@
 // Wire command (zeus_msgs Command_) -> safety-core command, pure. The wire allows modes the
 // safety core does not (curvature, torque, brake as a fraction); this is where they are
-// converted or refused with the field and value named.
+// converted or refused, the error message naming the field and value ("<field>=<value>: why").
 #pragma once
 
 #include <cstdint>
 #include <string>
-#include <variant>
 
+#include "zeus/dbc/result.hpp"
 #include "zeus/interface/messages.hpp"
 #include "zeus/safety/command.hpp"
 
@@ -34,15 +34,10 @@ struct Capabilities {
 };
 Capabilities capabilities(const AdapterConfig& config);
 
-struct AdapterError {
-  std::string field;
-  double value = 0.0;
-  std::string message;  // "<field>=<value>: why"
-};
-
 // received_mono_ns becomes the core command's stamp (the core times commands on its own clock).
-std::variant<safety::Command, AdapterError> to_safety_command(const interface::Command& wire,
-                                                              std::int64_t received_mono_ns,
-                                                              const AdapterConfig& config);
+// A refusal's message is "<field>=<value>: why", what the rejection counters and status show.
+dbc::Result<safety::Command> to_safety_command(const interface::Command& wire,
+                                               std::int64_t received_mono_ns,
+                                               const AdapterConfig& config);
 
 }  // namespace zeus::link

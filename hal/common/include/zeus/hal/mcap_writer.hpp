@@ -2,7 +2,9 @@
 // format specification (version 0): header, schemas and channels, messages in chunks with a
 // message index per channel, then the summary (schemas, channels, statistics, chunk indexes)
 // with its offsets, footer and CRCs, so indexed readers seek and streaming readers validate.
-// Chunks are uncompressed. Debian ships no MCAP library, hence this writer.
+// Chunks are compressed with zstd (the default, as the mcap CLI writes) or lz4 (the LZ4 frame
+// format), by Debian's libzstd and liblz4, or stored as they are. Debian ships no MCAP library,
+// hence this writer.
 #pragma once
 
 #include <cstdint>
@@ -21,10 +23,17 @@ class McapError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A chunk's compression, by the names the specification gives them ("" = none).
+enum class McapCompression : std::uint8_t { kNone, kZstd, kLz4 };
+std::string_view to_string(McapCompression compression);  // "", "zstd", "lz4"
+// "none", "zstd" or "lz4"; throws McapError naming the value and the choices otherwise.
+McapCompression parse_mcap_compression(std::string_view name);
+
 struct McapOptions {
   std::string profile = "ros2";  // the header's profile: ros2 = ROS 2 schemas and CDR payloads
   std::string library = "zeus";
   std::size_t chunk_bytes = 1 << 20;  // a chunk is closed once its records pass this
+  McapCompression compression = McapCompression::kZstd;
 };
 
 class McapWriter {
@@ -47,7 +56,8 @@ class McapWriter {
   // Writes the last chunk, the summary and the footer; throws McapError on a write error.
   void close();
 
-  std::uint64_t bytes_written() const;  // file size so far (what rotation by size looks at)
+  // File size so far, the open chunk counted uncompressed (what rotation by size looks at).
+  std::uint64_t bytes_written() const;
   std::uint64_t messages() const;
   const std::filesystem::path& path() const;
 

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "ros2_common.h"
 #include "sensor_msgs.h"
@@ -43,29 +44,42 @@ inline constexpr std::uint8_t kGearUnchanged = zeus_msgs_msg_Command_Constants_G
 template <class T>
 struct TypeSupport;
 
+// Every type published on a topic, (C++ name, generated C name): the TypeSupport traits and
+// topic_descriptors() are made from this one list.
+#define ZEUS_INTERFACE_TOPIC_TYPES(X)                                               \
+  X(TwistWithCovarianceStamped, geometry_msgs_msg_dds__TwistWithCovarianceStamped_) \
+  X(PointCloud2, sensor_msgs_msg_dds__PointCloud2_)                                 \
+  X(Image, sensor_msgs_msg_dds__Image_)                                             \
+  X(CompressedImage, sensor_msgs_msg_dds__CompressedImage_)                         \
+  X(NavSatFix, sensor_msgs_msg_dds__NavSatFix_)                                     \
+  X(Imu, sensor_msgs_msg_dds__Imu_)                                                 \
+  X(VehicleState, zeus_msgs_msg_dds__VehicleState_)                                 \
+  X(SupervisorStatus, zeus_msgs_msg_dds__SupervisorStatus_)                         \
+  X(Command, zeus_msgs_msg_dds__Command_)                                           \
+  X(Request, zeus_msgs_msg_dds__Request_)                                           \
+  X(Reply, zeus_msgs_msg_dds__Reply_)                                               \
+  X(Heartbeat, zeus_msgs_msg_dds__Heartbeat_)                                       \
+  X(GnssHeading, zeus_msgs_msg_dds__GnssHeading_)                                   \
+  X(GroundTruth, zeus_msgs_msg_dds__GroundTruth_)
+
 #define ZEUS_INTERFACE_TYPE(CPP, C)                                         \
   template <>                                                               \
   struct TypeSupport<CPP> {                                                 \
     static const dds_topic_descriptor_t* descriptor() { return &C##_desc; } \
     static const char* type_name() { return C##_desc.m_typename; }          \
-  }
-
-ZEUS_INTERFACE_TYPE(TwistWithCovarianceStamped, geometry_msgs_msg_dds__TwistWithCovarianceStamped_);
-ZEUS_INTERFACE_TYPE(PointCloud2, sensor_msgs_msg_dds__PointCloud2_);
-ZEUS_INTERFACE_TYPE(Image, sensor_msgs_msg_dds__Image_);
-ZEUS_INTERFACE_TYPE(CompressedImage, sensor_msgs_msg_dds__CompressedImage_);
-ZEUS_INTERFACE_TYPE(NavSatFix, sensor_msgs_msg_dds__NavSatFix_);
-ZEUS_INTERFACE_TYPE(Imu, sensor_msgs_msg_dds__Imu_);
-ZEUS_INTERFACE_TYPE(VehicleState, zeus_msgs_msg_dds__VehicleState_);
-ZEUS_INTERFACE_TYPE(SupervisorStatus, zeus_msgs_msg_dds__SupervisorStatus_);
-ZEUS_INTERFACE_TYPE(Command, zeus_msgs_msg_dds__Command_);
-ZEUS_INTERFACE_TYPE(Request, zeus_msgs_msg_dds__Request_);
-ZEUS_INTERFACE_TYPE(Reply, zeus_msgs_msg_dds__Reply_);
-ZEUS_INTERFACE_TYPE(Heartbeat, zeus_msgs_msg_dds__Heartbeat_);
-ZEUS_INTERFACE_TYPE(GnssHeading, zeus_msgs_msg_dds__GnssHeading_);
-ZEUS_INTERFACE_TYPE(GroundTruth, zeus_msgs_msg_dds__GroundTruth_);
-
+  };
+ZEUS_INTERFACE_TOPIC_TYPES(ZEUS_INTERFACE_TYPE)
 #undef ZEUS_INTERFACE_TYPE
+
+// The descriptors of every topic type, in the list's order.
+inline std::span<const dds_topic_descriptor_t* const> topic_descriptors() {
+#define ZEUS_INTERFACE_DESCRIPTOR(CPP, C) &C##_desc,
+  static const dds_topic_descriptor_t* const kAll[] = {
+      ZEUS_INTERFACE_TOPIC_TYPES(ZEUS_INTERFACE_DESCRIPTOR)};
+#undef ZEUS_INTERFACE_DESCRIPTOR
+  return kAll;
+}
+#undef ZEUS_INTERFACE_TOPIC_TYPES
 
 // Point a sequence field at a caller-owned buffer for publishing, without copying (the buffer
 // must outlive the write call; Cyclone never frees it because _release is false).

@@ -27,7 +27,8 @@ struct RecorderConfig {
   std::filesystem::path dir;
   std::string prefix = "zeus";
   std::uint64_t rotate_bytes = 512ull << 20;  // a new file once one passes this
-  DdsConfig dds;                              // the domain to record (its own participant)
+  hal::McapCompression compression = hal::McapCompression::kZstd;  // of every chunk
+  DdsConfig dds;  // the domain to record (its own participant)
 };
 
 struct RecorderStats {
