@@ -2,6 +2,10 @@
 // installed once under the build tree (node from Debian), and check_mcap.mjs run over files.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,21 +20,35 @@ namespace zeus::testing {
 inline std::filesystem::path mcap_node_modules(std::string& why) {
   const std::filesystem::path root = std::filesystem::path(ZEUS_BINARY_DIR) / "node_mcap";
   const auto modules = root / "node_modules";
-  if (std::filesystem::exists(modules / "@foxglove/rosmsg2-serialization/package.json") &&
-      std::filesystem::exists(modules / "@foxglove/wasm-lz4/package.json"))
-    return modules;
+  const auto installed = [&] {
+    return std::filesystem::exists(modules / "@foxglove/rosmsg2-serialization/package.json") &&
+           std::filesystem::exists(modules / "@foxglove/wasm-lz4/package.json");
+  };
+  if (installed()) return modules;
   if (std::system("command -v node >/dev/null && command -v npm >/dev/null") != 0) {
     why = "node and npm are not installed";
     return {};
   }
+  // Tests running side by side install once: the others wait on the lock, then find it done.
   std::filesystem::create_directories(root);
-  const std::string command =
-      "npm install --prefix '" + root.string() +
-      "' --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 "
-      "@foxglove/rosmsg2-serialization@3.1.0 @foxglove/wasm-zstd@1.0.1 @foxglove/wasm-lz4@1.0.2 "
-      "> '" +
-      (root / "npm.log").string() + "' 2>&1";
-  if (std::system(command.c_str()) != 0) {
+  const int lock = ::open((root / "install.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (lock < 0 || ::flock(lock, LOCK_EX) != 0) {
+    why = "cannot lock " + (root / "install.lock").string();
+    if (lock >= 0) ::close(lock);
+    return {};
+  }
+  int status = 0;
+  if (!installed()) {
+    const std::string command =
+        "npm install --prefix '" + root.string() +
+        "' --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 "
+        "@foxglove/rosmsg2-serialization@3.1.0 @foxglove/wasm-zstd@1.0.1 @foxglove/wasm-lz4@1.0.2 "
+        "> '" +
+        (root / "npm.log").string() + "' 2>&1";
+    status = std::system(command.c_str());
+  }
+  ::close(lock);  // releases the lock
+  if (status != 0) {
     why = "npm install failed: see " + (root / "npm.log").string();
     return {};
   }
