@@ -38,7 +38,8 @@ const Stream kStreams[] = {
     {"rt/zeus/vehicle/state", 50, 200, "every control step: 100 Hz and on each command"},
     {"rt/zeus/supervisor/status", 10, 40, "20 Hz plus every transition"},
     {"rt/zeus/command", 25, 75, "the route follower commands at 50 Hz"},
-    {"rt/zeus/heartbeat", 25, 75, "zeus_client's heartbeat every 20 ms"},
+    {"rt/zeus/heartbeat", 50, 150,
+     "every zeus_client heartbeats each 20 ms: the bench's view and the route follower"},
     {"rt/zeus/gnss/gnss/fix", 5, 15, "zeus-gnss-sim's 10 Hz epochs"},
     {"rt/zeus/lidar/lidar/points", 5, 15, "600 rpm: 10 revolutions a second"},
     {"rt/zeus/camera/front/image_raw/compressed", 10, 30, "zeus-camera-sim's 20 Hz stream"},
@@ -77,6 +78,9 @@ TEST(BenchRecording, TheWholeBenchRecordsAndEveryMessageDecodes) {
   itest::ChildProcess recorder({itest::binary("zeus-record").string(), mcap_dir.string(),
                                 "--domain", std::to_string(domain.id()), "--can", "vbus:" + bus},
                                dir / "zeus-record.log");
+  // Below the simulated sensors: on a loaded 2-core machine the recorder's copying and
+  // compression must not starve the LIDAR into a stale-driver safe stop.
+  recorder.set_nice(5);
   const auto status = bench.wait(std::chrono::seconds(seconds + 90));
   ASSERT_TRUE(status.has_value()) << bench.output();
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << *status << "\n" << bench.output();
