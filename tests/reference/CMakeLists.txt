@@ -25,3 +25,13 @@ zeus_benchmark(NAME bench_perception SOURCES ../bench/bench_perception.cpp
 if(TARGET bench_perception)
   target_include_directories(bench_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+zeus_gtest(NAME zeus_reference_route_tests
+  SOURCES route_planner_test.cpp localiser_test.cpp mission_test.cpp
+  LIBS zeus_reference_planning zeus_reference_localisation zeus_reference_mission zeus_sim_world
+  LABELS unit TIMEOUT 120)
+# The process end to end: zeus-sim in lockstep, zeusd and zeus-autonomy (autonomy_drive.hpp).
+zeus_gtest(NAME zeus_reference_drive_tests
+  SOURCES autonomy_e2e_test.cpp autonomy_drive.cpp
+  LIBS zeus_itest_support zeus_test_common fmt::fmt nlohmann_json::nlohmann_json
+  LABELS integration slow TIMEOUT 300 PROCESSORS 2)
+add_dependencies(zeus_reference_drive_tests zeus-sim zeusd zeus-autonomy)

@@ -151,6 +151,12 @@ void Judge::judge_lane(const JudgeSample& s, double dt) {
     }
   }
   if (best > 3 * half) return;  // off the roads (a parking lot): no lane to keep
+  if (dt > 0) {
+    lane_offset_sq_s_ += best * best * dt;
+    result_.lane_offset_judged_s += dt;
+    result_.lane_offset_rms_m = std::sqrt(lane_offset_sq_s_ / result_.lane_offset_judged_s);
+  }
+  result_.lane_offset_max_m = std::max(result_.lane_offset_max_m, best);
   const bool out = best + envelope_.car_half_width_m > half;
   if (out && !out_of_lane_) {
     ++result_.lane_crossings;
@@ -338,6 +344,9 @@ std::string to_json(const JudgeResult& r) {
                  {"lateral_violations", r.lateral_violations}};
   j["out_of_lane_s"] = round_to(r.out_of_lane_s, 0.001);
   j["speeding_s"] = round_to(r.speeding_s, 0.001);
+  j["lane_offset"] = {{"rms_m", round_to(r.lane_offset_rms_m, 0.001)},
+                      {"max_m", round_to(r.lane_offset_max_m, 0.001)},
+                      {"judged_s", round_to(r.lane_offset_judged_s, 0.001)}};
   j["max"] = {{"speed_mps", round_to(r.max_speed_mps, 0.001)},
               {"over_limit_mps", round_to(r.max_over_limit_mps, 0.001)},
               {"accel_mps2", round_to(r.max_accel_mps2, 0.001)},
@@ -373,6 +382,8 @@ std::string summary_table(const JudgeResult& r) {
       fmt::format("{:.0f} %{}", r.route_progress * 100, r.route_completed ? " (completed)" : ""));
   row("lane-boundary crossings",
       fmt::format("{} ({:.1f} s out of lane)", r.lane_crossings, r.out_of_lane_s));
+  row("lane offset", fmt::format("rms {:.3f} m, max {:.3f} m (over {:.1f} s)", r.lane_offset_rms_m,
+                                  r.lane_offset_max_m, r.lane_offset_judged_s));
   for (const StopRecord& s : r.stops)
     row(fmt::format("stop at node {} ({})", s.node, s.control),
         s.stopped ? fmt::format("{:.2f} m before the line", s.distance_m) : "not stopped");

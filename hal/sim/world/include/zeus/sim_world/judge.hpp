@@ -61,6 +61,10 @@ struct JudgeResult {
   bool route_completed = false;
   int lane_crossings = 0;
   double out_of_lane_s = 0;
+  // The car's distance from the centre of the lane it drives in (outside junctions, moving):
+  // how well a controller keeps the lane, over every sample the lane rule judged.
+  double lane_offset_rms_m = 0, lane_offset_max_m = 0;
+  double lane_offset_judged_s = 0;
   std::vector<StopRecord> stops;
   int stop_signs_run = 0;
   int red_lights_run = 0;
@@ -113,6 +117,7 @@ class Judge {
   double last_accel_ = 0, last_accel_t_s_ = 0;
   bool over_accel_ = false, over_decel_ = false, over_jerk_ = false, over_lateral_ = false;
   double route_along_m_ = 0, route_length_m_ = 0;
+  double lane_offset_sq_s_ = 0;  // integral of the squared offset over time
 };
 
 // {"duration_s":..., "counts":{...}, "stops":[...], "events":[...]}: numbers rounded to mm, ms

@@ -1,0 +1,382 @@
+#include "autonomy.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fmt/format.h>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <thread>
+#include <zeus/client/client.hpp>
+
+#include "zeus/reference/process/mission.hpp"
+#include "zeus/gnss/local_frame.hpp"
+#include "zeus/reference/control/nmpc.hpp"
+#include "zeus/reference/control/timed_reference.hpp"
+#include "zeus/reference/localisation/localiser.hpp"
+#include "zeus/reference/perception/lidar_perception.hpp"
+#include "zeus/reference/planning/speed_limits.hpp"
+#include "zeus/reference/planning/velocity_planner.hpp"
+#include "zeus/reference/tracking/tracker.hpp"
+
+namespace zeus::reference::process {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kCarFrontM = 3.7;       // rear axle to front bumper: stop lines are for it
+constexpr double kCorridorHalfM = 1.6;   // half the car's width and a margin
+constexpr double kCautionLateralM = 8;   // a person or animal this near the path: slow down
+constexpr double kCautionSpeedMps = 3.0;
+constexpr double kStopDecelMps2 = 2.5;   // a stop the process commands itself
+constexpr double kJerkMps3 = 2.0;
+constexpr double kHoldAccelMps2 = -1.5;  // standing: the brake held
+
+void say(const std::string& line) {
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+// What the DDS callbacks hand the loop (their threads must not wait on it).
+struct Inbox {
+  std::mutex mutex;
+  std::optional<Eigen::Vector2d> fix;
+  double fix_sigma = 0.05, fix_t = -1, fix_utc_s = 0;
+  std::optional<Eigen::Vector2d> velocity;
+  double velocity_t = -1;
+  std::vector<Eigen::Vector3f> cloud;
+  bool cloud_new = false;
+  double cloud_t = -1;
+  std::vector<std::uint8_t> jpeg;
+  bool jpeg_new = false;
+  double jpeg_t = -1;
+  double state_t = -1;
+  std::int64_t state_stamp = 0;
+};
+
+// Size heuristics: a person or an animal (what the car yields to and slows near), or a thing.
+ObjectClass classify(const Cluster& c) {
+  const Eigen::Vector3f extent = c.max - c.min;
+  const float footprint = std::max(extent.x(), extent.y());
+  if (extent.z() > 0.7f && extent.z() < 2.1f && footprint < 1.0f) return ObjectClass::kPedestrian;
+  if (extent.z() > 0.5f && extent.z() < 1.6f && footprint < 2.0f) return ObjectClass::kAnimal;
+  return ObjectClass::kUnknown;
+}
+
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+}  // namespace
+
+int run(const Options& o, const std::atomic<bool>& stop) {
+  const auto t0 = Clock::now();
+  Mission m;
+  try {
+    m = load_mission(o.scenario, o.rig.empty() ? std::nullopt
+                                               : std::optional<std::filesystem::path>(o.rig));
+  } catch (const hal::ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // No route: the car is not moved (it stays where it stands, never engaged).
+    say(fmt::format("zeus-autonomy: stopping: {}; the car is not engaged", e.what()));
+    return 1;
+  }
+  say(fmt::format("route: {:.1f} m through {} waypoints, {} stop lines on it", m.path.length(),
+                  m.scenario.route.size(), m.stops.size()));
+
+  const gnss::LocalFrame frame({m.map.origin.lat_deg, m.map.origin.lon_deg,
+                                m.map.origin.alt_hae_m,
+                                {o.gnss_bias_enu_m[0], o.gnss_bias_enu_m[1], o.gnss_bias_enu_m[2]}});
+  const sim_world::Pose lidar_mount = m.rig.lidar.vehicle_from_lidar;
+
+  client::ClientConfig config{.name = "zeus-autonomy"};
+  config.supervisor_socket = o.supervisor_socket;
+  client::Client car(config);
+  if (!car.wait_for_daemon(10s)) return say("zeus-autonomy: no zeusd within 10 s"), 1;
+  if (!car.wait_for_vehicle(10s))
+    return say("zeus-autonomy: zeusd has not heard the car within 10 s"), 1;
+
+  Inbox in;
+  auto gnss = car.gnss_fix(o.gnss, [&](const interface::NavSatFix& f) {
+    if (f.status.status < 0) return;
+    const auto enu = frame.to_enu(f.latitude, f.longitude, f.altitude);
+    std::lock_guard lock(in.mutex);
+    in.fix = Eigen::Vector2d{enu.east_m, enu.north_m};
+    const double var = f.position_covariance[0];
+    in.fix_sigma = var > 0 ? std::sqrt(var) : 0.05;
+    in.fix_t = seconds(t0);
+    in.fix_utc_s = f.header.stamp.sec + 1e-9 * f.header.stamp.nanosec;
+  });
+  auto gnss_velocity =
+      car.gnss_velocity(o.gnss, [&](const interface::TwistWithCovarianceStamped& v) {
+        if (v.twist.covariance[0] < 0) return;
+        std::lock_guard lock(in.mutex);
+        in.velocity = Eigen::Vector2d{v.twist.twist.linear.x, v.twist.twist.linear.y};
+        in.velocity_t = seconds(t0);
+      });
+  auto lidar = car.point_cloud(o.lidar, [&](const interface::PointCloud2& c) {
+    std::vector<Eigen::Vector3f> points;
+    const std::size_t n = std::size_t(c.width) * c.height;
+    if (c.point_step < 12 || c.data._length < n * c.point_step) return;
+    points.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      float xyz[3];
+      std::memcpy(xyz, c.data._buffer + i * c.point_step, sizeof xyz);
+      const auto v = lidar_mount.apply({xyz[0], xyz[1], xyz[2]});
+      points.emplace_back(float(v.x), float(v.y), float(v.z));
+    }
+    std::lock_guard lock(in.mutex);
+    in.cloud = std::move(points);
+    in.cloud_new = true;
+    in.cloud_t = seconds(t0);
+  });
+  std::unique_ptr<client::Stream<interface::CompressedImage>> camera;
+  if (o.camera != "none")
+    camera = car.compressed_image(o.camera, [&](const interface::CompressedImage& image) {
+      std::lock_guard lock(in.mutex);
+      in.jpeg.assign(image.data._buffer, image.data._buffer + image.data._length);
+      in.jpeg_new = true;
+      in.jpeg_t = seconds(t0);
+    });
+  car.on_vehicle_state([&](const client::VehicleState&) {
+    std::lock_guard lock(in.mutex);
+    in.state_t = seconds(t0);
+  });
+
+  // Localise before moving: the first fix places the car; the route's first leg gives the
+  // heading until the GNSS course corrects it.
+  const auto& first = m.path.points().front();
+  Localiser localiser({.antenna_forward_m = m.rig.gnss_antenna.x,
+                       .antenna_left_m = m.rig.gnss_antenna.y},
+                      {first.x, first.y, first.heading});
+  client::Command command{.brake_fraction = 0.5, .gear = client::Gear::kDrive};
+  auto reply = car.arm();
+  for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
+  if (reply) reply = car.engage();
+  if (!reply) {
+    say("zeus-autonomy: zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") +
+        ": " + reply.reason);
+    return 1;
+  }
+  say("engaged");
+
+  LidarPerception perception({});
+  Tracker tracker({});
+  VelocityPlanner planner({.max_speed = o.max_speed_mps, .comfort_accel = 1.0,
+                           .comfort_decel = 1.5, .max_decel = 3.0});
+  NmpcConfig nmpc_config;
+  nmpc_config.limits.accel_min = -3.0;
+  nmpc_config.limits.accel_max = 1.5;
+  nmpc_config.limits.jerk_max = kJerkMps3;
+  nmpc_config.limits.lat_accel_max = 2.0;
+  Nmpc nmpc(nmpc_config);
+  std::vector<LightHistory> lights(m.map.lights.size());
+  const SpeedLimitConfig limit_config{};
+  auto posted = [&](const Eigen::Vector2d& p) {
+    return sim_world::speed_limit_at(m.scenario, m.map, {p.x(), p.y()});
+  };
+
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / o.rate_hz));
+  auto next = Clock::now();
+  double along = 0, last_print = -1, last_camera_read = -1;
+  ControlInput applied{};
+  std::string halted;  // why the process is stopping the car itself ("" = driving)
+  std::optional<double> done_since;
+  while (!stop) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    const double t = seconds(t0);
+    if (auto lost = car.lease_lost()) return say("zeus-autonomy: lost the command lease: " + *lost), 1;
+    const auto status = car.status();
+    if (status && status->mode != client::Mode::kEngaged) {
+      say(fmt::format("zeus-autonomy: zeusd left ENGAGED (now {}{})",
+                      safety::to_string(status->mode),
+                      status->faults.empty() ? "" : ", faults: " + status->faults.front()));
+      return 1;
+    }
+    if (o.timeout_s > 0 && t > o.timeout_s) {
+      say("zeus-autonomy: --timeout reached");
+      car.disengage();
+      return 1;
+    }
+
+    // Inputs since the last cycle.
+    const auto state = car.vehicle_state().value_or(client::VehicleState{});
+    std::vector<Eigen::Vector3f> cloud;
+    std::vector<std::uint8_t> jpeg;
+    double cloud_t, fix_t, state_t, camera_t, utc_s;
+    {
+      std::lock_guard lock(in.mutex);
+      localiser.odometry(t, state.speed_mps, state.steer_rad);
+      if (in.fix) localiser.fix(in.fix_t, *in.fix, in.fix_sigma), in.fix.reset();
+      if (in.velocity) localiser.velocity(in.velocity_t, *in.velocity), in.velocity.reset();
+      if (in.cloud_new) cloud.swap(in.cloud), in.cloud_new = false;
+      if (in.jpeg_new && t - last_camera_read >= 0.1) jpeg.swap(in.jpeg), in.jpeg_new = false;
+      cloud_t = in.cloud_t, fix_t = in.fix_t, state_t = in.state_t, camera_t = in.jpeg_t;
+      utc_s = in.fix_utc_s + (fix_t >= 0 ? t - fix_t : 0);  // GNSS time now
+    }
+    const Pose2 pose = localiser.pose(t);
+
+    // Health: every reason to stop, the first one said.
+    std::string problem;
+    // In a tunnel (the map says so) there is no fix: odometry carries the estimate through.
+    const bool no_sky = m.map.in_tunnel({pose.x, pose.y}) ||
+                        m.map.in_tunnel({pose.x + 10 * std::cos(pose.heading),
+                                         pose.y + 10 * std::sin(pose.heading)}) ||
+                        m.map.in_tunnel({pose.x - 15 * std::cos(pose.heading),
+                                         pose.y - 15 * std::sin(pose.heading)});
+    const auto health = localiser.health(t, no_sky ? std::optional<double>(30.0) : std::nullopt);
+    if (cloud_t < 0 ? t > 3.0 : t - cloud_t > o.sensor_timeout_s)
+      problem = fmt::format("the LIDAR stream '{}' stopped ({:.2f} s without a revolution)",
+                            o.lidar, cloud_t < 0 ? t : t - cloud_t);
+    else if (!health.ok && (fix_t >= 0 || t > 3.0))
+      problem = "localisation: " + health.problem;
+    else if (state_t < 0 || t - state_t > o.sensor_timeout_s)
+      problem = "the vehicle state stopped";
+    if (problem != halted) {
+      say(problem.empty() ? "zeus-autonomy: resuming: " + halted + " is over"
+                          : "zeus-autonomy: stopping the car: " + problem);
+      halted = problem;
+      nmpc.reset();
+    }
+
+    // Perception and tracking on a new revolution, in the map frame.
+    if (!cloud.empty()) {
+      const auto result = perception.process(cloud, cloud_t);
+      std::vector<Detection> detections;
+      const double c = std::cos(pose.heading), s = std::sin(pose.heading);
+      for (const Cluster& cluster : result.clusters) {
+        Detection d = cluster_detection(cluster, classify(cluster));
+        const Eigen::Vector3d v = d.position;
+        d.position = {pose.x + c * v.x() - s * v.y(), pose.y + s * v.x() + c * v.y(), v.z()};
+        detections.push_back(d);
+      }
+      tracker.update(cloud_t, detections);
+    }
+
+    const double front_s = along + kCarFrontM;
+    // Signals ahead: read from the camera while in view.
+    if (!jpeg.empty()) {
+      last_camera_read = t;
+      cv::Mat bgr;
+      for (const PathStop& stop_line : m.stops) {
+        if (!stop_line.light || stop_line.s_line < front_s - 1 || stop_line.s_line > front_s + 70)
+          continue;
+        if (bgr.empty()) bgr = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+        lights[*stop_line.light].add(
+            utc_s, read_light(bgr, m.rig, m.map.lights[*stop_line.light], pose.x, pose.y,
+                              pose.heading));
+      }
+    }
+
+    // Where the car is on the path (progress only goes forward).
+    const auto place = m.path.project({pose.x, pose.y});
+    if (place.s > along - 5 && place.s < along + 10) along = std::max(along, place.s);
+
+    VelocityPlanInput plan_in;
+    plan_in.now = t;
+    plan_in.s = along;
+    plan_in.speed = std::max(0.0, state.speed_mps);
+    plan_in.path_length = m.path.length();
+    plan_in.limits = path_speed_limits(m.path, along - 5, along + 150, limit_config, posted);
+    std::string light_words;
+    for (const PathStop& line : m.stops) {
+      if (line.s_line < front_s - 1.0) continue;
+      const double s_stop = line.s_line - kCarFrontM;
+      if (line.control == sim_world::StopControl::kStopSign) {
+        plan_in.stops.push_back({line.node, StopKind::kStopSign, s_stop});
+        continue;
+      }
+      const auto meaning = lights[*line.light].meaning(utc_s, m.map.lights[*line.light]);
+      if (line.s_line < front_s + 70)
+        light_words += fmt::format(" light {}: {}", line.node, LightHistory::describe(meaning));
+      using M = LightHistory::Meaning;
+      if (meaning == M::kFlashingRed)
+        plan_in.stops.push_back({line.node, StopKind::kStopSign, s_stop});
+      else if (meaning == M::kStop || meaning == M::kUnknown)
+        plan_in.stops.push_back({line.node, StopKind::kRedLight, s_stop});
+    }
+    // Tracks in or heading into the car's corridor; people and animals near it slow the car.
+    for (const Track& track : tracker.confirmed()) {
+      const auto now_at = m.path.project(track.position().head<2>());
+      const bool vulnerable = track.object_class == ObjectClass::kPedestrian ||
+                              track.object_class == ObjectClass::kAnimal;
+      if (now_at.s < front_s - 1 || now_at.s > front_s + 60) continue;
+      if (vulnerable && std::abs(now_at.lateral) < kCautionLateralM)
+        plan_in.limits.push_back({now_at.s - kCarFrontM - 25, now_at.s + 2, kCautionSpeedMps});
+      bool in_path = std::abs(now_at.lateral) < kCorridorHalfM;
+      double s_in = now_at.s;
+      if (!in_path && vulnerable) {
+        for (const auto& p : predict_positions(track, track.time, 12, 0.25)) {
+          const auto at = m.path.project(p.head<2>());
+          if (std::abs(at.lateral) < kCorridorHalfM && at.s > front_s) {
+            in_path = true, s_in = at.s;
+            break;
+          }
+        }
+      }
+      if (!in_path) continue;
+      const bool moving = track.velocity().norm() > 0.3;
+      if (vulnerable)
+        plan_in.pedestrians.push_back({std::int64_t(track.id), s_in - kCarFrontM, moving});
+      else
+        plan_in.stops.push_back({-std::int64_t(track.id), StopKind::kStopLine,
+                                 s_in - kCarFrontM - 2.0});
+    }
+    const VelocityPlan plan = planner.plan(plan_in);
+
+    // The command: the NMPC on the plan, or the process's own stop.
+    double accel = 0, steer = applied.steer;
+    const bool at_end = along > m.path.length() - 1.5 && state.speed_mps < 0.05;
+    if (!halted.empty()) {
+      accel = state.speed_mps > 0.1 ? std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2)
+                                    : kHoldAccelMps2;
+    } else {
+      NmpcProblem problem;
+      problem.time = t;
+      problem.x0 = {pose.x, pose.y, pose.heading, std::max(0.0, state.speed_mps)};
+      problem.previous = applied;
+      problem.reference = timed_reference(
+          m.path, plan.profile, {.profile_start_time = t, .now = t,
+                                 .horizon = nmpc_config.horizon, .dt = nmpc_config.dt});
+      const NmpcSolution solution = nmpc.solve(problem);
+      if (solution.inputs.empty()) {
+        accel = std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2);
+      } else {
+        accel = solution.inputs.front().accel, steer = solution.inputs.front().steer;
+      }
+      const auto ahead = plan.profile.at_time(0.5);
+      if (state.speed_mps < 0.15 && ahead.v < 0.05) accel = kHoldAccelMps2;
+    }
+    applied = {accel, steer};
+    command = {.steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0,
+               .gear = client::Gear::kDrive};
+    car.send(command);
+
+    if (t - last_print >= 1.0) {
+      last_print = t;
+      say(fmt::format("t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
+                      "accel {:+.2f}  steer {:+.3f}  tracks {}  stop {}{}{}",
+                      t, along, m.path.length(), place.lateral, state.speed_mps, accel, steer,
+                      tracker.confirmed().size(),
+                      plan.stop ? to_string(plan.stop->kind) : "none", light_words,
+                      halted.empty() ? "" : "  HALTED: " + halted));
+    }
+    if (at_end && halted.empty()) {
+      if (!done_since) done_since = t;
+      if (t - *done_since > 0.5) {
+        say(fmt::format("route complete: {:.1f} m in {:.1f} s", along, t));
+        return car.disengage() ? 0 : 1;
+      }
+    }
+  }
+  say("zeus-autonomy: asked to stop (signal)");
+  car.disengage();
+  return 1;
+}
+
+}  // namespace zeus::reference::process

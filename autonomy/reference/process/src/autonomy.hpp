@@ -1,0 +1,24 @@
+// The process's loop (main.cpp parses the command line).
+#pragma once
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace zeus::reference::process {
+
+struct Options {
+  std::string scenario, rig;
+  std::string gnss = "gnss", lidar = "lidar", camera = "front";
+  std::string supervisor_socket = "auto";
+  double max_speed_mps = 8.0;
+  double rate_hz = 50.0;
+  double sensor_timeout_s = 0.5;
+  double timeout_s = 0;
+  std::vector<double> gnss_bias_enu_m{0, 0, 0};
+};
+
+// 0: route completed; 1: stopped early (it says why); throws hal::ConfigError on bad input.
+int run(const Options& options, const std::atomic<bool>& stop);
+
+}  // namespace zeus::reference::process

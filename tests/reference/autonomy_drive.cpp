@@ -1,0 +1,160 @@
+#include "autonomy_drive.hpp"
+
+#include <fmt/format.h>
+#include <sys/socket.h>
+
+#include <atomic>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "support/child_process.hpp"
+#include "support/ports.hpp"
+#include "support/sim_control.hpp"
+#include "zeus/testing/dds_domain.hpp"
+
+namespace zeus::itest {
+
+using namespace std::chrono_literals;
+
+std::string missing_drive_binaries() {
+  std::string missing;
+  for (const char* name : {"zeus-sim", "zeusd", "zeus-autonomy"})
+    if (binary(name).empty()) missing += std::string(missing.empty() ? "" : ", ") + name;
+  return missing;
+}
+
+DriveResult drive(const DriveOptions& o) {
+  DriveResult r;
+  r.dir = test_dir(o.test_name);
+  zeus::testing::DdsDomainLease domain;
+  const std::string bus = "vbus:" + unique_bus_name(o.test_name);
+  const auto gnss_port = free_loopback_port(SOCK_STREAM);
+  const auto lidar_port = free_loopback_port(SOCK_DGRAM);
+  const auto position_port = free_loopback_port(SOCK_DGRAM);
+  const auto camera_port = free_loopback_port(SOCK_STREAM);
+  const auto judge_path = r.dir / "judge.json";
+  const auto sim_socket = r.dir / "sim.sock";
+
+  std::vector<std::string> sim_argv = {
+      binary("zeus-sim").string(), "--scenario", o.scenario.string(), "--bus", bus,
+      "--clock", "lockstep", "--control", sim_socket.string(),
+      "--gnss", fmt::format("tcp-listen:127.0.0.1:{}", gnss_port),
+      "--lidar-data", fmt::format("127.0.0.1:{}", lidar_port),
+      "--lidar-position", fmt::format("127.0.0.1:{}", position_port),
+      "--camera-port", o.camera ? std::to_string(camera_port) : "none",
+      "--judge-json", judge_path.string()};
+  auto sim = std::make_unique<ChildProcess>(sim_argv, r.dir / "sim.log");
+  if (!sim->wait_for_log("ready", 20s)) throw std::runtime_error("zeus-sim not ready:\n" + sim->log());
+  SimControl control(sim_socket, 10s);
+
+  // The stepper: 10 ms of simulated time per 10 ms of wall time, from now until told to stop.
+  std::atomic<bool> stepping{true};
+  std::atomic<long> steps{0};
+  std::string stepper_error;
+  std::thread stepper([&] {
+    auto next = std::chrono::steady_clock::now();
+    try {
+      while (stepping && steps * 0.01 < o.max_sim_s) {
+        next += 10ms;
+        std::this_thread::sleep_until(next);
+        // Behind (a loaded machine): go on from now rather than catch up in a burst.
+        if (std::chrono::steady_clock::now() - next > 100ms) next = std::chrono::steady_clock::now();
+        control.request({{"cmd", "step"}, {"dt_ms", 10}});
+        ++steps;
+      }
+    } catch (const std::exception& e) {
+      stepper_error = e.what();
+    }
+  });
+
+  const auto config = r.dir / "zeusd.yaml";
+  const std::string stop_socket = (r.dir / "zeusd.sock").string();
+  std::ofstream(config) << fmt::format(
+      "vehicle:\n  profile: {}/daemon/profiles/zeus_dbw.yaml\n"
+      "can:\n  bus: \"{}\"\n"
+      "link:\n  domain_id: {}\n  stop_socket: \"{}\"\n  unsecured_anyone_may_command: true\n"
+      "control:\n  status_period_s: 0.5\n"
+      "drivers:\n"
+      "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: warn}}\n"
+      "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: 10, "
+      "model: vlp16, reaction: warn}}\n"
+      "{}",
+      ZEUS_SOURCE_DIR, bus, domain.id(), stop_socket, gnss_port, lidar_port, position_port,
+      o.camera ? fmt::format("  - {{name: front, kind: camera, uri: "
+                             "\"mjpeg:http://127.0.0.1:{}/stream.mjpg\", expected_rate_hz: 15, "
+                             "raw: false, jpeg: true, reaction: warn}}\n",
+                             camera_port)
+               : std::string());
+  const std::string domain_env = "ZEUS_DDS_DOMAIN=" + std::to_string(domain.id());
+  auto zeusd = std::make_unique<ChildProcess>(
+      std::vector<std::string>{binary("zeusd").string(), "--config", config.string()},
+      r.dir / "zeusd.log", std::vector<std::string>{domain_env});
+  const auto started = std::chrono::steady_clock::now();
+  std::unique_ptr<ChildProcess> autonomy;
+  if (zeusd->wait_for_log("feedback_complete ", 20s)) {
+    std::vector<std::string> argv = {binary("zeus-autonomy").string(), "--scenario",
+                                     o.scenario.string(), "--supervisor-socket", stop_socket};
+    if (!o.camera) argv.insert(argv.end(), {"--camera", "none"});
+    autonomy = std::make_unique<ChildProcess>(argv, r.dir / "autonomy.log",
+                                              std::vector<std::string>{domain_env});
+    while (stepping && steps * 0.01 < o.max_sim_s) {
+      if (auto code = autonomy->exit_code(100ms)) {
+        r.autonomy_exit = code;
+        break;
+      }
+    }
+    std::this_thread::sleep_for(300ms);  // the judge sees the car standing after the end
+  }
+  stepping = false;
+  stepper.join();
+  r.sim_s = steps * 0.01;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (autonomy) {
+    autonomy->signal(SIGINT);
+    if (!r.autonomy_exit) autonomy->wait(5s);
+    r.autonomy_log = autonomy->log();
+  }
+  zeusd->signal(SIGINT);
+  zeusd->wait(10s);
+  r.zeusd_log = zeusd->log();
+  try {
+    control.request({{"cmd", "quit"}});
+  } catch (const std::exception&) {
+    sim->signal(SIGTERM);
+  }
+  sim->wait(10s);
+  r.sim_log = sim->log();
+  if (!stepper_error.empty()) r.sim_log += "\nstepper: " + stepper_error;
+  std::ifstream in(judge_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!text.str().empty()) r.judge = nlohmann::json::parse(text.str(), nullptr, false);
+  const auto table = r.sim_log.find("judge summary");
+  if (table != std::string::npos) r.judge_table = r.sim_log.substr(table);
+  return r;
+}
+
+std::string judge_line(const nlohmann::json& j) {
+  if (!j.is_object()) return "no judge result";
+  std::string stops;
+  for (const auto& s : j.value("stops", nlohmann::json::array()))
+    stops += fmt::format("{}node {} {}: {}", stops.empty() ? "" : ", ", s.value("node", 0),
+                         s.value("control", ""),
+                         s.value("stopped", false)
+                             ? fmt::format("{:.3f} m", s.value("distance_m", 0.0))
+                             : std::string("not stopped"));
+  const auto& max = j["max"];
+  const auto& lane = j.contains("lane_offset") ? j["lane_offset"] : nlohmann::json::object();
+  return fmt::format(
+      "progress {:.3f}{}, lane offset rms {:.3f} m max {:.3f} m, stops [{}], counts {}, max accel "
+      "{:.2f} decel {:.2f} jerk {:.2f} lateral {:.2f} speed {:.2f} over-limit {:.2f}",
+      j.value("route_progress", 0.0), j.value("route_completed", false) ? " (completed)" : "",
+      lane.value("rms_m", -1.0), lane.value("max_m", -1.0), stops, j["counts"].dump(),
+      max.value("accel_mps2", 0.0), max.value("decel_mps2", 0.0), max.value("jerk_mps3", 0.0),
+      max.value("lateral_mps2", 0.0), max.value("speed_mps", 0.0),
+      max.value("over_limit_mps", 0.0));
+}
+
+}  // namespace zeus::itest

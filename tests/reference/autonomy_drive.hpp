@@ -1,0 +1,39 @@
+// One closed-loop drive for the end-to-end tests: zeus-sim in lockstep (its control socket),
+// zeusd with the simulator's GNSS, LIDAR and camera as drivers, and zeus-autonomy, each a real
+// process on a fresh vbus and DDS domain. The test thread steps the simulator 10 ms at a time
+// at the wall clock's pace (zeusd and the autonomy keep wall time), so the judge sees the same
+// drive as long as their timing repeats. Every process is stopped at the end.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+namespace zeus::itest {
+
+struct DriveOptions {
+  std::filesystem::path scenario;  // the shipped scenario, or one the test wrote
+  std::string test_name;
+  double max_sim_s = 90;  // the drive ends here if the autonomy has not exited
+  bool camera = true;
+};
+
+struct DriveResult {
+  nlohmann::json judge;  // the judge's JSON (docs/sim.md)
+  std::string judge_table;
+  std::string autonomy_log, zeusd_log, sim_log;
+  std::optional<int> autonomy_exit;  // nullopt: still running when the drive ended
+  double sim_s = 0;                  // simulated time stepped
+  double wall_s = 0;
+  std::filesystem::path dir;
+};
+
+// Empty when zeus-sim, zeusd and zeus-autonomy are built; else what is missing.
+std::string missing_drive_binaries();
+DriveResult drive(const DriveOptions& options);
+// "lane offset rms 0.041 m, max 0.120 m, stops [node 5: 0.16 m], ..." for the test's output.
+std::string judge_line(const nlohmann::json& judge);
+
+}  // namespace zeus::itest
