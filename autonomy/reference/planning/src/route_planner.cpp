@@ -35,6 +35,50 @@ std::vector<Eigen::Vector2d> resample(const std::vector<sim_world::Vec2>& line, 
   return out;
 }
 
+// The points strictly between a (heading da) and b (heading db): for a turn, straight to the
+// arc tangent to both headings' lines, the arc, straight on to b; for a sideways move along
+// one heading (a lane change), a quintic S whose slope and curvature are zero at both ends.
+std::vector<Eigen::Vector2d> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& da,
+                                     const Eigen::Vector2d& b, const Eigen::Vector2d& db) {
+  std::vector<Eigen::Vector2d> out;
+  const double turn = angle_between(da, db);
+  const Eigen::Vector2d d = b - a;
+  if (std::abs(turn) < 0.3) {
+    const double along = d.dot(da);
+    const Eigen::Vector2d left{-da.y(), da.x()};
+    const double aside = d.dot(left);
+    if (along < 1e-6 || std::abs(aside) < 0.3) return out;
+    const int steps = std::max(2, static_cast<int>(along / 0.5));
+    for (int k = 1; k < steps; ++k) {
+      const double u = double(k) / steps;
+      const double blend = u * u * u * (10 - 15 * u + 6 * u * u);
+      out.push_back(a + da * (along * u) + left * (aside * blend));
+    }
+    return out;
+  }
+  // Corner: where the two headings' lines meet.
+  const double denom = da.x() * db.y() - da.y() * db.x();
+  const double t = (d.x() * db.y() - d.y() * db.x()) / denom;
+  const Eigen::Vector2d corner = a + da * t;
+  const double tangent = std::min((corner - a).norm(), (b - corner).norm());
+  const Eigen::Vector2d ta = corner - da * tangent, tb = corner + db * tangent;
+  const double radius = tangent / std::tan(std::abs(turn) / 2);
+  const Eigen::Vector2d normal = turn > 0 ? Eigen::Vector2d{-da.y(), da.x()}
+                                          : Eigen::Vector2d{da.y(), -da.x()};
+  const Eigen::Vector2d centre = ta + normal * radius;
+  if ((ta - a).norm() > 0.5) out.push_back(ta);
+  const int steps = std::max(2, static_cast<int>(radius * std::abs(turn) / 0.5));
+  const Eigen::Vector2d r0 = ta - centre;
+  for (int k = 1; k < steps; ++k) {
+    const double phi = turn * k / steps;
+    out.push_back(centre + Eigen::Vector2d{r0.x() * std::cos(phi) - r0.y() * std::sin(phi),
+                                           r0.x() * std::sin(phi) + r0.y() * std::cos(phi)});
+  }
+  out.push_back(tb);
+  if ((b - tb).norm() < 0.5) out.pop_back();
+  return out;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> Route::points() const {
@@ -74,7 +118,7 @@ void RoutePlanner::add_lane(const sim_world::Lane& lane) {
       Eigen::Vector2d d = (points[b] - points[a]).normalized();
       if (oncoming) d = -d;
       list.push_back(static_cast<int>(nodes_.size()));
-      nodes_.push_back({points[i], d, lane.road_id, oncoming});
+      nodes_.push_back({points[i], d, lane.road_id, oncoming, static_cast<int>(lanes_.size())});
       edges_.emplace_back();
     }
     const double factor = oncoming ? config_.oncoming_factor : 1.0;
@@ -102,10 +146,13 @@ void RoutePlanner::link_lane_changes(const std::vector<std::vector<int>>& lanes_
                 const Eigen::Vector2d d = nb.p - na.p;
                 const double ahead = d.dot(na.direction);
                 const double aside = std::abs(na.direction.x() * d.y() - na.direction.y() * d.x());
-                if (std::abs(ahead - config_.lane_change_length_m) > config_.spacing_m / 2 + 1e-9)
+                // Between half and all of the comfortable length; shorter costs more.
+                if (ahead < config_.lane_change_length_m / 2 - 1e-9 ||
+                    ahead > config_.lane_change_length_m + 1e-9)
                   continue;
                 if (aside < 1.5 || aside > 5.0) continue;
-                edges_[a].push_back({b, d.norm() + config_.lane_change_penalty_m});
+                edges_[a].push_back({b, d.norm() + config_.lane_change_penalty_m +
+                                            2.0 * (config_.lane_change_length_m - ahead)});
               }
             }
           }
@@ -154,7 +201,12 @@ void RoutePlanner::link_junctions(const sim_world::Map& map) {
           const double tangent = kMinTurnRadiusM * std::tan(std::abs(turn) / 2);
           if ((na.p - j).norm() < tangent || (nb.p - j).norm() < tangent) continue;
         }
-        edges_[a].push_back({b, chord.norm() + config_.turn_penalty_m_per_rad * std::abs(turn)});
+        // Priced as driving the lanes through the corner (so cutting it earns nothing), plus
+        // the turn: of the chords that fit, the tightest is the cheapest.
+        const double through = std::abs((j - na.p).dot(na.direction)) +
+                               std::abs((nb.p - j).dot(nb.direction));
+        edges_[a].push_back({b, std::max(through, chord.norm()) + 0.1 * chord.norm() +
+                                    config_.turn_penalty_m_per_rad * std::abs(turn)});
       }
     }
   }
@@ -249,7 +301,12 @@ std::optional<Route> RoutePlanner::plan(const std::vector<Eigen::Vector2d>& wayp
                                  "({:.2f}, {:.2f})",
                                  w - 1, w, waypoints[w].x(), waypoints[w].y()));
     for (std::size_t k = 1; k < leg->size(); ++k) {
+      const Node& from = nodes_[(*leg)[k - 1]];
       const Node& n = nodes_[(*leg)[k]];
+      if (from.lane != n.lane) {
+        for (const Eigen::Vector2d& p : connect(from.p, from.direction, n.p, n.direction))
+          route.vertices.push_back({p, n.road_id, n.oncoming});
+      }
       route.vertices.push_back({n.p, n.road_id, n.oncoming});
     }
     route.cost += cost;

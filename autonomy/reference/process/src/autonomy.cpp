@@ -27,7 +27,8 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kCarFrontM = 3.7;       // rear axle to front bumper: stop lines are for it
-constexpr double kCorridorHalfM = 1.6;   // half the car's width and a margin
+constexpr double kCorridorHalfM = 1.6;   // half the car's width and a margin, for people
+constexpr double kThingCorridorHalfM = 1.3;  // for things (poles stand at the road edge)
 constexpr double kCautionLateralM = 8;   // a person or animal this near the path: slow down
 constexpr double kCautionSpeedMps = 3.0;
 constexpr double kStopDecelMps2 = 2.5;   // a stop the process commands itself
@@ -163,7 +164,11 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   }
   say("engaged");
 
-  LidarPerception perception({});
+  // The cloud is moved into the vehicle frame (ground at z = 0): keep what a car can hit.
+  PerceptionConfig perception_config;
+  perception_config.crop = {.x_min = -10, .x_max = 40, .y_min = -15, .y_max = 15,
+                            .z_min = -1.0, .z_max = 2.5};
+  LidarPerception perception(perception_config);
   Tracker tracker({});
   VelocityPlanner planner({.max_speed = o.max_speed_mps, .comfort_accel = 1.0,
                            .comfort_decel = 1.5, .max_decel = 3.0});
@@ -208,7 +213,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     const auto state = car.vehicle_state().value_or(client::VehicleState{});
     std::vector<Eigen::Vector3f> cloud;
     std::vector<std::uint8_t> jpeg;
-    double cloud_t, fix_t, state_t, camera_t, utc_s;
+    double cloud_t, fix_t, state_t, utc_s;
     {
       std::lock_guard lock(in.mutex);
       localiser.odometry(t, state.speed_mps, state.steer_rad);
@@ -216,7 +221,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       if (in.velocity) localiser.velocity(in.velocity_t, *in.velocity), in.velocity.reset();
       if (in.cloud_new) cloud.swap(in.cloud), in.cloud_new = false;
       if (in.jpeg_new && t - last_camera_read >= 0.1) jpeg.swap(in.jpeg), in.jpeg_new = false;
-      cloud_t = in.cloud_t, fix_t = in.fix_t, state_t = in.state_t, camera_t = in.jpeg_t;
+      cloud_t = in.cloud_t, fix_t = in.fix_t, state_t = in.state_t;
       utc_s = in.fix_utc_s + (fix_t >= 0 ? t - fix_t : 0);  // GNSS time now
     }
     const Pose2 pose = localiser.pose(t);
@@ -308,7 +313,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       if (now_at.s < front_s - 1 || now_at.s > front_s + 60) continue;
       if (vulnerable && std::abs(now_at.lateral) < kCautionLateralM)
         plan_in.limits.push_back({now_at.s - kCarFrontM - 25, now_at.s + 2, kCautionSpeedMps});
-      bool in_path = std::abs(now_at.lateral) < kCorridorHalfM;
+      bool in_path =
+          std::abs(now_at.lateral) < (vulnerable ? kCorridorHalfM : kThingCorridorHalfM);
       double s_in = now_at.s;
       if (!in_path && vulnerable) {
         for (const auto& p : predict_positions(track, track.time, 12, 0.25)) {
@@ -336,14 +342,14 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       accel = state.speed_mps > 0.1 ? std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2)
                                     : kHoldAccelMps2;
     } else {
-      NmpcProblem problem;
-      problem.time = t;
-      problem.x0 = {pose.x, pose.y, pose.heading, std::max(0.0, state.speed_mps)};
-      problem.previous = applied;
-      problem.reference = timed_reference(
+      NmpcProblem mpc;
+      mpc.time = t;
+      mpc.x0 = {pose.x, pose.y, pose.heading, std::max(0.0, state.speed_mps)};
+      mpc.previous = applied;
+      mpc.reference = timed_reference(
           m.path, plan.profile, {.profile_start_time = t, .now = t,
                                  .horizon = nmpc_config.horizon, .dt = nmpc_config.dt});
-      const NmpcSolution solution = nmpc.solve(problem);
+      const NmpcSolution solution = nmpc.solve(mpc);
       if (solution.inputs.empty()) {
         accel = std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2);
       } else {

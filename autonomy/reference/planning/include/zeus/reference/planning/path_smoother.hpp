@@ -17,8 +17,8 @@ namespace zeus::reference {
 
 struct PathSmootherConfig {
   double spacing_m = 1.0;
-  double w_curvature = 500.0;
-  double w_curvature_rate = 20000.0;
+  double w_curvature = 2.0;
+  double w_curvature_rate = 40.0;
   double w_deviation = 1.0;
   double w_obstacle = 50.0;
   double obstacle_clearance_m = 2.0;

@@ -4,8 +4,9 @@
 // against it (driving in the oncoming lane to pass an obstacle). Edges: along a lane (length),
 // lane changes to a neighbouring lane of the same road (length + penalty), and through
 // junctions from a lane before it to one after it (length + a cost per radian turned). The
-// result is the polyline of the vertices visited: the smoother (path_smoother.hpp) turns it
-// into a path the car can follow.
+// result is the polyline of the vertices visited, with each turn drawn as the circular arc
+// tangent to both lanes and each lane change as a quintic S (no curvature step at its ends);
+// the smoother (path_smoother.hpp) then makes the curvature continuous.
 #pragma once
 
 #include <Eigen/Core>
@@ -64,6 +65,7 @@ class RoutePlanner {
     Eigen::Vector2d direction;  // of travel
     std::int64_t road_id;
     bool oncoming;
+    int lane;
   };
   struct Edge {
     int to;
