@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "support/bench.hpp"
 #include "support/child_process.hpp"
 #include "support/ports.hpp"
 #include "support/sim_control.hpp"
@@ -45,6 +46,10 @@ DriveResult drive(const DriveOptions& o) {
       "--lidar-position", fmt::format("127.0.0.1:{}", position_port),
       "--camera-port", o.camera ? std::to_string(camera_port) : "none",
       "--judge-json", judge_path.string()};
+  // As the integration bench does: the simulated car and zeusd ahead of whatever else loads
+  // the machine (SCHED_FIFO where permitted, else nice -10), so a stall is not a fault.
+  const auto prefix = priority_prefix();
+  sim_argv.insert(sim_argv.begin(), prefix.begin(), prefix.end());
   auto sim = std::make_unique<ChildProcess>(sim_argv, r.dir / "sim.log");
   if (!sim->wait_for_log("ready", 20s)) throw std::runtime_error("zeus-sim not ready:\n" + sim->log());
   SimControl control(sim_socket, 10s);
@@ -54,9 +59,10 @@ DriveResult drive(const DriveOptions& o) {
   std::atomic<long> steps{0};
   std::string stepper_error;
   std::thread stepper([&] {
+    RealtimeThreadScope realtime;
     auto next = std::chrono::steady_clock::now();
     try {
-      while (stepping && steps * 0.01 < o.max_sim_s) {
+      while (stepping && double(steps.load()) * 0.01 < o.max_sim_s) {
         next += 10ms;
         std::this_thread::sleep_until(next);
         // Behind (a loaded machine): go on from now rather than catch up in a burst.
@@ -75,21 +81,23 @@ DriveResult drive(const DriveOptions& o) {
       "vehicle:\n  profile: {}/daemon/profiles/zeus_dbw.yaml\n"
       "can:\n  bus: \"{}\"\n"
       "link:\n  domain_id: {}\n  stop_socket: \"{}\"\n  unsecured_anyone_may_command: true\n"
-      "control:\n  status_period_s: 0.5\n"
+      "control:\n  status_period_s: 0.5\n  realtime_priority: {}\n"
       "drivers:\n"
       "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: warn}}\n"
       "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: 10, "
       "model: vlp16, reaction: warn}}\n"
       "{}",
-      ZEUS_SOURCE_DIR, bus, domain.id(), stop_socket, gnss_port, lidar_port, position_port,
+      ZEUS_SOURCE_DIR, bus, domain.id(), stop_socket,
+      realtime_permitted() ? kZeusdRealtimePriority : 0, gnss_port, lidar_port, position_port,
       o.camera ? fmt::format("  - {{name: front, kind: camera, uri: "
                              "\"mjpeg:http://127.0.0.1:{}/stream.mjpg\", expected_rate_hz: 15, "
                              "raw: false, jpeg: true, reaction: warn}}\n",
                              camera_port)
                : std::string());
   const std::string domain_env = "ZEUS_DDS_DOMAIN=" + std::to_string(domain.id());
-  auto zeusd = std::make_unique<ChildProcess>(
-      std::vector<std::string>{binary("zeusd").string(), "--config", config.string()},
+  std::vector<std::string> zeusd_argv{binary("zeusd").string(), "--config", config.string()};
+  if (!realtime_permitted()) zeusd_argv.insert(zeusd_argv.begin(), {"/usr/bin/nice", "-n", "-10"});
+  auto zeusd = std::make_unique<ChildProcess>(zeusd_argv,
       r.dir / "zeusd.log", std::vector<std::string>{domain_env});
   const auto started = std::chrono::steady_clock::now();
   std::unique_ptr<ChildProcess> autonomy;
@@ -97,9 +105,10 @@ DriveResult drive(const DriveOptions& o) {
     std::vector<std::string> argv = {binary("zeus-autonomy").string(), "--scenario",
                                      o.scenario.string(), "--supervisor-socket", stop_socket};
     if (!o.camera) argv.insert(argv.end(), {"--camera", "none"});
+    argv.insert(argv.begin(), prefix.begin(), prefix.end());
     autonomy = std::make_unique<ChildProcess>(argv, r.dir / "autonomy.log",
                                               std::vector<std::string>{domain_env});
-    while (stepping && steps * 0.01 < o.max_sim_s) {
+    while (stepping && double(steps.load()) * 0.01 < o.max_sim_s) {
       if (auto code = autonomy->exit_code(100ms)) {
         r.autonomy_exit = code;
         break;
@@ -109,7 +118,7 @@ DriveResult drive(const DriveOptions& o) {
   }
   stepping = false;
   stepper.join();
-  r.sim_s = steps * 0.01;
+  r.sim_s = double(steps.load()) * 0.01;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (autonomy) {
     autonomy->signal(SIGINT);

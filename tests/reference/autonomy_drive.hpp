@@ -17,7 +17,8 @@ struct DriveOptions {
   std::filesystem::path scenario;  // the shipped scenario, or one the test wrote
   std::string test_name;
   double max_sim_s = 90;  // the drive ends here if the autonomy has not exited
-  bool camera = true;
+  // The camera only where a signal must be read: rendering it is most of the simulator's work.
+  bool camera = false;
 };
 
 struct DriveResult {

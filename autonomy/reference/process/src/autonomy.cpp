@@ -337,6 +337,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
 
     // The command: the NMPC on the plan, or the process's own stop.
     double accel = 0, steer = applied.steer;
+    std::string mpc_words;
     const bool at_end = along > m.path.length() - 1.5 && state.speed_mps < 0.05;
     if (!halted.empty()) {
       accel = state.speed_mps > 0.1 ? std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2)
@@ -345,12 +346,21 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       NmpcProblem mpc;
       mpc.time = t;
       mpc.x0 = {pose.x, pose.y, pose.heading, std::max(0.0, state.speed_mps)};
+      // Standing, a held brake is no acceleration the model knows (it would roll backwards):
+      // the controller starts from zero there, or the jerk bound and v >= 0 cannot both hold.
       mpc.previous = applied;
+      if (state.speed_mps < 0.15) mpc.previous.accel = std::max(0.0, applied.accel);
       mpc.reference = timed_reference(
           m.path, plan.profile, {.profile_start_time = t, .now = t,
                                  .horizon = nmpc_config.horizon, .dt = nmpc_config.dt});
       const NmpcSolution solution = nmpc.solve(mpc);
-      if (solution.inputs.empty()) {
+      mpc_words = fmt::format("mpc {} ({} SQP, a0 {:+.2f}, ref v1 {:.2f})", to_string(solution.status),
+                              solution.sqp_iterations,
+                              solution.inputs.empty() ? 0.0 : solution.inputs.front().accel,
+                              mpc.reference.empty() ? 0.0 : mpc.reference.front().speed);
+      if (solution.inputs.empty() || solution.status == NmpcStatus::kQpFailed ||
+          solution.status == NmpcStatus::kBadInput) {
+        nmpc.reset();
         accel = std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2);
       } else {
         accel = solution.inputs.front().accel, steer = solution.inputs.front().steer;
@@ -358,6 +368,11 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const auto ahead = plan.profile.at_time(0.5);
       if (state.speed_mps < 0.15 && ahead.v < 0.05) accel = kHoldAccelMps2;
     }
+    // The NMPC bounds the change per 0.1 s step; the loop runs faster, so per cycle too.
+    const double cycle = 1.0 / o.rate_hz;
+    accel = std::clamp(accel, applied.accel - kJerkMps3 * cycle, applied.accel + kJerkMps3 * cycle);
+    steer = std::clamp(steer, applied.steer - nmpc_config.limits.steer_rate_max * cycle,
+                       applied.steer + nmpc_config.limits.steer_rate_max * cycle);
     applied = {accel, steer};
     command = {.steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0,
                .gear = client::Gear::kDrive};
@@ -366,10 +381,10 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     if (t - last_print >= 1.0) {
       last_print = t;
       say(fmt::format("t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
-                      "accel {:+.2f}  steer {:+.3f}  tracks {}  stop {}{}{}",
+                      "accel {:+.2f}  steer {:+.3f}  tracks {}  stop {}{}  {}{}",
                       t, along, m.path.length(), place.lateral, state.speed_mps, accel, steer,
                       tracker.confirmed().size(),
-                      plan.stop ? to_string(plan.stop->kind) : "none", light_words,
+                      plan.stop ? to_string(plan.stop->kind) : "none", light_words, mpc_words,
                       halted.empty() ? "" : "  HALTED: " + halted));
     }
     if (at_end && halted.empty()) {
