@@ -38,20 +38,32 @@ DriveResult drive(const DriveOptions& o) {
   const auto judge_path = r.dir / "judge.json";
   const auto sim_socket = r.dir / "sim.sock";
 
-  std::vector<std::string> sim_argv = {
-      binary("zeus-sim").string(), "--scenario", o.scenario.string(), "--bus", bus,
-      "--clock", "lockstep", "--control", sim_socket.string(),
-      "--gnss", fmt::format("tcp-listen:127.0.0.1:{}", gnss_port),
-      "--lidar-data", fmt::format("127.0.0.1:{}", lidar_port),
-      "--lidar-position", fmt::format("127.0.0.1:{}", position_port),
-      "--camera-port", o.camera ? std::to_string(camera_port) : "none",
-      "--judge-json", judge_path.string()};
+  std::vector<std::string> sim_argv = {binary("zeus-sim").string(),
+                                       "--scenario",
+                                       o.scenario.string(),
+                                       "--bus",
+                                       bus,
+                                       "--clock",
+                                       "lockstep",
+                                       "--control",
+                                       sim_socket.string(),
+                                       "--gnss",
+                                       fmt::format("tcp-listen:127.0.0.1:{}", gnss_port),
+                                       "--lidar-data",
+                                       fmt::format("127.0.0.1:{}", lidar_port),
+                                       "--lidar-position",
+                                       fmt::format("127.0.0.1:{}", position_port),
+                                       "--camera-port",
+                                       o.camera ? std::to_string(camera_port) : "none",
+                                       "--judge-json",
+                                       judge_path.string()};
   // As the integration bench does: the simulated car and zeusd ahead of whatever else loads
   // the machine (SCHED_FIFO where permitted, else nice -10), so a stall is not a fault.
   const auto prefix = priority_prefix();
   sim_argv.insert(sim_argv.begin(), prefix.begin(), prefix.end());
   auto sim = std::make_unique<ChildProcess>(sim_argv, r.dir / "sim.log");
-  if (!sim->wait_for_log("ready", 20s)) throw std::runtime_error("zeus-sim not ready:\n" + sim->log());
+  if (!sim->wait_for_log("ready", 20s))
+    throw std::runtime_error("zeus-sim not ready:\n" + sim->log());
   SimControl control(sim_socket, 10s);
 
   // The stepper: 10 ms of simulated time per 10 ms of wall time, from now until told to stop.
@@ -66,7 +78,8 @@ DriveResult drive(const DriveOptions& o) {
         next += 10ms;
         std::this_thread::sleep_until(next);
         // Behind (a loaded machine): go on from now rather than catch up in a burst.
-        if (std::chrono::steady_clock::now() - next > 100ms) next = std::chrono::steady_clock::now();
+        if (std::chrono::steady_clock::now() - next > 100ms)
+          next = std::chrono::steady_clock::now();
         control.request({{"cmd", "step"}, {"dt_ms", 10}});
         ++steps;
       }
@@ -83,8 +96,10 @@ DriveResult drive(const DriveOptions& o) {
       "link:\n  domain_id: {}\n  stop_socket: \"{}\"\n  unsecured_anyone_may_command: true\n"
       "control:\n  status_period_s: 0.5\n  realtime_priority: {}\n"
       "drivers:\n"
-      "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: warn}}\n"
-      "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: 10, "
+      "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: "
+      "warn}}\n"
+      "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: "
+      "10, "
       "model: vlp16, reaction: warn}}\n"
       "{}",
       ZEUS_SOURCE_DIR, bus, domain.id(), stop_socket,
@@ -97,8 +112,8 @@ DriveResult drive(const DriveOptions& o) {
   const std::string domain_env = "ZEUS_DDS_DOMAIN=" + std::to_string(domain.id());
   std::vector<std::string> zeusd_argv{binary("zeusd").string(), "--config", config.string()};
   if (!realtime_permitted()) zeusd_argv.insert(zeusd_argv.begin(), {"/usr/bin/nice", "-n", "-10"});
-  auto zeusd = std::make_unique<ChildProcess>(zeusd_argv,
-      r.dir / "zeusd.log", std::vector<std::string>{domain_env});
+  auto zeusd = std::make_unique<ChildProcess>(zeusd_argv, r.dir / "zeusd.log",
+                                              std::vector<std::string>{domain_env});
   const auto started = std::chrono::steady_clock::now();
   std::unique_ptr<ChildProcess> autonomy;
   if (zeusd->wait_for_log("feedback_complete ", 20s)) {
@@ -149,11 +164,10 @@ std::string judge_line(const nlohmann::json& j) {
   if (!j.is_object()) return "no judge result";
   std::string stops;
   for (const auto& s : j.value("stops", nlohmann::json::array()))
-    stops += fmt::format("{}node {} {}: {}", stops.empty() ? "" : ", ", s.value("node", 0),
-                         s.value("control", ""),
-                         s.value("stopped", false)
-                             ? fmt::format("{:.3f} m", s.value("distance_m", 0.0))
-                             : std::string("not stopped"));
+    stops += fmt::format(
+        "{}node {} {}: {}", stops.empty() ? "" : ", ", s.value("node", 0), s.value("control", ""),
+        s.value("stopped", false) ? fmt::format("{:.3f} m", s.value("distance_m", 0.0))
+                                  : std::string("not stopped"));
   const auto& max = j["max"];
   const auto& lane = j.contains("lane_offset") ? j["lane_offset"] : nlohmann::json::object();
   return fmt::format(

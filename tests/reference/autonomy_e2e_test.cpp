@@ -2,6 +2,7 @@
 // (autonomy_drive.hpp), judged by the simulator's judge. Each test prints the judge's numbers.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <iostream>
 
@@ -12,11 +13,12 @@ namespace {
 
 const std::filesystem::path kScenarios =
     std::filesystem::path(ZEUS_SOURCE_DIR) / "hal/sim/world/data/scenarios";
-const std::filesystem::path kOwn = std::filesystem::path(ZEUS_SOURCE_DIR) / "tests/reference/scenarios";
+const std::filesystem::path kOwn =
+    std::filesystem::path(ZEUS_SOURCE_DIR) / "tests/reference/scenarios";
 
 DriveResult drive_and_report(const std::filesystem::path& scenario, const std::string& name,
-                             double max_sim_s) {
-  DriveResult r = drive({scenario, name, max_sim_s});
+                             double max_sim_s, bool camera = false) {
+  DriveResult r = drive({scenario, name, max_sim_s, camera});
   std::cout << name << ": " << judge_line(r.judge) << "\n  simulated " << r.sim_s << " s in "
             << r.wall_s << " s wall, autonomy exit "
             << (r.autonomy_exit ? std::to_string(*r.autonomy_exit) : "none") << "\n";
@@ -34,9 +36,9 @@ int count(const DriveResult& r, const char* key) {
 }
 
 void expect_in_envelope(const DriveResult& r) {
-  for (const char* key : {"accel_violations", "decel_violations", "jerk_violations",
-                          "lateral_violations", "collisions", "stop_signs_run", "red_lights_run",
-                          "pedestrians_not_yielded"})
+  for (const char* key :
+       {"accel_violations", "decel_violations", "jerk_violations", "lateral_violations",
+        "collisions", "stop_signs_run", "red_lights_run", "pedestrians_not_yielded"})
     EXPECT_EQ(count(r, key), 0) << key;
   for (const auto& stop : r.judge["stops"]) {
     EXPECT_TRUE(stop.value("stopped", false)) << stop.dump();
@@ -45,9 +47,14 @@ void expect_in_envelope(const DriveResult& r) {
   }
 }
 
+#define SKIP_UNLESS_BUILT()                                              \
+  do {                                                                   \
+    if (const auto missing = missing_drive_binaries(); !missing.empty()) \
+      GTEST_SKIP() << "not built yet: " << missing;                      \
+  } while (false)
+
 TEST(ZeusAutonomyDrive, ARouteThroughFiveWaypointsKeepsItsLaneAndStopsAtTheLine) {
-  if (const auto missing = missing_drive_binaries(); !missing.empty())
-    GTEST_SKIP() << "not built yet: " << missing;
+  SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kOwn / "five_waypoints.yaml", "autonomy-five-waypoints", 80);
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
@@ -57,6 +64,135 @@ TEST(ZeusAutonomyDrive, ARouteThroughFiveWaypointsKeepsItsLaneAndStopsAtTheLine)
   EXPECT_EQ(count(r, "lane_crossings"), 0);
   ASSERT_EQ(r.judge["stops"].size(), 1u) << logs(r);  // the all-way stop at node 5
   expect_in_envelope(r);
+}
+
+// A copy of a shipped scenario with faults appended (its paths made absolute).
+std::filesystem::path with_faults(const std::string& scenario, const std::string& name,
+                                  const std::string& faults) {
+  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / name;
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kScenarios / (scenario + ".yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string data = (std::filesystem::path(ZEUS_SOURCE_DIR) / "hal/sim/world/data").string();
+  for (const char* key : {"map: ../", "rig: ../"}) {
+    const auto at = text.find(key);
+    if (at != std::string::npos)
+      text.replace(at, std::strlen(key), std::string(key, 5) + data + "/");
+  }
+  const auto path = dir / "scenario.yaml";
+  std::ofstream(path) << text << "faults:\n" << faults;
+  return path;
+}
+
+TEST(ZeusAutonomyDrive, LaneKeepingStopSignThroughTheTunnel) {
+  SKIP_UNLESS_BUILT();
+  const auto r =
+      drive_and_report(kScenarios / "lane_keeping_stop_signs.yaml", "autonomy-lane-keeping", 90);
+  ASSERT_TRUE(r.judge.is_object()) << logs(r);
+  EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
+  EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
+  EXPECT_EQ(count(r, "lane_crossings"), 0) << logs(r);
+  ASSERT_GE(r.judge["stops"].size(), 1u) << logs(r);
+  expect_in_envelope(r);
+}
+
+TEST(ZeusAutonomyDrive, StopsForTheCrossingPedestrianAndPassesTheStandingOne) {
+  SKIP_UNLESS_BUILT();
+  const auto r =
+      drive_and_report(kScenarios / "pedestrian_crosswalk.yaml", "autonomy-pedestrians", 70);
+  ASSERT_TRUE(r.judge.is_object()) << logs(r);
+  EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
+  EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
+  expect_in_envelope(r);
+  // It stopped for the pedestrian: it stood still on the way.
+  EXPECT_NE(r.autonomy_log.find("stop pedestrian"), std::string::npos) << logs(r);
+}
+
+TEST(ZeusAutonomyDrive, KeepsBothSpeedZoneLimits) {
+  SKIP_UNLESS_BUILT();
+  const auto r = drive_and_report(kScenarios / "speed_zone.yaml", "autonomy-speed-zone", 90);
+  ASSERT_TRUE(r.judge.is_object()) << logs(r);
+  EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
+  EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
+  EXPECT_LE(r.judge["max"].value("over_limit_mps", 9.0), 0.5) << logs(r);
+  expect_in_envelope(r);
+}
+
+TEST(ZeusAutonomyDrive, PassesTheStaticObstacleInTheOncomingLane) {
+  SKIP_UNLESS_BUILT();
+  const auto r = drive_and_report(kScenarios / "static_obstacle.yaml", "autonomy-obstacle", 60);
+  ASSERT_TRUE(r.judge.is_object()) << logs(r);
+  EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
+  EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
+  EXPECT_EQ(count(r, "collisions"), 0) << logs(r);
+  expect_in_envelope(r);
+}
+
+TEST(ZeusAutonomyDrive, DoesNotHitTheDeer) {
+  SKIP_UNLESS_BUILT();
+  const auto r = drive_and_report(kScenarios / "deer.yaml", "autonomy-deer", 60);
+  ASSERT_TRUE(r.judge.is_object()) << logs(r);
+  EXPECT_EQ(count(r, "collisions"), 0) << logs(r);
+  EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
+  expect_in_envelope(r);
+}
+
+TEST(ZeusAutonomyDrive, StopsAtRedAndGoesAtGreenReadFromTheCamera) {
+  SKIP_UNLESS_BUILT();
+  const auto r =
+      drive_and_report(kScenarios / "traffic_light.yaml", "autonomy-traffic-light", 80, true);
+  ASSERT_TRUE(r.judge.is_object()) << logs(r);
+  EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
+  EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
+  ASSERT_GE(r.judge["stops"].size(), 1u) << logs(r);  // it stopped at the red
+  expect_in_envelope(r);
+}
+
+// Faults: the process says why and stops the car itself; zeusd (every driver's reaction is
+// warn here) never has to.
+void expect_own_stop(const DriveResult& r, const std::string& why) {
+  EXPECT_NE(r.autonomy_log.find("stopping the car: " + why), std::string::npos) << logs(r);
+  EXPECT_EQ(r.zeusd_log.find("to=SAFE_STOP"), std::string::npos) << logs(r);
+  EXPECT_EQ(r.zeusd_log.find("to=FAULT"), std::string::npos) << logs(r);
+  const auto last = r.autonomy_log.rfind("t=");
+  ASSERT_NE(last, std::string::npos);
+  EXPECT_NE(r.autonomy_log.find("speed  0.0 m/s", last), std::string::npos)
+      << r.autonomy_log.substr(last);
+}
+
+TEST(ZeusAutonomyDrive, ALidarThatStopsStopsTheCar) {
+  SKIP_UNLESS_BUILT();
+  const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-lidar-stop",
+                                    "  - {t_s: 12, kind: sensor_stop, sensor: lidar}\n");
+  const auto r = drive_and_report(scenario, "autonomy-lidar-stop", 28);
+  expect_own_stop(r, "the LIDAR stream 'lidar' stopped");
+  expect_in_envelope(r);
+}
+
+TEST(ZeusAutonomyDrive, AGnssJumpStopsTheCar) {
+  SKIP_UNLESS_BUILT();
+  const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-gnss-jump",
+                                    "  - {t_s: 12, kind: gnss_jump, offset_m: [3, 0]}\n");
+  const auto r = drive_and_report(scenario, "autonomy-gnss-jump", 28);
+  expect_own_stop(r, "localisation: the GNSS jumped");
+  expect_in_envelope(r);
+}
+
+TEST(ZeusAutonomyDrive, NoRouteIsSaidAndTheCarIsNotEngaged) {
+  SKIP_UNLESS_BUILT();
+  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / "autonomy-no-route";
+  std::filesystem::create_directories(dir);
+  const auto scenario = dir / "scenario.yaml";
+  std::ofstream(scenario) << "map: " << ZEUS_SOURCE_DIR << "/hal/sim/world/data/town.osm\n"
+                          << "start: {x: -150, y: -1.75, yaw_deg: 0, gear: drive}\n"
+                          << "route: [[-150, -1.75], [500, 500]]\n";
+  const auto r = drive_and_report(scenario, "autonomy-no-route", 10);
+  EXPECT_EQ(r.autonomy_exit, 1) << logs(r);
+  EXPECT_NE(r.autonomy_log.find("stopping: no route: no lane within 4.0 m of waypoint 1 "
+                                "(500.00, 500.00); the car is not engaged"),
+            std::string::npos)
+      << logs(r);
+  EXPECT_EQ(r.zeusd_log.find("to=ENGAGED"), std::string::npos) << logs(r);
 }
 
 }  // namespace

@@ -28,8 +28,8 @@ TEST(Mission, TheStopLinesOnTheRouteAreThoseOfItsDirection) {
 }
 
 TEST(Mission, EveryShippedScenarioHasARoute) {
-  for (const char* name : {"default", "lane_keeping_stop_signs", "static_obstacle",
-                           "traffic_light", "pedestrian_crosswalk", "speed_zone", "deer"}) {
+  for (const char* name : {"default", "lane_keeping_stop_signs", "static_obstacle", "traffic_light",
+                           "pedestrian_crosswalk", "speed_zone", "deer"}) {
     SCOPED_TRACE(name);
     const Mission m = load_mission(kScenarios / (std::string(name) + ".yaml"), std::nullopt);
     EXPECT_GT(m.path.length(), 50);
@@ -55,8 +55,8 @@ TEST(Mission, TheSignalIsReadFromTheCameraAtTheLampsTheMapPlaces) {
     const auto at = m.path.at(stop.s_line - distance);
     for (const auto& c : cases) {
       SCOPED_TRACE(testing::Message() << "t " << c.t << " s, " << distance << " m before");
-      const cv::Mat image = camera.render(world.scene(c.t),
-                                          sim_world::Pose::planar(at.x, at.y, at.heading), 1);
+      const cv::Mat image =
+          camera.render(world.scene(c.t), sim_world::Pose::planar(at.x, at.y, at.heading), 1);
       const LightReading reading = read_light(image, m.rig, light, at.x, at.y, at.heading);
       EXPECT_TRUE(reading.in_view);
       EXPECT_EQ(reading.colour, c.expected);
@@ -64,8 +64,8 @@ TEST(Mission, TheSignalIsReadFromTheCameraAtTheLampsTheMapPlaces) {
   }
   // At the line the head is above the camera's view.
   const auto at_line = m.path.at(stop.s_line - 3.85);
-  const cv::Mat image = camera.render(world.scene(20),
-                                      sim_world::Pose::planar(at_line.x, at_line.y, at_line.heading), 1);
+  const cv::Mat image = camera.render(
+      world.scene(20), sim_world::Pose::planar(at_line.x, at_line.y, at_line.heading), 1);
   EXPECT_FALSE(read_light(image, m.rig, light, at_line.x, at_line.y, at_line.heading).in_view);
 }
 
@@ -83,8 +83,8 @@ TEST(LightHistory, OutOfViewThePlanCarriesThePhaseOnAndFlashingIsTheDutyCycle) {
   EXPECT_EQ(h.meaning(28.5, plan), M::kGo);    // green again at 28 s
   LightHistory flashing;
   for (int k = 0; k < 10; ++k)
-    flashing.add(k * 0.15, {k % 7 < 3 ? sim_world::LightColour::kRed : sim_world::LightColour::kDark,
-                            true});
+    flashing.add(k * 0.15,
+                 {k % 7 < 3 ? sim_world::LightColour::kRed : sim_world::LightColour::kDark, true});
   EXPECT_EQ(flashing.meaning(1.4, plan), M::kFlashingRed);
 }
 

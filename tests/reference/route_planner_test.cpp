@@ -1,13 +1,14 @@
 // The route on the town map (A* over its lanes), the smoothing of it and the speed limits along
 // it, checked against the map's geometry: King Street's eastbound lane is y = -1.75, College
 // Street's northbound lane x = 1.75, the lanes are 3.5 m wide.
+#include "zeus/reference/planning/route_planner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 
 #include "zeus/reference/planning/path_smoother.hpp"
-#include "zeus/reference/planning/route_planner.hpp"
 #include "zeus/reference/planning/speed_limits.hpp"
 #include "zeus/sim_world/map.hpp"
 
@@ -74,9 +75,8 @@ TEST(RoutePlanner, AWaypointInTheOncomingLaneIsReachedByALaneChange) {
   RoutePlanner planner(map);
   RouteFailure failure;
   // The static-obstacle scenario's waypoints: out into the westbound lane and back.
-  const auto route =
-      planner.plan({{8, -1.75}, {18, -1.75}, {26, 1.75}, {36, 1.75}, {44, -1.75}, {100, -1.75}},
-                   0.0, &failure);
+  const auto route = planner.plan(
+      {{8, -1.75}, {18, -1.75}, {26, 1.75}, {36, 1.75}, {44, -1.75}, {100, -1.75}}, 0.0, &failure);
   ASSERT_TRUE(route) << failure.reason;
   bool oncoming = false;
   for (const auto& v : route->vertices) oncoming |= v.oncoming;
@@ -123,17 +123,16 @@ TEST(SpeedLimits, PostedLimitLessTheMarginAndTheCurvaturesLimit) {
     points.emplace_back(30 + 10 * std::cos(a), 10 + 10 * std::sin(a));
   }
   const Path path(points);
-  const auto zones = path_speed_limits(path, 0, path.length(), {}, [](const Eigen::Vector2d& p) {
-    return p.x() < 15 ? 8.8 : 0.0;
-  });
+  const auto zones = path_speed_limits(
+      path, 0, path.length(), {}, [](const Eigen::Vector2d& p) { return p.x() < 15 ? 8.8 : 0.0; });
   auto limit_at = [&](double s) {
     double l = 1e9;
     for (const auto& z : zones)
       if (s >= z.s_begin && s < z.s_end) l = std::min(l, z.limit);
     return l;
   };
-  EXPECT_NEAR(limit_at(5), 8.5, 0.25);   // 8.8 less 0.3, rounded down to 0.25
-  EXPECT_GT(limit_at(20), 100);          // straight and not posted: no zone
+  EXPECT_NEAR(limit_at(5), 8.5, 0.25);                  // 8.8 less 0.3, rounded down to 0.25
+  EXPECT_GT(limit_at(20), 100);                         // straight and not posted: no zone
   EXPECT_NEAR(limit_at(40), std::sqrt(1.5 * 10), 0.3);  // v = sqrt(a_lat r)
 }
 

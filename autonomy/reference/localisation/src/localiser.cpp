@@ -1,7 +1,8 @@
 #include "zeus/reference/localisation/localiser.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace zeus::reference {
 namespace {

@@ -1,11 +1,11 @@
 #include "zeus/reference/planning/route_planner.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
-
-#include <fmt/format.h>
 
 namespace zeus::reference {
 namespace {
@@ -63,8 +63,8 @@ std::vector<Eigen::Vector2d> connect(const Eigen::Vector2d& a, const Eigen::Vect
   const double tangent = std::min((corner - a).norm(), (b - corner).norm());
   const Eigen::Vector2d ta = corner - da * tangent, tb = corner + db * tangent;
   const double radius = tangent / std::tan(std::abs(turn) / 2);
-  const Eigen::Vector2d normal = turn > 0 ? Eigen::Vector2d{-da.y(), da.x()}
-                                          : Eigen::Vector2d{da.y(), -da.x()};
+  const Eigen::Vector2d normal =
+      turn > 0 ? Eigen::Vector2d{-da.y(), da.x()} : Eigen::Vector2d{da.y(), -da.x()};
   const Eigen::Vector2d centre = ta + normal * radius;
   if ((ta - a).norm() > 0.5) out.push_back(ta);
   const int steps = std::max(2, static_cast<int>(radius * std::abs(turn) / 0.5));
@@ -89,8 +89,7 @@ std::vector<Eigen::Vector2d> Route::points() const {
   return out;
 }
 
-RoutePlanner::RoutePlanner(const sim_world::Map& map, RoutePlannerConfig config)
-    : config_(config) {
+RoutePlanner::RoutePlanner(const sim_world::Map& map, RoutePlannerConfig config) : config_(config) {
   std::vector<std::vector<int>> lanes_of_road(map.roads.size());
   for (std::size_t r = 0; r < map.roads.size(); ++r) {
     for (const sim_world::Lane& lane : map.roads[r].lane_centrelines) {
@@ -195,7 +194,8 @@ void RoutePlanner::link_junctions(const sim_world::Map& map) {
           continue;
         if (std::abs(turn) < 0.3) {
           // Straight on: only into a lane that continues this one (no sideways hop).
-          const double aside = std::abs(na.direction.x() * chord.y() - na.direction.y() * chord.x());
+          const double aside =
+              std::abs(na.direction.x() * chord.y() - na.direction.y() * chord.x());
           if (aside > 0.5) continue;
         } else {
           const double tangent = kMinTurnRadiusM * std::tan(std::abs(turn) / 2);
@@ -203,8 +203,8 @@ void RoutePlanner::link_junctions(const sim_world::Map& map) {
         }
         // Priced as driving the lanes through the corner (so cutting it earns nothing), plus
         // the turn: of the chords that fit, the tightest is the cheapest.
-        const double through = std::abs((j - na.p).dot(na.direction)) +
-                               std::abs((nb.p - j).dot(nb.direction));
+        const double through =
+            std::abs((j - na.p).dot(na.direction)) + std::abs((nb.p - j).dot(nb.direction));
         edges_[a].push_back({b, std::max(through, chord.norm()) + 0.1 * chord.norm() +
                                     config_.turn_penalty_m_per_rad * std::abs(turn)});
       }
@@ -288,7 +288,8 @@ std::optional<Route> RoutePlanner::plan(const std::vector<Eigen::Vector2d>& wayp
     // Every vertex (either direction) nearest the waypoint is a goal.
     std::vector<int> goals;
     double best = config_.waypoint_snap_m;
-    for (std::size_t n = 0; n < nodes_.size(); ++n) best = std::min(best, (nodes_[n].p - waypoints[w]).norm());
+    for (std::size_t n = 0; n < nodes_.size(); ++n)
+      best = std::min(best, (nodes_[n].p - waypoints[w]).norm());
     for (std::size_t n = 0; n < nodes_.size(); ++n)
       if ((nodes_[n].p - waypoints[w]).norm() <= best + 1e-6) goals.push_back(static_cast<int>(n));
     if (goals.empty())

@@ -1,16 +1,16 @@
 #include "autonomy.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <thread>
 #include <zeus/client/client.hpp>
 
-#include "zeus/reference/process/mission.hpp"
 #include "zeus/gnss/local_frame.hpp"
 #include "zeus/reference/control/nmpc.hpp"
 #include "zeus/reference/control/timed_reference.hpp"
@@ -18,6 +18,7 @@
 #include "zeus/reference/perception/lidar_perception.hpp"
 #include "zeus/reference/planning/speed_limits.hpp"
 #include "zeus/reference/planning/velocity_planner.hpp"
+#include "zeus/reference/process/mission.hpp"
 #include "zeus/reference/tracking/tracker.hpp"
 
 namespace zeus::reference::process {
@@ -26,14 +27,15 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kCarFrontM = 3.7;       // rear axle to front bumper: stop lines are for it
-constexpr double kCorridorHalfM = 1.6;   // half the car's width and a margin, for people
+constexpr double kCarFrontM = 3.7;           // rear axle to front bumper: stop lines are for it
+constexpr double kCorridorHalfM = 1.6;       // half the car's width and a margin, for people
 constexpr double kThingCorridorHalfM = 1.3;  // for things (poles stand at the road edge)
-constexpr double kCautionLateralM = 8;   // a person or animal this near the path: slow down
+constexpr double kCautionLateralM = 8;       // a person or animal this near the path: slow down
 constexpr double kCautionSpeedMps = 3.0;
-constexpr double kStopDecelMps2 = 2.5;   // a stop the process commands itself
+constexpr double kStopDecelMps2 = 2.5;  // a stop the process commands itself
 constexpr double kJerkMps3 = 2.0;
 constexpr double kHoldAccelMps2 = -1.5;  // standing: the brake held
+constexpr double kStopJerkMps3 = 2.0;    // how the braking fades out as the car comes to rest
 
 void say(const std::string& line) {
   std::printf("%s\n", line.c_str());
@@ -76,8 +78,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   const auto t0 = Clock::now();
   Mission m;
   try {
-    m = load_mission(o.scenario, o.rig.empty() ? std::nullopt
-                                               : std::optional<std::filesystem::path>(o.rig));
+    m = load_mission(o.scenario,
+                     o.rig.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.rig));
   } catch (const hal::ConfigError&) {
     throw;
   } catch (const std::runtime_error& e) {
@@ -88,9 +90,11 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   say(fmt::format("route: {:.1f} m through {} waypoints, {} stop lines on it", m.path.length(),
                   m.scenario.route.size(), m.stops.size()));
 
-  const gnss::LocalFrame frame({m.map.origin.lat_deg, m.map.origin.lon_deg,
-                                m.map.origin.alt_hae_m,
-                                {o.gnss_bias_enu_m[0], o.gnss_bias_enu_m[1], o.gnss_bias_enu_m[2]}});
+  const gnss::LocalFrame frame(
+      {m.map.origin.lat_deg,
+       m.map.origin.lon_deg,
+       m.map.origin.alt_hae_m,
+       {o.gnss_bias_enu_m[0], o.gnss_bias_enu_m[1], o.gnss_bias_enu_m[2]}});
   const sim_world::Pose lidar_mount = m.rig.lidar.vehicle_from_lidar;
 
   client::ClientConfig config{.name = "zeus-autonomy"};
@@ -150,9 +154,9 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   // Localise before moving: the first fix places the car; the route's first leg gives the
   // heading until the GNSS course corrects it.
   const auto& first = m.path.points().front();
-  Localiser localiser({.antenna_forward_m = m.rig.gnss_antenna.x,
-                       .antenna_left_m = m.rig.gnss_antenna.y},
-                      {first.x, first.y, first.heading});
+  Localiser localiser(
+      {.antenna_forward_m = m.rig.gnss_antenna.x, .antenna_left_m = m.rig.gnss_antenna.y},
+      {first.x, first.y, first.heading});
   client::Command command{.brake_fraction = 0.5, .gear = client::Gear::kDrive};
   auto reply = car.arm();
   for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
@@ -166,12 +170,16 @@ int run(const Options& o, const std::atomic<bool>& stop) {
 
   // The cloud is moved into the vehicle frame (ground at z = 0): keep what a car can hit.
   PerceptionConfig perception_config;
-  perception_config.crop = {.x_min = -10, .x_max = 40, .y_min = -15, .y_max = 15,
-                            .z_min = -1.0, .z_max = 2.5};
+  perception_config.crop = {
+      .x_min = -10, .x_max = 40, .y_min = -15, .y_max = 15, .z_min = -1.0, .z_max = 2.5};
   LidarPerception perception(perception_config);
   Tracker tracker({});
-  VelocityPlanner planner({.max_speed = o.max_speed_mps, .comfort_accel = 1.0,
-                           .comfort_decel = 1.5, .max_decel = 3.0});
+  // Aiming 0.2 m before a line leaves room for the braking that fades out at the end.
+  VelocityPlanner planner({.max_speed = o.max_speed_mps,
+                           .comfort_accel = 1.0,
+                           .comfort_decel = 1.2,
+                           .max_decel = 3.0,
+                           .stop_offset = 0.2});
   NmpcConfig nmpc_config;
   nmpc_config.limits.accel_min = -3.0;
   nmpc_config.limits.accel_max = 1.5;
@@ -184,8 +192,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     return sim_world::speed_limit_at(m.scenario, m.map, {p.x(), p.y()});
   };
 
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / o.rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate_hz));
   auto next = Clock::now();
   double along = 0, last_print = -1, last_camera_read = -1;
   ControlInput applied{};
@@ -195,7 +203,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     next += period;
     std::this_thread::sleep_until(next);
     const double t = seconds(t0);
-    if (auto lost = car.lease_lost()) return say("zeus-autonomy: lost the command lease: " + *lost), 1;
+    if (auto lost = car.lease_lost())
+      return say("zeus-autonomy: lost the command lease: " + *lost), 1;
     const auto status = car.status();
     if (status && status->mode != client::Mode::kEngaged) {
       say(fmt::format("zeus-autonomy: zeusd left ENGAGED (now {}{})",
@@ -272,9 +281,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         if (!stop_line.light || stop_line.s_line < front_s - 1 || stop_line.s_line > front_s + 70)
           continue;
         if (bgr.empty()) bgr = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-        lights[*stop_line.light].add(
-            utc_s, read_light(bgr, m.rig, m.map.lights[*stop_line.light], pose.x, pose.y,
-                              pose.heading));
+        lights[*stop_line.light].add(utc_s, read_light(bgr, m.rig, m.map.lights[*stop_line.light],
+                                                       pose.x, pose.y, pose.heading));
       }
     }
 
@@ -313,8 +321,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       if (now_at.s < front_s - 1 || now_at.s > front_s + 60) continue;
       if (vulnerable && std::abs(now_at.lateral) < kCautionLateralM)
         plan_in.limits.push_back({now_at.s - kCarFrontM - 25, now_at.s + 2, kCautionSpeedMps});
-      bool in_path =
-          std::abs(now_at.lateral) < (vulnerable ? kCorridorHalfM : kThingCorridorHalfM);
+      bool in_path = std::abs(now_at.lateral) < (vulnerable ? kCorridorHalfM : kThingCorridorHalfM);
       double s_in = now_at.s;
       if (!in_path && vulnerable) {
         for (const auto& p : predict_positions(track, track.time, 12, 0.25)) {
@@ -330,8 +337,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       if (vulnerable)
         plan_in.pedestrians.push_back({std::int64_t(track.id), s_in - kCarFrontM, moving});
       else
-        plan_in.stops.push_back({-std::int64_t(track.id), StopKind::kStopLine,
-                                 s_in - kCarFrontM - 2.0});
+        plan_in.stops.push_back(
+            {-std::int64_t(track.id), StopKind::kStopLine, s_in - kCarFrontM - 2.0});
     }
     const VelocityPlan plan = planner.plan(plan_in);
 
@@ -340,8 +347,9 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     std::string mpc_words;
     const bool at_end = along > m.path.length() - 1.5 && state.speed_mps < 0.05;
     if (!halted.empty()) {
-      accel = state.speed_mps > 0.1 ? std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2)
-                                    : kHoldAccelMps2;
+      accel = state.speed_mps > 0.1
+                  ? std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2)
+                  : kHoldAccelMps2;
     } else {
       NmpcProblem mpc;
       mpc.time = t;
@@ -350,12 +358,14 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       // the controller starts from zero there, or the jerk bound and v >= 0 cannot both hold.
       mpc.previous = applied;
       if (state.speed_mps < 0.15) mpc.previous.accel = std::max(0.0, applied.accel);
-      mpc.reference = timed_reference(
-          m.path, plan.profile, {.profile_start_time = t, .now = t,
-                                 .horizon = nmpc_config.horizon, .dt = nmpc_config.dt});
+      mpc.reference = timed_reference(m.path, plan.profile,
+                                      {.profile_start_time = t,
+                                       .now = t,
+                                       .horizon = nmpc_config.horizon,
+                                       .dt = nmpc_config.dt});
       const NmpcSolution solution = nmpc.solve(mpc);
-      mpc_words = fmt::format("mpc {} ({} SQP, a0 {:+.2f}, ref v1 {:.2f})", to_string(solution.status),
-                              solution.sqp_iterations,
+      mpc_words = fmt::format("mpc {} ({} SQP, a0 {:+.2f}, ref v1 {:.2f})",
+                              to_string(solution.status), solution.sqp_iterations,
                               solution.inputs.empty() ? 0.0 : solution.inputs.front().accel,
                               mpc.reference.empty() ? 0.0 : mpc.reference.front().speed);
       if (solution.inputs.empty() || solution.status == NmpcStatus::kQpFailed ||
@@ -366,30 +376,34 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         accel = solution.inputs.front().accel, steer = solution.inputs.front().steer;
       }
       const auto ahead = plan.profile.at_time(0.5);
-      if (state.speed_mps < 0.15 && ahead.v < 0.05) accel = kHoldAccelMps2;
+      if (state.speed_mps < 0.02 && ahead.v < 0.05) accel = kHoldAccelMps2;
     }
+    // Coming to rest, the braking fades out (at most sqrt(2 j v)), so the car does not stop
+    // with a jolt when the speed reaches zero under a still-firm brake.
+    if (state.speed_mps >= 0.02 && accel < 0)
+      accel = std::max(accel, -std::sqrt(2 * kStopJerkMps3 * state.speed_mps));
     // The NMPC bounds the change per 0.1 s step; the loop runs faster, so per cycle too.
     const double cycle = 1.0 / o.rate_hz;
     accel = std::clamp(accel, applied.accel - kJerkMps3 * cycle, applied.accel + kJerkMps3 * cycle);
     steer = std::clamp(steer, applied.steer - nmpc_config.limits.steer_rate_max * cycle,
                        applied.steer + nmpc_config.limits.steer_rate_max * cycle);
     applied = {accel, steer};
-    command = {.steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0,
-               .gear = client::Gear::kDrive};
+    command = {
+        .steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0, .gear = client::Gear::kDrive};
     car.send(command);
 
     if (t - last_print >= 1.0) {
       last_print = t;
-      say(fmt::format("t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
+      say(
+          fmt::format("t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
                       "accel {:+.2f}  steer {:+.3f}  tracks {}  stop {}{}  {}{}",
                       t, along, m.path.length(), place.lateral, state.speed_mps, accel, steer,
-                      tracker.confirmed().size(),
-                      plan.stop ? to_string(plan.stop->kind) : "none", light_words, mpc_words,
-                      halted.empty() ? "" : "  HALTED: " + halted));
+                      tracker.confirmed().size(), plan.stop ? to_string(plan.stop->kind) : "none",
+                      light_words, mpc_words, halted.empty() ? "" : "  HALTED: " + halted));
     }
     if (at_end && halted.empty()) {
       if (!done_since) done_since = t;
-      if (t - *done_since > 0.5) {
+      if (t - *done_since > 1.5) {
         say(fmt::format("route complete: {:.1f} m in {:.1f} s", along, t));
         return car.disengage() ? 0 : 1;
       }

@@ -18,8 +18,9 @@ std::atomic<bool> g_stop{false};
 
 int main(int argc, char** argv) {
   zeus::reference::process::Options o;
-  CLI::App app{"zeus-autonomy: the reference autonomy (perception, tracking, planning, NMPC) "
-               "driving a scenario's route through zeusd"};
+  CLI::App app{
+      "zeus-autonomy: the reference autonomy (perception, tracking, planning, NMPC) "
+      "driving a scenario's route through zeusd"};
   app.add_option("--scenario", o.scenario, "scenario YAML: its map and route (docs/sim.md)")
       ->required()
       ->check(CLI::ExistingFile);

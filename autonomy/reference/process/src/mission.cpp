@@ -1,8 +1,9 @@
 #include "zeus/reference/process/mission.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 #include "zeus/reference/planning/path_smoother.hpp"
@@ -25,8 +26,8 @@ Mission load_mission(const std::filesystem::path& scenario_path,
   std::vector<Eigen::Vector2d> waypoints;
   for (const auto& w : m.scenario.route) waypoints.emplace_back(w.x, w.y);
   if (waypoints.size() < 2)
-    throw std::runtime_error(fmt::format("{}: route: needs at least two waypoints",
-                                         scenario_path.string()));
+    throw std::runtime_error(
+        fmt::format("{}: route: needs at least two waypoints", scenario_path.string()));
   const Eigen::Vector2d first = waypoints[1] - waypoints[0];
   RoutePlanner planner(m.map);
   RouteFailure failure;

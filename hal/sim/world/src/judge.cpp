@@ -383,7 +383,7 @@ std::string summary_table(const JudgeResult& r) {
   row("lane-boundary crossings",
       fmt::format("{} ({:.1f} s out of lane)", r.lane_crossings, r.out_of_lane_s));
   row("lane offset", fmt::format("rms {:.3f} m, max {:.3f} m (over {:.1f} s)", r.lane_offset_rms_m,
-                                  r.lane_offset_max_m, r.lane_offset_judged_s));
+                                 r.lane_offset_max_m, r.lane_offset_judged_s));
   for (const StopRecord& s : r.stops)
     row(fmt::format("stop at node {} ({})", s.node, s.control),
         s.stopped ? fmt::format("{:.2f} m before the line", s.distance_m) : "not stopped");

@@ -18,12 +18,12 @@ struct LocaliserConfig {
   double characteristic_speed_mps = 20.0;  // understeer: yaw gain halves at this speed
   double antenna_forward_m = 1.0;          // antenna ahead of the rear axle
   double antenna_left_m = 0.0;
-  double process_noise_m2ps = 0.02;        // position variance growth per second of travel
-  double jump_m = 1.0;                     // an innovation beyond max(this, 6 sigma) is a jump
-  int jumps_to_fail = 3;                   // refused fixes in a row that make the estimate bad
-  double gnss_timeout_s = 0.5;             // no usable fix this long: stale
+  double process_noise_m2ps = 0.02;  // position variance growth per second of travel
+  double jump_m = 1.0;               // an innovation beyond max(this, 6 sigma) is a jump
+  int jumps_to_fail = 3;             // refused fixes in a row that make the estimate bad
+  double gnss_timeout_s = 0.5;       // no usable fix this long: stale
   double odometry_timeout_s = 0.3;
-  double course_gain = 0.15;               // per fix, of the course-heading difference
+  double course_gain = 0.15;  // per fix, of the course-heading difference
   double course_min_speed_mps = 2.0;
 };
 

@@ -34,7 +34,8 @@ struct PathObstacle {
 std::vector<Eigen::Vector2d> smooth_polyline(const std::vector<Eigen::Vector2d>& polyline,
                                              const PathSmootherConfig& config = {},
                                              const std::vector<PathObstacle>& obstacles = {});
-Path smooth_path(const std::vector<Eigen::Vector2d>& polyline, const PathSmootherConfig& config = {},
+Path smooth_path(const std::vector<Eigen::Vector2d>& polyline,
+                 const PathSmootherConfig& config = {},
                  const std::vector<PathObstacle>& obstacles = {});
 
 // The polyline at equal arc-length steps (its corners cut by at most the step).

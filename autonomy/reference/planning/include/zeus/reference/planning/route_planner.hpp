@@ -74,7 +74,8 @@ class RoutePlanner {
   void add_lane(const sim_world::Lane& lane);
   void link_lane_changes(const std::vector<std::vector<int>>& lanes_of_road);
   void link_junctions(const sim_world::Map& map);
-  std::optional<int> nearest(const Eigen::Vector2d& p, std::optional<Eigen::Vector2d> heading) const;
+  std::optional<int> nearest(const Eigen::Vector2d& p,
+                             std::optional<Eigen::Vector2d> heading) const;
   std::optional<std::vector<int>> astar(int from, const Eigen::Vector2d& goal_p,
                                         const std::vector<int>& goals, double* cost) const;
 

@@ -25,7 +25,7 @@ namespace zeus::reference::process {
 struct PathStop {
   std::int64_t node = 0;
   sim_world::StopControl control = sim_world::StopControl::kStopSign;
-  double s_line = 0;           // where the path crosses the line
+  double s_line = 0;                 // where the path crosses the line
   std::optional<std::size_t> light;  // index into Map::lights (traffic lights)
 };
 
@@ -39,7 +39,8 @@ struct Mission {
 
 // Throws hal::ConfigError for a bad scenario, map or rig; std::runtime_error with the planner's
 // reason when no route is found.
-Mission load_mission(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& rig);
+Mission load_mission(const std::filesystem::path& scenario,
+                     const std::optional<std::filesystem::path>& rig);
 
 // The signal state seen in one image: which lamp of the head is lit (kDark: none, or the head
 // is out of view / too small to read).
@@ -65,7 +66,7 @@ class LightHistory {
 
  private:
   std::deque<std::pair<double, sim_world::LightColour>> readings_;  // the last 10 in view
-  sim_world::LightColour phase_ = sim_world::LightColour::kDark;     // last lit colour seen
+  sim_world::LightColour phase_ = sim_world::LightColour::kDark;    // last lit colour seen
   double phase_start_ = 0;
   bool flashing_seen_ = false;
   Meaning flashing_ = Meaning::kUnknown;
