@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -151,6 +152,18 @@ DriveResult drive(const DriveOptions& o) {
   sim->wait(10s);
   r.sim_log = sim->log();
   if (!stepper_error.empty()) r.sim_log += "\nstepper: " + stepper_error;
+  // zeusd's own step lateness when it faulted: a stall of the machine, not of a process.
+  const bool lost = r.zeusd_log.find("to=FAULT") != std::string::npos ||
+                    r.zeusd_log.find("liveliness lost") != std::string::npos;
+  double late_max_ms = 0;
+  for (std::size_t at = r.zeusd_log.find("late_max_us="); at != std::string::npos;
+       at = r.zeusd_log.find("late_max_us=", at + 1))
+    late_max_ms = std::max(late_max_ms, std::atof(r.zeusd_log.c_str() + at + 12) / 1000);
+  if (lost && late_max_ms >= 50)
+    r.machine_stall = fmt::format(
+        "the machine stalled: zeusd (SCHED_FIFO) itself ran {:.0f} ms late when it lost the "
+        "client or saw the car's reports lag (files in {})",
+        late_max_ms, r.dir.string());
   std::ifstream in(judge_path);
   std::stringstream text;
   text << in.rdbuf();

@@ -29,6 +29,10 @@ struct DriveResult {
   double sim_s = 0;                  // simulated time stepped
   double wall_s = 0;
   std::filesystem::path dir;
+  // The whole machine stalled under the drive: zeusd, at real-time priority, was itself late by
+  // `stall_ms` when it lost the client or saw the car's reports lag (a loaded shared machine,
+  // not the autonomy); the sentence says so with the figures.
+  std::string machine_stall;
 };
 
 // Empty when zeus-sim, zeusd and zeus-autonomy are built; else what is missing.

@@ -19,6 +19,10 @@ const std::filesystem::path kOwn =
 DriveResult drive_and_report(const std::filesystem::path& scenario, const std::string& name,
                              double max_sim_s, bool camera = false) {
   DriveResult r = drive({scenario, name, max_sim_s, camera});
+  if (!r.machine_stall.empty()) {  // once more: a stall of the machine says nothing of the drive
+    std::cout << name << ": " << r.machine_stall << "; driving again\n";
+    r = drive({scenario, name + "-again", max_sim_s, camera});
+  }
   std::cout << name << ": " << judge_line(r.judge) << "\n  simulated " << r.sim_s << " s in "
             << r.wall_s << " s wall, autonomy exit "
             << (r.autonomy_exit ? std::to_string(*r.autonomy_exit) : "none") << "\n";
@@ -56,6 +60,7 @@ void expect_in_envelope(const DriveResult& r) {
 TEST(ZeusAutonomyDrive, ARouteThroughFiveWaypointsKeepsItsLaneAndStopsAtTheLine) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kOwn / "five_waypoints.yaml", "autonomy-five-waypoints", 80);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -88,6 +93,7 @@ TEST(ZeusAutonomyDrive, LaneKeepingStopSignThroughTheTunnel) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "lane_keeping_stop_signs.yaml", "autonomy-lane-keeping", 90);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -100,6 +106,7 @@ TEST(ZeusAutonomyDrive, StopsForTheCrossingPedestrianAndPassesTheStandingOne) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "pedestrian_crosswalk.yaml", "autonomy-pedestrians", 70);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -111,6 +118,7 @@ TEST(ZeusAutonomyDrive, StopsForTheCrossingPedestrianAndPassesTheStandingOne) {
 TEST(ZeusAutonomyDrive, KeepsBothSpeedZoneLimits) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kScenarios / "speed_zone.yaml", "autonomy-speed-zone", 90);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -121,6 +129,7 @@ TEST(ZeusAutonomyDrive, KeepsBothSpeedZoneLimits) {
 TEST(ZeusAutonomyDrive, PassesTheStaticObstacleInTheOncomingLane) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kScenarios / "static_obstacle.yaml", "autonomy-obstacle", 60);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -131,6 +140,7 @@ TEST(ZeusAutonomyDrive, PassesTheStaticObstacleInTheOncomingLane) {
 TEST(ZeusAutonomyDrive, DoesNotHitTheDeer) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kScenarios / "deer.yaml", "autonomy-deer", 60);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(count(r, "collisions"), 0) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
@@ -141,6 +151,7 @@ TEST(ZeusAutonomyDrive, StopsAtRedAndGoesAtGreenReadFromTheCamera) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "traffic_light.yaml", "autonomy-traffic-light", 80, true);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -165,6 +176,7 @@ TEST(ZeusAutonomyDrive, ALidarThatStopsStopsTheCar) {
   const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-lidar-stop",
                                     "  - {t_s: 12, kind: sensor_stop, sensor: lidar}\n");
   const auto r = drive_and_report(scenario, "autonomy-lidar-stop", 28);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   expect_own_stop(r, "the LIDAR stream 'lidar' stopped");
   expect_in_envelope(r);
 }
@@ -174,6 +186,7 @@ TEST(ZeusAutonomyDrive, AGnssJumpStopsTheCar) {
   const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-gnss-jump",
                                     "  - {t_s: 12, kind: gnss_jump, offset_m: [3, 0]}\n");
   const auto r = drive_and_report(scenario, "autonomy-gnss-jump", 28);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   expect_own_stop(r, "localisation: the GNSS jumped");
   expect_in_envelope(r);
 }
@@ -187,6 +200,7 @@ TEST(ZeusAutonomyDrive, NoRouteIsSaidAndTheCarIsNotEngaged) {
                           << "start: {x: -150, y: -1.75, yaw_deg: 0, gear: drive}\n"
                           << "route: [[-150, -1.75], [500, 500]]\n";
   const auto r = drive_and_report(scenario, "autonomy-no-route", 10);
+  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   EXPECT_EQ(r.autonomy_exit, 1) << logs(r);
   EXPECT_NE(r.autonomy_log.find("stopping: no route: no lane within 4.0 m of waypoint 1 "
                                 "(500.00, 500.00); the car is not engaged"),

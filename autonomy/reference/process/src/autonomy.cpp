@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -197,6 +198,13 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   auto next = Clock::now();
   double along = 0, last_print = -1, last_camera_read = -1;
   ControlInput applied{};
+  struct SeenCluster {
+    double s, lateral, half_width, height;
+    Eigen::Vector3d size;
+  };
+  std::vector<SeenCluster> seen;  // the last revolution's clusters on the path
+  double seen_t = 0;
+  std::map<std::int64_t, std::pair<double, double>> blocked_until;  // metre -> (until, s)
   std::string halted;  // why the process is stopping the car itself ("" = driving)
   std::optional<double> done_since;
   while (!stop) {
@@ -270,6 +278,14 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         detections.push_back(d);
       }
       tracker.update(cloud_t, detections);
+      // Every cluster as the path sees it, for the rules that must not wait for a track.
+      seen.clear();
+      for (const Detection& d : detections) {
+        const auto at = m.path.project(d.position.head<2>());
+        seen.push_back(
+            {at.s, at.lateral, 0.5 * std::max(d.size.x(), d.size.y()), d.size.z(), d.size});
+      }
+      seen_t = cloud_t;
     }
 
     const double front_s = along + kCarFrontM;
@@ -312,6 +328,29 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         plan_in.stops.push_back({line.node, StopKind::kStopSign, s_stop});
       else if (meaning == M::kStop || meaning == M::kUnknown)
         plan_in.stops.push_back({line.node, StopKind::kRedLight, s_stop});
+    }
+    // Anything standing in the corridor stops the car before it, seen in this revolution or
+    // within the last second (a person close to the car is only partly in the beams, and a
+    // track may be lost for a few revolutions); a person- or animal-sized thing near the
+    // path slows it, in case it steps out.
+    for (const SeenCluster& c : seen) {
+      if (c.s < front_s - 1 || c.s > front_s + 50 || c.height < 0.3) continue;
+      const double edge = std::abs(c.lateral) - c.half_width;
+      if (edge < kThingCorridorHalfM)
+        blocked_until[std::int64_t(std::lround(c.s))] = {seen_t + 1.0, c.s};
+      const bool person_sized =
+          c.height > 0.5 && c.height < 2.1 && std::max(c.size.x(), c.size.y()) < 2.0;
+      if (person_sized && edge < kCautionLateralM)
+        plan_in.limits.push_back({c.s - kCarFrontM - 25, c.s + 2, kCautionSpeedMps});
+    }
+    for (auto it = blocked_until.begin(); it != blocked_until.end();) {
+      if (it->second.first < t || it->second.second < front_s - 1) {
+        it = blocked_until.erase(it);
+        continue;
+      }
+      plan_in.stops.push_back(
+          {-1000 - it->first, StopKind::kStopLine, it->second.second - kCarFrontM - 2.5});
+      ++it;
     }
     // Tracks in or heading into the car's corridor; people and animals near it slow the car.
     for (const Track& track : tracker.confirmed()) {

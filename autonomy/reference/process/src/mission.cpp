@@ -80,7 +80,7 @@ LightReading read_light(const cv::Mat& bgr, const sim_world::SensorRig& rig,
     if (p.z < 2.0) return out;
   const auto pixels = sim_world::project(rig.camera.rig.intrinsics, points);
   const double lamp_px = rig.camera.rig.intrinsics.fx * 0.1 / points[0].z;  // half the disc
-  if (lamp_px < 1.0) return out;
+  if (lamp_px < 2.0) return out;  // farther than about 45 m: too few pixels to tell
   const int half = std::max(0, static_cast<int>(lamp_px * 0.6));
   double level[3];
   for (int i = 0; i < 3; ++i) {
@@ -111,18 +111,25 @@ void LightHistory::add(double t, LightReading reading) {
 
 LightHistory::Meaning LightHistory::meaning(double t, const sim_world::TrafficLightSpec& plan) {
   using sim_world::LightColour;
-  bool red = false, yellow = false, green = false, dark = false, fresh = false;
+  // Flashing: lit and dark alternating at least twice each way within the window, one colour.
+  int red = 0, yellow = 0, green = 0, dark = 0, changes = 0;
+  bool fresh = false;
+  std::optional<bool> last_lit;
   for (const auto& [when, colour] : readings_) {
     if (t - when > 1.5) continue;
     fresh |= t - when < 0.5;
-    red |= colour == LightColour::kRed;
-    yellow |= colour == LightColour::kYellow;
-    green |= colour == LightColour::kGreen;
-    dark |= colour == LightColour::kDark;
+    red += colour == LightColour::kRed;
+    yellow += colour == LightColour::kYellow;
+    green += colour == LightColour::kGreen;
+    dark += colour == LightColour::kDark;
+    const bool lit = colour != LightColour::kDark;
+    if (last_lit && *last_lit != lit) ++changes;
+    last_lit = lit;
   }
-  if (dark && red && !yellow && !green) flashing_ = Meaning::kFlashingRed;
-  if (dark && yellow && !red && !green) flashing_ = Meaning::kFlashingYellow;
-  if (green || (!dark && (red || yellow))) flashing_ = Meaning::kUnknown;
+  const bool alternating = changes >= 3 && dark >= 2;
+  if (alternating && red >= 2 && !yellow && !green) flashing_ = Meaning::kFlashingRed;
+  if (alternating && yellow >= 2 && !red && !green) flashing_ = Meaning::kFlashingYellow;
+  if (green || (!alternating && (red || yellow))) flashing_ = Meaning::kUnknown;
   if (flashing_ != Meaning::kUnknown) return flashing_;
   if (phase_ == LightColour::kDark) return Meaning::kUnknown;
   if (fresh) return phase_ == LightColour::kGreen ? Meaning::kGo : Meaning::kStop;
