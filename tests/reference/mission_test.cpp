@@ -81,11 +81,18 @@ TEST(LightHistory, OutOfViewThePlanCarriesThePhaseOnAndFlashingIsTheDutyCycle) {
   EXPECT_EQ(h.meaning(10.1, plan), M::kStop);
   EXPECT_EQ(h.meaning(20.0, plan), M::kStop);  // red by the plan
   EXPECT_EQ(h.meaning(28.5, plan), M::kGo);    // green again at 28 s
+  // A lamp lit the first half of each second, read 10 times a second.
   LightHistory flashing;
-  for (int k = 0; k < 10; ++k)
-    flashing.add(k * 0.15,
-                 {k % 7 < 3 ? sim_world::LightColour::kRed : sim_world::LightColour::kDark, true});
+  for (int k = 0; k <= 14; ++k)
+    flashing.add(k * 0.1,
+                 {k % 10 < 5 ? sim_world::LightColour::kRed : sim_world::LightColour::kDark, true});
   EXPECT_EQ(flashing.meaning(1.4, plan), M::kFlashingRed);
+  // A timed signal's change seen once is not flashing.
+  LightHistory timed;
+  for (int k = 0; k < 10; ++k)
+    timed.add(k * 0.1,
+              {k < 5 ? sim_world::LightColour::kYellow : sim_world::LightColour::kRed, true});
+  EXPECT_EQ(timed.meaning(0.95, plan), M::kStop);
 }
 
 }  // namespace

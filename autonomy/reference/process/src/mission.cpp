@@ -79,45 +79,48 @@ LightReading read_light(const cv::Mat& bgr, const sim_world::SensorRig& rig,
   for (const auto& p : points)
     if (p.z < 2.0) return out;
   const auto pixels = sim_world::project(rig.camera.rig.intrinsics, points);
-  const double lamp_px = rig.camera.rig.intrinsics.fx * 0.1 / points[0].z;  // half the disc
-  if (lamp_px < 2.0) return out;  // farther than about 45 m: too few pixels to tell
-  const int half = std::max(0, static_cast<int>(lamp_px * 0.6));
-  double level[3];
-  for (int i = 0; i < 3; ++i) {
-    const int u = static_cast<int>(std::lround(pixels[i].x)),
-              v = static_cast<int>(std::lround(pixels[i].y));
-    if (u - half < 0 || v - half < 0 || u + half >= bgr.cols || v + half >= bgr.rows) return out;
-    const cv::Scalar mean = cv::mean(bgr(cv::Rect(u - half, v - half, 2 * half + 1, 2 * half + 1)));
-    level[i] = std::max({mean[0], mean[1], mean[2]});
-  }
+  const double fx = rig.camera.rig.intrinsics.fx;
+  const double lamp_px = fx * 0.1 / points[0].z;  // half the disc
+  if (lamp_px < 1.5) return out;                  // farther than about 60 m: too few pixels
+  // The head's box widened by 0.6 m each way: a heading error of 0.01 rad moves it 0.4 m at
+  // 40 m. Inside it the lit lamp is the saturated colour; which lamp is lit is its hue.
+  const double margin = std::max(4.0, fx * 0.6 / points[0].z);
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  for (const auto& p : pixels)
+    u0 = std::min(u0, p.x), u1 = std::max(u1, p.x), v0 = std::min(v0, p.y), v1 = std::max(v1, p.y);
+  const cv::Rect box(cv::Point(int(u0 - margin), int(v0 - margin)),
+                     cv::Point(int(u1 + margin) + 1, int(v1 + margin) + 1));
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  if ((box & image) != box) return out;  // not wholly in the picture
   out.in_view = true;
-  const int lit = static_cast<int>(std::max_element(level, level + 3) - level);
-  double others = 0;
-  for (int i = 0; i < 3; ++i)
-    if (i != lit) others = std::max(others, level[i]);
-  if (level[lit] >= 110 && level[lit] > others + 50) out.colour = lamps[lit];
+  int count[3] = {0, 0, 0};  // red, yellow, green pixels
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(v);
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      const int b = row[u][0], g = row[u][1], r = row[u][2];
+      // A lit lamp renders at about half its paint's values (red 12,7,139 BGR; yellow
+      // 0,112,138; green 44,141,22), a dark one near 18 grey; the sky is bright and blue.
+      if (r >= 80 && 2 * g < r && 2 * b < r) ++count[0];
+      if (r >= 80 && 10 * g >= 6 * r && 10 * b < 4 * r) ++count[1];
+      if (g >= 80 && 10 * r < 6 * g && 10 * b < 6 * g) ++count[2];
+    }
+  }
+  const int lit = static_cast<int>(std::max_element(count, count + 3) - count);
+  const double area = std::max(1.0, 0.25 * lamp_px * lamp_px);  // a quarter of the lamp
+  if (count[lit] >= area) out.colour = lamps[lit];
   return out;
 }
 
 void LightHistory::add(double t, LightReading reading) {
+  using sim_world::LightColour;
   if (!reading.in_view) return;
   readings_.emplace_back(t, reading.colour);
   while (readings_.size() > 10) readings_.pop_front();
-  if (reading.colour != sim_world::LightColour::kDark && reading.colour != phase_) {
-    phase_ = reading.colour;
-    phase_start_ = t;
-  }
-}
-
-LightHistory::Meaning LightHistory::meaning(double t, const sim_world::TrafficLightSpec& plan) {
-  using sim_world::LightColour;
   // Flashing: lit and dark alternating at least twice each way within the window, one colour.
   int red = 0, yellow = 0, green = 0, dark = 0, changes = 0;
-  bool fresh = false;
   std::optional<bool> last_lit;
   for (const auto& [when, colour] : readings_) {
     if (t - when > 1.5) continue;
-    fresh |= t - when < 0.5;
     red += colour == LightColour::kRed;
     yellow += colour == LightColour::kYellow;
     green += colour == LightColour::kGreen;
@@ -126,10 +129,24 @@ LightHistory::Meaning LightHistory::meaning(double t, const sim_world::TrafficLi
     if (last_lit && *last_lit != lit) ++changes;
     last_lit = lit;
   }
-  const bool alternating = changes >= 3 && dark >= 2;
+  // Ten readings span about a second, one cycle of a flashing lamp: two changes in them (lit,
+  // dark, lit or the reverse) start the verdict, which holds until a second without dark.
+  const bool alternating = changes >= 2 && dark >= 2;
   if (alternating && red >= 2 && !yellow && !green) flashing_ = Meaning::kFlashingRed;
   if (alternating && yellow >= 2 && !red && !green) flashing_ = Meaning::kFlashingYellow;
-  if (green || (!alternating && (red || yellow))) flashing_ = Meaning::kUnknown;
+  if (green || (dark == 0 && (red || yellow))) flashing_ = Meaning::kUnknown;
+
+  if (reading.colour != sim_world::LightColour::kDark && reading.colour != phase_) {
+    phase_ = reading.colour;
+    phase_start_ = t;
+  }
+}
+
+LightHistory::Meaning LightHistory::meaning(double t,
+                                            const sim_world::TrafficLightSpec& plan) const {
+  using sim_world::LightColour;
+  bool fresh = false;
+  for (const auto& reading : readings_) fresh |= t - reading.first < 0.5;
   if (flashing_ != Meaning::kUnknown) return flashing_;
   if (phase_ == LightColour::kDark) return Meaning::kUnknown;
   if (fresh) return phase_ == LightColour::kGreen ? Meaning::kGo : Meaning::kStop;

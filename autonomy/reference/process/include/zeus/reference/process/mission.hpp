@@ -60,8 +60,8 @@ class LightHistory {
  public:
   enum class Meaning { kGo, kStop, kFlashingRed, kFlashingYellow, kUnknown };
   void add(double t, LightReading reading);
-  // Updates the flashing verdict from the readings of the last 1.5 s.
-  Meaning meaning(double t, const sim_world::TrafficLightSpec& plan);
+  // Each reading also updates the flashing verdict from those of the last 1.5 s.
+  Meaning meaning(double t, const sim_world::TrafficLightSpec& plan) const;
   static const char* describe(Meaning meaning);
 
  private:
