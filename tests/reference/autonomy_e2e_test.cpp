@@ -74,7 +74,8 @@ TEST(ZeusAutonomyDrive, ARouteThroughFiveWaypointsKeepsItsLaneAndStopsAtTheLine)
 // A copy of a shipped scenario with faults appended (its paths made absolute).
 std::filesystem::path with_faults(const std::string& scenario, const std::string& name,
                                   const std::string& faults) {
-  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / name;
+  // Beside the drive's own directory, which the drive starts afresh.
+  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / (name + "-scenario");
   std::filesystem::create_directories(dir);
   std::ifstream in(kScenarios / (scenario + ".yaml"));
   std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -193,7 +194,7 @@ TEST(ZeusAutonomyDrive, AGnssJumpStopsTheCar) {
 
 TEST(ZeusAutonomyDrive, NoRouteIsSaidAndTheCarIsNotEngaged) {
   SKIP_UNLESS_BUILT();
-  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / "autonomy-no-route";
+  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / "autonomy-no-route-scenario";
   std::filesystem::create_directories(dir);
   const auto scenario = dir / "scenario.yaml";
   std::ofstream(scenario) << "map: " << ZEUS_SOURCE_DIR << "/hal/sim/world/data/town.osm\n"

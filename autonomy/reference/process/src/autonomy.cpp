@@ -333,6 +333,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     // within the last second (a person close to the car is only partly in the beams, and a
     // track may be lost for a few revolutions); a person- or animal-sized thing near the
     // path slows it, in case it steps out.
+    int near_path = 0;
     for (const SeenCluster& c : seen) {
       if (c.s < front_s - 1 || c.s > front_s + 50 || c.height < 0.3) continue;
       const double edge = std::abs(c.lateral) - c.half_width;
@@ -340,8 +341,10 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         blocked_until[std::int64_t(std::lround(c.s))] = {seen_t + 1.0, c.s};
       const bool person_sized =
           c.height > 0.5 && c.height < 2.1 && std::max(c.size.x(), c.size.y()) < 2.0;
-      if (person_sized && edge < kCautionLateralM)
+      if (person_sized && edge < kCautionLateralM) {
         plan_in.limits.push_back({c.s - kCarFrontM - 25, c.s + 2, kCautionSpeedMps});
+        ++near_path;
+      }
     }
     for (auto it = blocked_until.begin(); it != blocked_until.end();) {
       if (it->second.first < t || it->second.second < front_s - 1) {
@@ -433,12 +436,13 @@ int run(const Options& o, const std::atomic<bool>& stop) {
 
     if (t - last_print >= 1.0) {
       last_print = t;
-      say(
-          fmt::format("t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
-                      "accel {:+.2f}  steer {:+.3f}  tracks {}  stop {}{}  {}{}",
-                      t, along, m.path.length(), place.lateral, state.speed_mps, accel, steer,
-                      tracker.confirmed().size(), plan.stop ? to_string(plan.stop->kind) : "none",
-                      light_words, mpc_words, halted.empty() ? "" : "  HALTED: " + halted));
+      say(fmt::format(
+          "t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
+          "accel {:+.2f}  steer {:+.3f}  tracks {} (clusters {}, {} near)  stop {}{}  {}{}",
+          t, along, m.path.length(), place.lateral, state.speed_mps, accel, steer,
+          tracker.confirmed().size(), seen.size(), near_path,
+          plan.stop ? to_string(plan.stop->kind) : "none", light_words, mpc_words,
+          halted.empty() ? "" : "  HALTED: " + halted));
     }
     if (at_end && halted.empty()) {
       if (!done_since) done_since = t;
