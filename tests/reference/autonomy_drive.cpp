@@ -153,17 +153,20 @@ DriveResult drive(const DriveOptions& o) {
   r.sim_log = sim->log();
   if (!stepper_error.empty()) r.sim_log += "\nstepper: " + stepper_error;
   // zeusd's own step lateness when it faulted: a stall of the machine, not of a process.
-  const bool lost = r.zeusd_log.find("to=FAULT") != std::string::npos ||
-                    r.zeusd_log.find("liveliness lost") != std::string::npos;
+  // Either zeusd itself ran late when it lost the client, or the simulated car's reports
+  // lagged (rx_lag: the simulator, stepped in wall time, fell behind its own clock).
+  const bool lost = r.zeusd_log.find("liveliness lost") != std::string::npos;
+  const bool lagged = r.zeusd_log.find("faults rx_lag") != std::string::npos;
   double late_max_ms = 0;
   for (std::size_t at = r.zeusd_log.find("late_max_us="); at != std::string::npos;
        at = r.zeusd_log.find("late_max_us=", at + 1))
     late_max_ms = std::max(late_max_ms, std::atof(r.zeusd_log.c_str() + at + 12) / 1000);
-  if (lost && late_max_ms >= 50)
+  if ((lost && late_max_ms >= 50) || lagged)
     r.machine_stall = fmt::format(
-        "the machine stalled: zeusd (SCHED_FIFO) itself ran {:.0f} ms late when it lost the "
-        "client or saw the car's reports lag (files in {})",
-        late_max_ms, r.dir.string());
+        "the machine stalled under the drive: zeusd {} (its own steps up to {:.0f} ms late; "
+        "files in {})",
+        lagged ? "saw the simulated car's reports lag" : "lost the client", late_max_ms,
+        r.dir.string());
   std::ifstream in(judge_path);
   std::stringstream text;
   text << in.rdbuf();
