@@ -75,7 +75,9 @@ DriveResult drive(const DriveOptions& o) {
     RealtimeThreadScope realtime;
     auto next = std::chrono::steady_clock::now();
     try {
-      while (stepping && double(steps.load()) * 0.01 < o.max_sim_s) {
+      // Past the drive's end too, while the processes are stopped (a frozen world would be a
+      // fault to zeusd).
+      while (stepping && double(steps.load()) * 0.01 < o.max_sim_s + 30) {
         next += 10ms;
         std::this_thread::sleep_until(next);
         // Behind (a loaded machine): go on from now rather than catch up in a burst.
@@ -132,10 +134,9 @@ DriveResult drive(const DriveOptions& o) {
     }
     std::this_thread::sleep_for(300ms);  // the judge sees the car standing after the end
   }
-  stepping = false;
-  stepper.join();
   r.sim_s = double(steps.load()) * 0.01;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  // The world keeps stepping while the autonomy and then zeusd stop.
   if (autonomy) {
     autonomy->signal(SIGINT);
     if (!r.autonomy_exit) autonomy->wait(5s);
@@ -144,6 +145,8 @@ DriveResult drive(const DriveOptions& o) {
   zeusd->signal(SIGINT);
   zeusd->wait(10s);
   r.zeusd_log = zeusd->log();
+  stepping = false;
+  stepper.join();
   try {
     control.request({{"cmd", "quit"}});
   } catch (const std::exception&) {

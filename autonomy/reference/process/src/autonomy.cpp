@@ -206,6 +206,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   double seen_t = 0;
   std::map<std::int64_t, std::pair<double, double>> blocked_until;  // metre -> (until, s)
   std::string halted;  // why the process is stopping the car itself ("" = driving)
+  std::string halted_cause;
   std::optional<double> done_since;
   while (!stop) {
     next += period;
@@ -259,12 +260,14 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       problem = "localisation: " + health.problem;
     else if (state_t < 0 || t - state_t > o.sensor_timeout_s)
       problem = "the vehicle state stopped";
-    if (problem != halted) {
+    // Said once per cause (the text goes on counting), and once when it is over.
+    const std::string cause = problem.substr(0, problem.find_first_of("0123456789"));
+    if (cause != halted_cause) {
       say(problem.empty() ? "zeus-autonomy: resuming: " + halted + " is over"
                           : "zeus-autonomy: stopping the car: " + problem);
-      halted = problem;
-      nmpc.reset();
+      halted_cause = cause;
     }
+    halted = problem;
 
     // Perception and tracking on a new revolution, in the map frame.
     if (!cloud.empty()) {
@@ -388,11 +391,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     double accel = 0, steer = applied.steer;
     std::string mpc_words;
     const bool at_end = along > m.path.length() - 1.5 && state.speed_mps < 0.05;
-    if (!halted.empty()) {
-      accel = state.speed_mps > 0.1
-                  ? std::max(applied.accel - kJerkMps3 / o.rate_hz, -kStopDecelMps2)
-                  : kHoldAccelMps2;
-    } else {
+    {
       NmpcProblem mpc;
       mpc.time = t;
       mpc.x0 = {pose.x, pose.y, pose.heading, std::max(0.0, state.speed_mps)};
@@ -420,6 +419,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const auto ahead = plan.profile.at_time(0.5);
       if (state.speed_mps < 0.02 && ahead.v < 0.05) accel = kHoldAccelMps2;
     }
+    // Its own stop: the controller still steers along the path, the brake comes on.
+    if (!halted.empty()) accel = state.speed_mps > 0.1 ? -kStopDecelMps2 : kHoldAccelMps2;
     // Coming to rest, the braking fades out (at most sqrt(2 j v)), so the car does not stop
     // with a jolt when the speed reaches zero under a still-firm brake.
     if (state.speed_mps >= 0.02 && accel < 0)
