@@ -63,7 +63,7 @@ TEST(SimWorldJudge, LaneOffsetIsTheRmsAndMaxDistanceFromTheLaneCentre) {
   d.y = -1.75 - 0.20;
   for (int i = 0; i < 200; ++i) d.step(5);  // 2 s 20 cm right of it
   EXPECT_NEAR(judge.result().lane_offset_rms_m, std::sqrt((0.01 + 0.04) / 2), 0.002);
-  EXPECT_NEAR(judge.result().lane_offset_max_m, 0.20, 1e-6);
+  EXPECT_NEAR(judge.result().lane_offset_max_m, 0.20, 0.002);  // the map's lane: -1.75 to 2 mm
   EXPECT_NEAR(judge.result().lane_offset_judged_s, 4.0, 0.02);
   EXPECT_NE(to_json(judge.result()).find("\"lane_offset\""), std::string::npos);
 }
