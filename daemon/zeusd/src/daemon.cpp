@@ -306,6 +306,9 @@ struct Daemon::Impl {
     rc.dir = options.record_mcap_dir;
     rc.prefix = "zeusd";
     rc.dds.domain_id = config.link.domain_id;
+    // The control thread records each CAN frame itself and may close a chunk: compressing it
+    // there would cost a step milliseconds. zeus-record compresses; zeusd writes chunks plain.
+    rc.compression = hal::McapCompression::kNone;
     try {
       mcap = std::make_unique<interface::Recorder>(rc);
     } catch (const std::exception& e) {
