@@ -8,10 +8,12 @@ zeus_executable(NAME zeus-itest-commander
 add_library(zeus_itest_support STATIC
   support/bench.cpp
   support/bus_probe.cpp
+  support/can_injector.cpp
   support/jitter_probe.cpp
   support/child_process.cpp
   support/ports.cpp
-  support/sim_control.cpp)
+  support/sim_control.cpp
+  support/udp_partition.cpp)
 zeus_target_defaults(zeus_itest_support)
 target_include_directories(zeus_itest_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -35,7 +37,7 @@ zeus_gtest(NAME zeus_fault_matrix_tests
   LABELS integration
   TIMEOUT 90
   PROCESSORS 2)
-add_dependencies(zeus_fault_matrix_tests zeusd zeus-vehicle-sim zeus-itest-commander)
+add_dependencies(zeus_fault_matrix_tests zeusd zeus-vehicle-sim zeus-itest-commander zeus-gnss-sim)
 
 # zeusd beside stress-ng (label load only: it loads every core of the machine for 20 s, so the
 # integration set does not run it; alone: ctest -L load).

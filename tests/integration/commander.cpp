@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -66,8 +67,19 @@ int main(int argc, char** argv) {
                  "once engaged, every 0.5 s one bad command between the good ones: nan (NaN "
                  "steering), huge (1e9 rad and 1e9 m/s^2) or future (stamped 10 s ahead)")
       ->check(CLI::IsMember({"nan", "huge", "future"}));
+  double slow_after_s = 0.0;
+  double slow_rate_hz = 0.0;
+  app.add_option("--slow-after-s", slow_after_s,
+                 "this long after engaging, command at --slow-rate-hz instead (a client that "
+                 "falls behind)");
+  app.add_option("--slow-rate-hz", slow_rate_hz, "the rate after --slow-after-s")
+      ->check(CLI::PositiveNumber);
   app.add_option("--curvature", curvature_1pm, "steer by this path curvature [1/m] once in Drive");
   CLI11_PARSE(app, argc, argv);
+  if ((slow_after_s > 0.0) != (slow_rate_hz > 0.0)) {
+    std::fprintf(stderr, "--slow-after-s and --slow-rate-hz go together\n");
+    return 2;
+  }
 
   const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
   if (fd < 0) {
@@ -87,8 +99,12 @@ int main(int argc, char** argv) {
   car.on_lease_lost(
       [fd](const std::string& why) { log_line(fd, "lease_lost why=\"" + why + "\""); });
 
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(1.0 / rate_hz));
+  const auto period_of = [](double hz) {
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / hz));
+  };
+  auto period = period_of(rate_hz);
+  std::optional<std::chrono::steady_clock::time_point> engaged_at;
   const auto start = std::chrono::steady_clock::now();
   auto next = start;
   bool engaged = !engage;
@@ -187,8 +203,15 @@ int main(int argc, char** argv) {
                                  reply.reason, mode_name(reply)));
         engaged = reply.accepted;
         armed = engaged || reply.mode == zeus::client::Mode::kArmed;
+        if (engaged) engaged_at = std::chrono::steady_clock::now();
       }
       next = std::chrono::steady_clock::now();
+    }
+    if (slow_rate_hz > 0.0 && engaged_at && period != period_of(slow_rate_hz) &&
+        std::chrono::steady_clock::now() - *engaged_at >=
+            std::chrono::duration<double>(slow_after_s)) {
+      period = period_of(slow_rate_hz);
+      log_line(fd, fmt::format("slowed rate_hz={} after seq={}", slow_rate_hz, sequence));
     }
     next += period;
     std::this_thread::sleep_until(next);

@@ -39,11 +39,11 @@ constexpr std::array kCells = std::to_array<FaultCell>({
     {"", "client SIGSTOP (then SIGCONT)", kEngaged,
      "SAFE_STOP command_timeout, then STANDBY in Park; thawed, it drives nothing", 110, kStop,
      kElsewhere, "ZeusdVehicle.SigstopOfTheClientSafeStopsWithin110Ms"},
-    {"", "client SIGKILL", kArmed, "STANDBY (lease lost with its liveliness)", 0, kStaysOff,
-     kNotYet, "the expected end (ARMED kept or dropped) is not decided"},
-    {"", "client commanding at 8 Hz (every 125 ms)", kEngaged,
-     "SAFE_STOP command_timeout, then STANDBY", 110, kStop, kNotYet,
-     "a client at 8 Hz never gets engaged; needs one that engages at 50 Hz and then slows"},
+    {"ClientKilledArmed", "client SIGKILL", kArmed,
+     "STANDBY: the lease lost with its liveliness disarms (commander lost)", 250, kStaysOff,
+     kMatrix, ""},
+    {"SlowClientEngaged", "client engaged at 50 Hz, then commanding at 8 Hz (every 125 ms)",
+     kEngaged, "SAFE_STOP command_timeout, then STANDBY in Park", 110, kStop, kMatrix, ""},
     {"", "a second commander streaming", kEngaged,
      "ENGAGED under the first; every command of the second rejected not_commander", 0,
      "only the holder's steering", kElsewhere, "ZeusdLink.ASecondClientsCommandsAreRejected"},
@@ -57,8 +57,11 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      "ENGAGED; clamped to the envelope", 0, "inside the envelope", kMatrix, ""},
     {"FutureCommandsEngaged", "a command stamped 10 s ahead every 0.5 s among good ones", kEngaged,
      "ENGAGED; each rejected future", 0, "its 0.3 rad never on the bus", kMatrix, ""},
-    {"", "DDS partition (zeusd's link cut)", kEngaged, "SAFE_STOP command_timeout", 110, kStop,
-     kNotYet, "needs a network namespace per process"},
+    {"DdsPartitionEngaged", "DDS partition: every datagram to and from the client dropped",
+     kEngaged,
+     "SAFE_STOP (command_timeout, or the commander's liveliness lost), then STANDBY in Park; "
+     "healed, it drives nothing",
+     110, kStop, kMatrix, ""},
     // The car's feedback.
     {"FeedbackSilenceStandby", "feedback silence (every report, 1 s)", kStandby, "FAULT rx_lag",
      120, kStaysOff, kMatrix, ""},
@@ -78,14 +81,16 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      30, kStaysOff, kMatrix, ""},
     {"BadChecksumEngaged", "bad checksum (DBW_SpeedReport, 3 frames)", kEngaged,
      "FAULT rx_checksum", 30, kOff, kMatrix, ""},
-    {"", "the ECU reports a fault", kStandby, "FAULT ecu_fault", 40, kStaysOff, kNotYet,
-     "the simulator's ecu_fault injection did not fault zeusd in a first run: to be investigated"},
-    {"", "the ECU reports a fault", kArmed, "FAULT ecu_fault", 40, kStaysOff, kNotYet,
-     "the simulator's ecu_fault injection did not fault zeusd in a first run: to be investigated"},
-    {"", "the ECU reports a fault", kEngaged, "FAULT ecu_fault", 40, kOff, kNotYet,
-     "the simulator's ecu_fault injection did not fault zeusd in a first run: to be investigated"},
-    {"", "an ECU that ignores the enable", kEngaged, "FAULT ecu_enable_mismatch", 110, kOff,
-     kNotYet, "the simulator has no such injection (core: EcuEnable.* in tests/safety)"},
+    {"EcuFaultStandby", "the ECU reports a fault (SteerFault)", kStandby, "FAULT ecu_fault", 40,
+     kStaysOff, kMatrix, ""},
+    {"EcuFaultArmed", "the ECU reports a fault (SteerFault)", kArmed, "FAULT ecu_fault", 40,
+     kStaysOff, kMatrix, ""},
+    {"EcuFaultEngaged", "the ECU reports a fault (SteerFault)", kEngaged, "FAULT ecu_fault", 40,
+     kOff, kMatrix, ""},
+    // The grace zeusd gives the ECU's enable (ecu_enable_grace_ms, 100) plus a DBW_Status cycle
+    // (20 ms) for the report that shows it and the step that sees it.
+    {"EcuIgnoresEnableEngaged", "an ECU that drops out and ignores the enable, without a fault",
+     kEngaged, "FAULT ecu_enable_mismatch", 130, kOff, kMatrix, ""},
     // The bus.
     {"", "a foreign sender of zeusd's command ids (enable + steering)", kStandby,
      "FAULT foreign_sender, before the ECU's own fault", 10, kStaysOff, kElsewhere,
@@ -94,8 +99,8 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      kElsewhere, "ZeusdBus.ForgedSteeringCommandWhileEngagedFaults"},
     {"", "an old recording replayed onto the bus", kStandby, "FAULT foreign_sender", 10, kStaysOff,
      kElsewhere, "ZeusdBus.ReplayedRecordingFaults"},
-    {"", "a foreign sender of zeusd's command ids", kArmed, "FAULT foreign_sender", 10, kStaysOff,
-     kNotYet, "the injector lives in zeusd_bus_test.cpp"},
+    {"ForeignSenderArmed", "a foreign sender of zeusd's command ids (one steering frame)", kArmed,
+     "FAULT foreign_sender", 10, kStaysOff, kMatrix, ""},
     {"", "CAN controller error-warning, then error-passive", kStandby,
      "warning reported only; error-passive: FAULT bus_error", 20, kStaysOff, kElsewhere,
      "ZeusdBus.ErrorPassiveControllerFaultsWarningDoesNot"},
@@ -111,8 +116,8 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      "FAULT; the ECU releases on the first EnableRequest 0", 45,
      "DbwEnabled 0 two status cycles on", kElsewhere,
      "ZeusdBus.EcuReleasesOnTheFirstEnableRequestZero"},
-    {"", "error frames without a controller state change", kEngaged, "ENGAGED", 0, "unchanged",
-     kNotYet, "not injected yet"},
+    {"ErrorFramesEngaged", "protocol error frames (bit errors), no controller state change",
+     kEngaged, "ENGAGED; counted, the bus still error-active", 0, "unchanged", kMatrix, ""},
     // The driver.
     {"", "driver override: steering torque", kEngaged,
      "STANDBY driver_override; re-engaging needs an explicit arm", 10,
@@ -134,8 +139,9 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      kElsewhere, "ZeusdDrivers.StalledGnssWhileEngagedSafeStops"},
     {"", "LIDAR dead (reaction slow)", kEngaged, "ENGAGED, speed capped at slow_speed_mps", 0,
      "accel clamped at the cap", kElsewhere, "ZeusdDrivers.DeadLidarWithSlowReactionCapsTheSpeed"},
-    {"", "a sensor sending garbage", kEngaged, "ENGAGED; the sensor degraded, its rule applied", 0,
-     "unchanged", kNotYet, "the sensor simulators have no garbage injection"},
+    {"GarbageGnssEngaged", "the GNSS receiver sends garbage (reaction slow)", kEngaged,
+     "ENGAGED; GNSS stale with its damage counted, speed capped at slow_speed_mps", 0,
+     "accel clamped at the cap", kMatrix, ""},
     // zeusd itself.
     {"", "zeusd SIGTERM", kEngaged, "SAFE_STOP, then exits 0 once stopped", 0, kStop, kElsewhere,
      "ZeusdVehicle.SigtermWhileEngagedSafeStopsThenExits"},
@@ -146,8 +152,12 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      "lease; the client is told (lease_lost)",
      250, "no zeusd frame until the restart, then actuation off", kMatrix, ""},
     {"", "CLOCK_REALTIME stepped by hours", kEngaged, "ENGAGED (nothing depends on it)", 0,
-     "unchanged", kNotYet,
-     "time namespaces cannot move CLOCK_REALTIME and stepping it moves every process on the host"},
+     "unchanged", kUntestable,
+     "time namespaces virtualise only the monotonic and boot clocks, and stepping "
+     "CLOCK_REALTIME moves it for every process of the shared test machine (whose other tests "
+     "stamp the bus with it); zeusd steps and ages commands on CLOCK_MONOTONIC, a stepped "
+     "realtime clock's effect on command stamps is unit-tested "
+     "(CommandStamp.OurRealtimeClockStepped*)"},
     {"DiskFullEngaged", "the disk fills while recording", kEngaged,
      "ENGAGED; recording_failed logged, status recording=false", 0, "unchanged", kMatrix, ""},
 });
@@ -176,6 +186,9 @@ std::string fault_matrix_markdown() {
         break;
       case Coverage::kNotYet:
         test = "not yet: " + std::string(c.test);
+        break;
+      case Coverage::kUntestable:
+        test = "not testable here: " + std::string(c.test);
         break;
     }
     out += "| " + std::string(c.fault) + " | " + to_string(c.mode) + " | " + std::string(c.end) +

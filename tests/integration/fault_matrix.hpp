@@ -16,9 +16,10 @@ enum class CellMode { kStandby, kArmed, kEngaged };
 const char* to_string(CellMode mode);
 
 enum class Coverage {
-  kMatrix,     // run by fault_matrix_test.cpp as FaultMatrix.Cell/<id>
-  kElsewhere,  // an existing test (FaultCell::test) covers it
-  kNotYet,     // not a test yet (FaultCell::test says why or what is missing)
+  kMatrix,      // run by fault_matrix_test.cpp as FaultMatrix.Cell/<id>
+  kElsewhere,   // an existing test (FaultCell::test) covers it
+  kNotYet,      // not a test yet (FaultCell::test says why or what is missing)
+  kUntestable,  // cannot be a test on the test machine (FaultCell::test says why)
 };
 
 struct FaultCell {

@@ -80,6 +80,9 @@ TEST(FaultMatrixDoc, EveryCoveredCellNamesATestThatExists) {
       case Coverage::kNotYet:
         EXPECT_FALSE(c.test.empty()) << c.fault << ": say what is missing";
         break;
+      case Coverage::kUntestable:
+        EXPECT_FALSE(c.test.empty()) << c.fault << ": say why it cannot be a test";
+        break;
     }
     EXPECT_FALSE(c.end.empty()) << c.fault;
     EXPECT_FALSE(c.bus.empty()) << c.fault;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +23,9 @@
 #include <thread>
 
 #include "support/bench.hpp"
+#include "support/can_injector.hpp"
+#include "support/ports.hpp"
+#include "support/udp_partition.hpp"
 #include "zeus/hal/clock.hpp"
 
 namespace zeus::itest {
@@ -230,6 +234,168 @@ void poisoned_commands(const FaultCell& cell, const std::string& kind) {
   }
 }
 
+// zeusd's log after byte `from`.
+std::string log_since(Bench& bench, std::size_t from) {
+  const std::string log = bench.zeusd().log();
+  return from < log.size() ? log.substr(from) : std::string();
+}
+
+// The armed client SIGKILLed: its liveliness goes, the lease with it, and the car disarms
+// (nobody inherits another client's readiness to take the car).
+void client_killed_armed(const FaultCell& cell) {
+  Bench bench(std::string(cell.id));
+  auto client = enter(bench, CellMode::kArmed);
+  if (::testing::Test::HasFatalFailure()) return;
+  std::this_thread::sleep_for(200ms);
+  const std::size_t mark = bench.zeusd().log().size();
+  const auto killed = std::chrono::steady_clock::now();
+  client->signal(SIGKILL);
+  ASSERT_TRUE(bench.zeusd().wait_for_log(
+      [&](const std::string& log) {
+        return log.find("from=ARMED to=STANDBY", mark) != std::string::npos;
+      },
+      std::chrono::milliseconds(cell.deadline_ms) + 1s))
+      << bench.zeusd().log();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - killed).count();
+  std::printf("%s: STANDBY seen in the log %.0f ms after the kill\n", cell.id.data(), ms);
+  const std::string after = log_since(bench, mark);
+  EXPECT_NE(after.find("commander lost"), std::string::npos) << after;
+  EXPECT_EQ(after.find("faults "), std::string::npos) << after;
+  EXPECT_EQ(active_steering_frames(bench), 0u) << "actuated outside ENGAGED";
+}
+
+// The client stays alive (liveliness and heartbeats hold) but falls to 8 Hz: every gap is
+// longer than the command timeout.
+void slow_client(const FaultCell& cell) {
+  Bench bench(std::string(cell.id));
+  auto client =
+      enter(bench, CellMode::kEngaged, 0.5, {"--slow-after-s", "1", "--slow-rate-hz", "8"});
+  if (::testing::Test::HasFatalFailure()) return;
+  ASSERT_TRUE(bench.zeusd().wait_for_log(" to=SAFE_STOP ", 5s)) << bench.zeusd().log();
+  EXPECT_NE(read_file(bench.command_log("client")).find("slowed rate_hz=8"), std::string::npos)
+      << read_file(bench.command_log("client"));
+  EXPECT_NE(bench.zeusd().log().find("to=SAFE_STOP event=command_timeout"), std::string::npos)
+      << bench.zeusd().log();
+  expect_safe_stop_after_losing_the_commander(bench, "client", cell.deadline_ms);
+}
+
+// Every datagram to and from the streaming client dropped: zeusd hears nothing more from it.
+// Healed, the client's commands belong to a lease that is gone: the car stays stopped.
+void dds_partition(const FaultCell& cell) {
+  if (const std::string why = UdpPartition::unavailable(); !why.empty()) GTEST_SKIP() << why;
+  Bench bench(std::string(cell.id));
+  auto client = enter(bench, CellMode::kEngaged, 1.0);
+  if (::testing::Test::HasFatalFailure()) return;
+  auto partition = std::make_unique<UdpPartition>(client->pid());
+  std::printf("%s: %zu UDP ports of the client cut off\n", cell.id.data(),
+              partition->ports().size());
+  expect_safe_stop_after_losing_the_commander(bench, "client", cell.deadline_ms);
+  partition.reset();
+  std::this_thread::sleep_for(1s);
+  const std::string log = bench.zeusd().log();
+  EXPECT_EQ(log.find("to=ENGAGED", log.find("to=SAFE_STOP")), std::string::npos) << log;
+  EXPECT_LT(std::abs(speed_of(bench.control().state())), 0.05);
+}
+
+// One DBW_SteeringCmd from another node on the bus while ARMED (counter in sequence, CRC
+// right): zeusd faults on seeing it.
+void foreign_sender_armed(const FaultCell& cell) {
+  Bench bench(std::string(cell.id));
+  auto client = enter(bench, CellMode::kArmed);
+  if (::testing::Test::HasFatalFailure()) return;
+  std::this_thread::sleep_for(200ms);
+  CanInjector injector(bench);
+  injector.send(
+      injector.frame("DBW_SteeringCmd",
+                     {{"SteerAngleCmd", 0.2}, {"SteerRateLimit", 0.6}, {"SteerCmdActive", 1.0}}));
+  ASSERT_TRUE(
+      bench.wait_for_mode(safety::Mode::kFault, std::chrono::milliseconds(cell.deadline_ms) + 1s))
+      << bench.zeusd().log();
+  EXPECT_TRUE(bench.zeusd().wait_for_log("foreign_sender", 1s)) << bench.zeusd().log();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(active_steering_frames(bench), 1u) << "only the injected frame may be active";
+}
+
+// Protocol error frames (bit errors) with no controller state in them: counted, not a fault;
+// the car drives on.
+void error_frames_engaged(const FaultCell& cell) {
+  Bench bench(std::string(cell.id));
+  auto client = enter(bench, CellMode::kEngaged);
+  if (::testing::Test::HasFatalFailure()) return;
+  const std::size_t mark = bench.zeusd().log().size();
+  const std::int64_t t0 = hal::realtime_ns();
+  for (int i = 0; i < 10; ++i) {
+    inject(bench, {{"cmd", "error_frames"}, {"kind", "protocol"}, {"count", 20}});
+    std::this_thread::sleep_for(50ms);
+  }
+  std::this_thread::sleep_for(1500ms);  // a status line after them
+  const std::string after = log_since(bench, mark);
+  EXPECT_EQ(after.find(" to="), std::string::npos) << after;
+  EXPECT_EQ(after.find("faults "), std::string::npos) << after;
+  const std::regex counted(R"(rx_error_frames=(\d+))");
+  std::uint64_t seen = 0;
+  for (std::sregex_iterator it(after.begin(), after.end(), counted), end; it != end; ++it) {
+    seen = std::stoull((*it)[1]);
+  }
+  EXPECT_EQ(seen, 200u) << "zeusd's status does not count the error frames:\n" << after;
+  // Steering stayed active all along (a 10 ms cycle over the ~2 s).
+  EXPECT_GT(active_steering_frames(bench, t0), 150u);
+  EXPECT_EQ(active_steering_frames(bench, t0),
+            bench.probe().signal("DBW_SteeringCmd", "SteerCmdActive", t0).size());
+}
+
+// The GNSS receiver turns into a noise source (zeus-gnss-sim's SIGUSR2) while the car drives
+// above the slow cap: no fix is decoded, the driver goes stale with its damage counted, and
+// its `slow` rule caps the speed without stopping the car.
+void garbage_gnss(const FaultCell& cell) {
+  ZEUS_SKIP_UNLESS_BUILT(binary("zeus-gnss-sim").empty() ? std::string("zeus-gnss-sim")
+                                                         : std::string());
+  const std::uint16_t port = free_loopback_port(SOCK_STREAM);
+  BenchOptions options;
+  options.extra_yaml =
+      "drivers:\n  - {name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:" + std::to_string(port) +
+      "?backoff_ms=50&max_backoff_ms=200\", expected_rate_hz: 10, reaction: slow}\n";
+  Bench bench(std::string(cell.id), options);
+  ChildProcess gnss({binary("zeus-gnss-sim").string(), "--output",
+                     "tcp-listen:127.0.0.1:" + std::to_string(port), "--rate-hz", "10"},
+                    bench.dir() / "gnss-sim.log");
+  ASSERT_TRUE(bench.zeusd().wait_for_log("driver_health name=gnss status=ok ", 10s))
+      << bench.zeusd().log();
+  const double cap = bench.profile().limits.slow_speed_mps;
+  auto client = enter(bench, CellMode::kEngaged, cap + 0.5,
+                      {"--accel", "1.5", "--cruise", std::to_string(cap + 3.0)});
+  if (::testing::Test::HasFatalFailure()) return;
+  const std::size_t mark = bench.zeusd().log().size();
+  const std::int64_t t0 = hal::realtime_ns();
+  gnss.signal(SIGUSR2);
+  ASSERT_TRUE(bench.zeusd().wait_for_log(
+      [&](const std::string& log) {
+        return log.find("driver_health name=gnss status=stale ", mark) != std::string::npos;
+      },
+      3s))
+      << bench.zeusd().log();
+  std::this_thread::sleep_for(1500ms);
+  const std::string after = log_since(bench, mark);
+  const std::smatch stale = [&] {
+    std::smatch m;
+    std::regex_search(after, m,
+                      std::regex(R"(driver_health name=gnss status=stale [^\n]*errors=(\d+))"));
+    return m;
+  }();
+  ASSERT_FALSE(stale.empty()) << after;
+  EXPECT_GT(std::stoull(stale[1]), 0u) << "the garbage was not counted as damage: " << stale[0];
+  const auto accel = bench.probe().signal("DBW_AccelCmd", "AccelCmd", t0);
+  ASSERT_FALSE(accel.empty());
+  const double overspeed_decel = bench.profile().limits.overspeed_decel_mps2;
+  EXPECT_TRUE(std::any_of(accel.begin(), accel.end(),
+                          [&](const auto& s) { return s.value <= -overspeed_decel + 0.05; }))
+      << "no capped command after the GNSS went bad; first " << accel.front().value;
+  EXPECT_EQ(after.find(" to="), std::string::npos) << "slow must not change the mode: " << after;
+  gnss.signal(SIGTERM);
+  gnss.wait(5s);
+}
+
 const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers() {
   using safety::Mode;
   const auto sim = [](json request, Mode end, std::string name) {
@@ -243,6 +409,8 @@ const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers
   const json torque = {{"cmd", "override"}, {"steer_torque_nm", 6.0}, {"duration_s", 1.0}};
   const json brake = {{"cmd", "override"}, {"brake_pedal_pct", 60.0}, {"duration_s", 1.0}};
   const json accel = {{"cmd", "override"}, {"accel_pedal_pct", 60.0}, {"duration_s", 1.0}};
+  const json ecu_fault = {{"cmd", "ecu_fault"}, {"kind", "steer"}};
+  const json ignore_enable = {{"cmd", "ignore_enable"}};
   static const std::map<std::string_view, std::function<void(const FaultCell&)>> table = {
       {"FeedbackSilenceStandby", sim(silence, Mode::kFault, "rx_lag")},
       {"FeedbackSilenceArmed", sim(silence, Mode::kFault, "rx_lag")},
@@ -263,6 +431,16 @@ const std::map<std::string_view, std::function<void(const FaultCell&)>>& drivers
       {"NanCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "nan"); }},
       {"HugeCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "huge"); }},
       {"FutureCommandsEngaged", [](const FaultCell& c) { poisoned_commands(c, "future"); }},
+      {"EcuFaultStandby", sim(ecu_fault, Mode::kFault, "ecu_fault")},
+      {"EcuFaultArmed", sim(ecu_fault, Mode::kFault, "ecu_fault")},
+      {"EcuFaultEngaged", sim(ecu_fault, Mode::kFault, "ecu_fault")},
+      {"EcuIgnoresEnableEngaged", sim(ignore_enable, Mode::kFault, "ecu_enable_mismatch")},
+      {"ClientKilledArmed", client_killed_armed},
+      {"SlowClientEngaged", slow_client},
+      {"DdsPartitionEngaged", dds_partition},
+      {"ForeignSenderArmed", foreign_sender_armed},
+      {"ErrorFramesEngaged", error_frames_engaged},
+      {"GarbageGnssEngaged", garbage_gnss},
       {"ZeusdRestartEngaged", zeusd_restart},
       {"DiskFullEngaged", disk_full},
   };

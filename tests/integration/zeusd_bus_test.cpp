@@ -12,52 +12,12 @@
 #include <thread>
 
 #include "support/bench.hpp"
-#include "zeus/can/open_bus.hpp"
-#include "zeus/dbc/codec.hpp"
-#include "zeus/dbc/integrity.hpp"
+#include "support/can_injector.hpp"
 
 namespace zeus::itest {
 namespace {
 
 using namespace std::chrono_literals;
-
-// A node of the test on the bench's bus sending frames of the profile's DBC with a valid
-// counter and checksum: an attacker, or a second device wired to the same bus.
-class Injector {
- public:
-  explicit Injector(Bench& bench) : bench_(bench), bus_(can::open_bus(bench.bus_uri())) {}
-
-  // `message` with `signals` and the counter following the newest frame of that id recorded
-  // on the bus (zeusd's own, or the ECU's for a report): a receiver checking counters sees
-  // nothing wrong with it.
-  dbc::CanFrame frame(const std::string& message,
-                      const std::vector<dbc::SignalAssignment>& signals) const {
-    const dbc::Message* m = bench_.profile().car.dbc->find_message(message);
-    EXPECT_NE(m, nullptr) << message;
-    dbc::EncodeOptions options;
-    options.counter = next_counter(*m);
-    auto encoded = dbc::encode_frame(*m, signals, options);
-    EXPECT_TRUE(encoded.ok()) << message;
-    return encoded.ok() ? encoded.value() : dbc::CanFrame{};
-  }
-
-  void send(const dbc::CanFrame& frame) {
-    ASSERT_EQ(bus_->send(frame), can::SendResult::kSent) << bus_->last_error();
-  }
-
- private:
-  std::uint64_t next_counter(const dbc::Message& m) const {
-    const auto frames = bench_.probe().frames();
-    for (auto it = frames.rbegin(); it != frames.rend(); ++it) {
-      if (it->id != m.id || it->extended != m.extended || it->error) continue;
-      if (const auto counter = dbc::counter_value(m, *it)) return dbc::next_counter(m, *counter);
-    }
-    return 0;
-  }
-
-  Bench& bench_;
-  std::unique_ptr<can::CanBus> bus_;
-};
 
 // The first "faults ..." line zeusd logged: what it detected first.
 std::string first_faults_line(const std::string& log) {
@@ -86,7 +46,7 @@ void expect_foreign_sender_fault(Bench& bench) {
 TEST(ZeusdBus, ForeignEnableAndSteeringFramesInStandbyFaultAtOnce) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("foreign_standby");
-  Injector injector(bench);
+  CanInjector injector(bench);
   for (int i = 0; i < 10 && bench.zeusd().log().find(" to=FAULT ") == std::string::npos; ++i) {
     injector.send(injector.frame("DBW_EnableCmd", {{"EnableRequest", 1.0}}));
     injector.send(injector.frame(
@@ -106,7 +66,7 @@ TEST(ZeusdBus, ForgedSteeringCommandWhileEngagedFaults) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("foreign_engaged");
   const auto commander = drive(bench, "forged", 0.5);
-  Injector injector(bench);
+  CanInjector injector(bench);
   injector.send(
       injector.frame("DBW_SteeringCmd",
                      {{"SteerAngleCmd", 0.55}, {"SteerRateLimit", 0.6}, {"SteerCmdActive", 1.0}}));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "zeus/can/error_frame.hpp"
 #include "zeus/dbc/codec.hpp"
 #include "zeus/sim_vehicle/dbw_ecu.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
@@ -136,6 +137,22 @@ TEST_F(EcuTest, InjectedFaultBlocksEnabling) {
   EXPECT_FALSE(ecu.status().enabled);
   EXPECT_EQ(ecu.status().state, EcuState::kFault);
   ecu.clear_injected_faults();
+  cycle(engaged());
+  EXPECT_TRUE(ecu.status().enabled);
+}
+
+TEST_F(EcuTest, IgnoringTheEnableDropsOutWithoutAFaultUntilCleared) {
+  cycle(engaged());
+  ASSERT_TRUE(ecu.status().enabled);
+  ecu.ignore_enable(true);
+  cycle(engaged());
+  EXPECT_FALSE(ecu.status().enabled);
+  EXPECT_EQ(ecu.status().faults, 0u);
+  EXPECT_EQ(ecu.status().last_event, "ignoring the enable");
+  for (int i = 0; i < 5; ++i) cycle(engaged());
+  EXPECT_FALSE(ecu.status().enabled) << "enabled on a request it ignores";
+  ecu.ignore_enable(false);
+  cycle(safety::Actuation{});  // the release a disengaged ECU needs before enabling again
   cycle(engaged());
   EXPECT_TRUE(ecu.status().enabled);
 }
@@ -308,6 +325,44 @@ TEST_F(EcuTest, SimulatorFaultInjectionRequests) {
                   .get<bool>());
   EXPECT_EQ(sim.vehicle().speed_mps, 8.0);
   EXPECT_EQ(sim.handle({{"cmd", "state"}}, now)["state"]["gear"], "drive");
+}
+
+// An ECU fault kind the profile's reports cannot show would be an injection nobody sees.
+TEST_F(EcuTest, EcuFaultOfAKindNoReportCarriesIsRefused) {
+  Simulator sim(profile.car, {}, now);
+  const auto reply = sim.handle({{"cmd", "ecu_fault"}, {"kind", "generic"}}, now);
+  ASSERT_FALSE(reply["ok"].get<bool>());
+  const std::string error = reply["error"].get<std::string>();
+  EXPECT_NE(error.find("fault kind 'generic'"), std::string::npos) << error;
+  EXPECT_NE(error.find("steer, accel, brake, gear"), std::string::npos) << error;
+  EXPECT_FALSE(sim.handle({{"cmd", "ecu_fault"}, {"kind", "nope"}}, now)["ok"].get<bool>());
+
+  ASSERT_TRUE(sim.handle({{"cmd", "ecu_fault"}, {"kind", "steer"}}, now)["ok"].get<bool>());
+  std::vector<dbc::CanFrame> out;
+  sim.advance(now + 30'000'000, out);
+  vehicle_adapter::FeedbackDecoder decoder(profile.car);
+  for (const auto& f : out) (void)decoder.decode(f, 0);
+  EXPECT_TRUE(decoder.report().dbw_fault);
+}
+
+TEST_F(EcuTest, ProtocolErrorFramesCarryNoStateChange) {
+  Simulator sim(profile.car, {}, now);
+  EXPECT_FALSE(
+      sim.handle({{"cmd", "error_frames"}, {"kind", "protocol"}, {"state", "bus_off"}}, now)["ok"]
+          .get<bool>());
+  EXPECT_FALSE(sim.handle({{"cmd", "error_frames"}, {"kind", "noise"}}, now)["ok"].get<bool>());
+  ASSERT_TRUE(sim.handle({{"cmd", "error_frames"}, {"kind", "protocol"}, {"count", 4}}, now)["ok"]
+                  .get<bool>());
+  std::vector<dbc::CanFrame> out;
+  sim.advance(now + 1'000'000, out);
+  int errors = 0;
+  for (const auto& f : out) {
+    if (!f.error) continue;
+    ++errors;
+    EXPECT_EQ(can::next_bus_state(can::BusState::kErrorActive, f), can::BusState::kErrorActive);
+    EXPECT_FALSE(can::decode_error_frame(f).new_state.has_value());
+  }
+  EXPECT_EQ(errors, 4);
 }
 
 }  // namespace

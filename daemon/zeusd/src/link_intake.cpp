@@ -58,9 +58,14 @@ void LinkIntake::take_events(safety::Mode mode) {
               event.repeats > 1 ? fmt::format(" repeats={}", event.repeats) : std::string());
     // The commander vanished (process died, network down): don't wait for the command
     // timeout to notice, start the safe stop now (at the next step: this one is decided).
-    if (event.kind == link::LinkEvent::Kind::kLeaseLost && mode == safety::Mode::kEngaged &&
+    // ARMED is its readiness to take the car: nobody else inherits it, the car disarms.
+    if (event.kind == link::LinkEvent::Kind::kLeaseLost &&
         event.lease_end != link::LeaseEnd::kReleased) {
-      inbox_.inject(safety::Request::kDisengage, "commander lost");
+      if (mode == safety::Mode::kEngaged) {
+        inbox_.inject(safety::Request::kDisengage, "commander lost");
+      } else if (mode == safety::Mode::kArmed) {
+        inbox_.inject(safety::Request::kDisarm, "commander lost");
+      }
     }
   }
 }

@@ -122,4 +122,13 @@ CanFrame make_restarted_error_frame() {
   return frame;
 }
 
+CanFrame make_protocol_error_frame() {
+  CanFrame frame;
+  frame.error = true;
+  frame.len = CAN_ERR_DLC;
+  frame.id = CAN_ERR_PROT | CAN_ERR_BUSERROR;
+  frame.data[2] = CAN_ERR_PROT_BIT;
+  return frame;
+}
+
 }  // namespace zeus::can

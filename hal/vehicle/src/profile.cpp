@@ -373,21 +373,31 @@ Profile Loader::load(const LoadOptions& options) {
 
 }  // namespace
 
+namespace {
+constexpr std::pair<std::string_view, FaultKind> kFaultKinds[] = {
+    {"generic", FaultKind::kGeneric},
+    {"steer", FaultKind::kSteer},
+    {"accel", FaultKind::kAccel},
+    {"brake", FaultKind::kBrake},
+    {"gear", FaultKind::kGear},
+    {"cmd_timeout", FaultKind::kCmdTimeout},
+    {"cmd_counter", FaultKind::kCmdCounter},
+    {"cmd_checksum", FaultKind::kCmdChecksum},
+};
+}  // namespace
+
 std::optional<FaultKind> parse_fault_kind(std::string_view name) {
-  static constexpr std::pair<std::string_view, FaultKind> kKinds[] = {
-      {"generic", FaultKind::kGeneric},
-      {"steer", FaultKind::kSteer},
-      {"accel", FaultKind::kAccel},
-      {"brake", FaultKind::kBrake},
-      {"gear", FaultKind::kGear},
-      {"cmd_timeout", FaultKind::kCmdTimeout},
-      {"cmd_counter", FaultKind::kCmdCounter},
-      {"cmd_checksum", FaultKind::kCmdChecksum},
-  };
-  for (const auto& [n, k] : kKinds) {
+  for (const auto& [n, k] : kFaultKinds) {
     if (n == name) return k;
   }
   return std::nullopt;
+}
+
+std::string_view to_string(FaultKind kind) {
+  for (const auto& [n, k] : kFaultKinds) {
+    if (k == kind) return n;
+  }
+  return "?";
 }
 
 const MessageSpec* Profile::find_command(std::string_view message_name) const {

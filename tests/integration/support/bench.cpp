@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -309,6 +310,49 @@ std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log, s
     if (std::regex_search(text, m, line)) sequence = std::stoull(m[1]);
   }
   return sequence;
+}
+
+namespace {
+// The first accel command frame after the last command that departs from the commanded accel
+// downwards: the safe-stop ramp. It is jerk-limited over the time since the previous frame, so
+// when the watchdog step comes 1-2 ms after a tick the first frame is only ~0.005-0.01 m/s^2
+// lower: any step of at least the signal's resolution (0.001) counts.
+std::optional<std::int64_t> first_safe_stop_frame(Bench& bench, const SentCommand& last) {
+  for (const auto& s : bench.probe().signal("DBW_AccelCmd", "AccelCmd", last.wall_ns)) {
+    if (s.value < last.accel_mps2 - 0.0005) return s.stamp_ns;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void expect_safe_stop_after_losing_the_commander(Bench& bench, const std::string& name,
+                                                 double deadline_ms) {
+  using namespace std::chrono_literals;
+  std::this_thread::sleep_for(300ms);  // let the frames after the loss be recorded
+  ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kSafeStop, 2s)) << bench.zeusd().log();
+  // The last valid command is the newest one zeusd held, matched by sequence in the client's
+  // log (written before each send, so a kill right after a send cannot hide it).
+  const auto sequence = last_command_before(bench.zeusd().log(), safety::Mode::kSafeStop);
+  ASSERT_TRUE(sequence.has_value()) << bench.zeusd().log();
+  const auto last = sent_with_sequence(bench.command_log(name), *sequence);
+  ASSERT_TRUE(last.has_value()) << "command #" << *sequence << " is not in the client's log\n"
+                                << read_file(bench.command_log(name));
+  const auto first = first_safe_stop_frame(bench, *last);
+  ASSERT_TRUE(first.has_value()) << "no safe-stop frame on the bus";
+  const double latency_ms = static_cast<double>(*first - last->wall_ns) / 1e6;
+  ::testing::Test::RecordProperty("safe_stop_latency_ms", std::to_string(latency_ms));
+  std::printf("first safe-stop frame %.1f ms after the last valid command\n", latency_ms);
+  EXPECT_LE(latency_ms, deadline_ms);
+  EXPECT_GT(latency_ms, 50.0) << "safe stop before the watchdog could have fired?";
+  // Standstill, then Park, then STANDBY (stop complete).
+  EXPECT_TRUE(bench.wait_for_sim(
+      [](const auto& s) { return std::abs(s.value("speed_mps", 0.0)) < 0.05; }, 10s))
+      << bench.control().state().dump();
+  EXPECT_TRUE(bench.wait_for_sim(
+      [](const auto& s) { return s.value("gear", std::string()) == "park"; }, 10s))
+      << bench.control().state().dump();
+  EXPECT_TRUE(bench.wait_for_mode(safety::Mode::kStandby, 10s)) << bench.zeusd().log();
 }
 
 }  // namespace zeus::itest

@@ -163,6 +163,12 @@ std::optional<SentCommand> sent_with_sequence(const std::filesystem::path& comma
 // The sequence of the newest command zeusd held when it entered `mode` (its transition log line).
 std::optional<std::uint64_t> last_command_before(const std::string& zeusd_log, safety::Mode mode);
 std::string read_file(const std::filesystem::path& path);
+// The safe stop after zeusd lost its commander (killed, frozen, cut off, too slow): the first
+// safe-stop frame on the bus within `deadline_ms` of the newest command zeusd held (found by
+// sequence in the client's log `name`), later than the watchdog could fire, then standstill,
+// Park and STANDBY. gtest assertions; call after the commander was lost.
+void expect_safe_stop_after_losing_the_commander(Bench& bench, const std::string& name,
+                                                 double deadline_ms = 110.0);
 // The envelope checker over a zeusd recording: every violation as one line (the checker's
 // file:line: rule: value (bound): detail | frame); a line naming the problem if the recording
 // or the profile cannot be read. `dbc`: the DBC given instead of the profile's ("" = its own).

@@ -1,6 +1,7 @@
 // zeus-gnss-sim: a simulated GNSS receiver. Emits NMEA or NovAtel OEM7 (binary or ASCII) for a
 // trajectory at a fixed rate over a TCP server or a pty, so the real driver runs unchanged.
-// SIGUSR1 pauses/resumes output (watchdog tests); SIGINT/SIGTERM stop cleanly.
+// SIGUSR1 pauses/resumes output (watchdog tests), SIGUSR2 turns it into noise and back (a
+// receiver gone wrong); SIGINT/SIGTERM stop cleanly.
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <random>
 
 #include "zeus/gnss_sim/emitter.hpp"
 #include "zeus/gnss_sim/trajectory.hpp"
@@ -21,12 +23,16 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 std::atomic<bool> g_paused{false};
+std::atomic<bool> g_garbage{false};
 
 void on_stop(int) {
   g_stop = true;
 }
 void on_pause_toggle(int) {
   g_paused = !g_paused.load();
+}
+void on_garbage_toggle(int) {
+  g_garbage = !g_garbage.load();
 }
 
 void sleep_until(std::int64_t deadline_ns) {
@@ -112,6 +118,9 @@ int main(int argc, char** argv) {
   struct sigaction pause_action {};
   pause_action.sa_handler = on_pause_toggle;
   sigaction(SIGUSR1, &pause_action, nullptr);
+  struct sigaction garbage_action {};
+  garbage_action.sa_handler = on_garbage_toggle;
+  sigaction(SIGUSR2, &garbage_action, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
   // The endpoint line lets a test or script find a kernel-chosen port or the pty path.
@@ -125,6 +134,7 @@ int main(int argc, char** argv) {
   const std::int64_t utc_start = zeus::hal::realtime_ns() / period_ns * period_ns;
   std::uint64_t epochs = 0;
   std::vector<std::uint8_t> sink(4096);
+  std::mt19937 garbage(0x6a75636b);  // fixed seed: a failing run can be repeated
   for (std::int64_t k = 0; !g_stop; ++k) {
     const std::int64_t due = start + k * period_ns;
     sleep_until(due);
@@ -136,7 +146,10 @@ int main(int argc, char** argv) {
     const bool scheduled_pause = pause_after_s >= 0 && t_s >= pause_after_s &&
                                  (pause_for_s <= 0 || t_s < pause_after_s + pause_for_s);
     if (g_paused || scheduled_pause) continue;
-    const auto bytes = emitter.epoch(path->at(t_s), utc_start + k * period_ns);
+    auto bytes = emitter.epoch(path->at(t_s), utc_start + k * period_ns);
+    if (g_garbage) {
+      for (auto& b : bytes) b = static_cast<std::uint8_t>(garbage());
+    }
     stream->write(bytes);
     ++epochs;
   }

@@ -151,7 +151,9 @@ void DbwEcu::update(std::int64_t now_ns, const DriverInput& driver) {
   }
   const std::uint32_t faults = status_.faults | injected_faults_;
 
-  if (status_.enabled) {
+  if (ignoring_enable_) {
+    if (status_.enabled) disengage(EcuState::kStandby, "ignoring the enable");
+  } else if (status_.enabled) {
     if (overriding) {
       disengage(EcuState::kOverride, "driver override");
     } else if (!commands_fresh) {

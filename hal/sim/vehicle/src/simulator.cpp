@@ -103,7 +103,9 @@ void Simulator::advance(std::int64_t now_ns, std::vector<dbc::CanFrame>& out) {
   now_ns_ = now_ns;
 
   while (injection_.error_frames > 0) {
-    out.push_back(can::make_state_error_frame(injection_.error_state, 136, 0));
+    out.push_back(injection_.protocol_errors
+                      ? can::make_protocol_error_frame()
+                      : can::make_state_error_frame(injection_.error_state, 136, 0));
     --injection_.error_frames;
   }
   const auto values = ecu_.report_values(model_.state(), injection_.driver, model_.params());
@@ -191,6 +193,13 @@ json Simulator::handle(const json& request, std::int64_t now_ns) {
     const auto count = number(request, "count", 1.0, problem);
     if (!count) return error(problem);
     if (*count < 1.0 || *count > 1000.0) return error("'count' must be in 1..1000");
+    const auto kind = request.value("kind", std::string("state"));
+    if (kind != "state" && kind != "protocol") {
+      return error(fmt::format("unknown error frame kind '{}' (state, protocol)", kind));
+    }
+    if (kind == "protocol" && request.contains("state")) {
+      return error("'state' is for kind 'state': a protocol error frame changes no state");
+    }
     const auto state_name = request.value("state", std::string("error_passive"));
     const auto state = parse_bus_state(state_name);
     if (!state) {
@@ -201,13 +210,25 @@ json Simulator::handle(const json& request, std::int64_t now_ns) {
     }
     injection_.error_frames = static_cast<int>(*count);
     injection_.error_state = *state;
+    injection_.protocol_errors = kind == "protocol";
     return {{"ok", true}};
   }
   if (cmd == "ecu_fault") {
     const auto kind_name = request.value("kind", std::string("generic"));
     const auto kind = vehicle::parse_fault_kind(kind_name);
     if (!kind) return error(fmt::format("unknown fault kind '{}'", kind_name));
+    // A fault no report field carries would change nothing a receiver can see.
+    const std::string carried = carried_fault_kinds();
+    if (!carries_fault(*kind)) {
+      return error(fmt::format("profile {} has no report field carrying fault kind '{}' ({})",
+                               profile_->name, kind_name,
+                               carried.empty() ? "it reports no faults" : "it carries " + carried));
+    }
     ecu_.inject_faults(1U << static_cast<unsigned>(*kind));
+    return {{"ok", true}};
+  }
+  if (cmd == "ignore_enable") {
+    ecu_.ignore_enable(true);
     return {{"ok", true}};
   }
   if (cmd == "clear") {
@@ -217,6 +238,7 @@ json Simulator::handle(const json& request, std::int64_t now_ns) {
     injection_.bad_counter.assign(size, 0);
     injection_.bad_checksum.assign(size, 0);
     ecu_.clear_injected_faults();
+    ecu_.ignore_enable(false);
     return {{"ok", true}};
   }
   if (cmd == "set_state") {
@@ -242,8 +264,31 @@ json Simulator::handle(const json& request, std::int64_t now_ns) {
   }
   return error(
       fmt::format("unknown cmd '{}' (state, override, silence, bad_counter, "
-                  "bad_checksum, error_frames, ecu_fault, clear, set_state, step, quit)",
+                  "bad_checksum, error_frames, ecu_fault, ignore_enable, clear, set_state, step, "
+                  "quit)",
                   cmd));
+}
+
+bool Simulator::carries_fault(vehicle::FaultKind kind) const {
+  for (const auto& spec : profile_->reports) {
+    for (const auto& field : spec.fields) {
+      if (field.quantity == static_cast<int>(vehicle::ReportQuantity::kFault) &&
+          field.fault == kind) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::string Simulator::carried_fault_kinds() const {
+  std::string out;
+  for (unsigned i = 0; i <= static_cast<unsigned>(vehicle::FaultKind::kCmdChecksum); ++i) {
+    const auto kind = static_cast<vehicle::FaultKind>(i);
+    if (!carries_fault(kind)) continue;
+    out += (out.empty() ? "" : ", ") + std::string(vehicle::to_string(kind));
+  }
+  return out;
 }
 
 json Simulator::state_json() const {

@@ -28,5 +28,8 @@ BusState next_bus_state(BusState current, const CanFrame& frame);
 // Error frames as a controller driver would emit them (for simulators and tests).
 CanFrame make_state_error_frame(BusState state, std::uint8_t tx_errors, std::uint8_t rx_errors);
 CanFrame make_restarted_error_frame();
+// A protocol error (a bit or form error seen by the controller) that carries neither a state
+// change nor the error counters: the frames a noisy but still error-active bus produces.
+CanFrame make_protocol_error_frame();
 
 }  // namespace zeus::can

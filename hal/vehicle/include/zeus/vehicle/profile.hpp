@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -32,6 +33,7 @@ enum class FaultKind : std::uint8_t {
   kCmdChecksum,
 };
 std::optional<FaultKind> parse_fault_kind(std::string_view name);
+std::string_view to_string(FaultKind kind);
 
 // How one DBC signal relates to one quantity. Numeric mapping, in this order of precedence:
 //   constant (commands only), map (enumerations), threshold (report booleans), table

@@ -57,6 +57,9 @@ class DbwEcu {
   // Raises ECU fault bits on request (fault injection); cleared by clear_injected_faults().
   void inject_faults(std::uint32_t fault_bits) { injected_faults_ |= fault_bits; }
   void clear_injected_faults() { injected_faults_ = 0; }
+  // An ECU that ignores the enable (fault injection): it drops out of enabled without raising
+  // a fault and enables on no request until told otherwise.
+  void ignore_enable(bool ignore) { ignoring_enable_ = ignore; }
   // What the fault fields of the reports show: detected plus injected.
   std::uint32_t reported_faults() const { return status_.faults | injected_faults_; }
 
@@ -83,6 +86,7 @@ class DbwEcu {
   bool needs_release_ = false;  // after a disengagement: enable only after a 0 -> 1 edge
   std::int64_t now_ns_ = 0;
   std::uint32_t injected_faults_ = 0;
+  bool ignoring_enable_ = false;
   EcuStatus status_;
 };
 

@@ -36,6 +36,7 @@ struct Injection {
   std::vector<int> bad_checksum;       // per report message: frames left with a wrong checksum
   int error_frames = 0;                // error frames still to emit
   can::BusState error_state = can::BusState::kErrorPassive;
+  bool protocol_errors = false;  // the error frames report bit errors, no state change
 };
 
 class Simulator {
@@ -59,6 +60,9 @@ class Simulator {
  private:
   std::optional<std::size_t> report_index(const std::string& name) const;
   void expire_injections(std::int64_t now_ns);
+  // Whether some report field shows this ECU fault kind, and the kinds that one does.
+  bool carries_fault(vehicle::FaultKind kind) const;
+  std::string carried_fault_kinds() const;
 
   const vehicle::Profile* profile_;
   VehicleModel model_;
