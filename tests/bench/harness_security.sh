@@ -8,8 +8,13 @@
 #     (cyclonedds-tools). ddsperf's topics are not zeus's, so its two identities get
 #     permissions granting every topic in every partition (ddsperf uses partitions), signed
 #     like zeus's (openssl smime -sign -text).
+#   then the goal, in ZEUS_SECURITY_ROUNDS (default 3) interleaved rounds so a load change hits
+#     both sides alike: secured send -> CAN frame (BM_CommandToCanFrameSteadySecured) against
+#     ddsperf's secured one way (pub -> sub -l, 16 B at 100 Hz, the same governance, each side
+#     its own identity), reduced the same way (ddsperf_lib.sh); pass: p99 <= 1.5x ddsperf's.
 # SECONDS (default 10) is each ddsperf run; ZEUS_BENCH_COUNT_SCALE (0..1] shortens the zeusd
-# runs. Writes OUT/security.md with the raw lines; the figures are for a quiet machine.
+# runs. Writes OUT/security.md with the raw lines and the verdict (exit status 1 on a fail);
+# the figures are for a quiet machine.
 set -euo pipefail
 build="$1"
 out="$(mkdir -p "$2" && cd "$2" && pwd)"
@@ -99,4 +104,40 @@ run() {
 }
 run plain
 run secured
+
+# The goal: zeus's secured send -> CAN frame p99 within 1.5x ddsperf's secured one way.
+source "$(dirname "${BASH_SOURCE[0]}")/ddsperf_lib.sh"
+export ZEUS_BENCH_SAMPLES_DIR="$out"
+rounds="${ZEUS_SECURITY_ROUNDS:-3}"
+scale="${ZEUS_BENCH_COUNT_SCALE:-0.34}"
+subs=() sent=0
+: >"$out/command_e2e_secured_rounds.txt"
+for ((r = 1; r <= rounds; r++)); do
+  ddsperf_oneway "$out/ddsperf_oneway_secured_$r.log" "$secs" "$out/secured-ping.xml" \
+    "$out/secured-pong.xml"
+  subs+=("$out/ddsperf_oneway_secured_$r.log")
+  rm -f "$out/command_e2e_steady_secured.txt"
+  sent=$((sent + $(zeus_run "$e2e" CommandToCanFrameSteadySecured "$scale")))
+  [[ -f "$out/command_e2e_steady_secured.txt" ]] && awk -v r="$r" '{ $1 = $1 + 1000 * r; print }' \
+    "$out/command_e2e_steady_secured.txt" >>"$out/command_e2e_secured_rounds.txt"
+done
+ddsperf_secured="$(ddsperf_stats 16 100 "$secs" "${subs[@]}")"
+zeus_secured="$(windows "$out/command_e2e_secured_rounds.txt" 1 "$sent")"
+echo "## goal: secured send -> CAN frame p99 <= 1.5x ddsperf's secured one way ($rounds rounds)" \
+  >>"$report"
+verdict=0
+python3 - $ddsperf_secured $zeus_secured <<'PY' | tee -a "$report" || verdict=1
+import math, sys
+d50, d99, drx, dexp, dm99, z50, z99, zrx, zsent, zm99 = sys.argv[1:]
+d99, z99 = float(d99), float(z99)
+print(f"ddsperf secured one way: p50 {float(d50):.0f} us, p99 {d99:.0f} us ({drx}/{dexp} received)")
+print(f"zeus secured send -> CAN frame: p50 {float(z50):.0f} us, p99 {z99:.0f} us ({zrx}/{zsent} frames)")
+if math.isnan(d99) or math.isnan(z99) or d99 <= 0:
+    print("verdict: no figures (see the logs beside this report)")
+    sys.exit(1)
+ratio = z99 / d99
+print(f"p99 ratio {ratio:.2f} (goal <= 1.50): {'pass' if ratio <= 1.5 else 'FAIL'}")
+sys.exit(0 if ratio <= 1.5 else 1)
+PY
 echo "harness_security: wrote $report"
+exit "$verdict"

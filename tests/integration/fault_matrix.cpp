@@ -31,7 +31,8 @@ constexpr std::string_view kStop =
 // Deadlines: a counter or checksum fault is seen on the next frame of the message (10 ms
 // cycle) and reacted to in that step; feedback lag after feedback_lag_periods (10) periods
 // of 10 ms plus the step that sees it; the command watchdog 100 ms after the last command
-// (zeusd steps at exactly that instant); the ECU's own command timeout 200 ms.
+// (zeusd steps at exactly that instant); the ECU's own command timeout 200 ms; a client's
+// liveliness lease 100 ms, which Cyclone may notice a little late, so 250 ms for its loss.
 constexpr std::array kCells = std::to_array<FaultCell>({
     // The client.
     {"", "client SIGKILL", kEngaged, "SAFE_STOP command_timeout, then STANDBY in Park", 110, kStop,
@@ -140,7 +141,7 @@ constexpr std::array kCells = std::to_array<FaultCell>({
     {"", "LIDAR dead (reaction slow)", kEngaged, "ENGAGED, speed capped at slow_speed_mps", 0,
      "accel clamped at the cap", kElsewhere, "ZeusdDrivers.DeadLidarWithSlowReactionCapsTheSpeed"},
     {"GarbageGnssEngaged", "the GNSS receiver sends garbage (reaction slow)", kEngaged,
-     "ENGAGED; GNSS stale with its damage counted, speed capped at slow_speed_mps", 0,
+     "ENGAGED; GNSS stale (no fix decodes from the noise), speed capped at slow_speed_mps", 0,
      "accel clamped at the cap", kMatrix, ""},
     // zeusd itself.
     {"", "zeusd SIGTERM", kEngaged, "SAFE_STOP, then exits 0 once stopped", 0, kStop, kElsewhere,

@@ -5,8 +5,10 @@
 //     --sensors, one sample of every sensor stream per 100 ms. Prints what it sees on stdout.
 //   link_peer drive [--name N] [--rate HZ] [--commands N] [--iface IF --peer ADDR]: a client that
 //     arms, engages, then commands at HZ (N commands, then only heartbeats; 0 = forever).
-//   Both take --identity DIR (DDS Security); each peer Cyclone refused is printed as
-//   "SECURITY <sentence>" (daemon, as it happens) or after NO_DAEMON (drive).
+//   link_peer observe [--seconds S]: a sensor-only client (it never commands): DAEMON or
+//     NO_DAEMON once it looked for the daemon, then FIXES <n>, the GNSS fixes it received in S s.
+//   All take --identity DIR (DDS Security); each peer Cyclone refused is printed as
+//   "SECURITY <sentence>" (daemon, as it happens) or after NO_DAEMON (drive, observe).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -259,6 +261,26 @@ int run_drive(const std::string& name, double rate_hz, int commands, int lease_m
   return 0;
 }
 
+int run_observe(double seconds, const std::string& iface, const std::string& peer) {
+  zeus::client::ClientConfig config;
+  config.name = "observer";
+  config.dds = dds_config(iface, peer);
+  config.supervisor_socket = "";
+  zeus::client::Client car(config);
+  std::atomic<int> fixes{0};
+  const auto stream = car.gnss_fix("main", [&](const itf::NavSatFix&) { ++fixes; });
+  const auto waited = std::chrono::duration<double>(seconds / 2);
+  if (car.wait_for_daemon(std::chrono::duration_cast<std::chrono::milliseconds>(waited))) {
+    line("DAEMON");
+  } else {
+    line("NO_DAEMON " + car.security_diagnosis());
+  }
+  const auto until = std::chrono::steady_clock::now() + waited;
+  while (!g_stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  line("FIXES " + std::to_string(fixes.load()));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -278,7 +300,10 @@ int main(int argc, char** argv) {
   drive->add_option("--rate", rate_hz)->check(CLI::Range(1.0, 1000.0));
   drive->add_option("--commands", commands, "0 = forever");
   drive->add_option("--lease-ms", lease_ms, "liveliness lease")->check(CLI::Range(20, 1000));
-  for (auto* sub : {daemon, drive}) {
+  double seconds = 4.0;
+  auto* observe = app.add_subcommand("observe", "read the GNSS stream, command nothing");
+  observe->add_option("--seconds", seconds, "how long to look")->check(CLI::Range(0.5, 60.0));
+  for (auto* sub : {daemon, drive, observe}) {
     sub->add_option("--identity", g_identity, "DDS Security identity directory");
     sub->add_option("--iface", iface, "two-host config on this interface");
     sub->add_option("--peer", peer, "peer address for --iface");
@@ -286,6 +311,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*daemon) return run_daemon(sensors, iface, peer);
+    if (*observe) return run_observe(seconds, iface, peer);
     return run_drive(name, rate_hz, commands, lease_ms, iface, peer);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "link_peer: %s\n", e.what());

@@ -61,8 +61,9 @@ class Security : public ::testing::Test {
     return keys::issue(ca, name, options);
   }
 
-  std::unique_ptr<ChildProcess> start_daemon(const fs::path& identity) {
+  std::unique_ptr<ChildProcess> start_daemon(const fs::path& identity, bool sensors = false) {
     std::vector<std::string> argv = {tests_bin("link_peer"), "daemon"};
+    if (sensors) argv.push_back("--sensors");
     if (!identity.empty()) argv.insert(argv.end(), {"--identity", identity.string()});
     auto daemon = std::make_unique<ChildProcess>(argv, std::vector<std::string>{domain_env()});
     EXPECT_TRUE(daemon->wait_for_line("READY", 10s)) << daemon->history_text();
@@ -206,6 +207,48 @@ TEST_F(Security, GovernanceMismatchIsRefused) {
                                                         car_keys() / "permissions_ca_key.pem"));
   ASSERT_EQ(refusal_of(dir), "");
   expect_refused(dir, "its governance differs from this participant's");
+}
+
+// A sensor-only participant (an observer: it only reads) whose governance differs from the
+// car's is refused as a commander would be: it sees no status and no sensor sample, while an
+// observer of the same car with the car's governance receives the stream. Each observer is a
+// process of its own: Cyclone's security plugins are per domain in a process.
+TEST_F(Security, SensorOnlyParticipantWithAnotherGovernanceReadsNothing) {
+  const fs::path matching = issue(car_keys(), "otto", keys::Role::kObserver);
+  const fs::path mismatched = issue(car_keys(), "oscar", keys::Role::kObserver);
+  std::string xml = read_text(car_keys() / "governance-sign.xml");
+  const std::string from = "<discovery_protection_kind>ENCRYPT";
+  xml.replace(xml.find(from), from.size(), "<discovery_protection_kind>SIGN");
+  write_text(mismatched / files::kGovernance,
+             keys::sign_smime(xml, car_keys() / "permissions_ca.pem",
+                              car_keys() / "permissions_ca_key.pem"));
+  ASSERT_EQ(refusal_of(mismatched), "");
+  const auto daemon = start_daemon(zeusd_identity(), /*sensors=*/true);
+  const auto observe = [&](const fs::path& identity) {
+    return run(
+        {tests_bin("link_peer"), "observe", "--seconds", "6", "--identity", identity.string()},
+        {domain_env()}, 20s);
+  };
+  const auto fixes = [](const RunResult& r) {
+    const auto at = r.output.find("FIXES ");
+    return at == std::string::npos ? -1 : std::stoi(r.output.substr(at + 6));
+  };
+
+  const RunResult reader = observe(matching);
+  EXPECT_EQ(reader.output.find("NO_DAEMON"), std::string::npos) << reader.output;
+  EXPECT_GE(fixes(reader), 5) << "the car's own observer got no GNSS fix:\n" << reader.output;
+
+  const RunResult stranger = observe(mismatched);
+  EXPECT_NE(stranger.output.find("NO_DAEMON"), std::string::npos) << stranger.output;
+  EXPECT_EQ(fixes(stranger), 0) << "a participant of another governance read a sensor:\n"
+                                << stranger.output;
+  daemon->wait_for_line("SECURITY", 1s);
+  const std::string cause = "its governance differs from this participant's";
+  EXPECT_TRUE(stranger.output.find(cause) != std::string::npos ||
+              daemon->history_text().find(cause) != std::string::npos)
+      << "neither side named the governance mismatch\nobserver:\n"
+      << stranger.output << "\ndaemon:\n"
+      << daemon->history_text();
 }
 
 TEST_F(Security, RevokedIdentityIsRefused) {

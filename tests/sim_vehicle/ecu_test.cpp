@@ -152,7 +152,11 @@ TEST_F(EcuTest, IgnoringTheEnableDropsOutWithoutAFaultUntilCleared) {
   for (int i = 0; i < 5; ++i) cycle(engaged());
   EXPECT_FALSE(ecu.status().enabled) << "enabled on a request it ignores";
   ecu.ignore_enable(false);
-  cycle(safety::Actuation{});  // the release a disengaged ECU needs before enabling again
+  // The release a disengaged ECU needs before enabling again (DBW_EnableCmd has a 20 ms cycle:
+  // two control cycles carry one).
+  cycle(safety::Actuation{});
+  cycle(safety::Actuation{});
+  cycle(engaged());
   cycle(engaged());
   EXPECT_TRUE(ecu.status().enabled);
 }

@@ -18,10 +18,11 @@ TEST(ClientExample, SineShiftsToDriveAtStandstillAndDrives) {
     if (itest::binary(exe).empty()) GTEST_SKIP() << exe << " is not built";
   }
   SimBench bench("example_sine");
-  // At nice -10 like zeusd: its 50 Hz commands must not starve on a machine shared with builds.
-  itest::ChildProcess sine(
-      {"/usr/bin/nice", "-n", "-10", itest::binary("zeus-example-sine").string()},
-      bench.dir() / "sine.log", {bench.domain_env()});
+  // At the bench's client priority (SCHED_FIFO where permitted, else nice -10; set before exec,
+  // so every thread has it): its 50 Hz commands must not starve on a machine shared with builds.
+  std::vector<std::string> argv = itest::priority_prefix();
+  argv.push_back(itest::binary("zeus-example-sine").string());
+  itest::ChildProcess sine(argv, bench.dir() / "sine.log", {bench.domain_env()});
   ASSERT_TRUE(bench.wait_for_mode(safety::Mode::kEngaged, 10s))
       << sine.log() << bench.zeusd().log();
   // The shift takes ~0.2 s (brake ramp to the hold level, one 50 ms gear frame, the report);

@@ -36,11 +36,14 @@ std::optional<WatchedVehicle> parse_watch(const std::string& screen) {
   return WatchedVehicle{std::stod(v[1]), std::stod(v[2]), v[3], safety::parse_mode(s[1].str())};
 }
 
-// At nice -10 like the bench's zeusd and simulator: on a machine shared with builds, a
-// heartbeat thread starved for 100 ms would let zeusd's command watchdog stop the car. The
-// pane's shell prints zeusctl's exit status when it ends.
+// At the bench's client priority (SCHED_FIFO where permitted, else nice -10; set before exec,
+// so every thread has it): on a machine shared with builds, a heartbeat thread starved for
+// 100 ms would let zeusd's command watchdog stop the car. The pane's shell prints zeusctl's
+// exit status when it ends.
 std::string zeusctl_command(const SimBench& bench, const std::string& args) {
-  return "nice -n -10 env " + bench.domain_env() + " " + itest::binary("zeusctl").string() + " " +
+  std::string prefix;
+  for (const auto& word : itest::priority_prefix()) prefix += word + " ";
+  return prefix + "env " + bench.domain_env() + " " + itest::binary("zeusctl").string() + " " +
          args + "; echo zeusctl-exit=$?";
 }
 

@@ -77,14 +77,14 @@ std::string StatusReport::line(const safety::State& state, const safety::Outputs
   const auto& c = state.counters;
   return fmt::format(
       "mode={} speed_mps={:.2f} steer_rad={:.3f} gear={} enable={} cmd_age_ms={} faults={} "
-      "cmds={} rejected={} clamps={} timeouts={} overrides={} overruns={} max_work_us={} "
+      "cmds={} rejected={} clamps={} timeouts={} overrides={} ticks={} overruns={} max_work_us={} "
       "late_p50_us={} late_p99_us={} late_max_us={} rx={} tx={} tx_failed={} recording={} "
       "rx_error_frames={}",
       safety::to_string(state.mode), r ? r->speed_mps : 0.0, r ? r->steer_angle_rad : 0.0,
       vehicle::to_string(r ? r->gear : safety::Gear::kNone), outputs.actuation.enable,
       outputs.command_age_ns < 0 ? -1 : outputs.command_age_ns / 1'000'000,
       fault_names(state.latched), c.commands_accepted, c.commands_rejected, clamp_events_,
-      c.command_timeouts, c.overrides, loop.overruns, loop.max_work_ns / 1000,
+      c.command_timeouts, c.overrides, loop.ticks, loop.overruns, loop.max_work_ns / 1000,
       loop.lateness.quantile_ns(0.5) / 1000, loop.lateness.quantile_ns(0.99) / 1000,
       loop.lateness.max_ns() / 1000, bus.rx_frames, bus.tx_frames, tx_failures, recording,
       bus.rx_error_frames);
