@@ -81,7 +81,7 @@ for _ in $(seq 1 200); do
   sleep 0.1
 done
 grep -q 'to=ENGAGED' "$run/zeusd.log" || fail_start "the client never engaged (see $out/client.cmdlog)"
-engaged_at_line="$(grep -c '' "$run/zeusd.log")"
+engaged_at_line=$(($(grep -c "" "$run/zeusd.log") + 1))
 
 echo "harness_soak: $secs s; zeusd pid $zeusd_pid, domain $domain, run directory $run"
 : >"$out/rss.tsv"
