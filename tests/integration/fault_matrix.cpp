@@ -88,10 +88,11 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      kStaysOff, kMatrix, ""},
     {"EcuFaultEngaged", "the ECU reports a fault (SteerFault)", kEngaged, "FAULT ecu_fault", 40,
      kOff, kMatrix, ""},
-    // The grace zeusd gives the ECU's enable (ecu_enable_grace_ms, 100) plus a DBW_Status cycle
-    // (20 ms) for the report that shows it and the step that sees it.
+    // The grace zeusd gives the ECU's enable (ecu_enable_grace_ms, 100), plus up to a DBW_Status
+    // cycle (20 ms) for the report that shows it, a period (10 ms) to the step that sees it and
+    // one more to the step by which the grace has run out.
     {"EcuIgnoresEnableEngaged", "an ECU that drops out and ignores the enable, without a fault",
-     kEngaged, "FAULT ecu_enable_mismatch", 130, kOff, kMatrix, ""},
+     kEngaged, "FAULT ecu_enable_mismatch", 140, kOff, kMatrix, ""},
     // The bus.
     {"", "a foreign sender of zeusd's command ids (enable + steering)", kStandby,
      "FAULT foreign_sender, before the ECU's own fault", 10, kStaysOff, kElsewhere,
