@@ -159,5 +159,27 @@ TEST(SimWorldJudge, JsonIsTheSameTextForTheSameDrive) {
   EXPECT_NE(summary_table(Judge(map, plain()).result()).find("collisions"), std::string::npos);
 }
 
+// A supervisor reads the verdict back from its JSON: the same text again, the same table, and a
+// damaged file is named by the field.
+TEST(SimWorldJudge, JsonReadsBackToTheSameVerdict) {
+  const Map map = load_map(kTown);
+  Judge judge(map, plain());
+  Drive d(judge, -40);
+  for (int i = 0; i < 1000; ++i) d.step(5 + std::sin(i * 0.01));
+  const std::string text = to_json(judge.result());
+  ASSERT_FALSE(judge.result().stops.empty());
+  const auto back = judge_from_json(text);
+  ASSERT_TRUE(back.ok()) << back.error_message();
+  EXPECT_EQ(to_json(*back), text);
+  EXPECT_EQ(summary_table(*back), summary_table(judge.result()));
+
+  std::string damaged = text;
+  damaged.replace(damaged.find("\"collisions\": 0"), 16, "\"collisions\": \"no\"");
+  const auto bad = judge_from_json(damaged);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error_message(), "judge JSON: counts.collisions: not a number (\"no\")");
+  EXPECT_EQ(judge_from_json("[1]").error_message(), "judge JSON: not a JSON object");
+}
+
 }  // namespace
 }  // namespace zeus::sim_world

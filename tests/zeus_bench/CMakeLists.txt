@@ -1,6 +1,7 @@
 # zeus-bench: its flags and resources (unit), and whole benches as a user runs them
 # (integration): stopped through a closed pipe, by Ctrl-C, by SIGKILL of the supervisor, a child
-# that dies, a taken port or domain, two benches side by side, and the full route drive.
+# that dies, a taken port or domain, two benches side by side, the full route drive, and (slow)
+# the timed must-show run and the secured bench.
 zeus_gtest(NAME zeus_bench_unit_tests
   SOURCES options_test.cpp route_test.cpp
   LIBS zeus_bench_core zeus_client_route zeus_hal_config
@@ -12,8 +13,8 @@ zeus_gtest(NAME zeus_bench_integration_tests
   LABELS integration
   TIMEOUT 240
   PROCESSORS 2)
-add_dependencies(zeus_bench_integration_tests zeus-bench zeusd zeus-vehicle-sim zeus-gnss-sim
-                 zeus-lidar-sim zeus-camera-sim zeus-example-route-follower)
+add_dependencies(zeus_bench_integration_tests zeus-bench zeusd zeus-sim
+                 zeus-example-route-follower)
 
 zeus_gtest(NAME zeus_bench_session_tests
   SOURCES bench_run.cpp bench_session_test.cpp
@@ -21,5 +22,15 @@ zeus_gtest(NAME zeus_bench_session_tests
   LABELS integration
   TIMEOUT 180
   PROCESSORS 2)
-add_dependencies(zeus_bench_session_tests zeus-bench zeusd zeus-vehicle-sim zeus-gnss-sim
-                 zeus-lidar-sim zeus-camera-sim zeus-example-route-follower)
+add_dependencies(zeus_bench_session_tests zeus-bench zeusd zeus-sim zeus-example-route-follower)
+
+# The bench as the issue's must-show runs it: `--headless --duration 60` on the default scenario,
+# and a --secure bench on its throw-away key set (slow: a minute each).
+zeus_gtest(NAME zeus_bench_world_tests
+  SOURCES bench_run.cpp bench_world_test.cpp
+  LIBS zeus_itest_support zeus_test_common nlohmann_json::nlohmann_json
+  LABELS integration slow
+  TIMEOUT 300
+  PROCESSORS 2)
+add_dependencies(zeus_bench_world_tests zeus-bench zeusd zeus-sim zeus-example-route-follower
+                 zeusctl)

@@ -1,6 +1,7 @@
-// `./zeus bench --headless` as a user runs it: the simulators, zeusd with its drivers and the
-// route follower, which must engage, drive the default route to its end and exit 0; the bench
-// then stops zeusd and the simulators in order, prints the summary, writes the plot and exits 0.
+// `./zeus bench --headless` as a user runs it: zeus-sim with the default scenario, zeusd with its
+// drivers on the world's sensors and the route follower localising from zeusd's GNSS, which must
+// engage, drive the scenario's route to its end and exit 0; the bench then stops zeusd and the
+// world in order, prints the summary with the judge's verdict, writes the plot and exits 0.
 // Every frame zeusd sent is judged by the independent envelope checker.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -20,8 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(BenchSession, RunsTheBenchWithTheAutonomyClientAndStopsInOrder) {
-  for (const char* exe : {"zeus-bench", "zeusd", "zeus-vehicle-sim", "zeus-gnss-sim",
-                          "zeus-lidar-sim", "zeus-camera-sim", "zeus-example-route-follower"}) {
+  for (const char* exe : {"zeus-bench", "zeusd", "zeus-sim", "zeus-example-route-follower"}) {
     if (itest::binary(exe).empty()) GTEST_SKIP() << exe << " is not built";
   }
   const testing::DdsDomainLease domain;
@@ -39,12 +39,14 @@ TEST(BenchSession, RunsTheBenchWithTheAutonomyClientAndStopsInOrder) {
   EXPECT_NE(log.find("route complete"), std::string::npos) << log;
   const auto zeusd_at = log.find("stopped zeusd (exit 0)");
   EXPECT_NE(zeusd_at, std::string::npos) << log;
-  for (const char* name : {"vehicle-sim", "gnss-sim", "lidar-sim", "camera-sim"}) {
-    const auto at = log.find(std::string("stopped ") + name + " (exit 0)");
-    EXPECT_NE(at, std::string::npos) << name << "\n" << log;
-    EXPECT_GT(at, zeusd_at) << name << " stopped before zeusd\n" << log;
-  }
+  const auto sim_at = log.find("stopped zeus-sim (exit 0)");
+  EXPECT_NE(sim_at, std::string::npos) << log;
+  EXPECT_GT(sim_at, zeusd_at) << "zeus-sim stopped before zeusd\n" << log;
   EXPECT_EQ(log.find("exited unexpectedly"), std::string::npos) << log;
+  // The follower localised from zeusd's GNSS stream, and the live line carried the judge.
+  EXPECT_NE(log.find("localization gnss"), std::string::npos) << log;
+  EXPECT_NE(log.find("judge: lane_crossings="), std::string::npos) << log;
+  EXPECT_NE(log.find("red lights run"), std::string::npos) << log;  // the judge's table
 
   // The summary: the route driven to its end, mostly engaged, no fault.
   std::ifstream summary_file(bench.run_dir() / "summary.json");
@@ -57,6 +59,11 @@ TEST(BenchSession, RunsTheBenchWithTheAutonomyClientAndStopsInOrder) {
   EXPECT_GT(summary.at("engaged_s").get<double>(), 0.6 * summary.at("observed_s").get<double>())
       << summary.dump(2);
   EXPECT_TRUE(summary.at("faults").empty()) << summary.dump(2);
+  // zeus-sim's final verdict: it saw the same drive (the route's length, its end reached).
+  ASSERT_TRUE(summary.at("judge").is_object()) << summary.dump(2);
+  EXPECT_TRUE(summary.at("judge_final").get<bool>()) << summary.dump(2);
+  EXPECT_GT(summary.at("judge").at("route_progress").get<double>(), 0.95) << summary.dump(2);
+  EXPECT_EQ(summary.at("judge").at("counts").at("collisions").get<int>(), 0) << summary.dump(2);
   EXPECT_GT(std::filesystem::file_size(bench.run_dir() / "path.png"), 10000u);
 
   const auto violations = itest::envelope_violations(

@@ -1,5 +1,5 @@
 // The bench's process hygiene, as a user meets it: `./zeus bench | head -3`, `| tee log` then
-// Ctrl-C, the supervisor SIGKILLed, a simulator dying, a port or domain already taken, two
+// Ctrl-C, the supervisor SIGKILLed, the world simulator dying, a port or domain already taken, two
 // benches at once, an unknown flag. After each, no process the bench started may be left.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -23,15 +23,14 @@ namespace {
 using namespace std::chrono_literals;
 
 bool built() {
-  for (const char* exe : {"zeus-bench", "zeusd", "zeus-vehicle-sim", "zeus-gnss-sim",
-                          "zeus-lidar-sim", "zeus-camera-sim"}) {
+  for (const char* exe : {"zeus-bench", "zeusd", "zeus-sim"}) {
     if (itest::binary(exe).empty()) return false;
   }
   return true;
 }
 
 #define SKIP_UNLESS_BUILT() \
-  if (!built()) GTEST_SKIP() << "zeus-bench, zeusd or a simulator is not built"
+  if (!built()) GTEST_SKIP() << "zeus-bench, zeusd or zeus-sim is not built"
 
 // A light bench (no client) on this test's own domain, headless: a status line per second.
 std::vector<std::string> light(const testing::DdsDomainLease& domain,
@@ -43,22 +42,20 @@ std::vector<std::string> light(const testing::DdsDomainLease& domain,
   return args;
 }
 
-// zeusd and the four simulators started; the status view's first line printed.
+// zeusd and the world simulator started; the status view's first line printed.
 void expect_up(BenchRun& bench) {
   ASSERT_TRUE(bench.read_until("\nt=", 30s)) << bench.output() << bench.stderr_text();
   const auto kids = bench.children();
-  ASSERT_EQ(kids.size(), 5u) << bench.session_log();
+  ASSERT_EQ(kids.size(), 2u) << bench.session_log();
 }
 
-// "stopped zeusd" comes before every simulator's "stopped".
+// "stopped zeusd" comes before the world simulator's "stopped".
 void expect_zeusd_stopped_first(const std::string& log) {
   const auto zeusd = log.find("stopped zeusd");
   ASSERT_NE(zeusd, std::string::npos) << log;
-  for (const char* sim : {"vehicle-sim", "gnss-sim", "lidar-sim", "camera-sim"}) {
-    const auto at = log.find(std::string("stopped ") + sim);
-    EXPECT_NE(at, std::string::npos) << sim << "\n" << log;
-    EXPECT_GT(at, zeusd) << sim << "\n" << log;
-  }
+  const auto at = log.find("stopped zeus-sim");
+  EXPECT_NE(at, std::string::npos) << log;
+  EXPECT_GT(at, zeusd) << log;
 }
 
 TEST(BenchHygiene, AClosedPipeStopsTheBenchAndEveryChild) {  // ./zeus bench | head -3
@@ -155,20 +152,20 @@ TEST(BenchHygiene, AChildThatDiesIsReportedByNameAndTheBenchStops) {
   BenchRun bench(light(domain), itest::test_dir("bench_child_dies"));
   expect_up(bench);
   const auto kids = bench.children();
-  pid_t camera = -1;
+  pid_t sim = -1;
   for (const auto& [name, pid] : kids) {
-    if (name == "camera-sim") camera = pid;
+    if (name == "zeus-sim") sim = pid;
   }
-  ASSERT_GT(camera, 0) << bench.session_log();
-  ::kill(camera, SIGKILL);
+  ASSERT_GT(sim, 0) << bench.session_log();
+  ::kill(sim, SIGKILL);
   const auto status = bench.wait(60s);
   ASSERT_TRUE(status.has_value()) << bench.session_log();
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1) << *status;
   const auto log = bench.session_log();
-  EXPECT_NE(log.find("camera-sim exited unexpectedly (killed by SIGKILL); the last lines of"),
+  EXPECT_NE(log.find("zeus-sim exited unexpectedly (killed by SIGKILL); the last lines of"),
             std::string::npos)
       << log;
-  EXPECT_NE(log.find("died                     camera-sim killed by SIGKILL"), std::string::npos)
+  EXPECT_NE(log.find("died                     zeus-sim killed by SIGKILL"), std::string::npos)
       << log;
   const auto left = survivors(kids, 5s);
   EXPECT_TRUE(left.empty()) << left.front();
@@ -177,7 +174,7 @@ TEST(BenchHygiene, AChildThatDiesIsReportedByNameAndTheBenchStops) {
 TEST(BenchHygiene, ATakenPortIsReportedBeforeAnythingStarts) {
   SKIP_UNLESS_BUILT();
   const testing::DdsDomainLease domain;
-  // Someone listens on the port the GNSS simulator would take.
+  // Someone listens on the port the simulated GNSS would take.
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_in sa{};
   sa.sin_family = AF_INET;
@@ -198,7 +195,7 @@ TEST(BenchHygiene, ATakenPortIsReportedBeforeAnythingStarts) {
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1) << *status;
   bench.read_until("\n", 1s);
   EXPECT_NE(
-      bench.output().find("port " + std::to_string(base) + " for the GNSS simulator (--port-base " +
+      bench.output().find("port " + std::to_string(base) + " for the simulated GNSS (--port-base " +
                           std::to_string(base) + ") is taken"),
       std::string::npos)
       << bench.output();
@@ -243,8 +240,9 @@ TEST(BenchHygiene, TwoBenchesSideBySideEachGetTheirOwnDomainAndPorts) {
   for (const auto* bench : {&first, &second}) {
     const auto log = bench->session_log();
     EXPECT_EQ(log.find("exited unexpectedly"), std::string::npos) << log;
-    // Each bench's zeusd heard its own GNSS, LIDAR and camera simulators.
+    // Each bench's zeusd heard its own world's GNSS, and its judge answered.
     EXPECT_NE(log.find("gnss="), std::string::npos) << log;
+    EXPECT_NE(log.find("judge: lane_crossings="), std::string::npos) << log;
   }
 }
 

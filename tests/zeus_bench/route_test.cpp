@@ -51,16 +51,28 @@ TEST(Route, LocatesPointsAlongItAndSaysWhichSide) {
   EXPECT_NEAR(r.at(1e6).y, r.points().back().y, 1e-9);  // clamped to the end
 }
 
-TEST(Route, TheShippedDefaultRouteLoads) {
-  const auto r =
-      load_route(std::string(ZEUS_SOURCE_DIR) + "/autonomy/bench/data/default_route.yaml");
+// The bench's default drive is zeus-sim's default scenario: its route, written as the route file
+// the follower reads, loads back in the map's frame with the map's origin.
+TEST(Route, TheShippedDefaultScenarioRouteLoadsAsARouteFile) {
+  const auto s = bench::load_scenario(std::string(ZEUS_SOURCE_DIR) +
+                                      "/hal/sim/world/data/scenarios/default.yaml");
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("zeus_bench_default_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  bench::write_route_file(s.route, dir / "route.yaml");
+  const auto r = load_route(dir / "route.yaml");
+  std::filesystem::remove_all(dir);
   EXPECT_GT(r.length_m(), 150.0);
-  EXPECT_LT(r.length_m(), 250.0);
+  EXPECT_LT(r.length_m(), 300.0);
   ASSERT_TRUE(r.map().has_value());
   EXPECT_TRUE(std::filesystem::is_regular_file(*r.map())) << r.map()->string();
-  // Its origin is the town's (node 6): the first waypoint is 98.25 m west, 60 m south of it.
-  EXPECT_NEAR(r.points()[0].x, -98.25, 0.05);
-  EXPECT_NEAR(r.points()[0].y, -60.0, 0.05);
+  // Its origin is the town's: King Street eastbound starts 150 m west, 1.75 m south of it.
+  EXPECT_NEAR(r.points()[0].x, -150.0, 0.01);
+  EXPECT_NEAR(r.points()[0].y, -1.75, 0.01);
+  // The rig zeusd's drivers are set up for: the scenario's VLP-16 and 15 Hz camera.
+  EXPECT_EQ(s.rig.lidar_model, "vlp16");
+  EXPECT_DOUBLE_EQ(s.rig.lidar_rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(s.rig.camera_rate_hz, 15.0);
 }
 
 TEST(Route, BadFilesAreNamedAtTheirPlace) {
@@ -92,10 +104,11 @@ TEST(BenchScenario, AWorldScenarioRouteIsPlacedInItsMapsFrame) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "s.yaml")
       << "map: " << ZEUS_SOURCE_DIR << "/hal/sim/world/data/town.osm\n"
-      << "seed: 1\nactors: []\nroute:\n  - [-60, -1.75]\n  - [60, -1.75]\n";
+      << "seed: 1\nstart: {x: -60, y: -1.75}\nactors: []\nroute:\n  - [-60, -1.75]\n"
+      << "  - [60, -1.75]\n";
   const auto s = load_scenario(dir / "s.yaml");
-  EXPECT_TRUE(s.world_scenario);
-  ASSERT_TRUE(s.map.has_value());
+  EXPECT_EQ(s.file, dir / "s.yaml");
+  EXPECT_EQ(s.map.filename(), "town.osm");
   ASSERT_EQ(s.route.points().size(), 2u);
   EXPECT_NEAR(s.route.points()[0].x, -60.0, 1e-6);
   EXPECT_NEAR(s.route.points()[0].y, -1.75, 1e-6);
@@ -107,23 +120,36 @@ TEST(BenchScenario, AWorldScenarioRouteIsPlacedInItsMapsFrame) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(BenchScenario, ARouteFileIsTakenAsIs) {
-  const auto s =
-      load_scenario(std::string(ZEUS_SOURCE_DIR) + "/autonomy/bench/data/default_route.yaml");
-  EXPECT_FALSE(s.world_scenario);
-  EXPECT_EQ(s.route_file.filename(), "default_route.yaml");
+// The bench runs zeus-sim's world now: a bare route file says nothing of it, so it is refused at
+// its route, saying what --scenario takes instead.
+TEST(BenchScenario, ARouteFileIsRefusedSayingWhatChanged) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("zeus_bench_route_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << "speed_mps: 6\nroute:\n  - {lat: 43.6629, lon: -79.3957}\n"
+                      << "  - {lat: 43.6639, lon: -79.3957}\n";
+  try {
+    load_scenario(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const hal::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string() + ":3:"), std::string::npos) << what;
+    EXPECT_NE(what.find("this is a route file"), std::string::npos) << what;
+    EXPECT_NE(what.find("zeus-sim"), std::string::npos) << what;
+    EXPECT_NE(what.find("hal/sim/world/data/scenarios/default.yaml"), std::string::npos) << what;
+  }
+  std::filesystem::remove(file);
 }
 
 TEST(BenchScenario, AScenarioPointThatIsNotXYIsNamed) {
   const auto file = std::filesystem::temp_directory_path() /
                     ("zeus_bench_bad_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(file) << "map: " << ZEUS_SOURCE_DIR << "/hal/sim/world/data/town.osm\n"
-                      << "route:\n  - [-60, -1.75]\n  - [60]\n";
+                      << "start: {x: -60, y: -1.75}\nroute:\n  - [-60, -1.75]\n  - [60]\n";
   try {
     load_scenario(file);
     ADD_FAILURE() << "accepted";
   } catch (const hal::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find(":4:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":5:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("route[1]"), std::string::npos) << e.what();
   }
   std::filesystem::remove(file);

@@ -15,6 +15,7 @@
 #include "zeus/bench/report.hpp"
 #include "zeus/bench/resources.hpp"
 #include "zeus/bench/scenario.hpp"
+#include "zeus/bench/stepper.hpp"
 #include "zeus/bench/supervisor.hpp"
 #include "zeus/hal/config_error.hpp"
 
@@ -63,15 +64,15 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
     return 1;
   }
   if (options.port_base) {
-    const std::pair<Proto, const char*> uses[] = {{Proto::kTcp, "GNSS"},
-                                                  {Proto::kUdp, "LIDAR data"},
-                                                  {Proto::kUdp, "LIDAR position"},
-                                                  {Proto::kTcp, "camera"}};
+    const std::pair<Proto, const char*> uses[] = {{Proto::kTcp, "simulated GNSS"},
+                                                  {Proto::kUdp, "simulated LIDAR's data"},
+                                                  {Proto::kUdp, "simulated LIDAR's position"},
+                                                  {Proto::kTcp, "simulated camera"}};
     for (int i = 0; i < 4; ++i) {
       const auto port = static_cast<std::uint16_t>(*options.port_base + i);
       if (port_taken(uses[i].first, port)) {
         console.warnf(
-            "port {} for the {} simulator (--port-base {}) is taken on this host; choose another "
+            "port {} for the {} (--port-base {}) is taken on this host; choose another "
             "base "
             "or leave --port-base/ZEUS_BENCH_PORT_BASE unset to use free ports",
             port, uses[i].second, *options.port_base);
@@ -80,17 +81,31 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
     }
   }
   const std::string bus = options.bus.empty() ? fmt::format("bench-{}", ::getpid()) : options.bus;
-  auto route_file = scenario.route_file;
-  if (scenario.world_scenario) {  // the client reads a route file: written from the scenario
-    route_file = paths.run_dir / "route.yaml";
-    write_route_file(route, route_file);
+  // The client reads a route file: the scenario's route, written out in the map's frame.
+  const auto route_file = paths.run_dir / "route.yaml";
+  write_route_file(route, route_file);
+  std::optional<BenchKeys> keys;
+  if (options.secure) {
+    try {
+      keys = make_bench_keys(paths, paths.run_dir / "keys");
+    } catch (const std::exception& e) {
+      console.warnf("{}", e.what());
+      return 1;
+    }
   }
-  const Plan plan = make_plan(options, paths, domain->id(), bus, route_file);
+  const Plan plan = make_plan(options, paths, domain->id(), bus, scenario, route_file, keys);
   ::setenv("ZEUS_DDS_DOMAIN", std::to_string(domain->id()).c_str(), 1);
 
   Supervisor supervisor(console, paths.run_dir);
   console.sayf("bus {}, DDS domain {} (held for this bench), profile {}, logs in {}", plan.bus_uri,
                domain->id(), options.profile, paths.run_dir.string());
+  console.sayf("world: zeus-sim runs {} (LIDAR {}, camera at {:g} Hz{})", scenario.file.string(),
+               scenario.rig.lidar_model, scenario.rig.camera_rate_hz,
+               scenario.rig.file ? ", rig " + scenario.rig.file->string() : "");
+  if (keys)
+    console.sayf("secured link: keys in {}; zeusd is {}, the client {}, this view {}",
+                 (paths.run_dir / "keys").string(), keys->zeusd.filename().string(),
+                 keys->client.filename().string(), keys->observer.filename().string());
   for (const auto& m : plan.missing) console.warn(m);
   if (!plan.zeusd.argv.empty() && !plan.realtime)
     console.warn(
@@ -100,15 +115,18 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
   RunFacts facts;
   bool client_done = false;
   const auto started = std::chrono::steady_clock::now();
-  Observer observer(route, plan.truth, started);
+  Observer observer(route, plan.truth, started, plan.sim_control);
+  std::unique_ptr<Stepper> stepper;  // a lockstep world's clock
   int status = 0;
   try {
     for (const auto& d : plan.devices) supervisor.start(d);
+    if (options.lockstep && !plan.sim_control.empty())
+      stepper = std::make_unique<Stepper>(plan.sim_control, std::chrono::milliseconds(10));
     if (!plan.zeusd.argv.empty()) {
       std::ofstream(paths.run_dir / "zeusd.yaml") << plan.zeusd_config;
       supervisor.start(plan.zeusd);
     }
-    observer.connect(plan.stop_socket);
+    observer.connect(plan.stop_socket, keys ? keys->observer.string() : "");
     facts.client_result = "not started";
     Supervisor::Hooks hooks;
     hooks.on_exit = [&](const ExitInfo& e) {
@@ -167,7 +185,14 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
     console.warnf("{}", e.what());
     status = 1;
   }
+  if (stepper) {
+    facts.lockstep = stepper->figures();
+    stepper.reset();  // zeus-sim stops with the others; its last step is the last counted
+  }
   supervisor.stop_all();
+  std::string judge_problem;
+  if (!plan.judge_json.empty() && !observer.read_final_judge(plan.judge_json, judge_problem))
+    console.warn(judge_problem);
   observer.poll();
   facts.duration_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -202,11 +227,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (options.scenario.empty())
-    options.scenario = fs::path(ZEUS_SOURCE_DIR) / "autonomy/bench/data/default_route.yaml";
+    options.scenario = fs::path(ZEUS_SOURCE_DIR) / "hal/sim/world/data/scenarios/default.yaml";
   std::optional<BenchScenario> scenario;
   try {
-    scenario = load_scenario(options.scenario);
-  } catch (const std::exception& e) {  // hal::ConfigError, sim_world::MapError: file and place
+    scenario = load_scenario(options.scenario, options.rig);
+  } catch (const std::exception& e) {  // hal::ConfigError, MapError, CalibrationError: the place
     std::cerr << "zeus-bench: --scenario: " << e.what() << "\n";
     return 2;
   }

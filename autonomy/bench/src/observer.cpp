@@ -9,12 +9,16 @@
 namespace zeus::bench {
 
 Observer::Observer(const client::Route& route, std::filesystem::path truth,
-                   std::chrono::steady_clock::time_point truth_start)
-    : route_(route), truth_path_(std::move(truth)), truth_start_(truth_start) {}
+                   std::chrono::steady_clock::time_point truth_start,
+                   std::filesystem::path sim_control)
+    : route_(route), truth_path_(std::move(truth)), truth_start_(truth_start) {
+  if (!sim_control.empty()) sim_ = std::make_unique<SimControl>(std::move(sim_control));
+}
 
-void Observer::connect(const std::filesystem::path& stop_socket) {
+void Observer::connect(const std::filesystem::path& stop_socket, const std::string& identity) {
   client::ClientConfig config{.name = "bench-view"};
   config.supervisor_socket = stop_socket.string();
+  config.dds.identity = identity;
   client_ = std::make_unique<client::Client>(config);
   client_->on_status([this](const client::Status& s) {
     std::lock_guard lock(mutex_);
@@ -65,8 +69,6 @@ void Observer::read_truth() {
   std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   truth_offset_ += chunk.size();
   truth_partial_ += chunk;
-  const auto start = route_.points().front();
-  const double c = std::cos(route_.start_heading_rad()), s = std::sin(route_.start_heading_rad());
   bool engaged = false;
   if (const auto st = status()) engaged = st->mode == client::Mode::kEngaged;
   for (auto nl = truth_partial_.find('\n'); nl != std::string::npos;
@@ -75,12 +77,9 @@ void Observer::read_truth() {
     truth_partial_.erase(0, nl + 1);
     const auto j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.contains("x_m")) continue;
-    // The simulated car starts at its origin facing +x: that is the route's start pose.
-    const double lx = j.value("x_m", 0.0), ly = j.value("y_m", 0.0);
-    TruthSample sample{
-        j.value("t_s", 0.0),       start.x + c * lx - s * ly,
-        start.y + s * lx + c * ly, j.value("yaw_rad", 0.0) + route_.start_heading_rad(),
-        j.value("speed_mps", 0.0), engaged};
+    // zeus-sim's car is in the map's ENU frame, which is the route's (same origin).
+    TruthSample sample{j.value("t_s", 0.0),     j.value("x_m", 0.0),       j.value("y_m", 0.0),
+                       j.value("yaw_rad", 0.0), j.value("speed_mps", 0.0), engaged};
     if (!trail_.empty())
       distance_m_ += std::hypot(sample.x - trail_.back().x, sample.y - trail_.back().y);
     max_speed_ = std::max(max_speed_, std::abs(sample.speed_mps));
@@ -90,8 +89,35 @@ void Observer::read_truth() {
   }
 }
 
+void Observer::ask_judge() {
+  if (!sim_ || judge_final_) return;
+  // Bounded: a simulator busy for longer is asked again on the next poll.
+  const auto reply = sim_->request({{"cmd", "judge"}}, std::chrono::milliseconds(300));
+  if (!reply || !reply->value("ok", false) || !reply->contains("judge")) return;
+  auto result = sim_world::judge_from_json(reply->at("judge").dump());
+  if (result) judge_ = std::move(result).value();
+}
+
+bool Observer::read_final_judge(const std::filesystem::path& judge_json, std::string& problem) {
+  std::ifstream in(judge_json);
+  if (!in) {
+    problem = fmt::format("zeus-sim left no final verdict in {}", judge_json.string());
+    return false;
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto result = sim_world::judge_from_json(text);
+  if (!result) {
+    problem = fmt::format("{}: {}", judge_json.string(), result.error_message());
+    return false;
+  }
+  judge_ = std::move(result).value();
+  judge_final_ = true;
+  return true;
+}
+
 void Observer::poll() {
   read_truth();
+  ask_judge();
   const double now = truth_now_s();
   if (last_poll_s_ >= 0) {
     const double dt = now - last_poll_s_;
@@ -113,6 +139,21 @@ std::string sensors_text(const client::Status& s) {
 }
 
 }  // namespace
+
+std::string judge_counts(const sim_world::JudgeResult& j) {
+  int stopped = 0;
+  std::string last_stop;
+  for (const auto& s : j.stops) {
+    if (!s.stopped) continue;
+    ++stopped;
+    last_stop = fmt::format(" ({:.2f}m before node {}'s line)", s.distance_m, s.node);
+  }
+  return fmt::format(
+      "lane_crossings={} stops={}{} stop_signs_run={} red_lights_run={} collisions={} "
+      "not_yielded={} over_limit={} ({:.1f}s)",
+      j.lane_crossings, stopped, last_stop, j.stop_signs_run, j.red_lights_run, j.collisions,
+      j.pedestrians_not_yielded, j.speeding_episodes, j.speeding_s);
+}
 
 std::string Observer::view_block() const {
   const auto st = status();
@@ -138,7 +179,7 @@ std::string Observer::view_block() const {
       " route   {:6.1f} / {:.1f} m ({:3.0f} %)  driven {:.1f} m  engaged {:.0f} of {:.0f} s\n",
       progress_m_, length, length > 0 ? 100.0 * progress_m_ / length : 0.0, distance_m_, engaged_s_,
       observed_s_);
-  text += " judge   (none: the separate device simulators have no judge)\n";
+  text += fmt::format(" judge   {}\n", judge_ ? judge_counts(*judge_) : "(no verdict yet)");
   return text;
 }
 
@@ -151,9 +192,10 @@ std::string Observer::status_line() const {
       sensors += fmt::format(" {}={:.1f}Hz", s.name, s.measured_rate_hz);
   }
   return fmt::format(
-      "t={:.0f}s mode={} speed={:.2f} steer={:+.3f}{} route={:.0f}/{:.0f}m faults={}", observed_s_,
-      st ? safety::to_string(st->mode) : "-", v ? v->speed_mps : 0.0, v ? v->steer_rad : 0.0,
-      sensors, progress_m_, route_.length_m(), st ? st->faults.size() : 0);
+      "t={:.0f}s mode={} speed={:.2f} steer={:+.3f}{} route={:.0f}/{:.0f}m faults={} judge: {}",
+      observed_s_, st ? safety::to_string(st->mode) : "-", v ? v->speed_mps : 0.0,
+      v ? v->steer_rad : 0.0, sensors, progress_m_, route_.length_m(), st ? st->faults.size() : 0,
+      judge_ ? judge_counts(*judge_) : "-");
 }
 
 }  // namespace zeus::bench

@@ -14,7 +14,8 @@ namespace {
 const char* kEnvNames[] = {"ZEUS_BENCH_SCENARIO", "ZEUS_BENCH_SECONDS",   "ZEUS_BENCH_BUS",
                            "ZEUS_DDS_DOMAIN",     "ZEUS_BENCH_PORT_BASE", "ZEUS_BENCH_PROFILE",
                            "ZEUS_BENCH_CLIENT",   "ZEUS_BENCH_RECORD",    "ZEUS_BENCH_CAN",
-                           "ZEUS_BENCH_HEADLESS"};
+                           "ZEUS_BENCH_HEADLESS", "ZEUS_BENCH_RIG",       "ZEUS_BENCH_SECURE",
+                           "ZEUS_BENCH_LOCKSTEP"};
 
 double parse_seconds(const std::string& where, const std::string& text) {
   char* end = nullptr;
@@ -57,6 +58,16 @@ void apply(BenchOptions& o, const std::string& name, const std::string& where,
     if (!std::filesystem::is_regular_file(value, ec))
       throw UsageError(fmt::format("{}: '{}' is not a file", where, value));
     o.scenario = std::filesystem::absolute(value);
+  } else if (name == "--rig") {
+    if (value.empty()) throw UsageError(where + ": needs a file");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(value, ec))
+      throw UsageError(fmt::format("{}: '{}' is not a file", where, value));
+    o.rig = std::filesystem::absolute(value);
+  } else if (name == "--secure") {
+    o.secure = parse_bool(where, value);
+  } else if (name == "--lockstep") {
+    o.lockstep = parse_bool(where, value);
   } else if (name == "--duration") {
     o.duration_s = parse_seconds(where, value);
   } else if (name == "--can") {
@@ -92,7 +103,9 @@ void apply(BenchOptions& o, const std::string& name, const std::string& where,
 const std::vector<FlagSpec>& flag_table() {
   static const std::vector<FlagSpec> table = {
       {"--scenario", true, "ZEUS_BENCH_SCENARIO",
-       "route file (route: [{lat, lon}...], map:); default autonomy/bench/data/default_route.yaml"},
+       "zeus-sim scenario (docs/sim.md); default hal/sim/world/data/scenarios/default.yaml"},
+      {"--rig", true, "ZEUS_BENCH_RIG",
+       "zeus-sim sensor rig (LIDAR model, camera); default: the scenario's rig"},
       {"--headless", false, "ZEUS_BENCH_HEADLESS",
        "a status line per second instead of the live view"},
       {"--duration", true, "ZEUS_BENCH_SECONDS",
@@ -105,6 +118,11 @@ const std::vector<FlagSpec>& flag_table() {
       {"--profile", true, "ZEUS_BENCH_PROFILE", "vehicle profile in daemon/profiles (zeus_dbw)"},
       {"--client", true, "ZEUS_BENCH_CLIENT", "route (the default), sine or none"},
       {"--record", true, "ZEUS_BENCH_RECORD", "zeusd records the bus into this file from start-up"},
+      {"--secure", false, "ZEUS_BENCH_SECURE",
+       "DDS Security: a throw-away key set; zeusd and the client each with an identity"},
+      {"--lockstep", false, "ZEUS_BENCH_LOCKSTEP",
+       "zeus-sim in lockstep, stepped at the wall clock's pace: the summary gives its real-time "
+       "factor"},
       {"--check-args", false, "", "only check the arguments, then exit"},
       {"--list-flags", false, "", "print the flags, one a line, then exit"},
       {"--help", false, "", "this text"},

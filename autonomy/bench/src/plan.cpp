@@ -1,8 +1,12 @@
 #include "zeus/bench/plan.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
+#include <stdexcept>
 
 #include "zeus/bench/resources.hpp"
 
@@ -19,7 +23,124 @@ bool built(const Paths& paths, const std::string& exe) {
   return std::filesystem::is_regular_file(paths.bin / exe, ec);
 }
 
+struct SensorPorts {
+  std::uint16_t gnss, lidar, position, camera;
+};
+
+// The base's when given, else ones the kernel has free right now.
+SensorPorts sensor_ports(const BenchOptions& o) {
+  if (o.port_base)
+    return {*o.port_base, static_cast<std::uint16_t>(*o.port_base + 1),
+            static_cast<std::uint16_t>(*o.port_base + 2),
+            static_cast<std::uint16_t>(*o.port_base + 3)};
+  return {free_port(Proto::kTcp), free_port(Proto::kUdp), free_port(Proto::kUdp),
+          free_port(Proto::kTcp)};
+}
+
+// zeusd's drivers for the sensors zeus-sim serves, on the ports it was given.
+std::string drivers_for(const SensorPorts& ports, const BenchRig& rig) {
+  std::string drivers;
+  drivers += fmt::format(
+      "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: "
+      "slow}}\n",
+      ports.gnss);
+  drivers += fmt::format(
+      "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: "
+      "{:g}, model: {}{}, reaction: safe_stop}}\n",
+      ports.lidar, ports.position, rig.lidar_rate_hz, rig.lidar_model,
+      rig.lidar_calibration ? fmt::format(", calibration: \"{}\"", rig.lidar_calibration->string())
+                            : "");
+  drivers += fmt::format(
+      "  - {{name: front, kind: camera, uri: \"mjpeg:http://127.0.0.1:{}/stream.mjpg\", "
+      "expected_rate_hz: {:g}, jpeg: true, reaction: warn}}\n",
+      ports.camera, rig.camera_rate_hz);
+  return drivers;
+}
+
+// The autonomy client of each kind, or nullopt when its executable is not built. A new kind
+// (the reference autonomy process) is one more case here and one in ClientKind.
+struct ClientChoice {
+  ChildSpec spec;
+  std::string words;
+};
+std::optional<ClientChoice> client_spec(const BenchOptions& o, const Paths& paths, const Plan& plan,
+                                        const BenchScenario& scenario,
+                                        const std::filesystem::path& route_file) {
+  const auto exe = [&](const std::string& name) { return (paths.bin / name).string(); };
+  std::vector<std::string> env;
+  if (plan.keys) env.push_back("ZEUS_IDENTITY=" + plan.keys->client.string());
+  switch (o.client) {
+    case ClientKind::kRoute: {
+      if (!built(paths, "zeus-example-route-follower")) return std::nullopt;
+      // zeus-sim's GNSS follows the car: the follower localises from zeusd's GNSS stream.
+      ChildSpec spec{"autonomy",
+                     {exe("zeus-example-route-follower"), "--route", route_file.string(),
+                      "--localization", "gnss", "--supervisor-socket", plan.stop_socket.string()},
+                     Role::kClient,
+                     true,
+                     kTimedNice,
+                     env};
+      return ClientChoice{std::move(spec),
+                          fmt::format("zeus-example-route-follower drives the route of {} "
+                                      "(GNSS through zeusd, pure pursuit, speed PI)",
+                                      scenario.file.filename().string())};
+    }
+    case ClientKind::kSine: {
+      if (!built(paths, "zeus-example-sine")) return std::nullopt;
+      ChildSpec spec{"autonomy", {exe("zeus-example-sine")}, Role::kClient, true, kTimedNice, env};
+      return ClientChoice{std::move(spec),
+                          "zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, "
+                          "disengages"};
+    }
+    case ClientKind::kNone:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// Runs one zeusctl command to its end, its output appended to `log`.
+void run_zeusctl(const Paths& paths, const std::vector<std::string>& args,
+                 const std::filesystem::path& log) {
+  std::vector<std::string> argv{(paths.bin / "zeusctl").string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> c_argv;
+  for (auto& a : argv) c_argv.push_back(a.data());
+  c_argv.push_back(nullptr);
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0600);
+  if (log_fd < 0) throw std::runtime_error("cannot write " + log.string());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    ::execv(c_argv[0], c_argv.data());
+    ::_exit(127);
+  }
+  ::close(log_fd);
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
+      WEXITSTATUS(status) != 0) {
+    std::string command;
+    for (const auto& a : args) command += " " + a;
+    throw std::runtime_error(fmt::format("--secure: `zeusctl{}` failed ({}); its output:\n{}",
+                                         command, describe_status(status), tail_of(log, 12)));
+  }
+}
+
 }  // namespace
+
+BenchKeys make_bench_keys(const Paths& paths, const std::filesystem::path& dir) {
+  if (!built(paths, "zeusctl"))
+    throw std::runtime_error("--secure: zeusctl is not built, so no key set can be made");
+  const auto log = paths.run_dir / "keys.log";
+  // A bench's keys live as long as the run: a day is plenty.
+  run_zeusctl(paths, {"keys", "init", dir.string(), "--days", "2"}, log);
+  const std::pair<const char*, const char*> identities[] = {
+      {"zeusd", "zeusd"}, {"bench-client", "commander"}, {"bench-view", "observer"}};
+  for (const auto& [name, role] : identities)
+    run_zeusctl(paths, {"keys", "issue", name, "--ca", dir.string(), "--role", role, "--days", "1"},
+                log);
+  return {dir / "identities/zeusd", dir / "identities/bench-client", dir / "identities/bench-view"};
+}
 
 std::string can_interface_problem(const std::string& interface) {
   std::error_code ec;
@@ -49,76 +170,52 @@ std::string can_interface_problem(const std::string& interface) {
 }
 
 Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
-               const std::string& bus_name, const std::filesystem::path& route_file) {
+               const std::string& bus_name, const BenchScenario& scenario,
+               const std::filesystem::path& route_file, const std::optional<BenchKeys>& keys) {
   Plan plan;
   plan.domain = domain;
+  plan.keys = keys;
   plan.bus_uri = o.can.empty() ? "vbus:" + bus_name : "socketcan:" + o.can;
-  plan.truth = paths.run_dir / "truth.jsonl";
   plan.stop_socket = paths.run_dir / "zeusd.sock";
   const auto exe = [&](const std::string& name) { return (paths.bin / name).string(); };
 
-  // Four sensor ports: the base's when given, else ones the kernel has free right now.
-  std::uint16_t gnss_port, lidar_port, position_port, camera_port;
-  if (o.port_base) {
-    gnss_port = *o.port_base;
-    lidar_port = static_cast<std::uint16_t>(*o.port_base + 1);
-    position_port = static_cast<std::uint16_t>(*o.port_base + 2);
-    camera_port = static_cast<std::uint16_t>(*o.port_base + 3);
-  } else {
-    gnss_port = free_port(Proto::kTcp);
-    lidar_port = free_port(Proto::kUdp);
-    position_port = free_port(Proto::kUdp);
-    camera_port = free_port(Proto::kTcp);
-  }
-
+  // One world behind the car and every sensor: zeus-sim, on the bus and four sensor ports.
+  const SensorPorts ports = sensor_ports(o);
   std::string drivers;
-  if (built(paths, "zeus-vehicle-sim")) {
-    plan.devices.push_back({"vehicle-sim",
-                            {exe("zeus-vehicle-sim"), "--bus", plan.bus_uri, "--profile", o.profile,
-                             "--state-out", plan.truth.string(), "--state-rate-hz", "20"},
-                            Role::kDevice,
-                            false,
-                            kTimedNice});
+  if (built(paths, "zeus-sim")) {
+    plan.truth = paths.run_dir / "truth.jsonl";
+    plan.sim_control = paths.run_dir / "sim.sock";
+    plan.judge_json = paths.run_dir / "judge.json";
+    std::vector<std::string> argv{exe("zeus-sim"),
+                                  "--scenario",
+                                  scenario.file.string(),
+                                  "--bus",
+                                  plan.bus_uri,
+                                  "--profile",
+                                  o.profile,
+                                  "--gnss",
+                                  fmt::format("tcp-listen:127.0.0.1:{}", ports.gnss),
+                                  "--lidar-data",
+                                  fmt::format("127.0.0.1:{}", ports.lidar),
+                                  "--lidar-position",
+                                  fmt::format("127.0.0.1:{}", ports.position),
+                                  "--camera-port",
+                                  std::to_string(ports.camera),
+                                  "--control",
+                                  plan.sim_control.string(),
+                                  "--judge-json",
+                                  plan.judge_json.string(),
+                                  "--state-out",
+                                  plan.truth.string(),
+                                  "--state-rate-hz",
+                                  "20"};
+    if (!o.rig.empty()) argv.insert(argv.end(), {"--rig", o.rig.string()});
+    if (o.lockstep) argv.insert(argv.end(), {"--clock", "lockstep", "--step-ms", "10"});
+    // zeus-sim runs the simulated car, whose timing the safety core judges.
+    plan.devices.push_back({"zeus-sim", std::move(argv), Role::kDevice, false, kTimedNice});
+    drivers = drivers_for(ports, scenario.rig);
   } else {
-    plan.missing.push_back("zeus-vehicle-sim is not built: no simulated car on the bus");
-  }
-  if (built(paths, "zeus-gnss-sim")) {
-    plan.devices.push_back(
-        {"gnss-sim",
-         {exe("zeus-gnss-sim"), "--output", fmt::format("tcp-listen:127.0.0.1:{}", gnss_port)},
-         Role::kDevice});
-    drivers += fmt::format(
-        "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: "
-        "slow}}\n",
-        gnss_port);
-  } else {
-    plan.missing.push_back("zeus-gnss-sim is not built: no simulated GNSS, no GNSS driver");
-  }
-  if (built(paths, "zeus-lidar-sim")) {
-    plan.devices.push_back({"lidar-sim",
-                            {exe("zeus-lidar-sim"), "--model", "vlp16", "--data",
-                             fmt::format("127.0.0.1:{}", lidar_port), "--position",
-                             fmt::format("127.0.0.1:{}", position_port)},
-                            Role::kDevice});
-    drivers += fmt::format(
-        "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: "
-        "10, "
-        "model: vlp16, reaction: safe_stop}}\n",
-        lidar_port, position_port);
-  } else {
-    plan.missing.push_back("zeus-lidar-sim is not built: no simulated LIDAR, no LIDAR driver");
-  }
-  if (built(paths, "zeus-camera-sim")) {
-    plan.devices.push_back({"camera-sim",
-                            {exe("zeus-camera-sim"), "--port", std::to_string(camera_port)},
-                            Role::kDevice});
-    drivers += fmt::format(
-        "  - {{name: front, kind: camera, uri: \"mjpeg:http://127.0.0.1:{}/stream.mjpg\", "
-        "expected_rate_hz: 20, "
-        "jpeg: true, reaction: warn}}\n",
-        camera_port);
-  } else {
-    plan.missing.push_back("zeus-camera-sim is not built: no simulated camera, no camera driver");
+    plan.missing.push_back("zeus-sim is not built: no simulated car or sensors, no sensor drivers");
   }
 
   // zeusd's control loop and DDS receive threads at SCHED_FIFO where the machine allows it, so
@@ -127,18 +224,20 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
   plan.realtime = realtime_permitted();
   if (built(paths, "zeusd")) {
     const auto config = paths.run_dir / "zeusd.yaml";
+    // Unsecured, anyone on the bench's loopback domain may command (docs/security.md); with
+    // --secure zeusd has its identity and only the bench's commander identity may.
+    const std::string security = keys ? fmt::format("  identity: {}\n", keys->zeusd.string())
+                                      : std::string("  unsecured_anyone_may_command: true\n");
     plan.zeusd_config = fmt::format(
         "# Generated by zeus-bench; defaults documented in daemon/config/zeusd.yaml.\n"
         "vehicle:\n  profile: {}\n"
         "can:\n  bus: {}\n"
         "control:\n  realtime_priority: {}\n"
-        "link:\n  domain_id: {}\n  stop_socket: {}\n"
-        // The bench is unsecured on loopback (docs/security.md).
-        "  unsecured_anyone_may_command: true\n"
+        "link:\n  domain_id: {}\n  stop_socket: {}\n{}"
         "recording:\n  directory: {}\n{}"
         "drivers:\n{}",
         (paths.source / "daemon/profiles" / (o.profile + ".yaml")).string(), plan.bus_uri,
-        plan.realtime ? kZeusdRealtimePriority : 0, domain, plan.stop_socket.string(),
+        plan.realtime ? kZeusdRealtimePriority : 0, domain, plan.stop_socket.string(), security,
         paths.run_dir.string(),
         o.record.empty() ? "" : fmt::format("  path: {}\n", o.record.string()),
         drivers.empty() ? "  []\n" : drivers);
@@ -148,25 +247,13 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
     plan.missing.push_back("zeusd is not built: nothing owns the bus");
   }
 
-  if (o.client == ClientKind::kRoute && built(paths, "zeus-example-route-follower") &&
-      built(paths, "zeusd")) {
-    // The separate GNSS simulator drives its own circle, whatever the car does, so the route
-    // follower dead-reckons from wheel speed and steering (zeus-sim's GNSS follows the car).
-    plan.client = {"autonomy",
-                   {exe("zeus-example-route-follower"), "--route", route_file.string(),
-                    "--localization", "odometry", "--supervisor-socket", plan.stop_socket.string()},
-                   Role::kClient,
-                   true,
-                   kTimedNice};
-    plan.client_words =
-        fmt::format("zeus-example-route-follower drives {} (pure pursuit, speed PI)",
-                    o.scenario.filename().string());
-  } else if (o.client == ClientKind::kSine && built(paths, "zeus-example-sine") &&
-             built(paths, "zeusd")) {
-    plan.client = {"autonomy", {exe("zeus-example-sine")}, Role::kClient, true, kTimedNice};
-    plan.client_words =
-        "zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, disengages";
-  } else if (o.client != ClientKind::kNone) {
+  if (o.client == ClientKind::kNone) return plan;
+  auto client =
+      built(paths, "zeusd") ? client_spec(o, paths, plan, scenario, route_file) : std::nullopt;
+  if (client) {
+    plan.client = std::move(client->spec);
+    plan.client_words = std::move(client->words);
+  } else {
     plan.missing.push_back(fmt::format("the {} client or zeusd is not built: no autonomy client",
                                        to_string(o.client)));
   }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "zeus/sim_world/map.hpp"
 
@@ -68,9 +69,31 @@ std::vector<std::string> summarize(const Observer& o, const RunFacts& facts,
   }
   lines.push_back(fmt::format("{:<24} {}", "autonomy client", facts.client_result));
   for (const auto& f : facts.child_failures) lines.push_back(fmt::format("{:<24} {}", "died", f));
-  lines.push_back(
-      fmt::format("{:<24} {}", "judge",
-                  "none (the separate device simulators have no judge; zeus-sim's runs here)"));
+  if (const auto& l = facts.lockstep) {
+    lines.push_back(fmt::format(
+        "{:<24} {:.2f} ({:.1f} simulated s in {:.1f} s of zeus-sim's work on one thread; "
+        "slowest step {:.0f} ms, {:.1f} s behind the wall clock at most){}",
+        "real-time factor", l->real_time_factor(), l->sim_s, l->work_s, 1e3 * l->slowest_step_s,
+        l->behind_s, l->problem.empty() ? "" : "; last step problem: " + l->problem));
+    lines.push_back(fmt::format(
+        "{:<24} LIDAR {:.1f} s ({:.2f} M rays/s of casting, {} packets), camera {:.1f} s ({} "
+        "frames), car {:.1f} s, GNSS {:.1f} s",
+        "zeus-sim's work", l->lidar_s, l->rays_per_lidar_s() * 1e-6, l->lidar_packets, l->camera_s,
+        l->camera_frames, l->vehicle_s, l->gnss_s));
+  }
+  const auto& judge = o.judge();
+  if (judge) {
+    lines.push_back(fmt::format("{:<24} {}", "judge",
+                                o.judge_final()
+                                    ? "zeus-sim's final verdict"
+                                    : "zeus-sim's last running verdict (no final one)"));
+    std::istringstream table(sim_world::summary_table(*judge));
+    for (std::string row; std::getline(table, row);) {
+      if (!row.empty() && row != "judge summary") lines.push_back(row);
+    }
+  } else {
+    lines.push_back(fmt::format("{:<24} {}", "judge", "none (zeus-sim did not answer)"));
+  }
 
   nlohmann::json j{{"duration_s", facts.duration_s},
                    {"stop_cause", facts.stop_cause},
@@ -85,7 +108,27 @@ std::vector<std::string> summarize(const Observer& o, const RunFacts& facts,
                    {"faults", std::vector<std::string>(faults.begin(), faults.end())},
                    {"client", facts.client_result},
                    {"child_failures", facts.child_failures},
-                   {"judge", nullptr}};
+                   {"commands_accepted", status ? status->commands_accepted : 0},
+                   {"commander", status ? status->commander_name : ""},
+                   {"judge", judge ? nlohmann::json::parse(sim_world::to_json(*judge))
+                                   : nlohmann::json(nullptr)},
+                   {"judge_final", o.judge_final()}};
+  if (const auto& l = facts.lockstep) {
+    j["lockstep"] = {{"sim_s", l->sim_s},
+                     {"work_s", l->work_s},
+                     {"real_time_factor", l->real_time_factor()},
+                     {"vehicle_s", l->vehicle_s},
+                     {"gnss_s", l->gnss_s},
+                     {"lidar_s", l->lidar_s},
+                     {"camera_s", l->camera_s},
+                     {"lidar_rays", l->lidar_rays},
+                     {"lidar_rays_per_s", l->rays_per_lidar_s()},
+                     {"lidar_packets", l->lidar_packets},
+                     {"camera_frames", l->camera_frames},
+                     {"slowest_step_s", l->slowest_step_s},
+                     {"behind_s", l->behind_s},
+                     {"steps", l->steps}};
+  }
   std::ofstream(json_path) << j.dump(2) << '\n';
   return lines;
 }
@@ -191,6 +234,18 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
     cv::putText(image, label, at + cv::Point(8, -8 + 14 * (label_row++ % 3)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv::LINE_AA);
   }
+  // The judge's events where they happened (the map's frame is the route's).
+  if (o.judge()) {
+    for (const auto& e : o.judge()->events) {
+      const cv::Point at = px(e.position.x + shift_x, e.position.y + shift_y);
+      const bool good = e.kind == "stop" || e.kind == "route_completed";
+      const cv::Scalar colour = good ? cv::Scalar(40, 140, 40) : cv::Scalar(160, 0, 160);
+      cv::drawMarker(image, at, colour, good ? cv::MARKER_TRIANGLE_UP : cv::MARKER_STAR, 14, 2);
+      cv::putText(image, fmt::format("{:.0f}s {}", e.t_s, e.kind),
+                  at + cv::Point(8, 18 + 14 * (label_row++ % 3)), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                  colour, 1, cv::LINE_AA);
+    }
+  }
   cv::rectangle(image, {0, 0}, {width, 56}, {255, 255, 255}, cv::FILLED);
   cv::putText(
       image,
@@ -209,7 +264,8 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
                                                        {"ARMED", mode_colour("ARMED")},
                                                        {"STANDBY", mode_colour("STANDBY")},
                                                        {"SAFE_STOP", mode_colour("SAFE_STOP")},
-                                                       {"FAULT", mode_colour("FAULT")}}) {
+                                                       {"FAULT", mode_colour("FAULT")},
+                                                       {"judge event", {160, 0, 160}}}) {
     cv::line(image, {x, 42}, {x + 20, 42}, colour, 3);
     cv::putText(image, name, {x + 24, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1,
                 cv::LINE_AA);

@@ -6,47 +6,70 @@
 
 #include "zeus/hal/yaml_reader.hpp"
 #include "zeus/sim_world/map.hpp"
+#include "zeus/sim_world/rig.hpp"
+#include "zeus/sim_world/scenario.hpp"
 
 namespace zeus::bench {
 
 namespace {
 
-bool is_world_scenario(const YAML::Node& root) {
+// A client route file lists its waypoints as {lat, lon} maps; a scenario as [x, y] pairs.
+void refuse_route_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const auto root = hal::parse_yaml(hal::read_config_file(path), file);
+  if (!root.IsMap()) return;
   const auto route = root["route"];
-  return route && route.IsSequence() && route.size() > 0 && route[0].IsSequence();
+  if (!route || !route.IsSequence() || route.size() == 0 || !route[0].IsMap()) return;
+  throw hal::ConfigError(
+      hal::place_of(file, route), "route",
+      "this is a route file (lat/lon waypoints); the bench now runs the world simulator, "
+      "zeus-sim, and --scenario takes its scenario (docs/sim.md: map, start pose, route as "
+      "[x, y] metres in the map's frame, actors, faults), e.g. "
+      "hal/sim/world/data/scenarios/default.yaml");
+}
+
+BenchRig rig_of(const std::optional<std::filesystem::path>& file) {
+  BenchRig out;
+  const sim_world::SensorRig rig = file ? sim_world::load_rig(*file) : sim_world::default_rig();
+  out.file = file;
+  out.lidar_model = std::string(lidar::to_string(rig.lidar.model));
+  out.lidar_rate_hz = rig.lidar.rpm / 60.0;
+  out.camera_rate_hz = rig.camera.rate_hz;
+  if (file) {  // checked by load_rig; zeusd's driver reads the same calibration file
+    const auto root = hal::parse_yaml(hal::read_config_file(*file), file->string());
+    if (const auto c = root["lidar"]["calibration"]) {
+      std::filesystem::path calibration = c.as<std::string>();
+      if (calibration.is_relative()) calibration = file->parent_path() / calibration;
+      out.lidar_calibration = std::filesystem::weakly_canonical(calibration);
+    }
+  }
+  return out;
 }
 
 }  // namespace
 
-BenchScenario load_scenario(const std::filesystem::path& path) {
+BenchScenario load_scenario(const std::filesystem::path& path,
+                            const std::filesystem::path& rig_override) {
+  refuse_route_file(path);
+  const sim_world::Scenario scenario = sim_world::load_scenario(path);
+  const sim_world::Map map = sim_world::scenario_map(scenario);
   const std::string file = path.string();
-  const auto root = hal::parse_yaml(hal::read_config_file(path), file);
-  if (!root.IsMap() || !is_world_scenario(root)) {
-    auto route = client::load_route(path);
-    auto map = route.map();
-    return {std::move(route), std::move(map), false, path};
-  }
-  const auto map_node = root["map"];
-  if (!map_node || !map_node.IsScalar())
-    throw hal::ConfigError(hal::place_of(file, root), "map",
-                           "missing (a scenario's route is in its map's frame)");
-  auto map_path = std::filesystem::path(map_node.as<std::string>());
-  if (map_path.is_relative()) map_path = path.parent_path() / map_path;
-  const auto map = sim_world::load_map(map_path);
-  const hal::YamlList list(file, root["route"], "route");
-  if (list.size() < 2) list.fail("needs at least two points");
+  if (scenario.route.size() < 2)
+    throw hal::ConfigError(hal::ConfigPlace{file}, "route",
+                           "the bench needs a route of at least two points for its client");
   // The map's ENU frame: the same LocalCartesian the world places everything with.
   const client::GeoPoint origin{map.origin.lat_deg, map.origin.lon_deg, map.origin.alt_hae_m};
   const client::Route frame({origin, {origin.lat_deg + 1e-4, origin.lon_deg, 0}}, origin,
                             std::nullopt, file);
   std::vector<client::GeoPoint> waypoints;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const hal::YamlList point(file, list.node()[i], list.key_path(i));
-    if (point.size() != 2) point.fail("expected [x, y] in metres");
-    waypoints.push_back(frame.to_geo({point.number(0), point.number(1)}));
-  }
-  client::Route route(std::move(waypoints), origin, std::nullopt, file, map_path);
-  return {std::move(route), map_path, true, {}};
+  for (const auto& p : scenario.route) waypoints.push_back(frame.to_geo({p.x, p.y}));
+  client::Route route(std::move(waypoints), origin, std::nullopt, file, scenario.map_path);
+  std::optional<std::filesystem::path> rig;
+  if (!rig_override.empty())
+    rig = rig_override;
+  else if (scenario.rig_path)
+    rig = *scenario.rig_path;
+  return {path, std::move(route), scenario.map_path, rig_of(rig)};
 }
 
 void write_route_file(const client::Route& route, const std::filesystem::path& out) {

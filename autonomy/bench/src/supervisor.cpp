@@ -171,6 +171,19 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   std::vector<char*> argv;
   for (const auto& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The bench's environment, with the child's own variables replacing those of the same name.
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view entry(*e);
+    const auto name = entry.substr(0, entry.find('='));
+    bool replaced = false;
+    for (const auto& mine : spec.env) replaced |= mine.starts_with(std::string(name) + "=");
+    if (!replaced) env_text.emplace_back(entry);
+  }
+  env_text.insert(env_text.end(), spec.env.begin(), spec.env.end());
+  std::vector<char*> envp;
+  for (auto& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const int log_fd = ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0)
     throw std::runtime_error(fmt::format("{}: {}", child.log.string(), std::strerror(errno)));
@@ -195,7 +208,7 @@ pid_t Supervisor::start(const ChildSpec& spec) {
       ::signal(s, SIG_DFL);
     ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
     if (nice != 0) ::setpriority(PRIO_PROCESS, 0, nice);  // before exec: every thread inherits it
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     const int e = errno;
     [[maybe_unused]] auto n = ::write(report[1], &e, sizeof e);
     ::_exit(127);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
 namespace zeus::sim_world {
 namespace {
@@ -360,6 +361,95 @@ std::string to_json(const JudgeResult& r) {
                            {"value", round_to(e.value, 0.001)},
                            {"detail", e.detail}});
   return j.dump(2) + "\n";
+}
+
+dbc::Result<JudgeResult> judge_from_json(const std::string& text) {
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return dbc::Error{"judge JSON: not a JSON object"};
+  JudgeResult r;
+  std::string problem;
+  // Each field by its path; the first one missing or of another type is the error.
+  const auto get = [&]<typename T>(const nlohmann::json& at, const char* key, const char* path,
+                                   T& out) {
+    if (!problem.empty()) return;
+    const auto it = at.find(key);
+    if (it == at.end()) {
+      problem = fmt::format("judge JSON: {}: missing", path);
+    } else if ((std::is_same_v<T, bool> && !it->is_boolean()) ||
+               (std::is_arithmetic_v<T> && !std::is_same_v<T, bool> && !it->is_number()) ||
+               (std::is_same_v<T, std::string> && !it->is_string())) {
+      problem = fmt::format("judge JSON: {}: not a {} ({})", path,
+                            std::is_same_v<T, bool>          ? "boolean"
+                            : std::is_same_v<T, std::string> ? "string"
+                                                             : "number",
+                            it->dump());
+    } else {
+      out = it->get<T>();
+    }
+  };
+  const auto object = [&](const char* key) -> const nlohmann::json& {
+    static const nlohmann::json empty = nlohmann::json::object();
+    const auto it = j.find(key);
+    if (it != j.end() && it->is_object()) return *it;
+    if (problem.empty()) problem = fmt::format("judge JSON: {}: missing or not an object", key);
+    return empty;
+  };
+  get(j, "duration_s", "duration_s", r.duration_s);
+  get(j, "distance_m", "distance_m", r.distance_m);
+  get(j, "route_progress", "route_progress", r.route_progress);
+  get(j, "route_completed", "route_completed", r.route_completed);
+  const auto& counts = object("counts");
+  get(counts, "lane_crossings", "counts.lane_crossings", r.lane_crossings);
+  get(counts, "stop_signs_run", "counts.stop_signs_run", r.stop_signs_run);
+  get(counts, "red_lights_run", "counts.red_lights_run", r.red_lights_run);
+  get(counts, "pedestrians_not_yielded", "counts.pedestrians_not_yielded",
+      r.pedestrians_not_yielded);
+  get(counts, "collisions", "counts.collisions", r.collisions);
+  get(counts, "speeding_episodes", "counts.speeding_episodes", r.speeding_episodes);
+  get(counts, "accel_violations", "counts.accel_violations", r.accel_violations);
+  get(counts, "decel_violations", "counts.decel_violations", r.decel_violations);
+  get(counts, "jerk_violations", "counts.jerk_violations", r.jerk_violations);
+  get(counts, "lateral_violations", "counts.lateral_violations", r.lateral_violations);
+  get(j, "out_of_lane_s", "out_of_lane_s", r.out_of_lane_s);
+  get(j, "speeding_s", "speeding_s", r.speeding_s);
+  const auto& max = object("max");
+  get(max, "speed_mps", "max.speed_mps", r.max_speed_mps);
+  get(max, "over_limit_mps", "max.over_limit_mps", r.max_over_limit_mps);
+  get(max, "accel_mps2", "max.accel_mps2", r.max_accel_mps2);
+  get(max, "decel_mps2", "max.decel_mps2", r.max_decel_mps2);
+  get(max, "jerk_mps3", "max.jerk_mps3", r.max_jerk_mps3);
+  get(max, "lateral_mps2", "max.lateral_mps2", r.max_lateral_mps2);
+  for (const char* list : {"stops", "events"}) {
+    const auto it = j.find(list);
+    if (problem.empty() && (it == j.end() || !it->is_array()))
+      problem = fmt::format("judge JSON: {}: missing or not a list", list);
+  }
+  if (!problem.empty()) return dbc::Error{problem};
+  for (std::size_t i = 0; i < j["stops"].size(); ++i) {
+    const auto& s = j["stops"][i];
+    const std::string at = fmt::format("stops[{}]", i);
+    StopRecord record;
+    get(s, "node", (at + ".node").c_str(), record.node);
+    get(s, "control", (at + ".control").c_str(), record.control);
+    get(s, "stopped", (at + ".stopped").c_str(), record.stopped);
+    get(s, "distance_m", (at + ".distance_m").c_str(), record.distance_m);
+    get(s, "t_s", (at + ".t_s").c_str(), record.t_s);
+    r.stops.push_back(record);
+  }
+  for (std::size_t i = 0; i < j["events"].size(); ++i) {
+    const auto& e = j["events"][i];
+    const std::string at = fmt::format("events[{}]", i);
+    JudgeEvent event;
+    get(e, "t_s", (at + ".t_s").c_str(), event.t_s);
+    get(e, "kind", (at + ".kind").c_str(), event.kind);
+    get(e, "x", (at + ".x").c_str(), event.position.x);
+    get(e, "y", (at + ".y").c_str(), event.position.y);
+    get(e, "value", (at + ".value").c_str(), event.value);
+    get(e, "detail", (at + ".detail").c_str(), event.detail);
+    r.events.push_back(event);
+  }
+  if (!problem.empty()) return dbc::Error{problem};
+  return r;
 }
 
 std::string summary_table(const JudgeResult& r) {

@@ -125,12 +125,32 @@ class Runner {
     gnss_.run_until(session_, t_ns, [&](std::span<const std::uint8_t> b) { out_.gnss->write(b); });
   }
 
-  // Everything up to t_ns, in one thread (lockstep).
+  // Everything up to t_ns, in one thread (lockstep), with the wall time each part took: the
+  // stepper's measure of how much faster than real time the world can be simulated.
   void all_until(std::int64_t t_ns) {
-    vehicle_until(t_ns);
-    gnss_until(t_ns);
-    lidar_until(t_ns);
-    camera_until(t_ns);
+    const auto timed = [](std::int64_t& total, auto&& part) {
+      const std::int64_t start = hal::monotonic_ns();
+      part();
+      total += hal::monotonic_ns() - start;
+    };
+    timed(work_.vehicle_ns, [&] { vehicle_until(t_ns); });
+    timed(work_.gnss_ns, [&] { gnss_until(t_ns); });
+    timed(work_.lidar_ns, [&] { lidar_until(t_ns); });
+    timed(work_.camera_ns, [&] { camera_until(t_ns); });
+  }
+
+  // The lockstep work so far, in a step's reply.
+  json work_json() const {
+    const auto s = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-9; };
+    return {{"sim_s", s(session_.now_ns())},
+            {"total_s", s(work_.vehicle_ns + work_.gnss_ns + work_.lidar_ns + work_.camera_ns)},
+            {"vehicle_s", s(work_.vehicle_ns)},
+            {"gnss_s", s(work_.gnss_ns)},
+            {"lidar_s", s(work_.lidar_ns)},
+            {"camera_s", s(work_.camera_ns)},
+            {"lidar_rays", lidar_.rays_cast()},
+            {"lidar_packets", lidar_.packets()},
+            {"camera_frames", camera_.frames()}};
   }
 
   std::string handle_line(const std::string& line, bool lockstep, bool& quit) {
@@ -157,7 +177,7 @@ class Runner {
       const std::int64_t end = session_.now_ns() + static_cast<std::int64_t>(dt_ms * 1e6);
       const auto step_ns = static_cast<std::int64_t>(options_.step_ms * 1e6);
       while (session_.now_ns() < end) all_until(std::min(end, session_.now_ns() + step_ns));
-      return json{{"ok", true}, {"state", session_.state_json()}}.dump();
+      return json{{"ok", true}, {"state", session_.state_json()}, {"work", work_json()}}.dump();
     }
     if (cmd == "state") return json{{"ok", true}, {"state", session_.state_json()}}.dump();
     return session_.handle(request).dump();
@@ -177,6 +197,9 @@ class Runner {
   sim_world::GnssStream gnss_;
   std::vector<dbc::CanFrame> frames_;
   std::uint64_t send_failures_ = 0;
+  struct {
+    std::int64_t vehicle_ns = 0, gnss_ns = 0, lidar_ns = 0, camera_ns = 0;
+  } work_;
 };
 
 int run(const Options& options) {

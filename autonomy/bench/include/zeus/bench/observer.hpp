@@ -1,7 +1,8 @@
 // What the bench sees of its run, for the live view, the summary and the plot: zeusd's status
 // and the car's state over DDS (as an observer: it never arms), the simulated car's ground
-// truth (JSON lines from the simulator, placed in the route's ENU frame at the route's start
-// pose), route progress, and the events worth marking (mode changes, faults, exits).
+// truth (zeus-sim's JSON lines, in the map's ENU frame, which is the route's), route progress,
+// the judge's running verdict (asked of zeus-sim's control socket each poll), and the events
+// worth marking (mode changes, faults, exits).
 #pragma once
 
 #include <chrono>
@@ -14,6 +15,9 @@
 #include <vector>
 #include <zeus/client/client.hpp>
 #include <zeus/client/route.hpp>
+
+#include "zeus/bench/sim_control.hpp"
+#include "zeus/sim_world/judge.hpp"
 
 namespace zeus::bench {
 
@@ -30,12 +34,22 @@ struct Event {
   std::string text;
 };
 
+// The judge's counts in one line: lane-boundary crossings, stops (and the last one's distance to
+// its stop line), stop signs and red lights run, collisions, pedestrians not yielded to, speeding.
+std::string judge_counts(const sim_world::JudgeResult& judge);
+
 class Observer {
  public:
+  // `sim_control`: zeus-sim's control socket ("" = no judge to ask).
   Observer(const client::Route& route, std::filesystem::path truth,
-           std::chrono::steady_clock::time_point truth_start);
-  // Joins the DDS domain (ZEUS_DDS_DOMAIN) as an observer bound to zeusd's stop socket.
-  void connect(const std::filesystem::path& stop_socket);
+           std::chrono::steady_clock::time_point truth_start,
+           std::filesystem::path sim_control = {});
+  // Joins the DDS domain (ZEUS_DDS_DOMAIN) as an observer bound to zeusd's stop socket;
+  // `identity`: its DDS Security identity directory ("" = unsecured).
+  void connect(const std::filesystem::path& stop_socket, const std::string& identity = "");
+  // The judge's final verdict (zeus-sim's --judge-json, once it has stopped); false, keeping
+  // the last running one, when it cannot be read (`problem` says why).
+  bool read_final_judge(const std::filesystem::path& judge_json, std::string& problem);
 
   // Reads new truth lines and the latest status; called about once a second.
   void poll();
@@ -56,9 +70,13 @@ class Observer {
   std::optional<client::VehicleState> vehicle() const;
   const client::Route& route() const { return route_; }
   double truth_now_s() const;
+  // The judge's verdict: running while zeus-sim runs, final after read_final_judge.
+  const std::optional<sim_world::JudgeResult>& judge() const { return judge_; }
+  bool judge_final() const { return judge_final_; }
 
  private:
   void read_truth();
+  void ask_judge();
   const client::Route& route_;
   std::filesystem::path truth_path_;
   std::chrono::steady_clock::time_point truth_start_;
@@ -68,6 +86,9 @@ class Observer {
   double progress_m_ = 0, engaged_s_ = 0, observed_s_ = 0, max_speed_ = 0, distance_m_ = 0;
   double last_poll_s_ = -1;
   std::unique_ptr<client::Client> client_;
+  std::unique_ptr<SimControl> sim_;
+  std::optional<sim_world::JudgeResult> judge_;
+  bool judge_final_ = false;
   mutable std::mutex mutex_;  // events_, faults_, mode_ (written from DDS callbacks)
   std::vector<Event> events_;
   std::set<std::string> faults_;

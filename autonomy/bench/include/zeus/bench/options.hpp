@@ -22,16 +22,19 @@ class UsageError : public std::runtime_error {
 enum class ClientKind { kRoute, kSine, kNone };
 
 struct BenchOptions {
-  std::filesystem::path scenario;       // the route file (and its map); default: the shipped route
-  bool headless = false;                // a line per second instead of the live view
-  double duration_s = 0;                // stop by itself after this long; 0 = until a signal
-  std::string can;                      // "" = a fresh vbus; else a SocketCAN interface (vcan0)
-  std::string bus;                      // vbus name; "" = bench-<pid>
-  std::optional<std::uint32_t> domain;  // DDS domain; nullopt = pick a free one
+  std::filesystem::path scenario;          // zeus-sim's scenario; default: the shipped default.yaml
+  std::filesystem::path rig;               // zeus-sim's sensor rig; "" = the scenario's
+  bool headless = false;                   // a line per second instead of the live view
+  double duration_s = 0;                   // stop by itself after this long; 0 = until a signal
+  std::string can;                         // "" = a fresh vbus; else a SocketCAN interface (vcan0)
+  std::string bus;                         // vbus name; "" = bench-<pid>
+  std::optional<std::uint32_t> domain;     // DDS domain; nullopt = pick a free one
   std::optional<std::uint16_t> port_base;  // sensor ports base..base+3; nullopt = free ones
   std::string profile = "zeus_dbw";
   ClientKind client = ClientKind::kRoute;
   std::filesystem::path record;  // zeusd records the bus into this file from start-up
+  bool secure = false;           // DDS Security with a key set made for this run
+  bool lockstep = false;         // zeus-sim stepped by the bench (its real-time factor measured)
   bool check_args = false;       // only validate, then exit 0
   bool list_flags = false;       // print flag_table() and exit
   bool help = false;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "zeus/bench/observer.hpp"
+#include "zeus/bench/stepper.hpp"
 
 namespace zeus::bench {
 
@@ -17,6 +18,7 @@ struct RunFacts {
   std::string client_result;  // the client's exit and last line, or "not started"
   bool route_complete = false;
   std::vector<std::string> child_failures;
+  std::optional<LockstepFigures> lockstep;  // --lockstep: zeus-sim's work, its real-time factor
 };
 
 // Lines of the summary table; also written to `json_path`.

@@ -35,6 +35,7 @@ struct ChildSpec {
   // the commanding client), so a build beside the bench does not stall them into a safe stop;
   // where raising priority is not permitted the child runs at 0 and the bench says so.
   int nice = 0;
+  std::vector<std::string> env;  // NAME=VALUE for this child, over the bench's environment
 };
 
 struct ExitInfo {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "zeus/dbc/result.hpp"
 #include "zeus/sim_world/map.hpp"
 #include "zeus/sim_world/scenario.hpp"
 #include "zeus/sim_world/world.hpp"
@@ -118,6 +119,9 @@ class Judge {
 // {"duration_s":..., "counts":{...}, "stops":[...], "events":[...]}: numbers rounded to mm, ms
 // and mm/s, so the text is the same wherever the same drive is judged.
 std::string to_json(const JudgeResult& result);
+// The result back from to_json's text (a supervisor reading a run's --judge-json or the running
+// judge); a missing or mistyped field is an error naming it.
+dbc::Result<JudgeResult> judge_from_json(const std::string& text);
 // The summary table printed at the end of a run.
 std::string summary_table(const JudgeResult& result);
 
