@@ -174,7 +174,8 @@ TEST(SimWorldJudge, JsonReadsBackToTheSameVerdict) {
   EXPECT_EQ(summary_table(*back), summary_table(judge.result()));
 
   std::string damaged = text;
-  damaged.replace(damaged.find("\"collisions\": 0"), 16, "\"collisions\": \"no\"");
+  const std::string field = "\"collisions\": 0";
+  damaged.replace(damaged.find(field), field.size(), "\"collisions\": \"no\"");
   const auto bad = judge_from_json(damaged);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error_message(), "judge JSON: counts.collisions: not a number (\"no\")");

@@ -17,6 +17,7 @@ namespace {
 // zeusd, the simulated car and the commanding client: what the safety core times.
 constexpr int kTimedNice = -10;
 constexpr int kZeusdRealtimePriority = 20;
+constexpr int kZeusSimRealtimePriority = 15;
 
 bool built(const Paths& paths, const std::string& exe) {
   std::error_code ec;
@@ -179,6 +180,12 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
   plan.stop_socket = paths.run_dir / "zeusd.sock";
   const auto exe = [&](const std::string& name) { return (paths.bin / name).string(); };
 
+  // zeusd's control loop and DDS receive threads at SCHED_FIFO where the machine allows it, so
+  // a loaded machine does not stall the safety core into a safe stop (zeusd refuses to start
+  // with a priority it cannot have, so only where a probe showed it can); zeus-sim's car and
+  // LIDAR threads just below it, since zeusd judges their timing (its camera stays below).
+  plan.realtime = realtime_permitted();
+
   // One world behind the car and every sensor: zeus-sim, on the bus and four sensor ports.
   const SensorPorts ports = sensor_ports(o);
   std::string drivers;
@@ -210,18 +217,17 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
                                   "--state-rate-hz",
                                   "20"};
     if (!o.rig.empty()) argv.insert(argv.end(), {"--rig", o.rig.string()});
-    if (o.lockstep) argv.insert(argv.end(), {"--clock", "lockstep", "--step-ms", "10"});
+    if (o.lockstep)
+      argv.insert(argv.end(), {"--clock", "lockstep", "--step-ms", "10"});
+    else if (plan.realtime)
+      argv.insert(argv.end(), {"--realtime-priority", std::to_string(kZeusSimRealtimePriority)});
     // zeus-sim runs the simulated car, whose timing the safety core judges.
-    plan.devices.push_back({"zeus-sim", std::move(argv), Role::kDevice, false, kTimedNice});
+    plan.devices.push_back({"zeus-sim", std::move(argv), Role::kDevice, false, kTimedNice, {}});
     drivers = drivers_for(ports, scenario.rig);
   } else {
     plan.missing.push_back("zeus-sim is not built: no simulated car or sensors, no sensor drivers");
   }
 
-  // zeusd's control loop and DDS receive threads at SCHED_FIFO where the machine allows it, so
-  // a loaded machine does not stall the safety core into a safe stop (zeusd refuses to start
-  // with a priority it cannot have, so only where a probe showed it can).
-  plan.realtime = realtime_permitted();
   if (built(paths, "zeusd")) {
     const auto config = paths.run_dir / "zeusd.yaml";
     // Unsecured, anyone on the bench's loopback domain may command (docs/security.md); with
@@ -241,8 +247,9 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
         paths.run_dir.string(),
         o.record.empty() ? "" : fmt::format("  path: {}\n", o.record.string()),
         drivers.empty() ? "  []\n" : drivers);
-    plan.zeusd = {
-        "zeusd", {exe("zeusd"), "--config", config.string()}, Role::kSupervisor, false, kTimedNice};
+    plan.zeusd = {"zeusd",           {exe("zeusd"), "--config", config.string()},
+                  Role::kSupervisor, false,
+                  kTimedNice,        {}};
   } else {
     plan.missing.push_back("zeusd is not built: nothing owns the bus");
   }

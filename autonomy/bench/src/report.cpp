@@ -238,7 +238,7 @@ bool plot_run(const Observer& o, const std::optional<std::filesystem::path>& map
   if (o.judge()) {
     for (const auto& e : o.judge()->events) {
       const cv::Point at = px(e.position.x + shift_x, e.position.y + shift_y);
-      const bool good = e.kind == "stop" || e.kind == "route_completed";
+      const bool good = e.kind == "stop" || e.kind == "route_completed" || e.kind == "light_passed";
       const cv::Scalar colour = good ? cv::Scalar(40, 140, 40) : cv::Scalar(160, 0, 160);
       cv::drawMarker(image, at, colour, good ? cv::MARKER_TRIANGLE_UP : cv::MARKER_STAR, 14, 2);
       cv::putText(image, fmt::format("{:.0f}s {}", e.t_s, e.kind),

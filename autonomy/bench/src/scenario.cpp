@@ -32,7 +32,10 @@ BenchRig rig_of(const std::optional<std::filesystem::path>& file) {
   BenchRig out;
   const sim_world::SensorRig rig = file ? sim_world::load_rig(*file) : sim_world::default_rig();
   out.file = file;
-  out.lidar_model = std::string(lidar::to_string(rig.lidar.model));
+  // zeusd's config spells the model as the rig file does.
+  for (const char* name : {"vlp16", "vlp32c", "hdl32e", "hdl64e_s2", "hdl64e_s3"}) {
+    if (lidar::parse_model(name) == rig.lidar.model) out.lidar_model = name;
+  }
   out.lidar_rate_hz = rig.lidar.rpm / 60.0;
   out.camera_rate_hz = rig.camera.rate_hz;
   if (file) {  // checked by load_rig; zeusd's driver reads the same calibration file

@@ -13,4 +13,4 @@ zeus_library(NAME zeus_sim_world
 zeus_executable(NAME zeus-sim
   SOURCES src/zeus_sim_main.cpp src/ground_truth.cpp
   LIBS zeus_sim_world zeus_sim_camera zeus_sim_vehicle zeus_hal_can zeus_hal_io zeus_interface
-       CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+       CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)

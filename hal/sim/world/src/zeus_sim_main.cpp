@@ -3,15 +3,22 @@
 // report that world at the car's true pose on their real wire formats and ports, so zeusd's
 // drivers run unchanged. Command line and clocks: docs/sim.md ("zeus-sim command line and
 // scenario file").
+#include <fmt/format.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <exception>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -43,6 +50,19 @@ void on_signal(int) {
 // 2026-01-01T00:00:00Z: the UTC of t = 0 in lockstep, so stamps do not depend on the host.
 constexpr std::int64_t kLockstepUtcNs = 1'767'225'600'000'000'000;
 
+// The calling thread at SCHED_FIFO `priority` (real time only): what zeusd judges by its timing,
+// the car's CAN reports and the LIDAR's sweeps, keeps its pace beside other work on the machine.
+void realtime_thread(int priority, const char* what) {
+  if (priority == 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); e != 0)
+    throw std::runtime_error(
+        fmt::format("--realtime-priority {}: the {} thread cannot have "
+                    "SCHED_FIFO ({}; needs CAP_SYS_NICE or RLIMIT_RTPRIO)",
+                    priority, what, std::strerror(e)));
+}
+
 bool is_loopback(const io::UdpEndpoint& endpoint) {
   return (ntohl(endpoint.address.sin_addr.s_addr) >> 24) == 127;
 }
@@ -53,6 +73,7 @@ struct Options {
               lidar_position = "127.0.0.1:8308", camera_port = "8090", control, clock = "realtime";
   std::string judge_json, state_out, log_level = "info";
   double state_rate_hz = 50;
+  int realtime_priority = 0;  // SCHED_FIFO for the car's and the LIDAR's threads; 0 = off
   double gnss_rate_hz = 10, step_ms = 10, duration_s = 0, ecu_timeout_ms = 200;
   std::optional<std::uint64_t> seed;
   bool ground_truth = false;
@@ -334,20 +355,38 @@ int run(const Options& options) {
     const std::int64_t start = hal::monotonic_ns();
     auto elapsed = [&] { return hal::monotonic_ns() - start; };
     std::atomic<bool> done{false};
+    std::exception_ptr thread_error;
     std::thread lidar_thread([&] {
+      try {
+        realtime_thread(options.realtime_priority, "LIDAR");
+      } catch (...) {
+        thread_error = std::current_exception();
+        done = true;
+      }
       while (!done) {
         runner.lidar_until(elapsed());
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
     });
     std::thread camera_thread([&] {
+      // Below the car and the LIDAR: a frame is the longest piece of work here and the least
+      // urgent one (zeusd warns on a late frame but safe-stops on a late LIDAR sweep), so on a
+      // loaded machine the frames slow down first. Raising a nice value is always permitted.
+      const auto self = static_cast<id_t>(::gettid());
+      ::setpriority(PRIO_PROCESS, self, std::min(19, ::getpriority(PRIO_PROCESS, self) + 10));
       while (!done) {
         runner.camera_until(elapsed());
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
     });
     std::int64_t next_tick = 0, next_truth_ns = 0;
-    while (!g_stop && !quit && (duration_ns == 0 || elapsed() < duration_ns)) {
+    try {
+      realtime_thread(options.realtime_priority, "car's");  // after the camera's was made
+    } catch (...) {
+      thread_error = std::current_exception();
+      done = true;
+    }
+    while (!done && !g_stop && !quit && (duration_ns == 0 || elapsed() < duration_ns)) {
       std::vector<pollfd> fds{{bus->fd(), POLLIN, 0}};
       if (control) {
         fds.push_back({control->fd(), POLLIN, 0});
@@ -374,6 +413,7 @@ int run(const Options& options) {
     done = true;
     lidar_thread.join();
     camera_thread.join();
+    if (thread_error) std::rethrow_exception(thread_error);
   }
 
   const double wall_s =
@@ -440,6 +480,10 @@ int main(int argc, char** argv) {
                  "append the car's ground-truth state as JSON lines here (as zeus-vehicle-sim)");
   cli.add_option("--state-rate-hz", o.state_rate_hz, "state lines per simulated second")
       ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  cli.add_option("--realtime-priority", o.realtime_priority,
+                 "SCHED_FIFO priority of the car's and the LIDAR's threads in real time (0 = off)")
+      ->check(CLI::Range(0, 99))
       ->capture_default_str();
   cli.add_flag("--ground-truth", o.ground_truth,
                "publish ground truth over DDS (evaluation only; domain ZEUS_DDS_DOMAIN)");

@@ -16,6 +16,7 @@
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/sim_world/gnss_model.hpp"
 #include "zeus/sim_world/judge.hpp"
+#include "zeus/sim_world/priority_mutex.hpp"
 #include "zeus/sim_world/rig.hpp"
 #include "zeus/sim_world/scenario.hpp"
 #include "zeus/sim_world/world.hpp"
@@ -96,7 +97,7 @@ class Session {
   std::int64_t now_ns_ = 0;
   std::int64_t next_judge_ns_ = 0;
   PoseHistory poses_;
-  mutable std::mutex mutex_;  // world triggers and poses, read by sensor threads
+  mutable PriorityMutex mutex_;  // world triggers and poses, read by sensor threads
 };
 
 }  // namespace zeus::sim_world
