@@ -160,6 +160,7 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
     if (cause == StopCause::kDuration) {
       if (!plan.client.argv.empty()) {
         supervisor.start(plan.client);
+        facts.client_result = "still running when the bench stopped";
         console.sayf("autonomy client: {}", plan.client_words);
       }
       console.sayf("stop it by hand without DDS: {}/zeusctl estop --local --socket {}",

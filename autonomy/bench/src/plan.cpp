@@ -136,11 +136,11 @@ BenchKeys make_bench_keys(const Paths& paths, const std::filesystem::path& dir) 
   // A bench's keys live as long as the run: a day is plenty.
   run_zeusctl(paths, {"keys", "init", dir.string(), "--days", "2"}, log);
   const std::pair<const char*, const char*> identities[] = {
-      {"zeusd", "zeusd"}, {"bench-client", "commander"}, {"bench-view", "observer"}};
+      {"zeusd", "zeusd"}, {"bench_client", "commander"}, {"bench_view", "observer"}};
   for (const auto& [name, role] : identities)
     run_zeusctl(paths, {"keys", "issue", name, "--ca", dir.string(), "--role", role, "--days", "1"},
                 log);
-  return {dir / "identities/zeusd", dir / "identities/bench-client", dir / "identities/bench-view"};
+  return {dir / "identities/zeusd", dir / "identities/bench_client", dir / "identities/bench_view"};
 }
 
 std::string can_interface_problem(const std::string& interface) {
