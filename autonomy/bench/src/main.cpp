@@ -211,6 +211,7 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  block_supervisor_signals();  // before the map reader's threads exist
   BenchOptions options;
   try {
     options = parse_options(std::vector<std::string>(argv + 1, argv + argc), bench_environment());

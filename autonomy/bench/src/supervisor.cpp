@@ -124,12 +124,24 @@ std::string tail_of(const std::filesystem::path& path, int lines) {
   return text;
 }
 
-Supervisor::Supervisor(Console& console, std::filesystem::path run_dir)
-    : console_(console), run_dir_(std::move(run_dir)) {
+namespace {
+sigset_t supervisor_signals() {
   sigset_t set;
   sigemptyset(&set);
   for (int s : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set, s);
+  return set;
+}
+}  // namespace
+
+void block_supervisor_signals() {
+  const sigset_t set = supervisor_signals();
   if (::pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) throw std::runtime_error("sigmask");
+}
+
+Supervisor::Supervisor(Console& console, std::filesystem::path run_dir)
+    : console_(console), run_dir_(std::move(run_dir)) {
+  block_supervisor_signals();
+  const sigset_t set = supervisor_signals();
   signal_fd_ = ::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
   if (signal_fd_ < 0) throw std::runtime_error(fmt::format("signalfd: {}", std::strerror(errno)));
   ::signal(SIGPIPE, SIG_IGN);

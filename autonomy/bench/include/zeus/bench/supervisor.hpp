@@ -104,6 +104,11 @@ class Supervisor {
   bool stopped_ = false;
 };
 
+// Blocks INT, TERM, HUP and CHLD in the calling thread, so threads made from then on (a
+// library's worker pool, e.g. libosmium's while the scenario's map is read) never take them:
+// call first in main, before anything can start a thread; the Supervisor takes them later.
+void block_supervisor_signals();
+
 // "exit 3", "killed by SIGKILL", from a waitpid status.
 std::string describe_status(int status);
 // The last `lines` lines of a file ("" when unreadable).
