@@ -4,8 +4,9 @@
 #   1. a lockstep bench (`zeus-bench --lockstep`): the default scenario with the HDL-64E S2 rig
 #      (sztaki calibration, 600 rpm = 10 Hz; one 1280x720 camera at 15 Hz), zeusd with its GNSS,
 #      LIDAR and camera drivers and the route follower driving; the bench steps zeus-sim at the
-#      wall clock's pace and zeus-sim times each step's work (car, GNSS, LIDAR, camera on one
-#      thread): real-time factor = simulated s / s of that work; LIDAR rays per s of casting;
+#      wall clock's pace and zeus-sim times each step's work (car and GNSS, then LIDAR and camera
+#      side by side on two threads): real-time factor = simulated s / s of that work; LIDAR rays
+#      per s of casting;
 #   2. bench_sim_world's HDL-64E sweep through the town with GridCaster and BruteForceCaster.
 # Needs the shared corpus (the sztaki calibration) beside the clone. ZEUS_RTF_SECONDS sets the
 # bench's length (60). Writes OUT/sim_rtf.md and OUT/sim_rtf_summary.json.
@@ -31,12 +32,16 @@ if [[ ! -f "$calibration" ]]; then
 fi
 
 log="$out/sim_rtf_bench.log"
-"$bench" --headless --lockstep --rig "$rig" --duration "$seconds" >"$log" 2>&1 || {
-  echo "harness_sim_rtf: the bench failed; its output:"
+# A machine too slow for the rig shows as a factor below 1 and, with it, a bench that stops
+# (late LIDAR sweeps are a safe stop): the figures are reported either way.
+bench_status=0
+"$bench" --headless --lockstep --rig "$rig" --duration "$seconds" >"$log" 2>&1 || bench_status=$?
+run_dir="$(sed -n 's/.*logs in \([^ ]*\)$/\1/p' "$log" | head -1)"
+if [[ -z "$run_dir" || ! -f "$run_dir/summary.json" ]]; then
+  echo "harness_sim_rtf: the bench wrote no summary (exit $bench_status); its output:"
   tail -40 "$log"
   exit 1
-}
-run_dir="$(sed -n 's/.*logs in \([^ ]*\)$/\1/p' "$log" | head -1)"
+fi
 cp "$run_dir/summary.json" "$out/sim_rtf_summary.json"
 "$sweeps" --benchmark_filter='Hdl64Sweep' --benchmark_min_time=1 \
   --benchmark_out="$out/sim_rtf_sweeps.json" --benchmark_out_format=json >/dev/null
@@ -63,6 +68,7 @@ brute = [b for n, b in sweeps.items() if "Brute" in n]
 if grid and brute:
     print(f"| grid / brute force | {grid[0]['rays_per_s'] / brute[0]['rays_per_s']:.1f}x |")
 print(f"\nzeusd ENGAGED {summary['engaged_s']:.0f} of {summary['observed_s']:.0f} s, "
-      f"faults: {', '.join(summary['faults']) or 'none'}")
+      f"faults: {', '.join(summary['faults']) or 'none'}; the bench ended: {summary['stop_cause']}; "
+      f"client: {summary['client']}")
 PY
 cat "$out/sim_rtf.md"

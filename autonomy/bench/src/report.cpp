@@ -71,7 +71,7 @@ std::vector<std::string> summarize(const Observer& o, const RunFacts& facts,
   for (const auto& f : facts.child_failures) lines.push_back(fmt::format("{:<24} {}", "died", f));
   if (const auto& l = facts.lockstep) {
     lines.push_back(fmt::format(
-        "{:<24} {:.2f} ({:.1f} simulated s in {:.1f} s of zeus-sim's work on one thread; "
+        "{:<24} {:.2f} ({:.1f} simulated s in {:.1f} s of zeus-sim's work; "
         "slowest step {:.0f} ms, {:.1f} s behind the wall clock at most){}",
         "real-time factor", l->real_time_factor(), l->sim_s, l->work_s, 1e3 * l->slowest_step_s,
         l->behind_s, l->problem.empty() ? "" : "; last step problem: " + l->problem));

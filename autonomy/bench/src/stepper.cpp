@@ -31,7 +31,7 @@ void Stepper::run() {
     const auto now = clock::now();
     if (!reply || !reply->value("ok", false) || !reply->contains("work")) {
       std::lock_guard lock(mutex_);
-      figures_.problem = reply ? reply->dump() : sim.why();
+      if (started) figures_.problem = reply ? reply->dump() : sim.why();  // not while it starts
       // Not up yet, or gone (the supervisor reports a simulator that died).
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;

@@ -146,8 +146,9 @@ class Runner {
     gnss_.run_until(session_, t_ns, [&](std::span<const std::uint8_t> b) { out_.gnss->write(b); });
   }
 
-  // Everything up to t_ns, in one thread (lockstep), with the wall time each part took: the
-  // stepper's measure of how much faster than real time the world can be simulated.
+  // Everything up to t_ns (lockstep): the car and the GNSS, then the LIDAR on this thread and
+  // the camera on another side by side, as they run in real time. The wall time each part took
+  // is the stepper's measure of how much faster than real time the world can be simulated.
   void all_until(std::int64_t t_ns) {
     const auto timed = [](std::int64_t& total, auto&& part) {
       const std::int64_t start = hal::monotonic_ns();
@@ -156,15 +157,27 @@ class Runner {
     };
     timed(work_.vehicle_ns, [&] { vehicle_until(t_ns); });
     timed(work_.gnss_ns, [&] { gnss_until(t_ns); });
-    timed(work_.lidar_ns, [&] { lidar_until(t_ns); });
-    timed(work_.camera_ns, [&] { camera_until(t_ns); });
+    timed(work_.sensors_ns, [&] {
+      if (!out_.camera) return timed(work_.lidar_ns, [&] { lidar_until(t_ns); });
+      std::exception_ptr camera_error;
+      std::thread camera([&] {
+        try {
+          timed(work_.camera_ns, [&] { camera_until(t_ns); });
+        } catch (...) {
+          camera_error = std::current_exception();
+        }
+      });
+      timed(work_.lidar_ns, [&] { lidar_until(t_ns); });
+      camera.join();
+      if (camera_error) std::rethrow_exception(camera_error);
+    });
   }
 
   // The lockstep work so far, in a step's reply.
   json work_json() const {
     const auto s = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-9; };
     return {{"sim_s", s(session_.now_ns())},
-            {"total_s", s(work_.vehicle_ns + work_.gnss_ns + work_.lidar_ns + work_.camera_ns)},
+            {"total_s", s(work_.vehicle_ns + work_.gnss_ns + work_.sensors_ns)},
             {"vehicle_s", s(work_.vehicle_ns)},
             {"gnss_s", s(work_.gnss_ns)},
             {"lidar_s", s(work_.lidar_ns)},
@@ -220,6 +233,7 @@ class Runner {
   std::uint64_t send_failures_ = 0;
   struct {
     std::int64_t vehicle_ns = 0, gnss_ns = 0, lidar_ns = 0, camera_ns = 0;
+    std::int64_t sensors_ns = 0;  // the LIDAR and the camera side by side: the longer of the two
   } work_;
 };
 

@@ -1,8 +1,8 @@
 // A lockstep bench's clock: steps zeus-sim (`--clock lockstep`) through its control socket at
 // the wall clock's pace, so zeusd and the client, which keep wall time, meet a world that moves
-// in real time, while zeus-sim reports the wall time each step's work took (the car, GNSS,
-// LIDAR, camera, on one thread). Simulated seconds per second of that work is the real-time
-// factor the machine sustains with zeusd and the client running beside it.
+// in real time, while zeus-sim reports the wall time each step's work took (the car and GNSS,
+// then LIDAR and camera side by side on two threads). Simulated seconds per second of that
+// work is the real-time factor the machine sustains with zeusd and the client beside it.
 #pragma once
 
 #include <atomic>
