@@ -121,7 +121,8 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
   try {
     for (const auto& d : plan.devices) supervisor.start(d);
     if (options.lockstep && !plan.sim_control.empty())
-      stepper = std::make_unique<Stepper>(plan.sim_control, std::chrono::milliseconds(10));
+      stepper = std::make_unique<Stepper>(plan.sim_control, std::chrono::milliseconds(10),
+                                          plan.realtime ? plan.sim_realtime_priority : 0);
     if (!plan.zeusd.argv.empty()) {
       std::ofstream(paths.run_dir / "zeusd.yaml") << plan.zeusd_config;
       supervisor.start(plan.zeusd);
@@ -186,11 +187,12 @@ int run_bench(const BenchOptions& options, const BenchScenario& scenario) {
     console.warnf("{}", e.what());
     status = 1;
   }
+  // A lockstep world keeps stepping while zeusd stops (it brings the car to a standstill).
+  supervisor.stop_all();
   if (stepper) {
     facts.lockstep = stepper->figures();
-    stepper.reset();  // zeus-sim stops with the others; its last step is the last counted
+    stepper.reset();
   }
-  supervisor.stop_all();
   std::string judge_problem;
   if (!plan.judge_json.empty() && !observer.read_final_judge(plan.judge_json, judge_problem))
     console.warn(judge_problem);

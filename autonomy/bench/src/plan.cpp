@@ -185,6 +185,7 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
   // with a priority it cannot have, so only where a probe showed it can); zeus-sim's car and
   // LIDAR threads just below it, since zeusd judges their timing (its camera stays below).
   plan.realtime = realtime_permitted();
+  plan.sim_realtime_priority = kZeusSimRealtimePriority;
 
   // One world behind the car and every sensor: zeus-sim, on the bus and four sensor ports.
   const SensorPorts ports = sensor_ports(o);
@@ -217,9 +218,8 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
                                   "--state-rate-hz",
                                   "20"};
     if (!o.rig.empty()) argv.insert(argv.end(), {"--rig", o.rig.string()});
-    if (o.lockstep)
-      argv.insert(argv.end(), {"--clock", "lockstep", "--step-ms", "10"});
-    else if (plan.realtime)
+    if (o.lockstep) argv.insert(argv.end(), {"--clock", "lockstep", "--step-ms", "10"});
+    if (plan.realtime)
       argv.insert(argv.end(), {"--realtime-priority", std::to_string(kZeusSimRealtimePriority)});
     // zeus-sim runs the simulated car, whose timing the safety core judges.
     plan.devices.push_back({"zeus-sim", std::move(argv), Role::kDevice, false, kTimedNice, {}});

@@ -1,13 +1,21 @@
 #include "zeus/bench/stepper.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
+#include <cstring>
 
 #include "zeus/bench/sim_control.hpp"
 
 namespace zeus::bench {
 
-Stepper::Stepper(std::filesystem::path control_socket, std::chrono::milliseconds step)
-    : socket_(std::move(control_socket)), step_(step), thread_([this] { run(); }) {}
+Stepper::Stepper(std::filesystem::path control_socket, std::chrono::milliseconds step,
+                 int realtime_priority)
+    : socket_(std::move(control_socket)),
+      step_(step),
+      realtime_priority_(realtime_priority),
+      thread_([this] { run(); }) {}
 
 Stepper::~Stepper() {
   stop_ = true;
@@ -21,6 +29,14 @@ LockstepFigures Stepper::figures() const {
 
 void Stepper::run() {
   using clock = std::chrono::steady_clock;
+  if (realtime_priority_ > 0) {
+    sched_param param{};
+    param.sched_priority = realtime_priority_;
+    if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); e != 0) {
+      std::lock_guard lock(mutex_);
+      figures_.problem = std::string("the stepper runs without SCHED_FIFO: ") + std::strerror(e);
+    }
+  }
   SimControl sim(socket_);
   const nlohmann::json request{{"cmd", "step"}, {"dt_ms", step_.count()}};
   clock::time_point start{}, next{};
@@ -31,7 +47,9 @@ void Stepper::run() {
     const auto now = clock::now();
     if (!reply || !reply->value("ok", false) || !reply->contains("work")) {
       std::lock_guard lock(mutex_);
-      if (started) figures_.problem = reply ? reply->dump() : sim.why();  // not while it starts
+      // A refused step is worth reporting; an unreachable simulator is not (it is starting, or
+      // it has stopped, which the supervisor reports).
+      if (reply) figures_.problem = reply->dump();
       // Not up yet, or gone (the supervisor reports a simulator that died).
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;

@@ -346,6 +346,9 @@ int run(const Options& options) {
   };
 
   if (lockstep) {
+    // The steps' thread (and the camera's helper it starts each step): a stepper pacing the
+    // world at the wall clock's pace needs each step done in its share.
+    realtime_thread(options.realtime_priority, "stepping");
     const auto step_ns = static_cast<std::int64_t>(options.step_ms * 1e6);
     std::int64_t next_truth_ns = 0;
     while (!g_stop && !quit && (duration_ns == 0 || session.now_ns() < duration_ns)) {
@@ -496,7 +499,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
   cli.add_option("--realtime-priority", o.realtime_priority,
-                 "SCHED_FIFO priority of the car's and the LIDAR's threads in real time (0 = off)")
+                 "SCHED_FIFO priority of the car's and LIDAR's threads (real time) or the steps' "
+                 "(lockstep); 0 = off")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
   cli.add_flag("--ground-truth", o.ground_truth,

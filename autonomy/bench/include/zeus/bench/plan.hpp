@@ -41,6 +41,7 @@ struct Plan {
   std::vector<std::string> missing;   // what is not built, in words
   std::string client_words;           // what the client does, for the user
   bool realtime = false;              // zeusd's control and DDS receive threads at SCHED_FIFO
+  int sim_realtime_priority = 0;      // zeus-sim's (and a lockstep stepper's) when realtime
   std::optional<BenchKeys> keys;      // secured link
 };
 

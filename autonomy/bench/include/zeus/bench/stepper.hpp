@@ -24,7 +24,7 @@ struct LockstepFigures {
   double slowest_step_s = 0;  // the longest step's round trip
   double behind_s = 0;        // how far simulated time fell behind the wall clock, at most
   std::uint64_t steps = 0;
-  std::string problem;  // the last failure to step ("" = none)
+  std::string problem;  // the last step zeus-sim refused ("" = none)
 
   double real_time_factor() const { return work_s > 0 ? sim_s / work_s : 0; }
   double rays_per_lidar_s() const {
@@ -34,8 +34,10 @@ struct LockstepFigures {
 
 class Stepper {
  public:
-  // Starts stepping at once (retrying the socket until zeus-sim listens on it).
-  Stepper(std::filesystem::path control_socket, std::chrono::milliseconds step);
+  // Starts stepping at once (retrying the socket until zeus-sim listens on it); with
+  // `realtime_priority` > 0 its thread runs at SCHED_FIFO, since it is the world's clock.
+  Stepper(std::filesystem::path control_socket, std::chrono::milliseconds step,
+          int realtime_priority = 0);
   ~Stepper();  // stops and joins
   Stepper(const Stepper&) = delete;
   Stepper& operator=(const Stepper&) = delete;
@@ -46,6 +48,7 @@ class Stepper {
   void run();
   std::filesystem::path socket_;
   std::chrono::milliseconds step_;
+  int realtime_priority_;
   std::atomic<bool> stop_{false};
   mutable std::mutex mutex_;
   LockstepFigures figures_;
