@@ -5,8 +5,8 @@ zeus_library(NAME zeus_sim_world
   SOURCES src/geometry.cpp src/map_geometry.cpp src/map_osm.cpp src/scene.cpp src/world.cpp
           src/lidar_renderer.cpp src/camera_renderer.cpp src/scenario.cpp src/rig.cpp
           src/gnss_model.cpp src/judge.cpp src/session.cpp src/sensor_suite.cpp
-  PUBLIC_LIBS zeus_hal_gnss zeus_hal_lidar zeus_sim_lidar zeus_sim_vehicle zeus_gnss_sim
-              zeus_hal_config zeus::opencv
+  PUBLIC_LIBS zeus_hal_common zeus_hal_gnss zeus_hal_lidar zeus_sim_lidar zeus_sim_vehicle
+              zeus_gnss_sim zeus_hal_config zeus::opencv
   PRIVATE_LIBS zeus::osmium fmt::fmt nlohmann_json::nlohmann_json)
 
 # zeus-sim: one process behind every simulated device (docs/sim.md).

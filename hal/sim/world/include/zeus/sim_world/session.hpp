@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/sim_world/gnss_model.hpp"
 #include "zeus/sim_world/judge.hpp"
-#include "zeus/sim_world/priority_mutex.hpp"
 #include "zeus/sim_world/rig.hpp"
 #include "zeus/sim_world/scenario.hpp"
 #include "zeus/sim_world/world.hpp"
@@ -97,7 +97,7 @@ class Session {
   std::int64_t now_ns_ = 0;
   std::int64_t next_judge_ns_ = 0;
   PoseHistory poses_;
-  mutable PriorityMutex mutex_;  // world triggers and poses, read by sensor threads
+  mutable hal::PriorityMutex mutex_;  // world triggers and poses, read by sensor threads
 };
 
 }  // namespace zeus::sim_world
