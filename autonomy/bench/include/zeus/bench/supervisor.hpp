@@ -35,6 +35,7 @@ struct ChildSpec {
   // the commanding client), so a build beside the bench does not stall them into a safe stop;
   // where raising priority is not permitted the child runs at 0 and the bench says so.
   int nice = 0;
+  std::vector<std::string> env;  // NAME=VALUE for this child, over the bench's environment
 };
 
 struct ExitInfo {
@@ -102,6 +103,11 @@ class Supervisor {
   std::string stop_detail_;
   bool stopped_ = false;
 };
+
+// Blocks INT, TERM, HUP and CHLD in the calling thread, so threads made from then on (a
+// library's worker pool, e.g. libosmium's while the scenario's map is read) never take them:
+// call first in main, before anything can start a thread; the Supervisor takes them later.
+void block_supervisor_signals();
 
 // "exit 3", "killed by SIGKILL", from a waitpid status.
 std::string describe_status(int status);

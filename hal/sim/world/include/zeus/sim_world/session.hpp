@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/sim_vehicle/simulator.hpp"
 #include "zeus/sim_world/gnss_model.hpp"
 #include "zeus/sim_world/judge.hpp"
@@ -96,7 +97,7 @@ class Session {
   std::int64_t now_ns_ = 0;
   std::int64_t next_judge_ns_ = 0;
   PoseHistory poses_;
-  mutable std::mutex mutex_;  // world triggers and poses, read by sensor threads
+  mutable hal::PriorityMutex mutex_;  // world triggers and poses, read by sensor threads
 };
 
 }  // namespace zeus::sim_world
