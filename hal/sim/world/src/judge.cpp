@@ -421,6 +421,10 @@ dbc::Result<JudgeResult> judge_from_json(const std::string& text) {
   get(counts, "lateral_violations", "counts.lateral_violations", r.lateral_violations);
   get(j, "out_of_lane_s", "out_of_lane_s", r.out_of_lane_s);
   get(j, "speeding_s", "speeding_s", r.speeding_s);
+  const auto& offset = object("lane_offset");
+  get(offset, "rms_m", "lane_offset.rms_m", r.lane_offset_rms_m);
+  get(offset, "max_m", "lane_offset.max_m", r.lane_offset_max_m);
+  get(offset, "judged_s", "lane_offset.judged_s", r.lane_offset_judged_s);
   const auto& max = object("max");
   get(max, "speed_mps", "max.speed_mps", r.max_speed_mps);
   get(max, "over_limit_mps", "max.over_limit_mps", r.max_over_limit_mps);
