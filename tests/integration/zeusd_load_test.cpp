@@ -73,9 +73,11 @@ std::string longest_send_gap(const std::filesystem::path& command_log) {
     }
     previous = wall;
   }
-  return "the client's longest pause between commands: " + std::to_string(gap / 1000) +
-         " us, ending at " + std::to_string(gap_end / 1'000'000'000) + "." +
-         std::to_string(gap_end % 1'000'000'000 / 1000) + " s";
+  char text_out[160];
+  std::snprintf(text_out, sizeof text_out,
+                "the client's longest pause between commands: %lld us, ending at %lld.%06lld s",
+                gap / 1000, gap_end / 1'000'000'000, gap_end % 1'000'000'000 / 1000);
+  return text_out;
 }
 
 // A probe stall this long (two of zeusd's periods) stalls every process on the machine: zeusd's

@@ -2,7 +2,8 @@
 // shares with lower-priority ones. With a plain mutex, a normally scheduled thread preempted
 // while holding it (a driver worker, a writer thread, Cyclone's event thread, beside a
 // compiler) holds the SCHED_FIFO control thread for as long as that thread waits for a core:
-// priority inversion, seen as a 97 ms step on a loaded machine. With inheritance the holder
+// priority inversion (the suspected cause of a 97 ms step seen on a loaded machine). With
+// inheritance the holder
 // runs at the waiter's priority until it lets go. Lockable, so std::lock_guard and
 // std::unique_lock take it, and std::condition_variable_any waits on it.
 #pragma once
