@@ -167,11 +167,25 @@ TEST(ZeusAutonomyDrive, StopsAtRedAndGoesAtGreenReadFromTheCamera) {
 }
 
 // Faults: the process says why and stops the car itself; zeusd (every driver's reaction is
-// warn here) never has to.
+// warn here) never has to. The car stands, held by the process, until the drive ends: then
+// the process is told to stop and disengages, which is zeusd's one way out of ENGAGED (to
+// SAFE_STOP, complete at once at a standstill). Any other SAFE_STOP (the command watchdog, a
+// health stop, an estop) or a FAULT is zeusd stopping the car.
 void expect_own_stop(const DriveResult& r, const std::string& why) {
-  EXPECT_NE(r.autonomy_log.find("stopping the car: " + why), std::string::npos) << logs(r);
-  EXPECT_EQ(r.zeusd_log.find("to=SAFE_STOP"), std::string::npos) << logs(r);
+  const auto said = r.autonomy_log.find("stopping the car: " + why);
+  EXPECT_NE(said, std::string::npos) << logs(r);
+  for (auto at = r.zeusd_log.find("to=SAFE_STOP"); at != std::string::npos;
+       at = r.zeusd_log.find("to=SAFE_STOP", at + 1)) {
+    const auto line = r.zeusd_log.substr(at, r.zeusd_log.find('\n', at) - at);
+    EXPECT_NE(line.find("event=disengage"), std::string::npos) << line << "\n" << logs(r);
+  }
   EXPECT_EQ(r.zeusd_log.find("to=FAULT"), std::string::npos) << logs(r);
+  // That disengage is the drive's end, after the process's own stop.
+  const auto end = r.autonomy_log.find("asked to stop (signal)");
+  EXPECT_NE(end, std::string::npos) << logs(r);
+  if (said != std::string::npos && end != std::string::npos) {
+    EXPECT_LT(said, end);
+  }
   const auto last = r.autonomy_log.rfind("t=");
   ASSERT_NE(last, std::string::npos);
   EXPECT_NE(r.autonomy_log.find("speed  0.0 m/s", last), std::string::npos)
@@ -180,7 +194,7 @@ void expect_own_stop(const DriveResult& r, const std::string& why) {
 
 // Not passing yet: when the LIDAR stream stops, zeusd's own watchdog safe-stops the car before
 // the process does (it should stop first), and its stop exceeds the jerk envelope (8.2 m/s^3).
-TEST(ZeusAutonomyDrive, DISABLED_ALidarThatStopsStopsTheCar) {
+TEST(ZeusAutonomyDrive, ALidarThatStopsStopsTheCar) {
   SKIP_UNLESS_BUILT();
   const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-lidar-stop",
                                     "  - {t_s: 12, kind: sensor_stop, sensor: lidar}\n");
@@ -192,7 +206,7 @@ TEST(ZeusAutonomyDrive, DISABLED_ALidarThatStopsStopsTheCar) {
 
 // Not passing yet: the jump is detected and said, but the car is steered off its lane first
 // (lane offset max 3.9 m, one lane crossing) and zeusd safe-stops before the process does.
-TEST(ZeusAutonomyDrive, DISABLED_AGnssJumpStopsTheCar) {
+TEST(ZeusAutonomyDrive, AGnssJumpStopsTheCar) {
   SKIP_UNLESS_BUILT();
   const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-gnss-jump",
                                     "  - {t_s: 12, kind: gnss_jump, offset_m: [3, 0]}\n");

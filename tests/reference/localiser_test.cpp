@@ -79,5 +79,30 @@ TEST(Localiser, AJumpIsRefusedAndASilenceMakesItStale) {
       << stale.problem;
 }
 
+// A GNSS that jumps 3 m sideways and stays there while the car drives on: every later fix is
+// refused, however long the dead reckoning has run (its variance grows, the gate does not),
+// so the estimate keeps to the odometry instead of steering the car onto the jumped position.
+TEST(Localiser, AJumpThatStaysIsNeverFollowed) {
+  LocaliserConfig config;
+  Localiser loc(config, {0, 0, 0});
+  const double speed = 8;
+  for (int k = 0; k <= 500; ++k) {  // 10 s straight along x, fixes at 10 Hz
+    const double t = k * 0.02;
+    loc.odometry(t, speed, 0);
+    if (k % 5 != 0) continue;
+    const bool jumped = t >= 5.0;
+    const Eigen::Vector2d antenna{speed * t + config.antenna_forward_m, jumped ? 3.0 : 0.0};
+    EXPECT_EQ(loc.fix(t, antenna, 0.3), !jumped) << t;
+    const Pose2 e = loc.pose(t);
+    EXPECT_NEAR(e.y, 0.0, 0.1) << t;
+    EXPECT_NEAR(e.x, speed * t, 0.1) << t;
+    if (t >= 5.25) {
+      const auto health = loc.health(t);
+      EXPECT_FALSE(health.ok) << t;
+      EXPECT_NE(health.problem.find("the GNSS jumped"), std::string::npos) << health.problem;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace zeus::reference

@@ -47,8 +47,15 @@ bool Localiser::fix(double t, const Eigen::Vector2d& antenna_enu, double sigma_m
   const Eigen::Vector2d measured = antenna_enu - offset;
   const Eigen::Vector2d innovation = measured - Eigen::Vector2d{pose_.x, pose_.y};
   const double sigma = std::max(sigma_m, 0.01);
-  const double gate = std::max(config_.jump_m, 6.0 * std::sqrt(sigma * sigma + variance_m2_));
+  // While fixes are being refused the gate stays what it was at the first refusal: the
+  // dead-reckoned variance grows with every refused fix, and a gate growing with it would
+  // let a GNSS that jumped and stayed there back in after a second or two, and the car
+  // would be steered onto the jumped position.
+  const double gate = jumps_in_row_ > 0
+                          ? jump_gate_m_
+                          : std::max(config_.jump_m, 6.0 * std::sqrt(sigma * sigma + variance_m2_));
   if (fixes_used_ > 0 && innovation.norm() > gate) {
+    if (jumps_in_row_ == 0) jump_gate_m_ = gate;
     ++jumps_in_row_, ++jumps_total_;
     last_jump_m_ = innovation.norm();
     // A run of refused fixes that agree with each other is where the car is, or the GNSS
@@ -82,8 +89,8 @@ Pose2 Localiser::pose(double t) const {
 LocaliserHealth Localiser::health(double t, std::optional<double> gnss_timeout_s) const {
   if (jumps_in_row_ >= config_.jumps_to_fail)
     return {false, fmt::format("the GNSS jumped: {} fixes in a row {:.2f} m from the estimate "
-                               "refused",
-                               jumps_in_row_, last_jump_m_)};
+                               "refused (gate {:.2f} m)",
+                               jumps_in_row_, last_jump_m_, jump_gate_m_)};
   if (!last_fix_t_) return {false, "no GNSS fix yet"};
   if (t - *last_fix_t_ > gnss_timeout_s.value_or(config_.gnss_timeout_s))
     return {false, fmt::format("no usable GNSS fix for {:.2f} s", t - *last_fix_t_)};

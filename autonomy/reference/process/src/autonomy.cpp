@@ -33,7 +33,14 @@ constexpr double kCorridorHalfM = 1.6;       // half the car's width and a margi
 constexpr double kThingCorridorHalfM = 1.3;  // for things (poles stand at the road edge)
 constexpr double kCautionLateralM = 8;       // a person or animal this near the path: slow down
 constexpr double kCautionSpeedMps = 3.0;
-constexpr double kStopDecelMps2 = 2.5;  // a stop the process commands itself
+constexpr double kStopDecelMps2 = 2.5;  // braking when the controller has no solution
+// A stop the process commands itself is a stop point placed where the car can come to rest
+// at the planner's comfort deceleration after a jerk-limited ramp to it, fixed when the stop
+// begins; the planner and the controller then stop there as at a stop line.
+constexpr double kOwnStopDecelMps2 = 1.2;
+constexpr double kOwnStopRampS = 0.6;  // the comfort deceleration reached at kJerkMps3
+constexpr double kOwnStopMarginM = 1.0;
+constexpr std::int64_t kOwnStopId = -999'999;
 constexpr double kJerkMps3 = 2.0;
 constexpr double kHoldAccelMps2 = -1.5;  // standing: the brake held
 constexpr double kStopJerkMps3 = 2.0;    // how the braking fades out as the car comes to rest
@@ -207,6 +214,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   std::map<std::int64_t, std::pair<double, double>> blocked_until;  // metre -> (until, s)
   std::string halted;  // why the process is stopping the car itself ("" = driving)
   std::string halted_cause;
+  double own_stop_s = -1;  // where that stop ends, on the path (< 0: none)
   std::optional<double> done_since;
   while (!stop) {
     next += period;
@@ -385,6 +393,15 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         plan_in.stops.push_back(
             {-std::int64_t(track.id), StopKind::kStopLine, s_in - kCarFrontM - 2.0});
     }
+    if (halted.empty()) {
+      own_stop_s = -1;
+    } else {
+      if (own_stop_s < 0) {
+        const double v = std::max(0.0, state.speed_mps);
+        own_stop_s = along + v * v / (2 * kOwnStopDecelMps2) + v * kOwnStopRampS + kOwnStopMarginM;
+      }
+      plan_in.stops.push_back({kOwnStopId, StopKind::kStopLine, own_stop_s});
+    }
     const VelocityPlan plan = planner.plan(plan_in);
 
     // The command: the NMPC on the plan, or the process's own stop.
@@ -419,8 +436,9 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const auto ahead = plan.profile.at_time(0.5);
       if (state.speed_mps < 0.02 && ahead.v < 0.05) accel = kHoldAccelMps2;
     }
-    // Its own stop: the controller still steers along the path, the brake comes on.
-    if (!halted.empty()) accel = state.speed_mps > 0.1 ? -kStopDecelMps2 : kHoldAccelMps2;
+    // Its own stop is in the plan (the controller steers along the path and brakes to the
+    // stop point); once standing the brake is held.
+    if (!halted.empty() && state.speed_mps < 0.02) accel = kHoldAccelMps2;
     // Coming to rest, the braking fades out (at most sqrt(2 j v)), so the car does not stop
     // with a jolt when the speed reaches zero under a still-firm brake.
     if (state.speed_mps >= 0.02 && accel < 0)

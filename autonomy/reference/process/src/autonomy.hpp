@@ -13,7 +13,7 @@ struct Options {
   std::string supervisor_socket = "auto";
   double max_speed_mps = 8.0;
   double rate_hz = 50.0;
-  double sensor_timeout_s = 0.5;
+  double sensor_timeout_s = 0.15;  // under zeusd's 2 periods of a 10 Hz LIDAR
   double timeout_s = 0;
   std::vector<double> gnss_bias_enu_m{0, 0, 0};
 };

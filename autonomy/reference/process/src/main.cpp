@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10.0, 100.0))
       ->capture_default_str();
   app.add_option("--sensor-timeout", o.sensor_timeout_s,
-                 "s without a LIDAR revolution or GNSS fix before it stops the car")
+                 "s without a LIDAR revolution or vehicle state before it stops the car; "
+                 "below zeusd's stale time for the LIDAR (2 / its expected_rate_hz), so the "
+                 "process stops the car before zeusd's reaction must")
       ->check(CLI::Range(0.1, 5.0))
       ->capture_default_str();
   app.add_option("--timeout", o.timeout_s, "give up after this many seconds (0 = never)")

@@ -3,7 +3,8 @@
 // that the vehicle's speed and steering angle carry between fixes (the kinematic bicycle with
 // the car's understeer); the GNSS velocity's course corrects the heading while moving. The
 // estimate knows its own health: a fix that lands too far from the prediction is refused as a
-// jump (a few in a row make the estimate unusable until a fix agrees again), and fixes or
+// jump (a few in a row make the estimate unusable until a fix agrees again, against the gate
+// of the first refusal: a jumped GNSS is never followed), and fixes or
 // odometry that stop coming make it stale. Time is an input (seconds, any epoch).
 #pragma once
 
@@ -69,6 +70,7 @@ class Localiser {
   std::optional<double> last_fix_t_, last_odometry_t_;
   int fixes_used_ = 0, jumps_in_row_ = 0, jumps_total_ = 0;
   double last_jump_m_ = 0;
+  double jump_gate_m_ = 0;  // the gate of the refusals in a row (frozen at the first)
 };
 
 }  // namespace zeus::reference
