@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -60,6 +63,7 @@ struct Inbox {
   std::vector<Eigen::Vector3f> cloud;
   bool cloud_new = false;
   double cloud_t = -1;
+  std::int64_t cloud_stamp_ns = 0, cloud_mono_ns = 0;  // for --latency-log
   std::vector<std::uint8_t> jpeg;
   bool jpeg_new = false;
   double jpeg_t = -1;
@@ -74,6 +78,12 @@ ObjectClass classify(const Cluster& c) {
   if (extent.z() > 0.7f && extent.z() < 2.1f && footprint < 1.0f) return ObjectClass::kPedestrian;
   if (extent.z() > 0.5f && extent.z() < 1.6f && footprint < 2.0f) return ObjectClass::kAnimal;
   return ObjectClass::kUnknown;
+}
+
+std::int64_t clock_ns(clockid_t clock) {
+  timespec ts{};
+  ::clock_gettime(clock, &ts);
+  return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 double seconds(Clock::time_point since) {
@@ -113,6 +123,15 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     return say("zeus-autonomy: zeusd has not heard the car within 10 s"), 1;
 
   Inbox in;
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> latency_log(
+      o.latency_log.empty() ? nullptr : std::fopen(o.latency_log.c_str(), "w"), &std::fclose);
+  if (!o.latency_log.empty() && !latency_log)
+    throw hal::ConfigError(
+        fmt::format("--latency-log {}: cannot write: {}", o.latency_log, std::strerror(errno)));
+  if (latency_log)
+    std::fprintf(latency_log.get(),
+                 "# cloud_stamp_ns cloud_received_mono_ns command_sent_mono_ns "
+                 "command_sent_realtime_ns sequence\n");
   auto gnss = car.gnss_fix(o.gnss, [&](const interface::NavSatFix& f) {
     if (f.status.status < 0) return;
     const auto enu = frame.to_enu(f.latitude, f.longitude, f.altitude);
@@ -145,6 +164,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     in.cloud = std::move(points);
     in.cloud_new = true;
     in.cloud_t = seconds(t0);
+    in.cloud_stamp_ns = std::int64_t(c.header.stamp.sec) * 1'000'000'000 + c.header.stamp.nanosec;
+    in.cloud_mono_ns = clock_ns(CLOCK_MONOTONIC);
   });
   std::unique_ptr<client::Stream<interface::CompressedImage>> camera;
   if (o.camera != "none")
@@ -240,6 +261,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     std::vector<Eigen::Vector3f> cloud;
     std::vector<std::uint8_t> jpeg;
     double cloud_t, fix_t, state_t, utc_s;
+    std::int64_t cloud_stamp_ns, cloud_mono_ns;
     {
       std::lock_guard lock(in.mutex);
       localiser.odometry(t, state.speed_mps, state.steer_rad);
@@ -248,6 +270,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       if (in.cloud_new) cloud.swap(in.cloud), in.cloud_new = false;
       if (in.jpeg_new && t - last_camera_read >= 0.1) jpeg.swap(in.jpeg), in.jpeg_new = false;
       cloud_t = in.cloud_t, fix_t = in.fix_t, state_t = in.state_t;
+      cloud_stamp_ns = in.cloud_stamp_ns, cloud_mono_ns = in.cloud_mono_ns;
       utc_s = in.fix_utc_s + (fix_t >= 0 ? t - fix_t : 0);  // GNSS time now
     }
     const Pose2 pose = localiser.pose(t);
@@ -451,7 +474,18 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     applied = {accel, steer};
     command = {
         .steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0, .gear = client::Gear::kDrive};
-    car.send(command);
+    if (latency_log && !cloud.empty()) {
+      // The first command computed from this revolution: its stamp, when it arrived, and when
+      // the command leaves (both clocks: zeusd's bus recording is on CLOCK_REALTIME).
+      const std::uint64_t sequence = car.next_sequence();
+      const std::int64_t mono = clock_ns(CLOCK_MONOTONIC), real = clock_ns(CLOCK_REALTIME);
+      car.send(command);
+      std::fprintf(latency_log.get(), "%lld %lld %lld %lld %llu\n", (long long)cloud_stamp_ns,
+                   (long long)cloud_mono_ns, (long long)mono, (long long)real,
+                   (unsigned long long)sequence);
+    } else {
+      car.send(command);
+    }
 
     if (t - last_print >= 1.0) {
       last_print = t;

@@ -11,6 +11,7 @@ struct Options {
   std::string scenario, rig;
   std::string gnss = "gnss", lidar = "lidar", camera = "front";
   std::string supervisor_socket = "auto";
+  std::string latency_log;  // "" = none
   double max_speed_mps = 8.0;
   double rate_hz = 50.0;
   double sensor_timeout_s = 0.15;  // under zeusd's 2 periods of a 10 Hz LIDAR

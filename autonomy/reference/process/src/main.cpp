@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
                  "process stops the car before zeusd's reaction must")
       ->check(CLI::Range(0.1, 5.0))
       ->capture_default_str();
+  app.add_option("--latency-log", o.latency_log,
+                 "write a line per first command from each LIDAR revolution: the cloud's stamp, "
+                 "its arrival and the command's send time (ns), and its sequence number");
   app.add_option("--timeout", o.timeout_s, "give up after this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--gnss-bias", o.gnss_bias_enu_m,

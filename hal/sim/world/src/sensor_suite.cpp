@@ -54,6 +54,7 @@ void LidarStream::run_until(const Session& session, std::int64_t t_ns, bool stop
         utc, cache_.caster(),
         [&](std::int64_t firing_utc) { return pose_of(snapshot.poses.at(firing_utc - base)); },
         packet);
+    last_packet_utc_ns_ = utc;
     data(packet);
     ++packets_;
   }

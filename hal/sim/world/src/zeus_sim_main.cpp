@@ -22,6 +22,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <thread>
 
 #include "ground_truth.hpp"
@@ -71,12 +72,39 @@ struct Options {
   std::string scenario, bus, profile = "zeus_dbw", dbc, rig, gnss = "tcp-listen:127.0.0.1:5017";
   std::string gnss_protocol = "nmea", lidar_data = "127.0.0.1:2368",
               lidar_position = "127.0.0.1:8308", camera_port = "8090", control, clock = "realtime";
-  std::string judge_json, state_out, log_level = "info";
+  std::string judge_json, state_out, revolution_log, log_level = "info";
   double state_rate_hz = 50;
   int realtime_priority = 0;  // SCHED_FIFO for the car's and the LIDAR's threads; 0 = off
   double gnss_rate_hz = 10, step_ms = 10, duration_s = 0, ecu_timeout_ms = 200;
   std::optional<std::uint64_t> seed;
   bool ground_truth = false;
+};
+
+// Each LIDAR data packet in which the azimuth passes 0 (where zeusd's driver cuts revolutions by
+// default, so the packet that completes one): its UTC stamp (that of its first firing, on the
+// wire's clock) and the CLOCK_MONOTONIC time it had been sent, one line each. The end-to-end
+// latency harness starts its clock there.
+class RevolutionLog {
+ public:
+  explicit RevolutionLog(const std::string& path) : out_(path, std::ios::trunc) {
+    if (!out_) throw std::runtime_error("cannot write --revolution-log " + path);
+    out_ << "# utc_ns mono_ns: a LIDAR data packet crossing azimuth 0, sent\n" << std::flush;
+  }
+  void sent(std::span<const std::uint8_t> packet, std::int64_t utc_ns) {
+    const std::int64_t sent_ns = hal::monotonic_ns();
+    bool crossed = false;
+    // Twelve 100-byte blocks, each a flag and then its azimuth (0.01 degree, little endian).
+    for (std::size_t at = 2; at + 2 <= packet.size() && at < 1200; at += 100) {
+      const int azimuth = packet[at] | (packet[at + 1] << 8);
+      crossed |= last_azimuth_ >= 0 && azimuth < last_azimuth_;
+      last_azimuth_ = azimuth;
+    }
+    if (crossed) out_ << utc_ns << ' ' << sent_ns << '\n' << std::flush;
+  }
+
+ private:
+  std::ofstream out_;
+  int last_azimuth_ = -1;
 };
 
 // The devices' outputs: where each stream's bytes go.
@@ -85,6 +113,7 @@ struct Outputs {
   std::optional<io::UdpSocket> udp;
   std::optional<io::UdpEndpoint> lidar_data, lidar_position;
   std::unique_ptr<sim_camera::MjpegServer> camera;
+  std::unique_ptr<RevolutionLog> revolutions;
 };
 
 class Runner {
@@ -124,7 +153,10 @@ class Runner {
     const bool stopped = session_.faults_at(t_ns).lidar_stopped;
     lidar_.run_until(
         session_, t_ns, stopped,
-        [&](std::span<const std::uint8_t> b) { out_.udp->send_to(b, *out_.lidar_data); },
+        [&](std::span<const std::uint8_t> b) {
+          out_.udp->send_to(b, *out_.lidar_data);
+          if (out_.revolutions) out_.revolutions->sent(b, lidar_.last_packet_utc_ns());
+        },
         out_.lidar_position ? sim_world::ByteSink([&](std::span<const std::uint8_t> b) {
           out_.udp->send_to(b, *out_.lidar_position);
         })
@@ -267,6 +299,8 @@ int run(const Options& options) {
   const bool lockstep = options.clock == "lockstep";
   auto bus = can::open_bus(options.bus);
   Outputs outputs;
+  if (!options.revolution_log.empty())
+    outputs.revolutions = std::make_unique<RevolutionLog>(options.revolution_log);
   if (options.gnss != "none") {
     if (!options.gnss.starts_with("tcp-listen:") && !options.gnss.starts_with("pty:"))
       throw std::invalid_argument("--gnss '" + options.gnss +
@@ -493,6 +527,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10.0, 10000.0))
       ->capture_default_str();
   cli.add_option("--judge-json", o.judge_json, "write the judge's result here at the end");
+  cli.add_option("--revolution-log", o.revolution_log,
+                 "log each LIDAR packet that completes a revolution (azimuth 0): its UTC stamp "
+                 "and CLOCK_MONOTONIC send time, ns");
   cli.add_option("--state-out", o.state_out,
                  "append the car's ground-truth state as JSON lines here (as zeus-vehicle-sim)");
   cli.add_option("--state-rate-hz", o.state_rate_hz, "state lines per simulated second")

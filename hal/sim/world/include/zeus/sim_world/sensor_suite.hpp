@@ -49,6 +49,8 @@ class LidarStream {
                  const ByteSink& position);
   std::uint64_t packets() const { return packets_; }
   std::uint64_t rays_cast() const { return renderer_.rays_cast(); }
+  // The UTC stamp of the data packet handed to the sink last (inside the sink: the one it has).
+  std::int64_t last_packet_utc_ns() const { return last_packet_utc_ns_; }
 
  private:
   LidarRenderer renderer_;
@@ -57,6 +59,7 @@ class LidarStream {
   std::uint64_t next_ = 0;
   std::int64_t next_position_s_ = 0;
   std::uint64_t packets_ = 0;
+  std::int64_t last_packet_utc_ns_ = 0;
   SceneCache cache_;
   std::unique_ptr<gnss::LocalFrame> frame_;
 };
