@@ -35,3 +35,14 @@ zeus_gtest(NAME zeus_reference_drive_tests
   LIBS zeus_itest_support zeus_test_common fmt::fmt nlohmann_json::nlohmann_json
   LABELS integration slow TIMEOUT 300 PROCESSORS 2)
 add_dependencies(zeus_reference_drive_tests zeus-sim zeusd zeus-autonomy)
+# The drive the end-to-end latency harness measures (tests/bench/harness_e2e_latency.sh).
+add_executable(e2e_latency_drive e2e_latency_drive.cpp autonomy_drive.cpp)
+zeus_target_defaults(e2e_latency_drive)
+target_link_libraries(e2e_latency_drive PRIVATE zeus_itest_support zeus_test_common fmt::fmt
+                                                nlohmann_json::nlohmann_json)
+target_compile_definitions(e2e_latency_drive PRIVATE ZEUS_SHARED_DATA="${ZEUS_SHARED_DATA}"
+                                                     ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                     ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+set_target_properties(e2e_latency_drive PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                   ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(e2e_latency_drive zeus-sim zeusd zeus-autonomy)

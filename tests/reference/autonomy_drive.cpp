@@ -45,7 +45,7 @@ DriveResult drive(const DriveOptions& o) {
                                        "--bus",
                                        bus,
                                        "--clock",
-                                       "lockstep",
+                                       o.real_time ? "realtime" : "lockstep",
                                        "--control",
                                        sim_socket.string(),
                                        "--gnss",
@@ -60,7 +60,16 @@ DriveResult drive(const DriveOptions& o) {
                                        judge_path.string()};
   // As the integration bench does: the simulated car and zeusd ahead of whatever else loads
   // the machine (SCHED_FIFO where permitted, else nice -10), so a stall is not a fault.
-  const auto prefix = priority_prefix();
+  if (!o.rig.empty()) sim_argv.insert(sim_argv.end(), {"--rig", o.rig.string()});
+  sim_argv.insert(sim_argv.end(), o.sim_args.begin(), o.sim_args.end());
+  // In real time, as the bench runs them: zeus-sim's car and LIDAR threads at SCHED_FIFO 15
+  // where permitted (its camera below them), the autonomy at nice -10; a whole process at
+  // SCHED_FIFO would starve the simulator's car thread behind its own renderers and zeusd's
+  // driver threads behind the autonomy's perception.
+  const std::vector<std::string> nice_prefix{"/usr/bin/nice", "-n", "-10"};
+  const auto prefix = o.real_time ? nice_prefix : priority_prefix();
+  if (o.real_time && realtime_permitted())
+    sim_argv.insert(sim_argv.end(), {"--realtime-priority", "15"});
   sim_argv.insert(sim_argv.begin(), prefix.begin(), prefix.end());
   auto sim = std::make_unique<ChildProcess>(sim_argv, r.dir / "sim.log");
   if (!sim->wait_for_log("ready", 20s))
@@ -71,7 +80,15 @@ DriveResult drive(const DriveOptions& o) {
   std::atomic<bool> stepping{true};
   std::atomic<long> steps{0};
   std::string stepper_error;
+  const auto sim_start = std::chrono::steady_clock::now();
+  // Simulated seconds so far: stepped, or (real time) the wall clock's.
+  const auto sim_seconds = [&] {
+    return o.real_time
+               ? std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count()
+               : double(steps.load()) * 0.01;
+  };
   std::thread stepper([&] {
+    if (o.real_time) return;
     RealtimeThreadScope realtime;
     auto next = std::chrono::steady_clock::now();
     try {
@@ -98,15 +115,22 @@ DriveResult drive(const DriveOptions& o) {
       "can:\n  bus: \"{}\"\n"
       "link:\n  domain_id: {}\n  stop_socket: \"{}\"\n  unsecured_anyone_may_command: true\n"
       "control:\n  status_period_s: 0.5\n  realtime_priority: {}\n"
+      "{}"
       "drivers:\n"
       "  - {{name: gnss, kind: gnss, uri: \"tcp:127.0.0.1:{}\", expected_rate_hz: 10, reaction: "
       "warn}}\n"
       "  - {{name: lidar, kind: lidar, uri: \"udp:127.0.0.1:{}?position={}\", expected_rate_hz: "
       "10, "
-      "model: vlp16, reaction: warn}}\n"
+      "model: {}{}, reaction: warn}}\n"
       "{}",
       ZEUS_SOURCE_DIR, bus, domain.id(), stop_socket,
-      realtime_permitted() ? kZeusdRealtimePriority : 0, gnss_port, lidar_port, position_port,
+      realtime_permitted() ? kZeusdRealtimePriority : 0,
+      o.record_bus ? fmt::format("recording:\n  path: \"{}\"\n", (r.dir / "bus.log").string())
+                   : std::string(),
+      gnss_port, lidar_port, position_port, o.lidar_model,
+      o.lidar_calibration.empty()
+          ? std::string()
+          : fmt::format(", calibration: \"{}\"", o.lidar_calibration.string()),
       o.camera ? fmt::format("  - {{name: front, kind: camera, uri: "
                              "\"mjpeg:http://127.0.0.1:{}/stream.mjpg\", expected_rate_hz: 15, "
                              "raw: false, jpeg: true, reaction: warn}}\n",
@@ -123,10 +147,12 @@ DriveResult drive(const DriveOptions& o) {
     std::vector<std::string> argv = {binary("zeus-autonomy").string(), "--scenario",
                                      o.scenario.string(), "--supervisor-socket", stop_socket};
     if (!o.camera) argv.insert(argv.end(), {"--camera", "none"});
+    if (!o.rig.empty()) argv.insert(argv.end(), {"--rig", o.rig.string()});
+    argv.insert(argv.end(), o.autonomy_args.begin(), o.autonomy_args.end());
     argv.insert(argv.begin(), prefix.begin(), prefix.end());
     autonomy = std::make_unique<ChildProcess>(argv, r.dir / "autonomy.log",
                                               std::vector<std::string>{domain_env});
-    while (stepping && double(steps.load()) * 0.01 < o.max_sim_s) {
+    while (stepping && sim_seconds() < o.max_sim_s) {
       if (auto code = autonomy->exit_code(100ms)) {
         r.autonomy_exit = code;
         break;
@@ -134,7 +160,7 @@ DriveResult drive(const DriveOptions& o) {
     }
     std::this_thread::sleep_for(300ms);  // the judge sees the car standing after the end
   }
-  r.sim_s = double(steps.load()) * 0.01;
+  r.sim_s = sim_seconds();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   // The world keeps stepping while the autonomy and then zeusd stop.
   if (autonomy) {

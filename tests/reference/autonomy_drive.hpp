@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace zeus::itest {
 
@@ -19,6 +20,14 @@ struct DriveOptions {
   double max_sim_s = 90;  // the drive ends here if the autonomy has not exited
   // The camera only where a signal must be read: rendering it is most of the simulator's work.
   bool camera = false;
+  // zeus-sim on its own clock (real time) instead of stepped by the test thread: max_sim_s is
+  // then wall time.
+  bool real_time = false;
+  std::filesystem::path rig;  // zeus-sim's and the autonomy's --rig (empty: the scenario's)
+  std::string lidar_model = "vlp16";
+  std::filesystem::path lidar_calibration;           // zeusd's driver (empty: the model's built-in)
+  bool record_bus = false;                           // zeusd's candump recording into dir/bus.log
+  std::vector<std::string> sim_args, autonomy_args;  // appended to each command line
 };
 
 struct DriveResult {

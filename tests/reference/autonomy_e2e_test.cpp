@@ -18,10 +18,14 @@ const std::filesystem::path kOwn =
 
 DriveResult drive_and_report(const std::filesystem::path& scenario, const std::string& name,
                              double max_sim_s, bool camera = false) {
-  DriveResult r = drive({scenario, name, max_sim_s, camera});
+  DriveOptions options;
+  options.scenario = scenario, options.test_name = name, options.max_sim_s = max_sim_s;
+  options.camera = camera;
+  DriveResult r = drive(options);
   if (!r.machine_stall.empty()) {  // once more: a stall of the machine says nothing of the drive
     std::cout << name << ": " << r.machine_stall << "; driving again\n";
-    r = drive({scenario, name + "-again", max_sim_s, camera});
+    options.test_name = name + "-again";
+    r = drive(options);
   }
   std::cout << name << ": " << judge_line(r.judge) << "\n  simulated " << r.sim_s << " s in "
             << r.wall_s << " s wall, autonomy exit "
