@@ -129,8 +129,10 @@ for key, words in parts:
     print(f"| {words} | {s['p50']:.1f} | {s['p99']:.1f} | {s['max']:.1f} |")
 verdict = "met" if n and stats["total"]["p99"] <= 100 else "NOT met"
 print(f"\nThe paper's requirement, p99 <= 100 ms: {verdict}"
-      f"{'' if real_time else ' (lockstep: says nothing about it)'}. zeus-sim's LIDAR ran up "
-      f"to {behind_ms:.1f} ms behind its own schedule. The drive: {drive['judge_line']}; "
+      f"{'' if real_time else ' (lockstep: says nothing about it)'}. "
+      + (f"zeus-sim's LIDAR ran up to {behind_ms:.1f} ms behind its own schedule. " if real_time
+         else "")
+      + f"The drive: {drive['judge_line']}; "
       f"autonomy exit {drive['autonomy_exit']}"
       f"{'; ' + drive['machine_stall'] if drive['machine_stall'] else ''}.")
 json.dump({"clock": drive["clock"], "revolutions": n, "unmatched": unmatched, "ms": stats,
