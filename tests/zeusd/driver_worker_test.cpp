@@ -8,6 +8,8 @@
 #include <atomic>
 #include <condition_variable>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "zeus/daemon/event_loop.hpp"
 #include "zeus/hal/clock.hpp"
@@ -128,7 +130,8 @@ TEST(DriverWorker, StopAbandonsAHungDriverWithinGrace) {
 // stale at the snapshot, not only at its next poll.
 class QuietDriver : public Driver {
  public:
-  explicit QuietDriver(std::int64_t last_sample_ns) : last_sample_ns_(last_sample_ns) {}
+  explicit QuietDriver(std::int64_t last_sample_ns, std::string detail = {})
+      : last_sample_ns_(last_sample_ns), detail_(std::move(detail)) {}
   const std::string& name() const override { return name_; }
   void poll(std::chrono::milliseconds timeout) override { std::this_thread::sleep_for(timeout); }
   zeus::hal::DriverHealth health(std::int64_t) const override {
@@ -136,13 +139,15 @@ class QuietDriver : public Driver {
     h.name = name_;
     h.expected_rate_hz = 10.0;
     h.last_sample_ns = last_sample_ns_;
-    h.status = zeus::hal::HealthStatus::kOk;
+    h.status = detail_.empty() ? zeus::hal::HealthStatus::kOk : zeus::hal::HealthStatus::kDegraded;
+    h.detail = detail_;
     return h;
   }
 
  private:
   std::string name_ = "quiet";
   std::int64_t last_sample_ns_;
+  std::string detail_;
 };
 
 TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
@@ -155,6 +160,21 @@ TEST(DriverWorker, SnapshotJudgesTheSampleAgeAtTheTick) {
   const auto stale = worker.snapshot(last + 200'000'001);  // just past 2 periods of 100 ms
   EXPECT_EQ(stale.status, zeus::hal::HealthStatus::kStale);
   EXPECT_NE(stale.detail.find("no sample for 200 ms"), std::string::npos) << stale.detail;
+  worker.stop();
+}
+
+// A driver that saw only garbage keeps saying so once it is stale: the age alone would hide why.
+TEST(DriverWorker, StaleKeepsTheDriversOwnDetail) {
+  const std::int64_t last = hal::monotonic_ns();
+  DriverWorker worker(std::make_unique<QuietDriver>(last, "12 bad checksums in 1 s"),
+                      5'000'000'000);
+  worker.start();
+  ASSERT_TRUE(eventually([&] {
+    return worker.snapshot(last).status == zeus::hal::HealthStatus::kDegraded;
+  }));  // polled
+  const auto stale = worker.snapshot(last + 300'000'000);
+  EXPECT_EQ(stale.status, zeus::hal::HealthStatus::kStale);
+  EXPECT_EQ(stale.detail, "no sample for 300 ms; 12 bad checksums in 1 s");
   worker.stop();
 }
 

@@ -133,9 +133,13 @@ zeus::hal::DriverHealth DriverWorker::snapshot(std::int64_t now_ns,
                  zeus::hal::HealthStatus::kStale) {
     // The driver's own verdict is as old as its last poll (up to one poll timeout); judge the
     // sample's age at the control loop's horizon, so "stale within 2x the period" holds.
+    // The driver's own detail (e.g. the checksum errors that kept it from a sample) stays:
+    // it says why nothing arrived.
     health.status = zeus::hal::HealthStatus::kStale;
-    health.detail =
-        fmt::format("no sample for {} ms", (now_ns - health.last_sample_ns) / 1'000'000);
+    const auto age_ms = (now_ns - health.last_sample_ns) / 1'000'000;
+    health.detail = health.detail.empty()
+                        ? fmt::format("no sample for {} ms", age_ms)
+                        : fmt::format("no sample for {} ms; {}", age_ms, health.detail);
   }
   return health;
 }
