@@ -8,7 +8,8 @@
 #   OUT/soak/soak.md        the report and the verdict
 # Pass: RSS flat (the least-squares growth over the run after a warm-up of min(60 s, 10 %) at
 # most max(1 MiB, 1 % of the mean RSS)) and missed deadlines (zeusd's overruns: a step that
-# started a period late or did not finish before the next deadline) under 0.1 % of its ticks.
+# started a period late or did not finish before the next deadline) under 0.1 % of its ticks,
+# and the car ENGAGED throughout (the first mode change ends the soak, named in the report).
 # Exit status 1 on a fail, 2 when the stack cannot be started. Every process started here is
 # stopped on any exit. Not part of ./zeus test; run alone: ZEUS_SOAK_SECONDS=120 ./zeus perf soak
 set -euo pipefail
@@ -95,6 +96,13 @@ while :; do
   [[ -n "$rss" ]] || fail_start "zeusd ($zeusd_pid) is gone: $(tail -5 "$run/zeusd.log")"
   t=$(awk -v n="$now" -v s="$start" 'BEGIN { printf "%.1f", n - s }')
   echo "$t $rss" >>"$out/rss.tsv"
+  # The soak is of a streaming client: a car that left ENGAGED ends it at once (the rest of the
+  # hour would measure an idle zeusd), and the report names the transition.
+  left="$(tail -n +"$engaged_at_line" "$run/zeusd.log" | grep -m1 ' transition ' || true)"
+  if [[ -n "$left" ]]; then
+    echo "harness_soak: t=${t%.*}s zeusd left ENGAGED: ${left#* info  }"
+    break
+  fi
   if awk -v t="$t" -v r="$next_report" 'BEGIN { exit !(t >= r) }'; then
     echo "harness_soak: t=${t%.*}s rss=${rss}KiB $(grep 'status mode=' "$run/zeusd.log" | tail -1 |
       grep -o 'mode=[A-Z_]* .*overruns=[0-9]*' | sed 's/ speed_mps.*ticks=/ ticks=/')"
@@ -134,7 +142,8 @@ overruns = int(field(last, "overruns")) - int(field(first, "overruns"))
 share = overruns / ticks if ticks > 0 else float("nan")
 missed_ok = ticks > 0 and share < 0.001
 engaged = sum(1 for l in status if field(l, "mode") == "ENGAGED") / len(status)
-ok = rss_ok and missed_ok
+stayed = transitions == 0
+ok = rss_ok and missed_ok and stayed
 report = f"""# zeusd soak ({secs} s with a streaming client)
 
 run directory: {run}
@@ -147,14 +156,18 @@ run directory: {run}
 | step lateness p50 / p99 / max (zeusd's whole run) | {field(last, "late_p50_us")} / {field(last, "late_p99_us")} / {field(last, "late_max_us")} µs | |
 | longest step work | {field(last, "max_work_us")} µs | |
 | status lines ENGAGED | {100 * engaged:.1f} % of {len(status)} | |
-| mode changes after engaging | {transitions} | |
+| mode changes after engaging (the soak ends at the first) | {transitions} after {ts[-1]:.0f} s | {"yes" if stayed else "NO"} |
 | faults latched at the end | {field(last, "faults")} | |
 
 verdict: {"PASS" if ok else "FAIL"}
 """
 open(f"{out}/soak.md", "w").write(report)
 print(report)
-if engaged < 0.99:
+if not stayed:
+    first_transition = next((l for l in open(f"{run}/zeusd.log") if " transition " in l and
+                             "to=ENGAGED" not in l), "")
+    print("harness_soak: zeusd left ENGAGED: " + first_transition.strip())
+elif engaged < 0.99:
     print("harness_soak: warning: the car was not ENGAGED for the whole soak (see status.log):"
           " the figures cover less streaming than asked for")
 sys.exit(0 if ok else 1)
