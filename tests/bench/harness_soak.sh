@@ -115,9 +115,10 @@ transitions="$(tail -n +"$engaged_at_line" "$run/zeusd.log" | grep -c ' transiti
 stop_all
 trap - EXIT
 
-python3 - "$out" "$secs" "$transitions" "$run" <<'PY'
+python3 - "$out" "$secs" "$transitions" "$run" "$engaged_at_line" <<'PY'
 import re, statistics, sys
 out, secs, transitions, run = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+engaged_at_line = int(sys.argv[5])
 rows = [tuple(map(float, l.split())) for l in open(f"{out}/rss.tsv") if l.strip()]
 status = [l for l in open(f"{out}/status.log")]
 def field(line, name):
@@ -164,8 +165,8 @@ verdict: {"PASS" if ok else "FAIL"}
 open(f"{out}/soak.md", "w").write(report)
 print(report)
 if not stayed:
-    first_transition = next((l for l in open(f"{run}/zeusd.log") if " transition " in l and
-                             "to=ENGAGED" not in l), "")
+    after = open(f"{run}/zeusd.log").readlines()[engaged_at_line - 1:]
+    first_transition = next((l for l in after if " transition " in l), "")
     print("harness_soak: zeusd left ENGAGED: " + first_transition.strip())
 elif engaged < 0.99:
     print("harness_soak: warning: the car was not ENGAGED for the whole soak (see status.log):"

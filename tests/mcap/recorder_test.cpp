@@ -99,5 +99,41 @@ TEST(McapRecorder, RotatingFilesEachOpenAloneAndHoldEveryRecordedMessage) {
   EXPECT_EQ(summary["first"]["can/vcan0"]["id"], 0x100);
 }
 
+// A burst larger than the hand-over queue: nothing blocks the caller, every frame is either in
+// the file (on its bus's channel) or counted as dropped.
+TEST(McapRecorder, ACanBurstBeyondTheQueueIsWrittenOrCountedNeverHeld) {
+  std::string why;
+  const auto modules = zeus::testing::mcap_node_modules(why);
+  if (modules.empty()) GTEST_SKIP() << why;
+  const zeus::testing::DdsDomainLease domain;
+  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "mcap_recorder_burst_test";
+  std::filesystem::remove_all(dir);
+  RecorderConfig config;
+  config.dir = dir;
+  config.prefix = "burst";
+  config.dds.domain_id = domain.id();
+  Recorder recorder(config);
+  constexpr std::uint64_t kFrames = 3 * Recorder::kMaxPendingCanFrames;
+  for (std::uint64_t i = 0; i < kFrames; ++i) {
+    dbc::CanFrame frame;
+    frame.id = 0x200;
+    frame.len = 8;
+    frame.data[0] = static_cast<std::uint8_t>(i);
+    frame.stamp_ns = 1'800'000'000'000'000'000LL + static_cast<std::int64_t>(i) * 1000;
+    recorder.record_can_frame(i % 2 ? "can1" : "can0", frame, false);
+  }
+  recorder.stop();
+  const RecorderStats stats = recorder.stats();
+  const std::uint64_t written = stats.per_topic.at("can/can0") + stats.per_topic.at("can/can1");
+  EXPECT_EQ(written + stats.can_frames_dropped, kFrames);
+  EXPECT_GE(written, Recorder::kMaxPendingCanFrames);  // at least one queue's worth
+  std::string report;
+  ASSERT_EQ(zeus::testing::check_mcap(modules, stats.files, dir / "check.json", report), 0)
+      << report;
+  const auto summary = nlohmann::json::parse(report);
+  EXPECT_EQ(summary["topics"].value("can/can0", 0u), stats.per_topic.at("can/can0"));
+  EXPECT_EQ(summary["first"]["can/can0"]["data"][0], 0);
+}
+
 }  // namespace
 }  // namespace zeus::interface

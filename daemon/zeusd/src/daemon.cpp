@@ -306,9 +306,8 @@ struct Daemon::Impl {
     rc.dir = options.record_mcap_dir;
     rc.prefix = "zeusd";
     rc.dds.domain_id = config.link.domain_id;
-    // The control thread records each CAN frame itself and may close a chunk: compressing it
-    // there would cost a step milliseconds. zeus-record compresses; zeusd writes chunks plain.
-    rc.compression = hal::McapCompression::kNone;
+    // zstd, as zeus-record: the control thread only queues its CAN frames (record_can_frame);
+    // the recorder's own thread encodes, compresses and writes them.
     try {
       mcap = std::make_unique<interface::Recorder>(rc);
     } catch (const std::exception& e) {

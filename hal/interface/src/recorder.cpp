@@ -39,6 +39,20 @@ struct Recorder::State {
   std::string error;  // what stopped the thread, rethrown by stop()
   std::vector<std::uint8_t> buffer;
 
+  // CAN frames handed over by record_can_frame, taken by the recorder's thread: their own
+  // lock, so the caller never waits behind a chunk being compressed or written.
+  struct PendingFrame {
+    dbc::CanFrame frame;
+    std::uint16_t bus;  // index into bus_names
+    bool sent;
+  };
+  hal::PriorityMutex pending_mutex;
+  std::vector<PendingFrame> pending;  // reserved to kMaxPendingCanFrames: no allocation
+  std::vector<std::string> bus_names;
+  std::uint64_t can_dropped = 0;
+  std::vector<PendingFrame> taken;  // the thread's side of the swap (same capacity)
+  std::vector<std::string> taken_bus_names;
+
   void open_file() {
     const auto path = config.dir / fmt::format("{}_{:03}.mcap", config.prefix, file_index++);
     hal::McapOptions options;
@@ -135,6 +149,40 @@ struct Recorder::State {
     }
   }
 
+  // The frames queued since the last call, written in order (under `mutex`).
+  void write_pending_frames() {
+    {
+      std::lock_guard lock(pending_mutex);
+      taken.swap(pending);
+      if (bus_names.size() != taken_bus_names.size()) taken_bus_names = bus_names;
+      stats.can_frames_dropped = can_dropped;
+    }
+    for (const PendingFrame& p : taken) write_can_frame(taken_bus_names.at(p.bus), p.frame, p.sent);
+    taken.clear();
+  }
+
+  void write_can_frame(const std::string& bus, const dbc::CanFrame& frame, bool sent) {
+    auto it = buses.find(bus);
+    if (it == buses.end()) it = buses.emplace(bus, add_can_channel(bus)).first;
+    const nlohmann::json message = {
+        {"stamp_ns", frame.stamp_ns},
+        {"id", frame.id},
+        {"extended", frame.extended},
+        {"fd", frame.fd},
+        {"remote", frame.remote},
+        {"error", frame.error},
+        {"data", std::vector<int>(frame.data.begin(), frame.data.begin() + frame.len)},
+        {"direction", sent ? "T" : "R"}};
+    const std::string text = message.dump();
+    const auto now = static_cast<std::uint64_t>(hal::realtime_ns());
+    const auto stamp = frame.stamp_ns > 0 ? static_cast<std::uint64_t>(frame.stamp_ns) : now;
+    writer->write(it->second, can_sequence++, stamp, stamp,
+                  {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+    ++stats.messages;
+    stats.bytes += text.size();
+    ++stats.per_topic["can/" + bus];
+  }
+
   void run() {
     while (!stop) {
       dds_attach_t triggered[64];
@@ -142,6 +190,7 @@ struct Recorder::State {
       std::lock_guard lock(mutex);
       discover();
       for (auto& [name, topic] : topics) drain(topic);
+      write_pending_frames();
     }
   }
 };
@@ -149,6 +198,8 @@ struct Recorder::State {
 Recorder::Recorder(RecorderConfig config) : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.config = std::move(config);
+  s.pending.reserve(kMaxPendingCanFrames);
+  s.taken.reserve(kMaxPendingCanFrames);
   std::error_code ec;
   std::filesystem::create_directories(s.config.dir, ec);
   if (ec)
@@ -188,6 +239,7 @@ void Recorder::stop() {
   {
     std::lock_guard lock(s.mutex);
     for (auto& [name, topic] : s.topics) s.drain(topic);  // what arrived while stopping
+    s.write_pending_frames();
     s.writer->close();
   }
   dds_delete(s.participant);
@@ -196,27 +248,16 @@ void Recorder::stop() {
 
 void Recorder::record_can_frame(std::string_view bus, const dbc::CanFrame& frame, bool sent) {
   State& s = *state_;
-  std::lock_guard lock(s.mutex);
-  if (!s.writer || s.stop) return;
-  auto it = s.buses.find(bus);
-  if (it == s.buses.end()) it = s.buses.emplace(std::string(bus), s.add_can_channel(bus)).first;
-  const nlohmann::json message = {
-      {"stamp_ns", frame.stamp_ns},
-      {"id", frame.id},
-      {"extended", frame.extended},
-      {"fd", frame.fd},
-      {"remote", frame.remote},
-      {"error", frame.error},
-      {"data", std::vector<int>(frame.data.begin(), frame.data.begin() + frame.len)},
-      {"direction", sent ? "T" : "R"}};
-  const std::string text = message.dump();
-  const auto now = static_cast<std::uint64_t>(hal::realtime_ns());
-  const auto stamp = frame.stamp_ns > 0 ? static_cast<std::uint64_t>(frame.stamp_ns) : now;
-  s.writer->write(it->second, s.can_sequence++, stamp, stamp,
-                  {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
-  ++s.stats.messages;
-  s.stats.bytes += text.size();
-  ++s.stats.per_topic["can/" + std::string(bus)];
+  if (s.stop) return;
+  std::lock_guard lock(s.pending_mutex);
+  std::size_t index = 0;
+  while (index < s.bus_names.size() && s.bus_names[index] != bus) ++index;
+  if (index == s.bus_names.size()) s.bus_names.emplace_back(bus);  // once per bus
+  if (s.pending.size() >= kMaxPendingCanFrames) {
+    ++s.can_dropped;
+    return;
+  }
+  s.pending.push_back({frame, static_cast<std::uint16_t>(index), sent});
 }
 
 RecorderStats Recorder::stats() const {

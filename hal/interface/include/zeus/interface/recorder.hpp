@@ -36,6 +36,7 @@ struct RecorderStats {
   std::uint64_t bytes = 0;
   std::map<std::string, std::uint64_t> per_topic;
   std::vector<std::filesystem::path> files;
+  std::uint64_t can_frames_dropped = 0;  // handed over while kMaxPendingCanFrames were waiting
 };
 
 class Recorder {
@@ -47,8 +48,13 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   // A CAN frame on `bus` (channel can/<bus>, JSON messages with a JSON schema: id, flags, data,
-  // direction T for the recorder's owner's own frames, R for received ones). Thread-safe.
+  // direction T for the recorder's owner's own frames, R for received ones). Thread-safe, and
+  // safe on a real-time thread: the frame is queued (no allocation after a bus's first frame,
+  // one short priority-inheriting lock) and the recorder's thread encodes, compresses and
+  // writes it within its next wait (≤ 100 ms). More than kMaxPendingCanFrames waiting are
+  // dropped and counted (stats().can_frames_dropped): a recording never holds up its owner.
   void record_can_frame(std::string_view bus, const dbc::CanFrame& frame, bool sent);
+  static constexpr std::size_t kMaxPendingCanFrames = 16384;
 
   // Stops recording and closes the file (summary and footer written); errors are thrown.
   void stop();
