@@ -10,7 +10,9 @@
 # most max(1 MiB, 1 % of the mean RSS)) and missed deadlines (zeusd's overruns: a step that
 # started a period late or did not finish before the next deadline) under 0.1 % of its ticks,
 # and the car ENGAGED throughout (the first mode change ends the soak, named in the report).
-# Exit status 1 on a fail, 2 when the stack cannot be started. Every process started here is
+# Exit status 1 on a fail, 2 when the stack cannot be started, 3 when the car left ENGAGED
+# within a second after the machine itself stalled (OUT/soak/jitter.txt: a SCHED_FIFO probe
+# pinned per CPU woke >= 50 ms late), which says nothing of zeusd. Every process started here is
 # stopped on any exit. Not part of ./zeus test; run alone: ZEUS_SOAK_SECONDS=120 ./zeus perf soak
 set -euo pipefail
 build="$(cd "$1" && pwd)"
@@ -23,15 +25,23 @@ secs="${ZEUS_SOAK_SECONDS:-3600}"
   }
 bench="$build/bin/zeus-bench"
 commander="$build/bin/zeus-itest-commander"
-for tool in "$bench" "$commander" "$build/bin/zeusd"; do
+jitter="$build/bin/zeus-itest-jitter"
+for tool in "$bench" "$commander" "$jitter" "$build/bin/zeusd"; do
   [[ -x "$tool" ]] || {
     echo "harness_soak: needs $tool (./zeus build); skipped"
     exit 0
   }
 done
 
-bench_pid="" client_pid=""
+bench_pid="" client_pid="" jitter_pid=""
+stop_jitter() {
+  [[ -n "$jitter_pid" ]] || return 0
+  kill -TERM "$jitter_pid" 2>/dev/null || true
+  wait "$jitter_pid" 2>/dev/null || true
+  jitter_pid=""
+}
 stop_all() {
+  stop_jitter
   # The client first (it disengages), then the bench, which stops its children in order.
   if [[ -n "$client_pid" ]] && kill -TERM "$client_pid" 2>/dev/null; then
     sleep 1
@@ -84,6 +94,11 @@ done
 grep -q 'to=ENGAGED' "$run/zeusd.log" || fail_start "the client never engaged (see $out/client.cmdlog)"
 engaged_at_line=$(($(grep -c "" "$run/zeusd.log") + 1))
 
+# The machine's own stalls beside it (a SCHED_FIFO thread pinned per CPU above zeusd's
+# priority): a virtual CPU taken away by the host stalls zeusd with everything else on it, and
+# zeusd rightly faults; the report tells that apart from zeusd missing its period alone.
+"$jitter" --priority 30 --threshold-ms 15 >"$out/jitter.txt" 2>&1 &
+jitter_pid=$!
 echo "harness_soak: $secs s; zeusd pid $zeusd_pid, domain $domain, run directory $run"
 : >"$out/rss.tsv"
 start="$(date +%s.%N)"
@@ -116,9 +131,14 @@ stop_all
 trap - EXIT
 
 python3 - "$out" "$secs" "$transitions" "$run" "$engaged_at_line" <<'PY'
-import re, statistics, sys
+import datetime, re, statistics, sys
 out, secs, transitions, run = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 engaged_at_line = int(sys.argv[5])
+jitter_lines = open(f"{out}/jitter.txt").read().splitlines()
+machine = jitter_lines[0] if jitter_lines else "no probe output"
+stalls = [(int(m.group(1)), float(m.group(2)), int(m.group(3)) / 1e9)
+          for m in (re.match(r"stall cpu=(\d+) late_ms=(\S+) at_ns=(\d+)", l) for l in jitter_lines)
+          if m]
 rows = [tuple(map(float, l.split())) for l in open(f"{out}/rss.tsv") if l.strip()]
 status = [l for l in open(f"{out}/status.log")]
 def field(line, name):
@@ -144,6 +164,18 @@ share = overruns / ticks if ticks > 0 else float("nan")
 missed_ok = ticks > 0 and share < 0.001
 engaged = sum(1 for l in status if field(l, "mode") == "ENGAGED") / len(status)
 stayed = transitions == 0
+# A mode change within a second after a probe stall of 50 ms or more is the machine's.
+explained = ""
+if not stayed:
+    after = open(f"{run}/zeusd.log").readlines()[engaged_at_line - 1:]
+    first_transition = next((l for l in after if " transition " in l), "")
+    when = datetime.datetime.strptime(first_transition[:26], "%Y-%m-%dT%H:%M:%S.%f").replace(
+        tzinfo=datetime.timezone.utc).timestamp() if first_transition[:4].isdigit() else 0
+    near = [s for s in stalls if s[1] >= 50 and 0 <= when - s[2] <= 1.0]
+    if near:
+        cpu, late, at = max(near, key=lambda s: s[1])
+        explained = (f"the machine stalled: the probe pinned to CPU {cpu} woke {late:.1f} ms late "
+                     f"{when - at:.2f} s before zeusd's transition")
 ok = rss_ok and missed_ok and stayed
 report = f"""# zeusd soak ({secs} s with a streaming client)
 
@@ -159,17 +191,19 @@ run directory: {run}
 | status lines ENGAGED | {100 * engaged:.1f} % of {len(status)} | |
 | mode changes after engaging (the soak ends at the first) | {transitions} after {ts[-1]:.0f} s | {"yes" if stayed else "NO"} |
 | faults latched at the end | {field(last, "faults")} | |
+| the machine (probe per CPU, SCHED_FIFO 30) | {machine}; {len(stalls)} wake-ups ≥ 15 ms late, worst {max((s[1] for s in stalls), default=0):.1f} ms | |
 
-verdict: {"PASS" if ok else "FAIL"}
+verdict: {"PASS" if ok else ("INCONCLUSIVE: " + explained) if explained else "FAIL"}
 """
 open(f"{out}/soak.md", "w").write(report)
 print(report)
 if not stayed:
-    after = open(f"{run}/zeusd.log").readlines()[engaged_at_line - 1:]
-    first_transition = next((l for l in after if " transition " in l), "")
     print("harness_soak: zeusd left ENGAGED: " + first_transition.strip())
+    if explained:
+        print(f"harness_soak: {explained}: zeusd's reaction was right, the soak says nothing of "
+              "zeusd; run it on a machine whose CPUs are not taken away (not saturated here)")
 elif engaged < 0.99:
     print("harness_soak: warning: the car was not ENGAGED for the whole soak (see status.log):"
           " the figures cover less streaming than asked for")
-sys.exit(0 if ok else 1)
+sys.exit(0 if ok else 3 if explained else 1)
 PY

@@ -4,6 +4,12 @@
 zeus_executable(NAME zeus-itest-commander
   SOURCES commander.cpp
   LIBS zeus_client zeus_interface CLI11::CLI11 fmt::fmt)
+# The machine's own jitter beside a long run (tests/bench/harness_soak.sh): a SCHED_FIFO thread
+# pinned per CPU, every stall listed when it is stopped.
+zeus_executable(NAME zeus-itest-jitter
+  SOURCES jitter_main.cpp support/jitter_probe.cpp
+  LIBS CLI11::CLI11 fmt::fmt Threads::Threads)
+target_include_directories(zeus-itest-jitter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(zeus_itest_support STATIC
   support/bench.cpp

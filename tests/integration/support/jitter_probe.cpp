@@ -1,11 +1,13 @@
 #include "support/jitter_probe.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pthread.h>
 #include <sched.h>
 #include <time.h>
 
 #include <algorithm>
+#include <cstdint>
 
 namespace zeus::itest {
 
@@ -34,31 +36,49 @@ std::int64_t percentile(std::vector<std::int64_t> values, double q) {
 }  // namespace
 
 JitterProbe::JitterProbe(int fifo_priority) {
-  // 1 kHz for two minutes at most before it is stopped: allocated and touched once, so the loop
-  // never allocates nor takes a page fault on its buffer.
-  late_us_.assign(120'000, 0);
-  late_us_.clear();
-  thread_ = std::thread([this, fifo_priority] { run(fifo_priority); });
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ::sched_getaffinity(0, sizeof allowed, &allowed);
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (!CPU_ISSET(c, &allowed)) continue;
+    auto cpu = std::make_unique<Cpu>();
+    cpu->cpu = c;
+    // 1 kHz for two minutes at most before it is stopped: allocated and touched once, so the
+    // loop never allocates nor takes a page fault on its buffer.
+    cpu->late_us.assign(120'000, 0);
+    cpu->late_us.clear();
+    cpu->stalls.reserve(kMaxStalls);
+    cpus_.push_back(std::move(cpu));
+  }
+  for (auto& cpu : cpus_)
+    cpu->thread = std::thread([this, &c = *cpu, fifo_priority] { run(c, fifo_priority); });
 }
 
 JitterProbe::~JitterProbe() {
   stop();
 }
 
-void JitterProbe::run(int fifo_priority) {
+void JitterProbe::run(Cpu& cpu, int fifo_priority) {
+  cpu_set_t only;
+  CPU_ZERO(&only);
+  CPU_SET(cpu.cpu, &only);
+  ::pthread_setaffinity_np(::pthread_self(), sizeof only, &only);
   sched_param param{};
   param.sched_priority = fifo_priority;
-  realtime_ = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param) == 0;
+  if (::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param) != 0) realtime_ = false;
   std::int64_t deadline = now_ns(CLOCK_MONOTONIC) + kPeriodNs;
   while (!stop_.load(std::memory_order_relaxed)) {
     const timespec wake = to_timespec(deadline);
     ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
     const std::int64_t late_us = (now_ns(CLOCK_MONOTONIC) - deadline) / 1000;
-    if (late_us_.size() < late_us_.capacity()) late_us_.push_back(late_us);
-    if (late_us > worst_us_) {
-      worst_us_ = late_us;
-      worst_at_ns_ = now_ns(CLOCK_REALTIME);
+    if (cpu.late_us.size() < cpu.late_us.capacity()) cpu.late_us.push_back(late_us);
+    if (late_us > cpu.worst_us) {
+      cpu.worst_us = late_us;
+      cpu.worst_at_ns = now_ns(CLOCK_REALTIME);
     }
+    if (late_us >= stall_threshold_us_.load(std::memory_order_relaxed) &&
+        cpu.stalls.size() < kMaxStalls)
+      cpu.stalls.push_back({cpu.cpu, late_us, now_ns(CLOCK_REALTIME)});
     // The next deadline from the schedule, not from the late wake-up: a stall shows once as
     // its full length instead of as many small late periods.
     deadline += kPeriodNs;
@@ -69,21 +89,40 @@ void JitterProbe::run(int fifo_priority) {
 
 JitterProbe::Figures JitterProbe::stop() {
   stop_ = true;
-  if (thread_.joinable()) thread_.join();
+  std::vector<std::int64_t> all;
   Figures f;
-  f.wakeups = static_cast<std::int64_t>(late_us_.size());
-  f.p50_us = percentile(late_us_, 0.50);
-  f.p99_us = percentile(late_us_, 0.99);
-  f.max_us = std::max<std::int64_t>(worst_us_, 0);
-  f.worst_at_ns = worst_at_ns_;
+  for (auto& cpu : cpus_) {
+    if (cpu->thread.joinable()) cpu->thread.join();
+    all.insert(all.end(), cpu->late_us.begin(), cpu->late_us.end());
+    const std::int64_t worst = std::max<std::int64_t>(cpu->worst_us, 0);
+    f.max_us_per_cpu.push_back(worst);
+    if (f.worst_cpu < 0 || worst > f.max_us) {
+      f.max_us = worst;
+      f.worst_at_ns = cpu->worst_at_ns;
+      f.worst_cpu = cpu->cpu;
+    }
+  }
+  f.wakeups = static_cast<std::int64_t>(all.size());
+  f.p50_us = percentile(all, 0.50);
+  f.p99_us = percentile(all, 0.99);
   return f;
+}
+
+std::vector<JitterProbe::Stall> JitterProbe::stalls() const {
+  std::vector<Stall> all;
+  for (const auto& cpu : cpus_) all.insert(all.end(), cpu->stalls.begin(), cpu->stalls.end());
+  std::sort(all.begin(), all.end(), [](const Stall& a, const Stall& b) { return a.at_ns < b.at_ns; });
+  return all;
 }
 
 std::string JitterProbe::describe(const Figures& f) {
   const auto at_s = f.worst_at_ns / kNsPerS;
   const auto at_us = (f.worst_at_ns % kNsPerS) / 1000;
-  return fmt::format("{} wake-ups every 1 ms: late p50 {} us, p99 {} us, max {} us (at {}.{:06} s)",
-                     f.wakeups, f.p50_us, f.p99_us, f.max_us, at_s, at_us);
+  return fmt::format(
+      "{} wake-ups every 1 ms on {} CPUs: late p50 {} us, p99 {} us, max {} us (CPU {}, at "
+      "{}.{:06} s; per CPU max {} us)",
+      f.wakeups, f.max_us_per_cpu.size(), f.p50_us, f.p99_us, f.max_us, f.worst_cpu, at_s, at_us,
+      fmt::join(f.max_us_per_cpu, "/"));
 }
 
 }  // namespace zeus::itest

@@ -1,12 +1,15 @@
-// The machine's own jitter, measured in the same run as a timing test: a thread at SCHED_FIFO
-// (zeusd's priority, where permitted) wakes every 1 ms on an absolute deadline and records how
-// late each wake-up was. When the whole machine stalls (a hypervisor taking the CPUs away, a
-// host-wide reclaim), every process stalls with it, zeusd included; the probe tells that run
-// apart from one where zeusd alone missed its period.
+// The machine's own jitter, measured in the same run as a timing test: one thread per CPU,
+// pinned to it, at SCHED_FIFO (zeusd's priority, where permitted) wakes every 1 ms on an
+// absolute deadline and records how late each wake-up was. When a CPU stalls (a hypervisor
+// taking a virtual CPU away — seen here as exactly 100 ms, a host's CPU-quota period — or a
+// long non-preemptible kernel section), every thread queued on it stalls, zeusd included; the
+// probe on that CPU tells that run apart from one where zeusd alone missed its period. One
+// unpinned thread would miss a stall of the CPU it is not on.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -21,6 +24,8 @@ class JitterProbe {
     std::int64_t p50_us = 0, p99_us = 0, max_us = 0;
     std::int64_t worst_at_ns =
         0;  // CLOCK_REALTIME of the latest wake-up (the max), to find it in the logs
+    int worst_cpu = -1;
+    std::vector<std::int64_t> max_us_per_cpu;  // in the order of the CPUs probed
   };
 
   // `fifo_priority`: the probe thread's SCHED_FIFO priority (normal scheduling where the kernel
@@ -30,19 +35,37 @@ class JitterProbe {
   JitterProbe(const JitterProbe&) = delete;
   JitterProbe& operator=(const JitterProbe&) = delete;
 
-  // Stops the thread (idempotent) and returns the figures since the start.
+  // Every wake-up at least `threshold_us` late, with its CPU and CLOCK_REALTIME (the first
+  // kMaxStalls of them): what a long run correlates with the logs.
+  struct Stall {
+    int cpu;
+    std::int64_t late_us;
+    std::int64_t at_ns;
+  };
+  static constexpr std::size_t kMaxStalls = 4096;
+  void record_stalls_from(std::int64_t threshold_us) { stall_threshold_us_ = threshold_us; }
+
+  // Stops the threads (idempotent) and returns the figures since the start.
   Figures stop();
+  // After stop(): the stalls of every CPU, in time order.
+  std::vector<Stall> stalls() const;
   bool realtime() const { return realtime_; }
   static std::string describe(const Figures& figures);
 
  private:
-  void run(int fifo_priority);
+  struct Cpu {
+    int cpu = 0;
+    std::vector<std::int64_t> late_us;  // written by its thread only until it is joined
+    std::int64_t worst_at_ns = 0;
+    std::int64_t worst_us = -1;
+    std::vector<Stall> stalls;  // reserved to kMaxStalls
+    std::thread thread;
+  };
+  void run(Cpu& cpu, int fifo_priority);
   std::atomic<bool> stop_{false};
-  std::atomic<bool> realtime_{false};
-  std::vector<std::int64_t> late_us_;  // written by the thread only until it is joined
-  std::int64_t worst_at_ns_ = 0;
-  std::int64_t worst_us_ = -1;
-  std::thread thread_;
+  std::atomic<bool> realtime_{true};
+  std::atomic<std::int64_t> stall_threshold_us_{INT64_MAX};
+  std::vector<std::unique_ptr<Cpu>> cpus_;
 };
 
 }  // namespace zeus::itest
