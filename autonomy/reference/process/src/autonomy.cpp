@@ -186,17 +186,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   Localiser localiser(
       {.antenna_forward_m = m.rig.gnss_antenna.x, .antenna_left_m = m.rig.gnss_antenna.y},
       {first.x, first.y, first.heading});
-  client::Command command{.brake_fraction = 0.5, .gear = client::Gear::kDrive};
-  auto reply = car.arm();
-  for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
-  if (reply) reply = car.engage();
-  if (!reply) {
-    say("zeus-autonomy: zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") +
-        ": " + reply.reason);
-    return 1;
-  }
-  say("engaged");
-
+  // Everything the loop needs is made before the car is engaged: from then on a command must
+  // follow the last one within zeusd's 100 ms.
   // The cloud is moved into the vehicle frame (ground at z = 0): keep what a car can hit.
   PerceptionConfig perception_config;
   perception_config.crop = {
@@ -220,6 +211,19 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   auto posted = [&](const Eigen::Vector2d& p) {
     return sim_world::speed_limit_at(m.scenario, m.map, {p.x(), p.y()});
   };
+
+  client::Command command{.brake_fraction = 0.5, .gear = client::Gear::kDrive};
+  auto reply = car.arm();
+  for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
+  if (reply) reply = car.engage();
+  if (!reply) {
+    say("zeus-autonomy: zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") +
+        ": " + reply.reason);
+    return 1;
+  }
+  car.send(command);  // the hold, at once: the engage reply took part of the 100 ms
+  double last_send = seconds(t0);
+  say("engaged");
 
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate_hz));
@@ -255,6 +259,9 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       car.disengage();
       return 1;
     }
+    // A cycle that starts late (the last one ran long) repeats the last command before its
+    // work, so the stream zeusd watches never pauses for longer than one cycle's work.
+    if (t - last_send > 1.5 / o.rate_hz) car.send(command), last_send = t;
 
     // Inputs since the last cycle.
     const auto state = car.vehicle_state().value_or(client::VehicleState{});
@@ -480,11 +487,13 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const std::uint64_t sequence = car.next_sequence();
       const std::int64_t mono = clock_ns(CLOCK_MONOTONIC), real = clock_ns(CLOCK_REALTIME);
       car.send(command);
+      last_send = seconds(t0);
       std::fprintf(latency_log.get(), "%lld %lld %lld %lld %llu\n", (long long)cloud_stamp_ns,
                    (long long)cloud_mono_ns, (long long)mono, (long long)real,
                    (unsigned long long)sequence);
     } else {
       car.send(command);
+      last_send = seconds(t0);
     }
 
     if (t - last_print >= 1.0) {
