@@ -8,6 +8,7 @@ zeus_library(NAME zeus_calibration
     src/corners.cpp
     src/intrinsics.cpp
     src/camera_board.cpp
+    src/euclidean_clusters.cpp
     src/lidar_board.cpp
     src/range_walk.cpp
     src/extrinsics.cpp

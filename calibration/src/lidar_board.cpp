@@ -4,8 +4,6 @@
 #include <pcl/ModelCoefficients.h>
 #include <pcl/console/print.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
@@ -15,6 +13,8 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+
+#include "zeus/calibration/euclidean_clusters.hpp"
 
 namespace zeus::calibration {
 namespace {
@@ -44,17 +44,17 @@ double neighbour_angle(const Cloud& cloud, const BoardSearchOptions& options) {
 
 // Neighbouring returns on one surface are close in direction and in relative range whatever
 // the distance, so clusters are found in (azimuth, elevation, log range) space.
-pcl::PointCloud<pcl::PointXYZ>::Ptr angular_space(const Cloud& cloud, const Indices& idx,
-                                                  double angle, double range_ratio) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
-  out->reserve(idx.size());
+std::vector<ClusterPoint> angular_space(const Cloud& cloud, const Indices& idx, double angle,
+                                        double range_ratio) {
+  std::vector<ClusterPoint> out;
+  out.reserve(idx.size());
   const double w = angle / range_ratio;
   for (int i : idx) {
     const auto& p = cloud.points[static_cast<std::size_t>(i)];
     const double r = p.norm();
-    out->push_back(pcl::PointXYZ(static_cast<float>(std::atan2(p.y(), p.x())),
-                                 static_cast<float>(std::asin(std::clamp(p.z() / r, -1.0, 1.0))),
-                                 static_cast<float>(w * std::log(r))));
+    out.push_back({static_cast<float>(std::atan2(p.y(), p.x())),
+                   static_cast<float>(std::asin(std::clamp(p.z() / r, -1.0, 1.0))),
+                   static_cast<float>(w * std::log(r))});
   }
   return out;
 }
@@ -63,22 +63,10 @@ std::vector<Indices> clusters(const Cloud& cloud, const Indices& idx, double ang
                               double range_ratio, int min_points) {
   std::vector<Indices> out;
   if (static_cast<int>(idx.size()) < min_points) return out;
-  const auto space = angular_space(cloud, idx, angle, range_ratio);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(space);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(angle);
-  ec.setMinClusterSize(min_points);
-  ec.setMaxClusterSize(static_cast<int>(idx.size()));
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(space);
-  std::vector<pcl::PointIndices> found;
-  ec.extract(found);
-  for (const auto& c : found) {
-    Indices mapped;
-    mapped.reserve(c.indices.size());
-    for (int j : c.indices) mapped.push_back(idx[static_cast<std::size_t>(j)]);
-    out.push_back(std::move(mapped));
+  out = euclidean_clusters(angular_space(cloud, idx, angle, range_ratio), angle, min_points,
+                           static_cast<int>(idx.size()));
+  for (auto& c : out) {
+    for (int& j : c) j = idx[static_cast<std::size_t>(j)];
   }
   return out;
 }
