@@ -10,6 +10,7 @@ zeus_library(NAME zeus_calibration
     src/camera_board.cpp
     src/euclidean_clusters.cpp
     src/lidar_board.cpp
+    src/plane_ransac.cpp
     src/range_walk.cpp
     src/extrinsics.cpp
     src/result_io.cpp

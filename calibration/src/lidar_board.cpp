@@ -1,10 +1,7 @@
 #include "zeus/calibration/lidar_board.hpp"
 
 #include <fmt/format.h>
-#include <pcl/ModelCoefficients.h>
 #include <pcl/console/print.h>
-#include <pcl/point_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -15,6 +12,7 @@
 #include <optional>
 
 #include "zeus/calibration/euclidean_clusters.hpp"
+#include "zeus/calibration/plane_ransac.hpp"
 
 namespace zeus::calibration {
 namespace {
@@ -71,27 +69,16 @@ std::vector<Indices> clusters(const Cloud& cloud, const Indices& idx, double ang
   return out;
 }
 
-Indices ransac_plane(const Cloud& cloud, const Indices& idx, double threshold, int iterations) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
-  pts->reserve(idx.size());
+Indices plane_inliers(const Cloud& cloud, const Indices& idx, double threshold, int iterations) {
+  std::vector<ClusterPoint> pts;
+  pts.reserve(idx.size());
   for (int i : idx) {
     const auto& p = cloud.points[static_cast<std::size_t>(i)];
-    pts->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                 static_cast<float>(p.z())));
+    pts.push_back(
+        {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
   }
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(threshold);
-  seg.setMaxIterations(iterations);
-  seg.setOptimizeCoefficients(false);
-  seg.setInputCloud(pts);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  Indices out;
-  out.reserve(inliers.indices.size());
-  for (int j : inliers.indices) out.push_back(idx[static_cast<std::size_t>(j)]);
+  Indices out = zeus::calibration::ransac_plane(pts, threshold, iterations);
+  for (int& j : out) j = idx[static_cast<std::size_t>(j)];
   return out;
 }
 
@@ -505,7 +492,7 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
   // to them through the stand. RANSAC finds them quickly because they hold most of the points.
   const double large = 2.0 * board.diagonal();
   for (int peel = 0; peel < 8 && static_cast<int>(remaining.size()) > options.min_points; ++peel) {
-    const Indices plane = ransac_plane(cloud, remaining, options.plane_threshold_m, 200);
+    const Indices plane = plane_inliers(cloud, remaining, options.plane_threshold_m, 200);
     if (static_cast<int>(plane.size()) < 10 * options.min_points) break;
     Indices removed;
     for (const auto& c :
@@ -526,7 +513,7 @@ BoardSearch find_board_candidates(const Cloud& cloud, const BoardSpec& board,
     Indices left = object;
     for (int plane_no = 0; plane_no < 3 && static_cast<int>(left.size()) >= options.min_points;
          ++plane_no) {
-      const Indices plane = ransac_plane(cloud, left, options.plane_threshold_m, 100);
+      const Indices plane = plane_inliers(cloud, left, options.plane_threshold_m, 100);
       if (static_cast<int>(plane.size()) < options.min_points) break;
       // Returns a segment takes beyond RANSAC's inliers are not offered to the next plane.
       Indices used = plane;
@@ -588,7 +575,7 @@ LidarBoard find_board_near(const Cloud& cloud, const BoardSpec& board,
     why = fmt::format("only {} returns where the camera sees the board", near.size());
     return {};
   }
-  const Indices plane = ransac_plane(cloud, near, options.plane_threshold_m, 200);
+  const Indices plane = plane_inliers(cloud, near, options.plane_threshold_m, 200);
   const double angle = neighbour_angle(cloud, options);
   auto parts = clusters(cloud, plane, angle, options.neighbour_range_ratio, options.min_points);
   if (parts.empty()) {

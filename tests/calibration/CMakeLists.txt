@@ -2,7 +2,7 @@
 zeus_gtest(NAME zeus_calibration_io_tests SOURCES io_test.cpp
   LIBS zeus_calibration zeus::pcl LABELS unit)
 zeus_gtest(NAME zeus_calibration_cluster_tests SOURCES euclidean_clusters_test.cpp
-  LIBS zeus_calibration zeus::pcl LABELS unit)
+  plane_ransac_test.cpp LIBS zeus_calibration zeus::pcl LABELS unit)
 zeus_gtest(NAME zeus_calibration_corpus_tests SOURCES acfr_corpus_test.cpp
   LIBS zeus_calibration LABELS corpus TIMEOUT 300)
 zeus_gtest(NAME zeus_calibration_synthetic_tests SOURCES synthetic_rig_test.cpp
