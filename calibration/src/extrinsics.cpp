@@ -247,23 +247,29 @@ Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const
     }
     used[i]->camera.update_derived(board);
   }
-  ceres::Covariance::Options cov_options;
-  cov_options.algorithm_type = ceres::DENSE_SVD;
-  cov_options.null_space_rank = -1;
-  ceres::Covariance covariance(cov_options);
+  // Sparse QR follows the Jacobian's structure (each residual touches the transform and one
+  // board pose) and costs a small fraction of a dense SVD over tens of thousands of residuals;
+  // the SVD, which also copes with a rank-deficient Jacobian, is the fallback.
   const std::vector<std::pair<const double*, const double*>> blocks = {{q, q}, {q, t}, {t, t}};
-  if (covariance.Compute(blocks, &problem)) {
+  for (const auto algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = algorithm;
+    cov_options.null_space_rank = -1;
+    ceres::Covariance covariance(cov_options);
     double m[36];
-    if (covariance.GetCovarianceMatrixInTangentSpace({q, t}, m)) {
-      out.covariance = Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(m);
-      // Noise levels are estimated per pose; scale by the fit's own reduced chi-square so a
-      // misjudged noise level does not make the reported 1-sigma optimistic.
-      const double dof = static_cast<double>(summary.num_residuals_reduced) -
-                         static_cast<double>(summary.num_effective_parameters_reduced);
-      const double chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
-      out.covariance *= std::max(chi2, 1.0);
-      out.covariance_ok = true;
+    if (!covariance.Compute(blocks, &problem) ||
+        !covariance.GetCovarianceMatrixInTangentSpace({q, t}, m)) {
+      continue;
     }
+    out.covariance = Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(m);
+    // Noise levels are estimated per pose; scale by the fit's own reduced chi-square so a
+    // misjudged noise level does not make the reported 1-sigma optimistic.
+    const double dof = static_cast<double>(summary.num_residuals_reduced) -
+                       static_cast<double>(summary.num_effective_parameters_reduced);
+    const double chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
+    out.covariance *= std::max(chi2, 1.0);
+    out.covariance_ok = true;
+    break;
   }
   return out;
 }
