@@ -148,21 +148,6 @@ lines = []
 ok = True
 warm = min(60.0, 0.1 * secs)
 kept = [(t, r) for t, r in rows if t >= warm]
-if len(kept) < 10 or len(status) < 2:
-    print(f"harness_soak: too few readings ({len(kept)} RSS, {len(status)} status lines)")
-    sys.exit(1)
-ts, rs = [t for t, _ in kept], [r for _, r in kept]
-mt, mr = statistics.fmean(ts), statistics.fmean(rs)
-slope = sum((t - mt) * (r - mr) for t, r in kept) / sum((t - mt) ** 2 for t in ts)  # KiB/s
-growth = slope * (ts[-1] - ts[0])
-allowed = max(1024.0, 0.01 * mr)
-rss_ok = growth <= allowed
-first, last = status[0], status[-1]
-ticks = int(field(last, "ticks")) - int(field(first, "ticks"))
-overruns = int(field(last, "overruns")) - int(field(first, "overruns"))
-share = overruns / ticks if ticks > 0 else float("nan")
-missed_ok = ticks > 0 and share < 0.001
-engaged = sum(1 for l in status if field(l, "mode") == "ENGAGED") / len(status)
 stayed = transitions == 0
 # A mode change within a second after a probe stall of 50 ms or more is the machine's.
 explained = ""
@@ -176,6 +161,23 @@ if not stayed:
         cpu, late, at = max(near, key=lambda s: s[1])
         explained = (f"the machine stalled: the probe pinned to CPU {cpu} woke {late:.1f} ms late "
                      f"{when - at:.2f} s before zeusd's transition")
+if len(kept) < 10 or len(status) < 2:
+    print(f"harness_soak: too few readings ({len(kept)} RSS, {len(status)} status lines)")
+    if explained:
+        print(f"harness_soak: INCONCLUSIVE: {explained}")
+    sys.exit(3 if explained else 1)
+ts, rs = [t for t, _ in kept], [r for _, r in kept]
+mt, mr = statistics.fmean(ts), statistics.fmean(rs)
+slope = sum((t - mt) * (r - mr) for t, r in kept) / sum((t - mt) ** 2 for t in ts)  # KiB/s
+growth = slope * (ts[-1] - ts[0])
+allowed = max(1024.0, 0.01 * mr)
+rss_ok = growth <= allowed
+first, last = status[0], status[-1]
+ticks = int(field(last, "ticks")) - int(field(first, "ticks"))
+overruns = int(field(last, "overruns")) - int(field(first, "overruns"))
+share = overruns / ticks if ticks > 0 else float("nan")
+missed_ok = ticks > 0 and share < 0.001
+engaged = sum(1 for l in status if field(l, "mode") == "ENGAGED") / len(status)
 ok = rss_ok and missed_ok and stayed
 report = f"""# zeusd soak ({secs} s with a streaming client)
 

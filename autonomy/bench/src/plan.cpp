@@ -182,8 +182,8 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
 
   // zeusd's control loop and DDS receive threads at SCHED_FIFO where the machine allows it, so
   // a loaded machine does not stall the safety core into a safe stop (zeusd refuses to start
-  // with a priority it cannot have, so only where a probe showed it can); zeus-sim's car and
-  // LIDAR threads just below it, since zeusd judges their timing (its camera stays below).
+  // with a priority it cannot have, so only where a probe showed it can); zeus-sim's car thread
+  // just below it, since zeusd judges its reports' timing (its LIDAR at 5, camera normal).
   plan.realtime = realtime_permitted();
   plan.sim_realtime_priority = kZeusSimRealtimePriority;
 

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "zeus/hal/clock.hpp"
+#include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/keys.hpp"
 #include "zeus/interface/local_stop.hpp"
@@ -108,9 +109,11 @@ struct Client::Impl {
   std::atomic<std::uint64_t> sequence{0};
   std::atomic<std::uint64_t> request_id{0};
 
-  mutable std::mutex mutex;
-  std::condition_variable reply_arrived;
-  std::condition_variable status_arrived;
+  // Priority-inheriting: a user's control thread at SCHED_FIFO reads the latest state under it
+  // while Cyclone's listener threads, normally scheduled, write it.
+  mutable hal::PriorityMutex mutex;
+  std::condition_variable_any reply_arrived;
+  std::condition_variable_any status_arrived;
   std::map<std::uint64_t, Reply> replies;  // by request id, until the caller collects
   std::optional<VehicleState> latest_state;
   std::optional<Status> latest_status;

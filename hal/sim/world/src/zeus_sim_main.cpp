@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -73,7 +74,8 @@ struct Options {
               lidar_position = "127.0.0.1:8308", camera_port = "8090", control, clock = "realtime";
   std::string judge_json, state_out, log_level = "info";
   double state_rate_hz = 50;
-  int realtime_priority = 0;  // SCHED_FIFO for the car's and the LIDAR's threads; 0 = off
+  int realtime_priority =
+      0;  // SCHED_FIFO: the car's thread (the LIDAR's 10 below), the steps'; 0 = off
   double gnss_rate_hz = 10, step_ms = 10, duration_s = 0, ecu_timeout_ms = 200;
   std::optional<std::uint64_t> seed;
   bool ground_truth = false;
@@ -373,9 +375,16 @@ int run(const Options& options) {
     auto elapsed = [&] { return hal::monotonic_ns() - start; };
     std::atomic<bool> done{false};
     std::exception_ptr thread_error;
+    // The LIDAR renders at SCHED_FIFO 10 below the car (at least 1): above compilers and other
+    // normal work, which otherwise delay a sweep past zeusd's LIDAR watchdog (191 ms seen), but
+    // below a client under `chrt -f 10`: casting a sweep is bulk work, and at the car's priority
+    // it starved such a client's 50 Hz commands into zeusd's command timeout (51 sends over
+    // 30 ms apart in 94 s of a soak; none in the same soak with the LIDAR below the client).
+    const int lidar_priority =
+        options.realtime_priority > 0 ? std::max(1, options.realtime_priority - 10) : 0;
     std::thread lidar_thread([&] {
       try {
-        realtime_thread(options.realtime_priority, "LIDAR");
+        realtime_thread(lidar_priority, "LIDAR");
       } catch (...) {
         thread_error = std::current_exception();
         done = true;
@@ -415,8 +424,10 @@ int run(const Options& options) {
       ::ppoll(fds.data(), fds.size(), &timeout, nullptr);
       serve_control();
       const std::int64_t now = elapsed();
+      // A frame waiting is taken at once (as an ECU does): left for the next tick, it kept the
+      // bus readable and this loop spinning at SCHED_FIFO until then.
+      if (now >= next_tick || (fds[0].revents & POLLIN) != 0) runner.vehicle_until(now);
       if (now >= next_tick) {
-        runner.vehicle_until(now);
         runner.gnss_until(now);
         next_tick += 1'000'000;
         if (next_tick <= now) next_tick = now + 1'000'000;
@@ -498,9 +509,11 @@ int main(int argc, char** argv) {
   cli.add_option("--state-rate-hz", o.state_rate_hz, "state lines per simulated second")
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
-  cli.add_option("--realtime-priority", o.realtime_priority,
-                 "SCHED_FIFO priority of the car's and LIDAR's threads (real time) or the steps' "
-                 "(lockstep); 0 = off")
+  cli.add_option(
+         "--realtime-priority", o.realtime_priority,
+         "SCHED_FIFO priority of the car's thread in real time (the LIDAR's is 10 below, "
+         "at least 1; the camera renders at normal scheduling) or of the steps' (lockstep); "
+         "0 = off")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
   cli.add_flag("--ground-truth", o.ground_truth,
