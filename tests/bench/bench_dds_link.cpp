@@ -9,6 +9,13 @@
 //                 turns sample by sample in one run (the fair A/B on a shared machine)
 //   cloud         133k-point HDL-64 frame (2.1 MB PointCloud2), best-effort (sensor QoS), 10 Hz
 //   image         1920x1200 rgb8 (6.9 MB Image), best-effort, 30 Hz
+//   cloud/image secured  the same two under each sensor protection the governance offers
+//                 (none / sign / encrypt: `zeusctl keys issue --sensors`, docs/security.md), on
+//                 the sensor topics' names (rt/zeus/lidar/..., rt/zeus/camera/...) so the
+//                 governance's sensor rule applies; each side holds an identity made for the
+//                 run (keys::init / keys::issue), with permissions granting the bench topics.
+//                 Each protection runs on a domain of its own (the base domain + 1, 2, 3) with
+//                 its own echo process, since participants of different governances never match
 // The echo is a second process (this binary with --echo) that writes each sample straight
 // back, as ddsperf pong does. Reported: p50/p99 round trip in us, and samples lost. With
 // ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/<name>.txt ("send_s rtt_us oneway_us"),
@@ -19,6 +26,7 @@
 // latency estimate), so its printed numbers are doubled before being compared with these.
 #include <benchmark/benchmark.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -28,6 +36,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -39,13 +49,16 @@
 
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/keys.hpp"
 #include "zeus/interface/qos.hpp"
+#include "zeus/interface/security.hpp"
 #include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace {
 
 namespace itf = zeus::interface;
+namespace keys = zeus::interface::keys;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::uint32_t kCloudPoints = 133'000;  // one HDL-64E revolution at 10 Hz
@@ -115,9 +128,9 @@ std::int64_t receipt_of(const itf::Command& c) {
 // The echo process: every ping goes straight back on the pong topic.
 template <class T>
 struct Echo {
-  Echo(dds_entity_t p, const std::string& name, Qos qos)
-      : pong(p, "rt/bench/" + name + "_pong", qos_for(qos, Side::kWriter).get()),
-        ping(p, "rt/bench/" + name + "_ping", qos_for(qos, Side::kReader).get(),
+  Echo(dds_entity_t p, const std::string& topic, Qos qos)
+      : pong(p, topic + "_pong", qos_for(qos, Side::kWriter).get()),
+        ping(p, topic + "_ping", qos_for(qos, Side::kReader).get(),
              itf::ReaderEvents{
                  [this] { ping.take([this](const T& s, auto&) { echo(s); }); }, {}, {}}) {
     ping.start();
@@ -135,24 +148,157 @@ struct Echo {
   itf::Reader<T> ping;
 };
 
+std::string bench_topic(const std::string& name) {
+  return "rt/bench/" + name;
+}
+
 int run_echo() {
   itf::Entity participant(itf::create_participant(dds()));
-  Echo<itf::Command> commands(participant.get(), "command", Qos::kCommand);
-  Echo<itf::Command> bare(participant.get(), "command_bare", Qos::kBareReliable);
-  Echo<itf::Command> plain_ab(participant.get(), "command_plain_ab", Qos::kBareReliable);
-  Echo<itf::Command> deadline_ab(participant.get(), "command_deadline_ab", Qos::kDeadlineOnly);
-  Echo<itf::Command> liveliness_ab(participant.get(), "command_liveliness_ab",
+  Echo<itf::Command> commands(participant.get(), bench_topic("command"), Qos::kCommand);
+  Echo<itf::Command> bare(participant.get(), bench_topic("command_bare"), Qos::kBareReliable);
+  Echo<itf::Command> plain_ab(participant.get(), bench_topic("command_plain_ab"),
+                              Qos::kBareReliable);
+  Echo<itf::Command> deadline_ab(participant.get(), bench_topic("command_deadline_ab"),
+                                 Qos::kDeadlineOnly);
+  Echo<itf::Command> liveliness_ab(participant.get(), bench_topic("command_liveliness_ab"),
                                    Qos::kLivelinessOnly);
-  Echo<itf::Command> command_ab(participant.get(), "command_command_ab", Qos::kCommand);
-  Echo<itf::PointCloud2> clouds(participant.get(), "cloud", Qos::kSensor);
-  Echo<itf::Image> images(participant.get(), "image", Qos::kSensor);
+  Echo<itf::Command> command_ab(participant.get(), bench_topic("command_command_ab"),
+                                Qos::kCommand);
+  Echo<itf::PointCloud2> clouds(participant.get(), bench_topic("cloud"), Qos::kSensor);
+  Echo<itf::Image> images(participant.get(), bench_topic("image"), Qos::kSensor);
   std::puts("echo ready");
   std::fflush(stdout);
   pause();  // until the benchmark kills us
   return 0;
 }
 
-pid_t g_echo = -1;
+// The secured round trips: sensor-topic names, so the governance's sensor rule protects them.
+constexpr const char* kSecuredCloudTopic = "rt/zeus/lidar/bench_cloud";
+constexpr const char* kSecuredImageTopic = "rt/zeus/camera/bench_image";
+
+std::uint32_t secured_domain(keys::Protection protection) {
+  return dds().domain_id + 1 + static_cast<std::uint32_t>(protection);
+}
+
+std::string identity_name(const char* side, keys::Protection protection) {
+  return std::string("bench_") + side + "_" + keys::to_string(protection);
+}
+
+// The echo of one protection's round trips (this binary with --secured-echo KEYS PROTECTION).
+int run_secured_echo(const std::filesystem::path& keys_dir, const char* protection_text) {
+  const auto protection = keys::parse_protection(protection_text);
+  if (!protection) {
+    std::fprintf(stderr, "--secured-echo: unknown protection '%s'\n", protection_text);
+    return 2;
+  }
+  itf::DdsConfig config = dds();
+  config.domain_id = secured_domain(*protection);
+  config.identity = (keys_dir / "identities" / identity_name("echo", *protection)).string();
+  itf::Entity participant(itf::create_participant(config));
+  Echo<itf::PointCloud2> clouds(participant.get(), kSecuredCloudTopic, Qos::kSensor);
+  Echo<itf::Image> images(participant.get(), kSecuredImageTopic, Qos::kSensor);
+  pause();  // until the benchmark kills us
+  return 0;
+}
+
+std::vector<pid_t> g_echoes;  // every echo process, stopped at exit
+
+// Starts this binary with `args` as an echo that dies with us.
+void spawn_echo(std::vector<std::string> args) {
+  const pid_t parent = ::getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) _exit(0);  // the benchmark is already gone
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>("bench_dds_link"));
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv("/proc/self/exe", argv.data());
+    _exit(127);
+  }
+  if (pid > 0) g_echoes.push_back(pid);
+}
+
+void stop_echoes() {
+  for (const pid_t pid : g_echoes) kill(pid, SIGTERM);
+  for (const pid_t pid : g_echoes) waitpid(pid, nullptr, 0);
+  g_echoes.clear();
+}
+
+// Every bench topic for both directions, any partition: the protection under test is the
+// governance's; access control is matched once per endpoint and costs nothing per sample.
+std::string bench_permissions(const std::string& name, const keys::Validity& validity) {
+  const auto iso = [](std::int64_t unix_s) {
+    const std::time_t t = static_cast<std::time_t>(unix_s);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &tm);
+    return std::string(text);
+  };
+  const std::string all = "<topics><topic>*</topic></topics>";
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+         "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
+         "omg_shared_ca_permissions.xsd\">\n<permissions><grant name=\"" +
+         name + "\"><subject_name>" + keys::subject_of(name) +
+         "</subject_name><validity><not_before>" + iso(validity.not_before_s) +
+         "</not_before><not_after>" + iso(validity.not_after_s) +
+         "</not_after></validity><allow_rule><domains><id_range><min>0</min><max>230</max>"
+         "</id_range></domains><publish>" +
+         all + "</publish><subscribe>" + all + "</subscribe></allow_rule><default>DENY</default>" +
+         "</grant></permissions>\n</dds>\n";
+}
+
+std::filesystem::path g_keys_dir;  // made on first use, removed at exit
+
+// The run's keys: one CA pair, and per protection a ping and an echo identity holding that
+// protection's governance.
+const std::filesystem::path& run_keys() {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() /
+                   ("zeus-bench-dds-keys-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(d);
+    g_keys_dir = d;
+    keys::init(d);
+    for (const auto protection :
+         {keys::Protection::kNone, keys::Protection::kSign, keys::Protection::kEncrypt}) {
+      for (const char* side : {"ping", "echo"}) {
+        keys::IssueOptions options;
+        options.role = keys::Role::kCommander;
+        options.sensors = protection;
+        const std::string name = identity_name(side, protection);
+        const auto identity = keys::issue(d, name, options);
+        std::ofstream(identity / itf::identity_files::kPermissions)
+            << keys::sign_smime(bench_permissions(name, options.validity), d / "permissions_ca.pem",
+                                d / "permissions_ca_key.pem");
+      }
+    }
+    return d;
+  }();
+  return dir;
+}
+
+// One protection's ping participant, with its echo process started beside it.
+struct SecuredLink {
+  explicit SecuredLink(keys::Protection protection)
+      : participant([&] {
+          spawn_echo({"--secured-echo", run_keys().string(), keys::to_string(protection)});
+          itf::DdsConfig config = dds();
+          config.domain_id = secured_domain(protection);
+          config.identity =
+              (run_keys() / "identities" / identity_name("ping", protection)).string();
+          return itf::create_participant(config);
+        }()) {}
+  itf::Entity participant;
+};
+SecuredLink& secured_link(keys::Protection protection) {
+  static std::map<keys::Protection, std::unique_ptr<SecuredLink>> links;
+  auto& link = links[protection];
+  if (!link) link = std::make_unique<SecuredLink>(protection);
+  return *link;
+}
 
 // The ping side: sample id in header.stamp.sec, send time kept here.
 template <class T>
@@ -164,9 +310,9 @@ class RoundTrip {
     double oneway_us;  // commands only, else 0
   };
 
-  RoundTrip(dds_entity_t p, const std::string& name, Qos qos)
-      : ping_(p, "rt/bench/" + name + "_ping", qos_for(qos, Side::kWriter).get()),
-        pong_(p, "rt/bench/" + name + "_pong", qos_for(qos, Side::kReader).get(),
+  RoundTrip(dds_entity_t p, const std::string& topic, Qos qos)
+      : ping_(p, topic + "_ping", qos_for(qos, Side::kWriter).get()),
+        pong_(p, topic + "_pong", qos_for(qos, Side::kReader).get(),
               itf::ReaderEvents{[this] { on_pong(); }, {}, {}}) {
     pong_.start();
   }
@@ -274,8 +420,11 @@ void report(benchmark::State& state, const std::string& name, RoundTrip<T>& rt, 
   const char* scale_text = std::getenv("ZEUS_BENCH_COUNT_SCALE");
   const double scale = scale_text != nullptr ? std::clamp(std::atof(scale_text), 0.01, 1.0) : 1.0;
   const int count = std::max(10, static_cast<int>(full_count * scale));
-  if (!rt.wait_matched(std::chrono::seconds(10))) {
-    state.SkipWithError("echo process not matched");
+  // Secured, the handshake comes first (seconds on a loaded machine).
+  if (!rt.wait_matched(std::chrono::seconds(30))) {
+    std::string why = "echo process not matched";
+    for (const auto& refusal : itf::security_refusals()) why += "; " + refusal;
+    state.SkipWithError(why.c_str());
     return;
   }
   rt.run(sample, std::min(count, 5), rate_hz);  // warm-up: discovery, buffers, page faults
@@ -393,36 +542,85 @@ void BM_CommandQosInterleaved(benchmark::State& state) {
   }
 }
 
-void BM_CloudRoundTrip(benchmark::State& state) {
-  static RoundTrip<itf::PointCloud2> rt(link().participant.get(), "cloud", Qos::kSensor);
-  static std::vector<std::uint8_t> bytes(kCloudPoints * 16, 0x5a);
-  char fx[] = "x", fy[] = "y", fz[] = "z", fi[] = "intensity", frame[] = "velodyne";
+// An HDL-64 revolution as a PointCloud2 borrowing this struct's storage.
+struct CloudSample {
+  CloudSample() {
+    cloud.header.frame_id = frame;
+    cloud.height = 1;
+    cloud.width = kCloudPoints;
+    itf::borrow(cloud.fields, fields, 4);
+    cloud.point_step = 16;
+    cloud.row_step = 16 * kCloudPoints;
+    itf::borrow(cloud.data, bytes.data(), bytes.size());
+  }
+  CloudSample(const CloudSample&) = delete;
+  CloudSample& operator=(const CloudSample&) = delete;
+  std::vector<std::uint8_t> bytes = std::vector<std::uint8_t>(kCloudPoints * 16, 0x5a);
+  char fx[2] = "x", fy[2] = "y", fz[2] = "z", fi[10] = "intensity", frame[9] = "velodyne";
   itf::PointField fields[4] = {{fx, 0, 7, 1}, {fy, 4, 7, 1}, {fz, 8, 7, 1}, {fi, 12, 7, 1}};
   itf::PointCloud2 cloud{};
-  cloud.header.frame_id = frame;
-  cloud.height = 1;
-  cloud.width = kCloudPoints;
-  itf::borrow(cloud.fields, fields, 4);
-  cloud.point_step = 16;
-  cloud.row_step = 16 * kCloudPoints;
-  itf::borrow(cloud.data, bytes.data(), bytes.size());
-  report(state, "cloud", rt, cloud, 100, 10.0);
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * 100 *
-                          static_cast<std::int64_t>(bytes.size()));
+};
+
+// A 1920x1200 rgb8 Image borrowing this struct's storage.
+struct ImageSample {
+  ImageSample() {
+    image.header.frame_id = frame;
+    image.width = kImageWidth;
+    image.height = kImageHeight;
+    image.encoding = rgb8;
+    image.step = kImageWidth * 3;
+    itf::borrow(image.data, pixels.data(), pixels.size());
+  }
+  ImageSample(const ImageSample&) = delete;
+  ImageSample& operator=(const ImageSample&) = delete;
+  std::vector<std::uint8_t> pixels =
+      std::vector<std::uint8_t>(std::size_t{kImageWidth} * kImageHeight * 3, 0x33);
+  char rgb8[5] = "rgb8", frame[7] = "camera";
+  itf::Image image{};
+};
+
+constexpr int kClouds = 100, kImages = 150;
+constexpr double kCloudRateHz = 10.0, kImageRateHz = 30.0;
+
+void BM_CloudRoundTrip(benchmark::State& state) {
+  static RoundTrip<itf::PointCloud2> rt(link().participant.get(), bench_topic("cloud"),
+                                        Qos::kSensor);
+  static CloudSample sample;
+  report(state, "cloud", rt, sample.cloud, kClouds, kCloudRateHz);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * kClouds *
+                          static_cast<std::int64_t>(sample.bytes.size()));
 }
 
 void BM_ImageRoundTrip(benchmark::State& state) {
-  static RoundTrip<itf::Image> rt(link().participant.get(), "image", Qos::kSensor);
-  static std::vector<std::uint8_t> pixels(std::size_t{kImageWidth} * kImageHeight * 3, 0x33);
-  char rgb8[] = "rgb8", frame[] = "camera";
-  itf::Image image{};
-  image.header.frame_id = frame;
-  image.width = kImageWidth;
-  image.height = kImageHeight;
-  image.encoding = rgb8;
-  image.step = kImageWidth * 3;
-  itf::borrow(image.data, pixels.data(), pixels.size());
-  report(state, "image", rt, image, 150, 30.0);
+  static RoundTrip<itf::Image> rt(link().participant.get(), bench_topic("image"), Qos::kSensor);
+  static ImageSample sample;
+  report(state, "image", rt, sample.image, kImages, kImageRateHz);
+}
+
+// The same round trips on the sensor topics of a secured domain, one per sensor protection.
+template <class T>
+RoundTrip<T>& secured_round_trip(keys::Protection protection, const char* topic) {
+  static std::map<keys::Protection, std::unique_ptr<RoundTrip<T>>> trips;
+  auto& rt = trips[protection];
+  if (!rt) {
+    rt = std::make_unique<RoundTrip<T>>(secured_link(protection).participant.get(), topic,
+                                        Qos::kSensor);
+  }
+  return *rt;
+}
+
+void BM_CloudRoundTripSecured(benchmark::State& state, keys::Protection protection) {
+  auto& rt = secured_round_trip<itf::PointCloud2>(protection, kSecuredCloudTopic);
+  static CloudSample sample;
+  report(state, std::string("cloud_secured_") + keys::to_string(protection), rt, sample.cloud,
+         kClouds, kCloudRateHz);
+}
+
+void BM_ImageRoundTripSecured(benchmark::State& state, keys::Protection protection) {
+  auto& rt = secured_round_trip<itf::Image>(protection, kSecuredImageTopic);
+  static ImageSample sample;
+  report(state, std::string("image_secured_") + keys::to_string(protection), rt, sample.image,
+         kImages, kImageRateHz);
 }
 
 BENCHMARK(BM_CommandRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
@@ -430,24 +628,52 @@ BENCHMARK(BM_CommandBareRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchma
 BENCHMARK(BM_CommandQosInterleaved)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CloudRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ImageRoundTrip)->Iterations(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CloudRoundTripSecured, none, keys::Protection::kNone)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CloudRoundTripSecured, sign, keys::Protection::kSign)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CloudRoundTripSecured, encrypt, keys::Protection::kEncrypt)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ImageRoundTripSecured, none, keys::Protection::kNone)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ImageRoundTripSecured, sign, keys::Protection::kSign)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ImageRoundTripSecured, encrypt, keys::Protection::kEncrypt)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) return run_echo();
+  if (argc == 4 && std::strcmp(argv[1], "--secured-echo") == 0) {
+    return run_secured_echo(argv[2], argv[3]);
+  }
   if (argc > 1 && std::strcmp(argv[1], "--print-config") == 0) {
     std::puts(itf::loopback_config_xml().c_str());
     return 0;
   }
-  g_echo = fork();
-  if (g_echo == 0) {
-    execl("/proc/self/exe", argv[0], "--echo", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  spawn_echo({"--echo"});
   benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    stop_echoes();
+    return 2;
+  }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  kill(g_echo, SIGTERM);
-  waitpid(g_echo, nullptr, 0);
+  stop_echoes();
+  std::error_code ec;
+  if (!g_keys_dir.empty()) std::filesystem::remove_all(g_keys_dir, ec);
   return 0;
 }

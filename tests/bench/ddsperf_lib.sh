@@ -70,10 +70,10 @@ PY
 # "sent" from its JSON (0 if it failed).
 zeus_run() {
   local bin="$1" filter="$2" scale="${3:-1}"
-  ZEUS_BENCH_COUNT_SCALE="$scale" ZEUS_DDS_DOMAIN="$domain" timeout 60 "$bin" --benchmark_filter="$filter" \
-    --benchmark_out="$out/$(basename "$bin")_$filter.json" --benchmark_out_format=json \
-    >"$out/$(basename "$bin")_$filter.log" 2>&1 || true
-  python3 - "$out/$(basename "$bin")_$filter.json" <<'PY'
+  local tag="$(basename "$bin")_${filter//[^A-Za-z0-9_]/_}"  # BM_X/arg, X$: a plain file name
+  ZEUS_BENCH_COUNT_SCALE="$scale" ZEUS_DDS_DOMAIN="$domain" timeout 90 "$bin" --benchmark_filter="$filter" \
+    --benchmark_out="$out/$tag.json" --benchmark_out_format=json >"$out/$tag.log" 2>&1 || true
+  python3 - "$out/$tag.json" <<'PY'
 import json, sys
 try:
     b = json.load(open(sys.argv[1]))["benchmarks"][0]

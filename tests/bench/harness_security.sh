@@ -12,8 +12,15 @@
 #     both sides alike: secured send -> CAN frame (BM_CommandToCanFrameSteadySecured) against
 #     ddsperf's secured one way (pub -> sub -l, 16 B at 100 Hz, the same governance, each side
 #     its own identity), reduced the same way (ddsperf_lib.sh); pass: p99 <= 1.5x ddsperf's.
-# SECONDS (default 10) is each ddsperf run; ZEUS_BENCH_COUNT_SCALE (0..1] shortens the zeusd
-# runs. Writes OUT/security.md with the raw lines and the verdict (exit status 1 on a fail);
+#   clouds (2.1 MB @10 Hz) and images (6.9 MB @30 Hz), best-effort round trips, unsecured and
+#     under each sensor protection the governance offers (none / sign / encrypt: `zeusctl keys
+#     issue --sensors`): bench_dds_link's BM_{Cloud,Image}RoundTrip[Secured/<protection>] (zeus
+#     types and sensor QoS on the sensor topics, identities made for the run) against ddsperf
+#     ping/pong -u of the same size and rate, its ping and pong topics given that protection in
+#     a copy of the same governance, with the heap settings zeus applies; interleaved rounds as
+#     above, reduced the same way, ddsperf's printed half round trip doubled. Measured, no verdict.
+# SECONDS (default 10) is each ddsperf run (ZEUS_SECURITY_SENSOR_SECONDS, default 4, each
+# large-sample one); ZEUS_BENCH_COUNT_SCALE (0..1] shortens the zeus runs. Writes OUT/security.md with the raw lines and the verdict (exit status 1 on a fail);
 # the figures are for a quiet machine.
 set -euo pipefail
 build="$1"
@@ -72,10 +79,12 @@ done
 
 # The loopback XML zeus applies, plus a <Security> section for one identity.
 "$bench_dds" --print-config >"$out/plain.xml"
+# secured_xml WHO [GOVERNANCE OUT]: WHO's identity (its own governance unless another is named).
 secured_xml() {
   local dir="$keys/identities/ddsperf_$1"
-  sed "s#</Domain>#<Security><Authentication><Library path=\"$plugins/libdds_security_auth.so\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/><IdentityCA>file:$dir/identity_ca.pem</IdentityCA><IdentityCertificate>file:$dir/identity.pem</IdentityCertificate><PrivateKey>file:$dir/identity_key.pem</PrivateKey></Authentication><AccessControl><Library path=\"$plugins/libdds_security_ac.so\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/><PermissionsCA>file:$dir/permissions_ca.pem</PermissionsCA><Governance>file:$dir/governance.p7s</Governance><Permissions>file:$dir/permissions.p7s</Permissions></AccessControl><Cryptographic><Library path=\"$plugins/libdds_security_crypto.so\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/></Cryptographic></Security></Domain>#" \
-    "$out/plain.xml" >"$out/secured-$1.xml"
+  local governance="${2:-$dir/governance.p7s}" xml="${3:-$out/secured-$1.xml}"
+  sed "s#</Domain>#<Security><Authentication><Library path=\"$plugins/libdds_security_auth.so\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/><IdentityCA>file:$dir/identity_ca.pem</IdentityCA><IdentityCertificate>file:$dir/identity.pem</IdentityCertificate><PrivateKey>file:$dir/identity_key.pem</PrivateKey></Authentication><AccessControl><Library path=\"$plugins/libdds_security_ac.so\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/><PermissionsCA>file:$dir/permissions_ca.pem</PermissionsCA><Governance>file:$governance</Governance><Permissions>file:$dir/permissions.p7s</Permissions></AccessControl><Cryptographic><Library path=\"$plugins/libdds_security_crypto.so\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/></Cryptographic></Security></Domain>#" \
+    "$out/plain.xml" >"$xml"
 }
 secured_xml ping
 secured_xml pong
@@ -139,5 +148,100 @@ ratio = z99 / d99
 print(f"p99 ratio {ratio:.2f} (goal <= 1.50): {'pass' if ratio <= 1.5 else 'FAIL'}")
 sys.exit(0 if ratio <= 1.5 else 1)
 PY
+# Clouds and images under each sensor protection. ddsperf's topics are not zeus's sensor
+# topics, so its governance is a copy of the one zeus uses for PROTECTION with ddsperf's ping,
+# pong and data topics under the sensor rule (everything else stays encrypted, as in zeus's).
+sensor_governance() {
+  python3 - "$keys/governance-$1.xml" "$keys/ddsperf-governance-$1.xml" <<'PY'
+import re, sys
+src, dst = sys.argv[1:]
+text = open(src).read()
+rules = re.findall(r"[ ]*<topic_rule>.*?</topic_rule>\n", text, re.S)
+sensor = [r for r in rules if "<topic_expression>rt/zeus/lidar/*</topic_expression>" in r]
+catch_all = [r for r in rules if "<topic_expression>*</topic_expression>" in r]
+if len(sensor) != 1 or len(catch_all) != 1:
+    sys.exit(f"{src}: expected one rt/zeus/lidar/* rule and one * rule")
+extra = "".join(sensor[0].replace("rt/zeus/lidar/*", t)
+                for t in ("DDSPerf*Ping*", "DDSPerf*Pong*", "DDSPerf*Data*"))
+open(dst, "w").write(text.replace(catch_all[0], extra + catch_all[0]))
+PY
+  openssl smime -sign -text -in "$keys/ddsperf-governance-$1.xml" \
+    -signer "$keys/permissions_ca.pem" -inkey "$keys/permissions_ca_key.pem" \
+    -out "$keys/ddsperf-governance-$1.p7s"
+  for who in ping pong; do
+    secured_xml "$who" "$keys/ddsperf-governance-$1.p7s" "$out/sensors-$1-$who.xml"
+  done
+}
+# What zeus_interface sets with mallopt, so both sides page-fault their buffers alike.
+heap_tunables="glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456"
+# ddsperf_pingpong LOG RATE SIZE SECONDS PING_XML PONG_XML: one best-effort ping/pong run.
+ddsperf_pingpong() {
+  local log="$1" rate="$2" size="$3" secs="$4"
+  GLIBC_TUNABLES="$heap_tunables" CYCLONEDDS_URI="file://$6" ddsperf -u -D $((secs + 3)) \
+    -i "$domain" pong >"$log.pong" 2>&1 &
+  local pong=$!
+  sleep 1
+  GLIBC_TUNABLES="$heap_tunables" CYCLONEDDS_URI="file://$5" timeout $((secs + 15)) ddsperf -u \
+    -D "$secs" -i "$domain" ping "${rate}Hz" size "$size" >"$log" 2>&1 || true
+  kill "$pong" 2>/dev/null || true
+  wait "$pong" 2>/dev/null || true
+}
+sensor_secs="${ZEUS_SECURITY_SENSOR_SECONDS:-4}"
+{
+  echo "## clouds and images by sensor protection ($rounds rounds, load $(cut -d' ' -f1 /proc/loadavg))"
+  echo
+  echo "| payload | sensor protection | ddsperf p50 / p99 µs (×2) | zeus p50 / p99 µs |" \
+    "ratio p50 / p99 | zeus p50 vs its unsecured | ddsperf recv/exp | zeus recv/sent |"
+  echo "|---|---|---|---|---|---|---|---|"
+} >>"$report"
+# sensor_row PAYLOAD PROTECTION "d50 d99 drx dexp dm99" "z50 z99 zrx zsent zm99" PLAIN_Z50
+sensor_row() {
+  python3 - "$1" "$2" $3 $4 "$5" <<'PY' | tee -a "$report"
+import sys
+payload, prot, d50, d99, drx, dexp, dm99, z50, z99, zrx, zsent, zm99, plain = sys.argv[1:]
+d50, d99 = 2 * float(d50), 2 * float(d99)  # ddsperf prints half the round trip
+z50, z99, plain = float(z50), float(z99), float(plain)
+f = lambda x: "%.0f" % x
+r = lambda a, b: ("%.2f" % (a / b)) if b > 0 and a == a else "-"
+print(f"| {payload} | {prot} | {f(d50)} / {f(d99)} | {f(z50)} / {f(z99)} | {r(z50, d50)} / "
+      f"{r(z99, d99)} | {r(z50, plain) if prot != 'unsecured' else '1.00'} | {drx}/{dexp} | "
+      f"{zrx}/{zsent} |")
+PY
+}
+# sensors NAME PAYLOAD FILTER RATE SIZE: the unsecured round trip and one per protection.
+sensors() {
+  local name="$1" payload="$2" filter="$3" rate="$4" size="$5" plain_z50="nan"
+  local prot r sent total ping_xml pong_xml tag filt logs z
+  for prot in unsecured none sign encrypt; do
+    if [[ "$prot" == unsecured ]]; then
+      ping_xml="$out/plain.xml" pong_xml="$out/plain.xml" filt="${filter}\$" tag="$name"
+    else
+      ping_xml="$out/sensors-$prot-ping.xml" pong_xml="$out/sensors-$prot-pong.xml"
+      filt="${filter}Secured/$prot" tag="${name}_secured_$prot"
+    fi
+    logs=() total=0
+    : >"$out/${tag}_rounds.txt"
+    for ((r = 1; r <= rounds; r++)); do
+      ddsperf_pingpong "$out/ddsperf_${tag}_$r.log" "$rate" "$size" "$sensor_secs" \
+        "$ping_xml" "$pong_xml"
+      logs+=("$out/ddsperf_${tag}_$r.log")
+      rm -f "$out/$tag.txt"
+      sent="$(zeus_run "$bench_dds" "$filt" "$scale")"
+      total=$((total + sent))
+      [[ -f "$out/$tag.txt" ]] && awk -v r="$r" '{ $1 = $1 + 1000 * r; print }' "$out/$tag.txt" \
+        >>"$out/${tag}_rounds.txt"
+    done
+    z="$(windows "$out/${tag}_rounds.txt" 1 "$total")"
+    [[ "$prot" == unsecured ]] && plain_z50="${z%% *}"
+    sensor_row "$payload" "$prot" "$(ddsperf_stats "$size" "$rate" "$sensor_secs" "${logs[@]}")" \
+      "$z" "$plain_z50"
+    ((total > 0)) || echo "zeus $filt: no samples (see $out/bench_dds_link_${filt//[^A-Za-z0-9_]/_}.log)" |
+      tee -a "$report"
+  done
+}
+for prot in none sign encrypt; do sensor_governance "$prot"; done
+sensors cloud "HDL-64 cloud 2.1 MB @10 Hz" CloudRoundTrip 10 2128000
+sensors image "1920×1200 rgb8 6.9 MB @30 Hz" ImageRoundTrip 30 6912000
+
 echo "harness_security: wrote $report"
 exit "$verdict"

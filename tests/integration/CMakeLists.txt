@@ -28,6 +28,12 @@ target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle_adapter zeus_hal_ca
 add_library(zeus_fault_matrix STATIC fault_matrix.cpp)
 zeus_target_defaults(zeus_fault_matrix)
 target_include_directories(zeus_fault_matrix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The cells that run on a kernel vcan too, for tests/vm's guest (vm.fault_matrix).
+add_executable(zeus_fault_matrix_cells fault_matrix_cells.cpp)
+zeus_target_defaults(zeus_fault_matrix_cells)
+target_link_libraries(zeus_fault_matrix_cells PRIVATE zeus_fault_matrix)
+set_target_properties(zeus_fault_matrix_cells PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 zeus_gtest(NAME zeus_fault_matrix_doc_tests
   SOURCES fault_matrix_doc_test.cpp
   LIBS zeus_fault_matrix)

@@ -1,6 +1,8 @@
 #include "fault_matrix.hpp"
 
 #include <array>
+#include <string>
+#include <vector>
 
 namespace zeus::itest {
 
@@ -20,6 +22,7 @@ namespace {
 
 using enum CellMode;
 using enum Coverage;
+using enum Buses;
 
 // The bus after a FAULT or STANDBY while actuating: every steering frame inactive from the
 // first one after the reaction, EnableRequest 0.
@@ -65,74 +68,75 @@ constexpr std::array kCells = std::to_array<FaultCell>({
      110, kStop, kMatrix, ""},
     // The car's feedback.
     {"FeedbackSilenceStandby", "feedback silence (every report, 1 s)", kStandby, "FAULT rx_lag",
-     120, kStaysOff, kMatrix, ""},
+     120, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"FeedbackSilenceArmed", "feedback silence (every report, 1 s)", kArmed, "FAULT rx_lag", 120,
-     kStaysOff, kMatrix, ""},
+     kStaysOff, kMatrix, "", kVbusAndVcan},
     {"FeedbackSilenceEngaged", "feedback silence (every report, 1 s)", kEngaged, "FAULT rx_lag",
-     120, kOff, kMatrix, ""},
+     120, kOff, kMatrix, "", kVbusAndVcan},
     {"FrozenCounterStandby", "frozen rolling counter (DBW_SteeringReport, 3 frames)", kStandby,
-     "FAULT rx_counter", 30, kStaysOff, kMatrix, ""},
+     "FAULT rx_counter", 30, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"FrozenCounterArmed", "frozen rolling counter (DBW_SteeringReport, 3 frames)", kArmed,
-     "FAULT rx_counter", 30, kStaysOff, kMatrix, ""},
+     "FAULT rx_counter", 30, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"FrozenCounterEngaged", "frozen rolling counter (DBW_SteeringReport, 3 frames)", kEngaged,
-     "FAULT rx_counter", 30, kOff, kMatrix, ""},
+     "FAULT rx_counter", 30, kOff, kMatrix, "", kVbusAndVcan},
     {"BadChecksumStandby", "bad checksum (DBW_SpeedReport, 3 frames)", kStandby,
-     "FAULT rx_checksum", 30, kStaysOff, kMatrix, ""},
+     "FAULT rx_checksum", 30, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"BadChecksumArmed", "bad checksum (DBW_SpeedReport, 3 frames)", kArmed, "FAULT rx_checksum",
-     30, kStaysOff, kMatrix, ""},
+     30, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"BadChecksumEngaged", "bad checksum (DBW_SpeedReport, 3 frames)", kEngaged,
-     "FAULT rx_checksum", 30, kOff, kMatrix, ""},
+     "FAULT rx_checksum", 30, kOff, kMatrix, "", kVbusAndVcan},
     {"EcuFaultStandby", "the ECU reports a fault (SteerFault)", kStandby, "FAULT ecu_fault", 40,
-     kStaysOff, kMatrix, ""},
+     kStaysOff, kMatrix, "", kVbusAndVcan},
     {"EcuFaultArmed", "the ECU reports a fault (SteerFault)", kArmed, "FAULT ecu_fault", 40,
-     kStaysOff, kMatrix, ""},
+     kStaysOff, kMatrix, "", kVbusAndVcan},
     {"EcuFaultEngaged", "the ECU reports a fault (SteerFault)", kEngaged, "FAULT ecu_fault", 40,
-     kOff, kMatrix, ""},
+     kOff, kMatrix, "", kVbusAndVcan},
     // The grace zeusd gives the ECU's enable (ecu_enable_grace_ms, 100), plus up to a DBW_Status
     // cycle (20 ms) for the report that shows it, a period (10 ms) to the step that sees it and
     // one more to the step by which the grace has run out.
     {"EcuIgnoresEnableEngaged", "an ECU that drops out and ignores the enable, without a fault",
-     kEngaged, "FAULT ecu_enable_mismatch", 140, kOff, kMatrix, ""},
+     kEngaged, "FAULT ecu_enable_mismatch", 140, kOff, kMatrix, "", kVbusAndVcan},
     // The bus.
     {"", "a foreign sender of zeusd's command ids (enable + steering)", kStandby,
      "FAULT foreign_sender, before the ECU's own fault", 10, kStaysOff, kElsewhere,
-     "ZeusdBus.ForeignEnableAndSteeringFramesInStandbyFaultAtOnce"},
+     "ZeusdBus.ForeignEnableAndSteeringFramesInStandbyFaultAtOnce", kVbusAndVcan},
     {"", "one forged steering command frame", kEngaged, "FAULT foreign_sender", 10, kOff,
-     kElsewhere, "ZeusdBus.ForgedSteeringCommandWhileEngagedFaults"},
+     kElsewhere, "ZeusdBus.ForgedSteeringCommandWhileEngagedFaults", kVbusAndVcan},
     {"", "an old recording replayed onto the bus", kStandby, "FAULT foreign_sender", 10, kStaysOff,
-     kElsewhere, "ZeusdBus.ReplayedRecordingFaults"},
+     kElsewhere, "ZeusdBus.ReplayedRecordingFaults", kVbusAndVcan},
     {"ForeignSenderArmed", "a foreign sender of zeusd's command ids (one steering frame)", kArmed,
-     "FAULT foreign_sender", 10, kStaysOff, kMatrix, ""},
+     "FAULT foreign_sender", 10, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"", "CAN controller error-warning, then error-passive", kStandby,
      "warning reported only; error-passive: FAULT bus_error", 20, kStaysOff, kElsewhere,
-     "ZeusdBus.ErrorPassiveControllerFaultsWarningDoesNot"},
+     "ZeusdBus.ErrorPassiveControllerFaultsWarningDoesNot", kVbusAndVcan},
     {"ErrorPassiveArmed", "CAN controller error-passive", kArmed, "FAULT bus_error", 20, kStaysOff,
-     kMatrix, ""},
+     kMatrix, "", kVbusAndVcan},
     {"ErrorPassiveEngaged", "CAN controller error-passive", kEngaged, "FAULT bus_error", 20, kOff,
-     kMatrix, ""},
+     kMatrix, "", kVbusAndVcan},
     {"BusOffStandby", "CAN controller bus-off", kStandby, "FAULT bus_error", 20, kStaysOff, kMatrix,
-     ""},
+     "", kVbusAndVcan},
     {"", "CAN controller bus-off", kEngaged, "FAULT bus_error", 20, kOff, kElsewhere,
-     "ZeusdBus.BusOffWhileEngagedFaults"},
+     "ZeusdBus.BusOffWhileEngagedFaults", kVbusAndVcan},
     {"", "the ECU keeps enabled after zeusd's EnableRequest 0", kEngaged,
      "FAULT; the ECU releases on the first EnableRequest 0", 45,
      "DbwEnabled 0 two status cycles on", kElsewhere,
-     "ZeusdBus.EcuReleasesOnTheFirstEnableRequestZero"},
+     "ZeusdBus.EcuReleasesOnTheFirstEnableRequestZero", kVbusAndVcan},
     {"ErrorFramesEngaged", "protocol error frames (bit errors), no controller state change",
-     kEngaged, "ENGAGED; counted, the bus still error-active", 0, "unchanged", kMatrix, ""},
+     kEngaged, "ENGAGED; counted, the bus still error-active", 0, "unchanged", kMatrix, "",
+     kVbusAndVcan},
     // The driver.
     {"", "driver override: steering torque", kEngaged,
      "STANDBY driver_override; re-engaging needs an explicit arm", 10,
      "at most one more active steering frame", kElsewhere,
-     "ZeusdVehicle.DriverOverrideDropsToStandbyWithinOneCycle"},
+     "ZeusdVehicle.DriverOverrideDropsToStandbyWithinOneCycle", kVbusAndVcan},
     {"OverrideTorqueArmed", "driver override: steering torque", kArmed, "STANDBY driver_override",
-     30, kStaysOff, kMatrix, ""},
+     30, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"OverrideTorqueStandby", "driver override: steering torque", kStandby,
-     "STANDBY (no transition, no fault)", 0, kStaysOff, kMatrix, ""},
+     "STANDBY (no transition, no fault)", 0, kStaysOff, kMatrix, "", kVbusAndVcan},
     {"OverrideBrakeEngaged", "driver override: brake pedal", kEngaged, "STANDBY driver_override",
-     30, kOff, kMatrix, ""},
+     30, kOff, kMatrix, "", kVbusAndVcan},
     {"OverrideAcceleratorEngaged", "driver override: accelerator pedal", kEngaged,
-     "STANDBY driver_override", 30, kOff, kMatrix, ""},
+     "STANDBY driver_override", 30, kOff, kMatrix, "", kVbusAndVcan},
     // The sensors.
     {"", "GNSS, LIDAR and camera stop, start late, come back", kStandby,
      "STANDBY; each sensor stale/dead then ok again", 0, kStaysOff, kElsewhere,
@@ -148,7 +152,7 @@ constexpr std::array kCells = std::to_array<FaultCell>({
     {"", "zeusd SIGTERM", kEngaged, "SAFE_STOP, then exits 0 once stopped", 0, kStop, kElsewhere,
      "ZeusdVehicle.SigtermWhileEngagedSafeStopsThenExits"},
     {"", "zeusd and the ECU stalled, zeusd resumed first", kStandby, "FAULT rx_lag", 0, kStaysOff,
-     kElsewhere, "ZeusdBus.FeedbackGapDuringAStallIsSeenByReceiveStamps"},
+     kElsewhere, "ZeusdBus.FeedbackGapDuringAStallIsSeenByReceiveStamps", kVbusAndVcan},
     {"ZeusdRestartEngaged", "zeusd SIGKILL, restarted, while the client streams", kEngaged,
      "the ECU's own timeout releases; the new zeusd logs started_while_moving and grants no "
      "lease; the client is told (lease_lost)",
@@ -166,6 +170,11 @@ constexpr std::array kCells = std::to_array<FaultCell>({
 
 }  // namespace
 
+const char* runs_on(const FaultCell& cell) {
+  if (cell.coverage != Coverage::kMatrix && cell.coverage != Coverage::kElsewhere) return "-";
+  return cell.buses == Buses::kVbusAndVcan ? "vbus, kernel vcan (VM)" : "vbus";
+}
+
 void PrintTo(const FaultCell& cell, std::ostream* out) {
   *out << cell.id;
 }
@@ -174,9 +183,35 @@ std::span<const FaultCell> fault_matrix() {
   return kCells;
 }
 
+namespace {
+
+// The gtest name of a cell that is a test, "" otherwise.
+std::string test_name(const FaultCell& c) {
+  switch (c.coverage) {
+    case Coverage::kMatrix:
+      return "FaultMatrix.Cell/" + std::string(c.id);
+    case Coverage::kElsewhere:
+      return std::string(c.test);
+    case Coverage::kNotYet:
+    case Coverage::kUntestable:
+      break;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<std::string> kernel_can_tests() {
+  std::vector<std::string> out;
+  for (const FaultCell& c : kCells) {
+    if (c.buses == Buses::kVbusAndVcan && !test_name(c).empty()) out.push_back(test_name(c));
+  }
+  return out;
+}
+
 std::string fault_matrix_markdown() {
-  std::string out = "| fault | in | end state | deadline | on the bus | test |\n";
-  out += "|---|---|---|---|---|---|\n";
+  std::string out = "| fault | in | end state | deadline | on the bus | test | runs on |\n";
+  out += "|---|---|---|---|---|---|---|\n";
   for (const FaultCell& c : kCells) {
     std::string test;
     switch (c.coverage) {
@@ -195,7 +230,7 @@ std::string fault_matrix_markdown() {
     }
     out += "| " + std::string(c.fault) + " | " + to_string(c.mode) + " | " + std::string(c.end) +
            " | " + (c.deadline_ms > 0 ? std::to_string(c.deadline_ms) + " ms" : "-") + " | " +
-           std::string(c.bus) + " | " + test + " |\n";
+           std::string(c.bus) + " | " + test + " | " + runs_on(c) + " |\n";
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace zeus::itest {
 
@@ -22,6 +23,11 @@ enum class Coverage {
   kUntestable,  // cannot be a test on the test machine (FaultCell::test says why)
 };
 
+// Where a cell runs: every cell on vbus (a fresh userspace bus per test); a CAN cell (a fault
+// of the car's feedback, the ECU, the bus or the driver's inputs on it) also on a kernel vcan,
+// the same test with ZEUS_ITEST_CAN_BUS=socketcan:vcan0 inside tests/vm's guest (vm.fault_matrix).
+enum class Buses { kVbus, kVbusAndVcan };
+
 struct FaultCell {
   std::string_view id;     // the matrix test's name (kMatrix), unique
   std::string_view fault;  // what is done to the stack
@@ -31,13 +37,21 @@ struct FaultCell {
   std::string_view bus;    // what is on the bus after it
   Coverage coverage;
   std::string_view test;  // kElsewhere: "Suite.Name"; kNotYet: what is missing
+  Buses buses = Buses::kVbus;
 };
+
+// "vbus", "vbus, kernel vcan (VM)", or "-" for a cell that is no test.
+const char* runs_on(const FaultCell& cell);
 
 // gtest prints a cell by its id instead of dumping its bytes.
 void PrintTo(const FaultCell& cell, std::ostream* out);
 
 // Every cell, in the order docs/safety.md lists them.
 std::span<const FaultCell> fault_matrix();
+
+// The gtest names ("Suite.Name", "FaultMatrix.Cell/<id>") of the cells that run on a kernel
+// vcan too, in table order.
+std::vector<std::string> kernel_can_tests();
 
 // The markdown table docs/safety.md holds between its fault-matrix markers.
 std::string fault_matrix_markdown();

@@ -16,6 +16,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -453,6 +454,10 @@ class FaultMatrix : public ::testing::TestWithParam<FaultCell> {};
 TEST_P(FaultMatrix, Cell) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   const FaultCell& cell = GetParam();
+  if (const char* bus = std::getenv("ZEUS_ITEST_CAN_BUS");
+      bus != nullptr && *bus != '\0' && cell.buses != Buses::kVbusAndVcan) {
+    GTEST_SKIP() << cell.id << " runs on vbus only (no fault of the bus, the ECU or the driver)";
+  }
   const auto driver = drivers().find(cell.id);
   ASSERT_NE(driver, drivers().end()) << "the matrix names " << cell.id << " but nothing runs it";
   std::printf("%s in %s: expect %s within %d ms; on the bus: %s\n", cell.fault.data(),

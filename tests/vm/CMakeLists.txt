@@ -39,3 +39,15 @@ add_test(NAME vm.zeusd_bus
 set_tests_properties(vm.zeusd_bus PROPERTIES
   REQUIRED_FILES "${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-dbc;${CMAKE_BINARY_DIR}/bin/zeus-can"
   LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 280 RESOURCE_LOCK zeus_vm PROCESSORS 2)
+
+# The fault matrix's CAN cells on vcan0 (fault_matrix_scenario.sh): the integration tests that
+# run them on vbus, inside the guest with ZEUS_ITEST_CAN_BUS=socketcan:vcan0, the cells listed by
+# the one table (tests/integration/fault_matrix.cpp). Instruction-counted like vm.zeusd: the
+# cells' deadlines are 10-140 ms.
+add_test(NAME vm.fault_matrix
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_vm.sh --cache ${CMAKE_BINARY_DIR}/vm
+          --out ${CMAKE_BINARY_DIR}/vm/fault-matrix-out --timeout 1500 --icount 0 --smp 1 --mem 2048
+          -- ${CMAKE_CURRENT_SOURCE_DIR}/fault_matrix_scenario.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(vm.fault_matrix PROPERTIES
+  REQUIRED_FILES "${CMAKE_BINARY_DIR}/tests/zeus_fault_matrix_cells;${CMAKE_BINARY_DIR}/tests/zeus_fault_matrix_tests;${CMAKE_BINARY_DIR}/tests/zeus_bus_integration_tests;${CMAKE_BINARY_DIR}/tests/zeus_integration_tests;${CMAKE_BINARY_DIR}/bin/zeusd;${CMAKE_BINARY_DIR}/bin/zeus-vehicle-sim;${CMAKE_BINARY_DIR}/bin/zeus-itest-commander;${CMAKE_BINARY_DIR}/bin/zeus-can"
+  LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 1560 RESOURCE_LOCK zeus_vm PROCESSORS 2)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -131,7 +132,12 @@ bool ChildProcess::wait_for_log(const std::string& needle, std::chrono::millisec
 }
 
 std::filesystem::path test_dir(const std::string& test_name) {
-  const auto dir = std::filesystem::path(ZEUS_BINARY_DIR) / "itest" / test_name;
+  // ZEUS_ITEST_DIR: where a build tree is read-only (tests/vm's guest mounts it so).
+  const char* root = std::getenv("ZEUS_ITEST_DIR");
+  const auto dir =
+      (root != nullptr && *root != '\0' ? std::filesystem::path(root)
+                                        : std::filesystem::path(ZEUS_BINARY_DIR) / "itest") /
+      test_name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
