@@ -280,26 +280,6 @@ const std::filesystem::path& run_keys() {
   return dir;
 }
 
-// One protection's ping participant, with its echo process started beside it.
-struct SecuredLink {
-  explicit SecuredLink(keys::Protection protection)
-      : participant([&] {
-          spawn_echo({"--secured-echo", run_keys().string(), keys::to_string(protection)});
-          itf::DdsConfig config = dds();
-          config.domain_id = secured_domain(protection);
-          config.identity =
-              (run_keys() / "identities" / identity_name("ping", protection)).string();
-          return itf::create_participant(config);
-        }()) {}
-  itf::Entity participant;
-};
-SecuredLink& secured_link(keys::Protection protection) {
-  static std::map<keys::Protection, std::unique_ptr<SecuredLink>> links;
-  auto& link = links[protection];
-  if (!link) link = std::make_unique<SecuredLink>(protection);
-  return *link;
-}
-
 // The ping side: sample id in header.stamp.sec, send time kept here.
 template <class T>
 class RoundTrip {
@@ -597,27 +577,40 @@ void BM_ImageRoundTrip(benchmark::State& state) {
   report(state, "image", rt, sample.image, kImages, kImageRateHz);
 }
 
-// The same round trips on the sensor topics of a secured domain, one per sensor protection.
-template <class T>
-RoundTrip<T>& secured_round_trip(keys::Protection protection, const char* topic) {
-  static std::map<keys::Protection, std::unique_ptr<RoundTrip<T>>> trips;
-  auto& rt = trips[protection];
-  if (!rt) {
-    rt = std::make_unique<RoundTrip<T>>(secured_link(protection).participant.get(), topic,
-                                        Qos::kSensor);
-  }
-  return *rt;
+// One protection's ping participant and its two round trips, with their echo process started
+// beside it. Members go in reverse: the round trips' endpoints before their participant.
+struct SecuredLink {
+  explicit SecuredLink(keys::Protection protection)
+      : participant([&] {
+          spawn_echo({"--secured-echo", run_keys().string(), keys::to_string(protection)});
+          itf::DdsConfig config = dds();
+          config.domain_id = secured_domain(protection);
+          config.identity =
+              (run_keys() / "identities" / identity_name("ping", protection)).string();
+          return itf::create_participant(config);
+        }()),
+        cloud(participant.get(), kSecuredCloudTopic, Qos::kSensor),
+        image(participant.get(), kSecuredImageTopic, Qos::kSensor) {}
+  itf::Entity participant;
+  RoundTrip<itf::PointCloud2> cloud;
+  RoundTrip<itf::Image> image;
+};
+std::map<keys::Protection, std::unique_ptr<SecuredLink>> g_secured;  // cleared before exit
+SecuredLink& secured_link(keys::Protection protection) {
+  auto& link = g_secured[protection];
+  if (!link) link = std::make_unique<SecuredLink>(protection);
+  return *link;
 }
 
 void BM_CloudRoundTripSecured(benchmark::State& state, keys::Protection protection) {
-  auto& rt = secured_round_trip<itf::PointCloud2>(protection, kSecuredCloudTopic);
+  auto& rt = secured_link(protection).cloud;
   static CloudSample sample;
   report(state, std::string("cloud_secured_") + keys::to_string(protection), rt, sample.cloud,
          kClouds, kCloudRateHz);
 }
 
 void BM_ImageRoundTripSecured(benchmark::State& state, keys::Protection protection) {
-  auto& rt = secured_round_trip<itf::Image>(protection, kSecuredImageTopic);
+  auto& rt = secured_link(protection).image;
   static ImageSample sample;
   report(state, std::string("image_secured_") + keys::to_string(protection), rt, sample.image,
          kImages, kImageRateHz);
@@ -672,6 +665,7 @@ int main(int argc, char** argv) {
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  g_secured.clear();
   stop_echoes();
   std::error_code ec;
   if (!g_keys_dir.empty()) std::filesystem::remove_all(g_keys_dir, ec);

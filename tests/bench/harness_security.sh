@@ -214,7 +214,7 @@ sensors() {
   local prot r sent total ping_xml pong_xml tag filt logs z
   for prot in unsecured none sign encrypt; do
     if [[ "$prot" == unsecured ]]; then
-      ping_xml="$out/plain.xml" pong_xml="$out/plain.xml" filt="${filter}\$" tag="$name"
+      ping_xml="$out/plain.xml" pong_xml="$out/plain.xml" filt="BM_${filter}/" tag="$name"
     else
       ping_xml="$out/sensors-$prot-ping.xml" pong_xml="$out/sensors-$prot-pong.xml"
       filt="${filter}Secured/$prot" tag="${name}_secured_$prot"
