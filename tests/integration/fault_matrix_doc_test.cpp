@@ -84,6 +84,11 @@ TEST(FaultMatrixDoc, EveryCoveredCellNamesATestThatExists) {
         EXPECT_FALSE(c.test.empty()) << c.fault << ": say why it cannot be a test";
         break;
     }
+    // A cell said to run on the kernel vcan is a test that vm.fault_matrix can run.
+    if (c.buses == Buses::kVbusAndVcan) {
+      EXPECT_TRUE(c.coverage == Coverage::kMatrix || c.coverage == Coverage::kElsewhere)
+          << c.fault << " in " << to_string(c.mode) << ": on the kernel vcan, but no test";
+    }
     EXPECT_FALSE(c.end.empty()) << c.fault;
     EXPECT_FALSE(c.bus.empty()) << c.fault;
   }

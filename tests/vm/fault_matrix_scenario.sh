@@ -20,7 +20,7 @@ for suite in zeus_fault_matrix_tests zeus_bus_integration_tests zeus_integration
   [ -x "$build/tests/$suite" ] || fail "$build/tests/$suite not built"
   say "$suite on vcan0"
   "$build/tests/$suite" --gtest_filter="$filter" --gtest_color=no >"$work/$suite.out" 2>&1
-  grep -E '^\[ +(RUN|OK|FAILED|SKIPPED) +\]|^\[==========\]' "$work/$suite.out"
+  grep -E '^\[ +(RUN|OK|FAILED|SKIPPED) +\]|^\[==========\]|actuation off .* after the fault' "$work/$suite.out"
 done
 failures=0
 for name in $cells; do
