@@ -79,13 +79,14 @@ TEST(BenchOptions, RefusesWhatItDoesNotTakeNamingIt) {
   EXPECT_EQ(error_of({"--domain", "233"}), "--domain: '233' is not a whole number in 0..232");
   EXPECT_EQ(error_of({"--port-base", "80"}),
             "--port-base: '80' is not a whole number in 1024..65532");
-  EXPECT_EQ(error_of({"--client", "sin"}), "--client: 'sin' is not known (route, sine or none)");
+  EXPECT_EQ(error_of({"--client", "sin"}),
+            "--client: 'sin' is not known (route, sine, reference or none)");
   EXPECT_EQ(error_of({"--scenario", "/nowhere/route.yaml"}),
             "--scenario: '/nowhere/route.yaml' is not a file");
   EXPECT_EQ(error_of({"--can", "vcan 0"}),
             "--can: 'vcan 0' is not a network interface name (e.g. vcan0)");
   EXPECT_EQ(error_of({}, {{"ZEUS_BENCH_CLIENT", "sin"}}),
-            "ZEUS_BENCH_CLIENT: 'sin' is not known (route, sine or none)");
+            "ZEUS_BENCH_CLIENT: 'sin' is not known (route, sine, reference or none)");
   EXPECT_EQ(error_of({}, {{"ZEUS_BENCH_SECONDS", "x"}}),
             "ZEUS_BENCH_SECONDS: 'x' is not a number of seconds (0..1000000)");
 }

@@ -39,8 +39,10 @@ std::uint64_t parse_uint(const std::string& where, const std::string& text, std:
 ClientKind parse_client(const std::string& where, const std::string& text) {
   if (text == "route") return ClientKind::kRoute;
   if (text == "sine") return ClientKind::kSine;
+  if (text == "reference") return ClientKind::kReference;
   if (text == "none") return ClientKind::kNone;
-  throw UsageError(fmt::format("{}: '{}' is not known (route, sine or none)", where, text));
+  throw UsageError(
+      fmt::format("{}: '{}' is not known (route, sine, reference or none)", where, text));
 }
 
 bool parse_bool(const std::string& where, const std::string& text) {
@@ -116,7 +118,7 @@ const std::vector<FlagSpec>& flag_table() {
       {"--port-base", true, "ZEUS_BENCH_PORT_BASE",
        "sensor ports base..base+3 (default: free ones)"},
       {"--profile", true, "ZEUS_BENCH_PROFILE", "vehicle profile in daemon/profiles (zeus_dbw)"},
-      {"--client", true, "ZEUS_BENCH_CLIENT", "route (the default), sine or none"},
+      {"--client", true, "ZEUS_BENCH_CLIENT", "route (the default), sine, reference or none"},
       {"--record", true, "ZEUS_BENCH_RECORD", "zeusd records the bus into this file from start-up"},
       {"--secure", false, "ZEUS_BENCH_SECURE",
        "DDS Security: a throw-away key set; zeusd and the client each with an identity"},
@@ -203,6 +205,8 @@ const char* to_string(ClientKind kind) {
       return "route";
     case ClientKind::kSine:
       return "sine";
+    case ClientKind::kReference:
+      return "reference";
     case ClientKind::kNone:
       return "none";
   }

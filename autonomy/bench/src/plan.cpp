@@ -58,8 +58,8 @@ std::string drivers_for(const SensorPorts& ports, const BenchRig& rig) {
   return drivers;
 }
 
-// The autonomy client of each kind, or nullopt when its executable is not built. A new kind
-// (the reference autonomy process) is one more case here and one in ClientKind.
+// The autonomy client of each kind, or nullopt when its executable is not built. A new kind is
+// one more case here and one in ClientKind.
 struct ClientChoice {
   ChildSpec spec;
   std::string words;
@@ -92,6 +92,21 @@ std::optional<ClientChoice> client_spec(const BenchOptions& o, const Paths& path
       return ClientChoice{std::move(spec),
                           "zeus-example-sine arms, engages, steers a 0.2 Hz sine for 20 s, "
                           "disengages"};
+    }
+    case ClientKind::kReference: {
+      if (!built(paths, "zeus-autonomy")) return std::nullopt;
+      // The drivers are named as it expects (gnss, lidar, front with JPEG frames).
+      ChildSpec spec{"autonomy",
+                     {exe("zeus-autonomy"), "--scenario", scenario.file.string(),
+                      "--supervisor-socket", plan.stop_socket.string()},
+                     Role::kClient,
+                     true,
+                     kTimedNice,
+                     env};
+      return ClientChoice{std::move(spec),
+                          fmt::format("zeus-autonomy drives the route of {} (perception, "
+                                      "tracking, A*, velocity planning, NMPC)",
+                                      scenario.file.filename().string())};
     }
     case ClientKind::kNone:
       return std::nullopt;

@@ -19,7 +19,7 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ClientKind { kRoute, kSine, kNone };
+enum class ClientKind { kRoute, kSine, kReference, kNone };
 
 struct BenchOptions {
   std::filesystem::path scenario;          // zeus-sim's scenario; default: the shipped default.yaml
