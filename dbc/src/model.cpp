@@ -7,18 +7,6 @@
 
 namespace zeus::dbc {
 
-PlanKind Signal::plan_kind() const noexcept {
-  switch (value_type) {
-    case ValueType::kFloat32:
-      return PlanKind::kFloat32;
-    case ValueType::kFloat64:
-      return PlanKind::kFloat64;
-    case ValueType::kInteger:
-      break;
-  }
-  return is_signed ? PlanKind::kSigned : PlanKind::kUnsigned;
-}
-
 namespace {
 
 constexpr std::uint16_t kNeverFits = 0xFFFF;

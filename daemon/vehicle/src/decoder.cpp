@@ -17,9 +17,24 @@ safety::Gear to_gear(double q) {
   return static_cast<safety::Gear>(g);
 }
 
-// Writes one quantity into the report; fault handling is the caller's (it needs the bit).
-void assign(ReportQuantity q, double v, safety::VehicleReport& r) {
+// Writes one quantity into the report. A fault field sets or clears its own bit of
+// dbw_fault_bits, numbered over the profile's fault fields in order: `fault_bit()` says which
+// (asked only for a fault field). One switch for every quantity, the fault included, so the
+// per-field path takes a single jump.
+template <class FaultBit>
+void assign(ReportQuantity q, double v, FaultBit&& fault_bit, safety::VehicleReport& r) {
+  // The quantities after kFault are informational: they stay in values(), and the switch's
+  // jump table stays that of the quantities the core reads.
+  if (q > ReportQuantity::kFault) return;
   switch (q) {
+    case ReportQuantity::kFault: {
+      const int bit = fault_bit();
+      if (bit >= 0 && bit < 32) {
+        const auto mask = 1U << bit;
+        r.dbw_fault_bits = v >= 0.5 ? (r.dbw_fault_bits | mask) : (r.dbw_fault_bits & ~mask);
+      }
+      break;
+    }
     case ReportQuantity::kSpeed:
       r.speed_mps = v;
       break;
@@ -66,7 +81,7 @@ void assign(ReportQuantity q, double v, safety::VehicleReport& r) {
       r.override_brake = v >= 0.5;
       break;
     default:
-      break;  // informational quantities stay in values()
+      break;
   }
 }
 
@@ -92,14 +107,8 @@ void apply_report_values(const Profile& profile, const ReportValues& values,
   for (const auto& spec : profile.reports) {
     for (const auto& field : spec.fields) {
       const auto q = static_cast<ReportQuantity>(field.quantity);
-      if (q == ReportQuantity::kFault) {
-        if (values[static_cast<std::size_t>(q)] >= 0.5 && bit < 32) {
-          report.dbw_fault_bits |= 1U << bit;
-        }
-        ++bit;
-      } else {
-        assign(q, values[static_cast<std::size_t>(q)], report);
-      }
+      assign(
+          q, values[static_cast<std::size_t>(q)], [&bit] { return bit++; }, report);
     }
   }
   report.dbw_fault = report.dbw_fault_bits != 0;
@@ -120,30 +129,27 @@ FeedbackDecoder::FeedbackDecoder(const Profile& profile) : profile_(&profile), f
 std::optional<safety::RxEvent> FeedbackDecoder::decode(const dbc::CanFrame& frame,
                                                        safety::TimeNs stamp_ns) {
   // One pass over the fields: each quantity goes straight into the core's report.
-  const auto rx = frames_.decode(frame, [this](std::size_t message, std::size_t f,
-                                               const vehicle::FieldSpec& field, double value) {
-    const auto q = static_cast<ReportQuantity>(field.quantity);
-    if (q != ReportQuantity::kFault) return assign(q, value, report_);
-    const int bit = fault_bit_[message][f];
-    if (bit >= 0 && bit < 32) {
-      const auto mask = 1U << bit;
-      report_.dbw_fault_bits =
-          value >= 0.5 ? (report_.dbw_fault_bits | mask) : (report_.dbw_fault_bits & ~mask);
-    }
-  });
-  if (!rx) return std::nullopt;
-  if (!rx->length_ok) {
-    const auto& spec = profile_->reports[rx->message];
+  vehicle::FrameRx rx;
+  const bool report = frames_.decode(
+      frame, rx,
+      [this](std::size_t message, std::size_t f, const vehicle::FieldSpec& field, double value) {
+        assign(
+            static_cast<ReportQuantity>(field.quantity), value,
+            [&] { return fault_bit_[message][f]; }, report_);
+      });
+  if (!report) return std::nullopt;
+  if (!rx.length_ok) {
+    const auto& spec = profile_->reports[rx.message];
     ++malformed_;
     last_error_ = fmt::format("{} (0x{:X}): {} bytes, the DBC says {}", spec.name, frame.id,
                               frame.len, spec.message->length);
     return std::nullopt;
   }
   safety::RxEvent event;
-  event.message = static_cast<std::uint32_t>(rx->message);
+  event.message = static_cast<std::uint32_t>(rx.message);
   event.stamp_ns = stamp_ns;
-  if (rx->counter) event.counter = static_cast<std::uint32_t>(*rx->counter);
-  event.checksum_ok = rx->checksum_ok;
+  if (rx.counter) event.counter = static_cast<std::uint32_t>(*rx.counter);
+  event.checksum_ok = rx.checksum_ok;
   if (!event.checksum_ok) return event;  // the core faults on it; its values are not trusted
   report_.dbw_fault = report_.dbw_fault_bits != 0;
   report_.stamp_ns = stamp_ns;

@@ -2,7 +2,6 @@
 
 #include "zeus/dbc/integrity.hpp"
 #include "zeus/vehicle/field.hpp"
-#include "zeus/vehicle/frame_check.hpp"
 
 namespace zeus::vehicle {
 
@@ -16,12 +15,13 @@ bool CommandFrameDecoder::carries(std::size_t i, CommandQuantity q) const {
   return false;
 }
 
-std::optional<CommandRx> CommandFrameDecoder::decode(const dbc::CanFrame& frame) {
+std::optional<FrameRx> CommandFrameDecoder::decode(const dbc::CanFrame& frame) {
   const auto found = index_.find(frame);
   if (!found) return std::nullopt;
   const auto& spec = profile_->commands[*found];
   const auto& m = *spec.message;
-  const auto rx = check_frame<CommandRx>(*found, spec, frame);
+  FrameRx rx;
+  check_frame(*found, spec, frame, rx);
   if (!rx.checksum_ok) return rx;  // a corrupted frame's values are never used
   auto& mine = per_message_[*found];
   for (const auto& field : spec.fields) {

@@ -8,26 +8,21 @@
 #include <vector>
 
 #include "zeus/dbc/can_frame.hpp"
+#include "zeus/vehicle/frame_check.hpp"
 #include "zeus/vehicle/message_index.hpp"
 #include "zeus/vehicle/profile.hpp"
 #include "zeus/vehicle/quantity.hpp"
 
 namespace zeus::vehicle {
 
-struct CommandRx {
-  std::size_t message = 0;  // index into Profile::commands
-  std::optional<std::uint64_t> counter;
-  bool checksum_ok = true;  // true when the message has no checksum
-  bool length_ok = true;    // false: shorter than the DBC message, values not applied
-};
-
 class CommandFrameDecoder {
  public:
   explicit CommandFrameDecoder(const Profile& profile);
 
   // A command frame: its quantities go into values() (only the fields that message carries)
-  // and into message_values(i); other frames -> nullopt.
-  std::optional<CommandRx> decode(const dbc::CanFrame& frame);
+  // and into message_values(i), with its counter and checksum (FrameRx::message indexes
+  // Profile::commands); other frames -> nullopt.
+  std::optional<FrameRx> decode(const dbc::CanFrame& frame);
   const CommandValues& values() const { return values_; }
   const CommandValues& message_values(std::size_t i) const { return per_message_[i]; }
   // Whether command message i carries quantity q.

@@ -30,46 +30,38 @@ class CommandFrameEncoder {
   std::vector<dbc::CanFrame> templates_;  // start values of every signal, per command message
 };
 
-struct ReportRx {
-  std::size_t message = 0;  // index into Profile::reports
-  std::optional<std::uint64_t> counter;
-  bool checksum_ok = true;  // true when the message has no checksum
-  bool length_ok = true;    // false: shorter than the DBC message, values not read
-};
-
 class ReportFrameDecoder {
  public:
   explicit ReportFrameDecoder(const Profile& profile);  // profile must outlive the decoder
 
-  // A report frame: its counter and checksum; when both length and checksum are right, each
-  // field's quantity goes into values() and to on_field(report index, field index in
-  // MessageSpec::fields, FieldSpec, quantity), in field order (several fault fields share one
-  // quantity: on_field sees each). Other frames -> nullopt. Inline and visitor-driven so that a
-  // caller mapping quantities onward (the daemon's feedback decoder) reads each field once, with no
-  // copy.
+  // A report frame: true, and `rx` says which report (index into Profile::reports), its counter
+  // and checksum; when both length and checksum are right, each field's quantity goes into
+  // values() and to on_field(report index, field index in MessageSpec::fields, FieldSpec,
+  // quantity), in field order (several fault fields share one quantity: on_field sees each).
+  // Other frames -> false. Inline and visitor-driven so that a caller mapping quantities onward
+  // (the daemon's feedback decoder) reads each field once, with no copy.
   template <class OnField>
-  std::optional<ReportRx> decode(const dbc::CanFrame& frame, OnField&& on_field) {
-    auto rx = check(frame);
-    if (!rx || !rx->checksum_ok) return rx;  // a corrupted frame's values are never used
-    const auto& spec = profile_->reports[rx->message];
-    for (std::size_t f = 0; f < spec.fields.size(); ++f) {
-      const auto& field = spec.fields[f];
-      const double value = read_field(*spec.message, field, frame);
+  bool decode(const dbc::CanFrame& frame, FrameRx& rx, OnField&& on_field) {
+    const auto found = index_.find(frame);
+    if (!found) return false;
+    const auto& spec = profile_->reports[*found];
+    check_frame(*found, spec, frame, rx);
+    if (!rx.checksum_ok) return true;  // a corrupted frame's values are never used
+    // The bounds held in locals: on_field writes memory the compiler cannot tell from them.
+    const FieldSpec* const fields = spec.fields.data();
+    const std::size_t count = spec.fields.size();
+    const auto& message = *spec.message;
+    for (std::size_t f = 0; f < count; ++f) {
+      const auto& field = fields[f];
+      const double value = read_field(message, field, frame);
       values_[static_cast<std::size_t>(field.quantity)] = value;
-      on_field(rx->message, f, field, value);
+      on_field(*found, f, field, value);
     }
-    return rx;
+    return true;
   }
   const ReportValues& values() const { return values_; }
 
  private:
-  // Which report, its length, counter and checksum (checksum_ok false when length is short).
-  std::optional<ReportRx> check(const dbc::CanFrame& frame) const {
-    const auto found = index_.find(frame);
-    if (!found) return std::nullopt;
-    return check_frame<ReportRx>(*found, profile_->reports[*found], frame);
-  }
-
   const Profile* profile_;
   MessageIndex index_;
   ReportValues values_{};
