@@ -6,7 +6,8 @@ zeus_library(NAME zeus_bench_core
   SOURCES src/options.cpp src/resources.cpp src/console.cpp src/supervisor.cpp src/plan.cpp
           src/observer.cpp src/report.cpp src/scenario.cpp src/sim_control.cpp
           src/stepper.cpp
-  PUBLIC_LIBS zeus_client zeus_client_route zeus_sim_world nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC_LIBS zeus_hal_common zeus_client zeus_client_route zeus_sim_world nlohmann_json::nlohmann_json
+              fmt::fmt
   PRIVATE_LIBS zeus_hal_config zeus::opencv)
 
 zeus_executable(NAME zeus-bench SOURCES src/main.cpp LIBS zeus_bench_core zeus_hal_config)

@@ -6,9 +6,9 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <stdexcept>
 
 #include "zeus/bench/resources.hpp"
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::bench {
 
@@ -108,7 +108,7 @@ void run_zeusctl(const Paths& paths, const std::vector<std::string>& args,
   for (auto& a : argv) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);
   const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0600);
-  if (log_fd < 0) throw std::runtime_error("cannot write " + log.string());
+  if (log_fd < 0) throw hal::ConfigError("cannot write " + log.string());
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::dup2(log_fd, STDOUT_FILENO);
@@ -122,8 +122,8 @@ void run_zeusctl(const Paths& paths, const std::vector<std::string>& args,
       WEXITSTATUS(status) != 0) {
     std::string command;
     for (const auto& a : args) command += " " + a;
-    throw std::runtime_error(fmt::format("--secure: `zeusctl{}` failed ({}); its output:\n{}",
-                                         command, describe_status(status), tail_of(log, 12)));
+    throw hal::ConfigError(fmt::format("--secure: `zeusctl{}` failed ({}); its output:\n{}",
+                                       command, describe_status(status), tail_of(log, 12)));
   }
 }
 
@@ -131,7 +131,7 @@ void run_zeusctl(const Paths& paths, const std::vector<std::string>& args,
 
 BenchKeys make_bench_keys(const Paths& paths, const std::filesystem::path& dir) {
   if (!built(paths, "zeusctl"))
-    throw std::runtime_error("--secure: zeusctl is not built, so no key set can be made");
+    throw hal::ConfigError("--secure: zeusctl is not built, so no key set can be made");
   const auto log = paths.run_dir / "keys.log";
   // A bench's keys live as long as the run: a day is plenty.
   run_zeusctl(paths, {"keys", "init", dir.string(), "--days", "2"}, log);

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "zeus/hal/config_error.hpp"
+
 namespace zeus::bench {
 
 namespace {
@@ -143,7 +145,7 @@ Supervisor::Supervisor(Console& console, std::filesystem::path run_dir)
   block_supervisor_signals();
   const sigset_t set = supervisor_signals();
   signal_fd_ = ::signalfd(-1, &set, SFD_CLOEXEC | SFD_NONBLOCK);
-  if (signal_fd_ < 0) throw std::runtime_error(fmt::format("signalfd: {}", std::strerror(errno)));
+  if (signal_fd_ < 0) throw hal::ConfigError(fmt::format("signalfd: {}", std::strerror(errno)));
   ::signal(SIGPIPE, SIG_IGN);
   struct sigaction crash {};
   crash.sa_handler = on_crash;
@@ -151,9 +153,9 @@ Supervisor::Supervisor(Console& console, std::filesystem::path run_dir)
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::sigaction(s, &crash, nullptr);
 
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw hal::ConfigError("pipe");
   watchdog_pid_ = ::fork();
-  if (watchdog_pid_ < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+  if (watchdog_pid_ < 0) throw hal::ConfigError(fmt::format("fork: {}", std::strerror(errno)));
   if (watchdog_pid_ == 0) {
     ::close(fds[1]);
     watchdog_main(fds[0]);
@@ -198,10 +200,10 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   envp.push_back(nullptr);
   const int log_fd = ::open(child.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0)
-    throw std::runtime_error(fmt::format("{}: {}", child.log.string(), std::strerror(errno)));
+    throw hal::ConfigError(fmt::format("{}: {}", child.log.string(), std::strerror(errno)));
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   int report[2];  // the exec's errno comes back through this pipe; EOF = exec succeeded
-  if (::pipe2(report, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
+  if (::pipe2(report, O_CLOEXEC) != 0) throw hal::ConfigError("pipe");
   const pid_t parent = ::getpid();
   sigset_t none;
   sigemptyset(&none);
@@ -230,7 +232,7 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   ::close(null_fd);
   if (pid < 0) {
     ::close(report[0]);
-    throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+    throw hal::ConfigError(fmt::format("fork: {}", std::strerror(errno)));
   }
   ::setpgid(pid, pid);  // also here, so the group exists before any signal is sent to it
   int exec_errno = 0;
@@ -241,7 +243,7 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   ::close(report[0]);
   if (got == sizeof exec_errno) {
     ::waitpid(pid, nullptr, 0);
-    throw std::runtime_error(
+    throw hal::ConfigError(
         fmt::format("cannot run {} ({}): {}", spec.name, spec.argv[0], std::strerror(exec_errno)));
   }
   child.pid = pid;

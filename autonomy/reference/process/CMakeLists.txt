@@ -3,7 +3,7 @@
 # signal reading are a library of their own, so they are tested without processes.
 zeus_library(NAME zeus_reference_mission
   SOURCES src/mission.cpp
-  PUBLIC_LIBS zeus_reference_planning zeus_sim_world zeus::opencv
+  PUBLIC_LIBS zeus_hal_common zeus_reference_planning zeus_sim_world zeus::opencv
   PRIVATE_LIBS fmt::fmt)
 zeus_executable(NAME zeus-autonomy
   SOURCES src/main.cpp src/autonomy.cpp

@@ -81,9 +81,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   try {
     m = load_mission(o.scenario,
                      o.rig.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.rig));
-  } catch (const hal::ConfigError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
+  } catch (const MissionError& e) {
     // No route: the car is not moved (it stays where it stands, never engaged).
     say(fmt::format("zeus-autonomy: stopping: {}; the car is not engaged", e.what()));
     return 1;

@@ -1,10 +1,7 @@
 #include "zeus/reference/process/mission.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "zeus/reference/planning/path_smoother.hpp"
 #include "zeus/reference/planning/route_planner.hpp"
@@ -26,13 +23,13 @@ Mission load_mission(const std::filesystem::path& scenario_path,
   std::vector<Eigen::Vector2d> waypoints;
   for (const auto& w : m.scenario.route) waypoints.emplace_back(w.x, w.y);
   if (waypoints.size() < 2)
-    throw std::runtime_error(
-        fmt::format("{}: route: needs at least two waypoints", scenario_path.string()));
+    throw MissionError(hal::ConfigPlace{scenario_path.string()}, "route",
+                       "needs at least two waypoints");
   const Eigen::Vector2d first = waypoints[1] - waypoints[0];
   RoutePlanner planner(m.map);
   RouteFailure failure;
   const auto route = planner.plan(waypoints, std::atan2(first.y(), first.x()), &failure);
-  if (!route) throw std::runtime_error("no route: " + failure.reason);
+  if (!route) throw MissionError("no route: " + failure.reason);
   m.path = smooth_path(route->points());
 
   // Stop lines the path crosses in their direction of travel.

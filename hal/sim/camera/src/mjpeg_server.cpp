@@ -8,7 +8,8 @@
 
 #include <cerrno>
 #include <cstring>
-#include <stdexcept>
+
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::sim_camera {
 namespace {
@@ -28,7 +29,7 @@ bool send_all(int fd, const void* data, std::size_t size) {
 
 MjpegServer::MjpegServer(std::uint16_t port) {
   listener_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (listener_ < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
+  if (listener_ < 0) throw hal::ConfigError(std::string("socket: ") + std::strerror(errno));
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_port = htons(port);
@@ -40,7 +41,7 @@ MjpegServer::MjpegServer(std::uint16_t port) {
       ::listen(listener_, 8) != 0) {
     const std::string why = std::strerror(errno);
     ::close(listener_);
-    throw std::runtime_error("127.0.0.1:" + std::to_string(port) + ": " + why);
+    throw hal::ConfigError("127.0.0.1:" + std::to_string(port) + ": " + why);
   }
   socklen_t length = sizeof address;
   ::getsockname(listener_, reinterpret_cast<sockaddr*>(&address), &length);

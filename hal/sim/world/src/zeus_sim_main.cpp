@@ -57,7 +57,7 @@ void realtime_thread(int priority, const char* what) {
   sched_param param{};
   param.sched_priority = priority;
   if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); e != 0)
-    throw std::runtime_error(
+    throw hal::ConfigError(
         fmt::format("--realtime-priority {}: the {} thread cannot have "
                     "SCHED_FIFO ({}; needs CAP_SYS_NICE or RLIMIT_RTPRIO)",
                     priority, what, std::strerror(e)));
@@ -256,7 +256,7 @@ int run(const Options& options) {
   vehicle::LoadOptions load_options;
   if (!options.dbc.empty()) load_options.dbc_override = options.dbc;
   auto loaded = vehicle::load_profile(profile_path, load_options);
-  if (!loaded) throw std::invalid_argument(loaded.error_message());
+  if (!loaded) throw hal::ConfigError(loaded.error_message());
   const vehicle::Profile profile = std::move(loaded).value();
 
   sim_vehicle::SimOptions sim_options;
@@ -269,8 +269,8 @@ int run(const Options& options) {
   Outputs outputs;
   if (options.gnss != "none") {
     if (!options.gnss.starts_with("tcp-listen:") && !options.gnss.starts_with("pty:"))
-      throw std::invalid_argument("--gnss '" + options.gnss +
-                                  "' must be tcp-listen:HOST:PORT, pty:[LINK] or none");
+      throw hal::ConfigError("--gnss '" + options.gnss +
+                             "' must be tcp-listen:HOST:PORT, pty:[LINK] or none");
     outputs.gnss = io::open_stream(options.gnss);
   }
   if (options.lidar_data != "none") {
@@ -279,7 +279,7 @@ int run(const Options& options) {
       outputs.lidar_position = io::UdpEndpoint::parse(options.lidar_position);
     if (!is_loopback(*outputs.lidar_data) ||
         (outputs.lidar_position && !is_loopback(*outputs.lidar_position)))
-      throw std::invalid_argument("the LIDAR only sends to 127.0.0.0/8 (bench safety)");
+      throw hal::ConfigError("the LIDAR only sends to 127.0.0.0/8 (bench safety)");
     outputs.udp = io::UdpSocket::bind("127.0.0.1:0");
   }
   if (options.camera_port != "none") {
@@ -290,8 +290,8 @@ int run(const Options& options) {
       port = -1;
     }
     if (port < 0 || port > 65535)
-      throw std::invalid_argument("--camera-port '" + options.camera_port +
-                                  "' is not a port (0-65535) or none");
+      throw hal::ConfigError("--camera-port '" + options.camera_port +
+                             "' is not a port (0-65535) or none");
     outputs.camera = std::make_unique<sim_camera::MjpegServer>(static_cast<std::uint16_t>(port));
   }
   std::unique_ptr<sim_vehicle::ControlServer> control;
@@ -334,7 +334,7 @@ int run(const Options& options) {
   std::ofstream state_file;
   if (!options.state_out.empty()) {
     state_file.open(options.state_out, std::ios::app);
-    if (!state_file) throw std::runtime_error("cannot open --state-out " + options.state_out);
+    if (!state_file) throw hal::ConfigError("cannot open --state-out " + options.state_out);
   }
   const auto state_period_ns = static_cast<std::int64_t>(1e9 / options.state_rate_hz);
   std::int64_t next_state_ns = 0;
@@ -448,7 +448,7 @@ int run(const Options& options) {
   if (!options.judge_json.empty()) {
     std::ofstream out(options.judge_json, std::ios::trunc);
     out << sim_world::to_json(result);
-    if (!out) throw std::runtime_error("cannot write --judge-json " + options.judge_json);
+    if (!out) throw hal::ConfigError("cannot write --judge-json " + options.judge_json);
   }
   return 0;
 }

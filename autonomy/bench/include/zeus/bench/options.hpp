@@ -7,16 +7,17 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::bench {
 
 // A bad flag, value or environment variable; what() names it. Exit status 2.
-class UsageError : public std::runtime_error {
+class UsageError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 enum class ClientKind { kRoute, kSine, kNone };

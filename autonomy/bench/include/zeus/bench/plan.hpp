@@ -53,7 +53,7 @@ Plan make_plan(const BenchOptions& options, const Paths& paths, std::uint32_t do
                const std::optional<BenchKeys>& keys = std::nullopt);
 
 // A throw-away key set in `dir` (`zeusctl keys init`, then an identity each for zeusd, the
-// client and the bench's own view; docs/security.md). Throws std::runtime_error naming the
+// client and the bench's own view; docs/security.md). Throws hal::ConfigError naming the
 // step that failed with zeusctl's output.
 BenchKeys make_bench_keys(const Paths& paths, const std::filesystem::path& dir);
 

@@ -4,14 +4,16 @@
 
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
+
+#include "zeus/hal/config_error.hpp"
 
 namespace zeus::bench {
 
-class ResourceError : public std::runtime_error {
+// A port or domain the machine cannot give this bench; what() says which and who has it.
+class ResourceError : public hal::ConfigError {
  public:
-  using std::runtime_error::runtime_error;
+  using hal::ConfigError::ConfigError;
 };
 
 enum class Proto { kTcp, kUdp };

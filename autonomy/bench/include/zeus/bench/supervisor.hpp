@@ -60,7 +60,7 @@ class Supervisor {
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
 
-  // Starts a child; throws std::runtime_error when it cannot be executed (the reason named).
+  // Starts a child; throws hal::ConfigError when it cannot be executed (the reason named).
   pid_t start(const ChildSpec& spec);
   bool running(const std::string& name) const;
   std::filesystem::path log_of(const std::string& name) const;

@@ -12,7 +12,7 @@ namespace zeus::sim_camera {
 
 class MjpegServer {
  public:
-  // port 0 = a free one. Throws std::runtime_error "127.0.0.1:PORT: why" when it cannot listen.
+  // port 0 = a free one. Throws hal::ConfigError "127.0.0.1:PORT: why" when it cannot listen.
   explicit MjpegServer(std::uint16_t port);
   ~MjpegServer();
   MjpegServer(const MjpegServer&) = delete;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "zeus/hal/config_error.hpp"
 #include "zeus/reference/common/path.hpp"
 #include "zeus/reference/planning/velocity_planner.hpp"
 #include "zeus/sim_world/map.hpp"
@@ -37,8 +38,16 @@ struct Mission {
   std::vector<PathStop> stops;
 };
 
-// Throws hal::ConfigError for a bad scenario, map or rig; std::runtime_error with the planner's
-// reason when no route is found.
+// A scenario whose route cannot be driven (fewer than two waypoints, or no route through the
+// map, with the planner's reason). A start-up error like a bad file, told apart because the
+// process then leaves the car standing and exits 1, not 2.
+class MissionError : public hal::ConfigError {
+ public:
+  using hal::ConfigError::ConfigError;
+};
+
+// Throws hal::ConfigError for a bad scenario, map or rig; MissionError when the route cannot be
+// driven.
 Mission load_mission(const std::filesystem::path& scenario,
                      const std::optional<std::filesystem::path>& rig);
 
