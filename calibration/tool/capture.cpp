@@ -43,6 +43,16 @@ struct Latest {
     stamp = s;
     ++serial;
   }
+  // The sample into `out` and its stamp into `out_stamp` when it is newer than the one of
+  // serial `seen` (which it then becomes); false, and nothing touched, when it is not.
+  bool take_if_newer(std::uint64_t& seen, T& out, std::int64_t& out_stamp) {
+    std::lock_guard lock(mutex);
+    if (serial == seen) return false;
+    seen = serial;
+    out = value;
+    out_stamp = stamp;
+    return true;
+  }
 };
 
 cv::Mat to_mat(const interface::Image& m) {
@@ -144,14 +154,7 @@ int run_capture(const CaptureSettings& s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     cv::Mat frame;
     std::int64_t frame_stamp = 0;
-    {
-      std::lock_guard lock(image.mutex);
-      if (image.serial != image_seen) {
-        image_seen = image.serial;
-        frame = image.value;
-        frame_stamp = image.stamp;
-      }
-    }
+    image.take_if_newer(image_seen, frame, frame_stamp);
     if (!frame.empty()) {
       const auto found = detect_corners(frame, s.board);
       if (!found.found) {
@@ -174,14 +177,7 @@ int run_capture(const CaptureSettings& s) {
     }
     Cloud scan;
     std::int64_t scan_stamp = 0;
-    {
-      std::lock_guard lock(cloud.mutex);
-      if (cloud.serial != cloud_seen) {
-        cloud_seen = cloud.serial;
-        scan = cloud.value;
-        scan_stamp = cloud.stamp;
-      }
-    }
+    cloud.take_if_newer(cloud_seen, scan, scan_stamp);
     if (!scan.points.empty()) {
       std::string why;
       cloud_steady =

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "bits.hpp"
+#include "plan_kind.hpp"
 #include "zeus/dbc/integrity.hpp"
 
 namespace zeus::dbc {
@@ -122,7 +123,7 @@ std::uint64_t extract_raw(const Message& message, std::size_t signal_index,
 
 double raw_to_physical(const Signal& signal, std::uint64_t raw_bits) noexcept {
   SignalPlan p;
-  p.kind = signal.plan_kind();
+  p.kind = detail::plan_kind(signal);
   return to_double(p, raw_bits) * signal.factor + signal.offset;
 }
 

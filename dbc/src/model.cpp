@@ -4,8 +4,13 @@
 #include <algorithm>
 
 #include "integrity_plan.hpp"
+#include "plan_kind.hpp"
 
 namespace zeus::dbc {
+
+PlanKind Signal::plan_kind() const noexcept {
+  return detail::plan_kind(*this);
+}
 
 namespace {
 

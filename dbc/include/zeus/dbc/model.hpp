@@ -126,19 +126,8 @@ struct Signal {
   // Raw value of a choice label.
   std::optional<std::int64_t> choice_value(std::string_view label) const;
   const Attribute* find_attribute(std::string_view name) const;
-  // How the codec reads its raw bits: unsigned, signed, IEEE float or double. Inline: the
-  // codec's raw_to_physical asks it for every signal it converts.
-  PlanKind plan_kind() const noexcept {
-    switch (value_type) {
-      case ValueType::kFloat32:
-        return PlanKind::kFloat32;
-      case ValueType::kFloat64:
-        return PlanKind::kFloat64;
-      case ValueType::kInteger:
-        break;
-    }
-    return is_signed ? PlanKind::kSigned : PlanKind::kUnsigned;
-  }
+  // How the codec reads its raw bits: unsigned, signed, IEEE float or double.
+  PlanKind plan_kind() const noexcept;
 
   friend bool operator==(const Signal&, const Signal&) = default;
 };

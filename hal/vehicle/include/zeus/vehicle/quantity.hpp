@@ -49,8 +49,7 @@ enum class ReportQuantity : std::uint8_t {
   kOverrideSteer,  // bool, flagged by the ECU
   kOverrideAccel,
   kOverrideBrake,
-  kFault,  // bool, any ECU fault (each such field is one bit of dbw_fault_bits)
-  // From here on informational: the safety core's report has no field for them.
+  kFault,          // bool, any ECU fault (each such field is one bit of dbw_fault_bits)
   kLongAccel,      // m/s^2 measured (informational)
   kYawRate,        // rad/s (informational)
   kBrakePressure,  // bar (informational)
