@@ -9,9 +9,9 @@
 namespace zeus::link {
 namespace {
 
-QueuedRequest req(const std::string& sender, std::uint64_t id, safety::Request type,
-                  std::int64_t now = 0) {
-  return QueuedRequest{sender, "name", id, type, now};
+IncomingRequest req(const std::string& sender, std::uint64_t id, safety::Request type,
+                    std::int64_t now = 0) {
+  return IncomingRequest{sender, "name", id, type, now};
 }
 
 TEST(RequestQueue, AFloodFromOneSenderIsBoundedAndNeverDelaysAnotherSendersEstop) {
@@ -26,7 +26,7 @@ TEST(RequestQueue, AFloodFromOneSenderIsBoundedAndNeverDelaysAnotherSendersEstop
   const auto batch = q.take(8);
   ASSERT_FALSE(batch.empty());
   EXPECT_EQ(batch.front().client_id, "operator");  // the estop first, not behind 4 disarms
-  EXPECT_EQ(batch.front().type, safety::Request::kEstop);
+  EXPECT_EQ(batch.front().request, safety::Request::kEstop);
   EXPECT_EQ(batch.size(), 5u);
   EXPECT_EQ(q.pending(), 0u);
 }
@@ -56,11 +56,11 @@ TEST(RequestQueue, StopsComeBeforeOtherRequestsStrongestFirst) {
   EXPECT_TRUE(q.stop_pending());
   const auto batch = q.take(8);
   ASSERT_EQ(batch.size(), 5u);
-  EXPECT_EQ(batch[0].type, safety::Request::kEstop);
-  EXPECT_EQ(batch[1].type, safety::Request::kDisengage);
-  EXPECT_EQ(batch[2].type, safety::Request::kDisarm);
-  EXPECT_FALSE(is_stop(batch[3].type));
-  EXPECT_FALSE(is_stop(batch[4].type));
+  EXPECT_EQ(batch[0].request, safety::Request::kEstop);
+  EXPECT_EQ(batch[1].request, safety::Request::kDisengage);
+  EXPECT_EQ(batch[2].request, safety::Request::kDisarm);
+  EXPECT_FALSE(is_stop(batch[3].request));
+  EXPECT_FALSE(is_stop(batch[4].request));
   EXPECT_FALSE(q.stop_pending());
 }
 

@@ -46,16 +46,6 @@ Instant system_instant() {
   return Instant{hal::monotonic_ns(), hal::realtime_ns()};
 }
 
-std::vector<IncomingRequest> to_incoming(std::vector<QueuedRequest> queued) {
-  std::vector<IncomingRequest> out;
-  out.reserve(queued.size());
-  for (auto& q : queued) {
-    out.push_back(IncomingRequest{std::move(q.client_id), std::move(q.client_name), q.request_id,
-                                  q.type, q.received_mono_ns});
-  }
-  return out;
-}
-
 }  // namespace
 
 // Bridges the DDS endpoints and the request handling: each listener callback reads the clock,
@@ -189,14 +179,14 @@ std::optional<AuthorizedCommand> DaemonLink::take_command() {
 }
 
 std::vector<IncomingRequest> DaemonLink::take_requests(std::size_t max) {
-  return to_incoming(impl_->inbox.take_requests(max));
+  return impl_->inbox.take_requests(max);
 }
 
 LinkInputs DaemonLink::take_inputs(std::size_t max_requests) {
   LinkInbox::Taken taken = impl_->inbox.take(max_requests);
   LinkInputs in;
   in.command = std::move(taken.command);
-  in.requests = to_incoming(std::move(taken.requests));
+  in.requests = std::move(taken.requests);
   in.lease = taken.lease;
   return in;
 }

@@ -56,7 +56,7 @@ LinkInbox::RequestOutcome LinkInbox::on_request(const Instant& now, const std::s
         authority_.check_request(now, sender, sender_name, *type, subject);
     if (verdict.allowed) {
       if (requests_waiting_.offer(
-              QueuedRequest{sender, sender_name, request_id, *type, now.mono_ns})) {
+              IncomingRequest{sender, sender_name, request_id, *type, now.mono_ns})) {
         return {What::kQueued, std::nullopt, {}, {}};
       }
       // Its sender has enough waiting: undo a reservation, drop it (a resend comes).
@@ -149,7 +149,7 @@ std::optional<AuthorizedCommand> LinkInbox::take_command() {
   return std::exchange(pending_command_, std::nullopt);
 }
 
-std::vector<QueuedRequest> LinkInbox::take_requests(std::size_t max) {
+std::vector<IncomingRequest> LinkInbox::take_requests(std::size_t max) {
   std::lock_guard lock(mutex_);
   return requests_waiting_.take(max);
 }

@@ -82,12 +82,12 @@ class LinkInbox {
 
   struct Taken {
     std::optional<AuthorizedCommand> command;
-    std::vector<QueuedRequest> requests;
+    std::vector<IncomingRequest> requests;
     std::uint64_t lease = 0;
   };
   Taken take(std::size_t max_requests);
   std::optional<AuthorizedCommand> take_command();
-  std::vector<QueuedRequest> take_requests(std::size_t max);
+  std::vector<IncomingRequest> take_requests(std::size_t max);
   std::vector<LinkEvent> take_events();
 
   // For the status topic; `mode` is the mode zeusd reports now (remembered for refusals).

@@ -86,7 +86,7 @@ bool RequestQueue::admit(const std::string& sender, std::int64_t now_ns) {
   return true;
 }
 
-bool RequestQueue::offer(QueuedRequest request) {
+bool RequestQueue::offer(IncomingRequest request) {
   Sender* s = sender_slot(request.client_id, request.received_mono_ns);
   if (s == nullptr || s->waiting.size() >= limits_.pending_per_sender) {
     ++dropped_;
@@ -96,8 +96,8 @@ bool RequestQueue::offer(QueuedRequest request) {
   return true;
 }
 
-std::vector<QueuedRequest> RequestQueue::take(std::size_t max) {
-  std::vector<QueuedRequest> out;
+std::vector<IncomingRequest> RequestQueue::take(std::size_t max) {
+  std::vector<IncomingRequest> out;
   if (max == 0 || senders_.empty()) return out;
   // Senders in round-robin order, starting where the last take() left off.
   std::vector<Sender*> order;
@@ -114,7 +114,7 @@ std::vector<QueuedRequest> RequestQueue::take(std::size_t max) {
       for (Sender* s : order) {
         if (out.size() >= max) break;
         const auto w = std::find_if(s->waiting.begin(), s->waiting.end(),
-                                    [&](const auto& r) { return class_of(r.type) == cls; });
+                                    [&](const auto& r) { return class_of(r.request) == cls; });
         if (w == s->waiting.end()) continue;
         out.push_back(std::move(*w));
         s->waiting.erase(w);
@@ -153,7 +153,7 @@ std::size_t RequestQueue::pending() const {
 bool RequestQueue::stop_pending() const {
   for (const auto& [id, s] : senders_) {
     for (const auto& w : s.waiting) {
-      if (is_stop(w.type)) return true;
+      if (is_stop(w.request)) return true;
     }
   }
   return false;

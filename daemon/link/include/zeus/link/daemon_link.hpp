@@ -34,15 +34,6 @@ struct LinkConfig {
   AdapterConfig adapter;
 };
 
-// A request that passed the authority; the safety core decides, then reply().
-struct IncomingRequest {
-  std::string client_id;  // participant GUID
-  std::string client_name;
-  std::uint64_t request_id = 0;
-  safety::Request request = safety::Request::kArm;
-  std::int64_t received_mono_ns = 0;
-};
-
 struct AuthorizedCommand {
   // stamp_ns = when received, on the monotonic clock; lease = the generation it was accepted
   // under (CommandAuthority)

@@ -31,11 +31,13 @@
 
 namespace zeus::link {
 
-struct QueuedRequest {
+// A request that passed the authority: queued here, then decided by the safety core, then
+// answered (DaemonLink::reply).
+struct IncomingRequest {
   std::string client_id;  // participant GUID
   std::string client_name;
   std::uint64_t request_id = 0;
-  safety::Request type = safety::Request::kEstop;
+  safety::Request request = safety::Request::kArm;
   std::int64_t received_mono_ns = 0;
 };
 
@@ -78,9 +80,9 @@ class RequestQueue {
   bool admit(const std::string& sender, std::int64_t now_ns);
   // Queues a new request for the core; false (dropped, counted) when its sender has
   // pending_per_sender waiting already or no sender slot is free.
-  bool offer(QueuedRequest request);
+  bool offer(IncomingRequest request);
   // Up to `max` requests for the next step, in the order above.
-  std::vector<QueuedRequest> take(std::size_t max);
+  std::vector<IncomingRequest> take(std::size_t max);
   // Remembers the answer to (sender, id): decided by the core, or refused before it.
   void remember(const std::string& sender, std::uint64_t request_id, Answer answer,
                 std::int64_t now_ns);
@@ -92,7 +94,7 @@ class RequestQueue {
 
  private:
   struct Sender {
-    std::deque<QueuedRequest> waiting;        // arrival order
+    std::deque<IncomingRequest> waiting;      // arrival order
     std::map<std::uint64_t, Answer> answers;  // by request id
     std::deque<std::uint64_t> answer_order;   // oldest first
     std::int64_t last_seen_ns = 0;
