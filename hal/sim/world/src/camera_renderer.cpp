@@ -5,6 +5,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "splitmix.hpp"
+
 namespace zeus::sim_world {
 namespace {
 
@@ -110,13 +112,6 @@ void board_faces(const Checkerboard& b, const Vec3& eye, Object& object) {
                                b.pose.apply({x0, y0 + b.square_m, 0})},
                               flat(materials::kBoardBlack)});
     }
-}
-
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
 }
 
 }  // namespace
@@ -261,7 +256,7 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
   if (rig_.exposure_gain != 1.0) image.convertTo(image, CV_8UC3, rig_.exposure_gain);
   if (rig_.noise_sigma > 0) {
     cv::Mat noise(image.size(), CV_16SC3);
-    cv::RNG rng(mix(rig_.seed ^ mix(frame_index)));
+    cv::RNG rng(splitmix(rig_.seed ^ splitmix(frame_index)));
     rng.fill(noise, cv::RNG::NORMAL, 0, rig_.noise_sigma);
     cv::Mat wide;
     image.convertTo(wide, CV_16SC3);

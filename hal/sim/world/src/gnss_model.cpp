@@ -3,16 +3,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "splitmix.hpp"
+
 namespace zeus::sim_world {
 namespace {
-
-// SplitMix64: a well-mixed 64-bit value of a key, so noise depends only on (seed, epoch).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 
 double unit(std::uint64_t bits) {
   return (static_cast<double>(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0);
@@ -25,8 +19,9 @@ GnssModel::GnssModel(GnssNoise noise, std::uint64_t seed) : noise_(noise), seed_
 // Box-Muller on two hashed uniforms: the same (seed, epoch, channel) gives the same value on
 // every platform, which std::normal_distribution does not promise.
 double GnssModel::gaussian(std::uint64_t epoch_key, int channel) const {
-  const std::uint64_t k = mix(seed_ ^ mix(epoch_key * 8 + static_cast<std::uint64_t>(channel)));
-  const double u1 = unit(k), u2 = unit(mix(k));
+  const std::uint64_t k =
+      splitmix(seed_ ^ splitmix(epoch_key * 8 + static_cast<std::uint64_t>(channel)));
+  const double u1 = unit(k), u2 = unit(splitmix(k));
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
