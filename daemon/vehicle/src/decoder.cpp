@@ -130,14 +130,14 @@ std::optional<safety::RxEvent> FeedbackDecoder::decode(const dbc::CanFrame& fram
                                                        safety::TimeNs stamp_ns) {
   // One pass over the fields: each quantity goes straight into the core's report.
   vehicle::FrameRx rx;
-  const bool report = frames_.decode(
+  const bool is_report = frames_.decode(
       frame, rx,
       [this](std::size_t message, std::size_t f, const vehicle::FieldSpec& field, double value) {
         assign(
             static_cast<ReportQuantity>(field.quantity), value,
             [&] { return fault_bit_[message][f]; }, report_);
       });
-  if (!report) return std::nullopt;
+  if (!is_report) return std::nullopt;
   if (!rx.length_ok) {
     const auto& spec = profile_->reports[rx.message];
     ++malformed_;

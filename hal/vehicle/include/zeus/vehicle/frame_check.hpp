@@ -20,8 +20,8 @@ struct FrameRx {
   bool length_ok = true;    // false: shorter than the DBC message, values not read
 };
 
-// Fills `rx` for frame of spec (message `message`). A frame shorter than its DBC message has
-// neither a counter nor a trustworthy checksum. Filled in place, member by member: the feedback
+// Fills `rx` for `frame`, one of `spec` (message `message`). A frame shorter than its DBC message
+// has neither a counter nor a trustworthy checksum. Filled in place, member by member: the feedback
 // path runs it per frame, and a returned FrameRx (optional inside optional) is rebuilt through
 // the stack with narrow stores read back by wide loads, which the CPU cannot forward.
 inline void check_frame(std::size_t message, const MessageSpec& spec, const dbc::CanFrame& frame,
