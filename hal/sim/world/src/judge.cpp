@@ -326,49 +326,87 @@ void Judge::judge_dynamics(const JudgeSample& s) {
   last_accel_t_s_ = t_mid;
 }
 
+namespace {
+
+// Every value of a verdict with its JSON key, in the order the JSON lists them: to_json writes
+// these lists and judge_from_json reads them back, so the two cannot disagree on a field.
+// at(object, key, member): object "" is the top level.
+template <class Result, class At>
+void verdict_fields(Result& r, At&& at) {
+  at("", "duration_s", r.duration_s);
+  at("", "distance_m", r.distance_m);
+  at("", "route_progress", r.route_progress);
+  at("", "route_completed", r.route_completed);
+  at("counts", "lane_crossings", r.lane_crossings);
+  at("counts", "stop_signs_run", r.stop_signs_run);
+  at("counts", "red_lights_run", r.red_lights_run);
+  at("counts", "pedestrians_not_yielded", r.pedestrians_not_yielded);
+  at("counts", "collisions", r.collisions);
+  at("counts", "speeding_episodes", r.speeding_episodes);
+  at("counts", "accel_violations", r.accel_violations);
+  at("counts", "decel_violations", r.decel_violations);
+  at("counts", "jerk_violations", r.jerk_violations);
+  at("counts", "lateral_violations", r.lateral_violations);
+  at("", "out_of_lane_s", r.out_of_lane_s);
+  at("", "speeding_s", r.speeding_s);
+  at("lane_offset", "rms_m", r.lane_offset_rms_m);
+  at("lane_offset", "max_m", r.lane_offset_max_m);
+  at("lane_offset", "judged_s", r.lane_offset_judged_s);
+  at("max", "speed_mps", r.max_speed_mps);
+  at("max", "over_limit_mps", r.max_over_limit_mps);
+  at("max", "accel_mps2", r.max_accel_mps2);
+  at("max", "decel_mps2", r.max_decel_mps2);
+  at("max", "jerk_mps3", r.max_jerk_mps3);
+  at("max", "lateral_mps2", r.max_lateral_mps2);
+}
+
+// One entry of "stops" and of "events": at(key, member).
+template <class Stop, class At>
+void stop_fields(Stop& s, At&& at) {
+  at("node", s.node);
+  at("control", s.control);
+  at("stopped", s.stopped);
+  at("distance_m", s.distance_m);
+  at("t_s", s.t_s);
+}
+
+template <class Event, class At>
+void event_fields(Event& e, At&& at) {
+  at("t_s", e.t_s);
+  at("kind", e.kind);
+  at("x", e.position.x);
+  at("y", e.position.y);
+  at("value", e.value);
+  at("detail", e.detail);
+}
+
+}  // namespace
+
 std::string to_json(const JudgeResult& r) {
   using nlohmann::ordered_json;
+  // Numbers to the millimetre and millisecond, so the same drive is the same text.
+  const auto put = [](ordered_json& into, const char* key, const auto& value) {
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(value)>>) {
+      into[key] = round_to(value, 0.001);
+    } else {
+      into[key] = value;
+    }
+  };
   ordered_json j;
-  j["duration_s"] = round_to(r.duration_s, 0.001);
-  j["distance_m"] = round_to(r.distance_m, 0.001);
-  j["route_progress"] = round_to(r.route_progress, 0.001);
-  j["route_completed"] = r.route_completed;
-  j["counts"] = {{"lane_crossings", r.lane_crossings},
-                 {"stop_signs_run", r.stop_signs_run},
-                 {"red_lights_run", r.red_lights_run},
-                 {"pedestrians_not_yielded", r.pedestrians_not_yielded},
-                 {"collisions", r.collisions},
-                 {"speeding_episodes", r.speeding_episodes},
-                 {"accel_violations", r.accel_violations},
-                 {"decel_violations", r.decel_violations},
-                 {"jerk_violations", r.jerk_violations},
-                 {"lateral_violations", r.lateral_violations}};
-  j["out_of_lane_s"] = round_to(r.out_of_lane_s, 0.001);
-  j["speeding_s"] = round_to(r.speeding_s, 0.001);
-  j["lane_offset"] = {{"rms_m", round_to(r.lane_offset_rms_m, 0.001)},
-                      {"max_m", round_to(r.lane_offset_max_m, 0.001)},
-                      {"judged_s", round_to(r.lane_offset_judged_s, 0.001)}};
-  j["max"] = {{"speed_mps", round_to(r.max_speed_mps, 0.001)},
-              {"over_limit_mps", round_to(r.max_over_limit_mps, 0.001)},
-              {"accel_mps2", round_to(r.max_accel_mps2, 0.001)},
-              {"decel_mps2", round_to(r.max_decel_mps2, 0.001)},
-              {"jerk_mps3", round_to(r.max_jerk_mps3, 0.001)},
-              {"lateral_mps2", round_to(r.max_lateral_mps2, 0.001)}};
-  j["stops"] = ordered_json::array();
-  for (const StopRecord& s : r.stops)
-    j["stops"].push_back({{"node", s.node},
-                          {"control", s.control},
-                          {"stopped", s.stopped},
-                          {"distance_m", round_to(s.distance_m, 0.001)},
-                          {"t_s", round_to(s.t_s, 0.001)}});
-  j["events"] = ordered_json::array();
-  for (const JudgeEvent& e : r.events)
-    j["events"].push_back({{"t_s", round_to(e.t_s, 0.001)},
-                           {"kind", e.kind},
-                           {"x", round_to(e.position.x, 0.001)},
-                           {"y", round_to(e.position.y, 0.001)},
-                           {"value", round_to(e.value, 0.001)},
-                           {"detail", e.detail}});
+  verdict_fields(r, [&](const char* object, const char* key, const auto& value) {
+    put(*object != '\0' ? j[object] : j, key, value);
+  });
+  for (const char* list : {"stops", "events"}) j[list] = ordered_json::array();
+  for (const StopRecord& s : r.stops) {
+    ordered_json entry = ordered_json::object();
+    stop_fields(s, [&](const char* key, const auto& value) { put(entry, key, value); });
+    j["stops"].push_back(std::move(entry));
+  }
+  for (const JudgeEvent& e : r.events) {
+    ordered_json entry = ordered_json::object();
+    event_fields(e, [&](const char* key, const auto& value) { put(entry, key, value); });
+    j["events"].push_back(std::move(entry));
+  }
   return j.dump(2) + "\n";
 }
 
@@ -378,8 +416,8 @@ dbc::Result<JudgeResult> judge_from_json(const std::string& text) {
   JudgeResult r;
   std::string problem;
   // Each field by its path; the first one missing or of another type is the error.
-  const auto get = [&]<typename T>(const nlohmann::json& at, const char* key, const char* path,
-                                   T& out) {
+  const auto get = [&]<typename T>(const nlohmann::json& at, const char* key,
+                                   const std::string& path, T& out) {
     if (!problem.empty()) return;
     const auto it = at.find(key);
     if (it == at.end()) {
@@ -397,41 +435,16 @@ dbc::Result<JudgeResult> judge_from_json(const std::string& text) {
     }
   };
   const auto object = [&](const char* key) -> const nlohmann::json& {
+    if (*key == '\0') return j;
     static const nlohmann::json empty = nlohmann::json::object();
     const auto it = j.find(key);
     if (it != j.end() && it->is_object()) return *it;
     if (problem.empty()) problem = fmt::format("judge JSON: {}: missing or not an object", key);
     return empty;
   };
-  get(j, "duration_s", "duration_s", r.duration_s);
-  get(j, "distance_m", "distance_m", r.distance_m);
-  get(j, "route_progress", "route_progress", r.route_progress);
-  get(j, "route_completed", "route_completed", r.route_completed);
-  const auto& counts = object("counts");
-  get(counts, "lane_crossings", "counts.lane_crossings", r.lane_crossings);
-  get(counts, "stop_signs_run", "counts.stop_signs_run", r.stop_signs_run);
-  get(counts, "red_lights_run", "counts.red_lights_run", r.red_lights_run);
-  get(counts, "pedestrians_not_yielded", "counts.pedestrians_not_yielded",
-      r.pedestrians_not_yielded);
-  get(counts, "collisions", "counts.collisions", r.collisions);
-  get(counts, "speeding_episodes", "counts.speeding_episodes", r.speeding_episodes);
-  get(counts, "accel_violations", "counts.accel_violations", r.accel_violations);
-  get(counts, "decel_violations", "counts.decel_violations", r.decel_violations);
-  get(counts, "jerk_violations", "counts.jerk_violations", r.jerk_violations);
-  get(counts, "lateral_violations", "counts.lateral_violations", r.lateral_violations);
-  get(j, "out_of_lane_s", "out_of_lane_s", r.out_of_lane_s);
-  get(j, "speeding_s", "speeding_s", r.speeding_s);
-  const auto& offset = object("lane_offset");
-  get(offset, "rms_m", "lane_offset.rms_m", r.lane_offset_rms_m);
-  get(offset, "max_m", "lane_offset.max_m", r.lane_offset_max_m);
-  get(offset, "judged_s", "lane_offset.judged_s", r.lane_offset_judged_s);
-  const auto& max = object("max");
-  get(max, "speed_mps", "max.speed_mps", r.max_speed_mps);
-  get(max, "over_limit_mps", "max.over_limit_mps", r.max_over_limit_mps);
-  get(max, "accel_mps2", "max.accel_mps2", r.max_accel_mps2);
-  get(max, "decel_mps2", "max.decel_mps2", r.max_decel_mps2);
-  get(max, "jerk_mps3", "max.jerk_mps3", r.max_jerk_mps3);
-  get(max, "lateral_mps2", "max.lateral_mps2", r.max_lateral_mps2);
+  verdict_fields(r, [&](const char* in, const char* key, auto& member) {
+    get(object(in), key, *in != '\0' ? fmt::format("{}.{}", in, key) : std::string(key), member);
+  });
   for (const char* list : {"stops", "events"}) {
     const auto it = j.find(list);
     if (problem.empty() && (it == j.end() || !it->is_array()))
@@ -439,26 +452,17 @@ dbc::Result<JudgeResult> judge_from_json(const std::string& text) {
   }
   if (!problem.empty()) return dbc::Error{problem};
   for (std::size_t i = 0; i < j["stops"].size(); ++i) {
-    const auto& s = j["stops"][i];
-    const std::string at = fmt::format("stops[{}]", i);
     StopRecord record;
-    get(s, "node", (at + ".node").c_str(), record.node);
-    get(s, "control", (at + ".control").c_str(), record.control);
-    get(s, "stopped", (at + ".stopped").c_str(), record.stopped);
-    get(s, "distance_m", (at + ".distance_m").c_str(), record.distance_m);
-    get(s, "t_s", (at + ".t_s").c_str(), record.t_s);
+    stop_fields(record, [&](const char* key, auto& member) {
+      get(j["stops"][i], key, fmt::format("stops[{}].{}", i, key), member);
+    });
     r.stops.push_back(record);
   }
   for (std::size_t i = 0; i < j["events"].size(); ++i) {
-    const auto& e = j["events"][i];
-    const std::string at = fmt::format("events[{}]", i);
     JudgeEvent event;
-    get(e, "t_s", (at + ".t_s").c_str(), event.t_s);
-    get(e, "kind", (at + ".kind").c_str(), event.kind);
-    get(e, "x", (at + ".x").c_str(), event.position.x);
-    get(e, "y", (at + ".y").c_str(), event.position.y);
-    get(e, "value", (at + ".value").c_str(), event.value);
-    get(e, "detail", (at + ".detail").c_str(), event.detail);
+    event_fields(event, [&](const char* key, auto& member) {
+      get(j["events"][i], key, fmt::format("events[{}].{}", i, key), member);
+    });
     r.events.push_back(event);
   }
   if (!problem.empty()) return dbc::Error{problem};
