@@ -4,19 +4,12 @@
 #include <algorithm>
 
 #include "integrity_plan.hpp"
+#include "plan_kind.hpp"
 
 namespace zeus::dbc {
 
 PlanKind Signal::plan_kind() const noexcept {
-  switch (value_type) {
-    case ValueType::kFloat32:
-      return PlanKind::kFloat32;
-    case ValueType::kFloat64:
-      return PlanKind::kFloat64;
-    case ValueType::kInteger:
-      break;
-  }
-  return is_signed ? PlanKind::kSigned : PlanKind::kUnsigned;
+  return detail::plan_kind(*this);
 }
 
 namespace {
