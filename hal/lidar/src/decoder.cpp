@@ -113,6 +113,19 @@ VelodyneDecoder::VelodyneDecoder(Model model, Calibration calibration, DecoderOp
     }
     t.point_tail[id] = ring[laser] | (static_cast<std::uint32_t>(laser) << 24);
   }
+  beams_.reserve(needed);
+  for (const LaserCorrection& c : calibration_.lasers) {
+    Beam& b = beams_.emplace_back();
+    b.resolution_m_ = calibration_.distance_resolution_m;
+    b.dist_correction_m_ = c.dist_correction_m;
+    b.cos_v_ = std::cos(c.vert_correction_rad);
+    b.sin_v_ = std::sin(c.vert_correction_rad);
+    b.vert_offset_m_ = c.vert_offset_m;
+    b.horiz_offset_m_ = c.horiz_offset_m;
+    b.two_point_ = c.two_pt_correction_available;
+    b.dist_correction_x_m_ = c.dist_correction_x_m;
+    b.dist_correction_y_m_ = c.dist_correction_y_m;
+  }
   // Lasers of a firing group share a firing: lane r fires k = r / group laser periods after
   // the column's first firing (k = 0 for every lane of an HDL-64E column).
   const float laser_over_block =
@@ -197,6 +210,11 @@ int VelodyneDecoder::columns(const DataPacket& packet, Columns& out) const {
   return count;
 }
 
+double VelodyneDecoder::lane_offset_us(const Column& c, int lane) const {
+  const int in_sequence = lane / timing_.lasers_per_firing_group;
+  return c.offset_us + in_sequence * timing_.laser_period_us;
+}
+
 double VelodyneDecoder::firing_offset_us(const DataPacket& packet, int block,
                                          int return_index) const {
   Columns cols;
@@ -204,12 +222,23 @@ double VelodyneDecoder::firing_offset_us(const DataPacket& packet, int block,
   for (int i = 0; i < n; ++i) {
     const Column& c = cols[i];
     if (block >= c.first_block && block < c.first_block + c.block_count &&
-        return_index >= c.first_return && return_index < c.first_return + c.return_count) {
-      const int in_sequence = (return_index - c.first_return) / timing_.lasers_per_firing_group;
-      return c.offset_us + in_sequence * timing_.laser_period_us;
-    }
+        return_index >= c.first_return && return_index < c.first_return + c.return_count)
+      return lane_offset_us(c, return_index - c.first_return);
   }
   return 0.0;
+}
+
+void VelodyneDecoder::firing_offsets_us(const DataPacket& packet, FiringOffsets& out) const {
+  for (auto& block : out) block.fill(0.0);
+  // The columns partition the packet's returns, so each return is written once.
+  Columns cols;
+  const int n = columns(packet, cols);
+  for (int i = 0; i < n; ++i) {
+    const Column& c = cols[i];
+    for (int b = c.first_block; b < c.first_block + c.block_count; ++b)
+      for (int lane = 0; lane < c.return_count; ++lane)
+        out[b][c.first_return + lane] = lane_offset_us(c, lane);
+  }
 }
 
 void VelodyneDecoder::firing_azimuths(const DataPacket& packet, FiringAzimuths& out) const {
@@ -398,23 +427,34 @@ std::size_t VelodyneDecoder::decode_columns(const DataPacket& packet, const Colu
 }
 
 Point3 VelodyneDecoder::point_at(int laser, std::uint16_t azimuth_cdeg, double raw_distance) const {
-  const LaserCorrection& c = calibration_.lasers.at(static_cast<std::size_t>(laser));
-  const double distance = raw_distance * calibration_.distance_resolution_m + c.dist_correction_m;
-  const double azimuth = azimuth_cdeg * (M_PI / 18000.0) - c.rot_correction_rad;
-  const double cos_a = std::cos(azimuth), sin_a = std::sin(azimuth);
-  const double cos_v = std::cos(c.vert_correction_rad), sin_v = std::sin(c.vert_correction_rad);
-  const double vo = c.vert_offset_m, ho = c.horiz_offset_m;
+  return beam(laser, azimuth_cdeg).at(raw_distance);
+}
+
+Beam VelodyneDecoder::beam(int laser, std::uint16_t azimuth_cdeg) const {
+  Beam b = beams_.at(static_cast<std::size_t>(laser));
+  const double rot_correction =
+      calibration_.lasers[static_cast<std::size_t>(laser)].rot_correction_rad;
+  const double azimuth = azimuth_cdeg * (M_PI / 18000.0) - rot_correction;
+  b.cos_a_ = std::cos(azimuth);
+  b.sin_a_ = std::sin(azimuth);
+  return b;
+}
+
+Point3 Beam::at(double raw_distance) const {
+  const double distance = raw_distance * resolution_m_ + dist_correction_m_;
+  const double cos_a = cos_a_, sin_a = sin_a_, cos_v = cos_v_, sin_v = sin_v_;
+  const double vo = vert_offset_m_, ho = horiz_offset_m_;
   double dx = distance, dy = distance;
-  if (c.two_pt_correction_available) {
+  if (two_point_) {
     const double xy = distance * cos_v - vo * sin_v;
     const double xx = std::fabs(xy * sin_a - ho * cos_a);
     const double yy = std::fabs(xy * cos_a + ho * sin_a);
-    dx += (c.dist_correction_m - c.dist_correction_x_m) * (xx - kTwoPtNearX_m) /
+    dx += (dist_correction_m_ - dist_correction_x_m_) * (xx - kTwoPtNearX_m) /
               (kTwoPtFar_m - kTwoPtNearX_m) +
-          c.dist_correction_x_m - c.dist_correction_m;
-    dy += (c.dist_correction_m - c.dist_correction_y_m) * (yy - kTwoPtNearY_m) /
+          dist_correction_x_m_ - dist_correction_m_;
+    dy += (dist_correction_m_ - dist_correction_y_m_) * (yy - kTwoPtNearY_m) /
               (kTwoPtFar_m - kTwoPtNearY_m) +
-          c.dist_correction_y_m - c.dist_correction_m;
+          dist_correction_y_m_ - dist_correction_m_;
   }
   const double vx = (dx * cos_v - vo * sin_v) * sin_a - ho * cos_a;
   const double vy = (dy * cos_v - vo * sin_v) * cos_a + ho * sin_a;

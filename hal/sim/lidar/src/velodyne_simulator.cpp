@@ -40,6 +40,7 @@ VelodyneSimulator::Encoded VelodyneSimulator::encode_return(int laser,
   // The decoder's beam is piecewise linear in the raw distance: cast along its chord, then
   // along the local chord around the first hit, and read the raw distance off that.
   Encoded none{0, 0, {}};
+  const lidar::Beam beam = geometry_.beam(laser, azimuth);
   double r = 10000.0;
   double half_span = 9000.0;
   std::optional<Hit> hit;
@@ -47,8 +48,8 @@ VelodyneSimulator::Encoded VelodyneSimulator::encode_return(int laser,
   double counts_per_m = 0;
   for (int pass = 0; pass < 2; ++pass) {
     const double ra = std::max(r - half_span, 0.0), rb = r + half_span;
-    const Point3 pa = geometry_.point_at(laser, azimuth, ra);
-    const Point3 pb = geometry_.point_at(laser, azimuth, rb);
+    const Point3 pa = beam.at(ra);
+    const Point3 pb = beam.at(rb);
     const Point3 chord = sub(pb, pa);
     const double length = norm(chord);
     if (length <= 0) return none;

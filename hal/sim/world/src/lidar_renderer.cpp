@@ -44,16 +44,17 @@ LidarRenderer::LidarRenderer(LidarRig rig, std::int64_t start_utc_ns)
   two_point_ =
       std::any_of(rig_.calibration.lasers.begin(), rig_.calibration.lasers.end(),
                   [](const lidar::LaserCorrection& c) { return c.two_pt_correction_available; });
+  max_range_m_ = lidar::timing(rig_.model).max_range_m;
 }
 
 std::uint16_t LidarRenderer::raw_range(int laser, std::uint16_t azimuth,
                                        const Pose& world_from_lidar, const RayCaster& world,
                                        std::uint64_t noise_key, std::uint8_t& intensity) const {
+  const lidar::Beam beam = spin_.geometry().beam(laser, azimuth);
   // The decoder maps a raw distance to a point linearly, except for the HDL-64E's two-point
   // correction (linear in |x|, |y|): cast along the chord of a long span, then, with two-point
   // corrections, again along the local chord around the first hit.
-  const lidar::VelodyneDecoder& g = spin_.geometry();
-  const double max_range = lidar::timing(rig_.model).max_range_m;
+  const double max_range = max_range_m_;
   double r = 30000.0, half_span = 29000.0;
   std::optional<Hit> hit;
   Vec3 unit{};
@@ -61,8 +62,8 @@ std::uint16_t LidarRenderer::raw_range(int laser, std::uint16_t azimuth,
   double counts_per_m = 0;
   for (int pass = 0; pass < (two_point_ ? 2 : 1); ++pass) {
     const double ra = std::max(r - half_span, 0.0), rb = r + half_span;
-    const Vec3 pa = world_from_lidar.apply(to_vec(g.point_at(laser, azimuth, ra)));
-    const Vec3 pb = world_from_lidar.apply(to_vec(g.point_at(laser, azimuth, rb)));
+    const Vec3 pa = world_from_lidar.apply(to_vec(beam.at(ra)));
+    const Vec3 pb = world_from_lidar.apply(to_vec(beam.at(rb)));
     const Vec3 chord = pb - pa;
     const double length = norm(chord);
     if (length <= 0) return 0;
@@ -96,6 +97,8 @@ void LidarRenderer::data_packet(std::int64_t utc_ns, const RayCaster& world, con
   const lidar::VelodyneDecoder& g = spin_.geometry();
   lidar::FiringAzimuths azimuths;
   g.firing_azimuths(packet, azimuths);
+  lidar::FiringOffsets offsets_us;
+  g.firing_offsets_us(packet, offsets_us);
   const std::uint64_t packet_key =
       splitmix(rig_.seed ^ splitmix(static_cast<std::uint64_t>(utc_ns)));
   // Each firing sees the car where it is at that firing's time (motion during the sweep); an
@@ -106,8 +109,7 @@ void LidarRenderer::data_packet(std::int64_t utc_ns, const RayCaster& world, con
     lidar::RawBlock& block = packet.blocks[b];
     for (int r = 0; r < lidar::kReturnsPerBlock; ++r) {
       const int laser = lidar::VelodyneDecoder::laser_of(block, r, rig_.model);
-      const auto t = utc_ns + static_cast<std::int64_t>(
-                                  std::llround(g.firing_offset_us(packet, b, r) * 1000.0));
+      const auto t = utc_ns + static_cast<std::int64_t>(std::llround(offsets_us[b][r] * 1000.0));
       if (t != pose_time) {
         world_from_lidar = pose(t) * rig_.vehicle_from_lidar;
         pose_time = t;

@@ -30,6 +30,23 @@ struct Point3 {
 
 // Which returns and at which azimuth each raw return of a packet is decoded with.
 using FiringAzimuths = std::array<std::array<std::uint16_t, kReturnsPerBlock>, kBlocksPerPacket>;
+// When each raw return of a packet fired, microseconds after the packet timestamp.
+using FiringOffsets = std::array<std::array<double, kReturnsPerBlock>, kBlocksPerPacket>;
+
+// One laser at one firing azimuth: the point it returns for any raw distance, in double
+// precision (VelodyneDecoder::point_at). The laser's and the azimuth's sines and cosines are
+// evaluated once, so an encoder inverting the beam evaluates it at many distances cheaply.
+class Beam {
+ public:
+  Point3 at(double raw_distance) const;
+
+ private:
+  friend class VelodyneDecoder;
+  double resolution_m_ = 0, dist_correction_m_ = 0;
+  double cos_a_ = 1, sin_a_ = 0, cos_v_ = 1, sin_v_ = 0, vert_offset_m_ = 0, horiz_offset_m_ = 0;
+  bool two_point_ = false;
+  double dist_correction_x_m_ = 0, dist_correction_y_m_ = 0;
+};
 
 class VelodyneDecoder {
  public:
@@ -76,12 +93,16 @@ class VelodyneDecoder {
   void firing_azimuths(const DataPacket& packet, FiringAzimuths& out) const;
   // Time of block/return's firing after the packet timestamp, microseconds.
   double firing_offset_us(const DataPacket& packet, int block, int return_index) const;
+  // The same for every return of the packet at once.
+  void firing_offsets_us(const DataPacket& packet, FiringOffsets& out) const;
   // Laser a block's return belongs to (HDL-64E lower blocks carry lasers 32..63).
   static int laser_of(const RawBlock& block, int return_index, Model model);
 
   // The point laser `laser` returns at azimuth `azimuth_cdeg` for a raw distance (counts, real
   // valued so encoders can invert it), in double precision.
   Point3 point_at(int laser, std::uint16_t azimuth_cdeg, double raw_distance) const;
+  // The beam `point_at` evaluates: beam(l, a).at(d) == point_at(l, a, d), bit for bit.
+  Beam beam(int laser, std::uint16_t azimuth_cdeg) const;
   double intensity_at(int laser, double raw_distance, std::uint8_t raw_intensity) const;
 
  private:
@@ -104,6 +125,8 @@ class VelodyneDecoder {
     std::array<std::uint32_t, kSlots> point_tail;
   };
   struct LaneFirings;  // per lane of a run: firing azimuth and time
+  // Firing time of lane `lane` of column `c` after the packet timestamp, microseconds.
+  double lane_offset_us(const Column& c, int lane) const;
   // Azimuth and time of column `c`'s firings, into lanes [offset, offset + c.return_count).
   void fill_firings(const Column& c, float time_base_s, LaneFirings& lanes, int offset) const;
   // Decodes kLanes returns of a block (lane i = slot first_slot + i), writes the kept points
@@ -127,6 +150,7 @@ class VelodyneDecoder {
   DecoderOptions options_;
   int laser_count_ = 0;
   LaserTables lasers_{};
+  std::vector<Beam> beams_;           // per laser, the azimuth's terms left at 0 degrees
   bool lanes_fire_together_ = false;  // HDL-64E: a column's lasers share azimuth and time
   // Per lane (return index within a column): its firing's fraction of the block period (the
   // azimuth interpolation factor) and its firing time after the column's first, microseconds.

@@ -60,6 +60,7 @@ class LidarRenderer {
   LidarRig rig_;
   sim_lidar::VelodyneSimulator spin_;  // packet framing and the decoder geometry
   bool two_point_ = false;
+  double max_range_m_ = 0;
   mutable std::uint64_t rays_cast_ = 0;
 };
 
