@@ -104,25 +104,51 @@ class BruteForceCaster final : public RayCaster {
   const Scene& scene_;
 };
 
-// A uniform grid over the ground plane: each cell lists the solids whose footprint overlaps it;
-// a ray walks the cells it crosses (Amanatides-Woo) and stops at the first cell whose far edge
-// is beyond its nearest hit. The Scene must outlive the caster and not change.
+// Uniform grids over the ground plane: one lists, per cell, the solids whose footprint overlaps
+// it, the other the markings. A ray meets the ground analytically (the marking under the hit is
+// looked up in its cell, only when no solid is nearer); it walks the solid cells it crosses
+// (Amanatides-Woo) below the tallest solid's top and stops at the first cell whose far edge is
+// beyond its nearest hit. The Scene must outlive the caster and not change.
 class GridCaster final : public RayCaster {
  public:
-  explicit GridCaster(const Scene& scene, double cell_m = 2.0);
+  explicit GridCaster(const Scene& scene, double cell_m = 2.0, double marking_cell_m = 2.0);
   std::optional<Hit> cast(Vec3 origin, Vec3 direction, double max_range_m) const override;
 
+  // An axis-aligned footprint on the ground plane.
+  struct Rect {
+    double x0, y0, x1, y1;
+  };
+  // Index lists per cell, flat: cell c holds items[start[c]] .. items[start[c + 1] - 1], in
+  // increasing order.
+  struct CellIndex {
+    double x0 = 0, y0 = 0, cell_m = 1;
+    int nx = 0, ny = 0;
+    std::vector<std::uint32_t> start, items;
+    void build(const std::vector<Rect>& rects, double cell_m);
+    bool empty() const { return items.empty(); }
+  };
+
  private:
+  Material ground_material(Vec2 p) const;
+  // Calls test(solid) for the solids of each cell the ray crosses within [0, max_t], nearest
+  // cell first, until a cell ends beyond limit() (the nearest hit so far).
+  template <typename Test, typename Limit>
+  void walk_solids(Vec3 o, Vec3 d, double max_t, Test&& test, Limit&& limit) const;
+
   const Scene& scene_;
-  double cell_m_;
-  double x0_ = 0, y0_ = 0;
-  int nx_ = 0, ny_ = 0;
-  // Per cell, solid indices: boxes as i, cylinders as boxes.size() + i, boards after those.
-  std::vector<std::vector<std::uint32_t>> cells_;
+  CellIndex solids_;    // boxes as i, cylinders as boxes.size() + i, boards after those
+  CellIndex markings_;  // scene.markings indices
+  double top_z_ = 0;    // the highest point of any solid
 };
 
 // The ground (with its markings) and each solid kind, shared by both casters.
 namespace intersect {
+// The ground plane z = 0 alone: the distance along the ray, if within max_t.
+std::optional<double> ground_distance(Vec3 o, Vec3 d, double max_t);
+Vec2 ground_point(Vec3 o, Vec3 d, double t);
+// The material of the ground at p: the first marking containing it, else the scene's ground.
+Material ground_material(const Scene& scene, Vec2 p);
+bool inside(const Marking& marking, Vec2 p);
 std::optional<Hit> ground(const Scene& scene, Vec3 o, Vec3 d, double max_t);
 std::optional<Hit> box(const Box& box, Vec3 o, Vec3 d, double max_t);
 std::optional<Hit> cylinder(const Cylinder& c, Vec3 o, Vec3 d, double max_t);
