@@ -440,6 +440,21 @@ Beam VelodyneDecoder::beam(int laser, std::uint16_t azimuth_cdeg) const {
   return b;
 }
 
+bool Beam::straight_between(double raw_a, double raw_b) const {
+  if (!two_point_) return true;
+  // The terms inside at()'s two fabs, each linear in the distance: without a sign change
+  // between the ends there is none in between.
+  auto same_sign = [&](auto term) {
+    const double a = term(raw_a * resolution_m_ + dist_correction_m_);
+    const double b = term(raw_b * resolution_m_ + dist_correction_m_);
+    return (a > 0 && b > 0) || (a < 0 && b < 0);
+  };
+  const double cos_a = cos_a_, sin_a = sin_a_, cos_v = cos_v_, sin_v = sin_v_;
+  const double vo = vert_offset_m_, ho = horiz_offset_m_;
+  return same_sign([&](double d) { return (d * cos_v - vo * sin_v) * sin_a - ho * cos_a; }) &&
+         same_sign([&](double d) { return (d * cos_v - vo * sin_v) * cos_a + ho * sin_a; });
+}
+
 Point3 Beam::at(double raw_distance) const {
   const double distance = raw_distance * resolution_m_ + dist_correction_m_;
   const double cos_a = cos_a_, sin_a = sin_a_, cos_v = cos_v_, sin_v = sin_v_;

@@ -50,10 +50,15 @@ LidarRenderer::LidarRenderer(LidarRig rig, std::int64_t start_utc_ns)
 std::uint16_t LidarRenderer::raw_range(int laser, std::uint16_t azimuth,
                                        const Pose& world_from_lidar, const RayCaster& world,
                                        std::uint64_t noise_key, std::uint8_t& intensity) const {
+  // A dropped return is no return whatever the beam meets.
+  if (unit_uniform(splitmix(noise_key ^ 0xD1B54A32D192ED03ull)) < rig_.noise.dropout_probability)
+    return 0;
   const lidar::Beam beam = spin_.geometry().beam(laser, azimuth);
   // The decoder maps a raw distance to a point linearly, except for the HDL-64E's two-point
-  // correction (linear in |x|, |y|): cast along the chord of a long span, then, with two-point
-  // corrections, again along the local chord around the first hit.
+  // correction (linear in |x|, |y|): cast along the chord of a long span, then, where the
+  // correction bends the beam between that chord and the local one around the first hit, again
+  // along the local chord. Where it does not, both chords lie on one line and the second cast
+  // would find the same hit (to the last bits of rounding), so it is skipped.
   const double max_range = max_range_m_;
   double r = 30000.0, half_span = 29000.0;
   std::optional<Hit> hit;
@@ -75,9 +80,10 @@ std::uint16_t LidarRenderer::raw_range(int laser, std::uint16_t azimuth,
     if (!hit) return 0;
     r = hit->distance_m * counts_per_m;
     half_span = 200.0;
+    if (beam.straight_between(std::min(ra, std::max(r - half_span, 0.0)),
+                              std::max(rb, r + half_span)))
+      break;
   }
-  if (unit_uniform(splitmix(noise_key ^ 0xD1B54A32D192ED03ull)) < rig_.noise.dropout_probability)
-    return 0;
   const double noisy_m = hit->distance_m + rig_.noise.range_sigma_m * standard_normal(noise_key);
   const double raw = std::round(noisy_m * counts_per_m);
   if (raw < 1.0 || raw > 65535.0) return 0;

@@ -39,6 +39,10 @@ using FiringOffsets = std::array<std::array<double, kReturnsPerBlock>, kBlocksPe
 class Beam {
  public:
   Point3 at(double raw_distance) const;
+  // Whether the points for raw distances in [raw_a, raw_b] lie on one straight line. They do
+  // unless a two-point correction's |x| or |y| term changes sign in between (a kink, near the
+  // sensor's x or y axis).
+  bool straight_between(double raw_a, double raw_b) const;
 
  private:
   friend class VelodyneDecoder;
