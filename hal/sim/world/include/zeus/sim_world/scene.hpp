@@ -111,7 +111,7 @@ class BruteForceCaster final : public RayCaster {
 // beyond its nearest hit. The Scene must outlive the caster and not change.
 class GridCaster final : public RayCaster {
  public:
-  explicit GridCaster(const Scene& scene, double cell_m = 2.0, double marking_cell_m = 2.0);
+  explicit GridCaster(const Scene& scene, double cell_m = 4.0, double marking_cell_m = 2.0);
   std::optional<Hit> cast(Vec3 origin, Vec3 direction, double max_range_m) const override;
 
   // An axis-aligned footprint on the ground plane.
