@@ -59,6 +59,12 @@ void BM_Hdl64Sweep(benchmark::State& state) {
       static_cast<double>(renderer.rays_cast() - rays_before), benchmark::Counter::kIsRate);
   state.counters["sweeps_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  // Every return is one firing to render, whether it casts one ray, two (where the two-point
+  // correction bends the beam) or none (a dropout).
+  state.counters["returns_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * packets *
+                             lidar::kBlocksPerPacket * lidar::kReturnsPerBlock,
+                         benchmark::Counter::kIsRate);
 }
 BENCHMARK_TEMPLATE(BM_Hdl64Sweep, GridCaster)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Hdl64Sweep, BruteForceCaster)->Unit(benchmark::kMillisecond)->UseRealTime();
