@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -160,6 +161,65 @@ TEST(LidarDecoder, FastPathMatchesDoublePrecisionGeometryWithEveryCorrection) {
   // Upper and lower blocks of a column fire together; columns 48 us apart.
   EXPECT_EQ(points[0].time_s, points[32].time_s);
   EXPECT_NEAR(points[64].time_s - points[0].time_s, 1e6 / (3472.0 * 6.0) * 1e-6, 1e-8);
+}
+
+double off_chord_m(const Beam& beam, double raw_a, double raw_b, double raw) {
+  const Point3 a = beam.at(raw_a), b = beam.at(raw_b), p = beam.at(raw);
+  const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;
+  const double s =
+      ((p.x - a.x) * dx + (p.y - a.y) * dy + (p.z - a.z) * dz) / (dx * dx + dy * dy + dz * dz);
+  return std::hypot(p.x - a.x - s * dx, p.y - a.y - s * dy, p.z - a.z - s * dz);
+}
+
+// A beam is point_at's, and straight_between says where the two-point correction leaves it one
+// line: there every point lies on the chord; where it does not, the beam bends off it.
+TEST(LidarDecoder, BeamIsPointAtAndStraightWhereNoTwoPointTermChangesSign) {
+  VelodyneDecoder decoder(Model::kHdl64eS2, synthetic_hdl64());
+  int straight = 0, bent = 0;
+  for (int laser = 0; laser < 64; laser += 3)
+    for (int azimuth = 0; azimuth < 36000; azimuth += 7) {
+      const auto az = static_cast<std::uint16_t>(azimuth);
+      const Beam beam = decoder.beam(laser, az);
+      for (const double raw : {600.0, 12345.0, 60000.0}) {
+        const Point3 p = beam.at(raw), q = decoder.point_at(laser, az, raw);
+        ASSERT_EQ(p.x, q.x);
+        ASSERT_EQ(p.y, q.y);
+        ASSERT_EQ(p.z, q.z);
+      }
+      double worst = 0;
+      for (double raw = 1100; raw < 59000; raw += 997)
+        worst = std::max(worst, off_chord_m(beam, 1000, 59000, raw));
+      if (beam.straight_between(1000, 59000)) {
+        ++straight;
+        ASSERT_LT(worst, 1e-9) << "laser " << laser << " azimuth " << azimuth;
+      } else if (worst > 1e-7) {  // far above rounding; kinks bend by up to ~25 um
+        ++bent;
+      }
+    }
+  EXPECT_GT(straight, 20 * 4000);
+  EXPECT_GT(bent, 20);
+  const Beam vlp = VelodyneDecoder(Model::kVlp16, builtin_calibration(Model::kVlp16)).beam(3, 0);
+  EXPECT_TRUE(vlp.straight_between(0, 65535));
+}
+
+TEST(LidarDecoder, FiringOffsetsOfAPacketAreEachReturnsOffset) {
+  for (const Model model : {Model::kVlp16, Model::kHdl64eS2}) {
+    const bool hdl64 = model == Model::kHdl64eS2;
+    VelodyneDecoder decoder(model, hdl64 ? synthetic_hdl64() : builtin_calibration(model));
+    DataPacket p = vlp16_packet(100, 20, ReturnMode::kStrongest);
+    if (hdl64)
+      for (int b = 0; b < kBlocksPerPacket; ++b) {
+        p.blocks[b].flag = b % 2 ? kLowerBlockFlag : kUpperBlockFlag;
+        p.blocks[b].azimuth = static_cast<std::uint16_t>(100 + (b / 2) * 20);
+      }
+    FiringOffsets offsets;
+    decoder.firing_offsets_us(p, offsets);
+    for (int b = 0; b < kBlocksPerPacket; ++b)
+      for (int r = 0; r < kReturnsPerBlock; ++r)
+        ASSERT_EQ(offsets[b][r], decoder.firing_offset_us(p, b, r))
+            << to_string(model) << " block " << b << " return " << r;
+    EXPECT_GT(offsets[kBlocksPerPacket - 1][kReturnsPerBlock - 1], 0.0);
+  }
 }
 
 TEST(LidarDecoder, TooSmallCalibrationIsRefused) {
