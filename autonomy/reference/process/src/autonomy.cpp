@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -33,7 +36,14 @@ constexpr double kCorridorHalfM = 1.6;       // half the car's width and a margi
 constexpr double kThingCorridorHalfM = 1.3;  // for things (poles stand at the road edge)
 constexpr double kCautionLateralM = 8;       // a person or animal this near the path: slow down
 constexpr double kCautionSpeedMps = 3.0;
-constexpr double kStopDecelMps2 = 2.5;  // a stop the process commands itself
+constexpr double kStopDecelMps2 = 2.5;  // braking when the controller has no solution
+// A stop the process commands itself is a stop point placed where the car can come to rest
+// at the planner's comfort deceleration after a jerk-limited ramp to it, fixed when the stop
+// begins; the planner and the controller then stop there as at a stop line.
+constexpr double kOwnStopDecelMps2 = 1.2;
+constexpr double kOwnStopRampS = 0.6;  // the comfort deceleration reached at kJerkMps3
+constexpr double kOwnStopMarginM = 1.0;
+constexpr std::int64_t kOwnStopId = -999'999;
 constexpr double kJerkMps3 = 2.0;
 constexpr double kHoldAccelMps2 = -1.5;  // standing: the brake held
 constexpr double kStopJerkMps3 = 2.0;    // how the braking fades out as the car comes to rest
@@ -53,6 +63,7 @@ struct Inbox {
   std::vector<Eigen::Vector3f> cloud;
   bool cloud_new = false;
   double cloud_t = -1;
+  std::int64_t cloud_stamp_ns = 0, cloud_mono_ns = 0;  // for --latency-log
   std::vector<std::uint8_t> jpeg;
   bool jpeg_new = false;
   double jpeg_t = -1;
@@ -67,6 +78,12 @@ ObjectClass classify(const Cluster& c) {
   if (extent.z() > 0.7f && extent.z() < 2.1f && footprint < 1.0f) return ObjectClass::kPedestrian;
   if (extent.z() > 0.5f && extent.z() < 1.6f && footprint < 2.0f) return ObjectClass::kAnimal;
   return ObjectClass::kUnknown;
+}
+
+std::int64_t clock_ns(clockid_t clock) {
+  timespec ts{};
+  ::clock_gettime(clock, &ts);
+  return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 double seconds(Clock::time_point since) {
@@ -106,6 +123,15 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     return say("zeus-autonomy: zeusd has not heard the car within 10 s"), 1;
 
   Inbox in;
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> latency_log(
+      o.latency_log.empty() ? nullptr : std::fopen(o.latency_log.c_str(), "w"), &std::fclose);
+  if (!o.latency_log.empty() && !latency_log)
+    throw hal::ConfigError(
+        fmt::format("--latency-log {}: cannot write: {}", o.latency_log, std::strerror(errno)));
+  if (latency_log)
+    std::fprintf(latency_log.get(),
+                 "# cloud_stamp_ns cloud_received_mono_ns command_sent_mono_ns "
+                 "command_sent_realtime_ns sequence\n");
   auto gnss = car.gnss_fix(o.gnss, [&](const interface::NavSatFix& f) {
     if (f.status.status < 0) return;
     const auto enu = frame.to_enu(f.latitude, f.longitude, f.altitude);
@@ -138,6 +164,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     in.cloud = std::move(points);
     in.cloud_new = true;
     in.cloud_t = seconds(t0);
+    in.cloud_stamp_ns = std::int64_t(c.header.stamp.sec) * 1'000'000'000 + c.header.stamp.nanosec;
+    in.cloud_mono_ns = clock_ns(CLOCK_MONOTONIC);
   });
   std::unique_ptr<client::Stream<interface::CompressedImage>> camera;
   if (o.camera != "none")
@@ -158,17 +186,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   Localiser localiser(
       {.antenna_forward_m = m.rig.gnss_antenna.x, .antenna_left_m = m.rig.gnss_antenna.y},
       {first.x, first.y, first.heading});
-  client::Command command{.brake_fraction = 0.5, .gear = client::Gear::kDrive};
-  auto reply = car.arm();
-  for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
-  if (reply) reply = car.engage();
-  if (!reply) {
-    say("zeus-autonomy: zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") +
-        ": " + reply.reason);
-    return 1;
-  }
-  say("engaged");
-
+  // Everything the loop needs is made before the car is engaged: from then on a command must
+  // follow the last one within zeusd's 100 ms.
   // The cloud is moved into the vehicle frame (ground at z = 0): keep what a car can hit.
   PerceptionConfig perception_config;
   perception_config.crop = {
@@ -193,6 +212,19 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     return sim_world::speed_limit_at(m.scenario, m.map, {p.x(), p.y()});
   };
 
+  client::Command command{.brake_fraction = 0.5, .gear = client::Gear::kDrive};
+  auto reply = car.arm();
+  for (int i = 0; reply && i < 5; ++i) car.send(command), std::this_thread::sleep_for(20ms);
+  if (reply) reply = car.engage();
+  if (!reply) {
+    say("zeus-autonomy: zeusd refused to " + std::string(reply.timed_out ? "answer" : "engage") +
+        ": " + reply.reason);
+    return 1;
+  }
+  car.send(command);  // the hold, at once: the engage reply took part of the 100 ms
+  double last_send = seconds(t0);
+  say("engaged");
+
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate_hz));
   auto next = Clock::now();
@@ -207,6 +239,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   std::map<std::int64_t, std::pair<double, double>> blocked_until;  // metre -> (until, s)
   std::string halted;  // why the process is stopping the car itself ("" = driving)
   std::string halted_cause;
+  double own_stop_s = -1;  // where that stop ends, on the path (< 0: none)
   std::optional<double> done_since;
   while (!stop) {
     next += period;
@@ -226,12 +259,16 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       car.disengage();
       return 1;
     }
+    // A cycle that starts late (the last one ran long) repeats the last command before its
+    // work, so the stream zeusd watches never pauses for longer than one cycle's work.
+    if (t - last_send > 1.5 / o.rate_hz) car.send(command), last_send = t;
 
     // Inputs since the last cycle.
     const auto state = car.vehicle_state().value_or(client::VehicleState{});
     std::vector<Eigen::Vector3f> cloud;
     std::vector<std::uint8_t> jpeg;
     double cloud_t, fix_t, state_t, utc_s;
+    std::int64_t cloud_stamp_ns, cloud_mono_ns;
     {
       std::lock_guard lock(in.mutex);
       localiser.odometry(t, state.speed_mps, state.steer_rad);
@@ -240,6 +277,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       if (in.cloud_new) cloud.swap(in.cloud), in.cloud_new = false;
       if (in.jpeg_new && t - last_camera_read >= 0.1) jpeg.swap(in.jpeg), in.jpeg_new = false;
       cloud_t = in.cloud_t, fix_t = in.fix_t, state_t = in.state_t;
+      cloud_stamp_ns = in.cloud_stamp_ns, cloud_mono_ns = in.cloud_mono_ns;
       utc_s = in.fix_utc_s + (fix_t >= 0 ? t - fix_t : 0);  // GNSS time now
     }
     const Pose2 pose = localiser.pose(t);
@@ -385,6 +423,15 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         plan_in.stops.push_back(
             {-std::int64_t(track.id), StopKind::kStopLine, s_in - kCarFrontM - 2.0});
     }
+    if (halted.empty()) {
+      own_stop_s = -1;
+    } else {
+      if (own_stop_s < 0) {
+        const double v = std::max(0.0, state.speed_mps);
+        own_stop_s = along + v * v / (2 * kOwnStopDecelMps2) + v * kOwnStopRampS + kOwnStopMarginM;
+      }
+      plan_in.stops.push_back({kOwnStopId, StopKind::kStopLine, own_stop_s});
+    }
     const VelocityPlan plan = planner.plan(plan_in);
 
     // The command: the NMPC on the plan, or the process's own stop.
@@ -419,8 +466,9 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const auto ahead = plan.profile.at_time(0.5);
       if (state.speed_mps < 0.02 && ahead.v < 0.05) accel = kHoldAccelMps2;
     }
-    // Its own stop: the controller still steers along the path, the brake comes on.
-    if (!halted.empty()) accel = state.speed_mps > 0.1 ? -kStopDecelMps2 : kHoldAccelMps2;
+    // Its own stop is in the plan (the controller steers along the path and brakes to the
+    // stop point); once standing the brake is held.
+    if (!halted.empty() && state.speed_mps < 0.02) accel = kHoldAccelMps2;
     // Coming to rest, the braking fades out (at most sqrt(2 j v)), so the car does not stop
     // with a jolt when the speed reaches zero under a still-firm brake.
     if (state.speed_mps >= 0.02 && accel < 0)
@@ -433,7 +481,20 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     applied = {accel, steer};
     command = {
         .steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0, .gear = client::Gear::kDrive};
-    car.send(command);
+    if (latency_log && !cloud.empty()) {
+      // The first command computed from this revolution: its stamp, when it arrived, and when
+      // the command leaves (both clocks: zeusd's bus recording is on CLOCK_REALTIME).
+      const std::uint64_t sequence = car.next_sequence();
+      const std::int64_t mono = clock_ns(CLOCK_MONOTONIC), real = clock_ns(CLOCK_REALTIME);
+      car.send(command);
+      last_send = seconds(t0);
+      std::fprintf(latency_log.get(), "%lld %lld %lld %lld %llu\n", (long long)cloud_stamp_ns,
+                   (long long)cloud_mono_ns, (long long)mono, (long long)real,
+                   (unsigned long long)sequence);
+    } else {
+      car.send(command);
+      last_send = seconds(t0);
+    }
 
     if (t - last_print >= 1.0) {
       last_print = t;
