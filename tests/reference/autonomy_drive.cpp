@@ -123,6 +123,11 @@ DriveResult drive(const DriveOptions& o) {
     std::vector<std::string> argv = {binary("zeus-autonomy").string(), "--scenario",
                                      o.scenario.string(), "--supervisor-socket", stop_socket};
     if (!o.camera) argv.insert(argv.end(), {"--camera", "none"});
+    // Looking into a drive: ZEUS_DRIVE_SNAPSHOTS=<seconds> has the autonomy write its
+    // bird's-eye snapshots that often into the drive's directory.
+    if (const char* every = std::getenv("ZEUS_DRIVE_SNAPSHOTS"))
+      argv.insert(argv.end(),
+                  {"--snapshot", (r.dir / "snapshots").string(), "--snapshot-every", every});
     argv.insert(argv.begin(), prefix.begin(), prefix.end());
     autonomy = std::make_unique<ChildProcess>(argv, r.dir / "autonomy.log",
                                               std::vector<std::string>{domain_env});

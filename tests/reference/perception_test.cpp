@@ -8,6 +8,8 @@
 #include "rendered_cloud.hpp"
 #include "zeus/reference/perception/lidar_perception.hpp"
 #include "zeus/reference/perception/pcl_pipeline.hpp"
+#include "zeus/sim_world/rig.hpp"
+#include "zeus/sim_world/scenario.hpp"
 
 namespace zeus::reference::testing {
 namespace {
@@ -105,6 +107,68 @@ TEST(LidarPerception, PedestrianDetectionEstimatesTheCentreNotTheFront) {
     EXPECT_LT(centre, front);
     EXPECT_LT(centre, 0.08);
   }
+}
+
+// The challenge scenarios' people and deer through the default rig's VLP-16 (2 degrees between
+// beams: 1 m apart at 30 m), from the car in its lane at the scenario's start heading, as
+// zeus-autonomy configures perception: each is one cluster of its class from 30 m on, early
+// enough to slow down for it. With plain Euclidean clusters a person there is two one-row
+// clusters with no height at all.
+void expect_seen_from_afar(const char* scenario_name, double z_scale, int* misses) {
+  const auto file = std::filesystem::path(ZEUS_SOURCE_DIR) / "hal/sim/world/data/scenarios" /
+                    (std::string(scenario_name) + ".yaml");
+  const sim_world::Scenario scenario = sim_world::load_scenario(file);
+  const sim_world::World world =
+      sim_world::build_world(scenario, sim_world::scenario_map(scenario));
+  const sim_world::SensorRig rig = sim_world::load_rig(*scenario.rig_path);
+  const sim_world::Scene scene = world.scene(0);
+  PerceptionConfig config;
+  config.crop = {.x_min = -10, .x_max = 40, .y_min = -15, .y_max = 15, .z_min = -1, .z_max = 2.5};
+  config.cluster_z_scale = z_scale;
+  ClassifierConfig classes;
+  const auto mount = rig.lidar.vehicle_from_lidar.t;
+  classes.sensor = Eigen::Vector3d(mount.x, mount.y, mount.z);
+  const double yaw = scenario.start.yaw_rad;
+  const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw)), left(-heading.y(), heading.x());
+  const Eigen::Vector2d start(scenario.start.x, scenario.start.y);
+  for (std::size_t i = 0; i < world.actors().size(); ++i) {
+    const auto at = world.actor_state(i, 0).position;
+    const Eigen::Vector2d actor(at.x, at.y);
+    const bool deer = world.actors()[i].shape == sim_world::ActorShape::kBox;
+    for (double range = 30; range >= 8; range -= 2) {
+      // The car where its LIDAR is `range` ahead of the actor (along the lane).
+      const double ahead = (actor - start).dot(heading) - mount.x - range;
+      const Eigen::Vector2d car = start + heading * ahead;
+      LidarPerception perception(config);
+      const PerceptionResult r = perception.process(
+          render_from_car(scene, rig.lidar, sim_world::Pose::planar(car.x(), car.y(), yaw)), 0);
+      const Eigen::Vector2d in_car((actor - car).dot(heading), (actor - car).dot(left));
+      int near = 0;
+      ObjectClass seen_as = ObjectClass::kUnknown;
+      for (const Cluster& c : r.clusters)
+        if ((c.centroid.head<2>().cast<double>() - in_car).norm() < 1.2)
+          ++near, seen_as = classify_cluster(c, r.ground, classes);
+      const ObjectClass expected = deer ? ObjectClass::kAnimal : ObjectClass::kPedestrian;
+      if (near != 1 || seen_as != expected) ++*misses;
+      if (z_scale < 1) {
+        EXPECT_EQ(near, 1) << scenario_name << ": " << world.actors()[i].name << " at " << range
+                           << " m";
+        EXPECT_EQ(seen_as, expected)
+            << scenario_name << ": " << world.actors()[i].name << " at " << range << " m";
+      }
+    }
+  }
+}
+
+TEST(LidarPerception, AVlp16SeesThePeopleAndTheDeerBesideTheLaneFrom30m) {
+  int misses = 0;
+  expect_seen_from_afar("pedestrian_crosswalk", 0.25, &misses);
+  expect_seen_from_afar("deer", 0.25, &misses);
+  EXPECT_EQ(misses, 0);
+  // Plain Euclidean clusters split them into rows beyond about 14 m.
+  int euclidean_misses = 0;
+  expect_seen_from_afar("pedestrian_crosswalk", 1.0, &euclidean_misses);
+  EXPECT_GT(euclidean_misses, 10);
 }
 
 }  // namespace

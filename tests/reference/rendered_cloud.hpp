@@ -42,6 +42,39 @@ inline std::vector<Eigen::Vector3f> render_revolution(const sim_world::Scene& sc
   return out;
 }
 
+// One revolution of `scene` from a car standing still at `car` (the rear axle's world pose),
+// the LIDAR where the rig mounts it, moved into the vehicle frame as zeus-autonomy does.
+inline std::vector<Eigen::Vector3f> render_from_car(const sim_world::Scene& scene,
+                                                    const sim_world::LidarRig& rig,
+                                                    const sim_world::Pose& car) {
+  const sim_world::LidarRenderer renderer(rig, 0);
+  const sim_world::GridCaster caster(scene);
+  const sim_world::PoseAtTime still = [&](std::int64_t) { return car; };
+  std::optional<lidar::PointCloud> first;
+  lidar::ScannerConfig config;
+  config.model = rig.model;
+  config.calibration = rig.calibration;
+  lidar::LidarScanner scanner(config, [&](lidar::PointCloud&& cloud) {
+    if (!first) first = std::move(cloud);
+  });
+  const double period_ns = 1e9 / renderer.packets_per_second();
+  const int packets = static_cast<int>(2.2 * renderer.packets_per_second() * 60 / rig.rpm);
+  std::array<std::uint8_t, lidar::kDataPacketBytes> packet{};
+  for (int i = 0; i < packets && !first; ++i) {
+    const auto t = static_cast<std::int64_t>(i * period_ns);
+    renderer.data_packet(t, caster, still, packet);
+    scanner.on_data_packet(packet, t);
+  }
+  std::vector<Eigen::Vector3f> out;
+  if (!first) return out;
+  out.reserve(first->points.size());
+  for (const lidar::LidarPoint& p : first->points) {
+    const auto v = rig.vehicle_from_lidar.apply({p.x, p.y, p.z});
+    out.emplace_back(float(v.x), float(v.y), float(v.z));
+  }
+  return out;
+}
+
 // A street: a parked car, two pedestrians and a pole on flat ground.
 inline sim_world::Scene street_scene() {
   using namespace sim_world;

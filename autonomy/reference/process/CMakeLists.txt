@@ -6,7 +6,7 @@ zeus_library(NAME zeus_reference_mission
   PUBLIC_LIBS zeus_reference_planning zeus_sim_world zeus::opencv
   PRIVATE_LIBS fmt::fmt)
 zeus_executable(NAME zeus-autonomy
-  SOURCES src/main.cpp src/autonomy.cpp
+  SOURCES src/main.cpp src/autonomy.cpp src/snapshot.cpp
   LIBS zeus_reference_mission zeus_client zeus_reference_control zeus_reference_perception
        zeus_reference_tracking zeus_reference_localisation zeus_hal_gnss zeus_hal_config
        zeus::opencv CLI11::CLI11 fmt::fmt)

@@ -105,17 +105,19 @@ PerceptionResult LidarPerception::process(const std::vector<Eigen::Vector3f>& cl
     if (dist > config_.ground_threshold) out.obstacle_indices.push_back(i);
   }
   out.clusters = euclidean_clusters(cloud, out.obstacle_indices, config_.cluster_tolerance,
-                                    config_.min_cluster_points, config_.max_cluster_points);
+                                    config_.min_cluster_points, config_.max_cluster_points,
+                                    config_.cluster_z_scale);
   return out;
 }
 
 std::vector<Cluster> euclidean_clusters(const std::vector<Eigen::Vector3f>& cloud,
                                         const std::vector<std::uint32_t>& indices, double tolerance,
-                                        int min_points, int max_points) {
+                                        int min_points, int max_points, double z_scale) {
   std::vector<Cluster> clusters;
   if (indices.empty()) return clusters;
   const float voxel = static_cast<float>(tolerance / std::sqrt(3.0)) * 0.999f;
   const float tol2 = static_cast<float>(tolerance * tolerance);
+  const Eigen::Vector3f scale(1.0f, 1.0f, static_cast<float>(z_scale));
 
   // Voxel of every point; voxels are numbered in order of first appearance.
   struct Key {
@@ -134,7 +136,7 @@ std::vector<Cluster> euclidean_clusters(const std::vector<Eigen::Vector3f>& clou
   std::vector<Key> keys;
   std::vector<std::uint32_t> point_voxel(indices.size());
   for (std::size_t i = 0; i < indices.size(); ++i) {
-    const Eigen::Vector3f& p = cloud[indices[i]];
+    const Eigen::Vector3f p = cloud[indices[i]].cwiseProduct(scale);
     const Key k{static_cast<std::int32_t>(std::floor(p.x() / voxel)),
                 static_cast<std::int32_t>(std::floor(p.y() / voxel)),
                 static_cast<std::int32_t>(std::floor(p.z() / voxel))};
@@ -174,7 +176,8 @@ std::vector<Cluster> euclidean_clusters(const std::vector<Eigen::Vector3f>& clou
           bool close = false;
           for (std::uint32_t i = start[a]; i < start[a + 1] && !close; ++i)
             for (std::uint32_t j = start[b]; j < start[b + 1]; ++j)
-              if ((cloud[members[i]] - cloud[members[j]]).squaredNorm() <= tol2) {
+              if ((cloud[members[i]] - cloud[members[j]]).cwiseProduct(scale).squaredNorm() <=
+                  tol2) {
                 close = true;
                 break;
               }
@@ -210,6 +213,28 @@ std::vector<Cluster> euclidean_clusters(const std::vector<Eigen::Vector3f>& clou
                                                 : a.indices.front() < b.indices.front();
   });
   return clusters;
+}
+
+HeightBounds height_bounds(const Cluster& c, const GroundPlane& ground,
+                           const ClassifierConfig& config) {
+  const Eigen::Vector3d centroid = c.centroid.cast<double>();
+  const double range = (centroid.head<2>() - config.sensor.head<2>()).norm();
+  const double low = c.max.z() - ground.height(centroid.x(), centroid.y());
+  return {low, low + range * std::tan(config.beam_spacing_rad)};
+}
+
+ObjectClass classify_cluster(const Cluster& c, const GroundPlane& ground,
+                             const ClassifierConfig& config) {
+  const Eigen::Vector3f extent = c.max - c.min;
+  const double footprint = std::max(extent.x(), extent.y());
+  const HeightBounds h = height_bounds(c, ground, config);
+  if (footprint < config.person_max_footprint && h.low >= config.person_min_top &&
+      h.low < config.person_max_top)
+    return ObjectClass::kPedestrian;
+  if (footprint < config.animal_max_footprint && h.low >= config.animal_min_top &&
+      h.low < config.animal_max_top)
+    return ObjectClass::kAnimal;
+  return ObjectClass::kUnknown;
 }
 
 Detection cluster_detection(const Cluster& c, ObjectClass object_class) {

@@ -12,6 +12,7 @@
 #include <thread>
 #include <zeus/client/client.hpp>
 
+#include "snapshot.hpp"
 #include "zeus/gnss/local_frame.hpp"
 #include "zeus/reference/control/nmpc.hpp"
 #include "zeus/reference/control/timed_reference.hpp"
@@ -203,6 +204,12 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     Eigen::Vector3d size;
   };
   std::vector<SeenCluster> seen;  // the last revolution's clusters on the path
+  // The last revolution and what perception made of it, for the snapshot.
+  std::vector<Eigen::Vector3f> last_cloud;
+  PerceptionResult last_perception;
+  std::vector<ObjectClass> last_classes;
+  double last_snapshot = -1e9;
+  if (!o.snapshot_dir.empty()) std::filesystem::create_directories(o.snapshot_dir);
   double seen_t = 0;
   std::map<std::int64_t, std::pair<double, double>> blocked_until;  // metre -> (until, s)
   std::string halted;  // why the process is stopping the car itself ("" = driving)
@@ -274,8 +281,10 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const auto result = perception.process(cloud, cloud_t);
       std::vector<Detection> detections;
       const double c = std::cos(pose.heading), s = std::sin(pose.heading);
+      last_classes.clear();
       for (const Cluster& cluster : result.clusters) {
-        Detection d = cluster_detection(cluster, classify(cluster));
+        last_classes.push_back(classify(cluster));
+        Detection d = cluster_detection(cluster, last_classes.back());
         const Eigen::Vector3d v = d.position;
         d.position = {pose.x + c * v.x() - s * v.y(), pose.y + s * v.x() + c * v.y(), v.z()};
         detections.push_back(d);
@@ -289,6 +298,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
             {at.s, at.lateral, 0.5 * std::max(d.size.x(), d.size.y()), d.size.z(), d.size});
       }
       seen_t = cloud_t;
+      if (!o.snapshot_dir.empty()) last_cloud = std::move(cloud), last_perception = result;
     }
 
     const double front_s = along + kCarFrontM;
@@ -435,6 +445,23 @@ int run(const Options& o, const std::atomic<bool>& stop) {
         .steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0, .gear = client::Gear::kDrive};
     car.send(command);
 
+    if (!o.snapshot_dir.empty() && t - last_snapshot >= o.snapshot_every_s) {
+      last_snapshot = t;
+      SnapshotInput shot{
+          .pose = pose,
+          .cloud = &last_cloud,
+          .perception = &last_perception,
+          .cluster_classes = last_classes,
+          .tracks = {},
+          .path = &m.path,
+          .stop_target_s = plan.stop ? plan.stop_target_s : -1,
+          .caption = fmt::format("t {:.2f} s  v {:.2f} m/s  a {:+.2f}  stop {}", t, state.speed_mps,
+                                 accel, plan.stop ? to_string(plan.stop->kind) : "none")};
+      for (const Track& track : tracker.tracks())
+        shot.tracks.push_back({track, predict_positions(track, track.time, 12, 0.25)});
+      write_snapshot(
+          std::filesystem::path(o.snapshot_dir) / fmt::format("snapshot-{:07.2f}.png", t), shot);
+    }
     if (t - last_print >= 1.0) {
       last_print = t;
       say(fmt::format(

@@ -15,6 +15,8 @@ struct Options {
   double rate_hz = 50.0;
   double sensor_timeout_s = 0.5;
   double timeout_s = 0;
+  std::string snapshot_dir;  // "": no snapshots
+  double snapshot_every_s = 0.5;
   std::vector<double> gnss_bias_enu_m{0, 0, 0};
 };
 

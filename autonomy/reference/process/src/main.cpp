@@ -45,6 +45,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--timeout", o.timeout_s, "give up after this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--snapshot", o.snapshot_dir,
+                 "write a bird's-eye PNG of the cloud, tracks, path and plan into this "
+                 "directory (snapshot-<seconds>.png)");
+  app.add_option("--snapshot-every", o.snapshot_every_s, "s between snapshots")
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
   app.add_option("--gnss-bias", o.gnss_bias_enu_m,
                  "the receiver's bias against the map, E N U metres (subtracted)")
       ->expected(3);

@@ -20,6 +20,8 @@ double Tracker::gate(ObjectClass c) const {
       return config_.gate_pedestrian;
     case ObjectClass::kVehicle:
       return config_.gate_vehicle;
+    case ObjectClass::kAnimal:
+      return config_.gate_animal;
     default:
       return config_.gate_other;
   }
@@ -95,7 +97,7 @@ void Tracker::update(double time, const std::vector<Detection>& detections) {
     t.last_seen = time;
     ++t.hits;
     if (!t.confirmed && t.hits >= config_.confirm_hits) t.confirmed = true;
-    if (t.object_class == ObjectClass::kUnknown) t.object_class = det.object_class;
+    if (det.object_class != ObjectClass::kUnknown) t.object_class = det.object_class;
   }
 
   // Each unassociated detection starts a tentative track at rest.

@@ -8,7 +8,9 @@
 // Clusters: exactly the connected components of "closer than `cluster_tolerance`" (what PCL's
 // EuclideanClusterExtraction computes), found on a voxel grid of edge tolerance / sqrt(3): all
 // points of one voxel are within the tolerance of each other, so only voxel pairs are tested,
-// each pair stopping at its first close point pair.
+// each pair stopping at its first close point pair. With `cluster_z_scale` below 1 vertical
+// distances count less: a spinning LIDAR's beams are 2 degrees apart on a VLP-16, 1 m at 30 m,
+// so at range a person is rows of returns far apart above each other, one object all the same.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,6 +36,7 @@ struct PerceptionConfig {
   double plane_process_noise = 0.02;  // per sqrt(s), on a, b and c
   double plane_measurement_noise = 0.01;
   double cluster_tolerance = 0.5;  // m
+  double cluster_z_scale = 1.0;    // vertical distances times this (1: Euclidean, as PCL)
   int min_cluster_points = 5;
   int max_cluster_points = 50000;
 };
@@ -80,7 +83,27 @@ class LidarPerception {
 // dropped. Sorted largest first.
 std::vector<Cluster> euclidean_clusters(const std::vector<Eigen::Vector3f>& cloud,
                                         const std::vector<std::uint32_t>& indices, double tolerance,
-                                        int min_points, int max_points);
+                                        int min_points, int max_points, double z_scale = 1.0);
+
+// How tall a cluster can be, as the LIDAR sampled it: `low` is its top return above the ground;
+// the beam above that row passed over it, so it is shorter than `high` (low plus the beams'
+// vertical spacing at its range). Near the sensor the two are close; at 30 m on a VLP-16 they
+// are a metre apart, and a person and an animal are told apart by their width as well.
+struct HeightBounds {
+  double low = 0, high = 0;
+};
+struct ClassifierConfig {
+  Eigen::Vector3d sensor = Eigen::Vector3d::Zero();  // the LIDAR's origin in the cloud's frame
+  double beam_spacing_rad = 0.0349;                  // neighbouring beams (VLP-16: 2 degrees)
+  double person_min_top = 0.9, person_max_top = 2.1, person_max_footprint = 1.0;
+  double animal_min_top = 0.3, animal_max_top = 1.6, animal_max_footprint = 2.0;
+};
+HeightBounds height_bounds(const Cluster& cluster, const GroundPlane& ground,
+                           const ClassifierConfig& config);
+// Size heuristics by distance: a person (narrow, its top where a person's head can be and the
+// next beam above missing it), an animal (or a box of that size), or a thing.
+ObjectClass classify_cluster(const Cluster& cluster, const GroundPlane& ground,
+                             const ClassifierConfig& config);
 
 // A cluster as the tracker's measurement: the centroid of the visible surface moved away from
 // the sensor by the mean depth of a round object of the cluster's width behind its visible

@@ -4,6 +4,8 @@
 // class; an unassociated detection starts a tentative track that must be seen `confirm_hits`
 // times within its trial period; a track is dropped when it has gone unseen for `max_coast`
 // (checked lazily, at the next update); size and confidence are smoothed by alpha-beta filters.
+// A track's class is the latest classified detection's: the nearer the object, the more of it
+// the sensor resolves.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,6 +32,7 @@ struct AlphaBeta {
 struct TrackerConfig {
   double gate_pedestrian = 0.5;  // m, between prediction and detection (at 10 Hz)
   double gate_vehicle = 2.0;
+  double gate_animal = 1.5;  // a deer bolts at 6 m/s: 0.6 m a frame, faster than the filter turns
   double gate_other = 1.0;
   double accel_noise = 0.5;     // m/s^2, white acceleration driving the velocity
   double z_noise = 0.1;         // m/sqrt(s), the height's random walk
