@@ -26,7 +26,7 @@ if(TARGET bench_perception)
   target_include_directories(bench_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 zeus_gtest(NAME zeus_reference_route_tests
-  SOURCES route_planner_test.cpp localiser_test.cpp mission_test.cpp
+  SOURCES route_planner_test.cpp localiser_test.cpp mission_test.cpp object_rules_test.cpp
   LIBS zeus_reference_planning zeus_reference_localisation zeus_reference_mission zeus_sim_world
   LABELS unit TIMEOUT 120)
 # The process end to end: zeus-sim in lockstep, zeusd and zeus-autonomy (autonomy_drive.hpp).

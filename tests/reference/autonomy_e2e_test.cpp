@@ -103,10 +103,9 @@ TEST(ZeusAutonomyDrive, LaneKeepingStopSignThroughTheTunnel) {
   expect_in_envelope(r);
 }
 
-// Not passing yet: the VLP-16 sees the pedestrian waiting at the curb (4 m from the lane) only
-// about 12 m ahead, too late to slow to the 3 m/s the rule near people asks; the car brakes
-// once it crosses into the lane but reaches it at 6.7 m/s (judge: 1 collision, 1 not yielded).
-TEST(ZeusAutonomyDrive, DISABLED_StopsForTheCrossingPedestrianAndPassesTheStandingOne) {
+// The VLP-16's rows are 1 m apart at 30 m: the pedestrians beside the lane are seen (one
+// cluster each, person-sized by their top return) from there, early enough to slow down.
+TEST(ZeusAutonomyDrive, StopsForTheCrossingPedestrianAndPassesTheStandingOne) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "pedestrian_crosswalk.yaml", "autonomy-pedestrians", 70);
@@ -142,9 +141,10 @@ TEST(ZeusAutonomyDrive, PassesTheStaticObstacleInTheOncomingLane) {
   expect_in_envelope(r);
 }
 
-// Not passing yet: the deer standing at the west edge is not slowed for in time, and it bolts
-// (6 m/s) when the car is 10 m away; the car brakes at 1.8 m/s^2 but hits it at 6.1 m/s.
-TEST(ZeusAutonomyDrive, DISABLED_DoesNotHitTheDeer) {
+// The deer standing at the west edge is seen from 30 m and slowed for (2 m/s); it bolts
+// (6 m/s) when the car is 10 m away, its track predicts it into the corridor, and the car
+// brakes beyond its comfort limits, inside the envelope.
+TEST(ZeusAutonomyDrive, DoesNotHitTheDeer) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kScenarios / "deer.yaml", "autonomy-deer", 60);
   if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;

@@ -155,6 +155,41 @@ TEST(VelocityPlanner, StandingPedestrianIsPassedAfterTheTimeout) {
   EXPECT_GE(passed_at - stood_from, planner.config().pedestrian_timeout);
 }
 
+// A limit posted late (a person seen at the edge of the sensor's range) is braked into harder
+// than comfortable, never beyond max_decel, and the car is at it where it begins.
+TEST(PlanSpeed, ALateLimitIsBrakedIntoHarderUpToTheMaximum) {
+  const VelocityPlannerConfig c;
+  const SpeedProfile p = plan_speed(c, 0, 8, 200, true, {{12, 40, 3}});
+  EXPECT_LE(p.speed_at(12), 3 + 1e-6);
+  EXPECT_NEAR(p.pieces().front().accel, -(64 - 9) / 24.0, 1e-6);
+  expect_within_envelope(c, p, c.max_speed);
+  // Beyond max_decel: braked at max_decel, entering above the limit.
+  const SpeedProfile q = plan_speed(c, 0, 8, 200, true, {{4, 40, 3}});
+  EXPECT_NEAR(q.pieces().front().accel, -c.max_decel, 1e-9);
+}
+
+// Standing for something else just before a standing pedestrian's pseudo-obstacle (another
+// pedestrian crossing) counts as waiting for them too.
+TEST(VelocityPlanner, StandingNearAStandingPedestrianCountsAsWaiting) {
+  VelocityPlanner planner({});
+  VelocityPlanInput in;
+  in.path_length = 200;
+  in.s = 30;
+  in.speed = 0;
+  in.pedestrians = {{7, 37, false}};  // its stop point 3 m ahead
+  for (double t = 0; t < planner.config().pedestrian_timeout - 0.05; t += 0.1) {
+    in.now = t;
+    EXPECT_EQ(planner.plan(in).stop->kind, StopKind::kPedestrian) << t;
+  }
+  in.now = planner.config().pedestrian_timeout + 0.1;
+  EXPECT_EQ(planner.plan(in).stop->kind, StopKind::kPathEnd);
+  // Farther back it does not.
+  VelocityPlanner other({});
+  in.s = 20;
+  for (double t = 0; t < 10; t += 0.1) in.now = t, other.plan(in);
+  EXPECT_EQ(other.plan(in).stop->kind, StopKind::kPedestrian);
+}
+
 TEST(VelocityPlanner, MovingPedestrianHoldsTheCar) {
   VelocityPlanner planner({});
   VelocityPlanInput in;

@@ -2,8 +2,8 @@
 # knows before moving (the mission: scenario, map, rig, route, stops on it) and the camera's
 # signal reading are a library of their own, so they are tested without processes.
 zeus_library(NAME zeus_reference_mission
-  SOURCES src/mission.cpp
-  PUBLIC_LIBS zeus_reference_planning zeus_sim_world zeus::opencv
+  SOURCES src/mission.cpp src/object_rules.cpp
+  PUBLIC_LIBS zeus_reference_planning zeus_reference_tracking zeus_sim_world zeus::opencv
   PRIVATE_LIBS fmt::fmt)
 zeus_executable(NAME zeus-autonomy
   SOURCES src/main.cpp src/autonomy.cpp src/snapshot.cpp

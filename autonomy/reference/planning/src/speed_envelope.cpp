@@ -62,6 +62,14 @@ SpeedProfile plan_speed(const VelocityPlannerConfig& c, double s0, double v0, do
   if (stop_at_end)
     stop_decel = std::clamp(v0 * v0 / (2 * (end_s - s0)), c.comfort_decel, c.max_decel);
   const double dec2 = 2 * c.comfort_decel;
+  // A limit ahead that comfortable braking no longer meets (it was posted late: a person seen
+  // at the edge of the sensor's range) is braked into harder, up to max_decel, so the car is
+  // at the limit where it begins.
+  double zone_decel = c.comfort_decel;
+  for (const SpeedLimitZone& z : zones)
+    if (z.s_begin > s0 && z.s_begin < end_s && z.limit < v0 && z.s_end > z.s_begin)
+      zone_decel = std::max(zone_decel, (v0 * v0 - z.limit * z.limit) / (2 * (z.s_begin - s0)));
+  zone_decel = std::min(zone_decel, c.max_decel);
 
   std::vector<Line> lines;
   for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
@@ -78,7 +86,7 @@ SpeedProfile plan_speed(const VelocityPlannerConfig& c, double s0, double v0, do
   if (v0 * v0 <= envelope(lines, s0) + 1e-9) {
     lines.push_back({s0, end_s, s0, v0 * v0, acc2});
   } else {
-    const Line brake{s0, end_s, s0, v0 * v0, -2 * std::max(stop_decel, c.comfort_decel)};
+    const Line brake{s0, end_s, s0, v0 * v0, -2 * std::max(stop_decel, zone_decel)};
     double prev = s0, meet = end_s;
     for (double s = s0; s <= end_s; s += 0.05) {
       if (brake(s) <= envelope(lines, s)) {

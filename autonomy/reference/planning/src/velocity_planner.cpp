@@ -87,7 +87,7 @@ VelocityPlan VelocityPlanner::plan(const VelocityPlanInput& in) {
       pedestrian_passed_.erase(p.track_id);
     } else {
       if (pedestrian_passed_[p.track_id]) continue;
-      if (standing_at(in, target) || (in.speed < c.standstill_speed && target < in.s)) {
+      if (in.speed < c.standstill_speed && target - in.s < c.pedestrian_wait_zone) {
         const auto [it, first] = pedestrian_wait_.try_emplace(p.track_id, in.now);
         if (in.now - it->second >= c.pedestrian_timeout) {
           pedestrian_passed_[p.track_id] = true;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "zeus/reference/planning/speed_limits.hpp"
 #include "zeus/reference/planning/velocity_planner.hpp"
 #include "zeus/reference/process/mission.hpp"
+#include "zeus/reference/process/object_rules.hpp"
 #include "zeus/reference/tracking/tracker.hpp"
 
 namespace zeus::reference::process {
@@ -29,15 +31,16 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kCarFrontM = 3.7;           // rear axle to front bumper: stop lines are for it
-constexpr double kCorridorHalfM = 1.6;       // half the car's width and a margin, for people
-constexpr double kThingCorridorHalfM = 1.3;  // for things (poles stand at the road edge)
-constexpr double kCautionLateralM = 8;       // a person or animal this near the path: slow down
-constexpr double kCautionSpeedMps = 3.0;
+constexpr double kCarFrontM = 3.7;      // rear axle to front bumper: stop lines are for it
 constexpr double kStopDecelMps2 = 2.5;  // a stop the process commands itself
 constexpr double kJerkMps3 = 2.0;
 constexpr double kHoldAccelMps2 = -1.5;  // standing: the brake held
 constexpr double kStopJerkMps3 = 2.0;    // how the braking fades out as the car comes to rest
+// A pedestrian or animal the plan cannot stop for comfortably: braking to near the envelope's
+// limits (5 m/s^2, 5 m/s^3), with a margin for the actuator's lag.
+constexpr double kUrgentDecelMps2 = 4.0;
+constexpr double kUrgentJerkMps3 = 4.0;
+constexpr double kBrakeLagS = 0.25;  // how far the car's deceleration lags the command
 
 void say(const std::string& line) {
   std::printf("%s\n", line.c_str());
@@ -61,13 +64,16 @@ struct Inbox {
   std::int64_t state_stamp = 0;
 };
 
-// Size heuristics: a person or an animal (what the car yields to and slows near), or a thing.
-ObjectClass classify(const Cluster& c) {
-  const Eigen::Vector3f extent = c.max - c.min;
-  const float footprint = std::max(extent.x(), extent.y());
-  if (extent.z() > 0.7f && extent.z() < 2.1f && footprint < 1.0f) return ObjectClass::kPedestrian;
-  if (extent.z() > 0.5f && extent.z() < 1.6f && footprint < 2.0f) return ObjectClass::kAnimal;
-  return ObjectClass::kUnknown;
+// The largest gap between neighbouring beams: how far apart the rows are at a range.
+double beam_spacing_rad(const lidar::Calibration& calibration) {
+  std::vector<double> elevations;
+  for (const lidar::LaserCorrection& l : calibration.lasers)
+    elevations.push_back(l.vert_correction_rad);
+  std::sort(elevations.begin(), elevations.end());
+  double gap = 0;
+  for (std::size_t i = 1; i < elevations.size(); ++i)
+    gap = std::max(gap, elevations[i] - elevations[i - 1]);
+  return gap > 0 ? gap : 2.0 * std::numbers::pi / 180;
 }
 
 double seconds(Clock::time_point since) {
@@ -174,7 +180,13 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   PerceptionConfig perception_config;
   perception_config.crop = {
       .x_min = -10, .x_max = 40, .y_min = -15, .y_max = 15, .z_min = -1.0, .z_max = 2.5};
+  // Rows of a far object are a beam spacing apart vertically (1 m at 30 m on a VLP-16): they
+  // are one object when they are near each other across the ground.
+  perception_config.cluster_z_scale = 0.25;
   LidarPerception perception(perception_config);
+  ClassifierConfig classifier;
+  classifier.sensor = {lidar_mount.t.x, lidar_mount.t.y, lidar_mount.t.z};
+  classifier.beam_spacing_rad = beam_spacing_rad(m.rig.lidar.calibration);
   Tracker tracker({});
   // Aiming 0.2 m before a line leaves room for the braking that fades out at the end.
   VelocityPlanner planner({.max_speed = o.max_speed_mps,
@@ -182,6 +194,9 @@ int run(const Options& o, const std::atomic<bool>& stop) {
                            .comfort_decel = 1.2,
                            .max_decel = 3.0,
                            .stop_offset = 0.2});
+  ObjectRules object_rules({.comfort_decel = planner.config().comfort_decel,
+                            .pedestrian_clearance = planner.config().pedestrian_clearance},
+                           m.path, m.map.crosswalks);
   NmpcConfig nmpc_config;
   nmpc_config.limits.accel_min = -3.0;
   nmpc_config.limits.accel_max = 1.5;
@@ -199,22 +214,18 @@ int run(const Options& o, const std::atomic<bool>& stop) {
   auto next = Clock::now();
   double along = 0, last_print = -1, last_camera_read = -1;
   ControlInput applied{};
-  struct SeenCluster {
-    double s, lateral, half_width, height;
-    Eigen::Vector3d size;
-  };
-  std::vector<SeenCluster> seen;  // the last revolution's clusters on the path
+  std::vector<SeenObject> seen;  // the last revolution's clusters on the path
+  double seen_t = 0;
   // The last revolution and what perception made of it, for the snapshot.
   std::vector<Eigen::Vector3f> last_cloud;
   PerceptionResult last_perception;
   std::vector<ObjectClass> last_classes;
   double last_snapshot = -1e9;
   if (!o.snapshot_dir.empty()) std::filesystem::create_directories(o.snapshot_dir);
-  double seen_t = 0;
-  std::map<std::int64_t, std::pair<double, double>> blocked_until;  // metre -> (until, s)
   std::string halted;  // why the process is stopping the car itself ("" = driving)
   std::string halted_cause;
   std::optional<double> done_since;
+  double urgent_until = -1;  // braking for a person or animal beyond the comfort limits
   while (!stop) {
     next += period;
     std::this_thread::sleep_until(next);
@@ -283,7 +294,7 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       const double c = std::cos(pose.heading), s = std::sin(pose.heading);
       last_classes.clear();
       for (const Cluster& cluster : result.clusters) {
-        last_classes.push_back(classify(cluster));
+        last_classes.push_back(classify_cluster(cluster, result.ground, classifier));
         Detection d = cluster_detection(cluster, last_classes.back());
         const Eigen::Vector3d v = d.position;
         d.position = {pose.x + c * v.x() - s * v.y(), pose.y + s * v.x() + c * v.y(), v.z()};
@@ -292,10 +303,12 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       tracker.update(cloud_t, detections);
       // Every cluster as the path sees it, for the rules that must not wait for a track.
       seen.clear();
-      for (const Detection& d : detections) {
+      for (std::size_t k = 0; k < detections.size(); ++k) {
+        const Detection& d = detections[k];
         const auto at = m.path.project(d.position.head<2>());
-        seen.push_back(
-            {at.s, at.lateral, 0.5 * std::max(d.size.x(), d.size.y()), d.size.z(), d.size});
+        seen.push_back({at.s, at.lateral, 0.5 * std::max(d.size.x(), d.size.y()),
+                        height_bounds(result.clusters[k], result.ground, classifier).low,
+                        d.object_class});
       }
       seen_t = cloud_t;
       if (!o.snapshot_dir.empty()) last_cloud = std::move(cloud), last_perception = result;
@@ -342,59 +355,8 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       else if (meaning == M::kStop || meaning == M::kUnknown)
         plan_in.stops.push_back({line.node, StopKind::kRedLight, s_stop});
     }
-    // Anything standing in the corridor stops the car before it, seen in this revolution or
-    // within the last second (a person close to the car is only partly in the beams, and a
-    // track may be lost for a few revolutions); a person- or animal-sized thing near the
-    // path slows it, in case it steps out.
-    int near_path = 0;
-    for (const SeenCluster& c : seen) {
-      if (c.s < front_s - 1 || c.s > front_s + 50 || c.height < 0.3) continue;
-      const double edge = std::abs(c.lateral) - c.half_width;
-      if (edge < kThingCorridorHalfM)
-        blocked_until[std::int64_t(std::lround(c.s))] = {seen_t + 1.0, c.s};
-      const bool person_sized =
-          c.height > 0.5 && c.height < 2.1 && std::max(c.size.x(), c.size.y()) < 2.0;
-      if (person_sized && edge < kCautionLateralM) {
-        plan_in.limits.push_back({c.s - kCarFrontM - 25, c.s + 2, kCautionSpeedMps});
-        ++near_path;
-      }
-    }
-    for (auto it = blocked_until.begin(); it != blocked_until.end();) {
-      if (it->second.first < t || it->second.second < front_s - 1) {
-        it = blocked_until.erase(it);
-        continue;
-      }
-      plan_in.stops.push_back(
-          {-1000 - it->first, StopKind::kStopLine, it->second.second - kCarFrontM - 2.5});
-      ++it;
-    }
-    // Tracks in or heading into the car's corridor; people and animals near it slow the car.
-    for (const Track& track : tracker.confirmed()) {
-      const auto now_at = m.path.project(track.position().head<2>());
-      const bool vulnerable = track.object_class == ObjectClass::kPedestrian ||
-                              track.object_class == ObjectClass::kAnimal;
-      if (now_at.s < front_s - 1 || now_at.s > front_s + 60) continue;
-      if (vulnerable && std::abs(now_at.lateral) < kCautionLateralM)
-        plan_in.limits.push_back({now_at.s - kCarFrontM - 25, now_at.s + 2, kCautionSpeedMps});
-      bool in_path = std::abs(now_at.lateral) < (vulnerable ? kCorridorHalfM : kThingCorridorHalfM);
-      double s_in = now_at.s;
-      if (!in_path && vulnerable) {
-        for (const auto& p : predict_positions(track, track.time, 12, 0.25)) {
-          const auto at = m.path.project(p.head<2>());
-          if (std::abs(at.lateral) < kCorridorHalfM && at.s > front_s) {
-            in_path = true, s_in = at.s;
-            break;
-          }
-        }
-      }
-      if (!in_path) continue;
-      const bool moving = track.velocity().norm() > 0.3;
-      if (vulnerable)
-        plan_in.pedestrians.push_back({std::int64_t(track.id), s_in - kCarFrontM, moving});
-      else
-        plan_in.stops.push_back(
-            {-std::int64_t(track.id), StopKind::kStopLine, s_in - kCarFrontM - 2.0});
-    }
+    // What the objects around ask: stops, pedestrians, caution near people and animals.
+    object_rules.apply(seen, seen_t, tracker.confirmed(), plan_in);
     const VelocityPlan plan = planner.plan(plan_in);
 
     // The command: the NMPC on the plan, or the process's own stop.
@@ -431,16 +393,30 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     }
     // Its own stop: the controller still steers along the path, the brake comes on.
     if (!halted.empty()) accel = state.speed_mps > 0.1 ? -kStopDecelMps2 : kHoldAccelMps2;
+    // A person or animal the plan cannot stop for comfortably: the brake comes on harder and
+    // faster than the controller's comfort limits allow, up to near the envelope's.
+    const bool urgent = object_rules.urgent() && halted.empty();
+    if (urgent) accel = std::min(accel, -kUrgentDecelMps2), urgent_until = t + 2.0;
+    // The faster jerk lasts while such a brake is released too: coming to rest from it must
+    // fade as quickly, or the car would stop with a jolt.
+    const double jerk = t < urgent_until ? kUrgentJerkMps3 : kJerkMps3;
     // Coming to rest, the braking fades out (at most sqrt(2 j v)), so the car does not stop
-    // with a jolt when the speed reaches zero under a still-firm brake.
+    // with a jolt when the speed reaches zero under a still-firm brake. After a hard brake it
+    // fades on the speed the car will have when the brake has followed (it lags the command),
+    // or the car would stop under the brake still applied.
+    const double fade_speed = t < urgent_until
+                                  ? std::max(0.0, state.speed_mps + applied.accel * kBrakeLagS)
+                                  : state.speed_mps;
     if (state.speed_mps >= 0.02 && accel < 0)
-      accel = std::max(accel, -std::sqrt(2 * kStopJerkMps3 * state.speed_mps));
+      accel = std::max(accel, -std::sqrt(2 * kStopJerkMps3 * fade_speed));
     // The NMPC bounds the change per 0.1 s step; the loop runs faster, so per cycle too.
     const double cycle = 1.0 / o.rate_hz;
-    accel = std::clamp(accel, applied.accel - kJerkMps3 * cycle, applied.accel + kJerkMps3 * cycle);
+    accel = std::clamp(accel, applied.accel - jerk * cycle, applied.accel + jerk * cycle);
     steer = std::clamp(steer, applied.steer - nmpc_config.limits.steer_rate_max * cycle,
                        applied.steer + nmpc_config.limits.steer_rate_max * cycle);
     applied = {accel, steer};
+    if (t < urgent_until + 3)
+                      urgent));
     command = {
         .steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0, .gear = client::Gear::kDrive};
     car.send(command);
@@ -466,11 +442,11 @@ int run(const Options& o, const std::atomic<bool>& stop) {
       last_print = t;
       say(fmt::format(
           "t={:6.1f} s  s {:6.1f}/{:.1f} m  lateral {:+.2f} m  speed {:4.1f} m/s  "
-          "accel {:+.2f}  steer {:+.3f}  tracks {} (clusters {}, {} near)  stop {}{}  {}{}",
+          "accel {:+.2f}  steer {:+.3f}  tracks {} (clusters {}, {} near)  stop {}{}{}  {}{}",
           t, along, m.path.length(), place.lateral, state.speed_mps, accel, steer,
-          tracker.confirmed().size(), seen.size(), near_path,
-          plan.stop ? to_string(plan.stop->kind) : "none", light_words, mpc_words,
-          halted.empty() ? "" : "  HALTED: " + halted));
+          tracker.confirmed().size(), seen.size(), object_rules.near_path(),
+          plan.stop ? to_string(plan.stop->kind) : "none", urgent ? " (urgent)" : "", light_words,
+          mpc_words, halted.empty() ? "" : "  HALTED: " + halted));
     }
     if (at_end && halted.empty()) {
       if (!done_since) done_since = t;

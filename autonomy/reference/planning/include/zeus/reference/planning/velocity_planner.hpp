@@ -7,7 +7,8 @@
 // Stops: a stop line and the path's end always; a red light while red (unless it can no longer
 // be stopped for at max_decel); a stop sign until the car has stood at it for the wait; a
 // pedestrian in the path (a pseudo-obstacle `clearance` before it) while moving, or standing
-// for less than the timeout after the car stopped for it. The planner keeps that memory; time
+// for less than the timeout after the car stopped for it (or for anything else within the wait
+// zone before it). The planner keeps that memory; time
 // is an input.
 #pragma once
 
@@ -30,6 +31,7 @@ struct VelocityPlannerConfig {
   double stop_sign_wait = 3.0;  // s standing at a stop sign
   double pedestrian_clearance = 4.0;  // m between the stop point and a pedestrian
   double pedestrian_timeout = 5.0;    // s standing for a pedestrian who does not move
+  double pedestrian_wait_zone = 6.0;  // m: the car standing this near before one waits for it
   double standstill_speed = 0.1;      // m/s: below this the car stands
   double at_stop_distance = 1.0;      // m: standing this close to a stop point is at it
 };
