@@ -415,8 +415,6 @@ int run(const Options& o, const std::atomic<bool>& stop) {
     steer = std::clamp(steer, applied.steer - nmpc_config.limits.steer_rate_max * cycle,
                        applied.steer + nmpc_config.limits.steer_rate_max * cycle);
     applied = {accel, steer};
-    if (t < urgent_until + 3)
-                      urgent));
     command = {
         .steer_rad = steer, .accel_mps2 = accel, .brake_fraction = 0, .gear = client::Gear::kDrive};
     car.send(command);
