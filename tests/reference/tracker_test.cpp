@@ -29,6 +29,41 @@ TEST(Tracker, ConfirmsAfterTheTrialHitsAndNotBefore) {
   EXPECT_EQ(tracker.tracks().size(), 1u);
 }
 
+// A deer that stood for 2 s bolts at 6 m/s (0.6 m a frame): its track follows it, one id
+// throughout, and knows its speed within half a second.
+TEST(Tracker, AnAnimalThatBoltsKeepsItsTrack) {
+  Tracker tracker({});
+  Detection deer;
+  deer.size = {1.6, 0.4, 1.3};
+  deer.object_class = ObjectClass::kAnimal;
+  double x = -5;
+  for (int i = 0; i <= 40; ++i) {
+    const double t = 0.1 * i;
+    if (t > 2.0) x += 0.6;
+    deer.position = {x, 10, 0.6};
+    tracker.update(t, {deer});
+    ASSERT_EQ(tracker.tracks().size(), 1u) << t;
+    if (t > 2.45) {
+      EXPECT_NEAR(tracker.tracks()[0].velocity().x(), 6, 1.5) << t;
+    }
+  }
+  EXPECT_EQ(tracker.tracks()[0].id, 1u);
+}
+
+// The class follows the latest classified detection: far away a pole's top is where a head
+// could be; near, it is seen to be taller.
+TEST(Tracker, TheClassIsTheLatestClassifiedDetections) {
+  Tracker tracker({});
+  Detection d = pedestrian_at(10, 0);
+  tracker.update(0.0, {d});
+  d.object_class = ObjectClass::kUnknown;
+  tracker.update(0.1, {d});
+  EXPECT_EQ(tracker.tracks()[0].object_class, ObjectClass::kPedestrian);
+  d.object_class = ObjectClass::kAnimal;
+  tracker.update(0.2, {d});
+  EXPECT_EQ(tracker.tracks()[0].object_class, ObjectClass::kAnimal);
+}
+
 TEST(Tracker, TentativeTrackSeenOnceDiesAfterItsTrial) {
   Tracker tracker({});
   tracker.update(0.0, {pedestrian_at(10, 0)});
