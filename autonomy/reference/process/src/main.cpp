@@ -40,9 +40,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10.0, 100.0))
       ->capture_default_str();
   app.add_option("--sensor-timeout", o.sensor_timeout_s,
-                 "s without a LIDAR revolution or GNSS fix before it stops the car")
+                 "s without a LIDAR revolution or vehicle state before it stops the car; "
+                 "below zeusd's stale time for the LIDAR (2 / its expected_rate_hz), so the "
+                 "process stops the car before zeusd's reaction must")
       ->check(CLI::Range(0.1, 5.0))
       ->capture_default_str();
+  app.add_option("--latency-log", o.latency_log,
+                 "write a line per first command from each LIDAR revolution: the cloud's stamp, "
+                 "its arrival and the command's send time (ns), and its sequence number");
   app.add_option("--timeout", o.timeout_s, "give up after this many seconds (0 = never)")
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--snapshot", o.snapshot_dir,

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <thread>
 
 #include "ground_truth.hpp"
@@ -58,7 +59,7 @@ void realtime_thread(int priority, const char* what) {
   sched_param param{};
   param.sched_priority = priority;
   if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param); e != 0)
-    throw std::runtime_error(
+    throw hal::ConfigError(
         fmt::format("--realtime-priority {}: the {} thread cannot have "
                     "SCHED_FIFO ({}; needs CAP_SYS_NICE or RLIMIT_RTPRIO)",
                     priority, what, std::strerror(e)));
@@ -72,7 +73,7 @@ struct Options {
   std::string scenario, bus, profile = "zeus_dbw", dbc, rig, gnss = "tcp-listen:127.0.0.1:5017";
   std::string gnss_protocol = "nmea", lidar_data = "127.0.0.1:2368",
               lidar_position = "127.0.0.1:8308", camera_port = "8090", control, clock = "realtime";
-  std::string judge_json, state_out, log_level = "info";
+  std::string judge_json, state_out, revolution_log, log_level = "info";
   double state_rate_hz = 50;
   int realtime_priority =
       0;  // SCHED_FIFO: the car's thread (the LIDAR's 10 below), the steps'; 0 = off
@@ -81,12 +82,40 @@ struct Options {
   bool ground_truth = false;
 };
 
+// Each LIDAR data packet in which the azimuth passes 0 (where zeusd's driver cuts revolutions by
+// default, so the packet that completes one): its UTC stamp (that of its first firing, on the
+// wire's clock) and the CLOCK_MONOTONIC time it had been sent, one line each. The end-to-end
+// latency harness starts its clock there.
+class RevolutionLog {
+ public:
+  explicit RevolutionLog(const std::string& path) : out_(path, std::ios::trunc) {
+    if (!out_) throw std::runtime_error("cannot write --revolution-log " + path);
+    out_ << "# utc_ns mono_ns: a LIDAR data packet crossing azimuth 0, sent\n" << std::flush;
+  }
+  void sent(std::span<const std::uint8_t> packet, std::int64_t utc_ns) {
+    const std::int64_t sent_ns = hal::monotonic_ns();
+    bool crossed = false;
+    // Twelve 100-byte blocks, each a flag and then its azimuth (0.01 degree, little endian).
+    for (std::size_t at = 2; at + 2 <= packet.size() && at < 1200; at += 100) {
+      const int azimuth = packet[at] | (packet[at + 1] << 8);
+      crossed |= last_azimuth_ >= 0 && azimuth < last_azimuth_;
+      last_azimuth_ = azimuth;
+    }
+    if (crossed) out_ << utc_ns << ' ' << sent_ns << '\n' << std::flush;
+  }
+
+ private:
+  std::ofstream out_;
+  int last_azimuth_ = -1;
+};
+
 // The devices' outputs: where each stream's bytes go.
 struct Outputs {
   std::unique_ptr<io::ByteStream> gnss;
   std::optional<io::UdpSocket> udp;
   std::optional<io::UdpEndpoint> lidar_data, lidar_position;
   std::unique_ptr<sim_camera::MjpegServer> camera;
+  std::unique_ptr<RevolutionLog> revolutions;
 };
 
 class Runner {
@@ -126,7 +155,10 @@ class Runner {
     const bool stopped = session_.faults_at(t_ns).lidar_stopped;
     lidar_.run_until(
         session_, t_ns, stopped,
-        [&](std::span<const std::uint8_t> b) { out_.udp->send_to(b, *out_.lidar_data); },
+        [&](std::span<const std::uint8_t> b) {
+          out_.udp->send_to(b, *out_.lidar_data);
+          if (out_.revolutions) out_.revolutions->sent(b, lidar_.last_packet_utc_ns());
+        },
         out_.lidar_position ? sim_world::ByteSink([&](std::span<const std::uint8_t> b) {
           out_.udp->send_to(b, *out_.lidar_position);
         })
@@ -258,7 +290,7 @@ int run(const Options& options) {
   vehicle::LoadOptions load_options;
   if (!options.dbc.empty()) load_options.dbc_override = options.dbc;
   auto loaded = vehicle::load_profile(profile_path, load_options);
-  if (!loaded) throw std::invalid_argument(loaded.error_message());
+  if (!loaded) throw hal::ConfigError(loaded.error_message());
   const vehicle::Profile profile = std::move(loaded).value();
 
   sim_vehicle::SimOptions sim_options;
@@ -269,10 +301,12 @@ int run(const Options& options) {
   const bool lockstep = options.clock == "lockstep";
   auto bus = can::open_bus(options.bus);
   Outputs outputs;
+  if (!options.revolution_log.empty())
+    outputs.revolutions = std::make_unique<RevolutionLog>(options.revolution_log);
   if (options.gnss != "none") {
     if (!options.gnss.starts_with("tcp-listen:") && !options.gnss.starts_with("pty:"))
-      throw std::invalid_argument("--gnss '" + options.gnss +
-                                  "' must be tcp-listen:HOST:PORT, pty:[LINK] or none");
+      throw hal::ConfigError("--gnss '" + options.gnss +
+                             "' must be tcp-listen:HOST:PORT, pty:[LINK] or none");
     outputs.gnss = io::open_stream(options.gnss);
   }
   if (options.lidar_data != "none") {
@@ -281,7 +315,7 @@ int run(const Options& options) {
       outputs.lidar_position = io::UdpEndpoint::parse(options.lidar_position);
     if (!is_loopback(*outputs.lidar_data) ||
         (outputs.lidar_position && !is_loopback(*outputs.lidar_position)))
-      throw std::invalid_argument("the LIDAR only sends to 127.0.0.0/8 (bench safety)");
+      throw hal::ConfigError("the LIDAR only sends to 127.0.0.0/8 (bench safety)");
     outputs.udp = io::UdpSocket::bind("127.0.0.1:0");
   }
   if (options.camera_port != "none") {
@@ -292,8 +326,8 @@ int run(const Options& options) {
       port = -1;
     }
     if (port < 0 || port > 65535)
-      throw std::invalid_argument("--camera-port '" + options.camera_port +
-                                  "' is not a port (0-65535) or none");
+      throw hal::ConfigError("--camera-port '" + options.camera_port +
+                             "' is not a port (0-65535) or none");
     outputs.camera = std::make_unique<sim_camera::MjpegServer>(static_cast<std::uint16_t>(port));
   }
   std::unique_ptr<sim_vehicle::ControlServer> control;
@@ -336,7 +370,7 @@ int run(const Options& options) {
   std::ofstream state_file;
   if (!options.state_out.empty()) {
     state_file.open(options.state_out, std::ios::app);
-    if (!state_file) throw std::runtime_error("cannot open --state-out " + options.state_out);
+    if (!state_file) throw hal::ConfigError("cannot open --state-out " + options.state_out);
   }
   const auto state_period_ns = static_cast<std::int64_t>(1e9 / options.state_rate_hz);
   std::int64_t next_state_ns = 0;
@@ -459,7 +493,7 @@ int run(const Options& options) {
   if (!options.judge_json.empty()) {
     std::ofstream out(options.judge_json, std::ios::trunc);
     out << sim_world::to_json(result);
-    if (!out) throw std::runtime_error("cannot write --judge-json " + options.judge_json);
+    if (!out) throw hal::ConfigError("cannot write --judge-json " + options.judge_json);
   }
   return 0;
 }
@@ -504,6 +538,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10.0, 10000.0))
       ->capture_default_str();
   cli.add_option("--judge-json", o.judge_json, "write the judge's result here at the end");
+  cli.add_option("--revolution-log", o.revolution_log,
+                 "log each LIDAR packet that completes a revolution (azimuth 0): its UTC stamp "
+                 "and CLOCK_MONOTONIC send time, ns");
   cli.add_option("--state-out", o.state_out,
                  "append the car's ground-truth state as JSON lines here (as zeus-vehicle-sim)");
   cli.add_option("--state-rate-hz", o.state_rate_hz, "state lines per simulated second")
