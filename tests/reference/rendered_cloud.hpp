@@ -13,13 +13,14 @@
 
 namespace zeus::reference::testing {
 
-inline std::vector<Eigen::Vector3f> render_revolution(const sim_world::Scene& scene,
-                                                      sim_world::LidarRig rig, double height,
-                                                      std::int64_t start_ns = 0) {
-  rig.vehicle_from_lidar = sim_world::Pose::from_xyz_rpy({0, 0, height}, 0, 0, 0);
+// The first whole revolution of `scene` rendered and decoded, the car standing at `car`.
+inline std::optional<lidar::PointCloud> first_revolution(const sim_world::Scene& scene,
+                                                         const sim_world::LidarRig& rig,
+                                                         const sim_world::Pose& car,
+                                                         std::int64_t start_ns) {
   const sim_world::LidarRenderer renderer(rig, start_ns);
   const sim_world::GridCaster caster(scene);
-  const sim_world::PoseAtTime still = [](std::int64_t) { return sim_world::Pose{}; };
+  const sim_world::PoseAtTime still = [&](std::int64_t) { return car; };
   std::optional<lidar::PointCloud> first;
   lidar::ScannerConfig config;
   config.model = rig.model;
@@ -35,6 +36,14 @@ inline std::vector<Eigen::Vector3f> render_revolution(const sim_world::Scene& sc
     renderer.data_packet(t, caster, still, packet);
     scanner.on_data_packet(packet, t);
   }
+  return first;
+}
+
+inline std::vector<Eigen::Vector3f> render_revolution(const sim_world::Scene& scene,
+                                                      sim_world::LidarRig rig, double height,
+                                                      std::int64_t start_ns = 0) {
+  rig.vehicle_from_lidar = sim_world::Pose::from_xyz_rpy({0, 0, height}, 0, 0, 0);
+  const auto first = first_revolution(scene, rig, sim_world::Pose{}, start_ns);
   std::vector<Eigen::Vector3f> out;
   if (!first) return out;
   out.reserve(first->points.size());
@@ -47,24 +56,7 @@ inline std::vector<Eigen::Vector3f> render_revolution(const sim_world::Scene& sc
 inline std::vector<Eigen::Vector3f> render_from_car(const sim_world::Scene& scene,
                                                     const sim_world::LidarRig& rig,
                                                     const sim_world::Pose& car) {
-  const sim_world::LidarRenderer renderer(rig, 0);
-  const sim_world::GridCaster caster(scene);
-  const sim_world::PoseAtTime still = [&](std::int64_t) { return car; };
-  std::optional<lidar::PointCloud> first;
-  lidar::ScannerConfig config;
-  config.model = rig.model;
-  config.calibration = rig.calibration;
-  lidar::LidarScanner scanner(config, [&](lidar::PointCloud&& cloud) {
-    if (!first) first = std::move(cloud);
-  });
-  const double period_ns = 1e9 / renderer.packets_per_second();
-  const int packets = static_cast<int>(2.2 * renderer.packets_per_second() * 60 / rig.rpm);
-  std::array<std::uint8_t, lidar::kDataPacketBytes> packet{};
-  for (int i = 0; i < packets && !first; ++i) {
-    const auto t = static_cast<std::int64_t>(i * period_ns);
-    renderer.data_packet(t, caster, still, packet);
-    scanner.on_data_packet(packet, t);
-  }
+  const auto first = first_revolution(scene, rig, car, 0);
   std::vector<Eigen::Vector3f> out;
   if (!first) return out;
   out.reserve(first->points.size());
