@@ -8,7 +8,7 @@ zeus_executable(NAME zeus-itest-commander
 # pinned per CPU, every stall listed when it is stopped.
 zeus_executable(NAME zeus-itest-jitter
   SOURCES jitter_main.cpp support/jitter_probe.cpp
-  LIBS CLI11::CLI11 fmt::fmt Threads::Threads)
+  LIBS zeus_daemon_core CLI11::CLI11 fmt::fmt Threads::Threads)
 target_include_directories(zeus-itest-jitter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(zeus_itest_support STATIC
@@ -27,7 +27,8 @@ target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT
 # zeus_envelope: the independent checker every bench runs over zeusd's recording at its end.
 target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle_adapter zeus_hal_can zeus_dbc
                                                 nlohmann_json::nlohmann_json zeus_test_common
-                                                zeus_envelope GTest::gtest fmt::fmt)
+                                                zeus_envelope zeus_daemon_core GTest::gtest
+                                                fmt::fmt)
 
 # The fault matrix: one table (fault_matrix.cpp) that drives FaultMatrix.Cell/* and is
 # docs/safety.md's table (checked by the unit tests FaultMatrixDoc.*).

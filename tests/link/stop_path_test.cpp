@@ -175,7 +175,9 @@ TEST_F(StopPath, ManyParticipantsLeaveRoomForTheOperator) {
   for (auto& p : crowd) {
     EXPECT_TRUE(p->wait_for_log("READY", 20s)) << p->log();
   }
-  auto ctl = zeusctl({"status"}, "zeusctl");
+  // What is checked is room (a participant index and a port for zeusctl), not how fast 42
+  // participants discover each other on a loaded machine: zeusctl may wait up to 10 s.
+  auto ctl = zeusctl({"--timeout-ms", "10000", "status"}, "zeusctl");
   EXPECT_EQ(ctl->exit_code(20s), 0) << ctl->log();
   EXPECT_NE(ctl->log().find("supervisor  STANDBY"), std::string::npos) << ctl->log();
   for (auto& p : crowd) p->signal(SIGTERM);

@@ -68,6 +68,18 @@ TEST(DeadlineMonitor, LatenessQuantilesFromTheWakeLatency) {
   EXPECT_EQ(late.quantile_ns(1.0), 4 * kPeriod);
 }
 
+// Two threads' histograms as one: counts add, the maximum is the larger one.
+TEST(DeadlineMonitor, LatenessHistogramsAdd) {
+  LatenessHistogram a, b;
+  for (int i = 0; i < 99; ++i) a.record(15'000);
+  b.record(7'000'000);
+  a.add(b);
+  EXPECT_EQ(a.count(), 100u);
+  EXPECT_EQ(a.quantile_ns(0.99), 20'000);
+  EXPECT_EQ(a.quantile_ns(1.0), 7'000'000);
+  EXPECT_EQ(a.max_ns(), 7'000'000);
+}
+
 TEST(WatchdogGate, HealthyOnlyWhenTickingRecentlyWithoutLongOverrunStreak) {
   WatchdogGate gate{kPeriod, 3, 3};
   DeadlineMonitor m(kPeriod);

@@ -13,6 +13,12 @@ void LatenessHistogram::record(std::int64_t lateness_ns) {
   max_ns_ = std::max(max_ns_, late);
 }
 
+void LatenessHistogram::add(const LatenessHistogram& other) {
+  for (std::size_t i = 0; i < kBins; ++i) bins_[i] += other.bins_[i];
+  count_ += other.count_;
+  max_ns_ = std::max(max_ns_, other.max_ns_);
+}
+
 std::int64_t LatenessHistogram::quantile_ns(double q) const {
   if (count_ == 0) return 0;
   const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_) - 1e-9));

@@ -26,13 +26,6 @@ timespec to_timespec(std::int64_t ns) {
   return timespec{static_cast<time_t>(ns / kNsPerS), static_cast<long>(ns % kNsPerS)};
 }
 
-std::int64_t percentile(std::vector<std::int64_t> values, double q) {
-  if (values.empty()) return 0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
-  return values[k];
-}
-
 }  // namespace
 
 JitterProbe::JitterProbe(int fifo_priority) {
@@ -43,10 +36,6 @@ JitterProbe::JitterProbe(int fifo_priority) {
     if (!CPU_ISSET(c, &allowed)) continue;
     auto cpu = std::make_unique<Cpu>();
     cpu->cpu = c;
-    // 1 kHz for two minutes at most before it is stopped: allocated and touched once, so the
-    // loop never allocates nor takes a page fault on its buffer.
-    cpu->late_us.assign(120'000, 0);
-    cpu->late_us.clear();
     cpu->stalls.reserve(kMaxStalls);
     cpus_.push_back(std::move(cpu));
   }
@@ -71,7 +60,7 @@ void JitterProbe::run(Cpu& cpu, int fifo_priority) {
     const timespec wake = to_timespec(deadline);
     ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
     const std::int64_t late_us = (now_ns(CLOCK_MONOTONIC) - deadline) / 1000;
-    if (cpu.late_us.size() < cpu.late_us.capacity()) cpu.late_us.push_back(late_us);
+    cpu.lateness.record(late_us * 1000);
     if (late_us > cpu.worst_us) {
       cpu.worst_us = late_us;
       cpu.worst_at_ns = now_ns(CLOCK_REALTIME);
@@ -89,11 +78,11 @@ void JitterProbe::run(Cpu& cpu, int fifo_priority) {
 
 JitterProbe::Figures JitterProbe::stop() {
   stop_ = true;
-  std::vector<std::int64_t> all;
+  daemon::LatenessHistogram all;
   Figures f;
   for (auto& cpu : cpus_) {
     if (cpu->thread.joinable()) cpu->thread.join();
-    all.insert(all.end(), cpu->late_us.begin(), cpu->late_us.end());
+    all.add(cpu->lateness);
     const std::int64_t worst = std::max<std::int64_t>(cpu->worst_us, 0);
     f.max_us_per_cpu.push_back(worst);
     if (f.worst_cpu < 0 || worst > f.max_us) {
@@ -102,16 +91,17 @@ JitterProbe::Figures JitterProbe::stop() {
       f.worst_cpu = cpu->cpu;
     }
   }
-  f.wakeups = static_cast<std::int64_t>(all.size());
-  f.p50_us = percentile(all, 0.50);
-  f.p99_us = percentile(all, 0.99);
+  f.wakeups = static_cast<std::int64_t>(all.count());
+  f.p50_us = all.quantile_ns(0.50) / 1000;
+  f.p99_us = all.quantile_ns(0.99) / 1000;
   return f;
 }
 
 std::vector<JitterProbe::Stall> JitterProbe::stalls() const {
   std::vector<Stall> all;
   for (const auto& cpu : cpus_) all.insert(all.end(), cpu->stalls.begin(), cpu->stalls.end());
-  std::sort(all.begin(), all.end(), [](const Stall& a, const Stall& b) { return a.at_ns < b.at_ns; });
+  std::sort(all.begin(), all.end(),
+            [](const Stall& a, const Stall& b) { return a.at_ns < b.at_ns; });
   return all;
 }
 

@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include "zeus/daemon/deadline_monitor.hpp"
+
 namespace zeus::itest {
 
 class JitterProbe {
@@ -55,7 +57,9 @@ class JitterProbe {
  private:
   struct Cpu {
     int cpu = 0;
-    std::vector<std::int64_t> late_us;  // written by its thread only until it is joined
+    // Every wake-up of the whole run (10 us bins to 20 ms, fixed size: no allocation in the
+    // loop); written by its thread only until it is joined.
+    daemon::LatenessHistogram lateness;
     std::int64_t worst_at_ns = 0;
     std::int64_t worst_us = -1;
     std::vector<Stall> stalls;  // reserved to kMaxStalls

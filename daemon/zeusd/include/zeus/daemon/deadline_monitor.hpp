@@ -27,6 +27,8 @@ class LatenessHistogram {
   static constexpr std::size_t kBins = 2000;
 
   void record(std::int64_t lateness_ns);
+  // Adds another histogram's counts (the figures of several threads as one).
+  void add(const LatenessHistogram& other);
   std::uint64_t count() const { return count_; }
   std::int64_t max_ns() const { return max_ns_; }
   // The upper edge of the bin holding the q-quantile (0 < q <= 1), capped at the maximum;
