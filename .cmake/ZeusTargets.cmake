@@ -89,7 +89,14 @@ function(zeus_gtest)
   endif()
   add_executable(${Z_NAME} ${Z_SOURCES})
   zeus_target_defaults(${Z_NAME})
-  target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  # Integration tests run real processes against real deadlines: their main() measures the
+  # machine's own stalls in the same run (tests/integration/support/itest_main.cpp).
+  if("integration" IN_LIST Z_LABELS)
+    set(main_library zeus_itest_main)
+  else()
+    set(main_library GTest::gtest_main)
+  endif()
+  target_link_libraries(${Z_NAME} PRIVATE ${Z_LIBS} GTest::gtest GTest::gmock ${main_library})
   target_compile_definitions(${Z_NAME} PRIVATE ZEUS_SHARED_DATA="${ZEUS_SHARED_DATA}"
                                                ZEUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                ZEUS_BINARY_DIR="${PROJECT_BINARY_DIR}")

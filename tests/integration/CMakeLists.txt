@@ -6,16 +6,23 @@ zeus_executable(NAME zeus-itest-commander
   LIBS zeus_client zeus_interface CLI11::CLI11 fmt::fmt)
 # The machine's own jitter beside a long run (tests/bench/harness_soak.sh): a SCHED_FIFO thread
 # pinned per CPU, every stall listed when it is stopped.
+add_library(zeus_itest_jitter_probe STATIC support/jitter_probe.cpp)
+zeus_target_defaults(zeus_itest_jitter_probe)
+target_include_directories(zeus_itest_jitter_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zeus_itest_jitter_probe PUBLIC zeus_daemon_core fmt::fmt Threads::Threads)
 zeus_executable(NAME zeus-itest-jitter
-  SOURCES jitter_main.cpp support/jitter_probe.cpp
-  LIBS zeus_daemon_core CLI11::CLI11 fmt::fmt Threads::Threads)
-target_include_directories(zeus-itest-jitter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  SOURCES jitter_main.cpp
+  LIBS zeus_itest_jitter_probe CLI11::CLI11 fmt::fmt)
+# main() of every integration test binary (zeus_gtest links it for the label integration):
+# GoogleTest's, and a test that fails while the machine itself stalled is run once more.
+add_library(zeus_itest_main STATIC support/itest_main.cpp)
+zeus_target_defaults(zeus_itest_main)
+target_link_libraries(zeus_itest_main PUBLIC zeus_itest_jitter_probe GTest::gtest)
 
 add_library(zeus_itest_support STATIC
   support/bench.cpp
   support/bus_probe.cpp
   support/can_injector.cpp
-  support/jitter_probe.cpp
   support/child_process.cpp
   support/ports.cpp
   support/sim_control.cpp
@@ -27,8 +34,8 @@ target_compile_definitions(zeus_itest_support PRIVATE ZEUS_SOURCE_DIR="${PROJECT
 # zeus_envelope: the independent checker every bench runs over zeusd's recording at its end.
 target_link_libraries(zeus_itest_support PUBLIC zeus_vehicle_adapter zeus_hal_can zeus_dbc
                                                 nlohmann_json::nlohmann_json zeus_test_common
-                                                zeus_envelope zeus_daemon_core GTest::gtest
-                                                fmt::fmt)
+                                                zeus_envelope zeus_itest_jitter_probe
+                                                GTest::gtest fmt::fmt)
 
 # The fault matrix: one table (fault_matrix.cpp) that drives FaultMatrix.Cell/* and is
 # docs/safety.md's table (checked by the unit tests FaultMatrixDoc.*).

@@ -186,9 +186,9 @@ DriveResult drive(const DriveOptions& o) {
   sim->wait(10s);
   r.sim_log = sim->log();
   if (!stepper_error.empty()) r.sim_log += "\nstepper: " + stepper_error;
-  // zeusd's own step lateness when it faulted: a stall of the machine, not of a process.
-  // Either zeusd itself ran late when it lost the client, or the simulated car's reports
-  // lagged (rx_lag: the simulator, stepped in wall time, fell behind its own clock).
+  // A timing fault, named for the test's output: zeusd itself ran late when it lost the client,
+  // or the simulated car's reports lagged (rx_lag: the simulator, stepped in wall time, fell
+  // behind its own clock). Whether the machine stalled is measured by the test's main().
   const bool lost = r.zeusd_log.find("liveliness lost") != std::string::npos;
   const bool lagged = r.zeusd_log.find("faults rx_lag") != std::string::npos;
   double late_max_ms = 0;
@@ -197,7 +197,7 @@ DriveResult drive(const DriveOptions& o) {
     late_max_ms = std::max(late_max_ms, std::atof(r.zeusd_log.c_str() + at + 12) / 1000);
   if ((lost && late_max_ms >= 50) || lagged)
     r.machine_stall = fmt::format(
-        "the machine stalled under the drive: zeusd {} (its own steps up to {:.0f} ms late; "
+        "a timing fault under the drive: zeusd {} (its own steps up to {:.0f} ms late; "
         "files in {})",
         lagged ? "saw the simulated car's reports lag" : "lost the client", late_max_ms,
         r.dir.string());

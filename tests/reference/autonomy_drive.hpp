@@ -38,9 +38,9 @@ struct DriveResult {
   double sim_s = 0;                  // simulated time stepped
   double wall_s = 0;
   std::filesystem::path dir;
-  // The whole machine stalled under the drive: zeusd, at real-time priority, was itself late by
-  // `stall_ms` when it lost the client or saw the car's reports lag (a loaded shared machine,
-  // not the autonomy); the sentence says so with the figures.
+  // A timing fault under the drive (zeusd lost the client while its own steps ran late, or saw
+  // the car's reports lag), with the figures; empty when there was none. Only a hint for the
+  // reader: the test binary's main() measures whether the machine itself stalled.
   std::string machine_stall;
 };
 

@@ -21,12 +21,10 @@ DriveResult drive_and_report(const std::filesystem::path& scenario, const std::s
   DriveOptions options;
   options.scenario = scenario, options.test_name = name, options.max_sim_s = max_sim_s;
   options.camera = camera;
+  // No retry here: the test binary's main() runs a failed test once more only when a probe
+  // measured a stall of the machine in the same run (tests/integration/support/itest_main.cpp).
   DriveResult r = drive(options);
-  if (!r.machine_stall.empty()) {  // once more: a stall of the machine says nothing of the drive
-    std::cout << name << ": " << r.machine_stall << "; driving again\n";
-    options.test_name = name + "-again";
-    r = drive(options);
-  }
+  if (!r.machine_stall.empty()) std::cout << name << ": " << r.machine_stall << "\n";
   std::cout << name << ": " << judge_line(r.judge) << "\n  simulated " << r.sim_s << " s in "
             << r.wall_s << " s wall, autonomy exit "
             << (r.autonomy_exit ? std::to_string(*r.autonomy_exit) : "none") << "\n";
@@ -64,7 +62,6 @@ void expect_in_envelope(const DriveResult& r) {
 TEST(ZeusAutonomyDrive, ARouteThroughFiveWaypointsKeepsItsLaneAndStopsAtTheLine) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kOwn / "five_waypoints.yaml", "autonomy-five-waypoints", 80);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -98,7 +95,6 @@ TEST(ZeusAutonomyDrive, LaneKeepingStopSignThroughTheTunnel) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "lane_keeping_stop_signs.yaml", "autonomy-lane-keeping", 90);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -113,7 +109,6 @@ TEST(ZeusAutonomyDrive, StopsForTheCrossingPedestrianAndPassesTheStandingOne) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "pedestrian_crosswalk.yaml", "autonomy-pedestrians", 70);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -126,7 +121,6 @@ TEST(ZeusAutonomyDrive, KeepsBothSpeedZoneLimits) {
   SKIP_UNLESS_BUILT();
   // The camera too: King Street's signal at x = 196 m flashes yellow (read, then passed).
   const auto r = drive_and_report(kScenarios / "speed_zone.yaml", "autonomy-speed-zone", 90, true);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -137,7 +131,6 @@ TEST(ZeusAutonomyDrive, KeepsBothSpeedZoneLimits) {
 TEST(ZeusAutonomyDrive, PassesTheStaticObstacleInTheOncomingLane) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kScenarios / "static_obstacle.yaml", "autonomy-obstacle", 60);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -151,7 +144,6 @@ TEST(ZeusAutonomyDrive, PassesTheStaticObstacleInTheOncomingLane) {
 TEST(ZeusAutonomyDrive, DoesNotHitTheDeer) {
   SKIP_UNLESS_BUILT();
   const auto r = drive_and_report(kScenarios / "deer.yaml", "autonomy-deer", 60);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(count(r, "collisions"), 0) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
@@ -162,7 +154,6 @@ TEST(ZeusAutonomyDrive, StopsAtRedAndGoesAtGreenReadFromTheCamera) {
   SKIP_UNLESS_BUILT();
   const auto r =
       drive_and_report(kScenarios / "traffic_light.yaml", "autonomy-traffic-light", 80, true);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   ASSERT_TRUE(r.judge.is_object()) << logs(r);
   EXPECT_EQ(r.autonomy_exit, 0) << logs(r);
   EXPECT_TRUE(r.judge.value("route_completed", false)) << logs(r);
@@ -203,7 +194,6 @@ TEST(ZeusAutonomyDrive, ALidarThatStopsStopsTheCar) {
   const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-lidar-stop",
                                     "  - {t_s: 12, kind: sensor_stop, sensor: lidar}\n");
   const auto r = drive_and_report(scenario, "autonomy-lidar-stop", 28);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   expect_own_stop(r, "the LIDAR stream 'lidar' stopped");
   expect_in_envelope(r);
 }
@@ -215,7 +205,6 @@ TEST(ZeusAutonomyDrive, AGnssJumpStopsTheCar) {
   const auto scenario = with_faults("lane_keeping_stop_signs", "autonomy-gnss-jump",
                                     "  - {t_s: 12, kind: gnss_jump, offset_m: [3, 0]}\n");
   const auto r = drive_and_report(scenario, "autonomy-gnss-jump", 28);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   expect_own_stop(r, "localisation: the GNSS jumped");
   expect_in_envelope(r);
 }
@@ -229,7 +218,6 @@ TEST(ZeusAutonomyDrive, NoRouteIsSaidAndTheCarIsNotEngaged) {
                           << "start: {x: -150, y: -1.75, yaw_deg: 0, gear: drive}\n"
                           << "route: [[-150, -1.75], [500, 500]]\n";
   const auto r = drive_and_report(scenario, "autonomy-no-route", 10);
-  if (!r.machine_stall.empty()) GTEST_SKIP() << r.machine_stall;
   EXPECT_EQ(r.autonomy_exit, 1) << logs(r);
   EXPECT_NE(r.autonomy_log.find("stopping: no route: no lane within 4.0 m of waypoint 1 "
                                 "(500.00, 500.00); the car is not engaged"),
