@@ -21,6 +21,7 @@
 // With ZEUS_BENCH_SAMPLES_DIR set, every sample goes to DIR/command_e2e_<client>.txt
 // ("send_s latency_us 0").
 #include <benchmark/benchmark.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,6 +30,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -184,39 +186,104 @@ Run measure(zeus::client::Client& car, zeus::itest::Bench& bench, Pattern patter
 }
 
 // Secured: zeusd and the client hold identities made for the run (commands encrypted and
-// access-controlled, sensors signed: the shipped default).
-struct Identities {
+// access-controlled, sensors signed: the shipped default), in a directory of their own that is
+// removed however the run ends: on return, on an exception (reported as the benchmark's
+// error), and on SIGINT, SIGTERM or SIGHUP, whose handler removes exactly the files made, with
+// unlink(2) and rmdir(2) only (async-signal-safe), before the signal ends the process.
+class RunKeys {
+ public:
+  explicit RunKeys(std::filesystem::path dir) : dir_(std::move(dir)) {
+    namespace keys = zeus::interface::keys;
+    std::filesystem::remove_all(dir_);
+    try {
+      keys::init(dir_);
+      keys::IssueOptions zeusd_role, commander_role;
+      zeusd_role.role = keys::Role::kZeusd;
+      commander_role.role = keys::Role::kCommander;
+      zeusd = keys::issue(dir_, "car", zeusd_role);
+      client = keys::issue(dir_, "bench", commander_role);
+      list_for_signals();
+    } catch (...) {
+      remove();
+      throw;
+    }
+  }
+  ~RunKeys() { remove(); }
+  RunKeys(const RunKeys&) = delete;
+  RunKeys& operator=(const RunKeys&) = delete;
+
   std::filesystem::path zeusd, client;
+
+ private:
+  void remove() {
+    listed_ = nullptr;
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  // Files first, then directories deepest first: the order the handler removes them in.
+  void list_for_signals() {
+    std::vector<std::string> dirs{dir_.string()};
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir_))
+      (entry.is_directory() ? dirs : paths_).push_back(entry.path().string());
+    std::sort(dirs.begin(), dirs.end(),
+              [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
+    files_ = paths_.size();
+    paths_.insert(paths_.end(), dirs.begin(), dirs.end());
+    for (const auto& p : paths_) c_paths_.push_back(p.c_str());
+    c_paths_.push_back(nullptr);
+    struct sigaction action {};
+    action.sa_handler = on_signal;
+    for (const int signo : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signo, &action, nullptr);
+    listed_ = c_paths_.data();
+  }
+  static void on_signal(int signo) {
+    if (const char* const* paths = listed_; paths != nullptr)
+      for (std::size_t i = 0; paths[i] != nullptr; ++i)
+        (void)(i < files_ ? ::unlink(paths[i]) : ::rmdir(paths[i]));
+    ::signal(signo, SIG_DFL);
+    ::raise(signo);
+  }
+
+  std::filesystem::path dir_;
+  std::vector<std::string> paths_;
+  std::vector<const char*> c_paths_;
+  static inline const char* const* volatile listed_ = nullptr;  // what the handler removes
+  static inline std::size_t files_ = 0;                         // the first files_ are files
 };
-Identities make_identities(const std::filesystem::path& dir) {
-  namespace keys = zeus::interface::keys;
-  std::filesystem::remove_all(dir);
-  keys::init(dir);
-  keys::IssueOptions zeusd_role, commander_role;
-  zeusd_role.role = keys::Role::kZeusd;
-  commander_role.role = keys::Role::kCommander;
-  return {keys::issue(dir, "car", zeusd_role), keys::issue(dir, "bench", commander_role)};
+
+void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::string& name,
+                          bool secured = false);
+
+// Any failure is the benchmark's error, so the key set's destructor always runs (an exception
+// leaving a benchmark ends the process without unwinding).
+void command_to_can_frame_or_error(benchmark::State& state, Pattern pattern,
+                                   const std::string& name, bool secured = false) {
+  try {
+    command_to_can_frame(state, pattern, name, secured);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
 }
 
 void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::string& name,
-                          bool secured = false) {
+                          bool secured) {
   const std::string missing = zeus::itest::Bench::missing_binaries();
   if (!missing.empty()) {
     state.SkipWithError(("not built: " + missing).c_str());
     return;
   }
   zeus::itest::BenchOptions options;
-  Identities identities;
+  std::optional<RunKeys> keys;
   if (secured) {
-    identities = make_identities(std::filesystem::temp_directory_path() /
-                                 ("zeus-bench-keys-" + std::to_string(::getpid())));
-    options.identity = identities.zeusd;
+    keys.emplace(std::filesystem::temp_directory_path() /
+                 ("zeus-bench-keys-" + std::to_string(::getpid())));
+    options.identity = keys->zeusd;
   }
   zeus::itest::Bench bench("bench_command_latency", options);
   zeus::client::ClientConfig config;
   config.name = "bench-latency";
   config.dds.domain_id = bench.domain();
-  config.dds.identity = identities.client.string();
+  if (keys) config.dds.identity = keys->client.string();
   zeus::client::Client car(config);
   if (!car.wait_for_daemon(10s)) {
     state.SkipWithError("zeusd not matched on DDS");
@@ -267,14 +334,14 @@ void command_to_can_frame(benchmark::State& state, Pattern pattern, const std::s
 }
 
 void BM_CommandToCanFrameSteady(benchmark::State& state) {
-  command_to_can_frame(state, Pattern::kSteady, "command_e2e_steady");
+  command_to_can_frame_or_error(state, Pattern::kSteady, "command_e2e_steady");
 }
 void BM_CommandToCanFrameIrregular(benchmark::State& state) {
-  command_to_can_frame(state, Pattern::kIrregular, "command_e2e_irregular");
+  command_to_can_frame_or_error(state, Pattern::kIrregular, "command_e2e_irregular");
 }
 // The same steady client on a secured link (docs/security.md).
 void BM_CommandToCanFrameSteadySecured(benchmark::State& state) {
-  command_to_can_frame(state, Pattern::kSteady, "command_e2e_steady_secured", true);
+  command_to_can_frame_or_error(state, Pattern::kSteady, "command_e2e_steady_secured", true);
 }
 
 BENCHMARK(BM_CommandToCanFrameSteady)

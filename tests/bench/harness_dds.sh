@@ -52,7 +52,8 @@ fi
 "$bench" --print-config >"$out/cyclone-loopback.xml"
 export CYCLONEDDS_URI="file://$out/cyclone-loopback.xml"
 export ZEUS_BENCH_SAMPLES_DIR="$out"
-domain=$((100 + $$ % 100))
+source "$(dirname "${BASH_SOURCE[0]}")/dds_domain_lock.sh"
+lock_dds_domain harness_dds 4
 # What zeus_interface sets with mallopt, for the "same heap" ddsperf rows.
 heap_tunables="glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456"
 # ddsperf_oneway, ddsperf_stats, windows and zeus_run: what harness_security.sh shares.

@@ -88,7 +88,8 @@ secured_xml() {
 }
 secured_xml ping
 secured_xml pong
-domain=$((100 + $$ % 100))
+source "$(dirname "${BASH_SOURCE[0]}")/dds_domain_lock.sh"
+lock_dds_domain harness_security 4
 
 # run MODE: ddsperf ping/pong, MODE plain|secured; the ping side's lines go to the report.
 run() {

@@ -29,16 +29,9 @@ dir="$out/watchdog"
 rm -rf "$dir"
 mkdir -p "$dir"
 bus="vbus:watchdog-$$"
-# A DDS domain no parallel test uses: the lock files of tests/common's allocator (flock on
-# /tmp/zeus-test-dds-domain-N.lock, held until this script and its children end).
-domain=""
-for ((k = 0; k < 220; k++)); do
-  d=$((10 + ($$ + k) % 220))
-  exec {lock_fd}>"/tmp/zeus-test-dds-domain-$d.lock" || continue
-  if flock -n "$lock_fd"; then domain=$d; break; fi
-  exec {lock_fd}>&-
-done
-[[ -n "$domain" ]] || { echo "harness_watchdog: no free DDS domain in 10..229"; exit 1; }
+# A DDS domain no parallel test uses (held until this script and its children end).
+source "$(dirname "${BASH_SOURCE[0]}")/dds_domain_lock.sh"
+lock_dds_domain harness_watchdog
 export ZEUS_DDS_DOMAIN=$domain
 # The processes under test ahead of builds sharing the machine, as the integration tests do.
 prio=()

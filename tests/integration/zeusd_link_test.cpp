@@ -6,10 +6,15 @@
 
 #include <atomic>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <thread>
 
+#include "../mcap/node_mcap.hpp"
 #include "support/bench.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
@@ -202,6 +207,68 @@ TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
         << bench.zeusd().log();
   }
   std::filesystem::remove_all(keys_dir);
+}
+
+// zeusd's MCAP recorder on a secured link joins with zeusd's identity: the recording holds
+// zeusd's vehicle state and status, which only an authenticated participant permitted to read
+// them receives. The topics and counts are zeusd's own (its stop line); the file is read back
+// by the ecosystem's reader where node and npm are installed.
+TEST(ZeusdLink, SecuredZeusdRecordsItsStateTopicToMcap) {
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
+  const std::filesystem::path keys_dir =
+      std::filesystem::temp_directory_path() / ("zeus-secured-mcap-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(keys_dir);
+  interface::keys::init(keys_dir);
+  interface::keys::IssueOptions zeusd_role;
+  zeusd_role.role = interface::keys::Role::kZeusd;
+  BenchOptions options;
+  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
+  const auto mcap_dir = test_dir("link_secured_mcap") / "mcap";
+  options.zeusd_args = {"--record-mcap", mcap_dir.string()};
+  std::string log;
+  {
+    Bench bench("link_secured_mcap", options);
+    EXPECT_NE(bench.zeusd().log().find("security=identity:"), std::string::npos)
+        << bench.zeusd().log();
+    EXPECT_NE(bench.zeusd().log().find("mcap_recording dir=" + mcap_dir.string() +
+                                       " security=identity:" + options.identity.string()),
+              std::string::npos)
+        << bench.zeusd().log();
+    std::this_thread::sleep_for(3s);  // state and status are published whether or not a client is
+    bench.zeusd().signal(SIGTERM);
+    ASSERT_EQ(bench.zeusd().exit_code(20s).value_or(-1), 0) << bench.zeusd().log();
+    log = bench.zeusd().log();
+  }
+  std::filesystem::remove_all(keys_dir);
+  const std::smatch stopped = [&] {
+    std::smatch m;
+    std::regex_search(
+        log, m, std::regex("mcap_recording_stopped messages=(\\d+) files=(\\d+) topics=(\\S+)"));
+    return m;
+  }();
+  ASSERT_FALSE(stopped.empty()) << log;
+  const std::string topics = stopped[3].str();
+  for (const char* topic : {"rt/zeus/vehicle/state:", "rt/zeus/supervisor/status:"}) {
+    const auto at = topics.find(topic);
+    ASSERT_NE(at, std::string::npos) << topic << " not recorded: " << topics;
+    EXPECT_GT(std::stoul(topics.substr(at + std::strlen(topic))), 10u) << topics;
+  }
+
+  std::string why;
+  const auto modules = zeus::testing::mcap_node_modules(why);
+  if (modules.empty()) {
+    std::printf("the recording is not read back: %s\n", why.c_str());
+    return;
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(mcap_dir))
+    if (entry.path().extension() == ".mcap") files.push_back(entry.path());
+  ASSERT_FALSE(files.empty()) << "no .mcap in " << mcap_dir;
+  std::string report;
+  ASSERT_EQ(zeus::testing::check_mcap(modules, files, mcap_dir / "check.json", report), 0)
+      << report;
+  const auto summary = nlohmann::json::parse(report);
+  EXPECT_GT(summary["topics"].value("rt/zeus/vehicle/state", 0), 10) << report;
 }
 
 TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {

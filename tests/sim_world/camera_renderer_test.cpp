@@ -180,5 +180,45 @@ TEST(SimWorldCamera, NoiseIsSeededPerFrame) {
   EXPECT_GT(cv::mean(diff)[0], 1.0);  // sigma 2 per frame: mean |a - c| = 2 * 2 / sqrt(pi)
 }
 
+// The noise a frame carries (the frame minus the same view without noise): zero mean, the
+// rig's sigma, no correlation between neighbouring pixels or between consecutive frames.
+TEST(SimWorldCamera, NoiseHasTheRigsSigmaAndNoCorrelation) {
+  CameraRig rig;
+  rig.intrinsics.width = 320;
+  rig.intrinsics.height = 240;
+  rig.intrinsics.cx = 160;
+  rig.intrinsics.cy = 120;
+  rig.vehicle_from_camera = forward_camera_mount({0, 0, 1.5});
+  rig.noise_sigma = 3.0;
+  const CameraRenderer noisy(rig);
+  rig.noise_sigma = 0;
+  const CameraRenderer clean(rig);
+  const Scene scene;
+  cv::Mat base;
+  clean.render(scene, Pose{}, 0).convertTo(base, CV_32FC3);
+  const auto noise_of = [&](std::uint64_t frame) {
+    cv::Mat n;
+    noisy.render(scene, Pose{}, frame).convertTo(n, CV_32FC3);
+    return cv::Mat(n - base).reshape(1);  // one channel, 3 values per pixel in a row
+  };
+  const auto correlation = [](const cv::Mat& x, const cv::Mat& y) {
+    cv::Scalar mx, sx, my, sy;
+    cv::meanStdDev(x, mx, sx);
+    cv::meanStdDev(y, my, sy);
+    return (cv::mean(x.mul(y))[0] - mx[0] * my[0]) / (sx[0] * sy[0]);
+  };
+  const cv::Mat a = noise_of(5), b = noise_of(6);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(a, mean, sd);
+  EXPECT_NEAR(mean[0], 0.0, 0.03);
+  EXPECT_NEAR(sd[0], std::sqrt(9.0 + 1.0 / 12), 0.05);  // sigma 3, rounded to whole levels
+  const int w = a.cols;
+  // The same channel of horizontally and vertically adjacent pixels, and the same pixel in the
+  // next frame.
+  EXPECT_LT(std::fabs(correlation(a.colRange(0, w - 3), a.colRange(3, w))), 0.02);
+  EXPECT_LT(std::fabs(correlation(a.rowRange(0, a.rows - 1), a.rowRange(1, a.rows))), 0.02);
+  EXPECT_LT(std::fabs(correlation(a, b)), 0.02);
+}
+
 }  // namespace
 }  // namespace zeus::sim_world

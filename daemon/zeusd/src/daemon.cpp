@@ -306,6 +306,9 @@ struct Daemon::Impl {
     rc.dir = options.record_mcap_dir;
     rc.prefix = "zeusd";
     rc.dds.domain_id = config.link.domain_id;
+    // A secured zeusd records with its own identity: an unsecured participant would see
+    // none of the secured topics and would be an unauthenticated participant on the domain.
+    rc.dds.identity = config.link.identity.string();
     // zstd, as zeus-record: the control thread only queues its CAN frames (record_can_frame);
     // the recorder's own thread encodes, compresses and writes them.
     try {
@@ -314,7 +317,8 @@ struct Daemon::Impl {
       throw StartupError(fmt::format("--record-mcap {}: {}", rc.dir.string(), e.what()));
     }
     recorder.set_mcap(mcap.get());
-    log.info("mcap_recording dir={}", rc.dir.string());
+    log.info("mcap_recording dir={} security={}", rc.dir.string(),
+             rc.dds.identity.empty() ? "none" : "identity:" + rc.dds.identity);
   }
 
   void toggle_recording() {
@@ -388,8 +392,11 @@ struct Daemon::Impl {
       recorder.set_mcap(nullptr);
       mcap->stop();
       const auto stats = mcap->stats();
-      spdlog::info("mcap_recording_stopped messages={} files={}", stats.messages,
-                   stats.files.size());
+      std::string topics;
+      for (const auto& [topic, count] : stats.per_topic)
+        topics += fmt::format("{}{}:{}", topics.empty() ? "" : ",", topic, count);
+      spdlog::info("mcap_recording_stopped messages={} files={} topics={}", stats.messages,
+                   stats.files.size(), topics.empty() ? "none" : topics);
     }
     return control->exit_code();
   }

@@ -105,12 +105,17 @@ std::string permissions_xml(std::string_view name, Role role, const Validity& va
   std::string rules;
   switch (role) {
     case Role::kZeusd:
+      // It also reads back what it publishes: zeusd's MCAP recorder (--record-mcap) joins the
+      // secured domain with zeusd's own identity.
       rules = fmt::format(
           "<publish>{}</publish><publish>{}</publish>"
-          "<subscribe>{}<partitions><partition>{}*</partition></partitions></subscribe>",
+          "<subscribe>{}<partitions><partition>{}*</partition></partitions></subscribe>"
+          "<subscribe>{}</subscribe>",
           topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply}),
           topics_xml({"rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}),
-          topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}), kPartitionPrefix);
+          topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}), kPartitionPrefix,
+          topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply,
+                      "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}));
       break;
     case Role::kCommander:
       rules = fmt::format(

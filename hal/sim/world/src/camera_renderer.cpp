@@ -169,6 +169,7 @@ CameraRenderer::CameraRenderer(CameraRig rig) : rig_(std::move(rig)) {
   }
   x_bound_ = std::min(x_bound_ * 1.15 + 0.02, 6.0);
   y_bound_ = std::min(y_bound_ * 1.15 + 0.02, 6.0);
+  if (rig_.noise_sigma > 0) make_noise_tile();
 }
 
 cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicle,
@@ -254,16 +255,33 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
   cv::resize(image, image, {in.width, in.height}, 0, 0, cv::INTER_AREA);
   // Exposure: gain, then sensor noise (seeded per frame, so frames are reproducible).
   if (rig_.exposure_gain != 1.0) image.convertTo(image, CV_8UC3, rig_.exposure_gain);
-  if (rig_.noise_sigma > 0) {
-    cv::Mat noise(image.size(), CV_16SC3);
-    cv::RNG rng(splitmix(rig_.seed ^ splitmix(frame_index)));
-    rng.fill(noise, cv::RNG::NORMAL, 0, rig_.noise_sigma);
-    cv::Mat wide;
-    image.convertTo(wide, CV_16SC3);
-    wide += noise;
-    wide.convertTo(image, CV_8UC3);
-  }
+  if (!noise_tile_.empty()) add_noise(image, frame_index);
   return image;
+}
+
+// Drawing 3 normal values per pixel for every frame was half of a frame's cost. The tile is
+// drawn once, a little larger than the image, and each frame takes the image-sized window at
+// an offset hashed from its index: every pixel's noise is still N(0, sigma) rounded to a grey
+// level and independent of its neighbours', and it changes from frame to frame (two frames
+// share a window one time in kNoiseMargin^2).
+void CameraRenderer::make_noise_tile() {
+  const CameraIntrinsics& in = rig_.intrinsics;
+  noise_tile_.create(in.height + kNoiseMargin, in.width + kNoiseMargin, CV_16SC3);
+  cv::RNG rng(splitmix(rig_.seed));
+  rng.fill(noise_tile_, cv::RNG::NORMAL, 0, rig_.noise_sigma);
+}
+
+void CameraRenderer::add_noise(cv::Mat& image, std::uint64_t frame_index) const {
+  const std::uint64_t h = splitmix(rig_.seed ^ splitmix(frame_index));
+  const int dx = static_cast<int>(h % kNoiseMargin);
+  const int dy = static_cast<int>((h >> 32) % kNoiseMargin);
+  const int values = image.cols * image.channels();
+  for (int y = 0; y < image.rows; ++y) {
+    std::uint8_t* pixel = image.ptr<std::uint8_t>(y);
+    const std::int16_t* noise = noise_tile_.ptr<std::int16_t>(y + dy) + dx * image.channels();
+    for (int i = 0; i < values; ++i)
+      pixel[i] = cv::saturate_cast<std::uint8_t>(pixel[i] + noise[i]);
+  }
 }
 
 }  // namespace zeus::sim_world

@@ -21,6 +21,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -138,9 +139,11 @@ class Runner {
     return g;
   }
 
-  // The car and the bus up to t_ns: frames received act now, reports due are sent.
-  void vehicle_until(std::int64_t t_ns) {
-    while (auto frame = bus_.receive(std::chrono::nanoseconds(0))) session_.on_frame(*frame);
+  // The car and the bus up to t_ns: frames received act now, reports due are sent. Without
+  // `frames_waiting` (the caller's poll saw the bus idle) the bus is not read.
+  void vehicle_until(std::int64_t t_ns, bool frames_waiting = true) {
+    if (frames_waiting)
+      while (auto frame = bus_.receive(std::chrono::nanoseconds(0))) session_.on_frame(*frame);
     frames_.clear();
     session_.advance(t_ns, frames_);
     for (const auto& frame : frames_) {
@@ -172,12 +175,33 @@ class Runner {
                       [&](std::span<const std::uint8_t> jpeg) { out_.camera->send_frame(jpeg); });
   }
 
-  void gnss_until(std::int64_t t_ns) {
+  // Real time: waits, taking the viewers that connect meanwhile, until the next frame is due
+  // (at most max_wait_ms), then renders what is due. A camera thread then wakes once a frame.
+  void camera_wait_and_render(const std::function<std::int64_t()>& now_ns, int max_wait_ms) {
+    if (!out_.camera) return;
+    const std::int64_t wait_ns = camera_.next_due_ns() - now_ns();
+    if (wait_ns > 0)
+      out_.camera->accept_viewers(
+          static_cast<int>(std::min<std::int64_t>(max_wait_ms, (wait_ns + 999'999) / 1'000'000)));
+    camera_until(now_ns());
+  }
+
+  // Accepts GNSS clients and discards what they send.
+  void gnss_input() {
     if (!out_.gnss) return;
-    std::vector<std::uint8_t> sink(4096);
-    while (out_.gnss->read(sink).bytes > 0) {  // accept clients, discard what they send
+    while (out_.gnss->read(gnss_scratch_).bytes > 0) {
     }
+  }
+
+  // The GNSS epochs due up to t_ns, to every client.
+  void gnss_output(std::int64_t t_ns) {
+    if (!out_.gnss) return;
     gnss_.run_until(session_, t_ns, [&](std::span<const std::uint8_t> b) { out_.gnss->write(b); });
+  }
+
+  void gnss_until(std::int64_t t_ns) {
+    gnss_input();
+    gnss_output(t_ns);
   }
 
   // Everything up to t_ns (lockstep): the car and the GNSS, then the LIDAR on this thread and
@@ -264,6 +288,7 @@ class Runner {
   sim_world::CameraStream camera_;
   sim_world::GnssStream gnss_;
   std::vector<dbc::CanFrame> frames_;
+  std::vector<std::uint8_t> gnss_scratch_ = std::vector<std::uint8_t>(4096);
   std::uint64_t send_failures_ = 0;
   struct {
     std::int64_t vehicle_ns = 0, gnss_ns = 0, lidar_ns = 0, camera_ns = 0;
@@ -429,15 +454,15 @@ int run(const Options& options) {
       }
     });
     std::thread camera_thread([&] {
+      if (!outputs.camera) return;
       // Below the car and the LIDAR: a frame is the longest piece of work here and the least
       // urgent one (zeusd warns on a late frame but safe-stops on a late LIDAR sweep), so on a
       // loaded machine the frames slow down first. Raising a nice value is always permitted.
       const auto self = static_cast<id_t>(::gettid());
       ::setpriority(PRIO_PROCESS, self, std::min(19, ::getpriority(PRIO_PROCESS, self) + 10));
-      while (!done) {
-        runner.camera_until(elapsed());
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
+      // Asleep in poll(2) between frames (a viewer connecting wakes it); 50 ms at most, so the
+      // end of the run is seen.
+      while (!done) runner.camera_wait_and_render(elapsed, 50);
     });
     std::int64_t next_tick = 0, next_truth_ns = 0;
     try {
@@ -446,8 +471,17 @@ int run(const Options& options) {
       thread_error = std::current_exception();
       done = true;
     }
+    // The car's thread sleeps in one ppoll(2) until its next 1 ms tick or until one of its
+    // sockets has something, and reads only the sockets that do: a tick with nothing to read
+    // costs that one call (reading every socket at every tick made it ~6 calls, 1000 times a
+    // second). The fds are the bus, then the GNSS stream, then the control socket and its
+    // clients.
+    std::vector<pollfd> fds;
+    const std::size_t gnss_fd = 1, control_fds = outputs.gnss ? 2 : 1;
     while (!done && !g_stop && !quit && (duration_ns == 0 || elapsed() < duration_ns)) {
-      std::vector<pollfd> fds{{bus->fd(), POLLIN, 0}};
+      fds.clear();
+      fds.push_back({bus->fd(), POLLIN, 0});
+      if (outputs.gnss) fds.push_back({outputs.gnss->fd(), POLLIN, 0});
       if (control) {
         fds.push_back({control->fd(), POLLIN, 0});
         for (const auto& c : control->clients()) fds.push_back({c.fd, POLLIN, 0});
@@ -455,14 +489,19 @@ int run(const Options& options) {
       const std::int64_t wait_ns = std::max<std::int64_t>(0, next_tick - elapsed());
       const timespec timeout{static_cast<time_t>(wait_ns / 1'000'000'000),
                              static_cast<long>(wait_ns % 1'000'000'000)};
-      ::ppoll(fds.data(), fds.size(), &timeout, nullptr);
-      serve_control();
+      if (::ppoll(fds.data(), fds.size(), &timeout, nullptr) < 0)
+        for (auto& fd : fds) fd.revents = 0;  // EINTR: a signal, the loop condition says more
+      if (std::any_of(fds.begin() + static_cast<std::ptrdiff_t>(control_fds), fds.end(),
+                      [](const pollfd& fd) { return fd.revents != 0; }))
+        serve_control();
       const std::int64_t now = elapsed();
       // A frame waiting is taken at once (as an ECU does): left for the next tick, it kept the
       // bus readable and this loop spinning at SCHED_FIFO until then.
-      if (now >= next_tick || (fds[0].revents & POLLIN) != 0) runner.vehicle_until(now);
+      const bool frames_waiting = fds[0].revents != 0;
+      if (now >= next_tick || frames_waiting) runner.vehicle_until(now, frames_waiting);
+      if (outputs.gnss && fds[gnss_fd].revents != 0) runner.gnss_input();
       if (now >= next_tick) {
-        runner.gnss_until(now);
+        runner.gnss_output(now);
         next_tick += 1'000'000;
         if (next_tick <= now) next_tick = now + 1'000'000;
       }

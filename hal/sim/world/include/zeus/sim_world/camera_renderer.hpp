@@ -49,7 +49,12 @@ class CameraRenderer {
   const CameraRig& rig() const { return rig_; }
 
  private:
+  static constexpr int kNoiseMargin = 64;  // the noise tile's extra columns and rows
+  void make_noise_tile();
+  void add_noise(cv::Mat& image, std::uint64_t frame_index) const;
+
   CameraRig rig_;
+  cv::Mat noise_tile_;  // CV_16SC3, N(0, noise_sigma) grey levels; empty without noise
   cv::Mat camera_matrix_, coefficients_;
   double x_bound_ = 1, y_bound_ = 1;  // |x/z|, |y/z| kept after clipping (the view plus margin)
 };
