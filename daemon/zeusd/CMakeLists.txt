@@ -16,6 +16,7 @@ zeus_library(NAME zeus_daemon_core
     src/driver_worker.cpp
     src/event_loop.cpp
     src/logging.cpp
+    src/memory_lock.cpp
     src/process_threads.cpp
     src/realtime.cpp
     src/shutdown_sequencer.cpp

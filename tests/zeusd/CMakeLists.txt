@@ -6,6 +6,7 @@ zeus_gtest(NAME zeus_daemon_unit_tests
     deadline_monitor_test.cpp
     driver_worker_test.cpp
     event_loop_test.cpp
+    memory_lock_test.cpp
     process_threads_test.cpp
     realtime_test.cpp
     shutdown_sequencer_test.cpp

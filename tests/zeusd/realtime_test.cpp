@@ -131,5 +131,27 @@ TEST(Realtime, ARefusalIsAStartupErrorNamingTheKeyTheValueTheThreadAndWhy) {
   });
 }
 
+// Threads started after limit_thread_stacks() get that stack (std::thread asks for no size of
+// its own); the old default is put back for the rest of the tests.
+TEST(Realtime, ThreadsStartedAfterTheLimitGetItsStack) {
+  pthread_attr_t old;
+  ASSERT_EQ(::pthread_getattr_default_np(&old), 0);
+  std::size_t old_size = 0;
+  ::pthread_attr_getstacksize(&old, &old_size);
+  ASSERT_EQ(limit_thread_stacks(kThreadStackBytes), 0);
+  std::size_t seen = 0;
+  std::thread([&] {
+    pthread_attr_t attr;
+    if (::pthread_getattr_np(::pthread_self(), &attr) != 0) return;
+    ::pthread_attr_getstacksize(&attr, &seen);
+    ::pthread_attr_destroy(&attr);
+  }).join();
+  ::pthread_attr_setstacksize(&old, old_size);
+  ::pthread_setattr_default_np(&old);
+  ::pthread_attr_destroy(&old);
+  EXPECT_EQ(seen, kThreadStackBytes);
+  EXPECT_NE(limit_thread_stacks(1), 0);  // below PTHREAD_STACK_MIN: refused, nothing changed
+}
+
 }  // namespace
 }  // namespace zeus::daemon

@@ -3,16 +3,21 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
 #include "zeus/daemon/config.hpp"
 #include "zeus/daemon/daemon.hpp"
 #include "zeus/daemon/logging.hpp"
+#include "zeus/daemon/realtime.hpp"
 
 namespace {
 
 int run(int argc, char** argv) {
+  // Before any thread exists (the logger's is the first).
+  if (const int e = zeus::daemon::limit_thread_stacks(); e != 0)
+    std::fprintf(stderr, "zeusd: threads keep the default stack size: %s\n", std::strerror(e));
   CLI::App app{
       "zeusd: owns the vehicle CAN bus and sensor drivers, accepts autonomy commands "
       "only through the safety core"};

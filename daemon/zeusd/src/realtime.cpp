@@ -10,9 +10,11 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <system_error>
 
 #include "zeus/daemon/daemon.hpp"
 #include "zeus/daemon/logging.hpp"
+#include "zeus/daemon/memory_lock.hpp"
 #include "zeus/daemon/process_threads.hpp"
 
 namespace zeus::daemon {
@@ -29,6 +31,15 @@ constexpr std::size_t kPrefaultedStackBytes = 256 * 1024;
 }
 
 }  // namespace
+
+int limit_thread_stacks(std::size_t bytes) {
+  pthread_attr_t attr;
+  if (const int e = ::pthread_getattr_default_np(&attr); e != 0) return e;
+  int e = ::pthread_attr_setstacksize(&attr, bytes);
+  if (e == 0) e = ::pthread_setattr_default_np(&attr);
+  ::pthread_attr_destroy(&attr);
+  return e;
+}
 
 std::set<pid_t> threads_started_since(const std::set<pid_t>& before) {
   std::set<pid_t> started;
@@ -84,20 +95,25 @@ void apply_realtime_priority(const DaemonConfig& config, const std::set<pid_t>& 
       throw refuse_at("log writer thread", errno, lowest.sched_priority);
     }
   }
-  // Locked after the threads exist, so their stacks are locked too (MCL_FUTURE: and whatever
-  // is mapped later, the drivers' buffers included).
-  if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    const int err = errno;
+  // Locked after the threads exist, so their stacks are locked too (and whatever is mapped
+  // later, the drivers' buffers included); the libraries only the camera driver's OpenCV needs
+  // are locked as they are first touched (zeus/daemon/memory_lock.hpp).
+  MemoryLockReport locked;
+  try {
+    locked = lock_memory();
+  } catch (const std::system_error& e) {
     throw StartupError(fmt::format(
-        "{}: key 'control.realtime_priority': value {}: cannot lock zeusd's memory (mlockall): "
-        "{} (needs CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK, LimitMEMLOCK= in a unit)",
-        config.source.string(), config.realtime_priority, std::strerror(err)));
+        "{}: key 'control.realtime_priority': value {}: cannot lock zeusd's memory ({}) (needs "
+        "CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK, LimitMEMLOCK= in a unit)",
+        config.source.string(), config.realtime_priority, e.what()));
   }
   prefault_stack();
   spdlog::info(
       "realtime_priority policy=SCHED_FIFO priority={} dds_receive_threads={} memory_locked=1 "
+      "faulted_in_kib={} locked_on_first_touch_kib={} (libraries={}, only the drivers use them) "
       "stack_prefaulted_kib={}",
-      config.realtime_priority, receive_threads, kPrefaultedStackBytes / 1024);
+      config.realtime_priority, receive_threads, locked.populated_kib, locked.on_fault_kib,
+      locked.off_path_objects, kPrefaultedStackBytes / 1024);
 }
 
 }  // namespace zeus::daemon

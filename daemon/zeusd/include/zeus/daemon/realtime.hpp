@@ -7,12 +7,25 @@
 
 #include <sys/types.h>
 
+#include <cstddef>
 #include <set>
 #include <string>
 
 #include "zeus/daemon/config.hpp"
 
 namespace zeus::daemon {
+
+// The stack of every thread zeusd starts, its own, Cyclone's and the libraries' alike (glibc's
+// default is RLIMIT_STACK, usually 8 MiB). Memory locking faults each thread's stack in whole:
+// at 8 MiB the 13 threads of a bench's zeusd held 104 MiB of locked memory. The deepest of
+// them used well under a tenth of this (docs/zeusd.md, "Memory"); the control thread is the
+// main thread, whose stack is the process's own.
+inline constexpr std::size_t kThreadStackBytes = std::size_t{1} << 20;
+
+// Makes `bytes` the default stack of threads started from now on (pthread_setattr_default_np;
+// a thread asking for a size of its own keeps it). Call it before any thread starts. Returns
+// 0 or the error number.
+int limit_thread_stacks(std::size_t bytes = kThreadStackBytes);
 
 // The threads of this process that are not in `before` (a process_thread_ids() listing): the
 // ones started since. Cyclone is the only one starting threads while the link is opened.
