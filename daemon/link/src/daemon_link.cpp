@@ -250,6 +250,15 @@ void DaemonLink::publish_compressed_image(std::string_view camera,
                                           const itf::CompressedImage& image) {
   impl_->endpoints.write_sensor(itf::topics::image_compressed(camera), image);
 }
+bool DaemonLink::point_cloud_read(std::string_view lidar) {
+  return impl_->endpoints.point_cloud_readers(itf::topics::point_cloud(lidar)) > 0;
+}
+bool DaemonLink::image_read(std::string_view camera) {
+  return impl_->endpoints.image_readers(itf::topics::image_raw(camera)) > 0;
+}
+bool DaemonLink::compressed_image_read(std::string_view camera) {
+  return impl_->endpoints.compressed_image_readers(itf::topics::image_compressed(camera)) > 0;
+}
 void DaemonLink::publish_gnss_fix(std::string_view receiver, const itf::NavSatFix& fix) {
   impl_->endpoints.write_sensor(itf::topics::gnss_fix(receiver), fix);
 }

@@ -122,6 +122,15 @@ class LinkEndpoints {
   void write_sensor(const std::string& topic, const interface::Imu& imu) {
     imus_.get(participant(), topic).write(imu);
   }
+  std::uint32_t point_cloud_readers(const std::string& topic) {
+    return clouds_.get(participant(), topic).matched_readers();
+  }
+  std::uint32_t image_readers(const std::string& topic) {
+    return images_.get(participant(), topic).matched_readers();
+  }
+  std::uint32_t compressed_image_readers(const std::string& topic) {
+    return compressed_.get(participant(), topic).matched_readers();
+  }
 
  private:
   dds_entity_t reader_handle(Inbound reader) const;

@@ -36,11 +36,11 @@ class CameraAdapter final : public Driver {
   void poll(std::chrono::milliseconds timeout) override {
     const camera::FramePtr frame = driver_.pop(timeout);
     if (!frame || !link_) return;
-    if (config_.camera.raw) {
+    if (config_.camera.raw && link_->image_read(config_.name)) {
       link_->publish_image(config_.name,
                            to_image(*frame, config_.camera.encoding, config_.frame_id, scratch_));
     }
-    if (config_.camera.jpeg && !frame->jpeg.empty()) {
+    if (config_.camera.jpeg && !frame->jpeg.empty() && link_->compressed_image_read(config_.name)) {
       link_->publish_compressed_image(config_.name, to_compressed_image(*frame, config_.frame_id));
     }
   }

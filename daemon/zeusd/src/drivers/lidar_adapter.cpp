@@ -37,7 +37,7 @@ class LidarAdapter final : public Driver {
 
   void poll(std::chrono::milliseconds timeout) override {
     const lidar::CloudPtr cloud = driver_.pop(timeout);
-    if (!cloud || !link_) return;
+    if (!cloud || !link_ || !link_->point_cloud_read(config_.name)) return;
     to_point_cloud(*cloud, config_.frame_id, message_);
     link_->publish_point_cloud(config_.name, message_.message);
   }

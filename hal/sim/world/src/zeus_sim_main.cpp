@@ -442,6 +442,8 @@ int run(const Options& options) {
     const int lidar_priority =
         options.realtime_priority > 0 ? std::max(1, options.realtime_priority - 10) : 0;
     std::thread lidar_thread([&] {
+      ::pthread_setname_np(::pthread_self(),
+                           "sim-lidar");  // for top -H and /proc: the car's is zeus-sim
       try {
         realtime_thread(lidar_priority, "LIDAR");
       } catch (...) {
@@ -455,6 +457,7 @@ int run(const Options& options) {
     });
     std::thread camera_thread([&] {
       if (!outputs.camera) return;
+      ::pthread_setname_np(::pthread_self(), "sim-camera");
       // Below the car and the LIDAR: a frame is the longest piece of work here and the least
       // urgent one (zeusd warns on a late frame but safe-stops on a late LIDAR sweep), so on a
       // loaded machine the frames slow down first. Raising a nice value is always permitted.

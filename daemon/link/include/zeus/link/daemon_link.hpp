@@ -128,6 +128,12 @@ class DaemonLink {
                              const interface::TwistWithCovarianceStamped& velocity);
   void publish_gnss_heading(std::string_view receiver, const interface::GnssHeading& heading);
   void publish_imu(std::string_view imu, const interface::Imu& imu_sample);
+  // Whether a reader is matched on the topic now: the large sensor samples are built only for
+  // someone. The sensor topics are best effort and volatile, so a sample not written while
+  // nobody reads is never missed (a reader that appears gets the next one).
+  bool point_cloud_read(std::string_view lidar);
+  bool image_read(std::string_view camera);
+  bool compressed_image_read(std::string_view camera);
 
   LinkStats stats() const;
   std::string participant_id() const;  // this daemon's GUID
