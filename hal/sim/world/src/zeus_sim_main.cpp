@@ -442,8 +442,8 @@ int run(const Options& options) {
     const int lidar_priority =
         options.realtime_priority > 0 ? std::max(1, options.realtime_priority - 10) : 0;
     std::thread lidar_thread([&] {
-      ::pthread_setname_np(::pthread_self(),
-                           "sim-lidar");  // for top -H and /proc: the car's is zeus-sim
+      // Named for top -H and /proc (the car's thread keeps the process's name).
+      ::pthread_setname_np(::pthread_self(), "sim-lidar");
       try {
         realtime_thread(lidar_priority, "LIDAR");
       } catch (...) {

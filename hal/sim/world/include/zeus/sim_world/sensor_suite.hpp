@@ -5,6 +5,7 @@
 // utc_base_ns + simulated time.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -71,6 +72,10 @@ class CameraStream {
   // camera that fell behind drops frames, it does not queue them).
   void run_until(const Session& session, std::int64_t t_ns, bool stopped, const ByteSink& jpeg);
   std::uint64_t frames() const { return frames_; }
+  // When the next frame is due (simulated ns): a real-time caller sleeps until then.
+  std::int64_t next_due_ns() const {
+    return static_cast<std::int64_t>(std::ceil(static_cast<double>(next_) * period_ns_));
+  }
 
  private:
   CameraRenderer renderer_;
