@@ -1,5 +1,8 @@
 // Camera -> rt/.../image_raw and/or image_raw/compressed. The capture thread lives in the hal
-// driver (OpenCV reads block); the worker pops frames, converts and publishes them.
+// driver (OpenCV reads block); the worker pops frames, converts (and JPEG-encodes) and
+// publishes them, each topic only while a reader is matched.
+#include <opencv2/imgcodecs.hpp>
+
 #include "zeus/camera/camera_driver.hpp"
 #include "zeus/daemon/sensor_hub.hpp"
 #include "zeus/daemon/sensor_messages.hpp"
@@ -16,8 +19,9 @@ camera::CameraDriverConfig driver_config(const DriverConfig& config) {
   c.camera.height = config.camera.height;
   c.camera.rate_hz = config.camera.rate_hz;
   c.camera.pixel_format = config.camera.pixel_format;
-  c.camera.jpeg = config.camera.jpeg;
-  c.camera.jpeg_quality = config.camera.jpeg_quality;
+  // The adapter encodes the JPEG itself, and only while someone reads the compressed topic
+  // (encoding a 1280x720 frame at 15 Hz cost more than decoding it).
+  c.camera.jpeg = false;
   c.expected_rate_hz = config.expected_rate_hz;
   c.reopen_finished = true;  // a camera that ends is a camera to reopen
   return c;
@@ -40,8 +44,13 @@ class CameraAdapter final : public Driver {
       link_->publish_image(config_.name,
                            to_image(*frame, config_.camera.encoding, config_.frame_id, scratch_));
     }
-    if (config_.camera.jpeg && !frame->jpeg.empty() && link_->compressed_image_read(config_.name)) {
-      link_->publish_compressed_image(config_.name, to_compressed_image(*frame, config_.frame_id));
+    if (config_.camera.jpeg && link_->compressed_image_read(config_.name)) {
+      compressed_.stamp_ns = frame->stamp_ns;
+      compressed_.sequence = frame->sequence;
+      cv::imencode(".jpg", frame->image, compressed_.jpeg,
+                   {cv::IMWRITE_JPEG_QUALITY, config_.camera.jpeg_quality});
+      link_->publish_compressed_image(config_.name,
+                                      to_compressed_image(compressed_, config_.frame_id));
     }
   }
 
@@ -52,6 +61,7 @@ class CameraAdapter final : public Driver {
   link::DaemonLink* link_;
   camera::CameraDriver driver_;
   cv::Mat scratch_;
+  camera::Frame compressed_;  // the stamp and the JPEG of the frame published last (no image)
 };
 
 }  // namespace
