@@ -184,6 +184,15 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
   const Pose camera_from_world = world_from_camera.inverse();
   const Vec3 eye = world_from_camera.t;
 
+  // Every polygon is clipped and its edges sampled first, then all the samples are projected in
+  // one call (per call, cv::projectPoints costs more than the 32 points of a ground tile), then
+  // the polygons are filled in the order they were painted.
+  struct Queued {
+    std::size_t first, count;
+    cv::Scalar colour;
+  };
+  std::vector<Queued> queued;
+  std::vector<Vec3> samples;
   auto paint = [&](const Polygon& world_polygon, const cv::Scalar& colour) {
     Polygon p;
     p.reserve(world_polygon.size());
@@ -195,21 +204,25 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
                                {Vec3{0, 1, y_bound_}, 0.0}})
       if (p.size() >= 3) p = clip(p, n, c);
     if (p.size() < 3) return;
-    Polygon dense;
+    queued.push_back({samples.size(), p.size() * kEdgeSteps, colour});
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int s = 0; s < kEdgeSteps; ++s)
-        dense.push_back(p[i] + (p[(i + 1) % p.size()] - p[i]) * (double(s) / kEdgeSteps));
-    const std::vector<cv::Point2d> pixels = project(in, dense);
+        samples.push_back(p[i] + (p[(i + 1) % p.size()] - p[i]) * (double(s) / kEdgeSteps));
+  };
+  auto fill_painted = [&] {
+    const std::vector<cv::Point2d> pixels = project(in, samples);
     constexpr int kShift = 4;  // sub-pixel vertices (1/16 px)
-    std::vector<cv::Point> fixed;
-    fixed.reserve(pixels.size());
     constexpr double kCentre = (kSupersample - 1) / 2.0;
-    for (const cv::Point2d& px : pixels)
-      fixed.emplace_back(
-          static_cast<int>(std::lround((px.x * kSupersample + kCentre) * (1 << kShift))),
-          static_cast<int>(std::lround((px.y * kSupersample + kCentre) * (1 << kShift))));
-    const std::vector<std::vector<cv::Point>> polys{fixed};
-    cv::fillPoly(image, polys, colour, cv::LINE_8, kShift);
+    std::vector<std::vector<cv::Point>> polys(1);
+    std::vector<cv::Point>& fixed = polys.front();
+    for (const Queued& q : queued) {
+      fixed.clear();
+      for (std::size_t i = q.first; i < q.first + q.count; ++i)
+        fixed.emplace_back(
+            static_cast<int>(std::lround((pixels[i].x * kSupersample + kCentre) * (1 << kShift))),
+            static_cast<int>(std::lround((pixels[i].y * kSupersample + kCentre) * (1 << kShift))));
+      cv::fillPoly(image, polys, q.colour, cv::LINE_8, kShift);
+    }
   };
 
   // Ground tiles around the camera, then the markings on them.
@@ -251,6 +264,7 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
             [](const Object& a, const Object& b) { return a.depth > b.depth; });
   for (const Object& o : objects)
     for (const Painted& f : o.faces) paint(f.polygon, f.colour);
+  fill_painted();
 
   cv::resize(image, image, {in.width, in.height}, 0, 0, cv::INTER_AREA);
   // Exposure: gain, then sensor noise (seeded per frame, so frames are reproducible).
