@@ -58,15 +58,14 @@ TEST(MemoryLock, ThisProcesssObjectsAndTheirDependencies) {
   const auto libc = std::find_if(objects.begin(), objects.end(),
                                  [](const LoadedObject& o) { return o.soname == "libc.so.6"; });
   ASSERT_NE(libc, objects.end());
-  const auto systemd = std::find_if(objects.begin(), objects.end(), [](const LoadedObject& o) {
-    return o.soname == "libsystemd.so.0";
+  const auto yaml = std::find_if(objects.begin(), objects.end(), [](const LoadedObject& o) {
+    return o.soname.starts_with("libyaml-cpp.so");
   });
-  ASSERT_NE(systemd, objects.end()) << "the daemon's core links libsystemd";
-  EXPECT_NE(std::find(systemd->needed.begin(), systemd->needed.end(), "libc.so.6"),
-            systemd->needed.end());
-  // libsystemd as if it were driver-only: it is off the path, libc (which everyone needs) is not.
-  const auto off = names(objects, off_the_control_path(objects, {"libsystemd"}));
-  EXPECT_TRUE(off.contains("libsystemd.so.0"));
+  ASSERT_NE(yaml, objects.end()) << "the daemon's core links yaml-cpp";
+  EXPECT_NE(std::find(yaml->needed.begin(), yaml->needed.end(), "libc.so.6"), yaml->needed.end());
+  // yaml-cpp as if it were driver-only: it is off the path, libc (which everyone needs) is not.
+  const auto off = names(objects, off_the_control_path(objects, {"libyaml-cpp"}));
+  EXPECT_TRUE(off.contains(yaml->soname));
   EXPECT_FALSE(off.contains("libc.so.6"));
   EXPECT_FALSE(off.contains(objects.front().soname));
 }
@@ -111,13 +110,13 @@ TEST(MemoryLock, FaultsInTheControlPathAndLeavesDriverOnlyLibrariesToFirstTouch)
   if (child == 0) {
     int failures = 0;
     try {
-      const MemoryLockReport report = lock_memory({"libsystemd"});
+      const MemoryLockReport report = lock_memory({"libyaml-cpp"});
       if (report.off_path_objects == 0 || report.on_fault_kib == 0 || report.populated_kib == 0)
         failures |= 1;
       const auto [libc_rss, libc_size] = rss_and_size("libc.so.6", "r-xp");
       if (libc_size <= 0 || libc_rss != libc_size) failures |= 2;  // faulted in whole
-      const auto [sd_rss, sd_size] = rss_and_size("libsystemd.so", "r-xp");
-      if (sd_size <= 0 || sd_rss >= sd_size) failures |= 4;  // only the pages touched so far
+      const auto [yaml_rss, yaml_size] = rss_and_size("libyaml-cpp.so", "r-xp");
+      if (yaml_size <= 0 || yaml_rss >= yaml_size) failures |= 4;  // only the pages touched
       std::ifstream status("/proc/self/status");
       std::string line;
       long locked = 0;
@@ -133,7 +132,7 @@ TEST(MemoryLock, FaultsInTheControlPathAndLeavesDriverOnlyLibrariesToFirstTouch)
   ASSERT_EQ(::waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0)
-      << "1: nothing off the path or on fault; 2: libc's text not all resident; 4: libsystemd's "
+      << "1: nothing off the path or on fault; 2: libc's text not all resident; 4: yaml-cpp's "
          "text all resident; 8: nothing locked; 16: lock_memory threw";
 }
 
