@@ -17,9 +17,10 @@ namespace zeus::daemon {
 
 // The stack of every thread zeusd starts, its own, Cyclone's and the libraries' alike (glibc's
 // default is RLIMIT_STACK, usually 8 MiB). Memory locking faults each thread's stack in whole:
-// at 8 MiB the 13 threads of a bench's zeusd held 104 MiB of locked memory. The deepest of
-// them used well under a tenth of this (docs/zeusd.md, "Memory"); the control thread is the
-// main thread, whose stack is the process's own.
+// at 8 MiB the 13 threads of a bench's zeusd held 104 MiB of locked memory. Unlocked, the
+// deepest of them had touched 84 KiB of its stack after 20 s of a bench (every driver, the
+// link, the logger and Cyclone's threads). The control thread is the main thread, whose stack
+// is the process's own.
 inline constexpr std::size_t kThreadStackBytes = std::size_t{1} << 20;
 
 // Makes `bytes` the default stack of threads started from now on (pthread_setattr_default_np;
