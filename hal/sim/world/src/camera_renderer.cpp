@@ -179,7 +179,11 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
   // without the direction-dependent bias of cv::LINE_AA fills. Output pixel u covers
   // supersampled pixels k*u .. k*u + k-1, whose centre is k*u + (k-1)/2.
   constexpr int kSupersample = 2;
-  cv::Mat image(in.height * kSupersample, in.width * kSupersample, CV_8UC3, kSky);
+  // The sky: one row filled, then copied down (filling a 3-channel colour pixel by pixel over
+  // the whole supersampled frame cost as much as painting every polygon of it).
+  cv::Mat image(in.height * kSupersample, in.width * kSupersample, CV_8UC3);
+  image.row(0).setTo(kSky);
+  for (int y = 1; y < image.rows; ++y) image.row(0).copyTo(image.row(y));
   const Pose world_from_camera = world_from_vehicle * rig_.vehicle_from_camera;
   const Pose camera_from_world = world_from_camera.inverse();
   const Vec3 eye = world_from_camera.t;
