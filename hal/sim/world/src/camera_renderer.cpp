@@ -169,6 +169,7 @@ CameraRenderer::CameraRenderer(CameraRig rig) : rig_(std::move(rig)) {
   }
   x_bound_ = std::min(x_bound_ * 1.15 + 0.02, 6.0);
   y_bound_ = std::min(y_bound_ * 1.15 + 0.02, 6.0);
+  if (rig_.noise_sigma > 0) make_noise_tile();
 }
 
 cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicle,
@@ -178,11 +179,24 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
   // without the direction-dependent bias of cv::LINE_AA fills. Output pixel u covers
   // supersampled pixels k*u .. k*u + k-1, whose centre is k*u + (k-1)/2.
   constexpr int kSupersample = 2;
-  cv::Mat image(in.height * kSupersample, in.width * kSupersample, CV_8UC3, kSky);
+  // The sky: one row filled, then copied down (filling a 3-channel colour pixel by pixel over
+  // the whole supersampled frame cost as much as painting every polygon of it).
+  cv::Mat image(in.height * kSupersample, in.width * kSupersample, CV_8UC3);
+  image.row(0).setTo(kSky);
+  for (int y = 1; y < image.rows; ++y) image.row(0).copyTo(image.row(y));
   const Pose world_from_camera = world_from_vehicle * rig_.vehicle_from_camera;
   const Pose camera_from_world = world_from_camera.inverse();
   const Vec3 eye = world_from_camera.t;
 
+  // Every polygon is clipped and its edges sampled first, then all the samples are projected in
+  // one call (per call, cv::projectPoints costs more than the 32 points of a ground tile), then
+  // the polygons are filled in the order they were painted.
+  struct Queued {
+    std::size_t first, count;
+    cv::Scalar colour;
+  };
+  std::vector<Queued> queued;
+  std::vector<Vec3> samples;
   auto paint = [&](const Polygon& world_polygon, const cv::Scalar& colour) {
     Polygon p;
     p.reserve(world_polygon.size());
@@ -194,21 +208,25 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
                                {Vec3{0, 1, y_bound_}, 0.0}})
       if (p.size() >= 3) p = clip(p, n, c);
     if (p.size() < 3) return;
-    Polygon dense;
+    queued.push_back({samples.size(), p.size() * kEdgeSteps, colour});
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int s = 0; s < kEdgeSteps; ++s)
-        dense.push_back(p[i] + (p[(i + 1) % p.size()] - p[i]) * (double(s) / kEdgeSteps));
-    const std::vector<cv::Point2d> pixels = project(in, dense);
+        samples.push_back(p[i] + (p[(i + 1) % p.size()] - p[i]) * (double(s) / kEdgeSteps));
+  };
+  auto fill_painted = [&] {
+    const std::vector<cv::Point2d> pixels = project(in, samples);
     constexpr int kShift = 4;  // sub-pixel vertices (1/16 px)
-    std::vector<cv::Point> fixed;
-    fixed.reserve(pixels.size());
     constexpr double kCentre = (kSupersample - 1) / 2.0;
-    for (const cv::Point2d& px : pixels)
-      fixed.emplace_back(
-          static_cast<int>(std::lround((px.x * kSupersample + kCentre) * (1 << kShift))),
-          static_cast<int>(std::lround((px.y * kSupersample + kCentre) * (1 << kShift))));
-    const std::vector<std::vector<cv::Point>> polys{fixed};
-    cv::fillPoly(image, polys, colour, cv::LINE_8, kShift);
+    std::vector<std::vector<cv::Point>> polys(1);
+    std::vector<cv::Point>& fixed = polys.front();
+    for (const Queued& q : queued) {
+      fixed.clear();
+      for (std::size_t i = q.first; i < q.first + q.count; ++i)
+        fixed.emplace_back(
+            static_cast<int>(std::lround((pixels[i].x * kSupersample + kCentre) * (1 << kShift))),
+            static_cast<int>(std::lround((pixels[i].y * kSupersample + kCentre) * (1 << kShift))));
+      cv::fillPoly(image, polys, q.colour, cv::LINE_8, kShift);
+    }
   };
 
   // Ground tiles around the camera, then the markings on them.
@@ -250,20 +268,38 @@ cv::Mat CameraRenderer::render(const Scene& scene, const Pose& world_from_vehicl
             [](const Object& a, const Object& b) { return a.depth > b.depth; });
   for (const Object& o : objects)
     for (const Painted& f : o.faces) paint(f.polygon, f.colour);
+  fill_painted();
 
   cv::resize(image, image, {in.width, in.height}, 0, 0, cv::INTER_AREA);
   // Exposure: gain, then sensor noise (seeded per frame, so frames are reproducible).
   if (rig_.exposure_gain != 1.0) image.convertTo(image, CV_8UC3, rig_.exposure_gain);
-  if (rig_.noise_sigma > 0) {
-    cv::Mat noise(image.size(), CV_16SC3);
-    cv::RNG rng(splitmix(rig_.seed ^ splitmix(frame_index)));
-    rng.fill(noise, cv::RNG::NORMAL, 0, rig_.noise_sigma);
-    cv::Mat wide;
-    image.convertTo(wide, CV_16SC3);
-    wide += noise;
-    wide.convertTo(image, CV_8UC3);
-  }
+  if (!noise_tile_.empty()) add_noise(image, frame_index);
   return image;
+}
+
+// Drawing 3 normal values per pixel for every frame was half of a frame's cost. The tile is
+// drawn once, a little larger than the image, and each frame takes the image-sized window at
+// an offset hashed from its index: every pixel's noise is still N(0, sigma) rounded to a grey
+// level and independent of its neighbours', and it changes from frame to frame (two frames
+// share a window one time in kNoiseMargin^2).
+void CameraRenderer::make_noise_tile() {
+  const CameraIntrinsics& in = rig_.intrinsics;
+  noise_tile_.create(in.height + kNoiseMargin, in.width + kNoiseMargin, CV_16SC3);
+  cv::RNG rng(splitmix(rig_.seed));
+  rng.fill(noise_tile_, cv::RNG::NORMAL, 0, rig_.noise_sigma);
+}
+
+void CameraRenderer::add_noise(cv::Mat& image, std::uint64_t frame_index) const {
+  const std::uint64_t h = splitmix(rig_.seed ^ splitmix(frame_index));
+  const int dx = static_cast<int>(h % kNoiseMargin);
+  const int dy = static_cast<int>((h >> 32) % kNoiseMargin);
+  const int values = image.cols * image.channels();
+  for (int y = 0; y < image.rows; ++y) {
+    std::uint8_t* pixel = image.ptr<std::uint8_t>(y);
+    const std::int16_t* noise = noise_tile_.ptr<std::int16_t>(y + dy) + dx * image.channels();
+    for (int i = 0; i < values; ++i)
+      pixel[i] = cv::saturate_cast<std::uint8_t>(pixel[i] + noise[i]);
+  }
 }
 
 }  // namespace zeus::sim_world
