@@ -15,17 +15,28 @@ namespace {
 std::string matrix_yaml(const Eigen::Matrix4d& m, const char* indent) {
   std::string out;
   for (int r = 0; r < 4; ++r) {
-    out += fmt::format("{}- [{:.9f}, {:.9f}, {:.9f}, {:.9f}]\n", indent, m(r, 0), m(r, 1), m(r, 2),
-                       m(r, 3));
+    // 12 decimals: far below any calibration's accuracy, but zeusd's transform read from this
+    // file then equals the fit's to 1e-9.
+    out += fmt::format("{}- [{:.12f}, {:.12f}, {:.12f}, {:.12f}]\n", indent, m(r, 0), m(r, 1),
+                       m(r, 2), m(r, 3));
   }
   return out;
 }
 
-std::string transform_block(const RigidTransform& cl) {
+std::string frames_block(const SensorFrames& frames) {
+  if (!frames.known()) return "";
+  return fmt::format(
+      "# The frame_id of zeusd's camera and LIDAR drivers: zeusd's `transforms:` entry with\n"
+      "# `from:` this file picks T_camera_lidar or T_lidar_camera by them.\n"
+      "camera_frame: {}\nlidar_frame: {}\n",
+      frames.camera, frames.lidar);
+}
+
+std::string transform_block(const RigidTransform& cl, const SensorFrames& frames) {
   const RigidTransform lc = cl.inverse();
   const Eigen::Quaterniond q_cl(cl.rotation), q_lc(lc.rotation);
   const Eigen::Vector3d rpy_cl = rpy_of(cl.rotation), rpy_lc = rpy_of(lc.rotation);
-  std::string out;
+  std::string out = frames_block(frames);
   out += "# p_camera = T_camera_lidar * p_lidar (metres); T_lidar_camera is its inverse.\n";
   out += "T_camera_lidar:\n" + matrix_yaml(cl.matrix(), "  ");
   out += "T_lidar_camera:\n" + matrix_yaml(lc.matrix(), "  ");
@@ -85,13 +96,14 @@ std::string acfr_csv(const RigidTransform& camera_lidar) {
                      rpy.y(), rpy.z(), lc.translation.x(), lc.translation.y(), lc.translation.z());
 }
 
-std::string transform_to_yaml(const RigidTransform& camera_lidar) {
-  return transform_block(camera_lidar);
+std::string transform_to_yaml(const RigidTransform& camera_lidar, const SensorFrames& frames) {
+  return transform_block(camera_lidar, frames);
 }
 
-std::string result_to_yaml(const ExtrinsicsResult& r, const std::string& tool_version) {
+std::string result_to_yaml(const ExtrinsicsResult& r, const std::string& tool_version,
+                           const SensorFrames& frames) {
   std::string out = fmt::format("# zeus-calib {} extrinsics\n", tool_version);
-  out += transform_block(r.camera_lidar);
+  out += transform_block(r.camera_lidar, frames);
   const Eigen::Vector3d sr = r.sigma_rotation_deg(), st = r.sigma_translation_mm();
   const Eigen::Vector3d st_lc =
       r.covariance_lidar_camera.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt() * 1e3;
@@ -176,7 +188,7 @@ RigidTransform read_transform(const std::filesystem::path& path) {
   }
   // The rest of a result file is derived from T_camera_lidar or reports the fit.
   for (const char* other :
-       {"T_lidar_camera", "translation_camera_lidar_m", "quaternion_camera_lidar_xyzw",
+       {"camera_frame", "lidar_frame", "T_lidar_camera", "translation_camera_lidar_m", "quaternion_camera_lidar_xyzw",
         "rpy_camera_lidar_rad", "translation_lidar_camera_m", "quaternion_lidar_camera_xyzw",
         "rpy_lidar_camera_rad", "sigma", "trustworthy", "trust", "warnings", "range_walk",
         "poses_used", "mean_corner_reprojection_px", "poses", "acfr_csv"}) {
@@ -191,6 +203,55 @@ RigidTransform read_transform(const std::filesystem::path& path) {
     doc.fail("T_camera_lidar", "the rotation part is not a rotation");
   }
   return out;
+}
+
+SensorFrames read_frames(const std::filesystem::path& path) {
+  const std::string s = hal::read_config_file(path);
+  if (s.rfind("roll,pitch,yaw,x,y,z", 0) == 0) return {};
+  const YAML::Node root = hal::parse_yaml(s, path.string());
+  SensorFrames frames;
+  if (root.IsMap()) {
+    hal::YamlMap doc(path.string(), root, "");
+    doc.text("camera_frame", frames.camera);
+    doc.text("lidar_frame", frames.lidar);
+  }
+  return frames;
+}
+
+std::string capture_frames_yaml(const SensorFrames& frames) {
+  return fmt::format(
+      "# The frame_id of the streams these pairs came from (zeus-calib capture).\n"
+      "camera_frame: {}\nlidar_frame: {}\n",
+      frames.camera, frames.lidar);
+}
+
+SensorFrames read_capture_frames(const std::filesystem::path& dir) {
+  const auto file = dir / "frames.yaml";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return {};
+  hal::YamlMap doc = yaml_document(hal::read_config_file(file), file.string());
+  SensorFrames frames;
+  doc.text("camera_frame", frames.camera);
+  doc.text("lidar_frame", frames.lidar);
+  doc.finish();
+  return frames;
+}
+
+std::string zeusd_entry(const std::filesystem::path& result_file, const SensorFrames& frames,
+                        bool camera_parent) {
+  if (!frames.known()) {
+    throw InputError(
+        "the frames are not known: give --camera-frame and --lidar-frame (the frame_id of "
+        "zeusd's camera and LIDAR drivers, by default their names)");
+  }
+  const std::string parent = camera_parent ? frames.camera : frames.lidar;
+  const std::string child = camera_parent ? frames.lidar : frames.camera;
+  return fmt::format(
+      "# zeusd.yaml: under `transforms:` ({} in {}: zeusd takes {} from the file by its\n"
+      "# camera_frame and lidar_frame, so the direction cannot be swapped by mistake)\n"
+      "  - {{parent: {}, child: {}, from: \"{}\"}}\n",
+      child, parent, camera_parent ? "T_camera_lidar" : "T_lidar_camera", parent, child,
+      std::filesystem::absolute(result_file).lexically_normal().string());
 }
 
 }  // namespace zeus::calibration

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +15,7 @@
 #include "zeus/calibration/capture.hpp"
 #include "zeus/calibration/corners.hpp"
 #include "zeus/calibration/error.hpp"
+#include "zeus/calibration/result_io.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/interface/topics.hpp"
 
@@ -37,11 +39,17 @@ struct Latest {
   std::int64_t stamp = 0;
   std::uint64_t serial = 0;
   std::string error;
-  void put(T v, std::int64_t s) {
+  std::string frame_id;  // the stream's header.frame_id: the frame the calibration joins
+  void put(T v, std::int64_t s, const char* frame) {
     std::lock_guard lock(mutex);
     value = std::move(v);
     stamp = s;
+    frame_id = frame != nullptr ? frame : "";
     ++serial;
+  }
+  std::string frame() {
+    std::lock_guard lock(mutex);
+    return frame_id;
   }
   // The sample into `out` and its stamp into `out_stamp` when it is newer than the one of
   // serial `seen` (which it then becomes); false, and nothing touched, when it is not.
@@ -102,7 +110,7 @@ int run_capture(const CaptureSettings& s) {
   Latest<Cloud> cloud;
   const auto image_stream = car.image(s.camera, [&](const interface::Image& m) {
     try {
-      image.put(to_mat(m), stamp_ns(m.header));
+      image.put(to_mat(m), stamp_ns(m.header), m.header.frame_id);
     } catch (const std::exception& e) {
       std::lock_guard lock(image.mutex);
       image.error = e.what();
@@ -111,7 +119,7 @@ int run_capture(const CaptureSettings& s) {
   const std::string cloud_topic = interface::topics::point_cloud(s.lidar);
   const auto cloud_stream = car.point_cloud(s.lidar, [&](const interface::PointCloud2& m) {
     try {
-      cloud.put(to_cloud(m, cloud_topic), stamp_ns(m.header));
+      cloud.put(to_cloud(m, cloud_topic), stamp_ns(m.header), m.header.frame_id);
     } catch (const std::exception& e) {
       std::lock_guard lock(cloud.mutex);
       cloud.error = e.what();
@@ -191,6 +199,11 @@ int run_capture(const CaptureSettings& s) {
               static_cast<std::int64_t>(s.max_skew_s * 1e9)) {
         const std::string name = fmt::format("pose{}", saved + 1);
         save_pair(s.out, name, steady_image, last_cloud);
+        // The frames the pairs join, so `extrinsics` names them in its result (zeusd's entry).
+        const SensorFrames frames{image.frame(), cloud.frame()};
+        if (frames.known()) {
+          std::ofstream(s.out / "frames.yaml") << capture_frames_yaml(frames);
+        }
         ++saved;
         saved_corners = last_corners;
         moved_since_save = false;

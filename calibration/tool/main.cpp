@@ -217,6 +217,19 @@ int main(int argc, char** argv) {
   extr->add_option("--max-plane-offset-mm", extr_flags.max_plane_offset_mm,
                    "trust bound on each board's LIDAR offset from the camera's plane");
   extr->add_flag("--no-edges", extr_flags.no_edges, "fit the board planes only, not its edges");
+  zc::SensorFrames extr_frames;
+  std::string extr_entry;
+  bool extr_camera_parent = false;
+  extr->add_option("--camera-frame", extr_frames.camera,
+                   "the camera driver's frame_id in zeusd.yaml (default: DIR/frames.yaml, as "
+                   "capture saved it)");
+  extr->add_option("--lidar-frame", extr_frames.lidar,
+                   "the LIDAR driver's frame_id in zeusd.yaml (default: DIR/frames.yaml)");
+  extr->add_option("--zeusd-entry", extr_entry,
+                   "also write zeusd's `transforms:` entry taking the result file (needs the "
+                   "frames)");
+  extr->add_flag("--camera-parent", extr_camera_parent,
+                 "in that entry, the camera is the parent (default: the LIDAR is)");
   extr_board.add(extr);
   extr_flags.add(extr);
 
@@ -260,11 +273,21 @@ int main(int argc, char** argv) {
   bool conv_invert = false;
   conv->add_option("IN", conv_in, "intrinsics file, result YAML or ACFR CSV")->required();
   conv->add_option("--to", conv_to,
-                   "ros, camera_info, opencv, kalibr (intrinsics); yaml, acfr, matrix (transforms)")
+                   "ros, camera_info, opencv, kalibr (intrinsics); yaml, acfr, matrix (transforms); zeusd "
+                   "(zeusd's transforms: entry taking IN, a result file naming its frames)")
       ->required()
-      ->check(CLI::IsMember({"ros", "camera_info", "opencv", "kalibr", "yaml", "acfr", "matrix"}));
+      ->check(CLI::IsMember(
+          {"ros", "camera_info", "opencv", "kalibr", "yaml", "acfr", "matrix", "zeusd"}));
   conv->add_option("--out", conv_out, "file to write (default: standard output)");
   conv->add_flag("--invert", conv_invert, "swap the transform's direction (camera<->LIDAR)");
+  zc::SensorFrames conv_frames;
+  bool conv_camera_parent = false;
+  conv->add_option("--camera-frame", conv_frames.camera,
+                   "the camera driver's frame_id, written into a yaml result (default: IN's)");
+  conv->add_option("--lidar-frame", conv_frames.lidar,
+                   "the LIDAR driver's frame_id, written into a yaml result (default: IN's)");
+  conv->add_flag("--camera-parent", conv_camera_parent,
+                 "--to zeusd: the camera is the parent (default: the LIDAR is)");
 
   if (const auto [unknown, command] = first_unknown_option(app, argc, argv); !unknown.empty()) {
     std::cerr << fmt::format("{}: unknown option {} ({} --help lists the options)\n", command,
@@ -326,6 +349,17 @@ int main(int argc, char** argv) {
 
     if (extr->parsed() || check->parsed()) {
       const bool is_check = check->parsed();
+      if (!is_check) {
+        // The frames: the flags, else what capture saved beside the pairs.
+        const zc::SensorFrames captured = zc::read_capture_frames(extr_dir);
+        if (extr_frames.camera.empty()) extr_frames.camera = captured.camera;
+        if (extr_frames.lidar.empty()) extr_frames.lidar = captured.lidar;
+        if (!extr_entry.empty() && !extr_frames.known()) {
+          throw CLI::ValidationError("--zeusd-entry",
+                                     "needs --camera-frame and --lidar-frame (the frame_id of "
+                                     "zeusd's camera and LIDAR drivers, by default their names)");
+        }
+      }
       const auto& bf = is_check ? check_board : extr_board;
       const auto& ef = is_check ? check_flags : extr_flags;
       const auto board = bf.spec();
@@ -359,7 +393,7 @@ int main(int argc, char** argv) {
         return bad == 0 ? 0 : 1;
       }
       const auto result = zc::calibrate_extrinsics(inputs, camera, board, options);
-      write_file(extr_out, zc::result_to_yaml(result, kVersion));
+      write_file(extr_out, zc::result_to_yaml(result, kVersion, extr_frames));
       if (!extr_csv.empty()) write_file(extr_csv, zc::acfr_csv(result.camera_lidar));
       print_poses(result.poses);
       const Eigen::Vector3d sr = result.sigma_rotation_deg(), st = result.sigma_translation_mm();
@@ -377,6 +411,17 @@ int main(int argc, char** argv) {
       if (!result.range_walk.empty()) std::cout << result.range_walk << "\n";
       for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
       std::cout << "wrote " << extr_out << "\n";
+      if (extr_frames.known()) {
+        const std::string entry = zc::zeusd_entry(extr_out, extr_frames, extr_camera_parent);
+        if (!extr_entry.empty()) {
+          write_file(extr_entry, entry);
+          std::cout << "zeusd entry: " << extr_entry << "\n";
+        }
+        std::cout << entry;
+      } else {
+        std::cout << "frames not known (no --camera-frame/--lidar-frame, no frames.yaml): the "
+                     "result names none, so zeusd cannot take it with `from:`\n";
+      }
       if (!extr_overlays.empty()) {
         write_overlays(extr_overlays, pairs, inputs, result.poses, camera, result.camera_lidar);
         std::cout << "overlays: " << extr_overlays << "\n";
@@ -405,7 +450,19 @@ int main(int argc, char** argv) {
       } else {
         auto t = zc::read_transform(conv_in);
         if (conv_invert) t = t.inverse();
-        if (conv_to == "yaml") text = zc::transform_to_yaml(t);
+        zc::SensorFrames frames = zc::read_frames(conv_in);
+        if (conv_invert) std::swap(frames.camera, frames.lidar);  // the roles swap with it
+        if (!conv_frames.camera.empty()) frames.camera = conv_frames.camera;
+        if (!conv_frames.lidar.empty()) frames.lidar = conv_frames.lidar;
+        if (conv_to == "yaml") text = zc::transform_to_yaml(t, frames);
+        if (conv_to == "zeusd") {
+          if (conv_invert || !conv_frames.camera.empty() || !conv_frames.lidar.empty()) {
+            throw CLI::ValidationError("--to zeusd",
+                                       "takes IN as it is (its own frames): convert it --to yaml "
+                                       "with the frames first");
+          }
+          text = zc::zeusd_entry(conv_in, frames, conv_camera_parent);
+        }
         if (conv_to == "acfr") text = zc::acfr_csv(t);
         if (conv_to == "matrix") {
           const Eigen::Matrix4d m = t.matrix();

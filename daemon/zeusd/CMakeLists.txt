@@ -1,6 +1,6 @@
 # zeusd: wires the CAN HAL, the vehicle profile, the pure safety core, the drivers and the DDS
 # link into one 100 Hz process.
-#  zeus_daemon_core  process plumbing (config, epoll/timerfd/signalfd loop, step
+#  zeus_daemon_core  process plumbing (config with its transforms, epoll/timerfd/signalfd loop, step
 #                    scheduler, deadline monitor, command stamps, real-time scheduling, systemd
 #                    notify, driver workers, shutdown sequencing), unit-tested directly
 #  zeus_daemon       the daemon itself (needs zeus_vehicle_adapter, zeus_hal_can, zeus_link):
@@ -22,8 +22,9 @@ zeus_library(NAME zeus_daemon_core
     src/step_log.cpp
     src/step_scheduler.cpp
     src/systemd_notifier.cpp
-  PUBLIC_LIBS zeus_hal_common zeus_safety Threads::Threads fmt::fmt
-  PRIVATE_LIBS zeus_hal_config spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
+    src/transforms_config.cpp
+  PUBLIC_LIBS zeus_hal_common zeus_hal_config zeus_safety zeus_interface Threads::Threads fmt::fmt
+  PRIVATE_LIBS spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
 zeus_library(NAME zeus_daemon
   SOURCES

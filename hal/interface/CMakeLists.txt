@@ -4,7 +4,7 @@
 # case-sensitive: ROS 2 constant names (INT8, UINT8) clash with IDL 4 keywords otherwise.
 # final extensibility: what rmw_cyclonedds uses for ROS 2 messages (plain XCDR1).
 idlc_generate(TARGET zeus_interface_idl
-  FILES idl/ros2_common.idl idl/sensor_msgs.idl idl/zeus_msgs.idl
+  FILES idl/ros2_common.idl idl/sensor_msgs.idl idl/zeus_msgs.idl idl/tf2_msgs.idl
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl
   FEATURES case-sensitive
   DEFAULT_EXTENSIBILITY final)
@@ -21,17 +21,18 @@ target_link_libraries(zeus_interface_types PUBLIC CycloneDDS::ddsc)
 target_include_directories(zeus_interface_types SYSTEM PUBLIC
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/zeus/idl>)
-# The generated C headers (ros2_common.h, sensor_msgs.h, zeus_msgs.h), installed with it.
+# The generated C headers (ros2_common.h, sensor_msgs.h, zeus_msgs.h, tf2_msgs.h), installed
+# with it.
 set_property(TARGET zeus_interface_types PROPERTY ZEUS_GENERATED_HEADERS
              ${CMAKE_CURRENT_BINARY_DIR}/ros2_common.h ${CMAKE_CURRENT_BINARY_DIR}/sensor_msgs.h
-             ${CMAKE_CURRENT_BINARY_DIR}/zeus_msgs.h)
+             ${CMAKE_CURRENT_BINARY_DIR}/zeus_msgs.h ${CMAKE_CURRENT_BINARY_DIR}/tf2_msgs.h)
 
 zeus_library(NAME zeus_interface
   SOURCES src/dds_config.cpp src/qos.cpp src/names.cpp src/time.cpp src/endpoint.cpp src/topics.cpp
           src/text.cpp src/local_stop.cpp src/security.cpp src/security_log.cpp src/keys.cpp
-          src/keys_documents.cpp src/openssl_util.cpp
+          src/keys_documents.cpp src/openssl_util.cpp src/transforms.cpp
   PUBLIC_LIBS zeus_interface_types zeus_hal_common CycloneDDS::ddsc
-  PRIVATE_LIBS fmt::fmt OpenSSL::Crypto)
+  PRIVATE_LIBS fmt::fmt OpenSSL::Crypto Eigen3::Eigen)
 target_compile_definitions(zeus_interface PRIVATE
   ZEUS_DDS_SECURITY_PLUGIN_DIR="${ZEUS_DDS_SECURITY_PLUGIN_DIR}")
 

@@ -9,6 +9,7 @@
 
 #include "zeus/bench/resources.hpp"
 #include "zeus/hal/config_error.hpp"
+#include "zeus/interface/transforms.hpp"
 
 namespace zeus::bench {
 
@@ -56,6 +57,24 @@ std::string drivers_for(const SensorPorts& ports, const BenchRig& rig) {
       "expected_rate_hz: {:g}, jpeg: true, reaction: warn}}\n",
       ports.camera, rig.camera_rate_hz);
   return drivers;
+}
+
+// The sensors' mounts as the simulator has them, for zeusd's rt/tf_static: the vehicle is
+// base_link, each sensor's frame is its driver's frame_id (the driver's name).
+std::string transforms_for(const BenchRig& rig) {
+  std::string out;
+  const std::pair<const char*, const BenchRig::Matrix*> mounts[] = {
+      {"lidar", &rig.vehicle_from_lidar}, {"front", &rig.vehicle_from_camera}};
+  for (const auto& [child, matrix] : mounts) {
+    const auto t = interface::Transform::from_matrix(*matrix);
+    const auto& p = t.translation_m;
+    const auto& q = t.rotation_xyzw;
+    out += fmt::format(
+        "  - {{parent: base_link, child: {}, translation_m: [{:.17g}, {:.17g}, {:.17g}], "
+        "rotation_xyzw: [{:.17g}, {:.17g}, {:.17g}, {:.17g}]}}\n",
+        child, p[0], p[1], p[2], q[0], q[1], q[2], q[3]);
+  }
+  return out;
 }
 
 // The autonomy client of each kind, or nullopt when its executable is not built. A new kind is
@@ -204,7 +223,7 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
 
   // One world behind the car and every sensor: zeus-sim, on the bus and four sensor ports.
   const SensorPorts ports = sensor_ports(o);
-  std::string drivers;
+  std::string drivers, transforms;
   if (built(paths, "zeus-sim")) {
     plan.truth = paths.run_dir / "truth.jsonl";
     plan.sim_control = paths.run_dir / "sim.sock";
@@ -239,6 +258,7 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
     // zeus-sim runs the simulated car, whose timing the safety core judges.
     plan.devices.push_back({"zeus-sim", std::move(argv), Role::kDevice, false, kTimedNice, {}});
     drivers = drivers_for(ports, scenario.rig);
+    transforms = transforms_for(scenario.rig);
   } else {
     plan.missing.push_back("zeus-sim is not built: no simulated car or sensors, no sensor drivers");
   }
@@ -256,12 +276,13 @@ Plan make_plan(const BenchOptions& o, const Paths& paths, std::uint32_t domain,
         "control:\n  realtime_priority: {}\n"
         "link:\n  domain_id: {}\n  stop_socket: {}\n{}"
         "recording:\n  directory: {}\n{}"
-        "drivers:\n{}",
+        "drivers:\n{}{}",
         (paths.source / "daemon/profiles" / (o.profile + ".yaml")).string(), plan.bus_uri,
         plan.realtime ? kZeusdRealtimePriority : 0, domain, plan.stop_socket.string(), security,
         paths.run_dir.string(),
         o.record.empty() ? "" : fmt::format("  path: {}\n", o.record.string()),
-        drivers.empty() ? "  []\n" : drivers);
+        drivers.empty() ? "  []\n" : drivers,
+        transforms.empty() ? "" : "transforms:\n" + transforms);
     plan.zeusd = {"zeusd",           {exe("zeusd"), "--config", config.string()},
                   Role::kSupervisor, false,
                   kTimedNice,        {}};

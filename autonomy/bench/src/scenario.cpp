@@ -38,6 +38,18 @@ BenchRig rig_of(const std::optional<std::filesystem::path>& file) {
   }
   out.lidar_rate_hz = rig.lidar.rpm / 60.0;
   out.camera_rate_hz = rig.camera.rate_hz;
+  const auto rows = [](const sim_world::Pose& pose) {
+    BenchRig::Matrix m{};
+    const double t[3] = {pose.t.x, pose.t.y, pose.t.z};
+    for (std::size_t r = 0; r < 3; ++r) {
+      for (std::size_t c = 0; c < 3; ++c) m[r][c] = pose.r[r][c];
+      m[r][3] = t[r];
+    }
+    m[3] = {0.0, 0.0, 0.0, 1.0};
+    return m;
+  };
+  out.vehicle_from_lidar = rows(rig.lidar.vehicle_from_lidar);
+  out.vehicle_from_camera = rows(rig.camera.rig.vehicle_from_camera);
   if (file) {  // checked by load_rig; zeusd's driver reads the same calibration file
     const auto root = hal::parse_yaml(hal::read_config_file(*file), file->string());
     if (const auto c = root["lidar"]["calibration"]) {

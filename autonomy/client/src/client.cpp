@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <unordered_map>
 
@@ -143,6 +144,11 @@ struct Client::Impl {
   std::unique_ptr<itf::Reader<itf::Reply>> reply_reader;
   std::unique_ptr<itf::Reader<itf::VehicleState>> state_reader;
   std::unique_ptr<itf::Reader<itf::SupervisorStatus>> status_reader;
+  // rt/tf_static by writer's participant: it may come before the supervisor is bound; only the
+  // supervisor's is used (a ROS 2 static broadcaster on the domain is not zeusd).
+  std::map<std::string, itf::TransformTree> transforms_by_owner;
+  std::condition_variable_any transforms_arrived;
+  std::unique_ptr<itf::Reader<itf::TFMessage>> tf_reader;
   std::jthread heartbeat_thread;  // last: stopped and joined first
 
   explicit Impl(ClientConfig c)
@@ -166,9 +172,14 @@ struct Client::Impl {
     status_reader = std::make_unique<itf::Reader<itf::SupervisorStatus>>(
         p, itf::topics::kSupervisorStatus, state_q.get(),
         itf::ReaderEvents{[this] { on_status(); }, {}, {}});
+    const auto tf_q = itf::static_transform_qos();
+    tf_reader = std::make_unique<itf::Reader<itf::TFMessage>>(
+        p, itf::topics::kTfStatic, tf_q.get(),
+        itf::ReaderEvents{[this] { on_transforms(); }, {}, {}});
     for (itf::ReaderBase* r : {static_cast<itf::ReaderBase*>(reply_reader.get()),
                                static_cast<itf::ReaderBase*>(state_reader.get()),
-                               static_cast<itf::ReaderBase*>(status_reader.get())}) {
+                               static_cast<itf::ReaderBase*>(status_reader.get()),
+                               static_cast<itf::ReaderBase*>(tf_reader.get())}) {
       r->start();
     }
     if (heartbeat_writer) {
@@ -387,6 +398,41 @@ struct Client::Impl {
     });
   }
 
+  void on_transforms() {
+    constexpr std::size_t kMaxOwners = 16;
+    tf_reader->take([&](const itf::TFMessage& m, const dds_sample_info_t& info) {
+      const std::string owner = owner_of(tf_reader->handle(), info.publication_handle);
+      if (owner.empty()) return;
+      std::optional<itf::TransformTree> tree;
+      std::string problem;
+      try {
+        tree.emplace(itf::from_wire(m));
+      } catch (const std::invalid_argument& e) {
+        problem = e.what();
+      }
+      std::lock_guard lock(mutex);
+      if (!tree) {
+        if (owner == supervisor) {
+          warn("zeusd's " + std::string(itf::topics::kTfStatic) +
+               " is not a tree of frames, ignored: " + printable(problem, 200));
+        }
+        return;
+      }
+      if (transforms_by_owner.size() >= kMaxOwners && !transforms_by_owner.contains(owner)) {
+        std::erase_if(transforms_by_owner, [&](const auto& e) { return e.first != supervisor; });
+      }
+      transforms_by_owner[owner] = std::move(*tree);
+    });
+    transforms_arrived.notify_all();
+  }
+
+  // Caller holds the mutex.
+  const itf::TransformTree* supervisor_transforms() const {
+    if (supervisor.empty()) return nullptr;
+    const auto it = transforms_by_owner.find(supervisor);
+    return it == transforms_by_owner.end() ? nullptr : &it->second;
+  }
+
   void on_status() {
     status_reader->take([&](const itf::SupervisorStatus& w, const dds_sample_info_t& info) {
       const std::string owner = owner_of(status_reader->handle(), info.publication_handle);
@@ -413,6 +459,7 @@ struct Client::Impl {
         }
       }
       status_arrived.notify_all();
+      transforms_arrived.notify_all();  // the supervisor may just have been bound
       if (cb) cb(s);
       if (lost) lost();
     });
@@ -599,6 +646,25 @@ void Client::on_vehicle_state(std::function<void(const VehicleState&)> callback)
 void Client::on_status(std::function<void(const Status&)> callback) {
   std::lock_guard lock(impl_->mutex);
   impl_->status_callback = std::move(callback);
+}
+
+std::vector<itf::StaticTransform> Client::static_transforms() const {
+  std::lock_guard lock(impl_->mutex);
+  const itf::TransformTree* tree = impl_->supervisor_transforms();
+  return tree ? tree->transforms() : std::vector<itf::StaticTransform>{};
+}
+
+bool Client::wait_for_static_transforms(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(impl_->mutex);
+  return impl_->transforms_arrived.wait_for(
+      lock, timeout, [&] { return impl_->supervisor_transforms() != nullptr; });
+}
+
+std::optional<itf::Transform> Client::lookup_transform(std::string_view target,
+                                                       std::string_view source) const {
+  std::lock_guard lock(impl_->mutex);
+  const itf::TransformTree* tree = impl_->supervisor_transforms();
+  return tree ? tree->lookup(target, source) : std::nullopt;
 }
 
 #define ZEUS_CLIENT_STREAM(METHOD, TYPE, TOPIC)                                                    \

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace zeus::zeusctl {
 
@@ -91,7 +92,28 @@ class Parser {
       return number(a, Verb::kHold, "hold", {0.0, 3600.0, "seconds"});
     }
     if (verb == "watch") return watch(a);
+    if (verb == "tf") return tf(a);
     return fmt::format("unknown action '{}'", verb);
+  }
+
+  static bool is_action(const std::string& word) {
+    static const std::set<std::string_view> kOthers = {"steer", "accel", "brake", "gear",
+                                                       "hold",  "watch", "tf"};
+    return simple_verbs().contains(word) || kOthers.contains(word);
+  }
+
+  // `tf` or `tf PARENT CHILD` (two frame names, neither an action word).
+  std::string tf(Action& a) {
+    a.verb = Verb::kTf;
+    if (i_ >= w_.size() || is_action(w_[i_])) return {};
+    if (i_ + 1 >= w_.size() || is_action(w_[i_ + 1])) {
+      return fmt::format("tf {}: expected two frames, PARENT CHILD (or none to list them all)",
+                         w_[i_]);
+    }
+    a.tf_parent = w_[i_];
+    a.tf_child = w_[i_ + 1];
+    i_ += 2;
+    return {};
   }
 
   std::string number(Action& a, Verb v, const std::string& name, Range r) {
@@ -184,6 +206,8 @@ const char* actions_help() {
          "  brake FRACTION          0..1 of full braking (> 0 lifts a positive accel)\n"
          "  gear P|R|N|D            shift (zeusd allows it at standstill with the brake held)\n"
          "  hold --for S            keep the session (and its manual command) alive S seconds\n"
+         "  tf [PARENT CHILD]       zeusd's static transforms (rt/tf_static), or the pose of\n"
+         "                          CHILD in PARENT composed along them\n"
          "  shell                   read actions from stdin, one or more per line\n"
          "Once armed, zeusctl sends the manual command at 50 Hz until it disarms, disengages,\n"
          "stops or exits; `engage` sends it first (default: steer 0, brake 0.5, gear unchanged).\n"

@@ -26,6 +26,7 @@ enum class Verb {
   kBrake,  // value: fraction 0..1 of full braking
   kGear,   // gear
   kHold,   // value: seconds
+  kTf,     // zeusd's static transforms; with frames, the pose of one in the other
   kShell,
   kQuit,  // shell only
   kHelp,  // shell only
@@ -41,6 +42,8 @@ struct Action {
   bool local = false;
   std::string socket;  // "" = the session's --socket or the default for the domain
   std::string text;    // the words as typed, for messages
+  // tf PARENT CHILD: the pose of CHILD in PARENT (both empty: list every transform).
+  std::string tf_parent, tf_child;
 };
 
 struct ParsedChain {

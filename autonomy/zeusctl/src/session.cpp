@@ -8,6 +8,7 @@
 
 #include "view.hpp"
 #include "zeus/hal/clock.hpp"
+#include "zeus/interface/text.hpp"
 #include "zeus/interface/time.hpp"
 
 namespace zeus::zeusctl {
@@ -90,6 +91,8 @@ int Session::run(const Action& a) {
       return gear(a);
     case Verb::kHold:
       return hold(a.value);
+    case Verb::kTf:
+      return tf(a);
     case Verb::kShell:
     case Verb::kQuit:
     case Verb::kHelp:
@@ -404,6 +407,30 @@ int Session::status() {
   std::cout << render_status(client_.status(), client_.vehicle_state(), hal::realtime_ns(),
                              client_.id(), supervisor());
   return client_.status() ? kOk : kNoDaemon;
+}
+
+int Session::tf(const Action& a) {
+  connect();
+  // Transient local: a fresh reader gets zeusd's one sample at once.
+  const bool received = client_.wait_for_static_transforms(client_.config().reply_timeout);
+  print_warnings();
+  if (a.tf_parent.empty()) {
+    std::cout << render_transforms(client_.static_transforms());
+    return received ? kOk : kNoDaemon;
+  }
+  if (!received) {
+    std::cout << render_transforms({});
+    return kNoDaemon;
+  }
+  const auto t = client_.lookup_transform(a.tf_parent, a.tf_child);
+  if (!t) {
+    std::cout << fmt::format("tf: no chain of zeusd's transforms joins {} and {}\n",
+                             itf::printable(a.tf_parent, 64), itf::printable(a.tf_child, 64));
+    std::cout << render_transforms(client_.static_transforms());
+    return kRefused;
+  }
+  std::cout << render_lookup(a.tf_parent, a.tf_child, *t);
+  return kOk;
 }
 
 int Session::watch(const Action& a) {

@@ -57,6 +57,7 @@ class Session {
   int hold(double seconds);
   int status();
   int watch(const Action& action);
+  int tf(const Action& action);
 
   // Prints what the client library reported (another writer on zeusd's topics, a new
   // supervisor) since the last call, to stderr.

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "zeus/interface/text.hpp"
 
@@ -12,7 +14,45 @@ namespace {
 std::string age(double s) {
   return s < 0 ? "never" : fmt::format("{:.0f} ms", s * 1e3);
 }
+
+std::string pose_line(const interface::Transform& t) {
+  const auto m = t.matrix();
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const double roll = std::atan2(m[2][1], m[2][2]);
+  const double pitch = std::asin(std::clamp(-m[2][0], -1.0, 1.0));
+  const double yaw = std::atan2(m[1][0], m[0][0]);
+  const auto& p = t.translation_m;
+  const auto& q = t.rotation_xyzw;
+  return fmt::format(
+      "translation [{:.4f}, {:.4f}, {:.4f}] m  rotation_xyzw [{:.6f}, {:.6f}, {:.6f}, {:.6f}]  "
+      "rpy [{:.3f}, {:.3f}, {:.3f}] deg",
+      p[0], p[1], p[2], q[0], q[1], q[2], q[3], roll * kDeg, pitch * kDeg, yaw * kDeg);
+}
 }  // namespace
+
+std::string render_transforms(const std::vector<interface::StaticTransform>& transforms) {
+  using interface::printable;
+  if (transforms.empty()) return "tf_static   (none received: zeusd publishes none, or is not running)\n";
+  std::string out = fmt::format("tf_static   {} transform{} (pose of child in parent)\n",
+                                transforms.size(), transforms.size() == 1 ? "" : "s");
+  for (const auto& t : transforms) {
+    out += fmt::format("  {} -> {}\n    {}\n", printable(t.parent, 64), printable(t.child, 64),
+                       pose_line(t.transform));
+  }
+  return out;
+}
+
+std::string render_lookup(const std::string& parent, const std::string& child,
+                          const interface::Transform& transform) {
+  using interface::printable;
+  std::string out = fmt::format("{} in {} (p_{} = T * p_{})\n  {}\n", printable(child, 64),
+                                printable(parent, 64), printable(parent, 64),
+                                printable(child, 64), pose_line(transform));
+  for (const auto& row : transform.matrix()) {
+    out += fmt::format("  [{:12.9f} {:12.9f} {:12.9f} {:12.9f}]\n", row[0], row[1], row[2], row[3]);
+  }
+  return out;
+}
 
 std::string render_status(const std::optional<client::Status>& status,
                           const std::optional<client::VehicleState>& state, std::int64_t now_ns,

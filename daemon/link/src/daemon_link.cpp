@@ -240,6 +240,13 @@ void DaemonLink::publish_status(const StatusInputs& in) {
                           view, impl_->config.adapter);
 }
 
+bool DaemonLink::publish_static_transforms(const std::vector<itf::StaticTransform>& transforms,
+                                           std::int64_t stamp_ns) {
+  std::vector<itf::TransformStamped> storage;
+  const itf::TFMessage message = itf::to_wire(transforms, stamp_ns, storage);
+  return impl_->endpoints.write_static_transforms(message);
+}
+
 void DaemonLink::publish_point_cloud(std::string_view lidar, const itf::PointCloud2& cloud) {
   impl_->endpoints.write_sensor(itf::topics::point_cloud(lidar), cloud);
 }

@@ -55,6 +55,9 @@ LinkEndpoints::LinkEndpoints(const itf::DdsConfig& dds, const itf::LinkTiming& t
   status_writer_ = std::make_unique<itf::Writer<itf::SupervisorStatus>>(
       p, itf::topics::kSupervisorStatus, state_q.get());
   reply_writer_ = std::make_unique<itf::Writer<itf::Reply>>(p, itf::topics::kReply, rr_q.get());
+  const auto tf_q = itf::static_transform_qos();
+  tf_static_writer_ =
+      std::make_unique<itf::Writer<itf::TFMessage>>(p, itf::topics::kTfStatic, tf_q.get());
 
   const auto cmd_q = inbound(itf::command_reader_qos(timing), secured_);
   command_reader_ = std::make_unique<itf::Reader<itf::Command>>(

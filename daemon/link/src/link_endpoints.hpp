@@ -1,7 +1,7 @@
 // The DDS side of DaemonLink: zeusd's participant, its readers (commands, requests, heartbeats;
 // their listeners call the handlers given at construction, once start() enables them), its
-// writers (vehicle state, supervisor status, replies, and one sensor writer per device, made on
-// first use), and who is behind a writer (from discovery data, never from the sample).
+// writers (vehicle state, supervisor status, replies, static transforms, and one sensor writer
+// per device, made on first use), and who is behind a writer (from discovery data, never from the sample).
 // Thread-safe.
 #pragma once
 
@@ -94,6 +94,9 @@ class LinkEndpoints {
 
   void write_reply(const std::string& client_id, std::uint64_t request_id, const Answer& answer);
   void write_vehicle_state(const interface::VehicleState& state) { state_writer_->write(state); }
+  bool write_static_transforms(const interface::TFMessage& message) {
+    return tf_static_writer_->write(message);
+  }
   const interface::Writer<interface::SupervisorStatus>& status_writer() const {
     return *status_writer_;
   }
@@ -135,6 +138,7 @@ class LinkEndpoints {
   std::unique_ptr<interface::Writer<interface::VehicleState>> state_writer_;
   std::unique_ptr<interface::Writer<interface::SupervisorStatus>> status_writer_;
   std::unique_ptr<interface::Writer<interface::Reply>> reply_writer_;
+  std::unique_ptr<interface::Writer<interface::TFMessage>> tf_static_writer_;
   WriterMap<interface::PointCloud2> clouds_;
   WriterMap<interface::Image> images_;
   WriterMap<interface::CompressedImage> compressed_;

@@ -4,6 +4,7 @@
 #include <optional>
 #include <set>
 
+#include "zeus/daemon/transforms_config.hpp"
 #include "zeus/hal/yaml_reader.hpp"
 
 namespace zeus::daemon {
@@ -161,6 +162,7 @@ DaemonConfig parse_config(std::string_view yaml_text, const std::filesystem::pat
     health->finish();
   }
   read_drivers(top, config);
+  config.transforms = read_transforms(top);
   if (std::optional<YamlMap> link = top.map("link")) {
     link->flag("enabled", config.link.enabled);
     link->integer("domain_id", config.link.domain_id, 0, 232);  // DDS spec's usable domain range

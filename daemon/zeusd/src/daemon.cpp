@@ -31,6 +31,7 @@
 #include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/local_stop.hpp"
 #include "zeus/interface/recorder.hpp"
+#include "zeus/interface/topics.hpp"
 #include "zeus/link/daemon_link.hpp"
 #include "zeus/safety/core.hpp"
 #include "zeus/vehicle/profile.hpp"
@@ -114,6 +115,9 @@ struct Daemon::Impl {
     build_safety_config();
     open_bus();
     if (config.link.enabled) open_link();
+    if (!config.link.enabled && !config.transforms.empty())
+      log.warn("tf_static_not_published count={} reason=\"link.enabled is false\"",
+               config.transforms.size());
     open_local_stop();
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
@@ -197,6 +201,21 @@ struct Daemon::Impl {
     link->set_input_callback([this](link::DaemonLink::Input what) {
       if (what != link::DaemonLink::Input::kEvent) on_link_input();
     });
+    publish_static_transforms();
+  }
+
+  // Once, stamped now: the writer keeps the message for every client that joins later.
+  void publish_static_transforms() {
+    if (config.transforms.empty()) return;
+    std::string frames;
+    for (const auto& t : config.transforms) {
+      frames += (frames.empty() ? "" : ",") + t.parent + "->" + t.child;
+    }
+    if (!link->publish_static_transforms(config.transforms, hal::realtime_ns())) {
+      throw StartupError(fmt::format("{}: key 'transforms': publishing {} on {} failed",
+                                     config.source.string(), frames, interface::topics::kTfStatic));
+    }
+    log.info("tf_static_published count={} frames={}", config.transforms.size(), frames);
   }
 
   void start_drivers() { sensors.start(config, link.get()); }

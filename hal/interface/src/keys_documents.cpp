@@ -71,7 +71,7 @@ std::string subject_of(std::string_view name) {
 std::string governance_xml(Protection sensors) {
   std::string rules;
   for (const char* t : {topics::kCommand, topics::kRequest, topics::kReply, topics::kHeartbeat,
-                        topics::kVehicleState, topics::kSupervisorStatus}) {
+                        topics::kVehicleState, topics::kSupervisorStatus, topics::kTfStatic}) {
     rules += topic_rule(t, Protection::kEncrypt);
   }
   for (const char* t : {"rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}) {
@@ -108,7 +108,8 @@ std::string permissions_xml(std::string_view name, Role role, const Validity& va
       rules = fmt::format(
           "<publish>{}</publish><publish>{}</publish>"
           "<subscribe>{}<partitions><partition>{}*</partition></partitions></subscribe>",
-          topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply}),
+          topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply,
+                      topics::kTfStatic}),
           topics_xml({"rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}),
           topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}), kPartitionPrefix);
       break;
@@ -117,13 +118,15 @@ std::string permissions_xml(std::string_view name, Role role, const Validity& va
           "<publish>{}{}</publish><subscribe>{}</subscribe>",
           topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}), partitions,
           topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply,
-                      "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}));
+                      topics::kTfStatic, "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*",
+                      "rt/zeus/imu/*"}));
       break;
     case Role::kObserver:
       rules = fmt::format(
           "<subscribe>{}</subscribe>",
           topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply,
-                      "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}));
+                      topics::kTfStatic, "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*",
+                      "rt/zeus/imu/*"}));
       break;
   }
   return fmt::format(

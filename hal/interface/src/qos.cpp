@@ -61,6 +61,12 @@ QosPtr state_qos() {
   return q;
 }
 
+// tf2_ros::StaticBroadcasterQoS: reliable, transient local, depth 1 (its writer never blocks:
+// one sample, written once).
+QosPtr static_transform_qos() {
+  return state_qos();
+}
+
 QosPtr sensor_writer_qos() {
   QosPtr q = make();
   dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);

@@ -105,8 +105,18 @@ struct Recorder::State {
       const dds_entity_t topic = create_topic(participant, type->descriptor, name);
       dds_qos_t* qos = dds_create_qos();
       // Best effort takes from reliable and best-effort writers alike; a deep history so a
-      // burst between two waits is not lost.
-      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      // burst between two waits is not lost. A writer that keeps its samples for late joiners
+      // (transient local: rt/tf_static, written once at start-up, state and status) is read
+      // reliably and transient local, so the recording holds what it published before the
+      // recorder joined.
+      dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+      if (endpoint->qos != nullptr && dds_qget_durability(endpoint->qos, &durability) &&
+          durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
+        dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+        dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+      } else {
+        dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      }
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 64);
       const dds_entity_t reader = dds_create_reader(participant, topic, qos, nullptr);
       dds_delete_qos(qos);

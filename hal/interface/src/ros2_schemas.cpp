@@ -100,6 +100,16 @@ constexpr std::string_view kReply =
 constexpr std::string_view kHeartbeat =
     "zeus_msgs/Header header\nstring<=64 commander_name\nuint64 sequence_number\n" ZEUS_OWN_HEADER;
 
+// The sensors' mounting, as tf2's static broadcaster publishes it (rt/tf_static).
+constexpr std::string_view kTFMessage =
+    "geometry_msgs/TransformStamped[] transforms\n" ZEUS_DEP(
+        "geometry_msgs/TransformStamped",
+        "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n")
+        ZEUS_HEADER ZEUS_DEP("geometry_msgs/Transform",
+                             "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n")
+            ZEUS_VECTOR3 ZEUS_DEP("geometry_msgs/Quaternion",
+                                  "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n");
+
 // The world simulator's ground truth (evaluation only).
 constexpr std::string_view kGroundTruth =
     "zeus_msgs/Header header\nfloat64 x_m\nfloat64 y_m\nfloat64 yaw_rad\nfloat64 speed_mps\n"
@@ -134,6 +144,7 @@ const Ros2Type kTypes[] = {
     ZEUS_ROS2_TYPE(Reply, "zeus_msgs/msg/Reply", kReply),
     ZEUS_ROS2_TYPE(Heartbeat, "zeus_msgs/msg/Heartbeat", kHeartbeat),
     ZEUS_ROS2_TYPE(GroundTruth, "zeus_msgs/msg/GroundTruth", kGroundTruth),
+    ZEUS_ROS2_TYPE(TFMessage, "tf2_msgs/msg/TFMessage", kTFMessage),
 };
 
 }  // namespace

@@ -22,15 +22,38 @@ namespace zeus::calibration {
 Eigen::Vector3d rpy_of(const Eigen::Matrix3d& rotation);  // (roll, pitch, yaw)
 Eigen::Matrix3d rotation_of_rpy(double roll, double pitch, double yaw);
 
-std::string result_to_yaml(const ExtrinsicsResult& result, const std::string& tool_version);
+// The frames a transform joins: the frame_id zeusd's camera and LIDAR drivers publish (a
+// driver's `frame_id:`, by default its name). A result file naming them tells zeusd which of
+// its two matrices a `transforms:` entry means; empty when not known.
+struct SensorFrames {
+  std::string camera;
+  std::string lidar;
+  bool known() const { return !camera.empty() && !lidar.empty(); }
+};
+
+std::string result_to_yaml(const ExtrinsicsResult& result, const std::string& tool_version,
+                           const SensorFrames& frames = {});
 std::string acfr_csv(const RigidTransform& camera_lidar);
 
 // Reads T_camera_lidar from a result file written by result_to_yaml, or an ACFR CSV (the mean
 // of its rows), by content. Throws InputError naming file:line.
 RigidTransform read_transform(const std::filesystem::path& path);
 RigidTransform parse_acfr_csv(const std::string& text, const std::string& source);
+// The frames a result file names (none for an ACFR CSV or a file without them).
+SensorFrames read_frames(const std::filesystem::path& path);
+// What `zeus-calib capture` saved beside its pairs (DIR/frames.yaml, the streams' frame_ids);
+// empty when the folder has none.
+SensorFrames read_capture_frames(const std::filesystem::path& dir);
+std::string capture_frames_yaml(const SensorFrames& frames);
 
 // Minimal result file for a transform alone (zeus-calib convert).
-std::string transform_to_yaml(const RigidTransform& camera_lidar);
+std::string transform_to_yaml(const RigidTransform& camera_lidar, const SensorFrames& frames = {});
+
+// zeusd's `transforms:` entry that takes its transform from `result_file` (zeusd picks the
+// matrix by the file's frame names): the camera's pose in the LIDAR frame (parent LIDAR), or
+// with `camera_parent` the LIDAR's pose in the camera frame. Throws InputError when the frames
+// are not known.
+std::string zeusd_entry(const std::filesystem::path& result_file, const SensorFrames& frames,
+                        bool camera_parent = false);
 
 }  // namespace zeus::calibration

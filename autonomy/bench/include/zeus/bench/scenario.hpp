@@ -6,6 +6,7 @@
 // use instead: the bench drives in zeus-sim's world, which a bare route does not describe.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,6 +22,11 @@ struct BenchRig {
   std::optional<std::filesystem::path> lidar_calibration;
   double lidar_rate_hz = 10;  // rpm / 60
   double camera_rate_hz = 15;
+  // Where the simulator mounts the sensors on the car (T_vehicle_lidar, T_vehicle_camera with
+  // the camera's optical frame), 4x4 row-major: zeusd publishes them on rt/tf_static.
+  using Matrix = std::array<std::array<double, 4>, 4>;
+  Matrix vehicle_from_lidar{};
+  Matrix vehicle_from_camera{};
 };
 
 struct BenchScenario {

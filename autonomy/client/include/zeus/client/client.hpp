@@ -32,6 +32,7 @@
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/messages.hpp"
 #include "zeus/interface/qos.hpp"
+#include "zeus/interface/transforms.hpp"
 #include "zeus/safety/command.hpp"
 #include "zeus/safety/types.hpp"
 #include "zeus/vehicle/gear.hpp"
@@ -194,6 +195,19 @@ class Client {
   // ... or a callback per sample (runs on a DDS thread: keep it short).
   void on_vehicle_state(std::function<void(const VehicleState&)> callback);
   void on_status(std::function<void(const Status&)> callback);
+
+  // The sensors' mounting: the static transforms zeusd publishes on rt/tf_static (its
+  // configuration's `transforms:`), taken from the supervisor only. Transient local, so they
+  // arrive right after joining; empty until then (or when zeusd has none).
+  std::vector<interface::StaticTransform> static_transforms() const;
+  // True once the supervisor's static transforms have arrived.
+  bool wait_for_static_transforms(std::chrono::milliseconds timeout);
+  // T_target_source, the pose of frame `source` in frame `target` (p_target = T * p_source),
+  // composed along zeusd's transforms and inverted where the chain goes down the tree, as tf2's
+  // lookupTransform(target, source); nullopt when a frame is unknown or the two are not
+  // connected.
+  std::optional<interface::Transform> lookup_transform(std::string_view target,
+                                                       std::string_view source) const;
 
   // Sensor streams: with a callback, or without and then poll with stream.take(...).
   std::unique_ptr<Stream<interface::PointCloud2>> point_cloud(

@@ -1,5 +1,5 @@
-// The daemon side of the autonomy link, for zeusd: publishes vehicle state, supervisor status
-// and sensor streams; receives commands and requests, passes them through the command
+// The daemon side of the autonomy link, for zeusd: publishes vehicle state, supervisor status,
+// sensor streams and the sensors' static transforms; receives commands and requests, passes them through the command
 // authority, and queues what survives for the safety core.
 //
 // Threading: DDS delivers on Cyclone's listener threads; everything here is thread-safe.
@@ -19,6 +19,7 @@
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/messages.hpp"
 #include "zeus/interface/qos.hpp"
+#include "zeus/interface/transforms.hpp"
 #include "zeus/link/command_adapter.hpp"
 #include "zeus/link/command_authority.hpp"
 #include "zeus/link/request_queue.hpp"
@@ -128,6 +129,11 @@ class DaemonLink {
                              const interface::TwistWithCovarianceStamped& velocity);
   void publish_gnss_heading(std::string_view receiver, const interface::GnssHeading& heading);
   void publish_imu(std::string_view imu, const interface::Imu& imu_sample);
+  // All of them in one TFMessage on rt/tf_static, stamped `stamp_ns` (wall clock): the writer
+  // keeps it for every reader that joins later (transient local), as ROS 2's static
+  // broadcaster does. Publishing again replaces the set. False if Cyclone refused the write.
+  bool publish_static_transforms(const std::vector<interface::StaticTransform>& transforms,
+                                 std::int64_t stamp_ns);
 
   LinkStats stats() const;
   std::string participant_id() const;  // this daemon's GUID

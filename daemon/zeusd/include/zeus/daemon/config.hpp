@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "zeus/hal/config_error.hpp"
+#include "zeus/interface/transforms.hpp"
 #include "zeus/safety/limits.hpp"
 
 namespace zeus::daemon {
@@ -113,6 +114,9 @@ struct DaemonConfig {
   // drivers:
   double driver_stall_timeout_s = 0.5;  // a worker silent this long is reported dead
   std::vector<DriverConfig> drivers;
+
+  // transforms: the sensors' mounting, published on rt/tf_static (transforms_config.hpp).
+  std::vector<interface::StaticTransform> transforms;
 
   LinkConfig link;
   RecordingConfig recording;

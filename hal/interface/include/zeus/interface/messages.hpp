@@ -11,6 +11,7 @@
 
 #include "ros2_common.h"
 #include "sensor_msgs.h"
+#include "tf2_msgs.h"
 #include "zeus_msgs.h"
 
 namespace zeus::interface {
@@ -20,6 +21,8 @@ using Header = std_msgs_msg_dds__Header_;
 using Vector3 = geometry_msgs_msg_dds__Vector3_;
 using Quaternion = geometry_msgs_msg_dds__Quaternion_;
 using TwistWithCovarianceStamped = geometry_msgs_msg_dds__TwistWithCovarianceStamped_;
+using TransformStamped = geometry_msgs_msg_dds__TransformStamped_;
+using TFMessage = tf2_msgs_msg_dds__TFMessage_;
 using PointField = sensor_msgs_msg_dds__PointField_;
 using PointCloud2 = sensor_msgs_msg_dds__PointCloud2_;
 using Image = sensor_msgs_msg_dds__Image_;
@@ -60,7 +63,8 @@ struct TypeSupport;
   X(Reply, zeus_msgs_msg_dds__Reply_)                                               \
   X(Heartbeat, zeus_msgs_msg_dds__Heartbeat_)                                       \
   X(GnssHeading, zeus_msgs_msg_dds__GnssHeading_)                                   \
-  X(GroundTruth, zeus_msgs_msg_dds__GroundTruth_)
+  X(GroundTruth, zeus_msgs_msg_dds__GroundTruth_)                                   \
+  X(TFMessage, tf2_msgs_msg_dds__TFMessage_)
 
 #define ZEUS_INTERFACE_TYPE(CPP, C)                                         \
   template <>                                                               \

@@ -4,6 +4,8 @@
 //   requests / replies  reliable, keep-last 16, volatile
 //   state / supervisor status  reliable, transient-local, keep-last 1 (late joiners get the last)
 //   sensors    best-effort, keep-last (depth 2 on readers so one slow callback does not drop)
+//   tf_static  reliable, transient-local, keep-last 1: ROS 2's static broadcaster's QoS, all
+//              transforms in its one sample, so a late joiner gets them all
 #pragma once
 
 #include <dds/dds.h>
@@ -35,6 +37,7 @@ QosPtr heartbeat_writer_qos(const LinkTiming& timing);
 QosPtr heartbeat_reader_qos(const LinkTiming& timing);
 QosPtr request_reply_qos();
 QosPtr state_qos();
+QosPtr static_transform_qos();
 QosPtr sensor_writer_qos();
 QosPtr sensor_reader_qos();
 

@@ -20,7 +20,8 @@ struct Ros2Type {
 };
 
 // Every type a recording can carry, one per topic type (messages.hpp): the sensor streams,
-// vehicle state, supervisor status, commands, requests, replies, heartbeats and ground truth.
+// vehicle state, supervisor status, commands, requests, replies, heartbeats, ground truth and
+// the static transforms.
 std::span<const Ros2Type> ros2_types();
 // The entry of a DDS type name, or nullptr.
 const Ros2Type* find_ros2_type(std::string_view dds_type);

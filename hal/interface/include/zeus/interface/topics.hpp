@@ -13,6 +13,9 @@ inline constexpr const char* kCommand = "rt/zeus/command";
 inline constexpr const char* kRequest = "rt/zeus/request";
 inline constexpr const char* kReply = "rt/zeus/reply";
 inline constexpr const char* kHeartbeat = "rt/zeus/heartbeat";
+// The sensors' mounting as ROS 2's static transforms (tf2_msgs/TFMessage): ROS's own topic name,
+// so tf2 listeners on the domain read zeusd's frames.
+inline constexpr const char* kTfStatic = "rt/tf_static";
 // The world simulator's ground truth, for evaluation only: never an input for driving.
 inline constexpr const char* kEvalGroundTruth = "rt/zeus/eval/ground_truth";
 
