@@ -102,3 +102,13 @@ set(driver_lock_file "${CMAKE_CURRENT_BINARY_DIR}/zeus_driver_integration_tests_
 file(WRITE "${driver_lock_file}"
   "if(zeus_driver_integration_tests_TESTS)\n  set_tests_properties(\${zeus_driver_integration_tests_TESTS} PROPERTIES RESOURCE_LOCK zeus_sensor_simulators)\nendif()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${driver_lock_file}")
+
+# rt/tf_static: zeus-calib's result through zeusd to a late-joining client, zeusctl and the MCAP
+# recording.
+zeus_gtest(NAME zeus_tf_integration_tests
+  SOURCES zeusd_tf_static_test.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface yaml-cpp nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 120)
+add_dependencies(zeus_tf_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander zeus-calib
+                 zeusctl)

@@ -3,6 +3,7 @@ zeus_gtest(NAME zeus_daemon_unit_tests
   SOURCES
     command_stamp_test.cpp
     config_test.cpp
+    transforms_config_test.cpp
     deadline_monitor_test.cpp
     driver_worker_test.cpp
     event_loop_test.cpp

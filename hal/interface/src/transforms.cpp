@@ -95,7 +95,7 @@ std::optional<std::string> forest_problem(const std::vector<StaticTransform>& tr
     std::string chain = t.child + " -> " + t.parent;
     std::set<std::string, std::less<>> seen{t.child};
     for (std::string frame = t.parent;;) {
-      if (frame == t.child) return "a cycle: " + chain;
+      if (frame == t.child) return "a cycle (child -> parent): " + chain;
       if (!seen.insert(frame).second) break;
       const auto up = parent_of.find(frame);
       if (up == parent_of.end()) break;
