@@ -76,6 +76,18 @@ health:
 #      expected_rate_hz: 20, jpeg: true, reaction: warn}
 drivers: []
 
+# The sensors' mounting, published once at start-up on rt/tf_static (tf2_msgs/TFMessage, ROS 2's
+# static broadcaster QoS) for every client: each entry is the pose of `child` in `parent`
+# (p_parent = R * p_child + t). A sensor's frame is its driver's frame_id (default: its name).
+# Either the numbers, translation_m: [x, y, z] and rotation_xyzw: [x, y, z, w] (unit within
+# 1e-4, normalised), or `from:` zeus-calib's extrinsics file (relative: to this file), whose
+# camera_frame and lidar_frame must be the entry's two frames: parent LIDAR, child camera takes
+# T_lidar_camera; parent camera, child LIDAR takes T_camera_lidar (zeus-calib prints the entry).
+# One parent per frame, no cycles. Example:
+#   - {parent: base_link, child: lidar, translation_m: [1.2, 0, 1.9], rotation_xyzw: [0, 0, 0, 1]}
+#   - {parent: lidar, child: front, from: calibration/extrinsics.yaml}
+transforms: []
+
 link:
   # Serve the DDS topics (vehicle state, status, sensors) and accept commands.
   enabled: true

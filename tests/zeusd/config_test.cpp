@@ -35,6 +35,7 @@ TEST(Config, ShippedDefaultsMatchBuiltInDefaults) {
   EXPECT_EQ(builtin.realtime_priority, 0u);
   EXPECT_EQ(shipped.driver_stall_timeout_s, builtin.driver_stall_timeout_s);
   EXPECT_TRUE(shipped.drivers.empty());
+  EXPECT_TRUE(shipped.transforms.empty());
   EXPECT_EQ(shipped.link.enabled, builtin.link.enabled);
   EXPECT_EQ(shipped.link.domain_id, builtin.link.domain_id);
   EXPECT_EQ(shipped.link.max_command_age_s, builtin.link.max_command_age_s);
