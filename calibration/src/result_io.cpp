@@ -188,10 +188,11 @@ RigidTransform read_transform(const std::filesystem::path& path) {
   }
   // The rest of a result file is derived from T_camera_lidar or reports the fit.
   for (const char* other :
-       {"camera_frame", "lidar_frame", "T_lidar_camera", "translation_camera_lidar_m", "quaternion_camera_lidar_xyzw",
-        "rpy_camera_lidar_rad", "translation_lidar_camera_m", "quaternion_lidar_camera_xyzw",
-        "rpy_lidar_camera_rad", "sigma", "trustworthy", "trust", "warnings", "range_walk",
-        "poses_used", "mean_corner_reprojection_px", "poses", "acfr_csv"}) {
+       {"camera_frame", "lidar_frame", "T_lidar_camera", "translation_camera_lidar_m",
+        "quaternion_camera_lidar_xyzw", "rpy_camera_lidar_rad", "translation_lidar_camera_m",
+        "quaternion_lidar_camera_xyzw", "rpy_lidar_camera_rad", "sigma", "trustworthy", "trust",
+        "warnings", "range_walk", "poses_used", "mean_corner_reprojection_px", "poses",
+        "acfr_csv"}) {
     doc.child(other);
   }
   doc.finish();

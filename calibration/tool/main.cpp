@@ -272,9 +272,10 @@ int main(int argc, char** argv) {
   std::string conv_in, conv_out, conv_to;
   bool conv_invert = false;
   conv->add_option("IN", conv_in, "intrinsics file, result YAML or ACFR CSV")->required();
-  conv->add_option("--to", conv_to,
-                   "ros, camera_info, opencv, kalibr (intrinsics); yaml, acfr, matrix (transforms); zeusd "
-                   "(zeusd's transforms: entry taking IN, a result file naming its frames)")
+  conv->add_option(
+          "--to", conv_to,
+          "ros, camera_info, opencv, kalibr (intrinsics); yaml, acfr, matrix (transforms); zeusd "
+          "(zeusd's transforms: entry taking IN, a result file naming its frames)")
       ->required()
       ->check(CLI::IsMember(
           {"ros", "camera_info", "opencv", "kalibr", "yaml", "acfr", "matrix", "zeusd"}));

@@ -78,9 +78,9 @@ Matrix matrix_in(const std::filesystem::path& file, const std::string& key) {
 
 struct Calibration {
   std::filesystem::path file;
-  std::string entry;     // what zeus-calib prints for zeusd.yaml
-  Matrix camera_lidar;   // T_camera_lidar as the file holds it
-  Matrix lidar_camera;   // T_lidar_camera
+  std::string entry;    // what zeus-calib prints for zeusd.yaml
+  Matrix camera_lidar;  // T_camera_lidar as the file holds it
+  Matrix lidar_camera;  // T_lidar_camera
 };
 
 // zeus-calib turns ACFR's form into its result naming the drivers' frames, then prints the
@@ -116,8 +116,7 @@ TEST(ZeusdTfStatic, ALateJoinerGetsTheCalibrationAndLooksUpAnyPairOfFrames) {
   const Calibration cal = calibrate(test_dir("tf-static-calibration"));
   // zeusd picks T_lidar_camera for parent LIDAR, child camera, by the file's own frame names.
   EXPECT_NE(cal.entry.find("  - {parent: velodyne, child: front, from: \"" +
-                           std::filesystem::absolute(cal.file).lexically_normal().string() +
-                           "\"}"),
+                           std::filesystem::absolute(cal.file).lexically_normal().string() + "\"}"),
             std::string::npos)
       << cal.entry;
   BenchOptions options;
@@ -146,7 +145,8 @@ TEST(ZeusdTfStatic, ALateJoinerGetsTheCalibrationAndLooksUpAnyPairOfFrames) {
     reader.take([&](const interface::TFMessage& m, const dds_sample_info_t&) {
       ++samples;
       received = interface::from_wire(m);
-      if (m.transforms._length > 0) stamp_ns = interface::to_ns(m.transforms._buffer[0].header.stamp);
+      if (m.transforms._length > 0)
+        stamp_ns = interface::to_ns(m.transforms._buffer[0].header.stamp);
     });
     std::this_thread::sleep_for(20ms);
   }
@@ -274,8 +274,8 @@ TEST(ZeusdTfStatic, ABadEntryStopsZeusdWithItsFileLineAndColumn) {
                            "rotation_xyzw: [0, 0, 0, 1]}\n"
                            "  - {parent: lidar, child: base_link, translation_m: [0, 0, 0], "
                            "rotation_xyzw: [0, 0, 0, 1]}\n";
-  const auto r = run_command(binary("zeusd").string() + " --check --config '" + config.string() +
-                             "' 2>&1");
+  const auto r =
+      run_command(binary("zeusd").string() + " --check --config '" + config.string() + "' 2>&1");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(config.string() +
                        ":6:28: transforms[1].child: a cycle (child -> parent): base_link -> "

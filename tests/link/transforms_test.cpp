@@ -86,9 +86,9 @@ TEST(Transforms, LookupComposesChainsAndInvertsThem) {
     ASSERT_TRUE(got.has_value()) << target << " <- " << source;
     EXPECT_LT(max_difference(got->matrix(), want), 1e-12) << target << " <- " << source;
   };
-  check("base_link", "lidar", base_lidar);                                 // one edge
-  check("lidar", "base_link", invert(base_lidar));                         // inverted
-  check("base_link", "front", multiply(base_lidar, lidar_camera));         // a chain down
+  check("base_link", "lidar", base_lidar);                                  // one edge
+  check("lidar", "base_link", invert(base_lidar));                          // inverted
+  check("base_link", "front", multiply(base_lidar, lidar_camera));          // a chain down
   check("front", "base_link", invert(multiply(base_lidar, lidar_camera)));  // and up
   check("front", "lidar", invert(lidar_camera));  // T_camera_lidar from T_lidar_camera
   // Across the tree: up from gnss to base_link, down to front.
@@ -97,8 +97,8 @@ TEST(Transforms, LookupComposesChainsAndInvertsThem) {
 }
 
 TEST(Transforms, LookupOfUnknownOrUnconnectedFramesIsNothing) {
-  const TransformTree tree({edge("base_link", "lidar", pose(0, 0, 1, 0, 2)),
-                            edge("map", "odom", pose(0, 0, 5, 5, 0))});
+  const TransformTree tree(
+      {edge("base_link", "lidar", pose(0, 0, 1, 0, 2)), edge("map", "odom", pose(0, 0, 5, 5, 0))});
   EXPECT_FALSE(tree.lookup("base_link", "camera"));
   EXPECT_FALSE(tree.lookup("nowhere", "nowhere"));
   EXPECT_FALSE(tree.lookup("map", "lidar"));  // two trees

@@ -93,8 +93,8 @@ transforms:
   - {parent: base_link, child: front, from: extrinsics.yaml}
 )";
   EXPECT_EQ(error_of(yaml, source),
-            place(yaml, source, 3, "extrinsics.yaml") + "transforms[0].from: " +
-                (kDir / "mismatch" / "extrinsics.yaml").string() +
+            place(yaml, source, 3, "extrinsics.yaml") +
+                "transforms[0].from: " + (kDir / "mismatch" / "extrinsics.yaml").string() +
                 " calibrates camera frame 'front' and LIDAR frame 'velodyne', but this entry is "
                 "parent 'base_link', child 'front': name those two frames, in either order "
                 "(extrinsics.yaml)");
@@ -165,8 +165,8 @@ TEST(TransformsConfig, EveryBadEntryIsNamedWithFileLineColumnAndKey) {
       {"{parent: /base_link, child: b, translation_m: [0, 0, 0], rotation_xyzw: [0, 0, 0, 1]}",
        "/base_link", "transforms[1].parent",
        "not a frame name (letters, digits, _ . / -, no leading /) (/base_link)"},
-      {"{parent: a, child: b, rotation_xyzw: [0, 0, 0, 1]}", "{parent", "transforms[1].translation_m",
-       "missing ([x, y, z] in metres, or 'from')"},
+      {"{parent: a, child: b, rotation_xyzw: [0, 0, 0, 1]}", "{parent",
+       "transforms[1].translation_m", "missing ([x, y, z] in metres, or 'from')"},
       {"{parent: a, child: b, translation_m: [0, 0, 0], from: x.yaml}", "[0, 0, 0]",
        "transforms[1].translation_m",
        "given together with 'from': take the transform from the file or give it here ([0, 0, "

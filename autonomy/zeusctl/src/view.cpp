@@ -32,7 +32,8 @@ std::string pose_line(const interface::Transform& t) {
 
 std::string render_transforms(const std::vector<interface::StaticTransform>& transforms) {
   using interface::printable;
-  if (transforms.empty()) return "tf_static   (none received: zeusd publishes none, or is not running)\n";
+  if (transforms.empty())
+    return "tf_static   (none received: zeusd publishes none, or is not running)\n";
   std::string out = fmt::format("tf_static   {} transform{} (pose of child in parent)\n",
                                 transforms.size(), transforms.size() == 1 ? "" : "s");
   for (const auto& t : transforms) {
@@ -45,9 +46,9 @@ std::string render_transforms(const std::vector<interface::StaticTransform>& tra
 std::string render_lookup(const std::string& parent, const std::string& child,
                           const interface::Transform& transform) {
   using interface::printable;
-  std::string out = fmt::format("{} in {} (p_{} = T * p_{})\n  {}\n", printable(child, 64),
-                                printable(parent, 64), printable(parent, 64),
-                                printable(child, 64), pose_line(transform));
+  std::string out =
+      fmt::format("{} in {} (p_{} = T * p_{})\n  {}\n", printable(child, 64), printable(parent, 64),
+                  printable(parent, 64), printable(child, 64), pose_line(transform));
   for (const auto& row : transform.matrix()) {
     out += fmt::format("  [{:12.9f} {:12.9f} {:12.9f} {:12.9f}]\n", row[0], row[1], row[2], row[3]);
   }

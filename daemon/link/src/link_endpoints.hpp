@@ -1,8 +1,8 @@
 // The DDS side of DaemonLink: zeusd's participant, its readers (commands, requests, heartbeats;
 // their listeners call the handlers given at construction, once start() enables them), its
 // writers (vehicle state, supervisor status, replies, static transforms, and one sensor writer
-// per device, made on first use), and who is behind a writer (from discovery data, never from the sample).
-// Thread-safe.
+// per device, made on first use), and who is behind a writer (from discovery data, never from the
+// sample). Thread-safe.
 #pragma once
 
 #include <dds/dds.h>

@@ -114,19 +114,18 @@ std::string permissions_xml(std::string_view name, Role role, const Validity& va
           topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}), kPartitionPrefix);
       break;
     case Role::kCommander:
-      rules = fmt::format(
-          "<publish>{}{}</publish><subscribe>{}</subscribe>",
-          topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}), partitions,
-          topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply,
-                      topics::kTfStatic, "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*",
-                      "rt/zeus/imu/*"}));
+      rules = fmt::format("<publish>{}{}</publish><subscribe>{}</subscribe>",
+                          topics_xml({topics::kCommand, topics::kRequest, topics::kHeartbeat}),
+                          partitions,
+                          topics_xml({topics::kVehicleState, topics::kSupervisorStatus,
+                                      topics::kReply, topics::kTfStatic, "rt/zeus/lidar/*",
+                                      "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}));
       break;
     case Role::kObserver:
-      rules = fmt::format(
-          "<subscribe>{}</subscribe>",
-          topics_xml({topics::kVehicleState, topics::kSupervisorStatus, topics::kReply,
-                      topics::kTfStatic, "rt/zeus/lidar/*", "rt/zeus/camera/*", "rt/zeus/gnss/*",
-                      "rt/zeus/imu/*"}));
+      rules = fmt::format("<subscribe>{}</subscribe>",
+                          topics_xml({topics::kVehicleState, topics::kSupervisorStatus,
+                                      topics::kReply, topics::kTfStatic, "rt/zeus/lidar/*",
+                                      "rt/zeus/camera/*", "rt/zeus/gnss/*", "rt/zeus/imu/*"}));
       break;
   }
   return fmt::format(

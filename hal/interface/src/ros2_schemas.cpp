@@ -101,14 +101,13 @@ constexpr std::string_view kHeartbeat =
     "zeus_msgs/Header header\nstring<=64 commander_name\nuint64 sequence_number\n" ZEUS_OWN_HEADER;
 
 // The sensors' mounting, as tf2's static broadcaster publishes it (rt/tf_static).
-constexpr std::string_view kTFMessage =
-    "geometry_msgs/TransformStamped[] transforms\n" ZEUS_DEP(
-        "geometry_msgs/TransformStamped",
-        "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n")
-        ZEUS_HEADER ZEUS_DEP("geometry_msgs/Transform",
-                             "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n")
-            ZEUS_VECTOR3 ZEUS_DEP("geometry_msgs/Quaternion",
-                                  "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n");
+constexpr std::string_view kTFMessage = "geometry_msgs/TransformStamped[] transforms\n" ZEUS_DEP(
+    "geometry_msgs/TransformStamped",
+    "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n")
+    ZEUS_HEADER ZEUS_DEP("geometry_msgs/Transform",
+                         "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n")
+        ZEUS_VECTOR3 ZEUS_DEP("geometry_msgs/Quaternion",
+                              "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n");
 
 // The world simulator's ground truth (evaluation only).
 constexpr std::string_view kGroundTruth =

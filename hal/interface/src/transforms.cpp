@@ -31,7 +31,8 @@ Transform make(const Eigen::Quaterniond& q_in, const Eigen::Vector3d& t) {
 Transform Transform::from_matrix(const std::array<std::array<double, 4>, 4>& rows) {
   Eigen::Matrix3d r;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    for (int j = 0; j < 3; ++j)
+      r(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
   if (!r.allFinite() || (r * r.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
       r.determinant() < 0) {
     throw std::invalid_argument("the rotation part is not a rotation (orthonormal within 1e-6)");
@@ -74,8 +75,8 @@ std::array<double, 3> Transform::apply(const std::array<double, 3>& point) const
 bool is_valid_frame_name(std::string_view name) {
   if (name.empty() || name.size() > 256 || name.front() == '/') return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '.' || c == '/' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '/' || c == '-';
   });
 }
 
@@ -124,8 +125,9 @@ std::vector<TransformTree::Step> TransformTree::path_to_root(std::string_view st
   std::vector<Step> path{{std::string(start), Transform{}}};
   // A forest: at most one edge per child and no cycle, so this ends within size() steps.
   for (std::size_t steps = 0; steps <= transforms_.size(); ++steps) {
-    const auto edge = std::find_if(transforms_.begin(), transforms_.end(),
-                                   [&](const StaticTransform& t) { return t.child == path.back().frame; });
+    const auto edge =
+        std::find_if(transforms_.begin(), transforms_.end(),
+                     [&](const StaticTransform& t) { return t.child == path.back().frame; });
     if (edge == transforms_.end()) break;
     path.push_back({edge->parent, edge->transform * path.back().frame_from_start});
   }

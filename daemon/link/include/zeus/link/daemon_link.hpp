@@ -1,6 +1,6 @@
 // The daemon side of the autonomy link, for zeusd: publishes vehicle state, supervisor status,
-// sensor streams and the sensors' static transforms; receives commands and requests, passes them through the command
-// authority, and queues what survives for the safety core.
+// sensor streams and the sensors' static transforms; receives commands and requests, passes them
+// through the command authority, and queues what survives for the safety core.
 //
 // Threading: DDS delivers on Cyclone's listener threads; everything here is thread-safe.
 // zeusd drains take_command()/take_requests() from its control step (set_input_callback() can

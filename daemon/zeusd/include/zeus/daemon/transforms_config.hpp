@@ -3,7 +3,8 @@
 // numbers or from zeus-calib's extrinsics file, whose own frame names decide which of its two
 // matrices is meant (docs/zeusd.md, "transforms"):
 //   transforms:
-//     - {parent: base_link, child: lidar, translation_m: [1.2, 0, 1.9], rotation_xyzw: [0, 0, 0, 1]}
+//     - {parent: base_link, child: lidar, translation_m: [1.2, 0, 1.9], rotation_xyzw: [0, 0, 0,
+//     1]}
 //     - {parent: lidar, child: front, from: calib/extrinsics.yaml}
 // Every bad entry is a ConfigError at its file:line:col and key: an unknown key, a non-finite
 // number, a quaternion not unit within kUnitQuaternionTolerance, a frame equal to its parent, a
@@ -27,7 +28,7 @@ std::vector<interface::StaticTransform> read_transforms(hal::YamlMap& root);
 // for parent = LIDAR, child = camera. `entry` is the configuration entry naming the file, where
 // frames that do not match are reported.
 interface::Transform transform_from_extrinsics(const std::filesystem::path& file,
-                                               const std::string& parent,
-                                               const std::string& child, const hal::YamlMap& entry);
+                                               const std::string& parent, const std::string& child,
+                                               const hal::YamlMap& entry);
 
 }  // namespace zeus::daemon

@@ -34,8 +34,8 @@ struct Transform {
 inline constexpr double kUnitQuaternionTolerance = 1e-4;
 
 struct StaticTransform {
-  std::string parent;  // header.frame_id
-  std::string child;   // child_frame_id
+  std::string parent;   // header.frame_id
+  std::string child;    // child_frame_id
   Transform transform;  // the child's pose in the parent: T_parent_child
 };
 
