@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -20,6 +21,7 @@
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
+#include "zeus/interface/keys.hpp"
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
 #include "zeus/testing/command.hpp"
@@ -259,6 +261,35 @@ TEST(ZeusdTfStatic, TheMcapRecordingHoldsTheTransformsAndTheyDecode) {
   EXPECT_NEAR(t["x"].get<double>(), cal.lidar_camera[0][3], 1e-9);
   EXPECT_NEAR(t["y"].get<double>(), cal.lidar_camera[1][3], 1e-9);
   EXPECT_NEAR(t["z"].get<double>(), cal.lidar_camera[2][3], 1e-9);
+}
+
+// Secured: zeusd's permissions let it publish rt/tf_static, an observer's let it read them.
+TEST(ZeusdTfStatic, OnASecuredLinkZeusdPublishesAndAnObserverReads) {
+  ZEUS_SKIP_UNLESS_BUILT(missing());
+  const std::filesystem::path keys_dir =
+      std::filesystem::temp_directory_path() / ("zeus-tf-static-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(keys_dir);
+  interface::keys::init(keys_dir);
+  interface::keys::IssueOptions zeusd_role;
+  zeusd_role.role = interface::keys::Role::kZeusd;
+  interface::keys::IssueOptions observer_role;
+  observer_role.role = interface::keys::Role::kObserver;
+  BenchOptions options;
+  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
+  options.extra_yaml = "transforms:\n" + kMountEntry;
+  const auto identity = interface::keys::issue(keys_dir, "dash", observer_role);
+  {
+    Bench bench("tf-static-secured", options);
+    auto config = client_config(bench);
+    config.dds.identity = identity.string();
+    client::Client dash(config);
+    ASSERT_TRUE(dash.wait_for_static_transforms(15s))
+        << dash.security_diagnosis() << bench.zeusd().log();
+    const auto mount = dash.lookup_transform("base_link", "velodyne");
+    ASSERT_TRUE(mount);
+    EXPECT_LT(max_difference(mount->matrix(), mount_matrix()), 1e-9);
+  }
+  std::filesystem::remove_all(keys_dir);
 }
 
 // zeusd itself refuses a bad entry before it opens anything, naming the place.

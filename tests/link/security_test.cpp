@@ -126,6 +126,11 @@ TEST_F(Security, EachRoleGetsItsPermissionsAndAChecksOutIdentity) {
         permissions.find("<publish><topics><topic>rt/zeus/command") != std::string::npos;
     EXPECT_EQ(publishes_commands, role == keys::Role::kCommander) << permissions;
     EXPECT_EQ(permissions.find("<publish>") != std::string::npos, role != keys::Role::kObserver);
+    // rt/tf_static: zeusd publishes the sensors' mounting, every other role reads it.
+    const auto tf_static = permissions.find("<topic>rt/tf_static</topic>");
+    ASSERT_NE(tf_static, std::string::npos) << permissions;
+    EXPECT_EQ(tf_static < permissions.find("<subscribe>"), role == keys::Role::kZeusd)
+        << permissions;
     EXPECT_NE(read_text(dir / files::kPermissions).find("application/x-pkcs7-signature"),
               std::string::npos);
   }

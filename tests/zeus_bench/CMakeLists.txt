@@ -3,8 +3,8 @@
 # that dies, a taken port or domain, two benches side by side, the full route drive, and (slow)
 # the timed must-show run and the secured bench.
 zeus_gtest(NAME zeus_bench_unit_tests
-  SOURCES options_test.cpp route_test.cpp
-  LIBS zeus_bench_core zeus_client_route zeus_hal_config
+  SOURCES options_test.cpp route_test.cpp plan_test.cpp
+  LIBS zeus_bench_core zeus_client_route zeus_hal_config zeus_daemon_core zeus_sim_world
   LABELS unit)
 
 zeus_gtest(NAME zeus_bench_integration_tests

@@ -65,10 +65,9 @@ TEST(TransformsConfig, ReadsNumbersAndPicksTheFilesMatrixByItsFrames) {
 transforms:
   - {parent: base_link, child: velodyne, translation_m: [1.2, 0, 1.9], rotation_xyzw: [0, 0, 0.7071, 0.7071]}
   - {parent: velodyne, child: front, from: calib/extrinsics.yaml}
-  - {parent: front, child: velodyne_again, from: calib/extrinsics.yaml}
 )",
                                       source);
-  ASSERT_EQ(c.transforms.size(), 3u);
+  ASSERT_EQ(c.transforms.size(), 2u);
   const auto& mount = c.transforms[0];
   EXPECT_EQ(mount.parent, "base_link");
   EXPECT_EQ(mount.child, "velodyne");
@@ -83,6 +82,17 @@ transforms:
   EXPECT_NEAR(lidar_camera[2][3], 0.17, 1e-12);
   EXPECT_NEAR(lidar_camera[0][2], 1.0, 1e-12);  // the camera's z (forward) is the LIDAR's x
   EXPECT_NEAR(lidar_camera[1][0], -1.0, 1e-12);
+  // Parent camera, child LIDAR: T_camera_lidar as the file holds it.
+  const DaemonConfig other = parse_config(R"(vehicle: {profile: a.yaml}
+transforms: [{parent: front, child: velodyne, from: calib/extrinsics.yaml}]
+)",
+                                          source);
+  ASSERT_EQ(other.transforms.size(), 1u);
+  const auto camera_lidar = other.transforms[0].transform.matrix();
+  EXPECT_NEAR(camera_lidar[0][3], 0.06, 1e-12);
+  EXPECT_NEAR(camera_lidar[1][3], 0.17, 1e-12);
+  EXPECT_NEAR(camera_lidar[2][3], -0.02, 1e-12);
+  EXPECT_NEAR(camera_lidar[0][1], -1.0, 1e-12);
 }
 
 TEST(TransformsConfig, AFromEntryNotNamingTheFilesFramesIsRefused) {

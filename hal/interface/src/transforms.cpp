@@ -107,8 +107,7 @@ std::optional<std::string> forest_problem(const std::vector<StaticTransform>& tr
   return std::nullopt;
 }
 
-TransformTree::TransformTree(std::vector<StaticTransform> transforms)
-    : transforms_(std::move(transforms)) {
+TransformTree::TransformTree(std::vector<StaticTransform> edges) : transforms_(std::move(edges)) {
   std::size_t index = 0;
   if (const auto problem = forest_problem(transforms_, index)) {
     throw std::invalid_argument("transform " + std::to_string(index) + ": " + *problem);

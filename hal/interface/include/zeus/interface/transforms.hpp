@@ -53,7 +53,7 @@ class TransformTree {
  public:
   TransformTree() = default;
   // std::invalid_argument with forest_problem()'s sentence unless the transforms are a forest.
-  explicit TransformTree(std::vector<StaticTransform> transforms);
+  explicit TransformTree(std::vector<StaticTransform> edges);
 
   // T_target_source, the pose of `source` in `target` (p_target = T * p_source), composed
   // along the tree through their common ancestor; nullopt when either frame is unknown or they
