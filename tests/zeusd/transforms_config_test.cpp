@@ -134,11 +134,12 @@ TEST(TransformsConfig, AFileWithoutFramesOrWithAnEditedInverseIsRefusedAtItsPlac
                     ":10:3: T_lidar_camera: is not the inverse of T_camera_lidar"),
             std::string::npos)
       << e2;
-  const auto e3 = error_of(
+  const std::string missing =
       "vehicle: {profile: a.yaml}\ntransforms: [{parent: velodyne, child: front, from: "
-      "missing.yaml}]\n",
-      dir / "zeusd.yaml");
-  EXPECT_EQ(e3, (dir / "missing.yaml").string() + ": cannot open file");
+      "missing.yaml}]\n";
+  EXPECT_EQ(error_of(missing, dir / "zeusd.yaml"),
+            place(missing, dir / "zeusd.yaml", 2, "missing.yaml") +
+                "transforms[0].from: not a readable file (missing.yaml)");
 }
 
 struct BadEntry {

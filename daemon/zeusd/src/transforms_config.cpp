@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -118,6 +119,7 @@ std::vector<StaticTransform> read_transforms(YamlMap& root) {
                 "given together with 'from': take the transform from the file or give it here");
     }
     if (has_from) {
+      if (!std::filesystem::is_regular_file(from)) item.fail("from", "not a readable file");
       t.transform = transform_from_extrinsics(from, t.parent, t.child, item);
     } else {
       if (!has_translation) item.fail("translation_m", "missing ([x, y, z] in metres, or 'from')");
