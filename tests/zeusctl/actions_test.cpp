@@ -31,6 +31,24 @@ TEST(Actions, ChainWithRepeatedStepsKeepsOrderAndValues) {
   EXPECT_EQ(c.actions[8].verb, Verb::kEstop);
 }
 
+TEST(Actions, TfListsOrLooksUpTwoFrames) {
+  const auto all = parse("tf status");
+  ASSERT_EQ(all.error, "");
+  ASSERT_EQ(all.actions.size(), 2u);
+  EXPECT_EQ(all.actions[0].verb, Verb::kTf);
+  EXPECT_EQ(all.actions[0].tf_parent, "");
+  const auto one = parse("tf base_link front watch --count 1");
+  ASSERT_EQ(one.error, "");
+  ASSERT_EQ(one.actions.size(), 2u);
+  EXPECT_EQ(one.actions[0].tf_parent, "base_link");
+  EXPECT_EQ(one.actions[0].tf_child, "front");
+  EXPECT_EQ(one.actions[0].text, "tf base_link front");
+  EXPECT_EQ(parse("tf base_link").error,
+            "tf base_link: expected two frames, PARENT CHILD (or none to list them all)");
+  EXPECT_EQ(parse("tf base_link status").error,
+            "tf base_link: expected two frames, PARENT CHILD (or none to list them all)");
+}
+
 TEST(Actions, WatchOptions) {
   const auto c = parse("watch --rate 20 --count 3 status");
   ASSERT_EQ(c.error, "");

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace zeus::zeusctl {
 namespace {
 
@@ -42,6 +44,25 @@ TEST(View, WithoutStatusNamesTheLikelyCause) {
   const auto none = render_status(std::nullopt, std::nullopt, kNow, "");
   EXPECT_NE(none.find("is zeusd running on this DDS domain?"), std::string::npos) << none;
   EXPECT_NE(none.find("vehicle     (no state received)"), std::string::npos) << none;
+}
+
+TEST(View, TransformsShowTheirFramesTranslationQuaternionAndAngles) {
+  interface::StaticTransform mount{"base_link", "lidar", {{1.2, 0.0, 1.9}, {0.0, 0.0, 0.0, 1.0}}};
+  // 90 degrees about z: x, y, z, w = 0, 0, sin 45, cos 45.
+  const double h = std::sqrt(0.5);
+  interface::StaticTransform camera{"lidar", "front", {{0.3, 0.0, -0.4}, {0.0, 0.0, h, h}}};
+  const std::string text = render_transforms({mount, camera});
+  EXPECT_NE(text.find("tf_static   2 transforms"), std::string::npos) << text;
+  EXPECT_NE(text.find("  base_link -> lidar\n    translation [1.2000, 0.0000, 1.9000] m"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("rpy [0.000, 0.000, 90.000] deg"), std::string::npos) << text;
+  EXPECT_NE(render_transforms({}).find("none received"), std::string::npos);
+  const std::string lookup = render_lookup("lidar", "front", camera.transform);
+  EXPECT_NE(lookup.find("front in lidar (p_lidar = T * p_front)"), std::string::npos) << lookup;
+  EXPECT_NE(lookup.find("[ 0.000000000 -1.000000000  0.000000000  0.300000000]"),
+            std::string::npos)
+      << lookup;
 }
 
 }  // namespace
