@@ -47,10 +47,22 @@ TEST(View, WithoutStatusNamesTheLikelyCause) {
 }
 
 TEST(View, TransformsShowTheirFramesTranslationQuaternionAndAngles) {
-  interface::StaticTransform mount{"base_link", "lidar", {{1.2, 0.0, 1.9}, {0.0, 0.0, 0.0, 1.0}}};
+  interface::StaticTransform mount {
+    "base_link", "lidar", {
+      {1.2, 0.0, 1.9}, {
+        0.0, 0.0, 0.0, 1.0
+      }
+    }
+  };
   // 90 degrees about z: x, y, z, w = 0, 0, sin 45, cos 45.
   const double h = std::sqrt(0.5);
-  interface::StaticTransform camera{"lidar", "front", {{0.3, 0.0, -0.4}, {0.0, 0.0, h, h}}};
+  interface::StaticTransform camera {
+    "lidar", "front", {
+      {0.3, 0.0, -0.4}, {
+        0.0, 0.0, h, h
+      }
+    }
+  };
   const std::string text = render_transforms({mount, camera});
   EXPECT_NE(text.find("tf_static   2 transforms"), std::string::npos) << text;
   EXPECT_NE(text.find("  base_link -> lidar\n    translation [1.2000, 0.0000, 1.9000] m"),
@@ -60,8 +72,7 @@ TEST(View, TransformsShowTheirFramesTranslationQuaternionAndAngles) {
   EXPECT_NE(render_transforms({}).find("none received"), std::string::npos);
   const std::string lookup = render_lookup("lidar", "front", camera.transform);
   EXPECT_NE(lookup.find("front in lidar (p_lidar = T * p_front)"), std::string::npos) << lookup;
-  EXPECT_NE(lookup.find("[ 0.000000000 -1.000000000  0.000000000  0.300000000]"),
-            std::string::npos)
+  EXPECT_NE(lookup.find("[ 0.000000000 -1.000000000  0.000000000  0.300000000]"), std::string::npos)
       << lookup;
 }
 

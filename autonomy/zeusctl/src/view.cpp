@@ -15,6 +15,11 @@ std::string age(double s) {
   return s < 0 ? "never" : fmt::format("{:.0f} ms", s * 1e3);
 }
 
+// No "-0.000" for a value that is zero but for rounding.
+double shown(double v) {
+  return std::abs(v) < 1e-12 ? 0.0 : v;
+}
+
 std::string pose_line(const interface::Transform& t) {
   const auto m = t.matrix();
   constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -26,7 +31,8 @@ std::string pose_line(const interface::Transform& t) {
   return fmt::format(
       "translation [{:.4f}, {:.4f}, {:.4f}] m  rotation_xyzw [{:.6f}, {:.6f}, {:.6f}, {:.6f}]  "
       "rpy [{:.3f}, {:.3f}, {:.3f}] deg",
-      p[0], p[1], p[2], q[0], q[1], q[2], q[3], roll * kDeg, pitch * kDeg, yaw * kDeg);
+      shown(p[0]), shown(p[1]), shown(p[2]), shown(q[0]), shown(q[1]), shown(q[2]), shown(q[3]),
+      shown(roll * kDeg), shown(pitch * kDeg), shown(yaw * kDeg));
 }
 }  // namespace
 
@@ -50,7 +56,8 @@ std::string render_lookup(const std::string& parent, const std::string& child,
       fmt::format("{} in {} (p_{} = T * p_{})\n  {}\n", printable(child, 64), printable(parent, 64),
                   printable(parent, 64), printable(child, 64), pose_line(transform));
   for (const auto& row : transform.matrix()) {
-    out += fmt::format("  [{:12.9f} {:12.9f} {:12.9f} {:12.9f}]\n", row[0], row[1], row[2], row[3]);
+    out += fmt::format("  [{:12.9f} {:12.9f} {:12.9f} {:12.9f}]\n", shown(row[0]), shown(row[1]),
+                       shown(row[2]), shown(row[3]));
   }
   return out;
 }
