@@ -11,6 +11,7 @@
 #include "zeus/calibration/camera_io.hpp"
 #include "zeus/calibration/cloud_io.hpp"
 #include "zeus/calibration/error.hpp"
+#include "zeus/calibration/result_io.hpp"
 
 namespace zc = zeus::calibration;
 namespace fs = std::filesystem;
@@ -226,4 +227,37 @@ TEST(CloudIo, TextCloudsNameTheBadLine) {
             std::string::npos);
   EXPECT_NE(error_of([] { zc::parse_text_cloud("1 2 3\n4 5 6 7\n", "t.txt"); }).find("t.txt:2:"),
             std::string::npos);
+}
+
+// The result file names the frames it joins and carries its matrices exactly enough for zeusd:
+// read back to 1e-12, the frames found again, and zeusd's entry naming them.
+TEST(ResultIo, FramesAndTheZeusdEntry) {
+  const fs::path dir = fs::path(ZEUS_BINARY_DIR) / "calibration_result_io";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  zc::RigidTransform camera_lidar;
+  camera_lidar.rotation = zc::rotation_of_rpy(-1.5, 0.02, -1.6).transpose();
+  camera_lidar.translation = {0.0612345678901, -0.17, 0.023};
+  const fs::path file = dir / "extrinsics.yaml";
+  std::ofstream(file) << zc::transform_to_yaml(camera_lidar, {"front", "velodyne"});
+  const auto back = zc::read_transform(file);
+  EXPECT_LT((back.rotation - camera_lidar.rotation).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((back.translation - camera_lidar.translation).cwiseAbs().maxCoeff(), 1e-12);
+  const auto frames = zc::read_frames(file);
+  EXPECT_EQ(frames.camera, "front");
+  EXPECT_EQ(frames.lidar, "velodyne");
+  const std::string entry = zc::zeusd_entry(file, frames);
+  EXPECT_NE(entry.find("  - {parent: velodyne, child: front, from: \"" + file.string() + "\"}"),
+            std::string::npos)
+      << entry;
+  EXPECT_NE(zc::zeusd_entry(file, frames, true).find("{parent: front, child: velodyne"),
+            std::string::npos);
+  EXPECT_THROW(zc::zeusd_entry(file, {"front", ""}), zc::InputError);
+  // Without frames, nothing about them is written; capture's frames.yaml reads back.
+  EXPECT_EQ(zc::transform_to_yaml(camera_lidar).find("camera_frame"), std::string::npos);
+  std::ofstream(dir / "frames.yaml") << zc::capture_frames_yaml({"cam0", "top"});
+  const auto captured = zc::read_capture_frames(dir);
+  EXPECT_EQ(captured.camera, "cam0");
+  EXPECT_EQ(captured.lidar, "top");
+  EXPECT_FALSE(zc::read_capture_frames(dir / "nowhere").known());
 }
