@@ -14,6 +14,7 @@
 #include "support/child_process.hpp"
 #include "zeus/calibration/cloud_io.hpp"
 #include "zeus/calibration/corners.hpp"
+#include "zeus/calibration/result_io.hpp"
 #include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/endpoint.hpp"
 #include "zeus/interface/messages.hpp"
@@ -134,6 +135,7 @@ TEST(ZeusCalibCapture, SavesAPairEachTimeTheBoardStandsStill) {
   std::uint64_t frame = 0;
   std::vector<std::size_t> files_after;  // in the output folder after each phase
   char encoding[] = "bgr8";
+  char camera_frame[] = "front_optical", lidar_frame[] = "roof_lidar";
   for (const auto& phase : phases) {
     const auto start = std::chrono::steady_clock::now();
     for (;;) {
@@ -145,6 +147,7 @@ TEST(ZeusCalibCapture, SavesAPairEachTimeTheBoardStandsStill) {
       const cv::Mat image = camera.render(scene, sw::Pose{}, frame++);
       zi::Image m{};
       m.header.stamp = now_stamp();
+      m.header.frame_id = camera_frame;
       m.height = static_cast<std::uint32_t>(image.rows);
       m.width = static_cast<std::uint32_t>(image.cols);
       m.encoding = encoding;
@@ -154,13 +157,18 @@ TEST(ZeusCalibCapture, SavesAPairEachTimeTheBoardStandsStill) {
       CloudMessage cloud;
       render_cloud(scene, cloud);
       cloud.message.header.stamp = now_stamp();
+      cloud.message.header.frame_id = lidar_frame;
       clouds.write(cloud.message);
       std::this_thread::sleep_for(100ms);
     }
-    files_after.push_back(
-        std::filesystem::exists(out)
-            ? static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(out), {}))
-            : 0);
+    std::size_t pair_files = 0;  // images and clouds (frames.yaml beside them is not a pair)
+    if (std::filesystem::exists(out)) {
+      for (const auto& entry : std::filesystem::directory_iterator(out)) {
+        const auto ext = entry.path().extension();
+        pair_files += ext == ".png" || ext == ".pcd" ? 1 : 0;
+      }
+    }
+    files_after.push_back(pair_files);
     if (!capture.running()) break;
   }
   const auto code = capture.exit_code(10s);
@@ -182,5 +190,9 @@ TEST(ZeusCalibCapture, SavesAPairEachTimeTheBoardStandsStill) {
     EXPECT_TRUE(cloud.has_ring()) << name;
   }
   EXPECT_FALSE(std::filesystem::exists(out / "pose3.png"));
+  // The streams' frame_ids are kept for extrinsics (its result names them, zeusd's entry too).
+  const auto frames = zc::read_capture_frames(out);
+  EXPECT_EQ(frames.camera, "front_optical");
+  EXPECT_EQ(frames.lidar, "roof_lidar");
   EXPECT_NE(capture.log().find("moving"), std::string::npos) << capture.log();
 }
