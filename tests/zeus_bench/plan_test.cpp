@@ -58,8 +58,12 @@ TEST(BenchPlan, ZeusdPublishesTheSimulatorsSensorMounts) {
   EXPECT_NE(std::find(frames.begin(), frames.end(), lidar.child), frames.end()) << lidar.child;
   EXPECT_NE(std::find(frames.begin(), frames.end(), camera.child), frames.end()) << camera.child;
   for (const auto& driver : config.drivers) {
-    if (driver.kind == daemon::DriverKind::kLidar) EXPECT_EQ(driver.frame_id, lidar.child);
-    if (driver.kind == daemon::DriverKind::kCamera) EXPECT_EQ(driver.frame_id, camera.child);
+    if (driver.kind == daemon::DriverKind::kLidar) {
+      EXPECT_EQ(driver.frame_id, lidar.child);
+    }
+    if (driver.kind == daemon::DriverKind::kCamera) {
+      EXPECT_EQ(driver.frame_id, camera.child);
+    }
   }
 }
 
