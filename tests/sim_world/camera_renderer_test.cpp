@@ -161,13 +161,19 @@ TEST(SimWorldCamera, BoxesAndLitLampsShowInTheirColoursWhereTheyProject) {
   EXPECT_EQ(image.at<cv::Vec3b>(0, 640), (cv::Vec3b{235, 206, 170}));  // sky
 }
 
-TEST(SimWorldCamera, NoiseIsSeededPerFrame) {
+// A 320x240 camera looking ahead from 1.5 m: small enough for per-pixel statistics.
+CameraRig small_forward_rig() {
   CameraRig rig;
   rig.intrinsics.width = 320;
   rig.intrinsics.height = 240;
   rig.intrinsics.cx = 160;
   rig.intrinsics.cy = 120;
   rig.vehicle_from_camera = forward_camera_mount({0, 0, 1.5});
+  return rig;
+}
+
+TEST(SimWorldCamera, NoiseIsSeededPerFrame) {
+  CameraRig rig = small_forward_rig();
   const CameraRenderer renderer(rig);
   const Scene scene;
   const cv::Mat a = renderer.render(scene, Pose{}, 1), b = renderer.render(scene, Pose{}, 1),
@@ -183,12 +189,7 @@ TEST(SimWorldCamera, NoiseIsSeededPerFrame) {
 // The noise a frame carries (the frame minus the same view without noise): zero mean, the
 // rig's sigma, no correlation between neighbouring pixels or between consecutive frames.
 TEST(SimWorldCamera, NoiseHasTheRigsSigmaAndNoCorrelation) {
-  CameraRig rig;
-  rig.intrinsics.width = 320;
-  rig.intrinsics.height = 240;
-  rig.intrinsics.cx = 160;
-  rig.intrinsics.cy = 120;
-  rig.vehicle_from_camera = forward_camera_mount({0, 0, 1.5});
+  CameraRig rig = small_forward_rig();
   rig.noise_sigma = 3.0;
   const CameraRenderer noisy(rig);
   rig.noise_sigma = 0;
