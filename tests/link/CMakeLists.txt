@@ -3,7 +3,7 @@
 zeus_gtest(NAME link_unit_tests
   SOURCES authority_test.cpp adapter_test.cpp names_test.cpp request_queue_test.cpp
           wire_codes_test.cpp capabilities_test.cpp security_log_test.cpp transforms_test.cpp
-  LIBS zeus_link_authority zeus_link_codes zeus_interface zeus_client
+  LIBS zeus_link_authority zeus_link_codes zeus_interface zeus_client zeus_test_common
   LABELS unit)
 
 # The process on the other end of the link in integration tests.

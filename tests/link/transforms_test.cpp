@@ -1,6 +1,7 @@
 // The static transforms' math and rules: lookups compose chains and invert them (checked
-// against 4x4 matrices multiplied here, not through the code under test), the tree rules name
-// the entry at fault, and the wire form carries every transform unchanged.
+// against 4x4 matrices multiplied by zeus/testing/matrix4.hpp, not through the code under
+// test), the tree rules name the entry at fault, and the wire form carries every transform
+// unchanged.
 #include "zeus/interface/transforms.hpp"
 
 #include <gtest/gtest.h>
@@ -8,18 +9,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "zeus/testing/matrix4.hpp"
+
 namespace zeus::interface {
 namespace {
 
-using Matrix = std::array<std::array<double, 4>, 4>;
-
-Matrix multiply(const Matrix& a, const Matrix& b) {
-  Matrix out{};
-  for (std::size_t i = 0; i < 4; ++i)
-    for (std::size_t j = 0; j < 4; ++j)
-      for (std::size_t k = 0; k < 4; ++k) out[i][j] += a[i][k] * b[k][j];
-  return out;
-}
+using Matrix = zeus::testing::Matrix4;
+using zeus::testing::max_difference;
+using zeus::testing::multiply;
 
 // A rigid transform's inverse [R^T, -R^T t].
 Matrix invert(const Matrix& m) {
@@ -36,13 +33,6 @@ Matrix invert(const Matrix& m) {
 Matrix pose(double roll, double yaw, double x, double y, double z) {
   const double cr = std::cos(roll), sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw);
   return {{{cy, -sy * cr, sy * sr, x}, {sy, cy * cr, -cy * sr, y}, {0, sr, cr, z}, {0, 0, 0, 1}}};
-}
-
-double max_difference(const Matrix& a, const Matrix& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < 4; ++i)
-    for (std::size_t j = 0; j < 4; ++j) d = std::max(d, std::abs(a[i][j] - b[i][j]));
-  return d;
 }
 
 StaticTransform edge(std::string parent, std::string child, const Matrix& m) {
