@@ -80,7 +80,7 @@ zeus_gtest(NAME zeus_integration_tests
   TIMEOUT 90
   PROCESSORS 2)
 # The processes under test are built with the tests.
-add_dependencies(zeus_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander)
+add_dependencies(zeus_integration_tests zeusd zeus-vehicle-sim zeus-itest-commander zeus-record)
 
 # What zeusd sees on its bus and what it puts there (foreign senders, receive stamps, the
 # simulated ECU, curvature in closed loop, every frame's rules): their own binary, so they run

@@ -272,6 +272,57 @@ TEST(ZeusdLink, SecuredZeusdRecordsItsStateTopicToMcap) {
   EXPECT_GT(summary["topics"].value("rt/zeus/vehicle/state", 0), 10) << report;
 }
 
+// zeus-record on a secured car: with an observer identity it records zeusd's state and status;
+// beside it an unsecured zeus-record (its own process, so its own unsecured participant)
+// records none of them, and an identity directory that holds no identity is refused, named,
+// before anything is recorded.
+TEST(ZeusdLink, ZeusRecordRecordsASecuredCarOnlyWithAnIdentity) {
+  ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries() +
+                         (binary("zeus-record").empty() ? " zeus-record" : ""));
+  const std::filesystem::path keys_dir = std::filesystem::temp_directory_path() /
+                                         ("zeus-secured-record-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(keys_dir);
+  interface::keys::init(keys_dir);
+  interface::keys::IssueOptions zeusd_role;
+  zeusd_role.role = interface::keys::Role::kZeusd;
+  BenchOptions options;
+  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
+  const auto logger = interface::keys::issue(keys_dir, "logger", {});  // the observer role
+  const auto nobody = keys_dir / "identities" / "nobody";
+  {
+    Bench bench("link_secured_record", options);
+    const auto dir = bench.dir();
+    const std::string domain = std::to_string(bench.domain());
+    const auto record = [&](const std::string& name, std::vector<std::string> extra) {
+      std::vector<std::string> argv{binary("zeus-record").string(), (dir / name).string(),
+                                    "--domain", domain};
+      extra.insert(extra.end(), {"--duration", "4"});
+      argv.insert(argv.end(), extra.begin(), extra.end());
+      return std::make_unique<ChildProcess>(argv, dir / (name + ".log"));
+    };
+    const auto secured = record("secured", {"--identity", logger.string()});
+    const auto unsecured = record("unsecured", {});
+    const auto refused = record("refused", {"--identity", nobody.string()});
+    const auto count_of = [](const std::string& log, const std::string& topic) {
+      std::smatch m;
+      return std::regex_search(log, m, std::regex("(^|\\n)" + topic + " +(\\d+)\\n"))
+                 ? std::stol(m[2].str())
+                 : 0L;
+    };
+    ASSERT_EQ(secured->exit_code(30s).value_or(-1), 0) << secured->log();
+    EXPECT_GT(count_of(secured->log(), "rt/zeus/vehicle/state"), 10) << secured->log();
+    EXPECT_GT(count_of(secured->log(), "rt/zeus/supervisor/status"), 10) << secured->log();
+    ASSERT_EQ(unsecured->exit_code(30s).value_or(-1), 0) << unsecured->log();
+    EXPECT_EQ(count_of(unsecured->log(), "rt/zeus/vehicle/state"), 0) << unsecured->log();
+    EXPECT_EQ(count_of(unsecured->log(), "rt/zeus/supervisor/status"), 0) << unsecured->log();
+    EXPECT_NE(refused->exit_code(30s).value_or(0), 0) << refused->log();
+    EXPECT_NE(refused->log().find("identity " + nobody.string() + ": "), std::string::npos)
+        << refused->log();
+    EXPECT_EQ(refused->log().find("messages,"), std::string::npos) << refused->log();
+  }
+  std::filesystem::remove_all(keys_dir);
+}
+
 TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
   Bench bench("link_second");

@@ -1,6 +1,7 @@
 // zeus-record: records a zeus DDS domain into MCAP files (every rt/ topic of a known ROS 2 type,
 // with its schema and the CDR payload as sent) and, with --can, every frame on CAN buses as a
-// listener sees them, rotating by size, until Ctrl-C or --duration.
+// listener sees them, rotating by size, until Ctrl-C or --duration. A secured car is recorded
+// with an identity (--identity): an unsecured participant sees none of its topics.
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/hal/cli_tool.hpp"
+#include "zeus/interface/dds_config.hpp"
 #include "zeus/interface/recorder.hpp"
 
 namespace {
@@ -19,6 +21,7 @@ constexpr const char* kExamples = R"(Examples:
   zeus-record recordings/                    # domain 0 (or ZEUS_DDS_DOMAIN) until Ctrl-C
   zeus-record recordings/ --domain 7 --duration 60 --rotate-mb 256
   zeus-record recordings/ --can vbus:bench --can socketcan:vcan0 --compression lz4
+  zeus-record recordings/ --identity keys/identities/logger   # a secured car (observer role)
 Files: DIR/<prefix>_000.mcap, _001, ... (open them in Foxglove or with the mcap CLI).
 CAN frames are on channel can/<bus name>, each marked R: a listener sends nothing of its own.
 Exit status: 0 ok, 1 recording errors, 2 usage errors.
@@ -68,6 +71,11 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   std::vector<std::string> buses;
   app.add_option("--can", buses, "also record every frame on this bus (vbus:NAME, socketcan:IF)");
+  std::string identity = zeus::interface::identity_from_env();
+  app.add_option("--identity", identity,
+                 "DDS Security identity directory (`zeusctl keys issue NAME --role observer`; "
+                 "default: ZEUS_IDENTITY): a secured car's topics reach only an authenticated "
+                 "participant permitted to read them, so without one nothing of it is recorded");
   if (const auto status = zeus::hal::cli::parse(app, argc, argv)) return *status;
   for (const auto& uri : buses) {
     try {
@@ -82,6 +90,7 @@ int run(int argc, char** argv) {
   config.compression = zeus::hal::parse_mcap_compression(compression);
   config.dds.domain_id =
       domain >= 0 ? static_cast<std::uint32_t>(domain) : zeus::interface::domain_from_env(0);
+  config.dds.identity = identity;
   zeus::hal::cli::stop_on_signals();
   zeus::interface::Recorder recorder(config);
   std::vector<std::unique_ptr<BusListener>> listeners;
