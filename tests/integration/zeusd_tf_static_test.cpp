@@ -25,12 +25,15 @@
 #include "zeus/interface/time.hpp"
 #include "zeus/interface/topics.hpp"
 #include "zeus/testing/command.hpp"
+#include "zeus/testing/matrix4.hpp"
 
 namespace zeus::itest {
 namespace {
 
 using namespace std::chrono_literals;
-using Matrix = std::array<std::array<double, 4>, 4>;
+using Matrix = zeus::testing::Matrix4;
+using zeus::testing::max_difference;
+using zeus::testing::multiply;
 using zeus::testing::run_command;
 
 // A camera looking along the LIDAR's x axis, as ACFR's rig: T_lidar_camera as ACFR writes it.
@@ -47,21 +50,6 @@ std::string missing() {
   for (const char* name : {"zeus-calib", "zeusctl"})
     if (binary(name).empty()) m += std::string(m.empty() ? "" : ", ") + name;
   return m;
-}
-
-Matrix multiply(const Matrix& a, const Matrix& b) {
-  Matrix out{};
-  for (std::size_t i = 0; i < 4; ++i)
-    for (std::size_t j = 0; j < 4; ++j)
-      for (std::size_t k = 0; k < 4; ++k) out[i][j] += a[i][k] * b[k][j];
-  return out;
-}
-
-double max_difference(const Matrix& a, const Matrix& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < 4; ++i)
-    for (std::size_t j = 0; j < 4; ++j) d = std::max(d, std::abs(a[i][j] - b[i][j]));
-  return d;
 }
 
 Matrix mount_matrix() {
@@ -128,6 +116,12 @@ TEST(ZeusdTfStatic, ALateJoinerGetsTheCalibrationAndLooksUpAnyPairOfFrames) {
   EXPECT_NE(bench.zeusd().log().find(
                 "tf_static_published count=2 frames=base_link->velodyne,velodyne->front"),
             std::string::npos)
+      << bench.zeusd().log();
+  // This zeusd runs no sensor driver, so the camera's frame, the tree's only leaf, is named as
+  // stamped by nobody (the LIDAR's is inner: it holds the camera).
+  EXPECT_NE(bench.zeusd().log().find("tf_frame_without_driver frame=front "), std::string::npos)
+      << bench.zeusd().log();
+  EXPECT_EQ(bench.zeusd().log().find("tf_frame_without_driver frame=velodyne"), std::string::npos)
       << bench.zeusd().log();
   std::this_thread::sleep_for(1s);  // everyone below joins after zeusd's only write
 

@@ -1,6 +1,6 @@
 // The bench's zeusd configuration publishes the simulator's own sensor mounts: zeusd's reader
-// takes the generated file, and its transforms are the rig's T_vehicle_lidar and
-// T_vehicle_camera, on the frames the bench's drivers publish.
+// takes the generated file, and its transforms are the rig's T_vehicle_lidar, T_vehicle_camera
+// and the GNSS antenna's place, on the frames the bench's drivers publish.
 #include "zeus/bench/plan.hpp"
 
 #include <gtest/gtest.h>
@@ -9,9 +9,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "zeus/bench/scenario.hpp"
 #include "zeus/daemon/config.hpp"
+#include "zeus/daemon/transforms_config.hpp"
 #include "zeus/sim_world/rig.hpp"
 
 namespace zeus::bench {
@@ -44,14 +47,25 @@ TEST(BenchPlan, ZeusdPublishesTheSimulatorsSensorMounts) {
   const Plan plan = make_plan(options, paths, 7, "plan_test", scenario, dir / "route.yaml", {});
 
   const daemon::DaemonConfig config = daemon::parse_config(plan.zeusd_config, dir / "zeusd.yaml");
-  ASSERT_EQ(config.transforms.size(), 2u) << plan.zeusd_config;
+  ASSERT_EQ(config.transforms.size(), 3u) << plan.zeusd_config;
   const sim_world::SensorRig rig = sim_world::load_rig(*scenario.rig.file);
   const auto& lidar = config.transforms[0];
   const auto& camera = config.transforms[1];
+  const auto& gnss = config.transforms[2];
   EXPECT_EQ(lidar.parent, "base_link");
   EXPECT_EQ(camera.parent, "base_link");
+  EXPECT_EQ(gnss.parent, "base_link");
   EXPECT_LT(max_difference(lidar.transform.matrix(), rig.lidar.vehicle_from_lidar), 1e-12);
   EXPECT_LT(max_difference(camera.transform.matrix(), rig.camera.rig.vehicle_from_camera), 1e-12);
+  sim_world::Pose antenna;  // unrotated, at the antenna
+  antenna.t = rig.gnss_antenna;
+  EXPECT_LT(max_difference(gnss.transform.matrix(), antenna), 1e-12);
+  // Every driver's frame is in the tree and every leaf is a driver's: zeusd warns of neither.
+  std::vector<std::string> driver_frames;
+  for (const auto& driver : config.drivers) driver_frames.push_back(driver.frame_id);
+  const auto mismatches = daemon::frame_mismatches(config.transforms, driver_frames);
+  EXPECT_TRUE(mismatches.unplaced.empty()) << plan.zeusd_config;
+  EXPECT_TRUE(mismatches.unpublished.empty()) << plan.zeusd_config;
   // The children are the frames the drivers stamp their samples with.
   std::vector<std::string> frames;
   for (const auto& driver : config.drivers) frames.push_back(driver.frame_id);

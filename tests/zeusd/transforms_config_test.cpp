@@ -1,5 +1,7 @@
 // zeusd's `transforms:`: numbers and zeus-calib files read into the tree zeusd publishes, and
 // every bad entry a ConfigError at its file:line:col and key.
+#include "zeus/daemon/transforms_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "zeus/daemon/config.hpp"
 
@@ -191,6 +194,32 @@ TEST(TransformsConfig, EveryBadEntryIsNamedWithFileLineColumnAndKey) {
     const std::string want = place(yaml, source, 4, c.needle) + c.key + ": " + c.problem;
     EXPECT_EQ(e.substr(0, want.size()), want) << c.entry << "\n" << e;
   }
+}
+
+// The drivers' frames against the tree: a driver frame no transform names is unplaced (once,
+// however many drivers stamp it); a leaf no driver stamps is unpublished; inner frames
+// (base_link, a LIDAR that holds a camera) are neither; no tree, nothing to compare.
+TEST(TransformsConfig, FrameMismatchesNameTheUnplacedDriversAndTheLeavesNoDriverStamps) {
+  const auto t = [](std::string parent, std::string child) {
+    return interface::StaticTransform {
+      std::move(parent), std::move(child), {}
+    };
+  };
+  const std::vector<interface::StaticTransform> tree{
+      t("base_link", "velodyne"), t("velodyne", "front"), t("base_link", "gnss_antena")};
+  const FrameMismatches m =
+      frame_mismatches(tree, {"gnss", "velodyne", "front", "gnss", "rear_camera"});
+  EXPECT_EQ(m.unplaced, (std::vector<std::string>{"gnss", "rear_camera"}));
+  EXPECT_EQ(m.unpublished, (std::vector<std::string>{"gnss_antena"}));
+
+  const FrameMismatches agreed =
+      frame_mismatches({t("base_link", "velodyne"), t("velodyne", "front")}, {"velodyne", "front"});
+  EXPECT_TRUE(agreed.unplaced.empty());
+  EXPECT_TRUE(agreed.unpublished.empty());
+
+  const FrameMismatches none = frame_mismatches({}, {"gnss", "velodyne"});
+  EXPECT_TRUE(none.unplaced.empty());
+  EXPECT_TRUE(none.unpublished.empty());
 }
 
 }  // namespace

@@ -64,7 +64,9 @@ std::string drivers_for(const SensorPorts& ports, const BenchRig& rig) {
 std::string transforms_for(const BenchRig& rig) {
   std::string out;
   const std::pair<const char*, const BenchRig::Matrix*> mounts[] = {
-      {"lidar", &rig.vehicle_from_lidar}, {"front", &rig.vehicle_from_camera}};
+      {"lidar", &rig.vehicle_from_lidar},
+      {"front", &rig.vehicle_from_camera},
+      {"gnss", &rig.vehicle_from_gnss}};
   for (const auto& [child, matrix] : mounts) {
     const auto t = interface::Transform::from_matrix(*matrix);
     const auto& p = t.translation_m;

@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "zeus/can/open_bus.hpp"
 #include "zeus/daemon/bus_port.hpp"
@@ -27,6 +28,7 @@
 #include "zeus/daemon/shutdown_sequencer.hpp"
 #include "zeus/daemon/step_log.hpp"
 #include "zeus/daemon/systemd_notifier.hpp"
+#include "zeus/daemon/transforms_config.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/hal/priority_mutex.hpp"
 #include "zeus/interface/local_stop.hpp"
@@ -118,6 +120,7 @@ struct Daemon::Impl {
     if (!config.link.enabled && !config.transforms.empty())
       log.warn("tf_static_not_published count={} reason=\"link.enabled is false\"",
                config.transforms.size());
+    warn_frame_mismatches();
     open_local_stop();
     start_drivers();
     const auto record = options.record_path.empty() ? config.recording.path : options.record_path;
@@ -216,6 +219,24 @@ struct Daemon::Impl {
                                      config.source.string(), frames, interface::topics::kTfStatic));
     }
     log.info("tf_static_published count={} frames={}", config.transforms.size(), frames);
+  }
+
+  // A driver's frame no transform names, or a leaf frame no driver stamps: most often a
+  // misspelt frame name, which the tree itself cannot tell.
+  void warn_frame_mismatches() {
+    std::vector<std::string> frames;
+    for (const auto& driver : config.drivers) frames.push_back(driver.frame_id);
+    const FrameMismatches m = frame_mismatches(config.transforms, frames);
+    for (const auto& frame : m.unplaced) {
+      log.warn("tf_frame_unplaced frame={} reason=\"a driver stamps it, no transform names it\"",
+               frame);
+    }
+    for (const auto& frame : m.unpublished) {
+      log.warn(
+          "tf_frame_without_driver frame={} reason=\"a leaf of the transforms no driver "
+          "stamps\"",
+          frame);
+    }
   }
 
   void start_drivers() { sensors.start(config, link.get()); }

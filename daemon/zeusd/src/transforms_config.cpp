@@ -146,4 +146,31 @@ std::vector<StaticTransform> read_transforms(YamlMap& root) {
   return out;
 }
 
+FrameMismatches frame_mismatches(const std::vector<StaticTransform>& tree,
+                                 const std::vector<std::string>& driver_frames) {
+  FrameMismatches out;
+  if (tree.empty()) return out;
+  const auto in_tree = [&](const std::string& frame) {
+    return std::any_of(tree.begin(), tree.end(), [&](const StaticTransform& t) {
+      return t.parent == frame || t.child == frame;
+    });
+  };
+  const auto is_parent = [&](const std::string& frame) {
+    return std::any_of(tree.begin(), tree.end(),
+                       [&](const StaticTransform& t) { return t.parent == frame; });
+  };
+  const auto stamped = [&](const std::string& frame) {
+    return std::find(driver_frames.begin(), driver_frames.end(), frame) != driver_frames.end();
+  };
+  for (const auto& frame : driver_frames) {
+    const bool listed =
+        std::find(out.unplaced.begin(), out.unplaced.end(), frame) != out.unplaced.end();
+    if (!in_tree(frame) && !listed) out.unplaced.push_back(frame);
+  }
+  for (const auto& t : tree) {
+    if (!is_parent(t.child) && !stamped(t.child)) out.unpublished.push_back(t.child);
+  }
+  return out;
+}
+
 }  // namespace zeus::daemon

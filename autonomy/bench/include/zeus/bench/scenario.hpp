@@ -23,10 +23,12 @@ struct BenchRig {
   double lidar_rate_hz = 10;  // rpm / 60
   double camera_rate_hz = 15;
   // Where the simulator mounts the sensors on the car (T_vehicle_lidar, T_vehicle_camera with
-  // the camera's optical frame), 4x4 row-major: zeusd publishes them on rt/tf_static.
+  // the camera's optical frame, T_vehicle_gnss: the antenna, unrotated), 4x4 row-major: zeusd
+  // publishes them on rt/tf_static.
   using Matrix = std::array<std::array<double, 4>, 4>;
   Matrix vehicle_from_lidar{};
   Matrix vehicle_from_camera{};
+  Matrix vehicle_from_gnss{};
 };
 
 struct BenchScenario {

@@ -31,4 +31,16 @@ interface::Transform transform_from_extrinsics(const std::filesystem::path& file
                                                const std::string& parent, const std::string& child,
                                                const hal::YamlMap& entry);
 
+// Where the tree and the drivers' frame_ids disagree, for zeusd's start-up warnings. Neither is
+// an error: a car runs before it is calibrated, and a tree may name frames of devices zeusd
+// does not drive; but either is most often a misspelt frame name, which nothing else reports.
+struct FrameMismatches {
+  std::vector<std::string> unplaced;     // drivers' frame_ids in no transform, in driver order
+  std::vector<std::string> unpublished;  // leaves of the tree no driver stamps, in entry order
+};
+
+// Nothing when `tree` is empty (no transforms, nothing to compare: zeusd publishes none).
+FrameMismatches frame_mismatches(const std::vector<interface::StaticTransform>& tree,
+                                 const std::vector<std::string>& driver_frames);
+
 }  // namespace zeus::daemon
