@@ -45,6 +45,35 @@ bool eventually(Pred pred, std::chrono::milliseconds limit) {
   return pred();
 }
 
+// A key directory made for one test (its CAs and zeusd's identity "car"), removed at its end.
+class TestKeys {
+ public:
+  explicit TestKeys(const std::string& tag)
+      : dir_(std::filesystem::temp_directory_path() /
+             ("zeus-" + tag + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(dir_);
+    interface::keys::init(dir_);
+    interface::keys::IssueOptions zeusd_role;
+    zeusd_role.role = interface::keys::Role::kZeusd;
+    zeusd_ = interface::keys::issue(dir_, "car", zeusd_role);
+  }
+  ~TestKeys() { std::filesystem::remove_all(dir_); }
+  TestKeys(const TestKeys&) = delete;
+  TestKeys& operator=(const TestKeys&) = delete;
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::filesystem::path& zeusd() const { return zeusd_; }
+  std::filesystem::path issue(const std::string& name, interface::keys::Role role) const {
+    interface::keys::IssueOptions options;
+    options.role = role;
+    return interface::keys::issue(dir_, name, options);
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::filesystem::path zeusd_;
+};
+
 // Sends a command every 20 ms on its own thread while alive (the autonomy stack's loop).
 class CommandLoop {
  public:
@@ -156,17 +185,10 @@ TEST(ZeusdLink, ClientArmsEngagesDrivesReceivesStateAndDisengages) {
 // status names the commander by its certificate, and an unsecured client beside it sees no car.
 TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
-  const std::filesystem::path keys_dir =
-      std::filesystem::temp_directory_path() / ("zeus-secured-drive-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(keys_dir);
-  interface::keys::init(keys_dir);
-  interface::keys::IssueOptions zeusd_role;
-  zeusd_role.role = interface::keys::Role::kZeusd;
-  interface::keys::IssueOptions commander_role;
-  commander_role.role = interface::keys::Role::kCommander;
+  const TestKeys keys("secured-drive");
   BenchOptions options;
-  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
-  const auto identity = interface::keys::issue(keys_dir, "alice", commander_role);
+  options.identity = keys.zeusd();
+  const auto identity = keys.issue("alice", interface::keys::Role::kCommander);
   {
     Bench bench("link_secured_drive", options);
     EXPECT_NE(bench.zeusd().log().find("security=identity:"), std::string::npos)
@@ -207,7 +229,6 @@ TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
     EXPECT_TRUE(eventually([&] { return mode_of(car) == safety::Mode::kStandby; }, 10s))
         << bench.zeusd().log();
   }
-  std::filesystem::remove_all(keys_dir);
 }
 
 // zeusd's MCAP recorder on a secured link joins with zeusd's identity: the recording holds
@@ -216,14 +237,9 @@ TEST(ZeusdLink, SecuredClientDrivesTheCarAndIsNamedByItsIdentity) {
 // by the ecosystem's reader where node and npm are installed.
 TEST(ZeusdLink, SecuredZeusdRecordsItsStateTopicToMcap) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries());
-  const std::filesystem::path keys_dir =
-      std::filesystem::temp_directory_path() / ("zeus-secured-mcap-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(keys_dir);
-  interface::keys::init(keys_dir);
-  interface::keys::IssueOptions zeusd_role;
-  zeusd_role.role = interface::keys::Role::kZeusd;
+  const TestKeys keys("secured-mcap");
   BenchOptions options;
-  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
+  options.identity = keys.zeusd();
   const auto mcap_dir = test_dir("link_secured_mcap") / "mcap";
   options.zeusd_args = {"--record-mcap", mcap_dir.string()};
   std::string log;
@@ -240,7 +256,6 @@ TEST(ZeusdLink, SecuredZeusdRecordsItsStateTopicToMcap) {
     ASSERT_EQ(bench.zeusd().exit_code(20s).value_or(-1), 0) << bench.zeusd().log();
     log = bench.zeusd().log();
   }
-  std::filesystem::remove_all(keys_dir);
   const std::smatch stopped = [&] {
     std::smatch m;
     std::regex_search(
@@ -279,16 +294,11 @@ TEST(ZeusdLink, SecuredZeusdRecordsItsStateTopicToMcap) {
 TEST(ZeusdLink, ZeusRecordRecordsASecuredCarOnlyWithAnIdentity) {
   ZEUS_SKIP_UNLESS_BUILT(Bench::missing_binaries() +
                          (binary("zeus-record").empty() ? " zeus-record" : ""));
-  const std::filesystem::path keys_dir = std::filesystem::temp_directory_path() /
-                                         ("zeus-secured-record-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(keys_dir);
-  interface::keys::init(keys_dir);
-  interface::keys::IssueOptions zeusd_role;
-  zeusd_role.role = interface::keys::Role::kZeusd;
+  const TestKeys keys("secured-record");
   BenchOptions options;
-  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
-  const auto logger = interface::keys::issue(keys_dir, "logger", {});  // the observer role
-  const auto nobody = keys_dir / "identities" / "nobody";
+  options.identity = keys.zeusd();
+  const auto logger = keys.issue("logger", interface::keys::Role::kObserver);
+  const auto nobody = keys.dir() / "identities" / "nobody";
   {
     Bench bench("link_secured_record", options);
     const auto dir = bench.dir();
@@ -320,7 +330,6 @@ TEST(ZeusdLink, ZeusRecordRecordsASecuredCarOnlyWithAnIdentity) {
         << refused->log();
     EXPECT_EQ(refused->log().find("messages,"), std::string::npos) << refused->log();
   }
-  std::filesystem::remove_all(keys_dir);
 }
 
 TEST(ZeusdLink, ASecondClientsCommandsAreRejected) {
