@@ -17,6 +17,7 @@
 
 #include "../mcap/node_mcap.hpp"
 #include "support/bench.hpp"
+#include "support/test_keys.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/keys.hpp"
@@ -44,35 +45,6 @@ bool eventually(Pred pred, std::chrono::milliseconds limit) {
   }
   return pred();
 }
-
-// A key directory made for one test (its CAs and zeusd's identity "car"), removed at its end.
-class TestKeys {
- public:
-  explicit TestKeys(const std::string& tag)
-      : dir_(std::filesystem::temp_directory_path() /
-             ("zeus-" + tag + "-" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(dir_);
-    interface::keys::init(dir_);
-    interface::keys::IssueOptions zeusd_role;
-    zeusd_role.role = interface::keys::Role::kZeusd;
-    zeusd_ = interface::keys::issue(dir_, "car", zeusd_role);
-  }
-  ~TestKeys() { std::filesystem::remove_all(dir_); }
-  TestKeys(const TestKeys&) = delete;
-  TestKeys& operator=(const TestKeys&) = delete;
-
-  const std::filesystem::path& dir() const { return dir_; }
-  const std::filesystem::path& zeusd() const { return zeusd_; }
-  std::filesystem::path issue(const std::string& name, interface::keys::Role role) const {
-    interface::keys::IssueOptions options;
-    options.role = role;
-    return interface::keys::issue(dir_, name, options);
-  }
-
- private:
-  std::filesystem::path dir_;
-  std::filesystem::path zeusd_;
-};
 
 // Sends a command every 20 ms on its own thread while alive (the autonomy stack's loop).
 class CommandLoop {
@@ -304,9 +276,12 @@ TEST(ZeusdLink, ZeusRecordRecordsASecuredCarOnlyWithAnIdentity) {
     const auto dir = bench.dir();
     const std::string domain = std::to_string(bench.domain());
     const auto record = [&](const std::string& name, std::vector<std::string> extra) {
-      std::vector<std::string> argv{binary("zeus-record").string(), (dir / name).string(),
-                                    "--domain", domain};
-      extra.insert(extra.end(), {"--duration", "4"});
+      std::vector<std::string> argv{binary("zeus-record").string(),
+                                    (dir / name).string(),
+                                    "--domain",
+                                    domain,
+                                    "--duration",
+                                    "4"};
       argv.insert(argv.end(), extra.begin(), extra.end());
       return std::make_unique<ChildProcess>(argv, dir / (name + ".log"));
     };

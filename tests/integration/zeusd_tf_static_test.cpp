@@ -18,6 +18,7 @@
 
 #include "../mcap/node_mcap.hpp"
 #include "support/bench.hpp"
+#include "support/test_keys.hpp"
 #include "zeus/client/client.hpp"
 #include "zeus/hal/clock.hpp"
 #include "zeus/interface/endpoint.hpp"
@@ -260,18 +261,11 @@ TEST(ZeusdTfStatic, TheMcapRecordingHoldsTheTransformsAndTheyDecode) {
 // Secured: zeusd's permissions let it publish rt/tf_static, an observer's let it read them.
 TEST(ZeusdTfStatic, OnASecuredLinkZeusdPublishesAndAnObserverReads) {
   ZEUS_SKIP_UNLESS_BUILT(missing());
-  const std::filesystem::path keys_dir =
-      std::filesystem::temp_directory_path() / ("zeus-tf-static-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(keys_dir);
-  interface::keys::init(keys_dir);
-  interface::keys::IssueOptions zeusd_role;
-  zeusd_role.role = interface::keys::Role::kZeusd;
-  interface::keys::IssueOptions observer_role;
-  observer_role.role = interface::keys::Role::kObserver;
+  const TestKeys keys("tf-static");
   BenchOptions options;
-  options.identity = interface::keys::issue(keys_dir, "car", zeusd_role);
+  options.identity = keys.zeusd();
   options.extra_yaml = "transforms:\n" + kMountEntry;
-  const auto identity = interface::keys::issue(keys_dir, "dash", observer_role);
+  const auto identity = keys.issue("dash", interface::keys::Role::kObserver);
   {
     Bench bench("tf-static-secured", options);
     auto config = client_config(bench);
@@ -283,7 +277,6 @@ TEST(ZeusdTfStatic, OnASecuredLinkZeusdPublishesAndAnObserverReads) {
     ASSERT_TRUE(mount);
     EXPECT_LT(max_difference(mount->matrix(), mount_matrix()), 1e-9);
   }
-  std::filesystem::remove_all(keys_dir);
 }
 
 // zeusd itself refuses a bad entry before it opens anything, naming the place.

@@ -50,10 +50,9 @@ BenchRig rig_of(const std::optional<std::filesystem::path>& file) {
   };
   out.vehicle_from_lidar = rows(rig.lidar.vehicle_from_lidar);
   out.vehicle_from_camera = rows(rig.camera.rig.vehicle_from_camera);
-  out.vehicle_from_gnss = {{{1, 0, 0, rig.gnss_antenna.x},
-                            {0, 1, 0, rig.gnss_antenna.y},
-                            {0, 0, 1, rig.gnss_antenna.z},
-                            {0, 0, 0, 1}}};
+  sim_world::Pose antenna;  // unrotated: a GNSS fix has no orientation of its own
+  antenna.t = rig.gnss_antenna;
+  out.vehicle_from_gnss = rows(antenna);
   if (file) {  // checked by load_rig; zeusd's driver reads the same calibration file
     const auto root = hal::parse_yaml(hal::read_config_file(*file), file->string());
     if (const auto c = root["lidar"]["calibration"]) {
