@@ -14,6 +14,7 @@ zeus_library(NAME zeus_calibration
     src/range_walk.cpp
     src/extrinsics.cpp
     src/result_io.cpp
+    src/acfr_estimate.cpp
     src/overlay.cpp
     src/dataset.cpp
     src/capture.cpp

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -141,12 +142,11 @@ std::string result_to_yaml(const ExtrinsicsResult& r, const std::string& tool_ve
   return out;
 }
 
-RigidTransform parse_acfr_csv(const std::string& text, const std::string& source) {
+std::vector<AcfrRow> parse_acfr_rows(const std::string& text, const std::string& source) {
   std::stringstream in(text);
   std::string line;
   int line_no = 0;
-  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
-  int rows = 0;
+  std::vector<AcfrRow> rows;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -161,15 +161,36 @@ RigidTransform parse_acfr_csv(const std::string& text, const std::string& source
       throw InputError(
           fmt::format("{}:{}: expected 6 numbers, found {}", source, line_no, v.size()));
     }
-    for (int i = 0; i < 6; ++i) sum(i) += v[static_cast<std::size_t>(i)];
-    ++rows;
+    AcfrRow row;
+    std::copy(v.begin(), v.end(), row.begin());
+    rows.push_back(row);
   }
-  if (rows == 0) throw InputError(fmt::format("{}: no rows after the header", source));
-  sum /= rows;
+  if (rows.empty()) throw InputError(fmt::format("{}: no rows after the header", source));
+  return rows;
+}
+
+RigidTransform transform_of_acfr(const Eigen::Matrix<double, 6, 1>& rpy_xyz) {
   RigidTransform lc;
-  lc.rotation = rotation_of_rpy(sum(0), sum(1), sum(2));
-  lc.translation = sum.tail<3>();
+  lc.rotation = rotation_of_rpy(rpy_xyz(0), rpy_xyz(1), rpy_xyz(2));
+  lc.translation = rpy_xyz.tail<3>();
   return lc.inverse();
+}
+
+RigidTransform parse_acfr_csv(const std::string& text, const std::string& source) {
+  return transform_of_acfr(acfr_estimate(parse_acfr_rows(text, source)).value);
+}
+
+std::optional<AcfrEstimate> read_acfr_estimate(const std::filesystem::path& path) {
+  const std::string s = hal::read_config_file(path);
+  if (s.rfind("roll,pitch,yaw,x,y,z", 0) != 0) return std::nullopt;
+  return acfr_estimate(parse_acfr_rows(s, path.string()));
+}
+
+std::string describe(const AcfrEstimate& e) {
+  return fmt::format(
+      "ACFR's estimate from {} of its {} rows (as ACFR's assess step: rows 2 standard deviations "
+      "or more out in any parameter dropped, then each parameter's values within 2 averaged)",
+      e.kept_rows, e.rows);
 }
 
 RigidTransform read_transform(const std::filesystem::path& path) {

@@ -374,6 +374,8 @@ int main(int argc, char** argv) {
                                    [&](std::size_t done) { progress_bar(done, pairs.size()); });
       if (is_check) {
         const auto t = zc::read_transform(check_result);
+        if (const auto acfr = zc::read_acfr_estimate(check_result))
+          std::cout << check_result << ": " << zc::describe(*acfr) << "\n";
         const auto poses = zc::score_extrinsics(inputs, camera, board, t, options);
         print_poses(poses);
         if (!check_overlays.empty()) {
@@ -450,6 +452,9 @@ int main(int argc, char** argv) {
         text = zc::write_camera(zc::read_camera(conv_in), zc::parse_camera_format(conv_to));
       } else {
         auto t = zc::read_transform(conv_in);
+        // stderr: without --out the converted text goes to stdout on its own.
+        if (const auto acfr = zc::read_acfr_estimate(conv_in))
+          std::cerr << conv_in << ": " << zc::describe(*acfr) << "\n";
         if (conv_invert) t = t.inverse();
         zc::SensorFrames frames = zc::read_frames(conv_in);
         if (conv_invert) std::swap(frames.camera, frames.lidar);  // the roles swap with it

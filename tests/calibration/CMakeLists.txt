@@ -1,6 +1,6 @@
 # Calibration: formats and algorithms (unit), the synthetic rig, the ACFR corpus (corpus).
 zeus_gtest(NAME zeus_calibration_io_tests SOURCES io_test.cpp
-  LIBS zeus_calibration zeus::pcl LABELS unit)
+  LIBS zeus_calibration zeus::pcl fmt::fmt LABELS unit)
 zeus_gtest(NAME zeus_calibration_cluster_tests SOURCES euclidean_clusters_test.cpp
   plane_ransac_test.cpp LIBS zeus_calibration zeus::pcl LABELS unit)
 zeus_gtest(NAME zeus_calibration_corpus_tests SOURCES acfr_corpus_test.cpp

@@ -1,5 +1,6 @@
 // ACFR's public VLP-16 + fisheye capture: the board is found in the whole clouds with no
-// bounds, and the result agrees with ACFR's own calibration (the mean of its 50 runs).
+// bounds, and the result agrees with ACFR's own calibration (its estimate from its 50 runs, as
+// its assess step computes it: acfr_estimate.hpp).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -18,33 +19,10 @@
 #include "zeus/calibration/extrinsics.hpp"
 #include "zeus/calibration/overlay.hpp"
 #include "zeus/calibration/result_io.hpp"
+#include "zeus/hal/yaml_reader.hpp"
 
 namespace zc = zeus::calibration;
 namespace fs = std::filesystem;
-
-namespace {
-// The standard deviation of each axis of the camera's origin over ACFR's own runs (the rows of
-// calibration_quickstart.csv: roll, pitch, yaw, x, y, z), i.e. how repeatable ACFR's answer is.
-Eigen::Vector3d acfr_translation_spread(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<Eigen::Vector3d> rows;
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string cell;
-    std::vector<double> values;
-    while (std::getline(fields, cell, ',')) values.push_back(std::stod(cell));
-    if (values.size() == 6) rows.emplace_back(values[3], values[4], values[5]);
-  }
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& row : rows) mean += row / static_cast<double>(rows.size());
-  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
-  for (const auto& row : rows)
-    variance += (row - mean).cwiseAbs2() / static_cast<double>(rows.size() - 1);
-  return variance.cwiseSqrt();
-}
-}  // namespace
 
 TEST(AcfrCorpus, BoardFoundAutomaticallyAndResultAgreesWithAcfr) {
   const fs::path dir = fs::path(ZEUS_SHARED_DATA) / "calib" / "acfr_vlp16";
@@ -61,30 +39,34 @@ TEST(AcfrCorpus, BoardFoundAutomaticallyAndResultAgreesWithAcfr) {
 
   EXPECT_GE(result.used, 18);
   EXPECT_GE(result.segmented, 18) << "boards found by segmentation alone";
-  const zc::RigidTransform acfr =
-      zc::read_transform(dir / "calibration_quickstart.csv");  // mean of ACFR's rows
+  const fs::path csv = dir / "calibration_quickstart.csv";
+  const zc::AcfrEstimate estimate = zc::acfr_estimate(
+      zc::parse_acfr_rows(zeus::hal::read_config_file(csv), csv.string()));  // ACFR's own result
+  const zc::RigidTransform acfr = zc::read_transform(csv);
+  const zc::RigidTransform plain_mean = zc::transform_of_acfr(estimate.plain_mean);
   const zc::RigidTransform ours = result.camera_lidar;
-  const double dt = (ours.inverse().translation - acfr.inverse().translation).norm();
-  const double dr =
-      Eigen::AngleAxisd(ours.rotation * acfr.rotation.transpose()).angle() * 180.0 / M_PI;
-  std::cout << "camera origin in LIDAR frame: ours " << ours.inverse().translation.transpose()
-            << ", ACFR " << acfr.inverse().translation.transpose() << "\n"
-            << "difference: " << dt * 1e3 << " mm, " << dr << " deg; mean corner error "
-            << result.mean_corner_rms_px << " px; 1-sigma "
+  const auto camera_in_lidar = [](const zc::RigidTransform& t) { return t.inverse().translation; };
+  const auto angle_deg = [](const zc::RigidTransform& a, const zc::RigidTransform& b) {
+    return Eigen::AngleAxisd(a.rotation * b.rotation.transpose()).angle() * 180.0 / M_PI;
+  };
+  const Eigen::Vector3d axis_error = (camera_in_lidar(ours) - camera_in_lidar(acfr)).cwiseAbs();
+  const double dt = axis_error.norm();
+  const double dr = angle_deg(ours, acfr);
+  std::cout << "camera origin in LIDAR frame: ours " << camera_in_lidar(ours).transpose()
+            << ", ACFR's estimate " << camera_in_lidar(acfr).transpose() << " ("
+            << estimate.kept_rows << " of " << estimate.rows << " rows)\n"
+            << "difference: " << dt * 1e3 << " mm, " << dr << " deg; per axis "
+            << (axis_error * 1e3).transpose() << " mm; ACFR's spread (1 sd) "
+            << (estimate.spread.tail<3>() * 1e3).transpose() << " mm\n"
+            << "against the plain mean of all rows: "
+            << (camera_in_lidar(ours) - camera_in_lidar(plain_mean)).norm() * 1e3 << " mm, "
+            << angle_deg(ours, plain_mean) << " deg\n"
+            << "mean corner error " << result.mean_corner_rms_px << " px; 1-sigma "
             << result.sigma_rotation_deg().transpose() << " deg, "
             << result.sigma_translation_mm().transpose() << " mm\n";
-  // The camera's height (z) is where zeus and ACFR's mean differ by about 2 cm, and the clouds
-  // side with zeus: through ACFR's mean the LIDAR boards lie up to 13 mm off the camera's
-  // planes and the outline 11 mm below the scan lines' ends on average (docs/calibration.md).
-  // Each axis must lie within the spread of ACFR's own runs, and x and y within 2 cm as well.
-  const Eigen::Vector3d spread = acfr_translation_spread(dir / "calibration_quickstart.csv");
-  const Eigen::Vector3d axis_error =
-      (ours.inverse().translation - acfr.inverse().translation).cwiseAbs();
-  std::cout << "per axis: " << (axis_error * 1e3).transpose() << " mm; ACFR's own spread (1 sd) "
-            << (spread * 1e3).transpose() << " mm\n";
-  ASSERT_EQ(spread.size(), 3);
-  for (int axis = 0; axis < 3; ++axis) EXPECT_LT(axis_error[axis], spread[axis]) << "axis " << axis;
-  EXPECT_LT(axis_error.head<2>().norm(), 0.02);
+  EXPECT_LT(dt, 0.02);
+  for (int axis = 0; axis < 3; ++axis)
+    EXPECT_LT(axis_error[axis], estimate.spread[3 + axis]) << "axis " << axis;
   EXPECT_LT(dr, 1.0);
   EXPECT_LT(result.mean_corner_rms_px, 1.0);
   EXPECT_TRUE(result.trustworthy);

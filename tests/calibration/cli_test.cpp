@@ -59,4 +59,22 @@ TEST(ZeusCalibCli, BadInputIsADataErrorNamingThePlace) {
       << camera.out;
 }
 
+// An ACFR CSV converts to ACFR's own estimate, and the tool says how many rows that kept.
+TEST(ZeusCalibCli, AnAcfrCsvConvertsToAcfrsEstimateAndSaysWhichRowsItKept) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "zeus_calib_cli_acfr";
+  std::filesystem::create_directories(dir);
+  std::ofstream csv(dir / "acfr.csv");
+  csv << "roll,pitch,yaw,x,y,z\n";
+  for (int i = 0; i < 9; ++i)
+    csv << "-1.7,-0.02,-1.5,0.06," << 0.003 + 0.001 * (i - 4) << ",-0.19\n";
+  csv << "-1.7,-0.02,-1.5,0.06,0.003,-0.40\n";  // 21 cm off in z: ACFR's assess step drops it
+  csv.close();
+  const Process p = run("convert " + (dir / "acfr.csv").string() + " --to acfr");
+  EXPECT_EQ(p.status, 0) << p.out;
+  EXPECT_NE(p.out.find("ACFR's estimate from 9 of its 10 rows"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("-1.700000,-0.020000,-1.500000,0.060000,0.003000,-0.190000"),
+            std::string::npos)
+      << p.out;
+}
+
 }  // namespace

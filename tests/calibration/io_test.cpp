@@ -1,9 +1,11 @@
 // Board specs, camera formats and cloud files: every writer is read back by its reader, and
 // bad input is refused with the place named.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -260,4 +262,37 @@ TEST(ResultIo, FramesAndTheZeusdEntry) {
   EXPECT_EQ(captured.camera, "cam0");
   EXPECT_EQ(captured.lidar, "top");
   EXPECT_FALSE(zc::read_capture_frames(dir / "nowhere").known());
+}
+
+// ACFR's result is its assess step's filtered mean, not the plain mean of its rows: a row far
+// out in one parameter is dropped whole, each parameter then averages its values within 2
+// standard deviations; one row is its own result, and a parameter that never varies is kept.
+TEST(AcfrEstimate, DropsTheRowsAcfrsAssessStepDrops) {
+  std::vector<zc::AcfrRow> rows;
+  for (int i = 0; i < 9; ++i) {
+    const double d = (i - 4) * 1e-3;
+    rows.push_back({-1.7 + d, -0.02, -1.5 - d, 0.06 + d, 0.004, -0.19 + 2 * d});
+  }
+  rows.push_back({-1.7, -0.02, -1.5, 0.06, 0.004, -0.30});  // 11 cm off in z
+  const auto e = zc::acfr_estimate(rows);
+  EXPECT_EQ(e.rows, 10u);
+  EXPECT_EQ(e.kept_rows, 9u);
+  EXPECT_NEAR(e.value(5), -0.19, 1e-12);
+  EXPECT_NEAR(e.plain_mean(5), -0.201, 1e-12);
+  EXPECT_NEAR(e.value(1), -0.02, 1e-12);
+  EXPECT_EQ(e.spread(1), 0.0);
+  EXPECT_NEAR(e.spread(3), std::sqrt(60e-6 / 8.0), 1e-12);  // sample sd of -4..4 mm
+
+  const auto one = zc::acfr_estimate({rows.front()});
+  EXPECT_EQ(one.kept_rows, 1u);
+  EXPECT_NEAR(one.value(3), rows.front()[3], 1e-15);
+  EXPECT_THROW(zc::acfr_estimate({}), std::invalid_argument);
+
+  // read_transform of the CSV is that estimate, as T_camera_lidar.
+  std::string csv = "roll,pitch,yaw,x,y,z\n";
+  for (const auto& r : rows)
+    csv += fmt::format("{},{},{},{},{},{}\n", r[0], r[1], r[2], r[3], r[4], r[5]);
+  const auto parsed = zc::parse_acfr_csv(csv, "acfr.csv");
+  EXPECT_NEAR(parsed.inverse().translation.z(), -0.19, 1e-9);
+  EXPECT_THROW(zc::parse_acfr_csv("roll,pitch,yaw,x,y,z\n1,2,3\n", "a.csv"), zc::InputError);
 }

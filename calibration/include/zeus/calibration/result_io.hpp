@@ -12,9 +12,11 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "zeus/calibration/acfr_estimate.hpp"
 #include "zeus/calibration/extrinsics.hpp"
 
 namespace zeus::calibration {
@@ -35,10 +37,16 @@ std::string result_to_yaml(const ExtrinsicsResult& result, const std::string& to
                            const SensorFrames& frames = {});
 std::string acfr_csv(const RigidTransform& camera_lidar);
 
-// Reads T_camera_lidar from a result file written by result_to_yaml, or an ACFR CSV (the mean
-// of its rows), by content. Throws InputError naming file:line.
+// Reads T_camera_lidar from a result file written by result_to_yaml, or an ACFR CSV (ACFR's own
+// estimate from its rows, acfr_estimate.hpp), by content. Throws InputError naming file:line.
 RigidTransform read_transform(const std::filesystem::path& path);
 RigidTransform parse_acfr_csv(const std::string& text, const std::string& source);
+std::vector<AcfrRow> parse_acfr_rows(const std::string& text, const std::string& source);
+// ACFR's estimate when the file is an ACFR CSV (for saying how many rows it kept), else none.
+std::optional<AcfrEstimate> read_acfr_estimate(const std::filesystem::path& path);
+std::string describe(const AcfrEstimate& estimate);  // "ACFR's estimate from 40 of its 50 rows..."
+// T_camera_lidar of one roll, pitch, yaw, x, y, z of T_lidar_camera (ACFR's form).
+RigidTransform transform_of_acfr(const Eigen::Matrix<double, 6, 1>& rpy_xyz);
 // The frames a result file names (none for an ACFR CSV or a file without them).
 SensorFrames read_frames(const std::filesystem::path& path);
 // What `zeus-calib capture` saved beside its pairs (DIR/frames.yaml, the streams' frame_ids);
