@@ -19,6 +19,8 @@ namespace zeus::calibration {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+// A hull vertex is never trusted to better than this, however well the first fit matched them.
+constexpr double kMinHullEdgeSigma = 0.003;
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -188,8 +190,29 @@ double edge_extra_sigma(const std::vector<PoseOutcome*>& used, const BoardSpec& 
   return n > 0 ? std::sqrt(std::max(0.0, excess / static_cast<double>(n))) : 0.0;
 }
 
+// How far the hull vertices (clouds without scan lines) lie from the board's outline in a fit:
+// their RMS distance, 0 when there are none. The outermost return of a dense cloud is inside
+// the edge by about the local spacing, which a fixed sigma cannot know.
+double hull_edge_sigma(const std::vector<PoseOutcome*>& used, const BoardSpec& board,
+                       const RigidTransform& camera_lidar) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto* p : used) {
+    for (std::size_t k = p->lidar.edge_beyond.size(); k < p->lidar.edges.size(); ++k) {
+      sum += std::pow(edge_distance(*p, k, board, camera_lidar), 2);
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+}
+
+struct EdgeBlur {
+  double extra_m = 0.0;  // scan lines' edges: blur beyond the beam spacing
+  double hull_m = 0.0;   // hull vertices' sigma; 0: options.edge_sigma_m
+};
+
 Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const BoardSpec& board,
-               const RigidTransform& start, const ExtrinsicsOptions& options, double edge_extra_m) {
+               const RigidTransform& start, const ExtrinsicsOptions& options, EdgeBlur blur) {
   const Eigen::Quaterniond q0(start.rotation);
   double q[4] = {q0.w(), q0.x(), q0.y(), q0.z()};
   double t[3] = {start.translation.x(), start.translation.y(), start.translation.z()};
@@ -219,8 +242,9 @@ Refined refine(std::vector<PoseOutcome*>& used, const CameraModel& camera, const
       for (std::size_t k = 0; k < pose.lidar.edges.size(); ++k) {
         const double sigma =
             k < pose.lidar.edge_beyond.size()
-                ? std::hypot(edge_interval(pose.lidar, k) / std::sqrt(12.0), edge_extra_m)
-                : options.edge_sigma_m;
+                ? std::hypot(edge_interval(pose.lidar, k) / std::sqrt(12.0), blur.extra_m)
+                : (blur.hull_m > 0 ? std::max(blur.hull_m, kMinHullEdgeSigma)
+                                   : options.edge_sigma_m);
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<PointOnEdge, 1, 4, 3, 3, 3>(
                 new PointOnEdge(edge_residual(pose.lidar, k, board, 1.0 / std::max(sigma, 1e-3)))),
@@ -465,7 +489,7 @@ ExtrinsicsResult calibrate_extrinsics(std::vector<PoseInput>& poses, const Camer
   std::vector<LidarBoard*> boards;
   for (auto* p : used) boards.push_back(&p->lidar);
   result.range_walk = correct_range_walk(boards);
-  Refined refined = refine(used, camera, board, guess, options, 0.0);
+  Refined refined = refine(used, camera, board, guess, options, {});
   // One round of dropping poses whose board does not fit the others (a wrong segment, a board
   // that moved between image and cloud).
   for (auto* p : used) fill_residuals(*p, camera, board, refined.camera_lidar);
@@ -488,11 +512,14 @@ ExtrinsicsResult calibrate_extrinsics(std::vector<PoseInput>& poses, const Camer
   if (kept.size() != used.size() && static_cast<int>(kept.size()) >= options.min_poses) {
     used = kept;
   }
-  // Solve again without the outliers and with the edges' blur beyond their beam spacing, as
-  // the first solution's edge residuals show it.
-  const double edge_extra =
-      options.use_edges ? edge_extra_sigma(used, board, refined.camera_lidar) : 0.0;
-  refined = refine(used, camera, board, refined.camera_lidar, options, edge_extra);
+  // Solve again without the outliers and with the edges' blur beyond their beam spacing (and
+  // the hull vertices' spread), as the first solution's edge residuals show it.
+  EdgeBlur blur;
+  if (options.use_edges) {
+    blur.extra_m = edge_extra_sigma(used, board, refined.camera_lidar);
+    blur.hull_m = hull_edge_sigma(used, board, refined.camera_lidar);
+  }
+  refined = refine(used, camera, board, refined.camera_lidar, options, blur);
   result.camera_lidar = refined.camera_lidar;
   result.covariance = refined.covariance;
   result.covariance_lidar_camera = invert_covariance(refined.camera_lidar, refined.covariance);

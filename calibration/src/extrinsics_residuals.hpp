@@ -78,8 +78,8 @@ void beam_on_board(const T* q, const T* t, const T* rvec, const T* tvec,
 // the edge by half a beam step on average, so both beams are carried onto the board plane (which
 // also removes the range noise) and the edge is expected at their midpoint, with the variance of
 // a uniform position over the interval (length^2 / 12) plus `extra_sigma` for what else blurs
-// an edge (beam width, mixed returns). Without the next beam (hull vertices) the return itself
-// is the edge estimate.
+// an edge (beam width, mixed returns). Without the next beam (hull vertices, in clouds without
+// scan lines) the return's own beam, carried onto the board plane, is the edge estimate.
 struct PointOnEdge {
   Eigen::Vector3d point;
   Eigen::Vector3d beyond;  // the next beam's direction; zero when unknown
@@ -95,10 +95,7 @@ struct PointOnEdge {
       e[0] = (a[0] + c[0]) / T(2);
       e[1] = (a[1] + c[1]) / T(2);
     } else {
-      T b[3];
-      lidar_to_board(q, t, rvec, tvec, point, b);
-      e[0] = b[0];
-      e[1] = b[1];
+      beam_on_board(q, t, rvec, tvec, point, e);
     }
     using std::abs;
     using std::sqrt;

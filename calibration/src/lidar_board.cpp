@@ -450,9 +450,18 @@ LidarBoard judge(const Cloud& cloud, const ScanLines* lines, const Indices& segm
     b.edges = std::move(outline.edges);
     b.edge_beyond = std::move(outline.beyond);
   } else {
-    for (const auto& h : hull) {
-      b.edges.push_back(b.centroid + u * static_cast<double>(h.x) + v * static_cast<double>(h.y));
+    // The outermost returns are picked where their beams cross the plane: range noise moves a
+    // slanted return along the plane, and a hull of noisy positions would pick the returns
+    // pushed furthest out by it, not the outermost beams.
+    std::vector<cv::Point2f> crossings;
+    for (const auto& p : pts) {
+      const Eigen::Vector3d dir = p.normalized();
+      const Eigen::Vector3d q = dir * (b.distance / b.normal.dot(dir)) - b.centroid;
+      crossings.emplace_back(static_cast<float>(q.dot(u)), static_cast<float>(q.dot(v)));
     }
+    std::vector<int> outermost;
+    cv::convexHull(crossings, outermost, false, false);
+    for (int h : outermost) b.edges.push_back(pts[static_cast<std::size_t>(h)]);
   }
   b.score = std::min(b.coverage, 1.0) - 2.0 * std::max(0.0, b.coverage - 1.0) -
             0.2 * b.rms_m / options.max_rms_m;

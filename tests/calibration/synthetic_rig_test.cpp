@@ -7,7 +7,9 @@
 //
 // Median over 20 seeds: VLP-16 0.036 deg / 1.8 mm, HDL-64E 0.017 deg / 0.9 mm; |error| <= the
 // reported 1-sigma in 85.8% and 90.8% of the components (68% for a Gaussian: the sigma is
-// conservative, being scaled up by the reduced chi-square and the edges' extra blur).
+// conservative, being scaled up by the reduced chi-square and the edges' extra blur). Other
+// rigs with the same defaults: 128 beams + fisheye + another board 0.032 deg / 1.6 mm (75%), a
+// dense scanner without rings 0.052 deg / 2.3 mm (65%).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -149,12 +151,21 @@ double beam_range(double azimuth, double elevation, const std::array<Eigen::Vect
   return centre.range + 0.15 * std::pow((1.0 - share) / 0.75, 2);
 }
 
+const zc::BoardSpec kDefaultBoard{8, 6, 0.08, 0.9, 0.7, 0.01, 0.0};
+
 struct RigSetup {
-  std::vector<Beam> beams;
+  std::vector<Beam> beams;  // a spinning LIDAR's beams, each swept at azimuth_step...
   double azimuth_step = 0.0;
+  // ...or a scanner without scan lines (no ring field): this many directions per cloud, drawn
+  // uniformly in azimuth +-70 deg and elevation +-fov_elevation, new ones for every cloud (a
+  // non-repetitive pattern integrated over a frame, as solid-state scanners give).
+  std::size_t random_directions = 0;
+  double fov_elevation = 0.0;
   Noise noise;
   std::size_t poses = 20;
   bool use_edges = true;
+  zc::BoardSpec board = kDefaultBoard;
+  zc::CameraModel cam = camera();
 };
 
 // Footprints: the beam's divergence plus its exit aperture at a few metres, about 1.5 azimuth
@@ -169,9 +180,10 @@ RigSetup rig_setup(std::vector<Beam> beams, double azimuth_step, double footprin
   return s;
 }
 
-Rig make_rig(unsigned seed, const RigSetup& setup, const zc::BoardSpec& board,
-             const zc::CameraModel& cam) {
+Rig make_rig(unsigned seed, const RigSetup& setup) {
   const auto& beams = setup.beams;
+  const auto& board = setup.board;
+  const auto& cam = setup.cam;
   const double azimuth_step = setup.azimuth_step;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
@@ -223,29 +235,40 @@ Rig make_rig(unsigned seed, const RigSetup& setup, const zc::BoardSpec& board,
     for (std::size_t k = 0; k < 4; ++k) outline[k] = lidar_camera * (r * o[k] + origin);
     // Like the camera, the LIDAR must see the whole board: HDL-64E's beams span +2 to -25 deg,
     // so a board above the sensor would be cut to a sliver.
-    const auto [low, high] =
-        std::minmax_element(beams.begin(), beams.end(),
-                            [](const Beam& a, const Beam& b) { return a.elevation < b.elevation; });
+    double low = -setup.fov_elevation, high = setup.fov_elevation;
+    if (setup.random_directions == 0) {
+      const auto [lowest, highest] = std::minmax_element(
+          beams.begin(), beams.end(),
+          [](const Beam& a, const Beam& b) { return a.elevation < b.elevation; });
+      low = lowest->elevation;
+      high = highest->elevation;
+    }
     bool seen = true;
     for (const auto& corner : outline) {
       const double elevation = std::atan2(corner.z(), corner.head<2>().norm());
-      if (elevation < low->elevation || elevation > high->elevation ||
+      if (elevation < low || elevation > high ||
           std::abs(std::atan2(corner.y(), corner.x())) > 65 * kDeg) {
         seen = false;
       }
     }
     if (!seen) continue;
+    auto cast = [&](double a, double e) {
+      const double s = beam_range(a, e, outline, setup.noise);
+      if (s > 100) return false;
+      const Eigen::Vector3d dir(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+      pose.cloud.points.push_back((s + range_noise(rng)) * dir);
+      return true;
+    };
     for (std::size_t b = 0; b < beams.size(); ++b) {
       for (double az = -70 * kDeg; az <= 70 * kDeg; az += azimuth_step) {
-        const double a = az + beams[b].azimuth_offset;
-        const double s = beam_range(a, beams[b].elevation, outline, setup.noise);
-        if (s > 100) continue;
-        const Eigen::Vector3d dir(std::cos(beams[b].elevation) * std::cos(a),
-                                  std::cos(beams[b].elevation) * std::sin(a),
-                                  std::sin(beams[b].elevation));
-        pose.cloud.points.push_back((s + range_noise(rng)) * dir);
-        pose.cloud.ring.push_back(static_cast<std::uint16_t>(b));
+        if (cast(az + beams[b].azimuth_offset, beams[b].elevation))
+          pose.cloud.ring.push_back(static_cast<std::uint16_t>(b));
       }
+    }
+    for (std::size_t i = 0; i < setup.random_directions; ++i) {
+      // Uniform over the sphere's band: elevation through its sine.
+      const double e = std::asin(std::sin(setup.fov_elevation) * uni(rng));
+      cast(70 * kDeg * uni(rng), e);
     }
     rig.poses.push_back(std::move(pose));
   }
@@ -258,9 +281,9 @@ struct Outcome {
 };
 
 Outcome run(unsigned seed, const RigSetup& setup) {
-  const zc::BoardSpec board{8, 6, 0.08, 0.9, 0.7, 0.01, 0.0};
-  const auto cam = camera();
-  Rig rig = make_rig(seed, setup, board, cam);
+  const auto& board = setup.board;
+  const auto& cam = setup.cam;
+  Rig rig = make_rig(seed, setup);
   zc::ExtrinsicsOptions options;
   options.use_edges = setup.use_edges;
   for (auto& p : rig.poses) p.search = zc::find_board_candidates(p.cloud, board, options.search);
@@ -343,4 +366,52 @@ TEST(SyntheticRig, Hdl64eTwentySeeds) {
     GTEST_SKIP() << "HDL-64E calibration file absent under " << ZEUS_SHARED_DATA;
   }
   check_seeds(rig_setup(hdl64e(), 0.17 * kDeg, 0.25 * kDeg, 0.12 * kDeg), 20);
+}
+
+// Not tuned to one rig: other LIDARs, another camera model and another board go through the same
+// code with the same defaults and meet the same targets.
+namespace {
+
+// Beams spread evenly over a vertical field of view, as Ouster's OS sensors are.
+std::vector<Beam> uniform_beams(int count, double fov_deg) {
+  std::vector<Beam> beams;
+  for (int i = 0; i < count; ++i)
+    beams.push_back({(-fov_deg / 2 + fov_deg * i / (count - 1)) * kDeg, 0.0});
+  return beams;
+}
+
+zc::CameraModel fisheye_camera() {
+  zc::CameraModel c;
+  c.width = 1920;
+  c.height = 1208;
+  c.model = zc::DistortionModel::equidistant;
+  c.fx = 1100;
+  c.fy = 1101;
+  c.cx = 958;
+  c.cy = 606;
+  c.distortion = {-0.04, -0.02, 0.01, -0.003};
+  return c;
+}
+
+}  // namespace
+
+// 128 beams over 45 deg at 1024 columns (0.35 deg steps both ways), a fisheye camera and a
+// 9x6-corner board of 60 mm squares on a 700x500 mm board whose pattern sits 1 cm off centre.
+TEST(SyntheticRig, OtherRig128BeamsFisheyeAndAnotherBoard) {
+  RigSetup setup =
+      rig_setup(uniform_beams(128, 45.0), 360.0 / 1024 * kDeg, 0.5 * kDeg, 0.18 * kDeg);
+  setup.cam = fisheye_camera();
+  setup.board = zc::BoardSpec{9, 6, 0.06, 0.7, 0.5, 0.0, 0.01};
+  check_seeds(setup, 20);
+}
+
+// A dense scanner without scan lines or a ring field: 100 000 directions per cloud, new ones
+// each time, over 140 x 70 deg (a solid-state scanner integrating its non-repetitive pattern).
+TEST(SyntheticRig, OtherRigDenseScannerWithoutRings) {
+  RigSetup setup;
+  setup.random_directions = 100000;
+  setup.fov_elevation = 35.0 * kDeg;
+  setup.noise.footprint_azimuth = 0.2 * kDeg;
+  setup.noise.footprint_elevation = 0.2 * kDeg;
+  check_seeds(setup, 20);
 }
