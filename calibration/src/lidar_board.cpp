@@ -453,10 +453,15 @@ LidarBoard judge(const Cloud& cloud, const ScanLines* lines, const Indices& segm
     // The outermost returns are picked where their beams cross the plane: range noise moves a
     // slanted return along the plane, and a hull of noisy positions would pick the returns
     // pushed furthest out by it, not the outermost beams.
+    // A beam within a few degrees of the plane (no board return comes from there) has no
+    // usable crossing and keeps its position.
     std::vector<cv::Point2f> crossings;
     for (const auto& p : pts) {
       const Eigen::Vector3d dir = p.normalized();
-      const Eigen::Vector3d q = dir * (b.distance / b.normal.dot(dir)) - b.centroid;
+      const double cosine = b.normal.dot(dir);
+      const Eigen::Vector3d q =
+          (std::abs(cosine) > 0.05 ? Eigen::Vector3d(dir * (b.distance / cosine)) : p) -
+          b.centroid;
       crossings.emplace_back(static_cast<float>(q.dot(u)), static_cast<float>(q.dot(v)));
     }
     std::vector<int> outermost;

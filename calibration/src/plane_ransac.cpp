@@ -28,6 +28,17 @@ class ColumnPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
     }
   }
 
+  // PCL's own test of a sample, without the message it prints at error level for every
+  // degenerate draw: those are expected in sparse clusters, and the board search reports its
+  // own reasons, so the messages only buried zeus-calib's output.
+  bool isSampleGood(const pcl::Indices& samples) const override {
+    if (samples.size() != sample_size_) return false;
+    const auto p0 = (*input_)[static_cast<std::size_t>(samples[0])].getVector3fMap();
+    const auto p1 = (*input_)[static_cast<std::size_t>(samples[1])].getVector3fMap();
+    const auto p2 = (*input_)[static_cast<std::size_t>(samples[2])].getVector3fMap();
+    return (p1 - p0).cross(p2 - p0).stableNorm() >= Eigen::NumTraits<float>::dummy_precision();
+  }
+
   std::size_t countWithinDistance(const Eigen::VectorXf& model,
                                   const double threshold) const override {
     if (!isModelValid(model)) return 0;
