@@ -67,7 +67,9 @@ health:
 #   encoding: rgb8    rgb8 | bgr8 of the raw sensor_msgs/Image (bgr8 skips a conversion)
 #   raw: true         publish rt/zeus/camera/<name>/image_raw
 #   jpeg: false       also publish .../image_raw/compressed (format "jpeg"), for streaming
-#   jpeg_quality: 85  1..100
+#   jpeg_quality:     1..100: encode every JPEG at this quality. Unset: a camera's own JPEG
+#                     (MJPEG over HTTP, frame at the configured size) goes out byte for byte,
+#                     other frames are encoded at 85
 # Example (the bench's simulators):
 #   - {name: gnss, kind: gnss, uri: "tcp:127.0.0.1:5017", expected_rate_hz: 10, reaction: slow}
 #   - {name: lidar, kind: lidar, uri: "udp:127.0.0.1:2368?position=8308", expected_rate_hz: 10,

@@ -96,8 +96,8 @@ add_dependencies(zeus_bus_integration_tests zeusd zeus-vehicle-sim zeus-itest-co
 # zeusd running the GNSS, LIDAR and camera drivers against their simulators, end to end; its
 # own binary because it alone needs the sensor simulators.
 zeus_gtest(NAME zeus_driver_integration_tests
-  SOURCES zeusd_drivers_test.cpp
-  LIBS zeus_itest_support zeus_client zeus_interface
+  SOURCES zeusd_drivers_test.cpp zeusd_camera_jpeg_test.cpp
+  LIBS zeus_itest_support zeus_client zeus_interface zeus_sim_camera
   LABELS integration
   TIMEOUT 120
   PROCESSORS 2)

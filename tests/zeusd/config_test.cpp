@@ -182,9 +182,11 @@ drivers:
   - {name: front, kind: camera, uri: "mjpeg:http://127.0.0.1:8090/stream.mjpg",
      expected_rate_hz: 20, width: 320, height: 240, rate_hz: 20, encoding: bgr8, jpeg: true,
      jpeg_quality: 70, pixel_format: MJPG}
+  - {name: rear, kind: camera, uri: "mjpeg:http://127.0.0.1:8091/stream.mjpg",
+     expected_rate_hz: 20, jpeg: true}
 )",
                                       kSource);
-  ASSERT_EQ(c.drivers.size(), 3u);
+  ASSERT_EQ(c.drivers.size(), 4u);
   EXPECT_EQ(c.drivers[0].gnss.protocol, "nmea");
   ASSERT_TRUE(c.drivers[0].gnss.origin.has_value());
   EXPECT_EQ((*c.drivers[0].gnss.origin)[1], -79.39);
@@ -198,6 +200,7 @@ drivers:
   EXPECT_EQ(c.drivers[2].camera.encoding, "bgr8");
   EXPECT_TRUE(c.drivers[2].camera.jpeg);
   EXPECT_EQ(c.drivers[2].camera.jpeg_quality, 70);
+  EXPECT_FALSE(c.drivers[3].camera.jpeg_quality.has_value()) << "unset: the camera's own JPEG";
   EXPECT_EQ(c.drivers[2].camera.pixel_format, "MJPG");
   EXPECT_EQ(c.drivers[1].reaction, HealthReaction::kWarn);
 }

@@ -76,7 +76,11 @@ void read_camera(YamlMap& item, CameraOptions& camera) {
   item.text("encoding", camera.encoding, {"rgb8", "bgr8"});
   item.flag("raw", camera.raw);
   item.flag("jpeg", camera.jpeg);
-  item.integer("jpeg_quality", camera.jpeg_quality, 1, 100);
+  if (item.has("jpeg_quality")) {
+    int quality = 0;
+    item.integer("jpeg_quality", quality, 1, 100);
+    camera.jpeg_quality = quality;
+  }
   if (!camera.pixel_format.empty() && camera.pixel_format.size() != 4) {
     item.fail("pixel_format", "not a 4-letter FOURCC");
   }

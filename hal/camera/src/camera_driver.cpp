@@ -37,6 +37,9 @@ class CameraReader final : public Loop::Reader {
       loop.error(e.what());
       return hal::ReadStep::kContinue;
     }
+    // The camera's JPEG still shows this frame only if it was not resized.
+    std::vector<std::uint8_t> jpeg = source_->take_jpeg();
+    if (frame.image.size() == image_.size()) frame.source_jpeg = std::move(jpeg);
     ++sequence_;
     const std::int64_t stamp_ns = frame.stamp_ns;
     loop.deliver(std::move(frame), stamp_ns);

@@ -10,6 +10,7 @@
 
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
+#include <utility>
 
 namespace zeus::camera {
 namespace {
@@ -34,12 +35,17 @@ class MjpegHttpSource final : public FrameSource {
           throw CameraError(uri_ + ": part Content-Length out of range (" + line + ")");
       }
     }
-    std::vector<std::uint8_t> jpeg(length);
-    if (!read_exact(jpeg.data(), length)) return false;
-    out = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-    if (out.empty()) throw CameraError(uri_ + ": part is not a decodable JPEG");
+    jpeg_.resize(length);
+    if (!read_exact(jpeg_.data(), length)) return false;
+    out = cv::imdecode(jpeg_, cv::IMREAD_COLOR);
+    if (out.empty()) {
+      jpeg_.clear();
+      throw CameraError(uri_ + ": part is not a decodable JPEG");
+    }
     return true;
   }
+
+  std::vector<std::uint8_t> take_jpeg() override { return std::exchange(jpeg_, {}); }
 
   bool read_response_header() {
     std::string status;
@@ -93,6 +99,7 @@ class MjpegHttpSource final : public FrameSource {
   int fd_;
   std::string buffer_;
   std::size_t at_ = 0;
+  std::vector<std::uint8_t> jpeg_;  // the part read last
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Camera -> rt/.../image_raw and/or image_raw/compressed. The capture thread lives in the hal
-// driver (OpenCV reads block); the worker pops frames, converts (and JPEG-encodes) and
-// publishes them, each topic only while a reader is matched.
+// driver (OpenCV reads block); the worker pops frames, converts and publishes them, each topic
+// only while a reader is matched. The JPEG is the camera's own when it sent one at the
+// configured size and no jpeg_quality is set; otherwise the worker encodes it.
 #include <opencv2/imgcodecs.hpp>
 
 #include "zeus/camera/camera_driver.hpp"
@@ -10,6 +11,8 @@
 
 namespace zeus::daemon {
 namespace {
+
+constexpr int kDefaultJpegQuality = 85;  // when zeusd encodes and no jpeg_quality is set
 
 camera::CameraDriverConfig driver_config(const DriverConfig& config) {
   camera::CameraDriverConfig c;
@@ -47,8 +50,13 @@ class CameraAdapter final : public Driver {
     if (config_.camera.jpeg && link_->compressed_image_read(config_.name)) {
       compressed_.stamp_ns = frame->stamp_ns;
       compressed_.sequence = frame->sequence;
-      cv::imencode(".jpg", frame->image, compressed_.jpeg,
-                   {cv::IMWRITE_JPEG_QUALITY, config_.camera.jpeg_quality});
+      if (!frame->source_jpeg.empty() && !config_.camera.jpeg_quality) {
+        compressed_.jpeg = frame->source_jpeg;  // the camera's own bytes: no second encoding
+      } else {
+        cv::imencode(
+            ".jpg", frame->image, compressed_.jpeg,
+            {cv::IMWRITE_JPEG_QUALITY, config_.camera.jpeg_quality.value_or(kDefaultJpegQuality)});
+      }
       link_->publish_compressed_image(config_.name,
                                       to_compressed_image(compressed_, config_.frame_id));
     }

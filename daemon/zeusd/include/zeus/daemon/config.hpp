@@ -52,7 +52,9 @@ struct CameraOptions {
   std::string encoding = "rgb8";  // rgb8 | bgr8: the raw Image topic's encoding
   bool raw = true;                // publish sensor_msgs/Image
   bool jpeg = false;              // publish sensor_msgs/CompressedImage (format "jpeg")
-  int jpeg_quality = 85;
+  // Set: every JPEG is encoded at this quality. Unset: the camera's own JPEG goes out as it came
+  // when the camera sends JPEG and the frame keeps its size; other frames are encoded at 85.
+  std::optional<int> jpeg_quality;
 };
 
 struct DriverConfig {

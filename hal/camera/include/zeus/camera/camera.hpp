@@ -42,6 +42,10 @@ struct Frame {
   std::int64_t stamp_ns = 0;       // monotonic (CLOCK_MONOTONIC) time the frame was read
   std::uint64_t sequence = 0;      // frames delivered by this driver, from 0
   std::vector<std::uint8_t> jpeg;  // when CameraConfig::jpeg
+  // The camera's own JPEG of this frame, byte for byte, when the source received one (MJPEG
+  // over HTTP) and the frame kept its size; empty otherwise. Whoever publishes JPEG can send it
+  // on instead of encoding the decoded image again.
+  std::vector<std::uint8_t> source_jpeg;
 };
 
 // One opened capture. read() returns false when no frame came (end of a replay, a device
@@ -50,6 +54,8 @@ class FrameSource {
  public:
   virtual ~FrameSource() = default;
   virtual bool read(cv::Mat& out) = 0;
+  // The JPEG the last read() decoded, for sources that receive JPEG; empty for the others.
+  virtual std::vector<std::uint8_t> take_jpeg() { return {}; }
   virtual bool finished() const { return false; }  // a non-looping file/folder reached its end
 };
 
