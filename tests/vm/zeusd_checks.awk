@@ -19,7 +19,9 @@ function check(ok, what) {
   printf "[ %s ] %s\n", ok ? " OK " : "FAIL", what
   if (!ok) failures++
 }
-function abs(x) { return x < 0 ? -x : x }
+# Numeric whatever it is given: value() returns strings, and awk compares a string with a
+# number as strings ("8e-04" > "0.55"), which once failed a run on a 0.0008 rad command.
+function abs(x) { x += 0; return x < 0 ? -x : x }
 
 BEGIN {
   while ((getline line < marks) > 0) {
