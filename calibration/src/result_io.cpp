@@ -13,6 +13,11 @@
 namespace zeus::calibration {
 namespace {
 
+// ACFR's CSV is told from a result file by its header.
+bool is_acfr_csv(const std::string& text) {
+  return text.rfind("roll,pitch,yaw,x,y,z", 0) == 0;
+}
+
 std::string matrix_yaml(const Eigen::Matrix4d& m, const char* indent) {
   std::string out;
   for (int r = 0; r < 4; ++r) {
@@ -151,7 +156,7 @@ std::vector<AcfrRow> parse_acfr_rows(const std::string& text, const std::string&
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (line_no == 1) {
-      if (line.rfind("roll,pitch,yaw,x,y,z", 0) != 0) {
+      if (!is_acfr_csv(line)) {
         throw InputError(fmt::format("{}:1: expected the header roll,pitch,yaw,x,y,z", source));
       }
       continue;
@@ -182,7 +187,7 @@ RigidTransform parse_acfr_csv(const std::string& text, const std::string& source
 
 std::optional<AcfrEstimate> read_acfr_estimate(const std::filesystem::path& path) {
   const std::string s = hal::read_config_file(path);
-  if (s.rfind("roll,pitch,yaw,x,y,z", 0) != 0) return std::nullopt;
+  if (!is_acfr_csv(s)) return std::nullopt;
   return acfr_estimate(parse_acfr_rows(s, path.string()));
 }
 
@@ -196,7 +201,7 @@ std::string describe(const AcfrEstimate& e) {
 RigidTransform read_transform(const std::filesystem::path& path) {
   const std::string s = hal::read_config_file(path);
   const std::string src = path.string();
-  if (s.rfind("roll,pitch,yaw,x,y,z", 0) == 0) return parse_acfr_csv(s, src);
+  if (is_acfr_csv(s)) return parse_acfr_csv(s, src);
   hal::YamlMap doc = yaml_document(s, src);
   doc.require("T_camera_lidar");
   const auto rows = *doc.list("T_camera_lidar");
@@ -229,7 +234,7 @@ RigidTransform read_transform(const std::filesystem::path& path) {
 
 SensorFrames read_frames(const std::filesystem::path& path) {
   const std::string s = hal::read_config_file(path);
-  if (s.rfind("roll,pitch,yaw,x,y,z", 0) == 0) return {};
+  if (is_acfr_csv(s)) return {};
   const YAML::Node root = hal::parse_yaml(s, path.string());
   SensorFrames frames;
   if (root.IsMap()) {

@@ -373,9 +373,9 @@ int main(int argc, char** argv) {
       auto inputs = zc::load_poses(pairs, camera, board, options, {}, ef.threads,
                                    [&](std::size_t done) { progress_bar(done, pairs.size()); });
       if (is_check) {
-        const auto t = zc::read_transform(check_result);
-        if (const auto acfr = zc::read_acfr_estimate(check_result))
-          std::cout << check_result << ": " << zc::describe(*acfr) << "\n";
+        const auto acfr = zc::read_acfr_estimate(check_result);
+        if (acfr) std::cout << check_result << ": " << zc::describe(*acfr) << "\n";
+        const auto t = acfr ? zc::transform_of_acfr(acfr->value) : zc::read_transform(check_result);
         const auto poses = zc::score_extrinsics(inputs, camera, board, t, options);
         print_poses(poses);
         if (!check_overlays.empty()) {
@@ -451,10 +451,10 @@ int main(int argc, char** argv) {
         if (conv_invert) throw CLI::ValidationError("--invert", "applies to transforms only");
         text = zc::write_camera(zc::read_camera(conv_in), zc::parse_camera_format(conv_to));
       } else {
-        auto t = zc::read_transform(conv_in);
+        const auto acfr = zc::read_acfr_estimate(conv_in);
         // stderr: without --out the converted text goes to stdout on its own.
-        if (const auto acfr = zc::read_acfr_estimate(conv_in))
-          std::cerr << conv_in << ": " << zc::describe(*acfr) << "\n";
+        if (acfr) std::cerr << conv_in << ": " << zc::describe(*acfr) << "\n";
+        auto t = acfr ? zc::transform_of_acfr(acfr->value) : zc::read_transform(conv_in);
         if (conv_invert) t = t.inverse();
         zc::SensorFrames frames = zc::read_frames(conv_in);
         if (conv_invert) std::swap(frames.camera, frames.lidar);  // the roles swap with it

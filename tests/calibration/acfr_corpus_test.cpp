@@ -19,7 +19,6 @@
 #include "zeus/calibration/extrinsics.hpp"
 #include "zeus/calibration/overlay.hpp"
 #include "zeus/calibration/result_io.hpp"
-#include "zeus/hal/yaml_reader.hpp"
 
 namespace zc = zeus::calibration;
 namespace fs = std::filesystem;
@@ -40,8 +39,9 @@ TEST(AcfrCorpus, BoardFoundAutomaticallyAndResultAgreesWithAcfr) {
   EXPECT_GE(result.used, 18);
   EXPECT_GE(result.segmented, 18) << "boards found by segmentation alone";
   const fs::path csv = dir / "calibration_quickstart.csv";
-  const zc::AcfrEstimate estimate = zc::acfr_estimate(
-      zc::parse_acfr_rows(zeus::hal::read_config_file(csv), csv.string()));  // ACFR's own result
+  const auto read = zc::read_acfr_estimate(csv);  // ACFR's own result
+  ASSERT_TRUE(read.has_value()) << csv << " is not an ACFR CSV";
+  const zc::AcfrEstimate& estimate = *read;
   const zc::RigidTransform acfr = zc::read_transform(csv);
   const zc::RigidTransform plain_mean = zc::transform_of_acfr(estimate.plain_mean);
   const zc::RigidTransform ours = result.camera_lidar;
